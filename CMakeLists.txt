@@ -1,0 +1,59 @@
+cmake_minimum_required(VERSION 3.25)
+project(perch VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+# Results must be bit-identical across machines: no -march=native, no -ffast-math, and no
+# fused multiply-add contraction (which would change rounding depending on the target).
+add_compile_options(-ffp-contract=off -fno-fast-math -Wall -Wextra)
+
+option(PERCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(PERCH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Prefer the optimised SUNDIALS that setup.sh builds from Debian's source package.
+set(PERCH_SUNDIALS_PREFIX "${CMAKE_SOURCE_DIR}/.deps/sundials" CACHE PATH "Project-local SUNDIALS build")
+if(EXISTS "${PERCH_SUNDIALS_PREFIX}/.perch-built")
+  find_package(SUNDIALS REQUIRED CONFIG PATHS "${PERCH_SUNDIALS_PREFIX}" NO_DEFAULT_PATH)
+  set(PERCH_SUNDIALS_OPTIMISED ON)
+else()
+  find_package(SUNDIALS REQUIRED CONFIG)
+  set(PERCH_SUNDIALS_OPTIMISED OFF)
+  message(WARNING "perch: using Debian's binary SUNDIALS, which is compiled without optimisation "
+                  "(about 2.5x slower per run). Run setup.sh to build the optimised copy.")
+endif()
+message(STATUS "perch: SUNDIALS ${SUNDIALS_VERSION} from ${SUNDIALS_DIR} (optimised: ${PERCH_SUNDIALS_OPTIMISED})")
+
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(TBB REQUIRED)
+find_package(Boost REQUIRED)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+include_directories(${CMAKE_SOURCE_DIR})
+
+add_subdirectory(engine)
+add_subdirectory(controllers)
+add_subdirectory(sweeps)
+add_subdirectory(reports)
+
+option(PERCH_BUILD_TESTS "Build the test suite" ON)
+if(PERCH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(EXISTS /tmp/scratch/try.cc)
+  add_executable(try /tmp/scratch/try.cc)
+  target_link_libraries(try PRIVATE perch_simulation)
+endif()

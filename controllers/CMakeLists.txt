@@ -1,0 +1,9 @@
+# Every variant registers itself from a static initialiser that no code refers to by symbol, so
+# the library is linked whole (WHOLE_ARCHIVE below) wherever it is used.
+add_library(perch_controllers STATIC
+  registry.cc
+  mixer.cc
+  gtc.cc
+  mod.cc
+)
+target_link_libraries(perch_controllers PUBLIC perch_engine)

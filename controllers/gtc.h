@@ -1,0 +1,64 @@
+// Geometric tracking control (GTC), the paper's section 4.1, after Lee, Leok and McClamroch,
+// "Geometric tracking control of a quadrotor UAV on SE(3)" (2010), via the paper's reference [29]
+// (Thomas et al., 2015), reduced to the longitudinal plane of engine/model.h:
+//   f_des = -k_p e_p - k_v e_v + m g z_g + m a_d            (section 4.1, first equation)
+//   F     = f_des . b3,  b3 = (-sin theta, cos theta)       (F = f_des . R e3)
+//   M     = -k_theta (theta - theta_c) - k_omega (q - thetadot_d) + I thetaddot_d
+// The paper's "thetadot x I thetadot" term is identically zero in the plane.
+// Departures and switches (defaults are the paper's intent; docs/controllers.md shows their effect):
+//   * pitch_command: planned takes the plan's theta_d (the paper's e_theta = theta - theta_des,
+//     and the choice that reproduces its Case1 contact times); thrust_direction takes
+//     theta_c = atan2(-f_x, f_z), the attitude that points b3 along f_des, as in Lee et al.
+//     Default: planned.
+//   * acceleration_feedforward (m a_d) and pitch_accel_feedforward (I thetaddot_d): default on.
+//   * lag_compensation: adds I thetadddot_d / k_m to the moment, a first-order lead on the planned
+//     moment through the 50 ms motor lag (thrust ~ omega^2 follows its command with about the
+//     motor's rate k_m). Default on: without it the nominal Case0 misses the envelope
+//     (docs/reproduction.md has the numbers); the paper does not say how it handled the lag.
+// The reference is indexed by time here; controllers/mod.h indexes the same law by position.
+#pragma once
+
+#include <string>
+
+#include "controllers/controller.h"
+#include "engine/config_reader.h"
+#include "engine/vehicle.h"
+
+namespace perch {
+
+enum class PitchCommandSource { kThrustDirection, kPlanned };
+std::string ToString(PitchCommandSource source);
+bool FromString(const std::string& text, PitchCommandSource* source);
+
+struct GtcOptions {
+  // Gain rule (docs/reproduction.md): position loop omega_n = 5 rad/s, zeta = 1 with the nominal
+  // mass; attitude loop omega_n = 15 rad/s, zeta = 0.8 with the nominal inertia.
+  double position_gain_Npm = 0.235 * 25.0;                 // k_p = m omega_p^2
+  double velocity_gain_Nspm = 2.0 * 1.0 * 0.235 * 5.0;     // k_v = 2 zeta m omega_p
+  double pitch_gain_Nmprad = 0.002 * 225.0;                // k_theta = I omega_a^2
+  double pitch_rate_gain_Nmsprad = 2.0 * 0.8 * 0.002 * 15.0;  // k_omega = 2 zeta I omega_a
+  PitchCommandSource pitch_command = PitchCommandSource::kPlanned;
+  bool acceleration_feedforward = true;
+  bool pitch_accel_feedforward = true;
+  bool lag_compensation = true;
+};
+
+// Reads the GTC keys of a controller entry (gains and switches); leaves unknown-key checking to the
+// caller, which may add keys of its own.
+GtcOptions ReadGtcOptions(ConfigMap& options);
+
+// The control law itself, for a given reference point (shared by GTC and Mod).
+ControlOutput GtcLaw(const GtcOptions& options, const VehicleParams& nominal, const State& state,
+                     const ReferencePoint& reference);
+
+class GtcController : public Controller {
+ public:
+  GtcController(const GtcOptions& options, const VehicleParams& nominal) : options_(options), nominal_(nominal) {}
+  ControlOutput Compute(double t_s, const State& state, const Plan& plan) const override;
+
+ private:
+  GtcOptions options_;
+  VehicleParams nominal_;
+};
+
+}  // namespace perch

@@ -1,0 +1,36 @@
+// Controller variants by name: each variant's .cc registers a factory with
+// PERCH_REGISTER_CONTROLLER("type", Factory), and every study can then name it.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "controllers/controller.h"
+#include "engine/config_reader.h"
+#include "engine/vehicle.h"
+
+namespace perch {
+
+// What a factory may use: the nominal vehicle (never a dispersed sample's) and the variant's own
+// options map, which it must read completely (ConfigMap::RejectUnknownKeys).
+struct ControllerContext {
+  VehicleParams nominal;
+};
+using ControllerFactory = std::function<std::unique_ptr<Controller>(const ControllerContext&, ConfigMap& options)>;
+
+// Returns true so it can initialise a namespace-scope variable (static registration).
+bool RegisterController(const std::string& type, ControllerFactory factory);
+// Throws ConfigError (via options.Fail) for an unknown type.
+std::unique_ptr<Controller> MakeController(const std::string& type, const ControllerContext& context,
+                                           ConfigMap& options);
+std::vector<std::string> RegisteredControllerTypes();
+
+}  // namespace perch
+
+#define PERCH_CONTROLLER_CONCAT_(a, b) a##b
+#define PERCH_CONTROLLER_CONCAT(a, b) PERCH_CONTROLLER_CONCAT_(a, b)
+#define PERCH_REGISTER_CONTROLLER(type, factory) \
+  static const bool PERCH_CONTROLLER_CONCAT(perch_registered_controller_, __LINE__) = \
+      ::perch::RegisterController(type, factory)

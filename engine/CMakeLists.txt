@@ -1,0 +1,35 @@
+add_library(perch_engine STATIC
+  format.cc
+  vehicle.cc
+  model.cc
+  plan.cc
+  config_reader.cc
+  perturbation.cc
+  success.cc
+)
+target_link_libraries(perch_engine PUBLIC yaml-cpp Eigen3::Eigen)
+
+# The CVODES-facing part: the only target that sees SUNDIALS' headers. Linked with CVODES alone
+# (never CVODE beside it: both export the same symbols).
+add_library(perch_simulation STATIC
+  simulator.cc
+  study.cc
+  run.cc
+)
+target_link_libraries(perch_simulation
+  PUBLIC perch_engine "$<LINK_LIBRARY:WHOLE_ARCHIVE,perch_controllers>"
+  PRIVATE SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
+          SUNDIALS::sunlinsoldense_shared SUNDIALS::sunnonlinsolfixedpoint_shared)
+
+# The default study, embedded so that `perch` with no arguments needs no file.
+set(PERCH_DEFAULT_STUDY "${CMAKE_SOURCE_DIR}/configs/paper_cases.yaml")
+get_filename_component(PERCH_DEFAULT_STUDY_NAME "${PERCH_DEFAULT_STUDY}" NAME)
+file(READ "${PERCH_DEFAULT_STUDY}" PERCH_DEFAULT_STUDY_TEXT)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${PERCH_DEFAULT_STUDY}")
+configure_file(embedded_config.cc.in "${CMAKE_CURRENT_BINARY_DIR}/embedded_config.cc" @ONLY)
+
+add_executable(perch main.cc "${CMAKE_CURRENT_BINARY_DIR}/embedded_config.cc")
+target_compile_definitions(perch PRIVATE PERCH_VERSION="${PROJECT_VERSION}"
+                                         PERCH_SUNDIALS_OPTIMISED=$<BOOL:${PERCH_SUNDIALS_OPTIMISED}>)
+target_link_libraries(perch PRIVATE perch_reports CLI11::CLI11)
+set_target_properties(perch PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")

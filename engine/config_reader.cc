@@ -1,0 +1,210 @@
+#include "engine/config_reader.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+
+#include "engine/format.h"
+
+namespace perch {
+namespace {
+
+std::string LineOf(const YAML::Mark& mark) {
+  return mark.line >= 0 ? std::to_string(mark.line + 1) : "?";
+}
+
+std::string Describe(const YAML::Node& node) {
+  if (node.IsScalar()) return node.Scalar();
+  if (node.IsSequence()) return "a list";
+  if (node.IsMap()) return "a map";
+  return "null";
+}
+
+}  // namespace
+
+YAML::Node ParseYaml(const std::string& text, const std::string& file) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(file + ":" + LineOf(e.mark) + ": YAML syntax error: " + e.msg);
+  }
+}
+
+ConfigMap::ConfigMap(const YAML::Node& node, std::string path, std::shared_ptr<const std::string> file,
+                     YAML::Node resolved)
+    : node_(node), path_(std::move(path)), file_(std::move(file)), resolved_(resolved) {
+  if (!node_ || node_.IsNull()) return;
+  if (!node_.IsMap()) {
+    throw ConfigError(*file_ + ":" + LineOf(node_.Mark()) + ": " + (path_.empty() ? "the document" : path_) +
+                      " is " + Describe(node_) + ". Expected a map of keys to values");
+  }
+  // yaml-cpp keeps repeated keys as separate entries and returns the first on lookup: catch them.
+  for (const auto& entry : node_) {
+    if (!entry.first.IsScalar()) {
+      throw ConfigError(*file_ + ":" + LineOf(entry.first.Mark()) + ": a key in " +
+                        (path_.empty() ? "the document" : path_) + " is not a plain name");
+    }
+    const std::string key = entry.first.Scalar();
+    for (const Entry& seen : entries_) {
+      if (seen.key == key) {
+        throw ConfigError(*file_ + ":" + LineOf(entry.first.Mark()) + ": duplicate key " + KeyPath(key) +
+                          " (first given at line " + LineOf(seen.key_mark) + ")");
+      }
+    }
+    entries_.push_back({key, entry.first.Mark(), entry.second});
+  }
+}
+
+const YAML::Node* ConfigMap::Find(const std::string& key) const {
+  for (const Entry& entry : entries_) {
+    if (entry.key == key) return &entry.value;
+  }
+  return nullptr;
+}
+
+bool ConfigMap::Has(const std::string& key) const { return Find(key) != nullptr; }
+
+void ConfigMap::MarkUsed(const std::string& key) {
+  if (std::find(used_.begin(), used_.end(), key) == used_.end()) used_.push_back(key);
+}
+
+std::string ConfigMap::KeyPath(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+std::string ConfigMap::Location(const std::string& key) const {
+  for (const Entry& entry : entries_) {
+    if (entry.key == key) return *file_ + ":" + LineOf(entry.key_mark);
+  }
+  if (node_ && node_.IsMap()) return *file_ + ":" + LineOf(node_.Mark());
+  return *file_;
+}
+
+void ConfigMap::Fail(const std::string& key, const std::string& message) const {
+  throw ConfigError(Location(key) + ": " + message);
+}
+
+void ConfigMap::Require(const std::string& key, bool ok, double value, const std::string& constraint) const {
+  if (!ok) Fail(key, ViolatedConstraint(KeyPath(key), value, constraint));
+}
+
+void ConfigMap::Read(const std::string& key, double* value) {
+  MarkUsed(key);
+  if (const YAML::Node* node = Find(key)) {
+    const std::string text = node->IsScalar() ? node->Scalar() : Describe(*node);
+    double parsed = 0.0;
+    const char* begin = text.data() + (text.starts_with('+') ? 1 : 0);
+    const char* end = text.data() + text.size();
+    const auto result = std::from_chars(begin, end, parsed);
+    const bool special = text == ".nan" || text == ".NaN" || text == ".inf" || text == "-.inf" || text == ".Inf";
+    if (special || text == "nan" || text == "inf" || text == "-inf") {
+      Fail(key, KeyPath(key) + " = " + text + ". Violated constraint: a finite number");
+    }
+    if (!node->IsScalar() || result.ec != std::errc() || result.ptr != end || text.empty()) {
+      Fail(key, KeyPath(key) + " = " + text + ". Expected a number");
+    }
+    if (!std::isfinite(parsed)) Fail(key, KeyPath(key) + " = " + text + ". Violated constraint: a finite number");
+    *value = parsed;
+  }
+  resolved_[key] = FormatDouble(*value);
+}
+
+void ConfigMap::Read(const std::string& key, bool* value) {
+  MarkUsed(key);
+  if (const YAML::Node* node = Find(key)) {
+    const std::string text = node->IsScalar() ? node->Scalar() : Describe(*node);
+    if (text == "true" || text == "True") {
+      *value = true;
+    } else if (text == "false" || text == "False") {
+      *value = false;
+    } else {
+      Fail(key, KeyPath(key) + " = " + text + ". Expected true or false");
+    }
+  }
+  resolved_[key] = *value;
+}
+
+void ConfigMap::Read(const std::string& key, std::int64_t* value) {
+  MarkUsed(key);
+  if (const YAML::Node* node = Find(key)) {
+    const std::string text = node->IsScalar() ? node->Scalar() : Describe(*node);
+    std::int64_t parsed = 0;
+    const char* end = text.data() + text.size();
+    const auto result = std::from_chars(text.data(), end, parsed);
+    if (!node->IsScalar() || result.ec != std::errc() || result.ptr != end || text.empty()) {
+      Fail(key, KeyPath(key) + " = " + text + ". Expected an integer");
+    }
+    *value = parsed;
+  }
+  resolved_[key] = *value;
+}
+
+void ConfigMap::Read(const std::string& key, int* value) {
+  std::int64_t wide = *value;
+  Read(key, &wide);
+  if (wide < -2147483647 || wide > 2147483647) {
+    Fail(key, KeyPath(key) + " = " + std::to_string(wide) + ". Violated constraint: fits in 32 bits");
+  }
+  *value = static_cast<int>(wide);
+}
+
+void ConfigMap::Read(const std::string& key, std::string* value) {
+  MarkUsed(key);
+  if (const YAML::Node* node = Find(key)) {
+    if (!node->IsScalar()) Fail(key, KeyPath(key) + " is " + Describe(*node) + ". Expected a text value");
+    *value = node->Scalar();
+  }
+  resolved_[key] = *value;
+}
+
+ConfigMap ConfigMap::Child(const std::string& key) {
+  MarkUsed(key);
+  const YAML::Node* node = Find(key);
+  YAML::Node child_resolved = resolved_[key];
+  child_resolved = YAML::Node(YAML::NodeType::Map);
+  resolved_[key] = child_resolved;
+  if (node != nullptr && !node->IsNull() && !node->IsMap()) {
+    Fail(key, KeyPath(key) + " is " + Describe(*node) + ". Expected a map of keys to values");
+  }
+  return ConfigMap(node != nullptr ? *node : YAML::Node(), KeyPath(key), file_, resolved_[key]);
+}
+
+std::vector<ConfigMap> ConfigMap::ChildList(const std::string& key) {
+  MarkUsed(key);
+  std::vector<ConfigMap> children;
+  const YAML::Node* node = Find(key);
+  YAML::Node list(YAML::NodeType::Sequence);
+  resolved_[key] = list;
+  if (node == nullptr || node->IsNull()) return children;
+  if (!node->IsSequence()) Fail(key, KeyPath(key) + " is " + Describe(*node) + ". Expected a list");
+  for (std::size_t i = 0; i < node->size(); ++i) {
+    const YAML::Node item = (*node)[i];
+    YAML::Node item_resolved(YAML::NodeType::Map);
+    list.push_back(item_resolved);
+    if (!item.IsMap()) {
+      throw ConfigError(*file_ + ":" + LineOf(item.Mark()) + ": " + KeyPath(key) + "[" + std::to_string(i) +
+                        "] is " + Describe(item) + ". Expected a map of keys to values");
+    }
+    children.emplace_back(item, KeyPath(key) + "[" + std::to_string(i) + "]", file_, list[i]);
+  }
+  return children;
+}
+
+YAML::Node ConfigMap::Raw(const std::string& key) {
+  MarkUsed(key);
+  const YAML::Node* node = Find(key);
+  return node != nullptr ? *node : YAML::Node();
+}
+
+void ConfigMap::RecordResolved(const std::string& key, const YAML::Node& value) { resolved_[key] = value; }
+
+void ConfigMap::RejectUnknownKeys() const {
+  for (const Entry& entry : entries_) {
+    if (std::find(used_.begin(), used_.end(), entry.key) == used_.end()) {
+      std::string known;
+      for (const std::string& k : used_) known += (known.empty() ? "" : ", ") + k;
+      throw ConfigError(*file_ + ":" + LineOf(entry.key_mark) + ": unknown key " + KeyPath(entry.key) +
+                        " (known keys here: " + known + ")");
+    }
+  }
+}
+
+}  // namespace perch

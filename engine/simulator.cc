@@ -1,0 +1,308 @@
+// The only file that includes SUNDIALS.
+#include "engine/simulator.h"
+
+#include <cmath>
+#include <cstdlib>
+
+#include <cvodes/cvodes.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.hpp>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include "controllers/mixer.h"
+#include "engine/format.h"
+
+namespace perch {
+
+std::string ToString(IntegrationMethod method) {
+  return method == IntegrationMethod::kAdams ? "adams" : "bdf";
+}
+bool FromString(const std::string& text, IntegrationMethod* method) {
+  if (text == "adams") { *method = IntegrationMethod::kAdams; return true; }
+  if (text == "bdf") { *method = IntegrationMethod::kBdf; return true; }
+  return false;
+}
+
+std::string ToString(InitialRotors rotors) { return rotors == InitialRotors::kHover ? "hover" : "plan"; }
+bool FromString(const std::string& text, InitialRotors* rotors) {
+  if (text == "hover") { *rotors = InitialRotors::kHover; return true; }
+  if (text == "plan") { *rotors = InitialRotors::kPlan; return true; }
+  return false;
+}
+
+std::string ToString(OutcomeKind kind) {
+  switch (kind) {
+    case OutcomeKind::kContact: return "contact";
+    case OutcomeKind::kGroundStrike: return "ground_strike";
+    case OutcomeKind::kTimeout: return "timeout";
+    case OutcomeKind::kTooManySteps: return "too_many_steps";
+    case OutcomeKind::kNonFinite: return "non_finite";
+    case OutcomeKind::kSolverFailure: return "solver_failure";
+  }
+  return "unknown";
+}
+bool FromString(const std::string& text, OutcomeKind* kind) {
+  for (OutcomeKind k : {OutcomeKind::kContact, OutcomeKind::kGroundStrike, OutcomeKind::kTimeout,
+                        OutcomeKind::kTooManySteps, OutcomeKind::kNonFinite, OutcomeKind::kSolverFailure}) {
+    if (text == ToString(k)) { *kind = k; return true; }
+  }
+  return false;
+}
+
+bool SolverOptions::IsValid(std::string* error) const {
+  if (!(relative_tolerance > 0.0 && relative_tolerance < 1.0)) {
+    *error = ViolatedConstraint("solver.relative_tolerance", relative_tolerance, "0 < relative_tolerance < 1");
+    return false;
+  }
+  if (!(absolute_tolerance > 0.0 && std::isfinite(absolute_tolerance))) {
+    *error = ViolatedConstraint("solver.absolute_tolerance", absolute_tolerance, "absolute_tolerance > 0");
+    return false;
+  }
+  if (max_steps < 1 || max_steps > 100000000) {
+    *error = ViolatedConstraint("solver.max_steps", static_cast<double>(max_steps), "1 <= max_steps <= 1e8");
+    return false;
+  }
+  const int order_cap = method == IntegrationMethod::kAdams ? 12 : 5;
+  if (max_order < 0 || max_order > order_cap) {
+    *error = ViolatedConstraint("solver.max_order", max_order,
+                                "0 <= max_order <= " + std::to_string(order_cap) + " for " + ToString(method) +
+                                    " (0: CVODE's default)");
+    return false;
+  }
+  return true;
+}
+
+bool SimulationOptions::IsValid(std::string* error) const {
+  if (!solver.IsValid(error)) return false;
+  if (!(max_time_s > 0.0 && max_time_s <= 1000.0)) {
+    *error = ViolatedConstraint("simulation.max_time_s", max_time_s, "0 < max_time_s <= 1000");
+    return false;
+  }
+  if (!std::isfinite(floor_z_m)) {
+    *error = ViolatedConstraint("simulation.floor_z_m", floor_z_m, "finite");
+    return false;
+  }
+  if (!(trace_interval_s > 0.0 && trace_interval_s <= max_time_s)) {
+    *error = ViolatedConstraint("simulation.trace_interval_s", trace_interval_s, "0 < trace_interval_s <= max_time_s");
+    return false;
+  }
+  return true;
+}
+
+RotorSpeeds ClosedLoopCommand(const ClosedLoop& loop, double t_s, const State& state, ControlOutput* control) {
+  *control = loop.controller->Compute(t_s, state, *loop.plan);
+  return MixToRotorSpeeds(loop.nominal, control->command);
+}
+
+RotorSpeeds InitialRotorSpeeds(const VehicleParams& nominal, const Plan& plan, InitialRotors rotors) {
+  if (rotors == InitialRotors::kHover) {
+    const double hover = nominal.HoverRotorSpeed();
+    return {hover, hover, hover, hover};
+  }
+  const ReferencePoint& start = plan.start();
+  return MixToRotorSpeeds(nominal, {start.thrust_N, nominal.inertia_kgm2 * start.pitch_accel_radps2});
+}
+
+namespace {
+
+struct RunData {
+  const ClosedLoop* loop = nullptr;
+  bool non_finite = false;
+  std::string solver_message;
+};
+
+bool AllFinite(const double* v, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(v[i])) return false;
+  }
+  return true;
+}
+
+int ClosedLoopRhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user_data) {
+  auto* data = static_cast<RunData*>(user_data);
+  const double* yv = N_VGetArrayPointer(y);
+  double* dv = N_VGetArrayPointer(ydot);
+  State state;
+  for (std::size_t i = 0; i < kStateSize; ++i) state[i] = yv[i];
+  if (!AllFinite(state.data(), kStateSize)) {
+    data->non_finite = true;
+    return -1;  // unrecoverable: CVODE stops with CV_RHSFUNC_FAIL
+  }
+  ControlOutput control;
+  const RotorSpeeds command = ClosedLoopCommand(*data->loop, t, state, &control);
+  State derivative;
+  StateDerivative(data->loop->plant, state, command, &derivative);
+  if (!AllFinite(derivative.data(), kStateSize)) {
+    data->non_finite = true;
+    return -1;
+  }
+  for (std::size_t i = 0; i < kStateSize; ++i) dv[i] = derivative[i];
+  return 0;
+}
+
+// g0 crosses zero upwards when the pad reaches the wall; g1 downwards when z reaches the floor.
+int ContactRoots(sunrealtype /*t*/, N_Vector y, sunrealtype* g, void* user_data) {
+  const auto* data = static_cast<const RunData*>(user_data);
+  const double* yv = N_VGetArrayPointer(y);
+  g[0] = yv[kX] + data->loop->mechanism_offset_m - data->loop->wall_x_m;
+  g[1] = yv[kZ] - data->loop->floor_z_m;
+  return 0;
+}
+
+void CaptureError(int /*error_code*/, const char* module, const char* function, char* msg, void* user_data) {
+  auto* data = static_cast<RunData*>(user_data);
+  data->solver_message = std::string(module) + "/" + function + ": " + msg;
+}
+
+std::string FlagName(int flag) {
+  char* name = CVodeGetReturnFlagName(flag);
+  std::string text = name != nullptr ? name : std::to_string(flag);
+  std::free(name);
+  return text;
+}
+
+}  // namespace
+
+struct Simulator::Impl {
+  explicit Impl(const SolverOptions& o) : options(o) {}
+  ~Impl() {
+    if (cvode_mem != nullptr) CVodeFree(&cvode_mem);
+    if (linear_solver != nullptr) SUNLinSolFree(linear_solver);
+    if (matrix != nullptr) SUNMatDestroy(matrix);
+    if (nonlinear_solver != nullptr) SUNNonlinSolFree(nonlinear_solver);
+    if (y != nullptr) N_VDestroy(y);
+  }
+
+  void Check(int flag, const char* call) const {
+    if (flag < 0) throw std::runtime_error(std::string("CVODES ") + call + " failed: " + FlagName(flag));
+  }
+
+  // First run: create and configure; later runs: CVodeReInit only.
+  void Prepare(const State& initial) {
+    double* yv = N_VGetArrayPointer(y);
+    for (std::size_t i = 0; i < kStateSize; ++i) yv[i] = initial[i];
+    if (cvode_mem != nullptr) {
+      Check(CVodeReInit(cvode_mem, 0.0, y), "CVodeReInit");
+      return;
+    }
+    const bool adams = options.method == IntegrationMethod::kAdams;
+    cvode_mem = CVodeCreate(adams ? CV_ADAMS : CV_BDF, context);
+    if (cvode_mem == nullptr) throw std::runtime_error("CVODES CVodeCreate failed");
+    Check(CVodeInit(cvode_mem, ClosedLoopRhs, 0.0, y), "CVodeInit");
+    Check(CVodeSStolerances(cvode_mem, options.relative_tolerance, options.absolute_tolerance), "CVodeSStolerances");
+    Check(CVodeSetUserData(cvode_mem, &data), "CVodeSetUserData");
+    Check(CVodeSetErrHandlerFn(cvode_mem, CaptureError, &data), "CVodeSetErrHandlerFn");
+    Check(CVodeSetMaxNumSteps(cvode_mem, static_cast<long>(options.max_steps)), "CVodeSetMaxNumSteps");
+    if (options.max_order > 0) Check(CVodeSetMaxOrd(cvode_mem, options.max_order), "CVodeSetMaxOrd");
+    Check(CVodeRootInit(cvode_mem, 2, ContactRoots), "CVodeRootInit");
+    int directions[2] = {+1, -1};
+    Check(CVodeSetRootDirection(cvode_mem, directions), "CVodeSetRootDirection");
+    Check(CVodeSetNoInactiveRootWarn(cvode_mem), "CVodeSetNoInactiveRootWarn");
+    if (adams) {
+      nonlinear_solver = SUNNonlinSol_FixedPoint(y, 0, context);
+      if (nonlinear_solver == nullptr) throw std::runtime_error("SUNNonlinSol_FixedPoint failed");
+      Check(CVodeSetNonlinearSolver(cvode_mem, nonlinear_solver), "CVodeSetNonlinearSolver");
+    } else {
+      matrix = SUNDenseMatrix(kStateSize, kStateSize, context);
+      linear_solver = SUNLinSol_Dense(y, matrix, context);
+      if (matrix == nullptr || linear_solver == nullptr) throw std::runtime_error("SUNDIALS dense solver failed");
+      Check(CVodeSetLinearSolver(cvode_mem, linear_solver, matrix), "CVodeSetLinearSolver");
+    }
+  }
+
+  SolverOptions options;
+  sundials::Context context;
+  N_Vector y = N_VNew_Serial(kStateSize, context);
+  void* cvode_mem = nullptr;
+  SUNNonlinearSolver nonlinear_solver = nullptr;
+  SUNMatrix matrix = nullptr;
+  SUNLinearSolver linear_solver = nullptr;
+  RunData data;
+};
+
+Simulator::Simulator(const SolverOptions& options) : impl_(std::make_unique<Impl>(options)) {}
+Simulator::~Simulator() = default;
+
+Outcome Simulator::Run(const ClosedLoop& loop, const State& initial, double max_time_s,
+                       std::vector<TraceRow>* trace, double trace_interval_s) {
+  Impl& s = *impl_;
+  s.data = RunData{};
+  s.data.loop = &loop;
+  Outcome outcome;
+  auto record = [&](double t, const double* yv) {
+    TraceRow row;
+    row.time_s = t;
+    for (std::size_t i = 0; i < kStateSize; ++i) row.state[i] = yv[i];
+    row.rotor_command_radps = ClosedLoopCommand(loop, t, row.state, &row.control);
+    trace->push_back(row);
+  };
+  if (trace != nullptr) trace->clear();
+
+  if (!AllFinite(initial.data(), kStateSize)) {
+    outcome.kind = OutcomeKind::kNonFinite;
+    outcome.state = initial;
+    outcome.message = "initial state is not finite";
+    return outcome;
+  }
+  if (initial[kX] + loop.mechanism_offset_m >= loop.wall_x_m) {
+    // Already touching: CVODE does not report a root at t0. A contact at t = 0.
+    outcome.kind = OutcomeKind::kContact;
+    outcome.state = initial;
+    if (trace != nullptr) record(0.0, initial.data());
+    return outcome;
+  }
+  s.Prepare(initial);
+  s.Check(CVodeSetStopTime(s.cvode_mem, max_time_s), "CVodeSetStopTime");
+  double* yv = N_VGetArrayPointer(s.y);
+  if (trace != nullptr) record(0.0, yv);
+
+  double t = 0.0;
+  int flag = 0;
+  std::int64_t output_index = 1;
+  while (true) {
+    const double tout = trace != nullptr ? std::min(max_time_s, output_index * trace_interval_s) : max_time_s;
+    flag = CVode(s.cvode_mem, tout, s.y, &t, CV_NORMAL);
+    if (flag == CV_SUCCESS && trace != nullptr && t < max_time_s) {
+      record(t, yv);
+      ++output_index;
+      continue;
+    }
+    break;
+  }
+  if (trace != nullptr) record(t, yv);
+
+  long steps = 0, rhs = 0;
+  CVodeGetNumSteps(s.cvode_mem, &steps);
+  CVodeGetNumRhsEvals(s.cvode_mem, &rhs);
+  outcome.steps = steps;
+  outcome.rhs_evaluations = rhs;
+  outcome.time_s = t;
+  for (std::size_t i = 0; i < kStateSize; ++i) outcome.state[i] = yv[i];
+
+  if (flag == CV_ROOT_RETURN) {
+    int roots[2] = {0, 0};
+    s.Check(CVodeGetRootInfo(s.cvode_mem, roots), "CVodeGetRootInfo");
+    // Wall first: if both fire in the same step, the pad touched the wall at that instant.
+    outcome.kind = roots[0] != 0 ? OutcomeKind::kContact : OutcomeKind::kGroundStrike;
+    if (outcome.kind == OutcomeKind::kGroundStrike) {
+      outcome.message = "z fell below the floor at " + FormatDouble(loop.floor_z_m) + " m";
+    }
+  } else if (flag == CV_SUCCESS || flag == CV_TSTOP_RETURN) {
+    outcome.kind = OutcomeKind::kTimeout;
+    outcome.message = "no contact within " + FormatDouble(max_time_s) + " s";
+  } else if (flag == CV_TOO_MUCH_WORK) {
+    outcome.kind = OutcomeKind::kTooManySteps;
+    outcome.message = "more than " + std::to_string(s.options.max_steps) + " steps (" + s.data.solver_message + ")";
+  } else if (s.data.non_finite) {
+    outcome.kind = OutcomeKind::kNonFinite;
+    outcome.message = "state or derivative became non-finite";
+  } else {
+    outcome.kind = OutcomeKind::kSolverFailure;
+    outcome.message = FlagName(flag) + ": " + s.data.solver_message;
+  }
+  return outcome;
+}
+
+}  // namespace perch

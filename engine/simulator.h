@@ -1,0 +1,119 @@
+// Closed-loop simulation of one run: the plant of engine/model.h driven by a controller and the
+// mixer, integrated by SUNDIALS CVODES, with wall contact and ground strike located by CVODE's
+// root finding. This header is CVODE-free; engine/simulator.cc is the only file that includes
+// SUNDIALS. A Simulator is one worker's integrator: it owns its SUNContext and its CVODE memory and
+// reuses them across runs (CVodeReInit). Not thread-safe; use one per thread.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "controllers/controller.h"
+#include "engine/model.h"
+#include "engine/plan.h"
+#include "engine/vehicle.h"
+
+namespace perch {
+
+enum class IntegrationMethod {
+  kAdams,  // Adams-Moulton with fixed-point iteration: non-stiff, no Jacobian (the default)
+  kBdf,    // BDF with Newton iteration and SUNDIALS' dense linear solver: for stiff variants
+};
+std::string ToString(IntegrationMethod method);
+bool FromString(const std::string& text, IntegrationMethod* method);
+
+struct SolverOptions {
+  IntegrationMethod method = IntegrationMethod::kAdams;
+  double relative_tolerance = 1e-6;
+  double absolute_tolerance = 1e-8;
+  std::int64_t max_steps = 20000;  // per run; exceeding it is an outcome, not an error
+  int max_order = 0;               // 0: CVODE's default (12 for Adams, 5 for BDF)
+
+  bool IsValid(std::string* error) const;
+};
+
+// How the rotors are spinning at t = 0.
+enum class InitialRotors {
+  kHover,  // all four at hover speed
+  kPlan,   // at the speeds the mixer gives for the plan's own t = 0 command (thrust m g, moment
+           // I thetaddot_d(0)): the vehicle was already spun up for the manoeuvre
+};
+std::string ToString(InitialRotors rotors);
+bool FromString(const std::string& text, InitialRotors* rotors);
+
+struct SimulationOptions {
+  SolverOptions solver;
+  double max_time_s = 1.0;     // simulated time limit: no contact by then is a timeout
+  double floor_z_m = -1.0;     // a ground strike is z falling below this height
+  InitialRotors initial_rotors = InitialRotors::kPlan;
+  double trace_interval_s = 0.001;  // sampling of time series (perch simulate)
+
+  bool IsValid(std::string* error) const;
+};
+
+// Everything one run needs. The plant may be a dispersed copy of the vehicle; the controller and
+// the mixer use the nominal one, as a real flight controller would.
+struct ClosedLoop {
+  const Plan* plan = nullptr;
+  const Controller* controller = nullptr;
+  VehicleParams nominal;
+  VehicleParams plant;
+  double wall_x_m = 0.0;
+  double mechanism_offset_m = 0.0;
+  double floor_z_m = -1.0;
+};
+
+enum class OutcomeKind {
+  kContact,        // the pad reached the wall plane
+  kGroundStrike,   // z fell below the floor
+  kTimeout,        // neither by max_time_s
+  kTooManySteps,   // the solver's step limit was reached
+  kNonFinite,      // the state or the command became NaN or infinite
+  kSolverFailure,  // CVODE failed (its own message is kept)
+};
+std::string ToString(OutcomeKind kind);
+bool FromString(const std::string& text, OutcomeKind* kind);
+
+struct Outcome {
+  OutcomeKind kind = OutcomeKind::kSolverFailure;
+  double time_s = 0.0;  // of contact, strike or stop
+  State state{};        // at that time
+  std::int64_t steps = 0;
+  std::int64_t rhs_evaluations = 0;
+  std::string message;  // empty on contact
+};
+
+// One row of a time series: state, the reference and command the controller produced.
+struct TraceRow {
+  double time_s = 0.0;
+  State state{};
+  ControlOutput control;
+  RotorSpeeds rotor_command_radps{};
+};
+
+// The command the closed loop applies at (t, state): controller, then mixer (nominal vehicle).
+RotorSpeeds ClosedLoopCommand(const ClosedLoop& loop, double t_s, const State& state, ControlOutput* control);
+
+// The rotor speeds at t = 0 for the chosen start (same for every sample of a study).
+RotorSpeeds InitialRotorSpeeds(const VehicleParams& nominal, const Plan& plan, InitialRotors rotors);
+
+class Simulator {
+ public:
+  explicit Simulator(const SolverOptions& options);
+  ~Simulator();
+  Simulator(const Simulator&) = delete;
+  Simulator& operator=(const Simulator&) = delete;
+
+  // Integrates from t = 0 until contact, strike, max_time_s or failure. With `trace`, also records
+  // rows every trace_interval_s and at the final time.
+  Outcome Run(const ClosedLoop& loop, const State& initial, double max_time_s,
+              std::vector<TraceRow>* trace = nullptr, double trace_interval_s = 0.001);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace perch

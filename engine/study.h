@@ -1,0 +1,58 @@
+// A study: the validated, plain-struct form of a YAML study file (vehicle, plan, simulation,
+// success envelope, controller variants, explicit cases), with its plan built once and the resolved
+// configuration (every value used, defaults included) kept for writing beside the results.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "controllers/controller.h"
+#include "engine/perturbation.h"
+#include "engine/plan.h"
+#include "engine/simulator.h"
+#include "engine/success.h"
+#include "engine/vehicle.h"
+
+namespace perch {
+
+struct ControllerSpec {
+  std::string name;  // as reported ("GTC")
+  std::string type;  // registry name ("gtc")
+  std::shared_ptr<const Controller> controller;
+};
+
+struct Case {
+  std::string name;
+  Perturbation perturbation{};
+};
+
+struct Study {
+  std::string name = "study";
+  std::string source;  // file the study came from ("<embedded>" for the default)
+  VehicleParams vehicle;
+  PlanOptions plan_options;
+  SimulationOptions simulation;
+  SuccessCriteria success;
+  std::vector<ControllerSpec> controllers;
+  std::vector<Case> cases;
+
+  Plan plan;                        // built from vehicle and plan_options at load time
+  RotorSpeeds initial_rotors_radps{};  // from simulation.initial_rotors
+  std::string resolved_yaml;        // every value used, defaults included
+
+  // Index of the controller named `name`, or -1.
+  int FindController(const std::string& name) const;
+};
+
+// Load and validate. On failure returns false with *error = "FILE:LINE: message" and leaves
+// *study untouched.
+bool LoadStudyFromFile(const std::string& path, Study* study, std::string* error);
+bool LoadStudyFromText(const std::string& yaml_text, const std::string& source_name, Study* study,
+                       std::string* error);
+
+// The closed loop and initial state of one run of the study.
+ClosedLoop MakeClosedLoop(const Study& study, std::size_t controller_index, const Perturbation& perturbation);
+State MakeInitialState(const Study& study, const Perturbation& perturbation);
+
+}  // namespace perch

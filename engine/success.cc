@@ -1,0 +1,78 @@
+#include "engine/success.h"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "engine/format.h"
+
+namespace perch {
+
+std::string ToString(Criterion criterion) {
+  switch (criterion) {
+    case Criterion::kMinNormalSpeed: return "min_normal_speed";
+    case Criterion::kMaxNormalSpeed: return "max_normal_speed";
+    case Criterion::kTangentialSpeed: return "tangential_speed";
+    case Criterion::kPitch: return "pitch";
+    case Criterion::kPitchRate: return "pitch_rate";
+    case Criterion::kHeight: return "height";
+    case Criterion::kContactTime: return "contact_time";
+    case Criterion::kCount: break;
+  }
+  return "unknown";
+}
+
+std::string UnitOf(Criterion criterion) {
+  switch (criterion) {
+    case Criterion::kMinNormalSpeed:
+    case Criterion::kMaxNormalSpeed:
+    case Criterion::kTangentialSpeed: return "m/s";
+    case Criterion::kPitch: return "rad";
+    case Criterion::kPitchRate: return "rad/s";
+    case Criterion::kHeight: return "m";
+    case Criterion::kContactTime: return "s";
+    case Criterion::kCount: break;
+  }
+  return "";
+}
+
+bool SuccessCriteria::IsValid(std::string* error) const {
+  const struct { const char* name; double value; } positive[] = {
+      {"max_normal_speed_mps", max_normal_speed_mps}, {"max_tangential_speed_mps", max_tangential_speed_mps},
+      {"pitch_tolerance_rad", pitch_tolerance_rad},   {"max_pitch_rate_radps", max_pitch_rate_radps},
+      {"height_tolerance_m", height_tolerance_m},     {"max_contact_time_s", max_contact_time_s}};
+  for (const auto& p : positive) {
+    if (!(p.value > 0.0 && std::isfinite(p.value))) {
+      *error = ViolatedConstraint(std::string("success.") + p.name, p.value, std::string(p.name) + " > 0");
+      return false;
+    }
+  }
+  if (!(min_normal_speed_mps >= 0.0 && min_normal_speed_mps < max_normal_speed_mps)) {
+    *error = ViolatedConstraint("success.min_normal_speed_mps", min_normal_speed_mps,
+                                "0 <= min_normal_speed_mps < max_normal_speed_mps (" +
+                                    FormatDouble(max_normal_speed_mps) + ")");
+    return false;
+  }
+  return true;
+}
+
+Verdict Judge(const SuccessCriteria& criteria, double target_z_m, const Outcome& outcome) {
+  Verdict v;
+  v.margins.fill(std::numeric_limits<double>::quiet_NaN());
+  if (outcome.kind != OutcomeKind::kContact) return v;
+  v.contact = true;
+  const State& s = outcome.state;
+  auto set = [&](Criterion c, double margin) { v.margins[static_cast<std::size_t>(c)] = margin; };
+  set(Criterion::kMinNormalSpeed, s[kU] - criteria.min_normal_speed_mps);
+  set(Criterion::kMaxNormalSpeed, criteria.max_normal_speed_mps - s[kU]);
+  set(Criterion::kTangentialSpeed, criteria.max_tangential_speed_mps - std::abs(s[kW]));
+  set(Criterion::kPitch, criteria.pitch_tolerance_rad - std::abs(s[kPitch] - std::numbers::pi / 2.0));
+  set(Criterion::kPitchRate, criteria.max_pitch_rate_radps - std::abs(s[kQ]));
+  set(Criterion::kHeight, criteria.height_tolerance_m - std::abs(s[kZ] - target_z_m));
+  set(Criterion::kContactTime, criteria.max_contact_time_s - outcome.time_s);
+  v.success = true;
+  for (double m : v.margins) v.success = v.success && m >= 0.0;
+  return v;
+}
+
+}  // namespace perch

@@ -1,0 +1,50 @@
+// The success envelope at contact: which criteria a perch must meet, each with a signed margin
+// (positive inside the envelope, negative outside, in the criterion's own unit). The defaults are
+// chosen in docs/model.md ("Success envelope"); they are kept here and nowhere else.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <string>
+
+#include "engine/simulator.h"
+
+namespace perch {
+
+enum class Criterion : std::size_t {
+  kMinNormalSpeed = 0,  // U >= min_normal_speed_mps: enough speed to engage the pad
+  kMaxNormalSpeed,      // U <= max_normal_speed_mps: the mechanism's load limit
+  kTangentialSpeed,     // |W| <= max_tangential_speed_mps
+  kPitch,               // |theta - pi/2| <= pitch_tolerance_rad
+  kPitchRate,           // |q| <= max_pitch_rate_radps
+  kHeight,              // |z - target_z| <= height_tolerance_m
+  kContactTime,         // contact at t <= max_contact_time_s
+  kCount
+};
+constexpr std::size_t kCriterionCount = static_cast<std::size_t>(Criterion::kCount);
+std::string ToString(Criterion criterion);
+// The criterion's unit, for headers ("m/s", "rad", ...).
+std::string UnitOf(Criterion criterion);
+
+struct SuccessCriteria {
+  double min_normal_speed_mps = 0.3;
+  double max_normal_speed_mps = 1.2;
+  double max_tangential_speed_mps = 0.2;
+  double pitch_tolerance_rad = 0.1;
+  double max_pitch_rate_radps = 2.0;
+  double height_tolerance_m = 0.05;
+  double max_contact_time_s = 0.6;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct Verdict {
+  bool contact = false;  // the run ended in contact at all
+  bool success = false;  // contact and every margin >= 0
+  std::array<double, kCriterionCount> margins{};  // NaN without contact
+  bool Passes(Criterion c) const { return margins[static_cast<std::size_t>(c)] >= 0.0; }
+};
+
+Verdict Judge(const SuccessCriteria& criteria, double target_z_m, const Outcome& outcome);
+
+}  // namespace perch

@@ -1,0 +1,30 @@
+// Results of a study's explicit cases (one run per case and controller) as the paper's Table 3:
+// a terminal table, a CSV file and a JSON document.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/run.h"
+#include "engine/study.h"
+
+namespace perch {
+
+inline constexpr int kCasesSchemaVersion = 1;
+
+struct CaseResult {
+  std::string case_name;
+  std::string controller_name;
+  RunResult run;
+};
+
+// Runs every case through every controller (in that order: case-major).
+std::vector<CaseResult> RunCases(const Study& study);
+
+std::string CaseTableText(const Study& study, const std::vector<CaseResult>& results);
+std::string CaseCsv(const Study& study, const std::vector<CaseResult>& results);
+nlohmann::json CaseJson(const Study& study, const std::vector<CaseResult>& results);
+
+}  // namespace perch

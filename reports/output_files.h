@@ -1,0 +1,16 @@
+// Writing result files so that a reader never sees half of one: each file is written to a
+// temporary name in the same folder, flushed, and renamed over the target.
+#pragma once
+
+#include <string>
+
+namespace perch {
+
+// Creates `dir` (and parents) when missing. False with *error naming the path and the reason.
+bool EnsureDirectory(const std::string& dir, std::string* error);
+
+// Writes `content` to `path` atomically (temporary file + rename). False with *error on failure
+// (disk full, permissions), in which case `path` is left as it was.
+bool WriteFileAtomically(const std::string& path, const std::string& content, std::string* error);
+
+}  // namespace perch
