@@ -52,8 +52,3 @@ if(PERCH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-
-if(EXISTS /tmp/scratch/try.cc)
-  add_executable(try /tmp/scratch/try.cc)
-  target_link_libraries(try PRIVATE perch_simulation)
-endif()

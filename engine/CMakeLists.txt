@@ -15,14 +15,15 @@ add_library(perch_simulation STATIC
   simulator.cc
   study.cc
   run.cc
+  batch.cc
 )
 target_link_libraries(perch_simulation
-  PUBLIC perch_engine "$<LINK_LIBRARY:WHOLE_ARCHIVE,perch_controllers>"
+  PUBLIC perch_engine perch_sweeps TBB::tbb "$<LINK_LIBRARY:WHOLE_ARCHIVE,perch_controllers>"
   PRIVATE SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
           SUNDIALS::sunlinsoldense_shared SUNDIALS::sunnonlinsolfixedpoint_shared)
 
 # The default study, embedded so that `perch` with no arguments needs no file.
-set(PERCH_DEFAULT_STUDY "${CMAKE_SOURCE_DIR}/configs/paper_cases.yaml")
+set(PERCH_DEFAULT_STUDY "${CMAKE_SOURCE_DIR}/configs/paper_mc.yaml")
 get_filename_component(PERCH_DEFAULT_STUDY_NAME "${PERCH_DEFAULT_STUDY}" NAME)
 file(READ "${PERCH_DEFAULT_STUDY}" PERCH_DEFAULT_STUDY_TEXT)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${PERCH_DEFAULT_STUDY}")

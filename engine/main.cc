@@ -1,17 +1,22 @@
 // perch: the command-line tool. Each subcommand loads a study, runs it and writes its results;
 // exit codes follow engine/exit_codes.h.
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "engine/embedded_config.h"
 #include "engine/exit_codes.h"
+#include "engine/format.h"
 #include "engine/run.h"
 #include "engine/study.h"
 #include "reports/case_report.h"
+#include "reports/mc_run.h"
 #include "reports/output_files.h"
 #include "reports/trace_csv.h"
 
@@ -20,10 +25,18 @@ namespace {
 
 constexpr const char* kDefaultOutputRoot = "perch-out";
 
-bool LoadOrReport(const std::string& config, Study* study) {
+std::atomic<bool> g_stop_requested{false};
+
+extern "C" void OnInterrupt(int) {
+  g_stop_requested.store(true);
+  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the process at once
+}
+
+bool LoadOrReport(const std::string& config, Study* study, const StudyOverrides& overrides = {}) {
   std::string error;
-  const bool ok = config.empty() ? LoadStudyFromText(kEmbeddedDefaultStudy, kEmbeddedDefaultStudyName, study, &error)
-                                 : LoadStudyFromFile(config, study, &error);
+  const bool ok = config.empty()
+                      ? LoadStudyFromText(kEmbeddedDefaultStudy, kEmbeddedDefaultStudyName, study, &error, overrides)
+                      : LoadStudyFromFile(config, study, &error, overrides);
   if (!ok) std::cerr << "perch: invalid study: " << error << "\n";
   return ok;
 }
@@ -115,6 +128,109 @@ int RunSimulateCommand(const std::string& config, const std::string& case_name, 
   return kExitSuccess;
 }
 
+struct McArguments {
+  std::string config;
+  std::string out;
+  std::int64_t samples = -1;
+  std::int64_t seed = -1;
+  int threads = 0;
+  bool quiet = false;
+  double until_halfwidth = 0.0;
+  std::int64_t max_samples = 10000000;
+};
+
+int RunMcCommand(const McArguments& args) {
+  Study study;
+  if (!LoadOrReport(args.config, &study, {args.samples, args.seed})) return kExitBadInput;
+  if (args.samples >= 0 && !study.has_monte_carlo_perturbations()) {
+    std::cerr << "perch: --samples: the study has no monte_carlo.perturbations; its " << study.cases.size()
+              << " cases are the samples\n";
+    return kExitBadInput;
+  }
+  McOptions options;
+  options.out_dir = args.out.empty() ? std::string(kDefaultOutputRoot) + "/" + study.name + "/mc" : args.out;
+  options.threads = args.threads;
+  options.quiet = args.quiet;
+  options.until_halfwidth = args.until_halfwidth;
+  options.max_samples = static_cast<std::uint64_t>(args.max_samples);
+  options.engine_version = PERCH_VERSION;
+  options.stop = &g_stop_requested;
+  std::signal(SIGINT, OnInterrupt);
+  const McResult result = RunMonteCarlo(study, options);
+  std::signal(SIGINT, SIG_DFL);
+  if (result.exit_code != kExitSuccess && result.exit_code != kExitInterrupted) return result.exit_code;
+  if (!args.quiet) {
+    std::cout << PlanSummary(study) << result.summary_text;
+    std::cout << (result.interrupted ? "INTERRUPTED: partial results (" : "wrote ") << options.out_dir
+              << "/{records.csv,summary.json,run_info.json,study.resolved.yaml}"
+              << (result.interrupted ? ", marked incomplete)" : "") << "\n";
+  }
+  return result.exit_code;
+}
+
+int RunReplayCommand(const std::string& config, std::int64_t sample, const std::string& controller_name,
+                     std::string out_file) {
+  Study study;
+  if (!LoadOrReport(config, &study)) return kExitBadInput;
+  std::function<Perturbation(std::uint64_t)> draw;
+  std::vector<PerturbationTarget> columns;
+  std::string error;
+  const std::uint64_t count = study.has_monte_carlo_perturbations()
+                                  ? static_cast<std::uint64_t>(study.monte_carlo.samples)
+                                  : study.cases.size();
+  if (!MakeSampleSource(study, count, &draw, &columns, &error)) {
+    std::cerr << "perch: invalid study: " << error << "\n";
+    return kExitBadInput;
+  }
+  if (sample < 0 || static_cast<std::uint64_t>(sample) >= count) {
+    std::cerr << "perch: --sample " << sample << ": out of range. Violated constraint: 0 <= sample < " << count
+              << "\n";
+    return kExitBadInput;
+  }
+  std::vector<int> controllers;
+  if (controller_name.empty()) {
+    for (std::size_t k = 0; k < study.controllers.size(); ++k) controllers.push_back(static_cast<int>(k));
+  } else {
+    const int k = study.FindController(controller_name);
+    if (k < 0) {
+      std::cerr << "perch: --controller " << controller_name << ": no such controller in " << study.source << "\n";
+      return kExitBadInput;
+    }
+    controllers.push_back(k);
+  }
+  const Perturbation perturbation = draw(static_cast<std::uint64_t>(sample));
+  std::printf("sample %lld:", static_cast<long long>(sample));
+  for (PerturbationTarget t : columns) {
+    std::printf(" %s = %s", ToString(t).c_str(), FormatDouble(perturbation[static_cast<std::size_t>(t)]).c_str());
+  }
+  std::printf("\n");
+  Simulator simulator(study.simulation.solver);
+  for (int k : controllers) {
+    std::vector<TraceRow> trace;
+    const RunResult result = RunOne(study, static_cast<std::size_t>(k), perturbation, &simulator, &trace);
+    std::string file = out_file;
+    if (file.empty() || controllers.size() > 1) {
+      const std::string base = out_file.empty() ? std::string(kDefaultOutputRoot) + "/" + study.name + "/replay"
+                                                : std::filesystem::path(out_file).replace_extension().string();
+      file = base + "_" + std::to_string(sample) + "_" + study.controllers[k].name + ".csv";
+    }
+    const std::filesystem::path parent = std::filesystem::path(file).parent_path();
+    if ((!parent.empty() && !EnsureDirectory(parent.string(), &error))) {
+      std::cerr << "perch: " << error << "\n";
+      return kExitRuntimeFailure;
+    }
+    if (!WriteOrReport(file, TraceCsv(trace))) return kExitRuntimeFailure;
+    const Outcome& o = result.outcome;
+    std::printf("%s: %s at t = %s s, z = %s m, U = %s m/s, W = %s m/s, theta = %s rad, q = %s rad/s, %lld steps: %s\n"
+                "  wrote %s\n",
+                study.controllers[k].name.c_str(), ToString(o.kind).c_str(), FormatDouble(o.time_s).c_str(),
+                FormatDouble(o.state[kZ]).c_str(), FormatDouble(o.state[kU]).c_str(), FormatDouble(o.state[kW]).c_str(),
+                FormatDouble(o.state[kPitch]).c_str(), FormatDouble(o.state[kQ]).c_str(),
+                static_cast<long long>(o.steps), result.verdict.success ? "pass" : "FAIL", file.c_str());
+  }
+  return kExitSuccess;
+}
+
 int RunValidateCommand(const std::string& config) {
   Study study;
   if (!LoadOrReport(config, &study)) return kExitBadInput;
@@ -158,6 +274,36 @@ int Main(int argc, char** argv) {
                   "without running it.");
   validate->add_option("config", config, "Study YAML file")->required();
 
+  McArguments mc;
+  CLI::App* mc_command = app.add_subcommand(
+      "mc", "Monte Carlo batch: every sample of the study's monte_carlo design (or its cases) through every "
+            "controller with the same perturbations; prints success rates with intervals, failures per criterion, "
+            "the contact envelope and the paired comparison; writes records.csv, summary.json, run_info.json and the "
+            "resolved study. Ctrl-C stops after the current block, keeps what is done and exits 130.");
+  mc_command->add_option("config", mc.config, "Study YAML file (e.g. configs/paper_mc.yaml)")->required();
+  mc_command->add_option("--samples", mc.samples, "Number of samples (replaces monte_carlo.samples)")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 40));
+  mc_command->add_option("--seed", mc.seed, "Master seed (replaces monte_carlo.seed)")
+      ->check(CLI::Range(std::int64_t{0}, std::numeric_limits<std::int64_t>::max()));
+  mc_command->add_option("--threads", mc.threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  mc_command->add_option("--out", mc.out, "Output folder (default perch-out/<study name>/mc)");
+  mc_command->add_option("--until-halfwidth", mc.until_halfwidth,
+                         "Keep adding samples, in index order, until every variant's 95% Wilson interval is "
+                         "narrower than +-H (checked after each block of 1024 samples)")
+      ->check(CLI::Range(1e-6, 0.5));
+  mc_command->add_option("--max-samples", mc.max_samples, "Cap for --until-halfwidth (default 10000000)")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 40));
+  mc_command->add_flag("--quiet", mc.quiet, "No progress and no table");
+
+  std::int64_t replay_sample = -1;
+  CLI::App* replay = app.add_subcommand(
+      "replay", "Rerun one sample of a Monte Carlo study exactly (same bits as its record) and write its time "
+                "series per controller.");
+  replay->add_option("config", config, "Study YAML file")->required();
+  replay->add_option("--sample", replay_sample, "Sample index, as in records.csv and summary.json")->required();
+  replay->add_option("--controller", controller_name, "Only this controller (default: all)");
+  replay->add_option("--out", out, "Output CSV (default perch-out/<study>/replay_<sample>_<controller>.csv)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -167,7 +313,10 @@ int Main(int argc, char** argv) {
   if (*cases) return RunCasesCommand(config, out, quiet);
   if (*simulate) return RunSimulateCommand(config, case_name, controller_name, out);
   if (*validate) return RunValidateCommand(config);
-  return RunCasesCommand("", "", false);
+  if (*mc_command) return RunMcCommand(mc);
+  if (*replay) return RunReplayCommand(config, replay_sample, controller_name, out);
+  McArguments defaults;  // no subcommand: the embedded default study
+  return RunMcCommand(defaults);
 }
 
 }  // namespace

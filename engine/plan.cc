@@ -226,6 +226,10 @@ ReferencePoint Plan::AtTime(double t_s) const {
     r.time_s = t_s;
     r.x_m += start_.u_mps * t_s;
     r.z_m += start_.w_mps * t_s;
+    // start_ holds the profile's one-sided values at t = 0 (the cubic's thetaddot(0) = 6 (pi/2) / T^2);
+    // the level-flight extension has none.
+    r.pitch_accel_radps2 = 0.0;
+    r.pitch_jerk_radps3 = 0.0;
     return r;
   }
   if (t_s > duration_s_) {
@@ -235,6 +239,10 @@ ReferencePoint Plan::AtTime(double t_s) const {
     r.z_m += contact_.w_mps * (t_s - duration_s_);
     r.ax_mps2 = 0.0;
     r.az_mps2 = 0.0;
+    // Likewise: the held contact attitude has no pitch acceleration or jerk (contact_ holds the
+    // profile's values at T_est, e.g. the cubic's -6 (pi/2) / T^2).
+    r.pitch_accel_radps2 = 0.0;
+    r.pitch_jerk_radps3 = 0.0;
     return r;
   }
   return Interpolate(t_s);

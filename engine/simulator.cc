@@ -172,6 +172,7 @@ struct Simulator::Impl {
     if (linear_solver != nullptr) SUNLinSolFree(linear_solver);
     if (matrix != nullptr) SUNMatDestroy(matrix);
     if (nonlinear_solver != nullptr) SUNNonlinSolFree(nonlinear_solver);
+    if (dky != nullptr) N_VDestroy(dky);
     if (y != nullptr) N_VDestroy(y);
   }
 
@@ -194,7 +195,8 @@ struct Simulator::Impl {
     Check(CVodeSStolerances(cvode_mem, options.relative_tolerance, options.absolute_tolerance), "CVodeSStolerances");
     Check(CVodeSetUserData(cvode_mem, &data), "CVodeSetUserData");
     Check(CVodeSetErrHandlerFn(cvode_mem, CaptureError, &data), "CVodeSetErrHandlerFn");
-    Check(CVodeSetMaxNumSteps(cvode_mem, static_cast<long>(options.max_steps)), "CVodeSetMaxNumSteps");
+    // The step limit is counted per run in Run(); CVODE's own per-call limit stays out of the way.
+    Check(CVodeSetMaxNumSteps(cvode_mem, -1), "CVodeSetMaxNumSteps");
     if (options.max_order > 0) Check(CVodeSetMaxOrd(cvode_mem, options.max_order), "CVodeSetMaxOrd");
     Check(CVodeRootInit(cvode_mem, 2, ContactRoots), "CVodeRootInit");
     int directions[2] = {+1, -1};
@@ -215,6 +217,7 @@ struct Simulator::Impl {
   SolverOptions options;
   sundials::Context context;
   N_Vector y = N_VNew_Serial(kStateSize, context);
+  N_Vector dky = N_VNew_Serial(kStateSize, context);
   void* cvode_mem = nullptr;
   SUNNonlinearSolver nonlinear_solver = nullptr;
   SUNMatrix matrix = nullptr;
@@ -258,18 +261,29 @@ Outcome Simulator::Run(const ClosedLoop& loop, const State& initial, double max_
   double* yv = N_VGetArrayPointer(s.y);
   if (trace != nullptr) record(0.0, yv);
 
+  // One step at a time with tout = max_time_s on every call: the step sequence (CVODE's initial
+  // step estimate uses tout) is then the same with and without a trace, so `perch replay`
+  // reproduces a batch record bit for bit. Trace rows are interpolated with CVodeGetDky.
   double t = 0.0;
   int flag = 0;
+  std::int64_t steps_taken = 0;
   std::int64_t output_index = 1;
+  bool step_limit = false;
   while (true) {
-    const double tout = trace != nullptr ? std::min(max_time_s, output_index * trace_interval_s) : max_time_s;
-    flag = CVode(s.cvode_mem, tout, s.y, &t, CV_NORMAL);
-    if (flag == CV_SUCCESS && trace != nullptr && t < max_time_s) {
-      record(t, yv);
-      ++output_index;
-      continue;
+    flag = CVode(s.cvode_mem, max_time_s, s.y, &t, CV_ONE_STEP);
+    if (flag < 0) break;
+    ++steps_taken;
+    if (trace != nullptr) {
+      for (double tout = output_index * trace_interval_s; tout < t && tout <= max_time_s;
+           tout = ++output_index * trace_interval_s) {
+        if (CVodeGetDky(s.cvode_mem, tout, 0, s.dky) == CV_SUCCESS) record(tout, N_VGetArrayPointer(s.dky));
+      }
     }
-    break;
+    if (flag == CV_ROOT_RETURN || flag == CV_TSTOP_RETURN || t >= max_time_s) break;
+    if (steps_taken >= s.options.max_steps) {
+      step_limit = true;
+      break;
+    }
   }
   if (trace != nullptr) record(t, yv);
 
@@ -289,12 +303,13 @@ Outcome Simulator::Run(const ClosedLoop& loop, const State& initial, double max_
     if (outcome.kind == OutcomeKind::kGroundStrike) {
       outcome.message = "z fell below the floor at " + FormatDouble(loop.floor_z_m) + " m";
     }
+  } else if (step_limit) {
+    outcome.kind = OutcomeKind::kTooManySteps;
+    outcome.message = "reached the step limit of " + std::to_string(s.options.max_steps) + " steps at t = " +
+                      FormatDouble(t) + " s";
   } else if (flag == CV_SUCCESS || flag == CV_TSTOP_RETURN) {
     outcome.kind = OutcomeKind::kTimeout;
     outcome.message = "no contact within " + FormatDouble(max_time_s) + " s";
-  } else if (flag == CV_TOO_MUCH_WORK) {
-    outcome.kind = OutcomeKind::kTooManySteps;
-    outcome.message = "more than " + std::to_string(s.options.max_steps) + " steps (" + s.data.solver_message + ")";
   } else if (s.data.non_finite) {
     outcome.kind = OutcomeKind::kNonFinite;
     outcome.message = "state or derivative became non-finite";

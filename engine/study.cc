@@ -1,10 +1,13 @@
 #include "engine/study.h"
 
+#include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "controllers/registry.h"
 #include "engine/config_reader.h"
+#include "engine/format.h"
 
 namespace perch {
 namespace {
@@ -141,7 +144,142 @@ std::vector<Case> ReadCases(ConfigMap& root) {
   return cases;
 }
 
-Study ReadStudy(const YAML::Node& document, const std::string& source) {
+// A distribution, written as a tagged map (`!Uniform {min: -0.2, max: 0.2}`, `!Gaussian {mean, stddev}`,
+// `!TruncatedGaussian {mean, stddev, min, max}`, `!Fixed {value}`), the same as a plain map with a
+// `distribution:` key (uniform, normal, truncated_normal, fixed), or a bare number (fixed).
+Distribution ReadDistribution(ConfigMap& parent, const std::string& key) {
+  const YAML::Node node = parent.Raw(key);
+  if (node.IsScalar() && (node.Tag().empty() || node.Tag() == "?" || node.Tag() == "!")) {
+    double value = 0.0;
+    parent.Read(key, &value);
+    return Distribution::Fixed(value);
+  }
+  if (!node.IsMap()) parent.Fail(key, parent.KeyPath(key) + " is not a distribution. Expected a number or a map "
+                                      "such as !Uniform {min: -0.2, max: 0.2}");
+  YAML::Node resolved(YAML::NodeType::Map);
+  ConfigMap map(node, parent.KeyPath(key), std::make_shared<const std::string>(parent.file()), resolved);
+  std::string kind;
+  const std::string tag = node.Tag();
+  if (tag == "!Uniform") kind = "uniform";
+  else if (tag == "!Gaussian" || tag == "!Normal") kind = "normal";
+  else if (tag == "!TruncatedGaussian" || tag == "!TruncatedNormal") kind = "truncated_normal";
+  else if (tag == "!Fixed") kind = "fixed";
+  else if (!tag.empty() && tag != "?") {
+    parent.Fail(key, parent.KeyPath(key) + " has tag " + tag +
+                         ". Violated constraint: one of !Uniform, !Gaussian, !TruncatedGaussian, !Fixed");
+  }
+  if (kind.empty()) {
+    map.Read("distribution", &kind);
+    if (kind.empty()) parent.Fail(key, parent.KeyPath(key) + " names no distribution. Expected a tag such as "
+                                       "!Uniform or a `distribution:` key");
+  }
+  DistributionKind dk;
+  if (!FromString(kind, &dk)) {
+    map.Fail("distribution", map.KeyPath("distribution") + " = " + kind +
+                                 ". Violated constraint: one of fixed, uniform, normal, truncated_normal");
+  }
+  Distribution d;
+  d.kind = dk;
+  resolved["distribution"] = ToString(dk);
+  switch (dk) {
+    case DistributionKind::kFixed: map.Read("value", &d.value); break;
+    case DistributionKind::kUniform: map.Read("min", &d.min); map.Read("max", &d.max); break;
+    case DistributionKind::kNormal: map.Read("mean", &d.mean); map.Read("stddev", &d.stddev); break;
+    case DistributionKind::kTruncatedNormal:
+      map.Read("mean", &d.mean); map.Read("stddev", &d.stddev); map.Read("min", &d.min); map.Read("max", &d.max);
+      break;
+  }
+  for (const char* required : {"value", "min", "max", "mean", "stddev"}) {
+    if (map.resolved()[required] && !map.Has(required)) {
+      map.Fail(required, map.KeyPath(required) + " is missing. Expected a number for a " + kind + " distribution");
+    }
+  }
+  map.RejectUnknownKeys();
+  std::string error;
+  if (!d.IsValid(&error)) parent.Fail(key, parent.KeyPath(key) + ": " + error);
+  parent.RecordResolved(key, resolved);
+  return d;
+}
+
+MonteCarloSpec ReadMonteCarlo(ConfigMap map) {
+  MonteCarloSpec mc;
+  map.Read("samples", &mc.samples);
+  map.Require("samples", mc.samples >= 1 && mc.samples <= (std::int64_t{1} << 40), static_cast<double>(mc.samples),
+              "1 <= samples <= 2^40");
+  std::int64_t seed = static_cast<std::int64_t>(mc.seed);
+  map.Read("seed", &seed);
+  map.Require("seed", seed >= 0, static_cast<double>(seed), "seed >= 0");
+  mc.seed = static_cast<std::uint64_t>(seed);
+  map.ReadEnum("sampler", &mc.sampler,
+               +[](const std::string& text, SamplerKind* kind) { return FromString(std::string_view(text), kind); },
+               +[](SamplerKind kind) { return ToString(kind); },
+               {SamplerKind::kPseudoRandom, SamplerKind::kSobol, SamplerKind::kLatinHypercube});
+  ConfigMap perturbations = map.Child("perturbations");
+  for (std::size_t i = 0; i < kPerturbationCount; ++i) {
+    const auto target = static_cast<PerturbationTarget>(i);
+    const std::string key = ToString(target);
+    if (!perturbations.Has(key)) continue;
+    mc.perturbations.push_back({target, ReadDistribution(perturbations, key)});
+  }
+  perturbations.RejectUnknownKeys();
+  map.RejectUnknownKeys();
+  return mc;
+}
+
+// Case rows from CSV: a header `name,<target>,<target>...` (targets as in perturbation.h), then one
+// case per line. Lines starting with # are comments.
+std::vector<Case> ReadCasesCsv(const std::string& path, const std::string& shown_path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(shown_path + ": cannot open the cases file for reading");
+  std::vector<Case> cases;
+  std::vector<PerturbationTarget> columns;
+  std::string line;
+  int line_number = 0;
+  bool header = true;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> fields;
+    std::stringstream row(line);
+    std::string field;
+    while (std::getline(row, field, ',')) fields.push_back(field);
+    if (!line.empty() && line.back() == ',') fields.push_back("");
+    const std::string where = shown_path + ":" + std::to_string(line_number) + ": ";
+    if (header) {
+      if (fields.empty() || fields[0] != "name") throw ConfigError(where + "the first column must be `name`");
+      for (std::size_t i = 1; i < fields.size(); ++i) {
+        PerturbationTarget t;
+        if (!FromString(fields[i], &t)) throw ConfigError(where + "unknown perturbation column " + fields[i]);
+        columns.push_back(t);
+      }
+      header = false;
+      continue;
+    }
+    if (fields.size() != columns.size() + 1) {
+      throw ConfigError(where + "expected " + std::to_string(columns.size() + 1) + " fields, found " +
+                        std::to_string(fields.size()));
+    }
+    Case c;
+    c.name = fields[0];
+    c.perturbation.fill(0.0);
+    for (std::size_t i = 0; i < columns.size(); ++i) {
+      const std::string& text = fields[i + 1];
+      std::size_t used = 0;
+      double value = 0.0;
+      try { value = std::stod(text, &used); } catch (const std::exception&) { used = 0; }
+      if (used != text.size() || text.empty() || !std::isfinite(value)) {
+        throw ConfigError(where + ToString(columns[i]) + " = " + text + ". Expected a finite number");
+      }
+      c.perturbation[static_cast<std::size_t>(columns[i])] = value;
+    }
+    cases.push_back(c);
+  }
+  if (header) throw ConfigError(shown_path + ": the cases file is empty. Expected a header `name,...`");
+  return cases;
+}
+
+Study ReadStudy(const YAML::Node& document, const std::string& source, const StudyOverrides& overrides) {
   auto file = std::make_shared<const std::string>(source);
   YAML::Node resolved(YAML::NodeType::Map);
   ConfigMap root(document, "", file, resolved);
@@ -154,7 +292,30 @@ Study ReadStudy(const YAML::Node& document, const std::string& source) {
   ReadSuccess(root.Child("success"), &study.success);
   study.controllers = ReadControllers(root, study.vehicle);
   study.cases = ReadCases(root);
+  std::string cases_file;
+  root.Read("cases_file", &cases_file);
+  if (!cases_file.empty()) {
+    // Relative to the study file, so a study and its cases travel together.
+    std::filesystem::path path(cases_file);
+    if (path.is_relative()) path = std::filesystem::path(source).parent_path() / path;
+    for (Case& c : ReadCasesCsv(path.string(), cases_file)) {
+      for (const Case& other : study.cases) {
+        if (other.name == c.name) root.Fail("cases_file", "case name " + c.name + " in " + cases_file + " is used twice");
+      }
+      study.cases.push_back(c);
+    }
+  }
+  study.monte_carlo = ReadMonteCarlo(root.Child("monte_carlo"));
   root.RejectUnknownKeys();
+  if (overrides.samples >= 0) {
+    if (overrides.samples < 1) throw ConfigError("--samples = 0. Violated constraint: samples >= 1");
+    study.monte_carlo.samples = overrides.samples;
+    resolved["monte_carlo"]["samples"] = overrides.samples;
+  }
+  if (overrides.seed >= 0) {
+    study.monte_carlo.seed = static_cast<std::uint64_t>(overrides.seed);
+    resolved["monte_carlo"]["seed"] = overrides.seed;
+  }
 
   std::string error;
   if (!Plan::Build(study.vehicle, study.plan_options, &study.plan, &error)) {
@@ -177,9 +338,9 @@ int Study::FindController(const std::string& controller_name) const {
 }
 
 bool LoadStudyFromText(const std::string& yaml_text, const std::string& source_name, Study* study,
-                       std::string* error) {
+                       std::string* error, const StudyOverrides& overrides) {
   try {
-    *study = ReadStudy(ParseYaml(yaml_text, source_name), source_name);
+    *study = ReadStudy(ParseYaml(yaml_text, source_name), source_name, overrides);
     return true;
   } catch (const ConfigError& e) {
     *error = e.what();
@@ -187,7 +348,7 @@ bool LoadStudyFromText(const std::string& yaml_text, const std::string& source_n
   }
 }
 
-bool LoadStudyFromFile(const std::string& path, Study* study, std::string* error) {
+bool LoadStudyFromFile(const std::string& path, Study* study, std::string* error, const StudyOverrides& overrides) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     *error = path + ": cannot open the study file for reading";
@@ -199,7 +360,7 @@ bool LoadStudyFromFile(const std::string& path, Study* study, std::string* error
     *error = path + ": read error";
     return false;
   }
-  return LoadStudyFromText(text.str(), path, study, error);
+  return LoadStudyFromText(text.str(), path, study, error, overrides);
 }
 
 ClosedLoop MakeClosedLoop(const Study& study, std::size_t controller_index, const Perturbation& perturbation) {

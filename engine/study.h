@@ -13,6 +13,7 @@
 #include "engine/simulator.h"
 #include "engine/success.h"
 #include "engine/vehicle.h"
+#include "sweeps/perturbation_design.h"
 
 namespace perch {
 
@@ -35,7 +36,9 @@ struct Study {
   SimulationOptions simulation;
   SuccessCriteria success;
   std::vector<ControllerSpec> controllers;
-  std::vector<Case> cases;
+  std::vector<Case> cases;       // inline `cases:` then the rows of `cases_file:`
+  MonteCarloSpec monte_carlo;    // `monte_carlo:`; without perturbations, perch mc runs the cases
+  bool has_monte_carlo_perturbations() const { return !monte_carlo.perturbations.empty(); }
 
   Plan plan;                        // built from vehicle and plan_options at load time
   RotorSpeeds initial_rotors_radps{};  // from simulation.initial_rotors
@@ -45,11 +48,18 @@ struct Study {
   int FindController(const std::string& name) const;
 };
 
+// Command-line values that replace the study file's (and appear in its resolved form).
+struct StudyOverrides {
+  std::int64_t samples = -1;  // monte_carlo.samples; -1: keep
+  std::int64_t seed = -1;     // monte_carlo.seed; -1: keep
+};
+
 // Load and validate. On failure returns false with *error = "FILE:LINE: message" and leaves
 // *study untouched.
-bool LoadStudyFromFile(const std::string& path, Study* study, std::string* error);
+bool LoadStudyFromFile(const std::string& path, Study* study, std::string* error,
+                       const StudyOverrides& overrides = {});
 bool LoadStudyFromText(const std::string& yaml_text, const std::string& source_name, Study* study,
-                       std::string* error);
+                       std::string* error, const StudyOverrides& overrides = {});
 
 // The closed loop and initial state of one run of the study.
 ClosedLoop MakeClosedLoop(const Study& study, std::size_t controller_index, const Perturbation& perturbation);

@@ -1,0 +1,13 @@
+# Tests for controllers/ (controllers/CMakeLists.txt), one binary per source file, plus the
+# example user controller that docs/controllers.md points to. perch_simulation brings the
+# controllers whole-archive, so the built-in variants are registered in every binary.
+set(PERCH_CONTROLLER_TEST_LIBS perch_simulation GTest::gmock)
+
+perch_test(registry_test SOURCES registry_test.cc LIBS ${PERCH_CONTROLLER_TEST_LIBS})
+perch_test(mixer_test SOURCES mixer_test.cc LIBS ${PERCH_CONTROLLER_TEST_LIBS})
+perch_test(gtc_test SOURCES gtc_test.cc LIBS ${PERCH_CONTROLLER_TEST_LIBS})
+perch_test(mod_test SOURCES mod_test.cc LIBS ${PERCH_CONTROLLER_TEST_LIBS})
+# A user's controller is just one more source file in the binary: its static registration runs
+# before main, and a study can then name its type.
+perch_test(example_controller_test SOURCES example_controller.cc example_controller_test.cc
+           LIBS ${PERCH_CONTROLLER_TEST_LIBS})

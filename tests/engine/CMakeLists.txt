@@ -1,0 +1,16 @@
+# Tests for engine/ (engine/CMakeLists.txt), one binary per source file. Every test links
+# perch_simulation, which brings perch_engine and, whole-archive, perch_controllers; gmock is
+# linked for its string matchers (HasSubstr) only.
+set(PERCH_ENGINE_TEST_LIBS perch_simulation GTest::gmock)
+
+perch_test(format_test SOURCES format_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
+perch_test(vehicle_test SOURCES vehicle_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
+perch_test(model_test SOURCES model_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
+# The plan is checked against Gauss-Kronrod quadrature from Boost (header-only).
+perch_test(plan_test SOURCES plan_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS} Boost::boost)
+perch_test(simulator_test SOURCES simulator_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
+perch_test(success_test SOURCES success_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
+perch_test(perturbation_test SOURCES perturbation_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
+perch_test(config_reader_test SOURCES config_reader_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
+perch_test(study_test SOURCES study_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
+perch_test(run_test SOURCES run_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})

@@ -1,0 +1,77 @@
+// Distribution: the value type for one uncertain scalar of a study (Fixed, Uniform, Normal,
+// TruncatedNormal) and its inverse CDF, which is how every sampler turns unit draws into values.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+namespace perch {
+
+enum class DistributionKind {
+  kFixed,            // value
+  kUniform,          // min, max
+  kNormal,           // mean, stddev
+  kTruncatedNormal,  // mean, stddev, min, max: Normal(mean, stddev) conditioned on [min, max]
+};
+
+// "fixed", "uniform", "normal", "truncated_normal" (snake_case like every perch enum).
+std::string ToString(DistributionKind kind);
+// Exact (case-sensitive) match of the strings above. Returns false and leaves *kind untouched
+// for anything else: a mistyped kind in a config is an error, never a silent default.
+bool FromString(std::string_view text, DistributionKind* kind);
+
+// A plain struct so a config loader can fill it field by field; the named factories are the
+// normal way to build one. Only the fields of `kind` are meaningful, the others are ignored.
+// Nothing is validated on construction: call IsValid() once at load time (Ceres style); the other
+// members assume it returned true.
+//
+// Values carry the unit of the parameter they describe; the distribution itself is unit-free.
+struct Distribution {
+  static Distribution Fixed(double value);
+  static Distribution Uniform(double min, double max);
+  static Distribution Normal(double mean, double stddev);
+  static Distribution TruncatedNormal(double mean, double stddev, double min, double max);
+
+  // Inverse CDF: maps u in (0, 1) to a value. Samplers draw unit values (pseudo-random, Sobol,
+  // Latin hypercube) and map them through this, because the inverse transform is monotone and
+  // so preserves the stratification of quasi-Monte Carlo and Latin hypercube points.
+  // Throws std::domain_error unless 0 < u < 1, except for Fixed, which draws no random number:
+  // Quantile(u) == value for every u. Results always lie in [min, max] for Uniform and
+  // TruncatedNormal, including u within 1e-16 of 0 or 1.
+  double Quantile(double u) const;
+
+  // Closed forms. TruncatedNormal uses the standard moment formulas with the pdf difference
+  // written through expm1 (no cancellation), and a 20-point Gauss-Legendre rule on intervals
+  // narrower than 0.05 stddev, where those formulas cancel catastrophically. Measured against
+  // long-double quadrature: Mean to 1e-14 relative, StdDev to 3e-12 relative (the worst cases
+  // are tail intervals near the kMinTruncatedMass limit, where 1 + ... - lambda^2 cancels).
+  double Mean() const;
+  double StdDev() const;  // 0 for Fixed.
+
+  // Checks: parameters finite, stddev > 0, min < max, max - min finite, and for TruncatedNormal
+  // a probability mass of at least kMinTruncatedMass inside [min, max] (less than that means the
+  // bounds are a typo, e.g. a unit error, and no sample would be representative). On failure
+  // writes e.g. "stddev = -1. Violated constraint: stddev > 0" to *error (if non-null); the
+  // message names fields relative to the distribution so the caller can prefix the parameter's
+  // path ("wind.speed_mps.").
+  bool IsValid(std::string* error) const;
+
+  bool IsFixed() const { return kind == DistributionKind::kFixed; }
+
+  // E.g. "Uniform{min: -0.3, max: 0.3}". Numbers use the shortest representation that parses
+  // back to the same double (std::to_chars), so the resolved config written with results
+  // reproduces the run exactly.
+  std::string ToString() const;
+
+  DistributionKind kind = DistributionKind::kFixed;
+  double value = 0.0;   // Fixed.
+  double mean = 0.0;    // Normal, TruncatedNormal.
+  double stddev = 0.0;  // Normal, TruncatedNormal (of the untruncated normal).
+  double min = 0.0;     // Uniform, TruncatedNormal.
+  double max = 0.0;     // Uniform, TruncatedNormal.
+};
+
+// Smallest probability mass of the parent normal that TruncatedNormal bounds may enclose.
+inline constexpr double kMinTruncatedMass = 1e-12;
+
+}  // namespace perch
