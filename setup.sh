@@ -16,7 +16,7 @@ jobs=$(nproc 2>/dev/null || echo 2)
 say() { printf 'setup: %s\n' "$*" >&2; }
 as_root() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }
 
-packages=(build-essential cmake pkg-config ca-certificates dpkg-dev
+packages=(build-essential cmake pkg-config ca-certificates dpkg-dev xz-utils
   libeigen3-dev libsundials-dev libsuitesparse-dev libyaml-cpp-dev libcli11-dev
   nlohmann-json3-dev libtbb-dev libboost-dev librandom123-dev libgtest-dev libgmock-dev
   libbenchmark-dev python3 python3-numpy python3-matplotlib)

@@ -10,6 +10,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "engine/cli_command.h"
 #include "engine/embedded_config.h"
 #include "engine/exit_codes.h"
 #include "engine/format.h"
@@ -304,17 +305,23 @@ int Main(int argc, char** argv) {
   replay->add_option("--controller", controller_name, "Only this controller (default: all)");
   replay->add_option("--out", out, "Output CSV (default perch-out/<study>/replay_<sample>_<controller>.csv)");
 
+  CommandList commands;
+  commands.Add(cases, [&] { return RunCasesCommand(config, out, quiet); });
+  commands.Add(simulate, [&] { return RunSimulateCommand(config, case_name, controller_name, out); });
+  commands.Add(validate, [&] { return RunValidateCommand(config); });
+  commands.Add(mc_command, [&] { return RunMcCommand(mc); });
+  commands.Add(replay, [&] { return RunReplayCommand(config, replay_sample, controller_name, out); });
+  const CliContext context{PERCH_VERSION, &g_stop_requested};
+  // Subcommands that live in their own files register here, one line each.
+  (void)context;
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? kExitSuccess : kExitBadInput;
   }
-  if (*cases) return RunCasesCommand(config, out, quiet);
-  if (*simulate) return RunSimulateCommand(config, case_name, controller_name, out);
-  if (*validate) return RunValidateCommand(config);
-  if (*mc_command) return RunMcCommand(mc);
-  if (*replay) return RunReplayCommand(config, replay_sample, controller_name, out);
+  if (const CommandRunner* run = commands.Chosen()) return (*run)();
   McArguments defaults;  // no subcommand: the embedded default study
   return RunMcCommand(defaults);
 }

@@ -272,6 +272,11 @@ Outcome Simulator::Run(const ClosedLoop& loop, const State& initial, double max_
   while (true) {
     flag = CVode(s.cvode_mem, max_time_s, s.y, &t, CV_ONE_STEP);
     if (flag < 0) break;
+    // A non-finite right-hand side returns -1, which should stop CVODE (CV_RHSFUNC_FAIL). SUNDIALS
+    // 6.4's fixed-point solver (Adams) instead breaks out of its iteration and reports a recoverable
+    // convergence failure, so CVODE retries ever smaller steps up to the NaN and only the step limit
+    // ends the run. Stop at the first non-finite evaluation instead (tests/engine/simulator_test.cc).
+    if (s.data.non_finite) break;
     ++steps_taken;
     if (trace != nullptr) {
       for (double tout = output_index * trace_interval_s; tout < t && tout <= max_time_s;
@@ -295,7 +300,11 @@ Outcome Simulator::Run(const ClosedLoop& loop, const State& initial, double max_
   outcome.time_s = t;
   for (std::size_t i = 0; i < kStateSize; ++i) outcome.state[i] = yv[i];
 
-  if (flag == CV_ROOT_RETURN) {
+  if (s.data.non_finite) {
+    // First: with the workaround above, CVODE's own flag may still read success.
+    outcome.kind = OutcomeKind::kNonFinite;
+    outcome.message = "state or derivative became non-finite";
+  } else if (flag == CV_ROOT_RETURN) {
     int roots[2] = {0, 0};
     s.Check(CVodeGetRootInfo(s.cvode_mem, roots), "CVodeGetRootInfo");
     // Wall first: if both fire in the same step, the pad touched the wall at that instant.
@@ -310,9 +319,6 @@ Outcome Simulator::Run(const ClosedLoop& loop, const State& initial, double max_
   } else if (flag == CV_SUCCESS || flag == CV_TSTOP_RETURN) {
     outcome.kind = OutcomeKind::kTimeout;
     outcome.message = "no contact within " + FormatDouble(max_time_s) + " s";
-  } else if (s.data.non_finite) {
-    outcome.kind = OutcomeKind::kNonFinite;
-    outcome.message = "state or derivative became non-finite";
   } else {
     outcome.kind = OutcomeKind::kSolverFailure;
     outcome.message = FlagName(flag) + ": " + s.data.solver_message;

@@ -1,0 +1,421 @@
+// Tests for engine/simulator.h: contact time and state against a tight-tolerance reference run,
+// root finding against closed forms (free fall to the floor, coasting into the wall), each
+// non-contact outcome with its reason, reuse of one Simulator after a failed run, Adams against
+// BDF, and the option checks.
+#include "engine/simulator.h"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "controllers/controller.h"
+#include "engine/study.h"
+
+namespace perch {
+namespace {
+
+using ::testing::HasSubstr;
+
+
+std::string PaperCasesPath() { return std::string(PERCH_SOURCE_DIR) + "/configs/paper_cases.yaml"; }
+
+Study LoadPaperCases() {
+  Study study;
+  std::string error;
+  EXPECT_TRUE(LoadStudyFromFile(PaperCasesPath(), &study, &error)) << error;
+  return study;
+}
+
+const Case& FindCase(const Study& study, const std::string& name) {
+  for (const Case& c : study.cases) {
+    if (c.name == name) return c;
+  }
+  ADD_FAILURE() << "no case " << name;
+  return study.cases.front();
+}
+
+// A fixed command: thrust and moment, whatever the state (the mixer then sets the rotors).
+class FixedCommandController : public Controller {
+ public:
+  FixedCommandController(double thrust_N, double moment_Nm) : command_{thrust_N, moment_Nm} {}
+  ControlOutput Compute(double, const State&, const Plan&) const override {
+    ControlOutput out;
+    out.command = command_;
+    return out;
+  }
+
+ private:
+  ThrustMoment command_;
+};
+
+// Returns a NaN thrust from `after_s` on: a controller bug in the middle of a run.
+class NanAfterController : public Controller {
+ public:
+  explicit NanAfterController(double after_s, double hover_thrust_N) : after_s_(after_s), hover_N_(hover_thrust_N) {}
+  ControlOutput Compute(double t_s, const State&, const Plan&) const override {
+    ControlOutput out;
+    out.command.thrust_N = t_s >= after_s_ ? std::numeric_limits<double>::quiet_NaN() : hover_N_;
+    return out;
+  }
+
+ private:
+  double after_s_, hover_N_;
+};
+
+// A closed loop around a stub controller, with the paper vehicle and its default plan (which the
+// stubs ignore, but the loop needs).
+struct StubLoop {
+  StubLoop() {
+    std::string error;
+    EXPECT_TRUE(Plan::Build(vehicle, PlanOptions{}, &plan, &error)) << error;
+    loop.plan = &plan;
+    loop.nominal = vehicle;
+    loop.plant = vehicle;
+  }
+  VehicleParams vehicle;
+  Plan plan;
+  ClosedLoop loop;
+};
+
+SolverOptions TightSolver() {
+  SolverOptions tight;
+  tight.relative_tolerance = 1e-11;
+  tight.absolute_tolerance = 1e-13;
+  tight.max_steps = 1000000;
+  return tight;
+}
+
+// The paper cases under the default solver against a tight run. What is checked is that the
+// default tolerances (rtol 1e-6, atol 1e-8) resolve contact to well within what any result of the
+// study is quoted to; the tight run is converged to ~1e-9 (tolerance 1e-11).
+TEST(SimulatorTest, DefaultToleranceContactMatchesTightRun) {
+  const Study study = LoadPaperCases();
+  Simulator fast(study.simulation.solver);
+  Simulator tight(TightSolver());
+  for (std::size_t controller = 0; controller < study.controllers.size(); ++controller) {
+    for (const char* case_name : {"Case0", "Case1"}) {
+      const Perturbation& p = FindCase(study, case_name).perturbation;
+      const ClosedLoop loop = MakeClosedLoop(study, controller, p);
+      const State initial = MakeInitialState(study, p);
+      const Outcome a = fast.Run(loop, initial, study.simulation.max_time_s);
+      const Outcome b = tight.Run(loop, initial, study.simulation.max_time_s);
+      const std::string where = study.controllers[controller].name + " " + case_name;
+      ASSERT_EQ(a.kind, OutcomeKind::kContact) << where << ": " << a.message;
+      ASSERT_EQ(b.kind, OutcomeKind::kContact) << where << ": " << b.message;
+      // Tolerances: the default run's global error is ~10-100 x rtol on quantities of order 1-3
+      // (observed: 3e-7 s, 1e-5 m/s); these bounds are 10x that and 100x below the reported
+      // 3-decimal precision of the paper's Table 3.
+      EXPECT_NEAR(a.time_s, b.time_s, 1e-5) << where;                  // s
+      EXPECT_NEAR(a.state[kX], b.state[kX], 1e-9) << where;            // m: both are on the wall plane
+      EXPECT_NEAR(a.state[kZ], b.state[kZ], 1e-5) << where;            // m
+      EXPECT_NEAR(a.state[kU], b.state[kU], 1e-4) << where;            // m/s
+      EXPECT_NEAR(a.state[kW], b.state[kW], 1e-4) << where;            // m/s
+      EXPECT_NEAR(a.state[kPitch], b.state[kPitch], 1e-4) << where;    // rad
+      EXPECT_NEAR(a.state[kQ], b.state[kQ], 1e-3) << where;            // rad/s (q is up to ~3 rad/s)
+      // The wall plane itself (offset 0): root located to CVODE's root tolerance, ~1e-14 s * U.
+      EXPECT_NEAR(b.state[kX], study.plan_options.wall_x_m, 1e-12) << where;
+      EXPECT_GT(a.steps, 0);
+      EXPECT_GT(b.steps, a.steps);
+      EXPECT_TRUE(a.message.empty());
+    }
+  }
+}
+
+TEST(SimulatorTest, AdamsAndBdfAgreeOnTheNominalCase) {
+  const Study study = LoadPaperCases();
+  SolverOptions bdf = study.simulation.solver;
+  bdf.method = IntegrationMethod::kBdf;
+  Simulator adams_sim(study.simulation.solver);
+  Simulator bdf_sim(bdf);
+  for (std::size_t controller = 0; controller < study.controllers.size(); ++controller) {
+    const ClosedLoop loop = MakeClosedLoop(study, controller, {});
+    const State initial = MakeInitialState(study, {});
+    const Outcome a = adams_sim.Run(loop, initial, study.simulation.max_time_s);
+    const Outcome b = bdf_sim.Run(loop, initial, study.simulation.max_time_s);
+    ASSERT_EQ(a.kind, OutcomeKind::kContact) << a.message;
+    ASSERT_EQ(b.kind, OutcomeKind::kContact) << b.message;
+    // Two different methods at rtol 1e-6: each within ~1e-5 of the truth; bounds as above.
+    EXPECT_NEAR(a.time_s, b.time_s, 1e-5);
+    EXPECT_NEAR(a.state[kU], b.state[kU], 1e-4);
+    EXPECT_NEAR(a.state[kW], b.state[kW], 1e-4);
+    EXPECT_NEAR(a.state[kZ], b.state[kZ], 1e-5);
+    EXPECT_NEAR(a.state[kPitch], b.state[kPitch], 1e-4);
+    EXPECT_NEAR(a.state[kQ], b.state[kQ], 1e-3);
+  }
+}
+
+TEST(SimulatorTest, FreeFallHitsTheFloorAtSqrtTwoHOverG) {
+  StubLoop s;
+  const FixedCommandController off(0.0, 0.0);  // the mixer gives zero speed on all rotors
+  s.loop.controller = &off;
+  s.loop.wall_x_m = 10.0;
+  s.loop.floor_z_m = 0.0;
+  const double h = 1.0;
+  State initial{};
+  initial[kZ] = h;  // at rest, rotors stopped
+  Simulator simulator(SolverOptions{});
+  const Outcome outcome = simulator.Run(s.loop, initial, 2.0);
+  ASSERT_EQ(outcome.kind, OutcomeKind::kGroundStrike) << outcome.message;
+  const double g = s.vehicle.gravity_mps2;
+  const double expected_s = std::sqrt(2.0 * h / g);
+  // 1e-6 s: z(t) is a quadratic, which Adams integrates exactly; what remains is CVODE's root
+  // location tolerance (~100 ulp of t) plus rounding.
+  EXPECT_NEAR(outcome.time_s, expected_s, 1e-6);
+  EXPECT_NEAR(outcome.state[kZ], 0.0, 1e-9);
+  EXPECT_NEAR(outcome.state[kW], -g * expected_s, 1e-6);  // m/s
+  EXPECT_EQ(outcome.state[kX], 0.0);
+  EXPECT_THAT(outcome.message, HasSubstr("z fell below the floor at 0 m"));
+}
+
+TEST(SimulatorTest, CoastingIntoTheWallStopsWhenThePadTouches) {
+  // Level flight at hover thrust and constant U: contact when x + offset = wall.
+  StubLoop s;
+  const double hover_thrust_N = s.vehicle.mass_kg * s.vehicle.gravity_mps2;
+  const FixedCommandController hover(hover_thrust_N, 0.0);
+  s.loop.controller = &hover;
+  s.loop.wall_x_m = 0.5;
+  s.loop.mechanism_offset_m = 0.1;
+  State initial{};
+  initial[kX] = -0.5;
+  initial[kU] = 2.0;
+  const double omega_hover = std::sqrt(hover_thrust_N / 4.0 / s.vehicle.thrust_coefficient_Ns2);
+  for (std::size_t i = 0; i < 4; ++i) initial[kRotor1 + i] = omega_hover;
+  Simulator simulator(SolverOptions{});
+  const Outcome outcome = simulator.Run(s.loop, initial, 1.0);
+  ASSERT_EQ(outcome.kind, OutcomeKind::kContact) << outcome.message;
+  // (0.5 - 0.1 - (-0.5)) / 2 = 0.45 s. 1e-9 s: x(t) is linear (the hover residual acceleration is
+  // ~1e-15 m/s^2), so only root location and rounding remain.
+  EXPECT_NEAR(outcome.time_s, 0.45, 1e-9);
+  EXPECT_NEAR(outcome.state[kX], 0.4, 1e-9);
+  EXPECT_NEAR(outcome.state[kU], 2.0, 1e-12);
+  EXPECT_NEAR(outcome.state[kZ], 0.0, 1e-12);
+}
+
+TEST(SimulatorTest, StartingAtOrPastTheWallIsAContactAtTimeZero) {
+  StubLoop s;
+  const FixedCommandController off(0.0, 0.0);
+  s.loop.controller = &off;
+  s.loop.wall_x_m = 1.0;
+  s.loop.mechanism_offset_m = 0.25;
+  Simulator simulator(SolverOptions{});
+  for (const double x0 : {0.75, 0.8, 3.0}) {  // pad exactly at the wall, and past it
+    State initial{};
+    initial[kX] = x0;
+    initial[kU] = 1.0;
+    std::vector<TraceRow> trace;
+    const Outcome outcome = simulator.Run(s.loop, initial, 1.0, &trace);
+    EXPECT_EQ(outcome.kind, OutcomeKind::kContact) << "x0 = " << x0;
+    EXPECT_EQ(outcome.time_s, 0.0);
+    EXPECT_EQ(outcome.state, initial);
+    EXPECT_EQ(outcome.steps, 0);
+    ASSERT_EQ(trace.size(), 1u);
+    EXPECT_EQ(trace[0].time_s, 0.0);
+  }
+}
+
+TEST(SimulatorTest, TimeoutWhenTheWallIsNeverReached) {
+  StubLoop s;
+  const double hover_thrust_N = s.vehicle.mass_kg * s.vehicle.gravity_mps2;
+  const FixedCommandController hover(hover_thrust_N, 0.0);
+  s.loop.controller = &hover;
+  s.loop.wall_x_m = 100.0;
+  State initial{};
+  initial[kU] = 1.0;
+  const double omega_hover = std::sqrt(hover_thrust_N / 4.0 / s.vehicle.thrust_coefficient_Ns2);
+  for (std::size_t i = 0; i < 4; ++i) initial[kRotor1 + i] = omega_hover;
+  Simulator simulator(SolverOptions{});
+  const Outcome outcome = simulator.Run(s.loop, initial, 0.2);
+  EXPECT_EQ(outcome.kind, OutcomeKind::kTimeout);
+  EXPECT_EQ(outcome.time_s, 0.2);
+  EXPECT_NEAR(outcome.state[kX], 0.2, 1e-12);  // m: constant U = 1 m/s
+  EXPECT_THAT(outcome.message, HasSubstr("no contact within 0.2 s"));
+}
+
+TEST(SimulatorTest, TooManyStepsIsAnOutcome) {
+  const Study study = LoadPaperCases();
+  SolverOptions options = study.simulation.solver;
+  options.max_steps = 3;
+  Simulator simulator(options);
+  const Outcome outcome =
+      simulator.Run(MakeClosedLoop(study, 0, {}), MakeInitialState(study, {}), study.simulation.max_time_s);
+  EXPECT_EQ(outcome.kind, OutcomeKind::kTooManySteps) << outcome.message;
+  EXPECT_EQ(outcome.steps, 3);
+  EXPECT_GT(outcome.time_s, 0.0);
+  EXPECT_LT(outcome.time_s, 0.4);  // stopped early, well before the planned contact
+  EXPECT_THAT(outcome.message, HasSubstr("3 steps"));
+}
+
+// Regression (SUNDIALS 6.4 fixed-point solver): a NaN in the middle of an Adams run used to be
+// retried with ever smaller steps towards t = 0.1 until the 20000-step limit, and was reported as
+// too_many_steps. It must stop at once as non_finite, with either method.
+TEST(SimulatorTest, NonFiniteCommandIsRecordedAndTheSimulatorCanBeReused) {
+  for (const IntegrationMethod method : {IntegrationMethod::kAdams, IntegrationMethod::kBdf}) {
+    SCOPED_TRACE(ToString(method));
+    const Study study = LoadPaperCases();
+    SolverOptions solver = study.simulation.solver;
+    solver.method = method;
+    Simulator reused(solver);
+
+    // A good run first, so that the failing one goes through CVodeReInit, as in a batch.
+    const ClosedLoop good = MakeClosedLoop(study, 0, {});
+    const State initial = MakeInitialState(study, {});
+    const Outcome before = reused.Run(good, initial, study.simulation.max_time_s);
+    ASSERT_EQ(before.kind, OutcomeKind::kContact) << before.message;
+
+    const NanAfterController broken(0.1, study.vehicle.mass_kg * study.vehicle.gravity_mps2);
+    ClosedLoop bad = good;
+    bad.controller = &broken;
+    const Outcome failed = reused.Run(bad, initial, study.simulation.max_time_s);
+    EXPECT_EQ(failed.kind, OutcomeKind::kNonFinite);
+    EXPECT_THAT(failed.message, HasSubstr("non-finite"));
+    EXPECT_GE(failed.time_s, 0.0);
+    EXPECT_LE(failed.time_s, 0.1 + 1e-12);  // stopped at the last step before the NaN
+    EXPECT_LT(failed.steps, 200);           // a nominal run to contact takes ~50
+
+    // A NaN from the very first call (CVODE's first right-hand side) is recorded the same way.
+    const NanAfterController broken_at_once(0.0, 0.0);
+    bad.controller = &broken_at_once;
+    const Outcome failed_at_once = reused.Run(bad, initial, study.simulation.max_time_s);
+    EXPECT_EQ(failed_at_once.kind, OutcomeKind::kNonFinite) << failed_at_once.message;
+
+    // The same Simulator then runs the good case exactly as a fresh one does.
+    const Outcome after = reused.Run(good, initial, study.simulation.max_time_s);
+    Simulator fresh(solver);
+    const Outcome reference = fresh.Run(good, initial, study.simulation.max_time_s);
+    ASSERT_EQ(after.kind, OutcomeKind::kContact) << after.message;
+    EXPECT_EQ(after.time_s, reference.time_s);
+    EXPECT_EQ(after.state, reference.state);
+    EXPECT_EQ(after.steps, reference.steps);
+    EXPECT_EQ(after.time_s, before.time_s);
+  }
+}
+
+TEST(SimulatorTest, NonFiniteInitialStateIsRejectedWithoutIntegrating) {
+  StubLoop s;
+  const FixedCommandController off(0.0, 0.0);
+  s.loop.controller = &off;
+  State initial{};
+  initial[kW] = std::numeric_limits<double>::infinity();
+  Simulator simulator(SolverOptions{});
+  const Outcome outcome = simulator.Run(s.loop, initial, 1.0);
+  EXPECT_EQ(outcome.kind, OutcomeKind::kNonFinite);
+  EXPECT_THAT(outcome.message, HasSubstr("initial state is not finite"));
+}
+
+TEST(SimulatorTest, TraceRowsAreEvenlySpacedAndEndAtTheOutcome) {
+  const Study study = LoadPaperCases();
+  Simulator simulator(study.simulation.solver);
+  std::vector<TraceRow> trace;
+  const Outcome outcome = simulator.Run(MakeClosedLoop(study, 0, {}), MakeInitialState(study, {}),
+                                        study.simulation.max_time_s, &trace, 0.01);
+  ASSERT_EQ(outcome.kind, OutcomeKind::kContact);
+  // Rows at 0, 0.01, ..., then the contact itself.
+  ASSERT_GE(trace.size(), 41u);
+  for (std::size_t i = 0; i + 1 < trace.size(); ++i) EXPECT_NEAR(trace[i].time_s, 0.01 * i, 1e-12) << i;
+  EXPECT_EQ(trace.back().time_s, outcome.time_s);
+  EXPECT_EQ(trace.back().state, outcome.state);
+  EXPECT_EQ(trace.front().state, MakeInitialState(study, {}));
+  // The trace does not change the run.
+  const Outcome untraced = simulator.Run(MakeClosedLoop(study, 0, {}), MakeInitialState(study, {}),
+                                         study.simulation.max_time_s);
+  EXPECT_EQ(untraced.time_s, outcome.time_s);
+  EXPECT_EQ(untraced.state, outcome.state);
+}
+
+TEST(SimulatorTest, InitialRotorSpeeds) {
+  const VehicleParams v;
+  Plan plan;
+  std::string error;
+  ASSERT_TRUE(Plan::Build(v, PlanOptions{}, &plan, &error)) << error;
+  const double hover = std::sqrt(v.mass_kg * v.gravity_mps2 / 4.0 / v.thrust_coefficient_Ns2);
+  for (const double w : InitialRotorSpeeds(v, plan, InitialRotors::kHover)) EXPECT_NEAR(w, hover, 1e-12);
+
+  // kPlan: the mixer's speeds for thrust m g and moment I thetaddot_d(0) = I 3 pi / T^2, which is
+  // within the rotor limits, so F_nose = m g / 4 + M / (4 L) and F_tail = m g / 4 - M / (4 L).
+  const double T = plan.duration_s();
+  const double moment_Nm = v.inertia_kgm2 * 3.0 * std::numbers::pi / (T * T);
+  const double f_nose = v.mass_kg * v.gravity_mps2 / 4.0 + moment_Nm / (4.0 * v.arm_length_m);
+  const double f_tail = v.mass_kg * v.gravity_mps2 / 4.0 - moment_Nm / (4.0 * v.arm_length_m);
+  ASSERT_LT(f_nose, v.MaxThrustPerRotorN());
+  ASSERT_GT(f_tail, 0.0);
+  const RotorSpeeds planned = InitialRotorSpeeds(v, plan, InitialRotors::kPlan);
+  // 1e-10 rad/s on ~20 rad/s: square roots of sums computed in another order.
+  EXPECT_NEAR(planned[0], std::sqrt(f_tail / v.thrust_coefficient_Ns2), 1e-10);
+  EXPECT_NEAR(planned[1], std::sqrt(f_tail / v.thrust_coefficient_Ns2), 1e-10);
+  EXPECT_NEAR(planned[2], std::sqrt(f_nose / v.thrust_coefficient_Ns2), 1e-10);
+  EXPECT_NEAR(planned[3], std::sqrt(f_nose / v.thrust_coefficient_Ns2), 1e-10);
+}
+
+TEST(SimulatorTest, RejectsBadSolverOptions) {
+  struct BadCase { SolverOptions options; const char* message; };
+  SolverOptions rtol, atol, steps, order;
+  rtol.relative_tolerance = 0.0;
+  atol.absolute_tolerance = -1e-8;
+  steps.max_steps = 0;
+  order.method = IntegrationMethod::kBdf;
+  order.max_order = 6;
+  const BadCase cases[] = {
+      {rtol, "solver.relative_tolerance = 0. Violated constraint: 0 < relative_tolerance < 1"},
+      {atol, "solver.absolute_tolerance = -1e-08. Violated constraint: absolute_tolerance > 0"},
+      {steps, "solver.max_steps = 0. Violated constraint: 1 <= max_steps <= 1e8"},
+      {order, "solver.max_order = 6. Violated constraint: 0 <= max_order <= 5 for bdf"},
+  };
+  for (const BadCase& c : cases) {
+    std::string error;
+    EXPECT_FALSE(c.options.IsValid(&error));
+    EXPECT_THAT(error, HasSubstr(c.message));
+  }
+  SolverOptions adams_order;
+  adams_order.max_order = 12;
+  std::string error;
+  EXPECT_TRUE(adams_order.IsValid(&error)) << error;
+}
+
+TEST(SimulatorTest, RejectsBadSimulationOptions) {
+  struct BadCase { SimulationOptions options; const char* message; };
+  SimulationOptions time, floor, trace;
+  time.max_time_s = 0.0;
+  floor.floor_z_m = std::numeric_limits<double>::quiet_NaN();
+  trace.trace_interval_s = 2.0;
+  const BadCase cases[] = {
+      {time, "simulation.max_time_s = 0. Violated constraint: 0 < max_time_s <= 1000"},
+      {floor, "simulation.floor_z_m = nan. Violated constraint: finite"},
+      {trace, "simulation.trace_interval_s = 2. Violated constraint: 0 < trace_interval_s <= max_time_s"},
+  };
+  for (const BadCase& c : cases) {
+    std::string error;
+    EXPECT_FALSE(c.options.IsValid(&error));
+    EXPECT_THAT(error, HasSubstr(c.message));
+  }
+}
+
+TEST(SimulatorTest, EnumsRoundTripThroughText) {
+  for (const OutcomeKind k : {OutcomeKind::kContact, OutcomeKind::kGroundStrike, OutcomeKind::kTimeout,
+                              OutcomeKind::kTooManySteps, OutcomeKind::kNonFinite, OutcomeKind::kSolverFailure}) {
+    OutcomeKind parsed = OutcomeKind::kContact;
+    ASSERT_TRUE(FromString(ToString(k), &parsed)) << ToString(k);
+    EXPECT_EQ(parsed, k);
+  }
+  for (const IntegrationMethod m : {IntegrationMethod::kAdams, IntegrationMethod::kBdf}) {
+    IntegrationMethod parsed = IntegrationMethod::kAdams;
+    ASSERT_TRUE(FromString(ToString(m), &parsed));
+    EXPECT_EQ(parsed, m);
+  }
+  for (const InitialRotors r : {InitialRotors::kHover, InitialRotors::kPlan}) {
+    InitialRotors parsed = InitialRotors::kHover;
+    ASSERT_TRUE(FromString(ToString(r), &parsed));
+    EXPECT_EQ(parsed, r);
+  }
+  OutcomeKind untouched = OutcomeKind::kTimeout;
+  EXPECT_FALSE(FromString("crash", &untouched));
+  EXPECT_EQ(untouched, OutcomeKind::kTimeout);
+  EXPECT_EQ(ToString(OutcomeKind::kGroundStrike), "ground_strike");
+}
+
+}  // namespace
+}  // namespace perch
