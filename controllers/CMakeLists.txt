@@ -5,5 +5,6 @@ add_library(perch_controllers STATIC
   mixer.cc
   gtc.cc
   mod.cc
+  tvlqr.cc
 )
-target_link_libraries(perch_controllers PUBLIC perch_engine)
+target_link_libraries(perch_controllers PUBLIC perch_engine PRIVATE perch_ode)

@@ -13,10 +13,12 @@
 
 namespace perch {
 
-// What a factory may use: the nominal vehicle (never a dispersed sample's) and the variant's own
+// What a factory may use: the nominal vehicle (never a dispersed sample's), the study's nominal
+// plan (built before the controllers, e.g. for gains scheduled along it) and the variant's own
 // options map, which it must read completely (ConfigMap::RejectUnknownKeys).
 struct ControllerContext {
   VehicleParams nominal;
+  const Plan* plan = nullptr;
 };
 using ControllerFactory = std::function<std::unique_ptr<Controller>(const ControllerContext&, ConfigMap& options)>;
 

@@ -1,6 +1,7 @@
 #include "engine/config_reader.h"
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 
@@ -94,8 +95,13 @@ void ConfigMap::Read(const std::string& key, double* value) {
     const char* begin = text.data() + (text.starts_with('+') ? 1 : 0);
     const char* end = text.data() + text.size();
     const auto result = std::from_chars(begin, end, parsed);
-    const bool special = text == ".nan" || text == ".NaN" || text == ".inf" || text == "-.inf" || text == ".Inf";
-    if (special || text == "nan" || text == "inf" || text == "-inf") {
+    // YAML 1.2's spellings of the non-finite values (.nan .NaN .NAN, [-+].inf .Inf .INF) and the
+    // C ones that from_chars would accept (nan, inf, infinity), in any case, with a sign.
+    std::string unsigned_text = text.starts_with('+') || text.starts_with('-') ? text.substr(1) : text;
+    for (char& c : unsigned_text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const bool special = unsigned_text == ".nan" || unsigned_text == ".inf" || unsigned_text == "nan" ||
+                         unsigned_text == "inf" || unsigned_text == "infinity";
+    if (special) {
       Fail(key, KeyPath(key) + " = " + text + ". Violated constraint: a finite number");
     }
     if (!node->IsScalar() || result.ec != std::errc() || result.ptr != end || text.empty()) {

@@ -11,13 +11,19 @@
 #include <CLI/CLI.hpp>
 
 #include "engine/cli_command.h"
+#include "sweeps/sweep_command.h"
 #include "engine/embedded_config.h"
 #include "engine/exit_codes.h"
 #include "engine/format.h"
+#include "engine/merge_command.h"
 #include "engine/run.h"
 #include "engine/study.h"
 #include "reports/case_report.h"
+#include "reports/gate_command.h"
+#include "reports/report_assets.h"
+#include "reports/report_command.h"
 #include "reports/mc_run.h"
+#include "reports/mpi_ranks.h"
 #include "reports/output_files.h"
 #include "reports/trace_csv.h"
 
@@ -138,9 +144,33 @@ struct McArguments {
   bool quiet = false;
   double until_halfwidth = 0.0;
   std::int64_t max_samples = 10000000;
+  bool resume = false;
+  bool force = false;
+  std::string shard;  // "K/N"
+  bool no_report = false;  // --no-report: skip index.html and figures (reports/report_assets.h)
 };
 
+// "K/N" with 1 <= K <= N; false otherwise.
+bool ParseShard(const std::string& text, int* index, int* count) {
+  const std::size_t slash = text.find('/');
+  if (slash == std::string::npos) return false;
+  try {
+    std::size_t used_k = 0, used_n = 0;
+    *index = std::stoi(text.substr(0, slash), &used_k);
+    *count = std::stoi(text.substr(slash + 1), &used_n);
+    return used_k == slash && used_n == text.size() - slash - 1 && *index >= 1 && *index <= *count;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
 int RunMcCommand(const McArguments& args) {
+  // MPI only when an MPI launcher started us (reports/mpi_ranks.h); rank 0 alone reports.
+  McRanks ranks;
+  if (!ranks.error().empty()) {
+    std::cerr << "perch: MPI: " << ranks.error() << "\n";
+    return kExitRuntimeFailure;
+  }
   Study study;
   if (!LoadOrReport(args.config, &study, {args.samples, args.seed})) return kExitBadInput;
   if (args.samples >= 0 && !study.has_monte_carlo_perturbations()) {
@@ -156,15 +186,31 @@ int RunMcCommand(const McArguments& args) {
   options.max_samples = static_cast<std::uint64_t>(args.max_samples);
   options.engine_version = PERCH_VERSION;
   options.stop = &g_stop_requested;
+  options.resume = args.resume;
+  options.force = args.force;
+  options.ranks = &ranks;
+  if (!args.shard.empty() && !ParseShard(args.shard, &options.shard_index, &options.shard_count)) {
+    std::cerr << "perch: --shard " << args.shard << ". Violated constraint: K/N with 1 <= K <= N\n";
+    return kExitBadInput;
+  }
   std::signal(SIGINT, OnInterrupt);
   const McResult result = RunMonteCarlo(study, options);
   std::signal(SIGINT, SIG_DFL);
   if (result.exit_code != kExitSuccess && result.exit_code != kExitInterrupted) return result.exit_code;
-  if (!args.quiet) {
+  if (!args.quiet && result.writer) {
     std::cout << PlanSummary(study) << result.summary_text;
     std::cout << (result.interrupted ? "INTERRUPTED: partial results (" : "wrote ") << options.out_dir
               << "/{records.csv,summary.json,run_info.json,study.resolved.yaml}"
               << (result.interrupted ? ", marked incomplete)" : "") << "\n";
+  }
+  // The report of a whole, finished run (a shard has no summary.json until perch merge).
+  if (!args.no_report && result.writer && !result.interrupted && options.shard_count == 0) {
+    std::string error;
+    if (!MakeReport(options.out_dir, ReportOptions{args.quiet}, &error)) {
+      std::cerr << "perch: " << error << "\n";
+      return kExitRuntimeFailure;
+    }
+    if (!args.quiet) std::cout << "wrote " << options.out_dir << "/index.html\n";
   }
   return result.exit_code;
 }
@@ -295,6 +341,14 @@ int Main(int argc, char** argv) {
   mc_command->add_option("--max-samples", mc.max_samples, "Cap for --until-halfwidth (default 10000000)")
       ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 40));
   mc_command->add_flag("--quiet", mc.quiet, "No progress and no table");
+  mc_command->add_flag("--no-report", mc.no_report, "Do not draw figures or write index.html at the end");
+  mc_command->add_flag("--resume", mc.resume,
+                       "Continue the run in the output folder from its last intact records chunk (a torn chunk is "
+                       "redone); the study and options must be the same. Starts the run when the folder is empty");
+  mc_command->add_flag("--force", mc.force, "Replace the results in a non-empty output folder");
+  mc_command->add_option("--shard", mc.shard,
+                         "Run only shard K of N (1 <= K <= N, contiguous sample ranges) and write a shard folder; "
+                         "join the N folders with `perch merge`");
 
   std::int64_t replay_sample = -1;
   CLI::App* replay = app.add_subcommand(
@@ -313,6 +367,10 @@ int Main(int argc, char** argv) {
   commands.Add(replay, [&] { return RunReplayCommand(config, replay_sample, controller_name, out); });
   const CliContext context{PERCH_VERSION, &g_stop_requested};
   // Subcommands that live in their own files register here, one line each.
+  AddMergeCommand(app, context, &commands);
+  AddSweepCommand(app, context, &commands);
+  AddReportCommand(app, context, &commands);
+  AddGateCommand(app, context, &commands);
   (void)context;
 
   try {
@@ -323,6 +381,7 @@ int Main(int argc, char** argv) {
   }
   if (const CommandRunner* run = commands.Chosen()) return (*run)();
   McArguments defaults;  // no subcommand: the embedded default study
+  defaults.force = true;  // into perch-out/<study>/mc, perch's own folder: rerunnable
   return RunMcCommand(defaults);
 }
 

@@ -1,17 +1,23 @@
-// The only file that includes SUNDIALS.
+// The only file that includes CVODES (engine/fixed_vector.cc, its N_Vector, sees SUNDIALS' vector
+// header only).
 #include "engine/simulator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <stdexcept>
 
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.hpp>
 #include <sunlinsol/sunlinsol_dense.h>
+#include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_dense.h>
+#include <sunmatrix/sunmatrix_sparse.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include "controllers/mixer.h"
+#include "engine/fixed_vector.h"
 #include "engine/format.h"
 
 namespace perch {
@@ -22,6 +28,22 @@ std::string ToString(IntegrationMethod method) {
 bool FromString(const std::string& text, IntegrationMethod* method) {
   if (text == "adams") { *method = IntegrationMethod::kAdams; return true; }
   if (text == "bdf") { *method = IntegrationMethod::kBdf; return true; }
+  return false;
+}
+
+std::string ToString(LinearSolverKind kind) { return kind == LinearSolverKind::kDense ? "dense" : "klu"; }
+bool FromString(const std::string& text, LinearSolverKind* kind) {
+  if (text == "dense") { *kind = LinearSolverKind::kDense; return true; }
+  if (text == "klu") { *kind = LinearSolverKind::kKlu; return true; }
+  return false;
+}
+
+std::string ToString(JacobianSource source) {
+  return source == JacobianSource::kAnalytic ? "analytic" : "difference_quotient";
+}
+bool FromString(const std::string& text, JacobianSource* source) {
+  if (text == "analytic") { *source = JacobianSource::kAnalytic; return true; }
+  if (text == "difference_quotient") { *source = JacobianSource::kDifferenceQuotient; return true; }
   return false;
 }
 
@@ -71,6 +93,18 @@ bool SolverOptions::IsValid(std::string* error) const {
                                     " (0: CVODE's default)");
     return false;
   }
+  if (!(nonlinear_convergence_coefficient >= 0.0 && nonlinear_convergence_coefficient < 1.0)) {
+    *error = ViolatedConstraint("solver.nonlinear_convergence_coefficient", nonlinear_convergence_coefficient,
+                                "0 <= nonlinear_convergence_coefficient < 1 (0: CVODE's default 0.1)");
+    return false;
+  }
+  if (method == IntegrationMethod::kBdf && linear_solver == LinearSolverKind::kKlu &&
+      jacobian != JacobianSource::kAnalytic) {
+    *error = "solver.jacobian = " + ToString(jacobian) +
+             ". Violated constraint: jacobian = analytic with linear_solver = klu (CVODE has no difference "
+             "quotients for sparse matrices)";
+    return false;
+  }
   return true;
 }
 
@@ -103,6 +137,103 @@ RotorSpeeds InitialRotorSpeeds(const VehicleParams& nominal, const Plan& plan, I
   }
   const ReferencePoint& start = plan.start();
   return MixToRotorSpeeds(nominal, {start.thrust_N, nominal.inertia_kgm2 * start.pitch_accel_radps2});
+}
+
+void ClosedLoopDerivative(const ClosedLoop& loop, double t_s, const State& state, State* derivative) {
+  ControlOutput control;
+  StateDerivative(loop.plant, state, ClosedLoopCommand(loop, t_s, state, &control), derivative);
+}
+
+bool ClosedLoopJacobianPattern(std::size_t row, std::size_t column) {
+  if (row == column) return true;
+  switch (row) {
+    case kX: return column == kU;
+    case kZ: return column == kW;
+    case kPitch: return column == kQ;
+    case kU:
+    case kW: return column == kPitch || column >= kRotor1;
+    case kQ: return column >= kRotor1;
+    default: return column <= kQ;  // a rotor: the controller sees the rigid-body state only
+  }
+}
+
+void ClosedLoopJacobian(const ClosedLoop& loop, double t_s, const State& state, StateMatrix* jacobian) {
+  StateMatrix& J = *jacobian;
+  for (auto& row : J) row.fill(0.0);
+  const VehicleParams& p = loop.plant;
+  const VehicleParams& n = loop.nominal;
+
+  // Plant (engine/model.cc).
+  const double c = p.thrust_coefficient_Ns2;
+  double total_thrust_N = 0.0;
+  for (std::size_t i = 0; i < 4; ++i) total_thrust_N += c * state[kRotor1 + i] * state[kRotor1 + i];
+  const double sin_pitch = std::sin(state[kPitch]);
+  const double cos_pitch = std::cos(state[kPitch]);
+  J[kX][kU] = 1.0;
+  J[kZ][kW] = 1.0;
+  J[kPitch][kQ] = 1.0;
+  J[kU][kPitch] = -total_thrust_N * cos_pitch / p.mass_kg;
+  J[kW][kPitch] = -total_thrust_N * sin_pitch / p.mass_kg;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const double dthrust = 2.0 * c * state[kRotor1 + i];  // dF_i / d omega_i
+    J[kU][kRotor1 + i] = -dthrust * sin_pitch / p.mass_kg;
+    J[kW][kRotor1 + i] = dthrust * cos_pitch / p.mass_kg;
+    J[kQ][kRotor1 + i] = (i < 2 ? -1.0 : 1.0) * dthrust * p.arm_length_m / p.inertia_kgm2;
+    J[kRotor1 + i][kRotor1 + i] = -p.motor_gain_per_s;
+  }
+
+  // Controller: d(thrust, moment) / d(rigid-body state) by central differences.
+  double dthrust_ds[6], dmoment_ds[6];
+  for (std::size_t j = 0; j < 6; ++j) {
+    const double h = 6.0554544523933395e-06 * std::max(1.0, std::abs(state[j]));  // cbrt(DBL_EPSILON)
+    State plus = state, minus = state;
+    plus[j] += h;
+    minus[j] -= h;
+    const ThrustMoment up = loop.controller->Compute(t_s, plus, *loop.plan).command;
+    const ThrustMoment down = loop.controller->Compute(t_s, minus, *loop.plan).command;
+    const double width = plus[j] - minus[j];
+    dthrust_ds[j] = (up.thrust_N - down.thrust_N) / width;
+    dmoment_ds[j] = (up.moment_Nm - down.moment_Nm) / width;
+  }
+
+  // Mixer (controllers/mixer.cc, nominal vehicle): d(rotor force) / d(thrust, moment).
+  const ThrustMoment command = loop.controller->Compute(t_s, state, *loop.plan).command;
+  const double f_min = n.MinThrustPerRotorN();
+  const double f_max = n.MaxThrustPerRotorN();
+  const double half_span = 0.5 * (f_max - f_min);
+  const double raw_differential = command.moment_Nm / (4.0 * n.arm_length_m);
+  const double differential = std::clamp(raw_differential, -half_span, half_span);
+  const double ddiff_dM = (raw_differential >= -half_span && raw_differential <= half_span) ? 1.0 / (4.0 * n.arm_length_m) : 0.0;
+  const double raw_collective = command.thrust_N / 4.0;
+  const double lo = f_min + std::abs(differential);
+  const double hi = f_max - std::abs(differential);
+  const double sign = static_cast<double>((differential > 0.0) - (differential < 0.0));
+  double dcoll_dT = 0.0, dcoll_dM = 0.0;
+  double collective;
+  if (raw_collective < lo) {
+    collective = lo;
+    dcoll_dM = sign * ddiff_dM;
+  } else if (hi < raw_collective) {
+    collective = hi;
+    dcoll_dM = -sign * ddiff_dM;
+  } else {
+    collective = raw_collective;
+    dcoll_dT = 0.25;
+  }
+  const double force[2] = {collective - differential, collective + differential};  // tail, nose
+  const double dforce_dM[2] = {dcoll_dM - ddiff_dM, dcoll_dM + ddiff_dM};
+  const double omega_lo = p.MinRotorSpeed(), omega_hi = p.MaxRotorSpeed();
+  for (std::size_t side = 0; side < 2; ++side) {
+    const double omega_cmd = std::sqrt(std::max(force[side], 0.0) / n.thrust_coefficient_Ns2);
+    const bool passes_clip = omega_cmd >= omega_lo && omega_cmd <= omega_hi;
+    const double domega_dF = (force[side] > 0.0 && passes_clip) ? 0.5 / (n.thrust_coefficient_Ns2 * omega_cmd) : 0.0;
+    for (std::size_t j = 0; j < 6; ++j) {
+      const double entry =
+          p.motor_gain_per_s * domega_dF * (dcoll_dT * dthrust_ds[j] + dforce_dM[side] * dmoment_ds[j]);
+      J[kRotor1 + 2 * side][j] = entry;
+      J[kRotor1 + 2 * side + 1][j] = entry;
+    }
+  }
 }
 
 namespace {
@@ -143,6 +274,48 @@ int ClosedLoopRhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user_data) {
 }
 
 // g0 crosses zero upwards when the pad reaches the wall; g1 downwards when z reaches the floor.
+// CVODE's Jacobian callback: ClosedLoopJacobian into the dense or the CSC sparse matrix (CVODE
+// zeroes the matrix, structure included, before each call, so the pattern is written every time).
+int ClosedLoopJacobianFn(sunrealtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix matrix, void* user_data,
+                         N_Vector /*tmp1*/, N_Vector /*tmp2*/, N_Vector /*tmp3*/) {
+  const auto* data = static_cast<const RunData*>(user_data);
+  const double* yv = N_VGetArrayPointer(y);
+  State state;
+  for (std::size_t i = 0; i < kStateSize; ++i) state[i] = yv[i];
+  StateMatrix J;
+  ClosedLoopJacobian(*data->loop, t, state, &J);
+  if (SUNMatGetID(matrix) == SUNMATRIX_DENSE) {
+    for (std::size_t col = 0; col < kStateSize; ++col) {
+      double* column = SUNDenseMatrix_Column(matrix, static_cast<sunindextype>(col));
+      for (std::size_t row = 0; row < kStateSize; ++row) column[row] = J[row][col];
+    }
+    return 0;
+  }
+  sunindextype* column_starts = SUNSparseMatrix_IndexPointers(matrix);
+  sunindextype* rows = SUNSparseMatrix_IndexValues(matrix);
+  double* values = SUNSparseMatrix_Data(matrix);
+  sunindextype k = 0;
+  for (std::size_t col = 0; col < kStateSize; ++col) {
+    column_starts[col] = k;
+    for (std::size_t row = 0; row < kStateSize; ++row) {
+      if (!ClosedLoopJacobianPattern(row, col)) continue;
+      rows[k] = static_cast<sunindextype>(row);
+      values[k] = J[row][col];
+      ++k;
+    }
+  }
+  column_starts[kStateSize] = k;
+  return 0;
+}
+
+sunindextype JacobianNonZeros() {
+  sunindextype count = 0;
+  for (std::size_t row = 0; row < kStateSize; ++row) {
+    for (std::size_t col = 0; col < kStateSize; ++col) count += ClosedLoopJacobianPattern(row, col) ? 1 : 0;
+  }
+  return count;
+}
+
 int ContactRoots(sunrealtype /*t*/, N_Vector y, sunrealtype* g, void* user_data) {
   const auto* data = static_cast<const RunData*>(user_data);
   const double* yv = N_VGetArrayPointer(y);
@@ -166,7 +339,11 @@ std::string FlagName(int flag) {
 }  // namespace
 
 struct Simulator::Impl {
-  explicit Impl(const SolverOptions& o) : options(o) {}
+  explicit Impl(const SolverOptions& o) : options(o) {
+    y = NewVector();
+    dky = NewVector();
+    if (y == nullptr || dky == nullptr) throw std::runtime_error("SUNDIALS: could not allocate the state vector");
+  }
   ~Impl() {
     if (cvode_mem != nullptr) CVodeFree(&cvode_mem);
     if (linear_solver != nullptr) SUNLinSolFree(linear_solver);
@@ -176,11 +353,16 @@ struct Simulator::Impl {
     if (y != nullptr) N_VDestroy(y);
   }
 
+  N_Vector NewVector() {
+    return options.state_vector == StateVectorKind::kFixed ? NewFixedVector(context)
+                                                           : N_VNew_Serial(kStateSize, context);
+  }
+
   void Check(int flag, const char* call) const {
     if (flag < 0) throw std::runtime_error(std::string("CVODES ") + call + " failed: " + FlagName(flag));
   }
 
-  // First run: create and configure; later runs: CVodeReInit only.
+  // First run: create and configure; later runs: CVodeReInit only (no allocation).
   void Prepare(const State& initial) {
     double* yv = N_VGetArrayPointer(y);
     for (std::size_t i = 0; i < kStateSize; ++i) yv[i] = initial[i];
@@ -206,18 +388,28 @@ struct Simulator::Impl {
       nonlinear_solver = SUNNonlinSol_FixedPoint(y, 0, context);
       if (nonlinear_solver == nullptr) throw std::runtime_error("SUNNonlinSol_FixedPoint failed");
       Check(CVodeSetNonlinearSolver(cvode_mem, nonlinear_solver), "CVodeSetNonlinearSolver");
-    } else {
+    } else if (options.linear_solver == LinearSolverKind::kDense) {
       matrix = SUNDenseMatrix(kStateSize, kStateSize, context);
-      linear_solver = SUNLinSol_Dense(y, matrix, context);
+      linear_solver = matrix != nullptr ? SUNLinSol_Dense(y, matrix, context) : nullptr;
       if (matrix == nullptr || linear_solver == nullptr) throw std::runtime_error("SUNDIALS dense solver failed");
       Check(CVodeSetLinearSolver(cvode_mem, linear_solver, matrix), "CVodeSetLinearSolver");
+      if (options.jacobian == JacobianSource::kAnalytic) Check(CVodeSetJacFn(cvode_mem, ClosedLoopJacobianFn), "CVodeSetJacFn");
+    } else {
+      matrix = SUNSparseMatrix(kStateSize, kStateSize, JacobianNonZeros(), CSC_MAT, context);
+      linear_solver = matrix != nullptr ? SUNLinSol_KLU(y, matrix, context) : nullptr;
+      if (matrix == nullptr || linear_solver == nullptr) throw std::runtime_error("SUNDIALS KLU solver failed");
+      Check(CVodeSetLinearSolver(cvode_mem, linear_solver, matrix), "CVodeSetLinearSolver");
+      Check(CVodeSetJacFn(cvode_mem, ClosedLoopJacobianFn), "CVodeSetJacFn");
+    }
+    if (options.nonlinear_convergence_coefficient > 0.0) {
+      Check(CVodeSetNonlinConvCoef(cvode_mem, options.nonlinear_convergence_coefficient), "CVodeSetNonlinConvCoef");
     }
   }
 
   SolverOptions options;
   sundials::Context context;
-  N_Vector y = N_VNew_Serial(kStateSize, context);
-  N_Vector dky = N_VNew_Serial(kStateSize, context);
+  N_Vector y = nullptr;
+  N_Vector dky = nullptr;
   void* cvode_mem = nullptr;
   SUNNonlinearSolver nonlinear_solver = nullptr;
   SUNMatrix matrix = nullptr;
@@ -257,9 +449,28 @@ Outcome Simulator::Run(const ClosedLoop& loop, const State& initial, double max_
     return outcome;
   }
   s.Prepare(initial);
-  s.Check(CVodeSetStopTime(s.cvode_mem, max_time_s), "CVodeSetStopTime");
+  // The reference by time has a jump at the plan's end T_est (the pitch acceleration of the cubic
+  // profile, and the jerk the lag compensation feeds forward, drop to zero), and GTC's contact comes
+  // close to it. A multistep method stepping across the jump carries it in its history; stopping
+  // there and restarting (CVodeReInit) keeps the error estimate honest: docs/performance.md has
+  // the measurement (contact-speed error 4e-4 -> below 1e-4 m/s at the same tolerance).
+  const double plan_end_s = loop.plan != nullptr ? loop.plan->duration_s() : 0.0;
+  bool restart_pending = s.options.restart_at_plan_end && plan_end_s > 0.0 && plan_end_s < max_time_s;
+  s.Check(CVodeSetStopTime(s.cvode_mem, restart_pending ? plan_end_s : max_time_s), "CVodeSetStopTime");
   double* yv = N_VGetArrayPointer(s.y);
   if (trace != nullptr) record(0.0, yv);
+
+  // Counters of the segments before a restart (CVodeReInit zeroes CVODE's own).
+  long steps = 0, rhs = 0;
+  auto add_counters = [&] {
+    long segment_steps = 0, segment_rhs = 0, jacobian_rhs = 0;
+    CVodeGetNumSteps(s.cvode_mem, &segment_steps);
+    CVodeGetNumRhsEvals(s.cvode_mem, &segment_rhs);
+    // The dense difference quotients' evaluations (0 with the analytic Jacobian).
+    if (s.linear_solver != nullptr) CVodeGetNumLinRhsEvals(s.cvode_mem, &jacobian_rhs);
+    steps += segment_steps;
+    rhs += segment_rhs + jacobian_rhs;
+  };
 
   // One step at a time with tout = max_time_s on every call: the step sequence (CVODE's initial
   // step estimate uses tout) is then the same with and without a trace, so `perch replay`
@@ -284,7 +495,14 @@ Outcome Simulator::Run(const ClosedLoop& loop, const State& initial, double max_
         if (CVodeGetDky(s.cvode_mem, tout, 0, s.dky) == CV_SUCCESS) record(tout, N_VGetArrayPointer(s.dky));
       }
     }
-    if (flag == CV_ROOT_RETURN || flag == CV_TSTOP_RETURN || t >= max_time_s) break;
+    if (flag == CV_TSTOP_RETURN && restart_pending) {
+      restart_pending = false;
+      add_counters();
+      s.Check(CVodeReInit(s.cvode_mem, t, s.y), "CVodeReInit");
+      s.Check(CVodeSetStopTime(s.cvode_mem, max_time_s), "CVodeSetStopTime");
+    } else if (flag == CV_ROOT_RETURN || flag == CV_TSTOP_RETURN || t >= max_time_s) {
+      break;
+    }
     if (steps_taken >= s.options.max_steps) {
       step_limit = true;
       break;
@@ -292,9 +510,7 @@ Outcome Simulator::Run(const ClosedLoop& loop, const State& initial, double max_
   }
   if (trace != nullptr) record(t, yv);
 
-  long steps = 0, rhs = 0;
-  CVodeGetNumSteps(s.cvode_mem, &steps);
-  CVodeGetNumRhsEvals(s.cvode_mem, &rhs);
+  add_counters();
   outcome.steps = steps;
   outcome.rhs_evaluations = rhs;
   outcome.time_s = t;

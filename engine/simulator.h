@@ -1,10 +1,12 @@
 // Closed-loop simulation of one run: the plant of engine/model.h driven by a controller and the
 // mixer, integrated by SUNDIALS CVODES, with wall contact and ground strike located by CVODE's
 // root finding. This header is CVODE-free; engine/simulator.cc is the only file that includes
-// SUNDIALS. A Simulator is one worker's integrator: it owns its SUNContext and its CVODE memory and
-// reuses them across runs (CVodeReInit). Not thread-safe; use one per thread.
+// CVODES (engine/fixed_vector.cc, its N_Vector, sees SUNDIALS' vector header only). A Simulator
+// is one worker's integrator: it owns its SUNContext and its CVODE memory and reuses them across
+// runs (CVodeReInit). Not thread-safe; use one per thread.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -19,17 +21,50 @@ namespace perch {
 
 enum class IntegrationMethod {
   kAdams,  // Adams-Moulton with fixed-point iteration: non-stiff, no Jacobian (the default)
-  kBdf,    // BDF with Newton iteration and SUNDIALS' dense linear solver: for stiff variants
+  kBdf,    // BDF with Newton iteration and a direct linear solver (SolverOptions::linear_solver)
 };
 std::string ToString(IntegrationMethod method);
 bool FromString(const std::string& text, IntegrationMethod* method);
 
+// The linear solver of BDF's Newton iteration (unused by Adams). docs/performance.md says which
+// to use when.
+enum class LinearSolverKind {
+  kDense,  // SUNDIALS' dense LU
+  kKlu,    // SuiteSparse KLU on the closed loop's sparse Jacobian (51 of 100 entries; analytic only)
+};
+std::string ToString(LinearSolverKind kind);
+bool FromString(const std::string& text, LinearSolverKind* kind);
+
+// Where BDF's Newton matrix comes from (unused by Adams).
+enum class JacobianSource {
+  kAnalytic,            // plant, mixer and motor limits differentiated by hand; the controller's
+                        // thrust and moment sensitivities by central differences (the Controller
+                        // interface exposes Compute only)
+  kDifferenceQuotient,  // CVODE's own column-by-column difference quotients (dense only)
+};
+std::string ToString(JacobianSource source);
+bool FromString(const std::string& text, JacobianSource* source);
+
+// The N_Vector that holds the state. Not a study key: the serial vector is kept for the test that
+// shows the fixed one gives bitwise the same runs, and for the benchmark.
+enum class StateVectorKind {
+  kFixed,   // engine/fixed_vector.h: 10 entries inline, compile-time length (the default)
+  kSerial,  // SUNDIALS' NVECTOR_SERIAL
+};
+
+// Defaults chosen by measurement against the accuracy target of docs/performance.md.
 struct SolverOptions {
   IntegrationMethod method = IntegrationMethod::kAdams;
   double relative_tolerance = 1e-6;
   double absolute_tolerance = 1e-8;
   std::int64_t max_steps = 20000;  // per run; exceeding it is an outcome, not an error
   int max_order = 0;               // 0: CVODE's default (12 for Adams, 5 for BDF)
+  double nonlinear_convergence_coefficient = 0.0;  // CVodeSetNonlinConvCoef; 0: CVODE's 0.1
+  LinearSolverKind linear_solver = LinearSolverKind::kDense;  // BDF only
+  JacobianSource jacobian = JacobianSource::kAnalytic;         // BDF only
+  // Stop at the plan's end T_est, where the time-indexed reference jumps, and restart there.
+  bool restart_at_plan_end = true;
+  StateVectorKind state_vector = StateVectorKind::kFixed;
 
   bool IsValid(std::string* error) const;
 };
@@ -98,6 +133,17 @@ RotorSpeeds ClosedLoopCommand(const ClosedLoop& loop, double t_s, const State& s
 
 // The rotor speeds at t = 0 for the chosen start (same for every sample of a study).
 RotorSpeeds InitialRotorSpeeds(const VehicleParams& nominal, const Plan& plan, InitialRotors rotors);
+
+// d(state)/dt of the closed loop (ClosedLoopCommand, then StateDerivative on the plant).
+void ClosedLoopDerivative(const ClosedLoop& loop, double t_s, const State& state, State* derivative);
+
+// The closed loop's Jacobian d(derivative)/d(state), row-major: jacobian[row][column]. Entries
+// outside ClosedLoopJacobianPattern are exactly zero. At the kinks of the motor limits and of the
+// mixer's saturation the one-sided derivative of the branch taken is used.
+using StateMatrix = std::array<std::array<double, kStateSize>, kStateSize>;
+void ClosedLoopJacobian(const ClosedLoop& loop, double t_s, const State& state, StateMatrix* jacobian);
+// The structural non-zeros (the diagonal included, which CVODE's I - gamma J needs).
+bool ClosedLoopJacobianPattern(std::size_t row, std::size_t column);
 
 class Simulator {
  public:

@@ -66,6 +66,12 @@ void ReadSimulation(ConfigMap map, SimulationOptions* s) {
     solver.Read("absolute_tolerance", &s->solver.absolute_tolerance);
     solver.Read("max_steps", &s->solver.max_steps);
     solver.Read("max_order", &s->solver.max_order);
+    solver.Read("nonlinear_convergence_coefficient", &s->solver.nonlinear_convergence_coefficient);
+    solver.Read("restart_at_plan_end", &s->solver.restart_at_plan_end);
+    solver.ReadEnum("linear_solver", &s->solver.linear_solver, FromString, ToString,
+                    {LinearSolverKind::kDense, LinearSolverKind::kKlu});
+    solver.ReadEnum("jacobian", &s->solver.jacobian, FromString, ToString,
+                    {JacobianSource::kAnalytic, JacobianSource::kDifferenceQuotient});
     solver.RejectUnknownKeys();
     std::string error;
     RequireValid(solver, s->solver.IsValid(&error), error);
@@ -88,12 +94,12 @@ void ReadSuccess(ConfigMap map, SuccessCriteria* c) {
   RequireValid(map, c->IsValid(&error), error);
 }
 
-std::vector<ControllerSpec> ReadControllers(ConfigMap& root, const VehicleParams& nominal) {
+std::vector<ControllerSpec> ReadControllers(ConfigMap& root, const VehicleParams& nominal, const Plan& plan) {
   std::vector<ControllerSpec> specs;
   const bool given = root.Has("controllers");
   std::vector<ConfigMap> entries = root.ChildList("controllers");
   if (given && entries.empty()) root.Fail("controllers", "controllers is empty. Expected at least one controller");
-  const ControllerContext context{nominal};
+  const ControllerContext context{nominal, &plan};
   if (!given) {
     // Default: the paper's two variants with the default gains.
     YAML::Node defaults = YAML::Load("[{name: GTC, type: gtc}, {name: Mod, type: mod}]");
@@ -111,6 +117,11 @@ std::vector<ControllerSpec> ReadControllers(ConfigMap& root, const VehicleParams
     entry.Read("type", &spec.type);
     if (spec.name.empty()) entry.Fail("name", entry.KeyPath("name") + " is missing or empty. Expected a name");
     if (spec.type.empty()) entry.Fail("type", entry.KeyPath("type") + " is missing or empty. Expected a controller type");
+    // Names go into records.csv rows and file names: no separators, quotes or line breaks.
+    if (spec.name.find_first_of(",\"\n\r/\\") != std::string::npos) {
+      entry.Fail("name", entry.KeyPath("name") + " = " + spec.name +
+                             ". Violated constraint: no comma, quote, slash or line break");
+    }
     for (const ControllerSpec& other : specs) {
       if (other.name == spec.name) entry.Fail("name", "controller name " + spec.name + " is used twice");
     }
@@ -218,12 +229,78 @@ MonteCarloSpec ReadMonteCarlo(ConfigMap map) {
   for (std::size_t i = 0; i < kPerturbationCount; ++i) {
     const auto target = static_cast<PerturbationTarget>(i);
     const std::string key = ToString(target);
-    if (!perturbations.Has(key)) continue;
+    if (!perturbations.Has(key)) {
+      perturbations.Raw(key);  // known, so an unknown key's message lists every target
+      continue;
+    }
     mc.perturbations.push_back({target, ReadDistribution(perturbations, key)});
   }
   perturbations.RejectUnknownKeys();
   map.RejectUnknownKeys();
   return mc;
+}
+
+// `sweep:` (sweeps/sweep_spec.h). Checked against the monte_carlo section it draws inner samples from.
+SweepSpec ReadSweep(ConfigMap map, const MonteCarloSpec& mc) {
+  SweepSpec sweep;
+  if (!map.Has("axes")) {
+    map.RejectUnknownKeys();
+    return sweep;
+  }
+  std::vector<ConfigMap> axes = map.ChildList("axes");
+  if (axes.empty() || axes.size() > 2) {
+    map.Fail("axes", map.KeyPath("axes") + " has " + std::to_string(axes.size()) +
+                         " entries. Violated constraint: 1 or 2 axes");
+  }
+  for (ConfigMap& entry : axes) {
+    SweepAxis axis;
+    std::string target;
+    entry.Read("target", &target);
+    if (!FromString(target, &axis.target)) {
+      entry.Fail("target", entry.KeyPath("target") + " = " + target +
+                               ". Violated constraint: a perturbation target such as u0_mps or z0_m");
+    }
+    for (const SweepAxis& other : sweep.axes) {
+      if (other.target == axis.target) entry.Fail("target", "sweep target " + target + " is used twice");
+    }
+    entry.Read("min", &axis.min);
+    entry.Read("max", &axis.max);
+    entry.Read("points", &axis.points);
+    entry.Require("min", std::isfinite(axis.min), axis.min, "min is finite");
+    entry.Require("max", std::isfinite(axis.max) && axis.max > axis.min, axis.max, "max > min");
+    entry.Require("points", axis.points >= 2 && axis.points <= 4097, axis.points, "2 <= points <= 4097");
+    entry.RejectUnknownKeys();
+    sweep.axes.push_back(axis);
+  }
+  map.Read("inner_samples", &sweep.inner_samples);
+  map.Require("inner_samples", sweep.inner_samples >= 0 && sweep.inner_samples <= (std::int64_t{1} << 24),
+              static_cast<double>(sweep.inner_samples), "0 <= inner_samples <= 2^24");
+  if (sweep.inner_samples > 0) {
+    bool remaining = false;
+    for (const PerturbationSpec& p : mc.perturbations) {
+      bool swept = false;
+      for (const SweepAxis& a : sweep.axes) swept = swept || a.target == p.target;
+      remaining = remaining || (!swept && !p.distribution.IsFixed());
+    }
+    if (!remaining) {
+      map.Fail("inner_samples", map.KeyPath("inner_samples") + " = " + std::to_string(sweep.inner_samples) +
+                                    ". Violated constraint: inner_samples > 0 needs a random monte_carlo "
+                                    "perturbation besides the swept targets");
+    }
+  }
+  map.Read("refinement_levels", &sweep.refinement_levels);
+  map.Require("refinement_levels", sweep.refinement_levels >= 0 && sweep.refinement_levels <= 10,
+              sweep.refinement_levels, "0 <= refinement_levels <= 10");
+  for (const SweepAxis& a : sweep.axes) {
+    map.Require("refinement_levels", (a.points - 1) % (1 << sweep.refinement_levels) == 0, sweep.refinement_levels,
+                "(points - 1) of every axis divisible by 2^refinement_levels (" + ToString(a.target) +
+                    " has points = " + std::to_string(a.points) + ")");
+  }
+  map.Read("refine_halfwidth", &sweep.refine_halfwidth);
+  map.Require("refine_halfwidth", sweep.refine_halfwidth > 0.0 && sweep.refine_halfwidth <= 0.5,
+              sweep.refine_halfwidth, "0 < refine_halfwidth <= 0.5");
+  map.RejectUnknownKeys();
+  return sweep;
 }
 
 // Case rows from CSV: a header `name,<target>,<target>...` (targets as in perturbation.h), then one
@@ -286,11 +363,22 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
   Study study;
   study.source = source;
   root.Read("name", &study.name);
+  // The name is a folder name under perch-out/: one plain path component.
+  if (study.name.empty() || study.name == "." || study.name == ".." ||
+      study.name.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_.-") !=
+          std::string::npos) {
+    root.Fail("name", "name = " + study.name + ". Violated constraint: letters, digits, '_', '.', '-' only "
+                                               "(it names the output folder), not . or ..");
+  }
   ReadVehicle(root.Child("vehicle"), &study.vehicle);
   ReadPlan(root.Child("plan"), &study.plan_options);
   ReadSimulation(root.Child("simulation"), &study.simulation);
   ReadSuccess(root.Child("success"), &study.success);
-  study.controllers = ReadControllers(root, study.vehicle);
+  {
+    std::string error;
+    if (!Plan::Build(study.vehicle, study.plan_options, &study.plan, &error)) root.Fail("plan", error);
+  }
+  study.controllers = ReadControllers(root, study.vehicle, study.plan);
   study.cases = ReadCases(root);
   std::string cases_file;
   root.Read("cases_file", &cases_file);
@@ -298,6 +386,12 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
     // Relative to the study file, so a study and its cases travel together.
     std::filesystem::path path(cases_file);
     if (path.is_relative()) path = std::filesystem::path(source).parent_path() / path;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) {
+      root.Fail("cases_file", "cases_file = " + cases_file + ": " +
+                                  (std::filesystem::exists(path, ec) ? "is not a regular file" : "no such file") +
+                                  " (" + path.string() + "; a relative path is relative to the study file's folder)");
+    }
     for (Case& c : ReadCasesCsv(path.string(), cases_file)) {
       for (const Case& other : study.cases) {
         if (other.name == c.name) root.Fail("cases_file", "case name " + c.name + " in " + cases_file + " is used twice");
@@ -306,6 +400,12 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
     }
   }
   study.monte_carlo = ReadMonteCarlo(root.Child("monte_carlo"));
+  if (root.Has("sweep")) study.sweep = ReadSweep(root.Child("sweep"), study.monte_carlo);
+  if (root.Has("gate")) {
+    std::vector<std::string> controller_names;
+    for (const ControllerSpec& c : study.controllers) controller_names.push_back(c.name);
+    ReadGate(root.Child("gate"), controller_names, &study.gate);
+  }
   root.RejectUnknownKeys();
   if (overrides.samples >= 0) {
     if (overrides.samples < 1) throw ConfigError("--samples = 0. Violated constraint: samples >= 1");
@@ -316,11 +416,14 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
     study.monte_carlo.seed = static_cast<std::uint64_t>(overrides.seed);
     resolved["monte_carlo"]["seed"] = overrides.seed;
   }
-
-  std::string error;
-  if (!Plan::Build(study.vehicle, study.plan_options, &study.plan, &error)) {
-    root.Fail("plan", error);
+  // Latin hypercube keeps one permutation of all samples per dimension, indexed in 32 bits
+  // (sweeps/sampler.h): checked here, after --samples, so it fails at load time, not mid-run.
+  if (study.monte_carlo.sampler == SamplerKind::kLatinHypercube && study.has_monte_carlo_perturbations() &&
+      study.monte_carlo.samples >= (std::int64_t{1} << 32)) {
+    root.Fail("monte_carlo", "monte_carlo.samples = " + std::to_string(study.monte_carlo.samples) +
+                                 ". Violated constraint: samples < 2^32 with sampler latin_hypercube");
   }
+
   study.initial_rotors_radps = InitialRotorSpeeds(study.vehicle, study.plan, study.simulation.initial_rotors);
   YAML::Emitter out;
   out << resolved;

@@ -8,12 +8,14 @@
 #include <vector>
 
 #include "controllers/controller.h"
+#include "engine/gate_spec.h"
 #include "engine/perturbation.h"
 #include "engine/plan.h"
 #include "engine/simulator.h"
 #include "engine/success.h"
 #include "engine/vehicle.h"
 #include "sweeps/perturbation_design.h"
+#include "sweeps/sweep_spec.h"
 
 namespace perch {
 
@@ -39,6 +41,8 @@ struct Study {
   std::vector<Case> cases;       // inline `cases:` then the rows of `cases_file:`
   MonteCarloSpec monte_carlo;    // `monte_carlo:`; without perturbations, perch mc runs the cases
   bool has_monte_carlo_perturbations() const { return !monte_carlo.perturbations.empty(); }
+  GateSpec gate;                 // `gate:`, how `perch gate` judges a controller change
+  SweepSpec sweep;               // `sweep:`; empty axes without one (perch sweep needs it)
 
   Plan plan;                        // built from vehicle and plan_options at load time
   RotorSpeeds initial_rotors_radps{};  // from simulation.initial_rotors

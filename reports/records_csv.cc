@@ -1,11 +1,39 @@
 #include "reports/records_csv.h"
 
-#include <cerrno>
-#include <cstring>
+#include <charconv>
+#include <limits>
 
 #include "engine/format.h"
 
 namespace perch {
+namespace {
+
+// The fields of a row before the margins: sample, controller, the perturbation columns, outcome,
+// success, time and the six contact-state values.
+constexpr std::size_t kStateColumns = 6;
+constexpr std::size_t kStateIndices[kStateColumns] = {kX, kZ, kPitch, kU, kW, kQ};
+
+bool ParseDouble(std::string_view text, double* value) {
+  if (text.empty()) return false;
+  const auto result = std::from_chars(text.data(), text.data() + text.size(), *value);
+  return result.ec == std::errc() && result.ptr == text.data() + text.size();
+}
+
+template <typename Int>
+bool ParseInt(std::string_view text, Int* value) {
+  if (text.empty()) return false;
+  const auto result = std::from_chars(text.data(), text.data() + text.size(), *value);
+  return result.ec == std::errc() && result.ptr == text.data() + text.size();
+}
+
+}  // namespace
+
+RecordsLayout MakeRecordsLayout(const Study& study, std::vector<PerturbationTarget> columns) {
+  RecordsLayout layout;
+  for (const ControllerSpec& c : study.controllers) layout.controller_names.push_back(c.name);
+  layout.columns = std::move(columns);
+  return layout;
+}
 
 std::string RecordsCsvHeader(const std::vector<PerturbationTarget>& columns) {
   std::string header = "sample,controller";
@@ -20,80 +48,119 @@ std::string RecordsCsvHeader(const std::vector<PerturbationTarget>& columns) {
   return header;
 }
 
-RecordsCsvWriter::~RecordsCsvWriter() {
-  if (file_ != nullptr) std::fclose(file_);
+std::string RecordsCsvPreamble(const std::vector<PerturbationTarget>& columns) {
+  return "# perch records, schema " + std::to_string(kRecordsSchemaVersion) +
+         "; one row per sample and controller; d_* are the perturbations (additive, units in the name); "
+         "margins are positive inside the success envelope, empty without contact\n" +
+         RecordsCsvHeader(columns) + "\n";
 }
 
-bool RecordsCsvWriter::Open(const std::string& path, const Study& study, std::vector<PerturbationTarget> columns,
-                            std::string* error) {
-  path_ = path;
-  columns_ = std::move(columns);
-  for (const ControllerSpec& c : study.controllers) controller_names_.push_back(c.name);
-  file_ = std::fopen(path.c_str(), "wb");
-  if (file_ == nullptr) {
-    *error = path + ": cannot write: " + std::strerror(errno);
-    return false;
-  }
-  buffer_ = "# perch records, schema " + std::to_string(kRecordsSchemaVersion) +
-            "; one row per sample and controller; d_* are the perturbations (additive, units in the name); "
-            "margins are positive inside the success envelope, empty without contact\n" +
-            RecordsCsvHeader(columns_) + "\n";
-  if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size() || std::fflush(file_) != 0) {
-    *error = path + ": write failed: " + std::strerror(errno);
-    return false;
-  }
-  return true;
-}
-
-bool RecordsCsvWriter::Append(std::uint64_t first_index, std::span<const Perturbation> perturbations,
-                              std::span<const RunResult> results, std::string* error) {
-  buffer_.clear();
-  const std::size_t variants = controller_names_.size();
+void FormatRecordRows(const RecordsLayout& layout, std::uint64_t first_index,
+                      std::span<const Perturbation> perturbations, std::span<const RunResult> results,
+                      std::string* out) {
+  std::string& buffer = *out;
+  const std::size_t variants = layout.controller_names.size();
   for (std::size_t j = 0; j < perturbations.size(); ++j) {
     for (std::size_t k = 0; k < variants; ++k) {
       const RunResult& r = results[j * variants + k];
-      buffer_ += std::to_string(first_index + j);
-      buffer_ += ',';
-      buffer_ += controller_names_[k];
-      for (PerturbationTarget t : columns_) {
-        buffer_ += ',';
-        buffer_ += FormatDouble(perturbations[j][static_cast<std::size_t>(t)]);
+      buffer += std::to_string(first_index + j);
+      buffer += ',';
+      buffer += layout.controller_names[k];
+      for (PerturbationTarget t : layout.columns) {
+        buffer += ',';
+        buffer += FormatDouble(perturbations[j][static_cast<std::size_t>(t)]);
       }
-      buffer_ += ',';
-      buffer_ += ToString(r.outcome.kind);
-      buffer_ += r.verdict.success ? ",1" : ",0";
-      buffer_ += ',';
-      buffer_ += FormatDouble(r.outcome.time_s);
-      for (std::size_t i : {kX, kZ, kPitch, kU, kW, kQ}) {
-        buffer_ += ',';
-        buffer_ += FormatDouble(r.outcome.state[i]);
+      buffer += ',';
+      buffer += ToString(r.outcome.kind);
+      buffer += r.verdict.success ? ",1" : ",0";
+      buffer += ',';
+      buffer += FormatDouble(r.outcome.time_s);
+      for (std::size_t i : kStateIndices) {
+        buffer += ',';
+        buffer += FormatDouble(r.outcome.state[i]);
       }
       for (double m : r.verdict.margins) {
-        buffer_ += ',';
-        if (r.verdict.contact) buffer_ += FormatDouble(m);
+        buffer += ',';
+        if (r.verdict.contact) buffer += FormatDouble(m);
       }
-      buffer_ += ',';
-      buffer_ += std::to_string(r.outcome.steps);
-      buffer_ += ',';
-      buffer_ += std::to_string(r.outcome.rhs_evaluations);
-      buffer_ += ',';
-      for (char ch : r.outcome.message) buffer_ += (ch == ',' || ch == '\n' || ch == '"') ? ';' : ch;
-      buffer_ += '\n';
+      buffer += ',';
+      buffer += std::to_string(r.outcome.steps);
+      buffer += ',';
+      buffer += std::to_string(r.outcome.rhs_evaluations);
+      buffer += ',';
+      for (char ch : r.outcome.message) buffer += (ch == ',' || ch == '\n' || ch == '"') ? ';' : ch;
+      buffer += '\n';
     }
   }
-  if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size() || std::fflush(file_) != 0) {
-    *error = path_ + ": write failed: " + std::strerror(errno);
-    return false;
-  }
-  return true;
 }
 
-bool RecordsCsvWriter::Close(std::string* error) {
-  if (file_ == nullptr) return true;
-  const bool ok = std::fclose(file_) == 0;
-  file_ = nullptr;
-  if (!ok) *error = path_ + ": close failed: " + std::strerror(errno);
-  return ok;
+bool ParseRecordRows(const RecordsLayout& layout, std::string_view text, std::uint64_t first_index,
+                     std::vector<RunResult>* results, std::uint64_t* samples, std::string* error) {
+  const std::size_t variants = layout.controller_names.size();
+  const std::size_t fixed_fields = 2 + layout.columns.size() + 3 + kStateColumns + kCriterionCount + 2;
+  std::vector<std::string_view> fields;
+  std::size_t row = 0;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    const std::size_t newline = text.find('\n', pos);
+    const auto fail = [&](const std::string& what) {
+      *error = "record row " + std::to_string(row + 1) + ": " + what;
+      return false;
+    };
+    if (newline == std::string_view::npos) return fail("no newline at the end of the row (torn write)");
+    const std::string_view line = text.substr(pos, newline - pos);
+    pos = newline + 1;
+    // The message (last field) never contains a comma: split the fixed fields off the front.
+    fields.clear();
+    std::size_t start = 0;
+    while (fields.size() < fixed_fields) {
+      const std::size_t comma = line.find(',', start);
+      if (comma == std::string_view::npos) return fail("expected " + std::to_string(fixed_fields + 1) + " fields");
+      fields.push_back(line.substr(start, comma - start));
+      start = comma + 1;
+    }
+    const std::string_view message = line.substr(start);
+    const std::uint64_t expected_sample = first_index + row / variants;
+    const std::size_t variant = row % variants;
+    std::uint64_t sample = 0;
+    if (!ParseInt(fields[0], &sample) || sample != expected_sample) {
+      return fail("sample = " + std::string(fields[0]) + ", expected " + std::to_string(expected_sample));
+    }
+    if (fields[1] != layout.controller_names[variant]) {
+      return fail("controller = " + std::string(fields[1]) + ", expected " + layout.controller_names[variant]);
+    }
+    std::size_t f = 2 + layout.columns.size();
+    RunResult r;
+    if (!FromString(std::string(fields[f]), &r.outcome.kind)) return fail("unknown outcome " + std::string(fields[f]));
+    ++f;
+    if (fields[f] != "0" && fields[f] != "1") return fail("success = " + std::string(fields[f]) + ", expected 0 or 1");
+    r.verdict.success = fields[f] == "1";
+    ++f;
+    if (!ParseDouble(fields[f++], &r.outcome.time_s)) return fail("time_s is not a number");
+    for (std::size_t i : kStateIndices) {
+      if (!ParseDouble(fields[f++], &r.outcome.state[i])) return fail("a state value is not a number");
+    }
+    r.verdict.contact = !fields[f].empty();
+    for (double& m : r.verdict.margins) {
+      if (r.verdict.contact ? !ParseDouble(fields[f], &m) : !fields[f].empty()) {
+        return fail("margins must be all numbers (contact) or all empty");
+      }
+      if (!r.verdict.contact) m = std::numeric_limits<double>::quiet_NaN();
+      ++f;
+    }
+    if (!ParseInt(fields[f++], &r.outcome.steps) || !ParseInt(fields[f++], &r.outcome.rhs_evaluations)) {
+      return fail("steps or rhs_evaluations is not an integer");
+    }
+    r.outcome.message = std::string(message);
+    results->push_back(std::move(r));
+    ++row;
+  }
+  if (row % variants != 0) {
+    *error = "record rows end inside sample " + std::to_string(first_index + row / variants);
+    return false;
+  }
+  *samples = row / variants;
+  return true;
 }
 
 }  // namespace perch

@@ -1,12 +1,14 @@
-// Per-sample records of a Monte Carlo batch, streamed to a CSV file in sample-index order: one row
-// per sample and controller variant, with the perturbation values, the outcome, the contact state,
-// each criterion's signed margin and the solver's work. The header names units and the schema.
+// Per-sample records of a Monte Carlo batch as CSV text: one row per sample and controller variant,
+// with the perturbation values, the outcome, the contact state, each criterion's signed margin and
+// the solver's work. The header names units and the schema. Rows are written with shortest
+// round-trip numbers, so parsing a row gives back every value the summary uses bit for bit: that
+// is how a resumed run, a merge of shards and MPI rank 0 rebuild the statistics from records.
 #pragma once
 
 #include <cstdint>
-#include <cstdio>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/perturbation.h"
@@ -17,29 +19,30 @@ namespace perch {
 
 inline constexpr int kRecordsSchemaVersion = 1;
 
-class RecordsCsvWriter {
- public:
-  RecordsCsvWriter() = default;
-  ~RecordsCsvWriter();
-  RecordsCsvWriter(const RecordsCsvWriter&) = delete;
-  RecordsCsvWriter& operator=(const RecordsCsvWriter&) = delete;
-
-  // `columns` are the perturbation targets written per row. False with *error on I/O failure.
-  bool Open(const std::string& path, const Study& study, std::vector<PerturbationTarget> columns, std::string* error);
-  // Appends one block (as handed over by the batch runner) and flushes it.
-  bool Append(std::uint64_t first_index, std::span<const Perturbation> perturbations,
-              std::span<const RunResult> results, std::string* error);
-  bool Close(std::string* error);
-
- private:
-  std::FILE* file_ = nullptr;
-  std::string path_;
-  std::vector<std::string> controller_names_;
-  std::vector<PerturbationTarget> columns_;
-  std::string buffer_;
+// What the text of a records file depends on besides the results: the variant names (in study
+// order) and the perturbation columns.
+struct RecordsLayout {
+  std::vector<std::string> controller_names;
+  std::vector<PerturbationTarget> columns;
 };
+RecordsLayout MakeRecordsLayout(const Study& study, std::vector<PerturbationTarget> columns);
 
 // The CSV header line (without newline), for tests and readers.
 std::string RecordsCsvHeader(const std::vector<PerturbationTarget>& columns);
+// The comment line and the header line, each ending in a newline: the first bytes of records.csv.
+std::string RecordsCsvPreamble(const std::vector<PerturbationTarget>& columns);
+
+// The rows of one block (as handed over by the batch runner), appended to *out.
+void FormatRecordRows(const RecordsLayout& layout, std::uint64_t first_index,
+                      std::span<const Perturbation> perturbations, std::span<const RunResult> results,
+                      std::string* out);
+
+// Parses rows written by FormatRecordRows back into the fields the summary uses (outcome kind,
+// time, contact state, steps, rhs evaluations, message; verdict success, contact and margins).
+// The rows must be whole lines for samples first_index, first_index + 1, ... with every variant in
+// layout order. On success appends one RunResult per row to *results and sets *samples.
+// False with *error naming the line (counted from the first row given) otherwise.
+bool ParseRecordRows(const RecordsLayout& layout, std::string_view text, std::uint64_t first_index,
+                     std::vector<RunResult>* results, std::uint64_t* samples, std::string* error);
 
 }  // namespace perch

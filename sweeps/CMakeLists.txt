@@ -5,3 +5,11 @@ add_library(perch_sweeps STATIC
   perturbation_design.cc
 )
 target_link_libraries(perch_sweeps PUBLIC perch_engine Boost::boost)
+
+# Sweeps over one or two perturbation targets, run through the batch runner, and their maps.
+add_library(perch_sweep_run STATIC
+  grid.cc
+  success_map.cc
+  sweep.cc
+)
+target_link_libraries(perch_sweep_run PUBLIC perch_reports)

@@ -11,3 +11,4 @@ perch_test(mod_test SOURCES mod_test.cc LIBS ${PERCH_CONTROLLER_TEST_LIBS})
 # before main, and a study can then name its type.
 perch_test(example_controller_test SOURCES example_controller.cc example_controller_test.cc
            LIBS ${PERCH_CONTROLLER_TEST_LIBS})
+perch_test(tvlqr_test SOURCES tvlqr_test.cc LIBS ${PERCH_CONTROLLER_TEST_LIBS})

@@ -9,6 +9,11 @@ perch_test(model_test SOURCES model_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
 # The plan is checked against Gauss-Kronrod quadrature from Boost (header-only).
 perch_test(plan_test SOURCES plan_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS} Boost::boost)
 perch_test(simulator_test SOURCES simulator_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
+# Compares the fixed vector with SUNDIALS' serial one directly, so it sees SUNDIALS itself.
+perch_test(fixed_vector_test SOURCES fixed_vector_test.cc
+           LIBS ${PERCH_ENGINE_TEST_LIBS} SUNDIALS::nvecserial_shared SUNDIALS::generic_shared)
+# Interposes malloc for its own binary to count allocations on the per-sample path.
+perch_test(run_allocation_test SOURCES run_allocation_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
 perch_test(success_test SOURCES success_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
 perch_test(perturbation_test SOURCES perturbation_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
 perch_test(config_reader_test SOURCES config_reader_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})

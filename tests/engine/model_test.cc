@@ -147,7 +147,7 @@ TEST(ModelTest, CommandIsClippedToTheMotorLimits) {
   EXPECT_EQ(clipped[2], 20.0);  // within the limits: untouched
   EXPECT_NEAR(clipped[3], omega_max, 1e-12);
 
-  // The derivative uses the clipped command.
+  // The derivative uses the clipped command (1e-10 1/s^2: k_m = 20 times the 1e-12 above, with margin).
   const RotorSpeeds rotors = {18.0, 18.0, 18.0, 18.0};
   State d;
   StateDerivative(v, StateWithRotors(0.0, rotors), command, &d);

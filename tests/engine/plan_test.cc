@@ -190,6 +190,7 @@ TEST(PlanTest, CubicPitchAccelerationClosedForm) {
   const Plan plan = BuildOrDie(PlanOptions{});
   const double T = plan.duration_s();
   // theta'' = pi/2 * 6 / T^2 at s = 0 and its negative at s = 1; jerk -12 pi/2 / T^3 throughout.
+  // Rounding only: 1e-12 on ~58 rad/s^2, 1e-10 on ~290 rad/s^3 (T^3 amplifies the rounding of T).
   EXPECT_NEAR(plan.AtTime(0.0).pitch_accel_radps2, 3.0 * kPi / (T * T), 1e-12);
   EXPECT_NEAR(plan.AtTime(T).pitch_accel_radps2, -3.0 * kPi / (T * T), 1e-12);
   EXPECT_NEAR(plan.AtTime(0.3 * T).pitch_jerk_radps3, -6.0 * kPi / (T * T * T), 1e-10);
@@ -201,12 +202,15 @@ TEST(PlanTest, QuinticProfileMeetsTheEndConditions) {
   options.target_z_m = 0.25;
   const Plan plan = BuildOrDie(options);
   const ReferencePoint end = plan.AtTime(plan.duration_s());
+  // As for the cubic: solved for, rounding only.
   EXPECT_NEAR(end.x_m, 0.0, 1e-12);
   EXPECT_NEAR(end.z_m, 0.25, 1e-12);
   EXPECT_NEAR(end.w_mps, 0.0, 1e-12);
   EXPECT_NEAR(end.pitch_rad, kHalfPi, 1e-15);
   EXPECT_NEAR(end.pitch_rate_radps, 0.0, 1e-12);
-  EXPECT_NEAR(end.pitch_accel_radps2, 0.0, 1e-9);  // quintic: zero acceleration at both ends
+  // Quintic: zero acceleration at both ends (60 - 180 + 120 = 0; 1e-9 covers any rounding of
+  // terms of ~1e4 rad/s^2).
+  EXPECT_NEAR(end.pitch_accel_radps2, 0.0, 1e-9);
   const ReferencePoint start = plan.AtTime(0.0);
   EXPECT_EQ(start.pitch_rad, 0.0);
   EXPECT_EQ(start.pitch_rate_radps, 0.0);
@@ -238,8 +242,9 @@ TEST(PlanTest, AtPositionInvertsAtTime) {
     const double t = T * k / 97.0;
     const ReferencePoint by_time = plan.AtTime(t);
     const ReferencePoint by_position = plan.AtPosition(by_time.x_m);
-    // The inverse table is cubic Hermite in x with exact slopes 1/U over 2000 intervals:
-    // ~1e-13 s. 1e-9 (the brief's bound) in s, m, m/s and rad.
+    // The inverse table is cubic Hermite in x with exact slopes 1/U over 2000 intervals, its nodes
+    // found by Newton on the forward table: ~4e-11 s at worst (measured). 1e-9 in s, m, m/s and
+    // rad leaves a factor 25 and is far below the 1e-3 a wrong slope or node would give.
     EXPECT_NEAR(by_position.time_s, t, 1e-9) << "t = " << t;
     EXPECT_NEAR(plan.TimeAtPosition(by_time.x_m), t, 1e-9);
     EXPECT_NEAR(by_position.x_m, by_time.x_m, 1e-9);

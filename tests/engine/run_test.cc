@@ -1,0 +1,75 @@
+// Tests for engine/run.h: one run is the study's closed loop simulated from its perturbed initial
+// state and judged against its envelope; an unphysical dispersed plant is an outcome, not a crash.
+#include "engine/run.h"
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+namespace perch {
+namespace {
+
+using ::testing::HasSubstr;
+
+Study PaperCases() {
+  Study study;
+  std::string error;
+  EXPECT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_cases.yaml", &study, &error))
+      << error;
+  return study;
+}
+
+TEST(RunTest, RunOneIsTheSimulationOfTheCaseJudgedByTheStudysEnvelope) {
+  const Study study = PaperCases();
+  Perturbation p{};
+  p[static_cast<std::size_t>(PerturbationTarget::kZ0)] = 0.02;  // Case5
+  for (std::size_t controller = 0; controller < study.controllers.size(); ++controller) {
+    Simulator simulator(study.simulation.solver);
+    const RunResult result = RunOne(study, controller, p, &simulator);
+    // The same run assembled by hand from the pieces RunOne is documented to use.
+    Simulator other(study.simulation.solver);
+    const Outcome direct =
+        other.Run(MakeClosedLoop(study, controller, p), MakeInitialState(study, p), study.simulation.max_time_s);
+    EXPECT_EQ(result.outcome.kind, direct.kind);
+    EXPECT_EQ(result.outcome.time_s, direct.time_s);
+    EXPECT_EQ(result.outcome.state, direct.state);
+    const Verdict verdict = Judge(study.success, study.plan_options.target_z_m, direct);
+    EXPECT_EQ(result.verdict.success, verdict.success);
+    for (std::size_t i = 0; i < kCriterionCount; ++i) EXPECT_EQ(result.verdict.margins[i], verdict.margins[i]);
+    // The perturbation reached the initial state: 2 cm above the planned start.
+    EXPECT_EQ(MakeInitialState(study, p)[kZ], study.plan.start().z_m + 0.02);
+  }
+}
+
+TEST(RunTest, TraceIsRecordedWhenAsked) {
+  const Study study = PaperCases();
+  Simulator simulator(study.simulation.solver);
+  std::vector<TraceRow> trace;
+  const RunResult result = RunOne(study, 0, Perturbation{}, &simulator, &trace);
+  ASSERT_EQ(result.outcome.kind, OutcomeKind::kContact);
+  // trace_interval_s = 1 ms by default: 0.4 s of flight gives ~400 rows plus the contact.
+  EXPECT_GT(trace.size(), 390u);
+  EXPECT_EQ(trace.back().time_s, result.outcome.time_s);
+}
+
+TEST(RunTest, UnphysicalDispersedPlantIsAnOutcome) {
+  const Study study = PaperCases();
+  Perturbation p{};
+  p[static_cast<std::size_t>(PerturbationTarget::kMass)] = -0.3;  // 0.235 - 0.3 < 0
+  Simulator simulator(study.simulation.solver);
+  const RunResult result = RunOne(study, 0, p, &simulator);
+  EXPECT_EQ(result.outcome.kind, OutcomeKind::kSolverFailure);
+  EXPECT_THAT(result.outcome.message, HasSubstr("dispersed plant is invalid: vehicle.mass_kg = -0.065"));
+  EXPECT_THAT(result.outcome.message, HasSubstr("Violated constraint: mass_kg > 0"));
+  EXPECT_FALSE(result.verdict.contact);
+  EXPECT_FALSE(result.verdict.success);
+  for (const double m : result.verdict.margins) EXPECT_TRUE(std::isnan(m));
+  // The simulator is untouched and still runs the next sample.
+  EXPECT_EQ(RunOne(study, 0, Perturbation{}, &simulator).outcome.kind, OutcomeKind::kContact);
+}
+
+}  // namespace
+}  // namespace perch

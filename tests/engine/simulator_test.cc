@@ -4,6 +4,7 @@
 // BDF, and the option checks.
 #include "engine/simulator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -394,6 +395,101 @@ TEST(SimulatorTest, RejectsBadSimulationOptions) {
   }
 }
 
+// The analytic Jacobian against central differences of the closed-loop right-hand side, on states
+// along the nominal runs of both controllers, away from the kinks of the motor and mixer limits
+// (a state whose rotor commands sit within 1 rad/s of a limit, or whose mixer saturates, is
+// skipped) and of the plan's ends (the cubic pitch profile's jerk, which the lag compensation
+// feeds forward, jumps at t = 0 and t = T_est: by position, Mod's command has a step in x there).
+// Entries outside the declared pattern must be exactly zero.
+TEST(SimulatorTest, AnalyticJacobianMatchesDifferencesOfTheRightHandSide) {
+  const Study study = LoadPaperCases();
+  Simulator simulator(study.simulation.solver);
+  int checked = 0;
+  for (std::size_t controller = 0; controller < study.controllers.size(); ++controller) {
+    const ClosedLoop loop = MakeClosedLoop(study, controller, FindCase(study, "Case1").perturbation);
+    std::vector<TraceRow> trace;
+    simulator.Run(loop, MakeInitialState(study, FindCase(study, "Case1").perturbation), study.simulation.max_time_s,
+                  &trace, 0.02);
+    for (const TraceRow& row : trace) {
+      bool near_kink = false;
+      for (double omega : row.rotor_command_radps) {
+        near_kink |= omega < loop.plant.MinRotorSpeed() + 1.0 || omega > loop.plant.MaxRotorSpeed() - 1.0;
+      }
+      const double half_span = 0.5 * (loop.nominal.MaxThrustPerRotorN() - loop.nominal.MinThrustPerRotorN());
+      near_kink |= std::abs(row.control.command.moment_Nm / (4.0 * loop.nominal.arm_length_m)) > 0.99 * half_span;
+      near_kink |= row.control.reference.time_s < 0.01 || row.control.reference.time_s > study.plan.duration_s() - 0.01;
+      if (near_kink) continue;
+      StateMatrix analytic;
+      ClosedLoopJacobian(loop, row.time_s, row.state, &analytic);
+      for (std::size_t col = 0; col < kStateSize; ++col) {
+        const double h = 1e-5 * std::max(1.0, std::abs(row.state[col]));
+        State plus = row.state, minus = row.state, d_plus, d_minus;
+        plus[col] += h;
+        minus[col] -= h;
+        ClosedLoopDerivative(loop, row.time_s, plus, &d_plus);
+        ClosedLoopDerivative(loop, row.time_s, minus, &d_minus);
+        for (std::size_t r = 0; r < kStateSize; ++r) {
+          const double numeric = (d_plus[r] - d_minus[r]) / (plus[col] - minus[col]);
+          if (!ClosedLoopJacobianPattern(r, col)) {
+            EXPECT_EQ(analytic[r][col], 0.0) << r << "," << col;
+            EXPECT_EQ(numeric, 0.0) << "pattern misses " << r << "," << col;
+            continue;
+          }
+          // Central differences of step 1e-5 on entries up to ~1e4 (rotor rows): relative 1e-5.
+          EXPECT_NEAR(analytic[r][col], numeric, 1e-6 + 1e-5 * std::abs(numeric))
+              << study.controllers[controller].name << " t = " << row.time_s << " entry " << r << "," << col;
+        }
+      }
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 10);
+}
+
+// BDF with KLU on the analytic Jacobian, and BDF-dense on the analytic and on CVODE's own
+// difference-quotient Jacobian, against Adams on the paper cases (bounds as in the test above:
+// each method within ~1e-5 of the truth at rtol 1e-6).
+TEST(SimulatorTest, BdfWithKluAndDenseAgreeWithAdams) {
+  const Study study = LoadPaperCases();
+  SolverOptions klu = study.simulation.solver, dense = klu, quotient = klu;
+  klu.method = dense.method = quotient.method = IntegrationMethod::kBdf;
+  klu.linear_solver = LinearSolverKind::kKlu;
+  quotient.jacobian = JacobianSource::kDifferenceQuotient;
+  Simulator adams_sim(study.simulation.solver), klu_sim(klu), dense_sim(dense), quotient_sim(quotient);
+  for (std::size_t controller = 0; controller < study.controllers.size(); ++controller) {
+    for (const Case& c : study.cases) {
+      const ClosedLoop loop = MakeClosedLoop(study, controller, c.perturbation);
+      const State initial = MakeInitialState(study, c.perturbation);
+      const Outcome a = adams_sim.Run(loop, initial, study.simulation.max_time_s);
+      for (Simulator* other : {&klu_sim, &dense_sim, &quotient_sim}) {
+        const Outcome b = other->Run(loop, initial, study.simulation.max_time_s);
+        const std::string where = study.controllers[controller].name + " " + c.name;
+        ASSERT_EQ(a.kind, b.kind) << where << ": " << b.message;
+        if (a.kind != OutcomeKind::kContact) continue;
+        EXPECT_NEAR(a.time_s, b.time_s, 1e-5) << where;
+        EXPECT_NEAR(a.state[kU], b.state[kU], 1e-4) << where;
+        EXPECT_NEAR(a.state[kW], b.state[kW], 1e-4) << where;
+        EXPECT_NEAR(a.state[kZ], b.state[kZ], 1e-5) << where;
+        EXPECT_NEAR(a.state[kPitch], b.state[kPitch], 1e-4) << where;
+      }
+    }
+  }
+}
+
+TEST(SimulatorTest, KluNeedsTheAnalyticJacobian) {
+  SolverOptions options;
+  options.method = IntegrationMethod::kBdf;
+  options.linear_solver = LinearSolverKind::kKlu;
+  options.jacobian = JacobianSource::kDifferenceQuotient;
+  std::string error;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_THAT(error, HasSubstr("solver.jacobian = difference_quotient. Violated constraint: jacobian = analytic"));
+  SolverOptions coefficient;
+  coefficient.nonlinear_convergence_coefficient = 1.0;
+  EXPECT_FALSE(coefficient.IsValid(&error));
+  EXPECT_THAT(error, HasSubstr("solver.nonlinear_convergence_coefficient = 1. Violated constraint"));
+}
+
 TEST(SimulatorTest, EnumsRoundTripThroughText) {
   for (const OutcomeKind k : {OutcomeKind::kContact, OutcomeKind::kGroundStrike, OutcomeKind::kTimeout,
                               OutcomeKind::kTooManySteps, OutcomeKind::kNonFinite, OutcomeKind::kSolverFailure}) {
@@ -410,6 +506,16 @@ TEST(SimulatorTest, EnumsRoundTripThroughText) {
     InitialRotors parsed = InitialRotors::kHover;
     ASSERT_TRUE(FromString(ToString(r), &parsed));
     EXPECT_EQ(parsed, r);
+  }
+  for (const LinearSolverKind k : {LinearSolverKind::kDense, LinearSolverKind::kKlu}) {
+    LinearSolverKind parsed = LinearSolverKind::kDense;
+    ASSERT_TRUE(FromString(ToString(k), &parsed));
+    EXPECT_EQ(parsed, k);
+  }
+  for (const JacobianSource j : {JacobianSource::kAnalytic, JacobianSource::kDifferenceQuotient}) {
+    JacobianSource parsed = JacobianSource::kAnalytic;
+    ASSERT_TRUE(FromString(ToString(j), &parsed));
+    EXPECT_EQ(parsed, j);
   }
   OutcomeKind untouched = OutcomeKind::kTimeout;
   EXPECT_FALSE(FromString("crash", &untouched));

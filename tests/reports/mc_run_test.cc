@@ -2,6 +2,8 @@
 // failing samples recorded without stopping the batch, and replay of one sample.
 #include "reports/mc_run.h"
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -13,6 +15,9 @@
 #include "engine/format.h"
 #include "engine/run.h"
 #include "engine/study.h"
+#include "engine/exit_codes.h"
+#include "reports/mc_merge.h"
+#include "reports/records_csv.h"
 
 namespace perch {
 namespace {
@@ -185,6 +190,185 @@ TEST(McRunTest, UntilHalfwidthStopsWhenEveryIntervalIsNarrowEnough) {
   EXPECT_LE(result.samples_done, 1024u);
   EXPECT_EQ(result.samples_done % 256, 0u);
   EXPECT_NE(ReadFile(options.out_dir + "/summary.json").find("\"reached\": true"), std::string::npos);
+}
+
+// --- Shards, merge, checkpoint and resume (issue 7) ---
+
+void WriteFile(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text;
+}
+
+TEST(McShardTest, ShardsMergeIntoFilesIdenticalToTheSingleRun) {
+  const Study study = LoadOrDie(StudyWith("sobol"));
+  const std::string single = TempDir("shard_single");
+  ASSERT_EQ(RunInto(study, single, 2, 64).exit_code, 0);
+  MergeOptions merge;
+  for (int k = 3; k >= 1; --k) {  // any order
+    McOptions options;
+    options.out_dir = TempDir("shard_" + std::to_string(k));
+    options.quiet = true;
+    options.block_size = 50;  // chunking differs from the single run's: must not matter
+    options.engine_version = "test";
+    options.shard_index = k;
+    options.shard_count = 3;
+    ASSERT_EQ(RunMonteCarlo(study, options).exit_code, 0);
+    EXPECT_FALSE(std::filesystem::exists(options.out_dir + "/summary.json"));
+    merge.shard_dirs.push_back(options.out_dir);
+  }
+  merge.out_dir = TempDir("shard_merged");
+  ASSERT_EQ(MergeShards(merge).exit_code, 0);
+  EXPECT_EQ(ReadFile(single + "/records.csv"), ReadFile(merge.out_dir + "/records.csv"));
+  EXPECT_EQ(ReadFile(single + "/summary.json"), ReadFile(merge.out_dir + "/summary.json"));
+  EXPECT_EQ(ReadFile(single + "/study.resolved.yaml"), ReadFile(merge.out_dir + "/study.resolved.yaml"));
+
+  // A missing shard and a damaged one are refused by name.
+  MergeOptions two = merge;
+  two.shard_dirs.pop_back();
+  two.out_dir = TempDir("shard_two");
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(MergeShards(two).exit_code, kExitBadInput);
+  EXPECT_NE(testing::internal::GetCapturedStderr().find("missing"), std::string::npos);
+  std::string rows = ReadFile(merge.shard_dirs[0] + "/records.csv");
+  rows[rows.size() - 5] = rows[rows.size() - 5] == '1' ? '2' : '1';
+  WriteFile(merge.shard_dirs[0] + "/records.csv", rows);
+  MergeOptions damaged = merge;
+  damaged.out_dir = TempDir("shard_damaged");
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(MergeShards(damaged).exit_code, kExitBadInput);
+  EXPECT_NE(testing::internal::GetCapturedStderr().find("damaged"), std::string::npos);
+}
+
+McResult ResumeInto(const Study& study, const std::string& dir, std::uint64_t block) {
+  McOptions options;
+  options.out_dir = dir;
+  options.threads = 2;
+  options.block_size = block;
+  options.quiet = true;
+  options.engine_version = "test";
+  options.resume = true;
+  return RunMonteCarlo(study, options);
+}
+
+std::vector<std::string> ChunkLines(const std::string& dir) { return Lines(ReadFile(dir + "/records.chunks")); }
+
+TEST(McResumeTest, ATornLastChunkIsRedoneAndTheFilesEndIdentical) {
+  const Study study = LoadOrDie(StudyWith("pseudo_random"));
+  const std::string reference = TempDir("resume_ref"), dir = TempDir("resume_torn");
+  ASSERT_EQ(RunInto(study, reference, 2, 40).exit_code, 0);
+  ASSERT_EQ(RunInto(study, dir, 2, 40).exit_code, 0);
+  // What a kill -9 leaves: three chunks named, the fourth written halfway, no summary.
+  const std::vector<std::string> chunks = ChunkLines(dir);
+  ASSERT_EQ(chunks.size(), 2u + 8u);  // comment, run line, 300 / 40 -> 8 chunks
+  std::string manifest;
+  for (std::size_t i = 0; i < 5; ++i) manifest += chunks[i] + "\n";
+  manifest += chunks[5].substr(0, 9);  // a torn manifest line too
+  WriteFile(dir + "/records.chunks", manifest);
+  std::istringstream third(chunks[4]);  // "chunk FIRST SAMPLES END HASH"
+  std::string word;
+  std::uint64_t first = 0, samples = 0, end_of_third = 0;
+  third >> word >> first >> samples >> end_of_third;
+  ASSERT_EQ(first + samples, 120u);
+  ASSERT_EQ(::truncate((dir + "/records.csv").c_str(), static_cast<off_t>(end_of_third + 300)), 0);
+  std::filesystem::remove(dir + "/summary.json");
+  const McResult resumed = ResumeInto(study, dir, 40);
+  ASSERT_EQ(resumed.exit_code, 0);
+  EXPECT_EQ(resumed.resumed_from, 120u);
+  EXPECT_EQ(ReadFile(reference + "/records.csv"), ReadFile(dir + "/records.csv"));
+  EXPECT_EQ(ReadFile(reference + "/summary.json"), ReadFile(dir + "/summary.json"));
+  EXPECT_EQ(ReadFile(reference + "/records.chunks"), ReadFile(dir + "/records.chunks"));
+  // A resume of a finished run runs nothing and changes nothing.
+  const McResult again = ResumeInto(study, dir, 40);
+  ASSERT_EQ(again.exit_code, 0);
+  EXPECT_EQ(again.resumed_from, 300u);
+  EXPECT_EQ(ReadFile(reference + "/summary.json"), ReadFile(dir + "/summary.json"));
+}
+
+TEST(McResumeTest, ACorruptChunkAndEverythingAfterItIsRedone) {
+  const Study study = LoadOrDie(StudyWith("sobol"));
+  const std::string reference = TempDir("corrupt_ref"), dir = TempDir("corrupt");
+  ASSERT_EQ(RunInto(study, reference, 2, 64).exit_code, 0);
+  ASSERT_EQ(RunInto(study, dir, 2, 64).exit_code, 0);
+  std::string rows = ReadFile(dir + "/records.csv");
+  rows[rows.size() / 2] ^= 1;  // one flipped bit inside a middle chunk
+  WriteFile(dir + "/records.csv", rows);
+  const McResult resumed = ResumeInto(study, dir, 64);
+  ASSERT_EQ(resumed.exit_code, 0);
+  EXPECT_GT(resumed.resumed_from, 0u);
+  EXPECT_LT(resumed.resumed_from, 300u);
+  EXPECT_EQ(ReadFile(reference + "/records.csv"), ReadFile(dir + "/records.csv"));
+  EXPECT_EQ(ReadFile(reference + "/summary.json"), ReadFile(dir + "/summary.json"));
+}
+
+TEST(McResumeTest, AResumeWithAChangedStudyIsRefusedNamingTheDifference) {
+  const std::string dir = TempDir("changed");
+  ASSERT_EQ(RunInto(LoadOrDie(StudyWith("sobol")), dir, 2, 64).exit_code, 0);
+  std::string text = StudyWith("sobol");
+  text.replace(text.find("seed: 7"), 7, "seed: 8");
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(ResumeInto(LoadOrDie(text), dir, 64).exit_code, kExitBadInput);
+  const std::string message = testing::internal::GetCapturedStderr();
+  EXPECT_NE(message.find("monte_carlo.seed: 7 (before) vs 8 (now)"), std::string::npos) << message;
+  // A different block size (chunking) is a different run, too.
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(ResumeInto(LoadOrDie(StudyWith("sobol")), dir, 32).exit_code, kExitBadInput);
+  EXPECT_NE(testing::internal::GetCapturedStderr().find("block = 64"), std::string::npos);
+}
+
+TEST(McResumeTest, ANonEmptyFolderNeedsResumeOrForce) {
+  const Study study = LoadOrDie(StudyWith("sobol"));
+  const std::string dir = TempDir("nonempty");
+  std::filesystem::create_directories(dir);
+  WriteFile(dir + "/notes.txt", "mine\n");
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(RunInto(study, dir, 2, 64).exit_code, kExitBadInput);
+  const std::string message = testing::internal::GetCapturedStderr();
+  EXPECT_NE(message.find("is not empty: pass --resume"), std::string::npos) << message;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/records.csv"));
+  McOptions options;
+  options.out_dir = dir;
+  options.quiet = true;
+  options.force = true;
+  ASSERT_EQ(RunMonteCarlo(study, options).exit_code, 0);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/notes.txt"));  // --force replaces perch's files only
+  EXPECT_TRUE(std::filesystem::exists(dir + "/summary.json"));
+}
+
+TEST(McRecordsTest, RowsParseBackToTheValuesTheSummaryUses) {
+  const Study study = LoadOrDie(StudyWith("pseudo_random"));
+  std::function<Perturbation(std::uint64_t)> draw;
+  std::vector<PerturbationTarget> columns;
+  std::string error;
+  ASSERT_TRUE(MakeSampleSource(study, 300, &draw, &columns, &error));
+  const RecordsLayout layout = MakeRecordsLayout(study, columns);
+  Simulator simulator(study.simulation.solver);
+  std::vector<Perturbation> perturbations;
+  std::vector<RunResult> results;
+  for (std::uint64_t i = 0; i < 20; ++i) {
+    perturbations.push_back(draw(40 + i));
+    for (std::size_t k = 0; k < study.controllers.size(); ++k) results.push_back(RunOne(study, k, perturbations.back(), &simulator));
+  }
+  std::string rows;
+  FormatRecordRows(layout, 40, perturbations, results, &rows);
+  std::vector<RunResult> parsed;
+  std::uint64_t samples = 0;
+  ASSERT_TRUE(ParseRecordRows(layout, rows, 40, &parsed, &samples, &error)) << error;
+  ASSERT_EQ(samples, 20u);
+  ASSERT_EQ(parsed.size(), results.size());
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    EXPECT_EQ(parsed[i].outcome.kind, results[i].outcome.kind);
+    EXPECT_EQ(parsed[i].verdict.success, results[i].verdict.success);
+    EXPECT_EQ(parsed[i].verdict.contact, results[i].verdict.contact);
+    EXPECT_EQ(parsed[i].outcome.time_s, results[i].outcome.time_s);
+    EXPECT_EQ(parsed[i].outcome.steps, results[i].outcome.steps);
+    for (std::size_t q : {kX, kZ, kPitch, kU, kW, kQ}) EXPECT_EQ(parsed[i].outcome.state[q], results[i].outcome.state[q]);
+    if (results[i].verdict.contact) {
+      for (std::size_t c = 0; c < kCriterionCount; ++c) EXPECT_EQ(parsed[i].verdict.margins[c], results[i].verdict.margins[c]);
+    }
+  }
+  // Rows of the wrong sample, or a torn last row, are refused.
+  EXPECT_FALSE(ParseRecordRows(layout, rows, 41, &parsed, &samples, &error));
+  EXPECT_FALSE(ParseRecordRows(layout, rows.substr(0, rows.size() - 3), 40, &parsed, &samples, &error));
 }
 
 }  // namespace

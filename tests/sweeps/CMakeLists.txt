@@ -1,2 +1,6 @@
 perch_test(distribution_test SOURCES distribution_test.cc LIBS perch_sweeps)
 perch_test(sampler_test SOURCES sampler_test.cc LIBS perch_sweeps)
+perch_test(sweep_spec_test SOURCES sweep_spec_test.cc LIBS perch_sweep_run)
+perch_test(success_map_test SOURCES success_map_test.cc LIBS perch_sweep_run)
+perch_test(grid_test SOURCES grid_test.cc LIBS perch_sweep_run)
+perch_test(sweep_test SOURCES sweep_test.cc LIBS perch_sweep_run)

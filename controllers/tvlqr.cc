@@ -1,0 +1,151 @@
+#include "controllers/tvlqr.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <Eigen/Dense>
+
+#include "controllers/registry.h"
+#include "engine/ode_integration.h"
+
+namespace perch {
+namespace {
+
+using Matrix6 = Eigen::Matrix<double, 6, 6>;
+using Matrix62 = Eigen::Matrix<double, 6, 2>;
+
+void Linearise(const VehicleParams& v, const ReferencePoint& r, Matrix6* a, Matrix62* b) {
+  const double m = v.mass_kg;
+  const double thrust = r.thrust_N;
+  const double s = std::sin(r.pitch_rad), c = std::cos(r.pitch_rad);
+  a->setZero();
+  (*a)(0, 3) = 1.0;
+  (*a)(1, 4) = 1.0;
+  (*a)(2, 5) = 1.0;
+  (*a)(3, 2) = -thrust * c / m;
+  (*a)(4, 2) = -thrust * s / m;
+  b->setZero();
+  (*b)(3, 0) = -s / m;
+  (*b)(4, 0) = c / m;
+  (*b)(5, 1) = 1.0 / v.inertia_kgm2;
+}
+
+}  // namespace
+
+std::string ToString(ReferenceIndexing indexing) { return indexing == ReferenceIndexing::kTime ? "time" : "position"; }
+bool FromString(const std::string& text, ReferenceIndexing* indexing) {
+  if (text == "time") { *indexing = ReferenceIndexing::kTime; return true; }
+  if (text == "position") { *indexing = ReferenceIndexing::kPosition; return true; }
+  return false;
+}
+
+TvlqrController::TvlqrController(const TvlqrOptions& options, const VehicleParams& nominal, const Plan& plan)
+    : options_(options), nominal_(nominal), duration_s_(plan.duration_s()) {
+  const double errors[6] = {options.x_error_m, options.z_error_m, options.pitch_error_rad,
+                            options.u_error_mps, options.w_error_mps, options.q_error_radps};
+  Matrix6 q = Matrix6::Zero();
+  for (int i = 0; i < 6; ++i) q(i, i) = 1.0 / (errors[i] * errors[i]);
+  Eigen::Matrix2d r_inverse = Eigen::Matrix2d::Zero();
+  r_inverse(0, 0) = options.thrust_deviation_N * options.thrust_deviation_N;
+  r_inverse(1, 1) = options.moment_deviation_Nm * options.moment_deviation_Nm;
+  const Matrix6 q_final = options.terminal_weight_scale * q;
+
+  // Backward in time as forward in tau = T - t: dS/dtau = A'S + SA - S B R^-1 B' S + Q.
+  const double T = duration_s_;
+  OdeRightHandSide riccati = [&](double tau, const double* y, double* dy) {
+    Matrix6 a;
+    Matrix62 b;
+    Linearise(nominal_, plan.AtTime(T - tau), &a, &b);
+    const Eigen::Map<const Matrix6> s(y);
+    Eigen::Map<Matrix6> ds(dy);
+    ds = a.transpose() * s + s * a - s * b * r_inverse * b.transpose() * s + q;
+    return 0;
+  };
+  const int n = options.gain_intervals;
+  std::vector<double> taus(n + 1);
+  for (int k = 0; k <= n; ++k) taus[k] = T * k / n;
+  std::vector<double> s0(q_final.data(), q_final.data() + 36);
+  std::vector<std::vector<double>> solution;
+  std::string error;
+  if (!IntegrateOde(36, riccati, 0.0, s0, taus, &solution, &error)) {
+    throw std::runtime_error("TVLQR: the Riccati equation could not be integrated: " + error);
+  }
+  gains_.resize(n + 1);
+  for (int k = 0; k <= n; ++k) {
+    const double t = T - taus[k];
+    Matrix6 a;
+    Matrix62 b;
+    Linearise(nominal_, plan.AtTime(t), &a, &b);
+    Matrix6 s = Eigen::Map<const Matrix6>(solution[k].data());
+    s = 0.5 * (s + s.transpose());  // symmetric by construction; remove integration asymmetry
+    const Eigen::Matrix<double, 2, 6> gain = r_inverse * b.transpose() * s;
+    Gain& g = gains_[n - k];  // stored by increasing t
+    for (int row = 0; row < 2; ++row) {
+      for (int col = 0; col < 6; ++col) g[row * 6 + col] = gain(row, col);
+    }
+  }
+}
+
+TvlqrController::Gain TvlqrController::GainAt(double t_s) const {
+  const int n = options_.gain_intervals;
+  const double pos = std::clamp(t_s / duration_s_ * n, 0.0, static_cast<double>(n));
+  const int k = std::min(static_cast<int>(pos), n - 1);
+  const double w = pos - k;
+  Gain g;
+  for (std::size_t i = 0; i < g.size(); ++i) g[i] = (1.0 - w) * gains_[k][i] + w * gains_[k + 1][i];
+  return g;
+}
+
+ControlOutput TvlqrController::Compute(double t_s, const State& state, const Plan& plan) const {
+  const double t_ref = options_.indexing == ReferenceIndexing::kTime ? t_s : plan.TimeAtPosition(state[kX]);
+  ControlOutput out;
+  out.reference = plan.AtTime(t_ref);
+  const ReferencePoint& r = out.reference;
+  const double e[6] = {state[kX] - r.x_m,        state[kZ] - r.z_m, state[kPitch] - r.pitch_rad,
+                       state[kU] - r.u_mps,      state[kW] - r.w_mps, state[kQ] - r.pitch_rate_radps};
+  const Gain g = GainAt(t_ref);
+  double thrust = r.thrust_N, moment = nominal_.inertia_kgm2 * r.pitch_accel_radps2;
+  if (options_.lag_compensation) moment += nominal_.inertia_kgm2 * r.pitch_jerk_radps3 / nominal_.motor_gain_per_s;
+  for (int i = 0; i < 6; ++i) {
+    thrust -= g[i] * e[i];
+    moment -= g[6 + i] * e[i];
+  }
+  out.command = {thrust, moment};
+  out.pitch_command_rad = r.pitch_rad;
+  return out;
+}
+
+namespace {
+
+std::unique_ptr<Controller> MakeTvlqr(const ControllerContext& context, ConfigMap& options) {
+  TvlqrOptions o;
+  options.ReadEnum("indexing", &o.indexing, FromString, ToString,
+                   {ReferenceIndexing::kTime, ReferenceIndexing::kPosition});
+  const struct { const char* key; double* value; } positive[] = {
+      {"x_error_m", &o.x_error_m},           {"z_error_m", &o.z_error_m},
+      {"pitch_error_rad", &o.pitch_error_rad}, {"u_error_mps", &o.u_error_mps},
+      {"w_error_mps", &o.w_error_mps},       {"q_error_radps", &o.q_error_radps},
+      {"thrust_deviation_N", &o.thrust_deviation_N}, {"moment_deviation_Nm", &o.moment_deviation_Nm},
+      {"terminal_weight_scale", &o.terminal_weight_scale}};
+  for (const auto& p : positive) {
+    options.Read(p.key, p.value);
+    options.Require(p.key, *p.value > 0.0, *p.value, std::string(p.key) + " > 0");
+  }
+  options.Read("gain_intervals", &o.gain_intervals);
+  options.Require("gain_intervals", o.gain_intervals >= 10 && o.gain_intervals <= 100000, o.gain_intervals,
+                  "10 <= gain_intervals <= 100000");
+  options.Read("lag_compensation", &o.lag_compensation);
+  if (context.plan == nullptr) options.Fail("type", "tvlqr needs the study's plan");
+  try {
+    return std::make_unique<TvlqrController>(o, context.nominal, *context.plan);
+  } catch (const std::runtime_error& e) {
+    options.Fail("type", e.what());
+  }
+}
+
+}  // namespace
+
+PERCH_REGISTER_CONTROLLER("tvlqr", MakeTvlqr);
+
+}  // namespace perch

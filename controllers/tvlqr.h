@@ -1,0 +1,56 @@
+// Time-varying LQR (TVLQR) about the nominal perching plan, in a time-indexed and a
+// position-indexed form, as in LQR-based perching work (Moore, Cory and Tedrake, "Robust post-stall
+// perching with a simple fixed-wing glider using LQR-Trees", 2014). The rigid-body part of
+// engine/model.h is linearised along the plan (state e = (x, z, theta, U, W, q) minus the
+// reference, input (thrust, moment) minus the plan's (m g, I thetaddot_d)):
+//   A(t): dx/dU = dz/dW = dtheta/dq = 1, dU'/dtheta = -(F/m) cos theta_d, dW'/dtheta = -(F/m) sin theta_d
+//   B(t): dU'/dF = -sin theta_d / m, dW'/dF = cos theta_d / m, dq'/dM = 1 / I
+// and the Riccati equation -dS/dt = A'S + SA - S B R^-1 B' S + Q, S(T_est) = Q_f, is integrated
+// backward with CVODES (BDF) once per study; K(t) = R^-1 B' S(t) is tabulated on the plan's time
+// grid. The command is u = u_d - K(t*) e, with t* = t (indexing: time) or t* = t(x) (indexing:
+// position, the Mod idea: the x error is then zero and the gains follow the vehicle's progress).
+// The motor lag is not in the LQR model; as in GTC, lag_compensation adds I thetadddot_d / k_m.
+// Weights default to Bryson's rule (Q_ii = 1 / acceptable error^2) with the tolerances below.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "controllers/controller.h"
+#include "engine/vehicle.h"
+
+namespace perch {
+
+enum class ReferenceIndexing { kTime, kPosition };
+std::string ToString(ReferenceIndexing indexing);
+bool FromString(const std::string& text, ReferenceIndexing* indexing);
+
+struct TvlqrOptions {
+  ReferenceIndexing indexing = ReferenceIndexing::kTime;
+  // Bryson's rule: acceptable errors (state) and input deviations.
+  double x_error_m = 0.05, z_error_m = 0.02, pitch_error_rad = 0.05;
+  double u_error_mps = 0.2, w_error_mps = 0.1, q_error_radps = 0.5;
+  double thrust_deviation_N = 1.0, moment_deviation_Nm = 0.05;
+  double terminal_weight_scale = 10.0;  // Q_f = scale * Q
+  int gain_intervals = 400;             // tabulation of K(t) over [0, T_est]
+  bool lag_compensation = true;
+};
+
+class TvlqrController : public Controller {
+ public:
+  // Solves the Riccati equation; throws std::runtime_error when CVODES fails.
+  TvlqrController(const TvlqrOptions& options, const VehicleParams& nominal, const Plan& plan);
+  ControlOutput Compute(double t_s, const State& state, const Plan& plan) const override;
+
+  using Gain = std::array<double, 12>;  // row-major 2 x 6: thrust row, moment row
+  Gain GainAt(double t_s) const;        // clamped to [0, T_est]
+
+ private:
+  TvlqrOptions options_;
+  VehicleParams nominal_;
+  double duration_s_ = 0;
+  std::vector<Gain> gains_;  // at t_k = k T_est / gain_intervals
+};
+
+}  // namespace perch

@@ -1,0 +1,332 @@
+#!/usr/bin/python3
+"""Figures of a perch output folder (perch mc or perch sweep), as PNG and SVG in DIR/figures/.
+
+Usage: figures.py DIR
+
+Reads what perch wrote: sweep.json (maps and 50 % boundary), records.csv (every run), traces/ (a
+representative success and failure per controller), paper/ (the runs behind the paper's figures).
+Writes DIR/figures/<name>.{png,svg} and DIR/figures/figures.json (file, title, caption, section
+per figure), which the HTML report reads. Uses Debian's python3-matplotlib and python3-numpy.
+Exit status 0 on success, 3 when matplotlib or numpy is missing, 1 on any other error.
+"""
+import csv
+import json
+import math
+import os
+import sys
+
+try:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Polygon
+    import numpy as np
+except ImportError as error:  # the report then says figures are unavailable
+    print(f"matplotlib or numpy is missing ({error}); install python3-matplotlib", file=sys.stderr)
+    sys.exit(3)
+
+# Deterministic SVG output (no random ids, no date).
+matplotlib.rcParams["svg.hashsalt"] = "perch"
+matplotlib.rcParams["svg.fonttype"] = "none"
+matplotlib.rcParams["figure.dpi"] = 100
+matplotlib.rcParams["font.size"] = 9
+
+LABELS = {
+    "u0_mps": r"$\Delta U_0$ (m/s)", "w0_mps": r"$\Delta W_0$ (m/s)", "z0_m": r"$\Delta z_0$ (m)",
+    "x0_m": r"$\Delta x_0$ (m)", "pitch0_rad": r"$\Delta\theta_0$ (rad)", "q0_radps": r"$\Delta q_0$ (rad/s)",
+}
+
+
+class Figures:
+    def __init__(self, out_dir):
+        self.out_dir = out_dir
+        self.entries = []
+        os.makedirs(os.path.join(out_dir, "figures"), exist_ok=True)
+
+    def save(self, fig, name, title, caption, section):
+        base = os.path.join("figures", name)
+        fig.savefig(os.path.join(self.out_dir, base + ".png"), dpi=110, bbox_inches="tight",
+                    metadata={"Software": None})
+        fig.savefig(os.path.join(self.out_dir, base + ".svg"), bbox_inches="tight", metadata={"Date": None})
+        plt.close(fig)
+        self.entries.append({"png": base + ".png", "svg": base + ".svg", "title": title,
+                             "caption": caption, "section": section})
+
+    def write_index(self):
+        with open(os.path.join(self.out_dir, "figures", "figures.json"), "w") as f:
+            json.dump(self.entries, f, indent=1)
+
+
+def label(target):
+    return LABELS.get(target, target)
+
+
+def grid_array(values):
+    return np.array([[np.nan if v is None else v for v in row] for row in values], dtype=float)
+
+
+def contour_segments(ax, variant, color="k"):
+    for (a, b) in variant.get("contour_50", []):
+        ax.plot([a[0], b[0]], [a[1], b[1]], color=color, lw=1.4)
+
+
+def sweep_figures(figs, sweep):
+    axes = sweep["axes"]
+    variants = sweep["variants"]
+    section = "Sweep maps"
+    if len(axes) == 2:
+        x = np.array(axes[0]["values"])
+        y = np.array(axes[1]["values"])
+        for v in variants:
+            rate = grid_array(v["success_rate"])
+            fig, ax = plt.subplots(figsize=(5.2, 4.2))
+            mesh = ax.pcolormesh(x, y, rate.T, shading="nearest", cmap="viridis", vmin=0, vmax=1)
+            contour_segments(ax, v, "w")
+            fig.colorbar(mesh, ax=ax, label="success rate")
+            ax.set_xlabel(label(axes[0]["target"]))
+            ax.set_ylabel(label(axes[1]["target"]))
+            ax.set_title(f"{v['name']}: success rate (white: 50 % boundary)")
+            figs.save(fig, f"map_{v['name']}", f"{v['name']} success-rate map",
+                      "Success rate per grid point; the white line is the 50 % contour (marching squares).", section)
+            for field, name, unit in (("median_u_mps", "median contact U", "m/s"),
+                                      ("p95_u_mps", "95th percentile contact U", "m/s"),
+                                      ("median_abs_w_mps", "median contact |W|", "m/s")):
+                data = grid_array(v[field])
+                fig, ax = plt.subplots(figsize=(5.2, 4.2))
+                mesh = ax.pcolormesh(x, y, data.T, shading="nearest", cmap="magma")
+                contour_segments(ax, v, "c")
+                fig.colorbar(mesh, ax=ax, label=f"{name} ({unit})")
+                ax.set_xlabel(label(axes[0]["target"]))
+                ax.set_ylabel(label(axes[1]["target"]))
+                ax.set_title(f"{v['name']}: {name}")
+                figs.save(fig, f"map_{v['name']}_{field}", f"{v['name']} {name}",
+                          "Per grid point; cyan: the 50 % success boundary.", section)
+            # Most-failing criterion as categories.
+            fails = v["most_failing"]
+            names = sorted({f for row in fails for f in row})
+            index = {n: i for i, n in enumerate(names)}
+            data = np.array([[index[f] for f in row] for row in fails], dtype=float)
+            fig, ax = plt.subplots(figsize=(5.6, 4.2))
+            cmap = plt.get_cmap("tab10", max(len(names), 1))
+            mesh = ax.pcolormesh(x, y, data.T, shading="nearest", cmap=cmap, vmin=-0.5, vmax=len(names) - 0.5)
+            bar = fig.colorbar(mesh, ax=ax, ticks=range(len(names)))
+            bar.ax.set_yticklabels(names)
+            contour_segments(ax, v, "k")
+            ax.set_xlabel(label(axes[0]["target"]))
+            ax.set_ylabel(label(axes[1]["target"]))
+            ax.set_title(f"{v['name']}: criterion failing most")
+            figs.save(fig, f"map_{v['name']}_most_failing", f"{v['name']} most-failing criterion",
+                      "The criterion that fails in most runs at each point (none: every run succeeds).", section)
+        names = [v["name"] for v in variants]
+        if "GTC" in names and "Mod" in names:
+            gtc = variants[names.index("GTC")]
+            mod = variants[names.index("Mod")]
+            diff = grid_array(mod["success_rate"]) - grid_array(gtc["success_rate"])
+            fig, ax = plt.subplots(figsize=(5.2, 4.2))
+            mesh = ax.pcolormesh(x, y, diff.T, shading="nearest", cmap="RdBu", vmin=-1, vmax=1)
+            contour_segments(ax, gtc, "k")
+            for (a, b) in mod.get("contour_50", []):
+                ax.plot([a[0], b[0]], [a[1], b[1]], color="k", lw=1.4, ls="--")
+            fig.colorbar(mesh, ax=ax, label="Mod - GTC success rate")
+            ax.set_xlabel(label(axes[0]["target"]))
+            ax.set_ylabel(label(axes[1]["target"]))
+            ax.set_title("Mod - GTC (solid: GTC 50 %, dashed: Mod 50 %)")
+            figs.save(fig, "map_difference_Mod_minus_GTC", "Difference map Mod - GTC",
+                      "Blue: Mod succeeds more often; red: GTC does. Lines: each controller's 50 % boundary.", section)
+    # Contact speed against the first swept error: quantile bands over the other axis (2-D) or the
+    # inner samples' median and p95 (1-D).
+    x = np.array(axes[0]["values"])
+    fig, ax = plt.subplots(figsize=(6, 4))
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for n, v in enumerate(variants):
+        med = np.array(v["median_u_mps"], dtype=float) if len(axes) == 1 else grid_array(v["median_u_mps"])
+        c = colors[n % len(colors)]
+        if len(axes) == 2:
+            bands = np.array([[np.nan] * 5 if np.all(np.isnan(row)) else np.nanpercentile(row, [5, 25, 50, 75, 95])
+                              for row in med])
+            ax.fill_between(x, bands[:, 0], bands[:, 4], color=c, alpha=0.15, lw=0)
+            ax.fill_between(x, bands[:, 1], bands[:, 3], color=c, alpha=0.3, lw=0)
+            ax.plot(x, bands[:, 2], color=c, label=f"{v['name']} median (bands 5-95 %, 25-75 % over "
+                                                   f"{axes[1]['target']})")
+        else:
+            p95 = np.array(v["p95_u_mps"], dtype=float)
+            ax.plot(x, med, color=c, label=f"{v['name']} median")
+            ax.plot(x, p95, color=c, ls=":", label=f"{v['name']} 95th percentile")
+    crit = sweep.get("success", {})
+    for key, text in (("min_normal_speed_mps", "U_min"), ("max_normal_speed_mps", "U_max")):
+        if key in crit:
+            ax.axhline(crit[key], color="r", ls="--", lw=1)
+            ax.text(x[0], crit[key], f" {text} = {crit[key]:g} m/s", color="r", va="bottom")
+    ax.set_xlabel(label(axes[0]["target"]))
+    ax.set_ylabel("contact speed U (m/s)")
+    ax.legend(fontsize=7)
+    ax.set_title("Contact speed against the swept error")
+    figs.save(fig, "contact_speed_vs_error", "Contact speed against the swept error",
+              "Quantile bands of the per-point median contact speed; dashed red: the success limits U_min and U_max.",
+              section)
+
+
+def read_records(path):
+    rows = {}
+    if not os.path.exists(path):
+        return rows
+    with open(path) as f:
+        lines = (line for line in f if not line.startswith("#"))
+        for r in csv.DictReader(lines):
+            if r.get("outcome") != "contact":
+                continue
+            rows.setdefault(r["controller"], []).append(
+                (float(r["u_mps"]), float(r["w_mps"]), float(r["pitch_rad"]), r["success"] == "1"))
+    return rows
+
+
+def histogram_figures(figs, records, criteria):
+    if not records:
+        return
+    for col, name, unit in ((0, "U", "m/s"), (1, "W", "m/s"), (2, "theta", "rad")):
+        fig, ax = plt.subplots(figsize=(5.5, 3.6))
+        for controller, rows in records.items():
+            values = np.array([r[col] for r in rows])
+            ax.hist(values, bins=60, histtype="step", lw=1.3, label=f"{controller} ({len(values)} contacts)")
+        if col == 0:
+            for key in ("min_normal_speed_mps", "max_normal_speed_mps"):
+                if key in criteria:
+                    ax.axvline(criteria[key], color="r", ls="--", lw=1)
+        if col == 2:
+            ax.axvline(math.pi / 2, color="r", ls="--", lw=1)
+        ax.set_xlabel(f"contact {name} ({unit})")
+        ax.set_ylabel("runs")
+        ax.legend(fontsize=7)
+        figs.save(fig, f"hist_contact_{name}", f"Contact {name}",
+                  f"Histogram of {name} at contact over every run that reached the wall.", "Contact distributions")
+
+
+def read_trace(path):
+    with open(path) as f:
+        lines = (line for line in f if not line.startswith("#"))
+        rows = list(csv.DictReader(lines))
+    return {k: np.array([float(r[k]) for r in rows]) for k in rows[0].keys()} if rows else None
+
+
+def draw_body(ax, x, z, pitch, arm=0.075, color="k"):
+    # The body as a line through the rotors (the thrust axis is normal to it), drawn at pitch theta
+    # in the x-z plane: pitch positive nose-up rotates the body x axis towards +z.
+    dx, dz = arm * math.cos(pitch), arm * math.sin(pitch)
+    ax.plot([x - dx, x + dx], [z - dz, z + dz], color=color, lw=2)
+    nx, nz = -math.sin(pitch) * arm * 0.5, math.cos(pitch) * arm * 0.5
+    ax.plot([x, x + nx], [z, z + nz], color=color, lw=0.8)
+
+
+def trajectory_figure(figs, title, name, traces, section, caption):
+    fig = plt.figure(figsize=(10, 6.5))
+    grid = fig.add_gridspec(3, 2, width_ratios=[1.3, 1])
+    path = fig.add_subplot(grid[:, 0])
+    theta = fig.add_subplot(grid[0, 1])
+    u = fig.add_subplot(grid[1, 1], sharex=theta)
+    w = fig.add_subplot(grid[2, 1], sharex=theta)
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for n, (tag, t) in enumerate(traces):
+        c = colors[n % len(colors)]
+        path.plot(t["x_m"], t["z_m"], color=c, label=tag)
+        path.plot(t["ref_x_m"], t["ref_z_m"], color=c, ls=":", lw=0.8)
+        step = max(1, len(t["time_s"]) // 8)
+        for i in list(range(0, len(t["time_s"]), step)) + [len(t["time_s"]) - 1]:
+            draw_body(path, t["x_m"][i], t["z_m"][i], t["pitch_rad"][i], color=c)
+        theta.plot(t["time_s"], t["pitch_rad"], color=c)
+        theta.plot(t["time_s"], t["ref_pitch_rad"], color=c, ls=":", lw=0.8)
+        u.plot(t["time_s"], t["u_mps"], color=c)
+        w.plot(t["time_s"], t["w_mps"], color=c)
+    path.axvline(0.0, color="0.5", lw=3)
+    path.set_aspect("equal", adjustable="datalim")
+    path.set_xlabel("x (m)")
+    path.set_ylabel("z (m)")
+    path.legend(fontsize=7)
+    path.set_title(title)
+    theta.set_ylabel(r"$\theta$ (rad)")
+    u.set_ylabel("U (m/s)")
+    w.set_ylabel("W (m/s)")
+    w.set_xlabel("t (s)")
+    figs.save(fig, name, title, caption, section)
+
+
+def trace_figures(figs, out_dir):
+    index_path = os.path.join(out_dir, "traces", "traces.json")
+    if not os.path.exists(index_path):
+        return
+    with open(index_path) as f:
+        index = json.load(f)
+    for kind in ("success", "failure"):
+        traces = []
+        for item in index:
+            if item["kind"] != kind:
+                continue
+            t = read_trace(os.path.join(out_dir, item["file"]))
+            if t is None:
+                continue
+            p = ", ".join(f"{k} {v:+.3g}" for k, v in item["perturbation"].items())
+            traces.append((f"{item['controller']} sample {item['sample']} ({p}): {item['result']['outcome']}", t))
+        if traces:
+            trajectory_figure(figs, f"Representative {kind}", f"trajectory_{kind}", traces, "Representative trajectories",
+                              f"First {kind} of each controller in records.csv, rerun with its time series: x-z path "
+                              "with the body drawn at intervals (dotted: the plan), pitch, U and W against time.")
+
+
+def paper_figures(figs, out_dir):
+    runs_path = os.path.join(out_dir, "paper", "runs.json")
+    if not os.path.exists(runs_path):
+        return
+    with open(runs_path) as f:
+        runs = json.load(f)
+    section = "The paper's figures, re-made from perch's runs"
+    plan_path = os.path.join(out_dir, "paper", "plan.csv")
+    traces = {(r["case"], r["controller"]): read_trace(os.path.join(out_dir, r["file"])) for r in runs}
+    with open(plan_path) as f:
+        plan = list(csv.DictReader(f))
+    pt = np.array([float(r["time_s"]) for r in plan])
+    fig, ax = plt.subplots(figsize=(6, 3.8))
+    ax.plot(pt, [float(r["pitch_rad"]) for r in plan], "k", label=r"planned $\theta_d$")
+    for (case, controller), t in traces.items():
+        if case == "Case0" and t is not None:
+            ax.plot(t["time_s"], t["pitch_rad"], label=f"{controller}, nominal start")
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel(r"$\theta$ (rad)")
+    ax.legend(fontsize=7)
+    ax.set_title("Pitch time history")
+    figs.save(fig, "paper_pitch_history", "Pitch time history",
+              "The planned pitch profile and the closed loops from the nominal start.", section)
+    open_loop = [(f"open loop, {case}", t) for (case, c), t in traces.items() if c == "OpenLoop" and t is not None]
+    if open_loop:
+        trajectory_figure(figs, "Open-loop response", "paper_open_loop", open_loop, section,
+                          "The plan's feedforward alone (GTC with every feedback gain zero) from the nominal start and "
+                          "from Cases 1 and 2 (u0 +-0.2 m/s).")
+    for case in ("Case1", "Case2"):
+        tracking = [(c, t) for (k, c), t in traces.items() if k == case and c != "OpenLoop" and t is not None]
+        if tracking:
+            trajectory_figure(figs, f"Tracking, {case}", f"paper_tracking_{case}", tracking, section,
+                              f"Each controller on {case} ({'+' if case == 'Case1' else '-'}0.2 m/s initial speed "
+                              "error); dotted: the reference each law used.")
+
+
+def main():
+    if len(sys.argv) != 2:
+        print(__doc__, file=sys.stderr)
+        return 1
+    out_dir = sys.argv[1]
+    figs = Figures(out_dir)
+    criteria = {}
+    sweep_path = os.path.join(out_dir, "sweep.json")
+    if os.path.exists(sweep_path):
+        with open(sweep_path) as f:
+            sweep = json.load(f)
+        criteria = sweep.get("success", {})
+        sweep_figures(figs, sweep)
+    histogram_figures(figs, read_records(os.path.join(out_dir, "records.csv")), criteria)
+    trace_figures(figs, out_dir)
+    paper_figures(figs, out_dir)
+    figs.write_index()
+    print(f"wrote {len(figs.entries)} figures to {os.path.join(out_dir, 'figures')}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

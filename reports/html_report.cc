@@ -1,0 +1,236 @@
+#include "reports/html_report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "reports/output_files.h"
+
+namespace perch {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool ReadText(const std::string& path, std::string* text) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::ostringstream s;
+  s << in.rdbuf();
+  *text = s.str();
+  return true;
+}
+
+bool ReadJson(const std::string& path, nlohmann::json* json) {
+  std::string text;
+  if (!ReadText(path, &text)) return false;
+  *json = nlohmann::json::parse(text, nullptr, false);
+  return !json->is_discarded();
+}
+
+std::string Num(const nlohmann::json& v, const char* format = "%.4g") {
+  if (!v.is_number()) return "&ndash;";
+  char b[64];
+  std::snprintf(b, sizeof(b), format, v.get<double>());
+  return b;
+}
+
+std::string Interval(const nlohmann::json& v) {
+  if (!v.is_array() || v.size() != 2) return "&ndash;";
+  return "[" + Num(v[0], "%.4f") + ", " + Num(v[1], "%.4f") + "]";
+}
+
+constexpr const char* kStyle = R"(
+body { font-family: sans-serif; max-width: 1100px; margin: 1.5em auto; padding: 0 1em; color: #222; }
+h1 { font-size: 1.6em; } h2 { border-bottom: 1px solid #ccc; padding-bottom: 0.2em; margin-top: 1.8em; }
+table { border-collapse: collapse; margin: 0.6em 0; font-size: 0.92em; }
+th, td { border: 1px solid #ccc; padding: 0.25em 0.6em; text-align: right; }
+th { background: #f0f0f0; } td:first-child, th:first-child { text-align: left; }
+figure { display: inline-block; margin: 0.6em; vertical-align: top; width: 500px; max-width: 100%; }
+figure img { max-width: 100%; border: 1px solid #ddd; }
+figcaption { font-size: 0.88em; color: #444; }
+pre { background: #f7f7f7; border: 1px solid #ddd; padding: 0.8em; overflow-x: auto; font-size: 0.85em; }
+.note { background: #fff4d6; border: 1px solid #e0c060; padding: 0.5em 0.8em; }
+)";
+
+void McTables(const nlohmann::json& s, std::ostringstream& out) {
+  out << "<h2>Monte Carlo summary</h2>\n<p>" << s.value("samples", 0) << " samples (sampler "
+      << HtmlEscape(s.value("sampler", "?")) << ", seed " << s.value("seed", 0) << ")"
+      << (s.value("complete", true) ? "" : " &mdash; <b>incomplete (interrupted)</b>") << ".</p>\n";
+  out << "<table><tr><th>controller</th><th>successes</th><th>rate</th><th>Wilson 95 %</th>"
+         "<th>Clopper-Pearson 95 %</th></tr>\n";
+  for (const auto& v : s["variants"]) {
+    out << "<tr><td>" << HtmlEscape(v.value("name", "")) << "</td><td>" << v.value("successes", 0) << " / "
+        << v.value("samples", 0) << "</td><td>" << Num(v["success_rate"], "%.4f") << "</td><td>"
+        << Interval(v["wilson_95"]) << "</td><td>" << Interval(v["clopper_pearson_95"]) << "</td></tr>\n";
+  }
+  out << "</table>\n<h3>Failures per criterion (among contacts) and outcomes</h3>\n<table><tr><th>controller</th>";
+  const nlohmann::json& first = s["variants"][0];
+  for (auto it = first["criterion_failures"].begin(); it != first["criterion_failures"].end(); ++it) {
+    out << "<th>" << HtmlEscape(it.key()) << "</th>";
+  }
+  out << "<th>outcomes</th></tr>\n";
+  for (const auto& v : s["variants"]) {
+    out << "<tr><td>" << HtmlEscape(v.value("name", "")) << "</td>";
+    for (auto it = v["criterion_failures"].begin(); it != v["criterion_failures"].end(); ++it) {
+      out << "<td>" << it.value().get<long long>() << "</td>";
+    }
+    std::string outcomes;
+    for (auto it = v["outcomes"].begin(); it != v["outcomes"].end(); ++it) {
+      outcomes += (outcomes.empty() ? "" : ", ") + it.key() + " " + std::to_string(it.value().get<long long>());
+    }
+    out << "<td>" << HtmlEscape(outcomes) << "</td></tr>\n";
+  }
+  out << "</table>\n<h3>Contact envelope (median and 95th percentile, with 95 % intervals)</h3>\n"
+         "<table><tr><th>controller</th><th>quantity</th><th>count</th><th>min</th><th>median</th><th>p95</th>"
+         "<th>max</th></tr>\n";
+  for (const auto& v : s["variants"]) {
+    for (const char* q : {"u_mps", "w_mps", "pitch_rad", "q_radps", "z_m", "time_s"}) {
+      if (!v["contact_envelope"].contains(q)) continue;
+      const auto& e = v["contact_envelope"][q];
+      std::string median = "&ndash;", p95 = "&ndash;";
+      for (const auto& qe : e["quantiles"]) {
+        const std::string text = Num(qe["value"]) + " " + Interval(qe["ci_95"]);
+        if (qe["p"].get<double>() == 0.5) median = text;
+        if (qe["p"].get<double>() == 0.95) p95 = text;
+      }
+      out << "<tr><td>" << HtmlEscape(v.value("name", "")) << "</td><td>" << q << "</td><td>" << e.value("count", 0)
+          << "</td><td>" << Num(e["min"]) << "</td><td>" << median << "</td><td>" << p95 << "</td><td>"
+          << Num(e["max"]) << "</td></tr>\n";
+    }
+  }
+  out << "</table>\n";
+  if (s.contains("paired") && s["paired"].is_array()) {
+    out << "<h3>Paired comparison (same samples)</h3>\n<table><tr><th>pair</th><th>both</th><th>only A</th>"
+           "<th>only B</th><th>neither</th><th>McNemar exact p</th></tr>\n";
+    for (const auto& p : s["paired"]) {
+      out << "<tr><td>" << HtmlEscape(p.value("a", "") + " vs " + p.value("b", "")) << "</td><td>"
+          << p.value("both_succeed", 0) << "</td><td>" << p.value("only_a", 0) << "</td><td>" << p.value("only_b", 0)
+          << "</td><td>" << p.value("neither", 0) << "</td><td>" << Num(p["mcnemar_p_two_sided"], "%.3g")
+          << "</td></tr>\n";
+    }
+    out << "</table>\n";
+  }
+}
+
+void SweepTables(const nlohmann::json& s, std::ostringstream& out) {
+  out << "<h2>Sweep summary</h2>\n<p>Mode <b>" << HtmlEscape(s.value("mode", "")) << "</b>; axes: ";
+  bool first = true;
+  for (const auto& a : s["axes"]) {
+    out << (first ? "" : " &times; ") << HtmlEscape(a.value("target", "")) << " &isin; [" << Num(a["min"]) << ", "
+        << Num(a["max"]) << "] in " << a.value("points", 0) << " points";
+    first = false;
+  }
+  const long long inner = s.value("inner_samples", 0LL);
+  out << "; " << (inner > 0 ? std::to_string(inner) + " inner Monte Carlo samples per point"
+                            : std::string("one deterministic run per point"))
+      << (s.value("complete", true) ? "" : " &mdash; <b>incomplete (interrupted)</b>") << ".</p>\n";
+  out << "<table><tr><th>runs used</th><th>uniform grid</th><th>share</th><th>points evaluated</th></tr>"
+      << "<tr><td>" << s.value("runs", 0ULL) << "</td><td>" << s.value("uniform_runs", 0ULL) << "</td><td>"
+      << Num(s.value("run_fraction_of_uniform", 0.0) * 100.0, "%.1f") << " %</td><td>" << s.value("nodes_evaluated", 0ULL)
+      << " of " << s.value("nodes", 0ULL) << "</td></tr></table>\n";
+  out << "<table><tr><th>controller</th><th>mean success rate over the grid</th><th>points with rate &ge; 0.5</th>"
+         "<th>most-failing criterion (points)</th></tr>\n";
+  for (const auto& v : s["variants"]) {
+    double sum = 0.0;
+    long long n = 0, above = 0;
+    std::map<std::string, long long> failing;
+    auto visit = [&](const nlohmann::json& rate, const nlohmann::json& fail) {
+      sum += rate.get<double>();
+      ++n;
+      if (rate.get<double>() >= 0.5) ++above;
+      ++failing[fail.get<std::string>()];
+    };
+    const auto& rates = v["success_rate"];
+    const auto& fails = v["most_failing"];
+    for (std::size_t i = 0; i < rates.size(); ++i) {
+      if (rates[i].is_array()) {
+        for (std::size_t j = 0; j < rates[i].size(); ++j) visit(rates[i][j], fails[i][j]);
+      } else {
+        visit(rates[i], fails[i]);
+      }
+    }
+    std::string f;
+    for (const auto& [name, count] : failing) f += (f.empty() ? "" : ", ") + name + " " + std::to_string(count);
+    out << "<tr><td>" << HtmlEscape(v.value("name", "")) << "</td><td>" << Num(n ? sum / n : 0.0, "%.4f")
+        << "</td><td>" << above << " / " << n << "</td><td>" << HtmlEscape(f) << "</td></tr>\n";
+  }
+  out << "</table>\n<p>Per-point values (rate, Wilson interval, contact speed quantiles, |W|, most-failing "
+         "criterion) are in <a href=\"sweep_cells.csv\">sweep_cells.csv</a>; the 50 % boundary as segments in "
+         "<a href=\"sweep.json\">sweep.json</a>.</p>\n";
+}
+
+}  // namespace
+
+std::string HtmlEscape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+bool WriteHtmlReport(const std::string& dir, const HtmlReportStatus& status, std::string* error) {
+  nlohmann::json summary, sweep, info, figures, traces;
+  const bool has_mc = ReadJson(dir + "/summary.json", &summary);
+  const bool has_sweep = ReadJson(dir + "/sweep.json", &sweep);
+  if (!has_mc && !has_sweep) {
+    *error = dir + ": neither summary.json nor sweep.json can be read";
+    return false;
+  }
+  ReadJson(dir + "/run_info.json", &info);
+  const bool has_figures = status.figures_available && ReadJson(dir + "/figures/figures.json", &figures);
+  std::string config;
+  const bool has_config = ReadText(dir + "/study.resolved.yaml", &config);
+  const std::string study = has_sweep ? sweep.value("study", "") : summary.value("study", "");
+
+  std::ostringstream out;
+  out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>perch report: "
+      << HtmlEscape(study) << "</title>\n<style>" << kStyle << "</style></head>\n<body>\n<h1>perch report: "
+      << HtmlEscape(study) << "</h1>\n<p>" << (has_sweep ? "Sweep" : "Monte Carlo batch")
+      << " results of the study below. Every number comes from the files beside this page.</p>\n";
+  if (has_mc) McTables(summary, out);
+  if (has_sweep) SweepTables(sweep, out);
+  if (info.is_object()) {
+    out << "<p>Run: " << Num(info["wall_seconds"], "%.2f") << " s wall time on " << info.value("threads", 0)
+        << " threads.</p>\n";
+  }
+  out << "<h2>Figures</h2>\n";
+  if (!has_figures) {
+    out << "<p class=\"note\">" << HtmlEscape(status.figures_note.empty() ? "figures are unavailable"
+                                                                           : status.figures_note)
+        << ". The tables above are complete without them.</p>\n";
+  } else {
+    std::string section;
+    for (const auto& f : figures) {
+      const std::string s = f.value("section", "");
+      if (s != section) {
+        out << "<h3>" << HtmlEscape(s) << "</h3>\n";
+        section = s;
+      }
+      const std::string png = f.value("png", ""), svg = f.value("svg", "");
+      if (png.empty() || !fs::exists(dir + "/" + png)) continue;
+      out << "<figure><img src=\"" << HtmlEscape(png) << "\" alt=\"" << HtmlEscape(f.value("title", "")) << "\">"
+          << "<figcaption><b>" << HtmlEscape(f.value("title", "")) << ".</b> " << HtmlEscape(f.value("caption", ""));
+      if (!svg.empty()) out << " (<a href=\"" << HtmlEscape(svg) << "\">SVG</a>)";
+      out << "</figcaption></figure>\n";
+    }
+  }
+  if (!status.traces_note.empty()) out << "<p class=\"note\">" << HtmlEscape(status.traces_note) << "</p>\n";
+  out << "<h2>Resolved configuration</h2>\n<p>Every value used, defaults included (<a "
+         "href=\"study.resolved.yaml\">study.resolved.yaml</a>):</p>\n<pre>"
+      << HtmlEscape(has_config ? config : "(study.resolved.yaml is missing)") << "</pre>\n</body></html>\n";
+  return WriteFileAtomically(dir + "/index.html", out.str(), error);
+}
+
+}  // namespace perch

@@ -1,0 +1,23 @@
+// The report a person reads: DIR/index.html, built from what a perch mc or perch sweep run left in
+// DIR (summary.json, sweep.json, run_info.json, study.resolved.yaml, figures/figures.json): summary
+// tables, the figures, and the exact resolved config. Self-contained and offline: inline CSS, no
+// script, images by relative path inside DIR, no external URL.
+#pragma once
+
+#include <string>
+
+namespace perch {
+
+struct HtmlReportStatus {
+  bool figures_available = false;
+  std::string figures_note;  // why figures are missing, or notes of the figure script
+  std::string traces_note;   // why representative/paper traces are missing
+};
+
+// Writes DIR/index.html atomically. False with *error when DIR holds no result files or on I/O.
+bool WriteHtmlReport(const std::string& dir, const HtmlReportStatus& status, std::string* error);
+
+// `text` with &, <, >, " escaped.
+std::string HtmlEscape(const std::string& text);
+
+}  // namespace perch

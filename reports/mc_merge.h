@@ -1,0 +1,24 @@
+// `perch merge`: joins the shard folders of one study (`perch mc CONFIG --shard K/N`, K = 1..N) into
+// the folder the single run would have written: records.csv and summary.json identical byte for byte,
+// the summary rebuilt from the records. Every shard must be complete, intact (checksums of
+// records.chunks) and of the same study and engine; anything else is refused by name.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "reports/mc_run.h"
+
+namespace perch {
+
+struct MergeOptions {
+  std::vector<std::string> shard_dirs;
+  std::string out_dir;
+  bool force = false;  // a non-empty out_dir: replace perch's result files in it
+};
+
+// exit_code: 0, kExitBadInput (shards missing, damaged, unfinished or of different runs; the out
+// folder not empty) or kExitRuntimeFailure (I/O). summary_text as for `perch mc`.
+McResult MergeShards(const MergeOptions& options);
+
+}  // namespace perch

@@ -1,0 +1,66 @@
+// Checkpointed records: records.csv is appended in chunks (one batch block each); each chunk's bytes
+// are flushed to disk before a line naming its samples, end offset and FNV-1a checksum is appended
+// to the sidecar records.chunks. records.csv itself stays a plain CSV. After a kill at any point, the
+// chunks whose line is complete and whose bytes match are kept, anything after them (a torn chunk,
+// a torn line) is cut off, and the run continues from the first missing sample.
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <functional>
+#include <string>
+#include <string_view>
+
+namespace perch {
+
+inline constexpr const char* kRecordsFileName = "records.csv";
+inline constexpr const char* kChunksFileName = "records.chunks";
+
+// Called with each intact chunk in order (first sample, sample count, its rows); returning false
+// marks the chunk as damaged (its rows do not parse), which ends the intact part there.
+using ChunkVisitor = std::function<bool(std::uint64_t first_sample, std::uint64_t samples, std::string_view rows)>;
+
+class RecordsCheckpoint {
+ public:
+  RecordsCheckpoint() = default;
+  ~RecordsCheckpoint();
+  RecordsCheckpoint(const RecordsCheckpoint&) = delete;
+  RecordsCheckpoint& operator=(const RecordsCheckpoint&) = delete;
+
+  // Starts records.csv with `preamble` (comment and header lines) and records.chunks with the run's
+  // `identity` (one line of "key=value" words; a resume must present the same), replacing both.
+  bool Create(const std::string& dir, const std::string& preamble, const std::string& identity,
+              std::uint64_t first_sample, std::string* error);
+
+  // Re-opens both files of `dir` for appending after their last intact chunk, visiting every intact
+  // chunk. *next_sample is the first sample still to run. False with *error when the folder holds no
+  // resumable records or was started by a different run (*incompatible set: bad input, exit 2), or
+  // on I/O failure (*incompatible false).
+  bool Resume(const std::string& dir, const std::string& preamble, const std::string& identity,
+              std::uint64_t first_sample, const ChunkVisitor& visit, std::uint64_t* next_sample,
+              std::uint64_t* dropped_bytes, bool* incompatible, std::string* error);
+
+  // Appends the rows of samples [first_sample, first_sample + samples); they must follow the last chunk.
+  bool Append(std::uint64_t first_sample, std::uint64_t samples, std::string_view rows, std::string* error);
+  bool Close(std::string* error);
+
+ private:
+  bool OpenForAppend(std::string* error);
+
+  std::string records_path_;
+  std::string chunks_path_;
+  std::FILE* records_ = nullptr;
+  std::FILE* chunks_ = nullptr;
+  std::uint64_t end_offset_ = 0;
+  std::uint64_t next_sample_ = 0;
+};
+
+// Reads a finished folder (a shard, for merging): every chunk must be intact, with no bytes after
+// the last one. Sets *identity and *end_sample (one past the last sample). False with *error otherwise.
+bool ReadCheckpointedRecords(const std::string& dir, const std::string& preamble, const ChunkVisitor& visit,
+                             std::string* identity, std::uint64_t* end_sample, std::string* error);
+
+// The value of `key` in an identity line ("config=... first=0 ..."), empty when absent.
+std::string IdentityValue(const std::string& identity, const std::string& key);
+
+}  // namespace perch

@@ -1,0 +1,219 @@
+#include "reports/report_assets.h"
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "engine/format.h"
+#include "engine/run.h"
+#include "engine/study.h"
+#include "reports/html_report.h"
+#include "reports/output_files.h"
+#include "reports/trace_csv.h"
+
+#ifndef PERCH_SOURCE_DIR
+#define PERCH_SOURCE_DIR "."
+#endif
+
+namespace perch {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> SplitCsv(const std::string& line) {
+  std::vector<std::string> fields;
+  std::string field;
+  std::stringstream row(line);
+  while (std::getline(row, field, ',')) fields.push_back(field);
+  if (!line.empty() && line.back() == ',') fields.push_back("");
+  return fields;
+}
+
+struct Pick {
+  std::string controller;
+  std::string kind;  // "success" or "failure"
+  std::uint64_t sample = 0;
+  Perturbation perturbation{};
+};
+
+// The first success and the first failure of each controller, in record order.
+std::vector<Pick> PickRepresentatives(const std::string& records_path, const Study& study) {
+  std::vector<Pick> picks;
+  std::ifstream in(records_path);
+  std::string line;
+  std::vector<std::string> header;
+  std::map<std::string, bool> found;  // controller + kind
+  const std::size_t wanted = 2 * study.controllers.size();
+  while (std::getline(in, line) && found.size() < wanted) {
+    if (line.empty() || line[0] == '#') continue;
+    const std::vector<std::string> f = SplitCsv(line);
+    if (header.empty()) {
+      header = f;
+      continue;
+    }
+    std::string controller, kind;
+    std::uint64_t sample = 0;
+    Perturbation p{};
+    for (std::size_t c = 0; c < header.size() && c < f.size(); ++c) {
+      if (header[c] == "sample") sample = std::stoull(f[c]);
+      else if (header[c] == "controller") controller = f[c];
+      else if (header[c] == "success") kind = f[c] == "1" ? "success" : "failure";
+      else if (header[c].rfind("d_", 0) == 0) {
+        PerturbationTarget t;
+        if (FromString(header[c].substr(2), &t)) p[static_cast<std::size_t>(t)] = std::stod(f[c]);
+      }
+    }
+    if (controller.empty() || kind.empty() || found.count(controller + kind)) continue;
+    found[controller + kind] = true;
+    picks.push_back({controller, kind, sample, p});
+  }
+  return picks;
+}
+
+nlohmann::json OutcomeJson(const RunResult& r) {
+  return {{"outcome", ToString(r.outcome.kind)}, {"success", r.verdict.success}, {"time_s", r.outcome.time_s},
+          {"z_m", r.outcome.state[kZ]}, {"u_mps", r.outcome.state[kU]}, {"w_mps", r.outcome.state[kW]},
+          {"pitch_rad", r.outcome.state[kPitch]}, {"q_radps", r.outcome.state[kQ]}};
+}
+
+bool WriteRepresentativeTraces(const std::string& dir, const Study& study, std::string* error) {
+  const std::string records = dir + "/records.csv";
+  if (!fs::exists(records)) return true;
+  if (!EnsureDirectory(dir + "/traces", error)) return false;
+  Simulator simulator(study.simulation.solver);
+  nlohmann::json index = nlohmann::json::array();
+  for (const Pick& pick : PickRepresentatives(records, study)) {
+    const int k = study.FindController(pick.controller);
+    if (k < 0) continue;
+    std::vector<TraceRow> trace;
+    const RunResult r = RunOne(study, static_cast<std::size_t>(k), pick.perturbation, &simulator, &trace);
+    const std::string file = "traces/" + pick.controller + "_" + pick.kind + ".csv";
+    if (!WriteFileAtomically(dir + "/" + file, TraceCsv(trace), error)) return false;
+    nlohmann::json perturbation = nlohmann::json::object();
+    for (std::size_t t = 0; t < kPerturbationCount; ++t) {
+      if (pick.perturbation[t] != 0.0) perturbation[ToString(PerturbationTarget(t))] = pick.perturbation[t];
+    }
+    index.push_back({{"controller", pick.controller}, {"kind", pick.kind}, {"sample", pick.sample},
+                     {"perturbation", perturbation}, {"result", OutcomeJson(r)}, {"file", file}});
+  }
+  return WriteFileAtomically(dir + "/traces/traces.json", index.dump(2) + "\n", error);
+}
+
+// The paper's figures from perch's own runs: the study's vehicle and plan with its controllers plus
+// an open loop (GTC with every feedback gain zero: the plan's feedforward alone), on the nominal
+// start and on the paper's Cases 1 and 2 (u0 +-0.2 m/s, configs/paper_cases.yaml).
+bool WritePaperRuns(const std::string& dir, const Study& study, std::string* error) {
+  YAML::Node doc = YAML::Load(study.resolved_yaml);
+  for (const char* key : {"cases", "cases_file", "monte_carlo", "sweep"}) doc.remove(key);
+  YAML::Node open_loop(YAML::NodeType::Map);
+  open_loop["name"] = "OpenLoop";
+  open_loop["type"] = "gtc";
+  for (const char* gain : {"position_gain_Npm", "velocity_gain_Nspm", "pitch_gain_Nmprad", "pitch_rate_gain_Nmsprad"}) {
+    open_loop[gain] = 0.0;
+  }
+  doc["controllers"].push_back(open_loop);
+  doc["cases"] = YAML::Load("[{name: Case0}, {name: Case1, u0_mps: 0.2}, {name: Case2, u0_mps: -0.2}]");
+  YAML::Emitter out;
+  out << doc;
+  Study paper;
+  std::string load_error;
+  if (!LoadStudyFromText(out.c_str(), study.source + " (paper figures)", &paper, &load_error)) {
+    *error = load_error;
+    return false;
+  }
+  if (!EnsureDirectory(dir + "/paper", error)) return false;
+  Simulator simulator(paper.simulation.solver);
+  nlohmann::json index = nlohmann::json::array();
+  for (const Case& c : paper.cases) {
+    for (std::size_t k = 0; k < paper.controllers.size(); ++k) {
+      std::vector<TraceRow> trace;
+      const RunResult r = RunOne(paper, k, c.perturbation, &simulator, &trace);
+      const std::string file = "paper/" + c.name + "_" + paper.controllers[k].name + ".csv";
+      if (!WriteFileAtomically(dir + "/" + file, TraceCsv(trace), error)) return false;
+      index.push_back({{"case", c.name}, {"controller", paper.controllers[k].name}, {"file", file},
+                       {"result", OutcomeJson(r)}});
+    }
+  }
+  // The plan itself, for the pitch time history.
+  std::ostringstream plan;
+  plan << "time_s,x_m,z_m,u_mps,w_mps,pitch_rad,pitch_rate_radps,pitch_accel_radps2,thrust_N\n";
+  const double duration = paper.plan.duration_s();
+  for (int i = 0; i <= 400; ++i) {
+    const ReferencePoint r = paper.plan.AtTime(duration * i / 400.0);
+    plan << FormatDouble(r.time_s) << ',' << FormatDouble(r.x_m) << ',' << FormatDouble(r.z_m) << ','
+         << FormatDouble(r.u_mps) << ',' << FormatDouble(r.w_mps) << ',' << FormatDouble(r.pitch_rad) << ','
+         << FormatDouble(r.pitch_rate_radps) << ',' << FormatDouble(r.pitch_accel_radps2) << ','
+         << FormatDouble(r.thrust_N) << '\n';
+  }
+  return WriteFileAtomically(dir + "/paper/plan.csv", plan.str(), error) &&
+         WriteFileAtomically(dir + "/paper/runs.json", index.dump(2) + "\n", error);
+}
+
+std::string Quote(const std::string& text) {
+  std::string q = "'";
+  for (char c : text) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+}  // namespace
+
+std::string FiguresScriptPath() {
+  if (const char* env = std::getenv("PERCH_FIGURES_SCRIPT"); env != nullptr && *env != '\0') return env;
+  return std::string(PERCH_SOURCE_DIR) + "/reports/figures.py";
+}
+
+std::string PythonInterpreter() {
+  if (const char* env = std::getenv("PERCH_PYTHON"); env != nullptr && *env != '\0') return env;
+  if (fs::exists("/usr/bin/python3")) return "/usr/bin/python3";
+  return "python3";
+}
+
+bool MakeReport(const std::string& dir, const ReportOptions& options, std::string* error) {
+  if (!fs::exists(dir + "/summary.json") && !fs::exists(dir + "/sweep.json")) {
+    *error = dir + ": no summary.json or sweep.json: not the output folder of perch mc or perch sweep";
+    return false;
+  }
+  HtmlReportStatus status;
+  Study study;
+  std::string load_error;
+  if (LoadStudyFromFile(dir + "/study.resolved.yaml", &study, &load_error)) {
+    std::string run_error;
+    if (!WriteRepresentativeTraces(dir, study, &run_error) || !WritePaperRuns(dir, study, &run_error)) {
+      status.traces_note = "trajectories unavailable: " + run_error;
+    }
+  } else {
+    status.traces_note = "trajectories unavailable: the resolved study does not load: " + load_error;
+  }
+  if (!EnsureDirectory(dir + "/figures", error)) return false;
+  const std::string script = FiguresScriptPath();
+  if (!fs::exists(script)) {
+    status.figures_note = "figures are unavailable: the figure script " + script + " is missing";
+  } else {
+    const std::string log = dir + "/figures/figures.log";
+    const std::string command = Quote(PythonInterpreter()) + " " + Quote(script) + " " + Quote(dir) + " > " +
+                                Quote(log) + " 2>&1";
+    if (!options.quiet) std::cerr << "perch report: drawing figures (" << script << ")\n";
+    const int rc = std::system(command.c_str());
+    std::ifstream in(log);
+    std::string line, last;
+    while (std::getline(in, line)) {
+      if (!line.empty()) last = line;
+    }
+    if (rc == 0) {
+      status.figures_available = true;
+    } else {
+      status.figures_note = "figures are unavailable: " + PythonInterpreter() + " " + script + " failed (" +
+                            (last.empty() ? "exit status " + std::to_string(rc) : last) + ")";
+    }
+  }
+  return WriteHtmlReport(dir, status, error);
+}
+
+}  // namespace perch

@@ -1,0 +1,27 @@
+// Everything a report needs beyond the run's own files, and the report itself: representative
+// trajectories (the first success and the first failure of each controller in records.csv, rerun
+// bit for bit with their time series), the runs behind the paper's figures (nominal plan, open
+// loop, GTC and Mod on Cases 1 and 2), the figures (reports/figures.py, matplotlib), then
+// index.html (reports/html_report.h).
+#pragma once
+
+#include <string>
+
+namespace perch {
+
+struct ReportOptions {
+  bool quiet = false;
+};
+
+// Builds DIR/{traces,paper,figures}/ and DIR/index.html from DIR's results. Missing Python or
+// matplotlib is not an error: the page then says that figures are unavailable. False with *error
+// when DIR holds no results or a file cannot be written.
+bool MakeReport(const std::string& dir, const ReportOptions& options, std::string* error);
+
+// The figure script and interpreter perch uses: $PERCH_FIGURES_SCRIPT or the source tree's
+// reports/figures.py; $PERCH_PYTHON, else /usr/bin/python3 (Debian's, where python3-matplotlib
+// lives), else python3 on PATH.
+std::string FiguresScriptPath();
+std::string PythonInterpreter();
+
+}  // namespace perch

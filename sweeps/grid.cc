@@ -1,0 +1,117 @@
+#include "sweeps/grid.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "engine/batch.h"
+#include "reports/progress.h"
+
+namespace perch {
+
+Grid::Grid(const Study& study, const SweepSpec& spec) : axes_(spec.axes) {
+  if (axes_.empty() || axes_.size() > 2) throw std::invalid_argument("Grid: 1 or 2 axes expected");
+  if (spec.inner_samples > 0) {
+    MonteCarloSpec inner = study.monte_carlo;
+    inner.perturbations.clear();
+    for (const PerturbationSpec& p : study.monte_carlo.perturbations) {
+      bool swept = false;
+      for (const SweepAxis& a : axes_) swept = swept || a.target == p.target;
+      if (!swept) {
+        inner.perturbations.push_back(p);
+        inner_targets_.push_back(p.target);
+      }
+    }
+    samples_per_node_ = static_cast<std::uint64_t>(spec.inner_samples);
+    inner_ = std::make_shared<const PerturbationDesign>(inner, samples_per_node_, study.monte_carlo.seed);
+  }
+}
+
+Perturbation Grid::Draw(std::size_t node, std::uint64_t sample) const {
+  Perturbation p = inner_ ? inner_->Draw(sample) : Perturbation{};
+  p[static_cast<std::size_t>(axes_[0].target)] = axes_[0].Value(I(node));
+  if (dimensions() == 2) p[static_cast<std::size_t>(axes_[1].target)] = axes_[1].Value(J(node));
+  return p;
+}
+
+namespace {
+
+class CellSink : public BatchSink {
+ public:
+  CellSink(const Study& study, const Grid& grid, const std::vector<std::size_t>& nodes, std::uint64_t first_run,
+           const GridEvaluationOptions& options, Progress* progress, std::vector<CellStats>* cells)
+      : variants_(study.controllers.size()), grid_(grid), nodes_(nodes), first_run_(first_run), options_(options),
+        progress_(progress), cells_(cells) {}
+
+  SinkVerdict ConsumeBlock(std::uint64_t first_index, std::span<const Perturbation> perturbations,
+                           std::span<const RunResult> results) override {
+    if (options_.on_block && !options_.on_block(first_run_ + first_index, perturbations, results)) {
+      return SinkVerdict::kFailed;
+    }
+    const std::uint64_t per_node = grid_.samples_per_node();
+    for (std::size_t j = 0; j < perturbations.size(); ++j) {
+      const std::size_t node = nodes_[(first_index + j) / per_node];
+      for (std::size_t k = 0; k < variants_; ++k) {
+        const RunResult& r = results[j * variants_ + k];
+        CellStats& c = (*cells_)[node * variants_ + k];
+        ++c.samples;
+        if (r.verdict.success) ++c.successes;
+        if (!r.verdict.contact) {
+          ++c.no_contact;
+          continue;
+        }
+        for (std::size_t q = 0; q < kCriterionCount; ++q) {
+          if (!r.verdict.Passes(Criterion(q))) ++c.criterion_failures[q];
+        }
+        c.contact_u_mps.push_back(r.outcome.state[kU]);
+        c.contact_abs_w_mps.push_back(std::fabs(r.outcome.state[kW]));
+      }
+    }
+    progress_->Update(first_index + perturbations.size());
+    return SinkVerdict::kContinue;
+  }
+
+ private:
+  std::size_t variants_;
+  const Grid& grid_;
+  const std::vector<std::size_t>& nodes_;
+  std::uint64_t first_run_;
+  const GridEvaluationOptions& options_;
+  Progress* progress_;
+  std::vector<CellStats>* cells_;
+};
+
+}  // namespace
+
+GridEvaluationReport EvaluateNodes(const Study& study, const Grid& grid, const std::vector<std::size_t>& nodes,
+                                   std::uint64_t first_run, const GridEvaluationOptions& options,
+                                   std::vector<CellStats>* cells) {
+  const std::size_t variants = study.controllers.size();
+  if (cells->size() != grid.node_count() * variants) cells->assign(grid.node_count() * variants, CellStats{});
+  for (std::size_t node : nodes) {
+    for (std::size_t k = 0; k < variants; ++k) (*cells)[node * variants + k] = CellStats{};
+  }
+  GridEvaluationReport report;
+  if (nodes.empty()) return report;
+  const std::uint64_t per_node = grid.samples_per_node();
+  const std::uint64_t count = nodes.size() * per_node;
+  Progress progress(options.progress_label, count, options.quiet);
+  CellSink sink(study, grid, nodes, first_run, options, &progress, cells);
+  BatchOptions batch;
+  batch.sample_count = count;
+  batch.threads = options.threads;
+  // Small blocks keep progress moving; the batch's results do not depend on the block size.
+  batch.block_size = 256;
+  batch.stop = options.stop;
+  const BatchReport b = RunBatch(
+      study, [&grid, &nodes, per_node](std::uint64_t i) { return grid.Draw(nodes[i / per_node], i % per_node); },
+      batch, &sink);
+  progress.Finish(b.samples_done);
+  report.runs = b.samples_done;
+  report.interrupted = b.interrupted;
+  report.failed = b.sink_failed;
+  report.wall_seconds = b.wall_seconds;
+  report.threads = b.threads;
+  return report;
+}
+
+}  // namespace perch

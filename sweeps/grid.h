@@ -1,0 +1,86 @@
+// A 1-D or 2-D grid over one or two perturbation targets and the evaluation of any set of its
+// points through the batch runner: each point is one deterministic run or an inner Monte Carlo
+// over the study's remaining perturbations, every controller variant with the same draws.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "engine/run.h"
+#include "engine/study.h"
+#include "sweeps/perturbation_design.h"
+#include "sweeps/sweep_spec.h"
+
+namespace perch {
+
+// What the runs at one grid point gave for one controller variant.
+struct CellStats {
+  std::int64_t samples = 0;
+  std::int64_t successes = 0;
+  std::int64_t no_contact = 0;
+  std::array<std::int64_t, kCriterionCount> criterion_failures{};  // among contacts
+  std::vector<double> contact_u_mps;      // one per contact, in sample order
+  std::vector<double> contact_abs_w_mps;  // |W| at contact
+  double SuccessRate() const { return samples > 0 ? static_cast<double>(successes) / samples : 0.0; }
+};
+
+class Grid {
+ public:
+  // `spec` must be enabled (1 or 2 axes); the study is validated (engine/study.cc ReadSweep).
+  Grid(const Study& study, const SweepSpec& spec);
+
+  int dimensions() const { return static_cast<int>(axes_.size()); }
+  const std::vector<SweepAxis>& axes() const { return axes_; }
+  int points(int axis) const { return axis < dimensions() ? axes_[axis].points : 1; }
+  std::size_t node_count() const { return static_cast<std::size_t>(points(0)) * points(1); }
+  // Node (i, j) is i along axis 0 and j along axis 1 (j = 0 for a 1-D grid); row-major in j.
+  std::size_t Node(int i, int j) const { return static_cast<std::size_t>(i) * points(1) + j; }
+  int I(std::size_t node) const { return static_cast<int>(node / points(1)); }
+  int J(std::size_t node) const { return static_cast<int>(node % points(1)); }
+  // Samples per node: 1 for deterministic points, else inner_samples.
+  std::uint64_t samples_per_node() const { return samples_per_node_; }
+  bool inner_monte_carlo() const { return inner_ != nullptr; }
+  // The inner design's targets (the study's monte_carlo perturbations minus the swept ones).
+  const std::vector<PerturbationTarget>& inner_targets() const { return inner_targets_; }
+
+  // The perturbation of inner sample `sample` at `node`; a pure function of its arguments.
+  Perturbation Draw(std::size_t node, std::uint64_t sample) const;
+
+ private:
+  std::vector<SweepAxis> axes_;
+  std::uint64_t samples_per_node_ = 1;
+  std::shared_ptr<const PerturbationDesign> inner_;
+  std::vector<PerturbationTarget> inner_targets_;
+};
+
+struct GridEvaluationOptions {
+  int threads = 0;
+  bool quiet = false;
+  std::string progress_label = "perch sweep";
+  const std::atomic<bool>* stop = nullptr;
+  // Called on the calling thread with every finished block, in run order (e.g. records.csv).
+  std::function<bool(std::uint64_t first_run, std::span<const Perturbation>, std::span<const RunResult>)> on_block;
+};
+
+struct GridEvaluationReport {
+  std::uint64_t runs = 0;  // samples evaluated (each through every variant)
+  bool interrupted = false;
+  bool failed = false;     // on_block returned false
+  double wall_seconds = 0.0;
+  int threads = 0;
+};
+
+// Evaluates `nodes` (each samples_per_node() samples through every variant) in one RunBatch and
+// writes (*cells)[node * variants + k]. `first_run` numbers the runs for on_block. Deterministic:
+// cells depend only on the study and the node, never on threads or on which other nodes ran.
+GridEvaluationReport EvaluateNodes(const Study& study, const Grid& grid, const std::vector<std::size_t>& nodes,
+                                   std::uint64_t first_run, const GridEvaluationOptions& options,
+                                   std::vector<CellStats>* cells);
+
+}  // namespace perch

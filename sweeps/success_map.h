@@ -1,0 +1,61 @@
+// Per-variant maps of a sweep: at each grid point the success rate with its 95 % Wilson interval,
+// the median and 95th percentile of contact speed U and of |W|, and the criterion that fails most;
+// and the boundary of the success region (the 50 % level) as data, by marching squares in 2-D and
+// by linear crossings in 1-D.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "sweeps/grid.h"
+
+namespace perch {
+
+struct MapCell {
+  bool evaluated = false;  // false: filled from the corners of a settled coarse cell (adaptive)
+  std::int64_t samples = 0;
+  std::int64_t successes = 0;
+  double success_rate = 0.0;
+  double wilson_lower = 0.0, wilson_upper = 1.0;  // NaN when not evaluated
+  double median_u_mps = 0.0, p95_u_mps = 0.0;     // NaN without any contact
+  double median_abs_w_mps = 0.0, p95_abs_w_mps = 0.0;
+  std::string most_failing = "none";  // a criterion name, "no_contact", or "none"
+};
+
+struct ContourSegment {
+  std::array<double, 2> a{}, b{};  // (axis-0 value, axis-1 value) of the two ends
+};
+
+struct SuccessMap {
+  std::string variant;
+  std::vector<MapCell> cells;             // one per grid node (Grid::Node order)
+  std::vector<ContourSegment> contour;    // 2-D: the 50 % level
+  std::vector<double> crossings;          // 1-D: axis values where the rate crosses 50 %
+};
+
+// The statistics of one evaluated point.
+MapCell SummarizeCell(const CellStats& stats);
+
+// The cell at `node` as the bilinear blend of four evaluated corner cells (weights sum to 1); the
+// most-failing criterion is the heaviest corner's. Marked not evaluated, without an interval.
+MapCell BlendCells(const std::array<const MapCell*, 4>& corners, const std::array<double, 4>& weights);
+
+// Marching squares on values[i * ny + j] at (xs[i], ys[j]), level `level`; the ambiguous saddle is
+// resolved by the cell's mean. Segment ends are linear interpolations along cell edges.
+std::vector<ContourSegment> MarchingSquares(const std::vector<double>& xs, const std::vector<double>& ys,
+                                            const std::vector<double>& values, double level);
+// Positions along xs where values cross `level` (linear interpolation; exact hits once).
+std::vector<double> LevelCrossings(const std::vector<double>& xs, const std::vector<double>& values, double level);
+
+// Computes contour (2-D) or crossings (1-D) of map->cells' success rates.
+void ComputeBoundary(const Grid& grid, SuccessMap* map);
+
+nlohmann::json SuccessMapJson(const Grid& grid, const SuccessMap& map);
+// One row per node and variant, with the axis values.
+std::string SuccessMapsCsv(const Grid& grid, const std::vector<SuccessMap>& maps);
+
+}  // namespace perch

@@ -1,0 +1,258 @@
+#include "sweeps/sweep.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <sstream>
+
+#include "reports/records_csv.h"
+
+namespace perch {
+namespace {
+
+struct Square {
+  int i0, j0, step;  // lower corner and side (in fine-grid points)
+};
+
+// The four corners (i, j) of a square; in 1-D the j side has length 0.
+std::array<std::size_t, 4> Corners(const Grid& grid, const Square& s) {
+  const int sj = grid.dimensions() == 2 ? s.step : 0;
+  return {grid.Node(s.i0, s.j0), grid.Node(s.i0 + s.step, s.j0), grid.Node(s.i0 + s.step, s.j0 + sj),
+          grid.Node(s.i0, s.j0 + sj)};
+}
+
+bool Settled(const Grid& grid, const Square& s, const std::vector<MapCell>& cells, double halfwidth) {
+  const auto corners = Corners(grid, s);
+  const double first = cells[corners[0]].success_rate;
+  for (std::size_t node : corners) {
+    const MapCell& c = cells[node];
+    if (c.success_rate != first || (c.success_rate != 0.0 && c.success_rate != 1.0)) return false;
+    // A single deterministic run is exact; only an inner Monte Carlo has an interval to narrow.
+    if (grid.inner_monte_carlo() && (c.wilson_upper - c.wilson_lower) / 2.0 > halfwidth) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool RunSweep(const Study& study, const SweepOptions& options, SweepResult* result, std::string* error) {
+  const SweepSpec& spec = study.sweep;
+  const Grid grid(study, spec);
+  const std::size_t variants = study.controllers.size();
+  *result = SweepResult{};
+  result->evaluated.assign(grid.node_count(), false);
+  result->uniform_samples = grid.node_count() * grid.samples_per_node();
+
+  std::vector<PerturbationTarget> columns;
+  for (const SweepAxis& a : grid.axes()) columns.push_back(a.target);
+  for (PerturbationTarget t : grid.inner_targets()) columns.push_back(t);
+  std::sort(columns.begin(), columns.end());
+  const RecordsLayout layout = MakeRecordsLayout(study, columns);
+  std::FILE* records = nullptr;
+  if (!options.records_path.empty()) {
+    records = std::fopen(options.records_path.c_str(), "wb");
+    const std::string preamble = RecordsCsvPreamble(columns);
+    if (records == nullptr || std::fwrite(preamble.data(), 1, preamble.size(), records) != preamble.size()) {
+      *error = options.records_path + ": cannot write: " + std::strerror(errno);
+      if (records != nullptr) std::fclose(records);
+      return false;
+    }
+  }
+
+  GridEvaluationOptions eval;
+  eval.threads = options.threads;
+  eval.quiet = options.quiet;
+  eval.stop = options.stop;
+  bool write_failed = false;
+  if (!options.records_path.empty()) {
+    eval.on_block = [&](std::uint64_t first, std::span<const Perturbation> p, std::span<const RunResult> r) {
+      std::string rows;
+      FormatRecordRows(layout, first, p, r, &rows);
+      if (std::fwrite(rows.data(), 1, rows.size(), records) == rows.size()) return true;
+      *error = options.records_path + ": write failed: " + std::strerror(errno);
+      write_failed = true;
+      return false;
+    };
+  }
+  std::vector<CellStats> stats(grid.node_count() * variants);
+  std::vector<std::vector<MapCell>> cells(variants, std::vector<MapCell>(grid.node_count()));
+
+  // Evaluates the nodes not yet evaluated; false when stopped.
+  auto evaluate = [&](std::vector<std::size_t> nodes, const std::string& label) {
+    std::vector<std::size_t> todo;
+    for (std::size_t n : nodes) {
+      if (!result->evaluated[n]) {
+        result->evaluated[n] = true;
+        todo.push_back(n);
+      }
+    }
+    std::sort(todo.begin(), todo.end());
+    todo.erase(std::unique(todo.begin(), todo.end()), todo.end());
+    eval.progress_label = "perch sweep " + study.name + " " + label;
+    const GridEvaluationReport report = EvaluateNodes(study, grid, todo, result->samples, eval, &stats);
+    result->samples += report.runs;
+    result->nodes_evaluated += todo.size();
+    result->nodes_per_level.push_back(todo.size());
+    result->wall_seconds += report.wall_seconds;
+    result->threads = std::max(result->threads, report.threads);
+    for (std::size_t n : todo) {
+      for (std::size_t k = 0; k < variants; ++k) cells[k][n] = SummarizeCell(stats[n * variants + k]);
+    }
+    if (report.interrupted) result->interrupted = true;
+    return !report.interrupted && !report.failed;
+  };
+
+  std::vector<Square> settled;
+  if (!options.adaptive) {
+    std::vector<std::size_t> all(grid.node_count());
+    for (std::size_t n = 0; n < all.size(); ++n) all[n] = n;
+    evaluate(all, "uniform");
+  } else {
+    const int coarse = 1 << spec.refinement_levels;
+    const int sj = grid.dimensions() == 2 ? coarse : 1;
+    std::vector<std::size_t> nodes;
+    std::vector<Square> active;
+    for (int i = 0; i < grid.points(0); i += coarse) {
+      for (int j = 0; j < grid.points(1); j += sj) {
+        nodes.push_back(grid.Node(i, j));
+        const bool inside_j = grid.dimensions() == 1 || j + coarse < grid.points(1);
+        if (i + coarse < grid.points(0) && inside_j) active.push_back({i, j, coarse});
+      }
+    }
+    bool going = evaluate(nodes, "coarse");
+    for (int step = coarse; going && step > 1; step /= 2) {
+      const int half = step / 2;
+      std::vector<Square> next;
+      nodes.clear();
+      for (const Square& s : active) {
+        bool unsettled = false;
+        for (std::size_t k = 0; k < variants && !unsettled; ++k) {
+          unsettled = !Settled(grid, s, cells[k], spec.refine_halfwidth);
+        }
+        if (!unsettled) {
+          settled.push_back(s);
+          continue;
+        }
+        const int bmax = grid.dimensions() == 2 ? 2 : 0;
+        for (int a = 0; a <= 2; ++a) {
+          for (int b = 0; b <= bmax; ++b) nodes.push_back(grid.Node(s.i0 + a * half, s.j0 + b * half));
+        }
+        for (int a = 0; a < 2; ++a) {
+          for (int b = 0; b <= bmax / 2; ++b) next.push_back({s.i0 + a * half, s.j0 + b * half, half});
+        }
+      }
+      going = evaluate(nodes, "level " + std::to_string(spec.refinement_levels - __builtin_ctz(half)));
+      active = std::move(next);
+    }
+    // Every point still unevaluated lies in a settled square: blend its corners.
+    for (const Square& s : settled) {
+      const auto corners = Corners(grid, s);
+      const int jmax = grid.dimensions() == 2 ? s.step : 0;
+      for (int a = 0; a <= s.step; ++a) {
+        for (int b = 0; b <= jmax; ++b) {
+          const std::size_t node = grid.Node(s.i0 + a, s.j0 + b);
+          if (result->evaluated[node] || cells[0][node].samples < 0) continue;
+          const double u = static_cast<double>(a) / s.step, v = jmax > 0 ? static_cast<double>(b) / s.step : 0.0;
+          const std::array<double, 4> w = {(1 - u) * (1 - v), u * (1 - v), u * v, (1 - u) * v};
+          for (std::size_t k = 0; k < variants; ++k) {
+            const std::array<const MapCell*, 4> c = {&cells[k][corners[0]], &cells[k][corners[1]],
+                                                     &cells[k][corners[2]], &cells[k][corners[3]]};
+            cells[k][node] = BlendCells(c, w);
+            cells[k][node].samples = -1;  // marks "filled" until the loop ends
+          }
+        }
+      }
+    }
+    for (std::size_t k = 0; k < variants; ++k) {
+      for (MapCell& c : cells[k]) c.samples = std::max<std::int64_t>(c.samples, 0);
+    }
+  }
+  if (records != nullptr && std::fclose(records) != 0 && !write_failed) {
+    *error = options.records_path + ": write failed: " + std::strerror(errno);
+    return false;
+  }
+  if (write_failed) return false;
+  for (std::size_t k = 0; k < variants; ++k) {
+    SuccessMap map;
+    map.variant = study.controllers[k].name;
+    map.cells = std::move(cells[k]);
+    ComputeBoundary(grid, &map);
+    result->maps.push_back(std::move(map));
+  }
+  return true;
+}
+
+nlohmann::json SweepJson(const Study& study, const Grid& grid, const SweepOptions& options,
+                         const SweepResult& result) {
+  nlohmann::json j;
+  j["schema_version"] = 1;
+  j["study"] = study.name;
+  j["mode"] = options.adaptive ? "adaptive" : "uniform";
+  j["complete"] = !result.interrupted;
+  nlohmann::json axes = nlohmann::json::array();
+  for (const SweepAxis& a : grid.axes()) {
+    nlohmann::json values = nlohmann::json::array();
+    for (int i = 0; i < a.points; ++i) values.push_back(a.Value(i));
+    axes.push_back({{"target", ToString(a.target)}, {"min", a.min}, {"max", a.max}, {"points", a.points},
+                    {"values", values}});
+  }
+  j["axes"] = axes;
+  j["inner_samples"] = study.sweep.inner_samples;
+  nlohmann::json inner = nlohmann::json::array();
+  for (PerturbationTarget t : grid.inner_targets()) inner.push_back(ToString(t));
+  j["inner_targets"] = inner;
+  j["refinement_levels"] = study.sweep.refinement_levels;
+  j["refine_halfwidth"] = study.sweep.refine_halfwidth;
+  j["nodes"] = grid.node_count();
+  j["nodes_evaluated"] = result.nodes_evaluated;
+  j["nodes_per_level"] = result.nodes_per_level;
+  j["samples"] = result.samples;
+  j["uniform_samples"] = result.uniform_samples;
+  j["runs"] = result.samples * study.controllers.size();
+  j["uniform_runs"] = result.uniform_samples * study.controllers.size();
+  j["run_fraction_of_uniform"] =
+      result.uniform_samples > 0 ? static_cast<double>(result.samples) / result.uniform_samples : 0.0;
+  nlohmann::json criteria = {{"min_normal_speed_mps", study.success.min_normal_speed_mps},
+                             {"max_normal_speed_mps", study.success.max_normal_speed_mps},
+                             {"max_tangential_speed_mps", study.success.max_tangential_speed_mps}};
+  j["success"] = criteria;
+  nlohmann::json variants = nlohmann::json::array();
+  for (const SuccessMap& m : result.maps) variants.push_back(SuccessMapJson(grid, m));
+  j["variants"] = variants;
+  return j;
+}
+
+std::string SweepSummaryText(const Study& study, const Grid& grid, const SweepOptions& options,
+                             const SweepResult& result) {
+  std::ostringstream out;
+  out << "sweep " << study.name << " (" << (options.adaptive ? "adaptive" : "uniform") << "): ";
+  for (int a = 0; a < grid.dimensions(); ++a) {
+    out << (a ? " x " : "") << ToString(grid.axes()[a].target) << " [" << grid.axes()[a].min << ", "
+        << grid.axes()[a].max << "] in " << grid.axes()[a].points << " points";
+  }
+  out << ", " << (grid.inner_monte_carlo() ? std::to_string(grid.samples_per_node()) + " inner samples per point"
+                                           : std::string("one deterministic run per point"))
+      << "\n";
+  for (const SuccessMap& m : result.maps) {
+    double sum = 0.0;
+    for (const MapCell& c : m.cells) sum += c.success_rate;
+    char line[256];
+    std::snprintf(line, sizeof(line), "  %s: mean success rate over the grid %.4f; 50%% boundary: %zu %s\n",
+                  m.variant.c_str(), sum / m.cells.size(),
+                  grid.dimensions() == 2 ? m.contour.size() : m.crossings.size(),
+                  grid.dimensions() == 2 ? "segments" : "crossings");
+    out << line;
+  }
+  char line[256];
+  std::snprintf(line, sizeof(line), "  runs: %llu (%llu of %zu points) vs %llu for the uniform grid: %.1f %%\n",
+                static_cast<unsigned long long>(result.samples * study.controllers.size()),
+                static_cast<unsigned long long>(result.nodes_evaluated), grid.node_count(),
+                static_cast<unsigned long long>(result.uniform_samples * study.controllers.size()),
+                result.uniform_samples ? 100.0 * result.samples / result.uniform_samples : 0.0);
+  out << line;
+  return out.str();
+}
+
+}  // namespace perch

@@ -1,0 +1,51 @@
+// Running a study's sweep: every point of the grid (uniform), or adaptive refinement that starts
+// from a coarse grid and halves the spacing only inside cells that are not settled (corners that
+// disagree, a rate strictly between 0 and 1, or an inner Monte Carlo interval still wide), down to
+// the grid's full resolution; then the per-variant success maps and the sweep's JSON.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/study.h"
+#include "sweeps/grid.h"
+#include "sweeps/success_map.h"
+
+namespace perch {
+
+struct SweepOptions {
+  bool adaptive = false;
+  int threads = 0;
+  bool quiet = false;
+  std::string records_path;  // when set, every run is streamed there (reports/records_csv.h)
+  const std::atomic<bool>* stop = nullptr;
+};
+
+struct SweepResult {
+  std::vector<SuccessMap> maps;   // one per controller variant
+  std::vector<bool> evaluated;    // per node
+  std::uint64_t nodes_evaluated = 0;
+  std::uint64_t samples = 0;          // samples run (each through every variant)
+  std::uint64_t uniform_samples = 0;  // what the uniform grid of the same resolution needs
+  std::vector<std::uint64_t> nodes_per_level;  // adaptive: coarse grid first
+  bool interrupted = false;
+  double wall_seconds = 0.0;
+  int threads = 0;
+};
+
+// The study must have a sweep (study.sweep.enabled()). False with *error on an I/O failure of the
+// records file; an interrupted sweep returns true with result->interrupted set (maps partial).
+bool RunSweep(const Study& study, const SweepOptions& options, SweepResult* result, std::string* error);
+
+// sweep.json: axes, mode, run counts, and every variant's maps and boundary.
+nlohmann::json SweepJson(const Study& study, const Grid& grid, const SweepOptions& options,
+                         const SweepResult& result);
+// A few lines for the terminal: per variant the share of the grid that succeeds, and the run counts.
+std::string SweepSummaryText(const Study& study, const Grid& grid, const SweepOptions& options,
+                             const SweepResult& result);
+
+}  // namespace perch

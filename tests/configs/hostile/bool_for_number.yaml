@@ -1,0 +1,3 @@
+# expect: vehicle.arm_length_m
+vehicle:
+  arm_length_m: true

@@ -1,0 +1,3 @@
+# expect: controllers[0].name
+controllers:
+  - {name: 'GTC,evil', type: gtc}

@@ -1,0 +1,4 @@
+# expect: controllers[1].name
+controllers:
+  - {name: A, type: gtc}
+  - {name: A, type: mod}

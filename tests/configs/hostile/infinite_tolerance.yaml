@@ -1,0 +1,4 @@
+# expect: simulation.solver.relative_tolerance
+simulation:
+  solver:
+    relative_tolerance: .inf

@@ -1,0 +1,2 @@
+# expect: vehicle
+vehicle: [1, 2]

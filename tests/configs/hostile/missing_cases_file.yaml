@@ -1,0 +1,2 @@
+# expect: cases_file
+cases_file: /nonexistent/perch_cases.csv

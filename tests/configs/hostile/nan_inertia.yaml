@@ -1,0 +1,3 @@
+# expect: vehicle.inertia_kgm2
+vehicle:
+  inertia_kgm2: .nan

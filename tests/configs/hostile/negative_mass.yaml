@@ -1,0 +1,3 @@
+# expect: vehicle.mass_kg
+vehicle:
+  mass_kg: -1

@@ -1,0 +1,3 @@
+# expect: simulation.max_time_s
+simulation:
+  max_time_s: -1

@@ -1,0 +1,3 @@
+# expect: monte_carlo.seed
+monte_carlo:
+  seed: -4

@@ -1,0 +1,2 @@
+# expect: the document
+just some text

@@ -1,0 +1,3 @@
+# expect: YAML syntax error
+vehicle:
+	mass_kg: 1.2

@@ -1,0 +1,3 @@
+# expect: plan.time_scale
+plan:
+  time_scale: fast

@@ -1,0 +1,3 @@
+# expect: controllers[0].type
+controllers:
+  - {name: X, type: pid_of_doom}

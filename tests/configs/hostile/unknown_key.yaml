@@ -1,0 +1,3 @@
+# expect: vehicle.mas_kg
+vehicle:
+  mas_kg: 1.2

@@ -1,0 +1,4 @@
+# expect: monte_carlo.perturbations.wind_mps
+monte_carlo:
+  perturbations:
+    wind_mps: 0.1

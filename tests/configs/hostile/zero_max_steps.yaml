@@ -1,0 +1,4 @@
+# expect: simulation.solver.max_steps
+simulation:
+  solver:
+    max_steps: 0

@@ -1,0 +1,3 @@
+# expect: simulation.trace_interval_s
+simulation:
+  trace_interval_s: 0

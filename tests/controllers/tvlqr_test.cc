@@ -1,0 +1,139 @@
+// TVLQR: the Riccati solution against the closed form of a time-invariant case, gains along the
+// plan, and the nominal closed loop landing at the planned contact.
+#include "controllers/tvlqr.h"
+
+#include <cmath>
+#include <numbers>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include "engine/run.h"
+#include "engine/study.h"
+
+namespace perch {
+namespace {
+
+Study LoadOrDie(const std::string& yaml) {
+  Study study;
+  std::string error;
+  EXPECT_TRUE(LoadStudyFromText(yaml, "tvlqr.yaml", &study, &error)) << error;
+  return study;
+}
+
+TEST(TvlqrTest, TerminalGainIsTheClosedFormOfTheTerminalWeight) {
+  // At t = T_est, S = Q_f = scale * Q exactly, so K = R^-1 B' Q_f. At theta = pi/2 the thrust acts
+  // along -x: B's thrust column is -1/m in the U row, so K_thrust,U = -(dev_F^2 / m) * scale / u_err^2;
+  // the moment column is 1/I in the q row: K_moment,q = (dev_M^2 / I) * scale / q_err^2.
+  const Study study = LoadOrDie(
+      "controllers: [{name: L, type: tvlqr, u_error_mps: 0.2, q_error_radps: 0.5, thrust_deviation_N: 1.0, "
+      "moment_deviation_Nm: 0.05, terminal_weight_scale: 10}]");
+  const auto* lqr = dynamic_cast<const TvlqrController*>(study.controllers[0].controller.get());
+  ASSERT_NE(lqr, nullptr);
+  const TvlqrController::Gain g = lqr->GainAt(study.plan.duration_s());
+  const double m = study.vehicle.mass_kg, inertia = study.vehicle.inertia_kgm2;
+  EXPECT_NEAR(g[3], -(1.0 / m) * 10.0 / (0.2 * 0.2), 1e-9 * (10.0 / (0.2 * 0.2) / m));
+  EXPECT_NEAR(g[6 + 5], (0.05 * 0.05 / inertia) * 10.0 / (0.5 * 0.5), 1e-9 * (0.05 * 0.05 / inertia) * 40.0);
+  EXPECT_NEAR(g[6 + 0], 0.0, 1e-12);  // no moment from an x error at the terminal weight
+}
+
+TEST(TvlqrTest, GainAtTheStartAgreesWithAnIndependentRk4RiccatiIntegration) {
+  // The test's own fixed-step RK4 of -dS/dt = A'S + SA - S B R^-1 B' S + Q, with A and B derived here
+  // from the plan (independently of the controller's code), 20000 steps backward.
+  const Study study = LoadOrDie("controllers: [{name: L, type: tvlqr}]");
+  const auto* lqr = dynamic_cast<const TvlqrController*>(study.controllers[0].controller.get());
+  ASSERT_NE(lqr, nullptr);
+  const TvlqrOptions o;
+  const double m = study.vehicle.mass_kg, inertia = study.vehicle.inertia_kgm2;
+  using M6 = Eigen::Matrix<double, 6, 6>;
+  const double err[6] = {o.x_error_m, o.z_error_m, o.pitch_error_rad, o.u_error_mps, o.w_error_mps, o.q_error_radps};
+  M6 q = M6::Zero();
+  for (int i = 0; i < 6; ++i) q(i, i) = 1.0 / (err[i] * err[i]);
+  Eigen::Matrix2d r_inv = Eigen::Matrix2d::Zero();
+  r_inv(0, 0) = o.thrust_deviation_N * o.thrust_deviation_N;
+  r_inv(1, 1) = o.moment_deviation_Nm * o.moment_deviation_Nm;
+  auto ab = [&](double t, M6* a, Eigen::Matrix<double, 6, 2>* b) {
+    const ReferencePoint r = study.plan.AtTime(t);
+    const double g = r.thrust_N / m;
+    a->setZero();
+    (*a)(0, 3) = (*a)(1, 4) = (*a)(2, 5) = 1.0;
+    (*a)(3, 2) = -g * std::cos(r.pitch_rad);
+    (*a)(4, 2) = -g * std::sin(r.pitch_rad);
+    b->setZero();
+    (*b)(3, 0) = -std::sin(r.pitch_rad) / m;
+    (*b)(4, 0) = std::cos(r.pitch_rad) / m;
+    (*b)(5, 1) = 1.0 / inertia;
+  };
+  auto minus_sdot = [&](double t, const M6& s) {
+    M6 a;
+    Eigen::Matrix<double, 6, 2> b;
+    ab(t, &a, &b);
+    return M6(a.transpose() * s + s * a - s * b * r_inv * b.transpose() * s + q);
+  };
+  const double T = study.plan.duration_s();
+  const int steps = 20000;
+  const double h = T / steps;
+  M6 s = o.terminal_weight_scale * q;
+  for (int k = 0; k < steps; ++k) {  // t goes from T down to 0: dS/d(-t) = minus_sdot
+    const double t = T - k * h;
+    const M6 k1 = minus_sdot(t, s);
+    const M6 k2 = minus_sdot(t - h / 2, s + h / 2 * k1);
+    const M6 k3 = minus_sdot(t - h / 2, s + h / 2 * k2);
+    const M6 k4 = minus_sdot(t - h, s + h * k3);
+    s += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  M6 a;
+  Eigen::Matrix<double, 6, 2> b;
+  ab(0.0, &a, &b);
+  const Eigen::Matrix<double, 2, 6> k_ref = r_inv * b.transpose() * s;
+  const TvlqrController::Gain g = lqr->GainAt(0.0);
+  for (int row = 0; row < 2; ++row) {
+    for (int col = 0; col < 6; ++col) {
+      // CVODES runs at rtol 1e-9 against the RK4's ~1e-12: agreement to 1e-6 relative to the
+      // row's largest entry.
+      const double scale = k_ref.row(row).cwiseAbs().maxCoeff();
+      EXPECT_NEAR(g[row * 6 + col], k_ref(row, col), 1e-6 * scale) << row << "," << col;
+    }
+  }
+}
+
+TEST(TvlqrTest, NominalCaseLandsAtThePlannedContactInBothIndexings) {
+  const Study study = LoadOrDie(R"(
+controllers:
+  - {name: LQR-t, type: tvlqr, indexing: time}
+  - {name: LQR-x, type: tvlqr, indexing: position}
+)");
+  Simulator simulator(study.simulation.solver);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const RunResult r = RunOne(study, k, Perturbation{}, &simulator);
+    ASSERT_EQ(r.outcome.kind, OutcomeKind::kContact) << study.controllers[k].name;
+    // Tolerances: the LQR model omits the 50 ms motor lag (compensated in feedforward only), so
+    // the nominal run lands within a few ms and cm/s of the plan, not exactly on it.
+    EXPECT_NEAR(r.outcome.time_s, study.plan.duration_s(), 0.01);
+    EXPECT_NEAR(r.outcome.state[kU], study.plan.contact().u_mps, 0.05);
+    EXPECT_NEAR(r.outcome.state[kW], 0.0, 0.05);
+    EXPECT_NEAR(r.outcome.state[kPitch], std::numbers::pi / 2, 0.03);
+    EXPECT_NEAR(r.outcome.state[kZ], study.plan_options.target_z_m, 0.01);
+    EXPECT_TRUE(r.verdict.success) << study.controllers[k].name;
+  }
+}
+
+TEST(TvlqrTest, PositionIndexingLooksUpThePlanAtTheCurrentX) {
+  const Study study = LoadOrDie("controllers: [{name: L, type: tvlqr, indexing: position}]");
+  State s = MakeInitialState(study, Perturbation{});
+  s[kX] += 0.1;  // ahead of the plan's start
+  const ControlOutput out = study.controllers[0].controller->Compute(0.0, s, study.plan);
+  EXPECT_NEAR(out.reference.x_m, s[kX], 1e-9);
+  EXPECT_GT(out.reference.time_s, 0.0);
+}
+
+TEST(TvlqrTest, RejectsNonPositiveWeights) {
+  Study study;
+  std::string error;
+  EXPECT_FALSE(LoadStudyFromText("controllers: [{name: L, type: tvlqr, z_error_m: 0}]", "bad.yaml", &study, &error));
+  EXPECT_NE(error.find("bad.yaml:1"), std::string::npos) << error;
+  EXPECT_NE(error.find("z_error_m > 0"), std::string::npos) << error;
+}
+
+}  // namespace
+}  // namespace perch

@@ -1,0 +1,178 @@
+// Tests for engine/fixed_vector.h: each operation against NVECTOR_SERIAL on the same inputs (bits,
+// special cases of the linear sum included), and whole closed-loop runs with the fixed vector
+// against the same runs with the serial vector (steps, evaluations, time and state bit for bit) on
+// the nominal case and on sampled perturbations, for Adams, BDF-dense and BDF-KLU.
+#include "engine/fixed_vector.h"
+
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.hpp>
+
+#include "engine/simulator.h"
+#include "engine/study.h"
+#include "sweeps/perturbation_design.h"
+
+namespace perch {
+namespace {
+
+constexpr int N = kFixedVectorLength;
+
+bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// A fixed and a serial vector holding the same values.
+struct Pair {
+  Pair(sundials::Context& context, double seed) : fixed(NewFixedVector(context)), serial(N_VNew_Serial(N, context)) {
+    for (int i = 0; i < N; ++i) {
+      // Mixed signs and magnitudes, one exact zero.
+      const double v = i == 3 ? 0.0 : std::sin(seed + 1.7 * i) * std::pow(10.0, (i % 5) - 2);
+      N_VGetArrayPointer(fixed)[i] = v;
+      N_VGetArrayPointer(serial)[i] = v;
+    }
+  }
+  ~Pair() {
+    N_VDestroy(fixed);
+    N_VDestroy(serial);
+  }
+  N_Vector fixed, serial;
+};
+
+void ExpectSame(N_Vector fixed, N_Vector serial, const std::string& what) {
+  for (int i = 0; i < N; ++i) {
+    EXPECT_TRUE(SameBits(N_VGetArrayPointer(fixed)[i], N_VGetArrayPointer(serial)[i]))
+        << what << " entry " << i << ": " << N_VGetArrayPointer(fixed)[i] << " vs " << N_VGetArrayPointer(serial)[i];
+  }
+}
+
+TEST(FixedVectorTest, EveryOperationMatchesTheSerialVectorBitForBit) {
+  sundials::Context context;
+  Pair x(context, 0.3), y(context, 1.1), z(context, 2.9), w(context, 4.2);
+  N_VAbs(w.fixed, w.fixed);  // weights and masks are positive
+  N_VAbs(w.serial, w.serial);
+  EXPECT_TRUE(IsFixedVector(x.fixed));
+  EXPECT_FALSE(IsFixedVector(x.serial));
+  EXPECT_EQ(N_VGetLength(x.fixed), N);
+  // Linear sums through every special case of the serial vector (a, b = +-1, equal, opposite,
+  // general; output aliasing either input).
+  const double coefficients[][2] = {{1, 1}, {1, -1}, {-1, 1}, {1, 0.37}, {0.37, 1}, {-1, 0.37},
+                                    {0.37, -1}, {0.37, 0.37}, {0.37, -0.37}, {0.37, -2.5}, {-1, -1}};
+  for (const auto& c : coefficients) {
+    const std::string what = "linear sum " + std::to_string(c[0]) + ", " + std::to_string(c[1]);
+    N_VLinearSum(c[0], x.fixed, c[1], y.fixed, z.fixed);
+    N_VLinearSum(c[0], x.serial, c[1], y.serial, z.serial);
+    ExpectSame(z.fixed, z.serial, what);
+    N_VLinearSum(c[0], x.fixed, c[1], z.fixed, z.fixed);  // z <- a x + b z
+    N_VLinearSum(c[0], x.serial, c[1], z.serial, z.serial);
+    ExpectSame(z.fixed, z.serial, what + " into y");
+    N_VLinearSum(c[0], z.fixed, c[1], y.fixed, z.fixed);  // z <- a z + b y
+    N_VLinearSum(c[0], z.serial, c[1], y.serial, z.serial);
+    ExpectSame(z.fixed, z.serial, what + " into x");
+  }
+  for (double c : {1.0, -1.0, 0.37}) {
+    N_VScale(c, x.fixed, z.fixed);
+    N_VScale(c, x.serial, z.serial);
+    ExpectSame(z.fixed, z.serial, "scale");
+    N_VScale(c, z.fixed, z.fixed);
+    N_VScale(c, z.serial, z.serial);
+    ExpectSame(z.fixed, z.serial, "scale in place");
+  }
+  N_VProd(x.fixed, y.fixed, z.fixed);
+  N_VProd(x.serial, y.serial, z.serial);
+  ExpectSame(z.fixed, z.serial, "prod");
+  N_VDiv(x.fixed, w.fixed, z.fixed);
+  N_VDiv(x.serial, w.serial, z.serial);
+  ExpectSame(z.fixed, z.serial, "div");
+  N_VAbs(x.fixed, z.fixed);
+  N_VAbs(x.serial, z.serial);
+  ExpectSame(z.fixed, z.serial, "abs");
+  N_VInv(w.fixed, z.fixed);
+  N_VInv(w.serial, z.serial);
+  ExpectSame(z.fixed, z.serial, "inv");
+  N_VAddConst(x.fixed, 0.25, z.fixed);
+  N_VAddConst(x.serial, 0.25, z.serial);
+  ExpectSame(z.fixed, z.serial, "add const");
+  N_VCompare(0.05, x.fixed, z.fixed);
+  N_VCompare(0.05, x.serial, z.serial);
+  ExpectSame(z.fixed, z.serial, "compare");
+  EXPECT_EQ(N_VInvTest(x.fixed, z.fixed), N_VInvTest(x.serial, z.serial));
+  ExpectSame(z.fixed, z.serial, "inv test");
+  N_VConst(0.0, y.fixed);
+  N_VConst(0.0, y.serial);
+  N_VGetArrayPointer(y.fixed)[1] = N_VGetArrayPointer(y.serial)[1] = 2.0;
+  N_VGetArrayPointer(y.fixed)[4] = N_VGetArrayPointer(y.serial)[4] = -1.0;
+  EXPECT_EQ(N_VConstrMask(y.fixed, x.fixed, z.fixed), N_VConstrMask(y.serial, x.serial, z.serial));
+  ExpectSame(z.fixed, z.serial, "constraint mask");
+  N_VConst(0.7, z.fixed);
+  N_VConst(0.7, z.serial);
+  ExpectSame(z.fixed, z.serial, "const");
+  const struct { const char* name; double fixed, serial; } reductions[] = {
+      {"dot", N_VDotProd(x.fixed, w.fixed), N_VDotProd(x.serial, w.serial)},
+      {"max norm", N_VMaxNorm(x.fixed), N_VMaxNorm(x.serial)},
+      {"wrms", N_VWrmsNorm(x.fixed, w.fixed), N_VWrmsNorm(x.serial, w.serial)},
+      {"wrms mask", N_VWrmsNormMask(x.fixed, w.fixed, y.fixed), N_VWrmsNormMask(x.serial, w.serial, y.serial)},
+      {"min", N_VMin(x.fixed), N_VMin(x.serial)},
+      {"wl2", N_VWL2Norm(x.fixed, w.fixed), N_VWL2Norm(x.serial, w.serial)},
+      {"l1", N_VL1Norm(x.fixed), N_VL1Norm(x.serial)},
+      {"min quotient", N_VMinQuotient(x.fixed, y.fixed), N_VMinQuotient(x.serial, y.serial)},
+      {"wsqrsum", N_VWSqrSumLocal(x.fixed, w.fixed), N_VWSqrSumLocal(x.serial, w.serial)},
+  };
+  for (const auto& r : reductions) EXPECT_TRUE(SameBits(r.fixed, r.serial)) << r.name << ": " << r.fixed << " vs " << r.serial;
+  // Clones are fixed vectors with their own storage; SetArrayPointer redirects a vector's data
+  // (CVODE's dense difference quotients point a vector at a matrix column).
+  N_Vector clone = N_VClone(x.fixed);
+  ASSERT_NE(clone, nullptr);
+  EXPECT_TRUE(IsFixedVector(clone));
+  EXPECT_NE(N_VGetArrayPointer(clone), N_VGetArrayPointer(x.fixed));
+  double outside[N] = {};
+  N_VSetArrayPointer(outside, clone);
+  N_VConst(3.0, clone);
+  EXPECT_EQ(outside[N - 1], 3.0);
+  N_VDestroy(clone);
+}
+
+bool SameOutcome(const Outcome& a, const Outcome& b) {
+  if (a.kind != b.kind || a.steps != b.steps || a.rhs_evaluations != b.rhs_evaluations) return false;
+  if (!SameBits(a.time_s, b.time_s)) return false;
+  for (std::size_t i = 0; i < kStateSize; ++i) {
+    if (!SameBits(a.state[i], b.state[i])) return false;
+  }
+  return true;
+}
+
+TEST(FixedVectorTest, ClosedLoopRunsMatchTheSerialVectorBitForBit) {
+  Study study;
+  std::string error;
+  ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_mc.yaml", &study, &error)) << error;
+  const std::uint64_t samples = 24;
+  const PerturbationDesign design(study.monte_carlo, samples, study.monte_carlo.seed);
+  std::vector<Perturbation> perturbations = {Perturbation{}};  // the nominal case first
+  for (std::uint64_t i = 0; i < samples; ++i) perturbations.push_back(design.Draw(i));
+
+  SolverOptions adams = study.simulation.solver, bdf_dense = adams, bdf_klu = adams;
+  bdf_dense.method = bdf_klu.method = IntegrationMethod::kBdf;
+  bdf_klu.linear_solver = LinearSolverKind::kKlu;
+  for (const SolverOptions& base : {adams, bdf_dense, bdf_klu}) {
+    SolverOptions serial = base;
+    serial.state_vector = StateVectorKind::kSerial;
+    ASSERT_EQ(base.state_vector, StateVectorKind::kFixed);  // the default
+    Simulator fixed_sim(base), serial_sim(serial);
+    for (std::size_t k = 0; k < study.controllers.size(); ++k) {
+      for (std::size_t i = 0; i < perturbations.size(); ++i) {
+        const ClosedLoop loop = MakeClosedLoop(study, k, perturbations[i]);
+        const State initial = MakeInitialState(study, perturbations[i]);
+        const Outcome a = fixed_sim.Run(loop, initial, study.simulation.max_time_s);
+        const Outcome b = serial_sim.Run(loop, initial, study.simulation.max_time_s);
+        EXPECT_TRUE(SameOutcome(a, b)) << ToString(base.method) << "/" << ToString(base.linear_solver) << " "
+                                       << study.controllers[k].name << " sample " << i << ": steps " << a.steps
+                                       << " vs " << b.steps << ", t " << a.time_s << " vs " << b.time_s;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace perch

@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# perch mc under kill -9 at several points, resumed to completion, must end with the files of an
+# uninterrupted run; a resume with a changed study is refused naming the difference; a full disk
+# (a 64 KiB tmpfs, when this machine lets us mount one) gives a clear error and an intact checkpoint.
+# Usage: mc_interrupt_test.sh PERCH_BINARY SOURCE_DIR
+set -uo pipefail
+perch=$1
+config=$2/configs/paper_mc.yaml
+work=$(mktemp -d /tmp/perch_interrupt.XXXXXX)
+trap 'mountpoint -q "$work/full" 2>/dev/null && umount "$work/full"; rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+samples=6000
+
+"$perch" mc "$config" --samples $samples --out "$work/reference" --quiet --threads 2 || fail "reference run"
+
+# Kill the run at growing delays (the first ones land before or inside the first chunk), resuming each time.
+for delay in 0.05 0.3 0.6 0.9; do
+  "$perch" mc "$config" --samples $samples --out "$work/killed" --quiet --threads 2 --resume &
+  pid=$!
+  sleep $delay
+  kill -9 $pid 2>/dev/null
+  wait $pid 2>/dev/null
+done
+# A torn tail on top: bytes past the last named chunk must be cut off and redone.
+if [ -f "$work/killed/records.csv" ]; then printf '123,GTC,0.1' >>"$work/killed/records.csv"; fi
+out=$("$perch" mc "$config" --samples $samples --out "$work/killed" --threads 2 --resume 2>&1) || fail "final resume: $out"
+grep "resumed at sample" <<<"$out" || echo "(the last kill came before the first chunk: a fresh start)"
+for f in records.csv summary.json study.resolved.yaml; do
+  cmp "$work/reference/$f" "$work/killed/$f" || fail "$f differs after kill -9 and resume"
+done
+echo "kill -9 and resume: identical records.csv, summary.json, study.resolved.yaml"
+
+# A changed study is refused, naming the key.
+msg=$("$perch" mc "$config" --samples $samples --seed 99 --out "$work/killed" --quiet --resume 2>&1)
+rc=$?
+[ $rc -eq 2 ] || fail "resume with a changed seed: exit $rc, expected 2"
+grep -q "monte_carlo.seed" <<<"$msg" || fail "resume refusal does not name monte_carlo.seed: $msg"
+
+# No --resume or --force on a non-empty folder.
+msg=$("$perch" mc "$config" --samples $samples --out "$work/killed" --quiet 2>&1)
+rc=$?
+[ $rc -eq 2 ] || fail "non-empty folder: exit $rc, expected 2"
+grep -q -- "--resume" <<<"$msg" || fail "non-empty folder message does not say what to do: $msg"
+
+# A full disk.
+mkdir -p "$work/full"
+if mount -t tmpfs -o size=64k tmpfs "$work/full" 2>/dev/null; then
+  msg=$("$perch" mc "$config" --samples $samples --out "$work/full/run" --quiet 2>&1)
+  rc=$?
+  [ $rc -eq 3 ] || fail "full disk: exit $rc, expected 3 ($msg)"
+  grep -q "No space left on device" <<<"$msg" || fail "full disk message: $msg"
+  [ ! -e "$work/full/run/summary.json" ] || fail "full disk left a summary.json"
+  echo "full disk: $msg"
+  umount "$work/full"
+else
+  echo "full disk: cannot mount a tmpfs here, not checked"
+fi
+echo PASS

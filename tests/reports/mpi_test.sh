@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# mpirun -np 2 perch mc must write records.csv and summary.json identical byte for byte to the
+# threaded single-process run, and --shard K/N + perch merge must too.
+# Usage: mpi_test.sh PERCH_BINARY SOURCE_DIR
+set -uo pipefail
+perch=$1
+config=$2/configs/paper_mc.yaml
+work=$(mktemp -d /tmp/perch_mpi.XXXXXX)
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+samples=5000  # 5 blocks of 1024: ranks 0 and 1 interleave, the last block is partial
+
+"$perch" mc "$config" --samples $samples --out "$work/threads" --quiet --threads 2 || fail "threaded run"
+
+# What mpirun needs in a root container: --allow-run-as-root; --oversubscribe for more ranks than
+# cores; the shared-memory transport only (no network probing).
+flags=(-np 2 --oversubscribe --mca btl self,vader)
+[ "$(id -u)" -eq 0 ] && flags+=(--allow-run-as-root)
+if command -v mpirun >/dev/null; then
+  mpirun "${flags[@]}" "$perch" mc "$config" --samples $samples --out "$work/mpi" --quiet || fail "mpirun run"
+  for f in records.csv summary.json study.resolved.yaml records.chunks; do
+    cmp "$work/threads/$f" "$work/mpi/$f" || fail "$f differs between mpirun -np 2 and the threaded run"
+  done
+  grep -q '"ranks": 2' "$work/mpi/run_info.json" || fail "run_info.json does not show 2 ranks"
+  echo "mpirun -np 2: identical"
+else
+  fail "mpirun not found (openmpi-bin)"
+fi
+
+for k in 1 2 3; do
+  "$perch" mc "$config" --samples $samples --shard $k/3 --out "$work/shard$k" --quiet || fail "shard $k"
+done
+"$perch" merge "$work/shard2" "$work/shard3" "$work/shard1" --out "$work/merged" --quiet || fail "merge"
+for f in records.csv summary.json study.resolved.yaml; do
+  cmp "$work/threads/$f" "$work/merged/$f" || fail "$f differs between the merged shards and the threaded run"
+done
+echo "--shard 1..3/3 + merge: identical"
+echo PASS

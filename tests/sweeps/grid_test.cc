@@ -1,0 +1,78 @@
+// Grids (sweeps/grid.h): node values, inner draws shared by every point, and evaluation that does
+// not depend on the thread count or on which other points ran.
+#include "sweeps/grid.h"
+
+#include <gtest/gtest.h>
+
+#include "tests/sweeps/sweep_test_study.h"
+
+namespace perch {
+namespace {
+
+constexpr const char* kSweep =
+    "  axes:\n    - {target: u0_mps, min: -0.1, max: 0.1, points: 5}\n    - {target: z0_m, min: -0.1, max: 0.1, "
+    "points: 3}\n  inner_samples: 4\n";
+
+TEST(GridTest, NodesCarryTheAxisValuesAndTheInnerDraws) {
+  const Study study = LoadSweepTestStudy(kSweep);
+  const Grid grid(study, study.sweep);
+  EXPECT_EQ(grid.dimensions(), 2);
+  EXPECT_EQ(grid.node_count(), 15u);
+  EXPECT_EQ(grid.samples_per_node(), 4u);
+  ASSERT_EQ(grid.inner_targets().size(), 1u);
+  EXPECT_EQ(grid.inner_targets()[0], PerturbationTarget::kW0);
+  const std::size_t node = grid.Node(4, 1);
+  EXPECT_EQ(grid.I(node), 4);
+  EXPECT_EQ(grid.J(node), 1);
+  const Perturbation p = grid.Draw(node, 2);
+  EXPECT_EQ(p[static_cast<std::size_t>(PerturbationTarget::kU0)], 0.1);
+  EXPECT_EQ(p[static_cast<std::size_t>(PerturbationTarget::kZ0)], 0.0);
+  // Common random numbers: inner sample 2 draws the same W0 at every point, inside its range.
+  const double w = p[static_cast<std::size_t>(PerturbationTarget::kW0)];
+  EXPECT_EQ(grid.Draw(grid.Node(0, 0), 2)[static_cast<std::size_t>(PerturbationTarget::kW0)], w);
+  EXPECT_NE(grid.Draw(node, 3)[static_cast<std::size_t>(PerturbationTarget::kW0)], w);
+  EXPECT_LE(std::abs(w), 0.05);
+}
+
+TEST(GridTest, DeterministicPointsLeaveOtherTargetsAtZero) {
+  const Study study = LoadSweepTestStudy("  axes: [{target: u0_mps, min: -0.1, max: 0.1, points: 3}]\n");
+  const Grid grid(study, study.sweep);
+  EXPECT_EQ(grid.dimensions(), 1);
+  EXPECT_EQ(grid.samples_per_node(), 1u);
+  EXPECT_FALSE(grid.inner_monte_carlo());
+  Perturbation expected{};
+  expected[static_cast<std::size_t>(PerturbationTarget::kU0)] = -0.1;
+  EXPECT_EQ(grid.Draw(grid.Node(0, 0), 0), expected);
+}
+
+TEST(GridTest, EvaluationIsIndependentOfThreadsAndOfOtherNodes) {
+  const Study study = LoadSweepTestStudy(kSweep);
+  const Grid grid(study, study.sweep);
+  GridEvaluationOptions one;
+  one.threads = 1;
+  one.quiet = true;
+  GridEvaluationOptions two = one;
+  two.threads = 2;
+  std::vector<std::size_t> all;
+  for (std::size_t n = 0; n < grid.node_count(); ++n) all.push_back(n);
+  std::vector<CellStats> a, b, c;
+  EXPECT_EQ(EvaluateNodes(study, grid, all, 0, one, &a).runs, 60u);
+  EvaluateNodes(study, grid, all, 0, two, &b);
+  EvaluateNodes(study, grid, {7, 3}, 0, two, &c);  // a subset, in another order
+  ASSERT_EQ(a.size(), 30u);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].successes, b[i].successes);
+    EXPECT_EQ(a[i].contact_u_mps, b[i].contact_u_mps);  // bit for bit
+  }
+  for (std::size_t node : {3, 7}) {
+    for (std::size_t k = 0; k < 2; ++k) {
+      EXPECT_EQ(c[node * 2 + k].samples, 4);
+      EXPECT_EQ(c[node * 2 + k].contact_u_mps, a[node * 2 + k].contact_u_mps);
+      EXPECT_EQ(c[node * 2 + k].contact_abs_w_mps, a[node * 2 + k].contact_abs_w_mps);
+    }
+  }
+  EXPECT_EQ(c[0].samples, 0);  // not asked for
+}
+
+}  // namespace
+}  // namespace perch
