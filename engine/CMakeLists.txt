@@ -25,9 +25,10 @@ add_library(perch_simulation STATIC
   study.cc
   run.cc
   batch.cc
+  sensitivity.cc
 )
 target_link_libraries(perch_simulation
-  PUBLIC perch_engine perch_sweeps TBB::tbb "$<LINK_LIBRARY:WHOLE_ARCHIVE,perch_controllers>"
+  PUBLIC perch_engine perch_sweeps perch_ode TBB::tbb "$<LINK_LIBRARY:WHOLE_ARCHIVE,perch_controllers>"
   PRIVATE SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
           SUNDIALS::sunlinsoldense_shared SUNDIALS::sunnonlinsolfixedpoint_shared
           SUNDIALS::sunlinsolklu_shared SUNDIALS::sunmatrixsparse_shared)

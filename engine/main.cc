@@ -23,6 +23,7 @@
 #include "reports/report_assets.h"
 #include "reports/report_command.h"
 #include "reports/mc_run.h"
+#include "reports/sensitivity_command.h"
 #include "reports/mpi_ranks.h"
 #include "reports/output_files.h"
 #include "reports/trace_csv.h"
@@ -371,6 +372,7 @@ int Main(int argc, char** argv) {
   AddSweepCommand(app, context, &commands);
   AddReportCommand(app, context, &commands);
   AddGateCommand(app, context, &commands);
+  AddSensitivityCommand(app, context, &commands);
   (void)context;
 
   try {

@@ -27,3 +27,35 @@ bool IntegrateOde(std::size_t n, const OdeRightHandSide& f, double t0, const std
                   std::string* error, const OdeOptions& options = {});
 
 }  // namespace perch
+
+namespace perch {
+
+// Forward sensitivities (CVODES, staggered corrector, difference-quotient sensitivity right-hand
+// side) of an ODE that stops at an event, for parameters that enter through the initial state
+// and/or through the right-hand side.
+struct SensitivityProblem {
+  std::size_t n = 0;
+  // dy/dt = f(t, y, p): p is the parameter array below (CVODES perturbs it in place).
+  std::function<int(double t, const double* y, const double* p, double* dydt)> rhs;
+  std::vector<double> y0;
+  std::vector<double> p;     // every parameter a sensitivity refers to (unused ones are allowed)
+  std::vector<double> pbar;  // their scales, for the difference quotients
+  std::vector<int> plist;    // for each sensitivity, its index into p
+  std::vector<std::vector<double>> yS0;  // each sensitivity's initial value (n values)
+  // The run stops when event(t, y) crosses zero upwards, or at t_max.
+  std::function<double(double t, const double* y)> event;
+  double t_max = 1.0;
+};
+
+struct SensitivityResult {
+  bool event_found = false;
+  double t_end = 0.0;
+  std::vector<double> y;                 // at t_end
+  std::vector<std::vector<double>> yS;   // dy(t_end)/dp_k at fixed time, per sensitivity
+  long steps = 0;
+};
+
+bool IntegrateWithSensitivities(const SensitivityProblem& problem, const OdeOptions& options,
+                                SensitivityResult* result, std::string* error);
+
+}  // namespace perch

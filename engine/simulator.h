@@ -52,14 +52,16 @@ enum class StateVectorKind {
   kSerial,  // SUNDIALS' NVECTOR_SERIAL
 };
 
-// Defaults chosen by measurement against the accuracy target of docs/performance.md.
+// Defaults chosen by measurement (perch_benchmark --tune) against the accuracy target of
+// docs/performance.md: worst contact-speed error <= 1e-4 m/s against an rtol 1e-10 run over the
+// benchmark's samples of paper_mc, and no success flag flipped, for GTC and Mod.
 struct SolverOptions {
   IntegrationMethod method = IntegrationMethod::kAdams;
-  double relative_tolerance = 1e-6;
+  double relative_tolerance = 3e-6;
   double absolute_tolerance = 1e-8;
   std::int64_t max_steps = 20000;  // per run; exceeding it is an outcome, not an error
-  int max_order = 0;               // 0: CVODE's default (12 for Adams, 5 for BDF)
-  double nonlinear_convergence_coefficient = 0.0;  // CVodeSetNonlinConvCoef; 0: CVODE's 0.1
+  int max_order = 4;               // 0: CVODE's default (12 for Adams, 5 for BDF)
+  double nonlinear_convergence_coefficient = 0.33;  // CVodeSetNonlinConvCoef; 0: CVODE's 0.1
   LinearSolverKind linear_solver = LinearSolverKind::kDense;  // BDF only
   JacobianSource jacobian = JacobianSource::kAnalytic;         // BDF only
   // Stop at the plan's end T_est, where the time-indexed reference jumps, and restart there.

@@ -1,5 +1,6 @@
 add_library(perch_reports STATIC
   statistics.cc
+  sensitivity_command.cc
   output_files.cc
   case_report.cc
   trace_csv.cc

@@ -11,7 +11,7 @@ namespace {
 
 constexpr const char* kSweep =
     "  axes:\n    - {target: u0_mps, min: -0.1, max: 0.1, points: 5}\n    - {target: z0_m, min: -0.1, max: 0.1, "
-    "points: 3}\n  inner_samples: 4\n";
+    "points: 3}\n  inner_samples: 4\n  refinement_levels: 1\n";
 
 TEST(GridTest, NodesCarryTheAxisValuesAndTheInnerDraws) {
   const Study study = LoadSweepTestStudy(kSweep);
@@ -35,7 +35,7 @@ TEST(GridTest, NodesCarryTheAxisValuesAndTheInnerDraws) {
 }
 
 TEST(GridTest, DeterministicPointsLeaveOtherTargetsAtZero) {
-  const Study study = LoadSweepTestStudy("  axes: [{target: u0_mps, min: -0.1, max: 0.1, points: 3}]\n");
+  const Study study = LoadSweepTestStudy("  axes: [{target: u0_mps, min: -0.1, max: 0.1, points: 3}]\n  refinement_levels: 1\n");
   const Grid grid(study, study.sweep);
   EXPECT_EQ(grid.dimensions(), 1);
   EXPECT_EQ(grid.samples_per_node(), 1u);

@@ -31,15 +31,15 @@ TEST(MarchingSquaresTest, LinearFieldContourIsExactLine) {
 TEST(MarchingSquaresTest, CircleContourIsClosedAndNearTheCircle) {
   const auto xs = Linspace(-1, 1, 41), ys = Linspace(-1, 1, 41);
   std::vector<double> v;
-  for (double x : xs) for (double y : ys) v.push_back(1.0 - (x * x + y * y) / (2 * 0.6 * 0.6));  // 0.5 at r = 0.6
+  for (double x : xs) for (double y : ys) v.push_back(1.0 - (x * x + y * y) / (2 * 0.61 * 0.61));  // 0.5 at r = 0.61, between nodes
   const auto segments = MarchingSquares(xs, ys, v, 0.5);
   ASSERT_GT(segments.size(), 40u);
   double length = 0.0;
   for (const ContourSegment& s : segments) {
-    for (const auto& p : {s.a, s.b}) EXPECT_NEAR(std::hypot(p[0], p[1]), 0.6, 0.6 * 0.01);
+    for (const auto& p : {s.a, s.b}) EXPECT_NEAR(std::hypot(p[0], p[1]), 0.61, 0.61 * 0.01);
     length += std::hypot(s.a[0] - s.b[0], s.a[1] - s.b[1]);
   }
-  EXPECT_NEAR(length, 2 * M_PI * 0.6, 0.02);  // a closed curve as long as the circle
+  EXPECT_NEAR(length, 2 * M_PI * 0.61, 0.02);  // a closed curve as long as the circle
   // Closed: every end point is shared by exactly two segments.
   for (const ContourSegment& s : segments) {
     for (const auto& p : {s.a, s.b}) {

@@ -1,4 +1,4 @@
-# expect: controllers[1].name
+# expect: controller name A is used twice
 controllers:
   - {name: A, type: gtc}
   - {name: A, type: mod}

@@ -1,4 +1,4 @@
-# expect: monte_carlo.perturbations.wind_mps
+# expect: wind_mps
 monte_carlo:
   perturbations:
     wind_mps: 0.1

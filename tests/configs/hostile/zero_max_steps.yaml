@@ -1,4 +1,4 @@
-# expect: simulation.solver.max_steps
+# expect: max_steps = 0
 simulation:
   solver:
     max_steps: 0

@@ -1,0 +1,123 @@
+#include "engine/sensitivity.h"
+
+#include <cmath>
+
+#include "engine/ode_integration.h"
+#include "engine/simulator.h"
+
+namespace perch {
+
+const std::array<const char*, kContactQuantityCount> kContactQuantityNames = {"u_mps", "w_mps",   "pitch_rad",
+                                                                              "q_radps", "z_m", "time_s"};
+
+std::vector<PerturbationTarget> DefaultSensitivityParameters() {
+  return {PerturbationTarget::kU0,   PerturbationTarget::kW0,      PerturbationTarget::kZ0,
+          PerturbationTarget::kPitch0, PerturbationTarget::kMass,  PerturbationTarget::kInertia,
+          PerturbationTarget::kMotorGain, PerturbationTarget::kThrustCoefficient};
+}
+
+std::array<double, kContactQuantityCount> ContactQuantities(const Outcome& o) {
+  return {o.state[kU], o.state[kW], o.state[kPitch], o.state[kQ], o.state[kZ], o.time_s};
+}
+
+bool ComputeContactSensitivity(const Study& study, std::size_t controller_index,
+                               const std::vector<PerturbationTarget>& parameters, ContactSensitivity* result,
+                               std::string* error) {
+  const ClosedLoop base = MakeClosedLoop(study, controller_index, Perturbation{});
+  const State initial = MakeInitialState(study, Perturbation{});
+  result->controller = study.controllers.at(controller_index).name;
+  result->parameters = parameters;
+
+  // p holds one entry per perturbation target (the dispersions, zero at the nominal point), so the
+  // right-hand side sees plant = PerturbedPlant(nominal, p), exactly as a dispersed sample does.
+  SensitivityProblem problem;
+  problem.n = kStateSize;
+  problem.rhs = [&base](double t, const double* y, const double* p, double* dydt) {
+    Perturbation d;
+    for (std::size_t i = 0; i < kPerturbationCount; ++i) d[i] = p[i];
+    ClosedLoop loop = base;
+    loop.plant = PerturbedPlant(base.nominal, d);
+    State state, derivative;
+    for (std::size_t i = 0; i < kStateSize; ++i) state[i] = y[i];
+    ControlOutput control;
+    const RotorSpeeds command = ClosedLoopCommand(loop, t, state, &control);
+    StateDerivative(loop.plant, state, command, &derivative);
+    for (std::size_t i = 0; i < kStateSize; ++i) dydt[i] = derivative[i];
+    return 0;
+  };
+  problem.y0.assign(initial.begin(), initial.end());
+  problem.p.assign(kPerturbationCount, 0.0);
+  // Scales for CVODES' difference quotients: a typical size of each parameter.
+  problem.pbar.assign(kPerturbationCount, 1.0);
+  problem.pbar[static_cast<std::size_t>(PerturbationTarget::kMass)] = study.vehicle.mass_kg;
+  problem.pbar[static_cast<std::size_t>(PerturbationTarget::kInertia)] = study.vehicle.inertia_kgm2;
+  problem.pbar[static_cast<std::size_t>(PerturbationTarget::kMotorGain)] = study.vehicle.motor_gain_per_s;
+  problem.pbar[static_cast<std::size_t>(PerturbationTarget::kThrustCoefficient)] = study.vehicle.thrust_coefficient_Ns2;
+  for (PerturbationTarget target : parameters) {
+    problem.plist.push_back(static_cast<int>(target));
+    // Initial-state targets start with a unit sensitivity in their component; plant parameters
+    // and the rotor-speed error start at zero (the rotor error: unit in all four rotor speeds).
+    std::vector<double> s0(kStateSize, 0.0);
+    switch (target) {
+      case PerturbationTarget::kX0: s0[kX] = 1.0; break;
+      case PerturbationTarget::kZ0: s0[kZ] = 1.0; break;
+      case PerturbationTarget::kPitch0: s0[kPitch] = 1.0; break;
+      case PerturbationTarget::kU0: s0[kU] = 1.0; break;
+      case PerturbationTarget::kW0: s0[kW] = 1.0; break;
+      case PerturbationTarget::kQ0: s0[kQ] = 1.0; break;
+      case PerturbationTarget::kRotorSpeed0:
+        for (std::size_t i = 0; i < 4; ++i) s0[kRotor1 + i] = 1.0;
+        break;
+      default: break;
+    }
+    problem.yS0.push_back(s0);
+  }
+  problem.event = [&base](double, const double* y) { return y[kX] + base.mechanism_offset_m - base.wall_x_m; };
+  problem.t_max = study.simulation.max_time_s;
+
+  OdeOptions options;
+  options.relative_tolerance = 1e-10;
+  options.absolute_tolerance = 1e-12;
+  options.stiff = false;
+  SensitivityResult s;
+  if (!IntegrateWithSensitivities(problem, options, &s, error)) return false;
+  if (!s.event_found) {
+    *error = "the nominal run of " + result->controller + " does not reach the wall: no contact sensitivities";
+    return false;
+  }
+  Outcome& nominal = result->nominal;
+  nominal.kind = OutcomeKind::kContact;
+  nominal.time_s = s.t_end;
+  for (std::size_t i = 0; i < kStateSize; ++i) nominal.state[i] = s.y[i];
+  nominal.steps = s.steps;
+
+  std::vector<double> f(kStateSize);
+  problem.rhs(s.t_end, s.y.data(), problem.p.data(), f.data());
+  result->columns.clear();
+  for (std::size_t k = 0; k < parameters.size(); ++k) {
+    const std::vector<double>& sk = s.yS[k];
+    const double dt = -sk[kX] / f[kX];  // the event moves: g = x + offset - wall, dg/dy = e_x
+    std::array<double, kContactQuantityCount> column;
+    const std::size_t rows[5] = {kU, kW, kPitch, kQ, kZ};
+    for (std::size_t r = 0; r < 5; ++r) column[r] = sk[rows[r]] + f[rows[r]] * dt;
+    column[5] = dt;
+    result->columns.push_back(column);
+  }
+
+  // Kinks: does the nominal run's command touch a rotor limit?
+  Simulator simulator(study.simulation.solver);
+  std::vector<TraceRow> trace;
+  simulator.Run(base, initial, study.simulation.max_time_s, &trace, 0.0005);
+  std::size_t saturated = 0;
+  const double lo = base.plant.MinRotorSpeed(), hi = base.plant.MaxRotorSpeed();
+  for (const TraceRow& row : trace) {
+    bool any = false;
+    for (double w : row.rotor_command_radps) any = any || w <= lo + 1e-12 || w >= hi - 1e-12;
+    saturated += any ? 1 : 0;
+  }
+  result->rotor_saturation = saturated > 0;
+  result->saturated_fraction = trace.empty() ? 0.0 : static_cast<double>(saturated) / trace.size();
+  return true;
+}
+
+}  // namespace perch

@@ -1,0 +1,40 @@
+// Sensitivities of the contact state to initial errors and plant parameters at the nominal point,
+// by CVODES forward sensitivity analysis of the closed loop, with the moving contact time handled:
+// with g(y) = x + offset - wall, dt_c/dp = -(dg/dy . s) / (dg/dy . f) = -s_x / U, and the contact
+// state's total derivative is dy_c/dp = s(t_c) + f(y_c) dt_c/dp.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "engine/perturbation.h"
+#include "engine/study.h"
+
+namespace perch {
+
+// Rows of the contact Jacobian: U, W, theta, q, z at contact and the contact time.
+inline constexpr std::size_t kContactQuantityCount = 6;
+extern const std::array<const char*, kContactQuantityCount> kContactQuantityNames;  // "u_mps", ...
+
+struct ContactSensitivity {
+  std::string controller;
+  Outcome nominal;  // the nominal run (CVODES with sensitivities, tight tolerances)
+  std::vector<PerturbationTarget> parameters;
+  // jacobian[i][j] = d(contact quantity i) / d(parameter j), units of quantity per unit of parameter.
+  std::vector<std::array<double, kContactQuantityCount>> columns;  // one per parameter
+  bool rotor_saturation = false;  // the nominal run's commands hit a rotor limit: the RHS has kinks
+  double saturated_fraction = 0.0;  // of the nominal run's time
+};
+
+// The default parameter set: u0, w0, z0, pitch0 and mass, inertia, motor gain, C_F.
+std::vector<PerturbationTarget> DefaultSensitivityParameters();
+
+bool ComputeContactSensitivity(const Study& study, std::size_t controller_index,
+                               const std::vector<PerturbationTarget>& parameters, ContactSensitivity* result,
+                               std::string* error);
+
+// The contact quantities of a finished run, in the Jacobian's row order.
+std::array<double, kContactQuantityCount> ContactQuantities(const Outcome& outcome);
+
+}  // namespace perch

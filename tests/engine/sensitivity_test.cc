@@ -1,0 +1,88 @@
+// Contact sensitivities from CVODES forward sensitivity analysis against central finite
+// differences of full closed-loop runs at tight tolerance (an independent route: no sensitivity
+// equations, the event located afresh in every run).
+#include "engine/sensitivity.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "engine/run.h"
+#include "engine/simulator.h"
+#include "engine/study.h"
+
+namespace perch {
+namespace {
+
+Study LoadOrDie(const std::string& yaml) {
+  Study study;
+  std::string error;
+  EXPECT_TRUE(LoadStudyFromText(yaml, "sens.yaml", &study, &error)) << error;
+  return study;
+}
+
+double StepFor(PerturbationTarget t) {
+  switch (t) {
+    case PerturbationTarget::kMass: return 1e-5;
+    case PerturbationTarget::kInertia: return 1e-7;
+    case PerturbationTarget::kMotorGain: return 1e-3;
+    case PerturbationTarget::kThrustCoefficient: return 1e-7;
+    case PerturbationTarget::kPitch0: return 1e-5;
+    default: return 1e-5;
+  }
+}
+
+class SensitivityTest : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(SensitivityTest, AgreesWithCentralFiniteDifferencesOfFullRuns) {
+  // Away from rotor saturation the right-hand side is smooth; a small-amplitude plan (slower S)
+  // keeps the rotor commands inside their limits, which the result must confirm.
+  const Study study = LoadOrDie(std::string(R"(
+plan: {time_scale: 3.0, initial_speed_mps: 4.5}
+simulation: {solver: {relative_tolerance: 1e-11, absolute_tolerance: 1e-13, max_steps: 200000}}
+controllers: [{name: C, type: )") + GetParam() + "}]\n");
+  ContactSensitivity sens;
+  std::string error;
+  ASSERT_TRUE(ComputeContactSensitivity(study, 0, DefaultSensitivityParameters(), &sens, &error)) << error;
+  EXPECT_FALSE(sens.rotor_saturation) << "the test case must avoid the clip kinks";
+  Simulator simulator(study.simulation.solver);
+  for (std::size_t j = 0; j < sens.parameters.size(); ++j) {
+    const PerturbationTarget target = sens.parameters[j];
+    const double h = StepFor(target);
+    Perturbation plus{}, minus{};
+    plus[static_cast<std::size_t>(target)] = h;
+    minus[static_cast<std::size_t>(target)] = -h;
+    const RunResult rp = RunOne(study, 0, plus, &simulator);
+    const RunResult rm = RunOne(study, 0, minus, &simulator);
+    ASSERT_EQ(rp.outcome.kind, OutcomeKind::kContact);
+    ASSERT_EQ(rm.outcome.kind, OutcomeKind::kContact);
+    const auto qp = ContactQuantities(rp.outcome), qm = ContactQuantities(rm.outcome);
+    double scale = 0.0;
+    for (std::size_t i = 0; i < kContactQuantityCount; ++i) scale = std::max(scale, std::abs(sens.columns[j][i]));
+    for (std::size_t i = 0; i < kContactQuantityCount; ++i) {
+      const double fd = (qp[i] - qm[i]) / (2 * h);
+      // Central differences at h with runs at rtol 1e-11: truncation O(h^2) and noise 1e-11 / h.
+      // 1e-3 of the column's largest entry covers both with margin.
+      EXPECT_NEAR(sens.columns[j][i], fd, 1e-3 * scale + 1e-6)
+          << GetParam() << " d" << kContactQuantityNames[i] << "/d" << ToString(target);
+    }
+  }
+}
+
+// TVLQR's gains are interpolated linearly between table nodes, a kink in the right-hand side at
+// every node; a fine table keeps those kinks below the test's tolerance.
+INSTANTIATE_TEST_SUITE_P(Controllers, SensitivityTest,
+                         ::testing::Values("gtc", "mod", "tvlqr, gain_intervals: 4000"));
+
+TEST(SensitivityStandaloneTest, InitialSpeedRaisesTheContactSpeedUnderTimeIndexedGtc) {
+  // The paper's Case1 effect, as a derivative: more initial speed, faster and earlier contact.
+  const Study study = LoadOrDie("controllers: [{name: GTC, type: gtc}]");
+  ContactSensitivity sens;
+  std::string error;
+  ASSERT_TRUE(ComputeContactSensitivity(study, 0, {PerturbationTarget::kU0}, &sens, &error)) << error;
+  EXPECT_GT(sens.columns[0][0], 0.0);  // dU_c / dU0
+  EXPECT_LT(sens.columns[0][5], 0.0);  // dT_att / dU0
+}
+
+}  // namespace
+}  // namespace perch

@@ -1,0 +1,222 @@
+// The report (reports/html_report.h, reports/report_assets.h) of a small sweep: the page's content,
+// that it stands alone offline, what it says without matplotlib, and a real browser's view of it
+// (headless Chromium: the page loads, every image loads, the screenshot is not blank).
+#include "reports/html_report.h"
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "engine/study.h"
+#include "reports/output_files.h"
+#include "reports/report_assets.h"
+#include "sweeps/sweep.h"
+
+namespace perch {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Read(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+constexpr const char* kStudy = R"(name: report_test
+vehicle: {mass_kg: 0.235, inertia_kgm2: 0.002, arm_length_m: 0.075, gravity_mps2: 9.82,
+          thrust_coefficient_Ns2: 0.0015, motor_gain_per_s: 20, max_thrust_ratio: 1.8}
+plan: {time_scale: 2.0, pitch_profile: cubic, initial_speed_mps: 3.0}
+controllers: [{name: GTC, type: gtc}, {name: Mod, type: mod}]
+monte_carlo:
+  seed: 3
+  perturbations: {w0_mps: !Uniform {min: -0.05, max: 0.05}}
+sweep:
+  axes: [{target: u0_mps, min: -0.15, max: 0.15, points: 9}, {target: z0_m, min: -0.2, max: 0.2, points: 9}]
+  inner_samples: 4
+)";
+
+// Runs the sweep into `dir` as perch sweep does (without the report).
+void WriteSweep(const std::string& dir) {
+  fs::remove_all(dir);
+  Study study;
+  std::string error;
+  ASSERT_TRUE(LoadStudyFromText(kStudy, "report_test.yaml", &study, &error)) << error;
+  ASSERT_TRUE(EnsureDirectory(dir, &error)) << error;
+  SweepOptions options;
+  options.quiet = true;
+  options.records_path = dir + "/records.csv";
+  SweepResult result;
+  ASSERT_TRUE(RunSweep(study, options, &result, &error)) << error;
+  const Grid grid(study, study.sweep);
+  ASSERT_TRUE(WriteFileAtomically(dir + "/study.resolved.yaml", study.resolved_yaml, &error));
+  ASSERT_TRUE(WriteFileAtomically(dir + "/sweep.json", SweepJson(study, grid, options, result).dump() + "\n", &error));
+  ASSERT_TRUE(WriteFileAtomically(dir + "/sweep_cells.csv", SuccessMapsCsv(grid, result.maps), &error));
+}
+
+std::vector<std::string> ImageSources(const std::string& html) {
+  std::vector<std::string> sources;
+  const std::regex img("<img src=\"([^\"]+)\"");
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), img); it != std::sregex_iterator(); ++it) {
+    sources.push_back((*it)[1]);
+  }
+  return sources;
+}
+
+bool MatplotlibAvailable() {
+  return std::system((PythonInterpreter() + " -c 'import matplotlib, numpy' > /dev/null 2>&1").c_str()) == 0;
+}
+
+class HtmlReportTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new std::string((fs::temp_directory_path() / ("perch_report_test_" + std::to_string(getpid()))).string());
+    WriteSweep(*dir_);
+    std::string error;
+    ok_ = MakeReport(*dir_, ReportOptions{true}, &error);
+    error_ = new std::string(error);
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete dir_;
+    delete error_;
+  }
+  static std::string* dir_;
+  static std::string* error_;
+  static bool ok_;
+};
+std::string* HtmlReportTest::dir_ = nullptr;
+std::string* HtmlReportTest::error_ = nullptr;
+bool HtmlReportTest::ok_ = false;
+
+TEST_F(HtmlReportTest, PageHasTablesFiguresAndTheResolvedConfig) {
+  ASSERT_TRUE(ok_) << *error_;
+  const std::string html = Read(*dir_ + "/index.html");
+  EXPECT_NE(html.find("<h2>Sweep summary</h2>"), std::string::npos);
+  EXPECT_NE(html.find("<td>GTC</td>"), std::string::npos);
+  EXPECT_NE(html.find("<td>Mod</td>"), std::string::npos);
+  EXPECT_NE(html.find("Resolved configuration"), std::string::npos);
+  // The exact resolved config, escaped: its text appears verbatim where it has no <, > or &.
+  const std::string config = Read(*dir_ + "/study.resolved.yaml");
+  EXPECT_NE(html.find(HtmlEscape(config)), std::string::npos);
+  if (!MatplotlibAvailable()) GTEST_SKIP() << "python3 matplotlib is missing: figure checks skipped";
+  const std::vector<std::string> images = ImageSources(html);
+  EXPECT_GE(images.size(), 15u);
+  for (const std::string& name : {"figures/map_GTC.png", "figures/map_Mod.png", "figures/map_difference_Mod_minus_GTC.png",
+                                  "figures/contact_speed_vs_error.png", "figures/hist_contact_U.png",
+                                  "figures/trajectory_success.png", "figures/trajectory_failure.png",
+                                  "figures/paper_pitch_history.png", "figures/paper_open_loop.png",
+                                  "figures/paper_tracking_Case1.png", "figures/paper_tracking_Case2.png"}) {
+    EXPECT_NE(std::find(images.begin(), images.end(), name), images.end()) << name;
+    EXPECT_TRUE(fs::exists(*dir_ + "/" + std::string(name).replace(std::string(name).size() - 3, 3, "svg"))) << name;
+  }
+  for (const std::string& src : images) EXPECT_TRUE(fs::exists(*dir_ + "/" + src)) << src;
+}
+
+TEST_F(HtmlReportTest, PageIsOffline) {
+  ASSERT_TRUE(ok_) << *error_;
+  const std::string html = Read(*dir_ + "/index.html");
+  EXPECT_EQ(html.find("http://"), std::string::npos);
+  EXPECT_EQ(html.find("https://"), std::string::npos);
+  EXPECT_EQ(html.find("<script"), std::string::npos);
+  EXPECT_EQ(html.find("<link"), std::string::npos);
+}
+
+TEST_F(HtmlReportTest, WithoutMatplotlibThePageSaysSoAndKeepsItsTables) {
+  ASSERT_TRUE(ok_) << *error_;
+  const std::string dir = *dir_ + "_nofigures";
+  WriteSweep(dir);
+  setenv("PERCH_PYTHON", "/nonexistent/python3", 1);
+  std::string error;
+  const bool ok = MakeReport(dir, ReportOptions{true}, &error);
+  unsetenv("PERCH_PYTHON");
+  ASSERT_TRUE(ok) << error;
+  const std::string html = Read(dir + "/index.html");
+  EXPECT_NE(html.find("figures are unavailable"), std::string::npos);
+  EXPECT_NE(html.find("<h2>Sweep summary</h2>"), std::string::npos);
+  EXPECT_TRUE(ImageSources(html).empty());
+  fs::remove_all(dir);
+}
+
+TEST(HtmlReportErrorsTest, FolderWithoutResultsIsAnError) {
+  const std::string dir = (fs::temp_directory_path() / ("perch_report_empty_" + std::to_string(getpid()))).string();
+  fs::create_directories(dir);
+  std::string error;
+  EXPECT_FALSE(MakeReport(dir, ReportOptions{true}, &error));
+  EXPECT_NE(error.find("no summary.json or sweep.json"), std::string::npos) << error;
+  EXPECT_FALSE(fs::exists(dir + "/index.html"));
+  fs::remove_all(dir);
+}
+
+std::string FindChromium() {
+  for (const char* name : {"chromium", "chromium-browser"}) {
+    const std::string command = std::string("command -v ") + name + " > /dev/null 2>&1";
+    if (std::system(command.c_str()) == 0) return name;
+  }
+  return "";
+}
+
+// Runs headless Chromium on `url` with a fresh profile; `mode` is --dump-dom or --screenshot=FILE.
+int RunChromium(const std::string& chromium, const std::string& mode, const std::string& url,
+                const std::string& out_file) {
+  const std::string profile = (fs::temp_directory_path() / ("perch_chromium_" + std::to_string(getpid()))).string();
+  fs::remove_all(profile);
+  fs::create_directories(profile);
+  const std::string command = "timeout 120 " + chromium +
+                              " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
+                              "--disable-background-networking --disable-component-update --disable-sync "
+                              "--hide-scrollbars --window-size=1200,1600 --virtual-time-budget=10000 --user-data-dir=" +
+                              profile + " " + mode + " '" + url + "' > '" + out_file + "' 2> /dev/null";
+  const int rc = std::system(command.c_str());
+  fs::remove_all(profile);
+  return rc;
+}
+
+TEST_F(HtmlReportTest, ChromiumLoadsThePageAndEveryImage) {
+  ASSERT_TRUE(ok_) << *error_;
+  const std::string chromium = FindChromium();
+  if (chromium.empty()) {
+    GTEST_SKIP() << "headless Chromium is not installed (Debian package `chromium`; .ci/browser.sh installs it "
+                    "in CI): the browser test of index.html is skipped";
+  }
+  if (!MatplotlibAvailable()) GTEST_SKIP() << "python3 matplotlib is missing: the page has no images to check";
+  const std::string html = Read(*dir_ + "/index.html");
+  const std::size_t images = ImageSources(html).size();
+  ASSERT_GT(images, 0u);
+  // A copy of the page with a probe that records, after the load event, how many images decoded.
+  std::string probe = html;
+  probe.insert(probe.rfind("</body>"),
+               "<script>window.addEventListener('load', () => { const all = Array.from(document.images); "
+               "const ok = all.filter(i => i.complete && i.naturalWidth > 0).length; "
+               "document.body.setAttribute('data-images', ok + '/' + all.length); });</script>");
+  std::string error;
+  ASSERT_TRUE(WriteFileAtomically(*dir_ + "/probe.html", probe, &error)) << error;
+  const std::string dom_file = *dir_ + "/probe.dom";
+  ASSERT_EQ(RunChromium(chromium, "--dump-dom", "file://" + *dir_ + "/probe.html", dom_file), 0);
+  const std::string dom = Read(dom_file);
+  EXPECT_NE(dom.find("perch report: report_test"), std::string::npos) << dom.substr(0, 400);
+  const std::string expected = "data-images=\"" + std::to_string(images) + "/" + std::to_string(images) + "\"";
+  EXPECT_NE(dom.find(expected), std::string::npos) << "expected " << expected << "; body: "
+                                                   << dom.substr(dom.find("<body"), 120);
+
+  // Not blank: a screenshot of the report against one of an empty white page, same size. PNG
+  // compresses a uniform image to almost nothing, so text and figures make the file far larger.
+  ASSERT_TRUE(WriteFileAtomically(*dir_ + "/blank.html", "<!DOCTYPE html><html><body></body></html>", &error));
+  const std::string shot = *dir_ + "/shot.png", blank = *dir_ + "/blank.png";
+  RunChromium(chromium, "--screenshot=" + shot, "file://" + *dir_ + "/index.html", *dir_ + "/shot.log");
+  RunChromium(chromium, "--screenshot=" + blank, "file://" + *dir_ + "/blank.html", *dir_ + "/blank.log");
+  ASSERT_TRUE(fs::exists(shot));
+  ASSERT_TRUE(fs::exists(blank));
+  const std::string png = Read(shot);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  EXPECT_GT(fs::file_size(shot), 10 * fs::file_size(blank))
+      << "screenshot " << fs::file_size(shot) << " bytes, blank page " << fs::file_size(blank) << " bytes";
+}
+
+}  // namespace
+}  // namespace perch
