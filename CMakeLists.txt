@@ -19,6 +19,17 @@ if(PERCH_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# libFuzzer on the config loader (clang only): every object is instrumented for coverage and
+# checked by ASan and UBSan; the target is tests/fuzz/config_fuzz (.ci/fuzz.sh runs it).
+option(PERCH_FUZZ "Build the libFuzzer target tests/fuzz/config_fuzz (needs clang)" OFF)
+if(PERCH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "PERCH_FUZZ=ON needs clang (CC=clang CXX=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Prefer the optimised SUNDIALS that setup.sh builds from Debian's source package.
 set(PERCH_SUNDIALS_PREFIX "${CMAKE_SOURCE_DIR}/.deps/sundials" CACHE PATH "Project-local SUNDIALS build")
 if(EXISTS "${PERCH_SUNDIALS_PREFIX}/.perch-built")
@@ -46,6 +57,10 @@ add_subdirectory(engine)
 add_subdirectory(controllers)
 add_subdirectory(sweeps)
 add_subdirectory(reports)
+
+if(PERCH_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 option(PERCH_BUILD_TESTS "Build the test suite" ON)
 if(PERCH_BUILD_TESTS)

@@ -19,7 +19,7 @@ as_root() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }
 packages=(build-essential cmake pkg-config ca-certificates dpkg-dev xz-utils
   libeigen3-dev libsundials-dev libsuitesparse-dev libyaml-cpp-dev libcli11-dev
   nlohmann-json3-dev libtbb-dev libboost-dev librandom123-dev libgtest-dev libgmock-dev
-  libbenchmark-dev python3 python3-numpy python3-matplotlib)
+  libbenchmark-dev libopenmpi-dev openmpi-bin python3 python3-numpy python3-matplotlib)
 [ -n "${PERCH_EXTRA_PACKAGES:-}" ] && read -r -a extra <<<"$PERCH_EXTRA_PACKAGES" && packages+=("${extra[@]}")
 
 missing=()

@@ -23,6 +23,7 @@
 #include "reports/report_assets.h"
 #include "reports/report_command.h"
 #include "reports/mc_run.h"
+#include "reports/rare_command.h"
 #include "reports/sensitivity_command.h"
 #include "reports/mpi_ranks.h"
 #include "reports/output_files.h"
@@ -373,6 +374,7 @@ int Main(int argc, char** argv) {
   AddReportCommand(app, context, &commands);
   AddGateCommand(app, context, &commands);
   AddSensitivityCommand(app, context, &commands);
+  AddRareCommand(app, context, &commands);
   (void)context;
 
   try {

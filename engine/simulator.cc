@@ -3,6 +3,7 @@
 #include "engine/simulator.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
@@ -62,12 +63,14 @@ std::string ToString(OutcomeKind kind) {
     case OutcomeKind::kTooManySteps: return "too_many_steps";
     case OutcomeKind::kNonFinite: return "non_finite";
     case OutcomeKind::kSolverFailure: return "solver_failure";
+    case OutcomeKind::kWallClockLimit: return "wall_clock_limit";
   }
   return "unknown";
 }
 bool FromString(const std::string& text, OutcomeKind* kind) {
   for (OutcomeKind k : {OutcomeKind::kContact, OutcomeKind::kGroundStrike, OutcomeKind::kTimeout,
-                        OutcomeKind::kTooManySteps, OutcomeKind::kNonFinite, OutcomeKind::kSolverFailure}) {
+                        OutcomeKind::kTooManySteps, OutcomeKind::kNonFinite, OutcomeKind::kSolverFailure,
+                        OutcomeKind::kWallClockLimit}) {
     if (text == ToString(k)) { *kind = k; return true; }
   }
   return false;
@@ -480,6 +483,8 @@ Outcome Simulator::Run(const ClosedLoop& loop, const State& initial, double max_
   std::int64_t steps_taken = 0;
   std::int64_t output_index = 1;
   bool step_limit = false;
+  bool wall_limit = false;  // issue 7: the optional, non-deterministic wall-clock limit
+  const auto wall_start = std::chrono::steady_clock::now();
   while (true) {
     flag = CVode(s.cvode_mem, max_time_s, s.y, &t, CV_ONE_STEP);
     if (flag < 0) break;
@@ -507,6 +512,12 @@ Outcome Simulator::Run(const ClosedLoop& loop, const State& initial, double max_
       step_limit = true;
       break;
     }
+    if (s.options.max_wall_seconds > 0.0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count() >
+            s.options.max_wall_seconds) {
+      wall_limit = true;
+      break;
+    }
   }
   if (trace != nullptr) record(t, yv);
 
@@ -528,6 +539,10 @@ Outcome Simulator::Run(const ClosedLoop& loop, const State& initial, double max_
     if (outcome.kind == OutcomeKind::kGroundStrike) {
       outcome.message = "z fell below the floor at " + FormatDouble(loop.floor_z_m) + " m";
     }
+  } else if (wall_limit) {
+    outcome.kind = OutcomeKind::kWallClockLimit;
+    outcome.message = "stopped by the wall-clock limit of " + FormatDouble(s.options.max_wall_seconds) +
+                      " s at t = " + FormatDouble(t) + " s: not reproducible";
   } else if (step_limit) {
     outcome.kind = OutcomeKind::kTooManySteps;
     outcome.message = "reached the step limit of " + std::to_string(s.options.max_steps) + " steps at t = " +

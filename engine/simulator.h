@@ -60,6 +60,9 @@ struct SolverOptions {
   double relative_tolerance = 3e-6;
   double absolute_tolerance = 1e-8;
   std::int64_t max_steps = 20000;  // per run; exceeding it is an outcome, not an error
+  // Wall-clock limit per run (the study's simulation.max_wall_seconds), checked after every step;
+  // 0: none. Unlike max_steps and max_time_s it depends on the machine: such a run is not reproducible.
+  double max_wall_seconds = 0.0;
   int max_order = 4;               // 0: CVODE's default (12 for Adams, 5 for BDF)
   double nonlinear_convergence_coefficient = 0.33;  // CVodeSetNonlinConvCoef; 0: CVODE's 0.1
   LinearSolverKind linear_solver = LinearSolverKind::kDense;  // BDF only
@@ -109,6 +112,7 @@ enum class OutcomeKind {
   kTooManySteps,   // the solver's step limit was reached
   kNonFinite,      // the state or the command became NaN or infinite
   kSolverFailure,  // CVODE failed (its own message is kept)
+  kWallClockLimit, // solver.max_wall_seconds passed: depends on the machine, NOT reproducible
 };
 std::string ToString(OutcomeKind kind);
 bool FromString(const std::string& text, OutcomeKind* kind);

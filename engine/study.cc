@@ -58,6 +58,9 @@ void ReadSimulation(ConfigMap map, SimulationOptions* s) {
   map.ReadEnum("initial_rotors", &s->initial_rotors, FromString, ToString,
                {InitialRotors::kHover, InitialRotors::kPlan});
   map.Read("trace_interval_s", &s->trace_interval_s);
+  map.Read("max_wall_seconds", &s->solver.max_wall_seconds);
+  map.Require("max_wall_seconds", s->solver.max_wall_seconds >= 0.0 && s->solver.max_wall_seconds <= 86400.0,
+              s->solver.max_wall_seconds, "0 <= max_wall_seconds <= 86400 (0: no wall-clock limit)");
   {
     ConfigMap solver = map.Child("solver");
     solver.ReadEnum("method", &s->solver.method, FromString, ToString,

@@ -1,6 +1,8 @@
 add_library(perch_reports STATIC
   statistics.cc
   sensitivity_command.cc
+  rare_event.cc
+  rare_command.cc
   output_files.cc
   case_report.cc
   trace_csv.cc

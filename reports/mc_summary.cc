@@ -53,6 +53,7 @@ void McSummary::Add(std::uint64_t first_index, std::span<const RunResult> result
       t.steps += r.outcome.steps;
       ++t.outcomes[ToString(r.outcome.kind)];
       if (r.verdict.success) ++t.successes;
+      if (r.outcome.kind == OutcomeKind::kWallClockLimit) t.wall_clock_indices.push_back(index);
       if (!r.verdict.contact) {
         t.no_contact_indices.push_back(index);
         continue;
@@ -158,6 +159,17 @@ nlohmann::json McSummary::ToJson(const Provenance& provenance) const {
     }
   }
   doc["paired"] = pairs;
+  // Only when it happened, so a summary without it stays what it always was.
+  nlohmann::json wall = nlohmann::json::object();
+  for (std::size_t k = 0; k < tallies_.size(); ++k) {
+    if (!tallies_[k].wall_clock_indices.empty()) wall[study_.controllers[k].name] = tallies_[k].wall_clock_indices;
+  }
+  if (!wall.empty()) {
+    doc["reproducible"] = false;
+    doc["not_reproducible"] = {{"reason", "runs stopped by simulation.max_wall_seconds, a wall-clock limit: another "
+                                          "machine or load may stop other runs"},
+                               {"samples", wall}};
+  }
   return doc;
 }
 

@@ -34,6 +34,7 @@ struct VariantTally {
   std::array<std::vector<double>, kEnvelopeQuantityCount> contact_values;  // a few numbers per sample
   std::array<std::vector<std::uint64_t>, kCriterionCount> failing_indices;
   std::vector<std::uint64_t> no_contact_indices;
+  std::vector<std::uint64_t> wall_clock_indices;  // stopped by simulation.max_wall_seconds
   std::int64_t steps = 0;
 };
 

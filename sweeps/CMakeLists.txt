@@ -3,6 +3,7 @@ add_library(perch_sweeps STATIC
   distribution.cc
   sampler.cc
   perturbation_design.cc
+  importance_sampling.cc
 )
 target_link_libraries(perch_sweeps PUBLIC perch_engine Boost::boost)
 

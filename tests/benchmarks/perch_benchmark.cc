@@ -14,7 +14,8 @@
 // samples whose success flag (or outcome kind) differs from that reference. Then the batch
 // runner's speed-up from 1 to 2 threads, a stiff variant (fast motors, high gains) for Adams /
 // BDF-dense / BDF-KLU, and with --tune the sweep of solver settings behind the defaults.
-//   perch_benchmark [--samples N] [--repetitions R] [--tune] [--no-naive]
+//   perch_benchmark [--samples N] [--repetitions R] [--tune] [--no-naive] [--profile]
+// --profile runs perch's production path only (for valgrind --tool=callgrind).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -341,14 +342,15 @@ Score TimeSolver(const std::string& name, const Bench& b, std::size_t k, const R
 int Main(int argc, char** argv) {
   std::uint64_t samples = 256;
   int repetitions = 5;
-  bool tune = false, naive = true;
+  bool tune = false, naive = true, profile = false;
   for (int a = 1; a < argc; ++a) {
     if (!std::strcmp(argv[a], "--samples") && a + 1 < argc) samples = std::strtoull(argv[++a], nullptr, 10);
     else if (!std::strcmp(argv[a], "--repetitions") && a + 1 < argc) repetitions = std::atoi(argv[++a]);
     else if (!std::strcmp(argv[a], "--tune")) tune = true;
     else if (!std::strcmp(argv[a], "--no-naive")) naive = false;
+    else if (!std::strcmp(argv[a], "--profile")) profile = true;
     else {
-      std::fprintf(stderr, "usage: perch_benchmark [--samples N] [--repetitions R] [--tune] [--no-naive]\n");
+      std::fprintf(stderr, "usage: perch_benchmark [--samples N] [--repetitions R] [--tune] [--no-naive] [--profile]\n");
       return 2;
     }
   }
@@ -362,6 +364,16 @@ int Main(int argc, char** argv) {
               study_path.c_str(), static_cast<unsigned long long>(samples), repetitions,
               ToString(solver.method).c_str(), solver.relative_tolerance, solver.absolute_tolerance, solver.max_order,
               solver.nonlinear_convergence_coefficient, PERCH_SUNDIALS_OPTIMISED ? "yes" : "NO");
+
+  if (profile) {
+    for (std::size_t k = 0; k < b.study.controllers.size(); ++k) {
+      Simulator simulator(solver);
+      for (int rep = 0; rep < repetitions; ++rep) {
+        for (const Perturbation& p : b.perturbations) RunOne(b.study, k, p, &simulator);
+      }
+    }
+    return 0;
+  }
 
   std::vector<Reference> refs;
   for (std::size_t k = 0; k < b.study.controllers.size(); ++k) refs.push_back(MakeReference(b, k));

@@ -234,7 +234,7 @@ TEST(GtcTest, PitchCommandSourceRoundTripsThroughText) {
 // The nominal Case0 in closed loop lands on the planned contact state. The residual comes from what
 // the feedforward leaves out: the plant starts with rotors at the plan's t = 0 speeds but the
 // thrust ~ omega^2 lags its command (k_m = 20/s) in a way the first-order lead only approximately
-// cancels. Observed (rtol 1e-6): dt = -0.4 ms, dU = +0.009 m/s, W = -0.004 m/s,
+// cancels. Observed (default solver): dt = -0.4 ms, dU = +0.009 m/s, W = -0.004 m/s,
 // d(theta) = -0.0014 rad, z = -2.6 mm, q = 0.014 rad/s. The bounds are a few times that, and a
 // tenth or less of the success envelope (0.2 m/s, 0.1 rad, 5 cm), so a degraded tracker fails.
 void ExpectNominalContactOnPlan(const std::string& controller_name) {

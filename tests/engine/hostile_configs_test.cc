@@ -58,7 +58,8 @@ TEST(HostileConfigsTest, EveryFileIsRefusedAtLoadTimeNamingFileLineAndKey) {
     Study study;
     std::string error;
     EXPECT_FALSE(LoadStudyFromFile(file, &study, &error)) << file;
-    EXPECT_TRUE(std::regex_search(error, std::regex("^" + std::regex_replace(file, std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)") + ":[0-9]+: ")))
+    const std::string prefix = file + ":";
+    EXPECT_TRUE(error.rfind(prefix, 0) == 0 && std::regex_search(error.substr(prefix.size()), std::regex("^[0-9]+: ")))
         << file << ": " << error;
     EXPECT_NE(error.find(expect), std::string::npos) << file << ": expected \"" << expect << "\" in: " << error;
   }

@@ -91,8 +91,8 @@ SolverOptions TightSolver() {
   return tight;
 }
 
-// The paper cases under the default solver against a tight run. What is checked is that the
-// default tolerances (rtol 1e-6, atol 1e-8) resolve contact to well within what any result of the
+// The paper cases under the default solver (SolverOptions{}, Adams) against a tight run. What is
+// checked is that the default tolerances resolve contact to well within what any result of the
 // study is quoted to; the tight run is converged to ~1e-9 (tolerance 1e-11).
 TEST(SimulatorTest, DefaultToleranceContactMatchesTightRun) {
   const Study study = LoadPaperCases();
@@ -108,9 +108,9 @@ TEST(SimulatorTest, DefaultToleranceContactMatchesTightRun) {
       const std::string where = study.controllers[controller].name + " " + case_name;
       ASSERT_EQ(a.kind, OutcomeKind::kContact) << where << ": " << a.message;
       ASSERT_EQ(b.kind, OutcomeKind::kContact) << where << ": " << b.message;
-      // Tolerances: the default run's global error is ~10-100 x rtol on quantities of order 1-3
-      // (observed: 3e-7 s, 1e-5 m/s); these bounds are 10x that and 100x below the reported
-      // 3-decimal precision of the paper's Table 3.
+      // Tolerances: the default run's global error is ~10 x rtol on quantities of order 1-3
+      // (observed at rtol 3e-6: up to 8e-7 s, 3e-5 m/s, 2e-6 m, 2e-6 rad, 5e-5 rad/s); the bounds
+      // are 3-50x that and 10x below the 3-decimal precision of the paper's Table 3.
       EXPECT_NEAR(a.time_s, b.time_s, 1e-5) << where;                  // s
       EXPECT_NEAR(a.state[kX], b.state[kX], 1e-9) << where;            // m: both are on the wall plane
       EXPECT_NEAR(a.state[kZ], b.state[kZ], 1e-5) << where;            // m
@@ -140,7 +140,8 @@ TEST(SimulatorTest, AdamsAndBdfAgreeOnTheNominalCase) {
     const Outcome b = bdf_sim.Run(loop, initial, study.simulation.max_time_s);
     ASSERT_EQ(a.kind, OutcomeKind::kContact) << a.message;
     ASSERT_EQ(b.kind, OutcomeKind::kContact) << b.message;
-    // Two different methods at rtol 1e-6: each within ~1e-5 of the truth; bounds as above.
+    // Two different methods at the default tolerances, each within a few 1e-5 of the truth on the
+    // nominal case (BDF observed: 6e-6 s, 7e-5 m/s); bounds as above.
     EXPECT_NEAR(a.time_s, b.time_s, 1e-5);
     EXPECT_NEAR(a.state[kU], b.state[kU], 1e-4);
     EXPECT_NEAR(a.state[kW], b.state[kW], 1e-4);
@@ -164,11 +165,13 @@ TEST(SimulatorTest, FreeFallHitsTheFloorAtSqrtTwoHOverG) {
   ASSERT_EQ(outcome.kind, OutcomeKind::kGroundStrike) << outcome.message;
   const double g = s.vehicle.gravity_mps2;
   const double expected_s = std::sqrt(2.0 * h / g);
-  // 1e-6 s: z(t) is a quadratic, which Adams integrates exactly; what remains is CVODE's root
-  // location tolerance (~100 ulp of t) plus rounding.
+  // 1e-6 s: z(t) is a quadratic, which Adams at full order integrates exactly, but the run restarts
+  // at the plan's T_est = 0.40 s (SolverOptions::restart_at_plan_end) and the low-order restart
+  // steps are only accurate to the tolerance (observed: 2e-7 s). CVODE's root location itself is
+  // good to ~100 ulp of t.
   EXPECT_NEAR(outcome.time_s, expected_s, 1e-6);
-  EXPECT_NEAR(outcome.state[kZ], 0.0, 1e-9);
-  EXPECT_NEAR(outcome.state[kW], -g * expected_s, 1e-6);  // m/s
+  EXPECT_NEAR(outcome.state[kZ], 0.0, 1e-9);              // m: the root is located on z itself
+  EXPECT_NEAR(outcome.state[kW], -g * expected_s, 1e-5);  // m/s: g times the time bound
   EXPECT_EQ(outcome.state[kX], 0.0);
   EXPECT_THAT(outcome.message, HasSubstr("z fell below the floor at 0 m"));
 }

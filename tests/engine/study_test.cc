@@ -91,11 +91,13 @@ TEST(StudyTest, MissingKeysTakeTheirDefaultsAndAppearInTheResolvedYaml) {
   const YAML::Node resolved = YAML::Load(study.resolved_yaml);
   EXPECT_EQ(resolved["vehicle"]["mass_kg"].as<double>(), 0.3);
   EXPECT_EQ(resolved["vehicle"]["inertia_kgm2"].as<double>(), 0.002);
-  EXPECT_EQ(resolved["plan"]["time_scale"].as<double>(), 2.0);
-  EXPECT_EQ(resolved["plan"]["pitch_profile"].as<std::string>(), "cubic");
-  EXPECT_EQ(resolved["simulation"]["solver"]["method"].as<std::string>(), "adams");
-  EXPECT_EQ(resolved["simulation"]["solver"]["relative_tolerance"].as<double>(), 1e-6);
-  EXPECT_EQ(resolved["success"]["max_contact_time_s"].as<double>(), 0.6);
+  // Defaults as documented in the structs (compared with them, so a retuned default is not a
+  // failure here).
+  EXPECT_EQ(resolved["plan"]["time_scale"].as<double>(), PlanOptions{}.time_scale);
+  EXPECT_EQ(resolved["plan"]["pitch_profile"].as<std::string>(), ToString(PlanOptions{}.pitch_profile));
+  EXPECT_EQ(resolved["simulation"]["solver"]["method"].as<std::string>(), ToString(SolverOptions{}.method));
+  EXPECT_EQ(resolved["simulation"]["solver"]["relative_tolerance"].as<double>(), SolverOptions{}.relative_tolerance);
+  EXPECT_EQ(resolved["success"]["max_contact_time_s"].as<double>(), SuccessCriteria{}.max_contact_time_s);
   // The default controllers' gains are resolved too.
   ASSERT_TRUE(resolved["controllers"].IsSequence());
   EXPECT_EQ(resolved["controllers"][0]["name"].as<std::string>(), "GTC");

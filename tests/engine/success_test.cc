@@ -29,8 +29,21 @@ Outcome IdealContact(double target_z_m) {
 
 double Margin(const Verdict& v, Criterion c) { return v.margins[static_cast<std::size_t>(c)]; }
 
+// The envelope used below, written out (the defaults may be retuned; these numbers are the test's).
+SuccessCriteria Envelope() {
+  SuccessCriteria c;
+  c.min_normal_speed_mps = 0.3;
+  c.max_normal_speed_mps = 1.2;
+  c.max_tangential_speed_mps = 0.2;
+  c.pitch_tolerance_rad = 0.1;
+  c.max_pitch_rate_radps = 2.0;
+  c.height_tolerance_m = 0.05;
+  c.max_contact_time_s = 0.6;
+  return c;
+}
+
 TEST(SuccessTest, IdealContactPassesWithTheFullMargins) {
-  const SuccessCriteria c;  // defaults: U in [0.3, 1.2], |W| <= 0.2, 0.1 rad, 2 rad/s, 0.05 m, 0.6 s
+  const SuccessCriteria c = Envelope();  // U in [0.3, 1.2], |W| <= 0.2, 0.1 rad, 2 rad/s, 0.05 m, 0.6 s
   const Verdict v = Judge(c, 0.5, IdealContact(0.5));
   EXPECT_TRUE(v.contact);
   EXPECT_TRUE(v.success);
@@ -48,7 +61,7 @@ TEST(SuccessTest, IdealContactPassesWithTheFullMargins) {
 // Each criterion violated alone: its margin is negative by the stated amount, the others stay
 // positive, and the verdict fails.
 TEST(SuccessTest, EachCriterionFailsAloneWithItsSignedMargin) {
-  const SuccessCriteria c;
+  const SuccessCriteria c = Envelope();
   struct Violation {
     Criterion criterion;
     void (*apply)(Outcome*);
@@ -86,7 +99,7 @@ TEST(SuccessTest, EachCriterionFailsAloneWithItsSignedMargin) {
 }
 
 TEST(SuccessTest, AMarginOfExactlyZeroPasses) {
-  SuccessCriteria c;
+  SuccessCriteria c = Envelope();
   c.max_normal_speed_mps = 0.66;
   const Verdict v = Judge(c, 0.5, IdealContact(0.5));
   EXPECT_EQ(Margin(v, Criterion::kMaxNormalSpeed), 0.0);
@@ -94,7 +107,7 @@ TEST(SuccessTest, AMarginOfExactlyZeroPasses) {
 }
 
 TEST(SuccessTest, NoContactIsNoSuccessAndNanMargins) {
-  const SuccessCriteria c;
+  const SuccessCriteria c = Envelope();
   for (const OutcomeKind kind : {OutcomeKind::kGroundStrike, OutcomeKind::kTimeout, OutcomeKind::kTooManySteps,
                                  OutcomeKind::kNonFinite, OutcomeKind::kSolverFailure}) {
     Outcome o = IdealContact(0.0);  // a perfect state, but not a contact
@@ -126,7 +139,7 @@ TEST(SuccessTest, NamesAndUnits) {
 TEST(SuccessTest, RejectsBadCriteria) {
   SuccessCriteria zero_pitch;
   zero_pitch.pitch_tolerance_rad = 0.0;
-  SuccessCriteria inverted;
+  SuccessCriteria inverted = Envelope();
   inverted.min_normal_speed_mps = 1.5;
   SuccessCriteria nan_time;
   nan_time.max_contact_time_s = std::nan("");

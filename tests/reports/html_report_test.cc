@@ -72,39 +72,33 @@ bool MatplotlibAvailable() {
   return std::system((PythonInterpreter() + " -c 'import matplotlib, numpy' > /dev/null 2>&1").c_str()) == 0;
 }
 
-class HtmlReportTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    dir_ = new std::string((fs::temp_directory_path() / ("perch_report_test_" + std::to_string(getpid()))).string());
-    WriteSweep(*dir_);
-    std::string error;
-    ok_ = MakeReport(*dir_, ReportOptions{true}, &error);
-    error_ = new std::string(error);
-  }
-  static void TearDownTestSuite() {
-    fs::remove_all(*dir_);
-    delete dir_;
-    delete error_;
-  }
-  static std::string* dir_;
-  static std::string* error_;
-  static bool ok_;
-};
-std::string* HtmlReportTest::dir_ = nullptr;
-std::string* HtmlReportTest::error_ = nullptr;
-bool HtmlReportTest::ok_ = false;
+// Each TEST runs in its own process under CTest, and drawing the figures takes most of this
+// file's time, so one test builds the report and checks it as a file and then in the browser.
+std::string ReportDir() {
+  return (fs::temp_directory_path() / ("perch_report_test_" + std::to_string(getpid()))).string();
+}
 
-TEST_F(HtmlReportTest, PageHasTablesFiguresAndTheResolvedConfig) {
-  ASSERT_TRUE(ok_) << *error_;
-  const std::string html = Read(*dir_ + "/index.html");
+void CheckInChromium(const std::string& dir);
+
+TEST(HtmlReportTest, ReportOfASweepHasTablesFiguresConfigAndLoadsInChromium) {
+  const std::string dir = ReportDir();
+  WriteSweep(dir);
+  std::string error;
+  ASSERT_TRUE(MakeReport(dir, ReportOptions{true}, &error)) << error;
+  const std::string html = Read(dir + "/index.html");
   EXPECT_NE(html.find("<h2>Sweep summary</h2>"), std::string::npos);
   EXPECT_NE(html.find("<td>GTC</td>"), std::string::npos);
   EXPECT_NE(html.find("<td>Mod</td>"), std::string::npos);
   EXPECT_NE(html.find("Resolved configuration"), std::string::npos);
   // The exact resolved config, escaped: its text appears verbatim where it has no <, > or &.
-  const std::string config = Read(*dir_ + "/study.resolved.yaml");
+  const std::string config = Read(dir + "/study.resolved.yaml");
   EXPECT_NE(html.find(HtmlEscape(config)), std::string::npos);
-  if (!MatplotlibAvailable()) GTEST_SKIP() << "python3 matplotlib is missing: figure checks skipped";
+  // Offline: nothing outside the folder, no script, no stylesheet link.
+  EXPECT_EQ(html.find("http://"), std::string::npos);
+  EXPECT_EQ(html.find("https://"), std::string::npos);
+  EXPECT_EQ(html.find("<script"), std::string::npos);
+  EXPECT_EQ(html.find("<link"), std::string::npos);
+  if (!MatplotlibAvailable()) GTEST_SKIP() << "python3 matplotlib is missing: figure and browser checks skipped";
   const std::vector<std::string> images = ImageSources(html);
   EXPECT_GE(images.size(), 15u);
   for (const std::string& name : {"figures/map_GTC.png", "figures/map_Mod.png", "figures/map_difference_Mod_minus_GTC.png",
@@ -113,23 +107,15 @@ TEST_F(HtmlReportTest, PageHasTablesFiguresAndTheResolvedConfig) {
                                   "figures/paper_pitch_history.png", "figures/paper_open_loop.png",
                                   "figures/paper_tracking_Case1.png", "figures/paper_tracking_Case2.png"}) {
     EXPECT_NE(std::find(images.begin(), images.end(), name), images.end()) << name;
-    EXPECT_TRUE(fs::exists(*dir_ + "/" + std::string(name).replace(std::string(name).size() - 3, 3, "svg"))) << name;
+    EXPECT_TRUE(fs::exists(dir + "/" + std::string(name).replace(std::string(name).size() - 3, 3, "svg"))) << name;
   }
-  for (const std::string& src : images) EXPECT_TRUE(fs::exists(*dir_ + "/" + src)) << src;
+  for (const std::string& src : images) EXPECT_TRUE(fs::exists(dir + "/" + src)) << src;
+  CheckInChromium(dir);
+  fs::remove_all(dir);
 }
 
-TEST_F(HtmlReportTest, PageIsOffline) {
-  ASSERT_TRUE(ok_) << *error_;
-  const std::string html = Read(*dir_ + "/index.html");
-  EXPECT_EQ(html.find("http://"), std::string::npos);
-  EXPECT_EQ(html.find("https://"), std::string::npos);
-  EXPECT_EQ(html.find("<script"), std::string::npos);
-  EXPECT_EQ(html.find("<link"), std::string::npos);
-}
-
-TEST_F(HtmlReportTest, WithoutMatplotlibThePageSaysSoAndKeepsItsTables) {
-  ASSERT_TRUE(ok_) << *error_;
-  const std::string dir = *dir_ + "_nofigures";
+TEST(HtmlReportTest, WithoutMatplotlibThePageSaysSoAndKeepsItsTables) {
+  const std::string dir = ReportDir() + "_nofigures";
   WriteSweep(dir);
   setenv("PERCH_PYTHON", "/nonexistent/python3", 1);
   std::string error;
@@ -177,27 +163,26 @@ int RunChromium(const std::string& chromium, const std::string& mode, const std:
   return rc;
 }
 
-TEST_F(HtmlReportTest, ChromiumLoadsThePageAndEveryImage) {
-  ASSERT_TRUE(ok_) << *error_;
+// The page in a real browser: it loads, every image decodes, the screenshot is not blank.
+void CheckInChromium(const std::string& dir) {
   const std::string chromium = FindChromium();
   if (chromium.empty()) {
     GTEST_SKIP() << "headless Chromium is not installed (Debian package `chromium`; .ci/browser.sh installs it "
                     "in CI): the browser test of index.html is skipped";
   }
-  if (!MatplotlibAvailable()) GTEST_SKIP() << "python3 matplotlib is missing: the page has no images to check";
-  const std::string html = Read(*dir_ + "/index.html");
+  const std::string html = Read(dir + "/index.html");
   const std::size_t images = ImageSources(html).size();
   ASSERT_GT(images, 0u);
+  std::string error;
   // A copy of the page with a probe that records, after the load event, how many images decoded.
   std::string probe = html;
   probe.insert(probe.rfind("</body>"),
                "<script>window.addEventListener('load', () => { const all = Array.from(document.images); "
                "const ok = all.filter(i => i.complete && i.naturalWidth > 0).length; "
                "document.body.setAttribute('data-images', ok + '/' + all.length); });</script>");
-  std::string error;
-  ASSERT_TRUE(WriteFileAtomically(*dir_ + "/probe.html", probe, &error)) << error;
-  const std::string dom_file = *dir_ + "/probe.dom";
-  ASSERT_EQ(RunChromium(chromium, "--dump-dom", "file://" + *dir_ + "/probe.html", dom_file), 0);
+  ASSERT_TRUE(WriteFileAtomically(dir + "/probe.html", probe, &error)) << error;
+  const std::string dom_file = dir + "/probe.dom";
+  ASSERT_EQ(RunChromium(chromium, "--dump-dom", "file://" + dir + "/probe.html", dom_file), 0);
   const std::string dom = Read(dom_file);
   EXPECT_NE(dom.find("perch report: report_test"), std::string::npos) << dom.substr(0, 400);
   const std::string expected = "data-images=\"" + std::to_string(images) + "/" + std::to_string(images) + "\"";
@@ -206,10 +191,10 @@ TEST_F(HtmlReportTest, ChromiumLoadsThePageAndEveryImage) {
 
   // Not blank: a screenshot of the report against one of an empty white page, same size. PNG
   // compresses a uniform image to almost nothing, so text and figures make the file far larger.
-  ASSERT_TRUE(WriteFileAtomically(*dir_ + "/blank.html", "<!DOCTYPE html><html><body></body></html>", &error));
-  const std::string shot = *dir_ + "/shot.png", blank = *dir_ + "/blank.png";
-  RunChromium(chromium, "--screenshot=" + shot, "file://" + *dir_ + "/index.html", *dir_ + "/shot.log");
-  RunChromium(chromium, "--screenshot=" + blank, "file://" + *dir_ + "/blank.html", *dir_ + "/blank.log");
+  ASSERT_TRUE(WriteFileAtomically(dir + "/blank.html", "<!DOCTYPE html><html><body></body></html>", &error));
+  const std::string shot = dir + "/shot.png", blank = dir + "/blank.png";
+  RunChromium(chromium, "--screenshot=" + shot, "file://" + dir + "/index.html", dir + "/shot.log");
+  RunChromium(chromium, "--screenshot=" + blank, "file://" + dir + "/blank.html", dir + "/blank.log");
   ASSERT_TRUE(fs::exists(shot));
   ASSERT_TRUE(fs::exists(blank));
   const std::string png = Read(shot);

@@ -371,5 +371,33 @@ TEST(McRecordsTest, RowsParseBackToTheValuesTheSummaryUses) {
   EXPECT_FALSE(ParseRecordRows(layout, rows.substr(0, rows.size() - 3), 40, &parsed, &samples, &error));
 }
 
+TEST(McWallClockTest, ARunStoppedByTheWallClockIsItsOwnOutcomeMarkedNotReproducible) {
+  // 1 ns: every run is stopped after its first step, long before any contact.
+  const Study study = LoadOrDie(R"(
+name: wall
+simulation:
+  max_wall_seconds: 1e-9
+monte_carlo:
+  samples: 4
+  perturbations:
+    u0_mps: !Uniform {min: -0.1, max: 0.1}
+)");
+  const std::string dir = TempDir("wall");
+  ASSERT_EQ(RunInto(study, dir, 1, 4).exit_code, 0);
+  const std::vector<std::string> lines = Lines(ReadFile(dir + "/records.csv"));
+  ASSERT_EQ(lines.size(), 2u + 8u);
+  for (std::size_t i = 2; i < lines.size(); ++i) {
+    EXPECT_NE(lines[i].find(",wall_clock_limit,0,"), std::string::npos) << lines[i];
+    EXPECT_NE(lines[i].find("not reproducible"), std::string::npos) << lines[i];
+  }
+  const std::string summary = ReadFile(dir + "/summary.json");
+  EXPECT_NE(summary.find("\"reproducible\": false"), std::string::npos);
+  EXPECT_NE(summary.find("\"not_reproducible\""), std::string::npos);
+  // Without the limit (the default) the summary says nothing about it.
+  const std::string plain = TempDir("wall_off");
+  ASSERT_EQ(RunInto(LoadOrDie(StudyWith("sobol")), plain, 2, 64).exit_code, 0);
+  EXPECT_EQ(ReadFile(plain + "/summary.json").find("reproducible"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace perch

@@ -1,0 +1,3 @@
+# expect: simulation.max_wall_seconds
+simulation:
+  max_wall_seconds: -1
