@@ -246,10 +246,8 @@ MonteCarloSpec ReadMonteCarlo(ConfigMap map) {
 // `sweep:` (sweeps/sweep_spec.h). Checked against the monte_carlo section it draws inner samples from.
 SweepSpec ReadSweep(ConfigMap map, const MonteCarloSpec& mc) {
   SweepSpec sweep;
-  if (!map.Has("axes")) {
-    map.RejectUnknownKeys();
-    return sweep;
-  }
+  if (!map.Has("axes")) map.Fail("axes", map.KeyPath("axes") + " is missing. Expected 1 or 2 axes such as "
+                                        "[{target: u0_mps, min: -0.2, max: 0.2, points: 17}]");
   std::vector<ConfigMap> axes = map.ChildList("axes");
   if (axes.empty() || axes.size() > 2) {
     map.Fail("axes", map.KeyPath("axes") + " has " + std::to_string(axes.size()) +

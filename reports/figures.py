@@ -314,11 +314,15 @@ def main():
     out_dir = sys.argv[1]
     figs = Figures(out_dir)
     criteria = {}
+    criteria_path = os.path.join(out_dir, "figures", "criteria.json")
+    if os.path.exists(criteria_path):
+        with open(criteria_path) as f:
+            criteria = json.load(f)
     sweep_path = os.path.join(out_dir, "sweep.json")
     if os.path.exists(sweep_path):
         with open(sweep_path) as f:
             sweep = json.load(f)
-        criteria = sweep.get("success", {})
+        criteria = criteria or sweep.get("success", {})
         sweep_figures(figs, sweep)
     histogram_figures(figs, read_records(os.path.join(out_dir, "records.csv")), criteria)
     trace_figures(figs, out_dir)

@@ -161,7 +161,9 @@ void SweepTables(const nlohmann::json& s, std::ostringstream& out) {
   }
   out << "</table>\n<p>Per-point values (rate, Wilson interval, contact speed quantiles, |W|, most-failing "
          "criterion) are in <a href=\"sweep_cells.csv\">sweep_cells.csv</a>; the 50 % boundary as segments in "
-         "<a href=\"sweep.json\">sweep.json</a>.</p>\n";
+         "<a href=\"sweep.json\">sweep.json</a>. In an adaptive sweep, points not evaluated lie in settled cells "
+         "(every corner at rate 0, or every corner at 1): their values are bilinear blends of those corners "
+         "(evaluated = 0 in the CSV).</p>\n";
 }
 
 }  // namespace

@@ -192,6 +192,14 @@ bool MakeReport(const std::string& dir, const ReportOptions& options, std::strin
     status.traces_note = "trajectories unavailable: the resolved study does not load: " + load_error;
   }
   if (!EnsureDirectory(dir + "/figures", error)) return false;
+  if (status.traces_note.find("does not load") == std::string::npos) {
+    // The success limits, for the U_min / U_max lines of the figures.
+    const nlohmann::json criteria = {{"min_normal_speed_mps", study.success.min_normal_speed_mps},
+                                     {"max_normal_speed_mps", study.success.max_normal_speed_mps},
+                                     {"max_tangential_speed_mps", study.success.max_tangential_speed_mps},
+                                     {"pitch_tolerance_rad", study.success.pitch_tolerance_rad}};
+    if (!WriteFileAtomically(dir + "/figures/criteria.json", criteria.dump(2) + "\n", error)) return false;
+  }
   const std::string script = FiguresScriptPath();
   if (!fs::exists(script)) {
     status.figures_note = "figures are unavailable: the figure script " + script + " is missing";

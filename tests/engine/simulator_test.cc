@@ -454,11 +454,19 @@ TEST(SimulatorTest, AnalyticJacobianMatchesDifferencesOfTheRightHandSide) {
 // each method within ~1e-5 of the truth at rtol 1e-6).
 TEST(SimulatorTest, BdfWithKluAndDenseAgreeWithAdams) {
   const Study study = LoadPaperCases();
-  SolverOptions klu = study.simulation.solver, dense = klu, quotient = klu;
-  klu.method = dense.method = quotient.method = IntegrationMethod::kBdf;
+  SolverOptions adams = study.simulation.solver;
+  adams.relative_tolerance = 1e-6;  // the bounds below are for rtol 1e-6
+  // BDF's error per unit tolerance is larger (Mod's Case1 at rtol 1e-6: 1.5e-4 m/s off in U), so
+  // BDF runs at 1e-7 with CVODE's own order and convergence settings.
+  SolverOptions bdf = adams;
+  bdf.method = IntegrationMethod::kBdf;
+  bdf.relative_tolerance = 1e-7;
+  bdf.max_order = 0;
+  bdf.nonlinear_convergence_coefficient = 0.0;
+  SolverOptions klu = bdf, dense = bdf, quotient = bdf;
   klu.linear_solver = LinearSolverKind::kKlu;
   quotient.jacobian = JacobianSource::kDifferenceQuotient;
-  Simulator adams_sim(study.simulation.solver), klu_sim(klu), dense_sim(dense), quotient_sim(quotient);
+  Simulator adams_sim(adams), klu_sim(klu), dense_sim(dense), quotient_sim(quotient);
   for (std::size_t controller = 0; controller < study.controllers.size(); ++controller) {
     for (const Case& c : study.cases) {
       const ClosedLoop loop = MakeClosedLoop(study, controller, c.perturbation);

@@ -11,6 +11,8 @@
 #include <sstream>
 #include <string>
 
+#include <unistd.h>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -193,7 +195,8 @@ std::string ReadText(const std::string& path) {
 class GateCommandTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = (std::filesystem::temp_directory_path() / "perch_gate_test").string();
+    // One folder per process: CTest runs each test as its own process, in parallel.
+    dir_ = (std::filesystem::temp_directory_path() / ("perch_gate_test_" + std::to_string(getpid()))).string();
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
     shipped_ = ReadText(PERCH_SOURCE_DIR "/configs/gate.yaml");
@@ -207,6 +210,8 @@ class GateCommandTest : public ::testing::Test {
     args.counts_only = true;
     ASSERT_EQ(RunGate(args, "test", nullptr, out, err), kExitSuccess) << err.str();
   }
+
+  static void TearDownTestSuite() { std::filesystem::remove_all(dir_); }
 
   // configs/gate.yaml with its text `from` replaced by `to`, written to a file of its own.
   static std::string StudyWith(const std::string& name, const std::string& from, const std::string& to) {

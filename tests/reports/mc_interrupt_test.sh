@@ -9,21 +9,34 @@ config=$2/configs/paper_mc.yaml
 work=$(mktemp -d /tmp/perch_interrupt.XXXXXX)
 trap 'mountpoint -q "$work/full" 2>/dev/null && umount "$work/full"; rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
-samples=6000
+samples=8000
 
-"$perch" mc "$config" --samples $samples --out "$work/reference" --quiet --threads 2 || fail "reference run"
+"$perch" mc "$config" --samples $samples --out "$work/reference" --quiet --no-report --threads 2 || fail "reference run"
 
-# Kill the run at growing delays (the first ones land before or inside the first chunk), resuming each time.
-for delay in 0.05 0.3 0.6 0.9; do
-  "$perch" mc "$config" --samples $samples --out "$work/killed" --quiet --threads 2 --resume &
+# Kill the run as soon as records.chunks names at least N chunks (N = 0: at once), at growing N, and
+# resume each time; each kill lands wherever the run happens to be (inside a chunk, between files).
+chunks_done() {
+  local n
+  n=$(grep -c '^chunk ' "$work/killed/records.chunks" 2>/dev/null)
+  echo "${n:-0}"
+}
+for n in 0 1 3 5; do
+  "$perch" mc "$config" --samples $samples --out "$work/killed" --quiet --no-report --threads 2 --resume &
   pid=$!
-  sleep $delay
+  for _ in $(seq 1 3000); do
+    [ "$(chunks_done)" -ge $n ] && break
+    kill -0 $pid 2>/dev/null || break
+    sleep 0.01
+  done
   kill -9 $pid 2>/dev/null
   wait $pid 2>/dev/null
 done
+last=$(tail -n 1 "$work/killed/records.chunks" 2>/dev/null | awk '$1 == "chunk" { print $2 + $3 }')
+echo "after the kills: ${last:-0} of $samples samples in intact chunks"
+[ "${last:-0}" -lt $samples ] || fail "the kills came too late to test anything"
 # A torn tail on top: bytes past the last named chunk must be cut off and redone.
 if [ -f "$work/killed/records.csv" ]; then printf '123,GTC,0.1' >>"$work/killed/records.csv"; fi
-out=$("$perch" mc "$config" --samples $samples --out "$work/killed" --threads 2 --resume 2>&1) || fail "final resume: $out"
+out=$("$perch" mc "$config" --samples $samples --out "$work/killed" --threads 2 --resume --no-report 2>&1) || fail "final resume: $out"
 grep "resumed at sample" <<<"$out" || echo "(the last kill came before the first chunk: a fresh start)"
 for f in records.csv summary.json study.resolved.yaml; do
   cmp "$work/reference/$f" "$work/killed/$f" || fail "$f differs after kill -9 and resume"
@@ -31,13 +44,13 @@ done
 echo "kill -9 and resume: identical records.csv, summary.json, study.resolved.yaml"
 
 # A changed study is refused, naming the key.
-msg=$("$perch" mc "$config" --samples $samples --seed 99 --out "$work/killed" --quiet --resume 2>&1)
+msg=$("$perch" mc "$config" --samples $samples --seed 99 --out "$work/killed" --quiet --no-report --resume 2>&1)
 rc=$?
 [ $rc -eq 2 ] || fail "resume with a changed seed: exit $rc, expected 2"
 grep -q "monte_carlo.seed" <<<"$msg" || fail "resume refusal does not name monte_carlo.seed: $msg"
 
 # No --resume or --force on a non-empty folder.
-msg=$("$perch" mc "$config" --samples $samples --out "$work/killed" --quiet 2>&1)
+msg=$("$perch" mc "$config" --samples $samples --out "$work/killed" --quiet --no-report 2>&1)
 rc=$?
 [ $rc -eq 2 ] || fail "non-empty folder: exit $rc, expected 2"
 grep -q -- "--resume" <<<"$msg" || fail "non-empty folder message does not say what to do: $msg"
@@ -45,7 +58,7 @@ grep -q -- "--resume" <<<"$msg" || fail "non-empty folder message does not say w
 # A full disk.
 mkdir -p "$work/full"
 if mount -t tmpfs -o size=64k tmpfs "$work/full" 2>/dev/null; then
-  msg=$("$perch" mc "$config" --samples $samples --out "$work/full/run" --quiet 2>&1)
+  msg=$("$perch" mc "$config" --samples $samples --out "$work/full/run" --quiet --no-report 2>&1)
   rc=$?
   [ $rc -eq 3 ] || fail "full disk: exit $rc, expected 3 ($msg)"
   grep -q "No space left on device" <<<"$msg" || fail "full disk message: $msg"

@@ -8,16 +8,16 @@ config=$2/configs/paper_mc.yaml
 work=$(mktemp -d /tmp/perch_mpi.XXXXXX)
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
-samples=5000  # 5 blocks of 1024: ranks 0 and 1 interleave, the last block is partial
+samples=3000  # 3 blocks of 1024: rank 0 runs blocks 0 and 2 (partial), rank 1 block 1
 
-"$perch" mc "$config" --samples $samples --out "$work/threads" --quiet --threads 2 || fail "threaded run"
+"$perch" mc "$config" --samples $samples --out "$work/threads" --quiet --no-report --threads 2 || fail "threaded run"
 
 # What mpirun needs in a root container: --allow-run-as-root; --oversubscribe for more ranks than
 # cores; the shared-memory transport only (no network probing).
 flags=(-np 2 --oversubscribe --mca btl self,vader)
 [ "$(id -u)" -eq 0 ] && flags+=(--allow-run-as-root)
 if command -v mpirun >/dev/null; then
-  mpirun "${flags[@]}" "$perch" mc "$config" --samples $samples --out "$work/mpi" --quiet || fail "mpirun run"
+  mpirun "${flags[@]}" "$perch" mc "$config" --samples $samples --out "$work/mpi" --quiet --no-report || fail "mpirun run"
   for f in records.csv summary.json study.resolved.yaml records.chunks; do
     cmp "$work/threads/$f" "$work/mpi/$f" || fail "$f differs between mpirun -np 2 and the threaded run"
   done
@@ -28,7 +28,7 @@ else
 fi
 
 for k in 1 2 3; do
-  "$perch" mc "$config" --samples $samples --shard $k/3 --out "$work/shard$k" --quiet || fail "shard $k"
+  "$perch" mc "$config" --samples $samples --shard $k/3 --out "$work/shard$k" --quiet --no-report || fail "shard $k"
 done
 "$perch" merge "$work/shard2" "$work/shard3" "$work/shard1" --out "$work/merged" --quiet || fail "merge"
 for f in records.csv summary.json study.resolved.yaml; do

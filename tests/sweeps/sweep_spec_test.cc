@@ -49,6 +49,11 @@ TEST(SweepSpecTest, RejectsUnknownKey) {
             std::string::npos);
 }
 
+TEST(SweepSpecTest, RejectsSectionWithoutAxes) {
+  const std::string e = LoadError("  inner_samples: 4\n");
+  EXPECT_NE(e.find("sweep.axes is missing"), std::string::npos) << e;
+}
+
 TEST(SweepSpecTest, RejectsUnknownAxisKey) {
   EXPECT_NE(LoadError("  axes: [{target: u0_mps, min: -1, max: 1, points: 5, step: 2}]\n").find("step"),
             std::string::npos);
