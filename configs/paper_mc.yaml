@@ -22,6 +22,12 @@ controllers:
     type: gtc
   - name: Mod
     type: mod
+  - name: LQR                  # time-varying LQR about the plan (beyond the paper)
+    type: tvlqr
+    indexing: time
+  - name: LQR-x                # the same, indexed by position as Mod is
+    type: tvlqr
+    indexing: position
 
 monte_carlo:
   samples: 10000

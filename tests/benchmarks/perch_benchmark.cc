@@ -14,8 +14,9 @@
 // samples whose success flag (or outcome kind) differs from that reference. Then the batch
 // runner's speed-up from 1 to 2 threads, a stiff variant (fast motors, high gains) for Adams /
 // BDF-dense / BDF-KLU, and with --tune the sweep of solver settings behind the defaults.
-//   perch_benchmark [--samples N] [--repetitions R] [--tune] [--no-naive] [--profile]
-// --profile runs perch's production path only (for valgrind --tool=callgrind).
+//   perch_benchmark [--samples N] [--repetitions R] [--tune] [--no-naive] [--profile] [--scaling]
+// --profile runs perch's production path only (for valgrind --tool=callgrind); --scaling the
+// 1 -> 2 thread measurement only.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -342,15 +343,16 @@ Score TimeSolver(const std::string& name, const Bench& b, std::size_t k, const R
 int Main(int argc, char** argv) {
   std::uint64_t samples = 256;
   int repetitions = 5;
-  bool tune = false, naive = true, profile = false;
+  bool tune = false, naive = true, profile = false, scaling_only = false;
   for (int a = 1; a < argc; ++a) {
     if (!std::strcmp(argv[a], "--samples") && a + 1 < argc) samples = std::strtoull(argv[++a], nullptr, 10);
     else if (!std::strcmp(argv[a], "--repetitions") && a + 1 < argc) repetitions = std::atoi(argv[++a]);
     else if (!std::strcmp(argv[a], "--tune")) tune = true;
     else if (!std::strcmp(argv[a], "--no-naive")) naive = false;
     else if (!std::strcmp(argv[a], "--profile")) profile = true;
+    else if (!std::strcmp(argv[a], "--scaling")) scaling_only = true;
     else {
-      std::fprintf(stderr, "usage: perch_benchmark [--samples N] [--repetitions R] [--tune] [--no-naive] [--profile]\n");
+      std::fprintf(stderr, "usage: perch_benchmark [--samples N] [--repetitions R] [--tune] [--no-naive] [--profile] [--scaling]\n");
       return 2;
     }
   }
@@ -375,6 +377,7 @@ int Main(int argc, char** argv) {
     return 0;
   }
 
+  if (scaling_only) naive = false;
   std::vector<Reference> refs;
   for (std::size_t k = 0; k < b.study.controllers.size(); ++k) refs.push_back(MakeReference(b, k));
 
@@ -412,7 +415,7 @@ int Main(int argc, char** argv) {
   std::map<std::string, std::vector<Score>> system_scores;
   if (naive) system_scores = RunNaive(b, study_path, refs);
 
-  for (std::size_t k = 0; k < b.study.controllers.size(); ++k) {
+  for (std::size_t k = 0; k < b.study.controllers.size() && !scaling_only; ++k) {
     const ControllerSpec& spec = b.study.controllers[k];
     std::vector<Score> scores;
     scores.push_back(TimeSolver("perch (production path)", b, k, refs[k], solver));
@@ -443,6 +446,7 @@ int Main(int argc, char** argv) {
   std::printf("\nBatch runner (RunBatch, %llu samples x %zu controllers, best of %d): 1 thread %.3f s, 2 threads %.3f s, "
               "speed-up %.2fx\n",
               static_cast<unsigned long long>(batch_samples), b.study.controllers.size(), repetitions, one, two, one / two);
+  if (scaling_only) return 0;
 
   // Stiff variant: fast motors (k_m = 200 1/s) and high gains (tests/benchmarks/stiff_mc.yaml).
   Bench stiff;
