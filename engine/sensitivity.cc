@@ -1,6 +1,7 @@
 #include "engine/sensitivity.h"
 
 #include <cmath>
+#include <numbers>
 
 #include "engine/ode_integration.h"
 #include "engine/simulator.h"
@@ -18,6 +19,23 @@ std::vector<PerturbationTarget> DefaultSensitivityParameters() {
 
 std::array<double, kContactQuantityCount> ContactQuantities(const Outcome& o) {
   return {o.state[kU], o.state[kW], o.state[kPitch], o.state[kQ], o.state[kZ], o.time_s};
+}
+
+std::array<double, kContactQuantityCount> MarginGradient(Criterion c, const std::array<double, kContactQuantityCount>& y,
+                                                         double target_z_m) {
+  auto sign = [](double v) { return v >= 0.0 ? 1.0 : -1.0; };
+  std::array<double, kContactQuantityCount> g{};
+  switch (c) {
+    case Criterion::kMinNormalSpeed: g[0] = 1; break;
+    case Criterion::kMaxNormalSpeed: g[0] = -1; break;
+    case Criterion::kTangentialSpeed: g[1] = -sign(y[1]); break;
+    case Criterion::kPitch: g[2] = -sign(y[2] - std::numbers::pi / 2); break;
+    case Criterion::kPitchRate: g[3] = -sign(y[3]); break;
+    case Criterion::kHeight: g[4] = -sign(y[4] - target_z_m); break;
+    case Criterion::kContactTime: g[5] = -1; break;
+    case Criterion::kCount: break;
+  }
+  return g;
 }
 
 bool ComputeContactSensitivity(const Study& study, std::size_t controller_index,

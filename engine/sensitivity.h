@@ -10,6 +10,7 @@
 
 #include "engine/perturbation.h"
 #include "engine/study.h"
+#include "engine/success.h"
 
 namespace perch {
 
@@ -36,5 +37,11 @@ bool ComputeContactSensitivity(const Study& study, std::size_t controller_index,
 
 // The contact quantities of a finished run, in the Jacobian's row order.
 std::array<double, kContactQuantityCount> ContactQuantities(const Outcome& outcome);
+
+// d(margin of `criterion`)/d(contact quantities) at the contact state `y` (engine/success.h's
+// margins; the absolute-value criteria take the sign of the deviation at y).
+std::array<double, kContactQuantityCount> MarginGradient(Criterion criterion,
+                                                         const std::array<double, kContactQuantityCount>& y,
+                                                         double target_z_m);
 
 }  // namespace perch

@@ -17,25 +17,6 @@ bool IsFailure(const RunResult& r, int criterion) {
   return !r.verdict.contact || !(r.verdict.margins[static_cast<std::size_t>(criterion)] >= 0.0);
 }
 
-// Gradient of a criterion's margin with respect to the contact quantities (engine/sensitivity.h rows),
-// at the nominal contact state.
-std::array<double, kContactQuantityCount> MarginGradient(Criterion c, const std::array<double, kContactQuantityCount>& y,
-                                                         double target_z) {
-  auto sign = [](double v) { return v >= 0.0 ? 1.0 : -1.0; };
-  std::array<double, kContactQuantityCount> g{};
-  switch (c) {
-    case Criterion::kMinNormalSpeed: g[0] = 1; break;
-    case Criterion::kMaxNormalSpeed: g[0] = -1; break;
-    case Criterion::kTangentialSpeed: g[1] = -sign(y[1]); break;
-    case Criterion::kPitch: g[2] = -sign(y[2] - 1.5707963267948966); break;
-    case Criterion::kPitchRate: g[3] = -sign(y[3]); break;
-    case Criterion::kHeight: g[4] = -sign(y[4] - target_z); break;
-    case Criterion::kContactTime: g[5] = -1; break;
-    case Criterion::kCount: break;
-  }
-  return g;
-}
-
 class FailureSink : public BatchSink {
  public:
   FailureSink(int criterion, const ImportanceDesign* design) : criterion_(criterion), design_(design) {}

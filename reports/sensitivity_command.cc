@@ -42,8 +42,6 @@ class ContactCollector : public BatchSink {
   std::array<std::vector<double>, kContactQuantityCount> values;
 };
 
-double Sign(double v) { return v >= 0.0 ? 1.0 : -1.0; }
-
 int RunSensitivity(const SensitivityArguments& args) {
   Study study;
   std::string error;
@@ -158,33 +156,23 @@ int RunSensitivity(const SensitivityArguments& args) {
     }
 
     // Worst-case direction per criterion, in units of each perturbed parameter's std.
-    const SuccessCriteria& c = study.success;
-    const double target_z = study.plan_options.target_z_m;
-    struct Row { Criterion criterion; double margin; std::array<double, kContactQuantityCount> weight; };
-    const Row rows[] = {
-        {Criterion::kMinNormalSpeed, nominal[0] - c.min_normal_speed_mps, {1, 0, 0, 0, 0, 0}},
-        {Criterion::kMaxNormalSpeed, c.max_normal_speed_mps - nominal[0], {-1, 0, 0, 0, 0, 0}},
-        {Criterion::kTangentialSpeed, c.max_tangential_speed_mps - std::abs(nominal[1]), {0, -Sign(nominal[1]), 0, 0, 0, 0}},
-        {Criterion::kPitch, c.pitch_tolerance_rad - std::abs(nominal[2] - std::numbers::pi / 2),
-         {0, 0, -Sign(nominal[2] - std::numbers::pi / 2), 0, 0, 0}},
-        {Criterion::kPitchRate, c.max_pitch_rate_radps - std::abs(nominal[3]), {0, 0, 0, -Sign(nominal[3]), 0, 0}},
-        {Criterion::kHeight, c.height_tolerance_m - std::abs(nominal[4] - target_z), {0, 0, 0, 0, -Sign(nominal[4] - target_z), 0}},
-        {Criterion::kContactTime, c.max_contact_time_s - nominal[5], {0, 0, 0, 0, 0, -1}},
-    };
+    const Verdict verdict = Judge(study.success, study.plan_options.target_z_m, sens.nominal);
     std::printf("  worst-case direction of error per criterion (unit vector in std units of the perturbed "
                 "parameters; margin after a 1-std step that way, linearised):\n");
-    for (const Row& row : rows) {
+    for (std::size_t criterion = 0; criterion < kCriterionCount; ++criterion) {
+      const double margin = verdict.margins[criterion];
+      const auto weight = MarginGradient(Criterion(criterion), nominal, study.plan_options.target_z_m);
       std::vector<double> g(parameters.size(), 0.0);
       double norm = 0.0;
       for (std::size_t j = 0; j < parameters.size(); ++j) {
         if (!perturbed[j] && study.has_monte_carlo_perturbations()) continue;
-        for (std::size_t i = 0; i < kContactQuantityCount; ++i) g[j] += row.weight[i] * sens.columns[j][i];
+        for (std::size_t i = 0; i < kContactQuantityCount; ++i) g[j] += weight[i] * sens.columns[j][i];
         g[j] *= sigma[j];
         norm += g[j] * g[j];
       }
       norm = std::sqrt(norm);
-      std::printf("    %-18s margin %+9.4f  after 1 std %+9.4f  direction", ToString(row.criterion).c_str(), row.margin,
-                  row.margin - norm);
+      std::printf("    %-18s margin %+9.4f  after 1 std %+9.4f  direction", ToString(Criterion(criterion)).c_str(), margin,
+                  margin - norm);
       nlohmann::json dir = nlohmann::json::object();
       for (std::size_t j = 0; j < parameters.size(); ++j) {
         if (g[j] == 0.0) continue;
@@ -192,8 +180,8 @@ int RunSensitivity(const SensitivityArguments& args) {
         dir[ToString(parameters[j])] = norm > 0 ? -g[j] / norm : 0.0;
       }
       std::printf("\n");
-      entry["worst_case"][ToString(row.criterion)] = {{"margin", row.margin}, {"margin_after_1_std", row.margin - norm},
-                                                      {"direction", dir}};
+      entry["worst_case"][ToString(Criterion(criterion))] = {
+          {"margin", margin}, {"margin_after_1_std", margin - norm}, {"direction", dir}};
     }
     doc["controllers"].push_back(entry);
   }
