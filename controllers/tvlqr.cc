@@ -88,12 +88,24 @@ TvlqrController::TvlqrController(const TvlqrOptions& options, const VehicleParam
 }
 
 TvlqrController::Gain TvlqrController::GainAt(double t_s) const {
+  // Cubic Hermite with finite-difference slopes (Catmull-Rom on the uniform grid): C1 in time, so
+  // the closed loop's right-hand side has no kink at every table node for the integrator to resolve.
   const int n = options_.gain_intervals;
   const double pos = std::clamp(t_s / duration_s_ * n, 0.0, static_cast<double>(n));
   const int k = std::min(static_cast<int>(pos), n - 1);
-  const double w = pos - k;
+  const double s = pos - k, s2 = s * s, s3 = s2 * s;
+  const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
+  const Gain& g0 = gains_[k];
+  const Gain& g1 = gains_[k + 1];
+  const Gain& before = gains_[std::max(k - 1, 0)];
+  const Gain& after = gains_[std::min(k + 2, n)];
   Gain g;
-  for (std::size_t i = 0; i < g.size(); ++i) g[i] = (1.0 - w) * gains_[k][i] + w * gains_[k + 1][i];
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    // Slopes per interval; one-sided at the table's ends.
+    const double slope0 = k > 0 ? 0.5 * (g1[i] - before[i]) : g1[i] - g0[i];
+    const double slope1 = k + 2 <= n ? 0.5 * (after[i] - g0[i]) : g1[i] - g0[i];
+    g[i] = h00 * g0[i] + h10 * slope0 + h01 * g1[i] + h11 * slope1;
+  }
   return g;
 }
 

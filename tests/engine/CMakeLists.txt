@@ -13,7 +13,10 @@ perch_test(simulator_test SOURCES simulator_test.cc LIBS ${PERCH_ENGINE_TEST_LIB
 perch_test(fixed_vector_test SOURCES fixed_vector_test.cc
            LIBS ${PERCH_ENGINE_TEST_LIBS} SUNDIALS::nvecserial_shared SUNDIALS::generic_shared)
 # Interposes malloc for its own binary to count allocations on the per-sample path.
-perch_test(run_allocation_test SOURCES run_allocation_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
+# It replaces malloc for its own binary, which cannot coexist with AddressSanitizer's allocator.
+if(NOT PERCH_SANITIZE)
+  perch_test(run_allocation_test SOURCES run_allocation_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
+endif()
 perch_test(success_test SOURCES success_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
 perch_test(perturbation_test SOURCES perturbation_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
 perch_test(config_reader_test SOURCES config_reader_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})

@@ -25,10 +25,16 @@ using ::testing::HasSubstr;
 
 std::string PaperCasesPath() { return std::string(PERCH_SOURCE_DIR) + "/configs/paper_cases.yaml"; }
 
+// The paper's cases with its two controllers, GTC and Mod: the accuracy target of
+// docs/performance.md (and so the bounds below) is stated for them. The TVLQR variants that the
+// study also holds are stiffer after T_est and miss it on late contacts (docs/performance.md,
+// "TVLQR"); they are checked in tests/controllers/tvlqr_test.cc.
 Study LoadPaperCases() {
   Study study;
   std::string error;
   EXPECT_TRUE(LoadStudyFromFile(PaperCasesPath(), &study, &error)) << error;
+  std::erase_if(study.controllers, [](const ControllerSpec& c) { return c.type == "tvlqr"; });
+  EXPECT_EQ(study.controllers.size(), 2u);
   return study;
 }
 

@@ -35,17 +35,19 @@ Study LoadOrDie(const std::string& text) {
   return study;
 }
 
-TEST(StudyTest, PaperCasesLoadWithSevenCasesAndTwoControllers) {
+TEST(StudyTest, PaperCasesLoadWithSevenCasesAndFourControllers) {
   Study study;
   std::string error;
   ASSERT_TRUE(LoadStudyFromFile(PaperCasesPath(), &study, &error)) << error;
   EXPECT_EQ(study.name, "paper_cases");
   EXPECT_EQ(study.source, PaperCasesPath());
-  ASSERT_EQ(study.controllers.size(), 2u);
+  ASSERT_EQ(study.controllers.size(), 4u);  // the paper's two, and TVLQR by time and by position
   EXPECT_EQ(study.controllers[0].name, "GTC");
   EXPECT_EQ(study.controllers[0].type, "gtc");
   EXPECT_EQ(study.controllers[1].name, "Mod");
   EXPECT_EQ(study.controllers[1].type, "mod");
+  EXPECT_EQ(study.controllers[2].type, "tvlqr");
+  EXPECT_EQ(study.controllers[3].type, "tvlqr");
   EXPECT_EQ(study.FindController("Mod"), 1);
   EXPECT_EQ(study.FindController("PID"), -1);
   ASSERT_EQ(study.cases.size(), 7u);
