@@ -98,7 +98,9 @@ bool EstimateRareFailure(const Study& study, std::size_t controller_index, const
       return IsFailure(RunOne(single, 0, unshifted.AtNormalCoordinates(z), &simulator), criterion);
     };
     double lo = 0.0, hi = -1.0;
-    for (double beta = 0.25; beta <= options.max_beta + 1e-12; beta += 0.25) {
+    const int scan_steps = static_cast<int>(std::floor(options.max_beta / 0.25 + 1e-9));
+    for (int step = 1; step <= scan_steps; ++step) {
+      const double beta = 0.25 * step;
       if (fails_at(beta)) { hi = beta; break; }
       lo = beta;
     }
