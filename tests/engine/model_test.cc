@@ -2,6 +2,7 @@
 // direction at theta = pi/2, the pitch moment and its sign, command clipping, and the first-order
 // motor lag integrated through a full Simulator run.
 #include "engine/model.h"
+#include "tests/engine/paper_vehicle.h"
 
 #include <cmath>
 #include <numbers>
@@ -19,20 +20,6 @@ namespace {
 
 constexpr double kHalfPi = std::numbers::pi / 2.0;
 
-// The paper's Table 1 vehicle, written out here rather than taken from the defaults, so that a
-// changed default does not silently change what these closed forms are checked against.
-VehicleParams PaperVehicle() {
-  VehicleParams v;
-  v.mass_kg = 0.235;
-  v.inertia_kgm2 = 0.002;
-  v.arm_length_m = 0.075;
-  v.gravity_mps2 = 9.82;
-  v.thrust_coefficient_Ns2 = 0.0015;
-  v.motor_gain_per_s = 20.0;
-  v.max_thrust_ratio = 1.8;
-  v.min_thrust_ratio = 0.0;
-  return v;
-}
 
 State StateWithRotors(double pitch_rad, const RotorSpeeds& rotors_radps) {
   State s{};

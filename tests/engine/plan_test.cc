@@ -3,6 +3,7 @@
 // the end conditions, the extensions outside [0, T_est], the inverse map t(x), and each rejected
 // option with its message.
 #include "engine/plan.h"
+#include "tests/engine/paper_vehicle.h"
 
 #include <cmath>
 #include <limits>
@@ -21,18 +22,6 @@ using ::testing::HasSubstr;
 constexpr double kPi = std::numbers::pi;
 constexpr double kHalfPi = kPi / 2.0;
 
-VehicleParams PaperVehicle() {
-  VehicleParams v;
-  v.mass_kg = 0.235;
-  v.inertia_kgm2 = 0.002;
-  v.arm_length_m = 0.075;
-  v.gravity_mps2 = 9.82;
-  v.thrust_coefficient_Ns2 = 0.0015;
-  v.motor_gain_per_s = 20.0;
-  v.max_thrust_ratio = 1.8;
-  v.min_thrust_ratio = 0.0;
-  return v;
-}
 
 Plan BuildOrDie(const PlanOptions& options, const VehicleParams& v = PaperVehicle()) {
   Plan plan;
