@@ -15,4 +15,5 @@ add_subdirectory(engine)
 add_subdirectory(controllers)
 add_subdirectory(sweeps)
 add_subdirectory(reports)
+add_subdirectory(golden)
 add_subdirectory(benchmarks)  # perch_benchmark: built, not registered with CTest
