@@ -57,6 +57,7 @@ add_subdirectory(engine)
 add_subdirectory(controllers)
 add_subdirectory(sweeps)
 add_subdirectory(reports)
+add_subdirectory(cli)
 
 if(PERCH_FUZZ)
   add_subdirectory(tests/fuzz)

@@ -1,5 +1,6 @@
-# Every variant registers itself from a static initialiser that no code refers to by symbol, so
-# the library is linked whole (WHOLE_ARCHIVE below) wherever it is used.
+# controllers/: the Controller interface, the registry, the mixer and the variants. Built on
+# engine/core only. Every variant registers itself from a static initialiser that no code refers to
+# by symbol, so the library is linked whole (WHOLE_ARCHIVE, engine/CMakeLists.txt) wherever it is used.
 add_library(perch_controllers STATIC
   registry.cc
   mixer.cc
@@ -7,4 +8,4 @@ add_library(perch_controllers STATIC
   mod.cc
   tvlqr.cc
 )
-target_link_libraries(perch_controllers PUBLIC perch_engine PRIVATE perch_ode)
+target_link_libraries(perch_controllers PUBLIC perch_core PRIVATE perch_ode)

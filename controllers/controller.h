@@ -3,8 +3,8 @@
 // run-time state, so one instance is shared by every worker thread.
 #pragma once
 
-#include "engine/model.h"
-#include "engine/plan.h"
+#include "engine/core/model.h"
+#include "engine/core/plan.h"
 
 namespace perch {
 

@@ -1,6 +1,6 @@
 // Geometric tracking control (GTC), the paper's section 4.1, after Lee, Leok and McClamroch,
 // "Geometric tracking control of a quadrotor UAV on SE(3)" (2010), via the paper's reference [29]
-// (Thomas et al., 2015), reduced to the longitudinal plane of engine/model.h:
+// (Thomas et al., 2015), reduced to the longitudinal plane of engine/core/model.h:
 //   f_des = -k_p e_p - k_v e_v + m g z_g + m a_d            (section 4.1, first equation)
 //   F     = f_des . b3,  b3 = (-sin theta, cos theta)       (F = f_des . R e3)
 //   M     = -k_theta (theta - theta_c) - k_omega (q - thetadot_d) + I thetaddot_d
@@ -21,8 +21,8 @@
 #include <string>
 
 #include "controllers/controller.h"
-#include "engine/config_reader.h"
-#include "engine/vehicle.h"
+#include "engine/core/config_reader.h"
+#include "engine/core/vehicle.h"
 
 namespace perch {
 

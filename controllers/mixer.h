@@ -3,8 +3,8 @@
 #pragma once
 
 #include "controllers/controller.h"
-#include "engine/model.h"
-#include "engine/vehicle.h"
+#include "engine/core/model.h"
+#include "engine/core/vehicle.h"
 
 namespace perch {
 

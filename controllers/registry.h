@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "controllers/controller.h"
-#include "engine/config_reader.h"
-#include "engine/vehicle.h"
+#include "engine/core/config_reader.h"
+#include "engine/core/vehicle.h"
 
 namespace perch {
 

@@ -7,7 +7,7 @@
 #include <Eigen/Dense>
 
 #include "controllers/registry.h"
-#include "engine/ode_integration.h"
+#include "engine/core/ode_integration.h"
 
 namespace perch {
 namespace {

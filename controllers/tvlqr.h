@@ -1,7 +1,7 @@
 // Time-varying LQR (TVLQR) about the nominal perching plan, in a time-indexed and a
 // position-indexed form, as in LQR-based perching work (Moore, Cory and Tedrake, "Robust post-stall
 // perching with a simple fixed-wing glider using LQR-Trees", 2014). The rigid-body part of
-// engine/model.h is linearised along the plan (state e = (x, z, theta, U, W, q) minus the
+// engine/core/model.h is linearised along the plan (state e = (x, z, theta, U, W, q) minus the
 // reference, input (thrust, moment) minus the plan's (m g, I thetaddot_d)):
 //   A(t): dx/dU = dz/dW = dtheta/dq = 1, dU'/dtheta = -(F/m) cos theta_d, dW'/dtheta = -(F/m) sin theta_d
 //   B(t): dU'/dF = -sin theta_d / m, dW'/dF = cos theta_d / m, dq'/dM = 1 / I
@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "controllers/controller.h"
-#include "engine/vehicle.h"
+#include "engine/core/vehicle.h"
 
 namespace perch {
 

@@ -1,52 +1,46 @@
+# engine/: the closed-loop simulation and everything that runs it: success criteria, the CVODES
+# simulator and its fixed vector, the study, one run, the batch runner, MPI ranks, sensitivities,
+# rare-event estimation and the Monte Carlo run as a library (engine/monte_carlo.h). It writes no
+# files and prints nothing. The folders below it have targets of their own.
+add_subdirectory(core)
+add_subdirectory(sampling)
+
+# The CVODES-facing target. Linked with CVODES alone (never CVODE beside it: both export the same
+# symbols).
 add_library(perch_engine STATIC
-  format.cc
-  vehicle.cc
-  model.cc
-  wind.cc
-  flight_computer.cc
-  plan.cc
-  config_reader.cc
-  perturbation.cc
   success.cc
-  gate_spec.cc
-)
-target_link_libraries(perch_engine PUBLIC yaml-cpp Eigen3::Eigen)
-
-# Auxiliary ODEs (the TVLQR Riccati equation) through CVODES, behind a CVODE-free header. Kept apart
-# from perch_simulation because the controllers need it and perch_simulation needs the controllers.
-add_library(perch_ode STATIC ode_integration.cc)
-target_link_libraries(perch_ode PRIVATE SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
-                      SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
-                      SUNDIALS::sunnonlinsolfixedpoint_shared)
-
-# The CVODES-facing part: the only target that sees SUNDIALS' headers. Linked with CVODES alone
-# (never CVODE beside it: both export the same symbols).
-add_library(perch_simulation STATIC
   simulator.cc
   fixed_vector.cc
   study.cc
+  gate_spec.cc
   run.cc
   batch.cc
   sensitivity.cc
+  rare_event.cc
+  mc_summary.cc
+  mpi_ranks.cc
+  monte_carlo.cc
 )
-target_link_libraries(perch_simulation
-  PUBLIC perch_engine perch_sweeps perch_ode TBB::tbb "$<LINK_LIBRARY:WHOLE_ARCHIVE,perch_controllers>"
+# Every controller variant registers itself from a static initialiser that no code refers to by
+# symbol, so the controllers are linked whole wherever the engine is used.
+target_link_libraries(perch_engine
+  PUBLIC perch_core perch_sampling perch_ode TBB::tbb "$<LINK_LIBRARY:WHOLE_ARCHIVE,perch_controllers>"
   PRIVATE SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
           SUNDIALS::sunlinsoldense_shared SUNDIALS::sunnonlinsolfixedpoint_shared
           SUNDIALS::sunlinsolklu_shared SUNDIALS::sunmatrixsparse_shared)
 
-# The default study, embedded so that `perch` with no arguments needs no file.
-set(PERCH_DEFAULT_STUDY "${CMAKE_SOURCE_DIR}/configs/paper_mc.yaml")
-get_filename_component(PERCH_DEFAULT_STUDY_NAME "${PERCH_DEFAULT_STUDY}" NAME)
-file(READ "${PERCH_DEFAULT_STUDY}" PERCH_DEFAULT_STUDY_TEXT)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${PERCH_DEFAULT_STUDY}")
-configure_file(embedded_config.cc.in "${CMAKE_CURRENT_BINARY_DIR}/embedded_config.cc" @ONLY)
-
-add_executable(perch main.cc merge_command.cc "${CMAKE_CURRENT_BINARY_DIR}/embedded_config.cc")
-target_compile_definitions(perch PRIVATE PERCH_VERSION="${PROJECT_VERSION}"
-                                         PERCH_SUNDIALS_OPTIMISED=$<BOOL:${PERCH_SUNDIALS_OPTIMISED}>)
-target_link_libraries(perch PRIVATE perch_reports CLI11::CLI11)
-# Subcommands in their own files (perch sweep, perch report).
-target_sources(perch PRIVATE "${CMAKE_SOURCE_DIR}/sweeps/sweep_command.cc" "${CMAKE_SOURCE_DIR}/reports/report_command.cc")
-target_link_libraries(perch PRIVATE perch_sweep_run)
-set_target_properties(perch PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
+# MPI (Debian's OpenMPI) for `mpirun -np N perch mc`; only engine/mpi_ranks.cc includes <mpi.h>.
+option(PERCH_MPI "Build perch mc with MPI support (OpenMPI)" ON)
+if(PERCH_MPI)
+  find_package(MPI COMPONENTS C)
+endif()
+if(PERCH_MPI AND MPI_C_FOUND)
+  target_link_libraries(perch_engine PRIVATE MPI::MPI_C)
+  # The C API only: skip the deprecated C++ bindings, which need libmpi_cxx.
+  set_source_files_properties(mpi_ranks.cc PROPERTIES COMPILE_DEFINITIONS "PERCH_HAVE_MPI=1;OMPI_SKIP_MPICXX=1;MPICH_SKIP_MPICXX=1")
+  set(PERCH_HAVE_MPI ON CACHE INTERNAL "perch mc was built with MPI")
+  message(STATUS "perch: MPI support on")
+else()
+  set(PERCH_HAVE_MPI OFF CACHE INTERNAL "perch mc was built with MPI")
+  message(STATUS "perch: MPI support off")
+endif()

@@ -9,11 +9,21 @@
 #include <cstdint>
 #include <functional>
 #include <span>
+#include <string>
 
 #include "engine/run.h"
 #include "engine/study.h"
 
 namespace perch {
+
+// Where a long run says how far it is, on the calling thread (cli/progress.h draws it on stderr).
+class ProgressReporter {
+ public:
+  virtual ~ProgressReporter() = default;
+  virtual void Start(const std::string& label, std::uint64_t total) = 0;
+  virtual void Update(std::uint64_t done) = 0;
+  virtual void Finish(std::uint64_t done) = 0;
+};
 
 struct BatchOptions {
   std::uint64_t first_sample = 0;

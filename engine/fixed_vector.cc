@@ -9,12 +9,12 @@
 #include <cmath>
 #include <new>
 
-#include "engine/model.h"
+#include "engine/core/model.h"
 
 namespace perch {
 namespace {
 
-static_assert(kFixedVectorLength == static_cast<int>(kStateSize), "the fixed vector holds engine/model.h's state");
+static_assert(kFixedVectorLength == static_cast<int>(kStateSize), "the fixed vector holds engine/core/model.h's state");
 constexpr int N = kFixedVectorLength;
 
 struct FixedContent {

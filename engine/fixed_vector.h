@@ -11,7 +11,7 @@
 
 namespace perch {
 
-inline constexpr int kFixedVectorLength = 10;  // engine/model.h's kStateSize (checked in the .cc)
+inline constexpr int kFixedVectorLength = 10;  // engine/core/model.h's kStateSize (checked in the .cc)
 
 // A new vector of kFixedVectorLength entries (uninitialised), or nullptr when out of memory.
 // Destroy with N_VDestroy. N_VGetVectorID reports SUNDIALS_NVEC_SERIAL: SUNDIALS' dense and KLU

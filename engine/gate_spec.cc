@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include <yaml-cpp/yaml.h>
+
 namespace perch {
 
 const std::vector<std::string>& GateEnvelopeQuantities() {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/config_reader.h"
+#include "engine/core/config_reader.h"
 
 namespace perch {
 
@@ -41,7 +41,7 @@ struct GateSpec {
 };
 
 // The contact quantities an envelope check may name: the names of EnvelopeQuantity in
-// reports/mc_summary.h, in its order (tests/reports/gate_test.cc checks that they agree).
+// engine/mc_summary.h, in its order (tests/reports/gate_test.cc checks that they agree).
 const std::vector<std::string>& GateEnvelopeQuantities();
 
 // "q95" -> 0.95; false unless `key` is q01 .. q99 (two digits).

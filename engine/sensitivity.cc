@@ -3,8 +3,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "engine/ode_integration.h"
-#include "engine/format.h"
+#include "engine/core/ode_integration.h"
+#include "engine/core/format.h"
 #include "engine/simulator.h"
 
 namespace perch {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/perturbation.h"
+#include "engine/core/perturbation.h"
 #include "engine/study.h"
 #include "engine/success.h"
 

@@ -21,8 +21,8 @@
 
 #include "controllers/mixer.h"
 #include "engine/fixed_vector.h"
-#include "engine/format.h"
-#include "sweeps/sampler.h"
+#include "engine/core/format.h"
+#include "engine/sampling/sampler.h"
 
 namespace perch {
 
@@ -169,7 +169,7 @@ void ClosedLoopJacobian(const ClosedLoop& loop, double t_s, const State& state, 
   const VehicleParams& p = loop.plant;
   const VehicleParams& n = loop.nominal;
 
-  // Plant (engine/model.cc).
+  // Plant (engine/core/model.cc).
   const double c = p.thrust_coefficient_Ns2;
   double total_thrust_N = 0.0;
   for (std::size_t i = 0; i < 4; ++i) total_thrust_N += c * state[kRotor1 + i] * state[kRotor1 + i];
@@ -621,9 +621,9 @@ Outcome Simulator::Run(const ClosedLoop& loop, const State& initial, double max_
       step_limit = true;
       break;
     }
-    if (s.options.max_wall_seconds > 0.0 &&
+    if (s.options.max_elapsed_seconds > 0.0 &&
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count() >
-            s.options.max_wall_seconds) {
+            s.options.max_elapsed_seconds) {
       wall_limit = true;
       break;
     }
@@ -650,7 +650,7 @@ Outcome Simulator::Run(const ClosedLoop& loop, const State& initial, double max_
     }
   } else if (wall_limit) {
     outcome.kind = OutcomeKind::kWallClockLimit;
-    outcome.message = "stopped by the wall-clock limit of " + FormatDouble(s.options.max_wall_seconds) +
+    outcome.message = "stopped by the wall-clock limit of " + FormatDouble(s.options.max_elapsed_seconds) +
                       " s at t = " + FormatDouble(t) + " s: not reproducible";
   } else if (step_limit) {
     outcome.kind = OutcomeKind::kTooManySteps;

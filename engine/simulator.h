@@ -1,7 +1,8 @@
-// Closed-loop simulation of one run: the plant of engine/model.h driven by a controller and the
+// Closed-loop simulation of one run: the plant of engine/core/model.h driven by a controller and the
 // mixer, integrated by SUNDIALS CVODES, with wall contact and ground strike located by CVODE's
-// root finding. This header is CVODE-free; engine/simulator.cc is the only file that includes
-// CVODES (engine/fixed_vector.cc, its N_Vector, sees SUNDIALS' vector header only). A Simulator
+// root finding. This header is CVODE-free; engine/simulator.cc includes CVODES for the closed loop
+// (engine/fixed_vector.{h,cc}, its N_Vector, see SUNDIALS' vector header only) and
+// engine/core/ode_integration.cc for the auxiliary ODEs; no other file does. A Simulator
 // is one worker's integrator: it owns its SUNContext and its CVODE memory and reuses them across
 // runs (CVodeReInit). Not thread-safe; use one per thread.
 #pragma once
@@ -13,10 +14,10 @@
 #include <vector>
 
 #include "controllers/controller.h"
-#include "engine/flight_computer.h"
-#include "engine/model.h"
-#include "engine/plan.h"
-#include "engine/vehicle.h"
+#include "engine/core/flight_computer.h"
+#include "engine/core/model.h"
+#include "engine/core/plan.h"
+#include "engine/core/vehicle.h"
 
 namespace perch {
 
@@ -63,7 +64,7 @@ struct SolverOptions {
   std::int64_t max_steps = 20000;  // per run; exceeding it is an outcome, not an error
   // Wall-clock limit per run (the study's simulation.max_wall_seconds), checked after every step;
   // 0: none. Unlike max_steps and max_time_s it depends on the machine: such a run is not reproducible.
-  double max_wall_seconds = 0.0;
+  double max_elapsed_seconds = 0.0;
   int max_order = 4;               // 0: CVODE's default (12 for Adams, 5 for BDF)
   double nonlinear_convergence_coefficient = 0.33;  // CVodeSetNonlinConvCoef; 0: CVODE's 0.1
   LinearSolverKind linear_solver = LinearSolverKind::kDense;  // BDF only
@@ -103,7 +104,7 @@ struct ClosedLoop {
   VehicleParams plant;
   Wind wind;  // the air the plant flies through (acts through plant.drag_coefficient_Nspm)
   // Null or continuous: the controller sees the true state at every instant. Discrete: ticks, hold,
-  // delay and noise (engine/flight_computer.h), the noise drawn for (noise_seed, noise_index).
+  // delay and noise (engine/core/flight_computer.h), the noise drawn for (noise_seed, noise_index).
   const FlightComputer* flight_computer = nullptr;
   std::uint64_t noise_seed = 0;
   std::uint64_t noise_index = 0;  // the sample (or case) index: same noise for every controller
@@ -121,7 +122,7 @@ enum class OutcomeKind {
   kTooManySteps,   // the solver's step limit was reached
   kNonFinite,      // the state or the command became NaN or infinite
   kSolverFailure,  // CVODE failed (its own message is kept)
-  kWallClockLimit, // solver.max_wall_seconds passed: depends on the machine, NOT reproducible
+  kWallClockLimit, // simulation.max_wall_seconds passed: depends on the machine, NOT reproducible
 };
 std::string ToString(OutcomeKind kind);
 bool FromString(const std::string& text, OutcomeKind* kind);

@@ -5,9 +5,12 @@
 #include <fstream>
 #include <sstream>
 
+#include <yaml-cpp/yaml.h>
+
 #include "controllers/registry.h"
-#include "engine/config_reader.h"
-#include "engine/format.h"
+#include "engine/core/config_reader.h"
+#include "engine/core/format.h"
+#include "engine/core/text_file.h"
 
 namespace perch {
 namespace {
@@ -58,9 +61,9 @@ void ReadSimulation(ConfigMap map, SimulationOptions* s) {
   map.ReadEnum("initial_rotors", &s->initial_rotors, FromString, ToString,
                {InitialRotors::kHover, InitialRotors::kPlan});
   map.Read("trace_interval_s", &s->trace_interval_s);
-  map.Read("max_wall_seconds", &s->solver.max_wall_seconds);
-  map.Require("max_wall_seconds", s->solver.max_wall_seconds >= 0.0 && s->solver.max_wall_seconds <= 86400.0,
-              s->solver.max_wall_seconds, "0 <= max_wall_seconds <= 86400 (0: no wall-clock limit)");
+  map.Read("max_wall_seconds", &s->solver.max_elapsed_seconds);
+  map.Require("max_wall_seconds", s->solver.max_elapsed_seconds >= 0.0 && s->solver.max_elapsed_seconds <= 86400.0,
+              s->solver.max_elapsed_seconds, "0 <= max_wall_seconds <= 86400 (0: no wall-clock limit)");
   {
     ConfigMap solver = map.Child("solver");
     solver.ReadEnum("method", &s->solver.method, FromString, ToString,
@@ -264,7 +267,7 @@ MonteCarloSpec ReadMonteCarlo(ConfigMap map) {
   return mc;
 }
 
-// `sweep:` (sweeps/sweep_spec.h). Checked against the monte_carlo section it draws inner samples from.
+// `sweep:` (engine/sweep_spec.h). Checked against the monte_carlo section it draws inner samples from.
 SweepSpec ReadSweep(ConfigMap map, const MonteCarloSpec& mc) {
   SweepSpec sweep;
   if (!map.Has("axes")) map.Fail("axes", map.KeyPath("axes") + " is missing. Expected 1 or 2 axes such as "
@@ -471,7 +474,7 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
     resolved["monte_carlo"]["seed"] = overrides.seed;
   }
   // Latin hypercube keeps one permutation of all samples per dimension, indexed in 32 bits
-  // (sweeps/sampler.h): checked here, after --samples, so it fails at load time, not mid-run.
+  // (engine/sampling/sampler.h): checked here, after --samples, so it fails at load time, not mid-run.
   if (study.monte_carlo.sampler == SamplerKind::kLatinHypercube && study.has_monte_carlo_perturbations() &&
       study.monte_carlo.samples >= (std::int64_t{1} << 32)) {
     root.Fail("monte_carlo", "monte_carlo.samples = " + std::to_string(study.monte_carlo.samples) +
@@ -506,18 +509,13 @@ bool LoadStudyFromText(const std::string& yaml_text, const std::string& source_n
 }
 
 bool LoadStudyFromFile(const std::string& path, Study* study, std::string* error, const StudyOverrides& overrides) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    *error = path + ": cannot open the study file for reading";
+  std::string text;
+  const FileRead read = ReadFile(path, &text);
+  if (read != FileRead::kOk) {
+    *error = path + (read == FileRead::kCannotOpen ? ": cannot open the study file for reading" : ": read error");
     return false;
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) {
-    *error = path + ": read error";
-    return false;
-  }
-  return LoadStudyFromText(text.str(), path, study, error, overrides);
+  return LoadStudyFromText(text, path, study, error, overrides);
 }
 
 ClosedLoop MakeClosedLoop(const Study& study, std::size_t controller_index, const Perturbation& perturbation,

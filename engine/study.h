@@ -9,13 +9,13 @@
 
 #include "controllers/controller.h"
 #include "engine/gate_spec.h"
-#include "engine/perturbation.h"
-#include "engine/plan.h"
+#include "engine/core/perturbation.h"
+#include "engine/core/plan.h"
 #include "engine/simulator.h"
 #include "engine/success.h"
-#include "engine/vehicle.h"
-#include "sweeps/perturbation_design.h"
-#include "sweeps/sweep_spec.h"
+#include "engine/core/vehicle.h"
+#include "engine/sampling/perturbation_design.h"
+#include "engine/sweep_spec.h"
 
 namespace perch {
 

@@ -4,7 +4,7 @@
 #include <limits>
 #include <numbers>
 
-#include "engine/format.h"
+#include "engine/core/format.h"
 
 namespace perch {
 

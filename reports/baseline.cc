@@ -8,9 +8,11 @@
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
-#include "engine/format.h"
-#include "reports/mc_run.h"
-#include "reports/mc_summary.h"
+#include "engine/core/format.h"
+#include "engine/core/hash.h"
+#include "engine/mc_summary.h"
+#include "engine/monte_carlo.h"
+#include "engine/core/text_file.h"
 
 namespace perch {
 namespace {
@@ -25,23 +27,19 @@ std::string Emit(const YAML::Node& node) {
   return out.c_str();
 }
 
-class Fnv1a64 {
+// FNV-1a over doubles, each as its 8 bytes in little-endian order whatever the machine's.
+class DoubleHash {
  public:
   void AddDouble(double value) {
     const std::uint64_t bits = std::bit_cast<std::uint64_t>(value);
-    for (int byte = 0; byte < 8; ++byte) {  // little-endian order whatever the machine's
-      hash_ ^= (bits >> (8 * byte)) & 0xffu;
-      hash_ *= 1099511628211ull;
-    }
+    char bytes[8];
+    for (int byte = 0; byte < 8; ++byte) bytes[byte] = static_cast<char>((bits >> (8 * byte)) & 0xffu);
+    hash_ = Fnv1a64(std::string_view(bytes, 8), hash_);
   }
-  std::string Hex() const {
-    char out[17];
-    std::snprintf(out, sizeof(out), "%016llx", static_cast<unsigned long long>(hash_));
-    return out;
-  }
+  std::string Hex() const { return HashHex(hash_); }
 
  private:
-  std::uint64_t hash_ = 1469598103934665603ull;
+  std::uint64_t hash_ = kFnv1aOffsetBasis;
 };
 
 std::string Checksum(nlohmann::json document) {
@@ -154,7 +152,7 @@ bool IdentifySampleSet(const Study& study, SampleSetIdentity* identity, std::str
   std::function<Perturbation(std::uint64_t)> draw;
   std::vector<PerturbationTarget> columns;
   if (!MakeSampleSource(study, static_cast<std::uint64_t>(id.samples), &draw, &columns, error)) return false;
-  Fnv1a64 samples_hash;
+  DoubleHash samples_hash;
   for (std::int64_t i = 0; i < id.samples; ++i) {
     for (double value : draw(static_cast<std::uint64_t>(i))) samples_hash.AddDouble(value);
   }
@@ -306,19 +304,18 @@ bool ParseBaseline(const std::string& text, const std::string& file, GateRecord*
 }
 
 bool ReadBaselineFile(const std::string& path, GateRecord* record, std::string* error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  std::string text;
+  const FileRead read = ReadFile(path, &text);
+  if (read == FileRead::kCannotOpen) {
     *error = path + ": cannot open the baseline for reading (create one with `perch gate STUDY --update-baseline " +
              path + "`)";
     return false;
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) {
+  if (read == FileRead::kReadError) {
     *error = path + ": read error";
     return false;
   }
-  return ParseBaseline(text.str(), path, record, error);
+  return ParseBaseline(text, path, record, error);
 }
 
 bool CheckSameSampleSet(const GateRecord& baseline, const SampleSetIdentity& current, const std::string& baseline_file,

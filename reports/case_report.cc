@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "engine/format.h"
+#include "engine/core/format.h"
 
 namespace perch {
 

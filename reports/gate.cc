@@ -6,7 +6,7 @@
 #include <limits>
 #include <sstream>
 
-#include "reports/statistics.h"
+#include "engine/core/statistics.h"
 
 namespace perch {
 namespace {

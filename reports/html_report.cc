@@ -10,24 +10,16 @@
 #include <nlohmann/json.hpp>
 
 #include "reports/output_files.h"
+#include "engine/core/text_file.h"
 
 namespace perch {
 namespace {
 
 namespace fs = std::filesystem;
 
-bool ReadText(const std::string& path, std::string* text) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::ostringstream s;
-  s << in.rdbuf();
-  *text = s.str();
-  return true;
-}
-
 bool ReadJson(const std::string& path, nlohmann::json* json) {
   std::string text;
-  if (!ReadText(path, &text)) return false;
+  if (!ReadWholeFile(path, &text)) return false;
   *json = nlohmann::json::parse(text, nullptr, false);
   return !json->is_discarded();
 }
@@ -244,7 +236,7 @@ bool WriteHtmlReport(const std::string& dir, const HtmlReportStatus& status, std
   ReadJson(dir + "/run_info.json", &info);
   const bool has_figures = status.figures_available && ReadJson(dir + "/figures/figures.json", &figures);
   std::string config;
-  const bool has_config = ReadText(dir + "/study.resolved.yaml", &config);
+  const bool has_config = ReadWholeFile(dir + "/study.resolved.yaml", &config);
   const std::string study = has_sweep ? sweep.value("study", "") : summary.value("study", "");
 
   std::ostringstream out;

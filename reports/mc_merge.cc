@@ -2,149 +2,110 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
-#include <iostream>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
-#include "engine/exit_codes.h"
-#include "reports/mc_summary.h"
+#include "engine/core/text_file.h"
+#include "engine/mc_summary.h"
 #include "reports/output_files.h"
 #include "reports/records_checkpoint.h"
 #include "reports/records_csv.h"
+#include "reports/run_folder.h"
+#include "reports/shard_info.h"
+#include "reports/summary_report.h"
 
 namespace perch {
 namespace {
 
 struct Shard {
   std::string dir;
-  nlohmann::json info;
+  ShardInfo info;
   std::string resolved_yaml;
-  int index = 0;
 };
 
-bool ReadWhole(const std::string& path, std::string* text) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::ostringstream out;
-  out << in.rdbuf();
-  *text = out.str();
-  return true;
+Status ReadShard(const std::string& dir, Shard* shard) {
+  shard->dir = dir;
+  std::string text, error;
+  if (!ReadWholeFile(dir + "/shard.json", &text)) {
+    return Status::BadInput(dir + "/shard.json: missing or unreadable. Is " + dir +
+                            " a finished `perch mc --shard K/N` folder?");
+  }
+  const nlohmann::json json = nlohmann::json::parse(text, nullptr, false);
+  if (json.is_discarded() || !json.is_object() || !FromJson(json, &shard->info, &error)) {
+    return Status::BadInput(dir + "/shard.json: " + (error.empty() ? "not a perch shard description" : error));
+  }
+  if (!shard->info.complete) {
+    return Status::BadInput(dir + ": shard " + std::to_string(shard->info.shard) +
+                            " is not complete; rerun it with --resume, then merge");
+  }
+  if (!ReadWholeFile(dir + "/study.resolved.yaml", &shard->resolved_yaml)) {
+    return Status::BadInput(dir + "/study.resolved.yaml: missing or unreadable");
+  }
+  return Status::Ok();
 }
 
-}  // namespace
-
-McResult MergeShards(const MergeOptions& options) {
-  McResult result;
-  const auto fail = [&](int code, const std::string& message) {
-    std::cerr << "perch merge: " << message << "\n";
-    result.exit_code = code;
-    return result;
-  };
-  std::vector<Shard> shards;
-  for (const std::string& dir : options.shard_dirs) {
-    Shard s;
-    s.dir = dir;
-    std::string text;
-    if (!ReadWhole(dir + "/shard.json", &text)) {
-      return fail(kExitBadInput, dir + "/shard.json: missing or unreadable. Is " + dir +
-                                     " a finished `perch mc --shard K/N` folder?");
-    }
-    s.info = nlohmann::json::parse(text, nullptr, false);
-    if (s.info.is_discarded() || !s.info.is_object() || !s.info.contains("shard") || !s.info.contains("shards") ||
-        !s.info.contains("config_hash") || !s.info.contains("first_sample") || !s.info.contains("end_sample") ||
-        !s.info.contains("controllers") || !s.info.contains("columns")) {
-      return fail(kExitBadInput, dir + "/shard.json: not a perch shard description");
-    }
-    if (!s.info.value("complete", false)) {
-      return fail(kExitBadInput, dir + ": shard " + s.info["shard"].dump() +
-                                     " is not complete; rerun it with --resume, then merge");
-    }
-    if (!ReadWhole(dir + "/study.resolved.yaml", &s.resolved_yaml)) {
-      return fail(kExitBadInput, dir + "/study.resolved.yaml: missing or unreadable");
-    }
-    s.index = s.info["shard"].get<int>();
-    shards.push_back(std::move(s));
-  }
-  if (shards.empty()) return fail(kExitBadInput, "no shard folders given");
-  std::sort(shards.begin(), shards.end(), [](const Shard& a, const Shard& b) { return a.index < b.index; });
+// Every shard of one run, each once, sorted by index.
+Status CheckShardSet(const std::vector<Shard>& shards) {
+  if (shards.empty()) return Status::BadInput("no shard folders given");
   const Shard& head = shards.front();
-  const int count = head.info["shards"].get<int>();
+  const auto head_fields = RunIdentityFields(head.info);
   for (const Shard& s : shards) {
-    for (const char* key : {"config_hash", "shards", "engine_version", "seed", "sampler", "samples_requested"}) {
-      if (s.info[key] != head.info[key]) {
-        return fail(kExitBadInput, s.dir + " and " + head.dir + " are shards of different runs: " + key + " = " +
-                                       s.info[key].dump() + " vs " + head.info[key].dump());
+    const auto fields = RunIdentityFields(s.info);
+    for (std::size_t i = 0; i < fields.size(); ++i) {
+      if (fields[i].second != head_fields[i].second) {
+        return Status::BadInput(s.dir + " and " + head.dir + " are shards of different runs: " + fields[i].first +
+                                " = " + fields[i].second + " vs " + head_fields[i].second);
       }
     }
     if (s.resolved_yaml != head.resolved_yaml) {
-      return fail(kExitBadInput, s.dir + "/study.resolved.yaml differs from " + head.dir + "'s: " +
-                                     DescribeStudyDifference(head.resolved_yaml, s.resolved_yaml));
+      return Status::BadInput(s.dir + "/study.resolved.yaml differs from " + head.dir +
+                              "'s: " + DescribeStudyDifference(head.resolved_yaml, s.resolved_yaml));
     }
   }
-  for (std::size_t i = 0; i < shards.size(); ++i) {
-    if (i > 0 && shards[i].index == shards[i - 1].index) {
-      return fail(kExitBadInput, "shard " + std::to_string(shards[i].index) + " is given twice (" +
-                                     shards[i - 1].dir + ", " + shards[i].dir + ")");
+  for (std::size_t i = 1; i < shards.size(); ++i) {
+    if (shards[i].info.shard == shards[i - 1].info.shard) {
+      return Status::BadInput("shard " + std::to_string(shards[i].info.shard) + " is given twice (" +
+                              shards[i - 1].dir + ", " + shards[i].dir + ")");
     }
   }
+  const int count = head.info.shards;
   std::string missing;
   for (int k = 1, i = 0; k <= count; ++k) {
-    if (i < static_cast<int>(shards.size()) && shards[i].index == k) ++i;
+    if (i < static_cast<int>(shards.size()) && shards[i].info.shard == k) ++i;
     else missing += (missing.empty() ? "" : ", ") + std::to_string(k);
   }
   if (!missing.empty() || static_cast<int>(shards.size()) != count) {
-    return fail(kExitBadInput, "shard(s) " + (missing.empty() ? std::string("beyond ") + std::to_string(count) : missing) +
-                                   " of " + std::to_string(count) + " missing");
+    return Status::BadInput("shard(s) " + (missing.empty() ? std::string("beyond ") + std::to_string(count) : missing) +
+                            " of " + std::to_string(count) + " missing");
   }
+  return Status::Ok();
+}
 
-  // The summary needs the study's name and its variants only; shard.json carries them.
-  Study study;
-  study.name = head.info.value("study", std::string("study"));
-  for (const auto& c : head.info["controllers"]) {
-    ControllerSpec spec;
-    spec.name = c.value("name", std::string());
-    spec.type = c.value("type", std::string());
-    study.controllers.push_back(spec);
-  }
-  std::vector<PerturbationTarget> columns;
-  for (const auto& name : head.info["columns"]) {
-    PerturbationTarget t;
-    if (!name.is_string() || !FromString(name.get<std::string>(), &t)) {
-      return fail(kExitBadInput, head.dir + "/shard.json: unknown column " + name.dump());
-    }
-    columns.push_back(t);
-  }
-  const RecordsLayout layout = MakeRecordsLayout(study, columns);
-  const std::string preamble = RecordsCsvPreamble(columns);
-  const std::uint64_t samples = head.info["samples_requested"].get<std::uint64_t>();
-
-  std::string error;
+Status PrepareOutput(const MergeOptions& options) {
   std::error_code ec;
   if (std::filesystem::is_directory(options.out_dir, ec) && !std::filesystem::is_empty(options.out_dir, ec) &&
       !options.force) {
-    return fail(kExitBadInput, options.out_dir + " is not empty: pass --force to replace its results or choose "
-                                                 "another --out");
+    return Status::BadInput(options.out_dir + " is not empty: pass --force to replace its results or choose another --out");
   }
-  if (!EnsureDirectory(options.out_dir, &error)) return fail(kExitRuntimeFailure, error);
+  std::string error;
+  if (!EnsureDirectory(options.out_dir, &error)) return Status::Failure(error);
   for (const char* name : {"records.csv", "records.chunks", "summary.json", "run_info.json", "study.resolved.yaml",
                            "shard.json"}) {
     std::filesystem::remove(options.out_dir + "/" + name, ec);
   }
-  RecordsCheckpoint records;
-  const std::string identity = "config=" + head.info["config_hash"].get<std::string>() + " first=0 end=" +
-                               std::to_string(samples) + " merged=" + std::to_string(count);
-  if (!records.Create(options.out_dir, preamble, identity, 0, &error)) return fail(kExitRuntimeFailure, error);
-  McSummary summary(study);
+  return Status::Ok();
+}
+
+// Appends every shard's chunks, in order, to *records and to *summary.
+Status CopyRecords(const std::vector<Shard>& shards, const RecordsLayout& layout, const std::string& preamble,
+                   RecordsCheckpoint* records, McSummary* summary) {
   std::uint64_t next = 0;
+  std::string error;
   bool write_failed = false;
   for (const Shard& s : shards) {
-    const std::uint64_t first = s.info["first_sample"].get<std::uint64_t>();
-    const std::uint64_t end = s.info["end_sample"].get<std::uint64_t>();
-    if (first != next) {
-      return fail(kExitBadInput, s.dir + ": shard " + std::to_string(s.index) + " starts at sample " +
-                                     std::to_string(first) + ", expected " + std::to_string(next));
+    if (s.info.first_sample != next) {
+      return Status::BadInput(s.dir + ": shard " + std::to_string(s.info.shard) + " starts at sample " +
+                              std::to_string(s.info.first_sample) + ", expected " + std::to_string(next));
     }
     std::string shard_identity, parse_error;
     std::uint64_t shard_end = 0;
@@ -152,42 +113,81 @@ McResult MergeShards(const MergeOptions& options) {
       std::vector<RunResult> parsed;
       std::uint64_t n = 0;
       if (!ParseRecordRows(layout, rows, chunk_first, &parsed, &n, &parse_error) || n != chunk_samples) return false;
-      summary.Add(chunk_first, parsed);
-      if (!records.Append(chunk_first, chunk_samples, rows, &error)) {
+      summary->Add(chunk_first, parsed);
+      if (!records->Append(chunk_first, chunk_samples, rows, &error)) {
         write_failed = true;
         return false;
       }
       return true;
     };
     if (!ReadCheckpointedRecords(s.dir, preamble, visit, &shard_identity, &shard_end, &error)) {
-      if (write_failed) return fail(kExitRuntimeFailure, error);
-      return fail(kExitBadInput, error + (parse_error.empty() ? "" : " (" + parse_error + ")"));
+      if (write_failed) return Status::Failure(error);
+      return Status::BadInput(error + (parse_error.empty() ? "" : " (" + parse_error + ")"));
     }
-    if (shard_end != end) {
-      return fail(kExitBadInput, s.dir + ": records end at sample " + std::to_string(shard_end) + ", shard.json says " +
-                                     std::to_string(end));
+    if (shard_end != s.info.end_sample) {
+      return Status::BadInput(s.dir + ": records end at sample " + std::to_string(shard_end) + ", shard.json says " +
+                              std::to_string(s.info.end_sample));
     }
-    next = end;
+    next = s.info.end_sample;
   }
+  const std::uint64_t samples = shards.front().info.provenance.samples_requested;
   if (next != samples) {
-    return fail(kExitBadInput, "the shards cover samples [0, " + std::to_string(next) + ") of " + std::to_string(samples));
+    return Status::BadInput("the shards cover samples [0, " + std::to_string(next) + ") of " + std::to_string(samples));
   }
-  if (!records.Close(&error)) return fail(kExitRuntimeFailure, error);
-  McSummary::Provenance provenance;
-  provenance.config_hash = head.info["config_hash"].get<std::string>();
-  provenance.engine_version = head.info.value("engine_version", std::string());
-  provenance.seed = head.info["seed"].get<std::uint64_t>();
-  provenance.sampler = head.info.value("sampler", std::string());
-  provenance.samples_requested = samples;
+  return Status::Ok();
+}
+
+}  // namespace
+
+MergeResult MergeShards(const MergeOptions& options) {
+  MergeResult result;
+  std::vector<Shard> shards;
+  for (const std::string& dir : options.shard_dirs) {
+    Shard s;
+    if (result.status = ReadShard(dir, &s); !result.status.ok()) return result;
+    shards.push_back(std::move(s));
+  }
+  std::sort(shards.begin(), shards.end(), [](const Shard& a, const Shard& b) { return a.info.shard < b.info.shard; });
+  if (result.status = CheckShardSet(shards); !result.status.ok()) return result;
+  const Shard& head = shards.front();
+
+  // The summary needs the study's name and its variants only; shard.json carries them.
+  Study study;
+  study.name = head.info.study;
+  for (const ShardInfo::Variant& v : head.info.controllers) {
+    ControllerSpec spec;
+    spec.name = v.name;
+    spec.type = v.type;
+    study.controllers.push_back(spec);
+  }
+  const RecordsLayout layout = MakeRecordsLayout(study, head.info.columns);
+  const std::string preamble = RecordsCsvPreamble(head.info.columns);
+  const std::uint64_t samples = head.info.provenance.samples_requested;
+  if (result.status = PrepareOutput(options); !result.status.ok()) return result;
+  RecordsCheckpoint records;
+  std::string error;
+  const std::string identity = "config=" + head.info.provenance.config_hash + " first=0 end=" +
+                               std::to_string(samples) + " merged=" + std::to_string(head.info.shards);
+  if (!records.Create(options.out_dir, preamble, identity, 0, &error)) {
+    result.status = Status::Failure(error);
+    return result;
+  }
+  McSummary summary(study);
+  if (result.status = CopyRecords(shards, layout, preamble, &records, &summary); !result.status.ok()) return result;
+  if (!records.Close(&error)) {
+    result.status = Status::Failure(error);
+    return result;
+  }
+  SummaryProvenance provenance = head.info.provenance;
   provenance.complete = true;
-  nlohmann::json info = {{"merged_from", options.shard_dirs}, {"shards", count}, {"samples", samples}};
+  const nlohmann::json info = {{"merged_from", options.shard_dirs}, {"shards", head.info.shards}, {"samples", samples}};
   if (!WriteFileAtomically(options.out_dir + "/study.resolved.yaml", head.resolved_yaml, &error) ||
-      !WriteFileAtomically(options.out_dir + "/summary.json", summary.ToJson(provenance).dump(2) + "\n", &error) ||
+      !WriteFileAtomically(options.out_dir + "/summary.json", SummaryJson(summary, provenance).dump(2) + "\n", &error) ||
       !WriteFileAtomically(options.out_dir + "/run_info.json", info.dump(2) + "\n", &error)) {
-    return fail(kExitRuntimeFailure, error);
+    result.status = Status::Failure(error);
+    return result;
   }
-  result.samples_done = samples;
-  result.summary_text = summary.ToText();
+  result.summary_text = SummaryText(summary);
   return result;
 }
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "reports/mc_run.h"
+#include "engine/core/status.h"
 
 namespace perch {
 
@@ -17,8 +17,11 @@ struct MergeOptions {
   bool force = false;  // a non-empty out_dir: replace perch's result files in it
 };
 
-// exit_code: 0, kExitBadInput (shards missing, damaged, unfinished or of different runs; the out
-// folder not empty) or kExitRuntimeFailure (I/O). summary_text as for `perch mc`.
-McResult MergeShards(const MergeOptions& options);
+struct MergeResult {
+  Status status;  // bad input: shards missing, damaged, unfinished or of different runs; out_dir not empty
+  std::string summary_text;  // as printed by `perch mc`
+};
+
+MergeResult MergeShards(const MergeOptions& options);
 
 }  // namespace perch

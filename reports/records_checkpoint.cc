@@ -11,7 +11,9 @@
 
 #include <unistd.h>
 
+#include "engine/core/hash.h"
 #include "reports/output_files.h"
+#include "engine/core/text_file.h"
 
 namespace perch {
 namespace {
@@ -20,15 +22,6 @@ constexpr const char* kChunksComment =
     "# perch records.chunks 1: the chunks of records.csv, each line \"chunk FIRST_SAMPLE SAMPLES END_BYTE "
     "FNV1A64\" written after the chunk's bytes were flushed to disk; a resume keeps the chunks whose line is "
     "complete and whose bytes match\n";
-
-std::uint64_t Fnv1a64(std::string_view bytes) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
-}
 
 std::string ChunkLine(std::uint64_t first, std::uint64_t samples, std::uint64_t end, std::uint64_t hash) {
   char line[128];
@@ -60,14 +53,11 @@ ScanStatus ScanChunks(const std::string& dir, const std::string& preamble, std::
                       const ChunkVisitor& visit, ScanResult* scan, std::string* error) {
   const std::string records_path = dir + "/" + kRecordsFileName;
   const std::string chunks_path = dir + "/" + kChunksFileName;
-  std::ifstream manifest(chunks_path, std::ios::binary);
-  if (!manifest) {
+  std::string text;
+  if (!ReadWholeFile(chunks_path, &text)) {
     *error = chunks_path + ": missing or unreadable, so " + dir + " holds no resumable perch run";
     return ScanStatus::kIncompatible;
   }
-  std::ostringstream manifest_text;
-  manifest_text << manifest.rdbuf();
-  const std::string text = manifest_text.str();
   std::FILE* records = std::fopen(records_path.c_str(), "rb");
   if (records == nullptr) {
     *error = records_path + ": cannot open for reading: " + std::strerror(errno);

@@ -3,7 +3,7 @@
 #include <charconv>
 #include <limits>
 
-#include "engine/format.h"
+#include "engine/core/format.h"
 
 namespace perch {
 namespace {

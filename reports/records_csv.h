@@ -11,7 +11,7 @@
 #include <string_view>
 #include <vector>
 
-#include "engine/perturbation.h"
+#include "engine/core/perturbation.h"
 #include "engine/run.h"
 #include "engine/study.h"
 

@@ -3,7 +3,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 #include <map>
 #include <sstream>
 #include <vector>
@@ -11,7 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
-#include "engine/format.h"
+#include "engine/core/format.h"
 #include "engine/run.h"
 #include "engine/study.h"
 #include "reports/html_report.h"
@@ -208,7 +207,7 @@ bool MakeReport(const std::string& dir, const ReportOptions& options, std::strin
     const std::string log = dir + "/figures/figures.log";
     const std::string command = Quote(PythonInterpreter()) + " " + Quote(script) + " " + Quote(dir) + " > " +
                                 Quote(log) + " 2>&1";
-    if (!options.quiet) std::cerr << "perch report: drawing figures (" << script << ")\n";
+    if (options.notice) options.notice("drawing figures (" + script + ")");
     const int rc = std::system(command.c_str());
     std::ifstream in(log);
     std::string line, last;

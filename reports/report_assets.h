@@ -5,12 +5,14 @@
 // index.html (reports/html_report.h).
 #pragma once
 
+#include <functional>
 #include <string>
 
 namespace perch {
 
 struct ReportOptions {
-  bool quiet = false;
+  // Told what the report is doing that takes a while (drawing the figures); empty: nobody is told.
+  std::function<void(const std::string& line)> notice;
 };
 
 // Builds DIR/{traces,paper,figures}/ and DIR/index.html from DIR's results. Missing Python or

@@ -2,7 +2,7 @@
 
 #include <sstream>
 
-#include "engine/format.h"
+#include "engine/core/format.h"
 
 namespace perch {
 

@@ -4,7 +4,6 @@
 #include <stdexcept>
 
 #include "engine/batch.h"
-#include "reports/progress.h"
 
 namespace perch {
 
@@ -38,7 +37,7 @@ namespace {
 class CellSink : public BatchSink {
  public:
   CellSink(const Study& study, const Grid& grid, const std::vector<std::size_t>& nodes, std::uint64_t first_run,
-           const GridEvaluationOptions& options, Progress* progress, std::vector<CellStats>* cells)
+           const GridEvaluationOptions& options, ProgressReporter* progress, std::vector<CellStats>* cells)
       : variants_(study.controllers.size()), grid_(grid), nodes_(nodes), first_run_(first_run), options_(options),
         progress_(progress), cells_(cells) {}
 
@@ -66,7 +65,7 @@ class CellSink : public BatchSink {
         c.contact_abs_w_mps.push_back(std::fabs(r.outcome.state[kW]));
       }
     }
-    progress_->Update(first_index + perturbations.size());
+    if (progress_ != nullptr) progress_->Update(first_index + perturbations.size());
     return SinkVerdict::kContinue;
   }
 
@@ -76,7 +75,7 @@ class CellSink : public BatchSink {
   const std::vector<std::size_t>& nodes_;
   std::uint64_t first_run_;
   const GridEvaluationOptions& options_;
-  Progress* progress_;
+  ProgressReporter* progress_;
   std::vector<CellStats>* cells_;
 };
 
@@ -94,8 +93,8 @@ GridEvaluationReport EvaluateNodes(const Study& study, const Grid& grid, const s
   if (nodes.empty()) return report;
   const std::uint64_t per_node = grid.samples_per_node();
   const std::uint64_t count = nodes.size() * per_node;
-  Progress progress(options.progress_label, count, options.quiet);
-  CellSink sink(study, grid, nodes, first_run, options, &progress, cells);
+  if (options.progress != nullptr) options.progress->Start(options.progress_label, count);
+  CellSink sink(study, grid, nodes, first_run, options, options.progress, cells);
   BatchOptions batch;
   batch.sample_count = count;
   batch.threads = options.threads;
@@ -105,7 +104,7 @@ GridEvaluationReport EvaluateNodes(const Study& study, const Grid& grid, const s
   const BatchReport b = RunBatch(
       study, [&grid, &nodes, per_node](std::uint64_t i) { return grid.Draw(nodes[i / per_node], i % per_node); },
       batch, &sink);
-  progress.Finish(b.samples_done);
+  if (options.progress != nullptr) options.progress->Finish(b.samples_done);
   report.runs = b.samples_done;
   report.interrupted = b.interrupted;
   report.failed = b.sink_failed;

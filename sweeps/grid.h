@@ -12,10 +12,11 @@
 #include <string>
 #include <vector>
 
+#include "engine/batch.h"
 #include "engine/run.h"
 #include "engine/study.h"
-#include "sweeps/perturbation_design.h"
-#include "sweeps/sweep_spec.h"
+#include "engine/sampling/perturbation_design.h"
+#include "engine/sweep_spec.h"
 
 namespace perch {
 
@@ -61,7 +62,7 @@ class Grid {
 
 struct GridEvaluationOptions {
   int threads = 0;
-  bool quiet = false;
+  ProgressReporter* progress = nullptr;  // null: none
   std::string progress_label = "perch sweep";
   const std::atomic<bool>* stop = nullptr;
   // Called on the calling thread with every finished block, in run order (e.g. records.csv).

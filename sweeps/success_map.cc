@@ -6,8 +6,8 @@
 #include <sstream>
 #include <utility>
 
-#include "engine/format.h"
-#include "reports/statistics.h"
+#include "engine/core/format.h"
+#include "engine/core/statistics.h"
 
 namespace perch {
 namespace {

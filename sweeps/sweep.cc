@@ -80,7 +80,7 @@ bool RunSweep(const Study& study, const SweepOptions& options, SweepResult* resu
 
   GridEvaluationOptions eval;
   eval.threads = options.threads;
-  eval.quiet = options.quiet;
+  eval.progress = options.progress;
   eval.stop = options.stop;
   bool write_failed = false;
   if (!options.records_path.empty()) {
@@ -142,11 +142,6 @@ bool RunSweep(const Study& study, const SweepOptions& options, SweepResult* resu
       result->seeded = true;
       result->seed = BuildSensitivitySeed(study, grid);
       result->wall_seconds += result->seed.wall_seconds;
-      for (std::size_t k = 0; k < variants; ++k) {
-        if (result->seed.models[k]) continue;
-        std::fprintf(stderr, "perch sweep: %s: no sensitivity seed (%s); it refines by the plain rule\n",
-                     study.controllers[k].name.c_str(), result->seed.notes[k].c_str());
-      }
     }
     bool going = evaluate(nodes, "coarse");
     for (int step = coarse; going && step > 1; step /= 2) {

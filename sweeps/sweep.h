@@ -23,7 +23,7 @@ namespace perch {
 struct SweepOptions {
   bool adaptive = false;
   int threads = 0;
-  bool quiet = false;
+  ProgressReporter* progress = nullptr;  // null: none
   std::string records_path;  // when set, every run is streamed there (reports/records_csv.h)
   const std::atomic<bool>* stop = nullptr;
 };

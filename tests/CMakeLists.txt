@@ -15,5 +15,12 @@ add_subdirectory(engine)
 add_subdirectory(controllers)
 add_subdirectory(sweeps)
 add_subdirectory(reports)
+add_subdirectory(cli)
 add_subdirectory(golden)
 add_subdirectory(benchmarks)  # perch_benchmark: built, not registered with CTest
+
+# The architecture rules (tests/architecture/include_rules.py): layer order of every #include,
+# printing and CLI11 only in cli/, CMake targets per folder, third-party headers where they belong;
+# the self-test plants an engine -> reports include in a copy of the tree and must see it refused.
+add_test(NAME include_rules_test
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/architecture/include_rules.py --self-test ${CMAKE_SOURCE_DIR})

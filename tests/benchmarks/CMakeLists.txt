@@ -17,7 +17,8 @@ add_dependencies(perch_benchmark perch_naive_cvode)
 set(PERCH_SYSTEM_LIBDIR "/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}")
 set(PERCH_NAIVE_SOURCES naive_cvode.cc
   ${CMAKE_SOURCE_DIR}/engine/simulator.cc ${CMAKE_SOURCE_DIR}/engine/fixed_vector.cc
-  ${CMAKE_SOURCE_DIR}/engine/study.cc ${CMAKE_SOURCE_DIR}/engine/run.cc)
+  ${CMAKE_SOURCE_DIR}/engine/study.cc ${CMAKE_SOURCE_DIR}/engine/run.cc
+  ${CMAKE_SOURCE_DIR}/engine/success.cc ${CMAKE_SOURCE_DIR}/engine/gate_spec.cc)
 foreach(library perch_controllers perch_ode)
   if(TARGET ${library})
     get_target_property(library_dir ${library} SOURCE_DIR)
@@ -29,7 +30,7 @@ foreach(library perch_controllers perch_ode)
 endforeach()
 add_executable(perch_naive_cvode ${PERCH_NAIVE_SOURCES})
 target_include_directories(perch_naive_cvode PRIVATE /usr/include/suitesparse)
-target_link_libraries(perch_naive_cvode PRIVATE perch_engine perch_sweeps
+target_link_libraries(perch_naive_cvode PRIVATE perch_core perch_sampling
   ${PERCH_SYSTEM_LIBDIR}/libsundials_cvodes.so ${PERCH_SYSTEM_LIBDIR}/libsundials_nvecserial.so
   ${PERCH_SYSTEM_LIBDIR}/libsundials_sunlinsoldense.so ${PERCH_SYSTEM_LIBDIR}/libsundials_sunmatrixdense.so
   ${PERCH_SYSTEM_LIBDIR}/libsundials_sunnonlinsolfixedpoint.so ${PERCH_SYSTEM_LIBDIR}/libsundials_sunlinsolklu.so

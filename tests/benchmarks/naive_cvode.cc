@@ -25,7 +25,7 @@
 #include "engine/simulator.h"
 #include "engine/study.h"
 #include "engine/success.h"
-#include "sweeps/perturbation_design.h"
+#include "engine/sampling/perturbation_design.h"
 
 namespace perch {
 namespace {

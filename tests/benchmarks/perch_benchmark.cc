@@ -40,7 +40,7 @@
 #include "engine/simulator.h"
 #include "engine/study.h"
 #include "engine/success.h"
-#include "reports/mc_run.h"
+#include "engine/monte_carlo.h"
 
 namespace perch {
 namespace {

@@ -1,7 +1,7 @@
 # Tests for controllers/ (controllers/CMakeLists.txt), one binary per source file, plus the
-# example user controller that docs/controllers.md points to. perch_simulation brings the
+# example user controller that docs/controllers.md points to. perch_engine brings the
 # controllers whole-archive, so the built-in variants are registered in every binary.
-set(PERCH_CONTROLLER_TEST_LIBS perch_simulation GTest::gmock)
+set(PERCH_CONTROLLER_TEST_LIBS perch_engine GTest::gmock)
 
 perch_test(registry_test SOURCES registry_test.cc LIBS ${PERCH_CONTROLLER_TEST_LIBS})
 perch_test(mixer_test SOURCES mixer_test.cc LIBS ${PERCH_CONTROLLER_TEST_LIBS})

@@ -18,7 +18,7 @@
 
 #include "controllers/controller.h"
 #include "controllers/registry.h"
-#include "engine/config_reader.h"
+#include "engine/core/config_reader.h"
 
 namespace perch {
 namespace {

@@ -11,9 +11,10 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include "controllers/registry.h"
-#include "engine/config_reader.h"
+#include "engine/core/config_reader.h"
 #include "engine/simulator.h"
 #include "engine/study.h"
 #include "tests/controllers/reference_fixtures.h"
@@ -83,7 +84,7 @@ TEST(GtcTest, FeedforwardSwitches) {
               v.mass_kg * v.gravity_mps2 * std::cos(theta), 1e-12);
 }
 
-// Regression (engine/plan.cc): outside [0, T_est] the reference used to carry the profile's end
+// Regression (engine/core/plan.cc): outside [0, T_est] the reference used to carry the profile's end
 // values of thetaddot and thetadddot (+-58 rad/s^2, -291 rad/s^3), so GTC kept commanding a
 // nose-down moment of ~0.15 N m after T_est while holding pi/2 was planned.
 TEST(GtcTest, NoMomentOnTheHeldReferenceOutsideThePlan) {

@@ -1,5 +1,5 @@
 // Tests for controllers/mixer.h, checked through the rotor model itself: F_i = C_F omega_i^2,
-// total thrust = sum F_i, moment M = (F3 + F4 - F1 - F2) L (engine/model.h).
+// total thrust = sum F_i, moment M = (F3 + F4 - F1 - F2) L (engine/core/model.h).
 #include "controllers/mixer.h"
 
 #include <cmath>

@@ -77,7 +77,7 @@ TEST(ModTest, AheadOfScheduleLooksFurtherAlongThePlanThanGtc) {
   const ControlOutput by_position = mod.Compute(t, s, plan);
   const ControlOutput by_time = gtc.Compute(t, s, plan);
   EXPECT_EQ(by_time.reference.time_s, t);
-  // 1e-9 s: the inverse table's accuracy (tests/engine/plan_test.cc).
+  // 1e-9 s: the inverse table's accuracy (tests/engine/core/plan_test.cc).
   EXPECT_NEAR(by_position.reference.time_s, 0.25, 1e-9);
   EXPECT_GT(by_position.reference.pitch_rad, by_time.reference.pitch_rad);
   // On its own reference the vehicle gets the pure feedforward: thrust m g (1e-9 N: the state is

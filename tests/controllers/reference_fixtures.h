@@ -6,9 +6,9 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/model.h"
-#include "engine/plan.h"
-#include "engine/vehicle.h"
+#include "engine/core/model.h"
+#include "engine/core/plan.h"
+#include "engine/core/vehicle.h"
 
 namespace perch {
 

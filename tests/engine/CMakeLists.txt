@@ -1,15 +1,10 @@
 # Tests for engine/ (engine/CMakeLists.txt), one binary per source file. Every test links
-# perch_simulation, which brings perch_engine and, whole-archive, perch_controllers; gmock is
+# perch_engine, which brings perch_core and, whole-archive, perch_controllers; gmock is
 # linked for its string matchers (HasSubstr) only.
-set(PERCH_ENGINE_TEST_LIBS perch_simulation GTest::gmock)
+set(PERCH_ENGINE_TEST_LIBS perch_engine GTest::gmock)
+add_subdirectory(core)
+add_subdirectory(sampling)
 
-perch_test(format_test SOURCES format_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
-perch_test(vehicle_test SOURCES vehicle_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
-perch_test(model_test SOURCES model_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
-perch_test(wind_test SOURCES wind_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
-perch_test(flight_computer_test SOURCES flight_computer_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
-# The plan is checked against Gauss-Kronrod quadrature from Boost (header-only).
-perch_test(plan_test SOURCES plan_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS} Boost::boost)
 perch_test(simulator_test SOURCES simulator_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
 # Compares the fixed vector with SUNDIALS' serial one directly, so it sees SUNDIALS itself.
 perch_test(fixed_vector_test SOURCES fixed_vector_test.cc
@@ -20,12 +15,12 @@ if(NOT PERCH_SANITIZE)
   perch_test(run_allocation_test SOURCES run_allocation_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
 endif()
 perch_test(success_test SOURCES success_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
-perch_test(perturbation_test SOURCES perturbation_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
-perch_test(config_reader_test SOURCES config_reader_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
 perch_test(study_test SOURCES study_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
 perch_test(gate_spec_test SOURCES gate_spec_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
 perch_test(run_test SOURCES run_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
-perch_test(sensitivity_test SOURCES sensitivity_test.cc LIBS perch_simulation)
+perch_test(sensitivity_test SOURCES sensitivity_test.cc LIBS perch_engine)
 # The hostile-config corpus (tests/configs/hostile), in process and through the perch binary.
 perch_test(hostile_configs_test SOURCES hostile_configs_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
 add_dependencies(hostile_configs_test perch)
+perch_test(sweep_spec_test SOURCES sweep_spec_test.cc LIBS perch_sweeps)
+perch_test(rare_event_test SOURCES rare_event_test.cc LIBS perch_engine)

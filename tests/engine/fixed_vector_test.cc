@@ -15,7 +15,7 @@
 
 #include "engine/simulator.h"
 #include "engine/study.h"
-#include "sweeps/perturbation_design.h"
+#include "engine/sampling/perturbation_design.h"
 
 namespace perch {
 namespace {

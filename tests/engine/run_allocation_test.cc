@@ -15,7 +15,7 @@
 
 #include "engine/run.h"
 #include "engine/study.h"
-#include "sweeps/perturbation_design.h"
+#include "engine/sampling/perturbation_design.h"
 
 extern "C" void* __libc_malloc(std::size_t size);
 extern "C" void* __libc_calloc(std::size_t count, std::size_t size);

@@ -1,8 +1,7 @@
 # Tests for the perch_reports library (reports/CMakeLists.txt).
-perch_test(statistics_test SOURCES statistics_test.cc LIBS perch_reports)
-perch_test(mc_run_test SOURCES mc_run_test.cc LIBS perch_reports)
+
 perch_test(baseline_test SOURCES baseline_test.cc LIBS perch_reports GTest::gmock)
-perch_test(gate_test SOURCES gate_test.cc LIBS perch_reports GTest::gmock)
+perch_test(gate_test SOURCES gate_test.cc LIBS perch_cli GTest::gmock)
 # perch mc through the CLI: kill -9 and --resume, a changed study, a non-empty folder, a full disk
 # (tests/reports/mc_interrupt_test.sh); mpirun -np 2 and --shard + merge against the threaded run.
 add_test(NAME mc_interrupt_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mc_interrupt_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
@@ -11,6 +10,5 @@ if(PERCH_HAVE_MPI)
   add_test(NAME mpi_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
   set_tests_properties(mpi_test PROPERTIES TIMEOUT 120)
 endif()
-perch_test(html_report_test SOURCES html_report_test.cc LIBS perch_sweep_run)
+perch_test(html_report_test SOURCES html_report_test.cc LIBS perch_sweeps)
 add_dependencies(html_report_test perch)  # the wind study runs through the binary
-perch_test(rare_event_test SOURCES rare_event_test.cc LIBS perch_reports)

@@ -16,9 +16,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "engine/exit_codes.h"
-#include "reports/gate_command.h"
-#include "reports/mc_summary.h"
+#include "cli/exit_codes.h"
+#include "cli/gate_command.h"
+#include "engine/mc_summary.h"
 
 namespace perch {
 namespace {

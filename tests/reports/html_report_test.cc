@@ -49,7 +49,6 @@ void WriteSweep(const std::string& dir) {
   ASSERT_TRUE(LoadStudyFromText(kStudy, "report_test.yaml", &study, &error)) << error;
   ASSERT_TRUE(EnsureDirectory(dir, &error)) << error;
   SweepOptions options;
-  options.quiet = true;
   options.records_path = dir + "/records.csv";
   SweepResult result;
   ASSERT_TRUE(RunSweep(study, options, &result, &error)) << error;
@@ -84,7 +83,7 @@ TEST(HtmlReportTest, ReportOfASweepHasTablesFiguresConfigAndLoadsInChromium) {
   const std::string dir = ReportDir();
   WriteSweep(dir);
   std::string error;
-  ASSERT_TRUE(MakeReport(dir, ReportOptions{true}, &error)) << error;
+  ASSERT_TRUE(MakeReport(dir, ReportOptions{}, &error)) << error;
   const std::string html = Read(dir + "/index.html");
   EXPECT_NE(html.find("<h2>Sweep summary</h2>"), std::string::npos);
   EXPECT_NE(html.find("<td>GTC</td>"), std::string::npos);
@@ -142,7 +141,7 @@ TEST(HtmlReportTest, WithoutMatplotlibThePageSaysSoAndKeepsItsTables) {
   WriteSweep(dir);
   setenv("PERCH_PYTHON", "/nonexistent/python3", 1);
   std::string error;
-  const bool ok = MakeReport(dir, ReportOptions{true}, &error);
+  const bool ok = MakeReport(dir, ReportOptions{}, &error);
   unsetenv("PERCH_PYTHON");
   ASSERT_TRUE(ok) << error;
   const std::string html = Read(dir + "/index.html");
@@ -156,7 +155,7 @@ TEST(HtmlReportErrorsTest, FolderWithoutResultsIsAnError) {
   const std::string dir = (fs::temp_directory_path() / ("perch_report_empty_" + std::to_string(getpid()))).string();
   fs::create_directories(dir);
   std::string error;
-  EXPECT_FALSE(MakeReport(dir, ReportOptions{true}, &error));
+  EXPECT_FALSE(MakeReport(dir, ReportOptions{}, &error));
   EXPECT_NE(error.find("no summary.json or sweep.json"), std::string::npos) << error;
   EXPECT_FALSE(fs::exists(dir + "/index.html"));
   fs::remove_all(dir);

@@ -50,7 +50,6 @@ TEST(GridTest, EvaluationIsIndependentOfThreadsAndOfOtherNodes) {
   const Grid grid(study, study.sweep);
   GridEvaluationOptions one;
   one.threads = 1;
-  one.quiet = true;
   GridEvaluationOptions two = one;
   two.threads = 2;
   std::vector<std::size_t> all;

@@ -148,7 +148,6 @@ TEST(SensitivitySeedTest, NoContactAtTheNominalPointIsANoteNotACrash) {
   }
   // The adaptive sweep goes on by the plain rule (a notice on stderr), and says so in its JSON.
   SweepOptions options;
-  options.quiet = true;
   options.adaptive = true;
   SweepResult result;
   std::string error;

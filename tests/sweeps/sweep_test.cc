@@ -26,7 +26,6 @@ Pair RunBoth(const Study& study) {
   Pair p;
   std::string error;
   SweepOptions options;
-  options.quiet = true;
   EXPECT_TRUE(RunSweep(study, options, &p.uniform, &error)) << error;
   options.adaptive = true;
   EXPECT_TRUE(RunSweep(study, options, &p.adaptive, &error)) << error;
@@ -43,7 +42,9 @@ void ExpectSameBoundary(const Pair& p) {
       EXPECT_EQ(u.cells[n].success_rate >= 0.5, a.cells[n].success_rate >= 0.5) << u.variant << " node " << n;
       (u.cells[n].success_rate >= 0.5 ? inside : outside) += 1;
       // An evaluated point has exactly the uniform grid's bits (common random numbers).
-      if (a.cells[n].evaluated) EXPECT_EQ(a.cells[n].success_rate, u.cells[n].success_rate);
+      if (a.cells[n].evaluated) {
+        EXPECT_EQ(a.cells[n].success_rate, u.cells[n].success_rate);
+      }
     }
     EXPECT_GT(inside, 0) << "the grid must cross the boundary for the test to mean anything";
     EXPECT_GT(outside, 0);
@@ -94,7 +95,6 @@ TEST(SweepTest, SensitivitySeedFindsTheBandThePlainRuleMisses) {
   SweepResult plain;
   std::string error;
   SweepOptions options;
-  options.quiet = true;
   options.adaptive = true;
   ASSERT_TRUE(RunSweep(WithoutSeed(seeded), options, &plain, &error)) << error;
   for (std::size_t k = 0; k < p.uniform.maps.size(); ++k) {
@@ -124,11 +124,12 @@ TEST(SweepTest, WithoutSeedTheRefinementIsThePlainRules) {
   SweepResult seeded;
   std::string error;
   SweepOptions options;
-  options.quiet = true;
   options.adaptive = true;
   ASSERT_TRUE(RunSweep(d2, options, &seeded, &error)) << error;
   for (std::size_t n = 0; n < seeded.evaluated.size(); ++n) {
-    if (p.adaptive.evaluated[n]) EXPECT_TRUE(seeded.evaluated[n]) << n;
+    if (p.adaptive.evaluated[n]) {
+      EXPECT_TRUE(seeded.evaluated[n]) << n;
+    }
     for (std::size_t k = 0; k < seeded.maps.size() && seeded.evaluated[n]; ++k) {
       EXPECT_EQ(seeded.maps[k].cells[n].success_rate, p.uniform.maps[k].cells[n].success_rate);
     }
@@ -138,7 +139,6 @@ TEST(SweepTest, WithoutSeedTheRefinementIsThePlainRules) {
 TEST(SweepTest, JsonCarriesRunCountsAndMaps) {
   const Study study = LoadSweepTestStudy("  axes: [{target: u0_mps, min: -0.3, max: 0.3, points: 9}]\n");
   SweepOptions options;
-  options.quiet = true;
   options.adaptive = true;
   SweepResult result;
   std::string error;

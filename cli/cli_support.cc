@@ -1,0 +1,85 @@
+#include "cli/cli_support.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "cli/embedded_config.h"
+#include "reports/output_files.h"
+
+namespace perch {
+namespace {
+
+constexpr const char* kDefaultOutputRoot = "perch-out";
+
+}  // namespace
+
+std::string DefaultOutputDir(const Study& study, const std::string& leaf) {
+  const std::string dir = std::string(kDefaultOutputRoot) + "/" + study.name;
+  return leaf.empty() ? dir : dir + "/" + leaf;
+}
+
+bool LoadStudyOrComplain(const std::string& config, Study* study, const StudyOverrides& overrides,
+                         const std::string& prefix) {
+  std::string error;
+  const bool ok = config.empty()
+                      ? LoadStudyFromText(kEmbeddedDefaultStudy, kEmbeddedDefaultStudyName, study, &error, overrides)
+                      : LoadStudyFromFile(config, study, &error, overrides);
+  if (!ok) std::cerr << prefix << ": invalid study: " << error << "\n";
+  return ok;
+}
+
+int FindControllerOrComplain(const Study& study, const std::string& name, int fallback) {
+  if (name.empty()) return fallback;
+  const int k = study.FindController(name);
+  if (k < 0) std::cerr << "perch: --controller " << name << ": no such controller in " << study.source << "\n";
+  return k;
+}
+
+bool WriteOrComplain(const std::string& path, const std::string& content) {
+  std::string error;
+  if (WriteFileAtomically(path, content, &error)) return true;
+  std::cerr << "perch: " << error << "\n";
+  return false;
+}
+
+bool EnsureParentOrComplain(const std::string& file) {
+  const std::filesystem::path parent = std::filesystem::path(file).parent_path();
+  std::string error;
+  if (parent.empty() || EnsureDirectory(parent.string(), &error)) return true;
+  std::cerr << "perch: " << error << "\n";
+  return false;
+}
+
+std::string PlanSummary(const Study& study) {
+  const Plan& p = study.plan;
+  char text[512];
+  std::snprintf(text, sizeof(text),
+                "plan: beta_max = %.3f rad/s^2, T = %.4f s, T_est = %.4f s; start x0 = %.4f m, z0 = %.4f m, "
+                "U0 = %.4f m/s, W0 = %.4f m/s; contact U = %.4f m/s at (x, z) = (%.4f, %.4f) m\n",
+                p.max_pitch_accel_radps2(), p.min_flight_time_s(), p.duration_s(), p.start().x_m, p.start().z_m,
+                p.start().u_mps, p.start().w_mps, p.contact().u_mps, p.contact().x_m, p.contact().z_m);
+  return text;
+}
+
+ReportOptions ReportOptionsFor(bool quiet) {
+  ReportOptions options;
+  if (!quiet) options.notice = [](const std::string& line) { std::cerr << "perch report: " << line << "\n"; };
+  return options;
+}
+
+int ExitCodeOf(const Status& status) {
+  switch (status.code) {
+    case StatusCode::kOk: return kExitSuccess;
+    case StatusCode::kBadInput: return kExitBadInput;
+    case StatusCode::kFailure: return kExitRuntimeFailure;
+  }
+  return kExitRuntimeFailure;
+}
+
+int ReportStatus(const Status& status, const std::string& prefix) {
+  if (!status.ok()) std::cerr << prefix << ": " << status.message << "\n";
+  return ExitCodeOf(status);
+}
+
+}  // namespace perch

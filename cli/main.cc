@@ -1,0 +1,65 @@
+// perch: the command-line tool. Registers one subcommand per file (cli/commands.h); with none, runs
+// the embedded default study. Exit codes follow cli/exit_codes.h.
+#include <atomic>
+#include <iostream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "cli/commands.h"
+#include "cli/embedded_config.h"
+#include "cli/exit_codes.h"
+#include "cli/mc_command.h"
+
+namespace perch {
+namespace {
+
+int Main(int argc, char** argv) {
+  CLI::App app{"perch: Monte Carlo robustness analysis of quadrotor perching controllers.\n"
+               "With no subcommand, runs the embedded default study (" +
+               std::string(kEmbeddedDefaultStudyName) + ") and writes perch-out/<study name>/."};
+  app.set_version_flag("--version", std::string("perch ") + PERCH_VERSION +
+                                        (PERCH_SUNDIALS_OPTIMISED ? " (SUNDIALS: optimised build)"
+                                                                  : " (SUNDIALS: Debian binary, unoptimised)"));
+  app.require_subcommand(0, 1);
+  app.footer("Exit codes: 0 success, 1 a check failed, 2 bad input or usage, 3 run-time failure (I/O), "
+             "130 interrupted.");
+
+  static std::atomic<bool> stop_requested{false};
+  const CliContext context{PERCH_VERSION, &stop_requested};
+  CommandList commands;
+  AddCasesCommand(app, context, &commands);
+  AddSimulateCommand(app, context, &commands);
+  AddValidateCommand(app, context, &commands);
+  AddMcCommand(app, context, &commands);
+  AddReplayCommand(app, context, &commands);
+  AddMergeCommand(app, context, &commands);
+  AddSweepCommand(app, context, &commands);
+  AddReportCommand(app, context, &commands);
+  AddGateCommand(app, context, &commands);
+  AddSensitivityCommand(app, context, &commands);
+  AddRareCommand(app, context, &commands);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitSuccess : kExitBadInput;
+  }
+  if (const CommandRunner* run = commands.Chosen()) return (*run)();
+  McArguments defaults;  // no subcommand: the embedded default study
+  defaults.force = true;  // into perch-out/<study>/mc, perch's own folder: rerunnable
+  return RunMcCommand(defaults, context);
+}
+
+}  // namespace
+}  // namespace perch
+
+int main(int argc, char** argv) {
+  try {
+    return perch::Main(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "perch: internal error: " << e.what() << "\n";
+    return perch::kExitRuntimeFailure;
+  }
+}

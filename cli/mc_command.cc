@@ -1,0 +1,273 @@
+#include "cli/mc_command.h"
+#include "cli/commands.h"
+
+#include <csignal>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <thread>
+
+#include "cli/cli_support.h"
+#include "cli/progress.h"
+#include "engine/core/hash.h"
+#include "engine/monte_carlo.h"
+#include "engine/mpi_ranks.h"
+#include "reports/report_assets.h"
+#include "reports/run_folder.h"
+#include "reports/shard_info.h"
+#include "reports/summary_report.h"
+
+namespace perch {
+namespace {
+
+// "K/N" with 1 <= K <= N; false otherwise.
+bool ParseShard(const std::string& text, int* index, int* count) {
+  const std::size_t slash = text.find('/');
+  if (slash == std::string::npos) return false;
+  try {
+    std::size_t used_k = 0, used_n = 0;
+    *index = std::stoi(text.substr(0, slash), &used_k);
+    *count = std::stoi(text.substr(slash + 1), &used_n);
+    return used_k == slash && used_n == text.size() - slash - 1 && *index >= 1 && *index <= *count;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+// A shard's statistics are only a part: shard.json says what the shard is, perch merge does the rest.
+nlohmann::json ShardJson(const Study& study, const McOptions& options, const McRange& range,
+                         const std::vector<PerturbationTarget>& columns, const SummaryProvenance& provenance,
+                         std::uint64_t done) {
+  ShardInfo shard;
+  shard.shard = options.shard_index;
+  shard.shards = options.shard_count;
+  shard.first_sample = range.first;
+  shard.end_sample = range.end;
+  shard.complete = done == range.end;
+  shard.study = study.name;
+  for (const ControllerSpec& c : study.controllers) shard.controllers.push_back({c.name, c.type});
+  shard.columns = columns;
+  shard.provenance = provenance;
+  return ToJson(shard);
+}
+
+nlohmann::json RunInfoJson(const Study& study, const McRunReport& report, const McRange& range, std::uint64_t start,
+                           bool resumed, std::uint64_t dropped_bytes, int ranks) {
+  const std::uint64_t ran = report.done - start;
+  return {{"wall_seconds", report.wall_seconds},
+          {"threads", report.threads},
+          {"ranks", ranks},
+          {"hardware_threads", std::thread::hardware_concurrency()},
+          {"samples", report.done - range.first},
+          {"samples_run_now", ran},
+          {"resumed_from_sample", resumed ? nlohmann::json(start) : nlohmann::json(nullptr)},
+          {"torn_bytes_dropped", dropped_bytes},
+          {"runs_per_second",
+           report.wall_seconds > 0 ? ran * study.controllers.size() / report.wall_seconds : 0.0},
+          {"interrupted", report.interrupted}};
+}
+
+// The lines printed above the statistics: a resume, and after them the --until-halfwidth verdict.
+std::string SummaryLines(const McSummary& summary, const RunFolder& folder, const McRange& range,
+                         const McOptions& options, const McRunReport& report) {
+  std::string text = SummaryText(summary);
+  if (folder.resumed()) {
+    const std::uint64_t start = folder.start();
+    text = "resumed at sample " + std::to_string(start) + " (" + std::to_string(start - range.first) +
+           " samples were already done" +
+           (folder.dropped_bytes() > 0 ? ", a torn chunk of " + std::to_string(folder.dropped_bytes()) + " bytes redone"
+                                       : "") +
+           ")\n" + text;
+  }
+  if (options.until_halfwidth > 0.0) {
+    text += "until-halfwidth " + std::to_string(options.until_halfwidth) + ": " +
+            (report.stopped_by_halfwidth ? "reached" : "NOT reached") + " after " + std::to_string(report.done) +
+            " samples\n";
+  }
+  return text;
+}
+
+// Rank 0 prepares the folder (fresh, forced or resumed) and tells the others where to start.
+Status OpenFolder(const RunFolderOptions& folder_options, const std::string& identity,
+                  const McRange& range, McRanks& ranks, RunFolder* folder, McSummary* summary,
+                  std::uint64_t* start) {
+  Status status;
+  std::uint64_t shared[2] = {0, range.first};
+  if (ranks.rank() == 0) {
+    status = folder->Open(folder_options, identity, range.first, summary);
+    shared[0] = static_cast<std::uint64_t>(status.code);
+    shared[1] = folder->start();
+  }
+  ranks.Broadcast(shared, 2);
+  *start = shared[1];
+  if (ranks.rank() != 0) status.code = static_cast<StatusCode>(shared[0]);
+  return status;
+}
+
+}  // namespace
+
+McFolderResult RunMonteCarloIntoFolder(const Study& study, const McFolderOptions& folder_run) {
+  McRanks single(false);
+  McRanks& ranks = folder_run.run.ranks != nullptr ? *folder_run.run.ranks : single;
+  McOptions options = folder_run.run;
+  options.ranks = &ranks;
+  McFolderResult outcome;
+  const bool root = ranks.rank() == 0;
+  outcome.writer = root;
+  const auto fail = [&](const Status& status) {
+    outcome.exit_code = root ? ReportStatus(status) : ExitCodeOf(status);
+    return outcome;
+  };
+  McRange range;
+  if (Status s = ResolveMcRange(study, options, &range); !s.ok()) return fail(s);
+  SampleSource draw;
+  std::vector<PerturbationTarget> columns;
+  std::string error;
+  if (!MakeSampleSource(study, range.samples, &draw, &columns, &error)) return fail(Status::BadInput("invalid study: " + error));
+  const std::string config_hash = ConfigHash(study.resolved_yaml);
+  RunFolder folder(study, columns);
+  McSummary summary(study);
+  std::uint64_t start = range.first;
+  if (Status s = OpenFolder(folder_run.folder, RunIdentity(config_hash, range, options), range, ranks, &folder,
+                            &summary, &start);
+      !s.ok()) {
+    return fail(s);
+  }
+  Progress progress("perch mc " + study.name, range.end, folder_run.quiet || !root);
+  const McRunReport report = RunMonteCarlo(study, options, range, start, draw, &folder, &summary,
+                                           [&](std::uint64_t next) { progress.Update(next); });
+  if (!root) return outcome;  // rank 0 writes the files
+  progress.Finish(report.done);
+  if (report.failed || !folder.Close(&error)) {
+    const std::string message = report.failed ? report.error : error;
+    if (ranks.size() > 1) {
+      std::cerr << "perch: " << message << "\n";
+      ranks.Abort(kExitRuntimeFailure);  // the other ranks would wait for rank 0 forever
+    }
+    return fail(Status::Failure(message));
+  }
+  SummaryProvenance provenance;
+  provenance.config_hash = config_hash;
+  provenance.engine_version = folder_run.engine_version;
+  provenance.seed = study.monte_carlo.seed;
+  provenance.sampler = range.cases_only ? "cases" : ToString(study.monte_carlo.sampler);
+  provenance.samples_requested = range.samples;
+  provenance.complete = !report.interrupted;
+  nlohmann::json results;
+  std::string name = "summary.json";
+  if (options.shard_count > 0) {
+    name = "shard.json";
+    results = ShardJson(study, options, range, columns, provenance, report.done);
+  } else {
+    results = SummaryJson(summary, provenance);
+    if (options.until_halfwidth > 0.0) {
+      results["until_halfwidth"] = {
+          {"target", options.until_halfwidth}, {"reached", report.stopped_by_halfwidth}, {"samples_used", report.done}};
+    }
+  }
+  const nlohmann::json info =
+      RunInfoJson(study, report, range, start, folder.resumed(), folder.dropped_bytes(), ranks.size());
+  if (Status s = folder.WriteResults(name, results, info); !s.ok()) return fail(s);
+  outcome.interrupted = report.interrupted;
+  outcome.samples_done = report.done;
+  outcome.resumed_from = start;
+  outcome.summary_text = SummaryLines(summary, folder, range, options, report);
+  outcome.exit_code = report.interrupted ? kExitInterrupted : kExitSuccess;
+  return outcome;
+}
+
+namespace {
+
+std::atomic<bool> g_stop_requested{false};
+
+extern "C" void OnInterrupt(int) {
+  g_stop_requested.store(true);
+  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the process at once
+}
+
+}  // namespace
+
+int RunMcCommand(const McArguments& args, const CliContext& context) {
+  // MPI only when an MPI launcher started us (engine/mpi_ranks.h); rank 0 alone reports.
+  McRanks ranks;
+  if (!ranks.error().empty()) {
+    std::cerr << "perch: MPI: " << ranks.error() << "\n";
+    return kExitRuntimeFailure;
+  }
+  Study study;
+  if (!LoadStudyOrComplain(args.config, &study, {args.samples, args.seed})) return kExitBadInput;
+  if (args.samples >= 0 && !study.has_monte_carlo_perturbations()) {
+    std::cerr << "perch: --samples: the study has no monte_carlo.perturbations; its " << study.cases.size()
+              << " cases are the samples\n";
+    return kExitBadInput;
+  }
+  McFolderOptions run;
+  McOptions& options = run.run;
+  options.threads = args.threads;
+  options.until_halfwidth = args.until_halfwidth;
+  options.max_samples = static_cast<std::uint64_t>(args.max_samples);
+  options.stop = &g_stop_requested;
+  options.ranks = &ranks;
+  if (!args.shard.empty() && !ParseShard(args.shard, &options.shard_index, &options.shard_count)) {
+    std::cerr << "perch: --shard " << args.shard << ". Violated constraint: K/N with 1 <= K <= N\n";
+    return kExitBadInput;
+  }
+  const std::string out_dir = args.out.empty() ? DefaultOutputDir(study, "mc") : args.out;
+  run.folder = {out_dir, args.resume, args.force};
+  run.quiet = args.quiet;
+  run.engine_version = context.engine_version;
+  std::signal(SIGINT, OnInterrupt);
+  const McFolderResult result = RunMonteCarloIntoFolder(study, run);
+  std::signal(SIGINT, SIG_DFL);
+  if (result.exit_code != kExitSuccess && result.exit_code != kExitInterrupted) return result.exit_code;
+  if (!args.quiet && result.writer) {
+    std::cout << PlanSummary(study) << result.summary_text;
+    std::cout << (result.interrupted ? "INTERRUPTED: partial results (" : "wrote ") << out_dir
+              << "/{records.csv,summary.json,run_info.json,study.resolved.yaml}"
+              << (result.interrupted ? ", marked incomplete)" : "") << "\n";
+  }
+  // The report of a whole, finished run (a shard has no summary.json until perch merge).
+  if (!args.no_report && result.writer && !result.interrupted && options.shard_count == 0) {
+    std::string error;
+    if (!MakeReport(out_dir, ReportOptionsFor(args.quiet), &error)) {
+      std::cerr << "perch: " << error << "\n";
+      return kExitRuntimeFailure;
+    }
+    if (!args.quiet) std::cout << "wrote " << out_dir << "/index.html\n";
+  }
+  return result.exit_code;
+}
+
+void AddMcCommand(CLI::App& app, const CliContext& context, CommandList* commands) {
+  auto mc = std::make_shared<McArguments>();
+  CLI::App* command = app.add_subcommand(
+      "mc", "Monte Carlo batch: every sample of the study's monte_carlo design (or its cases) through every "
+            "controller with the same perturbations; prints success rates with intervals, failures per criterion, "
+            "the contact envelope and the paired comparison; writes records.csv, summary.json, run_info.json and the "
+            "resolved study. Ctrl-C stops after the current block, keeps what is done and exits 130.");
+  command->add_option("config", mc->config, "Study YAML file (e.g. configs/paper_mc.yaml)")->required();
+  command->add_option("--samples", mc->samples, "Number of samples (replaces monte_carlo.samples)")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 40));
+  command->add_option("--seed", mc->seed, "Master seed (replaces monte_carlo.seed)")
+      ->check(CLI::Range(std::int64_t{0}, std::numeric_limits<std::int64_t>::max()));
+  command->add_option("--threads", mc->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  command->add_option("--out", mc->out, "Output folder (default perch-out/<study name>/mc)");
+  command->add_option("--until-halfwidth", mc->until_halfwidth,
+                      "Keep adding samples, in index order, until every variant's 95% Wilson interval is "
+                      "narrower than +-H (checked after each block of 1024 samples)")
+      ->check(CLI::Range(1e-6, 0.5));
+  command->add_option("--max-samples", mc->max_samples, "Cap for --until-halfwidth (default 10000000)")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 40));
+  command->add_flag("--quiet", mc->quiet, "No progress and no table");
+  command->add_flag("--no-report", mc->no_report, "Do not draw figures or write index.html at the end");
+  command->add_flag("--resume", mc->resume,
+                    "Continue the run in the output folder from its last intact records chunk (a torn chunk is "
+                    "redone); the study and options must be the same. Starts the run when the folder is empty");
+  command->add_flag("--force", mc->force, "Replace the results in a non-empty output folder");
+  command->add_option("--shard", mc->shard,
+                      "Run only shard K of N (1 <= K <= N, contiguous sample ranges) and write a shard folder; "
+                      "join the N folders with `perch merge`");
+  commands->Add(command, [mc, context] { return RunMcCommand(*mc, context); });
+}
+
+}  // namespace perch

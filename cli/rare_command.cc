@@ -1,0 +1,79 @@
+#include "cli/commands.h"
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "cli/exit_codes.h"
+#include "engine/study.h"
+#include "engine/rare_event.h"
+
+namespace perch {
+namespace {
+
+struct RareArguments {
+  std::string config, controller;
+  RareOptions options;
+  std::int64_t samples = 2000, check_samples = 0;
+};
+
+int RunRare(RareArguments args) {
+  Study study;
+  std::string error;
+  if (!LoadStudyFromFile(args.config, &study, &error)) {
+    std::cerr << "perch: invalid study: " << error << "\n";
+    return kExitBadInput;
+  }
+  const int k = study.FindController(args.controller);
+  if (k < 0) {
+    std::cerr << "perch: --controller " << args.controller << ": no such controller in " << study.source << "\n";
+    return kExitBadInput;
+  }
+  args.options.samples = static_cast<std::uint64_t>(args.samples);
+  args.options.check_samples = static_cast<std::uint64_t>(args.check_samples);
+  RareResult r;
+  if (!EstimateRareFailure(study, static_cast<std::size_t>(k), args.options, &r, &error)) {
+    std::cerr << "perch: " << error << "\n";
+    return kExitBadInput;
+  }
+  std::printf("%s: failure (%s) probability by importance sampling\n", r.controller.c_str(), args.options.criterion.c_str());
+  std::printf("  design points (first failing full run along each criterion's worst-case direction, standard-normal "
+              "units; the proposal mixes the nominal density with one component per point):\n");
+  for (const RareResult::DesignPoint& p : r.design_points) {
+    std::printf("    %-18s beta %.3f  direction", p.criterion.c_str(), p.beta);
+    for (std::size_t d = 0; d < r.targets.size(); ++d) std::printf(" %s %+.3f", ToString(r.targets[d]).c_str(), p.direction[d]);
+    std::printf("\n");
+  }
+  if (r.design_points.empty()) std::printf("    none within max beta: plain sampling\n");
+  const WeightedEstimate& e = r.importance;
+  std::printf("  estimate %.4g  standard error %.3g  95%% interval [%.4g, %.4g]  (%lld samples, %lld failing, "
+              "effective sample size %.0f)\n", e.probability, e.standard_error, e.lower, e.upper,
+              static_cast<long long>(e.samples), static_cast<long long>(e.hits), e.effective_sample_size);
+  if (r.has_plain) {
+    std::printf("  plain Monte Carlo check: %lld / %lld = %.4g  Clopper-Pearson 95%% [%.4g, %.4g]\n",
+                static_cast<long long>(r.plain_failures), static_cast<long long>(r.plain_samples),
+                static_cast<double>(r.plain_failures) / r.plain_samples, r.plain_lower, r.plain_upper);
+  }
+  return kExitSuccess;
+}
+
+}  // namespace
+
+void AddRareCommand(CLI::App& app, const CliContext& /*context*/, CommandList* commands) {
+  auto args = std::make_shared<RareArguments>();
+  CLI::App* command = app.add_subcommand(
+      "rare", "Estimate a rare failure probability of one controller by importance sampling: the proposal is shifted "
+              "to the design point along the worst-case direction the contact sensitivities give; the estimate is "
+              "unbiased under the study's own distributions, with its standard error and interval.");
+  command->add_option("config", args->config, "Study YAML file with monte_carlo.perturbations")->required();
+  command->add_option("--controller", args->controller, "Controller name")->required();
+  command->add_option("--criterion", args->options.criterion, "A criterion name, or `any` (default)");
+  command->add_option("--samples", args->samples, "Importance samples (default 2000)")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 34));
+  command->add_option("--check-samples", args->check_samples, "Plain Monte Carlo samples to run beside (default 0)")
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 34));
+  command->add_option("--threads", args->options.threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  commands->Add(command, [args] { return RunRare(*args); });
+}
+
+}  // namespace perch

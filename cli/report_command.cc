@@ -1,0 +1,33 @@
+// `perch report DIR`: (re)draws the figures and writes DIR/index.html from the results that
+// perch mc or perch sweep left in DIR.
+#include "cli/commands.h"
+
+#include <iostream>
+
+#include "cli/cli_command.h"
+#include "cli/cli_support.h"
+#include "reports/report_assets.h"
+
+namespace perch {
+
+void AddReportCommand(CLI::App& app, const CliContext& /*context*/, CommandList* commands) {
+  auto dir = std::make_shared<std::string>();
+  auto quiet = std::make_shared<bool>(false);
+  CLI::App* report = app.add_subcommand(
+      "report", "Write DIR/index.html (summary tables, figures, the resolved config; readable offline) from the "
+                "output folder of perch mc or perch sweep. Figures need python3 with matplotlib; without them the "
+                "page says so and keeps its tables.");
+  report->add_option("dir", *dir, "Output folder of perch mc or perch sweep")->required();
+  report->add_flag("--quiet", *quiet, "Print nothing on success");
+  commands->Add(report, [dir, quiet] {
+    std::string error;
+    if (!MakeReport(*dir, ReportOptionsFor(*quiet), &error)) {
+      std::cerr << "perch: " << error << "\n";
+      return error.find("no summary.json") != std::string::npos ? kExitBadInput : kExitRuntimeFailure;
+    }
+    if (!*quiet) std::cout << "wrote " << *dir << "/index.html\n";
+    return kExitSuccess;
+  });
+}
+
+}  // namespace perch

@@ -1,0 +1,70 @@
+// `perch simulate CONFIG`: one case (or the nominal plan) with one controller, as a time series.
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "cli/cli_support.h"
+#include "cli/commands.h"
+#include "engine/run.h"
+#include "reports/trace_csv.h"
+
+namespace perch {
+namespace {
+
+struct SimulateArguments {
+  std::string config;
+  std::string case_name;
+  std::string controller;
+  std::string out;
+};
+
+int RunSimulateCommand(const SimulateArguments& args) {
+  Study study;
+  if (!LoadStudyOrComplain(args.config, &study)) return kExitBadInput;
+  Case chosen{"nominal", {}};
+  std::uint64_t case_index = 0;  // selects the sensor noise of a discrete flight computer
+  if (!args.case_name.empty()) {
+    bool found = false;
+    for (std::size_t i = 0; i < study.cases.size(); ++i) {
+      if (study.cases[i].name == args.case_name) { chosen = study.cases[i]; case_index = i; found = true; }
+    }
+    if (!found) {
+      std::cerr << "perch: --case " << args.case_name << ": no such case in " << study.source << "\n";
+      return kExitBadInput;
+    }
+  }
+  const int controller = FindControllerOrComplain(study, args.controller);
+  if (controller < 0) return kExitBadInput;
+  const std::string out_file = args.out.empty() ? DefaultOutputDir(study) + "/trace_" + chosen.name + "_" +
+                                                      study.controllers[controller].name + ".csv"
+                                                : args.out;
+  if (!EnsureParentOrComplain(out_file)) return kExitRuntimeFailure;
+  Simulator simulator(study.simulation.solver);
+  std::vector<TraceRow> trace;
+  const RunResult result =
+      RunOne(study, static_cast<std::size_t>(controller), chosen.perturbation, case_index, &simulator, &trace);
+  if (!WriteOrComplain(out_file, TraceCsv(trace))) return kExitRuntimeFailure;
+  const Outcome& o = result.outcome;
+  std::printf("%s-%s: %s at t = %.4f s, z = %.4f m, U = %.4f m/s, W = %.4f m/s, theta = %.4f rad, q = %.4f rad/s: %s\n",
+              chosen.name.c_str(), study.controllers[controller].name.c_str(), ToString(o.kind).c_str(), o.time_s,
+              o.state[kZ], o.state[kU], o.state[kW], o.state[kPitch], o.state[kQ],
+              result.verdict.success ? "pass" : "FAIL");
+  std::printf("wrote %s (%zu rows)\n", out_file.c_str(), trace.size());
+  return kExitSuccess;
+}
+
+}  // namespace
+
+void AddSimulateCommand(CLI::App& app, const CliContext& /*context*/, CommandList* commands) {
+  auto args = std::make_shared<SimulateArguments>();
+  CLI::App* simulate = app.add_subcommand(
+      "simulate", "Run one case with one controller and write its full time series (state, reference, commands) "
+                  "as CSV for plotting.");
+  simulate->add_option("config", args->config, "Study YAML file")->required();
+  simulate->add_option("--case", args->case_name, "Case name from the study's cases (default: the nominal plan)");
+  simulate->add_option("--controller", args->controller, "Controller name (default: the study's first)");
+  simulate->add_option("--out", args->out, "Output CSV (default perch-out/<study>/trace_<case>_<controller>.csv)");
+  commands->Add(simulate, [args] { return RunSimulateCommand(*args); });
+}
+
+}  // namespace perch

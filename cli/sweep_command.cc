@@ -1,0 +1,128 @@
+// `perch sweep CONFIG`: the study's sweep (uniform, or --adaptive), its maps and, unless
+// --no-report, the report (index.html) in the output folder.
+#include "cli/commands.h"
+
+#include <csignal>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/cli_command.h"
+#include "cli/cli_support.h"
+#include "cli/progress.h"
+#include "engine/study.h"
+#include "reports/output_files.h"
+#include "reports/report_assets.h"
+#include "sweeps/sweep.h"
+
+namespace perch {
+namespace {
+
+struct SweepArguments {
+  std::string config;
+  std::string out;
+  bool adaptive = false;
+  bool no_report = false;
+  bool quiet = false;
+  int threads = 0;
+};
+
+std::atomic<bool>* g_sweep_stop = nullptr;
+extern "C" void OnSweepInterrupt(int) {
+  if (g_sweep_stop != nullptr) g_sweep_stop->store(true);
+  std::signal(SIGINT, SIG_DFL);
+}
+
+int RunSweepCommand(const SweepArguments& args, const CliContext& context) {
+  Study study;
+  std::string error;
+  if (!LoadStudyFromFile(args.config, &study, &error)) {
+    std::cerr << "perch: invalid study: " << error << "\n";
+    return kExitBadInput;
+  }
+  if (!study.sweep.enabled()) {
+    std::cerr << "perch: invalid study: " << study.source
+              << ": the study has no sweep. Expected a `sweep:` section with `axes:`\n";
+    return kExitBadInput;
+  }
+  const std::string dir = args.out.empty() ? DefaultOutputDir(study, "sweep") : args.out;
+  if (!EnsureDirectory(dir, &error) || !WriteFileAtomically(dir + "/study.resolved.yaml", study.resolved_yaml, &error)) {
+    std::cerr << "perch: " << error << "\n";
+    return kExitRuntimeFailure;
+  }
+  SweepOptions options;
+  options.adaptive = args.adaptive;
+  options.threads = args.threads;
+  Progress progress(args.quiet);
+  options.progress = &progress;
+  options.records_path = dir + "/records.csv";
+  // The CLI's stop flag is const; the sweep gets its own, raised by SIGINT here.
+  static std::atomic<bool> stop{false};
+  g_sweep_stop = &stop;
+  options.stop = &stop;
+  (void)context;
+  std::signal(SIGINT, OnSweepInterrupt);
+  SweepResult result;
+  const bool ok = RunSweep(study, options, &result, &error);
+  std::signal(SIGINT, SIG_DFL);
+  if (!ok) {
+    std::cerr << "perch: " << error << "\n";
+    return kExitRuntimeFailure;
+  }
+  for (std::size_t k = 0; result.seeded && k < study.controllers.size(); ++k) {
+    if (result.seed.models[k]) continue;
+    std::cerr << "perch sweep: " << study.controllers[k].name << ": no sensitivity seed (" << result.seed.notes[k]
+              << "); it refined by the plain rule\n";
+  }
+  const Grid grid(study, study.sweep);
+  nlohmann::json info = {{"wall_seconds", result.wall_seconds}, {"threads", result.threads},
+                         {"runs", result.samples * study.controllers.size()}, {"interrupted", result.interrupted}};
+  if (result.seeded) info["sensitivity_seed_wall_seconds"] = result.seed.wall_seconds;  // included in wall_seconds
+  if (!WriteFileAtomically(dir + "/sweep.json", SweepJson(study, grid, options, result).dump(1) + "\n", &error) ||
+      !WriteFileAtomically(dir + "/sweep_cells.csv", SuccessMapsCsv(grid, result.maps), &error) ||
+      !WriteFileAtomically(dir + "/run_info.json", info.dump(2) + "\n", &error)) {
+    std::cerr << "perch: " << error << "\n";
+    return kExitRuntimeFailure;
+  }
+  if (!args.quiet) std::cout << SweepSummaryText(study, grid, options, result);
+  if (result.interrupted) {
+    std::cerr << "perch: INTERRUPTED: partial maps in " << dir << " (sweep.json says \"complete\": false)\n";
+    return kExitInterrupted;
+  }
+  if (!args.no_report) {
+    const ReportOptions report = ReportOptionsFor(args.quiet);
+    if (!MakeReport(dir, report, &error)) {
+      std::cerr << "perch: " << error << "\n";
+      return kExitRuntimeFailure;
+    }
+  }
+  if (!args.quiet) {
+    std::cout << "wrote " << dir << "/{sweep.json,sweep_cells.csv,records.csv,study.resolved.yaml"
+              << (args.no_report ? "" : ",index.html,figures/") << "}\n";
+  }
+  return kExitSuccess;
+}
+
+}  // namespace
+
+void AddSweepCommand(CLI::App& app, const CliContext& context, CommandList* commands) {
+  auto args = std::make_shared<SweepArguments>();
+  CLI::App* sweep = app.add_subcommand(
+      "sweep", "Sweep one or two perturbation targets over the grid of the study's `sweep:` section (each point one "
+               "deterministic run or an inner Monte Carlo), every controller with the same draws; writes the "
+               "success-rate maps with intervals, contact-speed and |W| maps, the most-failing criterion and the 50% "
+               "boundary (sweep.json, sweep_cells.csv), every run (records.csv) and the report (index.html).");
+  sweep->add_option("config", args->config, "Study YAML file with a sweep: section (e.g. configs/sweep_u0_z0.yaml)")
+      ->required();
+  sweep->add_flag("--adaptive", args->adaptive,
+                  "Start from the coarse grid and refine only cells that are not settled (see sweep.refinement_levels); "
+                  "unless sweep.seed_with_sensitivities is false, also cells that the success boundary linearised "
+                  "from one sensitivity run per controller at the nominal point passes through");
+  sweep->add_option("--out", args->out, "Output folder (default perch-out/<study name>/sweep)");
+  sweep->add_option("--threads", args->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  sweep->add_flag("--no-report", args->no_report, "Do not draw figures or write index.html");
+  sweep->add_flag("--quiet", args->quiet, "No progress and no summary");
+  commands->Add(sweep, [args, context] { return RunSweepCommand(*args, context); });
+}
+
+}  // namespace perch

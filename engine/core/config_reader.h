@@ -1,0 +1,107 @@
+// Strict, line-aware reading of one YAML map: every key must be known, none may repeat, each
+// value is type- and range-checked, and every value used (read or defaulted) is recorded so the
+// resolved configuration can be written beside the results. Used by the study loader and by
+// each controller variant for its own options.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+
+// Declared only: yaml-cpp's headers stay in config_reader.cc and in the study reader (engine/study.cc,
+// engine/gate_spec.cc), the files that handle YAML nodes. Everyone else reads keys through ConfigMap.
+namespace YAML {
+class Node;
+}  // namespace YAML
+
+namespace perch {
+
+// Thrown by ConfigMap on bad input; the study loader turns it into an error value.
+// what() reads "FILE:LINE: KEY = VALUE. Violated constraint: ..." or "FILE:LINE: unknown key ...".
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class ConfigMap {
+ public:
+  // `node` must be a map (or null, read as an empty map). `path` is the dotted key path of this
+  // map ("" for the document root), `file` the source file name for messages. `resolved` receives
+  // every value used, in reading order.
+  ConfigMap(const YAML::Node& node, std::string path, std::shared_ptr<const std::string> file, YAML::Node resolved);
+  ~ConfigMap();
+  ConfigMap(const ConfigMap& other);
+  ConfigMap(ConfigMap&& other) noexcept;
+  ConfigMap& operator=(const ConfigMap& other) = delete;
+  ConfigMap& operator=(ConfigMap&& other) = delete;
+
+  // Each Read leaves *value untouched (the documented default) when the key is absent.
+  void Read(const std::string& key, double* value);
+  void Read(const std::string& key, bool* value);
+  void Read(const std::string& key, std::int64_t* value);
+  void Read(const std::string& key, int* value);
+  void Read(const std::string& key, std::string* value);
+  // Reads a string and maps it with `from_string`; `choices` lists the accepted spellings.
+  template <typename Enum>
+  void ReadEnum(const std::string& key, Enum* value, bool (*from_string)(const std::string&, Enum*),
+                std::string (*to_string)(Enum), const std::vector<Enum>& choices);
+
+  // Range checks on a value already read, with the key's location in the message.
+  void Require(const std::string& key, bool ok, double value, const std::string& constraint) const;
+
+  bool Has(const std::string& key) const;
+  // A nested map (absent: an empty one).
+  ConfigMap Child(const std::string& key);
+  // A nested sequence of maps (absent: empty).
+  std::vector<ConfigMap> ChildList(const std::string& key);
+  // A raw node, for values with their own structure (distributions); marks the key as used.
+  YAML::Node Raw(const std::string& key);
+  // Records a value computed by the reader of a Raw node.
+  void RecordResolved(const std::string& key, const YAML::Node& value);
+
+  // Throws on the first key that no Read/Child/Raw asked for.
+  void RejectUnknownKeys() const;
+
+  [[noreturn]] void Fail(const std::string& key, const std::string& message) const;
+  std::string Location(const std::string& key) const;  // "FILE:LINE" of the key (or of the map)
+  std::string KeyPath(const std::string& key) const;   // "plan.time_scale"
+  const std::string& path() const { return path_; }     // "plan" ("" for the document root)
+  const std::string& file() const { return *file_; }
+  const YAML::Node& resolved() const;
+
+ private:
+  const YAML::Node* Find(const std::string& key) const;
+  void MarkUsed(const std::string& key);
+
+  struct Yaml;  // the map's node, its entries in file order and the resolved node (config_reader.cc)
+  std::unique_ptr<Yaml> yaml_;
+  std::string path_;
+  std::shared_ptr<const std::string> file_;
+  std::vector<std::string> used_;
+};
+
+template <typename Enum>
+void ConfigMap::ReadEnum(const std::string& key, Enum* value, bool (*from_string)(const std::string&, Enum*),
+                         std::string (*to_string)(Enum), const std::vector<Enum>& choices) {
+  std::string text = to_string(*value);
+  Read(key, &text);
+  if (!from_string(text, value)) {
+    std::string list;
+    for (Enum e : choices) list += (list.empty() ? "" : ", ") + to_string(e);
+    Fail(key, KeyPath(key) + " = " + text + ". Violated constraint: one of " + list);
+  }
+}
+
+// Parses YAML text (a file's contents) into a node; throws ConfigError with "FILE:LINE: ..." on a
+// syntax error. Duplicate keys are caught later by ConfigMap, at every level.
+YAML::Node ParseYaml(const std::string& text, const std::string& file);
+
+// The first difference between two YAML documents, as "KEY: A (before) vs B (now)"; empty when
+// they are the same tree (they may still differ in formatting).
+std::string DescribeYamlDifference(const std::string& before_yaml, const std::string& now_yaml);
+
+}  // namespace perch

@@ -1,0 +1,94 @@
+#include "engine/core/perturbation.h"
+
+namespace perch {
+namespace {
+
+constexpr const char* kNames[kPerturbationCount] = {
+    "x0_m",         "z0_m",         "pitch0_rad",       "u0_mps",
+    "w0_mps",       "q0_radps",     "rotor_speed0_radps", "mass_kg",
+    "inertia_kgm2", "motor_gain_per_s", "thrust_coefficient_Ns2", "max_thrust_ratio",
+    "min_thrust_ratio", "drag_coefficient_Nspm", "wind_u_mps", "wind_w_mps", "gust_u_mps", "gust_w_mps",
+    "gust_start_s", "gust_duration_s"};
+
+double At(const Perturbation& p, PerturbationTarget t) { return p[static_cast<std::size_t>(t)]; }
+
+}  // namespace
+
+std::string ToString(PerturbationTarget target) {
+  const auto i = static_cast<std::size_t>(target);
+  return i < kPerturbationCount ? kNames[i] : "unknown";
+}
+
+bool FromString(const std::string& text, PerturbationTarget* target) {
+  for (std::size_t i = 0; i < kPerturbationCount; ++i) {
+    if (text == kNames[i]) {
+      *target = static_cast<PerturbationTarget>(i);
+      return true;
+    }
+  }
+  return false;
+}
+
+bool IsVehicleParameter(PerturbationTarget target) {
+  const auto i = static_cast<std::size_t>(target);
+  return i >= static_cast<std::size_t>(PerturbationTarget::kMass) && i <= static_cast<std::size_t>(PerturbationTarget::kDrag);
+}
+
+bool IsWindParameter(PerturbationTarget target) {
+  const auto i = static_cast<std::size_t>(target);
+  return i >= static_cast<std::size_t>(PerturbationTarget::kWindU) && i < kPerturbationCount;
+}
+
+State PerturbedInitialState(const Plan& plan, const RotorSpeeds& initial_rotors_radps, const Perturbation& p) {
+  const ReferencePoint& start = plan.start();
+  State s{};
+  s[kX] = start.x_m + At(p, PerturbationTarget::kX0);
+  s[kZ] = start.z_m + At(p, PerturbationTarget::kZ0);
+  s[kPitch] = start.pitch_rad + At(p, PerturbationTarget::kPitch0);
+  s[kU] = start.u_mps + At(p, PerturbationTarget::kU0);
+  s[kW] = start.w_mps + At(p, PerturbationTarget::kW0);
+  s[kQ] = start.pitch_rate_radps + At(p, PerturbationTarget::kQ0);
+  for (std::size_t i = 0; i < 4; ++i) {
+    s[kRotor1 + i] = initial_rotors_radps[i] + At(p, PerturbationTarget::kRotorSpeed0);
+  }
+  return s;
+}
+
+VehicleParams PerturbedPlant(const VehicleParams& nominal, const Perturbation& p) {
+  VehicleParams plant = nominal;
+  plant.mass_kg += At(p, PerturbationTarget::kMass);
+  plant.inertia_kgm2 += At(p, PerturbationTarget::kInertia);
+  plant.motor_gain_per_s += At(p, PerturbationTarget::kMotorGain);
+  plant.thrust_coefficient_Ns2 += At(p, PerturbationTarget::kThrustCoefficient);
+  plant.drag_coefficient_Nspm += At(p, PerturbationTarget::kDrag);
+  // Motor limits are rotor-speed limits of the motors themselves: a heavier frame or a different
+  // propeller (C_F) does not change how fast the motor can spin. The ratio dispersions are given
+  // relative to the nominal hover thrust; the plant's ratios are then re-expressed so that its
+  // rotor-speed limits are the dispersed nominal ones.
+  if (At(p, PerturbationTarget::kMass) == 0.0 && At(p, PerturbationTarget::kThrustCoefficient) == 0.0 &&
+      At(p, PerturbationTarget::kMaxThrustRatio) == 0.0 && At(p, PerturbationTarget::kMinThrustRatio) == 0.0) {
+    return plant;  // keep the nominal ratios bit for bit
+  }
+  const double nominal_hover_N = nominal.HoverThrustPerRotorN();
+  const double omega_max_sq =
+      (nominal.max_thrust_ratio + At(p, PerturbationTarget::kMaxThrustRatio)) * nominal_hover_N /
+      nominal.thrust_coefficient_Ns2;
+  const double omega_min_sq =
+      (nominal.min_thrust_ratio + At(p, PerturbationTarget::kMinThrustRatio)) * nominal_hover_N /
+      nominal.thrust_coefficient_Ns2;
+  const double plant_hover_N = plant.HoverThrustPerRotorN();
+  plant.max_thrust_ratio = plant.thrust_coefficient_Ns2 * omega_max_sq / plant_hover_N;
+  plant.min_thrust_ratio = plant.thrust_coefficient_Ns2 * omega_min_sq / plant_hover_N;
+  return plant;
+}
+
+Wind PerturbedWind(const Perturbation& p) {
+  Wind wind;
+  wind.steady = {At(p, PerturbationTarget::kWindU), At(p, PerturbationTarget::kWindW)};
+  wind.gust_peak = {At(p, PerturbationTarget::kGustU), At(p, PerturbationTarget::kGustW)};
+  wind.gust_start_s = At(p, PerturbationTarget::kGustStart);
+  wind.gust_duration_s = At(p, PerturbationTarget::kGustDuration);
+  return wind;
+}
+
+}  // namespace perch

@@ -1,0 +1,396 @@
+// Binomial intervals, McNemar's exact test, order-statistic quantile intervals and the
+// two-proportion bounds declared in statistics.h.
+#include "engine/core/statistics.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <vector>
+
+#include <boost/math/policies/policy.hpp>
+#include <boost/math/special_functions/beta.hpp>
+#include <boost/math/special_functions/erf.hpp>
+
+namespace perch {
+namespace {
+
+// Boost promotes double arithmetic to long double by default. long double is 80-bit on x86-64,
+// 128-bit (software) on aarch64 and 64-bit with MSVC, so promotion would make reported
+// statistics depend on the machine; computing in double keeps them identical everywhere at a
+// cost of a few ulps. Errors still throw: after our own checks they would be bugs.
+using BoostPolicy = boost::math::policies::policy<boost::math::policies::promote_double<false>,
+                                                  boost::math::policies::promote_float<false>>;
+
+std::string ToString(double value) {
+  // Shortest text that round-trips, so a message shows the value that was actually passed.
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  if (result.ec != std::errc()) return "?";
+  return std::string(buffer, result.ptr);
+}
+
+std::string ToString(std::int64_t value) { return std::to_string(value); }
+
+// Ceres-style message: "<function>: invalid argument. <name> = <value>. Violated constraint:
+// <constraint>".
+[[noreturn]] void ThrowInvalid(std::string_view function, const std::string& name_and_value,
+                               std::string_view constraint) {
+  std::string message(function);
+  message += ": invalid argument. ";
+  message += name_and_value;
+  message += ". Violated constraint: ";
+  message += constraint;
+  throw std::invalid_argument(message);
+}
+
+void CheckConfidence(std::string_view function, double confidence) {
+  // Written so that NaN fails too.
+  if (!(confidence > 0.0 && confidence < 1.0)) {
+    ThrowInvalid(function, "confidence = " + ToString(confidence), "0 < confidence < 1");
+  }
+}
+
+void CheckProbability(std::string_view function, std::string_view name, double probability) {
+  if (!(probability >= 0.0 && probability <= 1.0)) {
+    ThrowInvalid(function, std::string(name) + " = " + ToString(probability),
+                 std::string("0 <= ") + std::string(name) + " <= 1");
+  }
+}
+
+void CheckCounts(std::string_view function, std::string_view successes_name,
+                 std::int64_t successes, std::string_view trials_name, std::int64_t trials) {
+  if (successes < 0 || successes > trials) {
+    ThrowInvalid(function,
+                 std::string(successes_name) + " = " + ToString(successes) + ", " +
+                     std::string(trials_name) + " = " + ToString(trials),
+                 "0 <= " + std::string(successes_name) + " <= " + std::string(trials_name));
+  }
+}
+
+void CheckPositiveTrials(std::string_view function, std::string_view trials_name,
+                         std::int64_t trials) {
+  if (trials <= 0) {
+    ThrowInvalid(function, std::string(trials_name) + " = " + ToString(trials),
+                 std::string(trials_name) + " > 0");
+  }
+}
+
+void CheckFinite(std::string_view function, std::string_view name,
+                 std::span<const double> values) {
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (!std::isfinite(values[i])) {
+      ThrowInvalid(function,
+                   std::string(name) + "[" + std::to_string(i) + "] = " + ToString(values[i]),
+                   "every value is finite");
+    }
+  }
+}
+
+void CheckSortedFinite(std::string_view function, std::string_view name,
+                       std::span<const double> values) {
+  CheckFinite(function, name, values);
+  for (std::size_t i = 1; i < values.size(); ++i) {
+    if (values[i] < values[i - 1]) {
+      const std::string element = std::string(name) + "[" + std::to_string(i) + "]";
+      const std::string previous = std::string(name) + "[" + std::to_string(i - 1) + "]";
+      ThrowInvalid(function,
+                   element + " = " + ToString(values[i]) + " < " + previous + " = " +
+                       ToString(values[i - 1]),
+                   std::string(name) + " is sorted ascending");
+    }
+  }
+}
+
+// Standard normal quantile for an upper-tail probability: z with P(Z > z) = tail.
+double NormalUpperQuantile(double tail) {
+  return std::sqrt(2.0) * boost::math::erfc_inv(2.0 * tail, BoostPolicy());
+}
+
+// Wilson score interval for a given z, shared by WilsonInterval (two-sided z) and the Newcombe
+// bound (one-sided z). Requires trials > 0.
+Interval WilsonWithZ(std::int64_t successes, std::int64_t trials, double z) {
+  const double k = static_cast<double>(successes);
+  const double n = static_cast<double>(trials);
+  const double z2 = z * z;
+  const double denominator = n + z2;
+  const double center = (k + 0.5 * z2) / denominator;
+  const double half_width = z / denominator * std::sqrt(k * (n - k) / n + 0.25 * z2);
+  Interval interval{std::max(0.0, center - half_width), std::min(1.0, center + half_width)};
+  // At the edges the two terms cancel exactly in real arithmetic but not always in floating
+  // point; pin them so 0/n and n/n report the exact limits.
+  if (successes == 0) interval.lower = 0.0;
+  if (successes == trials) interval.upper = 1.0;
+  return interval;
+}
+
+// P(X >= k) for X ~ Binomial(n, q), 0 <= k <= n, through the identity
+// P(X >= k) = I_q(k, n - k + 1) (regularised incomplete beta), accurate for large n.
+double BinomialUpperTail(std::int64_t k, std::int64_t n, double q) {
+  if (k <= 0) return 1.0;
+  return boost::math::ibeta(static_cast<double>(k), static_cast<double>(n - k + 1), q,
+                            BoostPolicy());
+}
+
+// P(X <= k - 1) = P(X < k) for 1 <= k <= n: the complement of the above, evaluated directly so
+// that small lower tails keep their relative accuracy.
+double BinomialLowerTailBelow(std::int64_t k, std::int64_t n, double q) {
+  if (k <= 0) return 0.0;
+  return boost::math::ibetac(static_cast<double>(k), static_cast<double>(n - k + 1), q,
+                             BoostPolicy());
+}
+
+// Largest rank l in [1, n] with P(B < l) <= budget, B ~ Binomial(n, p); nullopt when even
+// l = 1 (P(B = 0) = (1 - p)^n) exceeds the budget. P(B < l) increases with l: bisection.
+std::optional<std::int64_t> LargestLowerRank(std::int64_t n, double p, double budget) {
+  if (budget < 0.0 || BinomialLowerTailBelow(1, n, p) > budget) return std::nullopt;
+  std::int64_t good = 1;
+  std::int64_t bad = n + 1;  // Sentinel: P(B < n + 1) = 1 > budget since budget < 1.
+  while (bad - good > 1) {
+    const std::int64_t middle = good + (bad - good) / 2;
+    if (BinomialLowerTailBelow(middle, n, p) <= budget) {
+      good = middle;
+    } else {
+      bad = middle;
+    }
+  }
+  return good;
+}
+
+// Smallest rank u in [1, n] with P(B >= u) <= budget; nullopt when even u = n (P(B = n) = p^n)
+// exceeds the budget. P(B >= u) decreases with u: bisection.
+std::optional<std::int64_t> SmallestUpperRank(std::int64_t n, double p, double budget) {
+  if (budget < 0.0 || BinomialUpperTail(n, n, p) > budget) return std::nullopt;
+  std::int64_t good = n;
+  std::int64_t bad = 0;  // Sentinel: P(B >= 0) = 1 > budget.
+  while (good - bad > 1) {
+    const std::int64_t middle = bad + (good - bad) / 2;
+    if (BinomialUpperTail(middle, n, p) <= budget) {
+      good = middle;
+    } else {
+      bad = middle;
+    }
+  }
+  return good;
+}
+
+// Hyndman-Fan type 7 on sorted, finite, non-empty values, evaluated as numpy does
+// (numpy/lib/function_base.py, _quantile and _lerp): interpolate from the nearer end point so
+// that gamma = 1 returns the upper value exactly.
+double Type7Quantile(std::span<const double> sorted, double probability) {
+  const std::size_t n = sorted.size();
+  const double virtual_index = static_cast<double>(n - 1) * probability;
+  if (virtual_index >= static_cast<double>(n - 1)) return sorted[n - 1];
+  const double previous_index = std::floor(virtual_index);
+  const auto j = static_cast<std::size_t>(previous_index);
+  const double gamma = virtual_index - previous_index;
+  const double a = sorted[j];
+  const double b = sorted[j + 1];
+  const double difference = b - a;
+  if (gamma >= 0.5) return b - difference * (1.0 - gamma);
+  return a + difference * gamma;
+}
+
+QuantileEstimate EstimateQuantileUnchecked(std::span<const double> sorted, double probability,
+                                           double confidence) {
+  const auto n = static_cast<std::int64_t>(sorted.size());
+  const double alpha = 1.0 - confidence;
+  QuantileEstimate estimate{probability, Type7Quantile(sorted, probability), sorted.front(),
+                            sorted.back(), false};
+
+  std::optional<std::int64_t> lower_rank = LargestLowerRank(n, probability, 0.5 * alpha);
+  std::optional<std::int64_t> upper_rank = SmallestUpperRank(n, probability, 0.5 * alpha);
+  bool exact = lower_rank.has_value() && upper_rank.has_value();
+  if (lower_rank && !upper_rank) {
+    // The upper end is the sample max, whose tail P(B = n) exceeds alpha / 2; give the lower
+    // tail whatever remains, if anything does.
+    const std::optional<std::int64_t> rebalanced =
+        LargestLowerRank(n, probability, alpha - BinomialUpperTail(n, n, probability));
+    if (rebalanced) {
+      lower_rank = rebalanced;
+      exact = true;
+    }
+  } else if (upper_rank && !lower_rank) {
+    const std::optional<std::int64_t> rebalanced =
+        SmallestUpperRank(n, probability, alpha - BinomialLowerTailBelow(1, n, probability));
+    if (rebalanced) {
+      upper_rank = rebalanced;
+      exact = true;
+    }
+  }
+  if (lower_rank) estimate.lower = sorted[static_cast<std::size_t>(*lower_rank - 1)];
+  if (upper_rank) estimate.upper = sorted[static_cast<std::size_t>(*upper_rank - 1)];
+  estimate.interval_exact = exact;
+  return estimate;
+}
+
+}  // namespace
+
+Interval WilsonInterval(std::int64_t successes, std::int64_t trials, double confidence) {
+  constexpr std::string_view kFunction = "WilsonInterval";
+  CheckConfidence(kFunction, confidence);
+  CheckCounts(kFunction, "successes", successes, "trials", trials);
+  if (trials == 0) return {0.0, 1.0};
+  return WilsonWithZ(successes, trials, NormalUpperQuantile(0.5 * (1.0 - confidence)));
+}
+
+Interval ClopperPearsonInterval(std::int64_t successes, std::int64_t trials,
+                                double confidence) {
+  constexpr std::string_view kFunction = "ClopperPearsonInterval";
+  CheckConfidence(kFunction, confidence);
+  CheckCounts(kFunction, "successes", successes, "trials", trials);
+  const double half_alpha = 0.5 * (1.0 - confidence);
+  const double k = static_cast<double>(successes);
+  const double n = static_cast<double>(trials);
+  Interval interval{0.0, 1.0};
+  // lower: I_lower(k, n - k + 1) = alpha / 2, i.e. P(X >= k | lower) = alpha / 2.
+  if (successes > 0) {
+    interval.lower = boost::math::ibeta_inv(k, n - k + 1.0, half_alpha, BoostPolicy());
+  }
+  // upper: I_upper(k + 1, n - k) = 1 - alpha / 2, i.e. P(X <= k | upper) = alpha / 2. The
+  // complement form avoids forming 1 - alpha / 2.
+  if (successes < trials) {
+    interval.upper = boost::math::ibetac_inv(k + 1.0, n - k, half_alpha, BoostPolicy());
+  }
+  return interval;
+}
+
+McNemarResult McNemarExact(std::int64_t only_a, std::int64_t only_b) {
+  constexpr std::string_view kFunction = "McNemarExact";
+  if (only_a < 0) ThrowInvalid(kFunction, "only_a = " + ToString(only_a), "only_a >= 0");
+  if (only_b < 0) ThrowInvalid(kFunction, "only_b = " + ToString(only_b), "only_b >= 0");
+  if (only_a > std::numeric_limits<std::int64_t>::max() - only_b) {
+    ThrowInvalid(kFunction, "only_a = " + ToString(only_a) + ", only_b = " + ToString(only_b),
+                 "only_a + only_b fits in std::int64_t");
+  }
+  McNemarResult result{only_a, only_b, 1.0, 1.0, 1.0};
+  const std::int64_t discordant = only_a + only_b;
+  if (discordant == 0) return result;
+  result.p_a_better = BinomialUpperTail(only_a, discordant, 0.5);
+  result.p_b_better = BinomialUpperTail(only_b, discordant, 0.5);
+  result.p_two_sided = std::min(1.0, 2.0 * std::min(result.p_a_better, result.p_b_better));
+  return result;
+}
+
+PairedTable Tabulate(std::span<const bool> a, std::span<const bool> b) {
+  if (a.size() != b.size()) {
+    ThrowInvalid("Tabulate",
+                 "a.size() = " + std::to_string(a.size()) +
+                     ", b.size() = " + std::to_string(b.size()),
+                 "a.size() == b.size()");
+  }
+  PairedTable table{0, 0, 0, 0};
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i] && b[i]) {
+      ++table.both;
+    } else if (a[i]) {
+      ++table.only_a;
+    } else if (b[i]) {
+      ++table.only_b;
+    } else {
+      ++table.neither;
+    }
+  }
+  return table;
+}
+
+QuantileEstimate EstimateQuantile(std::span<const double> sorted_values, double probability,
+                                  double confidence) {
+  constexpr std::string_view kFunction = "EstimateQuantile";
+  CheckConfidence(kFunction, confidence);
+  CheckProbability(kFunction, "probability", probability);
+  if (sorted_values.empty()) {
+    ThrowInvalid(kFunction, "sorted_values.size() = 0", "sorted_values is not empty");
+  }
+  CheckSortedFinite(kFunction, "sorted_values", sorted_values);
+  return EstimateQuantileUnchecked(sorted_values, probability, confidence);
+}
+
+Envelope SummarizeEnvelope(std::vector<double> values, std::span<const double> probabilities,
+                           double confidence) {
+  constexpr std::string_view kFunction = "SummarizeEnvelope";
+  CheckConfidence(kFunction, confidence);
+  for (std::size_t i = 0; i < probabilities.size(); ++i) {
+    CheckProbability(kFunction, "probabilities[" + std::to_string(i) + "]", probabilities[i]);
+  }
+  // Checked before sorting: NaN breaks std::sort's strict weak ordering.
+  CheckFinite(kFunction, "values", values);
+
+  Envelope envelope{static_cast<std::int64_t>(values.size()),
+                    std::numeric_limits<double>::quiet_NaN(),
+                    std::numeric_limits<double>::quiet_NaN(),
+                    {}};
+  if (values.empty()) return envelope;
+  std::sort(values.begin(), values.end());
+  envelope.min = values.front();
+  envelope.max = values.back();
+  envelope.quantiles.reserve(probabilities.size());
+  for (const double probability : probabilities) {
+    envelope.quantiles.push_back(EstimateQuantileUnchecked(values, probability, confidence));
+  }
+  return envelope;
+}
+
+double TwoProportionUpperBoundOnDrop(std::int64_t successes_baseline,
+                                     std::int64_t trials_baseline,
+                                     std::int64_t successes_candidate,
+                                     std::int64_t trials_candidate, double confidence) {
+  constexpr std::string_view kFunction = "TwoProportionUpperBoundOnDrop";
+  CheckConfidence(kFunction, confidence);
+  CheckPositiveTrials(kFunction, "trials_baseline", trials_baseline);
+  CheckPositiveTrials(kFunction, "trials_candidate", trials_candidate);
+  CheckCounts(kFunction, "successes_baseline", successes_baseline, "trials_baseline",
+              trials_baseline);
+  CheckCounts(kFunction, "successes_candidate", successes_candidate, "trials_candidate",
+              trials_candidate);
+  // One-sided bound at `confidence`: each Wilson interval uses the one-sided z, i.e. it is the
+  // two-sided Wilson interval at level 2 * confidence - 1 (Newcombe 1998, method 10).
+  const double z = NormalUpperQuantile(1.0 - confidence);
+  const double p_baseline =
+      static_cast<double>(successes_baseline) / static_cast<double>(trials_baseline);
+  const double p_candidate =
+      static_cast<double>(successes_candidate) / static_cast<double>(trials_candidate);
+  const Interval baseline = WilsonWithZ(successes_baseline, trials_baseline, z);
+  const Interval candidate = WilsonWithZ(successes_candidate, trials_candidate, z);
+  const double baseline_up = baseline.upper - p_baseline;
+  const double candidate_down = p_candidate - candidate.lower;
+  return (p_baseline - p_candidate) +
+         std::sqrt(baseline_up * baseline_up + candidate_down * candidate_down);
+}
+
+double OneSidedPValueDrop(std::int64_t successes_baseline, std::int64_t trials_baseline,
+                          std::int64_t successes_candidate, std::int64_t trials_candidate) {
+  constexpr std::string_view kFunction = "OneSidedPValueDrop";
+  CheckPositiveTrials(kFunction, "trials_baseline", trials_baseline);
+  CheckPositiveTrials(kFunction, "trials_candidate", trials_candidate);
+  CheckCounts(kFunction, "successes_baseline", successes_baseline, "trials_baseline",
+              trials_baseline);
+  CheckCounts(kFunction, "successes_candidate", successes_candidate, "trials_candidate",
+              trials_candidate);
+  const double n_baseline = static_cast<double>(trials_baseline);
+  const double n_candidate = static_cast<double>(trials_candidate);
+  const double pooled = static_cast<double>(successes_baseline + successes_candidate) /
+                        (n_baseline + n_candidate);
+  // Pooled rate 0 or 1: every outcome agrees, the difference is exactly 0 and z is 0 / 0.
+  if (successes_baseline + successes_candidate == 0 ||
+      successes_baseline + successes_candidate == trials_baseline + trials_candidate) {
+    return 1.0;
+  }
+  const double drop = static_cast<double>(successes_baseline) / n_baseline -
+                      static_cast<double>(successes_candidate) / n_candidate;
+  const double standard_error =
+      std::sqrt(pooled * (1.0 - pooled) * (1.0 / n_baseline + 1.0 / n_candidate));
+  const double z = drop / standard_error;
+  // Upper tail 1 - Phi(z) through erfc, which keeps its relative accuracy for large z.
+  return 0.5 * boost::math::erfc(z / std::sqrt(2.0), BoostPolicy());
+}
+
+}  // namespace perch

@@ -1,0 +1,72 @@
+#include "engine/mc_summary.h"
+
+
+namespace perch {
+
+std::string ToString(EnvelopeQuantity quantity) {
+  switch (quantity) {
+    case EnvelopeQuantity::kU: return "u_mps";
+    case EnvelopeQuantity::kW: return "w_mps";
+    case EnvelopeQuantity::kPitch: return "pitch_rad";
+    case EnvelopeQuantity::kQ: return "q_radps";
+    case EnvelopeQuantity::kZ: return "z_m";
+    case EnvelopeQuantity::kTime: return "time_s";
+    case EnvelopeQuantity::kCount: break;
+  }
+  return "unknown";
+}
+
+McSummary::McSummary(const Study& study) : study_(study), tallies_(study.controllers.size()) {
+  paired_.assign(study.controllers.size(), std::vector<PairedTable>(study.controllers.size(), PairedTable{0, 0, 0, 0}));
+}
+
+void McSummary::Add(std::uint64_t first_index, std::span<const RunResult> results) {
+  const std::size_t variants = tallies_.size();
+  const std::size_t samples = results.size() / variants;
+  for (std::size_t j = 0; j < samples; ++j) {
+    const std::uint64_t index = first_index + j;
+    for (std::size_t k = 0; k < variants; ++k) {
+      const RunResult& r = results[j * variants + k];
+      VariantTally& t = tallies_[k];
+      ++t.samples;
+      t.steps += r.outcome.steps;
+      ++t.outcomes[ToString(r.outcome.kind)];
+      if (r.verdict.success) ++t.successes;
+      if (r.outcome.kind == OutcomeKind::kWallClockLimit) t.wall_clock_indices.push_back(index);
+      if (!r.verdict.contact) {
+        t.no_contact_indices.push_back(index);
+        continue;
+      }
+      for (std::size_t c = 0; c < kCriterionCount; ++c) {
+        if (!(r.verdict.margins[c] >= 0.0)) {
+          ++t.criterion_failures[c];
+          t.failing_indices[c].push_back(index);
+        }
+      }
+      const State& s = r.outcome.state;
+      const double values[kEnvelopeQuantityCount] = {s[kU], s[kW], s[kPitch], s[kQ], s[kZ], r.outcome.time_s};
+      for (std::size_t q = 0; q < kEnvelopeQuantityCount; ++q) t.contact_values[q].push_back(values[q]);
+    }
+    for (std::size_t a = 0; a < variants; ++a) {
+      for (std::size_t b = a + 1; b < variants; ++b) {
+        const bool sa = results[j * variants + a].verdict.success;
+        const bool sb = results[j * variants + b].verdict.success;
+        PairedTable& p = paired_[a][b];
+        if (sa && sb) ++p.both;
+        else if (sa) ++p.only_a;
+        else if (sb) ++p.only_b;
+        else ++p.neither;
+      }
+    }
+  }
+}
+
+double McSummary::SuccessHalfWidth(std::size_t variant) const {
+  const VariantTally& t = tallies_[variant];
+  const Interval w = WilsonInterval(t.successes, t.samples);
+  return 0.5 * (w.upper - w.lower);
+}
+
+PairedTable McSummary::Paired(std::size_t a, std::size_t b) const { return paired_[a][b]; }
+
+}  // namespace perch

@@ -1,0 +1,56 @@
+// Robustness statistics of a Monte Carlo batch, accumulated block by block in sample order:
+// per variant the success rate with Wilson and Clopper-Pearson intervals, failures per criterion
+// and per outcome, the contact-state envelope with order-statistic quantile intervals, and the
+// failing sample indices; between variants the paired table and McNemar's exact test.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "engine/run.h"
+#include "engine/study.h"
+#include "engine/core/statistics.h"
+
+namespace perch {
+
+// Contact quantities whose envelope is reported.
+enum class EnvelopeQuantity : std::size_t { kU = 0, kW, kPitch, kQ, kZ, kTime, kCount };
+constexpr std::size_t kEnvelopeQuantityCount = static_cast<std::size_t>(EnvelopeQuantity::kCount);
+std::string ToString(EnvelopeQuantity quantity);  // "u_mps", "w_mps", ...
+
+struct VariantTally {
+  std::int64_t samples = 0;
+  std::int64_t successes = 0;
+  std::array<std::int64_t, kCriterionCount> criterion_failures{};  // among contacts
+  std::map<std::string, std::int64_t> outcomes;                      // outcome name -> count
+  std::array<std::vector<double>, kEnvelopeQuantityCount> contact_values;  // a few numbers per sample
+  std::array<std::vector<std::uint64_t>, kCriterionCount> failing_indices;
+  std::vector<std::uint64_t> no_contact_indices;
+  std::vector<std::uint64_t> wall_clock_indices;  // stopped by simulation.max_wall_seconds
+  std::int64_t steps = 0;
+};
+
+class McSummary {
+ public:
+  explicit McSummary(const Study& study);
+  void Add(std::uint64_t first_index, std::span<const RunResult> results);  // a block, in order
+
+  double SuccessHalfWidth(std::size_t variant) const;  // Wilson 95 % half-width
+  const VariantTally& tally(std::size_t variant) const { return tallies_[variant]; }
+  PairedTable Paired(std::size_t a, std::size_t b) const;
+
+  const Study& study() const { return study_; }
+  std::size_t variants() const { return tallies_.size(); }
+
+ private:
+  const Study& study_;
+  std::vector<VariantTally> tallies_;
+  // paired_[a][b] for a < b, updated per sample.
+  std::vector<std::vector<PairedTable>> paired_;
+};
+
+}  // namespace perch

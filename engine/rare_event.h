@@ -1,0 +1,43 @@
+// Rare-failure estimation by importance sampling (engine/sampling/importance_sampling.h): for each criterion
+// the contact sensitivities (engine/sensitivity.h) give a worst-case direction of error; full runs
+// along it find the design point (the first failing run, a FORM-like search); the proposal is a
+// defensive mixture of the nominal distribution and one component shifted to each design point.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/study.h"
+#include "engine/sampling/importance_sampling.h"
+
+namespace perch {
+
+struct RareOptions {
+  std::string criterion = "any";    // a criterion name (engine/success.h) or "any" (not a success)
+  std::uint64_t samples = 2000;     // importance samples
+  std::uint64_t check_samples = 0;  // plain Monte Carlo samples for a side-by-side check (0: none)
+  double max_beta = 6.0;            // how far (in standard-normal units) the design-point search goes
+  double nominal_fraction = 0.2;    // the mixture's nominal share (bounds every weight by 1 / it)
+  int threads = 0;
+};
+
+struct RareResult {
+  std::string controller;
+  std::vector<PerturbationTarget> targets;  // the non-fixed perturbations, in z order
+  struct DesignPoint {
+    std::string criterion;
+    std::vector<double> direction;  // unit vector in z space
+    double beta = 0.0;              // design point = beta * direction
+  };
+  std::vector<DesignPoint> design_points;  // one per criterion with a failing run within max_beta
+  WeightedEstimate importance;
+  bool has_plain = false;
+  std::int64_t plain_failures = 0, plain_samples = 0;
+  double plain_lower = 0.0, plain_upper = 0.0;  // Clopper-Pearson 95 %
+};
+
+bool EstimateRareFailure(const Study& study, std::size_t controller_index, const RareOptions& options,
+                         RareResult* result, std::string* error);
+
+}  // namespace perch

@@ -1,0 +1,45 @@
+// The Monte Carlo design of a study: which perturbation targets are drawn from which
+// distribution, by which sampler and seed; and the map from a sample index to its perturbation,
+// a pure function of (design, index) so any sample can be replayed and thread count never matters.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "engine/core/perturbation.h"
+#include "engine/sampling/distribution.h"
+#include "engine/sampling/sampler.h"
+
+namespace perch {
+
+struct PerturbationSpec {
+  PerturbationTarget target = PerturbationTarget::kU0;
+  Distribution distribution;
+};
+
+struct MonteCarloSpec {
+  std::int64_t samples = 1000;
+  std::uint64_t seed = 1;
+  SamplerKind sampler = SamplerKind::kPseudoRandom;
+  std::vector<PerturbationSpec> perturbations;  // in PerturbationTarget order, each at most once
+};
+
+class PerturbationDesign {
+ public:
+  // `sample_count` is the batch size (it matters for Latin hypercube only).
+  PerturbationDesign(const MonteCarloSpec& spec, std::uint64_t sample_count, std::uint64_t seed);
+
+  // The perturbation of sample `index`: each non-fixed target gets Quantile(u_d) with u the
+  // sampler's point `index`; fixed targets get their value. Allocation-free, thread-safe.
+  Perturbation Draw(std::uint64_t index) const;
+
+  const std::vector<PerturbationSpec>& specs() const { return specs_; }
+
+ private:
+  std::vector<PerturbationSpec> specs_;
+  std::vector<std::size_t> random_dims_;  // indices into specs_ of the non-fixed targets
+  std::shared_ptr<const UnitSampler> sampler_;
+};
+
+}  // namespace perch

@@ -1,0 +1,145 @@
+#include "reports/run_folder.h"
+
+#include <filesystem>
+
+#include "engine/core/config_reader.h"
+#include "engine/core/format.h"
+#include "engine/core/text_file.h"
+#include "reports/output_files.h"
+
+namespace perch {
+namespace {
+
+// Files perch writes into an mc output folder; --force removes these (and only these).
+constexpr const char* kOwnFiles[] = {"records.csv", "records.chunks", "summary.json", "run_info.json",
+                                     "study.resolved.yaml", "shard.json"};
+
+bool IsOwnFile(const std::string& name) {
+  for (const char* file : kOwnFiles) {
+    if (name == file || name.starts_with(std::string(file) + ".tmp.")) return true;
+  }
+  return false;
+}
+
+bool DirectoryHasEntries(const std::string& dir) {
+  std::error_code ec;
+  return std::filesystem::is_directory(dir, ec) && !std::filesystem::is_empty(dir, ec);
+}
+
+// True when `dir` holds nothing but perch's own files (and temporaries of WriteFileAtomically):
+// what a run killed before its first records chunk leaves behind.
+bool OnlyOwnFiles(const std::string& dir) {
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    if (!IsOwnFile(entry.path().filename().string())) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::string RunIdentity(const std::string& config_hash, const McRange& range, const McOptions& options) {
+  const bool sharded = options.shard_count > 0;
+  const std::uint64_t block = std::max<std::uint64_t>(1, options.block_size);
+  return "config=" + config_hash + " first=" + std::to_string(range.first) + " end=" + std::to_string(range.end) +
+         " block=" + std::to_string(block) + " until_halfwidth=" + FormatDouble(options.until_halfwidth) +
+         (options.until_halfwidth > 0.0 ? " max_samples=" + std::to_string(options.max_samples) : "") +
+         (sharded ? " shard=" + std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count) : "");
+}
+
+std::string DescribeStudyDifference(const std::string& before_yaml, const std::string& now_yaml) {
+  if (before_yaml == now_yaml) return "";
+  const std::string d = DescribeYamlDifference(before_yaml, now_yaml);
+  return d.empty() ? "the resolved studies differ in formatting only" : d;
+}
+
+RunFolder::RunFolder(const Study& study, const std::vector<PerturbationTarget>& columns)
+    : study_(study), columns_(columns), layout_(MakeRecordsLayout(study, columns)) {}
+
+Status RunFolder::Open(const RunFolderOptions& options, const std::string& identity, std::uint64_t first,
+                       McSummary* summary) {
+  dir_ = options.dir;
+  start_ = first;
+  std::error_code ec;
+  if (options.resume && std::filesystem::exists(dir_ + "/" + kChunksFileName, ec)) {
+    return Resume(identity, first, summary);
+  }
+  return Start(options, identity, first);
+}
+
+Status RunFolder::Resume(const std::string& identity, std::uint64_t first, McSummary* summary) {
+  std::string before;
+  if (!ReadWholeFile(dir_ + "/study.resolved.yaml", &before)) {
+    return Status::BadInput(dir_ + "/study.resolved.yaml: missing, so the run there cannot be checked; use --force "
+                                   "to start over");
+  }
+  const std::string difference = DescribeStudyDifference(before, study_.resolved_yaml);
+  if (!difference.empty()) {
+    return Status::BadInput("--resume refused: the study differs from the one the run in " + dir_ +
+                            " was started with: " + difference +
+                            ". Resume with the same study and options, or use --force to start over");
+  }
+  const ChunkVisitor visit = [&](std::uint64_t chunk_first, std::uint64_t chunk_samples, std::string_view rows) {
+    std::vector<RunResult> parsed;
+    std::uint64_t n = 0;
+    std::string parse_error;
+    if (!ParseRecordRows(layout_, rows, chunk_first, &parsed, &n, &parse_error) || n != chunk_samples) return false;
+    summary->Add(chunk_first, parsed);
+    return true;
+  };
+  bool incompatible = false;
+  std::string error;
+  if (!records_.Resume(dir_, RecordsCsvPreamble(columns_), identity, first, visit, &start_, &dropped_bytes_,
+                       &incompatible, &error)) {
+    return incompatible ? Status::BadInput("--resume refused: " + error) : Status::Failure(error);
+  }
+  resumed_ = true;
+  return Status::Ok();
+}
+
+Status RunFolder::Start(const RunFolderOptions& options, const std::string& identity, std::uint64_t first) {
+  // A resume of a run killed before its first chunk simply starts it again.
+  const bool restartable = options.resume && DirectoryHasEntries(dir_) && OnlyOwnFiles(dir_);
+  if (DirectoryHasEntries(dir_) && !options.force && !restartable) {
+    return Status::BadInput(
+        dir_ + (options.resume ? " is not empty but holds no records.chunks, so there is nothing to resume"
+                               : " is not empty") +
+        ": pass --resume to continue the run there, --force to replace its results, or choose another --out");
+  }
+  std::string error;
+  if (!EnsureDirectory(dir_, &error)) return Status::Failure(error);
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir_, ec)) {
+    if (IsOwnFile(entry.path().filename().string())) std::filesystem::remove(entry.path(), ec);
+  }
+  if (!WriteFileAtomically(dir_ + "/study.resolved.yaml", study_.resolved_yaml, &error) ||
+      !records_.Create(dir_, RecordsCsvPreamble(columns_), identity, first, &error)) {
+    return Status::Failure(error);
+  }
+  return Status::Ok();
+}
+
+void RunFolder::Encode(std::uint64_t first, std::span<const Perturbation> perturbations,
+                       std::span<const RunResult> results, std::string* bytes) {
+  FormatRecordRows(layout_, first, perturbations, results, bytes);
+}
+
+bool RunFolder::Decode(std::uint64_t first, const std::string& bytes, std::vector<RunResult>* results,
+                       std::uint64_t* samples, std::string* error) {
+  return ParseRecordRows(layout_, bytes, first, results, samples, error);
+}
+
+bool RunFolder::Store(std::uint64_t first, std::uint64_t samples, const std::string& bytes, std::string* error) {
+  return records_.Append(first, samples, bytes, error);
+}
+
+Status RunFolder::WriteResults(const std::string& name, const nlohmann::json& results, const nlohmann::json& run_info) {
+  std::string error;
+  if (!WriteFileAtomically(dir_ + "/" + name, results.dump(2) + "\n", &error) ||
+      !WriteFileAtomically(dir_ + "/run_info.json", run_info.dump(2) + "\n", &error)) {
+    return Status::Failure(error);
+  }
+  return Status::Ok();
+}
+
+}  // namespace perch

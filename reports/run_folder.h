@@ -1,0 +1,69 @@
+// The output folder of `perch mc`: records.csv streamed in checksummed chunks
+// (reports/records_checkpoint.h), the resolved study, and at the end summary.json (or shard.json for
+// `--shard K/N`) and run_info.json. RunFolder is the McRecordSink of engine/monte_carlo.h: it turns
+// blocks into record rows, and on --resume replays the intact chunks into the summary. A fresh run
+// needs an empty folder unless forced; --force removes perch's own files only.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/core/status.h"
+#include "engine/monte_carlo.h"
+#include "reports/records_checkpoint.h"
+#include "reports/records_csv.h"
+
+namespace perch {
+
+struct RunFolderOptions {
+  std::string dir;
+  bool resume = false;  // continue the run in dir from its last intact chunk (or start it)
+  bool force = false;   // a non-empty dir: replace perch's result files in it
+};
+
+// The identity line of a run's records.chunks: a resume must present the same.
+std::string RunIdentity(const std::string& config_hash, const McRange& range, const McOptions& options);
+
+// The first difference between two resolved studies, as "KEY: A (before) vs B (now)"; empty when equal.
+std::string DescribeStudyDifference(const std::string& before_yaml, const std::string& now_yaml);
+
+class RunFolder : public McRecordSink {
+ public:
+  RunFolder(const Study& study, const std::vector<PerturbationTarget>& columns);
+
+  // Prepares the folder: resumes the run there (replaying its intact chunks into *summary) or starts
+  // a fresh one. A changed study, a folder that is not empty (without force) or holds nothing to
+  // resume is bad input.
+  Status Open(const RunFolderOptions& options, const std::string& identity, std::uint64_t first, McSummary* summary);
+  std::uint64_t start() const { return start_; }  // the first sample still to run
+  bool resumed() const { return resumed_; }
+  std::uint64_t dropped_bytes() const { return dropped_bytes_; }  // a torn chunk cut off on resume
+
+  void Encode(std::uint64_t first, std::span<const Perturbation> perturbations, std::span<const RunResult> results,
+              std::string* bytes) override;
+  bool Decode(std::uint64_t first, const std::string& bytes, std::vector<RunResult>* results, std::uint64_t* samples,
+              std::string* error) override;
+  bool Store(std::uint64_t first, std::uint64_t samples, const std::string& bytes, std::string* error) override;
+
+  bool Close(std::string* error) { return records_.Close(error); }
+  // Writes `name` (summary.json or shard.json) and run_info.json.
+  Status WriteResults(const std::string& name, const nlohmann::json& results, const nlohmann::json& run_info);
+
+ private:
+  Status Resume(const std::string& identity, std::uint64_t first, McSummary* summary);
+  Status Start(const RunFolderOptions& options, const std::string& identity, std::uint64_t first);
+
+  const Study& study_;
+  std::vector<PerturbationTarget> columns_;
+  RecordsLayout layout_;
+  RecordsCheckpoint records_;
+  std::string dir_;
+  std::uint64_t start_ = 0;
+  std::uint64_t dropped_bytes_ = 0;
+  bool resumed_ = false;
+};
+
+}  // namespace perch

@@ -1,0 +1,162 @@
+#include "reports/summary_report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace perch {
+namespace {
+
+constexpr double kEnvelopeProbabilities[] = {0.01, 0.05, 0.5, 0.95, 0.99};
+
+nlohmann::json NumberOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+}  // namespace
+
+nlohmann::json SummaryJson(const McSummary& summary, const SummaryProvenance& provenance) {
+  const Study& study = summary.study();
+  nlohmann::json doc;
+  doc["schema_version"] = kSummarySchemaVersion;
+  doc["study"] = study.name;
+  doc["config_hash"] = provenance.config_hash;
+  doc["engine_version"] = provenance.engine_version;
+  doc["seed"] = provenance.seed;
+  doc["sampler"] = provenance.sampler;
+  doc["samples_requested"] = provenance.samples_requested;
+  doc["samples"] = summary.variants() == 0 ? 0 : summary.tally(0).samples;
+  doc["complete"] = provenance.complete;
+  nlohmann::json variants = nlohmann::json::array();
+  for (std::size_t k = 0; k < summary.variants(); ++k) {
+    const VariantTally& t = summary.tally(k);
+    const Interval wilson = WilsonInterval(t.successes, t.samples);
+    const Interval cp = ClopperPearsonInterval(t.successes, t.samples);
+    nlohmann::json v;
+    v["name"] = study.controllers[k].name;
+    v["type"] = study.controllers[k].type;
+    v["samples"] = t.samples;
+    v["successes"] = t.successes;
+    v["success_rate"] = t.samples > 0 ? static_cast<double>(t.successes) / t.samples : 0.0;
+    v["wilson_95"] = {wilson.lower, wilson.upper};
+    v["clopper_pearson_95"] = {cp.lower, cp.upper};
+    v["outcomes"] = t.outcomes;
+    nlohmann::json failures = nlohmann::json::object();
+    nlohmann::json failing = nlohmann::json::object();
+    for (std::size_t c = 0; c < kCriterionCount; ++c) {
+      failures[ToString(Criterion(c))] = t.criterion_failures[c];
+      failing[ToString(Criterion(c))] = t.failing_indices[c];
+    }
+    failing["no_contact"] = t.no_contact_indices;
+    v["criterion_failures"] = failures;
+    v["failing_samples"] = failing;
+    nlohmann::json envelope = nlohmann::json::object();
+    for (std::size_t q = 0; q < kEnvelopeQuantityCount; ++q) {
+      const Envelope e = SummarizeEnvelope(t.contact_values[q], kEnvelopeProbabilities);
+      nlohmann::json quantiles = nlohmann::json::array();
+      for (const QuantileEstimate& qe : e.quantiles) {
+        quantiles.push_back({{"p", qe.probability},
+                             {"value", qe.value},
+                             {"ci_95", {qe.lower, qe.upper}},
+                             {"ci_exact", qe.interval_exact}});
+      }
+      envelope[ToString(EnvelopeQuantity(q))] = {
+          {"count", e.count}, {"min", NumberOrNull(e.min)}, {"max", NumberOrNull(e.max)}, {"quantiles", quantiles}};
+    }
+    v["contact_envelope"] = envelope;
+    v["solver_steps"] = t.steps;
+    const FlightComputer& fc = study.controllers[k].flight_computer;
+    nlohmann::json noise = nlohmann::json::object();
+    for (std::size_t i = 0; i < kSensorNoiseKeys.size(); ++i) noise[kSensorNoiseKeys[i]] = fc.noise_stddev[i];
+    v["flight_computer"] = {{"rate_hz", fc.rate_hz}, {"pose_delay_s", fc.pose_delay_s}, {"noise_stddev", noise}};
+    variants.push_back(v);
+  }
+  doc["variants"] = variants;
+  // What the plant and the air may do beyond the initial errors (the report's disturbance table).
+  nlohmann::json disturbances = nlohmann::json::array();
+  for (const PerturbationSpec& p : study.monte_carlo.perturbations) {
+    if (!IsVehicleParameter(p.target) && !IsWindParameter(p.target)) continue;
+    disturbances.push_back({{"target", ToString(p.target)}, {"distribution", p.distribution.ToString()}});
+  }
+  doc["disturbances"] = disturbances;
+  nlohmann::json pairs = nlohmann::json::array();
+  for (std::size_t a = 0; a < summary.variants(); ++a) {
+    for (std::size_t b = a + 1; b < summary.variants(); ++b) {
+      const PairedTable p = summary.Paired(a, b);
+      const McNemarResult m = McNemarExact(p.only_a, p.only_b);
+      pairs.push_back({{"a", study.controllers[a].name},
+                       {"b", study.controllers[b].name},
+                       {"both_succeed", p.both},
+                       {"only_a", p.only_a},
+                       {"only_b", p.only_b},
+                       {"neither", p.neither},
+                       {"mcnemar_p_two_sided", m.p_two_sided},
+                       {"mcnemar_p_a_better", m.p_a_better},
+                       {"mcnemar_p_b_better", m.p_b_better}});
+    }
+  }
+  doc["paired"] = pairs;
+  // Only when it happened, so a summary without it stays what it always was.
+  nlohmann::json wall = nlohmann::json::object();
+  for (std::size_t k = 0; k < summary.variants(); ++k) {
+    if (!summary.tally(k).wall_clock_indices.empty()) wall[study.controllers[k].name] = summary.tally(k).wall_clock_indices;
+  }
+  if (!wall.empty()) {
+    doc["reproducible"] = false;
+    doc["not_reproducible"] = {{"reason", "runs stopped by simulation.max_wall_seconds, a wall-clock limit: another "
+                                          "machine or load may stop other runs"},
+                               {"samples", wall}};
+  }
+  return doc;
+}
+
+std::string SummaryText(const McSummary& summary) {
+  const Study& study = summary.study();
+  std::ostringstream out;
+  char line[512];
+  for (std::size_t k = 0; k < summary.variants(); ++k) {
+    const VariantTally& t = summary.tally(k);
+    const Interval wilson = WilsonInterval(t.successes, t.samples);
+    const Interval cp = ClopperPearsonInterval(t.successes, t.samples);
+    const double rate = t.samples > 0 ? static_cast<double>(t.successes) / t.samples : 0.0;
+    std::snprintf(line, sizeof(line),
+                  "%s (%s): success %lld/%lld = %.4f  Wilson 95%% [%.4f, %.4f]  Clopper-Pearson 95%% [%.4f, %.4f]\n",
+                  study.controllers[k].name.c_str(), study.controllers[k].type.c_str(),
+                  static_cast<long long>(t.successes), static_cast<long long>(t.samples), rate, wilson.lower,
+                  wilson.upper, cp.lower, cp.upper);
+    out << line;
+    out << "  outcomes:";
+    for (const auto& [name, count] : t.outcomes) out << " " << name << " " << count;
+    out << "\n  failures by criterion (among contacts):";
+    for (std::size_t c = 0; c < kCriterionCount; ++c) {
+      out << " " << ToString(Criterion(c)) << " " << t.criterion_failures[c];
+    }
+    out << "\n";
+    std::snprintf(line, sizeof(line), "  %-10s %10s %10s %10s %10s %10s %10s %10s\n", "contact", "min", "q01", "q05",
+                  "median", "q95", "q99", "max");
+    out << line;
+    for (std::size_t q = 0; q < kEnvelopeQuantityCount; ++q) {
+      const Envelope e = SummarizeEnvelope(t.contact_values[q], kEnvelopeProbabilities);
+      if (e.count == 0) continue;
+      std::snprintf(line, sizeof(line), "  %-10s %10.4f %10.4f %10.4f %10.4f %10.4f %10.4f %10.4f\n",
+                    ToString(EnvelopeQuantity(q)).c_str(), e.min, e.quantiles[0].value, e.quantiles[1].value,
+                    e.quantiles[2].value, e.quantiles[3].value, e.quantiles[4].value, e.max);
+      out << line;
+    }
+  }
+  for (std::size_t a = 0; a < summary.variants(); ++a) {
+    for (std::size_t b = a + 1; b < summary.variants(); ++b) {
+      const PairedTable p = summary.Paired(a, b);
+      const McNemarResult m = McNemarExact(p.only_a, p.only_b);
+      std::snprintf(line, sizeof(line),
+                    "paired %s vs %s: both %lld, only %s %lld, only %s %lld, neither %lld; McNemar exact p = %.4g "
+                    "(two-sided)\n",
+                    study.controllers[a].name.c_str(), study.controllers[b].name.c_str(),
+                    static_cast<long long>(p.both), study.controllers[a].name.c_str(),
+                    static_cast<long long>(p.only_a), study.controllers[b].name.c_str(),
+                    static_cast<long long>(p.only_b), static_cast<long long>(p.neither), m.p_two_sided);
+      out << line;
+    }
+  }
+  return out.str();
+}
+
+}  // namespace perch

@@ -1,0 +1,208 @@
+#!/usr/bin/env python3
+"""The architecture rules of perch (issue "Architecture: dependencies in one direction"), checked
+on every #include and CMakeLists.txt of the production tree:
+
+1. Folders depend in one order: engine/core < {controllers, engine/sampling} < engine < reports
+   < sweeps < cli. No include goes against it, and the two middle folders do not include each other.
+2. Only cli/ includes CLI11, writes to stdout or stderr, or knows exit codes (cli/exit_codes.h).
+3. Each folder's CMake targets compile only that folder's files (no target_sources, no source
+   path outside it) and link only perch targets below them.
+4. SUNDIALS headers only in the simulator, the fixed vector and the ODE helpers; TBB only in the
+   batch runner; MPI only in the rank code; yaml-cpp only in the config reader and the study reader.
+   No other header reaches one of them through its includes.
+
+Usage: include_rules.py ROOT        check the tree at ROOT (exit 1 listing every violation)
+       include_rules.py --self-test ROOT   also check that a planted engine -> reports include fails
+"""
+import os
+import re
+import shutil
+import sys
+import tempfile
+
+LAYERS = [  # (folder, rank); a file belongs to the longest folder that contains it
+    ("engine/core", 0),
+    ("controllers", 1),
+    ("engine/sampling", 1),
+    ("engine", 2),
+    ("reports", 3),
+    ("sweeps", 4),
+    ("cli", 5),
+]
+SOURCE_ENDINGS = (".h", ".cc", ".cc.in")
+
+# Rule 4: third-party headers and the files allowed to include them.
+RESTRICTED = {
+    "SUNDIALS": (re.compile(r"^(cvodes?|sundials|nvector|sunlinsol|sunmatrix|sunnonlinsol)/"),
+                 {"engine/simulator.cc", "engine/fixed_vector.h", "engine/fixed_vector.cc",
+                  "engine/core/ode_integration.cc"}),
+    "TBB": (re.compile(r"^(tbb|oneapi)/"), {"engine/batch.cc"}),
+    "MPI": (re.compile(r"^mpi\.h$"), {"engine/mpi_ranks.cc"}),
+    "yaml-cpp": (re.compile(r"^yaml-cpp/"),
+                 {"engine/core/config_reader.h", "engine/core/config_reader.cc", "engine/study.cc",
+                  "engine/gate_spec.cc"}),
+}
+# Files that still include yaml-cpp although rule 4 says they should not. This list may only shrink:
+# each entry is a known debt named in docs (README, "Layout"), not an exception to the rule.
+YAML_DEBT = {"reports/baseline.cc", "reports/report_assets.cc"}
+
+PRINTING = re.compile(r"std::(cout|cerr|clog)\b|\b(std::)?(printf|fprintf|puts|fputs|perror)\s*\(|\bstd(out|err)\b")
+INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]', re.M)
+
+
+def folder_of(path):
+    best = None
+    for folder, rank in LAYERS:
+        if path == folder or path.startswith(folder + "/"):
+            if best is None or len(folder) > len(best[0]):
+                best = (folder, rank)
+    return best
+
+
+def production_files(root):
+    for top in ("engine", "controllers", "sweeps", "reports", "cli"):
+        for dirpath, _, names in os.walk(os.path.join(root, top)):
+            for name in names:
+                if name.endswith(SOURCE_ENDINGS) or name == "CMakeLists.txt":
+                    yield os.path.relpath(os.path.join(dirpath, name), root)
+
+
+def strip_comments(text):
+    text = re.sub(r"/\*.*?\*/", "", text, flags=re.S)
+    text = re.sub(r'"(\\.|[^"\\\n])*"', '""', text)  # string literals cannot print or include
+    return re.sub(r"//[^\n]*", "", text)
+
+
+def includes(root, path):
+    with open(os.path.join(root, path), encoding="utf-8") as f:
+        return [(kind, name) for kind, name in INCLUDE.findall(f.read())]
+
+
+def check(root):
+    errors = []
+    files = sorted(production_files(root))
+    sources = [f for f in files if f.endswith(SOURCE_ENDINGS)]
+    cmakes = [f for f in files if f.endswith("CMakeLists.txt")]
+    project = {f for f in sources}
+    graph = {}
+    for path in sources:
+        here = folder_of(path)
+        graph[path] = []
+        for kind, name in includes(root, path):
+            if kind == '"':
+                if name not in project:
+                    continue  # generated or test-only headers
+                graph[path].append(name)
+                there = folder_of(name)
+                if there[1] > here[1] or (there[1] == here[1] and there[0] != here[0]):
+                    errors.append(f"rule 1: {path} ({here[0]}) includes {name} ({there[0]}): against the layer order")
+                if name == "cli/exit_codes.h" and here[0] != "cli":
+                    errors.append(f"rule 2: {path} includes cli/exit_codes.h: only cli/ knows exit codes")
+            else:
+                if name.startswith("CLI/") and here[0] != "cli":
+                    errors.append(f"rule 2: {path} includes <{name}>: only cli/ uses CLI11")
+                for library, (pattern, allowed) in RESTRICTED.items():
+                    if pattern.search(name) and path not in allowed and not (
+                            library == "yaml-cpp" and path in YAML_DEBT):
+                        errors.append(f"rule 4: {path} includes <{name}>: {library} belongs to "
+                                      f"{', '.join(sorted(allowed))}")
+        if here[0] != "cli":
+            with open(os.path.join(root, path), encoding="utf-8") as f:
+                code = strip_comments(f.read())
+            for line_number, line in enumerate(code.split("\n"), 1):
+                if PRINTING.search(line):
+                    errors.append(f"rule 2: {path}:{line_number}: prints ({line.strip()}); only cli/ prints")
+    # Rule 4, through headers: a header may not reach a restricted library by its includes.
+    direct = {p: {n for k, n in includes(root, p) if k == "<"} for p in sources}
+    for header in (p for p in sources if p.endswith(".h")):
+        seen, stack = set(), [header]
+        while stack:
+            current = stack.pop()
+            if current in seen:
+                continue
+            seen.add(current)
+            stack.extend(graph.get(current, []))
+        for library, (pattern, allowed) in RESTRICTED.items():
+            if header in allowed:
+                continue
+            for reached in sorted(seen - {header}):
+                if reached in allowed and reached.endswith(".h") and any(pattern.search(n) for n in direct[reached]):
+                    errors.append(f"rule 4: {header} reaches {library} through {reached}")
+    # Rule 3: CMake targets.
+    targets = {}
+    for cmake in cmakes:
+        folder = os.path.dirname(cmake)
+        with open(os.path.join(root, cmake), encoding="utf-8") as f:
+            text = re.sub(r"#[^\n]*", "", f.read())
+        if "target_sources" in text:
+            errors.append(f"rule 3: {cmake} uses target_sources")
+        for kind, body in re.findall(r"\badd_(library|executable)\s*\(([^)]*)\)", text):
+            words = body.split()
+            name = words[0]
+            targets[name] = folder_of(folder)
+            for word in words[1:]:
+                if word in ("STATIC", "SHARED", "OBJECT", "INTERFACE"):
+                    continue
+                if ".." in word or "CMAKE_SOURCE_DIR" in word or "/" in word.replace("${CMAKE_CURRENT_BINARY_DIR}/", ""):
+                    errors.append(f"rule 3: {cmake}: target {name} compiles {word}, outside {folder}/")
+    for cmake in cmakes:
+        with open(os.path.join(root, cmake), encoding="utf-8") as f:
+            text = re.sub(r"#[^\n]*", "", f.read())
+        for body in re.findall(r"\btarget_link_libraries\s*\(([^)]*)\)", text):
+            words = body.replace('"', " ").split()
+            name = words[0]
+            if name not in targets:
+                continue
+            for word in words[1:]:
+                linked = re.sub(r"^\$<LINK_LIBRARY:\w+,([\w]+)>$", r"\1", word)
+                if linked in targets and linked != name:
+                    a, b = targets[name], targets[linked]
+                    if b[1] > a[1] or (b[1] == a[1] and b[0] != a[0]):
+                        errors.append(f"rule 3: {cmake}: {name} ({a[0]}) links {linked} ({b[0]}): not below it")
+    return errors
+
+
+def self_test(root):
+    """A copy of the tree with one engine -> reports include planted must fail rule 1."""
+    work = tempfile.mkdtemp(prefix="perch_include_rules.")
+    try:
+        for top in ("engine", "controllers", "sweeps", "reports", "cli"):
+            shutil.copytree(os.path.join(root, top), os.path.join(work, top))
+        planted = os.path.join(work, "engine", "batch.cc")
+        with open(planted, encoding="utf-8") as f:
+            text = f.read()
+        with open(planted, "w", encoding="utf-8") as f:
+            f.write('#include "reports/records_csv.h"\n' + text)
+        errors = check(work)
+        wanted = "rule 1: engine/batch.cc (engine) includes reports/records_csv.h (reports)"
+        if not any(e.startswith(wanted) for e in errors):
+            print("FAIL: a planted engine -> reports include was not caught; got:", *errors, sep="\n  ")
+            return False
+        print("self-test: a planted engine -> reports include is caught")
+        return True
+    finally:
+        shutil.rmtree(work)
+
+
+def main(argv):
+    if len(argv) == 3 and argv[1] == "--self-test":
+        root = argv[2]
+        if not self_test(root):
+            return 1
+    elif len(argv) == 2:
+        root = argv[1]
+    else:
+        print(__doc__)
+        return 2
+    errors = check(root)
+    for e in errors:
+        print(e)
+    if errors:
+        print(f"{len(errors)} architecture violation(s)")
+        return 1
+    print("architecture: every include and target follows the layer rules")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

@@ -1,0 +1,277 @@
+// Tests for engine/core/config_reader.h: the strict reader of one YAML map. Each rejected input has its
+// own test, asserting that the message names the file, the 1-based line, the key path and the
+// violated constraint; accepted values and defaults are recorded in the resolved node.
+#include "engine/core/config_reader.h"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+namespace perch {
+namespace {
+
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+
+// A ConfigMap over `text` (file "f.yaml") with its resolved node.
+struct Reader {
+  explicit Reader(const std::string& text)
+      : resolved(YAML::NodeType::Map),
+        root(ParseYaml(text, "f.yaml"), "", std::make_shared<const std::string>("f.yaml"), resolved) {}
+  YAML::Node resolved;
+  ConfigMap root;
+};
+
+// Runs `read` on a reader of `text` and returns the ConfigError message ("" if none was thrown).
+template <typename F>
+std::string ErrorOf(const std::string& text, F read) {
+  try {
+    Reader r(text);
+    read(r.root);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ConfigReaderTest, ReadsEachTypeAndRecordsIt) {
+  Reader r("x: 0.5\nn: -7\nflag: true\nlabel: GTC\nbig: 12345678901\n");
+  double x = 0;
+  int n = 0;
+  bool flag = false;
+  std::string label;
+  std::int64_t big = 0;
+  r.root.Read("x", &x);
+  r.root.Read("n", &n);
+  r.root.Read("flag", &flag);
+  r.root.Read("label", &label);
+  r.root.Read("big", &big);
+  r.root.RejectUnknownKeys();
+  EXPECT_EQ(x, 0.5);
+  EXPECT_EQ(n, -7);
+  EXPECT_TRUE(flag);
+  EXPECT_EQ(label, "GTC");
+  EXPECT_EQ(big, 12345678901);
+  EXPECT_EQ(r.resolved["x"].as<std::string>(), "0.5");
+  EXPECT_EQ(r.resolved["n"].as<int>(), -7);
+  EXPECT_EQ(r.resolved["label"].as<std::string>(), "GTC");
+}
+
+TEST(ConfigReaderTest, AbsentKeyKeepsTheDefaultAndRecordsIt) {
+  Reader r("present: 1\n");
+  double present = 0, absent = 0.25;
+  bool switch_on = true;
+  r.root.Read("present", &present);
+  r.root.Read("absent", &absent);
+  r.root.Read("switch_on", &switch_on);
+  EXPECT_EQ(absent, 0.25);
+  EXPECT_TRUE(switch_on);
+  EXPECT_FALSE(r.root.Has("absent"));
+  EXPECT_EQ(r.resolved["absent"].as<std::string>(), "0.25");
+  EXPECT_TRUE(r.resolved["switch_on"].as<bool>());
+}
+
+TEST(ConfigReaderTest, NumbersAcceptALeadingPlusAndExponents) {
+  Reader r("a: +2.5\nb: 1e-3\nc: -0\n");
+  double a = 0, b = 0, c = 1;
+  r.root.Read("a", &a);
+  r.root.Read("b", &b);
+  r.root.Read("c", &c);
+  EXPECT_EQ(a, 2.5);
+  EXPECT_EQ(b, 1e-3);
+  EXPECT_EQ(c, 0.0);
+}
+
+TEST(ConfigReaderTest, RejectsUnknownKeyAtTopLevel) {
+  const std::string error = ErrorOf("mass_kg: 1\nmas_kg: 2\n", [](ConfigMap& m) {
+    double mass = 0;
+    m.Read("mass_kg", &mass);
+    m.RejectUnknownKeys();
+  });
+  EXPECT_THAT(error, AllOf(HasSubstr("f.yaml:2:"), HasSubstr("unknown key mas_kg"), HasSubstr("known keys here: mass_kg")));
+}
+
+TEST(ConfigReaderTest, RejectsUnknownKeyInANestedMapWithItsPath) {
+  const std::string error = ErrorOf("name: a\nvehicle:\n  mass_kg: 1\n  mas_kg: 2\n", [](ConfigMap& m) {
+    std::string name;
+    m.Read("name", &name);
+    ConfigMap vehicle = m.Child("vehicle");
+    double mass = 0;
+    vehicle.Read("mass_kg", &mass);
+    vehicle.RejectUnknownKeys();
+  });
+  EXPECT_THAT(error, AllOf(HasSubstr("f.yaml:4:"), HasSubstr("unknown key vehicle.mas_kg")));
+}
+
+TEST(ConfigReaderTest, RejectsDuplicateKey) {
+  // yaml-cpp keeps both entries and returns the first on lookup; the reader must not.
+  const std::string error = ErrorOf("a: 1\nb: 2\na: 3\n", [](ConfigMap&) {});
+  EXPECT_THAT(error, AllOf(HasSubstr("f.yaml:3:"), HasSubstr("duplicate key a"), HasSubstr("first given at line 1")));
+}
+
+TEST(ConfigReaderTest, RejectsDuplicateKeyInANestedMap) {
+  const std::string error = ErrorOf("vehicle:\n  mass_kg: 1\n  inertia_kgm2: 2\n  mass_kg: 3\n",
+                                    [](ConfigMap& m) { m.Child("vehicle"); });
+  EXPECT_THAT(error, AllOf(HasSubstr("f.yaml:4:"), HasSubstr("duplicate key vehicle.mass_kg"),
+                           HasSubstr("first given at line 2")));
+}
+
+TEST(ConfigReaderTest, RejectsTextForANumber) {
+  const std::string error = ErrorOf("\nmass_kg: heavy\n", [](ConfigMap& m) {
+    double mass = 0;
+    m.Read("mass_kg", &mass);
+  });
+  EXPECT_THAT(error, HasSubstr("f.yaml:2: mass_kg = heavy. Expected a number"));
+}
+
+TEST(ConfigReaderTest, RejectsAListForANumber) {
+  const std::string error = ErrorOf("mass_kg: [1, 2]\n", [](ConfigMap& m) {
+    double mass = 0;
+    m.Read("mass_kg", &mass);
+  });
+  EXPECT_THAT(error, HasSubstr("f.yaml:1: mass_kg = a list. Expected a number"));
+}
+
+TEST(ConfigReaderTest, RejectsAnEmptyValueForANumber) {
+  const std::string error = ErrorOf("mass_kg:\n", [](ConfigMap& m) {
+    double mass = 0;
+    m.Read("mass_kg", &mass);
+  });
+  EXPECT_THAT(error, HasSubstr("f.yaml:1: mass_kg = null. Expected a number"));
+}
+
+TEST(ConfigReaderTest, RejectsNotANumber) {
+  for (const char* spelling : {".nan", ".NaN", ".NAN", "nan"}) {
+    const std::string error = ErrorOf(std::string("x: 1\nmass_kg: ") + spelling + "\n", [](ConfigMap& m) {
+      double mass = 0;
+      m.Read("mass_kg", &mass);
+    });
+    EXPECT_THAT(error, HasSubstr(std::string("f.yaml:2: mass_kg = ") + spelling + ". Violated constraint: a finite number"));
+  }
+}
+
+// Regression: the YAML spellings .NAN, .INF, +.inf, -.Inf ... were rejected as "Expected a number"
+// instead of naming the constraint they violate.
+TEST(ConfigReaderTest, RejectsInfinityInEverySpelling) {
+  for (const char* spelling : {".inf", "-.inf", "+.inf", ".Inf", "-.Inf", ".INF", "-.INF", "inf", "-inf", "infinity"}) {
+    const std::string error = ErrorOf(std::string("mass_kg: ") + spelling + "\n", [](ConfigMap& m) {
+      double mass = 0;
+      m.Read("mass_kg", &mass);
+    });
+    EXPECT_THAT(error, HasSubstr(std::string("f.yaml:1: mass_kg = ") + spelling + ". Violated constraint: a finite number"));
+  }
+}
+
+TEST(ConfigReaderTest, RejectsAFractionForAnInteger) {
+  const std::string error = ErrorOf("steps: 2.5\n", [](ConfigMap& m) {
+    std::int64_t steps = 0;
+    m.Read("steps", &steps);
+  });
+  EXPECT_THAT(error, HasSubstr("f.yaml:1: steps = 2.5. Expected an integer"));
+}
+
+TEST(ConfigReaderTest, RejectsAnIntegerBeyond32Bits) {
+  const std::string error = ErrorOf("intervals: 3000000000\n", [](ConfigMap& m) {
+    int intervals = 0;
+    m.Read("intervals", &intervals);
+  });
+  EXPECT_THAT(error, HasSubstr("f.yaml:1: intervals = 3000000000. Violated constraint: fits in 32 bits"));
+}
+
+TEST(ConfigReaderTest, RejectsANonBoolean) {
+  const std::string error = ErrorOf("a: 1\nlag_compensation: yes\n", [](ConfigMap& m) {
+    bool on = false;
+    m.Read("lag_compensation", &on);
+  });
+  EXPECT_THAT(error, HasSubstr("f.yaml:2: lag_compensation = yes. Expected true or false"));
+}
+
+TEST(ConfigReaderTest, RejectsAMapForText) {
+  const std::string error = ErrorOf("name: {a: 1}\n", [](ConfigMap& m) {
+    std::string name;
+    m.Read("name", &name);
+  });
+  EXPECT_THAT(error, HasSubstr("f.yaml:1: name is a map. Expected a text value"));
+}
+
+TEST(ConfigReaderTest, RejectsAScalarWhereAMapIsExpected) {
+  const std::string error = ErrorOf("name: a\nvehicle: 3\n", [](ConfigMap& m) { m.Child("vehicle"); });
+  EXPECT_THAT(error, HasSubstr("f.yaml:2: vehicle is 3. Expected a map of keys to values"));
+}
+
+TEST(ConfigReaderTest, RejectsAMapWhereAListIsExpected) {
+  const std::string error = ErrorOf("cases:\n  a: 1\n", [](ConfigMap& m) { m.ChildList("cases"); });
+  EXPECT_THAT(error, HasSubstr("f.yaml:1: cases is a map. Expected a list"));
+}
+
+TEST(ConfigReaderTest, RejectsAListItemThatIsNotAMap) {
+  const std::string error = ErrorOf("cases:\n  - name: A\n  - B\n", [](ConfigMap& m) { m.ChildList("cases"); });
+  EXPECT_THAT(error, HasSubstr("f.yaml:3: cases[1] is B. Expected a map of keys to values"));
+}
+
+TEST(ConfigReaderTest, RejectsADocumentThatIsNotAMap) {
+  const std::string error = ErrorOf("- a\n- b\n", [](ConfigMap&) {});
+  EXPECT_THAT(error, HasSubstr("f.yaml:1: the document is a list. Expected a map of keys to values"));
+}
+
+TEST(ConfigReaderTest, RejectsAnUnknownEnumValueListingTheChoices) {
+  enum class Color { kRed, kBlue };
+  const std::string error = ErrorOf("a: 1\ncolor: green\n", [](ConfigMap& m) {
+    Color color = Color::kRed;
+    m.ReadEnum(
+        "color", &color,
+        +[](const std::string& t, Color* c) {
+          if (t == "red") { *c = Color::kRed; return true; }
+          if (t == "blue") { *c = Color::kBlue; return true; }
+          return false;
+        },
+        +[](Color c) { return std::string(c == Color::kRed ? "red" : "blue"); }, {Color::kRed, Color::kBlue});
+  });
+  EXPECT_THAT(error, HasSubstr("f.yaml:2: color = green. Violated constraint: one of red, blue"));
+}
+
+TEST(ConfigReaderTest, RequireNamesTheKeyLineAndConstraint) {
+  const std::string error = ErrorOf("gains:\n  k_p: 1\n  k_v: -2\n", [](ConfigMap& m) {
+    ConfigMap gains = m.Child("gains");
+    double kv = 0;
+    gains.Read("k_v", &kv);
+    gains.Require("k_v", kv >= 0.0, kv, "k_v >= 0");
+  });
+  EXPECT_THAT(error, HasSubstr("f.yaml:3: gains.k_v = -2. Violated constraint: k_v >= 0"));
+}
+
+TEST(ConfigReaderTest, ReportsYamlSyntaxErrorsWithTheirLine) {
+  struct Bad { const char* text; const char* location; };
+  const Bad cases[] = {
+      {"a: 1\nb: 2\n  c: 3\n", "f.yaml:3: YAML syntax error"},        // over-indented key on line 3
+      {"a: 1\n\tb: 2\n", "f.yaml:2: YAML syntax error"},               // a tab indents line 2
+      {"a: 1\nb: {c: 1\nd: 2\n", "f.yaml:3: YAML syntax error"},       // unclosed flow map
+  };
+  for (const Bad& bad : cases) {
+    try {
+      ParseYaml(bad.text, "f.yaml");
+      ADD_FAILURE() << "no error for " << bad.text;
+    } catch (const ConfigError& e) {
+      EXPECT_THAT(std::string(e.what()), HasSubstr(bad.location)) << bad.text;
+    }
+  }
+}
+
+TEST(ConfigReaderTest, ChildMapsRecordTheirResolvedValuesUnderTheirKey) {
+  Reader r("vehicle:\n  mass_kg: 0.3\n");
+  ConfigMap vehicle = r.root.Child("vehicle");
+  double mass = 0, inertia = 0.002;
+  vehicle.Read("mass_kg", &mass);
+  vehicle.Read("inertia_kgm2", &inertia);
+  EXPECT_EQ(r.resolved["vehicle"]["mass_kg"].as<std::string>(), "0.3");
+  EXPECT_EQ(r.resolved["vehicle"]["inertia_kgm2"].as<std::string>(), "0.002");
+  EXPECT_EQ(vehicle.KeyPath("mass_kg"), "vehicle.mass_kg");
+  EXPECT_EQ(vehicle.Location("mass_kg"), "f.yaml:2");
+}
+
+}  // namespace
+}  // namespace perch

@@ -1,0 +1,50 @@
+// Importance sampling of a failure probability against plain Monte Carlo on the same study, where
+// both are affordable.
+#include "engine/rare_event.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "engine/study.h"
+
+namespace perch {
+namespace {
+
+TEST(RareEventTest, ImportanceEstimateAgreesWithPlainMonteCarlo) {
+  Study study;
+  std::string error;
+  ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/rare_mod.yaml", &study, &error)) << error;
+  RareOptions options;
+  options.samples = 1500;
+  options.check_samples = 8000;
+  RareResult r;
+  ASSERT_TRUE(EstimateRareFailure(study, static_cast<std::size_t>(study.FindController("Mod")), options, &r, &error))
+      << error;
+  ASSERT_FALSE(r.design_points.empty());
+  // Mod fails in about 4 % of this study's samples. The two 95 % intervals must overlap, and the
+  // importance estimate must lie within 4 of its standard errors of the plain estimate.
+  const double plain = static_cast<double>(r.plain_failures) / r.plain_samples;
+  EXPECT_LT(r.importance.lower, r.plain_upper);
+  EXPECT_GT(r.importance.upper, r.plain_lower);
+  EXPECT_NEAR(r.importance.probability, plain, 4 * r.importance.standard_error + 4 * std::sqrt(plain / r.plain_samples));
+  // The proposal puts failures in front of the estimator: far more failing samples than plain sampling would.
+  EXPECT_GT(r.importance.hits, static_cast<std::int64_t>(4 * plain * options.samples));
+}
+
+TEST(RareEventTest, RejectsAStudyWithoutPerturbationsAndAnUnknownCriterion) {
+  Study study;
+  std::string error;
+  ASSERT_TRUE(LoadStudyFromText("cases: [{name: A}]", "x.yaml", &study, &error)) << error;
+  RareResult r;
+  EXPECT_FALSE(EstimateRareFailure(study, 0, {}, &r, &error));
+  EXPECT_NE(error.find("monte_carlo.perturbations"), std::string::npos) << error;
+  ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/rare_mod.yaml", &study, &error)) << error;
+  RareOptions options;
+  options.criterion = "speed";
+  EXPECT_FALSE(EstimateRareFailure(study, 0, options, &r, &error));
+  EXPECT_NE(error.find("--criterion speed"), std::string::npos) << error;
+}
+
+}  // namespace
+}  // namespace perch
