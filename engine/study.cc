@@ -40,10 +40,8 @@ void ReadVehicle(ConfigMap map, VehicleParams* v) {
 
 void ReadPlan(ConfigMap map, PlanOptions* p) {
   map.Read("time_scale", &p->time_scale);
-  map.ReadEnum("pitch_profile", &p->pitch_profile, FromString, ToString,
-               {PitchProfile::kCubic, PitchProfile::kQuintic});
-  map.ReadEnum("speed_specification", &p->speed_specification, FromString, ToString,
-               {SpeedSpecification::kInitialSpeed, SpeedSpecification::kContactSpeed});
+  map.ReadEnum("pitch_profile", &p->pitch_profile);
+  map.ReadEnum("speed_specification", &p->speed_specification);
   map.Read("initial_speed_mps", &p->initial_speed_mps);
   map.Read("contact_speed_mps", &p->contact_speed_mps);
   map.Read("wall_x_m", &p->wall_x_m);

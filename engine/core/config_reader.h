@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/enum_names.h"
+
 
 // Declared only: yaml-cpp's headers stay in config_reader.cc and in the study reader (engine/study.cc,
 // engine/gate_spec.cc), the files that handle YAML nodes. Everyone else reads keys through ConfigMap.
@@ -49,6 +51,9 @@ class ConfigMap {
   template <typename Enum>
   void ReadEnum(const std::string& key, Enum* value, bool (*from_string)(const std::string&, Enum*),
                 std::string (*to_string)(Enum), const std::vector<Enum>& choices);
+  // Reads one of the names of the enum's table (engine/core/enum_names.h).
+  template <NamedEnum Enum>
+  void ReadEnum(const std::string& key, Enum* value);
 
   // Range checks on a value already read, with the key's location in the message.
   void Require(const std::string& key, bool ok, double value, const std::string& constraint) const;
@@ -93,6 +98,15 @@ void ConfigMap::ReadEnum(const std::string& key, Enum* value, bool (*from_string
     std::string list;
     for (Enum e : choices) list += (list.empty() ? "" : ", ") + to_string(e);
     Fail(key, KeyPath(key) + " = " + text + ". Violated constraint: one of " + list);
+  }
+}
+
+template <NamedEnum Enum>
+void ConfigMap::ReadEnum(const std::string& key, Enum* value) {
+  std::string text = ToString(*value);
+  Read(key, &text);
+  if (!FromString(text, value)) {
+    Fail(key, KeyPath(key) + " = " + text + ". Violated constraint: one of " + EnumNameList<Enum>());
   }
 }
 

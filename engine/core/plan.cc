@@ -20,34 +20,6 @@ double Hermite(double s, double p0, double m0, double p1, double m1) {
 
 }  // namespace
 
-std::string ToString(PitchProfile profile) {
-  switch (profile) {
-    case PitchProfile::kCubic: return "cubic";
-    case PitchProfile::kQuintic: return "quintic";
-  }
-  return "unknown";
-}
-
-bool FromString(const std::string& text, PitchProfile* profile) {
-  if (text == "cubic") { *profile = PitchProfile::kCubic; return true; }
-  if (text == "quintic") { *profile = PitchProfile::kQuintic; return true; }
-  return false;
-}
-
-std::string ToString(SpeedSpecification spec) {
-  switch (spec) {
-    case SpeedSpecification::kInitialSpeed: return "initial_speed";
-    case SpeedSpecification::kContactSpeed: return "contact_speed";
-  }
-  return "unknown";
-}
-
-bool FromString(const std::string& text, SpeedSpecification* spec) {
-  if (text == "initial_speed") { *spec = SpeedSpecification::kInitialSpeed; return true; }
-  if (text == "contact_speed") { *spec = SpeedSpecification::kContactSpeed; return true; }
-  return false;
-}
-
 bool PlanOptions::IsValid(std::string* error) const {
   if (!std::isfinite(time_scale) || time_scale < 1.0) {
     *error = ViolatedConstraint("plan.time_scale", time_scale,

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/enum_names.h"
 #include "engine/core/model.h"
 #include "engine/core/vehicle.h"
 
@@ -15,14 +16,16 @@ enum class PitchProfile {
   kCubic,    // theta = pi/2 (3 s^2 - 2 s^3): zero rate at both ends (the paper's spline)
   kQuintic,  // theta = pi/2 (10 s^3 - 15 s^4 + 6 s^5): zero rate and acceleration at both ends
 };
-std::string ToString(PitchProfile profile);
-bool FromString(const std::string& text, PitchProfile* profile);
+inline constexpr EnumName<PitchProfile> kPitchProfileNames[] = {{PitchProfile::kCubic, "cubic"},
+                                                                 {PitchProfile::kQuintic, "quintic"}};
+constexpr std::span<const EnumName<PitchProfile>> NamesOf(PitchProfile) { return kPitchProfileNames; }
 
 // Which speed the plan is given: the initial horizontal speed U0 (the paper's nominal, 3 m/s), or
 // the desired contact speed, from which U0 is solved.
 enum class SpeedSpecification { kInitialSpeed, kContactSpeed };
-std::string ToString(SpeedSpecification spec);
-bool FromString(const std::string& text, SpeedSpecification* spec);
+inline constexpr EnumName<SpeedSpecification> kSpeedSpecificationNames[] = {
+    {SpeedSpecification::kInitialSpeed, "initial_speed"}, {SpeedSpecification::kContactSpeed, "contact_speed"}};
+constexpr std::span<const EnumName<SpeedSpecification>> NamesOf(SpeedSpecification) { return kSpeedSpecificationNames; }
 
 struct PlanOptions {
   double time_scale = 2.0;  // S in T_est = S * sqrt(pi / beta_max)
