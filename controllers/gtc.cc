@@ -6,20 +6,6 @@
 
 namespace perch {
 
-std::string ToString(PitchCommandSource source) {
-  switch (source) {
-    case PitchCommandSource::kThrustDirection: return "thrust_direction";
-    case PitchCommandSource::kPlanned: return "planned";
-  }
-  return "unknown";
-}
-
-bool FromString(const std::string& text, PitchCommandSource* source) {
-  if (text == "thrust_direction") { *source = PitchCommandSource::kThrustDirection; return true; }
-  if (text == "planned") { *source = PitchCommandSource::kPlanned; return true; }
-  return false;
-}
-
 GtcOptions ReadGtcOptions(ConfigMap& options) {
   GtcOptions o;
   const struct { const char* key; double* value; } gains[] = {
@@ -32,8 +18,7 @@ GtcOptions ReadGtcOptions(ConfigMap& options) {
     options.Read(gain.key, gain.value);
     options.Require(gain.key, *gain.value >= 0.0, *gain.value, std::string(gain.key) + " >= 0");
   }
-  options.ReadEnum("pitch_command", &o.pitch_command, FromString, ToString,
-                   {PitchCommandSource::kThrustDirection, PitchCommandSource::kPlanned});
+  options.ReadEnum("pitch_command", &o.pitch_command);
   options.Read("acceleration_feedforward", &o.acceleration_feedforward);
   options.Read("pitch_accel_feedforward", &o.pitch_accel_feedforward);
   options.Read("lag_compensation", &o.lag_compensation);

@@ -22,13 +22,14 @@
 
 #include "controllers/controller.h"
 #include "engine/core/config_reader.h"
+#include "engine/core/enum_names.h"
 #include "engine/core/vehicle.h"
 
 namespace perch {
 
 enum class PitchCommandSource { kThrustDirection, kPlanned };
-std::string ToString(PitchCommandSource source);
-bool FromString(const std::string& text, PitchCommandSource* source);
+inline constexpr EnumName<PitchCommandSource> kPitchCommandSourceNames[] = {{PitchCommandSource::kThrustDirection, "thrust_direction"}, {PitchCommandSource::kPlanned, "planned"}};
+constexpr std::span<const EnumName<PitchCommandSource>> NamesOf(PitchCommandSource) { return kPitchCommandSourceNames; }
 
 struct GtcOptions {
   // Gain rule (docs/reproduction.md): position loop omega_n = 5 rad/s, zeta = 1 with the nominal

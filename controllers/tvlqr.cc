@@ -33,12 +33,6 @@ void Linearise(const VehicleParams& v, const ReferencePoint& r, Matrix6* a, Matr
 
 }  // namespace
 
-std::string ToString(ReferenceIndexing indexing) { return indexing == ReferenceIndexing::kTime ? "time" : "position"; }
-bool FromString(const std::string& text, ReferenceIndexing* indexing) {
-  if (text == "time") { *indexing = ReferenceIndexing::kTime; return true; }
-  if (text == "position") { *indexing = ReferenceIndexing::kPosition; return true; }
-  return false;
-}
 
 TvlqrController::TvlqrController(const TvlqrOptions& options, const VehicleParams& nominal, const Plan& plan)
     : options_(options), nominal_(nominal), duration_s_(plan.duration_s()) {
@@ -132,8 +126,7 @@ namespace {
 
 std::unique_ptr<Controller> MakeTvlqr(const ControllerContext& context, ConfigMap& options) {
   TvlqrOptions o;
-  options.ReadEnum("indexing", &o.indexing, FromString, ToString,
-                   {ReferenceIndexing::kTime, ReferenceIndexing::kPosition});
+  options.ReadEnum("indexing", &o.indexing);
   const struct { const char* key; double* value; } positive[] = {
       {"x_error_m", &o.x_error_m},           {"z_error_m", &o.z_error_m},
       {"pitch_error_rad", &o.pitch_error_rad}, {"u_error_mps", &o.u_error_mps},

@@ -18,13 +18,14 @@
 #include <vector>
 
 #include "controllers/controller.h"
+#include "engine/core/enum_names.h"
 #include "engine/core/vehicle.h"
 
 namespace perch {
 
 enum class ReferenceIndexing { kTime, kPosition };
-std::string ToString(ReferenceIndexing indexing);
-bool FromString(const std::string& text, ReferenceIndexing* indexing);
+inline constexpr EnumName<ReferenceIndexing> kReferenceIndexingNames[] = {{ReferenceIndexing::kTime, "time"}, {ReferenceIndexing::kPosition, "position"}};
+constexpr std::span<const EnumName<ReferenceIndexing>> NamesOf(ReferenceIndexing) { return kReferenceIndexingNames; }
 
 struct TvlqrOptions {
   ReferenceIndexing indexing = ReferenceIndexing::kTime;

@@ -26,59 +26,6 @@
 
 namespace perch {
 
-std::string ToString(IntegrationMethod method) {
-  return method == IntegrationMethod::kAdams ? "adams" : "bdf";
-}
-bool FromString(const std::string& text, IntegrationMethod* method) {
-  if (text == "adams") { *method = IntegrationMethod::kAdams; return true; }
-  if (text == "bdf") { *method = IntegrationMethod::kBdf; return true; }
-  return false;
-}
-
-std::string ToString(LinearSolverKind kind) { return kind == LinearSolverKind::kDense ? "dense" : "klu"; }
-bool FromString(const std::string& text, LinearSolverKind* kind) {
-  if (text == "dense") { *kind = LinearSolverKind::kDense; return true; }
-  if (text == "klu") { *kind = LinearSolverKind::kKlu; return true; }
-  return false;
-}
-
-std::string ToString(JacobianSource source) {
-  return source == JacobianSource::kAnalytic ? "analytic" : "difference_quotient";
-}
-bool FromString(const std::string& text, JacobianSource* source) {
-  if (text == "analytic") { *source = JacobianSource::kAnalytic; return true; }
-  if (text == "difference_quotient") { *source = JacobianSource::kDifferenceQuotient; return true; }
-  return false;
-}
-
-std::string ToString(InitialRotors rotors) { return rotors == InitialRotors::kHover ? "hover" : "plan"; }
-bool FromString(const std::string& text, InitialRotors* rotors) {
-  if (text == "hover") { *rotors = InitialRotors::kHover; return true; }
-  if (text == "plan") { *rotors = InitialRotors::kPlan; return true; }
-  return false;
-}
-
-std::string ToString(OutcomeKind kind) {
-  switch (kind) {
-    case OutcomeKind::kContact: return "contact";
-    case OutcomeKind::kGroundStrike: return "ground_strike";
-    case OutcomeKind::kTimeout: return "timeout";
-    case OutcomeKind::kTooManySteps: return "too_many_steps";
-    case OutcomeKind::kNonFinite: return "non_finite";
-    case OutcomeKind::kSolverFailure: return "solver_failure";
-    case OutcomeKind::kWallClockLimit: return "wall_clock_limit";
-  }
-  return "unknown";
-}
-bool FromString(const std::string& text, OutcomeKind* kind) {
-  for (OutcomeKind k : {OutcomeKind::kContact, OutcomeKind::kGroundStrike, OutcomeKind::kTimeout,
-                        OutcomeKind::kTooManySteps, OutcomeKind::kNonFinite, OutcomeKind::kSolverFailure,
-                        OutcomeKind::kWallClockLimit}) {
-    if (text == ToString(k)) { *kind = k; return true; }
-  }
-  return false;
-}
-
 bool SolverOptions::IsValid(std::string* error) const {
   if (!(relative_tolerance > 0.0 && relative_tolerance < 1.0)) {
     *error = ViolatedConstraint("solver.relative_tolerance", relative_tolerance, "0 < relative_tolerance < 1");

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "controllers/controller.h"
+#include "engine/core/enum_names.h"
 #include "engine/core/flight_computer.h"
 #include "engine/core/model.h"
 #include "engine/core/plan.h"
@@ -25,8 +26,8 @@ enum class IntegrationMethod {
   kAdams,  // Adams-Moulton with fixed-point iteration: non-stiff, no Jacobian (the default)
   kBdf,    // BDF with Newton iteration and a direct linear solver (SolverOptions::linear_solver)
 };
-std::string ToString(IntegrationMethod method);
-bool FromString(const std::string& text, IntegrationMethod* method);
+inline constexpr EnumName<IntegrationMethod> kIntegrationMethodNames[] = {{IntegrationMethod::kAdams, "adams"}, {IntegrationMethod::kBdf, "bdf"}};
+constexpr std::span<const EnumName<IntegrationMethod>> NamesOf(IntegrationMethod) { return kIntegrationMethodNames; }
 
 // The linear solver of BDF's Newton iteration (unused by Adams). docs/performance.md says which
 // to use when.
@@ -34,8 +35,8 @@ enum class LinearSolverKind {
   kDense,  // SUNDIALS' dense LU
   kKlu,    // SuiteSparse KLU on the closed loop's sparse Jacobian (51 of 100 entries; analytic only)
 };
-std::string ToString(LinearSolverKind kind);
-bool FromString(const std::string& text, LinearSolverKind* kind);
+inline constexpr EnumName<LinearSolverKind> kLinearSolverKindNames[] = {{LinearSolverKind::kDense, "dense"}, {LinearSolverKind::kKlu, "klu"}};
+constexpr std::span<const EnumName<LinearSolverKind>> NamesOf(LinearSolverKind) { return kLinearSolverKindNames; }
 
 // Where BDF's Newton matrix comes from (unused by Adams).
 enum class JacobianSource {
@@ -44,8 +45,8 @@ enum class JacobianSource {
                         // interface exposes Compute only)
   kDifferenceQuotient,  // CVODE's own column-by-column difference quotients (dense only)
 };
-std::string ToString(JacobianSource source);
-bool FromString(const std::string& text, JacobianSource* source);
+inline constexpr EnumName<JacobianSource> kJacobianSourceNames[] = {{JacobianSource::kAnalytic, "analytic"}, {JacobianSource::kDifferenceQuotient, "difference_quotient"}};
+constexpr std::span<const EnumName<JacobianSource>> NamesOf(JacobianSource) { return kJacobianSourceNames; }
 
 // The N_Vector that holds the state. Not a study key: the serial vector is kept for the test that
 // shows the fixed one gives bitwise the same runs, and for the benchmark.
@@ -82,8 +83,8 @@ enum class InitialRotors {
   kPlan,   // at the speeds the mixer gives for the plan's own t = 0 command (thrust m g, moment
            // I thetaddot_d(0)): the vehicle was already spun up for the manoeuvre
 };
-std::string ToString(InitialRotors rotors);
-bool FromString(const std::string& text, InitialRotors* rotors);
+inline constexpr EnumName<InitialRotors> kInitialRotorsNames[] = {{InitialRotors::kHover, "hover"}, {InitialRotors::kPlan, "plan"}};
+constexpr std::span<const EnumName<InitialRotors>> NamesOf(InitialRotors) { return kInitialRotorsNames; }
 
 struct SimulationOptions {
   SolverOptions solver;
@@ -124,8 +125,8 @@ enum class OutcomeKind {
   kSolverFailure,  // CVODE failed (its own message is kept)
   kWallClockLimit, // simulation.max_wall_seconds passed: depends on the machine, NOT reproducible
 };
-std::string ToString(OutcomeKind kind);
-bool FromString(const std::string& text, OutcomeKind* kind);
+inline constexpr EnumName<OutcomeKind> kOutcomeKindNames[] = {{OutcomeKind::kContact, "contact"}, {OutcomeKind::kGroundStrike, "ground_strike"}, {OutcomeKind::kTimeout, "timeout"}, {OutcomeKind::kTooManySteps, "too_many_steps"}, {OutcomeKind::kNonFinite, "non_finite"}, {OutcomeKind::kSolverFailure, "solver_failure"}, {OutcomeKind::kWallClockLimit, "wall_clock_limit"}};
+constexpr std::span<const EnumName<OutcomeKind>> NamesOf(OutcomeKind) { return kOutcomeKindNames; }
 
 struct Outcome {
   OutcomeKind kind = OutcomeKind::kSolverFailure;

@@ -56,26 +56,22 @@ void ReadPlan(ConfigMap map, PlanOptions* p) {
 void ReadSimulation(ConfigMap map, SimulationOptions* s) {
   map.Read("max_time_s", &s->max_time_s);
   map.Read("floor_z_m", &s->floor_z_m);
-  map.ReadEnum("initial_rotors", &s->initial_rotors, FromString, ToString,
-               {InitialRotors::kHover, InitialRotors::kPlan});
+  map.ReadEnum("initial_rotors", &s->initial_rotors);
   map.Read("trace_interval_s", &s->trace_interval_s);
   map.Read("max_wall_seconds", &s->solver.max_elapsed_seconds);
   map.Require("max_wall_seconds", s->solver.max_elapsed_seconds >= 0.0 && s->solver.max_elapsed_seconds <= 86400.0,
               s->solver.max_elapsed_seconds, "0 <= max_wall_seconds <= 86400 (0: no wall-clock limit)");
   {
     ConfigMap solver = map.Child("solver");
-    solver.ReadEnum("method", &s->solver.method, FromString, ToString,
-                    {IntegrationMethod::kAdams, IntegrationMethod::kBdf});
+    solver.ReadEnum("method", &s->solver.method);
     solver.Read("relative_tolerance", &s->solver.relative_tolerance);
     solver.Read("absolute_tolerance", &s->solver.absolute_tolerance);
     solver.Read("max_steps", &s->solver.max_steps);
     solver.Read("max_order", &s->solver.max_order);
     solver.Read("nonlinear_convergence_coefficient", &s->solver.nonlinear_convergence_coefficient);
     solver.Read("restart_at_plan_end", &s->solver.restart_at_plan_end);
-    solver.ReadEnum("linear_solver", &s->solver.linear_solver, FromString, ToString,
-                    {LinearSolverKind::kDense, LinearSolverKind::kKlu});
-    solver.ReadEnum("jacobian", &s->solver.jacobian, FromString, ToString,
-                    {JacobianSource::kAnalytic, JacobianSource::kDifferenceQuotient});
+    solver.ReadEnum("linear_solver", &s->solver.linear_solver);
+    solver.ReadEnum("jacobian", &s->solver.jacobian);
     solver.RejectUnknownKeys();
     std::string error;
     RequireValid(solver, s->solver.IsValid(&error), error);
