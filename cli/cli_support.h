@@ -7,7 +7,7 @@
 
 #include "cli/exit_codes.h"
 #include "engine/core/status.h"
-#include "engine/study.h"
+#include "engine/study_reader.h"
 #include "reports/report_assets.h"
 
 namespace perch {

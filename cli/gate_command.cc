@@ -9,6 +9,7 @@
 #include "cli/exit_codes.h"
 #include "reports/gate.h"
 #include "engine/monte_carlo.h"
+#include "engine/study_reader.h"
 #include "engine/mc_summary.h"
 #include "reports/output_files.h"
 #include "engine/core/statistics.h"

@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "cli/exit_codes.h"
-#include "engine/study.h"
+#include "engine/study_reader.h"
 #include "engine/rare_event.h"
 
 namespace perch {

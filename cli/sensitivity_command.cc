@@ -12,7 +12,7 @@
 #include "engine/batch.h"
 #include "cli/cli_support.h"
 #include "engine/sensitivity.h"
-#include "engine/study.h"
+#include "engine/study_reader.h"
 #include "engine/monte_carlo.h"
 #include "reports/output_files.h"
 #include "engine/core/statistics.h"

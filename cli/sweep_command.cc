@@ -10,7 +10,7 @@
 #include "cli/cli_command.h"
 #include "cli/cli_support.h"
 #include "cli/progress.h"
-#include "engine/study.h"
+#include "engine/study_reader.h"
 #include "reports/output_files.h"
 #include "reports/report_assets.h"
 #include "sweeps/sweep.h"

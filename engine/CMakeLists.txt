@@ -12,6 +12,7 @@ add_library(perch_engine STATIC
   simulator.cc
   fixed_vector.cc
   study.cc
+  study_reader.cc
   gate_spec.cc
   run.cc
   batch.cc

@@ -1,14 +1,14 @@
 // The `gate:` section of a study: how `perch gate` judges a controller change (the significance of
 // the success-rate tests, a practical margin, the contact-envelope quantiles and their tolerances,
 // the allowed rise in solver failures, and an optional reference/candidate pair for A/B gating in
-// one run). Only the judging lives here; reports/gate.h does the comparison.
+// one run). Only the judging lives here; reports/gate.h does the comparison and
+// engine/study_reader.cc reads the section.
 #pragma once
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "engine/core/config_reader.h"
 
 namespace perch {
 
@@ -46,9 +46,5 @@ const std::vector<std::string>& GateEnvelopeQuantities();
 
 // "q95" -> 0.95; false unless `key` is q01 .. q99 (two digits).
 bool ParseQuantileKey(const std::string& key, double* probability);
-
-// Reads the `gate:` map (absent: the defaults above) and checks it, with the names of the study's
-// controller variants for reference/candidate. Throws ConfigError naming file, line, key and value.
-void ReadGate(ConfigMap map, const std::vector<std::string>& controller_names, GateSpec* gate);
 
 }  // namespace perch

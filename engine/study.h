@@ -1,8 +1,11 @@
 // A study: the validated, plain-struct form of a YAML study file (vehicle, plan, simulation,
 // success envelope, controller variants, explicit cases), with its plan built once and the resolved
-// configuration (every value used, defaults included) kept for writing beside the results.
+// configuration (every value used, defaults included) kept for writing beside the results, and the
+// closed loop of one run built from it. Reading YAML is engine/study_reader.h's; this header
+// reaches no YAML.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -54,19 +57,6 @@ struct Study {
   // Index of the controller named `name`, or -1.
   int FindController(const std::string& name) const;
 };
-
-// Command-line values that replace the study file's (and appear in its resolved form).
-struct StudyOverrides {
-  std::int64_t samples = -1;  // monte_carlo.samples; -1: keep
-  std::int64_t seed = -1;     // monte_carlo.seed; -1: keep
-};
-
-// Load and validate. On failure returns false with *error = "FILE:LINE: message" and leaves
-// *study untouched.
-bool LoadStudyFromFile(const std::string& path, Study* study, std::string* error,
-                       const StudyOverrides& overrides = {});
-bool LoadStudyFromText(const std::string& yaml_text, const std::string& source_name, Study* study,
-                       std::string* error, const StudyOverrides& overrides = {});
 
 // The closed loop and initial state of one run of the study. `run_index` (the sample index of a
 // Monte Carlo run, the case index of a case) selects the sensor noise of a discrete flight computer.

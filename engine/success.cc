@@ -8,20 +8,6 @@
 
 namespace perch {
 
-std::string ToString(Criterion criterion) {
-  switch (criterion) {
-    case Criterion::kMinNormalSpeed: return "min_normal_speed";
-    case Criterion::kMaxNormalSpeed: return "max_normal_speed";
-    case Criterion::kTangentialSpeed: return "tangential_speed";
-    case Criterion::kPitch: return "pitch";
-    case Criterion::kPitchRate: return "pitch_rate";
-    case Criterion::kHeight: return "height";
-    case Criterion::kContactTime: return "contact_time";
-    case Criterion::kCount: break;
-  }
-  return "unknown";
-}
-
 std::string UnitOf(Criterion criterion) {
   switch (criterion) {
     case Criterion::kMinNormalSpeed:

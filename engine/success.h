@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <string>
 
+#include "engine/core/enum_names.h"
 #include "engine/simulator.h"
 
 namespace perch {
@@ -22,7 +23,15 @@ enum class Criterion : std::size_t {
   kCount
 };
 constexpr std::size_t kCriterionCount = static_cast<std::size_t>(Criterion::kCount);
-std::string ToString(Criterion criterion);
+inline constexpr EnumName<Criterion> kCriterionNames[] = {{Criterion::kMinNormalSpeed, "min_normal_speed"},
+                                                           {Criterion::kMaxNormalSpeed, "max_normal_speed"},
+                                                           {Criterion::kTangentialSpeed, "tangential_speed"},
+                                                           {Criterion::kPitch, "pitch"},
+                                                           {Criterion::kPitchRate, "pitch_rate"},
+                                                           {Criterion::kHeight, "height"},
+                                                           {Criterion::kContactTime, "contact_time"}};
+static_assert(std::size(kCriterionNames) == kCriterionCount, "one name per criterion");
+constexpr std::span<const EnumName<Criterion>> NamesOf(Criterion) { return kCriterionNames; }
 // The criterion's unit, for headers ("m/s", "rad", ...).
 std::string UnitOf(Criterion criterion);
 

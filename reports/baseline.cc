@@ -1,13 +1,14 @@
 #include "reports/baseline.h"
 
+#include <algorithm>
 #include <bit>
 #include <fstream>
 #include <functional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
-#include <yaml-cpp/yaml.h>
 
+#include "engine/core/config_reader.h"
 #include "engine/core/format.h"
 #include "engine/core/hash.h"
 #include "engine/mc_summary.h"
@@ -19,13 +20,7 @@ namespace {
 
 // Top-level keys of a resolved study that do not generate or judge the samples.
 // flight_computer is how the controllers run: each controller entry's resolved form (its options hash) carries its own.
-constexpr const char* kNotInSampleSet[] = {"name", "controllers", "flight_computer", "gate"};
-
-std::string Emit(const YAML::Node& node) {
-  YAML::Emitter out;
-  out << node;
-  return out.c_str();
-}
+const std::vector<std::string> kNotInSampleSet = {"name", "controllers", "flight_computer", "gate"};
 
 // FNV-1a over doubles, each as its 8 bytes in little-endian order whatever the machine's.
 class DoubleHash {
@@ -158,24 +153,17 @@ bool IdentifySampleSet(const Study& study, SampleSetIdentity* identity, std::str
   }
   id.samples_hash = samples_hash.Hex();
 
-  const YAML::Node resolved = YAML::Load(study.resolved_yaml);
-  YAML::Node kept(YAML::NodeType::Map);
-  for (const auto& entry : resolved) {
-    const std::string key = entry.first.Scalar();
-    bool skip = false;
-    for (const char* excluded : kNotInSampleSet) skip = skip || key == excluded;
-    if (skip) continue;
-    kept[key] = entry.second;
-    id.section_hashes[key] = ConfigHash(Emit(entry.second));
+  for (const YamlSection& section : EmitTopLevelSections(study.resolved_yaml)) {
+    const bool excluded = std::find(kNotInSampleSet.begin(), kNotInSampleSet.end(), section.key) != kNotInSampleSet.end();
+    if (!excluded) id.section_hashes[section.key] = ConfigHash(section.emitted);
   }
-  id.study_hash = ConfigHash(Emit(kept));
+  id.study_hash = ConfigHash(EmitWithoutKeys(study.resolved_yaml, kNotInSampleSet));
   *identity = id;
   return true;
 }
 
 std::string VariantOptionsHash(const Study& study, std::size_t k) {
-  const YAML::Node resolved = YAML::Load(study.resolved_yaml);
-  return ConfigHash(Emit(resolved["controllers"][k]));
+  return ConfigHash(EmitSequenceEntry(study.resolved_yaml, "controllers", k));
 }
 
 std::vector<std::string> PackOutcomes(const std::vector<std::uint8_t>& outcomes) {

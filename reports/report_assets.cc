@@ -12,7 +12,7 @@
 
 #include "engine/core/format.h"
 #include "engine/run.h"
-#include "engine/study.h"
+#include "engine/study_reader.h"
 #include "reports/html_report.h"
 #include "reports/output_files.h"
 #include "reports/trace_csv.h"

@@ -283,4 +283,34 @@ std::string DescribeYamlDifference(const std::string& before_yaml, const std::st
   }
 }
 
+namespace {
+
+std::string Emit(const YAML::Node& node) {
+  YAML::Emitter out;
+  out << node;
+  return out.c_str();
+}
+
+}  // namespace
+
+std::vector<YamlSection> EmitTopLevelSections(const std::string& yaml_text) {
+  std::vector<YamlSection> sections;
+  for (const auto& entry : YAML::Load(yaml_text)) sections.push_back({entry.first.Scalar(), Emit(entry.second)});
+  return sections;
+}
+
+std::string EmitWithoutKeys(const std::string& yaml_text, const std::vector<std::string>& excluded) {
+  YAML::Node kept(YAML::NodeType::Map);
+  for (const auto& entry : YAML::Load(yaml_text)) {
+    const std::string key = entry.first.Scalar();
+    if (std::find(excluded.begin(), excluded.end(), key) == excluded.end()) kept[key] = entry.second;
+  }
+  return Emit(kept);
+}
+
+std::string EmitSequenceEntry(const std::string& yaml_text, const std::string& key, std::size_t index) {
+  const YAML::Node document = YAML::Load(yaml_text);
+  return Emit(document[key][index]);
+}
+
 }  // namespace perch

@@ -14,8 +14,8 @@
 #include "engine/core/enum_names.h"
 
 
-// Declared only: yaml-cpp's headers stay in config_reader.cc and in the study reader (engine/study.cc,
-// engine/gate_spec.cc), the files that handle YAML nodes. Everyone else reads keys through ConfigMap.
+// Declared only: yaml-cpp's headers stay in config_reader.cc and in the study reader
+// (engine/study_reader.cc), the files that handle YAML nodes. Everyone else reads keys through ConfigMap.
 namespace YAML {
 class Node;
 }  // namespace YAML
@@ -47,10 +47,6 @@ class ConfigMap {
   void Read(const std::string& key, std::int64_t* value);
   void Read(const std::string& key, int* value);
   void Read(const std::string& key, std::string* value);
-  // Reads a string and maps it with `from_string`; `choices` lists the accepted spellings.
-  template <typename Enum>
-  void ReadEnum(const std::string& key, Enum* value, bool (*from_string)(const std::string&, Enum*),
-                std::string (*to_string)(Enum), const std::vector<Enum>& choices);
   // Reads one of the names of the enum's table (engine/core/enum_names.h).
   template <NamedEnum Enum>
   void ReadEnum(const std::string& key, Enum* value);
@@ -89,18 +85,6 @@ class ConfigMap {
   std::vector<std::string> used_;
 };
 
-template <typename Enum>
-void ConfigMap::ReadEnum(const std::string& key, Enum* value, bool (*from_string)(const std::string&, Enum*),
-                         std::string (*to_string)(Enum), const std::vector<Enum>& choices) {
-  std::string text = to_string(*value);
-  Read(key, &text);
-  if (!from_string(text, value)) {
-    std::string list;
-    for (Enum e : choices) list += (list.empty() ? "" : ", ") + to_string(e);
-    Fail(key, KeyPath(key) + " = " + text + ". Violated constraint: one of " + list);
-  }
-}
-
 template <NamedEnum Enum>
 void ConfigMap::ReadEnum(const std::string& key, Enum* value) {
   std::string text = ToString(*value);
@@ -117,5 +101,19 @@ YAML::Node ParseYaml(const std::string& text, const std::string& file);
 // The first difference between two YAML documents, as "KEY: A (before) vs B (now)"; empty when
 // they are the same tree (they may still differ in formatting).
 std::string DescribeYamlDifference(const std::string& before_yaml, const std::string& now_yaml);
+
+// Text in, text out, for callers that hash parts of a resolved study (reports/baseline.cc) without
+// handling YAML nodes. Each result is yaml-cpp's emitted form of the parsed part (no final newline),
+// so it is stable for a given resolved text. `yaml_text` must be a map document.
+struct YamlSection {
+  std::string key;
+  std::string emitted;
+};
+// Every top-level entry, in document order.
+std::vector<YamlSection> EmitTopLevelSections(const std::string& yaml_text);
+// The document without the top-level keys in `excluded`.
+std::string EmitWithoutKeys(const std::string& yaml_text, const std::vector<std::string>& excluded);
+// Entry `index` of the top-level sequence `key` ("~" when there is none).
+std::string EmitSequenceEntry(const std::string& yaml_text, const std::string& key, std::size_t index);
 
 }  // namespace perch

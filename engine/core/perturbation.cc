@@ -3,31 +3,9 @@
 namespace perch {
 namespace {
 
-constexpr const char* kNames[kPerturbationCount] = {
-    "x0_m",         "z0_m",         "pitch0_rad",       "u0_mps",
-    "w0_mps",       "q0_radps",     "rotor_speed0_radps", "mass_kg",
-    "inertia_kgm2", "motor_gain_per_s", "thrust_coefficient_Ns2", "max_thrust_ratio",
-    "min_thrust_ratio", "drag_coefficient_Nspm", "wind_u_mps", "wind_w_mps", "gust_u_mps", "gust_w_mps",
-    "gust_start_s", "gust_duration_s"};
-
 double At(const Perturbation& p, PerturbationTarget t) { return p[static_cast<std::size_t>(t)]; }
 
 }  // namespace
-
-std::string ToString(PerturbationTarget target) {
-  const auto i = static_cast<std::size_t>(target);
-  return i < kPerturbationCount ? kNames[i] : "unknown";
-}
-
-bool FromString(const std::string& text, PerturbationTarget* target) {
-  for (std::size_t i = 0; i < kPerturbationCount; ++i) {
-    if (text == kNames[i]) {
-      *target = static_cast<PerturbationTarget>(i);
-      return true;
-    }
-  }
-  return false;
-}
 
 bool IsVehicleParameter(PerturbationTarget target) {
   const auto i = static_cast<std::size_t>(target);

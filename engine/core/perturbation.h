@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <string>
 
+#include "engine/core/enum_names.h"
 #include "engine/core/model.h"
 #include "engine/core/plan.h"
 #include "engine/core/vehicle.h"
@@ -40,9 +41,31 @@ enum class PerturbationTarget : std::size_t {
 };
 constexpr std::size_t kPerturbationCount = static_cast<std::size_t>(PerturbationTarget::kCount);
 
-// The YAML / CSV name of a target, which carries its unit ("u0_mps").
-std::string ToString(PerturbationTarget target);
-bool FromString(const std::string& text, PerturbationTarget* target);
+// The YAML / CSV name of each target, which carries its unit ("u0_mps"), in enum order: the order
+// in which the loader lists them and reads `monte_carlo.perturbations`.
+inline constexpr EnumName<PerturbationTarget> kPerturbationTargetNames[] = {
+    {PerturbationTarget::kX0, "x0_m"},
+    {PerturbationTarget::kZ0, "z0_m"},
+    {PerturbationTarget::kPitch0, "pitch0_rad"},
+    {PerturbationTarget::kU0, "u0_mps"},
+    {PerturbationTarget::kW0, "w0_mps"},
+    {PerturbationTarget::kQ0, "q0_radps"},
+    {PerturbationTarget::kRotorSpeed0, "rotor_speed0_radps"},
+    {PerturbationTarget::kMass, "mass_kg"},
+    {PerturbationTarget::kInertia, "inertia_kgm2"},
+    {PerturbationTarget::kMotorGain, "motor_gain_per_s"},
+    {PerturbationTarget::kThrustCoefficient, "thrust_coefficient_Ns2"},
+    {PerturbationTarget::kMaxThrustRatio, "max_thrust_ratio"},
+    {PerturbationTarget::kMinThrustRatio, "min_thrust_ratio"},
+    {PerturbationTarget::kDrag, "drag_coefficient_Nspm"},
+    {PerturbationTarget::kWindU, "wind_u_mps"},
+    {PerturbationTarget::kWindW, "wind_w_mps"},
+    {PerturbationTarget::kGustU, "gust_u_mps"},
+    {PerturbationTarget::kGustW, "gust_w_mps"},
+    {PerturbationTarget::kGustStart, "gust_start_s"},
+    {PerturbationTarget::kGustDuration, "gust_duration_s"}};
+static_assert(std::size(kPerturbationTargetNames) == kPerturbationCount, "one name per target");
+constexpr std::span<const EnumName<PerturbationTarget>> NamesOf(PerturbationTarget) { return kPerturbationTargetNames; }
 // Mass through drag: the plant's parameters (not the initial state, not the air).
 bool IsVehicleParameter(PerturbationTarget target);
 bool IsWindParameter(PerturbationTarget target);

@@ -111,27 +111,6 @@ StandardMoments TruncatedStandardMoments(StandardBounds b) {
 
 double StandardNormalQuantile(double p) { return PhiInverse(p); }
 
-std::string ToString(DistributionKind kind) {
-  switch (kind) {
-    case DistributionKind::kFixed: return "fixed";
-    case DistributionKind::kUniform: return "uniform";
-    case DistributionKind::kNormal: return "normal";
-    case DistributionKind::kTruncatedNormal: return "truncated_normal";
-  }
-  return "unknown";
-}
-
-bool FromString(std::string_view text, DistributionKind* kind) {
-  for (const DistributionKind candidate :
-       {DistributionKind::kFixed, DistributionKind::kUniform, DistributionKind::kNormal,
-        DistributionKind::kTruncatedNormal}) {
-    if (text == ToString(candidate)) {
-      *kind = candidate;
-      return true;
-    }
-  }
-  return false;
-}
 
 Distribution Distribution::Fixed(double value) {
   Distribution d;

@@ -5,6 +5,8 @@
 #include <string>
 #include <string_view>
 
+#include "engine/core/enum_names.h"
+
 namespace perch {
 
 enum class DistributionKind {
@@ -14,11 +16,14 @@ enum class DistributionKind {
   kTruncatedNormal,  // mean, stddev, min, max: Normal(mean, stddev) conditioned on [min, max]
 };
 
-// "fixed", "uniform", "normal", "truncated_normal" (snake_case like every perch enum).
-std::string ToString(DistributionKind kind);
-// Exact (case-sensitive) match of the strings above. Returns false and leaves *kind untouched
-// for anything else: a mistyped kind in a config is an error, never a silent default.
-bool FromString(std::string_view text, DistributionKind* kind);
+// snake_case like every perch enum. FromString is an exact (case-sensitive) match: a mistyped kind
+// in a config is an error, never a silent default.
+inline constexpr EnumName<DistributionKind> kDistributionKindNames[] = {
+    {DistributionKind::kFixed, "fixed"},
+    {DistributionKind::kUniform, "uniform"},
+    {DistributionKind::kNormal, "normal"},
+    {DistributionKind::kTruncatedNormal, "truncated_normal"}};
+constexpr std::span<const EnumName<DistributionKind>> NamesOf(DistributionKind) { return kDistributionKindNames; }
 
 // The standard normal quantile, computed in double (no long-double promotion) so that sampled
 // values are the same bits on every IEEE machine. 0 < p < 1.

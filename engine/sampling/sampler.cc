@@ -96,26 +96,6 @@ class PhiloxWords {
 
 }  // namespace
 
-std::string ToString(SamplerKind kind) {
-  switch (kind) {
-    case SamplerKind::kPseudoRandom: return "pseudo_random";
-    case SamplerKind::kSobol: return "sobol";
-    case SamplerKind::kLatinHypercube: return "latin_hypercube";
-  }
-  return "unknown";
-}
-
-bool FromString(std::string_view text, SamplerKind* kind) {
-  for (const SamplerKind candidate :
-       {SamplerKind::kPseudoRandom, SamplerKind::kSobol, SamplerKind::kLatinHypercube}) {
-    if (text == ToString(candidate)) {
-      *kind = candidate;
-      return true;
-    }
-  }
-  return false;
-}
-
 UnitSampler::UnitSampler(SamplerKind kind, int dimensions, std::uint64_t seed,
                          std::uint64_t sample_count)
     : kind_(kind), dimensions_(dimensions), seed_(seed), sample_count_(sample_count) {

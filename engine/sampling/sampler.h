@@ -8,6 +8,8 @@
 #include <string_view>
 #include <vector>
 
+#include "engine/core/enum_names.h"
+
 namespace perch {
 
 enum class SamplerKind {
@@ -23,10 +25,10 @@ enum class SamplerKind {
   kLatinHypercube,
 };
 
-// "pseudo_random", "sobol", "latin_hypercube".
-std::string ToString(SamplerKind kind);
-// Exact match of the strings above; returns false and leaves *kind untouched otherwise.
-bool FromString(std::string_view text, SamplerKind* kind);
+inline constexpr EnumName<SamplerKind> kSamplerKindNames[] = {{SamplerKind::kPseudoRandom, "pseudo_random"},
+                                                               {SamplerKind::kSobol, "sobol"},
+                                                               {SamplerKind::kLatinHypercube, "latin_hypercube"}};
+constexpr std::span<const EnumName<SamplerKind>> NamesOf(SamplerKind) { return kSamplerKindNames; }
 
 // Draws sample `index` of a design as `dimensions` values strictly inside (0, 1).
 //

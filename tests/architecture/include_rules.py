@@ -39,12 +39,11 @@ RESTRICTED = {
     "TBB": (re.compile(r"^(tbb|oneapi)/"), {"engine/batch.cc"}),
     "MPI": (re.compile(r"^mpi\.h$"), {"engine/mpi_ranks.cc"}),
     "yaml-cpp": (re.compile(r"^yaml-cpp/"),
-                 {"engine/core/config_reader.h", "engine/core/config_reader.cc", "engine/study.cc",
-                  "engine/gate_spec.cc"}),
+                 {"engine/core/config_reader.h", "engine/core/config_reader.cc", "engine/study_reader.cc"}),
 }
 # Files that still include yaml-cpp although rule 4 says they should not. This list may only shrink:
 # each entry is a known debt named in docs (README, "Layout"), not an exception to the rule.
-YAML_DEBT = {"reports/baseline.cc", "reports/report_assets.cc"}
+YAML_DEBT = {"reports/report_assets.cc"}
 
 PRINTING = re.compile(r"std::(cout|cerr|clog)\b|\b(std::)?(printf|fprintf|puts|fputs|perror)\s*\(|\bstd(out|err)\b")
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]', re.M)

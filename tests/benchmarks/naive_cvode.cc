@@ -23,7 +23,7 @@
 
 #include "engine/run.h"
 #include "engine/simulator.h"
-#include "engine/study.h"
+#include "engine/study_reader.h"
 #include "engine/success.h"
 #include "engine/sampling/perturbation_design.h"
 

@@ -38,7 +38,7 @@
 #include "engine/batch.h"
 #include "engine/run.h"
 #include "engine/simulator.h"
-#include "engine/study.h"
+#include "engine/study_reader.h"
 #include "engine/success.h"
 #include "engine/monte_carlo.h"
 

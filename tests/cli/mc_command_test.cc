@@ -14,7 +14,7 @@
 
 #include "engine/core/format.h"
 #include "engine/run.h"
-#include "engine/study.h"
+#include "engine/study_reader.h"
 #include "cli/cli_support.h"
 #include "reports/mc_merge.h"
 #include "reports/records_csv.h"

@@ -9,7 +9,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "engine/run.h"
-#include "engine/study.h"
+#include "engine/study_reader.h"
 
 namespace perch {
 namespace {

@@ -16,7 +16,7 @@
 #include "controllers/registry.h"
 #include "engine/core/config_reader.h"
 #include "engine/simulator.h"
-#include "engine/study.h"
+#include "engine/study_reader.h"
 #include "tests/controllers/reference_fixtures.h"
 
 namespace perch {

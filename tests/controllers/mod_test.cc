@@ -12,7 +12,7 @@
 
 #include "controllers/gtc.h"
 #include "engine/simulator.h"
-#include "engine/study.h"
+#include "engine/study_reader.h"
 #include "tests/controllers/reference_fixtures.h"
 
 namespace perch {

@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/run.h"
-#include "engine/study.h"
+#include "engine/study_reader.h"
 
 namespace perch {
 namespace {

@@ -14,7 +14,7 @@
 #include <sundials/sundials_context.hpp>
 
 #include "engine/simulator.h"
-#include "engine/study.h"
+#include "engine/study_reader.h"
 #include "engine/sampling/perturbation_design.h"
 
 namespace perch {

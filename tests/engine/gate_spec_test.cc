@@ -6,7 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "engine/study.h"
+#include "engine/study_reader.h"
 
 namespace perch {
 namespace {

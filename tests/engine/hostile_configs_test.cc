@@ -13,7 +13,7 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/study.h"
+#include "engine/study_reader.h"
 
 namespace perch {
 namespace {

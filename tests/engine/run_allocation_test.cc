@@ -14,7 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/run.h"
-#include "engine/study.h"
+#include "engine/study_reader.h"
 #include "engine/sampling/perturbation_design.h"
 
 extern "C" void* __libc_malloc(std::size_t size);

@@ -1,6 +1,7 @@
 // Tests for engine/run.h: one run is the study's closed loop simulated from its perturbed initial
 // state and judged against its envelope; an unphysical dispersed plant is an outcome, not a crash.
 #include "engine/run.h"
+#include "engine/study_reader.h"
 
 #include <cmath>
 #include <string>

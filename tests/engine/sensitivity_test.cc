@@ -9,7 +9,7 @@
 
 #include "engine/run.h"
 #include "engine/simulator.h"
-#include "engine/study.h"
+#include "engine/study_reader.h"
 
 namespace perch {
 namespace {

@@ -15,7 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "controllers/controller.h"
-#include "engine/study.h"
+#include "engine/study_reader.h"
 #include "tests/engine/tight_solver.h"
 
 namespace perch {

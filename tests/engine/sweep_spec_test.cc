@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/study.h"
+#include "engine/study_reader.h"
 #include "tests/sweeps/sweep_test_study.h"
 
 namespace perch {

@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "engine/study_reader.h"
+
 namespace perch {
 namespace {
 

@@ -11,7 +11,7 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/study.h"
+#include "engine/study_reader.h"
 #include "reports/output_files.h"
 #include "reports/report_assets.h"
 #include "sweeps/sweep.h"

@@ -218,18 +218,14 @@ TEST(ConfigReaderTest, RejectsADocumentThatIsNotAMap) {
   EXPECT_THAT(error, HasSubstr("f.yaml:1: the document is a list. Expected a map of keys to values"));
 }
 
+enum class Color { kRed, kBlue };
+constexpr EnumName<Color> kColorNames[] = {{Color::kRed, "red"}, {Color::kBlue, "blue"}};
+constexpr std::span<const EnumName<Color>> NamesOf(Color) { return kColorNames; }
+
 TEST(ConfigReaderTest, RejectsAnUnknownEnumValueListingTheChoices) {
-  enum class Color { kRed, kBlue };
   const std::string error = ErrorOf("a: 1\ncolor: green\n", [](ConfigMap& m) {
     Color color = Color::kRed;
-    m.ReadEnum(
-        "color", &color,
-        +[](const std::string& t, Color* c) {
-          if (t == "red") { *c = Color::kRed; return true; }
-          if (t == "blue") { *c = Color::kBlue; return true; }
-          return false;
-        },
-        +[](Color c) { return std::string(c == Color::kRed ? "red" : "blue"); }, {Color::kRed, Color::kBlue});
+    m.ReadEnum("color", &color);
   });
   EXPECT_THAT(error, HasSubstr("f.yaml:2: color = green. Violated constraint: one of red, blue"));
 }

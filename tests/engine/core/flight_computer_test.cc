@@ -20,7 +20,7 @@
 #include "engine/batch.h"
 #include "engine/sensitivity.h"
 #include "engine/simulator.h"
-#include "engine/study.h"
+#include "engine/study_reader.h"
 #include "engine/sampling/perturbation_design.h"
 #include "tests/engine/tight_solver.h"
 
