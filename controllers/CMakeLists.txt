@@ -4,8 +4,7 @@
 add_library(perch_controllers STATIC
   registry.cc
   mixer.cc
-  gtc.cc
-  mod.cc
+  tracking.cc
   tvlqr.cc
 )
 target_link_libraries(perch_controllers PUBLIC perch_core PRIVATE perch_ode)

@@ -104,7 +104,7 @@ TvlqrController::Gain TvlqrController::GainAt(double t_s) const {
 }
 
 ControlOutput TvlqrController::Compute(double t_s, const State& state, const Plan& plan) const {
-  const double t_ref = options_.indexing == ReferenceIndexing::kTime ? t_s : plan.TimeAtPosition(state[kX]);
+  const double t_ref = ReferenceTime(options_.indexing, t_s, state, plan);
   ControlOutput out;
   out.reference = plan.AtTime(t_ref);
   const ReferencePoint& r = out.reference;

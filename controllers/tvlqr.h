@@ -8,8 +8,9 @@
 // and the Riccati equation -dS/dt = A'S + SA - S B R^-1 B' S + Q, S(T_est) = Q_f, is integrated
 // backward with CVODES (BDF) once per study; K(t) = R^-1 B' S(t) is tabulated on the plan's time
 // grid. The command is u = u_d - K(t*) e, with t* = t (indexing: time) or t* = t(x) (indexing:
-// position, the Mod idea: the x error is then zero and the gains follow the vehicle's progress).
-// The motor lag is not in the LQR model; as in GTC, lag_compensation adds I thetadddot_d / k_m.
+// position, the Mod idea: the x error is then zero and the gains follow the vehicle's progress;
+// controllers/reference_indexing.h). The motor lag is not in the LQR model; as in the tracking law
+// (controllers/tracking.h), lag_compensation adds I thetadddot_d / k_m.
 // Weights default to Bryson's rule (Q_ii = 1 / acceptable error^2) with the tolerances below.
 #pragma once
 
@@ -18,14 +19,10 @@
 #include <vector>
 
 #include "controllers/controller.h"
-#include "engine/core/enum_names.h"
+#include "controllers/reference_indexing.h"
 #include "engine/core/vehicle.h"
 
 namespace perch {
-
-enum class ReferenceIndexing { kTime, kPosition };
-inline constexpr EnumName<ReferenceIndexing> kReferenceIndexingNames[] = {{ReferenceIndexing::kTime, "time"}, {ReferenceIndexing::kPosition, "position"}};
-constexpr std::span<const EnumName<ReferenceIndexing>> NamesOf(ReferenceIndexing) { return kReferenceIndexingNames; }
 
 struct TvlqrOptions {
   ReferenceIndexing indexing = ReferenceIndexing::kTime;

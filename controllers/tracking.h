@@ -1,10 +1,19 @@
-// Geometric tracking control (GTC), the paper's section 4.1, after Lee, Leok and McClamroch,
-// "Geometric tracking control of a quadrotor UAV on SE(3)" (2010), via the paper's reference [29]
-// (Thomas et al., 2015), reduced to the longitudinal plane of engine/core/model.h:
+// The paper's tracking law, one class for its two variants: geometric tracking control (GTC,
+// section 4.1) with the reference indexed by time, and the modified method (Mod, section 4.3) with
+// the same law on the reference indexed by the vehicle's position (controllers/reference_indexing.h).
+// GTC is after Lee, Leok and McClamroch, "Geometric tracking control of a quadrotor UAV on SE(3)"
+// (2010), via the paper's reference [29] (Thomas et al., 2015), reduced to the longitudinal plane of
+// engine/core/model.h:
 //   f_des = -k_p e_p - k_v e_v + m g z_g + m a_d            (section 4.1, first equation)
 //   F     = f_des . b3,  b3 = (-sin theta, cos theta)       (F = f_des . R e3)
 //   M     = -k_theta (theta - theta_c) - k_omega (q - thetadot_d) + I thetaddot_d
 // The paper's "thetadot x I thetadot" term is identically zero in the plane.
+// Mod (section 4.3 and its Fig. 5 flow chart) takes every reference quantity (position, velocity,
+// acceleration, pitch and its derivatives) at the planned point whose horizontal position equals
+// the vehicle's current x, instead of at the current time. Vehicles that start faster or slower then
+// cover the same distance with the same pitch schedule over x, which is what the perching geometry
+// asks for. The x position error is zero by construction; z, U, W and the attitude are fed back
+// against the position-indexed reference.
 // Departures and switches (defaults are the paper's intent; docs/controllers.md shows their effect):
 //   * pitch_command: planned takes the plan's theta_d (the paper's e_theta = theta - theta_des,
 //     and the choice that reproduces its Case1 contact times); thrust_direction takes
@@ -15,12 +24,16 @@
 //     moment through the 50 ms motor lag (thrust ~ omega^2 follows its command with about the
 //     motor's rate k_m). Default on: without it the nominal Case0 misses the envelope
 //     (docs/reproduction.md has the numbers); the paper does not say how it handled the lag.
-// The reference is indexed by time here; controllers/mod.h indexes the same law by position.
+//   * Mod: the paper does not say whether the pitch-rate reference is rescaled by the actual
+//     progress rate (U / U_d); here it is not, as the paper's flow chart looks all quantities up.
+// The registry types "gtc" and "mod" are this law with indexing time and position; both read the
+// same options (ReadTrackingOptions), and the indexing is the type's, not a key.
 #pragma once
 
-#include <string>
+#include <span>
 
 #include "controllers/controller.h"
+#include "controllers/reference_indexing.h"
 #include "engine/core/config_reader.h"
 #include "engine/core/enum_names.h"
 #include "engine/core/vehicle.h"
@@ -31,7 +44,7 @@ enum class PitchCommandSource { kThrustDirection, kPlanned };
 inline constexpr EnumName<PitchCommandSource> kPitchCommandSourceNames[] = {{PitchCommandSource::kThrustDirection, "thrust_direction"}, {PitchCommandSource::kPlanned, "planned"}};
 constexpr std::span<const EnumName<PitchCommandSource>> NamesOf(PitchCommandSource) { return kPitchCommandSourceNames; }
 
-struct GtcOptions {
+struct TrackingOptions {
   // Gain rule (docs/reproduction.md): position loop omega_n = 5 rad/s, zeta = 1 with the nominal
   // mass; attitude loop omega_n = 15 rad/s, zeta = 0.8 with the nominal inertia.
   double position_gain_Npm = 0.235 * 25.0;                 // k_p = m omega_p^2
@@ -44,21 +57,23 @@ struct GtcOptions {
   bool lag_compensation = true;
 };
 
-// Reads the GTC keys of a controller entry (gains and switches); leaves unknown-key checking to the
-// caller, which may add keys of its own.
-GtcOptions ReadGtcOptions(ConfigMap& options);
+// Reads the law's keys of a controller entry (gains and switches); leaves unknown-key checking to
+// the caller, which may add keys of its own.
+TrackingOptions ReadTrackingOptions(ConfigMap& options);
 
-// The control law itself, for a given reference point (shared by GTC and Mod).
-ControlOutput GtcLaw(const GtcOptions& options, const VehicleParams& nominal, const State& state,
-                     const ReferencePoint& reference);
-
-class GtcController : public Controller {
+class TrackingController : public Controller {
  public:
-  GtcController(const GtcOptions& options, const VehicleParams& nominal) : options_(options), nominal_(nominal) {}
+  TrackingController(const TrackingOptions& options, ReferenceIndexing indexing, const VehicleParams& nominal)
+      : options_(options), indexing_(indexing), nominal_(nominal) {}
+  // The law on the reference point at ReferenceTime(indexing, t_s, state, plan).
   ControlOutput Compute(double t_s, const State& state, const Plan& plan) const override;
 
  private:
-  GtcOptions options_;
+  // The law itself, for a reference point already looked up.
+  ControlOutput Law(const State& state, const ReferencePoint& reference) const;
+
+  TrackingOptions options_;
+  ReferenceIndexing indexing_;
   VehicleParams nominal_;
 };
 
