@@ -4,7 +4,12 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <optional>
 #include <sstream>
+#include <stdexcept>
+#include <type_traits>
+#include <utility>
 
 #include <yaml-cpp/yaml.h>
 
@@ -25,72 +30,430 @@ void RequireValid(const ConfigMap& map, bool ok, const std::string& error) {
   map.Fail(key, error);
 }
 
+// ---- Section tables: the one place a key's type, unit, default, range and meaning are written ----
+
+// Builds a FieldSpec: Spec("mass_kg").Unit("kg").About("total mass").Above(0).
+class Spec {
+ public:
+  explicit Spec(std::string key) { spec_.key = std::move(key); }
+  Spec& Unit(std::string unit) {
+    spec_.unit = std::move(unit);
+    return *this;
+  }
+  Spec& About(std::string description) {
+    spec_.description = std::move(description);
+    return *this;
+  }
+  Spec& Above(double value, std::string text = "") {
+    spec_.lower = {true, value, false, std::move(text)};
+    return *this;
+  }
+  Spec& AtLeast(double value, std::string text = "") {
+    spec_.lower = {true, value, true, std::move(text)};
+    return *this;
+  }
+  Spec& Below(double value, std::string text = "") {
+    spec_.upper = {true, value, false, std::move(text)};
+    return *this;
+  }
+  Spec& AtMost(double value, std::string text = "") {
+    spec_.upper = {true, value, true, std::move(text)};
+    return *this;
+  }
+  Spec& Note(std::string note) {
+    spec_.note = std::move(note);
+    return *this;
+  }
+  Spec& Words(std::string words) {
+    spec_.constraint_words = std::move(words);
+    return *this;
+  }
+  operator FieldSpec() const { return spec_; }
+
+ private:
+  FieldSpec spec_;
+};
+
+// A field of section struct S: its spec and how to reach its member.
+template <typename S>
+struct Field {
+  FieldSpec spec;
+  std::function<void(ConfigMap&, S*)> read;  // empty for kSection: the caller reads it
+};
+
+template <typename T>
+constexpr FieldType TypeOf() {
+  if constexpr (std::is_same_v<T, double>)
+    return FieldType::kNumber;
+  else if constexpr (std::is_same_v<T, bool>)
+    return FieldType::kBoolean;
+  else if constexpr (std::is_integral_v<T>)
+    return FieldType::kInteger;
+  else if constexpr (std::is_same_v<T, std::string>)
+    return FieldType::kText;
+  else
+    return FieldType::kEnum;
+}
+
+template <typename T>
+std::string DefaultText(const T& value) {
+  if constexpr (std::is_same_v<T, double>)
+    return FormatDouble(value);
+  else if constexpr (std::is_same_v<T, bool>)
+    return value ? "true" : "false";
+  else if constexpr (std::is_integral_v<T>)
+    return std::to_string(value);
+  else if constexpr (std::is_same_v<T, std::string>)
+    return value;
+  else
+    return ToString(value);
+}
+
+bool InRange(const FieldSpec& spec, double value) {
+  const FieldBound& lo = spec.lower;
+  const FieldBound& hi = spec.upper;
+  const bool lower_ok = !lo.present || (lo.inclusive ? value >= lo.value : value > lo.value);
+  const bool upper_ok = !hi.present || (hi.inclusive ? value <= hi.value : value < hi.value);
+  return lower_ok && upper_ok;
+}
+
+void CheckRange(const ConfigMap& map, const FieldSpec& spec, double value) {
+  if (spec.has_range()) map.Require(spec.key, InRange(spec, value), value, spec.Constraint());
+}
+
+// Reads the member behind `access` (a member pointer or a function returning a reference); with
+// `checked_on_read`, checks the table's range right away (else the struct's IsValid() does, after
+// the section's unknown keys, in its own order).
+template <typename S, typename Access>
+Field<S> Bind(Access access, FieldSpec spec, bool checked_on_read = false) {
+  using T = std::remove_cvref_t<std::invoke_result_t<Access, S&>>;
+  spec.type = TypeOf<T>();
+  S defaults{};
+  spec.default_value = DefaultText(std::invoke(access, defaults));
+  if constexpr (NamedEnum<T>) spec.allowed = EnumNames<T>();
+  Field<S> field{spec, nullptr};
+  field.read = [access, spec, checked_on_read](ConfigMap& map, S* s) {
+    T& member = std::invoke(access, *s);
+    if constexpr (std::is_same_v<T, std::uint64_t>) {
+      // Read as a signed integer so that a negative value gets the range message, not a wrap.
+      std::int64_t wide = static_cast<std::int64_t>(member);
+      map.Read(spec.key, &wide);
+      if (checked_on_read) CheckRange(map, spec, static_cast<double>(wide));
+      member = static_cast<std::uint64_t>(wide);
+    } else if constexpr (NamedEnum<T>) {
+      map.ReadEnum(spec.key, &member);
+    } else {
+      map.Read(spec.key, &member);
+      if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
+        if (checked_on_read) CheckRange(map, spec, static_cast<double>(member));
+      }
+    }
+  };
+  return field;
+}
+
+// A nested map or list that the section's reader handles in code.
+template <typename S>
+Field<S> Nested(FieldSpec spec) {
+  spec.type = FieldType::kSection;
+  return Field<S>{spec, nullptr};
+}
+
+// Code that runs right after one key is read: nested sections and constraints between fields.
+using AfterKey = std::vector<std::pair<std::string, std::function<void()>>>;
+
+template <typename S>
+const FieldSpec& SpecOf(const std::vector<Field<S>>& fields, const std::string& key) {
+  for (const Field<S>& field : fields) {
+    if (field.spec.key == key) return field.spec;
+  }
+  throw std::logic_error("no field " + key + " in the table");
+}
+
+template <typename S>
+void ReadFields(ConfigMap& map, const std::vector<Field<S>>& fields, S* s, const AfterKey& after = {}) {
+  for (const Field<S>& field : fields) {
+    if (field.read) field.read(map, s);
+    bool handled = static_cast<bool>(field.read);
+    for (const auto& [key, code] : after) {
+      if (key != field.spec.key) continue;
+      code();
+      handled = true;
+    }
+    if (!handled) throw std::logic_error("the reader of " + map.path() + " does not read " + field.spec.key);
+  }
+}
+
+const std::vector<Field<VehicleParams>>& VehicleFields() {
+  using V = VehicleParams;
+  static const std::vector<Field<V>> fields = {
+      Bind<V>(&V::mass_kg, Spec("mass_kg").Unit("kg").About("total mass m").Above(0)),
+      Bind<V>(&V::inertia_kgm2, Spec("inertia_kgm2").Unit("kg m^2").About("pitch moment of inertia I").Above(0)),
+      Bind<V>(&V::arm_length_m, Spec("arm_length_m").Unit("m").About("rotor arm length L").Above(0)),
+      Bind<V>(&V::gravity_mps2, Spec("gravity_mps2").Unit("m/s^2").About("gravity g").Above(0)),
+      Bind<V>(&V::thrust_coefficient_Ns2, Spec("thrust_coefficient_Ns2")
+                                              .Unit("N s^2")
+                                              .About("rotor thrust coefficient C_F (thrust = C_F omega^2)")
+                                              .Above(0)),
+      Bind<V>(&V::moment_coefficient_Nms2,
+              Spec("moment_coefficient_Nms2").Unit("N m s^2").About("rotor drag-moment coefficient C_M").AtLeast(0)),
+      Bind<V>(&V::motor_gain_per_s, Spec("motor_gain_per_s").Unit("1/s").About("first-order motor lag gain").Above(0)),
+      Bind<V>(&V::max_thrust_ratio, Spec("max_thrust_ratio")
+                                        .About("rotor thrust limit over hover thrust")
+                                        .Above(1)
+                                        .Note("(the rotors must be able to hover)")),
+      Bind<V>(&V::min_thrust_ratio,
+              Spec("min_thrust_ratio").About("rotor thrust floor over hover thrust").AtLeast(0).Below(1)),
+  };
+  return fields;
+}
+
+const std::vector<Field<PlanOptions>>& PlanFields() {
+  using P = PlanOptions;
+  static const std::vector<Field<P>> fields = {
+      Bind<P>(&P::time_scale, Spec("time_scale")
+                                  .About("S in T_est = S sqrt(pi / beta_max)")
+                                  .AtLeast(1)
+                                  .Note("(T_est cannot be shorter than the bang-bang minimum)")),
+      Bind<P>(&P::pitch_profile, Spec("pitch_profile").About("shape of the planned pitch")),
+      Bind<P>(&P::speed_specification,
+              Spec("speed_specification").About("which speed is given: the initial or the contact speed")),
+      Bind<P>(&P::initial_speed_mps, Spec("initial_speed_mps")
+                                         .Unit("m/s")
+                                         .About("initial horizontal speed U0 (speed_specification = "
+                                                "initial_speed); > 0 then")),
+      Bind<P>(&P::contact_speed_mps, Spec("contact_speed_mps")
+                                         .Unit("m/s")
+                                         .About("desired contact speed (speed_specification = contact_speed); "
+                                                "> 0 then")),
+      Bind<P>(&P::wall_x_m, Spec("wall_x_m").Unit("m").About("the wall plane")),
+      Bind<P>(&P::target_z_m, Spec("target_z_m").Unit("m").About("height of the perching point")),
+      Bind<P>(&P::mechanism_offset_m, Spec("mechanism_offset_m")
+                                          .Unit("m")
+                                          .About("pad distance ahead of the centre of mass at pitch pi/2")
+                                          .AtLeast(0)),
+      Bind<P>(&P::table_intervals, Spec("table_intervals")
+                                       .About("tabulation resolution of the reference")
+                                       .AtLeast(16)
+                                       .AtMost(1000000, "1000000")),
+  };
+  return fields;
+}
+
+const std::vector<Field<SimulationOptions>>& SimulationFields() {
+  using S = SimulationOptions;
+  auto wall = [](S& s) -> double& { return s.solver.max_elapsed_seconds; };
+  static const std::vector<Field<S>> fields = {
+      Bind<S>(&S::max_time_s, Spec("max_time_s")
+                                  .Unit("s")
+                                  .About("simulated time limit: no contact by then is a timeout")
+                                  .Above(0)
+                                  .AtMost(1000)),
+      Bind<S>(&S::floor_z_m, Spec("floor_z_m").Unit("m").About("a ground strike is z below this")),
+      Bind<S>(&S::initial_rotors, Spec("initial_rotors").About("how the rotors spin at t = 0")),
+      Bind<S>(&S::trace_interval_s, Spec("trace_interval_s")
+                                        .Unit("s")
+                                        .About("sampling of time series (perch simulate); <= max_time_s")
+                                        .Above(0)
+                                        .Words("0 < trace_interval_s <= max_time_s")),
+      Bind<S>(wall,
+              Spec("max_wall_seconds")
+                  .Unit("s")
+                  .About("wall-clock limit of one run")
+                  .AtLeast(0)
+                  .AtMost(86400)
+                  .Note("(0: no wall-clock limit)"),
+              true),
+      Nested<S>(Spec("solver").About("the CVODES settings (section simulation.solver)")),
+  };
+  return fields;
+}
+
+const std::vector<Field<SolverOptions>>& SolverFields() {
+  using O = SolverOptions;
+  static const std::vector<Field<O>> fields = {
+      Bind<O>(&O::method, Spec("method").About("CVODES linear multistep method")),
+      Bind<O>(&O::relative_tolerance, Spec("relative_tolerance").About("CVODES relative tolerance").Above(0).Below(1)),
+      Bind<O>(&O::absolute_tolerance, Spec("absolute_tolerance").About("CVODES absolute tolerance").Above(0)),
+      Bind<O>(&O::max_steps,
+              Spec("max_steps").About("steps per run; exceeding it is an outcome").AtLeast(1).AtMost(1e8, "1e8")),
+      Bind<O>(&O::max_order, Spec("max_order")
+                                 .About("method order cap, 0 <= max_order <= 12 (adams) or 5 (bdf); 0: "
+                                        "CVODE's default")),
+      Bind<O>(&O::nonlinear_convergence_coefficient, Spec("nonlinear_convergence_coefficient")
+                                                         .About("CVodeSetNonlinConvCoef")
+                                                         .AtLeast(0)
+                                                         .Below(1)
+                                                         .Note("(0: CVODE's default 0.1)")),
+      Bind<O>(&O::restart_at_plan_end, Spec("restart_at_plan_end").About("restart the integrator where the plan ends")),
+      Bind<O>(&O::linear_solver, Spec("linear_solver").About("BDF only")),
+      Bind<O>(&O::jacobian, Spec("jacobian").About("BDF only; analytic with linear_solver = klu")),
+  };
+  return fields;
+}
+
+const std::vector<Field<SuccessCriteria>>& SuccessFields() {
+  using C = SuccessCriteria;
+  static const std::vector<Field<C>> fields = {
+      Bind<C>(
+          &C::min_normal_speed_mps,
+          Spec("min_normal_speed_mps").Unit("m/s").About("least speed into the wall; 0 <= it < max_normal_speed_mps")),
+      Bind<C>(&C::max_normal_speed_mps,
+              Spec("max_normal_speed_mps").Unit("m/s").About("greatest speed into the wall").Above(0)),
+      Bind<C>(&C::max_tangential_speed_mps,
+              Spec("max_tangential_speed_mps").Unit("m/s").About("greatest |W| at contact").Above(0)),
+      Bind<C>(&C::pitch_tolerance_rad,
+              Spec("pitch_tolerance_rad").Unit("rad").About("greatest |pitch - pi/2| at contact").Above(0)),
+      Bind<C>(&C::max_pitch_rate_radps,
+              Spec("max_pitch_rate_radps").Unit("rad/s").About("greatest |q| at contact").Above(0)),
+      Bind<C>(&C::height_tolerance_m,
+              Spec("height_tolerance_m").Unit("m").About("greatest |z - target_z_m| at contact").Above(0)),
+      Bind<C>(&C::max_contact_time_s, Spec("max_contact_time_s").Unit("s").About("latest contact time").Above(0)),
+  };
+  return fields;
+}
+
+const std::vector<Field<FlightComputer>>& FlightComputerFields() {
+  using F = FlightComputer;
+  static const std::vector<Field<F>> fields = {
+      Bind<F>(&F::rate_hz, Spec("rate_hz")
+                               .Unit("Hz")
+                               .About("controller rate; 0: continuous")
+                               .AtLeast(0)
+                               .AtMost(100000, "100000")
+                               .Note("(0: continuous)")),
+      Bind<F>(&F::pose_delay_s, Spec("pose_delay_s").Unit("s").About("age of the measured pose").AtLeast(0).AtMost(1)),
+      Nested<F>(Spec("noise").About("standard deviations of the measurement noise "
+                                    "(section flight_computer.noise)")),
+  };
+  return fields;
+}
+
+const std::vector<Field<FlightComputer>>& NoiseFields() {
+  static const std::vector<Field<FlightComputer>> fields = [] {
+    std::vector<Field<FlightComputer>> list;
+    for (std::size_t i = 0; i < kSensorNoiseKeys.size(); ++i) {
+      auto channel = [i](FlightComputer& f) -> double& { return f.noise_stddev[i]; };
+      list.push_back(Bind<FlightComputer>(channel, Spec(kSensorNoiseKeys[i])
+                                                       .About("standard deviation of the measured value")
+                                                       .AtLeast(0)
+                                                       .Words("a finite standard deviation >= 0")));
+    }
+    return list;
+  }();
+  return fields;
+}
+
+const std::vector<Field<MonteCarloSpec>>& MonteCarloFields() {
+  using M = MonteCarloSpec;
+  static const std::vector<Field<M>> fields = {
+      Bind<M>(&M::samples,
+              Spec("samples")
+                  .About("number of samples")
+                  .AtLeast(1)
+                  .AtMost(static_cast<double>(std::int64_t{1} << 40), "2^40"),
+              true),
+      Bind<M>(&M::seed, Spec("seed").About("seed of every random draw").AtLeast(0), true),
+      Bind<M>(&M::sampler, Spec("sampler").About("design of the unit points")),
+      Nested<M>(Spec("perturbations")
+                    .About("a distribution per perturbation target (a number, !Uniform {min, max}, "
+                           "!Gaussian {mean, stddev}, !TruncatedGaussian {mean, stddev, min, max}, !Fixed "
+                           "{value})")),
+  };
+  return fields;
+}
+
+const std::vector<Field<SweepSpec>>& SweepFields() {
+  using W = SweepSpec;
+  static const std::vector<Field<W>> fields = {
+      Nested<W>(Spec("axes").About("1 or 2 swept targets (section sweep.axes[])")),
+      Bind<W>(&W::inner_samples,
+              Spec("inner_samples")
+                  .About("samples of the other monte_carlo perturbations per grid point; "
+                         "0: one run")
+                  .AtLeast(0)
+                  .AtMost(double{1 << 24}, "2^24"),
+              true),
+      Bind<W>(&W::refinement_levels,
+              Spec("refinement_levels")
+                  .About("adaptive levels; (points - 1) of each axis divisible by 2^it")
+                  .AtLeast(0)
+                  .AtMost(10),
+              true),
+      Bind<W>(
+          &W::refine_halfwidth,
+          Spec("refine_halfwidth").About("greatest Wilson 95 % half-width of a settled corner").Above(0).AtMost(0.5),
+          true),
+      Bind<W>(&W::seed_with_sensitivities,
+              Spec("seed_with_sensitivities").About("also refine where the linearised boundary passes")),
+  };
+  return fields;
+}
+
+const std::vector<Field<SweepAxis>>& SweepAxisFields() {
+  using A = SweepAxis;
+  static const std::vector<Field<A>> fields = {
+      Nested<A>(Spec("target").About("a perturbation target, e.g. u0_mps")),
+      Bind<A>(&A::min, Spec("min").About("first grid value (in the target's unit)")),
+      Bind<A>(&A::max, Spec("max").About("last grid value; > min")),
+      Bind<A>(&A::points, Spec("points").About("grid points including both ends").AtLeast(2).AtMost(4097)),
+  };
+  return fields;
+}
+
+const std::vector<Field<GateSpec>>& GateFields() {
+  using G = GateSpec;
+  static const std::vector<Field<G>> fields = {
+      Bind<G>(&G::significance,
+              Spec("significance").About("one-sided level of the success-rate tests").Above(0).AtMost(0.5), true),
+      Bind<G>(&G::max_success_rate_drop,
+              Spec("max_success_rate_drop").About("a drop must also exceed this to count").AtLeast(0).Below(1), true),
+      Bind<G>(&G::max_solver_failure_increase,
+              Spec("max_solver_failure_increase").About("allowed rise in solver failures").AtLeast(0), true),
+      Nested<G>(Spec("envelope_tolerances").About("{quantity: {qNN: tolerance}}: how far a contact quantile may move")),
+      Bind<G>(&G::reference, Spec("reference").About("A/B gating: the reference controller")),
+      Bind<G>(&G::candidate, Spec("candidate").About("A/B gating: the candidate controller")),
+  };
+  return fields;
+}
+
+template <typename S>
+SectionSpec Describe(std::string path, std::string description, const std::vector<Field<S>>& fields) {
+  SectionSpec section{std::move(path), std::move(description), {}};
+  for (const Field<S>& field : fields) section.fields.push_back(field.spec);
+  return section;
+}
+
 void ReadVehicle(ConfigMap map, VehicleParams* v) {
-  map.Read("mass_kg", &v->mass_kg);
-  map.Read("inertia_kgm2", &v->inertia_kgm2);
-  map.Read("arm_length_m", &v->arm_length_m);
-  map.Read("gravity_mps2", &v->gravity_mps2);
-  map.Read("thrust_coefficient_Ns2", &v->thrust_coefficient_Ns2);
-  map.Read("moment_coefficient_Nms2", &v->moment_coefficient_Nms2);
-  map.Read("motor_gain_per_s", &v->motor_gain_per_s);
-  map.Read("max_thrust_ratio", &v->max_thrust_ratio);
-  map.Read("min_thrust_ratio", &v->min_thrust_ratio);
+  ReadFields(map, VehicleFields(), v);
   map.RejectUnknownKeys();
   std::string error;
   RequireValid(map, v->IsValid(&error), error);
 }
 
 void ReadPlan(ConfigMap map, PlanOptions* p) {
-  map.Read("time_scale", &p->time_scale);
-  map.ReadEnum("pitch_profile", &p->pitch_profile);
-  map.ReadEnum("speed_specification", &p->speed_specification);
-  map.Read("initial_speed_mps", &p->initial_speed_mps);
-  map.Read("contact_speed_mps", &p->contact_speed_mps);
-  map.Read("wall_x_m", &p->wall_x_m);
-  map.Read("target_z_m", &p->target_z_m);
-  map.Read("mechanism_offset_m", &p->mechanism_offset_m);
-  map.Read("table_intervals", &p->table_intervals);
+  ReadFields(map, PlanFields(), p);
   map.RejectUnknownKeys();
   std::string error;
   RequireValid(map, p->IsValid(&error), error);
 }
 
+void ReadSolver(ConfigMap solver, SolverOptions* s) {
+  ReadFields(solver, SolverFields(), s);
+  solver.RejectUnknownKeys();
+  std::string error;
+  RequireValid(solver, s->IsValid(&error), error);
+}
+
 void ReadSimulation(ConfigMap map, SimulationOptions* s) {
-  map.Read("max_time_s", &s->max_time_s);
-  map.Read("floor_z_m", &s->floor_z_m);
-  map.ReadEnum("initial_rotors", &s->initial_rotors);
-  map.Read("trace_interval_s", &s->trace_interval_s);
-  map.Read("max_wall_seconds", &s->solver.max_elapsed_seconds);
-  map.Require("max_wall_seconds", s->solver.max_elapsed_seconds >= 0.0 && s->solver.max_elapsed_seconds <= 86400.0,
-              s->solver.max_elapsed_seconds, "0 <= max_wall_seconds <= 86400 (0: no wall-clock limit)");
-  {
-    ConfigMap solver = map.Child("solver");
-    solver.ReadEnum("method", &s->solver.method);
-    solver.Read("relative_tolerance", &s->solver.relative_tolerance);
-    solver.Read("absolute_tolerance", &s->solver.absolute_tolerance);
-    solver.Read("max_steps", &s->solver.max_steps);
-    solver.Read("max_order", &s->solver.max_order);
-    solver.Read("nonlinear_convergence_coefficient", &s->solver.nonlinear_convergence_coefficient);
-    solver.Read("restart_at_plan_end", &s->solver.restart_at_plan_end);
-    solver.ReadEnum("linear_solver", &s->solver.linear_solver);
-    solver.ReadEnum("jacobian", &s->solver.jacobian);
-    solver.RejectUnknownKeys();
-    std::string error;
-    RequireValid(solver, s->solver.IsValid(&error), error);
-  }
+  ReadFields(map, SimulationFields(), s, {{"solver", [&] { ReadSolver(map.Child("solver"), &s->solver); }}});
   map.RejectUnknownKeys();
   std::string error;
   RequireValid(map, s->IsValid(&error), error);
 }
 
 void ReadSuccess(ConfigMap map, SuccessCriteria* c) {
-  map.Read("min_normal_speed_mps", &c->min_normal_speed_mps);
-  map.Read("max_normal_speed_mps", &c->max_normal_speed_mps);
-  map.Read("max_tangential_speed_mps", &c->max_tangential_speed_mps);
-  map.Read("pitch_tolerance_rad", &c->pitch_tolerance_rad);
-  map.Read("max_pitch_rate_radps", &c->max_pitch_rate_radps);
-  map.Read("height_tolerance_m", &c->height_tolerance_m);
-  map.Read("max_contact_time_s", &c->max_contact_time_s);
+  ReadFields(map, SuccessFields(), c);
   map.RejectUnknownKeys();
   std::string error;
   RequireValid(map, c->IsValid(&error), error);
@@ -98,17 +461,18 @@ void ReadSuccess(ConfigMap map, SuccessCriteria* c) {
 
 // Keys absent from `map` keep *computer's values (and are recorded as used).
 void ReadFlightComputer(ConfigMap map, FlightComputer* computer) {
-  map.Read("rate_hz", &computer->rate_hz);
-  map.Read("pose_delay_s", &computer->pose_delay_s);
-  ConfigMap noise = map.Child("noise");
-  for (std::size_t i = 0; i < kSensorNoiseKeys.size(); ++i) noise.Read(kSensorNoiseKeys[i], &computer->noise_stddev[i]);
-  noise.RejectUnknownKeys();
+  std::optional<ConfigMap> noise;
+  ReadFields(map, FlightComputerFields(), computer, {{"noise", [&] {
+                                                        noise.emplace(map.Child("noise"));
+                                                        ReadFields(*noise, NoiseFields(), computer);
+                                                        noise->RejectUnknownKeys();
+                                                      }}});
   map.RejectUnknownKeys();
   std::string error;
   if (!computer->IsValid(&error, map.path())) {
     const std::string path = error.substr(0, error.find(" = "));
     const std::string key = path.substr(path.rfind('.') + 1);
-    (path.find(".noise.") != std::string::npos ? noise : map).Fail(key, error);
+    (path.find(".noise.") != std::string::npos ? *noise : map).Fail(key, error);
   }
 }
 
@@ -235,17 +599,7 @@ Distribution ReadDistribution(ConfigMap& parent, const std::string& key) {
   return d;
 }
 
-MonteCarloSpec ReadMonteCarlo(ConfigMap map) {
-  MonteCarloSpec mc;
-  map.Read("samples", &mc.samples);
-  map.Require("samples", mc.samples >= 1 && mc.samples <= (std::int64_t{1} << 40), static_cast<double>(mc.samples),
-              "1 <= samples <= 2^40");
-  std::int64_t seed = static_cast<std::int64_t>(mc.seed);
-  map.Read("seed", &seed);
-  map.Require("seed", seed >= 0, static_cast<double>(seed), "seed >= 0");
-  mc.seed = static_cast<std::uint64_t>(seed);
-  map.ReadEnum("sampler", &mc.sampler);
-  ConfigMap perturbations = map.Child("perturbations");
+void ReadPerturbations(ConfigMap perturbations, MonteCarloSpec* mc) {
   for (std::size_t i = 0; i < kPerturbationCount; ++i) {
     const auto target = static_cast<PerturbationTarget>(i);
     const std::string key = ToString(target);
@@ -253,16 +607,44 @@ MonteCarloSpec ReadMonteCarlo(ConfigMap map) {
       perturbations.Raw(key);  // known, so an unknown key's message lists every target
       continue;
     }
-    mc.perturbations.push_back({target, ReadDistribution(perturbations, key)});
+    mc->perturbations.push_back({target, ReadDistribution(perturbations, key)});
   }
   perturbations.RejectUnknownKeys();
+}
+
+MonteCarloSpec ReadMonteCarlo(ConfigMap map) {
+  MonteCarloSpec mc;
+  ReadFields(map, MonteCarloFields(), &mc,
+             {{"perturbations", [&] { ReadPerturbations(map.Child("perturbations"), &mc); }}});
   map.RejectUnknownKeys();
   return mc;
 }
 
-// `sweep:` (engine/sweep_spec.h). Checked against the monte_carlo section it draws inner samples from.
-SweepSpec ReadSweep(ConfigMap map, const MonteCarloSpec& mc) {
-  SweepSpec sweep;
+// One entry of `sweep.axes`; `earlier` are the entries before it.
+SweepAxis ReadSweepAxis(ConfigMap& entry, const std::vector<SweepAxis>& earlier) {
+  SweepAxis axis;
+  auto read_target = [&] {
+    std::string target;
+    entry.Read("target", &target);
+    if (!FromString(target, &axis.target)) {
+      entry.Fail("target", entry.KeyPath("target") + " = " + target +
+                               ". Violated constraint: a perturbation target such as u0_mps or z0_m");
+    }
+    for (const SweepAxis& other : earlier) {
+      if (other.target == axis.target) entry.Fail("target", "sweep target " + target + " is used twice");
+    }
+  };
+  auto check_grid = [&] {
+    entry.Require("min", std::isfinite(axis.min), axis.min, "min is finite");
+    entry.Require("max", std::isfinite(axis.max) && axis.max > axis.min, axis.max, "max > min");
+    CheckRange(entry, SpecOf(SweepAxisFields(), "points"), axis.points);
+  };
+  ReadFields(entry, SweepAxisFields(), &axis, {{"target", read_target}, {"points", check_grid}});
+  entry.RejectUnknownKeys();
+  return axis;
+}
+
+void ReadSweepAxes(ConfigMap& map, SweepSpec* sweep) {
   if (!map.Has("axes")) map.Fail("axes", map.KeyPath("axes") + " is missing. Expected 1 or 2 axes such as "
                                         "[{target: u0_mps, min: -0.2, max: 0.2, points: 17}]");
   std::vector<ConfigMap> axes = map.ChildList("axes");
@@ -270,54 +652,40 @@ SweepSpec ReadSweep(ConfigMap map, const MonteCarloSpec& mc) {
     map.Fail("axes", map.KeyPath("axes") + " has " + std::to_string(axes.size()) +
                          " entries. Violated constraint: 1 or 2 axes");
   }
-  for (ConfigMap& entry : axes) {
-    SweepAxis axis;
-    std::string target;
-    entry.Read("target", &target);
-    if (!FromString(target, &axis.target)) {
-      entry.Fail("target", entry.KeyPath("target") + " = " + target +
-                               ". Violated constraint: a perturbation target such as u0_mps or z0_m");
-    }
-    for (const SweepAxis& other : sweep.axes) {
-      if (other.target == axis.target) entry.Fail("target", "sweep target " + target + " is used twice");
-    }
-    entry.Read("min", &axis.min);
-    entry.Read("max", &axis.max);
-    entry.Read("points", &axis.points);
-    entry.Require("min", std::isfinite(axis.min), axis.min, "min is finite");
-    entry.Require("max", std::isfinite(axis.max) && axis.max > axis.min, axis.max, "max > min");
-    entry.Require("points", axis.points >= 2 && axis.points <= 4097, axis.points, "2 <= points <= 4097");
-    entry.RejectUnknownKeys();
-    sweep.axes.push_back(axis);
+  for (ConfigMap& entry : axes) sweep->axes.push_back(ReadSweepAxis(entry, sweep->axes));
+}
+
+// inner_samples > 0 draws the monte_carlo perturbations that are not swept: there must be one.
+void RequireInnerDesign(const ConfigMap& map, const SweepSpec& sweep, const MonteCarloSpec& mc) {
+  if (sweep.inner_samples == 0) return;
+  bool remaining = false;
+  for (const PerturbationSpec& p : mc.perturbations) {
+    bool swept = false;
+    for (const SweepAxis& a : sweep.axes) swept = swept || a.target == p.target;
+    remaining = remaining || (!swept && !p.distribution.IsFixed());
   }
-  map.Read("inner_samples", &sweep.inner_samples);
-  map.Require("inner_samples", sweep.inner_samples >= 0 && sweep.inner_samples <= (std::int64_t{1} << 24),
-              static_cast<double>(sweep.inner_samples), "0 <= inner_samples <= 2^24");
-  if (sweep.inner_samples > 0) {
-    bool remaining = false;
-    for (const PerturbationSpec& p : mc.perturbations) {
-      bool swept = false;
-      for (const SweepAxis& a : sweep.axes) swept = swept || a.target == p.target;
-      remaining = remaining || (!swept && !p.distribution.IsFixed());
-    }
-    if (!remaining) {
-      map.Fail("inner_samples", map.KeyPath("inner_samples") + " = " + std::to_string(sweep.inner_samples) +
-                                    ". Violated constraint: inner_samples > 0 needs a random monte_carlo "
-                                    "perturbation besides the swept targets");
-    }
+  if (!remaining) {
+    map.Fail("inner_samples", map.KeyPath("inner_samples") + " = " + std::to_string(sweep.inner_samples) +
+                                  ". Violated constraint: inner_samples > 0 needs a random monte_carlo "
+                                  "perturbation besides the swept targets");
   }
-  map.Read("refinement_levels", &sweep.refinement_levels);
-  map.Require("refinement_levels", sweep.refinement_levels >= 0 && sweep.refinement_levels <= 10,
-              sweep.refinement_levels, "0 <= refinement_levels <= 10");
+}
+
+void RequireRefinableAxes(const ConfigMap& map, const SweepSpec& sweep) {
   for (const SweepAxis& a : sweep.axes) {
     map.Require("refinement_levels", (a.points - 1) % (1 << sweep.refinement_levels) == 0, sweep.refinement_levels,
                 "(points - 1) of every axis divisible by 2^refinement_levels (" + ToString(a.target) +
                     " has points = " + std::to_string(a.points) + ")");
   }
-  map.Read("refine_halfwidth", &sweep.refine_halfwidth);
-  map.Require("refine_halfwidth", sweep.refine_halfwidth > 0.0 && sweep.refine_halfwidth <= 0.5,
-              sweep.refine_halfwidth, "0 < refine_halfwidth <= 0.5");
-  map.Read("seed_with_sensitivities", &sweep.seed_with_sensitivities);
+}
+
+// `sweep:` (engine/sweep_spec.h). Checked against the monte_carlo section it draws inner samples from.
+SweepSpec ReadSweep(ConfigMap map, const MonteCarloSpec& mc) {
+  SweepSpec sweep;
+  ReadFields(map, SweepFields(), &sweep,
+             {{"axes", [&] { ReadSweepAxes(map, &sweep); }},
+              {"inner_samples", [&] { RequireInnerDesign(map, sweep, mc); }},
+              {"refinement_levels", [&] { RequireRefinableAxes(map, sweep); }}});
   map.RejectUnknownKeys();
   return sweep;
 }
@@ -406,20 +774,9 @@ void RequireDragForWind(ConfigMap& root, const Study& study) {
 
 // `gate:` (engine/gate_spec.h), checked against the names of the study's controller variants for
 // reference/candidate.
-void ReadGate(ConfigMap map, const std::vector<std::string>& controller_names, GateSpec* gate) {
-  map.Read("significance", &gate->significance);
-  map.Require("significance", gate->significance > 0.0 && gate->significance <= 0.5, gate->significance,
-              "0 < significance <= 0.5");
-  map.Read("max_success_rate_drop", &gate->max_success_rate_drop);
-  map.Require("max_success_rate_drop", gate->max_success_rate_drop >= 0.0 && gate->max_success_rate_drop < 1.0,
-              gate->max_success_rate_drop, "0 <= max_success_rate_drop < 1");
-  map.Read("max_solver_failure_increase", &gate->max_solver_failure_increase);
-  map.Require("max_solver_failure_increase", gate->max_solver_failure_increase >= 0,
-              static_cast<double>(gate->max_solver_failure_increase), "max_solver_failure_increase >= 0");
-
-  // envelope_tolerances: {u_mps: {q05: 0.03, q95: 0.03}, ...}: quantities in the order of
-  // GateEnvelopeQuantities(), quantiles in file order.
-  ConfigMap envelope = map.Child("envelope_tolerances");
+// envelope_tolerances: {u_mps: {q05: 0.03, q95: 0.03}, ...}: quantities in the order of
+// GateEnvelopeQuantities(), quantiles in file order.
+void ReadEnvelopeTolerances(ConfigMap envelope, GateSpec* gate) {
   for (const std::string& quantity : GateEnvelopeQuantities()) {
     if (!envelope.Has(quantity)) continue;
     const YAML::Node node = envelope.Raw(quantity);
@@ -446,17 +803,18 @@ void ReadGate(ConfigMap map, const std::vector<std::string>& controller_names, G
     envelope.RecordResolved(quantity, resolved);
   }
   envelope.RejectUnknownKeys();
+}
 
-  map.Read("reference", &gate->reference);
-  map.Read("candidate", &gate->candidate);
-  if (gate->reference.empty() != gate->candidate.empty()) {
-    const std::string given = gate->reference.empty() ? "candidate" : "reference";
-    const std::string missing = gate->reference.empty() ? "reference" : "candidate";
+// reference and candidate: both or neither, each a controller of the study, not the same one.
+void RequireAbPair(const ConfigMap& map, const std::vector<std::string>& controller_names, const GateSpec& gate) {
+  if (gate.reference.empty() != gate.candidate.empty()) {
+    const std::string given = gate.reference.empty() ? "candidate" : "reference";
+    const std::string missing = gate.reference.empty() ? "reference" : "candidate";
     map.Fail(given, map.KeyPath(given) + " is given without " + map.KeyPath(missing) +
                         ". Expected both (A/B gating) or neither");
   }
   for (const char* key : {"reference", "candidate"}) {
-    const std::string& name = std::string(key) == "reference" ? gate->reference : gate->candidate;
+    const std::string& name = std::string(key) == "reference" ? gate.reference : gate.candidate;
     if (name.empty()) continue;
     if (std::find(controller_names.begin(), controller_names.end(), name) == controller_names.end()) {
       std::string known;
@@ -465,10 +823,17 @@ void ReadGate(ConfigMap map, const std::vector<std::string>& controller_names, G
                         known + ")");
     }
   }
-  if (gate->has_ab() && gate->reference == gate->candidate) {
-    map.Fail("candidate", map.KeyPath("candidate") + " = " + gate->candidate +
+  if (gate.has_ab() && gate.reference == gate.candidate) {
+    map.Fail("candidate", map.KeyPath("candidate") + " = " + gate.candidate +
                               ". Violated constraint: candidate != reference");
   }
+}
+
+// `gate:` (engine/gate_spec.h), checked against the names of the study's controller variants.
+void ReadGate(ConfigMap map, const std::vector<std::string>& controller_names, GateSpec* gate) {
+  ReadFields(map, GateFields(), gate,
+             {{"envelope_tolerances", [&] { ReadEnvelopeTolerances(map.Child("envelope_tolerances"), gate); }}});
+  RequireAbPair(map, controller_names, *gate);
   map.RejectUnknownKeys();
 }
 
@@ -550,6 +915,39 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
 }
 
 }  // namespace
+
+std::string FieldSpec::Constraint() const {
+  if (!constraint_words.empty()) return constraint_words;
+  auto number = [](const FieldBound& b) { return b.text.empty() ? FormatDouble(b.value) : b.text; };
+  std::string text;
+  if (lower.present && upper.present) {
+    text = number(lower) + (lower.inclusive ? " <= " : " < ") + key + (upper.inclusive ? " <= " : " < ") +
+           number(upper);
+  } else if (lower.present) {
+    text = key + (lower.inclusive ? " >= " : " > ") + number(lower);
+  } else if (upper.present) {
+    text = key + (upper.inclusive ? " <= " : " < ") + number(upper);
+  }
+  return note.empty() ? text : text + " " + note;
+}
+
+const std::vector<SectionSpec>& StudySections() {
+  static const std::vector<SectionSpec> sections = {
+      Describe("vehicle", "the nominal vehicle (engine/core/vehicle.h)", VehicleFields()),
+      Describe("plan", "the open-loop perching plan (engine/core/plan.h)", PlanFields()),
+      Describe("simulation", "the closed-loop simulation", SimulationFields()),
+      Describe("simulation.solver", "CVODES", SolverFields()),
+      Describe("success", "the success envelope at contact (engine/success.h)", SuccessFields()),
+      Describe("flight_computer", "how the controllers run; a controller entry's own replaces it whole",
+               FlightComputerFields()),
+      Describe("flight_computer.noise", "measurement noise", NoiseFields()),
+      Describe("monte_carlo", "the sample design", MonteCarloFields()),
+      Describe("sweep", "a grid over one or two perturbation targets (engine/sweep_spec.h)", SweepFields()),
+      Describe("sweep.axes[]", "one swept target", SweepAxisFields()),
+      Describe("gate", "how perch gate judges a controller change (engine/gate_spec.h)", GateFields()),
+  };
+  return sections;
+}
 
 bool LoadStudyFromText(const std::string& yaml_text, const std::string& source_name, Study* study,
                        std::string* error, const StudyOverrides& overrides) {

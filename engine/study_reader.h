@@ -1,10 +1,14 @@
 // Reading a study from YAML: the strict loader behind every subcommand (unknown keys, bad types and
-// out-of-range values are errors naming file, line, key and value) and the command-line overrides.
+// out-of-range values are errors naming file, line, key and value), the command-line overrides, and
+// the tables the loader reads each section from (key, type, unit, default, range, description), for
+// tools that describe the format (a schema, a reference page) without reading YAML.
 #pragma once
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
+#include "engine/core/enum_names.h"
 #include "engine/study.h"
 
 namespace perch {
@@ -21,5 +25,55 @@ bool LoadStudyFromFile(const std::string& path, Study* study, std::string* error
                        const StudyOverrides& overrides = {});
 bool LoadStudyFromText(const std::string& yaml_text, const std::string& source_name, Study* study,
                        std::string* error, const StudyOverrides& overrides = {});
+
+// ---- The format, as the loader reads it ----
+
+enum class FieldType {
+  kNumber,   // a finite double
+  kInteger,  // a 64-bit (or 32-bit, see the bounds) integer
+  kBoolean,
+  kText,
+  kEnum,     // one of FieldSpec::allowed
+  kSection,  // a nested map, sequence or distribution the loader reads in code (see `description`)
+};
+inline constexpr EnumName<FieldType> kFieldTypeNames[] = {
+    {FieldType::kNumber, "number"}, {FieldType::kInteger, "integer"}, {FieldType::kBoolean, "boolean"},
+    {FieldType::kText, "text"},     {FieldType::kEnum, "enum"},       {FieldType::kSection, "section"}};
+constexpr std::span<const EnumName<FieldType>> NamesOf(FieldType) { return kFieldTypeNames; }
+
+// One end of a numeric range. `text` is how messages write the number ("2^40"); empty: FormatDouble.
+struct FieldBound {
+  bool present = false;
+  double value = 0.0;
+  bool inclusive = true;
+  std::string text;
+};
+
+// One key of one section. Only single-field ranges are here; constraints between fields (min <
+// max, a rate that depends on the method) stay in the loader's code and in the descriptions.
+struct FieldSpec {
+  std::string key;
+  FieldType type = FieldType::kNumber;
+  std::string unit;           // "kg", "m/s"; empty for a pure number, text or enum
+  std::string description;
+  std::string default_value;  // as study.resolved.yaml writes it
+  FieldBound lower;
+  FieldBound upper;
+  std::string note;              // appended to the constraint: "(0: no wall-clock limit)"
+  std::string constraint_words;  // replaces the generated constraint where words read better
+  std::vector<std::string> allowed;  // kEnum: the accepted names, in table order
+  // The text after "Violated constraint: " when a value is out of range ("0 <= samples <= 2^40").
+  std::string Constraint() const;
+  bool has_range() const { return lower.present || upper.present; }
+};
+
+struct SectionSpec {
+  std::string path;  // "vehicle", "simulation.solver", "sweep.axes[]"
+  std::string description;
+  std::vector<FieldSpec> fields;  // in reading order, which is the order of study.resolved.yaml
+};
+
+// Every table-driven section, in reading order.
+const std::vector<SectionSpec>& StudySections();
 
 }  // namespace perch

@@ -1,0 +1,150 @@
+// Tests for engine/study_reader.h's section tables: each table lists every key of its section in
+// the order study.resolved.yaml writes them, with the default the loader writes for an empty
+// study; each range in a table is enforced by the loader with the table's own constraint text;
+// each enum's allowed names are the ones the loader's message lists.
+#include "engine/study_reader.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include "engine/core/format.h"
+
+namespace perch {
+namespace {
+
+using ::testing::HasSubstr;
+
+// A sweep needs one axis; with it, every section of a study is present in the resolved form.
+constexpr const char* kAxis = "{target: u0_mps, min: -0.1, max: 0.1, points: 5}";
+
+std::string LoadError(const std::string& text) {
+  Study study;
+  std::string error;
+  if (LoadStudyFromText(text, "study.yaml", &study, &error)) return "";
+  return error;
+}
+
+// The resolved map of a section path ("simulation.solver", "sweep.axes[]": the first entry). A
+// fresh node per step: assigning to a yaml-cpp node would write into the tree.
+YAML::Node ResolvedSection(const YAML::Node& node, const std::string& path) {
+  if (path.empty()) return node;
+  const std::size_t dot = path.find('.');
+  std::string part = path.substr(0, dot);
+  const std::string rest = dot == std::string::npos ? "" : path.substr(dot + 1);
+  if (part.ends_with("[]")) {
+    part.resize(part.size() - 2);
+    return ResolvedSection(node[part][0], rest);
+  }
+  return ResolvedSection(node[part], rest);
+}
+
+TEST(StudyReaderTablesTest, ListEveryResolvedKeyInOrderWithItsDefault) {
+  Study study;
+  std::string error;
+  ASSERT_TRUE(LoadStudyFromText(std::string("sweep: {axes: [") + kAxis + "]}\ngate: {}\n", "s.yaml", &study, &error))
+      << error;
+  const YAML::Node resolved = YAML::Load(study.resolved_yaml);
+  for (const SectionSpec& section : StudySections()) {
+    const YAML::Node map = ResolvedSection(resolved, section.path);
+    ASSERT_TRUE(map.IsMap()) << section.path;
+    std::vector<std::string> resolved_keys, table_keys;
+    for (const auto& entry : map) resolved_keys.push_back(entry.first.Scalar());
+    for (const FieldSpec& field : section.fields) table_keys.push_back(field.key);
+    EXPECT_EQ(table_keys, resolved_keys) << section.path;
+    if (section.path == "sweep.axes[]") continue;  // the axis above is given, not defaulted
+    for (const FieldSpec& field : section.fields) {
+      if (field.type == FieldType::kSection) continue;
+      EXPECT_EQ(map[field.key].Scalar(), field.default_value) << section.path << "." << field.key;
+    }
+  }
+}
+
+// The YAML of a study that sets `key` of section `path` to `value` (and whatever else the section needs).
+std::string StudyWith(const std::string& path, const std::string& key, const std::string& value) {
+  const std::string entry = key + ": " + value;
+  if (path == "sweep.axes[]") {
+    std::string axis = "{" + entry;
+    for (const char* given : {"target: u0_mps", "min: -0.1", "max: 0.1", "points: 5"}) {
+      if (!std::string(given).starts_with(key + ":")) axis += std::string(", ") + given;
+    }
+    return "sweep: {axes: [" + axis + "}]}\n";
+  }
+  if (path == "sweep") return std::string("sweep: {axes: [") + kAxis + "], " + entry + "}\n";
+  const std::size_t dot = path.find('.');
+  if (dot != std::string::npos) return path.substr(0, dot) + ": {" + path.substr(dot + 1) + ": {" + entry + "}}\n";
+  return path + ": {" + entry + "}\n";
+}
+
+// A value just outside `bound`, as YAML text and as the message writes it.
+struct Outside {
+  std::string yaml;
+  std::string shown;
+};
+Outside JustOutside(const FieldSpec& field, const FieldBound& bound, bool below) {
+  const double step = bound.inclusive ? 1.0 : 0.0;
+  const double value = below ? bound.value - step : bound.value + step;
+  if (field.type == FieldType::kInteger) {
+    return {std::to_string(static_cast<std::int64_t>(value)), FormatDouble(value)};
+  }
+  return {FormatDouble(value), FormatDouble(value)};
+}
+
+TEST(StudyReaderTablesTest, EnforceEachRangeWithTheTablesMessage) {
+  int checked = 0;
+  for (const SectionSpec& section : StudySections()) {
+    for (const FieldSpec& field : section.fields) {
+      for (const bool below : {true, false}) {
+        const FieldBound& bound = below ? field.lower : field.upper;
+        if (!bound.present) continue;
+        const Outside outside = JustOutside(field, bound, below);
+        const std::string error = LoadError(StudyWith(section.path, field.key, outside.yaml));
+        EXPECT_THAT(error,
+                    HasSubstr(field.key + " = " + outside.shown + ". Violated constraint: " + field.Constraint()))
+            << section.path << "." << field.key << " = " << outside.yaml;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GE(checked, 30);
+}
+
+TEST(StudyReaderTablesTest, ListTheEnumNamesTheLoaderAccepts) {
+  for (const SectionSpec& section : StudySections()) {
+    for (const FieldSpec& field : section.fields) {
+      if (field.type != FieldType::kEnum) continue;
+      ASSERT_FALSE(field.allowed.empty()) << field.key;
+      std::string list;
+      for (const std::string& name : field.allowed) list += (list.empty() ? "" : ", ") + name;
+      EXPECT_THAT(LoadError(StudyWith(section.path, field.key, "no_such_name")),
+                  HasSubstr(field.key + " = no_such_name. Violated constraint: one of " + list))
+          << section.path << "." << field.key;
+    }
+  }
+}
+
+TEST(StudyReaderTablesTest, WriteConstraintsInTheCeresForm) {
+  FieldSpec samples;
+  samples.key = "samples";
+  samples.lower = {true, 1, true, ""};
+  samples.upper = {true, 0, true, "2^40"};
+  EXPECT_EQ(samples.Constraint(), "1 <= samples <= 2^40");
+  FieldSpec ratio;
+  ratio.key = "max_thrust_ratio";
+  ratio.lower = {true, 1, false, ""};
+  ratio.note = "(hover)";
+  EXPECT_EQ(ratio.Constraint(), "max_thrust_ratio > 1 (hover)");
+  FieldSpec rate;
+  rate.key = "r";
+  rate.upper = {true, 0.5, false, ""};
+  EXPECT_EQ(rate.Constraint(), "r < 0.5");
+  rate.constraint_words = "a rate in words";
+  EXPECT_EQ(rate.Constraint(), "a rate in words");
+}
+
+}  // namespace
+}  // namespace perch
