@@ -154,8 +154,10 @@ bool IdentifySampleSet(const Study& study, SampleSetIdentity* identity, std::str
   id.samples_hash = samples_hash.Hex();
 
   for (const YamlSection& section : EmitTopLevelSections(study.resolved_yaml)) {
-    const bool excluded = std::find(kNotInSampleSet.begin(), kNotInSampleSet.end(), section.key) != kNotInSampleSet.end();
-    if (!excluded) id.section_hashes[section.key] = ConfigHash(section.emitted);
+    const auto end = kNotInSampleSet.end();
+    if (std::find(kNotInSampleSet.begin(), end, section.key) == end) {
+      id.section_hashes[section.key] = ConfigHash(section.emitted);
+    }
   }
   id.study_hash = ConfigHash(EmitWithoutKeys(study.resolved_yaml, kNotInSampleSet));
   *identity = id;
