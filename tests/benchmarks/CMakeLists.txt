@@ -18,7 +18,8 @@ set(PERCH_SYSTEM_LIBDIR "/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}")
 set(PERCH_NAIVE_SOURCES naive_cvode.cc
   ${CMAKE_SOURCE_DIR}/engine/simulator.cc ${CMAKE_SOURCE_DIR}/engine/fixed_vector.cc
   ${CMAKE_SOURCE_DIR}/engine/study.cc ${CMAKE_SOURCE_DIR}/engine/run.cc
-  ${CMAKE_SOURCE_DIR}/engine/success.cc ${CMAKE_SOURCE_DIR}/engine/gate_spec.cc)
+  ${CMAKE_SOURCE_DIR}/engine/success.cc ${CMAKE_SOURCE_DIR}/engine/gate_spec.cc
+  ${CMAKE_SOURCE_DIR}/engine/study_reader.cc)
 foreach(library perch_controllers perch_ode)
   if(TARGET ${library})
     get_target_property(library_dir ${library} SOURCE_DIR)
