@@ -20,12 +20,12 @@ std::string DefaultOutputDir(const Study& study, const std::string& leaf) {
 }
 
 bool LoadStudyOrComplain(const std::string& config, Study* study, const StudyOverrides& overrides,
-                         const std::string& prefix) {
+                         const std::string& prefix, std::ostream& err) {
   std::string error;
   const bool ok = config.empty()
                       ? LoadStudyFromText(kEmbeddedDefaultStudy, kEmbeddedDefaultStudyName, study, &error, overrides)
                       : LoadStudyFromFile(config, study, &error, overrides);
-  if (!ok) std::cerr << prefix << ": invalid study: " << error << "\n";
+  if (!ok) err << prefix << ": invalid study: " << error << "\n";
   return ok;
 }
 
@@ -34,6 +34,16 @@ int FindControllerOrComplain(const Study& study, const std::string& name, int fa
   const int k = study.FindController(name);
   if (k < 0) std::cerr << "perch: --controller " << name << ": no such controller in " << study.source << "\n";
   return k;
+}
+
+std::vector<std::size_t> ChosenControllersOrComplain(const Study& study, const std::string& name) {
+  if (!name.empty()) {
+    const int k = FindControllerOrComplain(study, name);
+    return k < 0 ? std::vector<std::size_t>{} : std::vector<std::size_t>{static_cast<std::size_t>(k)};
+  }
+  std::vector<std::size_t> all(study.controllers.size());
+  for (std::size_t k = 0; k < all.size(); ++k) all[k] = k;
+  return all;
 }
 
 bool WriteOrComplain(const std::string& path, const std::string& content) {
@@ -77,8 +87,8 @@ int ExitCodeOf(const Status& status) {
   return kExitRuntimeFailure;
 }
 
-int ReportStatus(const Status& status, const std::string& prefix) {
-  if (!status.ok()) std::cerr << prefix << ": " << status.message << "\n";
+int ReportStatus(const Status& status, const std::string& prefix, std::ostream& err) {
+  if (!status.ok()) err << prefix << ": " << status.message << "\n";
   return ExitCodeOf(status);
 }
 

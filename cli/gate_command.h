@@ -11,7 +11,6 @@
 
 #include "cli/cli_command.h"
 #include "engine/study.h"
-#include "reports/baseline.h"
 
 namespace perch {
 
@@ -24,16 +23,8 @@ struct GateArguments {
   int threads = 0;              // 0: all cores
 };
 
-// Every sample of the study (its Monte Carlo design or its cases) through every variant, recorded
-// as the gate compares it: counts, per-sample outcomes, the envelope quantiles the baseline keeps
-// plus those `study.gate` asks for. False when interrupted by `stop`.
-bool RecordGateStudy(const Study& study, int threads, const std::atomic<bool>* stop, const std::string& engine_version,
-                     GateRecord* record);
-
 // The whole command; the table goes to `out`, errors to `err`.
 int RunGate(const GateArguments& args, const std::string& engine_version, const std::atomic<bool>* stop,
             std::ostream& out, std::ostream& err);
-
-
 
 }  // namespace perch

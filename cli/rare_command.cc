@@ -1,9 +1,12 @@
+// `perch rare CONFIG --controller NAME`: a rare failure probability of one controller by importance
+// sampling (engine/rare_event.h), printed with its design points and an optional plain check.
 #include "cli/commands.h"
 
 #include <cstdio>
 #include <iostream>
 #include <memory>
 
+#include "cli/cli_support.h"
 #include "cli/exit_codes.h"
 #include "engine/study.h"
 #include "engine/rare_event.h"
@@ -19,19 +22,13 @@ struct RareArguments {
 
 int RunRare(RareArguments args) {
   Study study;
-  std::string error;
-  if (!LoadStudyFromFile(args.config, &study, &error)) {
-    std::cerr << "perch: invalid study: " << error << "\n";
-    return kExitBadInput;
-  }
-  const int k = study.FindController(args.controller);
-  if (k < 0) {
-    std::cerr << "perch: --controller " << args.controller << ": no such controller in " << study.source << "\n";
-    return kExitBadInput;
-  }
+  if (!LoadStudyOrComplain(args.config, &study)) return kExitBadInput;
+  const int k = FindControllerOrComplain(study, args.controller);
+  if (k < 0) return kExitBadInput;
   args.options.samples = static_cast<std::uint64_t>(args.samples);
   args.options.check_samples = static_cast<std::uint64_t>(args.check_samples);
   RareResult r;
+  std::string error;
   if (!EstimateRareFailure(study, static_cast<std::size_t>(k), args.options, &r, &error)) {
     std::cerr << "perch: " << error << "\n";
     return kExitBadInput;

@@ -22,7 +22,7 @@ struct ReplayArguments {
 };
 
 // The CSV of controller k: --out itself for one controller, else BASE_<sample>_<controller>.csv.
-std::string ReplayFile(const Study& study, const ReplayArguments& args, int k, std::size_t controllers) {
+std::string ReplayFile(const Study& study, const ReplayArguments& args, std::size_t k, std::size_t controllers) {
   if (!args.out.empty() && controllers == 1) return args.out;
   const std::string base = args.out.empty() ? DefaultOutputDir(study) + "/replay"
                                             : std::filesystem::path(args.out).replace_extension().string();
@@ -57,14 +57,8 @@ int RunReplayCommand(const ReplayArguments& args) {
               << "\n";
     return kExitBadInput;
   }
-  std::vector<int> controllers;
-  if (args.controller.empty()) {
-    for (std::size_t k = 0; k < study.controllers.size(); ++k) controllers.push_back(static_cast<int>(k));
-  } else {
-    const int k = FindControllerOrComplain(study, args.controller);
-    if (k < 0) return kExitBadInput;
-    controllers.push_back(k);
-  }
+  const std::vector<std::size_t> controllers = ChosenControllersOrComplain(study, args.controller);
+  if (controllers.empty()) return kExitBadInput;
   const auto sample = static_cast<std::uint64_t>(args.sample);
   const Perturbation perturbation = draw(sample);
   std::printf("sample %lld:", static_cast<long long>(args.sample));
@@ -73,9 +67,9 @@ int RunReplayCommand(const ReplayArguments& args) {
   }
   std::printf("\n");
   Simulator simulator(study.simulation.solver);
-  for (int k : controllers) {
+  for (std::size_t k : controllers) {
     std::vector<TraceRow> trace;
-    const RunResult result = RunOne(study, static_cast<std::size_t>(k), perturbation, sample, &simulator, &trace);
+    const RunResult result = RunOne(study, k, perturbation, sample, &simulator, &trace);
     const std::string file = ReplayFile(study, args, k, controllers.size());
     if (!EnsureParentOrComplain(file) || !WriteOrComplain(file, TraceCsv(trace))) return kExitRuntimeFailure;
     PrintOutcome(study.controllers[k].name, result, file);

@@ -35,17 +35,14 @@ extern "C" void OnSweepInterrupt(int) {
 
 int RunSweepCommand(const SweepArguments& args, const CliContext& context) {
   Study study;
-  std::string error;
-  if (!LoadStudyFromFile(args.config, &study, &error)) {
-    std::cerr << "perch: invalid study: " << error << "\n";
-    return kExitBadInput;
-  }
+  if (!LoadStudyOrComplain(args.config, &study)) return kExitBadInput;
   if (!study.sweep.enabled()) {
     std::cerr << "perch: invalid study: " << study.source
               << ": the study has no sweep. Expected a `sweep:` section with `axes:`\n";
     return kExitBadInput;
   }
   const std::string dir = args.out.empty() ? DefaultOutputDir(study, "sweep") : args.out;
+  std::string error;
   if (!EnsureDirectory(dir, &error) || !WriteFileAtomically(dir + "/study.resolved.yaml", study.resolved_yaml, &error)) {
     std::cerr << "perch: " << error << "\n";
     return kExitRuntimeFailure;

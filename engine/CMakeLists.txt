@@ -20,6 +20,8 @@ add_library(perch_engine STATIC
   mc_summary.cc
   mpi_ranks.cc
   monte_carlo.cc
+  contact_quantities.cc
+  sensitivity_analysis.cc
 )
 # Every controller variant registers itself from a static initialiser that no code refers to by
 # symbol, so the controllers are linked whole wherever the engine is used.

@@ -1,20 +1,6 @@
 #include "engine/mc_summary.h"
 
-
 namespace perch {
-
-std::string ToString(EnvelopeQuantity quantity) {
-  switch (quantity) {
-    case EnvelopeQuantity::kU: return "u_mps";
-    case EnvelopeQuantity::kW: return "w_mps";
-    case EnvelopeQuantity::kPitch: return "pitch_rad";
-    case EnvelopeQuantity::kQ: return "q_radps";
-    case EnvelopeQuantity::kZ: return "z_m";
-    case EnvelopeQuantity::kTime: return "time_s";
-    case EnvelopeQuantity::kCount: break;
-  }
-  return "unknown";
-}
 
 McSummary::McSummary(const Study& study) : study_(study), tallies_(study.controllers.size()) {
   paired_.assign(study.controllers.size(), std::vector<PairedTable>(study.controllers.size(), PairedTable{0, 0, 0, 0}));
@@ -43,9 +29,8 @@ void McSummary::Add(std::uint64_t first_index, std::span<const RunResult> result
           t.failing_indices[c].push_back(index);
         }
       }
-      const State& s = r.outcome.state;
-      const double values[kEnvelopeQuantityCount] = {s[kU], s[kW], s[kPitch], s[kQ], s[kZ], r.outcome.time_s};
-      for (std::size_t q = 0; q < kEnvelopeQuantityCount; ++q) t.contact_values[q].push_back(values[q]);
+      const ContactValues values = ContactQuantities(r.outcome);
+      for (std::size_t q = 0; q < kContactQuantityCount; ++q) t.contact_values[q].push_back(values[q]);
     }
     for (std::size_t a = 0; a < variants; ++a) {
       for (std::size_t b = a + 1; b < variants; ++b) {

@@ -11,23 +11,19 @@
 #include <string>
 #include <vector>
 
+#include "engine/contact_quantities.h"
 #include "engine/run.h"
 #include "engine/study.h"
 #include "engine/core/statistics.h"
 
 namespace perch {
 
-// Contact quantities whose envelope is reported.
-enum class EnvelopeQuantity : std::size_t { kU = 0, kW, kPitch, kQ, kZ, kTime, kCount };
-constexpr std::size_t kEnvelopeQuantityCount = static_cast<std::size_t>(EnvelopeQuantity::kCount);
-std::string ToString(EnvelopeQuantity quantity);  // "u_mps", "w_mps", ...
-
 struct VariantTally {
   std::int64_t samples = 0;
   std::int64_t successes = 0;
   std::array<std::int64_t, kCriterionCount> criterion_failures{};  // among contacts
   std::map<std::string, std::int64_t> outcomes;                      // outcome name -> count
-  std::array<std::vector<double>, kEnvelopeQuantityCount> contact_values;  // a few numbers per sample
+  std::array<std::vector<double>, kContactQuantityCount> contact_values;  // per ContactQuantity, contacts only
   std::array<std::vector<std::uint64_t>, kCriterionCount> failing_indices;
   std::vector<std::uint64_t> no_contact_indices;
   std::vector<std::uint64_t> wall_clock_indices;  // stopped by simulation.max_wall_seconds

@@ -37,6 +37,86 @@ class FailureSink : public BatchSink {
   const ImportanceDesign* design_;
 };
 
+// -1 for "any" (not a success), else the criterion's index.
+bool ParseCriterion(const std::string& name, int* criterion, std::string* error) {
+  *criterion = -1;
+  if (name == "any") return true;
+  for (std::size_t c = 0; c < kCriterionCount; ++c) {
+    if (ToString(Criterion(c)) == name) *criterion = static_cast<int>(c);
+  }
+  if (*criterion < 0) *error = "--criterion " + name + ": not a criterion name (or `any`)";
+  return *criterion >= 0;
+}
+
+// dx/dz at z = 0 for each random target: maps its sensitivity into standard-normal units.
+std::vector<double> NormalScales(const std::vector<PerturbationSpec>& random) {
+  const boost::math::normal_distribution<> standard;
+  std::vector<double> dxdz(random.size());
+  for (std::size_t d = 0; d < random.size(); ++d) {
+    const double eps = 1e-4;
+    dxdz[d] = (random[d].distribution.Quantile(boost::math::cdf(standard, eps)) -
+               random[d].distribution.Quantile(boost::math::cdf(standard, -eps))) / (2 * eps);
+  }
+  return dxdz;
+}
+
+// Worst-case direction of `criterion` in z space: minus the margin's gradient, as a unit vector;
+// empty when the gradient vanishes.
+std::vector<double> WorstCaseDirection(Criterion criterion, const ContactSensitivity& sens,
+                                       const std::vector<double>& dxdz, double target_z_m) {
+  const ContactValues gy = MarginGradient(criterion, ContactQuantities(sens.nominal), target_z_m);
+  std::vector<double> direction(dxdz.size(), 0.0);
+  double norm = 0.0;
+  for (std::size_t d = 0; d < dxdz.size(); ++d) {
+    for (std::size_t i = 0; i < kContactQuantityCount; ++i) direction[d] -= gy[i] * sens.columns[d][i] * dxdz[d];
+    norm += direction[d] * direction[d];
+  }
+  norm = std::sqrt(norm);
+  if (norm <= 0.0) return {};
+  for (double& v : direction) v /= norm;
+  return direction;
+}
+
+// Design point: the smallest beta along `direction` at which a full run fails (scan in steps of
+// 0.25 up to max_beta, then bisect); false when none fails within max_beta.
+bool FindDesignPoint(const Study& single, const ImportanceDesign& unshifted, const std::vector<double>& direction,
+                     int criterion, double max_beta, Simulator* simulator, double* beta) {
+  auto fails_at = [&](double b) {
+    std::vector<double> z(direction.size());
+    for (std::size_t d = 0; d < z.size(); ++d) z[d] = b * direction[d];
+    return IsFailure(RunOne(single, 0, unshifted.AtNormalCoordinates(z), 0, simulator), criterion);
+  };
+  double lo = 0.0, hi = -1.0;
+  const int scan_steps = static_cast<int>(std::floor(max_beta / 0.25 + 1e-9));
+  for (int step = 1; step <= scan_steps; ++step) {
+    const double b = 0.25 * step;
+    if (fails_at(b)) { hi = b; break; }
+    lo = b;
+  }
+  if (hi < 0.0) return false;
+  for (int i = 0; i < 12; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (fails_at(mid) ? hi : lo) = mid;
+  }
+  *beta = hi;
+  return true;
+}
+
+// Plain Monte Carlo beside the estimate: failures among `samples` draws of the study's own design.
+void RunPlainCheck(const Study& single, const Study& study, int criterion, std::uint64_t samples, BatchOptions batch,
+                   RareResult* result) {
+  const PerturbationDesign plain(study.monte_carlo, samples, study.monte_carlo.seed);
+  FailureSink plain_sink(criterion, nullptr);
+  batch.sample_count = samples;
+  RunBatch(single, [&plain](std::uint64_t i) { return plain.Draw(i); }, batch, &plain_sink);
+  result->has_plain = true;
+  result->plain_samples = static_cast<std::int64_t>(plain_sink.failures.size());
+  for (bool f : plain_sink.failures) result->plain_failures += f ? 1 : 0;
+  const Interval cp = ClopperPearsonInterval(result->plain_failures, result->plain_samples);
+  result->plain_lower = cp.lower;
+  result->plain_upper = cp.upper;
+}
+
 }  // namespace
 
 bool EstimateRareFailure(const Study& study, std::size_t controller_index, const RareOptions& options,
@@ -46,72 +126,30 @@ bool EstimateRareFailure(const Study& study, std::size_t controller_index, const
     return false;
   }
   int criterion = -1;
-  if (options.criterion != "any") {
-    for (std::size_t c = 0; c < kCriterionCount; ++c) {
-      if (ToString(Criterion(c)) == options.criterion) criterion = static_cast<int>(c);
-    }
-    if (criterion < 0) {
-      *error = "--criterion " + options.criterion + ": not a criterion name (or `any`)";
-      return false;
-    }
-  }
+  if (!ParseCriterion(options.criterion, &criterion, error)) return false;
   Study single = study;
   single.controllers = {study.controllers.at(controller_index)};
   result->controller = single.controllers[0].name;
 
-  // Worst-case direction in z space from the sensitivities: dx/dz at z = 0 maps each target's
-  // sensitivity into standard-normal units.
-  std::size_t random_count = 0;
-  for (const PerturbationSpec& s : study.monte_carlo.perturbations) random_count += s.distribution.IsFixed() ? 0 : 1;
   const ImportanceDesign unshifted(study.monte_carlo, {}, 1.0, study.monte_carlo.seed);
   const std::vector<PerturbationSpec>& random = unshifted.random_targets();
   for (const PerturbationSpec& s : random) result->targets.push_back(s.target);
   ContactSensitivity sens;
   if (!ComputeContactSensitivity(single, 0, result->targets, &sens, error)) return false;
-  const auto y0 = ContactQuantities(sens.nominal);
-  const boost::math::normal_distribution<> standard;
-  std::vector<double> dxdz(random.size());
-  for (std::size_t d = 0; d < random.size(); ++d) {
-    const double eps = 1e-4;
-    dxdz[d] = (random[d].distribution.Quantile(boost::math::cdf(standard, eps)) -
-               random[d].distribution.Quantile(boost::math::cdf(standard, -eps))) / (2 * eps);
-  }
+  const std::vector<double> dxdz = NormalScales(random);
   Simulator simulator(study.simulation.solver);
   std::vector<std::vector<double>> shifts;
   for (std::size_t c = 0; c < kCriterionCount; ++c) {
     if (criterion >= 0 && static_cast<int>(c) != criterion) continue;
-    // Worst-case direction: minus the margin's gradient in z space.
-    const auto gy = MarginGradient(Criterion(c), y0, study.plan_options.target_z_m);
-    std::vector<double> direction(random.size(), 0.0);
-    double norm = 0.0;
-    for (std::size_t d = 0; d < random.size(); ++d) {
-      for (std::size_t i = 0; i < kContactQuantityCount; ++i) direction[d] -= gy[i] * sens.columns[d][i] * dxdz[d];
-      norm += direction[d] * direction[d];
+    const std::vector<double> direction = WorstCaseDirection(Criterion(c), sens, dxdz, study.plan_options.target_z_m);
+    double beta = 0.0;
+    if (direction.empty() ||
+        !FindDesignPoint(single, unshifted, direction, criterion, options.max_beta, &simulator, &beta)) {
+      continue;
     }
-    norm = std::sqrt(norm);
-    if (norm <= 0.0) continue;
-    for (double& v : direction) v /= norm;
-    // Design point: the smallest beta along the direction at which a full run fails (scan, then bisect).
-    auto fails_at = [&](double beta) {
-      std::vector<double> z(random.size());
-      for (std::size_t d = 0; d < z.size(); ++d) z[d] = beta * direction[d];
-      return IsFailure(RunOne(single, 0, unshifted.AtNormalCoordinates(z), 0, &simulator), criterion);
-    };
-    double lo = 0.0, hi = -1.0;
-    const int scan_steps = static_cast<int>(std::floor(options.max_beta / 0.25 + 1e-9));
-    for (int step = 1; step <= scan_steps; ++step) {
-      const double beta = 0.25 * step;
-      if (fails_at(beta)) { hi = beta; break; }
-      lo = beta;
-    }
-    if (hi < 0.0) continue;
-    for (int i = 0; i < 12; ++i) {
-      const double mid = 0.5 * (lo + hi);
-      (fails_at(mid) ? hi : lo) = mid;
-    }
-    result->design_points.push_back({ToString(Criterion(c)), direction, hi});
+    result->design_points.push_back({ToString(Criterion(c)), direction, beta});
     std::vector<double> shift(random.size());
-    for (std::size_t d = 0; d < shift.size(); ++d) shift[d] = hi * direction[d];
+    for (std::size_t d = 0; d < shift.size(); ++d) shift[d] = beta * direction[d];
     shifts.push_back(shift);
   }
   const ImportanceDesign design(study.monte_carlo, shifts, options.nominal_fraction, study.monte_carlo.seed);
@@ -122,19 +160,7 @@ bool EstimateRareFailure(const Study& study, std::size_t controller_index, const
   FailureSink sink(criterion, &design);
   RunBatch(single, [&design](std::uint64_t i) { double w; return design.Draw(i, &w); }, batch, &sink);
   result->importance = EstimateWeighted(sink.weights, sink.failures);
-
-  if (options.check_samples > 0) {
-    const PerturbationDesign plain(study.monte_carlo, options.check_samples, study.monte_carlo.seed);
-    FailureSink plain_sink(criterion, nullptr);
-    batch.sample_count = options.check_samples;
-    RunBatch(single, [&plain](std::uint64_t i) { return plain.Draw(i); }, batch, &plain_sink);
-    result->has_plain = true;
-    result->plain_samples = static_cast<std::int64_t>(plain_sink.failures.size());
-    for (bool f : plain_sink.failures) result->plain_failures += f ? 1 : 0;
-    const Interval cp = ClopperPearsonInterval(result->plain_failures, result->plain_samples);
-    result->plain_lower = cp.lower;
-    result->plain_upper = cp.upper;
-  }
+  if (options.check_samples > 0) RunPlainCheck(single, study, criterion, options.check_samples, batch, result);
   return true;
 }
 

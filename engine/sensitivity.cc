@@ -8,55 +8,14 @@
 #include "engine/simulator.h"
 
 namespace perch {
+namespace {
 
-const std::array<const char*, kContactQuantityCount> kContactQuantityNames = {"u_mps", "w_mps",   "pitch_rad",
-                                                                              "q_radps", "z_m", "time_s"};
-
-std::vector<PerturbationTarget> DefaultSensitivityParameters() {
-  return {PerturbationTarget::kU0,   PerturbationTarget::kW0,      PerturbationTarget::kZ0,
-          PerturbationTarget::kPitch0, PerturbationTarget::kMass,  PerturbationTarget::kInertia,
-          PerturbationTarget::kMotorGain, PerturbationTarget::kThrustCoefficient};
-}
-
-std::array<double, kContactQuantityCount> ContactQuantities(const Outcome& o) {
-  return {o.state[kU], o.state[kW], o.state[kPitch], o.state[kQ], o.state[kZ], o.time_s};
-}
-
-std::array<double, kContactQuantityCount> MarginGradient(Criterion c, const std::array<double, kContactQuantityCount>& y,
-                                                         double target_z_m) {
-  auto sign = [](double v) { return v >= 0.0 ? 1.0 : -1.0; };
-  std::array<double, kContactQuantityCount> g{};
-  switch (c) {
-    case Criterion::kMinNormalSpeed: g[0] = 1; break;
-    case Criterion::kMaxNormalSpeed: g[0] = -1; break;
-    case Criterion::kTangentialSpeed: g[1] = -sign(y[1]); break;
-    case Criterion::kPitch: g[2] = -sign(y[2] - std::numbers::pi / 2); break;
-    case Criterion::kPitchRate: g[3] = -sign(y[3]); break;
-    case Criterion::kHeight: g[4] = -sign(y[4] - target_z_m); break;
-    case Criterion::kContactTime: g[5] = -1; break;
-    case Criterion::kCount: break;
-  }
-  return g;
-}
-
-bool ComputeContactSensitivity(const Study& study, std::size_t controller_index,
-                               const std::vector<PerturbationTarget>& parameters, ContactSensitivity* result,
-                               std::string* error) {
-  const ClosedLoop base = MakeClosedLoop(study, controller_index, Perturbation{});
-  const State initial = MakeInitialState(study, Perturbation{});
-  result->controller = study.controllers.at(controller_index).name;
-  if (base.IsDiscrete()) {
-    // The held command jumps at every tick: the flow is not differentiable in the initial state
-    // across a tick whose time does not move with it, and noise makes the run random.
-    *error = result->controller + " runs on a discrete flight computer (flight_computer.rate_hz = " +
-             FormatDouble(base.flight_computer->rate_hz) +
-             "): sensitivities need the continuous one (rate_hz: 0)";
-    return false;
-  }
-  result->parameters = parameters;
-
-  // p holds one entry per perturbation target (the dispersions, zero at the nominal point), so the
-  // right-hand side sees plant = PerturbedPlant(nominal, p), exactly as a dispersed sample does.
+// The closed loop's forward-sensitivity problem at the nominal point. p holds one entry per
+// perturbation target (the dispersions, zero at the nominal point), so the right-hand side sees
+// plant = PerturbedPlant(nominal, p), exactly as a dispersed sample does. The problem refers to
+// `base`, which must outlive it.
+SensitivityProblem MakeSensitivityProblem(const Study& study, const ClosedLoop& base, const State& initial,
+                                          const std::vector<PerturbationTarget>& parameters) {
   SensitivityProblem problem;
   problem.n = kStateSize;
   problem.rhs = [&base](double t, const double* y, const double* p, double* dydt) {
@@ -100,7 +59,83 @@ bool ComputeContactSensitivity(const Study& study, std::size_t controller_index,
   }
   problem.event = [&base](double, const double* y) { return y[kX] + base.mechanism_offset_m - base.wall_x_m; };
   problem.t_max = study.simulation.max_time_s;
+  return problem;
+}
 
+// The contact quantities' total derivatives from the fixed-time sensitivities at the event: the
+// event moves with each parameter (g = x + offset - wall, dg/dy = e_x).
+std::vector<ContactValues> ContactColumns(const SensitivityProblem& problem, const SensitivityResult& s,
+                                          std::size_t parameter_count) {
+  std::vector<double> f(kStateSize);
+  problem.rhs(s.t_end, s.y.data(), problem.p.data(), f.data());
+  std::vector<ContactValues> columns;
+  for (std::size_t k = 0; k < parameter_count; ++k) {
+    const std::vector<double>& sk = s.yS[k];
+    const double dt = -sk[kX] / f[kX];
+    ContactValues column;
+    const std::size_t rows[5] = {kU, kW, kPitch, kQ, kZ};
+    for (std::size_t r = 0; r < 5; ++r) column[r] = sk[rows[r]] + f[rows[r]] * dt;
+    column[static_cast<std::size_t>(ContactQuantity::kTime)] = dt;
+    columns.push_back(column);
+  }
+  return columns;
+}
+
+// Kinks: the share of the nominal run's trace whose command touches a rotor limit.
+double SaturatedFraction(const Study& study, const ClosedLoop& base, const State& initial) {
+  Simulator simulator(study.simulation.solver);
+  std::vector<TraceRow> trace;
+  simulator.Run(base, initial, study.simulation.max_time_s, &trace, 0.0005);
+  std::size_t saturated = 0;
+  const double lo = base.plant.MinRotorSpeed(), hi = base.plant.MaxRotorSpeed();
+  for (const TraceRow& row : trace) {
+    bool any = false;
+    for (double w : row.rotor_command_radps) any = any || w <= lo + 1e-12 || w >= hi - 1e-12;
+    saturated += any ? 1 : 0;
+  }
+  return trace.empty() ? 0.0 : static_cast<double>(saturated) / trace.size();
+}
+
+}  // namespace
+
+std::vector<PerturbationTarget> DefaultSensitivityParameters() {
+  return {PerturbationTarget::kU0,   PerturbationTarget::kW0,      PerturbationTarget::kZ0,
+          PerturbationTarget::kPitch0, PerturbationTarget::kMass,  PerturbationTarget::kInertia,
+          PerturbationTarget::kMotorGain, PerturbationTarget::kThrustCoefficient};
+}
+
+ContactValues MarginGradient(Criterion c, const ContactValues& y, double target_z_m) {
+  auto sign = [](double v) { return v >= 0.0 ? 1.0 : -1.0; };
+  ContactValues g{};
+  switch (c) {
+    case Criterion::kMinNormalSpeed: g[0] = 1; break;
+    case Criterion::kMaxNormalSpeed: g[0] = -1; break;
+    case Criterion::kTangentialSpeed: g[1] = -sign(y[1]); break;
+    case Criterion::kPitch: g[2] = -sign(y[2] - std::numbers::pi / 2); break;
+    case Criterion::kPitchRate: g[3] = -sign(y[3]); break;
+    case Criterion::kHeight: g[4] = -sign(y[4] - target_z_m); break;
+    case Criterion::kContactTime: g[5] = -1; break;
+    case Criterion::kCount: break;
+  }
+  return g;
+}
+
+bool ComputeContactSensitivity(const Study& study, std::size_t controller_index,
+                               const std::vector<PerturbationTarget>& parameters, ContactSensitivity* result,
+                               std::string* error) {
+  const ClosedLoop base = MakeClosedLoop(study, controller_index, Perturbation{});
+  const State initial = MakeInitialState(study, Perturbation{});
+  result->controller = study.controllers.at(controller_index).name;
+  if (base.IsDiscrete()) {
+    // The held command jumps at every tick: the flow is not differentiable in the initial state
+    // across a tick whose time does not move with it, and noise makes the run random.
+    *error = result->controller + " runs on a discrete flight computer (flight_computer.rate_hz = " +
+             FormatDouble(base.flight_computer->rate_hz) +
+             "): sensitivities need the continuous one (rate_hz: 0)";
+    return false;
+  }
+  result->parameters = parameters;
+  const SensitivityProblem problem = MakeSensitivityProblem(study, base, initial, parameters);
   OdeOptions options;
   options.relative_tolerance = 1e-10;
   options.absolute_tolerance = 1e-12;
@@ -116,33 +151,9 @@ bool ComputeContactSensitivity(const Study& study, std::size_t controller_index,
   nominal.time_s = s.t_end;
   for (std::size_t i = 0; i < kStateSize; ++i) nominal.state[i] = s.y[i];
   nominal.steps = s.steps;
-
-  std::vector<double> f(kStateSize);
-  problem.rhs(s.t_end, s.y.data(), problem.p.data(), f.data());
-  result->columns.clear();
-  for (std::size_t k = 0; k < parameters.size(); ++k) {
-    const std::vector<double>& sk = s.yS[k];
-    const double dt = -sk[kX] / f[kX];  // the event moves: g = x + offset - wall, dg/dy = e_x
-    std::array<double, kContactQuantityCount> column;
-    const std::size_t rows[5] = {kU, kW, kPitch, kQ, kZ};
-    for (std::size_t r = 0; r < 5; ++r) column[r] = sk[rows[r]] + f[rows[r]] * dt;
-    column[5] = dt;
-    result->columns.push_back(column);
-  }
-
-  // Kinks: does the nominal run's command touch a rotor limit?
-  Simulator simulator(study.simulation.solver);
-  std::vector<TraceRow> trace;
-  simulator.Run(base, initial, study.simulation.max_time_s, &trace, 0.0005);
-  std::size_t saturated = 0;
-  const double lo = base.plant.MinRotorSpeed(), hi = base.plant.MaxRotorSpeed();
-  for (const TraceRow& row : trace) {
-    bool any = false;
-    for (double w : row.rotor_command_radps) any = any || w <= lo + 1e-12 || w >= hi - 1e-12;
-    saturated += any ? 1 : 0;
-  }
-  result->rotor_saturation = saturated > 0;
-  result->saturated_fraction = trace.empty() ? 0.0 : static_cast<double>(saturated) / trace.size();
+  result->columns = ContactColumns(problem, s, parameters.size());
+  result->saturated_fraction = SaturatedFraction(study, base, initial);
+  result->rotor_saturation = result->saturated_fraction > 0.0;
   return true;
 }
 

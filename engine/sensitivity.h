@@ -8,22 +8,20 @@
 #include <string>
 #include <vector>
 
+#include "engine/contact_quantities.h"
 #include "engine/core/perturbation.h"
 #include "engine/study.h"
 #include "engine/success.h"
 
 namespace perch {
 
-// Rows of the contact Jacobian: U, W, theta, q, z at contact and the contact time.
-inline constexpr std::size_t kContactQuantityCount = 6;
-extern const std::array<const char*, kContactQuantityCount> kContactQuantityNames;  // "u_mps", ...
-
 struct ContactSensitivity {
   std::string controller;
   Outcome nominal;  // the nominal run (CVODES with sensitivities, tight tolerances)
   std::vector<PerturbationTarget> parameters;
-  // jacobian[i][j] = d(contact quantity i) / d(parameter j), units of quantity per unit of parameter.
-  std::vector<std::array<double, kContactQuantityCount>> columns;  // one per parameter
+  // columns[j][i] = d(contact quantity i) / d(parameter j), units of quantity per unit of parameter;
+  // the rows are engine/contact_quantities.h's, in its order.
+  std::vector<ContactValues> columns;  // one per parameter
   bool rotor_saturation = false;  // the nominal run's commands hit a rotor limit: the RHS has kinks
   double saturated_fraction = 0.0;  // of the nominal run's time
 };
@@ -35,13 +33,8 @@ bool ComputeContactSensitivity(const Study& study, std::size_t controller_index,
                                const std::vector<PerturbationTarget>& parameters, ContactSensitivity* result,
                                std::string* error);
 
-// The contact quantities of a finished run, in the Jacobian's row order.
-std::array<double, kContactQuantityCount> ContactQuantities(const Outcome& outcome);
-
 // d(margin of `criterion`)/d(contact quantities) at the contact state `y` (engine/success.h's
 // margins; the absolute-value criteria take the sign of the deviation at y).
-std::array<double, kContactQuantityCount> MarginGradient(Criterion criterion,
-                                                         const std::array<double, kContactQuantityCount>& y,
-                                                         double target_z_m);
+ContactValues MarginGradient(Criterion criterion, const ContactValues& y, double target_z_m);
 
 }  // namespace perch

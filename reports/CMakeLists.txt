@@ -13,8 +13,10 @@ add_library(perch_reports STATIC
   mc_merge.cc
   baseline.cc
   gate.cc
+  gate_record.cc
   html_report.cc
   report_assets.cc
+  sensitivity_report.cc
 )
 target_link_libraries(perch_reports PUBLIC perch_engine nlohmann_json::nlohmann_json Boost::boost)
 # The report runs reports/figures.py from the source tree.

@@ -1,5 +1,6 @@
 #include "reports/records_csv.h"
 
+#include <algorithm>
 #include <charconv>
 #include <limits>
 
@@ -95,7 +96,8 @@ void FormatRecordRows(const RecordsLayout& layout, std::uint64_t first_index,
 }
 
 bool ParseRecordRows(const RecordsLayout& layout, std::string_view text, std::uint64_t first_index,
-                     std::vector<RunResult>* results, std::uint64_t* samples, std::string* error) {
+                     std::vector<RunResult>* results, std::uint64_t* samples, std::string* error,
+                     std::vector<Perturbation>* perturbations) {
   const std::size_t variants = layout.controller_names.size();
   const std::size_t fixed_fields = 2 + layout.columns.size() + 3 + kStateColumns + kCriterionCount + 2;
   std::vector<std::string_view> fields;
@@ -129,6 +131,15 @@ bool ParseRecordRows(const RecordsLayout& layout, std::string_view text, std::ui
     if (fields[1] != layout.controller_names[variant]) {
       return fail("controller = " + std::string(fields[1]) + ", expected " + layout.controller_names[variant]);
     }
+    if (perturbations != nullptr && variant == 0) {
+      Perturbation p{};
+      for (std::size_t c = 0; c < layout.columns.size(); ++c) {
+        if (!ParseDouble(fields[2 + c], &p[static_cast<std::size_t>(layout.columns[c])])) {
+          return fail("a perturbation value is not a number");
+        }
+      }
+      perturbations->push_back(p);
+    }
     std::size_t f = 2 + layout.columns.size();
     RunResult r;
     if (!FromString(std::string(fields[f]), &r.outcome.kind)) return fail("unknown outcome " + std::string(fields[f]));
@@ -161,6 +172,36 @@ bool ParseRecordRows(const RecordsLayout& layout, std::string_view text, std::ui
   }
   *samples = row / variants;
   return true;
+}
+
+bool ParseRecordsHeader(std::string_view line, std::vector<PerturbationTarget>* columns, std::string* error) {
+  columns->clear();
+  constexpr std::string_view kStart = "sample,controller";
+  std::size_t pos = kStart.size();
+  if (line.substr(0, pos) != kStart) {
+    *error = "not a records header: it does not start with " + std::string(kStart);
+    return false;
+  }
+  // The perturbation columns ",d_<target>" stand between the controller and the outcome.
+  while (line.substr(pos, 3) == ",d_") {
+    const std::size_t end = std::min(line.find(',', pos + 1), line.size());
+    PerturbationTarget target;
+    if (!FromString(std::string(line.substr(pos + 3, end - pos - 3)), &target)) {
+      *error = "unknown perturbation column " + std::string(line.substr(pos + 1, end - pos - 1));
+      return false;
+    }
+    columns->push_back(target);
+    pos = end;
+  }
+  if (line != RecordsCsvHeader(*columns)) {
+    *error = "not a records header of schema " + std::to_string(kRecordsSchemaVersion);
+    return false;
+  }
+  return true;
+}
+
+bool ParseRecordSample(std::string_view row, std::uint64_t* sample) {
+  return ParseInt(row.substr(0, row.find(',')), sample);
 }
 
 }  // namespace perch

@@ -40,9 +40,18 @@ void FormatRecordRows(const RecordsLayout& layout, std::uint64_t first_index,
 // Parses rows written by FormatRecordRows back into the fields the summary uses (outcome kind,
 // time, contact state, steps, rhs evaluations, message; verdict success, contact and margins).
 // The rows must be whole lines for samples first_index, first_index + 1, ... with every variant in
-// layout order. On success appends one RunResult per row to *results and sets *samples.
+// layout order. On success appends one RunResult per row to *results and sets *samples; with
+// `perturbations`, also appends each sample's perturbation (the layout's columns; zero elsewhere).
 // False with *error naming the line (counted from the first row given) otherwise.
 bool ParseRecordRows(const RecordsLayout& layout, std::string_view text, std::uint64_t first_index,
-                     std::vector<RunResult>* results, std::uint64_t* samples, std::string* error);
+                     std::vector<RunResult>* results, std::uint64_t* samples, std::string* error,
+                     std::vector<Perturbation>* perturbations = nullptr);
+
+// The perturbation columns of a header line written by RecordsCsvHeader (without newline); false
+// with *error when the line is not such a header.
+bool ParseRecordsHeader(std::string_view line, std::vector<PerturbationTarget>* columns, std::string* error);
+
+// The sample index at the start of a record row; false when the row does not start with one.
+bool ParseRecordSample(std::string_view row, std::uint64_t* sample);
 
 }  // namespace perch

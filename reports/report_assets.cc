@@ -15,6 +15,7 @@
 #include "engine/study.h"
 #include "reports/html_report.h"
 #include "reports/output_files.h"
+#include "reports/records_csv.h"
 #include "reports/trace_csv.h"
 
 #ifndef PERCH_SOURCE_DIR
@@ -26,15 +27,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<std::string> SplitCsv(const std::string& line) {
-  std::vector<std::string> fields;
-  std::string field;
-  std::stringstream row(line);
-  while (std::getline(row, field, ',')) fields.push_back(field);
-  if (!line.empty() && line.back() == ',') fields.push_back("");
-  return fields;
-}
-
 struct Pick {
   std::string controller;
   std::string kind;  // "success" or "failure"
@@ -42,36 +34,38 @@ struct Pick {
   Perturbation perturbation{};
 };
 
-// The first success and the first failure of each controller, in record order.
+// The first success and the first failure of each controller, in record order (records.csv of
+// perch mc, a shard of it, or perch sweep, read with reports/records_csv.h; a row that does not
+// parse ends the search).
 std::vector<Pick> PickRepresentatives(const std::string& records_path, const Study& study) {
   std::vector<Pick> picks;
   std::ifstream in(records_path);
   std::string line;
-  std::vector<std::string> header;
+  while (std::getline(in, line) && line.starts_with('#')) continue;  // the comment line
+  std::vector<PerturbationTarget> columns;
+  std::string error;
+  if (!ParseRecordsHeader(line, &columns, &error)) return picks;
+  const RecordsLayout layout = MakeRecordsLayout(study, columns);
+  const std::size_t variants = layout.controller_names.size();
   std::map<std::string, bool> found;  // controller + kind
-  const std::size_t wanted = 2 * study.controllers.size();
-  while (std::getline(in, line) && found.size() < wanted) {
-    if (line.empty() || line[0] == '#') continue;
-    const std::vector<std::string> f = SplitCsv(line);
-    if (header.empty()) {
-      header = f;
-      continue;
+  std::string rows;
+  std::uint64_t sample = 0;
+  for (bool first = true; found.size() < 2 * variants; first = false, ++sample) {
+    rows.clear();
+    for (std::size_t k = 0; k < variants && std::getline(in, line); ++k) rows += line + '\n';
+    // The first sample of a shard is not 0.
+    if (first && !ParseRecordSample(rows, &sample)) break;
+    std::vector<RunResult> results;
+    std::vector<Perturbation> perturbations;
+    std::uint64_t samples = 0;
+    if (rows.empty() || !ParseRecordRows(layout, rows, sample, &results, &samples, &error, &perturbations)) break;
+    for (std::size_t k = 0; k < variants; ++k) {
+      const std::string& controller = layout.controller_names[k];
+      const std::string kind = results[k].verdict.success ? "success" : "failure";
+      if (found.count(controller + kind)) continue;
+      found[controller + kind] = true;
+      picks.push_back({controller, kind, sample, perturbations[0]});
     }
-    std::string controller, kind;
-    std::uint64_t sample = 0;
-    Perturbation p{};
-    for (std::size_t c = 0; c < header.size() && c < f.size(); ++c) {
-      if (header[c] == "sample") sample = std::stoull(f[c]);
-      else if (header[c] == "controller") controller = f[c];
-      else if (header[c] == "success") kind = f[c] == "1" ? "success" : "failure";
-      else if (header[c].rfind("d_", 0) == 0) {
-        PerturbationTarget t;
-        if (FromString(header[c].substr(2), &t)) p[static_cast<std::size_t>(t)] = std::stod(f[c]);
-      }
-    }
-    if (controller.empty() || kind.empty() || found.count(controller + kind)) continue;
-    found[controller + kind] = true;
-    picks.push_back({controller, kind, sample, p});
   }
   return picks;
 }
@@ -105,9 +99,17 @@ bool WriteRepresentativeTraces(const std::string& dir, const Study& study, std::
   return WriteFileAtomically(dir + "/traces/traces.json", index.dump(2) + "\n", error);
 }
 
+// The paper's cases behind its trajectory figures, as configs/paper_cases.yaml (Table 2) lists them:
+// Case0 the nominal start, Case1 and Case2 with u0 = +0.2 and -0.2 m/s.
+struct PaperCase {
+  const char* name;
+  double u0_mps;
+};
+constexpr PaperCase kPaperFigureCases[] = {{"Case0", 0.0}, {"Case1", 0.2}, {"Case2", -0.2}};
+
 // The paper's figures from perch's own runs: the study's vehicle and plan with its controllers plus
 // an open loop (GTC with every feedback gain zero: the plan's feedforward alone), on the nominal
-// start and on the paper's Cases 1 and 2 (u0 +-0.2 m/s, configs/paper_cases.yaml).
+// start and on kPaperFigureCases.
 bool WritePaperRuns(const std::string& dir, const Study& study, std::string* error) {
   YAML::Node doc = YAML::Load(study.resolved_yaml);
   for (const char* key : {"cases", "cases_file", "monte_carlo", "sweep"}) doc.remove(key);
@@ -118,7 +120,14 @@ bool WritePaperRuns(const std::string& dir, const Study& study, std::string* err
     open_loop[gain] = 0.0;
   }
   doc["controllers"].push_back(open_loop);
-  doc["cases"] = YAML::Load("[{name: Case0}, {name: Case1, u0_mps: 0.2}, {name: Case2, u0_mps: -0.2}]");
+  YAML::Node cases(YAML::NodeType::Sequence);
+  for (const PaperCase& paper_case : kPaperFigureCases) {
+    YAML::Node entry(YAML::NodeType::Map);
+    entry["name"] = paper_case.name;
+    if (paper_case.u0_mps != 0.0) entry["u0_mps"] = FormatDouble(paper_case.u0_mps);
+    cases.push_back(entry);
+  }
+  doc["cases"] = cases;
   YAML::Emitter out;
   out << doc;
   Study paper;

@@ -11,72 +11,66 @@ constexpr double kEnvelopeProbabilities[] = {0.01, 0.05, 0.5, 0.95, 0.99};
 
 nlohmann::json NumberOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
-}  // namespace
-
-nlohmann::json SummaryJson(const McSummary& summary, const SummaryProvenance& provenance) {
-  const Study& study = summary.study();
-  nlohmann::json doc;
-  doc["schema_version"] = kSummarySchemaVersion;
-  doc["study"] = study.name;
-  doc["config_hash"] = provenance.config_hash;
-  doc["engine_version"] = provenance.engine_version;
-  doc["seed"] = provenance.seed;
-  doc["sampler"] = provenance.sampler;
-  doc["samples_requested"] = provenance.samples_requested;
-  doc["samples"] = summary.variants() == 0 ? 0 : summary.tally(0).samples;
-  doc["complete"] = provenance.complete;
-  nlohmann::json variants = nlohmann::json::array();
-  for (std::size_t k = 0; k < summary.variants(); ++k) {
-    const VariantTally& t = summary.tally(k);
-    const Interval wilson = WilsonInterval(t.successes, t.samples);
-    const Interval cp = ClopperPearsonInterval(t.successes, t.samples);
-    nlohmann::json v;
-    v["name"] = study.controllers[k].name;
-    v["type"] = study.controllers[k].type;
-    v["samples"] = t.samples;
-    v["successes"] = t.successes;
-    v["success_rate"] = t.samples > 0 ? static_cast<double>(t.successes) / t.samples : 0.0;
-    v["wilson_95"] = {wilson.lower, wilson.upper};
-    v["clopper_pearson_95"] = {cp.lower, cp.upper};
-    v["outcomes"] = t.outcomes;
-    nlohmann::json failures = nlohmann::json::object();
-    nlohmann::json failing = nlohmann::json::object();
-    for (std::size_t c = 0; c < kCriterionCount; ++c) {
-      failures[ToString(Criterion(c))] = t.criterion_failures[c];
-      failing[ToString(Criterion(c))] = t.failing_indices[c];
+// Per contact quantity: count, min, max and the quantiles with their 95 % intervals.
+nlohmann::json EnvelopeJson(const VariantTally& t) {
+  nlohmann::json envelope = nlohmann::json::object();
+  for (std::size_t q = 0; q < kContactQuantityCount; ++q) {
+    const Envelope e = SummarizeEnvelope(t.contact_values[q], kEnvelopeProbabilities);
+    nlohmann::json quantiles = nlohmann::json::array();
+    for (const QuantileEstimate& qe : e.quantiles) {
+      quantiles.push_back({{"p", qe.probability},
+                           {"value", qe.value},
+                           {"ci_95", {qe.lower, qe.upper}},
+                           {"ci_exact", qe.interval_exact}});
     }
-    failing["no_contact"] = t.no_contact_indices;
-    v["criterion_failures"] = failures;
-    v["failing_samples"] = failing;
-    nlohmann::json envelope = nlohmann::json::object();
-    for (std::size_t q = 0; q < kEnvelopeQuantityCount; ++q) {
-      const Envelope e = SummarizeEnvelope(t.contact_values[q], kEnvelopeProbabilities);
-      nlohmann::json quantiles = nlohmann::json::array();
-      for (const QuantileEstimate& qe : e.quantiles) {
-        quantiles.push_back({{"p", qe.probability},
-                             {"value", qe.value},
-                             {"ci_95", {qe.lower, qe.upper}},
-                             {"ci_exact", qe.interval_exact}});
-      }
-      envelope[ToString(EnvelopeQuantity(q))] = {
-          {"count", e.count}, {"min", NumberOrNull(e.min)}, {"max", NumberOrNull(e.max)}, {"quantiles", quantiles}};
-    }
-    v["contact_envelope"] = envelope;
-    v["solver_steps"] = t.steps;
-    const FlightComputer& fc = study.controllers[k].flight_computer;
-    nlohmann::json noise = nlohmann::json::object();
-    for (std::size_t i = 0; i < kSensorNoiseKeys.size(); ++i) noise[kSensorNoiseKeys[i]] = fc.noise_stddev[i];
-    v["flight_computer"] = {{"rate_hz", fc.rate_hz}, {"pose_delay_s", fc.pose_delay_s}, {"noise_stddev", noise}};
-    variants.push_back(v);
+    envelope[ToString(ContactQuantity(q))] = {
+        {"count", e.count}, {"min", NumberOrNull(e.min)}, {"max", NumberOrNull(e.max)}, {"quantiles", quantiles}};
   }
-  doc["variants"] = variants;
-  // What the plant and the air may do beyond the initial errors (the report's disturbance table).
+  return envelope;
+}
+
+nlohmann::json VariantJson(const Study& study, std::size_t k, const VariantTally& t) {
+  const Interval wilson = WilsonInterval(t.successes, t.samples);
+  const Interval cp = ClopperPearsonInterval(t.successes, t.samples);
+  nlohmann::json v;
+  v["name"] = study.controllers[k].name;
+  v["type"] = study.controllers[k].type;
+  v["samples"] = t.samples;
+  v["successes"] = t.successes;
+  v["success_rate"] = t.samples > 0 ? static_cast<double>(t.successes) / t.samples : 0.0;
+  v["wilson_95"] = {wilson.lower, wilson.upper};
+  v["clopper_pearson_95"] = {cp.lower, cp.upper};
+  v["outcomes"] = t.outcomes;
+  nlohmann::json failures = nlohmann::json::object();
+  nlohmann::json failing = nlohmann::json::object();
+  for (std::size_t c = 0; c < kCriterionCount; ++c) {
+    failures[ToString(Criterion(c))] = t.criterion_failures[c];
+    failing[ToString(Criterion(c))] = t.failing_indices[c];
+  }
+  failing["no_contact"] = t.no_contact_indices;
+  v["criterion_failures"] = failures;
+  v["failing_samples"] = failing;
+  v["contact_envelope"] = EnvelopeJson(t);
+  v["solver_steps"] = t.steps;
+  const FlightComputer& fc = study.controllers[k].flight_computer;
+  nlohmann::json noise = nlohmann::json::object();
+  for (std::size_t i = 0; i < kSensorNoiseKeys.size(); ++i) noise[kSensorNoiseKeys[i]] = fc.noise_stddev[i];
+  v["flight_computer"] = {{"rate_hz", fc.rate_hz}, {"pose_delay_s", fc.pose_delay_s}, {"noise_stddev", noise}};
+  return v;
+}
+
+// What the plant and the air may do beyond the initial errors (the report's disturbance table).
+nlohmann::json DisturbancesJson(const Study& study) {
   nlohmann::json disturbances = nlohmann::json::array();
   for (const PerturbationSpec& p : study.monte_carlo.perturbations) {
     if (!IsVehicleParameter(p.target) && !IsWindParameter(p.target)) continue;
     disturbances.push_back({{"target", ToString(p.target)}, {"distribution", p.distribution.ToString()}});
   }
-  doc["disturbances"] = disturbances;
+  return disturbances;
+}
+
+nlohmann::json PairedJson(const McSummary& summary) {
+  const Study& study = summary.study();
   nlohmann::json pairs = nlohmann::json::array();
   for (std::size_t a = 0; a < summary.variants(); ++a) {
     for (std::size_t b = a + 1; b < summary.variants(); ++b) {
@@ -93,7 +87,28 @@ nlohmann::json SummaryJson(const McSummary& summary, const SummaryProvenance& pr
                        {"mcnemar_p_b_better", m.p_b_better}});
     }
   }
-  doc["paired"] = pairs;
+  return pairs;
+}
+
+}  // namespace
+
+nlohmann::json SummaryJson(const McSummary& summary, const SummaryProvenance& provenance) {
+  const Study& study = summary.study();
+  nlohmann::json doc;
+  doc["schema_version"] = kSummarySchemaVersion;
+  doc["study"] = study.name;
+  doc["config_hash"] = provenance.config_hash;
+  doc["engine_version"] = provenance.engine_version;
+  doc["seed"] = provenance.seed;
+  doc["sampler"] = provenance.sampler;
+  doc["samples_requested"] = provenance.samples_requested;
+  doc["samples"] = summary.variants() == 0 ? 0 : summary.tally(0).samples;
+  doc["complete"] = provenance.complete;
+  nlohmann::json variants = nlohmann::json::array();
+  for (std::size_t k = 0; k < summary.variants(); ++k) variants.push_back(VariantJson(study, k, summary.tally(k)));
+  doc["variants"] = variants;
+  doc["disturbances"] = DisturbancesJson(study);
+  doc["paired"] = PairedJson(summary);
   // Only when it happened, so a summary without it stays what it always was.
   nlohmann::json wall = nlohmann::json::object();
   for (std::size_t k = 0; k < summary.variants(); ++k) {
@@ -133,11 +148,11 @@ std::string SummaryText(const McSummary& summary) {
     std::snprintf(line, sizeof(line), "  %-10s %10s %10s %10s %10s %10s %10s %10s\n", "contact", "min", "q01", "q05",
                   "median", "q95", "q99", "max");
     out << line;
-    for (std::size_t q = 0; q < kEnvelopeQuantityCount; ++q) {
+    for (std::size_t q = 0; q < kContactQuantityCount; ++q) {
       const Envelope e = SummarizeEnvelope(t.contact_values[q], kEnvelopeProbabilities);
       if (e.count == 0) continue;
       std::snprintf(line, sizeof(line), "  %-10s %10.4f %10.4f %10.4f %10.4f %10.4f %10.4f %10.4f\n",
-                    ToString(EnvelopeQuantity(q)).c_str(), e.min, e.quantiles[0].value, e.quantiles[1].value,
+                    ToString(ContactQuantity(q)).c_str(), e.min, e.quantiles[0].value, e.quantiles[1].value,
                     e.quantiles[2].value, e.quantiles[3].value, e.quantiles[4].value, e.max);
       out << line;
     }

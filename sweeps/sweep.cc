@@ -52,52 +52,67 @@ bool SeedUnsettled(const Study& study, const Grid& grid, const Square& s, const 
   return false;
 }
 
-}  // namespace
+// records.csv as the sweep streams it: the preamble, then every block's rows as it finishes.
+class RecordsStream {
+ public:
+  ~RecordsStream() {
+    if (file_ != nullptr) std::fclose(file_);
+  }
 
-bool RunSweep(const Study& study, const SweepOptions& options, SweepResult* result, std::string* error) {
-  const SweepSpec& spec = study.sweep;
-  const Grid grid(study, spec);
-  const std::size_t variants = study.controllers.size();
-  *result = SweepResult{};
-  result->evaluated.assign(grid.node_count(), false);
-  result->uniform_samples = grid.node_count() * grid.samples_per_node();
-
-  std::vector<PerturbationTarget> columns;
-  for (const SweepAxis& a : grid.axes()) columns.push_back(a.target);
-  for (PerturbationTarget t : grid.inner_targets()) columns.push_back(t);
-  std::sort(columns.begin(), columns.end());
-  const RecordsLayout layout = MakeRecordsLayout(study, columns);
-  std::FILE* records = nullptr;
-  if (!options.records_path.empty()) {
-    records = std::fopen(options.records_path.c_str(), "wb");
+  bool Open(const std::string& path, const Study& study, const Grid& grid, std::string* error) {
+    path_ = path;
+    std::vector<PerturbationTarget> columns;
+    for (const SweepAxis& a : grid.axes()) columns.push_back(a.target);
+    for (PerturbationTarget t : grid.inner_targets()) columns.push_back(t);
+    std::sort(columns.begin(), columns.end());
+    layout_ = MakeRecordsLayout(study, columns);
+    file_ = std::fopen(path.c_str(), "wb");
     const std::string preamble = RecordsCsvPreamble(columns);
-    if (records == nullptr || std::fwrite(preamble.data(), 1, preamble.size(), records) != preamble.size()) {
-      *error = options.records_path + ": cannot write: " + std::strerror(errno);
-      if (records != nullptr) std::fclose(records);
+    if (file_ == nullptr || std::fwrite(preamble.data(), 1, preamble.size(), file_) != preamble.size()) {
+      *error = path + ": cannot write: " + std::strerror(errno);
       return false;
     }
+    return true;
   }
 
+  bool Append(std::uint64_t first, std::span<const Perturbation> p, std::span<const RunResult> r, std::string* error) {
+    std::string rows;
+    FormatRecordRows(layout_, first, p, r, &rows);
+    if (std::fwrite(rows.data(), 1, rows.size(), file_) == rows.size()) return true;
+    *error = path_ + ": write failed: " + std::strerror(errno);
+    return false;
+  }
+
+  bool Close(std::string* error) {
+    std::FILE* file = file_;
+    file_ = nullptr;
+    if (std::fclose(file) == 0) return true;
+    *error = path_ + ": write failed: " + std::strerror(errno);
+    return false;
+  }
+
+ private:
+  std::string path_;
+  RecordsLayout layout_;
+  std::FILE* file_ = nullptr;
+};
+
+// What the sweep's steps share: the grid, every node's statistics and cells, and the result.
+struct SweepRun {
+  const Study& study;
+  const Grid& grid;
   GridEvaluationOptions eval;
-  eval.threads = options.threads;
-  eval.progress = options.progress;
-  eval.stop = options.stop;
-  bool write_failed = false;
-  if (!options.records_path.empty()) {
-    eval.on_block = [&](std::uint64_t first, std::span<const Perturbation> p, std::span<const RunResult> r) {
-      std::string rows;
-      FormatRecordRows(layout, first, p, r, &rows);
-      if (std::fwrite(rows.data(), 1, rows.size(), records) == rows.size()) return true;
-      *error = options.records_path + ": write failed: " + std::strerror(errno);
-      write_failed = true;
-      return false;
-    };
-  }
-  std::vector<CellStats> stats(grid.node_count() * variants);
-  std::vector<std::vector<MapCell>> cells(variants, std::vector<MapCell>(grid.node_count()));
+  SweepResult* result;
+  std::size_t variants;
+  std::vector<CellStats> stats;
+  std::vector<std::vector<MapCell>> cells;  // [variant][node]
 
-  // Evaluates the nodes not yet evaluated; false when stopped.
-  auto evaluate = [&](std::vector<std::size_t> nodes, const std::string& label) {
+  SweepRun(const Study& s, const Grid& g, SweepResult* r)
+      : study(s), grid(g), result(r), variants(s.controllers.size()),
+        stats(g.node_count() * variants), cells(variants, std::vector<MapCell>(g.node_count())) {}
+
+  // Evaluates the nodes not yet evaluated; false when stopped or when a block could not be stored.
+  bool Evaluate(const std::vector<std::size_t>& nodes, const std::string& label) {
     std::vector<std::size_t> todo;
     for (std::size_t n : nodes) {
       if (!result->evaluated[n]) {
@@ -119,96 +134,153 @@ bool RunSweep(const Study& study, const SweepOptions& options, SweepResult* resu
     }
     if (report.interrupted) result->interrupted = true;
     return !report.interrupted && !report.failed;
-  };
+  }
+};
 
-  std::vector<Square> settled;
-  if (!options.adaptive) {
-    std::vector<std::size_t> all(grid.node_count());
-    for (std::size_t n = 0; n < all.size(); ++n) all[n] = n;
-    evaluate(all, "uniform");
-  } else {
-    const int coarse = 1 << spec.refinement_levels;
-    const int sj = grid.dimensions() == 2 ? coarse : 1;
-    std::vector<std::size_t> nodes;
-    std::vector<Square> active;
-    for (int i = 0; i < grid.points(0); i += coarse) {
-      for (int j = 0; j < grid.points(1); j += sj) {
-        nodes.push_back(grid.Node(i, j));
-        const bool inside_j = grid.dimensions() == 1 || j + coarse < grid.points(1);
-        if (i + coarse < grid.points(0) && inside_j) active.push_back({i, j, coarse});
-      }
+void RunUniform(SweepRun* run) {
+  std::vector<std::size_t> all(run->grid.node_count());
+  for (std::size_t n = 0; n < all.size(); ++n) all[n] = n;
+  run->Evaluate(all, "uniform");
+}
+
+// One refinement level: each active square of side `step` that is unsettled (for some variant, or
+// by the seed alone) is split in four (1-D: two) squares of half the side, whose nodes are added to
+// *nodes; the settled ones go to *settled. Returns the squares of the next level.
+std::vector<Square> RefineLevel(SweepRun* run, const std::vector<Square>& active, int step,
+                                std::vector<Square>* settled, std::vector<std::size_t>* nodes) {
+  const Grid& grid = run->grid;
+  SweepResult* result = run->result;
+  const int half = step / 2;
+  std::vector<Square> next;
+  std::uint64_t seed_only = 0;
+  for (const Square& s : active) {
+    bool unsettled = false;
+    for (std::size_t k = 0; k < run->variants && !unsettled; ++k) {
+      unsettled = !Settled(grid, s, run->cells[k], run->study.sweep.refine_halfwidth);
     }
-    if (spec.seed_with_sensitivities && coarse > 1) {
-      result->seeded = true;
-      result->seed = BuildSensitivitySeed(study, grid);
-      result->wall_seconds += result->seed.wall_seconds;
+    if (!unsettled && result->seeded && SeedUnsettled(run->study, grid, s, result->seed)) {
+      unsettled = true;
+      ++seed_only;
     }
-    bool going = evaluate(nodes, "coarse");
-    for (int step = coarse; going && step > 1; step /= 2) {
-      const int half = step / 2;
-      std::vector<Square> next;
-      std::uint64_t seed_only = 0;
-      nodes.clear();
-      for (const Square& s : active) {
-        bool unsettled = false;
-        for (std::size_t k = 0; k < variants && !unsettled; ++k) {
-          unsettled = !Settled(grid, s, cells[k], spec.refine_halfwidth);
-        }
-        if (!unsettled && result->seeded && SeedUnsettled(study, grid, s, result->seed)) {
-          unsettled = true;
-          ++seed_only;
-        }
-        if (!unsettled) {
-          settled.push_back(s);
-          continue;
-        }
-        const int bmax = grid.dimensions() == 2 ? 2 : 0;
-        for (int a = 0; a <= 2; ++a) {
-          for (int b = 0; b <= bmax; ++b) nodes.push_back(grid.Node(s.i0 + a * half, s.j0 + b * half));
-        }
-        for (int a = 0; a < 2; ++a) {
-          for (int b = 0; b <= bmax / 2; ++b) next.push_back({s.i0 + a * half, s.j0 + b * half, half});
-        }
-      }
-      if (result->seeded) {
-        result->seed_only_squares_per_level.push_back(seed_only);
-        result->seed_only_squares += seed_only;
-      }
-      going = evaluate(nodes, "level " + std::to_string(spec.refinement_levels - __builtin_ctz(half)));
-      active = std::move(next);
+    if (!unsettled) {
+      settled->push_back(s);
+      continue;
     }
-    // Every point still unevaluated lies in a settled square: blend its corners.
-    for (const Square& s : settled) {
-      const auto corners = Corners(grid, s);
-      const int jmax = grid.dimensions() == 2 ? s.step : 0;
-      for (int a = 0; a <= s.step; ++a) {
-        for (int b = 0; b <= jmax; ++b) {
-          const std::size_t node = grid.Node(s.i0 + a, s.j0 + b);
-          if (result->evaluated[node] || cells[0][node].samples < 0) continue;
-          const double u = static_cast<double>(a) / s.step, v = jmax > 0 ? static_cast<double>(b) / s.step : 0.0;
-          const std::array<double, 4> w = {(1 - u) * (1 - v), u * (1 - v), u * v, (1 - u) * v};
-          for (std::size_t k = 0; k < variants; ++k) {
-            const std::array<const MapCell*, 4> c = {&cells[k][corners[0]], &cells[k][corners[1]],
-                                                     &cells[k][corners[2]], &cells[k][corners[3]]};
-            cells[k][node] = BlendCells(c, w);
-            cells[k][node].samples = -1;  // marks "filled" until the loop ends
-          }
-        }
-      }
+    const int bmax = grid.dimensions() == 2 ? 2 : 0;
+    for (int a = 0; a <= 2; ++a) {
+      for (int b = 0; b <= bmax; ++b) nodes->push_back(grid.Node(s.i0 + a * half, s.j0 + b * half));
     }
-    for (std::size_t k = 0; k < variants; ++k) {
-      for (MapCell& c : cells[k]) c.samples = std::max<std::int64_t>(c.samples, 0);
+    for (int a = 0; a < 2; ++a) {
+      for (int b = 0; b <= bmax / 2; ++b) next.push_back({s.i0 + a * half, s.j0 + b * half, half});
     }
   }
-  if (records != nullptr && std::fclose(records) != 0 && !write_failed) {
-    *error = options.records_path + ": write failed: " + std::strerror(errno);
-    return false;
+  if (result->seeded) {
+    result->seed_only_squares_per_level.push_back(seed_only);
+    result->seed_only_squares += seed_only;
+  }
+  return next;
+}
+
+// Every point still unevaluated lies in a settled square: blend its corners.
+void FillSettled(SweepRun* run, const std::vector<Square>& settled) {
+  const Grid& grid = run->grid;
+  std::vector<std::vector<MapCell>>& cells = run->cells;
+  for (const Square& s : settled) {
+    const auto corners = Corners(grid, s);
+    const int jmax = grid.dimensions() == 2 ? s.step : 0;
+    for (int a = 0; a <= s.step; ++a) {
+      for (int b = 0; b <= jmax; ++b) {
+        const std::size_t node = grid.Node(s.i0 + a, s.j0 + b);
+        if (run->result->evaluated[node] || cells[0][node].samples < 0) continue;
+        const double u = static_cast<double>(a) / s.step, v = jmax > 0 ? static_cast<double>(b) / s.step : 0.0;
+        const std::array<double, 4> w = {(1 - u) * (1 - v), u * (1 - v), u * v, (1 - u) * v};
+        for (std::size_t k = 0; k < run->variants; ++k) {
+          const std::array<const MapCell*, 4> c = {&cells[k][corners[0]], &cells[k][corners[1]],
+                                                   &cells[k][corners[2]], &cells[k][corners[3]]};
+          cells[k][node] = BlendCells(c, w);
+          cells[k][node].samples = -1;  // marks "filled" until the loop ends
+        }
+      }
+    }
+  }
+  for (std::size_t k = 0; k < run->variants; ++k) {
+    for (MapCell& c : cells[k]) c.samples = std::max<std::int64_t>(c.samples, 0);
+  }
+}
+
+// Adaptive refinement: the coarse grid (spacing 2^refinement_levels), then level by level the
+// unsettled squares, then the settled squares filled in.
+void RunAdaptive(SweepRun* run) {
+  const Grid& grid = run->grid;
+  const SweepSpec& spec = run->study.sweep;
+  SweepResult* result = run->result;
+  const int coarse = 1 << spec.refinement_levels;
+  const int sj = grid.dimensions() == 2 ? coarse : 1;
+  std::vector<std::size_t> nodes;
+  std::vector<Square> active;
+  for (int i = 0; i < grid.points(0); i += coarse) {
+    for (int j = 0; j < grid.points(1); j += sj) {
+      nodes.push_back(grid.Node(i, j));
+      const bool inside_j = grid.dimensions() == 1 || j + coarse < grid.points(1);
+      if (i + coarse < grid.points(0) && inside_j) active.push_back({i, j, coarse});
+    }
+  }
+  if (spec.seed_with_sensitivities && coarse > 1) {
+    result->seeded = true;
+    result->seed = BuildSensitivitySeed(run->study, grid);
+    result->wall_seconds += result->seed.wall_seconds;
+  }
+  std::vector<Square> settled;
+  bool going = run->Evaluate(nodes, "coarse");
+  for (int step = coarse; going && step > 1; step /= 2) {
+    nodes.clear();
+    std::vector<Square> next = RefineLevel(run, active, step, &settled, &nodes);
+    going = run->Evaluate(nodes, "level " + std::to_string(spec.refinement_levels - __builtin_ctz(step / 2)));
+    active = std::move(next);
+  }
+  FillSettled(run, settled);
+}
+
+}  // namespace
+
+bool RunSweep(const Study& study, const SweepOptions& options, SweepResult* result, std::string* error) {
+  const Grid grid(study, study.sweep);
+  *result = SweepResult{};
+  result->evaluated.assign(grid.node_count(), false);
+  result->uniform_samples = grid.node_count() * grid.samples_per_node();
+  SweepRun run(study, grid, result);
+  run.eval.threads = options.threads;
+  run.eval.progress = options.progress;
+  run.eval.stop = options.stop;
+
+  RecordsStream records;
+  const bool recording = !options.records_path.empty();
+  bool write_failed = false;
+  if (recording) {
+    if (!records.Open(options.records_path, study, grid, error)) return false;
+    run.eval.on_block = [&](std::uint64_t first, std::span<const Perturbation> p, std::span<const RunResult> r) {
+      if (records.Append(first, p, r, error)) return true;
+      write_failed = true;
+      return false;
+    };
+  }
+  if (options.adaptive) {
+    RunAdaptive(&run);
+  } else {
+    RunUniform(&run);
+  }
+  if (recording) {
+    std::string close_error;
+    if (!records.Close(&close_error) && !write_failed) {
+      *error = close_error;
+      return false;
+    }
   }
   if (write_failed) return false;
-  for (std::size_t k = 0; k < variants; ++k) {
+  for (std::size_t k = 0; k < run.variants; ++k) {
     SuccessMap map;
     map.variant = study.controllers[k].name;
-    map.cells = std::move(cells[k]);
+    map.cells = std::move(run.cells[k]);
     ComputeBoundary(grid, &map);
     result->maps.push_back(std::move(map));
   }
@@ -246,11 +318,11 @@ nlohmann::json SweepJson(const Study& study, const Grid& grid, const SweepOption
       nlohmann::json m = {{"name", study.controllers[k].name}, {"seeded", result.seed.models[k].has_value()}};
       if (const auto& model = result.seed.models[k]) {
         nlohmann::json nominal, jacobian;
-        for (std::size_t i = 0; i < kContactQuantityCount; ++i) nominal[kContactQuantityNames[i]] = model->nominal[i];
+        for (std::size_t i = 0; i < kContactQuantityCount; ++i) nominal[ToString(ContactQuantity(i))] = model->nominal[i];
         for (std::size_t a = 0; a < model->columns.size(); ++a) {
           nlohmann::json column;
           for (std::size_t i = 0; i < kContactQuantityCount; ++i) {
-            column[kContactQuantityNames[i]] = model->columns[a][i];
+            column[ToString(ContactQuantity(i))] = model->columns[a][i];
           }
           jacobian[ToString(grid.axes()[a].target)] = column;
         }

@@ -1,9 +1,13 @@
 // Contact sensitivities from CVODES forward sensitivity analysis against central finite
 // differences of full closed-loop runs at tight tolerance (an independent route: no sensitivity
-// equations, the event located afresh in every run).
+// equations, the event located afresh in every run); and the contact quantities that name the
+// Jacobian's rows (engine/contact_quantities.h).
 #include "engine/sensitivity.h"
 
 #include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -64,7 +68,7 @@ controllers: [{name: C, type: )") + GetParam() + "}]\n");
       // Central differences at h with runs at rtol 1e-11: truncation O(h^2) and noise 1e-11 / h.
       // 1e-3 of the column's largest entry covers both with margin.
       EXPECT_NEAR(sens.columns[j][i], fd, 1e-3 * scale + 1e-6)
-          << GetParam() << " d" << kContactQuantityNames[i] << "/d" << ToString(target);
+          << GetParam() << " d" << ToString(ContactQuantity(i)) << "/d" << ToString(target);
     }
   }
 }
@@ -82,6 +86,28 @@ TEST(SensitivityStandaloneTest, InitialSpeedRaisesTheContactSpeedUnderTimeIndexe
   ASSERT_TRUE(ComputeContactSensitivity(study, 0, {PerturbationTarget::kU0}, &sens, &error)) << error;
   EXPECT_GT(sens.columns[0][0], 0.0);  // dU_c / dU0
   EXPECT_LT(sens.columns[0][5], 0.0);  // dT_att / dU0
+}
+
+TEST(ContactQuantitiesTest, AreTheContactStateAndTimeUnderTheirNames) {
+  Outcome outcome;
+  outcome.state[kU] = 1.0;
+  outcome.state[kW] = 2.0;
+  outcome.state[kPitch] = 3.0;
+  outcome.state[kQ] = 4.0;
+  outcome.state[kZ] = 5.0;
+  outcome.state[kX] = 7.0;  // not a contact quantity: the wall fixes x at contact
+  outcome.time_s = 6.0;
+  const ContactValues values = ContactQuantities(outcome);
+  const std::vector<std::pair<std::string, double>> expected = {
+      {"u_mps", 1.0}, {"w_mps", 2.0}, {"pitch_rad", 3.0}, {"q_radps", 4.0}, {"z_m", 5.0}, {"time_s", 6.0}};
+  ASSERT_EQ(kContactQuantityCount, expected.size());
+  for (std::size_t i = 0; i < kContactQuantityCount; ++i) {
+    EXPECT_EQ(ToString(ContactQuantity(i)), expected[i].first);
+    EXPECT_EQ(values[i], expected[i].second) << expected[i].first;
+    ContactQuantity parsed;
+    ASSERT_TRUE(FromString(expected[i].first, &parsed));
+    EXPECT_EQ(static_cast<std::size_t>(parsed), i);
+  }
 }
 
 }  // namespace
