@@ -366,6 +366,19 @@ TEST(McRecordsTest, RowsParseBackToTheValuesTheSummaryUses) {
       for (std::size_t c = 0; c < kCriterionCount; ++c) EXPECT_EQ(parsed[i].verdict.margins[c], results[i].verdict.margins[c]);
     }
   }
+  // The perturbations come back too, one per sample, and the header gives back the columns.
+  std::vector<Perturbation> parsed_perturbations;
+  parsed.clear();
+  ASSERT_TRUE(ParseRecordRows(layout, rows, 40, &parsed, &samples, &error, &parsed_perturbations)) << error;
+  EXPECT_EQ(parsed_perturbations, perturbations);
+  std::vector<PerturbationTarget> header_columns;
+  ASSERT_TRUE(ParseRecordsHeader(RecordsCsvHeader(columns), &header_columns, &error)) << error;
+  EXPECT_EQ(header_columns, columns);
+  EXPECT_FALSE(ParseRecordsHeader("sample,controller,d_nonsense,outcome", &header_columns, &error));
+  EXPECT_FALSE(ParseRecordsHeader(RecordsCsvHeader(columns) + ",extra", &header_columns, &error));
+  std::uint64_t first_sample = 0;
+  ASSERT_TRUE(ParseRecordSample(rows, &first_sample));
+  EXPECT_EQ(first_sample, 40u);
   // Rows of the wrong sample, or a torn last row, are refused.
   EXPECT_FALSE(ParseRecordRows(layout, rows, 41, &parsed, &samples, &error));
   EXPECT_FALSE(ParseRecordRows(layout, rows.substr(0, rows.size() - 3), 40, &parsed, &samples, &error));
