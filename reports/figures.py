@@ -171,6 +171,14 @@ def sweep_figures(figs, sweep):
               section)
 
 
+def read_json(path):
+    """The JSON document at path, or None when there is no such file."""
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        return json.load(f)
+
+
 def read_records(path):
     rows = {}
     if not os.path.exists(path):
@@ -310,11 +318,9 @@ def trajectory_figure(figs, title, name, traces, section, caption):
 
 
 def trace_figures(figs, out_dir):
-    index_path = os.path.join(out_dir, "traces", "traces.json")
-    if not os.path.exists(index_path):
+    index = read_json(os.path.join(out_dir, "traces", "traces.json"))
+    if index is None:
         return
-    with open(index_path) as f:
-        index = json.load(f)
     for kind in ("success", "failure"):
         traces = []
         for item in index:
@@ -332,11 +338,9 @@ def trace_figures(figs, out_dir):
 
 
 def paper_figures(figs, out_dir):
-    runs_path = os.path.join(out_dir, "paper", "runs.json")
-    if not os.path.exists(runs_path):
+    runs = read_json(os.path.join(out_dir, "paper", "runs.json"))
+    if runs is None:
         return
-    with open(runs_path) as f:
-        runs = json.load(f)
     section = "The paper's figures, re-made from perch's runs"
     plan_path = os.path.join(out_dir, "paper", "plan.csv")
     traces = {(r["case"], r["controller"]): read_trace(os.path.join(out_dir, r["file"])) for r in runs}
@@ -373,15 +377,9 @@ def main():
         return 1
     out_dir = sys.argv[1]
     figs = Figures(out_dir)
-    criteria = {}
-    criteria_path = os.path.join(out_dir, "figures", "criteria.json")
-    if os.path.exists(criteria_path):
-        with open(criteria_path) as f:
-            criteria = json.load(f)
-    sweep_path = os.path.join(out_dir, "sweep.json")
-    if os.path.exists(sweep_path):
-        with open(sweep_path) as f:
-            sweep = json.load(f)
+    criteria = read_json(os.path.join(out_dir, "figures", "criteria.json")) or {}
+    sweep = read_json(os.path.join(out_dir, "sweep.json"))
+    if sweep is not None:
         criteria = criteria or sweep.get("success", {})
         sweep_figures(figs, sweep)
     histogram_figures(figs, read_records(os.path.join(out_dir, "records.csv")), criteria)
