@@ -71,9 +71,7 @@ nlohmann::json ControllerJson(const SensitivityAnalysis& a) {
                           {"rotor_saturation", sens.rotor_saturation},
                           {"saturated_fraction", sens.saturated_fraction}};
   for (std::size_t j = 0; j < sens.parameters.size(); ++j) {
-    nlohmann::json column;
-    for (std::size_t i = 0; i < kContactQuantityCount; ++i) column[ToString(ContactQuantity(i))] = sens.columns[j][i];
-    entry["jacobian"][ToString(sens.parameters[j])] = column;
+    entry["jacobian"][ToString(sens.parameters[j])] = ContactValuesJson(sens.columns[j]);
   }
   for (std::size_t i = 0; a.has_monte_carlo && i < kContactQuantityCount; ++i) {
     const QuantityEnvelope& e = a.envelope[i];
@@ -91,6 +89,12 @@ nlohmann::json ControllerJson(const SensitivityAnalysis& a) {
 }
 
 }  // namespace
+
+nlohmann::json ContactValuesJson(const ContactValues& values) {
+  nlohmann::json json = nlohmann::json::object();
+  for (std::size_t i = 0; i < kContactQuantityCount; ++i) json[ToString(ContactQuantity(i))] = values[i];
+  return json;
+}
 
 std::string SensitivityText(const SensitivityAnalysis& analysis) {
   std::string text;

@@ -12,6 +12,9 @@
 
 namespace perch {
 
+// {"u_mps": ..., "w_mps": ..., ...}: one value per contact quantity, under its name.
+nlohmann::json ContactValuesJson(const ContactValues& values);
+
 // The lines printed for one controller.
 std::string SensitivityText(const SensitivityAnalysis& analysis);
 

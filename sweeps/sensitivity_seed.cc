@@ -31,8 +31,8 @@ std::vector<Side> MarginSides(const SuccessCriteria& c, double target_z_m) {
 
 }  // namespace
 
-std::array<double, kContactQuantityCount> LinearContactModel::At(const std::array<double, 2>& axis_values) const {
-  std::array<double, kContactQuantityCount> y = nominal;
+ContactValues LinearContactModel::At(const std::array<double, 2>& axis_values) const {
+  ContactValues y = nominal;
   for (std::size_t a = 0; a < columns.size() && a < 2; ++a) {
     for (std::size_t i = 0; i < kContactQuantityCount; ++i) y[i] += columns[a][i] * axis_values[a];
   }

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/contact_quantities.h"
 #include "engine/sensitivity.h"
 #include "engine/study.h"
 #include "engine/success.h"
@@ -17,12 +18,12 @@
 
 namespace perch {
 
-// One controller's contact quantities (engine/sensitivity.h row order) as linear functions of the
+// One controller's contact quantities (engine/contact_quantities.h) as linear functions of the
 // swept errors: y(v) = nominal + sum_a columns[a] * v[a], v[a] the error on sweep axis a.
 struct LinearContactModel {
-  std::array<double, kContactQuantityCount> nominal{};
-  std::vector<std::array<double, kContactQuantityCount>> columns;  // one per sweep axis
-  std::array<double, kContactQuantityCount> At(const std::array<double, 2>& axis_values) const;
+  ContactValues nominal{};
+  std::vector<ContactValues> columns;  // one per sweep axis
+  ContactValues At(const std::array<double, 2>& axis_values) const;
 };
 
 // True when the boundary of the linearised success region passes through the square (1-D: the

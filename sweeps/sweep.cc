@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "reports/records_csv.h"
+#include "reports/sensitivity_report.h"
 
 namespace perch {
 namespace {
@@ -317,16 +318,11 @@ nlohmann::json SweepJson(const Study& study, const Grid& grid, const SweepOption
     for (std::size_t k = 0; k < result.seed.models.size(); ++k) {
       nlohmann::json m = {{"name", study.controllers[k].name}, {"seeded", result.seed.models[k].has_value()}};
       if (const auto& model = result.seed.models[k]) {
-        nlohmann::json nominal, jacobian;
-        for (std::size_t i = 0; i < kContactQuantityCount; ++i) nominal[ToString(ContactQuantity(i))] = model->nominal[i];
+        nlohmann::json jacobian;
         for (std::size_t a = 0; a < model->columns.size(); ++a) {
-          nlohmann::json column;
-          for (std::size_t i = 0; i < kContactQuantityCount; ++i) {
-            column[ToString(ContactQuantity(i))] = model->columns[a][i];
-          }
-          jacobian[ToString(grid.axes()[a].target)] = column;
+          jacobian[ToString(grid.axes()[a].target)] = ContactValuesJson(model->columns[a]);
         }
-        m["nominal_contact"] = nominal;
+        m["nominal_contact"] = ContactValuesJson(model->nominal);
         m["jacobian"] = jacobian;
       } else {
         m["note"] = result.seed.notes[k];

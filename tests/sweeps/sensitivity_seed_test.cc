@@ -23,7 +23,7 @@ LinearContactModel Nominal() {
   return m;
 }
 
-Outcome LinearOutcome(const std::array<double, kContactQuantityCount>& y) {
+Outcome LinearOutcome(const ContactValues& y) {
   Outcome o;
   o.kind = OutcomeKind::kContact;
   o.state[kU] = y[0];
