@@ -84,6 +84,14 @@ class GateCommandTest : public ::testing::Test {
     return {code, out.str(), err.str()};
   }
 
+  // The study with `from` replaced by `to` is bad input against the shipped baseline, saying `why`.
+  static void ExpectBadInputAgainstTheBaseline(const std::string& name, const std::string& from, const std::string& to,
+                                               const std::string& why) {
+    const Result r = Gate(StudyWith(name, from, to));
+    EXPECT_EQ(r.exit_code, kExitBadInput) << name;
+    EXPECT_THAT(r.err, HasSubstr(why)) << name;
+  }
+
   static std::string dir_;
   static std::string shipped_;
 };
@@ -166,22 +174,15 @@ TEST_F(GateCommandTest, BaselineOfAnotherSampleSetIsBadInputThatSaysWhatDiffers)
   EXPECT_EQ(seed.exit_code, kExitBadInput);
   EXPECT_THAT(seed.err, HasSubstr("the baseline was made for a different sample set"));
   EXPECT_THAT(seed.err, HasSubstr("seed 20261212 in the baseline, 7 in the study"));
-  const Result n = Gate(StudyWith("other_n", "samples: 2000", "samples: 1999"));
-  EXPECT_EQ(n.exit_code, kExitBadInput);
-  EXPECT_THAT(n.err, HasSubstr("N = 2000 samples in the baseline, 1999 in the study"));
-  const Result perturbation =
-      Gate(StudyWith("other_perturbation", "z0_m: !Uniform {min: -0.03, max: 0.03}", "z0_m: !Uniform {min: -0.03, max: 0.04}"));
-  EXPECT_EQ(perturbation.exit_code, kExitBadInput);
-  EXPECT_THAT(perturbation.err, HasSubstr("sections that differ: monte_carlo"));
-  const Result vehicle = Gate(StudyWith("other_vehicle", "mass_kg: 0.235", "mass_kg: 0.24"));
-  EXPECT_EQ(vehicle.exit_code, kExitBadInput);
-  EXPECT_THAT(vehicle.err, HasSubstr("sections that differ: vehicle"));
+  ExpectBadInputAgainstTheBaseline("other_n", "samples: 2000", "samples: 1999",
+                                   "N = 2000 samples in the baseline, 1999 in the study");
+  ExpectBadInputAgainstTheBaseline("other_perturbation", "z0_m: !Uniform {min: -0.03, max: 0.03}",
+                                   "z0_m: !Uniform {min: -0.03, max: 0.04}", "sections that differ: monte_carlo");
+  ExpectBadInputAgainstTheBaseline("other_vehicle", "mass_kg: 0.235", "mass_kg: 0.24", "sections that differ: vehicle");
 }
 
 TEST_F(GateCommandTest, RenamedVariantIsBadInput) {
-  const Result r = Gate(StudyWith("renamed", "name: Mod\n", "name: Mod2\n"));
-  EXPECT_EQ(r.exit_code, kExitBadInput);
-  EXPECT_THAT(r.err, HasSubstr("the baseline has no variant Mod2"));
+  ExpectBadInputAgainstTheBaseline("renamed", "name: Mod\n", "name: Mod2\n", "the baseline has no variant Mod2");
 }
 
 TEST_F(GateCommandTest, AbGatingInOneRunWithoutBaseline) {
