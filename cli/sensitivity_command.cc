@@ -10,7 +10,6 @@
 #include "cli/cli_support.h"
 #include "engine/sensitivity_analysis.h"
 #include "engine/study.h"
-#include "reports/output_files.h"
 #include "reports/sensitivity_report.h"
 
 namespace perch {
@@ -40,12 +39,11 @@ int RunSensitivity(const SensitivityArguments& args) {
     analyses.push_back(std::move(analysis));
   }
   const std::string dir = args.out.empty() ? DefaultOutputDir(study, "sensitivity") : args.out;
-  std::string error;
-  if (!EnsureDirectory(dir, &error)) return ReportStatus(Status::Failure(error));
-  if (!WriteOrComplain(dir + "/sensitivity.json", SensitivityJson(study.name, analyses).dump(2) + "\n")) {
+  const std::string file = dir + "/sensitivity.json";
+  if (!EnsureParentOrComplain(file) || !WriteOrComplain(file, SensitivityJson(study.name, analyses).dump(2) + "\n")) {
     return kExitRuntimeFailure;
   }
-  std::printf("wrote %s/sensitivity.json\n", dir.c_str());
+  std::printf("wrote %s\n", file.c_str());
   return kExitSuccess;
 }
 

@@ -11,7 +11,6 @@
 #include "cli/cli_support.h"
 #include "cli/progress.h"
 #include "engine/study.h"
-#include "reports/output_files.h"
 #include "reports/report_assets.h"
 #include "sweeps/sweep.h"
 
@@ -42,11 +41,8 @@ int RunSweepCommand(const SweepArguments& args, const CliContext& context) {
     return kExitBadInput;
   }
   const std::string dir = args.out.empty() ? DefaultOutputDir(study, "sweep") : args.out;
-  std::string error;
-  if (!EnsureDirectory(dir, &error) || !WriteFileAtomically(dir + "/study.resolved.yaml", study.resolved_yaml, &error)) {
-    std::cerr << "perch: " << error << "\n";
-    return kExitRuntimeFailure;
-  }
+  const std::string resolved = dir + "/study.resolved.yaml";
+  if (!EnsureParentOrComplain(resolved) || !WriteOrComplain(resolved, study.resolved_yaml)) return kExitRuntimeFailure;
   SweepOptions options;
   options.adaptive = args.adaptive;
   options.threads = args.threads;
@@ -60,6 +56,7 @@ int RunSweepCommand(const SweepArguments& args, const CliContext& context) {
   (void)context;
   std::signal(SIGINT, OnSweepInterrupt);
   SweepResult result;
+  std::string error;
   const bool ok = RunSweep(study, options, &result, &error);
   std::signal(SIGINT, SIG_DFL);
   if (!ok) {
@@ -75,10 +72,9 @@ int RunSweepCommand(const SweepArguments& args, const CliContext& context) {
   nlohmann::json info = {{"wall_seconds", result.wall_seconds}, {"threads", result.threads},
                          {"runs", result.samples * study.controllers.size()}, {"interrupted", result.interrupted}};
   if (result.seeded) info["sensitivity_seed_wall_seconds"] = result.seed.wall_seconds;  // included in wall_seconds
-  if (!WriteFileAtomically(dir + "/sweep.json", SweepJson(study, grid, options, result).dump(1) + "\n", &error) ||
-      !WriteFileAtomically(dir + "/sweep_cells.csv", SuccessMapsCsv(grid, result.maps), &error) ||
-      !WriteFileAtomically(dir + "/run_info.json", info.dump(2) + "\n", &error)) {
-    std::cerr << "perch: " << error << "\n";
+  if (!WriteOrComplain(dir + "/sweep.json", SweepJson(study, grid, options, result).dump(1) + "\n") ||
+      !WriteOrComplain(dir + "/sweep_cells.csv", SuccessMapsCsv(grid, result.maps)) ||
+      !WriteOrComplain(dir + "/run_info.json", info.dump(2) + "\n")) {
     return kExitRuntimeFailure;
   }
   if (!args.quiet) std::cout << SweepSummaryText(study, grid, options, result);
