@@ -10,8 +10,7 @@
 #include "cli/cli_command.h"
 #include "cli/cli_support.h"
 #include "cli/progress.h"
-#include "engine/study_reader.h"
-#include "reports/output_files.h"
+#include "engine/study.h"
 #include "reports/report_assets.h"
 #include "sweeps/sweep.h"
 
@@ -35,21 +34,15 @@ extern "C" void OnSweepInterrupt(int) {
 
 int RunSweepCommand(const SweepArguments& args, const CliContext& context) {
   Study study;
-  std::string error;
-  if (!LoadStudyFromFile(args.config, &study, &error)) {
-    std::cerr << "perch: invalid study: " << error << "\n";
-    return kExitBadInput;
-  }
+  if (!LoadStudyOrComplain(args.config, &study)) return kExitBadInput;
   if (!study.sweep.enabled()) {
     std::cerr << "perch: invalid study: " << study.source
               << ": the study has no sweep. Expected a `sweep:` section with `axes:`\n";
     return kExitBadInput;
   }
   const std::string dir = args.out.empty() ? DefaultOutputDir(study, "sweep") : args.out;
-  if (!EnsureDirectory(dir, &error) || !WriteFileAtomically(dir + "/study.resolved.yaml", study.resolved_yaml, &error)) {
-    std::cerr << "perch: " << error << "\n";
-    return kExitRuntimeFailure;
-  }
+  const std::string resolved = dir + "/study.resolved.yaml";
+  if (!EnsureParentOrComplain(resolved) || !WriteOrComplain(resolved, study.resolved_yaml)) return kExitRuntimeFailure;
   SweepOptions options;
   options.adaptive = args.adaptive;
   options.threads = args.threads;
@@ -63,6 +56,7 @@ int RunSweepCommand(const SweepArguments& args, const CliContext& context) {
   (void)context;
   std::signal(SIGINT, OnSweepInterrupt);
   SweepResult result;
+  std::string error;
   const bool ok = RunSweep(study, options, &result, &error);
   std::signal(SIGINT, SIG_DFL);
   if (!ok) {
@@ -78,10 +72,9 @@ int RunSweepCommand(const SweepArguments& args, const CliContext& context) {
   nlohmann::json info = {{"wall_seconds", result.wall_seconds}, {"threads", result.threads},
                          {"runs", result.samples * study.controllers.size()}, {"interrupted", result.interrupted}};
   if (result.seeded) info["sensitivity_seed_wall_seconds"] = result.seed.wall_seconds;  // included in wall_seconds
-  if (!WriteFileAtomically(dir + "/sweep.json", SweepJson(study, grid, options, result).dump(1) + "\n", &error) ||
-      !WriteFileAtomically(dir + "/sweep_cells.csv", SuccessMapsCsv(grid, result.maps), &error) ||
-      !WriteFileAtomically(dir + "/run_info.json", info.dump(2) + "\n", &error)) {
-    std::cerr << "perch: " << error << "\n";
+  if (!WriteOrComplain(dir + "/sweep.json", SweepJson(study, grid, options, result).dump(1) + "\n") ||
+      !WriteOrComplain(dir + "/sweep_cells.csv", SuccessMapsCsv(grid, result.maps)) ||
+      !WriteOrComplain(dir + "/run_info.json", info.dump(2) + "\n")) {
     return kExitRuntimeFailure;
   }
   if (!args.quiet) std::cout << SweepSummaryText(study, grid, options, result);

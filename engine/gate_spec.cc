@@ -1,9 +1,11 @@
 #include "engine/gate_spec.h"
 
+#include "engine/contact_quantities.h"
+
 namespace perch {
 
 const std::vector<std::string>& GateEnvelopeQuantities() {
-  static const std::vector<std::string> names = {"u_mps", "w_mps", "pitch_rad", "q_radps", "z_m", "time_s"};
+  static const std::vector<std::string> names = EnumNames<ContactQuantity>();
   return names;
 }
 

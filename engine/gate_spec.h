@@ -40,8 +40,8 @@ struct GateSpec {
   bool has_ab() const { return !candidate.empty(); }
 };
 
-// The contact quantities an envelope check may name: the names of EnvelopeQuantity in
-// engine/mc_summary.h, in its order (tests/reports/gate_test.cc checks that they agree).
+// The contact quantities an envelope check may name: the names of ContactQuantity
+// (engine/contact_quantities.h), in its order.
 const std::vector<std::string>& GateEnvelopeQuantities();
 
 // "q95" -> 0.95; false unless `key` is q01 .. q99 (two digits).
