@@ -152,42 +152,19 @@ void ClosedLoopJacobian(const ClosedLoop& loop, double t_s, const State& state, 
     dmoment_ds[j] = (up.moment_Nm - down.moment_Nm) / width;
   }
 
-  // Mixer (controllers/mixer.cc, nominal vehicle): d(rotor force) / d(thrust, moment).
+  // Mixer (controllers/mixer.h, nominal vehicle) on the branch it takes, then the plant's motor
+  // limits: a command clipped to [omega_min, omega_max] does not move with the state.
   const ThrustMoment command = loop.controller->Compute(t_s, state, *loop.plan).command;
-  const double f_min = n.MinThrustPerRotorN();
-  const double f_max = n.MaxThrustPerRotorN();
-  const double half_span = 0.5 * (f_max - f_min);
-  const double raw_differential = command.moment_Nm / (4.0 * n.arm_length_m);
-  const double differential = std::clamp(raw_differential, -half_span, half_span);
-  const double ddiff_dM = (raw_differential >= -half_span && raw_differential <= half_span) ? 1.0 / (4.0 * n.arm_length_m) : 0.0;
-  const double raw_collective = command.thrust_N / 4.0;
-  const double lo = f_min + std::abs(differential);
-  const double hi = f_max - std::abs(differential);
-  const double sign = static_cast<double>((differential > 0.0) - (differential < 0.0));
-  double dcoll_dT = 0.0, dcoll_dM = 0.0;
-  double collective;
-  if (raw_collective < lo) {
-    collective = lo;
-    dcoll_dM = sign * ddiff_dM;
-  } else if (hi < raw_collective) {
-    collective = hi;
-    dcoll_dM = -sign * ddiff_dM;
-  } else {
-    collective = raw_collective;
-    dcoll_dT = 0.25;
-  }
-  const double force[2] = {collective - differential, collective + differential};  // tail, nose
-  const double dforce_dM[2] = {dcoll_dM - ddiff_dM, dcoll_dM + ddiff_dM};
+  const MixerDerivative mixer = DifferentiateMix(n, command);
   const double omega_lo = p.MinRotorSpeed(), omega_hi = p.MaxRotorSpeed();
-  for (std::size_t side = 0; side < 2; ++side) {
-    const double omega_cmd = std::sqrt(std::max(force[side], 0.0) / n.thrust_coefficient_Ns2);
+  for (std::size_t rotor = 0; rotor < 4; ++rotor) {
+    const double omega_cmd = mixer.speeds[rotor];
     const bool passes_clip = omega_cmd >= omega_lo && omega_cmd <= omega_hi;
-    const double domega_dF = (force[side] > 0.0 && passes_clip) ? 0.5 / (n.thrust_coefficient_Ns2 * omega_cmd) : 0.0;
+    const double domega_dF = passes_clip ? mixer.dspeed_dforce_radps_per_N[rotor] : 0.0;
     for (std::size_t j = 0; j < 6; ++j) {
-      const double entry =
-          p.motor_gain_per_s * domega_dF * (dcoll_dT * dthrust_ds[j] + dforce_dM[side] * dmoment_ds[j]);
-      J[kRotor1 + 2 * side][j] = entry;
-      J[kRotor1 + 2 * side + 1][j] = entry;
+      const double dforce_ds =
+          mixer.dforce_dthrust_per_N * dthrust_ds[j] + mixer.dforce_dmoment_per_m[rotor] * dmoment_ds[j];
+      J[kRotor1 + rotor][j] = p.motor_gain_per_s * domega_dF * dforce_ds;
     }
   }
 }

@@ -40,9 +40,10 @@ constexpr std::span<const EnumName<LinearSolverKind>> NamesOf(LinearSolverKind) 
 
 // Where BDF's Newton matrix comes from (unused by Adams).
 enum class JacobianSource {
-  kAnalytic,            // plant, mixer and motor limits differentiated by hand; the controller's
-                        // thrust and moment sensitivities by central differences (the Controller
-                        // interface exposes Compute only)
+  kAnalytic,            // plant and motor limits differentiated by hand, the mixer by its own
+                        // derivative (controllers/mixer.h); the controller's thrust and moment
+                        // sensitivities by central differences (the Controller interface exposes
+                        // Compute only)
   kDifferenceQuotient,  // CVODE's own column-by-column difference quotients (dense only)
 };
 inline constexpr EnumName<JacobianSource> kJacobianSourceNames[] = {{JacobianSource::kAnalytic, "analytic"}, {JacobianSource::kDifferenceQuotient, "difference_quotient"}};
@@ -158,8 +159,8 @@ void ClosedLoopDerivative(const ClosedLoop& loop, double t_s, const State& state
 
 // The closed loop's Jacobian d(derivative)/d(state), row-major: jacobian[row][column]. Entries
 // outside ClosedLoopJacobianPattern are exactly zero. At the kinks of the motor limits and of the
-// mixer's saturation the one-sided derivative of the branch taken is used. For a discrete loop the
-// held command does not depend on the state: the controller's rows are left out.
+// mixer's saturation (DifferentiateMix) the one-sided derivative of the branch taken is used. For a
+// discrete loop the held command does not depend on the state: the controller's rows are left out.
 using StateMatrix = std::array<std::array<double, kStateSize>, kStateSize>;
 void ClosedLoopJacobian(const ClosedLoop& loop, double t_s, const State& state, StateMatrix* jacobian);
 // The structural non-zeros (the diagonal included, which CVODE's I - gamma J needs).

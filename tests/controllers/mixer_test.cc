@@ -1,8 +1,12 @@
 // Tests for controllers/mixer.h, checked through the rotor model itself: F_i = C_F omega_i^2,
-// total thrust = sum F_i, moment M = (F3 + F4 - F1 - F2) L (engine/core/model.h).
+// total thrust = sum F_i, moment M = (F3 + F4 - F1 - F2) L (engine/core/model.h). The mixer's
+// derivative against central differences of MixToRotorSpeeds, inside the limits and on each
+// saturated branch, and its one-sided values at the kinks.
 #include "controllers/mixer.h"
 
 #include <cmath>
+#include <cstddef>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -115,6 +119,111 @@ TEST(MixerTest, SpeedsNeverLeaveTheMotorLimits) {
       }
     }
   }
+}
+
+// Central differences of MixToRotorSpeeds in thrust and in moment, rotor by rotor.
+struct Differences {
+  double by_thrust[4], by_moment[4];
+};
+Differences CentralDifferences(const VehicleParams& v, const ThrustMoment& c) {
+  // Steps of ~1e-6 N and 1e-7 N m: far below any clamp distance the commands below keep, large
+  // enough that the rounding of omega (~1e-14 of ~2000 rad/s) stays out of the quotient.
+  const double dT = 1e-6, dM = 1e-7;
+  const RotorSpeeds t_up = MixToRotorSpeeds(v, {c.thrust_N + dT, c.moment_Nm});
+  const RotorSpeeds t_down = MixToRotorSpeeds(v, {c.thrust_N - dT, c.moment_Nm});
+  const RotorSpeeds m_up = MixToRotorSpeeds(v, {c.thrust_N, c.moment_Nm + dM});
+  const RotorSpeeds m_down = MixToRotorSpeeds(v, {c.thrust_N, c.moment_Nm - dM});
+  Differences d{};
+  for (std::size_t i = 0; i < 4; ++i) {
+    d.by_thrust[i] = (t_up[i] - t_down[i]) / (2.0 * dT);
+    d.by_moment[i] = (m_up[i] - m_down[i]) / (2.0 * dM);
+  }
+  return d;
+}
+
+void ExpectDerivativeMatchesDifferences(const VehicleParams& v, const ThrustMoment& c) {
+  SCOPED_TRACE("T = " + std::to_string(c.thrust_N) + " N, M = " + std::to_string(c.moment_Nm) + " N m");
+  const MixerDerivative d = DifferentiateMix(v, c);
+  const Differences numeric = CentralDifferences(v, c);
+  for (std::size_t i = 0; i < 4; ++i) {
+    // d omega / dT is ~500 rad/s per N and d omega / dM ~5000 rad/s per N m; the quotients'
+    // truncation (second derivative times step^2) and rounding (1e-13 rad/s / 1e-7) are below
+    // 1e-5 relative, so 1e-5 relative plus 1e-6 absolute for the entries that are zero.
+    EXPECT_NEAR(d.SpeedByThrust(i), numeric.by_thrust[i], 1e-6 + 1e-5 * std::abs(numeric.by_thrust[i])) << i;
+    EXPECT_NEAR(d.SpeedByMoment(i), numeric.by_moment[i], 1e-6 + 1e-5 * std::abs(numeric.by_moment[i])) << i;
+  }
+}
+
+TEST(MixerTest, DerivativeSpeedsAreTheMixedSpeeds) {
+  VehicleParams v;
+  v.min_thrust_ratio = 0.1;
+  for (const ThrustMoment& c : {ThrustMoment{2.3, 0.0}, ThrustMoment{3.8, 0.03}, ThrustMoment{0.4, -0.03},
+                                ThrustMoment{2.3, 10.0}, ThrustMoment{-1.0, 0.0}}) {
+    const RotorSpeeds mixed = MixToRotorSpeeds(v, c);
+    const MixerDerivative d = DifferentiateMix(v, c);
+    for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(d.speeds[i], mixed[i]) << i;
+  }
+}
+
+TEST(MixerTest, DerivativeMatchesCentralDifferencesWithinTheLimits) {
+  const VehicleParams v;
+  for (const ThrustMoment& c : {ThrustMoment{2.3077, 0.0}, ThrustMoment{2.5, 0.05}, ThrustMoment{1.9, -0.04},
+                                ThrustMoment{3.0, 0.06}}) {
+    ExpectDerivativeMatchesDifferences(v, c);
+    const MixerDerivative d = DifferentiateMix(v, c);
+    // Unsaturated: dF_i/dT = 1/4 for all, dF_i/dM = -+1/(4L) on tail and nose.
+    EXPECT_EQ(d.dforce_dthrust_per_N, 0.25);
+    EXPECT_EQ(d.dforce_dmoment_per_m[0], -1.0 / (4.0 * v.arm_length_m));
+    EXPECT_EQ(d.dforce_dmoment_per_m[3], 1.0 / (4.0 * v.arm_length_m));
+  }
+}
+
+// The collective shifted down (the nose pair at F_max) or up (the nose pair at F_min): the thrust
+// no longer moves the rotors, and the moment moves only the pair that is not at its limit, by
+// twice the free pair's share.
+TEST(MixerTest, DerivativeOnTheShiftedCollectiveBranches) {
+  VehicleParams v;
+  v.min_thrust_ratio = 0.1;
+  const ThrustMoment high{3.8, 0.1 * 4.0 * v.arm_length_m};  // as in SaturationAtTheTop...
+  const ThrustMoment low{0.4, -0.1 * 4.0 * v.arm_length_m};  // as in SaturationAtTheBottom...
+  for (const ThrustMoment& c : {high, low}) {
+    ExpectDerivativeMatchesDifferences(v, c);
+    const MixerDerivative d = DifferentiateMix(v, c);
+    EXPECT_EQ(d.dforce_dthrust_per_N, 0.0);
+    EXPECT_EQ(d.SpeedByMoment(2), 0.0);  // the nose pair stays at its limit
+    EXPECT_EQ(d.dforce_dmoment_per_m[0], -2.0 / (4.0 * v.arm_length_m));
+  }
+}
+
+// A moment beyond the rotor range: the differential is clipped and only the collective's free
+// part, if any, is left; here the collective is clamped too, so nothing moves.
+TEST(MixerTest, DerivativeOfAnImpossibleMomentIsZero) {
+  VehicleParams v;
+  v.min_thrust_ratio = 0.2;
+  for (const double sign : {1.0, -1.0}) {
+    const ThrustMoment c{2.3, sign * 10.0};
+    ExpectDerivativeMatchesDifferences(v, c);
+    const MixerDerivative d = DifferentiateMix(v, c);
+    for (std::size_t i = 0; i < 4; ++i) {
+      EXPECT_EQ(d.SpeedByThrust(i), 0.0) << i;
+      EXPECT_EQ(d.SpeedByMoment(i), 0.0) << i;
+    }
+  }
+}
+
+// A rotor commanded to no thrust (F_min = 0): the square root's derivative is infinite at zero,
+// the branch taken (a stopped rotor, omega = sqrt(max(F, 0) / C_F)) gives zero instead.
+TEST(MixerTest, DerivativeOfAStoppedRotorIsZero) {
+  const VehicleParams v;  // F_min = 0
+  for (const double thrust : {0.0, -1.0}) {
+    const MixerDerivative d = DifferentiateMix(v, {thrust, 0.0});
+    for (std::size_t i = 0; i < 4; ++i) {
+      EXPECT_EQ(d.dspeed_dforce_radps_per_N[i], 0.0) << i;
+      EXPECT_EQ(d.SpeedByThrust(i), 0.0) << i;
+    }
+  }
+  // Just above zero the derivative is 1 / (2 C_F omega), large but finite.
+  ExpectDerivativeMatchesDifferences(v, {0.4, 0.0});
 }
 
 }  // namespace
