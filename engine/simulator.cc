@@ -350,6 +350,29 @@ class TickSchedule {
   long long next_pose_ = 0;
 };
 
+// One call of Simulator::Run: what was asked, and what the integration carries from step to step.
+struct RunState {
+  RunState(const ClosedLoop& l, double max_time, std::vector<TraceRow>* rows, double interval_s)
+      : loop(l), max_time_s(max_time), trace(rows), trace_interval_s(interval_s) {}
+
+  const ClosedLoop& loop;
+  const double max_time_s;
+  std::vector<TraceRow>* const trace;  // null: no time series
+  const double trace_interval_s;
+  std::optional<TickSchedule> ticks;  // a discrete loop's ticks and pose samples
+  double plan_end_s = 0.0;
+  bool restart_pending = false;  // the stop at the plan's end is still ahead
+
+  double t = 0.0;
+  int flag = 0;  // CVODE's last return
+  std::int64_t steps_taken = 0;   // against SolverOptions::max_steps
+  std::int64_t output_index = 1;  // the next trace row is at output_index * trace_interval_s
+  bool step_limit = false;
+  bool wall_limit = false;  // issue 7: the optional, non-deterministic wall-clock limit
+  // Counters of the segments before a restart (CVodeReInit zeroes CVODE's own).
+  long steps = 0, rhs = 0;
+};
+
 }  // namespace
 
 struct Simulator::Impl {
@@ -420,6 +443,174 @@ struct Simulator::Impl {
     }
   }
 
+  // A trace row at (t, y): the held command of a discrete loop, or the controller's at (t, y).
+  void Record(const RunState& run, double t, const double* yv) const {
+    TraceRow row;
+    row.time_s = t;
+    for (std::size_t i = 0; i < kStateSize; ++i) row.state[i] = yv[i];
+    if (data.held) {
+      row.control = data.held_control;
+      row.rotor_command_radps = data.held_command;
+    } else {
+      row.rotor_command_radps = ClosedLoopCommand(run.loop, t, row.state, &row.control);
+    }
+    run.trace->push_back(row);
+  }
+
+  // The runs decided before integrating: a non-finite initial state, or the pad already at the wall.
+  bool EndsAtStart(const RunState& run, const State& initial, Outcome* outcome) const {
+    if (!AllFinite(initial.data(), kStateSize)) {
+      outcome->kind = OutcomeKind::kNonFinite;
+      outcome->state = initial;
+      outcome->message = "initial state is not finite";
+      return true;
+    }
+    if (initial[kX] + run.loop.mechanism_offset_m >= run.loop.wall_x_m) {
+      // Already touching: CVODE does not report a root at t0. A contact at t = 0.
+      outcome->kind = OutcomeKind::kContact;
+      outcome->state = initial;
+      if (run.trace != nullptr) Record(run, 0.0, initial.data());
+      return true;
+    }
+    return false;
+  }
+
+  // Tick 0 of a discrete loop, CVODE (re)initialised at the initial state, the first stop time.
+  void Start(RunState* run, const State& initial) {
+    if (run->loop.IsDiscrete()) {
+      run->ticks.emplace(run->loop, initial, &pose_samples);
+      run->ticks->Process(0.0, initial.data(), &data);  // tick 0: the command held from t = 0
+    }
+    Prepare(initial);
+    // The reference by time has a jump at the plan's end T_est (the pitch acceleration of the cubic
+    // profile, and the jerk the lag compensation feeds forward, drop to zero), and GTC's contact
+    // comes close to it. A multistep method stepping across the jump carries it in its history;
+    // stopping there and restarting (CVodeReInit) keeps the error estimate honest:
+    // docs/performance.md has the measurement (contact-speed error 4e-4 -> below 1e-4 m/s at the
+    // same tolerance). A discrete loop sees the jump only at its ticks, where it restarts anyway.
+    run->plan_end_s = run->loop.plan != nullptr ? run->loop.plan->duration_s() : 0.0;
+    run->restart_pending = !run->ticks && options.restart_at_plan_end && run->plan_end_s > 0.0 &&
+                           run->plan_end_s < run->max_time_s;
+    Check(CVodeSetStopTime(cvode_mem, NextStop(*run)), "CVodeSetStopTime");
+    if (run->trace != nullptr) Record(*run, 0.0, N_VGetArrayPointer(y));
+  }
+
+  // Where CVODE must stop next: the plan's end, the next tick or pose sample, or max_time_s.
+  double NextStop(const RunState& run) const {
+    double stop = run.restart_pending ? run.plan_end_s : run.max_time_s;
+    if (run.ticks) stop = std::min(stop, run.ticks->NextEventTime());
+    return stop;
+  }
+
+  void AddCounters(RunState* run) const {
+    long segment_steps = 0, segment_rhs = 0, jacobian_rhs = 0;
+    CVodeGetNumSteps(cvode_mem, &segment_steps);
+    CVodeGetNumRhsEvals(cvode_mem, &segment_rhs);
+    // The dense difference quotients' evaluations (0 with the analytic Jacobian).
+    if (linear_solver != nullptr) CVodeGetNumLinRhsEvals(cvode_mem, &jacobian_rhs);
+    run->steps += segment_steps;
+    run->rhs += segment_rhs + jacobian_rhs;
+  }
+
+  // One step at a time with tout = max_time_s on every call: the step sequence (CVODE's initial
+  // step estimate uses tout) is then the same with and without a trace, so `perch replay`
+  // reproduces a batch record bit for bit. Ends at a root, at max_time_s, at a failure or a limit.
+  void Integrate(RunState* run) {
+    const auto wall_start = std::chrono::steady_clock::now();
+    while (true) {
+      run->flag = CVode(cvode_mem, run->max_time_s, y, &run->t, CV_ONE_STEP);
+      if (run->flag < 0) break;
+      // A non-finite right-hand side returns -1, which should stop CVODE (CV_RHSFUNC_FAIL). SUNDIALS
+      // 6.4's fixed-point solver (Adams) instead breaks out of its iteration and reports a
+      // recoverable convergence failure, so CVODE retries ever smaller steps up to the NaN and only
+      // the step limit ends the run. Stop at the first non-finite evaluation instead
+      // (tests/engine/simulator_test.cc).
+      if (data.non_finite) break;
+      ++run->steps_taken;
+      if (run->trace != nullptr) RecordStepRows(run);
+      if (run->flag == CV_ROOT_RETURN || run->t >= run->max_time_s) break;
+      if (run->flag == CV_TSTOP_RETURN && !ContinueAfterStop(run)) break;
+      if (run->steps_taken >= options.max_steps) {
+        run->step_limit = true;
+        break;
+      }
+      if (options.max_elapsed_seconds > 0.0 &&
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count() >
+              options.max_elapsed_seconds) {
+        run->wall_limit = true;
+        break;
+      }
+    }
+  }
+
+  // The trace rows that fall within the step just taken, interpolated with CVodeGetDky.
+  void RecordStepRows(RunState* run) {
+    for (double tout = run->output_index * run->trace_interval_s; tout < run->t && tout <= run->max_time_s;
+         tout = ++run->output_index * run->trace_interval_s) {
+      if (CVodeGetDky(cvode_mem, tout, 0, dky) == CV_SUCCESS) Record(*run, tout, N_VGetArrayPointer(dky));
+    }
+  }
+
+  // At a stop time: the plan's end or a discrete loop's event (ticks run there, CVODE restarts
+  // where the held command jumps), then the next stop. False when the run has reached its end.
+  bool ContinueAfterStop(RunState* run) {
+    // A pose sample can fall an ulp short of max_time_s (k / rate - delay): CVODE cannot step that far.
+    if (run->max_time_s - run->t <= 4.0 * std::numeric_limits<double>::epsilon() * run->max_time_s) return false;
+    bool restart = run->restart_pending;
+    run->restart_pending = false;
+    if (run->ticks) restart = run->ticks->Process(run->t, N_VGetArrayPointer(y), &data);
+    if (restart) {
+      AddCounters(run);
+      Check(CVodeReInit(cvode_mem, run->t, y), "CVodeReInit");
+    }
+    Check(CVodeSetStopTime(cvode_mem, NextStop(*run)), "CVodeSetStopTime");
+    return true;
+  }
+
+  // The final trace row, the counters, the final state and why the run ended.
+  Outcome Finish(RunState* run) {
+    const double* yv = N_VGetArrayPointer(y);
+    if (run->trace != nullptr) Record(*run, run->t, yv);
+    AddCounters(run);
+    Outcome outcome;
+    outcome.steps = run->steps;
+    outcome.rhs_evaluations = run->rhs;
+    outcome.time_s = run->t;
+    for (std::size_t i = 0; i < kStateSize; ++i) outcome.state[i] = yv[i];
+    Classify(*run, &outcome);
+    return outcome;
+  }
+
+  void Classify(const RunState& run, Outcome* outcome) const {
+    if (data.non_finite) {
+      // First: with the workaround in Integrate, CVODE's own flag may still read success.
+      outcome->kind = OutcomeKind::kNonFinite;
+      outcome->message = "state or derivative became non-finite";
+    } else if (run.flag == CV_ROOT_RETURN) {
+      int roots[2] = {0, 0};
+      Check(CVodeGetRootInfo(cvode_mem, roots), "CVodeGetRootInfo");
+      // Wall first: if both fire in the same step, the pad touched the wall at that instant.
+      outcome->kind = roots[0] != 0 ? OutcomeKind::kContact : OutcomeKind::kGroundStrike;
+      if (outcome->kind == OutcomeKind::kGroundStrike) {
+        outcome->message = "z fell below the floor at " + FormatDouble(run.loop.floor_z_m) + " m";
+      }
+    } else if (run.wall_limit) {
+      outcome->kind = OutcomeKind::kWallClockLimit;
+      outcome->message = "stopped by the wall-clock limit of " + FormatDouble(options.max_elapsed_seconds) +
+                         " s at t = " + FormatDouble(run.t) + " s: not reproducible";
+    } else if (run.step_limit) {
+      outcome->kind = OutcomeKind::kTooManySteps;
+      outcome->message = "reached the step limit of " + std::to_string(options.max_steps) + " steps at t = " +
+                         FormatDouble(run.t) + " s";
+    } else if (run.flag == CV_SUCCESS || run.flag == CV_TSTOP_RETURN) {
+      outcome->kind = OutcomeKind::kTimeout;
+      outcome->message = "no contact within " + FormatDouble(run.max_time_s) + " s";
+    } else {
+      outcome->kind = OutcomeKind::kSolverFailure;
+      outcome->message = FlagName(run.flag) + ": " + data.solver_message;
+    }
+  }
+
   SolverOptions options;
   sundials::Context context;
   N_Vector y = nullptr;
@@ -440,154 +631,13 @@ Outcome Simulator::Run(const ClosedLoop& loop, const State& initial, double max_
   Impl& s = *impl_;
   s.data = RunData{};
   s.data.loop = &loop;
-  Outcome outcome;
-  auto record = [&](double t, const double* yv) {
-    TraceRow row;
-    row.time_s = t;
-    for (std::size_t i = 0; i < kStateSize; ++i) row.state[i] = yv[i];
-    if (s.data.held) {
-      row.control = s.data.held_control;
-      row.rotor_command_radps = s.data.held_command;
-    } else {
-      row.rotor_command_radps = ClosedLoopCommand(loop, t, row.state, &row.control);
-    }
-    trace->push_back(row);
-  };
   if (trace != nullptr) trace->clear();
-
-  if (!AllFinite(initial.data(), kStateSize)) {
-    outcome.kind = OutcomeKind::kNonFinite;
-    outcome.state = initial;
-    outcome.message = "initial state is not finite";
-    return outcome;
-  }
-  if (initial[kX] + loop.mechanism_offset_m >= loop.wall_x_m) {
-    // Already touching: CVODE does not report a root at t0. A contact at t = 0.
-    outcome.kind = OutcomeKind::kContact;
-    outcome.state = initial;
-    if (trace != nullptr) record(0.0, initial.data());
-    return outcome;
-  }
-  std::optional<TickSchedule> ticks;
-  if (loop.IsDiscrete()) {
-    ticks.emplace(loop, initial, &s.pose_samples);
-    ticks->Process(0.0, initial.data(), &s.data);  // tick 0: the command held from t = 0
-  }
-  s.Prepare(initial);
-  // The reference by time has a jump at the plan's end T_est (the pitch acceleration of the cubic
-  // profile, and the jerk the lag compensation feeds forward, drop to zero), and GTC's contact comes
-  // close to it. A multistep method stepping across the jump carries it in its history; stopping
-  // there and restarting (CVodeReInit) keeps the error estimate honest: docs/performance.md has
-  // the measurement (contact-speed error 4e-4 -> below 1e-4 m/s at the same tolerance). A discrete
-  // loop sees the jump only at its ticks, where it restarts anyway.
-  const double plan_end_s = loop.plan != nullptr ? loop.plan->duration_s() : 0.0;
-  bool restart_pending = !ticks && s.options.restart_at_plan_end && plan_end_s > 0.0 && plan_end_s < max_time_s;
-  auto next_stop = [&] {
-    double stop = restart_pending ? plan_end_s : max_time_s;
-    if (ticks) stop = std::min(stop, ticks->NextEventTime());
-    return stop;
-  };
-  s.Check(CVodeSetStopTime(s.cvode_mem, next_stop()), "CVodeSetStopTime");
-  double* yv = N_VGetArrayPointer(s.y);
-  if (trace != nullptr) record(0.0, yv);
-
-  // Counters of the segments before a restart (CVodeReInit zeroes CVODE's own).
-  long steps = 0, rhs = 0;
-  auto add_counters = [&] {
-    long segment_steps = 0, segment_rhs = 0, jacobian_rhs = 0;
-    CVodeGetNumSteps(s.cvode_mem, &segment_steps);
-    CVodeGetNumRhsEvals(s.cvode_mem, &segment_rhs);
-    // The dense difference quotients' evaluations (0 with the analytic Jacobian).
-    if (s.linear_solver != nullptr) CVodeGetNumLinRhsEvals(s.cvode_mem, &jacobian_rhs);
-    steps += segment_steps;
-    rhs += segment_rhs + jacobian_rhs;
-  };
-
-  // One step at a time with tout = max_time_s on every call: the step sequence (CVODE's initial
-  // step estimate uses tout) is then the same with and without a trace, so `perch replay`
-  // reproduces a batch record bit for bit. Trace rows are interpolated with CVodeGetDky.
-  double t = 0.0;
-  int flag = 0;
-  std::int64_t steps_taken = 0;
-  std::int64_t output_index = 1;
-  bool step_limit = false;
-  bool wall_limit = false;  // issue 7: the optional, non-deterministic wall-clock limit
-  const auto wall_start = std::chrono::steady_clock::now();
-  while (true) {
-    flag = CVode(s.cvode_mem, max_time_s, s.y, &t, CV_ONE_STEP);
-    if (flag < 0) break;
-    // A non-finite right-hand side returns -1, which should stop CVODE (CV_RHSFUNC_FAIL). SUNDIALS
-    // 6.4's fixed-point solver (Adams) instead breaks out of its iteration and reports a recoverable
-    // convergence failure, so CVODE retries ever smaller steps up to the NaN and only the step limit
-    // ends the run. Stop at the first non-finite evaluation instead (tests/engine/simulator_test.cc).
-    if (s.data.non_finite) break;
-    ++steps_taken;
-    if (trace != nullptr) {
-      for (double tout = output_index * trace_interval_s; tout < t && tout <= max_time_s;
-           tout = ++output_index * trace_interval_s) {
-        if (CVodeGetDky(s.cvode_mem, tout, 0, s.dky) == CV_SUCCESS) record(tout, N_VGetArrayPointer(s.dky));
-      }
-    }
-    if (flag == CV_ROOT_RETURN || t >= max_time_s) break;
-    if (flag == CV_TSTOP_RETURN) {
-      // A pose sample can fall an ulp short of max_time_s (k / rate - delay): CVODE cannot step that far.
-      if (max_time_s - t <= 4.0 * std::numeric_limits<double>::epsilon() * max_time_s) break;
-      bool restart = restart_pending;
-      restart_pending = false;
-      if (ticks) restart = ticks->Process(t, yv, &s.data);
-      if (restart) {
-        add_counters();
-        s.Check(CVodeReInit(s.cvode_mem, t, s.y), "CVodeReInit");
-      }
-      s.Check(CVodeSetStopTime(s.cvode_mem, next_stop()), "CVodeSetStopTime");
-    }
-    if (steps_taken >= s.options.max_steps) {
-      step_limit = true;
-      break;
-    }
-    if (s.options.max_elapsed_seconds > 0.0 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count() >
-            s.options.max_elapsed_seconds) {
-      wall_limit = true;
-      break;
-    }
-  }
-  if (trace != nullptr) record(t, yv);
-
-  add_counters();
-  outcome.steps = steps;
-  outcome.rhs_evaluations = rhs;
-  outcome.time_s = t;
-  for (std::size_t i = 0; i < kStateSize; ++i) outcome.state[i] = yv[i];
-
-  if (s.data.non_finite) {
-    // First: with the workaround above, CVODE's own flag may still read success.
-    outcome.kind = OutcomeKind::kNonFinite;
-    outcome.message = "state or derivative became non-finite";
-  } else if (flag == CV_ROOT_RETURN) {
-    int roots[2] = {0, 0};
-    s.Check(CVodeGetRootInfo(s.cvode_mem, roots), "CVodeGetRootInfo");
-    // Wall first: if both fire in the same step, the pad touched the wall at that instant.
-    outcome.kind = roots[0] != 0 ? OutcomeKind::kContact : OutcomeKind::kGroundStrike;
-    if (outcome.kind == OutcomeKind::kGroundStrike) {
-      outcome.message = "z fell below the floor at " + FormatDouble(loop.floor_z_m) + " m";
-    }
-  } else if (wall_limit) {
-    outcome.kind = OutcomeKind::kWallClockLimit;
-    outcome.message = "stopped by the wall-clock limit of " + FormatDouble(s.options.max_elapsed_seconds) +
-                      " s at t = " + FormatDouble(t) + " s: not reproducible";
-  } else if (step_limit) {
-    outcome.kind = OutcomeKind::kTooManySteps;
-    outcome.message = "reached the step limit of " + std::to_string(s.options.max_steps) + " steps at t = " +
-                      FormatDouble(t) + " s";
-  } else if (flag == CV_SUCCESS || flag == CV_TSTOP_RETURN) {
-    outcome.kind = OutcomeKind::kTimeout;
-    outcome.message = "no contact within " + FormatDouble(max_time_s) + " s";
-  } else {
-    outcome.kind = OutcomeKind::kSolverFailure;
-    outcome.message = FlagName(flag) + ": " + s.data.solver_message;
-  }
-  return outcome;
+  RunState run(loop, max_time_s, trace, trace_interval_s);
+  Outcome outcome;
+  if (s.EndsAtStart(run, initial, &outcome)) return outcome;
+  s.Start(&run, initial);
+  s.Integrate(&run);
+  return s.Finish(&run);
 }
 
 }  // namespace perch
