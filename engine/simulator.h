@@ -125,12 +125,16 @@ enum class OutcomeKind {
   kNonFinite,      // the state or the command became NaN or infinite
   kSolverFailure,  // CVODE failed (its own message is kept)
   kWallClockLimit, // simulation.max_wall_seconds passed: depends on the machine, NOT reproducible
+  kNotRun,         // no simulation has written this outcome yet: the default of a new Outcome.
+                   // Every path of Simulator::Run and RunOne sets a kind, so no record holds it.
 };
-inline constexpr EnumName<OutcomeKind> kOutcomeKindNames[] = {{OutcomeKind::kContact, "contact"}, {OutcomeKind::kGroundStrike, "ground_strike"}, {OutcomeKind::kTimeout, "timeout"}, {OutcomeKind::kTooManySteps, "too_many_steps"}, {OutcomeKind::kNonFinite, "non_finite"}, {OutcomeKind::kSolverFailure, "solver_failure"}, {OutcomeKind::kWallClockLimit, "wall_clock_limit"}};
+inline constexpr EnumName<OutcomeKind> kOutcomeKindNames[] = {{OutcomeKind::kContact, "contact"}, {OutcomeKind::kGroundStrike, "ground_strike"}, {OutcomeKind::kTimeout, "timeout"}, {OutcomeKind::kTooManySteps, "too_many_steps"}, {OutcomeKind::kNonFinite, "non_finite"}, {OutcomeKind::kSolverFailure, "solver_failure"}, {OutcomeKind::kWallClockLimit, "wall_clock_limit"}, {OutcomeKind::kNotRun, "not_run"}};
 constexpr std::span<const EnumName<OutcomeKind>> NamesOf(OutcomeKind) { return kOutcomeKindNames; }
 
 struct Outcome {
-  OutcomeKind kind = OutcomeKind::kSolverFailure;
+  // Not a failure until a run says so: a default-constructed Outcome (a slot of a batch's result
+  // block, a test's hand-made contact) is one that nothing has simulated.
+  OutcomeKind kind = OutcomeKind::kNotRun;
   double time_s = 0.0;  // of contact, strike or stop
   State state{};        // at that time
   std::int64_t steps = 0;

@@ -509,9 +509,30 @@ TEST(SimulatorTest, KluNeedsTheAnalyticJacobian) {
   EXPECT_THAT(error, HasSubstr("solver.nonlinear_convergence_coefficient = 1. Violated constraint"));
 }
 
+// A new Outcome is "not run", not a failure; the runs above show that each way a run ends writes a
+// kind of its own, the two that end before integrating included.
+TEST(SimulatorTest, ANewOutcomeIsNotRunAndEveryRunSetsItsKind) {
+  EXPECT_EQ(Outcome{}.kind, OutcomeKind::kNotRun);
+  EXPECT_EQ(ToString(Outcome{}.kind), "not_run");
+  StubLoop stub;
+  FixedCommandController hover(stub.vehicle.mass_kg * stub.vehicle.gravity_mps2, 0.0);
+  stub.loop.controller = &hover;
+  stub.loop.wall_x_m = 10.0;
+  Simulator simulator{SolverOptions{}};
+  State initial = stub.plan.InitialState(stub.vehicle);
+  EXPECT_EQ(simulator.Run(stub.loop, initial, 0.05).kind, OutcomeKind::kTimeout);
+  State touching = initial;
+  touching[kX] = stub.loop.wall_x_m;
+  EXPECT_EQ(simulator.Run(stub.loop, touching, 0.05).kind, OutcomeKind::kContact);
+  State broken = initial;
+  broken[kU] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(simulator.Run(stub.loop, broken, 0.05).kind, OutcomeKind::kNonFinite);
+}
+
 TEST(SimulatorTest, EnumsRoundTripThroughText) {
   for (const OutcomeKind k : {OutcomeKind::kContact, OutcomeKind::kGroundStrike, OutcomeKind::kTimeout,
-                              OutcomeKind::kTooManySteps, OutcomeKind::kNonFinite, OutcomeKind::kSolverFailure}) {
+                              OutcomeKind::kTooManySteps, OutcomeKind::kNonFinite, OutcomeKind::kSolverFailure,
+                              OutcomeKind::kWallClockLimit, OutcomeKind::kNotRun}) {
     OutcomeKind parsed = OutcomeKind::kContact;
     ASSERT_TRUE(FromString(ToString(k), &parsed)) << ToString(k);
     EXPECT_EQ(parsed, k);
