@@ -1,11 +1,16 @@
 #include "controllers/tracking.h"
 
 #include <cmath>
+#include <string>
 
 #include "controllers/registry.h"
+#include "engine/core/config_reader.h"
 
 namespace perch {
+namespace {
 
+// The law's keys of a controller entry (gains and switches), shared by both types; the registry
+// rejects unknown keys after the factory returns.
 TrackingOptions ReadTrackingOptions(ConfigMap& options) {
   TrackingOptions o;
   const struct { const char* key; double* value; } gains[] = {
@@ -24,6 +29,8 @@ TrackingOptions ReadTrackingOptions(ConfigMap& options) {
   options.Read("lag_compensation", &o.lag_compensation);
   return o;
 }
+
+}  // namespace
 
 ControlOutput TrackingController::Compute(double t_s, const State& state, const Plan& plan) const {
   return Law(state, plan.AtTime(ReferenceTime(indexing_, t_s, state, plan)));

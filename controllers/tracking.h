@@ -27,14 +27,13 @@
 //   * Mod: the paper does not say whether the pitch-rate reference is rescaled by the actual
 //     progress rate (U / U_d); here it is not, as the paper's flow chart looks all quantities up.
 // The registry types "gtc" and "mod" are this law with indexing time and position; both read the
-// same options (ReadTrackingOptions), and the indexing is the type's, not a key.
+// same options (the keys of TrackingOptions), and the indexing is the type's, not a key.
 #pragma once
 
 #include <span>
 
 #include "controllers/controller.h"
 #include "controllers/reference_indexing.h"
-#include "engine/core/config_reader.h"
 #include "engine/core/enum_names.h"
 #include "engine/core/vehicle.h"
 
@@ -56,10 +55,6 @@ struct TrackingOptions {
   bool pitch_accel_feedforward = true;
   bool lag_compensation = true;
 };
-
-// Reads the law's keys of a controller entry (gains and switches); leaves unknown-key checking to
-// the caller, which may add keys of its own.
-TrackingOptions ReadTrackingOptions(ConfigMap& options);
 
 class TrackingController : public Controller {
  public:

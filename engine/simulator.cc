@@ -1,5 +1,5 @@
-// The only file that includes CVODES (engine/fixed_vector.cc, its N_Vector, sees SUNDIALS' vector
-// header only).
+// The closed loop's CVODES integration (engine/core/ode_integration.cc holds the auxiliary ODEs'
+// own; engine/fixed_vector.cc, the state's N_Vector, sees SUNDIALS' vector header only).
 #include "engine/simulator.h"
 
 #include <algorithm>
@@ -210,7 +210,6 @@ int ClosedLoopRhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user_data) {
   return 0;
 }
 
-// g0 crosses zero upwards when the pad reaches the wall; g1 downwards when z reaches the floor.
 // CVODE's Jacobian callback: ClosedLoopJacobian into the dense or the CSC sparse matrix (CVODE
 // zeroes the matrix, structure included, before each call, so the pattern is written every time).
 int ClosedLoopJacobianFn(sunrealtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix matrix, void* user_data,
@@ -253,6 +252,7 @@ sunindextype JacobianNonZeros() {
   return count;
 }
 
+// g0 crosses zero upwards when the pad reaches the wall; g1 downwards when z reaches the floor.
 int ContactRoots(sunrealtype /*t*/, N_Vector y, sunrealtype* g, void* user_data) {
   const auto* data = static_cast<const RunData*>(user_data);
   const double* yv = N_VGetArrayPointer(y);
