@@ -40,9 +40,10 @@ constexpr std::span<const EnumName<LinearSolverKind>> NamesOf(LinearSolverKind) 
 
 // Where BDF's Newton matrix comes from (unused by Adams).
 enum class JacobianSource {
-  kAnalytic,            // plant, mixer and motor limits differentiated by hand; the controller's
-                        // thrust and moment sensitivities by central differences (the Controller
-                        // interface exposes Compute only)
+  kAnalytic,            // plant and motor limits differentiated by hand, the mixer by its own
+                        // derivative (controllers/mixer.h); the controller's thrust and moment
+                        // sensitivities by central differences (the Controller interface exposes
+                        // Compute only)
   kDifferenceQuotient,  // CVODE's own column-by-column difference quotients (dense only)
 };
 inline constexpr EnumName<JacobianSource> kJacobianSourceNames[] = {{JacobianSource::kAnalytic, "analytic"}, {JacobianSource::kDifferenceQuotient, "difference_quotient"}};
@@ -124,12 +125,16 @@ enum class OutcomeKind {
   kNonFinite,      // the state or the command became NaN or infinite
   kSolverFailure,  // CVODE failed (its own message is kept)
   kWallClockLimit, // simulation.max_wall_seconds passed: depends on the machine, NOT reproducible
+  kNotRun,         // no simulation has written this outcome yet: the default of a new Outcome.
+                   // Every path of Simulator::Run and RunOne sets a kind, so no record holds it.
 };
-inline constexpr EnumName<OutcomeKind> kOutcomeKindNames[] = {{OutcomeKind::kContact, "contact"}, {OutcomeKind::kGroundStrike, "ground_strike"}, {OutcomeKind::kTimeout, "timeout"}, {OutcomeKind::kTooManySteps, "too_many_steps"}, {OutcomeKind::kNonFinite, "non_finite"}, {OutcomeKind::kSolverFailure, "solver_failure"}, {OutcomeKind::kWallClockLimit, "wall_clock_limit"}};
+inline constexpr EnumName<OutcomeKind> kOutcomeKindNames[] = {{OutcomeKind::kContact, "contact"}, {OutcomeKind::kGroundStrike, "ground_strike"}, {OutcomeKind::kTimeout, "timeout"}, {OutcomeKind::kTooManySteps, "too_many_steps"}, {OutcomeKind::kNonFinite, "non_finite"}, {OutcomeKind::kSolverFailure, "solver_failure"}, {OutcomeKind::kWallClockLimit, "wall_clock_limit"}, {OutcomeKind::kNotRun, "not_run"}};
 constexpr std::span<const EnumName<OutcomeKind>> NamesOf(OutcomeKind) { return kOutcomeKindNames; }
 
 struct Outcome {
-  OutcomeKind kind = OutcomeKind::kSolverFailure;
+  // Not a failure until a run says so: a default-constructed Outcome (a slot of a batch's result
+  // block, a test's hand-made contact) is one that nothing has simulated.
+  OutcomeKind kind = OutcomeKind::kNotRun;
   double time_s = 0.0;  // of contact, strike or stop
   State state{};        // at that time
   std::int64_t steps = 0;
@@ -158,8 +163,8 @@ void ClosedLoopDerivative(const ClosedLoop& loop, double t_s, const State& state
 
 // The closed loop's Jacobian d(derivative)/d(state), row-major: jacobian[row][column]. Entries
 // outside ClosedLoopJacobianPattern are exactly zero. At the kinks of the motor limits and of the
-// mixer's saturation the one-sided derivative of the branch taken is used. For a discrete loop the
-// held command does not depend on the state: the controller's rows are left out.
+// mixer's saturation (DifferentiateMix) the one-sided derivative of the branch taken is used. For a
+// discrete loop the held command does not depend on the state: the controller's rows are left out.
 using StateMatrix = std::array<std::array<double, kStateSize>, kStateSize>;
 void ClosedLoopJacobian(const ClosedLoop& loop, double t_s, const State& state, StateMatrix* jacobian);
 // The structural non-zeros (the diagonal included, which CVODE's I - gamma J needs).
