@@ -33,7 +33,7 @@ struct CellStats {
 
 class Grid {
  public:
-  // `spec` must be enabled (1 or 2 axes); the study is validated (engine/study.cc ReadSweep).
+  // `spec` must be enabled (1 or 2 axes); the study is validated (engine/study_reader.cc).
   Grid(const Study& study, const SweepSpec& spec);
 
   int dimensions() const { return static_cast<int>(axes_.size()); }
