@@ -960,6 +960,33 @@ bool LoadStudyFromText(const std::string& yaml_text, const std::string& source_n
   }
 }
 
+bool LoadDerivedStudy(const Study& base, const StudyDerivation& derivation, Study* study, std::string* error) {
+  YAML::Node doc = YAML::Load(base.resolved_yaml);
+  for (const std::string& key : derivation.drop_sections) doc.remove(key);
+  for (const StudyDerivation::Controller& c : derivation.extra_controllers) {
+    YAML::Node entry(YAML::NodeType::Map);
+    entry["name"] = c.name;
+    entry["type"] = c.type;
+    for (const auto& [key, value] : c.options) entry[key] = value;
+    doc["controllers"].push_back(entry);
+  }
+  if (!derivation.cases.empty()) {
+    YAML::Node cases(YAML::NodeType::Sequence);
+    for (const StudyDerivation::CaseEntry& c : derivation.cases) {
+      YAML::Node entry(YAML::NodeType::Map);
+      entry["name"] = c.name;
+      for (const auto& [key, value] : c.perturbation) {
+        if (value != 0.0) entry[key] = FormatDouble(value);
+      }
+      cases.push_back(entry);
+    }
+    doc["cases"] = cases;
+  }
+  YAML::Emitter out;
+  out << doc;
+  return LoadStudyFromText(out.c_str(), base.source + derivation.source_suffix, study, error);
+}
+
 bool LoadStudyFromFile(const std::string& path, Study* study, std::string* error, const StudyOverrides& overrides) {
   std::string text;
   const FileRead read = ReadFile(path, &text);

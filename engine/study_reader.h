@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/core/enum_names.h"
@@ -25,6 +26,26 @@ bool LoadStudyFromFile(const std::string& path, Study* study, std::string* error
                        const StudyOverrides& overrides = {});
 bool LoadStudyFromText(const std::string& yaml_text, const std::string& source_name, Study* study,
                        std::string* error, const StudyOverrides& overrides = {});
+
+// A study derived from a loaded one (the report's paper figures): its resolved form with some
+// top-level sections dropped, controller entries appended and, when given, its cases replaced,
+// loaded as any study is.
+struct StudyDerivation {
+  struct Controller {
+    std::string name;
+    std::string type;
+    std::vector<std::pair<std::string, double>> options;  // key, value
+  };
+  struct CaseEntry {
+    std::string name;
+    std::vector<std::pair<std::string, double>> perturbation;  // target key, value; zeros left out
+  };
+  std::vector<std::string> drop_sections;
+  std::vector<Controller> extra_controllers;
+  std::vector<CaseEntry> cases;  // empty: no cases
+  std::string source_suffix;     // appended to the base study's source in messages
+};
+bool LoadDerivedStudy(const Study& base, const StudyDerivation& derivation, Study* study, std::string* error);
 
 // ---- The format, as the loader reads it ----
 

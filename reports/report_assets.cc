@@ -8,7 +8,6 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
-#include <yaml-cpp/yaml.h>
 
 #include "engine/core/format.h"
 #include "engine/run.h"
@@ -111,31 +110,19 @@ constexpr PaperCase kPaperFigureCases[] = {{"Case0", 0.0}, {"Case1", 0.2}, {"Cas
 // an open loop (GTC with every feedback gain zero: the plan's feedforward alone), on the nominal
 // start and on kPaperFigureCases.
 bool WritePaperRuns(const std::string& dir, const Study& study, std::string* error) {
-  YAML::Node doc = YAML::Load(study.resolved_yaml);
-  for (const char* key : {"cases", "cases_file", "monte_carlo", "sweep"}) doc.remove(key);
-  YAML::Node open_loop(YAML::NodeType::Map);
-  open_loop["name"] = "OpenLoop";
-  open_loop["type"] = "gtc";
+  StudyDerivation derivation;
+  derivation.drop_sections = {"cases", "cases_file", "monte_carlo", "sweep"};
+  StudyDerivation::Controller open_loop{"OpenLoop", "gtc", {}};
   for (const char* gain : {"position_gain_Npm", "velocity_gain_Nspm", "pitch_gain_Nmprad", "pitch_rate_gain_Nmsprad"}) {
-    open_loop[gain] = 0.0;
+    open_loop.options.emplace_back(gain, 0.0);
   }
-  doc["controllers"].push_back(open_loop);
-  YAML::Node cases(YAML::NodeType::Sequence);
+  derivation.extra_controllers.push_back(open_loop);
   for (const PaperCase& paper_case : kPaperFigureCases) {
-    YAML::Node entry(YAML::NodeType::Map);
-    entry["name"] = paper_case.name;
-    if (paper_case.u0_mps != 0.0) entry["u0_mps"] = FormatDouble(paper_case.u0_mps);
-    cases.push_back(entry);
+    derivation.cases.push_back({paper_case.name, {{"u0_mps", paper_case.u0_mps}}});
   }
-  doc["cases"] = cases;
-  YAML::Emitter out;
-  out << doc;
+  derivation.source_suffix = " (paper figures)";
   Study paper;
-  std::string load_error;
-  if (!LoadStudyFromText(out.c_str(), study.source + " (paper figures)", &paper, &load_error)) {
-    *error = load_error;
-    return false;
-  }
+  if (!LoadDerivedStudy(study, derivation, &paper, error)) return false;
   if (!EnsureDirectory(dir + "/paper", error)) return false;
   Simulator simulator(paper.simulation.solver);
   nlohmann::json index = nlohmann::json::array();

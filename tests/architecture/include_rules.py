@@ -39,11 +39,8 @@ RESTRICTED = {
     "TBB": (re.compile(r"^(tbb|oneapi)/"), {"engine/batch.cc"}),
     "MPI": (re.compile(r"^mpi\.h$"), {"engine/mpi_ranks.cc"}),
     "yaml-cpp": (re.compile(r"^yaml-cpp/"),
-                 {"engine/core/config_reader.h", "engine/core/config_reader.cc", "engine/study_reader.cc"}),
+                 {"engine/core/config_reader.cc", "engine/study_reader.cc"}),
 }
-# Files that still include yaml-cpp although rule 4 says they should not. This list may only shrink:
-# each entry is a known debt named in docs (README, "Layout"), not an exception to the rule.
-YAML_DEBT = {"reports/report_assets.cc"}
 
 PRINTING = re.compile(r"std::(cout|cerr|clog)\b|\b(std::)?(printf|fprintf|puts|fputs|perror)\s*\(|\bstd(out|err)\b")
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]', re.M)
@@ -101,8 +98,7 @@ def check(root):
                 if name.startswith("CLI/") and here[0] != "cli":
                     errors.append(f"rule 2: {path} includes <{name}>: only cli/ uses CLI11")
                 for library, (pattern, allowed) in RESTRICTED.items():
-                    if pattern.search(name) and path not in allowed and not (
-                            library == "yaml-cpp" and path in YAML_DEBT):
+                    if pattern.search(name) and path not in allowed:
                         errors.append(f"rule 4: {path} includes <{name}>: {library} belongs to "
                                       f"{', '.join(sorted(allowed))}")
         if here[0] != "cli":
