@@ -22,7 +22,7 @@
 #include "controllers/mixer.h"
 #include "engine/fixed_vector.h"
 #include "engine/core/format.h"
-#include "engine/sampling/sampler.h"
+#include "engine/core/philox_streams.h"
 
 namespace perch {
 

@@ -13,6 +13,7 @@ add_library(perch_core STATIC
   config_reader.cc
   perturbation.cc
   statistics.cc
+  philox_streams.cc
 )
 target_link_libraries(perch_core PUBLIC yaml-cpp Eigen3::Eigen Boost::boost)
 

@@ -3,7 +3,7 @@
 // between ticks (zero-order hold); at tick k (t_k = k / rate_hz) it sees an estimate made of the
 // pose (x, z, pitch) measured pose_delay_s earlier, the rates (U, W, q) measured now, and white
 // Gaussian noise on each of the six, drawn per run and tick from the counter-based generator
-// (engine/sampling/sampler.h, SensorNoiseNormals), so a run is a pure function of (seed, sample index).
+// (engine/core/philox_streams.h, SensorNoiseNormals), so a run is a pure function of (seed, sample index).
 // Rotor speeds are passed through exactly (the motor controllers' own feedback).
 #pragma once
 

@@ -16,6 +16,7 @@
 #include <system_error>
 #include <vector>
 
+#include <boost/math/distributions/normal.hpp>
 #include <boost/math/policies/policy.hpp>
 #include <boost/math/special_functions/beta.hpp>
 #include <boost/math/special_functions/erf.hpp>
@@ -391,6 +392,12 @@ double OneSidedPValueDrop(std::int64_t successes_baseline, std::int64_t trials_b
   const double z = drop / standard_error;
   // Upper tail 1 - Phi(z) through erfc, which keeps its relative accuracy for large z.
   return 0.5 * boost::math::erfc(z / std::sqrt(2.0), BoostPolicy());
+}
+
+double StandardNormalQuantile(double p) {
+  // The same policy as the samplers' distributions (engine/sampling/distribution.cc): double only.
+  using DoublePolicy = boost::math::policies::policy<boost::math::policies::promote_double<false>>;
+  return boost::math::quantile(boost::math::normal_distribution<double, DoublePolicy>(), p);
 }
 
 }  // namespace perch

@@ -129,5 +129,9 @@ double TwoProportionUpperBoundOnDrop(std::int64_t successes_baseline,
 double OneSidedPValueDrop(std::int64_t successes_baseline, std::int64_t trials_baseline,
                           std::int64_t successes_candidate, std::int64_t trials_candidate);
 
+// The standard normal quantile, computed in double (no long-double promotion) so that sampled
+// values are the same bits on every IEEE machine. 0 < p < 1.
+double StandardNormalQuantile(double p);
+
 }  // namespace perch
 

@@ -11,6 +11,7 @@
 #include <boost/math/quadrature/gauss.hpp>
 
 #include "engine/core/format.h"
+#include "engine/core/statistics.h"
 
 namespace perch {
 namespace {
@@ -25,7 +26,7 @@ using StandardNormal = boost::math::normal_distribution<double, DoublePolicy>;
 double Phi(double x) { return boost::math::cdf(StandardNormal(), x); }
 // Upper tail 1 - Phi(x), computed directly (erfc) so it keeps full relative precision for x > 0.
 double PhiComplement(double x) { return boost::math::cdf(boost::math::complement(StandardNormal(), x)); }
-double PhiInverse(double p) { return boost::math::quantile(StandardNormal(), p); }
+double PhiInverse(double p) { return StandardNormalQuantile(p); }
 double PhiDensity(double x) { return boost::math::pdf(StandardNormal(), x); }
 double PhiErf(double x) { return boost::math::erf(x, DoublePolicy()); }
 
@@ -108,8 +109,6 @@ StandardMoments TruncatedStandardMoments(StandardBounds b) {
 }
 
 }  // namespace
-
-double StandardNormalQuantile(double p) { return PhiInverse(p); }
 
 
 Distribution Distribution::Fixed(double value) {

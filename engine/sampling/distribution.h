@@ -25,10 +25,6 @@ inline constexpr EnumName<DistributionKind> kDistributionKindNames[] = {
     {DistributionKind::kTruncatedNormal, "truncated_normal"}};
 constexpr std::span<const EnumName<DistributionKind>> NamesOf(DistributionKind) { return kDistributionKindNames; }
 
-// The standard normal quantile, computed in double (no long-double promotion) so that sampled
-// values are the same bits on every IEEE machine. 0 < p < 1.
-double StandardNormalQuantile(double p);
-
 // A plain struct so a config loader can fill it field by field; the named factories are the
 // normal way to build one. Only the fields of `kind` are meaningful, the others are ignored.
 // Nothing is validated on construction: call IsValid() once at load time (Ceres style); the other

@@ -6,49 +6,17 @@
 #include <stdexcept>
 #include <utility>
 
-#include <Random123/philox.h>
-#include <Random123/uniform.hpp>
 #include <boost/random/sobol.hpp>
 
+#include "engine/core/philox_streams.h"
 #include "engine/sampling/distribution.h"
 
 namespace perch {
 namespace {
 
-using Philox = r123::Philox4x32;  // Philox4x32-10
-
 static_assert(UnitSampler::kMaxSobolDimensions == BOOST_RANDOM_SOBOL_MAX_DIMENSION,
               "boost::random::sobol's direction table changed size");
 
-// The last counter word separates the uses of one seed's key, so that no two uses ever read
-// the same Philox block (a Latin hypercube jitter must not equal a pseudo-random draw).
-enum PhiloxStream : std::uint32_t {
-  kPseudoRandomStream = 1,
-  kSobolShiftStream = 2,
-  kLhsPermutationStream = 3,
-  kLhsJitterStream = 4,
-  kSensorNoiseStream = 5,
-};
-
-Philox::key_type KeyFromSeed(std::uint64_t seed) {
-  return {{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32)}};
-}
-
-// One Philox block: counter = (a low, a high, b, stream).
-Philox::ctr_type PhiloxBlock(const Philox::key_type& key, std::uint64_t a, std::uint32_t b,
-                             PhiloxStream stream) {
-  const Philox::ctr_type counter = {
-      {static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(a >> 32), b, stream}};
-  return Philox()(counter, key);
-}
-
-std::uint64_t Word64(const Philox::ctr_type& block, int half) {
-  return (std::uint64_t{block[2 * half]} << 32) | block[2 * half + 1];
-}
-
-// 64 random bits to the midpoint of one of 2^52 equal cells of (0, 1): (k + 0.5) / 2^52 with k
-// the top 52 bits. Exact in double, never 0 or 1, and symmetric about 1/2.
-double UnitFromBits(std::uint64_t bits) { return r123::u01fixedpt<double>(bits); }
 
 // Sequential 32-bit words from consecutive Philox blocks (a, b, stream) for a = 0, 1, ...:
 // a reproducible stream for the construction-time Fisher-Yates shuffles.
@@ -216,14 +184,5 @@ void UnitSampler::DrawLatinHypercube(std::uint64_t index, std::span<double> unit
   }
 }
 
-void SensorNoiseNormals(std::uint64_t seed, std::uint64_t sample_index, std::uint64_t tick, std::span<double, 6> out) {
-  if (tick >= (std::uint64_t{1} << 32) / 3) throw std::out_of_range("SensorNoiseNormals: tick beyond 2^32 / 3");
-  const Philox::key_type key = KeyFromSeed(seed);
-  for (std::uint32_t j = 0; j < 3; ++j) {
-    const Philox::ctr_type block = PhiloxBlock(key, sample_index, static_cast<std::uint32_t>(3 * tick) + j, kSensorNoiseStream);
-    out[2 * j] = StandardNormalQuantile(UnitFromBits(Word64(block, 0)));
-    out[2 * j + 1] = StandardNormalQuantile(UnitFromBits(Word64(block, 1)));
-  }
-}
 
 }  // namespace perch

@@ -106,12 +106,5 @@ class UnitSampler {
   std::vector<std::uint32_t> lhs_permutation_;
 };
 
-// Six independent standard normal values for tick `tick` of run `sample_index` (the sensor noise of
-// a discrete flight computer, engine/core/flight_computer.h): Philox4x32-10 keyed by the seed, counter
-// (sample_index, 3 tick + j, a stream of its own) for j = 0, 1, 2, each block giving two 64-bit
-// uniforms mapped through the normal quantile (Boost.Math, in double). A pure function of its
-// arguments, so noise never depends on threads or on which controller is run; every controller of a
-// sample sees the same noise, as the common random numbers of the paired statistics want.
-void SensorNoiseNormals(std::uint64_t seed, std::uint64_t sample_index, std::uint64_t tick, std::span<double, 6> out);
 
 }  // namespace perch
