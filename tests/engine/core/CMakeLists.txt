@@ -12,3 +12,5 @@ perch_test(plan_test SOURCES plan_test.cc LIBS ${PERCH_CORE_TEST_LIBS} Boost::bo
 perch_test(perturbation_test SOURCES perturbation_test.cc LIBS ${PERCH_CORE_TEST_LIBS})
 perch_test(config_reader_test SOURCES config_reader_test.cc LIBS ${PERCH_CORE_TEST_LIBS})
 perch_test(statistics_test SOURCES statistics_test.cc LIBS perch_core)
+perch_test(hash_test SOURCES hash_test.cc LIBS perch_core)
+perch_test(text_file_test SOURCES text_file_test.cc LIBS perch_core)
