@@ -16,7 +16,9 @@ enum class ReferenceIndexing {
   kPosition,  // the reference at t(x), the plan's time at the vehicle's x: the x error is zero by
               // construction and the reference follows the vehicle's progress instead of the clock
 };
-inline constexpr EnumName<ReferenceIndexing> kReferenceIndexingNames[] = {{ReferenceIndexing::kTime, "time"}, {ReferenceIndexing::kPosition, "position"}};
+inline constexpr EnumName<ReferenceIndexing> kReferenceIndexingNames[] = {
+    {ReferenceIndexing::kTime, "time"},
+    {ReferenceIndexing::kPosition, "position"}};
 constexpr std::span<const EnumName<ReferenceIndexing>> NamesOf(ReferenceIndexing) { return kReferenceIndexingNames; }
 
 // The plan time at which the reference is taken: t_s itself, or Plan::TimeAtPosition(x). Both

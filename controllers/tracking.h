@@ -40,7 +40,9 @@
 namespace perch {
 
 enum class PitchCommandSource { kThrustDirection, kPlanned };
-inline constexpr EnumName<PitchCommandSource> kPitchCommandSourceNames[] = {{PitchCommandSource::kThrustDirection, "thrust_direction"}, {PitchCommandSource::kPlanned, "planned"}};
+inline constexpr EnumName<PitchCommandSource> kPitchCommandSourceNames[] = {
+    {PitchCommandSource::kThrustDirection, "thrust_direction"},
+    {PitchCommandSource::kPlanned, "planned"}};
 constexpr std::span<const EnumName<PitchCommandSource>> NamesOf(PitchCommandSource) { return kPitchCommandSourceNames; }
 
 struct TrackingOptions {

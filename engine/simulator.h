@@ -26,7 +26,9 @@ enum class IntegrationMethod {
   kAdams,  // Adams-Moulton with fixed-point iteration: non-stiff, no Jacobian (the default)
   kBdf,    // BDF with Newton iteration and a direct linear solver (SolverOptions::linear_solver)
 };
-inline constexpr EnumName<IntegrationMethod> kIntegrationMethodNames[] = {{IntegrationMethod::kAdams, "adams"}, {IntegrationMethod::kBdf, "bdf"}};
+inline constexpr EnumName<IntegrationMethod> kIntegrationMethodNames[] = {
+    {IntegrationMethod::kAdams, "adams"},
+    {IntegrationMethod::kBdf, "bdf"}};
 constexpr std::span<const EnumName<IntegrationMethod>> NamesOf(IntegrationMethod) { return kIntegrationMethodNames; }
 
 // The linear solver of BDF's Newton iteration (unused by Adams). docs/performance.md says which
@@ -35,7 +37,9 @@ enum class LinearSolverKind {
   kDense,  // SUNDIALS' dense LU
   kKlu,    // SuiteSparse KLU on the closed loop's sparse Jacobian (51 of 100 entries; analytic only)
 };
-inline constexpr EnumName<LinearSolverKind> kLinearSolverKindNames[] = {{LinearSolverKind::kDense, "dense"}, {LinearSolverKind::kKlu, "klu"}};
+inline constexpr EnumName<LinearSolverKind> kLinearSolverKindNames[] = {
+    {LinearSolverKind::kDense, "dense"},
+    {LinearSolverKind::kKlu, "klu"}};
 constexpr std::span<const EnumName<LinearSolverKind>> NamesOf(LinearSolverKind) { return kLinearSolverKindNames; }
 
 // Where BDF's Newton matrix comes from (unused by Adams).
@@ -46,7 +50,9 @@ enum class JacobianSource {
                         // Compute only)
   kDifferenceQuotient,  // CVODE's own column-by-column difference quotients (dense only)
 };
-inline constexpr EnumName<JacobianSource> kJacobianSourceNames[] = {{JacobianSource::kAnalytic, "analytic"}, {JacobianSource::kDifferenceQuotient, "difference_quotient"}};
+inline constexpr EnumName<JacobianSource> kJacobianSourceNames[] = {
+    {JacobianSource::kAnalytic, "analytic"},
+    {JacobianSource::kDifferenceQuotient, "difference_quotient"}};
 constexpr std::span<const EnumName<JacobianSource>> NamesOf(JacobianSource) { return kJacobianSourceNames; }
 
 // The N_Vector that holds the state. Not a study key: the serial vector is kept for the test that
@@ -84,7 +90,9 @@ enum class InitialRotors {
   kPlan,   // at the speeds the mixer gives for the plan's own t = 0 command (thrust m g, moment
            // I thetaddot_d(0)): the vehicle was already spun up for the manoeuvre
 };
-inline constexpr EnumName<InitialRotors> kInitialRotorsNames[] = {{InitialRotors::kHover, "hover"}, {InitialRotors::kPlan, "plan"}};
+inline constexpr EnumName<InitialRotors> kInitialRotorsNames[] = {
+    {InitialRotors::kHover, "hover"},
+    {InitialRotors::kPlan, "plan"}};
 constexpr std::span<const EnumName<InitialRotors>> NamesOf(InitialRotors) { return kInitialRotorsNames; }
 
 struct SimulationOptions {
@@ -128,7 +136,15 @@ enum class OutcomeKind {
   kNotRun,         // no simulation has written this outcome yet: the default of a new Outcome.
                    // Every path of Simulator::Run and RunOne sets a kind, so no record holds it.
 };
-inline constexpr EnumName<OutcomeKind> kOutcomeKindNames[] = {{OutcomeKind::kContact, "contact"}, {OutcomeKind::kGroundStrike, "ground_strike"}, {OutcomeKind::kTimeout, "timeout"}, {OutcomeKind::kTooManySteps, "too_many_steps"}, {OutcomeKind::kNonFinite, "non_finite"}, {OutcomeKind::kSolverFailure, "solver_failure"}, {OutcomeKind::kWallClockLimit, "wall_clock_limit"}, {OutcomeKind::kNotRun, "not_run"}};
+inline constexpr EnumName<OutcomeKind> kOutcomeKindNames[] = {
+    {OutcomeKind::kContact, "contact"},
+    {OutcomeKind::kGroundStrike, "ground_strike"},
+    {OutcomeKind::kTimeout, "timeout"},
+    {OutcomeKind::kTooManySteps, "too_many_steps"},
+    {OutcomeKind::kNonFinite, "non_finite"},
+    {OutcomeKind::kSolverFailure, "solver_failure"},
+    {OutcomeKind::kWallClockLimit, "wall_clock_limit"},
+    {OutcomeKind::kNotRun, "not_run"}};
 constexpr std::span<const EnumName<OutcomeKind>> NamesOf(OutcomeKind) { return kOutcomeKindNames; }
 
 struct Outcome {
