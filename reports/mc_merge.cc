@@ -89,10 +89,7 @@ Status PrepareOutput(const MergeOptions& options) {
   }
   std::string error;
   if (!EnsureDirectory(options.out_dir, &error)) return Status::Failure(error);
-  for (const char* name : {"records.csv", "records.chunks", "summary.json", "run_info.json", "study.resolved.yaml",
-                           "shard.json"}) {
-    std::filesystem::remove(options.out_dir + "/" + name, ec);
-  }
+  RemoveRunFiles(options.out_dir);
   return Status::Ok();
 }
 

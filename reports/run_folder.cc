@@ -38,6 +38,13 @@ bool OnlyOwnFiles(const std::string& dir) {
 
 }  // namespace
 
+void RemoveRunFiles(const std::string& dir) {
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    if (IsOwnFile(entry.path().filename().string())) std::filesystem::remove(entry.path(), ec);
+  }
+}
+
 std::string RunIdentity(const std::string& config_hash, const McRange& range, const McOptions& options) {
   const bool sharded = options.shard_count > 0;
   const std::uint64_t block = std::max<std::uint64_t>(1, options.block_size);
@@ -108,10 +115,7 @@ Status RunFolder::Start(const RunFolderOptions& options, const std::string& iden
   }
   std::string error;
   if (!EnsureDirectory(dir_, &error)) return Status::Failure(error);
-  std::error_code ec;
-  for (const auto& entry : std::filesystem::directory_iterator(dir_, ec)) {
-    if (IsOwnFile(entry.path().filename().string())) std::filesystem::remove(entry.path(), ec);
-  }
+  RemoveRunFiles(dir_);
   if (!WriteFileAtomically(dir_ + "/study.resolved.yaml", study_.resolved_yaml, &error) ||
       !records_.Create(dir_, RecordsCsvPreamble(columns_), identity, first, &error)) {
     return Status::Failure(error);

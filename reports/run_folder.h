@@ -27,6 +27,9 @@ struct RunFolderOptions {
 // The identity line of a run's records.chunks: a resume must present the same.
 std::string RunIdentity(const std::string& config_hash, const McRange& range, const McOptions& options);
 
+// Removes the files perch writes into a run folder (and their temporaries), and nothing else.
+void RemoveRunFiles(const std::string& dir);
+
 // The first difference between two resolved studies, as "KEY: A (before) vs B (now)"; empty when equal.
 std::string DescribeStudyDifference(const std::string& before_yaml, const std::string& now_yaml);
 
