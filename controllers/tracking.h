@@ -15,10 +15,13 @@
 // asks for. The x position error is zero by construction; z, U, W and the attitude are fed back
 // against the position-indexed reference.
 // Departures and switches (defaults are the paper's intent; docs/controllers.md shows their effect):
-//   * pitch_command: planned takes the plan's theta_d (the paper's e_theta = theta - theta_des,
-//     and the choice that reproduces its Case1 contact times); thrust_direction takes
-//     theta_c = atan2(-f_x, f_z), the attitude that points b3 along f_des, as in Lee et al.
-//     Default: planned.
+//   * pitch_command: thrust_direction (the default) takes theta_c = atan2(-f_x, f_z), the attitude
+//     that points b3 along f_des: Lee et al.'s controller, where the errors "form the thrust
+//     vector" and the desired attitude follows it; it equals the plan's theta_d at the nominal
+//     state. planned takes the plan's theta_d (the paper's e_theta = theta - theta_des read
+//     literally): the attitude then never answers a position error, and at pitch pi/2 the thrust
+//     has no vertical authority. planned matches the paper's Case1 contact times more closely;
+//     docs/reproduction.md gives both against Table 3.
 //   * acceleration_feedforward (m a_d) and pitch_accel_feedforward (I thetaddot_d): default on.
 //   * lag_compensation: adds I thetadddot_d / k_m to the moment, a first-order lead on the planned
 //     moment through the 50 ms motor lag (thrust ~ omega^2 follows its command with about the
@@ -46,13 +49,15 @@ inline constexpr EnumName<PitchCommandSource> kPitchCommandSourceNames[] = {
 constexpr std::span<const EnumName<PitchCommandSource>> NamesOf(PitchCommandSource) { return kPitchCommandSourceNames; }
 
 struct TrackingOptions {
-  // Gain rule (docs/reproduction.md): position loop omega_n = 5 rad/s, zeta = 1 with the nominal
-  // mass; attitude loop omega_n = 15 rad/s, zeta = 0.8 with the nominal inertia.
-  double position_gain_Npm = 0.235 * 25.0;                 // k_p = m omega_p^2
-  double velocity_gain_Nspm = 2.0 * 1.0 * 0.235 * 5.0;     // k_v = 2 zeta m omega_p
-  double pitch_gain_Nmprad = 0.002 * 225.0;                // k_theta = I omega_a^2
-  double pitch_rate_gain_Nmsprad = 2.0 * 0.8 * 0.002 * 15.0;  // k_omega = 2 zeta I omega_a
-  PitchCommandSource pitch_command = PitchCommandSource::kPlanned;
+  // The gains of the independent implementation perch is checked against (docs/reproduction.md),
+  // a pole rule on the nominal vehicle (m = 0.235 kg, I = 0.002 kg m^2), written as the decimals
+  // they print as: position loop omega_n = 6 rad/s, zeta = 0.7; attitude loop omega_n = 15 rad/s,
+  // zeta = 1. The paper gives no gains.
+  double position_gain_Npm = 8.46;          // k_p = m omega_p^2
+  double velocity_gain_Nspm = 1.974;        // k_v = 2 zeta_p m omega_p
+  double pitch_gain_Nmprad = 0.45;          // k_theta = I omega_a^2
+  double pitch_rate_gain_Nmsprad = 0.06;    // k_omega = 2 zeta_a I omega_a
+  PitchCommandSource pitch_command = PitchCommandSource::kThrustDirection;
   bool acceleration_feedforward = true;
   bool pitch_accel_feedforward = true;
   bool lag_compensation = true;

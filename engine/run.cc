@@ -15,7 +15,7 @@ RunResult RunOne(const Study& study, std::size_t controller_index, const Perturb
     result.outcome.kind = OutcomeKind::kSolverFailure;
     result.outcome.message = "sampled wind is invalid: " + error;
   } else {
-    result.outcome = simulator->Run(loop, MakeInitialState(study, perturbation), study.simulation.max_time_s, trace,
+    result.outcome = simulator->Run(loop, MakeInitialState(study, controller_index, perturbation), study.simulation.max_time_s, trace,
                                     study.simulation.trace_interval_s);
   }
   result.verdict = Judge(study.success, study.plan_options.target_z_m, result.outcome);

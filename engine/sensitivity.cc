@@ -124,7 +124,7 @@ bool ComputeContactSensitivity(const Study& study, std::size_t controller_index,
                                const std::vector<PerturbationTarget>& parameters, ContactSensitivity* result,
                                std::string* error) {
   const ClosedLoop base = MakeClosedLoop(study, controller_index, Perturbation{});
-  const State initial = MakeInitialState(study, Perturbation{});
+  const State initial = MakeInitialState(study, controller_index, Perturbation{});
   result->controller = study.controllers.at(controller_index).name;
   if (base.IsDiscrete()) {
     // The held command jumps at every tick: the flow is not differentiable in the initial state

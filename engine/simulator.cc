@@ -80,16 +80,16 @@ bool SimulationOptions::IsValid(std::string* error) const {
 
 RotorSpeeds ClosedLoopCommand(const ClosedLoop& loop, double t_s, const State& state, ControlOutput* control) {
   *control = loop.controller->Compute(t_s, state, *loop.plan);
-  return MixToRotorSpeeds(loop.nominal, control->command);
+  return MixToRotorSpeeds(loop.mixer, loop.nominal, control->command);
 }
 
-RotorSpeeds InitialRotorSpeeds(const VehicleParams& nominal, const Plan& plan, InitialRotors rotors) {
+RotorSpeeds InitialRotorSpeeds(MixerKind mixer, const VehicleParams& nominal, const Plan& plan, InitialRotors rotors) {
   if (rotors == InitialRotors::kHover) {
     const double hover = nominal.HoverRotorSpeed();
     return {hover, hover, hover, hover};
   }
   const ReferencePoint& start = plan.start();
-  return MixToRotorSpeeds(nominal, {start.thrust_N, nominal.inertia_kgm2 * start.pitch_accel_radps2});
+  return MixToRotorSpeeds(mixer, nominal, {start.thrust_N, nominal.inertia_kgm2 * start.pitch_accel_radps2});
 }
 
 void ClosedLoopDerivative(const ClosedLoop& loop, double t_s, const State& state, State* derivative) {
@@ -155,7 +155,7 @@ void ClosedLoopJacobian(const ClosedLoop& loop, double t_s, const State& state, 
   // Mixer (controllers/mixer.h, nominal vehicle) on the branch it takes, then the plant's motor
   // limits: a command clipped to [omega_min, omega_max] does not move with the state.
   const ThrustMoment command = loop.controller->Compute(t_s, state, *loop.plan).command;
-  const MixerDerivative mixer = DifferentiateMix(n, command);
+  const MixerDerivative mixer = DifferentiateMix(loop.mixer, n, command);
   const double omega_lo = p.MinRotorSpeed(), omega_hi = p.MaxRotorSpeed();
   for (std::size_t rotor = 0; rotor < 4; ++rotor) {
     const double omega_cmd = mixer.speeds[rotor];
@@ -163,7 +163,7 @@ void ClosedLoopJacobian(const ClosedLoop& loop, double t_s, const State& state, 
     const double domega_dF = passes_clip ? mixer.dspeed_dforce_radps_per_N[rotor] : 0.0;
     for (std::size_t j = 0; j < 6; ++j) {
       const double dforce_ds =
-          mixer.dforce_dthrust_per_N * dthrust_ds[j] + mixer.dforce_dmoment_per_m[rotor] * dmoment_ds[j];
+          mixer.dforce_dthrust_per_N[rotor] * dthrust_ds[j] + mixer.dforce_dmoment_per_m[rotor] * dmoment_ds[j];
       J[kRotor1 + rotor][j] = p.motor_gain_per_s * domega_dF * dforce_ds;
     }
   }
@@ -331,7 +331,7 @@ class TickSchedule {
     }
     const State measured = MeasuredState(computer_, now, pose, normals);
     data->held_control = loop_.controller->Compute(computer_.TickTime(k), measured, *loop_.plan);
-    data->held_command = MixToRotorSpeeds(loop_.nominal, data->held_control.command);
+    data->held_command = MixToRotorSpeeds(loop_.mixer, loop_.nominal, data->held_control.command);
     data->held = true;
   }
 

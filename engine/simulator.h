@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "controllers/controller.h"
+#include "controllers/mixer.h"
 #include "engine/core/enum_names.h"
 #include "engine/core/flight_computer.h"
 #include "engine/core/model.h"
@@ -110,6 +111,7 @@ struct SimulationOptions {
 struct ClosedLoop {
   const Plan* plan = nullptr;
   const Controller* controller = nullptr;
+  MixerKind mixer = MixerKind::kPerRotorClip;  // the controller entry's `mixer:`
   VehicleParams nominal;
   VehicleParams plant;
   Wind wind;  // the air the plant flies through (acts through plant.drag_coefficient_Nspm)
@@ -170,8 +172,9 @@ struct TraceRow {
 // vehicle). A discrete one holds the command of its last tick instead (Simulator::Run).
 RotorSpeeds ClosedLoopCommand(const ClosedLoop& loop, double t_s, const State& state, ControlOutput* control);
 
-// The rotor speeds at t = 0 for the chosen start (same for every sample of a study).
-RotorSpeeds InitialRotorSpeeds(const VehicleParams& nominal, const Plan& plan, InitialRotors rotors);
+// The rotor speeds at t = 0 for the chosen start (same for every sample of a study's controller):
+// kPlan goes through the controller's own mixer.
+RotorSpeeds InitialRotorSpeeds(MixerKind mixer, const VehicleParams& nominal, const Plan& plan, InitialRotors rotors);
 
 // d(state)/dt of the continuous closed loop (ClosedLoopCommand, then StateDerivative on the plant
 // in the loop's wind).

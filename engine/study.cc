@@ -15,6 +15,7 @@ ClosedLoop MakeClosedLoop(const Study& study, std::size_t controller_index, cons
   loop.plan = &study.plan;
   const ControllerSpec& spec = study.controllers.at(controller_index);
   loop.controller = spec.controller.get();
+  loop.mixer = spec.mixer;
   loop.flight_computer = &spec.flight_computer;
   loop.noise_seed = study.monte_carlo.seed;
   loop.noise_index = run_index;
@@ -27,8 +28,8 @@ ClosedLoop MakeClosedLoop(const Study& study, std::size_t controller_index, cons
   return loop;
 }
 
-State MakeInitialState(const Study& study, const Perturbation& perturbation) {
-  return PerturbedInitialState(study.plan, study.initial_rotors_radps, perturbation);
+State MakeInitialState(const Study& study, std::size_t controller_index, const Perturbation& perturbation) {
+  return PerturbedInitialState(study.plan, study.controllers.at(controller_index).initial_rotors_radps, perturbation);
 }
 
 }  // namespace perch

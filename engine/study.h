@@ -26,6 +26,8 @@ struct ControllerSpec {
   std::string name;  // as reported ("GTC")
   std::string type;  // registry name ("gtc")
   std::shared_ptr<const Controller> controller;
+  MixerKind mixer = MixerKind::kPerRotorClip;  // `mixer:` (controllers/mixer.h)
+  RotorSpeeds initial_rotors_radps{};  // from simulation.initial_rotors, through this entry's mixer
   // This entry's own `flight_computer:` if it has one (replacing the study's whole), else the study's.
   FlightComputer flight_computer;
 };
@@ -51,7 +53,6 @@ struct Study {
   SweepSpec sweep;               // `sweep:`; empty axes without one (perch sweep needs it)
 
   Plan plan;                        // built from vehicle and plan_options at load time
-  RotorSpeeds initial_rotors_radps{};  // from simulation.initial_rotors
   std::string resolved_yaml;        // every value used, defaults included
 
   // Index of the controller named `name`, or -1.
@@ -62,6 +63,7 @@ struct Study {
 // Monte Carlo run, the case index of a case) selects the sensor noise of a discrete flight computer.
 ClosedLoop MakeClosedLoop(const Study& study, std::size_t controller_index, const Perturbation& perturbation,
                           std::uint64_t run_index = 0);
-State MakeInitialState(const Study& study, const Perturbation& perturbation);
+// The controller's planned start (its own initial rotor speeds) plus the sample's errors.
+State MakeInitialState(const Study& study, std::size_t controller_index, const Perturbation& perturbation);
 
 }  // namespace perch

@@ -512,6 +512,8 @@ std::vector<ControllerSpec> ReadControllers(ConfigMap& root, const VehicleParams
     // form records the one it runs on (so the gate's per-controller hash sees it).
     spec.flight_computer = entry.Has("flight_computer") ? FlightComputer{} : default_computer;
     ReadFlightComputer(entry.Child("flight_computer"), &spec.flight_computer);
+    // Every type has a mixer (controllers/mixer.h): read here, so no factory can forget it.
+    entry.ReadEnum("mixer", &spec.mixer);
     spec.controller = MakeController(spec.type, context, entry);
     specs.push_back(std::move(spec));
   }
@@ -907,7 +909,9 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
                                  ". Violated constraint: samples < 2^32 with sampler latin_hypercube");
   }
 
-  study.initial_rotors_radps = InitialRotorSpeeds(study.vehicle, study.plan, study.simulation.initial_rotors);
+  for (ControllerSpec& spec : study.controllers) {
+    spec.initial_rotors_radps = InitialRotorSpeeds(spec.mixer, study.vehicle, study.plan, study.simulation.initial_rotors);
+  }
   YAML::Emitter out;
   out << resolved;
   study.resolved_yaml = std::string(out.c_str()) + "\n";

@@ -119,7 +119,7 @@ int Main(int argc, char** argv) {
       for (std::uint64_t i = 0; i < samples; ++i) {
         const ClosedLoop loop = MakeClosedLoop(study, k, perturbations[i]);
         data.loop = &loop;
-        const State initial = MakeInitialState(study, perturbations[i]);
+        const State initial = MakeInitialState(study, k, perturbations[i]);
         for (std::size_t j = 0; j < kStateSize; ++j) NV_Ith_S(y, j) = initial[j];
         CVodeReInit(cvode, 0.0, y);
         CVodeSetStopTime(cvode, max_time);

@@ -121,7 +121,7 @@ Reference MakeReference(const Bench& b, std::size_t k) {
     const Perturbation& p = b.perturbations[i];
     // Run index i, as RunOne in the timed runs: a discrete flight computer's noise is sample i's.
     ref.outcomes.push_back(
-        simulator.Run(MakeClosedLoop(b.study, k, p, i), MakeInitialState(b.study, p), b.study.simulation.max_time_s));
+        simulator.Run(MakeClosedLoop(b.study, k, p, i), MakeInitialState(b.study, k, p), b.study.simulation.max_time_s));
     ref.success.push_back(Succeeds(b.study, ref.outcomes.back()));
   }
   return ref;
@@ -427,12 +427,12 @@ int Main(int argc, char** argv) {
     const double max_time = b.study.simulation.max_time_s;
     scores.push_back(Time("odeint dopri5", b, refs[k], [&](std::size_t i) {
       const Perturbation& p = b.perturbations[i];
-      return OdeintDopri5(MakeClosedLoop(b.study, k, p), MakeInitialState(b.study, p), max_time,
+      return OdeintDopri5(MakeClosedLoop(b.study, k, p), MakeInitialState(b.study, k, p), max_time,
                           solver.relative_tolerance, solver.absolute_tolerance);
     }));
     scores.push_back(Time("rk4 1 ms", b, refs[k], [&](std::size_t i) {
       const Perturbation& p = b.perturbations[i];
-      return Rk4(MakeClosedLoop(b.study, k, p), MakeInitialState(b.study, p), max_time, 1e-3);
+      return Rk4(MakeClosedLoop(b.study, k, p), MakeInitialState(b.study, k, p), max_time, 1e-3);
     }));
     SolverOptions serial = solver;
     serial.state_vector = StateVectorKind::kSerial;
@@ -495,7 +495,7 @@ int Main(int argc, char** argv) {
     };
     scores.push_back(Time("odeint dopri5", stiff, ref, [&](std::size_t i) {
       const Perturbation& p = stiff.perturbations[i];
-      return OdeintDopri5(MakeClosedLoop(stiff.study, k, p), MakeInitialState(stiff.study, p),
+      return OdeintDopri5(MakeClosedLoop(stiff.study, k, p), MakeInitialState(stiff.study, k, p),
                           stiff.study.simulation.max_time_s, adams.relative_tolerance, adams.absolute_tolerance);
     }));
     PrintTable("Stiff variant, " + stiff.study.controllers[k].name, scores, stiff.perturbations.size(), "Adams");

@@ -116,7 +116,7 @@ TEST_F(GateCommandTest, ShippedBaselineFileMatchesTheShippedControllers) {
 
 TEST_F(GateCommandTest, GainsCutFail) {
   // k_p and k_v halved in both variants.
-  const Result r = Gate(StudyWithOptions("gains_cut", "    position_gain_Npm: 2.9375\n    velocity_gain_Nspm: 1.175\n"));
+  const Result r = Gate(StudyWithOptions("gains_cut", "    position_gain_Npm: 4.23\n    velocity_gain_Nspm: 0.987\n"));
   EXPECT_EQ(r.exit_code, kExitCheckFailed) << r.out << r.err;
   EXPECT_THAT(r.out, HasSubstr("REGRESSED: GTC (changed) success rate: "));
   EXPECT_THAT(r.out, HasSubstr("REGRESSED: Mod (changed) success rate: "));
@@ -132,16 +132,16 @@ TEST_F(GateCommandTest, FeedforwardRemovedFails) {
 }
 
 TEST_F(GateCommandTest, ChangeWithinNoisePasses) {
-  // k_p + 1 % and k_theta + 1 %: a few samples change outcome, in both directions.
-  const Result r =
-      Gate(StudyWithOptions("within_noise", "    position_gain_Npm: 5.93\n    pitch_gain_Nmprad: 0.4545\n"));
+  // k_p + 1 %: a few samples change outcome (GTC lost 5, gained 2; Mod lost 6, one-sided p = 0.016).
+  // (k_theta + 1 % is not noise: it loses 39 GTC samples and gains none.)
+  const Result r = Gate(StudyWithOptions("within_noise", "    position_gain_Npm: 8.545\n"));
   EXPECT_EQ(r.exit_code, kExitSuccess) << r.out << r.err;
   EXPECT_THAT(r.out, HasSubstr("GTC (changed)"));
 }
 
 TEST_F(GateCommandTest, CountsOnlyBaselineCatchesTheDegradedControllerAndPassesTheShippedOne) {
   EXPECT_EQ(Gate(PERCH_SOURCE_DIR "/configs/gate.yaml", "counts.json").exit_code, kExitSuccess);
-  const Result r = Gate(StudyWithOptions("gains_cut_counts", "    position_gain_Npm: 2.9375\n    velocity_gain_Nspm: 1.175\n"),
+  const Result r = Gate(StudyWithOptions("gains_cut_counts", "    position_gain_Npm: 4.23\n    velocity_gain_Nspm: 0.987\n"),
                         "counts.json");
   EXPECT_EQ(r.exit_code, kExitCheckFailed) << r.out << r.err;
   EXPECT_THAT(r.out, HasSubstr("counts only: two-proportion lower bound"));
@@ -188,8 +188,8 @@ TEST_F(GateCommandTest, RenamedVariantIsBadInput) {
 TEST_F(GateCommandTest, AbGatingInOneRunWithoutBaseline) {
   const std::string degraded = StudyWith(
       "ab_degraded", kShippedControllers,
-      kShippedControllers + "  - name: GTC-soft\n    type: gtc\n    position_gain_Npm: 2.9375\n"
-                            "    velocity_gain_Nspm: 1.175\n"
+      kShippedControllers + "  - name: GTC-soft\n    type: gtc\n    position_gain_Npm: 4.23\n"
+                            "    velocity_gain_Nspm: 0.987\n"
                             "  - name: GTC-copy\n    type: gtc\n");
   std::string text = ReadText(degraded);
   std::ofstream(dir_ + "/ab_fail.yaml") << text << "  reference: GTC\n  candidate: GTC-soft\n";

@@ -83,7 +83,8 @@ TEST(TrackingTest, OnTheReferenceTheCommandIsTheFeedforward) {
     // ~0.1 N m.
     const double expected = v.inertia_kgm2 * CubicPitchAccel(t, T) + v.inertia_kgm2 * CubicPitchJerk(T) / v.motor_gain_per_s;
     EXPECT_NEAR(out.command.moment_Nm, expected, 1e-12) << "t = " << t;
-    EXPECT_EQ(out.pitch_command_rad, plan.AtTime(t).pitch_rad);
+    // The thrust direction of f_des = m g b3(theta_d) is theta_d, to rounding of atan2.
+    EXPECT_NEAR(out.pitch_command_rad, plan.AtTime(t).pitch_rad, 1e-12);
     EXPECT_EQ(out.reference.time_s, t);  // indexed by time
   }
 }
@@ -113,17 +114,36 @@ TEST(TrackingTest, FeedforwardSwitches) {
 
 // Regression (engine/core/plan.cc): outside [0, T_est] the reference used to carry the profile's end
 // values of thetaddot and thetadddot (+-58 rad/s^2, -291 rad/s^3), so GTC kept commanding a
-// nose-down moment of ~0.15 N m after T_est while holding pi/2 was planned.
+// nose-down moment of ~0.15 N m after T_est while holding pi/2 was planned. With the planned
+// pitch, no moment at all on the held reference.
 TEST(TrackingTest, NoMomentOnTheHeldReferenceOutsideThePlan) {
   const VehicleParams v;
   const Plan plan = DefaultPlan(v);
-  const TrackingController gtc = ByTime(TrackingOptions{}, v);
+  TrackingOptions planned;
+  planned.pitch_command = PitchCommandSource::kPlanned;
+  const TrackingController gtc = ByTime(planned, v);
   for (const double t : {-0.05, plan.duration_s() + 1e-9, plan.duration_s() + 0.05}) {
     const ControlOutput out = gtc.Compute(t, OnReference(plan.AtTime(t)), plan);
     EXPECT_EQ(out.command.moment_Nm, 0.0) << "t = " << t;
     // m g along b3 (the held contact attitude has zero planned acceleration, so f_des = m g e_z
     // and F = m g cos theta: 0 at pi/2, m g at 0).
     EXPECT_NEAR(out.command.thrust_N, v.mass_kg * v.gravity_mps2 * std::cos(out.reference.pitch_rad), 1e-12);
+  }
+}
+
+// The same held reference under the thrust-direction command: f_des = m g e_z points up, so the
+// law asks for the hover attitude, theta_c = 0, with no feedforward moment left over (only
+// -k_theta theta): past T_est a geometric controller on a coasting reference pitches back.
+TEST(TrackingTest, ThrustDirectionOnTheHeldReferenceAsksForTheHoverAttitude) {
+  const VehicleParams v;
+  const Plan plan = DefaultPlan(v);
+  const TrackingOptions o;
+  ASSERT_EQ(o.pitch_command, PitchCommandSource::kThrustDirection);
+  const TrackingController gtc = ByTime(o, v);
+  for (const double t : {-0.05, plan.duration_s() + 1e-9, plan.duration_s() + 0.05}) {
+    const ControlOutput out = gtc.Compute(t, OnReference(plan.AtTime(t)), plan);
+    EXPECT_EQ(out.pitch_command_rad, 0.0) << "t = " << t;
+    EXPECT_NEAR(out.command.moment_Nm, -o.pitch_gain_Nmprad * out.reference.pitch_rad, 1e-15) << "t = " << t;
   }
 }
 
@@ -173,10 +193,11 @@ TEST(TrackingTest, EachFeedbackTermActsWithItsGain) {
 TEST(TrackingTest, PitchCommandSources) {
   const VehicleParams v;
   const Plan plan = DefaultPlan(v);
-  TrackingOptions along_thrust;
-  along_thrust.pitch_command = PitchCommandSource::kThrustDirection;
+  const TrackingOptions along_thrust;  // the default
+  TrackingOptions planned_pitch;
+  planned_pitch.pitch_command = PitchCommandSource::kPlanned;
   const TrackingController lee = ByTime(along_thrust, v);
-  const TrackingController planned = ByTime(TrackingOptions{}, v);
+  const TrackingController planned = ByTime(planned_pitch, v);
 
   // On the reference f_des = m g b3(theta_d): the thrust direction is the planned pitch.
   for (const double t : {0.0, 0.1, 0.2, 0.3}) {
@@ -332,10 +353,12 @@ TEST(TrackingTest, BothTypesRejectBadOptionsWithTheSameMessages) {
 // The nominal Case0 in closed loop lands on the planned contact state. The residual comes from what
 // the feedforward leaves out: the plant starts with rotors at the plan's t = 0 speeds but the
 // thrust ~ omega^2 lags its command (k_m = 20/s) in a way the first-order lead only approximately
-// cancels. Observed (default solver), GTC: dt = -0.4 ms, dU = +0.009 m/s, W = -0.004 m/s,
-// d(theta) = -0.0014 rad, z = -2.6 mm, q = 0.014 rad/s; Mod the same to within 0.5 mm and
-// 0.4 mm/s (W = -0.005 m/s). The bounds are a few times that, and a tenth or less of the success
-// envelope (0.2 m/s, 0.1 rad, 5 cm), so a degraded tracker fails.
+// cancels; near pi/2 the thrust-direction command turns that small position error into a pitch
+// error (f_des is nearly horizontal there, so a little vertical force tilts it). Observed (default
+// solver and controllers), GTC: dt = -0.4 ms, dU = +0.013 m/s, W = +0.010 m/s,
+// d(theta) = -0.010 rad, z = -2.0 mm, q = 0.031 rad/s; Mod the same to within 0.3 mrad and
+// 1 mm/s. The bounds are about 1.5 to 3 times that, and a sixth or less of the success envelope
+// (0.2 m/s, 0.1 rad, 5 cm), so a degraded tracker fails.
 void ExpectNominalContactOnPlan(const std::string& controller_name) {
   Study study;
   std::string error;
@@ -343,13 +366,13 @@ void ExpectNominalContactOnPlan(const std::string& controller_name) {
   const int index = study.FindController(controller_name);
   ASSERT_GE(index, 0);
   Simulator simulator(study.simulation.solver);
-  const Outcome o = simulator.Run(MakeClosedLoop(study, index, {}), MakeInitialState(study, {}), study.simulation.max_time_s);
+  const Outcome o = simulator.Run(MakeClosedLoop(study, index, {}), MakeInitialState(study, index, {}), study.simulation.max_time_s);
   ASSERT_EQ(o.kind, OutcomeKind::kContact) << o.message;
   const ReferencePoint& planned = study.plan.contact();
   EXPECT_NEAR(o.time_s, study.plan.duration_s(), 0.002);     // s
   EXPECT_NEAR(o.state[kU], planned.u_mps, 0.03);             // m/s (planned 0.613)
-  EXPECT_NEAR(o.state[kW], 0.0, 0.015);                      // m/s
-  EXPECT_NEAR(o.state[kPitch], kHalfPi, 0.005);              // rad
+  EXPECT_NEAR(o.state[kW], 0.0, 0.02);                       // m/s
+  EXPECT_NEAR(o.state[kPitch], kHalfPi, 0.015);              // rad
   EXPECT_NEAR(o.state[kQ], 0.0, 0.05);                       // rad/s
   EXPECT_NEAR(o.state[kZ], study.plan_options.target_z_m, 0.008);  // m
 }
@@ -369,16 +392,17 @@ TEST(TrackingTest, CaseOneLandsSlowerByPositionThanByTime) {
   faster[static_cast<std::size_t>(PerturbationTarget::kU0)] = 0.2;
   Simulator simulator(study.simulation.solver);
   const Outcome gtc = simulator.Run(MakeClosedLoop(study, study.FindController("GTC"), faster),
-                                    MakeInitialState(study, faster), study.simulation.max_time_s);
+                                    MakeInitialState(study, study.FindController("GTC"), faster), study.simulation.max_time_s);
   const Outcome mod = simulator.Run(MakeClosedLoop(study, study.FindController("Mod"), faster),
-                                    MakeInitialState(study, faster), study.simulation.max_time_s);
+                                    MakeInitialState(study, study.FindController("Mod"), faster), study.simulation.max_time_s);
   ASSERT_EQ(gtc.kind, OutcomeKind::kContact) << gtc.message;
   ASSERT_EQ(mod.kind, OutcomeKind::kContact) << mod.message;
   EXPECT_LT(mod.state[kU], gtc.state[kU]);
   EXPECT_LT(std::abs(mod.state[kW]), std::abs(gtc.state[kW]));
-  // Both arrive early (the paper: 0.343 s and 0.348 s against T_est = 0.4 s).
-  EXPECT_LT(gtc.time_s, study.plan.duration_s() - 0.03);
-  EXPECT_LT(mod.time_s, study.plan.duration_s() - 0.03);
+  // Both arrive early (the paper: 0.343 s and 0.348 s against T_est = 0.4 s; perch with the
+  // thrust-direction command 0.378 s and 0.379 s, docs/reproduction.md).
+  EXPECT_LT(gtc.time_s, study.plan.duration_s() - 0.015);
+  EXPECT_LT(mod.time_s, study.plan.duration_s() - 0.015);
 }
 
 }  // namespace

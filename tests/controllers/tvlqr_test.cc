@@ -120,7 +120,7 @@ controllers:
 
 TEST(TvlqrTest, PositionIndexingLooksUpThePlanAtTheCurrentX) {
   const Study study = LoadOrDie("controllers: [{name: L, type: tvlqr, indexing: position}]");
-  State s = MakeInitialState(study, Perturbation{});
+  State s = MakeInitialState(study, 0, Perturbation{});
   s[kX] += 0.1;  // ahead of the plan's start
   const ControlOutput out = study.controllers[0].controller->Compute(0.0, s, study.plan);
   EXPECT_NEAR(out.reference.x_m, s[kX], 1e-9);

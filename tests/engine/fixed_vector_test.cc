@@ -163,7 +163,7 @@ TEST(FixedVectorTest, ClosedLoopRunsMatchTheSerialVectorBitForBit) {
     for (std::size_t k = 0; k < study.controllers.size(); ++k) {
       for (std::size_t i = 0; i < perturbations.size(); ++i) {
         const ClosedLoop loop = MakeClosedLoop(study, k, perturbations[i]);
-        const State initial = MakeInitialState(study, perturbations[i]);
+        const State initial = MakeInitialState(study, k, perturbations[i]);
         const Outcome a = fixed_sim.Run(loop, initial, study.simulation.max_time_s);
         const Outcome b = serial_sim.Run(loop, initial, study.simulation.max_time_s);
         EXPECT_TRUE(SameOutcome(a, b)) << ToString(base.method) << "/" << ToString(base.linear_solver) << " "

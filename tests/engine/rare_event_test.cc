@@ -22,7 +22,8 @@ TEST(RareEventTest, ImportanceEstimateAgreesWithPlainMonteCarlo) {
   ASSERT_TRUE(EstimateRareFailure(study, static_cast<std::size_t>(study.FindController("Mod")), options, &r, &error))
       << error;
   ASSERT_FALSE(r.design_points.empty());
-  // Mod fails in about 4 % of this study's samples. The two 95 % intervals must overlap, and the
+  // Mod fails in about 0.05 % of this study's samples (3998 of 4000 pass in `perch mc`). The two
+  // 95 % intervals must overlap, and the
   // importance estimate must lie within 4 of its standard errors of the plain estimate.
   const double plain = static_cast<double>(r.plain_failures) / r.plain_samples;
   EXPECT_LT(r.importance.lower, r.plain_upper);

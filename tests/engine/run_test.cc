@@ -33,7 +33,7 @@ TEST(RunTest, RunOneIsTheSimulationOfTheCaseJudgedByTheStudysEnvelope) {
     // The same run assembled by hand from the pieces RunOne is documented to use.
     Simulator other(study.simulation.solver);
     const Outcome direct =
-        other.Run(MakeClosedLoop(study, controller, p), MakeInitialState(study, p), study.simulation.max_time_s);
+        other.Run(MakeClosedLoop(study, controller, p), MakeInitialState(study, controller, p), study.simulation.max_time_s);
     EXPECT_EQ(result.outcome.kind, direct.kind);
     EXPECT_EQ(result.outcome.time_s, direct.time_s);
     EXPECT_EQ(result.outcome.state, direct.state);
@@ -41,7 +41,7 @@ TEST(RunTest, RunOneIsTheSimulationOfTheCaseJudgedByTheStudysEnvelope) {
     EXPECT_EQ(result.verdict.success, verdict.success);
     for (std::size_t i = 0; i < kCriterionCount; ++i) EXPECT_EQ(result.verdict.margins[i], verdict.margins[i]);
     // The perturbation reached the initial state: 2 cm above the planned start.
-    EXPECT_EQ(MakeInitialState(study, p)[kZ], study.plan.start().z_m + 0.02);
+    EXPECT_EQ(MakeInitialState(study, controller, p)[kZ], study.plan.start().z_m + 0.02);
   }
 }
 

@@ -40,9 +40,11 @@ class SensitivityTest : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(SensitivityTest, AgreesWithCentralFiniteDifferencesOfFullRuns) {
   // Away from rotor saturation the right-hand side is smooth; a small-amplitude plan (slower S)
-  // keeps the rotor commands inside their limits, which the result must confirm.
+  // keeps the rotor commands inside their limits, which the result must confirm. (At 4.5 m/s Mod's
+  // thrust-direction command saturates a rotor in the last instant before contact, where f_des is
+  // nearly horizontal.)
   const Study study = LoadOrDie(std::string(R"(
-plan: {time_scale: 3.0, initial_speed_mps: 4.5}
+plan: {time_scale: 3.0, initial_speed_mps: 6.0}
 simulation: {solver: {relative_tolerance: 1e-11, absolute_tolerance: 1e-13, max_steps: 200000}}
 controllers: [{name: C, type: )") + GetParam() + "}]\n");
   ContactSensitivity sens;
@@ -76,7 +78,9 @@ controllers: [{name: C, type: )") + GetParam() + "}]\n");
 // TVLQR's gains are interpolated linearly between table nodes, a kink in the right-hand side at
 // every node; a fine table keeps those kinks below the test's tolerance.
 INSTANTIATE_TEST_SUITE_P(Controllers, SensitivityTest,
-                         ::testing::Values("gtc", "mod", "tvlqr, gain_intervals: 4000"));
+                         ::testing::Values("gtc", "mod", "gtc, pitch_command: planned",
+                                           "mod, pitch_command: planned, mixer: moment_first",
+                                           "tvlqr, gain_intervals: 4000"));
 
 TEST(SensitivityStandaloneTest, InitialSpeedRaisesTheContactSpeedUnderTimeIndexedGtc) {
   // The paper's Case1 effect, as a derivative: more initial speed, faster and earlier contact.

@@ -101,7 +101,7 @@ TEST(SimulatorTest, DefaultToleranceContactMatchesTightRun) {
     for (const char* case_name : {"Case0", "Case1"}) {
       const Perturbation& p = FindCase(study, case_name).perturbation;
       const ClosedLoop loop = MakeClosedLoop(study, controller, p);
-      const State initial = MakeInitialState(study, p);
+      const State initial = MakeInitialState(study, controller, p);
       const Outcome a = fast.Run(loop, initial, study.simulation.max_time_s);
       const Outcome b = tight.Run(loop, initial, study.simulation.max_time_s);
       const std::string where = study.controllers[controller].name + " " + case_name;
@@ -134,7 +134,7 @@ TEST(SimulatorTest, AdamsAndBdfAgreeOnTheNominalCase) {
   Simulator bdf_sim(bdf);
   for (std::size_t controller = 0; controller < study.controllers.size(); ++controller) {
     const ClosedLoop loop = MakeClosedLoop(study, controller, {});
-    const State initial = MakeInitialState(study, {});
+    const State initial = MakeInitialState(study, controller, {});
     const Outcome a = adams_sim.Run(loop, initial, study.simulation.max_time_s);
     const Outcome b = bdf_sim.Run(loop, initial, study.simulation.max_time_s);
     ASSERT_EQ(a.kind, OutcomeKind::kContact) << a.message;
@@ -245,7 +245,7 @@ TEST(SimulatorTest, TooManyStepsIsAnOutcome) {
   options.max_steps = 3;
   Simulator simulator(options);
   const Outcome outcome =
-      simulator.Run(MakeClosedLoop(study, 0, {}), MakeInitialState(study, {}), study.simulation.max_time_s);
+      simulator.Run(MakeClosedLoop(study, 0, {}), MakeInitialState(study, 0, {}), study.simulation.max_time_s);
   EXPECT_EQ(outcome.kind, OutcomeKind::kTooManySteps) << outcome.message;
   EXPECT_EQ(outcome.steps, 3);
   EXPECT_GT(outcome.time_s, 0.0);
@@ -266,7 +266,7 @@ TEST(SimulatorTest, NonFiniteCommandIsRecordedAndTheSimulatorCanBeReused) {
 
     // A good run first, so that the failing one goes through CVodeReInit, as in a batch.
     const ClosedLoop good = MakeClosedLoop(study, 0, {});
-    const State initial = MakeInitialState(study, {});
+    const State initial = MakeInitialState(study, 0, {});
     const Outcome before = reused.Run(good, initial, study.simulation.max_time_s);
     ASSERT_EQ(before.kind, OutcomeKind::kContact) << before.message;
 
@@ -314,7 +314,7 @@ TEST(SimulatorTest, TraceRowsAreEvenlySpacedAndEndAtTheOutcome) {
   const Study study = LoadPaperCases();
   Simulator simulator(study.simulation.solver);
   std::vector<TraceRow> trace;
-  const Outcome outcome = simulator.Run(MakeClosedLoop(study, 0, {}), MakeInitialState(study, {}),
+  const Outcome outcome = simulator.Run(MakeClosedLoop(study, 0, {}), MakeInitialState(study, 0, {}),
                                         study.simulation.max_time_s, &trace, 0.01);
   ASSERT_EQ(outcome.kind, OutcomeKind::kContact);
   // Rows at 0, 0.01, ..., then the contact itself.
@@ -322,9 +322,9 @@ TEST(SimulatorTest, TraceRowsAreEvenlySpacedAndEndAtTheOutcome) {
   for (std::size_t i = 0; i + 1 < trace.size(); ++i) EXPECT_NEAR(trace[i].time_s, 0.01 * i, 1e-12) << i;
   EXPECT_EQ(trace.back().time_s, outcome.time_s);
   EXPECT_EQ(trace.back().state, outcome.state);
-  EXPECT_EQ(trace.front().state, MakeInitialState(study, {}));
+  EXPECT_EQ(trace.front().state, MakeInitialState(study, 0, {}));
   // The trace does not change the run.
-  const Outcome untraced = simulator.Run(MakeClosedLoop(study, 0, {}), MakeInitialState(study, {}),
+  const Outcome untraced = simulator.Run(MakeClosedLoop(study, 0, {}), MakeInitialState(study, 0, {}),
                                          study.simulation.max_time_s);
   EXPECT_EQ(untraced.time_s, outcome.time_s);
   EXPECT_EQ(untraced.state, outcome.state);
@@ -336,7 +336,9 @@ TEST(SimulatorTest, InitialRotorSpeeds) {
   std::string error;
   ASSERT_TRUE(Plan::Build(v, PlanOptions{}, &plan, &error)) << error;
   const double hover = std::sqrt(v.mass_kg * v.gravity_mps2 / 4.0 / v.thrust_coefficient_Ns2);
-  for (const double w : InitialRotorSpeeds(v, plan, InitialRotors::kHover)) EXPECT_NEAR(w, hover, 1e-12);
+  for (const MixerKind mixer : {MixerKind::kPerRotorClip, MixerKind::kMomentFirst}) {
+    for (const double w : InitialRotorSpeeds(mixer, v, plan, InitialRotors::kHover)) EXPECT_NEAR(w, hover, 1e-12);
+  }
 
   // kPlan: the mixer's speeds for thrust m g and moment I thetaddot_d(0) = I 3 pi / T^2, which is
   // within the rotor limits, so F_nose = m g / 4 + M / (4 L) and F_tail = m g / 4 - M / (4 L).
@@ -346,12 +348,14 @@ TEST(SimulatorTest, InitialRotorSpeeds) {
   const double f_tail = v.mass_kg * v.gravity_mps2 / 4.0 - moment_Nm / (4.0 * v.arm_length_m);
   ASSERT_LT(f_nose, v.MaxThrustPerRotorN());
   ASSERT_GT(f_tail, 0.0);
-  const RotorSpeeds planned = InitialRotorSpeeds(v, plan, InitialRotors::kPlan);
-  // 1e-10 rad/s on ~20 rad/s: square roots of sums computed in another order.
-  EXPECT_NEAR(planned[0], std::sqrt(f_tail / v.thrust_coefficient_Ns2), 1e-10);
-  EXPECT_NEAR(planned[1], std::sqrt(f_tail / v.thrust_coefficient_Ns2), 1e-10);
-  EXPECT_NEAR(planned[2], std::sqrt(f_nose / v.thrust_coefficient_Ns2), 1e-10);
-  EXPECT_NEAR(planned[3], std::sqrt(f_nose / v.thrust_coefficient_Ns2), 1e-10);
+  for (const MixerKind mixer : {MixerKind::kPerRotorClip, MixerKind::kMomentFirst}) {
+    const RotorSpeeds planned = InitialRotorSpeeds(mixer, v, plan, InitialRotors::kPlan);
+    // 1e-10 rad/s on ~20 rad/s: square roots of sums computed in another order.
+    EXPECT_NEAR(planned[0], std::sqrt(f_tail / v.thrust_coefficient_Ns2), 1e-10);
+    EXPECT_NEAR(planned[1], std::sqrt(f_tail / v.thrust_coefficient_Ns2), 1e-10);
+    EXPECT_NEAR(planned[2], std::sqrt(f_nose / v.thrust_coefficient_Ns2), 1e-10);
+    EXPECT_NEAR(planned[3], std::sqrt(f_nose / v.thrust_coefficient_Ns2), 1e-10);
+  }
 }
 
 TEST(SimulatorTest, RejectsBadSolverOptions) {
@@ -420,7 +424,7 @@ TEST(SimulatorTest, AnalyticJacobianMatchesDifferencesOfTheRightHandSide) {
     const Perturbation p = run < study.controllers.size() ? FindCase(study, "Case1").perturbation : windy;
     const ClosedLoop loop = MakeClosedLoop(study, controller, p);
     std::vector<TraceRow> trace;
-    simulator.Run(loop, MakeInitialState(study, p), study.simulation.max_time_s, &trace, 0.02);
+    simulator.Run(loop, MakeInitialState(study, controller, p), study.simulation.max_time_s, &trace, 0.02);
     for (const TraceRow& row : trace) {
       bool near_kink = false;
       for (double omega : row.rotor_command_radps) {
@@ -478,7 +482,7 @@ TEST(SimulatorTest, BdfWithKluAndDenseAgreeWithAdams) {
   for (std::size_t controller = 0; controller < study.controllers.size(); ++controller) {
     for (const Case& c : study.cases) {
       const ClosedLoop loop = MakeClosedLoop(study, controller, c.perturbation);
-      const State initial = MakeInitialState(study, c.perturbation);
+      const State initial = MakeInitialState(study, controller, c.perturbation);
       const Outcome a = adams_sim.Run(loop, initial, study.simulation.max_time_s);
       for (Simulator* other : {&klu_sim, &dense_sim, &quotient_sim}) {
         const Outcome b = other->Run(loop, initial, study.simulation.max_time_s);

@@ -105,7 +105,12 @@ TEST(StudyTest, MissingKeysTakeTheirDefaultsAndAppearInTheResolvedYaml) {
   ASSERT_TRUE(resolved["controllers"].IsSequence());
   EXPECT_EQ(resolved["controllers"][0]["name"].as<std::string>(), "GTC");
   EXPECT_TRUE(resolved["controllers"][0]["lag_compensation"].as<bool>());
-  EXPECT_EQ(resolved["controllers"][1]["position_gain_Npm"].as<double>(), 0.235 * 25.0);
+  EXPECT_EQ(resolved["controllers"][1]["position_gain_Npm"].as<double>(), 8.46);
+  // Every variant shows its attitude command and its mixer resolved (the paper's by default).
+  EXPECT_EQ(resolved["controllers"][0]["pitch_command"].as<std::string>(), "thrust_direction");
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(resolved["controllers"][i]["mixer"].as<std::string>(), "per_rotor_clip") << i;
+  }
   // The resolved YAML is itself a valid study giving the same values.
   const Study again = LoadOrDie(study.resolved_yaml);
   EXPECT_EQ(again.vehicle.mass_kg, 0.3);
@@ -265,7 +270,7 @@ TEST(StudyTest, ClosedLoopAndInitialStateCarryThePerturbation) {
   EXPECT_EQ(loop.wall_x_m, 2.0);
   EXPECT_EQ(loop.mechanism_offset_m, 0.05);
   EXPECT_EQ(loop.floor_z_m, -3.0);
-  const State s = MakeInitialState(study, p);
+  const State s = MakeInitialState(study, 1, p);
   EXPECT_EQ(s[kU], 3.2);
   EXPECT_EQ(s[kX], study.plan.start().x_m);
   const double hover = std::sqrt(0.235 * 9.82 / 4.0 / 0.0015);  // initial_rotors: hover

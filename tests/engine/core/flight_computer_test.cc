@@ -210,7 +210,7 @@ TEST(FlightComputerTest, ContactTendsToTheContinuousLawAsTheRateGrows) {
   Simulator simulator(TightSolver());
   auto contact_speed = [&](double rate_hz) {
     study.controllers[0].flight_computer.rate_hz = rate_hz;
-    const Outcome o = simulator.Run(MakeClosedLoop(study, 0, Perturbation{}), MakeInitialState(study, Perturbation{}),
+    const Outcome o = simulator.Run(MakeClosedLoop(study, 0, Perturbation{}), MakeInitialState(study, 0, Perturbation{}),
                                     study.simulation.max_time_s);
     EXPECT_EQ(o.kind, OutcomeKind::kContact) << rate_hz << ": " << o.message;
     return o.state[kU];
@@ -239,8 +239,8 @@ TEST(FlightComputerTest, StudyToleranceOnA500HzComputerMeetsTheAccuracyTarget) {
     const Perturbation p = design.Draw(i);
     for (std::size_t k = 3; k < 6; ++k) {
       const ClosedLoop loop = MakeClosedLoop(study, k, p, i);
-      const Outcome a = fast.Run(loop, MakeInitialState(study, p), study.simulation.max_time_s);
-      const Outcome b = tight.Run(loop, MakeInitialState(study, p), study.simulation.max_time_s);
+      const Outcome a = fast.Run(loop, MakeInitialState(study, k, p), study.simulation.max_time_s);
+      const Outcome b = tight.Run(loop, MakeInitialState(study, k, p), study.simulation.max_time_s);
       ASSERT_EQ(a.kind, b.kind) << i << " " << k;
       if (a.kind == OutcomeKind::kContact) worst = std::max(worst, std::abs(a.state[kU] - b.state[kU]));
     }
@@ -312,7 +312,7 @@ TEST(FlightComputerTest, BdfOnADiscreteLoopAgreesWithATightAdamsRun) {
     const Perturbation p = design.Draw(i);
     for (std::size_t k = 3; k < 6; ++k) {
       const ClosedLoop loop = MakeClosedLoop(study, k, p, i);
-      const State x0 = MakeInitialState(study, p);
+      const State x0 = MakeInitialState(study, k, p);
       const Outcome truth = tight.Run(loop, x0, study.simulation.max_time_s);
       for (Simulator* sim : {&dense_sim, &klu_sim}) {
         const Outcome o = sim->Run(loop, x0, study.simulation.max_time_s);
