@@ -24,7 +24,7 @@ plan:
 simulation:
   solver:
     max_steps: 100000          # a discrete run restarts CVODE at each of its ~250 ticks
-    relative_tolerance: 3.0e-8     # restarts at every tick cost accuracy: 3e-8 keeps contact U within 1e-4 m/s (docs/performance.md)
+    relative_tolerance: 1.0e-8     # restarts at every tick cost accuracy: 1e-8 keeps contact U within 1e-4 m/s (docs/performance.md)
 
 flight_computer:               # every controller's, unless an entry has its own
   rate_hz: 500                 # zero-order hold between ticks

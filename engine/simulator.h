@@ -68,7 +68,7 @@ enum class StateVectorKind {
 // benchmark's samples of paper_mc, and no success flag flipped, for GTC and Mod.
 struct SolverOptions {
   IntegrationMethod method = IntegrationMethod::kAdams;
-  double relative_tolerance = 3e-6;
+  double relative_tolerance = 1e-6;
   double absolute_tolerance = 1e-8;
   std::int64_t max_steps = 20000;  // per run; exceeding it is an outcome, not an error
   // Wall-clock limit per run (the study's simulation.max_wall_seconds), checked after every step;
