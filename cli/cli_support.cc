@@ -32,7 +32,12 @@ bool LoadStudyOrComplain(const std::string& config, Study* study, const StudyOve
 int FindControllerOrComplain(const Study& study, const std::string& name, int fallback) {
   if (name.empty()) return fallback;
   const int k = study.FindController(name);
-  if (k < 0) std::cerr << "perch: --controller " << name << ": no such controller in " << study.source << "\n";
+  if (k < 0) {
+    std::string names;
+    for (const ControllerSpec& c : study.controllers) names += (names.empty() ? "" : ", ") + c.name;
+    std::cerr << "perch: --controller " << name << ": no such controller in " << study.source
+              << ". Expected one of: " << names << "\n";
+  }
   return k;
 }
 

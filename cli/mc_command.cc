@@ -196,6 +196,12 @@ int RunMcCommand(const McArguments& args, const CliContext& context) {
   }
   Study study;
   if (!LoadStudyOrComplain(args.config, &study, {args.samples, args.seed})) return kExitBadInput;
+  // --until-halfwidth draws from a design of --max-samples samples (engine/monte_carlo.h): the
+  // resolved study says so, so that `perch replay` of the folder reaches every sample it ran.
+  if (args.until_halfwidth > 0.0 && study.has_monte_carlo_perturbations() &&
+      !LoadStudyOrComplain(args.config, &study, {args.max_samples, args.seed})) {
+    return kExitBadInput;
+  }
   if (args.samples >= 0 && !study.has_monte_carlo_perturbations()) {
     std::cerr << "perch: --samples: the study has no monte_carlo.perturbations; its " << study.cases.size()
               << " cases are the samples\n";

@@ -1,5 +1,7 @@
 // `perch rare CONFIG --controller NAME`: a rare failure probability of one controller by importance
-// sampling (engine/rare_event.h), printed with its design points and an optional plain check.
+// sampling (engine/rare_event.h), printed with its design points and an optional plain check; with
+// --out, the folder of reports/rare_report.h (rare.json, records.csv of every importance draw, the
+// resolved study), which `perch replay DIR --sample I` replays draw by draw.
 #include "cli/commands.h"
 
 #include <cstdio>
@@ -10,15 +12,30 @@
 #include "cli/exit_codes.h"
 #include "engine/study_reader.h"
 #include "engine/rare_event.h"
+#include "reports/rare_report.h"
+#include "reports/records_csv.h"
 
 namespace perch {
 namespace {
 
 struct RareArguments {
-  std::string config, controller;
+  std::string config, controller, out;
+  bool force = false;
   RareOptions options;
   std::int64_t samples = 2000, check_samples = 0;
 };
+
+void PrintEstimate(const RareResult& r) {
+  const WeightedEstimate& e = r.importance;
+  std::printf("  estimate %.4g  standard error %.3g  95%% interval [%.4g, %.4g]  (%lld samples, %lld failing, "
+              "effective sample size %.0f)\n", e.probability, e.standard_error, e.lower, e.upper,
+              static_cast<long long>(e.samples), static_cast<long long>(e.hits), e.effective_sample_size);
+  if (r.zero_failure_bound) {
+    std::printf("  no failing draw: the interval's upper end is the zero-failure bound, Clopper-Pearson 95%% on "
+                "the %lld draws of the nominal component (plain Monte Carlo samples, none failing)\n",
+                static_cast<long long>(r.nominal_draws));
+  }
+}
 
 int RunRare(RareArguments args) {
   Study study;
@@ -27,6 +44,17 @@ int RunRare(RareArguments args) {
   if (k < 0) return kExitBadInput;
   args.options.samples = static_cast<std::uint64_t>(args.samples);
   args.options.check_samples = static_cast<std::uint64_t>(args.check_samples);
+  // --out: every importance draw as a records.csv row, in index order (the sample column).
+  std::vector<PerturbationTarget> columns;
+  for (const PerturbationSpec& s : study.monte_carlo.perturbations) columns.push_back(s.target);
+  RecordsLayout layout = MakeRecordsLayout(study, columns);
+  layout.controller_names = {study.controllers[static_cast<std::size_t>(k)].name};
+  std::string records = RecordsCsvPreamble(columns);
+  if (!args.out.empty()) {
+    args.options.on_block = [&](std::uint64_t first, std::span<const Perturbation> p, std::span<const RunResult> r) {
+      FormatRecordRows(layout, first, p, r, &records);
+    };
+  }
   RareResult r;
   std::string error;
   if (!EstimateRareFailure(study, static_cast<std::size_t>(k), args.options, &r, &error)) {
@@ -42,15 +70,17 @@ int RunRare(RareArguments args) {
     std::printf("\n");
   }
   if (r.design_points.empty()) std::printf("    none within max beta: plain sampling\n");
-  const WeightedEstimate& e = r.importance;
-  std::printf("  estimate %.4g  standard error %.3g  95%% interval [%.4g, %.4g]  (%lld samples, %lld failing, "
-              "effective sample size %.0f)\n", e.probability, e.standard_error, e.lower, e.upper,
-              static_cast<long long>(e.samples), static_cast<long long>(e.hits), e.effective_sample_size);
+  PrintEstimate(r);
   if (r.has_plain) {
     std::printf("  plain Monte Carlo check: %lld / %lld = %.4g  Clopper-Pearson 95%% [%.4g, %.4g]\n",
                 static_cast<long long>(r.plain_failures), static_cast<long long>(r.plain_samples),
                 static_cast<double>(r.plain_failures) / r.plain_samples, r.plain_lower, r.plain_upper);
   }
+  if (args.out.empty()) return kExitSuccess;
+  if (Status s = WriteRareFolder(args.out, args.force, study, RareJson(study, args.options, r), records); !s.ok()) {
+    return ReportStatus(s);
+  }
+  std::printf("wrote %s/{rare.json,records.csv,study.resolved.yaml}\n", args.out.c_str());
   return kExitSuccess;
 }
 
@@ -70,6 +100,10 @@ void AddRareCommand(CLI::App& app, const CliContext& /*context*/, CommandList* c
   command->add_option("--check-samples", args->check_samples, "Plain Monte Carlo samples to run beside (default 0)")
       ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 34));
   command->add_option("--threads", args->options.threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  command->add_option("--out", args->out,
+                      "Also write DIR/rare.json (estimate and proposal), DIR/records.csv (every importance draw; "
+                      "`perch replay DIR --sample I` reruns draw I) and DIR/study.resolved.yaml");
+  command->add_flag("--force", args->force, "Replace the results in a non-empty --out folder");
   commands->Add(command, [args] { return RunRare(*args); });
 }
 

@@ -1,4 +1,8 @@
-// `perch replay CONFIG --sample N`: one sample of a Monte Carlo study rerun exactly, as time series.
+// `perch replay PATH --sample I`: one record rerun exactly, as time series. PATH is a folder perch
+// wrote (mc, a shard, merge, cases, sweep, rare --out: its own study.resolved.yaml and sample
+// numbering) or a study file (its own Monte Carlo design or cases); sweeps/replay_source.h maps the
+// index. Prints the contact state in round-trip digits, each criterion's margin and the verdict as
+// perch cases words it; --records writes the runs as records.csv rows, to compare with the folder's.
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -7,18 +11,21 @@
 #include "cli/cli_support.h"
 #include "cli/commands.h"
 #include "engine/core/format.h"
-#include "engine/monte_carlo.h"
 #include "engine/run.h"
+#include "reports/case_report.h"
+#include "reports/records_csv.h"
 #include "reports/trace_csv.h"
+#include "sweeps/replay_source.h"
 
 namespace perch {
 namespace {
 
 struct ReplayArguments {
-  std::string config;
+  std::string path;
   std::int64_t sample = -1;
   std::string controller;
   std::string out;
+  std::string records;
 };
 
 // The CSV of controller k: --out itself for one controller, else BASE_<sample>_<controller>.csv.
@@ -29,50 +36,76 @@ std::string ReplayFile(const Study& study, const ReplayArguments& args, std::siz
   return base + "_" + std::to_string(args.sample) + "_" + study.controllers[k].name + ".csv";
 }
 
-void PrintOutcome(const std::string& name, const RunResult& result, const std::string& file) {
+void PrintHeading(const ReplaySource& source, const ReplayArguments& args, const ReplaySample& sample) {
+  const Study& study = source.study();
+  std::printf("sample %lld of %s (%s; study %s, seed %llu, %llu samples)%s%s:", static_cast<long long>(args.sample),
+              args.path.c_str(), ToString(source.kind()).c_str(), study.name.c_str(),
+              static_cast<unsigned long long>(study.monte_carlo.seed),
+              static_cast<unsigned long long>(source.sample_count()), sample.where.empty() ? "" : ", ",
+              sample.where.c_str());
+  for (PerturbationTarget t : source.columns()) {
+    std::printf(" %s = %s", ToString(t).c_str(), FormatDouble(sample.perturbation[static_cast<std::size_t>(t)]).c_str());
+  }
+  std::printf("\n");
+}
+
+void PrintOutcome(const Study& study, std::size_t k, const RunResult& result, const std::string& file) {
   const Outcome& o = result.outcome;
-  std::printf("%s: %s at t = %s s, z = %s m, U = %s m/s, W = %s m/s, theta = %s rad, q = %s rad/s, %lld steps: %s\n"
-              "  wrote %s\n",
-              name.c_str(), ToString(o.kind).c_str(), FormatDouble(o.time_s).c_str(), FormatDouble(o.state[kZ]).c_str(),
-              FormatDouble(o.state[kU]).c_str(), FormatDouble(o.state[kW]).c_str(),
-              FormatDouble(o.state[kPitch]).c_str(), FormatDouble(o.state[kQ]).c_str(),
-              static_cast<long long>(o.steps), result.verdict.success ? "pass" : "FAIL", file.c_str());
+  std::printf("%s: %s at t = %s s: %s\n", study.controllers[k].name.c_str(), ToString(o.kind).c_str(),
+              FormatDouble(o.time_s).c_str(), VerdictText(result).c_str());
+  std::printf("  state: x = %s m, z = %s m, theta = %s rad, U = %s m/s, W = %s m/s, q = %s rad/s; %lld steps\n",
+              FormatDouble(o.state[kX]).c_str(), FormatDouble(o.state[kZ]).c_str(),
+              FormatDouble(o.state[kPitch]).c_str(), FormatDouble(o.state[kU]).c_str(),
+              FormatDouble(o.state[kW]).c_str(), FormatDouble(o.state[kQ]).c_str(), static_cast<long long>(o.steps));
+  std::printf("  margins:");
+  for (std::size_t c = 0; c < kCriterionCount; ++c) {
+    const double m = result.verdict.margins[c];
+    std::printf("%s %s %s %s", c == 0 ? "" : ",", ToString(Criterion(c)).c_str(),
+                result.verdict.contact ? FormatDouble(m).c_str() : "-", UnitOf(Criterion(c)).c_str());
+  }
+  std::printf("\n  wrote %s\n", file.c_str());
+}
+
+// The chosen controllers among those the records hold; empty after printing why not.
+std::vector<std::size_t> ReplayedControllers(const ReplaySource& source, const std::string& name) {
+  const std::vector<std::size_t> chosen = ChosenControllersOrComplain(source.study(), name);
+  if (name.empty() || chosen.empty()) return name.empty() ? source.controllers() : chosen;
+  for (std::size_t k : source.controllers()) {
+    if (k == chosen[0]) return chosen;
+  }
+  std::cerr << "perch: --controller " << name << ": the " << ToString(source.kind())
+            << " records hold only " << source.study().controllers[source.controllers()[0]].name << "\n";
+  return {};
 }
 
 int RunReplayCommand(const ReplayArguments& args) {
-  Study study;
-  if (!LoadStudyOrComplain(args.config, &study)) return kExitBadInput;
-  SampleSource draw;
-  std::vector<PerturbationTarget> columns;
-  std::string error;
-  const std::uint64_t count = study.has_monte_carlo_perturbations()
-                                  ? static_cast<std::uint64_t>(study.monte_carlo.samples)
-                                  : study.cases.size();
-  if (!MakeSampleSource(study, count, &draw, &columns, &error)) {
-    std::cerr << "perch: invalid study: " << error << "\n";
-    return kExitBadInput;
-  }
-  if (args.sample < 0 || static_cast<std::uint64_t>(args.sample) >= count) {
-    std::cerr << "perch: --sample " << args.sample << ": out of range. Violated constraint: 0 <= sample < " << count
-              << "\n";
-    return kExitBadInput;
-  }
-  const std::vector<std::size_t> controllers = ChosenControllersOrComplain(study, args.controller);
+  ReplaySource source;
+  if (Status s = source.Open(args.path); !s.ok()) return ReportStatus(s);
+  ReplaySample sample;
+  if (args.sample < 0) return ReportStatus(Status::BadInput("--sample " + std::to_string(args.sample) +
+                                                            ". Violated constraint: sample >= 0"));
+  if (Status s = source.Sample(static_cast<std::uint64_t>(args.sample), &sample); !s.ok()) return ReportStatus(s);
+  const std::vector<std::size_t> controllers = ReplayedControllers(source, args.controller);
   if (controllers.empty()) return kExitBadInput;
-  const auto sample = static_cast<std::uint64_t>(args.sample);
-  const Perturbation perturbation = draw(sample);
-  std::printf("sample %lld:", static_cast<long long>(args.sample));
-  for (PerturbationTarget t : columns) {
-    std::printf(" %s = %s", ToString(t).c_str(), FormatDouble(perturbation[static_cast<std::size_t>(t)]).c_str());
-  }
-  std::printf("\n");
+  const Study& study = source.study();
+  PrintHeading(source, args, sample);
   Simulator simulator(study.simulation.solver);
+  std::vector<RunResult> results;
+  RecordsLayout layout = MakeRecordsLayout(study, source.columns());
+  layout.controller_names.clear();
   for (std::size_t k : controllers) {
     std::vector<TraceRow> trace;
-    const RunResult result = RunOne(study, k, perturbation, sample, &simulator, &trace);
+    const RunResult result = RunOne(study, k, sample.perturbation, sample.run_index, &simulator, &trace);
     const std::string file = ReplayFile(study, args, k, controllers.size());
     if (!EnsureParentOrComplain(file) || !WriteOrComplain(file, TraceCsv(trace))) return kExitRuntimeFailure;
-    PrintOutcome(study.controllers[k].name, result, file);
+    PrintOutcome(study, k, result, file);
+    results.push_back(result);
+    layout.controller_names.push_back(study.controllers[k].name);
+  }
+  if (!args.records.empty()) {
+    std::string rows = RecordsCsvPreamble(source.columns());
+    FormatRecordRows(layout, static_cast<std::uint64_t>(args.sample), {&sample.perturbation, 1}, results, &rows);
+    if (!EnsureParentOrComplain(args.records) || !WriteOrComplain(args.records, rows)) return kExitRuntimeFailure;
   }
   return kExitSuccess;
 }
@@ -82,12 +115,17 @@ int RunReplayCommand(const ReplayArguments& args) {
 void AddReplayCommand(CLI::App& app, const CliContext& /*context*/, CommandList* commands) {
   auto args = std::make_shared<ReplayArguments>();
   CLI::App* replay = app.add_subcommand(
-      "replay", "Rerun one sample of a Monte Carlo study exactly (same bits as its record) and write its time "
-                "series per controller.");
-  replay->add_option("config", args->config, "Study YAML file")->required();
-  replay->add_option("--sample", args->sample, "Sample index, as in records.csv and summary.json")->required();
-  replay->add_option("--controller", args->controller, "Only this controller (default: all)");
+      "replay", "Rerun one record exactly (same bits as its row) and write its time series per controller. PATH is "
+                "a folder perch wrote (mc, a shard, merge, cases, sweep, rare --out), replayed with its own "
+                "study.resolved.yaml (seed, samples and cases included) and its own sample numbering (a sweep's "
+                "run = grid point x inner sample; rare's = importance draw); or a study file, for its own Monte "
+                "Carlo design or cases (refused for a study with a sweep: section).");
+  replay->add_option("path", args->path, "Run folder (RUN_DIR) or study YAML file")->required();
+  replay->add_option("--sample", args->sample, "Sample index, as in the `sample` column of records.csv")->required();
+  replay->add_option("--controller", args->controller, "Only this controller (default: every recorded one)");
   replay->add_option("--out", args->out, "Output CSV (default perch-out/<study>/replay_<sample>_<controller>.csv)");
+  replay->add_option("--records", args->records,
+                     "Also write the replayed runs as records.csv rows (same columns as the folder's) to this file");
   commands->Add(replay, [args] { return RunReplayCommand(*args); });
 }
 

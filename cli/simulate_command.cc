@@ -6,6 +6,7 @@
 #include "cli/cli_support.h"
 #include "cli/commands.h"
 #include "engine/run.h"
+#include "reports/case_report.h"
 #include "reports/trace_csv.h"
 
 namespace perch {
@@ -47,8 +48,7 @@ int RunSimulateCommand(const SimulateArguments& args) {
   const Outcome& o = result.outcome;
   std::printf("%s-%s: %s at t = %.4f s, z = %.4f m, U = %.4f m/s, W = %.4f m/s, theta = %.4f rad, q = %.4f rad/s: %s\n",
               chosen.name.c_str(), study.controllers[controller].name.c_str(), ToString(o.kind).c_str(), o.time_s,
-              o.state[kZ], o.state[kU], o.state[kW], o.state[kPitch], o.state[kQ],
-              result.verdict.success ? "pass" : "FAIL");
+              o.state[kZ], o.state[kU], o.state[kW], o.state[kPitch], o.state[kQ], VerdictText(result).c_str());
   std::printf("wrote %s (%zu rows)\n", out_file.c_str(), trace.size());
   return kExitSuccess;
 }

@@ -43,8 +43,9 @@ BatchReport RunBatch(const Study& study, const std::function<Perturbation(std::u
         for (std::uint64_t j = r.begin(); j != r.end(); ++j) {
           const std::uint64_t index = options.first_sample + begin + j;
           perturbations[j] = draw(index);
+          const std::uint64_t run_index = options.run_index ? options.run_index(index) : index;
           for (std::size_t k = 0; k < variants; ++k) {
-            results[j * variants + k] = RunOne(study, k, perturbations[j], index, &simulator);
+            results[j * variants + k] = RunOne(study, k, perturbations[j], run_index, &simulator);
           }
         }
       });

@@ -31,6 +31,9 @@ struct BatchOptions {
   int threads = 0;                   // 0: all cores
   std::uint64_t block_size = 1024;   // samples per block handed to the sink
   const std::atomic<bool>* stop = nullptr;  // when set (SIGINT), the batch ends after the current block
+  // The run index of sample i (RunOne's `run_index`, which selects a discrete flight computer's
+  // sensor noise); null: i itself. A sweep numbers its runs by grid point (sweeps/grid.h).
+  std::function<std::uint64_t(std::uint64_t)> run_index;
 };
 
 enum class SinkVerdict { kContinue, kStop, kFailed };

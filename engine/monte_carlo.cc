@@ -177,6 +177,14 @@ bool MakeSampleSource(const Study& study, std::uint64_t sample_count, SampleSour
     *draw = [design](std::uint64_t i) { return design->Draw(i); };
     return true;
   }
+  if (!study.cases.empty()) return MakeCaseSource(study, draw, columns, error);
+  *error = study.source + ": the study has neither monte_carlo.perturbations nor cases: nothing to sample";
+  return false;
+}
+
+bool MakeCaseSource(const Study& study, SampleSource* draw, std::vector<PerturbationTarget>* columns,
+                    std::string* error) {
+  columns->clear();
   if (!study.cases.empty()) {
     for (std::size_t t = 0; t < kPerturbationCount; ++t) {
       for (const Case& c : study.cases) {
@@ -190,7 +198,7 @@ bool MakeSampleSource(const Study& study, std::uint64_t sample_count, SampleSour
     *draw = [cases](std::uint64_t i) { return (*cases)[i].perturbation; };
     return true;
   }
-  *error = study.source + ": the study has neither monte_carlo.perturbations nor cases: nothing to sample";
+  *error = study.source + ": the study has no cases";
   return false;
 }
 

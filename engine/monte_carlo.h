@@ -52,6 +52,11 @@ Status ResolveMcRange(const Study& study, const McOptions& options, McRange* ran
 bool MakeSampleSource(const Study& study, std::uint64_t sample_count, SampleSource* draw,
                       std::vector<PerturbationTarget>* columns, std::string* error);
 
+// The study's explicit cases, in order, as the samples (a case's index is its sample index) and the
+// targets any case sets; false with *error when the study has no cases.
+bool MakeCaseSource(const Study& study, SampleSource* draw, std::vector<PerturbationTarget>* columns,
+                    std::string* error);
+
 // Samples [first, end) of shard `index` (1-based) of `count` over `samples` samples.
 void ShardRange(std::uint64_t samples, int index, int count, std::uint64_t* first, std::uint64_t* end);
 

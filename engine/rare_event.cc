@@ -19,22 +19,32 @@ bool IsFailure(const RunResult& r, int criterion) {
 
 class FailureSink : public BatchSink {
  public:
-  FailureSink(int criterion, const ImportanceDesign* design) : criterion_(criterion), design_(design) {}
-  SinkVerdict ConsumeBlock(std::uint64_t first, std::span<const Perturbation>, std::span<const RunResult> results) override {
+  FailureSink(int criterion, const ImportanceDesign* design, const RareOptions* options = nullptr)
+      : criterion_(criterion), design_(design), options_(options) {}
+  SinkVerdict ConsumeBlock(std::uint64_t first, std::span<const Perturbation> perturbations,
+                           std::span<const RunResult> results) override {
+    if (options_ != nullptr && options_->on_block) options_->on_block(first, perturbations, results);
     for (std::size_t j = 0; j < results.size(); ++j) {
       double w = 1.0;
-      if (design_ != nullptr) design_->Draw(first + j, &w);  // pure in the index: the weight of this sample
+      std::size_t component = 0;
+      if (design_ != nullptr) design_->Draw(first + j, &w, &component);  // pure in the index: this sample's weight
       weights.push_back(w);
       failures.push_back(IsFailure(results[j], criterion_));
+      if (component == 0) {
+        ++nominal_draws;
+        nominal_failures += failures.back() ? 1 : 0;
+      }
     }
     return SinkVerdict::kContinue;
   }
   std::vector<double> weights;
   std::vector<bool> failures;
+  std::int64_t nominal_draws = 0, nominal_failures = 0;
 
  private:
   int criterion_;
   const ImportanceDesign* design_;
+  const RareOptions* options_;
 };
 
 // -1 for "any" (not a success), else the criterion's index.
@@ -147,19 +157,30 @@ bool EstimateRareFailure(const Study& study, std::size_t controller_index, const
         !FindDesignPoint(single, unshifted, direction, criterion, options.max_beta, &simulator, &beta)) {
       continue;
     }
-    result->design_points.push_back({ToString(Criterion(c)), direction, beta});
     std::vector<double> shift(random.size());
     for (std::size_t d = 0; d < shift.size(); ++d) shift[d] = beta * direction[d];
+    result->design_points.push_back({ToString(Criterion(c)), direction, beta, shift});
     shifts.push_back(shift);
   }
+  result->nominal_fraction = shifts.empty() ? 1.0 : options.nominal_fraction;
   const ImportanceDesign design(study.monte_carlo, shifts, options.nominal_fraction, study.monte_carlo.seed);
 
   BatchOptions batch;
   batch.threads = options.threads;
   batch.sample_count = options.samples;
-  FailureSink sink(criterion, &design);
+  FailureSink sink(criterion, &design, &options);
   RunBatch(single, [&design](std::uint64_t i) { double w; return design.Draw(i, &w); }, batch, &sink);
   result->importance = EstimateWeighted(sink.weights, sink.failures);
+  result->nominal_draws = sink.nominal_draws;
+  result->nominal_failures = sink.nominal_failures;
+  if (result->importance.hits == 0) {
+    // No failing draw: the weighted estimate and its standard error are 0, and a normal interval
+    // would claim certainty. The nominal component's draws are plain Monte Carlo samples of the
+    // study's distribution with no failure among them: their exact binomial bound holds.
+    result->zero_failure_bound = true;
+    result->importance.upper =
+        result->nominal_draws > 0 ? ClopperPearsonInterval(0, result->nominal_draws).upper : 1.0;
+  }
   if (options.check_samples > 0) RunPlainCheck(single, study, criterion, options.check_samples, batch, result);
   return true;
 }

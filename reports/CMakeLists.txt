@@ -17,6 +17,7 @@ add_library(perch_reports STATIC
   html_report.cc
   report_assets.cc
   sensitivity_report.cc
+  rare_report.cc
 )
 target_link_libraries(perch_reports PUBLIC perch_engine nlohmann_json::nlohmann_json Boost::boost)
 # The report runs reports/figures.py from the source tree.

@@ -20,6 +20,16 @@ std::vector<CaseResult> RunCases(const Study& study) {
   return results;
 }
 
+std::string VerdictText(const RunResult& run) {
+  if (run.verdict.success) return "pass";
+  if (!run.verdict.contact) return "FAIL (" + run.outcome.message + ")";
+  std::string failed;
+  for (std::size_t c = 0; c < kCriterionCount; ++c) {
+    if (!(run.verdict.margins[c] >= 0.0)) failed += (failed.empty() ? "" : ", ") + ToString(Criterion(c));
+  }
+  return "FAIL (" + failed + ")";
+}
+
 std::string CaseTableText(const Study& study, const std::vector<CaseResult>& results) {
   std::ostringstream out;
   const Plan& plan = study.plan;
@@ -33,16 +43,7 @@ std::string CaseTableText(const Study& study, const std::vector<CaseResult>& res
   out << line;
   for (const CaseResult& r : results) {
     const Outcome& o = r.run.outcome;
-    std::string verdict = r.run.verdict.success ? "pass" : "FAIL";
-    if (r.run.verdict.contact && !r.run.verdict.success) {
-      std::string failed;
-      for (std::size_t c = 0; c < kCriterionCount; ++c) {
-        if (!(r.run.verdict.margins[c] >= 0.0)) failed += (failed.empty() ? "" : ", ") + ToString(Criterion(c));
-      }
-      verdict += " (" + failed + ")";
-    } else if (!r.run.verdict.contact) {
-      verdict += " (" + o.message + ")";
-    }
+    const std::string verdict = VerdictText(r.run);
     const std::string name = r.case_name + "-" + r.controller_name;
     std::snprintf(line, sizeof(line), "%-14s %-13s %7.3f %8.4f %7.3f %8.3f %7.3f %8.3f  %s\n", name.c_str(),
                   ToString(o.kind).c_str(), o.time_s, o.state[kZ], o.state[kU], o.state[kW], o.state[kPitch],

@@ -23,6 +23,10 @@ struct CaseResult {
 // Runs every case through every controller (in that order: case-major).
 std::vector<CaseResult> RunCases(const Study& study);
 
+// "pass", "FAIL (tangential_speed, pitch)" naming every failed criterion, or without contact
+// "FAIL (<the outcome's message>)": the verdict as cases, replay and simulate print it.
+std::string VerdictText(const RunResult& run);
+
 std::string CaseTableText(const Study& study, const std::vector<CaseResult>& results);
 std::string CaseCsv(const Study& study, const std::vector<CaseResult>& results);
 nlohmann::json CaseJson(const Study& study, const std::vector<CaseResult>& results);

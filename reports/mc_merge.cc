@@ -1,12 +1,12 @@
 #include "reports/mc_merge.h"
 
 #include <algorithm>
-#include <filesystem>
 
 #include <nlohmann/json.hpp>
 
 #include "engine/core/text_file.h"
 #include "engine/mc_summary.h"
+#include "engine/study_reader.h"
 #include "reports/output_files.h"
 #include "reports/records_checkpoint.h"
 #include "reports/records_csv.h"
@@ -81,15 +81,21 @@ Status CheckShardSet(const std::vector<Shard>& shards) {
   return Status::Ok();
 }
 
-Status PrepareOutput(const MergeOptions& options) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(options.out_dir, ec) && !std::filesystem::is_empty(options.out_dir, ec) &&
-      !options.force) {
-    return Status::BadInput(options.out_dir + " is not empty: pass --force to replace its results or choose another --out");
-  }
+// The study the shards ran, from their (identical) study.resolved.yaml: the summary reports its
+// dispersions and flight computers, which shard.json does not carry. Its variants must be the
+// shard's.
+Status LoadShardStudy(const Shard& head, Study* study) {
   std::string error;
-  if (!EnsureDirectory(options.out_dir, &error)) return Status::Failure(error);
-  RemoveRunFiles(options.out_dir);
+  const std::string file = head.dir + "/study.resolved.yaml";
+  if (!LoadStudyFromText(head.resolved_yaml, file, study, &error)) {
+    return Status::BadInput(file + ": the shards' study does not load: " + error);
+  }
+  bool same = study->name == head.info.study && study->controllers.size() == head.info.controllers.size();
+  for (std::size_t k = 0; same && k < study->controllers.size(); ++k) {
+    same = study->controllers[k].name == head.info.controllers[k].name &&
+           study->controllers[k].type == head.info.controllers[k].type;
+  }
+  if (!same) return Status::BadInput(file + ": its study name or controllers differ from " + head.dir + "/shard.json");
   return Status::Ok();
 }
 
@@ -148,19 +154,12 @@ MergeResult MergeShards(const MergeOptions& options) {
   if (result.status = CheckShardSet(shards); !result.status.ok()) return result;
   const Shard& head = shards.front();
 
-  // The summary needs the study's name and its variants only; shard.json carries them.
   Study study;
-  study.name = head.info.study;
-  for (const ShardInfo::Variant& v : head.info.controllers) {
-    ControllerSpec spec;
-    spec.name = v.name;
-    spec.type = v.type;
-    study.controllers.push_back(spec);
-  }
+  if (result.status = LoadShardStudy(head, &study); !result.status.ok()) return result;
   const RecordsLayout layout = MakeRecordsLayout(study, head.info.columns);
   const std::string preamble = RecordsCsvPreamble(head.info.columns);
   const std::uint64_t samples = head.info.provenance.samples_requested;
-  if (result.status = PrepareOutput(options); !result.status.ok()) return result;
+  if (result.status = PrepareResultFolder(options.out_dir, options.force); !result.status.ok()) return result;
   RecordsCheckpoint records;
   std::string error;
   const std::string identity = "config=" + head.info.provenance.config_hash + " first=0 end=" +

@@ -1,6 +1,6 @@
 // `perch merge`: joins the shard folders of one study (`perch mc CONFIG --shard K/N`, K = 1..N) into
 // the folder the single run would have written: records.csv and summary.json identical byte for byte,
-// the summary rebuilt from the records. Every shard must be complete, intact (checksums of
+// the summary rebuilt from the records and the study loaded from the shards' study.resolved.yaml. Every shard must be complete, intact (checksums of
 // records.chunks) and of the same study and engine; anything else is refused by name.
 #pragma once
 

@@ -49,11 +49,11 @@ std::vector<Pick> PickRepresentatives(const std::string& records_path, const Stu
   std::map<std::string, bool> found;  // controller + kind
   std::string rows;
   std::uint64_t sample = 0;
-  for (bool first = true; found.size() < 2 * variants; first = false, ++sample) {
+  while (found.size() < 2 * variants) {
     rows.clear();
     for (std::size_t k = 0; k < variants && std::getline(in, line); ++k) rows += line + '\n';
-    // The first sample of a shard is not 0.
-    if (first && !ParseRecordSample(rows, &sample)) break;
+    // Read, not counted: a shard starts beyond 0 and an adaptive sweep's run numbers have gaps.
+    if (!ParseRecordSample(rows, &sample)) break;
     std::vector<RunResult> results;
     std::vector<Perturbation> perturbations;
     std::uint64_t samples = 0;

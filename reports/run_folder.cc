@@ -12,7 +12,7 @@ namespace {
 
 // Files perch writes into an mc output folder; --force removes these (and only these).
 constexpr const char* kOwnFiles[] = {"records.csv", "records.chunks", "summary.json", "run_info.json",
-                                     "study.resolved.yaml", "shard.json"};
+                                     "study.resolved.yaml", "shard.json", "rare.json"};
 
 bool IsOwnFile(const std::string& name) {
   for (const char* file : kOwnFiles) {
@@ -43,6 +43,16 @@ void RemoveRunFiles(const std::string& dir) {
   for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
     if (IsOwnFile(entry.path().filename().string())) std::filesystem::remove(entry.path(), ec);
   }
+}
+
+Status PrepareResultFolder(const std::string& dir, bool force) {
+  if (DirectoryHasEntries(dir) && !force) {
+    return Status::BadInput(dir + " is not empty: pass --force to replace its results or choose another --out");
+  }
+  std::string error;
+  if (!EnsureDirectory(dir, &error)) return Status::Failure(error);
+  RemoveRunFiles(dir);
+  return Status::Ok();
 }
 
 std::string RunIdentity(const std::string& config_hash, const McRange& range, const McOptions& options) {

@@ -30,6 +30,10 @@ std::string RunIdentity(const std::string& config_hash, const McRange& range, co
 // Removes the files perch writes into a run folder (and their temporaries), and nothing else.
 void RemoveRunFiles(const std::string& dir);
 
+// Makes `dir` ready for a command's results: bad input when it is not empty and not `force`d; else
+// created, with perch's own files in it removed (RemoveRunFiles). perch merge and perch rare --out.
+Status PrepareResultFolder(const std::string& dir, bool force);
+
 // The first difference between two resolved studies, as "KEY: A (before) vs B (now)"; empty when equal.
 std::string DescribeStudyDifference(const std::string& before_yaml, const std::string& now_yaml);
 

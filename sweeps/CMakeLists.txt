@@ -5,5 +5,6 @@ add_library(perch_sweeps STATIC
   success_map.cc
   sensitivity_seed.cc
   sweep.cc
+  replay_source.cc
 )
 target_link_libraries(perch_sweeps PUBLIC perch_reports)

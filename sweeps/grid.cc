@@ -1,5 +1,6 @@
 #include "sweeps/grid.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -32,20 +33,33 @@ Perturbation Grid::Draw(std::size_t node, std::uint64_t sample) const {
   return p;
 }
 
+std::vector<PerturbationTarget> Grid::RecordColumns() const {
+  std::vector<PerturbationTarget> columns;
+  for (const SweepAxis& a : axes_) columns.push_back(a.target);
+  for (PerturbationTarget t : inner_targets_) columns.push_back(t);
+  std::sort(columns.begin(), columns.end());
+  return columns;
+}
+
+bool Grid::PointOf(std::uint64_t run, std::size_t* node, std::uint64_t* sample) const {
+  if (run / samples_per_node_ >= node_count()) return false;
+  *node = static_cast<std::size_t>(run / samples_per_node_);
+  *sample = run % samples_per_node_;
+  return true;
+}
+
 namespace {
 
 class CellSink : public BatchSink {
  public:
-  CellSink(const Study& study, const Grid& grid, const std::vector<std::size_t>& nodes, std::uint64_t first_run,
+  CellSink(const Study& study, const Grid& grid, const std::vector<std::size_t>& nodes,
            const GridEvaluationOptions& options, ProgressReporter* progress, std::vector<CellStats>* cells)
-      : variants_(study.controllers.size()), grid_(grid), nodes_(nodes), first_run_(first_run), options_(options),
-        progress_(progress), cells_(cells) {}
+      : variants_(study.controllers.size()), grid_(grid), nodes_(nodes), options_(options), progress_(progress),
+        cells_(cells) {}
 
   SinkVerdict ConsumeBlock(std::uint64_t first_index, std::span<const Perturbation> perturbations,
                            std::span<const RunResult> results) override {
-    if (options_.on_block && !options_.on_block(first_run_ + first_index, perturbations, results)) {
-      return SinkVerdict::kFailed;
-    }
+    if (options_.on_block && !HandOver(first_index, perturbations, results)) return SinkVerdict::kFailed;
     const std::uint64_t per_node = grid_.samples_per_node();
     for (std::size_t j = 0; j < perturbations.size(); ++j) {
       const std::size_t node = nodes_[(first_index + j) / per_node];
@@ -70,10 +84,28 @@ class CellSink : public BatchSink {
   }
 
  private:
+  // The block to on_block in stretches of consecutive run numbers (a stretch ends where the next
+  // node is not the following grid point).
+  bool HandOver(std::uint64_t first_index, std::span<const Perturbation> perturbations,
+                std::span<const RunResult> results) {
+    const std::uint64_t per_node = grid_.samples_per_node();
+    const auto run_of = [&](std::size_t j) {
+      const std::uint64_t i = first_index + j;
+      return grid_.RunIndex(nodes_[i / per_node], i % per_node);
+    };
+    for (std::size_t begin = 0, end = 0; begin < perturbations.size(); begin = end) {
+      for (end = begin + 1; end < perturbations.size() && run_of(end) == run_of(end - 1) + 1;) ++end;
+      if (!options_.on_block(run_of(begin), perturbations.subspan(begin, end - begin),
+                             results.subspan(begin * variants_, (end - begin) * variants_))) {
+        return false;
+      }
+    }
+    return true;
+  }
+
   std::size_t variants_;
   const Grid& grid_;
   const std::vector<std::size_t>& nodes_;
-  std::uint64_t first_run_;
   const GridEvaluationOptions& options_;
   ProgressReporter* progress_;
   std::vector<CellStats>* cells_;
@@ -82,8 +114,7 @@ class CellSink : public BatchSink {
 }  // namespace
 
 GridEvaluationReport EvaluateNodes(const Study& study, const Grid& grid, const std::vector<std::size_t>& nodes,
-                                   std::uint64_t first_run, const GridEvaluationOptions& options,
-                                   std::vector<CellStats>* cells) {
+                                   const GridEvaluationOptions& options, std::vector<CellStats>* cells) {
   const std::size_t variants = study.controllers.size();
   if (cells->size() != grid.node_count() * variants) cells->assign(grid.node_count() * variants, CellStats{});
   for (std::size_t node : nodes) {
@@ -94,13 +125,14 @@ GridEvaluationReport EvaluateNodes(const Study& study, const Grid& grid, const s
   const std::uint64_t per_node = grid.samples_per_node();
   const std::uint64_t count = nodes.size() * per_node;
   if (options.progress != nullptr) options.progress->Start(options.progress_label, count);
-  CellSink sink(study, grid, nodes, first_run, options, options.progress, cells);
+  CellSink sink(study, grid, nodes, options, options.progress, cells);
   BatchOptions batch;
   batch.sample_count = count;
   batch.threads = options.threads;
   // Small blocks keep progress moving; the batch's results do not depend on the block size.
   batch.block_size = 256;
   batch.stop = options.stop;
+  batch.run_index = [&grid, &nodes, per_node](std::uint64_t i) { return grid.RunIndex(nodes[i / per_node], i % per_node); };
   const BatchReport b = RunBatch(
       study, [&grid, &nodes, per_node](std::uint64_t i) { return grid.Draw(nodes[i / per_node], i % per_node); },
       batch, &sink);

@@ -53,6 +53,16 @@ class Grid {
   // The perturbation of inner sample `sample` at `node`; a pure function of its arguments.
   Perturbation Draw(std::size_t node, std::uint64_t sample) const;
 
+  // The run number of inner sample `sample` at `node`: node * samples_per_node() + sample. It is the
+  // `sample` column of the sweep's records.csv and the run index that selects a discrete flight
+  // computer's sensor noise, so a run has one number and one set of bits whichever points ran
+  // before it (uniform or adaptive) and `perch replay` maps it back with PointOf.
+  std::uint64_t RunIndex(std::size_t node, std::uint64_t sample) const { return node * samples_per_node_ + sample; }
+  // The perturbation columns of the sweep's records.csv: the swept targets and the inner ones, sorted.
+  std::vector<PerturbationTarget> RecordColumns() const;
+  // The inverse of RunIndex; false when `run` lies beyond the grid.
+  bool PointOf(std::uint64_t run, std::size_t* node, std::uint64_t* sample) const;
+
  private:
   std::vector<SweepAxis> axes_;
   std::uint64_t samples_per_node_ = 1;
@@ -65,7 +75,9 @@ struct GridEvaluationOptions {
   ProgressReporter* progress = nullptr;  // null: none
   std::string progress_label = "perch sweep";
   const std::atomic<bool>* stop = nullptr;
-  // Called on the calling thread with every finished block, in run order (e.g. records.csv).
+  // Called on the calling thread with every finished block, in evaluation order (e.g. records.csv),
+  // one call per stretch of consecutive run numbers (Grid::RunIndex): the first run's number, and
+  // the perturbations and results of that stretch.
   std::function<bool(std::uint64_t first_run, std::span<const Perturbation>, std::span<const RunResult>)> on_block;
 };
 
@@ -78,10 +90,9 @@ struct GridEvaluationReport {
 };
 
 // Evaluates `nodes` (each samples_per_node() samples through every variant) in one RunBatch and
-// writes (*cells)[node * variants + k]. `first_run` numbers the runs for on_block. Deterministic:
+// writes (*cells)[node * variants + k]. Deterministic:
 // cells depend only on the study and the node, never on threads or on which other nodes ran.
 GridEvaluationReport EvaluateNodes(const Study& study, const Grid& grid, const std::vector<std::size_t>& nodes,
-                                   std::uint64_t first_run, const GridEvaluationOptions& options,
-                                   std::vector<CellStats>* cells);
+                                   const GridEvaluationOptions& options, std::vector<CellStats>* cells);
 
 }  // namespace perch

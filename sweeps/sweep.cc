@@ -62,10 +62,7 @@ class RecordsStream {
 
   bool Open(const std::string& path, const Study& study, const Grid& grid, std::string* error) {
     path_ = path;
-    std::vector<PerturbationTarget> columns;
-    for (const SweepAxis& a : grid.axes()) columns.push_back(a.target);
-    for (PerturbationTarget t : grid.inner_targets()) columns.push_back(t);
-    std::sort(columns.begin(), columns.end());
+    const std::vector<PerturbationTarget> columns = grid.RecordColumns();
     layout_ = MakeRecordsLayout(study, columns);
     file_ = std::fopen(path.c_str(), "wb");
     const std::string preamble = RecordsCsvPreamble(columns);
@@ -124,7 +121,7 @@ struct SweepRun {
     std::sort(todo.begin(), todo.end());
     todo.erase(std::unique(todo.begin(), todo.end()), todo.end());
     eval.progress_label = "perch sweep " + study.name + " " + label;
-    const GridEvaluationReport report = EvaluateNodes(study, grid, todo, result->samples, eval, &stats);
+    const GridEvaluationReport report = EvaluateNodes(study, grid, todo, eval, &stats);
     result->samples += report.runs;
     result->nodes_evaluated += todo.size();
     result->nodes_per_level.push_back(todo.size());

@@ -46,7 +46,7 @@ Perturbation ImportanceDesign::AtNormalCoordinates(std::span<const double> z) co
   return p;
 }
 
-Perturbation ImportanceDesign::Draw(std::uint64_t index, double* weight) const {
+Perturbation ImportanceDesign::Draw(std::uint64_t index, double* weight, std::size_t* component) const {
   const NormalNoPromotion standard(0.0, 1.0);
   std::array<double, kPerturbationCount + 1> unit{};
   const std::size_t n = random_.size();
@@ -55,9 +55,12 @@ Perturbation ImportanceDesign::Draw(std::uint64_t index, double* weight) const {
   // Component: the nominal one for u < a0, else shifted component k.
   const double pick = unit[n];
   const std::vector<double>* shift = nullptr;
+  if (component != nullptr) *component = 0;
   if (pick >= nominal_fraction_) {
-    const auto k = static_cast<std::size_t>((pick - nominal_fraction_) / (1.0 - nominal_fraction_) * components);
-    shift = &shifts_[std::min(k, components - 1)];
+    const auto k = std::min(
+        static_cast<std::size_t>((pick - nominal_fraction_) / (1.0 - nominal_fraction_) * components), components - 1);
+    shift = &shifts_[k];
+    if (component != nullptr) *component = k + 1;
   }
   std::array<double, kPerturbationCount> z{};
   for (std::size_t d = 0; d < n; ++d) z[d] = boost::math::quantile(standard, unit[d]) + (shift ? (*shift)[d] : 0.0);

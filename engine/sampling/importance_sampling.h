@@ -24,8 +24,11 @@ class ImportanceDesign {
   ImportanceDesign(const MonteCarloSpec& spec, std::vector<std::vector<double>> shifts, double nominal_fraction,
                    std::uint64_t seed);
 
-  // Sample `index` of the proposal and its likelihood ratio. Pure in (seed, index); thread-safe.
-  Perturbation Draw(std::uint64_t index, double* weight) const;
+  // Sample `index` of the proposal, its likelihood ratio and (when asked) the mixture component it
+  // came from: 0 the nominal one, k the k-th shifted one. Pure in (seed, index); thread-safe. The
+  // component is chosen by its own uniform coordinate, independent of the others, so the draws of
+  // component 0 are independent draws of the study's own distribution (plain Monte Carlo samples).
+  Perturbation Draw(std::uint64_t index, double* weight, std::size_t* component = nullptr) const;
 
   // The perturbation at standard-normal coordinates z (one per non-fixed target), e.g. a design point.
   Perturbation AtNormalCoordinates(std::span<const double> z) const;

@@ -14,3 +14,7 @@ endif()
 perch_test(html_report_test SOURCES html_report_test.cc LIBS perch_sweeps)
 add_dependencies(html_report_test perch)  # the wind study runs through the binary
 perch_test(sensitivity_report_test SOURCES sensitivity_report_test.cc LIBS perch_reports GTest::gmock)
+# perch merge on every shipped Monte Carlo study against the single run, byte for byte
+# (tests/reports/mc_merge_test.sh).
+add_test(NAME mc_merge_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mc_merge_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
+set_tests_properties(mc_merge_test PROPERTIES TIMEOUT 120)

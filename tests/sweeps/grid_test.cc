@@ -55,9 +55,9 @@ TEST(GridTest, EvaluationIsIndependentOfThreadsAndOfOtherNodes) {
   std::vector<std::size_t> all;
   for (std::size_t n = 0; n < grid.node_count(); ++n) all.push_back(n);
   std::vector<CellStats> a, b, c;
-  EXPECT_EQ(EvaluateNodes(study, grid, all, 0, one, &a).runs, 60u);
-  EvaluateNodes(study, grid, all, 0, two, &b);
-  EvaluateNodes(study, grid, {7, 3}, 0, two, &c);  // a subset, in another order
+  EXPECT_EQ(EvaluateNodes(study, grid, all, one, &a).runs, 60u);
+  EvaluateNodes(study, grid, all, two, &b);
+  EvaluateNodes(study, grid, {7, 3}, two, &c);  // a subset, in another order
   ASSERT_EQ(a.size(), 30u);
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_EQ(a[i].successes, b[i].successes);

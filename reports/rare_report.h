@@ -1,0 +1,39 @@
+// The folder of `perch rare --out DIR`: rare.json (the estimate, its zero-failure bound, and the
+// proposal itself: design-point shifts, nominal share, seed and sample count, so that every
+// importance draw can be rebuilt by its index), records.csv (one row per importance draw, as perch
+// mc writes them) and study.resolved.yaml. Reading rare.json back is `perch replay DIR`'s.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/core/status.h"
+#include "engine/rare_event.h"
+#include "engine/study.h"
+
+namespace perch {
+
+inline constexpr int kRareSchemaVersion = 1;
+inline constexpr const char* kRareFileName = "rare.json";
+
+nlohmann::json RareJson(const Study& study, const RareOptions& options, const RareResult& result);
+
+// What replay needs from rare.json: the controller and the proposal the draws came from.
+struct RareProposal {
+  std::string controller;
+  std::uint64_t samples = 0;
+  double nominal_fraction = 1.0;
+  std::vector<std::vector<double>> shifts;  // one per design point, standard-normal units
+};
+// False with *error naming the key when `json` is not a rare.json of this schema.
+bool ReadRareProposal(const nlohmann::json& json, RareProposal* proposal, std::string* error);
+
+// Writes rare.json, records.csv (`records`: its whole text) and study.resolved.yaml into `dir`. A
+// non-empty dir is refused unless `force`, which removes perch's own files there and nothing else.
+Status WriteRareFolder(const std::string& dir, bool force, const Study& study, const nlohmann::json& rare,
+                       const std::string& records);
+
+}  // namespace perch
