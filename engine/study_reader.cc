@@ -879,7 +879,16 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
         if (other.name == c.name) root.Fail("cases_file", "case name " + c.name + " in " + cases_file + " is used twice");
       }
       study.cases.push_back(c);
+      // The resolved study holds the file's cases inline: it must load beside a run's results,
+      // where the file is not (perch replay RUN_DIR, perch merge, the report).
+      YAML::Node entry(YAML::NodeType::Map);
+      entry["name"] = c.name;
+      for (std::size_t t = 0; t < kPerturbationCount; ++t) {
+        entry[ToString(static_cast<PerturbationTarget>(t))] = FormatDouble(c.perturbation[t]);
+      }
+      resolved["cases"].push_back(entry);
     }
+    resolved["cases_file"] = "";
   }
   study.monte_carlo = ReadMonteCarlo(root.Child("monte_carlo"));
   if (root.Has("sweep")) study.sweep = ReadSweep(root.Child("sweep"), study.monte_carlo);

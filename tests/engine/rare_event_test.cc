@@ -32,6 +32,52 @@ TEST(RareEventTest, ImportanceEstimateAgreesWithPlainMonteCarlo) {
   EXPECT_GT(r.importance.hits, static_cast<std::int64_t>(4 * plain * options.samples));
 }
 
+// Regression: with no failing draw the estimate printed the interval [0, 0] (a zero standard error).
+// LQR never fails the height criterion here and no design point exists, so every draw is nominal:
+// the bound is Clopper-Pearson's for 0 failures in all of them.
+TEST(RareEventTest, NoFailingDrawGivesTheZeroFailureBoundOfTheNominalDraws) {
+  Study study;
+  std::string error;
+  ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/rare_mod.yaml", &study, &error)) << error;
+  RareOptions options;
+  options.samples = 300;
+  options.criterion = "height";
+  std::uint64_t seen = 0;
+  options.on_block = [&](std::uint64_t first, std::span<const Perturbation> p, std::span<const RunResult>) {
+    EXPECT_EQ(first, seen);
+    seen += p.size();
+  };
+  RareResult r;
+  ASSERT_TRUE(EstimateRareFailure(study, static_cast<std::size_t>(study.FindController("LQR")), options, &r, &error))
+      << error;
+  EXPECT_EQ(seen, 300u);
+  ASSERT_EQ(r.importance.hits, 0);
+  EXPECT_TRUE(r.zero_failure_bound);
+  EXPECT_EQ(r.nominal_draws, 300);
+  EXPECT_EQ(r.importance.lower, 0.0);
+  EXPECT_NEAR(r.importance.upper, 1.0 - std::pow(0.025, 1.0 / 300), 1e-12);
+}
+
+// With design points, only the nominal component's draws (about a0 of them) are plain samples.
+TEST(RareEventTest, CountsTheNominalComponentsDraws) {
+  Study study;
+  std::string error;
+  ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/rare_mod.yaml", &study, &error)) << error;
+  RareOptions options;
+  options.samples = 400;
+  RareResult r;
+  ASSERT_TRUE(EstimateRareFailure(study, static_cast<std::size_t>(study.FindController("Mod")), options, &r, &error))
+      << error;
+  ASSERT_FALSE(r.design_points.empty());
+  EXPECT_EQ(r.nominal_fraction, options.nominal_fraction);
+  EXPECT_GT(r.nominal_draws, 40);  // 80 expected; 5 binomial standard deviations below
+  EXPECT_LT(r.nominal_draws, 120);
+  EXPECT_LE(r.nominal_failures, r.importance.hits);
+  for (const RareResult::DesignPoint& p : r.design_points) {
+    for (std::size_t d = 0; d < p.shift.size(); ++d) EXPECT_EQ(p.shift[d], p.beta * p.direction[d]);
+  }
+}
+
 TEST(RareEventTest, RejectsAStudyWithoutPerturbationsAndAnUnknownCriterion) {
   Study study;
   std::string error;

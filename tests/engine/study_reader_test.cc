@@ -5,6 +5,8 @@
 #include "engine/study_reader.h"
 
 #include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -144,6 +146,29 @@ TEST(StudyReaderTablesTest, WriteConstraintsInTheCeresForm) {
   EXPECT_EQ(rate.Constraint(), "r < 0.5");
   rate.constraint_words = "a rate in words";
   EXPECT_EQ(rate.Constraint(), "a rate in words");
+}
+
+// Regression: study.resolved.yaml kept `cases_file: cases.csv` and no cases, so the study written
+// beside a run's results (perch replay RUN_DIR, perch merge, the report) did not load there, or
+// loaded other cases. The resolved form holds the file's cases inline, bit for bit.
+TEST(StudyReaderTest, ResolvedStudyHoldsTheCasesOfItsCasesFile) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "perch_study_reader_cases_file";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "cases.csv") << "name,u0_mps,z0_m\nA,0.1,0.01\nB,-0.2,0\n";
+  std::ofstream(dir / "s.yaml") << "name: cf\ncontrollers: [{name: GTC, type: gtc}]\n"
+                                   "cases: [{name: Inline, w0_mps: 0.05}]\ncases_file: cases.csv\n";
+  Study study, again;
+  std::string error;
+  ASSERT_TRUE(LoadStudyFromFile((dir / "s.yaml").string(), &study, &error)) << error;
+  ASSERT_EQ(study.cases.size(), 3u);
+  ASSERT_TRUE(LoadStudyFromText(study.resolved_yaml, "/elsewhere/study.resolved.yaml", &again, &error)) << error;
+  ASSERT_EQ(again.cases.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(again.cases[i].name, study.cases[i].name);
+    EXPECT_EQ(again.cases[i].perturbation, study.cases[i].perturbation);
+  }
+  EXPECT_EQ(again.resolved_yaml, study.resolved_yaml);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -52,7 +52,13 @@ for config in configs/*.yaml; do
     run "$name.shard1" mc "$config" --samples 64 --threads 1 --shard 1/2 --quiet --out "out/$name/shard1"
     run "$name.shard2" mc "$config" --samples 64 --threads 2 --shard 2/2 --quiet --out "out/$name/shard2"
     run "$name.merge" merge "out/$name/shard2" "out/$name/shard1" --out "out/$name/merged"
-    run "$name.replay" replay "$config" --sample 5 --out "out/$name/replay/replay.csv"
+    if [ "$has_sweep" -gt 0 ]; then  # a sweep numbers its runs by grid point: the STUDY form is refused
+      refused "$name.replay" 2 replay "$config" --sample 5 --out "out/$name/replay/replay.csv"
+    else
+      run "$name.replay" replay "$config" --sample 5 --out "out/$name/replay/replay.csv"
+    fi
+    run "$name.replay_folder" replay "out/$name/merged" --sample 5 --out "out/$name/replay_folder/replay.csv" \
+      --records "out/$name/replay_folder/records.csv"
     if grep -q 'rate_hz: *[1-9]' "$config"; then  # a discrete flight computer: refused by name
       refused "$name.sensitivity" 3 sensitivity "$config" --mc-samples 64 --threads 2 --out "out/$name/sensitivity"
     else
@@ -76,7 +82,10 @@ for config in configs/*.yaml; do
   fi
 done
 run gate.gate gate configs/gate.yaml --baseline configs/baselines/gate.json --threads 2 --report out/gate/verdict.json
-run rare_mod.rare rare configs/rare_mod.yaml --controller LQR --samples 200 --check-samples 200 --threads 2
+run rare_mod.rare rare configs/rare_mod.yaml --controller LQR --samples 200 --check-samples 200 --threads 2 \
+  --out out/rare_mod/rare
+run rare_mod.rare_height rare configs/rare_mod.yaml --controller LQR --criterion height --samples 200 --threads 2
+run rare_mod.rare_replay replay out/rare_mod/rare --sample 7 --out out/rare_mod/rare_replay/replay.csv
 
 find out stdout -type f ! -name run_info.json -print0 | LC_ALL=C sort -z | xargs -0 sha256sum >hashes.sha256
 if [ "$update" = "--update" ]; then

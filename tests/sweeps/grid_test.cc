@@ -73,5 +73,41 @@ TEST(GridTest, EvaluationIsIndependentOfThreadsAndOfOtherNodes) {
   EXPECT_EQ(c[0].samples, 0);  // not asked for
 }
 
+// Regression: a point's runs were numbered by their place in the batch that evaluated them, and that
+// number selects a discrete flight computer's sensor noise, so a point evaluated in a later batch
+// (an adaptive level) got other noise, other bits and another records.csv sample than in a uniform
+// sweep. Now the number is the point's (Grid::RunIndex), and replay maps it back (PointOf).
+TEST(GridTest, RunsAreNumberedByPointSoNoiseDoesNotDependOnWhichPointsRan) {
+  std::string yaml = SweepTestYaml(kSweep);
+  yaml.insert(yaml.find("monte_carlo:"), "flight_computer: {rate_hz: 500, noise: {x_m: 0.002, u_mps: 0.02}}\n");
+  Study study;
+  std::string error;
+  ASSERT_TRUE(LoadStudyFromText(yaml, "sweep_test.yaml", &study, &error)) << error;
+  const Grid grid(study, study.sweep);
+  std::vector<std::size_t> all;
+  for (std::size_t n = 0; n < grid.node_count(); ++n) all.push_back(n);
+  GridEvaluationOptions options;
+  options.threads = 2;
+  std::vector<std::uint64_t> numbered;
+  options.on_block = [&](std::uint64_t first, std::span<const Perturbation> p, std::span<const RunResult>) {
+    for (std::size_t j = 0; j < p.size(); ++j) numbered.push_back(first + j);
+    return true;
+  };
+  std::vector<CellStats> a, c;
+  EvaluateNodes(study, grid, all, options, &a);
+  numbered.clear();
+  EvaluateNodes(study, grid, {3, 7}, options, &c);
+  EXPECT_EQ(numbered, (std::vector<std::uint64_t>{12, 13, 14, 15, 28, 29, 30, 31}));
+  for (std::size_t node : {3, 7}) {
+    for (std::size_t k = 0; k < 2; ++k) EXPECT_EQ(c[node * 2 + k].contact_u_mps, a[node * 2 + k].contact_u_mps);
+  }
+  std::size_t node = 0;
+  std::uint64_t inner = 0;
+  ASSERT_TRUE(grid.PointOf(grid.RunIndex(11, 3), &node, &inner));
+  EXPECT_EQ(node, 11u);
+  EXPECT_EQ(inner, 3u);
+  EXPECT_FALSE(grid.PointOf(grid.node_count() * grid.samples_per_node(), &node, &inner));
+}
+
 }  // namespace
 }  // namespace perch
