@@ -3,9 +3,12 @@
 #include "engine/rare_event.h"
 
 #include <cmath>
+#include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 
+#include "engine/core/text_file.h"
 #include "engine/study_reader.h"
 
 namespace perch {
@@ -34,12 +37,21 @@ TEST(RareEventTest, ImportanceEstimateAgreesWithPlainMonteCarlo) {
 }
 
 // Regression: with no failing draw the estimate printed the interval [0, 0] (a zero standard error).
-// LQR never fails the height criterion here and no design point exists, so every draw is nominal:
-// the bound is Clopper-Pearson's for 0 failures in all of them.
+// With rare_mod's errors narrowed to sigma 0.03 m/s and 4 mm, LQR never fails the height criterion
+// and no design point exists, so every draw is nominal: the bound is Clopper-Pearson's for 0
+// failures in all of them.
 TEST(RareEventTest, NoFailingDrawGivesTheZeroFailureBoundOfTheNominalDraws) {
+  std::string text;
+  ASSERT_TRUE(ReadWholeFile(std::string(PERCH_SOURCE_DIR) + "/configs/rare_mod.yaml", &text));
+  for (const auto& [wide, narrow] : {std::pair<std::string, std::string>{"stddev: 0.08}", "stddev: 0.03}"},
+                                     std::pair<std::string, std::string>{"stddev: 0.01}", "stddev: 0.004}"}}) {
+    for (std::size_t at = text.find(wide); at != std::string::npos; at = text.find(wide, at)) {
+      text.replace(at, wide.size(), narrow);
+    }
+  }
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/rare_mod.yaml", &study, &error)) << error;
+  ASSERT_TRUE(LoadStudyFromText(text, "rare_narrow.yaml", &study, &error)) << error;
   RareOptions options;
   options.samples = 300;
   options.criterion = "height";
