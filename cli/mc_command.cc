@@ -77,6 +77,9 @@ std::string SummaryLines(const McSummary& summary, const RunFolder& folder, cons
            " samples were already done" +
            (folder.dropped_bytes() > 0 ? ", a torn chunk of " + std::to_string(folder.dropped_bytes()) + " bytes redone"
                                        : "") +
+           (folder.redid_older_records() ? ", and from there on the records of an older perch, which counted invalid "
+                                           "plants as solver failures, redone"
+                                         : "") +
            ")\n" + text;
   }
   if (options.until_halfwidth > 0.0) {

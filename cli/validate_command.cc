@@ -1,9 +1,11 @@
-// `perch validate CONFIG`: check a study and print every value it resolves to, without running it.
+// `perch validate CONFIG`: check a study and print every value it resolves to, without running it;
+// warn (stderr) where a dispersion can leave no physical plant, with its probability.
 #include <iostream>
 #include <memory>
 
 #include "cli/cli_support.h"
 #include "cli/commands.h"
+#include "engine/sampling/plant_validity.h"
 
 namespace perch {
 
@@ -16,6 +18,10 @@ void AddValidateCommand(CLI::App& app, const CliContext& /*context*/, CommandLis
   commands->Add(validate, [config] {
     Study study;
     if (!LoadStudyOrComplain(*config, &study)) return static_cast<int>(kExitBadInput);
+    // A dispersion that may leave no physical plant (or one that cannot hover) loads, with a warning.
+    for (const std::string& line : DispersionWarnings(study.vehicle, study.monte_carlo.perturbations)) {
+      std::cerr << "perch: warning: " << study.source << ": " << line << "\n";
+    }
     std::cout << "# " << study.source << ": valid. Resolved study (every value used):\n"
               << study.resolved_yaml << "# " << PlanSummary(study);
     return static_cast<int>(kExitSuccess);

@@ -1,22 +1,37 @@
 #include "engine/run.h"
 
+#include "engine/core/format.h"
+
 namespace perch {
+namespace {
+
+// A plant that cannot hover is flown like any other (its end state is a real one), then recorded
+// as cannot_hover with the constraint it violates and how the flight ended.
+void MarkCannotHover(const std::string& constraint, Outcome* outcome) {
+  std::string ending = ToString(outcome->kind) + " at t = " + FormatDouble(outcome->time_s) + " s";
+  if (!outcome->message.empty()) ending += " (" + outcome->message + ")";
+  outcome->kind = OutcomeKind::kCannotHover;
+  outcome->message = "dispersed plant cannot hover: " + constraint + "; flown anyway: it ended in " + ending;
+}
+
+}  // namespace
 
 RunResult RunOne(const Study& study, std::size_t controller_index, const Perturbation& perturbation,
                  std::uint64_t run_index, Simulator* simulator, std::vector<TraceRow>* trace) {
   const ClosedLoop loop = MakeClosedLoop(study, controller_index, perturbation, run_index);
   RunResult result;
   std::string error;
-  if (!loop.plant.IsValid(&error)) {
-    // A dispersion that leaves no physical plant (e.g. negative mass) is an outcome, not a crash.
-    result.outcome.kind = OutcomeKind::kSolverFailure;
-    result.outcome.message = "dispersed plant is invalid: " + error;
+  if (!loop.plant.IsPhysical(&error, "plant")) {
+    // No physical plant (e.g. a negative mass): nothing to simulate, and no controller to blame.
+    result.outcome.kind = OutcomeKind::kInvalidSample;
+    result.outcome.message = "dispersed plant is not physical: " + error;
   } else if (!loop.wind.IsValid(&error)) {
-    result.outcome.kind = OutcomeKind::kSolverFailure;
-    result.outcome.message = "sampled wind is invalid: " + error;
+    result.outcome.kind = OutcomeKind::kInvalidSample;
+    result.outcome.message = "sampled wind is not physical: " + error;
   } else {
     result.outcome = simulator->Run(loop, MakeInitialState(study, perturbation), study.simulation.max_time_s, trace,
                                     study.simulation.trace_interval_s);
+    if (!loop.plant.CanHover(&error, "plant")) MarkCannotHover(error, &result.outcome);
   }
   result.verdict = Judge(study.success, study.plan_options.target_z_m, result.outcome);
   return result;

@@ -133,6 +133,11 @@ enum class OutcomeKind {
   kNonFinite,      // the state or the command became NaN or infinite
   kSolverFailure,  // CVODE failed (its own message is kept)
   kWallClockLimit, // simulation.max_wall_seconds passed: depends on the machine, NOT reproducible
+  // Set by RunOne, not by Simulator::Run:
+  kInvalidSample,  // the sample's dispersed plant or wind is not physical (VehicleParams::IsPhysical,
+                   // Wind::IsValid): not simulated, no state, left out of every success rate
+  kCannotHover,    // a physical plant that cannot hover (VehicleParams::CanHover): flown to its end
+                   // (the message says how it ended) and counted as a failure
   kNotRun,         // no simulation has written this outcome yet: the default of a new Outcome.
                    // Every path of Simulator::Run and RunOne sets a kind, so no record holds it.
 };
@@ -144,6 +149,8 @@ inline constexpr EnumName<OutcomeKind> kOutcomeKindNames[] = {
     {OutcomeKind::kNonFinite, "non_finite"},
     {OutcomeKind::kSolverFailure, "solver_failure"},
     {OutcomeKind::kWallClockLimit, "wall_clock_limit"},
+    {OutcomeKind::kInvalidSample, "invalid_sample"},
+    {OutcomeKind::kCannotHover, "cannot_hover"},
     {OutcomeKind::kNotRun, "not_run"}};
 constexpr std::span<const EnumName<OutcomeKind>> NamesOf(OutcomeKind) { return kOutcomeKindNames; }
 
@@ -151,8 +158,8 @@ struct Outcome {
   // Not a failure until a run says so: a default-constructed Outcome (a slot of a batch's result
   // block, a test's hand-made contact) is one that nothing has simulated.
   OutcomeKind kind = OutcomeKind::kNotRun;
-  double time_s = 0.0;  // of contact, strike or stop
-  State state{};        // at that time
+  double time_s = 0.0;  // of contact, strike or stop (0 for an invalid_sample: nothing was simulated)
+  State state{};        // at that time (zeros for an invalid_sample, which records.csv leaves empty)
   std::int64_t steps = 0;
   std::int64_t rhs_evaluations = 0;
   std::string message;  // empty on contact

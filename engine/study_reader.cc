@@ -17,6 +17,7 @@
 #include "engine/core/config_reader.h"
 #include "engine/core/format.h"
 #include "engine/core/text_file.h"
+#include "engine/sampling/plant_validity.h"
 
 namespace perch {
 namespace {
@@ -526,7 +527,7 @@ Perturbation ReadPerturbationValues(ConfigMap& map) {
   return p;
 }
 
-std::vector<Case> ReadCases(ConfigMap& root) {
+std::vector<Case> ReadCases(ConfigMap& root, const VehicleParams& vehicle) {
   std::vector<Case> cases;
   for (ConfigMap& entry : root.ChildList("cases")) {
     Case c;
@@ -536,6 +537,8 @@ std::vector<Case> ReadCases(ConfigMap& root) {
       if (other.name == c.name) entry.Fail("name", "case name " + c.name + " is used twice");
     }
     c.perturbation = ReadPerturbationValues(entry);
+    std::string error;
+    if (!CheckPerturbationIsPhysical(vehicle, c.perturbation, &error)) entry.Fail("name", "case " + c.name + ": " + error);
     entry.RejectUnknownKeys();
     cases.push_back(c);
   }
@@ -599,7 +602,9 @@ Distribution ReadDistribution(ConfigMap& parent, const std::string& key) {
   return d;
 }
 
-void ReadPerturbations(ConfigMap perturbations, MonteCarloSpec* mc) {
+// A dispersion none of whose values leaves a physical plant is refused (engine/plant_validity.h);
+// one that only may is `perch validate`'s warning.
+void ReadPerturbations(ConfigMap perturbations, const VehicleParams& vehicle, MonteCarloSpec* mc) {
   for (std::size_t i = 0; i < kPerturbationCount; ++i) {
     const auto target = static_cast<PerturbationTarget>(i);
     const std::string key = ToString(target);
@@ -607,15 +612,20 @@ void ReadPerturbations(ConfigMap perturbations, MonteCarloSpec* mc) {
       perturbations.Raw(key);  // known, so an unknown key's message lists every target
       continue;
     }
-    mc->perturbations.push_back({target, ReadDistribution(perturbations, key)});
+    const Distribution distribution = ReadDistribution(perturbations, key);
+    std::string error;
+    if (!CheckDispersionIsPhysicalSomewhere(vehicle, target, distribution, perturbations.KeyPath(key), &error)) {
+      perturbations.Fail(key, error);
+    }
+    mc->perturbations.push_back({target, distribution});
   }
   perturbations.RejectUnknownKeys();
 }
 
-MonteCarloSpec ReadMonteCarlo(ConfigMap map) {
+MonteCarloSpec ReadMonteCarlo(ConfigMap map, const VehicleParams& vehicle) {
   MonteCarloSpec mc;
   ReadFields(map, MonteCarloFields(), &mc,
-             {{"perturbations", [&] { ReadPerturbations(map.Child("perturbations"), &mc); }}});
+             {{"perturbations", [&] { ReadPerturbations(map.Child("perturbations"), vehicle, &mc); }}});
   map.RejectUnknownKeys();
   return mc;
 }
@@ -680,10 +690,24 @@ void RequireRefinableAxes(const ConfigMap& map, const SweepSpec& sweep) {
 }
 
 // `sweep:` (engine/sweep_spec.h). Checked against the monte_carlo section it draws inner samples from.
-SweepSpec ReadSweep(ConfigMap map, const MonteCarloSpec& mc) {
+// A grid axis none of whose points leaves a physical plant is refused, as such a dispersion is.
+void RequirePhysicalAxes(ConfigMap& map, const SweepSpec& sweep, const VehicleParams& vehicle) {
+  for (std::size_t i = 0; i < sweep.axes.size(); ++i) {
+    const SweepAxis& a = sweep.axes[i];
+    std::string error;
+    if (!CheckDispersionIsPhysicalSomewhere(vehicle, a.target, Distribution::Uniform(a.min, a.max),
+                                            map.KeyPath("axes") + "[" + std::to_string(i) + "] (" +
+                                                ToString(a.target) + " over [min, max])",
+                                            &error)) {
+      map.Fail("axes", error);
+    }
+  }
+}
+
+SweepSpec ReadSweep(ConfigMap map, const MonteCarloSpec& mc, const VehicleParams& vehicle) {
   SweepSpec sweep;
   ReadFields(map, SweepFields(), &sweep,
-             {{"axes", [&] { ReadSweepAxes(map, &sweep); }},
+             {{"axes", [&] { ReadSweepAxes(map, &sweep); RequirePhysicalAxes(map, sweep, vehicle); }},
               {"inner_samples", [&] { RequireInnerDesign(map, sweep, mc); }},
               {"refinement_levels", [&] { RequireRefinableAxes(map, sweep); }}});
   map.RejectUnknownKeys();
@@ -861,7 +885,7 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
   }
   ReadFlightComputer(root.Child("flight_computer"), &study.flight_computer);
   study.controllers = ReadControllers(root, study.vehicle, study.plan, study.flight_computer);
-  study.cases = ReadCases(root);
+  study.cases = ReadCases(root, study.vehicle);
   std::string cases_file;
   root.Read("cases_file", &cases_file);
   if (!cases_file.empty()) {
@@ -878,11 +902,15 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
       for (const Case& other : study.cases) {
         if (other.name == c.name) root.Fail("cases_file", "case name " + c.name + " in " + cases_file + " is used twice");
       }
+      std::string error;
+      if (!CheckPerturbationIsPhysical(study.vehicle, c.perturbation, &error)) {
+        root.Fail("cases_file", "case " + c.name + " in " + cases_file + ": " + error);
+      }
       study.cases.push_back(c);
     }
   }
-  study.monte_carlo = ReadMonteCarlo(root.Child("monte_carlo"));
-  if (root.Has("sweep")) study.sweep = ReadSweep(root.Child("sweep"), study.monte_carlo);
+  study.monte_carlo = ReadMonteCarlo(root.Child("monte_carlo"), study.vehicle);
+  if (root.Has("sweep")) study.sweep = ReadSweep(root.Child("sweep"), study.monte_carlo, study.vehicle);
   RequireDragForWind(root, study);
   if (root.Has("gate")) {
     std::vector<std::string> controller_names;

@@ -25,6 +25,13 @@ struct VariantRecord {
   std::int64_t successes = 0;
   std::int64_t contacts = 0;
   std::int64_t solver_failures = 0;  // runs ending too_many_steps, non_finite or solver_failure
+  // Runs ending invalid_sample (the sample's plant or wind is not physical), from `outcomes`: the
+  // success rate is over the valid samples.
+  std::int64_t invalid_samples() const {
+    const auto it = outcomes.find(ToString(OutcomeKind::kInvalidSample));
+    return it == outcomes.end() ? 0 : it->second;
+  }
+  std::int64_t valid_samples() const { return samples - invalid_samples(); }
   std::map<std::string, std::int64_t> outcomes;  // outcome name -> runs
   std::vector<std::uint8_t> success;  // per sample, 0 or 1; empty in a counts-only baseline
   // envelope[quantity]["q95"]: the contact quantiles (Hyndman-Fan type 7) over the runs that made

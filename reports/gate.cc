@@ -36,10 +36,12 @@ GateCheck SuccessRateCheck(const GateSpec& spec, const std::string& label, const
   GateCheck c;
   c.variant = label;
   c.check = "success rate";
-  c.baseline_value = base.samples > 0 ? static_cast<double>(base.successes) / base.samples : 0.0;
-  c.current_value = cur.samples > 0 ? static_cast<double>(cur.successes) / cur.samples : 0.0;
-  c.baseline_text = Rate(base.successes, base.samples);
-  c.current_text = Rate(cur.successes, cur.samples);
+  // Over the valid samples (an invalid one is a failure bit in both arms: no paired information).
+  const std::int64_t base_n = base.valid_samples(), cur_n = cur.valid_samples();
+  c.baseline_value = base_n > 0 ? static_cast<double>(base.successes) / base_n : 0.0;
+  c.current_value = cur_n > 0 ? static_cast<double>(cur.successes) / cur_n : 0.0;
+  c.baseline_text = Rate(base.successes, base_n);
+  c.current_text = Rate(cur.successes, cur_n);
   const double drop = c.baseline_value - c.current_value;
   c.change_text = Signed(-drop);
   const std::string margin = spec.max_success_rate_drop > 0.0 ? Printf("%.4f", spec.max_success_rate_drop) : "0";
@@ -65,8 +67,8 @@ GateCheck SuccessRateCheck(const GateSpec& spec, const std::string& label, const
     // Counts only: the (1 - significance) lower bound on the drop, from Newcombe's bound on the
     // opposite difference. It treats the arms as independent, which is conservative for runs on
     // the same samples (their outcomes are positively correlated).
-    c.bound = -TwoProportionUpperBoundOnDrop(cur.successes, cur.samples, base.successes, base.samples, confidence);
-    c.p_value = OneSidedPValueDrop(base.successes, base.samples, cur.successes, cur.samples);
+    c.bound = -TwoProportionUpperBoundOnDrop(cur.successes, cur_n, base.successes, base_n, confidence);
+    c.p_value = OneSidedPValueDrop(base.successes, base_n, cur.successes, cur_n);
     c.regressed = c.bound > spec.max_success_rate_drop;
     c.allowed_text = "lower bound on drop <= " + margin;
     c.evidence_text = "two-proportion " + Printf("%g", 100.0 * confidence) + "% lower bound on drop = " +
@@ -89,6 +91,25 @@ GateCheck SolverFailureCheck(const GateSpec& spec, const std::string& label, con
   c.allowed_text = "increase <= " + std::to_string(spec.max_solver_failure_increase);
   c.evidence_text = "runs ending too_many_steps, non_finite or solver_failure";
   c.regressed = increase > spec.max_solver_failure_increase;
+  return c;
+}
+
+// Invalid samples are the sample set's (the dispersed plant is the sample's), so on the same samples
+// their count is the same unless what perch accepts as a physical plant changed: any change moves
+// every rate's denominator and fails, whichever way it goes. Kept apart from solver failures.
+GateCheck InvalidSampleCheck(const std::string& label, const VariantRecord& base, const VariantRecord& cur) {
+  GateCheck c;
+  c.variant = label;
+  c.check = "invalid samples";
+  c.baseline_value = static_cast<double>(base.invalid_samples());
+  c.current_value = static_cast<double>(cur.invalid_samples());
+  c.baseline_text = std::to_string(base.invalid_samples());
+  c.current_text = std::to_string(cur.invalid_samples());
+  const std::int64_t change = cur.invalid_samples() - base.invalid_samples();
+  c.change_text = (change >= 0 ? "+" : "") + std::to_string(change);
+  c.allowed_text = "no change";
+  c.evidence_text = "samples ending invalid_sample (plant or wind not physical), left out of the rate";
+  c.regressed = change != 0;
   return c;
 }
 
@@ -126,6 +147,7 @@ void CompareVariant(const GateSpec& spec, const std::string& label, const Varian
                     const VariantRecord& cur, bool paired, GateReport* report) {
   report->checks.push_back(SuccessRateCheck(spec, label, base, cur, paired));
   report->checks.push_back(SolverFailureCheck(spec, label, base, cur));
+  report->checks.push_back(InvalidSampleCheck(label, base, cur));
   for (const EnvelopeTolerance& t : spec.envelope) report->checks.push_back(EnvelopeCheck(t, label, base, cur));
 }
 

@@ -1,8 +1,9 @@
 // The gate's judgement, pure: a current GateRecord against a baseline's (or a candidate variant
 // against a reference variant of the same run) under a study's GateSpec, as a table of checks —
 // success rate (one-sided McNemar on the paired per-sample outcomes, or the two-proportion bound
-// when only counts are known), contact-envelope quantiles within their tolerances, solver failures
-// not increased — each with the numbers that decided it.
+// when only counts are known, both over the valid samples), contact-envelope quantiles within their
+// tolerances, solver failures not increased, invalid samples unchanged — each with the numbers
+// that decided it.
 #pragma once
 
 #include <cstdint>
@@ -22,7 +23,7 @@ const std::vector<std::string>& DefaultBaselineQuantiles();  // q01 q05 q50 q95 
 
 struct GateCheck {
   std::string variant;  // "GTC"; in A/B mode "GTC-retuned vs GTC"
-  std::string check;    // "success rate", "solver failures", "u_mps q95"
+  std::string check;    // "success rate", "solver failures", "invalid samples", "u_mps q95"
   std::string baseline_text, current_text, change_text, allowed_text, evidence_text;
   double baseline_value = 0.0;  // rate, count or quantile value; NaN when there is none
   double current_value = 0.0;

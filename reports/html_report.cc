@@ -82,16 +82,34 @@ void ConditionsTables(const nlohmann::json& s, std::ostringstream& out) {
   out << "</table>\n";
 }
 
+// The samples whose dispersed plant or wind is not physical, apart from every rate.
+void InvalidSamples(const nlohmann::json& s, std::ostringstream& out) {
+  const long long invalid = s.value("invalid_samples", 0LL);
+  out << "<p>Invalid samples (dispersed plant or wind not physical: not simulated, in no rate, interval, paired "
+         "count or quantile): <b>"
+      << invalid << "</b> of " << s.value("samples", 0) << ".";
+  if (invalid > 0 && s.contains("invalid") && s["invalid"].contains("by_constraint")) {
+    out << " Violated constraints:";
+    for (auto it = s["invalid"]["by_constraint"].begin(); it != s["invalid"]["by_constraint"].end(); ++it) {
+      out << " " << HtmlEscape(it.key()) << " (" << it.value().get<long long>() << ")";
+    }
+    out << ".";
+  }
+  out << "</p>\n";
+}
+
 void McTables(const nlohmann::json& s, std::ostringstream& out) {
   out << "<h2>Monte Carlo summary</h2>\n<p>" << s.value("samples", 0) << " samples (sampler "
       << HtmlEscape(s.value("sampler", "?")) << ", seed " << s.value("seed", 0) << ")"
       << (s.value("complete", true) ? "" : " &mdash; <b>incomplete (interrupted)</b>") << ".</p>\n";
-  out << "<table><tr><th>controller</th><th>successes</th><th>rate</th><th>Wilson 95 %</th>"
-         "<th>Clopper-Pearson 95 %</th></tr>\n";
+  InvalidSamples(s, out);
+  out << "<table><tr><th>controller</th><th>successes / valid samples</th><th>rate</th><th>invalid samples</th>"
+         "<th>Wilson 95 %</th><th>Clopper-Pearson 95 %</th></tr>\n";
   for (const auto& v : s["variants"]) {
     out << "<tr><td>" << HtmlEscape(v.value("name", "")) << "</td><td>" << v.value("successes", 0) << " / "
-        << v.value("samples", 0) << "</td><td>" << Num(v["success_rate"], "%.4f") << "</td><td>"
-        << Interval(v["wilson_95"]) << "</td><td>" << Interval(v["clopper_pearson_95"]) << "</td></tr>\n";
+        << v.value("valid_samples", v.value("samples", 0)) << "</td><td>" << Num(v["success_rate"], "%.4f")
+        << "</td><td>" << v.value("invalid_samples", 0) << "</td><td>" << Interval(v["wilson_95"]) << "</td><td>"
+        << Interval(v["clopper_pearson_95"]) << "</td></tr>\n";
   }
   out << "</table>\n<h3>Failures per criterion (among contacts) and outcomes</h3>\n<table><tr><th>controller</th>";
   const nlohmann::json& first = s["variants"][0];
@@ -130,7 +148,8 @@ void McTables(const nlohmann::json& s, std::ostringstream& out) {
   }
   out << "</table>\n";
   if (s.contains("paired") && s["paired"].is_array()) {
-    out << "<h3>Paired comparison (same samples)</h3>\n<table><tr><th>pair</th><th>both</th><th>only A</th>"
+    out << "<h3>Paired comparison (the same valid samples; " << s.value("invalid_samples", 0LL)
+        << " invalid left out)</h3>\n<table><tr><th>pair</th><th>both</th><th>only A</th>"
            "<th>only B</th><th>neither</th><th>McNemar exact p</th></tr>\n";
     for (const auto& p : s["paired"]) {
       out << "<tr><td>" << HtmlEscape(p.value("a", "") + " vs " + p.value("b", "")) << "</td><td>"

@@ -10,7 +10,7 @@ namespace perch {
 namespace {
 
 // The fields of a row before the margins: sample, controller, the perturbation columns, outcome,
-// success, time and the six contact-state values.
+// success, time and the six contact-state values (time and state empty for an invalid_sample).
 constexpr std::size_t kStateColumns = 6;
 constexpr std::size_t kStateIndices[kStateColumns] = {kX, kZ, kPitch, kU, kW, kQ};
 
@@ -74,11 +74,13 @@ void FormatRecordRows(const RecordsLayout& layout, std::uint64_t first_index,
       buffer += ',';
       buffer += ToString(r.outcome.kind);
       buffer += r.verdict.success ? ",1" : ",0";
+      // An invalid sample was never simulated: no time, no state (zeros would read as a real state).
+      const bool simulated = r.outcome.kind != OutcomeKind::kInvalidSample;
       buffer += ',';
-      buffer += FormatDouble(r.outcome.time_s);
+      if (simulated) buffer += FormatDouble(r.outcome.time_s);
       for (std::size_t i : kStateIndices) {
         buffer += ',';
-        buffer += FormatDouble(r.outcome.state[i]);
+        if (simulated) buffer += FormatDouble(r.outcome.state[i]);
       }
       for (double m : r.verdict.margins) {
         buffer += ',';
@@ -147,9 +149,15 @@ bool ParseRecordRows(const RecordsLayout& layout, std::string_view text, std::ui
     if (fields[f] != "0" && fields[f] != "1") return fail("success = " + std::string(fields[f]) + ", expected 0 or 1");
     r.verdict.success = fields[f] == "1";
     ++f;
-    if (!ParseDouble(fields[f++], &r.outcome.time_s)) return fail("time_s is not a number");
-    for (std::size_t i : kStateIndices) {
-      if (!ParseDouble(fields[f++], &r.outcome.state[i])) return fail("a state value is not a number");
+    if (r.outcome.kind == OutcomeKind::kInvalidSample) {
+      for (std::size_t i = 0; i <= kStateColumns; ++i) {
+        if (!fields[f++].empty()) return fail("an invalid_sample must have empty time_s and state columns");
+      }
+    } else {
+      if (!ParseDouble(fields[f++], &r.outcome.time_s)) return fail("time_s is not a number");
+      for (std::size_t i : kStateIndices) {
+        if (!ParseDouble(fields[f++], &r.outcome.state[i])) return fail("a state value is not a number");
+      }
     }
     r.verdict.contact = !fields[f].empty();
     for (double& m : r.verdict.margins) {
@@ -172,6 +180,12 @@ bool ParseRecordRows(const RecordsLayout& layout, std::string_view text, std::ui
   }
   *samples = row / variants;
   return true;
+}
+
+bool IsPreInvalidSampleRecord(const RunResult& result) {
+  return result.outcome.kind == OutcomeKind::kSolverFailure &&
+         (result.outcome.message.starts_with("dispersed plant is invalid: ") ||
+          result.outcome.message.starts_with("sampled wind is invalid: "));
 }
 
 bool ParseRecordsHeader(std::string_view line, std::vector<PerturbationTarget>* columns, std::string* error) {

@@ -1,6 +1,7 @@
 // Per-sample records of a Monte Carlo batch as CSV text: one row per sample and controller variant,
 // with the perturbation values, the outcome, the contact state, each criterion's signed margin and
-// the solver's work. The header names units and the schema. Rows are written with shortest
+// the solver's work; an invalid_sample (never simulated) has empty time and state columns. The
+// header names units and the schema (unchanged by invalid_sample, so older records still read). Rows are written with shortest
 // round-trip numbers, so parsing a row gives back every value the summary uses bit for bit: that
 // is how a resumed run, a merge of shards and MPI rank 0 rebuild the statistics from records.
 #pragma once
@@ -46,6 +47,11 @@ void FormatRecordRows(const RecordsLayout& layout, std::uint64_t first_index,
 bool ParseRecordRows(const RecordsLayout& layout, std::string_view text, std::uint64_t first_index,
                      std::vector<RunResult>* results, std::uint64_t* samples, std::string* error,
                      std::vector<Perturbation>* perturbations = nullptr);
+
+// True for a row written before invalid_sample existed that would read differently today: a
+// solver_failure for a dispersed plant or wind that was not valid (a resume redoes such chunks so
+// that the run ends as a fresh one would).
+bool IsPreInvalidSampleRecord(const RunResult& result);
 
 // The perturbation columns of a header line written by RecordsCsvHeader (without newline); false
 // with *error when the line is not such a header.

@@ -59,6 +59,8 @@ std::vector<Pick> PickRepresentatives(const std::string& records_path, const Stu
     std::uint64_t samples = 0;
     if (rows.empty() || !ParseRecordRows(layout, rows, sample, &results, &samples, &error, &perturbations)) break;
     for (std::size_t k = 0; k < variants; ++k) {
+      // An invalid sample has no flight to show, and it is no controller's failure.
+      if (results[k].outcome.kind == OutcomeKind::kInvalidSample) continue;
       const std::string& controller = layout.controller_names[k];
       const std::string kind = results[k].verdict.success ? "success" : "failure";
       if (found.count(controller + kind)) continue;

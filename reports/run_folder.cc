@@ -1,5 +1,6 @@
 #include "reports/run_folder.h"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "engine/core/config_reader.h"
@@ -91,6 +92,10 @@ Status RunFolder::Resume(const std::string& identity, std::uint64_t first, McSum
     std::uint64_t n = 0;
     std::string parse_error;
     if (!ParseRecordRows(layout_, rows, chunk_first, &parsed, &n, &parse_error) || n != chunk_samples) return false;
+    if (std::any_of(parsed.begin(), parsed.end(), IsPreInvalidSampleRecord)) {
+      redid_older_records_ = true;
+      return false;  // ends the intact part here: redone as today's perch records it
+    }
     summary->Add(chunk_first, parsed);
     return true;
   };

@@ -44,6 +44,9 @@ class RunFolder : public McRecordSink {
   std::uint64_t start() const { return start_; }  // the first sample still to run
   bool resumed() const { return resumed_; }
   std::uint64_t dropped_bytes() const { return dropped_bytes_; }  // a torn chunk cut off on resume
+  // The resume met rows of an older perch that recorded invalid plants as solver failures
+  // (IsPreInvalidSampleRecord): they and everything after them are redone.
+  bool redid_older_records() const { return redid_older_records_; }
 
   void Encode(std::uint64_t first, std::span<const Perturbation> perturbations, std::span<const RunResult> results,
               std::string* bytes) override;
@@ -67,6 +70,7 @@ class RunFolder : public McRecordSink {
   std::uint64_t start_ = 0;
   std::uint64_t dropped_bytes_ = 0;
   bool resumed_ = false;
+  bool redid_older_records_ = false;
 };
 
 }  // namespace perch

@@ -29,15 +29,21 @@ nlohmann::json EnvelopeJson(const VariantTally& t) {
   return envelope;
 }
 
+double SuccessRate(const VariantTally& t) {
+  return t.valid() > 0 ? static_cast<double>(t.successes) / static_cast<double>(t.valid()) : 0.0;
+}
+
 nlohmann::json VariantJson(const Study& study, std::size_t k, const VariantTally& t) {
-  const Interval wilson = WilsonInterval(t.successes, t.samples);
-  const Interval cp = ClopperPearsonInterval(t.successes, t.samples);
+  const Interval wilson = WilsonInterval(t.successes, t.valid());
+  const Interval cp = ClopperPearsonInterval(t.successes, t.valid());
   nlohmann::json v;
   v["name"] = study.controllers[k].name;
   v["type"] = study.controllers[k].type;
   v["samples"] = t.samples;
+  v["valid_samples"] = t.valid();
+  v["invalid_samples"] = t.invalid;
   v["successes"] = t.successes;
-  v["success_rate"] = t.samples > 0 ? static_cast<double>(t.successes) / t.samples : 0.0;
+  v["success_rate"] = SuccessRate(t);  // over the valid samples, as are both intervals
   v["wilson_95"] = {wilson.lower, wilson.upper};
   v["clopper_pearson_95"] = {cp.lower, cp.upper};
   v["outcomes"] = t.outcomes;
@@ -78,6 +84,8 @@ nlohmann::json PairedJson(const McSummary& summary) {
       const McNemarResult m = McNemarExact(p.only_a, p.only_b);
       pairs.push_back({{"a", study.controllers[a].name},
                        {"b", study.controllers[b].name},
+                       {"valid_samples", p.both + p.only_a + p.only_b + p.neither},
+                       {"invalid_samples", summary.invalid_indices().size()},
                        {"both_succeed", p.both},
                        {"only_a", p.only_a},
                        {"only_b", p.only_b},
@@ -88,6 +96,27 @@ nlohmann::json PairedJson(const McSummary& summary) {
     }
   }
   return pairs;
+}
+
+// The samples whose dispersed plant or wind is not physical: which, and which constraint they break.
+nlohmann::json InvalidJson(const McSummary& summary) {
+  return {{"meaning", "the sample's dispersed plant or wind is not physical (outcome invalid_sample): not simulated, "
+                      "left out of every success rate, interval, paired count and quantile"},
+          {"samples", summary.invalid_indices()},
+          {"by_constraint", summary.invalid_constraints()}};
+}
+
+// "invalid samples: 30 of 100 (...): mass_kg > 0 30", or nothing when every sample is valid.
+std::string InvalidText(const McSummary& summary) {
+  if (summary.invalid_indices().empty()) return "";
+  std::string text = "invalid samples: " + std::to_string(summary.invalid_indices().size()) + " of " +
+                     std::to_string(summary.tally(0).samples) +
+                     " (dispersed plant or wind not physical: not simulated, in no rate below):";
+  for (const auto& [constraint, count] : summary.invalid_constraints()) {
+    text += " " + constraint + " " + std::to_string(count) + ";";
+  }
+  text.back() = '\n';
+  return text;
 }
 
 }  // namespace
@@ -103,6 +132,9 @@ nlohmann::json SummaryJson(const McSummary& summary, const SummaryProvenance& pr
   doc["sampler"] = provenance.sampler;
   doc["samples_requested"] = provenance.samples_requested;
   doc["samples"] = summary.variants() == 0 ? 0 : summary.tally(0).samples;
+  doc["valid_samples"] = summary.variants() == 0 ? 0 : summary.tally(0).valid();
+  doc["invalid_samples"] = summary.invalid_indices().size();
+  doc["invalid"] = InvalidJson(summary);
   doc["complete"] = provenance.complete;
   nlohmann::json variants = nlohmann::json::array();
   for (std::size_t k = 0; k < summary.variants(); ++k) variants.push_back(VariantJson(study, k, summary.tally(k)));
@@ -127,16 +159,17 @@ std::string SummaryText(const McSummary& summary) {
   const Study& study = summary.study();
   std::ostringstream out;
   char line[512];
+  if (summary.variants() > 0) out << InvalidText(summary);
   for (std::size_t k = 0; k < summary.variants(); ++k) {
     const VariantTally& t = summary.tally(k);
-    const Interval wilson = WilsonInterval(t.successes, t.samples);
-    const Interval cp = ClopperPearsonInterval(t.successes, t.samples);
-    const double rate = t.samples > 0 ? static_cast<double>(t.successes) / t.samples : 0.0;
+    const Interval wilson = WilsonInterval(t.successes, t.valid());
+    const Interval cp = ClopperPearsonInterval(t.successes, t.valid());
     std::snprintf(line, sizeof(line),
-                  "%s (%s): success %lld/%lld = %.4f  Wilson 95%% [%.4f, %.4f]  Clopper-Pearson 95%% [%.4f, %.4f]\n",
+                  "%s (%s): success %lld/%lld valid = %.4f (%lld invalid)  Wilson 95%% [%.4f, %.4f]  "
+                  "Clopper-Pearson 95%% [%.4f, %.4f]\n",
                   study.controllers[k].name.c_str(), study.controllers[k].type.c_str(),
-                  static_cast<long long>(t.successes), static_cast<long long>(t.samples), rate, wilson.lower,
-                  wilson.upper, cp.lower, cp.upper);
+                  static_cast<long long>(t.successes), static_cast<long long>(t.valid()), SuccessRate(t),
+                  static_cast<long long>(t.invalid), wilson.lower, wilson.upper, cp.lower, cp.upper);
     out << line;
     out << "  outcomes:";
     for (const auto& [name, count] : t.outcomes) out << " " << name << " " << count;
@@ -162,12 +195,13 @@ std::string SummaryText(const McSummary& summary) {
       const PairedTable p = summary.Paired(a, b);
       const McNemarResult m = McNemarExact(p.only_a, p.only_b);
       std::snprintf(line, sizeof(line),
-                    "paired %s vs %s: both %lld, only %s %lld, only %s %lld, neither %lld; McNemar exact p = %.4g "
-                    "(two-sided)\n",
+                    "paired %s vs %s: both %lld, only %s %lld, only %s %lld, neither %lld (%zu invalid); McNemar "
+                    "exact p = %.4g (two-sided)\n",
                     study.controllers[a].name.c_str(), study.controllers[b].name.c_str(),
                     static_cast<long long>(p.both), study.controllers[a].name.c_str(),
                     static_cast<long long>(p.only_a), study.controllers[b].name.c_str(),
-                    static_cast<long long>(p.only_b), static_cast<long long>(p.neither), m.p_two_sided);
+                    static_cast<long long>(p.only_b), static_cast<long long>(p.neither),
+                    summary.invalid_indices().size(), m.p_two_sided);
       out << line;
     }
   }

@@ -11,7 +11,9 @@
 
 namespace perch {
 
-inline constexpr int kSummarySchemaVersion = 1;
+// 2: success rates, intervals and paired counts over the valid samples; valid_samples,
+// invalid_samples and `invalid` (issue 13).
+inline constexpr int kSummarySchemaVersion = 2;
 
 struct SummaryProvenance {
   std::string config_hash;

@@ -16,7 +16,8 @@ double VehicleParams::MinRotorSpeed() const {
   return std::sqrt(MinThrustPerRotorN() / thrust_coefficient_Ns2);
 }
 
-bool VehicleParams::IsValid(std::string* error) const {
+bool VehicleParams::IsPhysical(std::string* error, const std::string& path) const {
+  const std::string prefix = path + ".";
   struct Positive { const char* name; double value; };
   const Positive positives[] = {
       {"mass_kg", mass_kg},
@@ -29,29 +30,52 @@ bool VehicleParams::IsValid(std::string* error) const {
   };
   for (const Positive& p : positives) {
     if (!std::isfinite(p.value) || p.value <= 0.0) {
-      *error = ViolatedConstraint("vehicle." + std::string(p.name), p.value, std::string(p.name) + " > 0");
+      *error = ViolatedConstraint(prefix + p.name, p.value, std::string(p.name) + " > 0");
       return false;
     }
   }
   if (!std::isfinite(moment_coefficient_Nms2) || moment_coefficient_Nms2 < 0.0) {
-    *error = ViolatedConstraint("vehicle.moment_coefficient_Nms2", moment_coefficient_Nms2,
+    *error = ViolatedConstraint(prefix + "moment_coefficient_Nms2", moment_coefficient_Nms2,
                                 "moment_coefficient_Nms2 >= 0");
     return false;
   }
   if (!std::isfinite(drag_coefficient_Nspm) || drag_coefficient_Nspm < 0.0) {
-    *error = ViolatedConstraint("vehicle.drag_coefficient_Nspm", drag_coefficient_Nspm, "drag_coefficient_Nspm >= 0");
+    *error = ViolatedConstraint(prefix + "drag_coefficient_Nspm", drag_coefficient_Nspm, "drag_coefficient_Nspm >= 0");
     return false;
   }
-  if (!std::isfinite(min_thrust_ratio) || min_thrust_ratio < 0.0 || min_thrust_ratio >= 1.0) {
-    *error = ViolatedConstraint("vehicle.min_thrust_ratio", min_thrust_ratio, "0 <= min_thrust_ratio < 1");
+  // The constraints carry no values of their own, so that samples breaking one group together
+  // (summary.json's invalid.by_constraint).
+  if (!std::isfinite(min_thrust_ratio) || min_thrust_ratio < 0.0) {
+    *error = ViolatedConstraint(prefix + "min_thrust_ratio", min_thrust_ratio, "min_thrust_ratio >= 0");
     return false;
   }
-  if (max_thrust_ratio <= 1.0) {
-    *error = ViolatedConstraint("vehicle.max_thrust_ratio", max_thrust_ratio,
-                                "max_thrust_ratio > 1 (the rotors must be able to hover)");
+  if (min_thrust_ratio >= max_thrust_ratio) {
+    *error = ViolatedConstraint(prefix + "min_thrust_ratio", min_thrust_ratio, "min_thrust_ratio < max_thrust_ratio");
     return false;
   }
   return true;
+}
+
+bool VehicleParams::CanHover(std::string* error, const std::string& path) const {
+  if (max_thrust_ratio <= 1.0) {
+    *error = ViolatedConstraint(path + ".max_thrust_ratio", max_thrust_ratio,
+                                "max_thrust_ratio > 1 (the rotors must be able to hover)");
+    return false;
+  }
+  if (min_thrust_ratio >= 1.0) {
+    *error = ViolatedConstraint(path + ".min_thrust_ratio", min_thrust_ratio,
+                                "min_thrust_ratio < 1 (the rotors must be able to hover)");
+    return false;
+  }
+  return true;
+}
+
+bool VehicleParams::IsValid(std::string* error) const {
+  if (!(min_thrust_ratio >= 0.0 && min_thrust_ratio < 1.0)) {
+    *error = ViolatedConstraint("vehicle.min_thrust_ratio", min_thrust_ratio, "0 <= min_thrust_ratio < 1");
+    return false;
+  }
+  return IsPhysical(error) && CanHover(error);
 }
 
 }  // namespace perch

@@ -180,6 +180,52 @@ double Distribution::Quantile(double u) const {
   throw std::logic_error("Distribution::Quantile: unknown DistributionKind");
 }
 
+double Distribution::ProbabilityBelow(double x, bool inclusive) const {
+  switch (kind) {
+    case DistributionKind::kFixed: return (inclusive ? value <= x : value < x) ? 1.0 : 0.0;
+    case DistributionKind::kUniform: return std::clamp((x - min) / (max - min), 0.0, 1.0);
+    case DistributionKind::kNormal: return Phi((x - mean) / stddev);
+    case DistributionKind::kTruncatedNormal: {
+      if (x <= min) return 0.0;
+      if (x >= max) return 1.0;
+      const StandardBounds b = Standardise(*this);
+      return std::clamp(NormalMass({b.alpha, (x - mean) / stddev}) / NormalMass(b), 0.0, 1.0);
+    }
+  }
+  throw std::logic_error("Distribution::ProbabilityBelow: unknown DistributionKind");
+}
+
+double Distribution::ProbabilityAbove(double x, bool inclusive) const {
+  switch (kind) {
+    case DistributionKind::kFixed: return (inclusive ? value >= x : value > x) ? 1.0 : 0.0;
+    case DistributionKind::kUniform: return std::clamp((max - x) / (max - min), 0.0, 1.0);
+    case DistributionKind::kNormal: return PhiComplement((x - mean) / stddev);
+    case DistributionKind::kTruncatedNormal: {
+      if (x <= min) return 1.0;
+      if (x >= max) return 0.0;
+      const StandardBounds b = Standardise(*this);
+      return std::clamp(NormalMass({(x - mean) / stddev, b.beta}) / NormalMass(b), 0.0, 1.0);
+    }
+  }
+  throw std::logic_error("Distribution::ProbabilityAbove: unknown DistributionKind");
+}
+
+double Distribution::SupportMin() const {
+  switch (kind) {
+    case DistributionKind::kFixed: return value;
+    case DistributionKind::kNormal: return -std::numeric_limits<double>::infinity();
+    default: return min;
+  }
+}
+
+double Distribution::SupportMax() const {
+  switch (kind) {
+    case DistributionKind::kFixed: return value;
+    case DistributionKind::kNormal: return std::numeric_limits<double>::infinity();
+    default: return max;
+  }
+}
+
 double Distribution::Mean() const {
   switch (kind) {
     case DistributionKind::kFixed: return value;

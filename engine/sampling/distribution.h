@@ -61,6 +61,15 @@ struct Distribution {
   // path ("wind.speed_mps.").
   bool IsValid(std::string* error) const;
 
+  // P(X <= x) (inclusive) or P(X < x), and P(X >= x) or P(X > x): the two differ for Fixed only.
+  // Each comes from its own tail (complements for the upper one), so a small probability keeps
+  // its digits; exactly 0 or 1 outside the support of Uniform, TruncatedNormal and Fixed.
+  double ProbabilityBelow(double x, bool inclusive) const;
+  double ProbabilityAbove(double x, bool inclusive) const;
+  // The smallest and largest value a draw can take (-inf and inf for Normal).
+  double SupportMin() const;
+  double SupportMax() const;
+
   bool IsFixed() const { return kind == DistributionKind::kFixed; }
 
   // E.g. "Uniform{min: -0.3, max: 0.3}". Numbers use the shortest representation that parses

@@ -101,7 +101,7 @@ std::string GateCommandTest::shipped_;
 TEST_F(GateCommandTest, ShippedControllersPass) {
   const Result r = Gate(PERCH_SOURCE_DIR "/configs/gate.yaml");
   EXPECT_EQ(r.exit_code, kExitSuccess) << r.out << r.err;
-  EXPECT_THAT(r.out, HasSubstr("gate: PASSED: all 24 checks within bounds"));
+  EXPECT_THAT(r.out, HasSubstr("gate: PASSED: all 26 checks within bounds"));
   EXPECT_THAT(r.out, HasSubstr("McNemar one-sided p = 1 (lost 0, gained 0)"));
   EXPECT_THAT(r.out, Not(HasSubstr("GTC (changed)")));
 }

@@ -4,7 +4,11 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
+#include <map>
+#include <set>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -12,7 +16,11 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "engine/core/format.h"
+#include "engine/core/hash.h"
+#include "engine/core/statistics.h"
 #include "engine/run.h"
 #include "engine/study_reader.h"
 #include "cli/cli_support.h"
@@ -110,7 +118,7 @@ TEST(McRunTest, PrefixStableForPseudoRandomAndSobol) {
 }
 
 TEST(McRunTest, FailingSamplesAreRecordedWithTheirReasonAndTheBatchGoesOn) {
-  // Mass dispersions below -0.235 kg leave no physical plant: those samples must fail with a
+  // Mass dispersions below -0.235 kg leave no physical plant: those samples must be recorded with a
   // reason, the others must run, and every sample must appear in the records.
   const Study study = LoadOrDie(R"(
 name: failing
@@ -128,8 +136,8 @@ monte_carlo:
   ASSERT_EQ(lines.size(), 2u + 400u);
   int failed = 0, ran = 0;
   for (std::size_t i = 2; i < lines.size(); ++i) {
-    if (lines[i].find("solver_failure") != std::string::npos) {
-      EXPECT_NE(lines[i].find("dispersed plant is invalid"), std::string::npos) << lines[i];
+    if (lines[i].find(",invalid_sample,") != std::string::npos) {
+      EXPECT_NE(lines[i].find("dispersed plant is not physical: plant.mass_kg = "), std::string::npos) << lines[i];
       ++failed;
     } else {
       ++ran;
@@ -137,7 +145,7 @@ monte_carlo:
   }
   EXPECT_GT(failed, 0);
   EXPECT_GT(ran, 0);
-  EXPECT_NE(ReadFile(dir + "/summary.json").find("\"solver_failure\""), std::string::npos);
+  EXPECT_EQ(ReadFile(dir + "/summary.json").find("\"solver_failure\""), std::string::npos);
 }
 
 TEST(McRunTest, ReplayOfOneSampleReproducesItsRecordBitForBit) {
@@ -410,6 +418,233 @@ monte_carlo:
   const std::string plain = TempDir("wall_off");
   ASSERT_EQ(RunInto(LoadOrDie(StudyWith("sobol")), plain, 2, 64).exit_code, 0);
   EXPECT_EQ(ReadFile(plain + "/summary.json").find("reproducible"), std::string::npos);
+}
+
+// --- Invalid dispersed plants (issue 13, section 2, item 2) ---
+
+// mass_kg ~ Normal(0, 0.2) around 0.235 kg: P(mass <= 0) = Phi(-1.175) = 0.12 of the samples have no
+// physical plant; P(d >= 0.188) = 0.17 more are too heavy to hover (max_thrust_ratio 1.8).
+const char* kHeavyStudy = R"(
+name: heavy
+monte_carlo:
+  samples: 400
+  seed: 11
+  perturbations:
+    u0_mps: !Uniform {min: -0.1, max: 0.1}
+    mass_kg: !Gaussian {mean: 0, stddev: 0.2}
+)";
+
+// The fields of a records row by header name.
+std::map<std::string, std::string> Row(const std::vector<std::string>& lines, std::size_t i) {
+  auto split = [](const std::string& line) {
+    std::vector<std::string> fields;
+    std::string field;
+    std::istringstream in(line);
+    while (std::getline(in, field, ',')) fields.push_back(field);
+    if (!line.empty() && line.back() == ',') fields.push_back("");
+    return fields;
+  };
+  const std::vector<std::string> names = split(lines[1]), values = split(lines[i]);
+  std::map<std::string, std::string> row;
+  for (std::size_t k = 0; k < names.size(); ++k) row[names[k]] = k < values.size() ? values[k] : "";
+  return row;
+}
+
+TEST(McInvalidSampleTest, NonPhysicalPlantsAreInvalidSamplesWithEmptyStateAndHeavyOnesCannotHover) {
+  const Study study = LoadOrDie(kHeavyStudy);
+  const std::string dir = TempDir("heavy");
+  ASSERT_EQ(RunInto(study, dir, 2, 64).exit_code, 0);
+  const std::vector<std::string> lines = Lines(ReadFile(dir + "/records.csv"));
+  ASSERT_EQ(lines.size(), 2u + 400u * study.controllers.size());
+  int invalid = 0, cannot_hover = 0, solver_failures = 0;
+  for (std::size_t i = 2; i < lines.size(); ++i) {
+    const std::map<std::string, std::string> row = Row(lines, i);
+    const double d_mass = std::stod(row.at("d_mass_kg"));
+    if (row.at("outcome") == "invalid_sample") {
+      ++invalid;
+      EXPECT_LE(0.235 + d_mass, 0.0) << lines[i];
+      EXPECT_EQ(row.at("message").rfind("dispersed plant is not physical: plant.mass_kg = ", 0), 0u) << lines[i];
+      EXPECT_NE(row.at("message").find("Violated constraint: mass_kg > 0"), std::string::npos) << lines[i];
+      for (const char* column : {"time_s", "x_m", "z_m", "pitch_rad", "u_mps", "w_mps", "q_radps"}) {
+        EXPECT_EQ(row.at(column), "") << column << " of " << lines[i];
+      }
+      EXPECT_EQ(row.at("success"), "0");
+      EXPECT_EQ(row.at("steps"), "0");
+    } else if (row.at("outcome") == "cannot_hover") {
+      ++cannot_hover;
+      EXPECT_GE(0.235 + d_mass, 1.8 * 0.235 * (1 - 1e-12)) << lines[i];
+      EXPECT_NE(row.at("message").find("Violated constraint: max_thrust_ratio > 1"), std::string::npos) << lines[i];
+      EXPECT_NE(row.at("message").find("flown anyway: it ended in "), std::string::npos) << lines[i];
+      EXPECT_NE(row.at("time_s"), "");  // flown: a real end state
+      EXPECT_GT(std::stoll(row.at("steps")), 0) << lines[i];
+      EXPECT_EQ(row.at("success"), "0");
+    } else {
+      EXPECT_GT(0.235 + d_mass, 0.0) << lines[i];
+      EXPECT_LT(0.235 + d_mass, 1.8 * 0.235) << lines[i];
+      if (row.at("outcome") == "solver_failure") ++solver_failures;
+    }
+  }
+  EXPECT_EQ(invalid % study.controllers.size(), 0u);  // the plant is the sample's: all variants at once
+  EXPECT_GT(invalid, 0);
+  EXPECT_GT(cannot_hover, 0);
+  EXPECT_EQ(solver_failures, 0);
+}
+
+TEST(McInvalidSampleTest, RatesAreOverTheValidSamplesAndTheInvalidOnesAreReportedApart) {
+  const Study study = LoadOrDie(kHeavyStudy);
+  const std::string dir = TempDir("heavy_summary");
+  const McFolderResult result = RunInto(study, dir, 2, 64);
+  ASSERT_EQ(result.exit_code, 0);
+  const nlohmann::json summary = nlohmann::json::parse(ReadFile(dir + "/summary.json"));
+  const std::vector<std::string> lines = Lines(ReadFile(dir + "/records.csv"));
+  std::set<std::string> invalid_samples;
+  for (std::size_t i = 2; i < lines.size(); ++i) {
+    const std::map<std::string, std::string> row = Row(lines, i);
+    if (row.at("outcome") == "invalid_sample") invalid_samples.insert(row.at("sample"));
+  }
+  const std::int64_t invalid = static_cast<std::int64_t>(invalid_samples.size());
+  ASSERT_GT(invalid, 0);
+  EXPECT_EQ(summary.at("samples"), 400);
+  EXPECT_EQ(summary.at("invalid_samples"), invalid);
+  EXPECT_EQ(summary.at("valid_samples"), 400 - invalid);
+  EXPECT_EQ(summary.at("invalid").at("samples").size(), invalid_samples.size());
+  EXPECT_EQ(summary.at("invalid").at("by_constraint").at("mass_kg > 0"), invalid);
+  for (const nlohmann::json& v : summary.at("variants")) {
+    const std::int64_t successes = v.at("successes");
+    EXPECT_EQ(v.at("invalid_samples"), invalid);
+    EXPECT_EQ(v.at("valid_samples"), 400 - invalid);
+    EXPECT_EQ(v.at("success_rate").get<double>(), static_cast<double>(successes) / static_cast<double>(400 - invalid));
+    const Interval cp = ClopperPearsonInterval(successes, 400 - invalid);
+    EXPECT_EQ(v.at("clopper_pearson_95")[0].get<double>(), cp.lower);
+    EXPECT_EQ(v.at("clopper_pearson_95")[1].get<double>(), cp.upper);
+    EXPECT_EQ(v.at("outcomes").at("invalid_sample"), invalid);
+    EXPECT_GT(v.at("outcomes").at("cannot_hover").get<std::int64_t>(), 0);
+    EXPECT_FALSE(v.at("outcomes").contains("solver_failure"));
+    // No invalid sample is listed as a failure without contact.
+    for (const nlohmann::json& i : v.at("failing_samples").at("no_contact")) {
+      EXPECT_FALSE(invalid_samples.count(std::to_string(i.get<std::uint64_t>()))) << i;
+    }
+  }
+  for (const nlohmann::json& p : summary.at("paired")) {
+    const std::int64_t sum = p.at("both_succeed").get<std::int64_t>() + p.at("only_a").get<std::int64_t>() +
+                             p.at("only_b").get<std::int64_t>() + p.at("neither").get<std::int64_t>();
+    EXPECT_EQ(sum, 400 - invalid);
+    EXPECT_EQ(p.at("invalid_samples"), invalid);
+  }
+  // The text states the invalid count beside every rate.
+  const std::string text = result.summary_text;
+  EXPECT_NE(text.find("invalid samples: " + std::to_string(invalid) + " of 400"), std::string::npos) << text;
+  EXPECT_NE(text.find("valid = "), std::string::npos) << text;
+  EXPECT_NE(text.find("(" + std::to_string(invalid) + " invalid)"), std::string::npos) << text;
+}
+
+TEST(McInvalidSampleTest, AResumeOverInvalidSamplesEndsIdenticalToAnUninterruptedRun) {
+  const Study study = LoadOrDie(kHeavyStudy);
+  const std::string reference = TempDir("heavy_ref"), dir = TempDir("heavy_resume");
+  ASSERT_EQ(RunInto(study, reference, 2, 40).exit_code, 0);
+  ASSERT_EQ(RunInto(study, dir, 2, 40).exit_code, 0);
+  // Keep the first three chunks (120 samples, invalid ones among them), tear the fourth.
+  const std::vector<std::string> chunks = ChunkLines(dir);
+  std::string manifest;
+  for (std::size_t i = 0; i < 5; ++i) manifest += chunks[i] + "\n";
+  WriteFile(dir + "/records.chunks", manifest);
+  std::istringstream third(chunks[4]);
+  std::string word;
+  std::uint64_t first = 0, samples = 0, end_of_third = 0;
+  third >> word >> first >> samples >> end_of_third;
+  ASSERT_EQ(first + samples, 120u);
+  ASSERT_NE(ReadFile(dir + "/records.csv").substr(0, end_of_third).find(",invalid_sample,"), std::string::npos);
+  ASSERT_EQ(::truncate((dir + "/records.csv").c_str(), static_cast<off_t>(end_of_third + 100)), 0);
+  std::filesystem::remove(dir + "/summary.json");
+  const McFolderResult resumed = ResumeInto(study, dir, 40);
+  ASSERT_EQ(resumed.exit_code, 0);
+  EXPECT_EQ(resumed.resumed_from, 120u);
+  EXPECT_EQ(ReadFile(reference + "/records.csv"), ReadFile(dir + "/records.csv"));
+  EXPECT_EQ(ReadFile(reference + "/summary.json"), ReadFile(dir + "/summary.json"));
+}
+
+TEST(McInvalidSampleTest, ShardsWithInvalidSamplesMergeIntoTheSingleRunsFiles) {
+  const Study study = LoadOrDie(kHeavyStudy);
+  const std::string single = TempDir("heavy_single");
+  ASSERT_EQ(RunInto(study, single, 2, 64).exit_code, 0);
+  MergeOptions merge;
+  for (int k = 1; k <= 2; ++k) {
+    McFolderOptions options;
+    options.folder.dir = TempDir("heavy_shard_" + std::to_string(k));
+    options.quiet = true;
+    options.run.block_size = 50;
+    options.engine_version = "test";
+    options.run.shard_index = k;
+    options.run.shard_count = 2;
+    ASSERT_EQ(RunMonteCarloIntoFolder(study, options).exit_code, 0);
+    merge.shard_dirs.push_back(options.folder.dir);
+  }
+  merge.out_dir = TempDir("heavy_merged");
+  ASSERT_EQ(ExitCodeOf(MergeShards(merge).status), 0);
+  EXPECT_EQ(ReadFile(single + "/records.csv"), ReadFile(merge.out_dir + "/records.csv"));
+  const nlohmann::json a = nlohmann::json::parse(ReadFile(single + "/summary.json"));
+  const nlohmann::json b = nlohmann::json::parse(ReadFile(merge.out_dir + "/summary.json"));
+  EXPECT_EQ(a.at("invalid"), b.at("invalid"));
+  EXPECT_EQ(a.at("variants")[0].at("success_rate"), b.at("variants")[0].at("success_rate"));
+}
+
+// Records of a perch before invalid_sample (a solver_failure with zeros for the same sample) still
+// load; a resume redoes them from the first such chunk, so the run ends as a fresh one would.
+TEST(McInvalidSampleTest, OlderRecordsStillLoadAndAResumeRedoesTheirInvalidPlants) {
+  const Study study = LoadOrDie(kHeavyStudy);
+  const std::string reference = TempDir("older_ref"), dir = TempDir("older");
+  ASSERT_EQ(RunInto(study, reference, 2, 40).exit_code, 0);
+  ASSERT_EQ(RunInto(study, dir, 2, 40).exit_code, 0);
+  // Rewrite chunk 2 (samples 40..79) as the old perch wrote it, fixing its checksum line.
+  const std::string records = ReadFile(dir + "/records.csv");
+  std::vector<std::string> chunks = ChunkLines(dir);
+  auto chunk_end = [&](std::size_t line) {
+    std::istringstream in(chunks[line]);
+    std::string word;
+    std::uint64_t first = 0, samples = 0, end = 0;
+    in >> word >> first >> samples >> end;
+    return end;
+  };
+  const std::uint64_t begin = chunk_end(2), end = chunk_end(3);
+  std::string old_rows;
+  const std::string zeros = ",0,0,0,0,0,0,0";
+  std::istringstream rows(records.substr(begin, end - begin));
+  for (std::string line; std::getline(rows, line);) {
+    const std::size_t at = line.find(",invalid_sample,0,,,,,,,");
+    if (at != std::string::npos) {
+      const std::size_t message = line.find("dispersed plant is not physical: ");
+      ASSERT_NE(message, std::string::npos) << line;
+      line = line.substr(0, at) + ",solver_failure,0" + zeros + line.substr(at + 24, message - at - 24) +
+             "dispersed plant is invalid: vehicle.mass_kg = -0.1. Violated constraint: mass_kg > 0";
+    }
+    old_rows += line + "\n";
+  }
+  ASSERT_NE(old_rows, records.substr(begin, end - begin)) << "chunk 2 holds no invalid sample to rewrite";
+  // The old rows parse.
+  std::vector<RunResult> parsed;
+  std::uint64_t parsed_samples = 0;
+  std::string error;
+  std::vector<PerturbationTarget> columns;
+  ASSERT_TRUE(ParseRecordsHeader(Lines(records)[1], &columns, &error)) << error;
+  ASSERT_TRUE(ParseRecordRows(MakeRecordsLayout(study, columns), old_rows, 40, &parsed, &parsed_samples, &error))
+      << error;
+  EXPECT_EQ(parsed_samples, 40u);
+  EXPECT_TRUE(std::any_of(parsed.begin(), parsed.end(), IsPreInvalidSampleRecord));
+  // A folder whose chunk 2 is old, cut after it: the resume redoes chunk 2 on.
+  WriteFile(dir + "/records.csv", records.substr(0, begin) + old_rows);
+  std::string manifest = chunks[0] + "\n" + chunks[1] + "\n" + chunks[2] + "\n";
+  char line[128];
+  std::snprintf(line, sizeof(line), "chunk 40 40 %llu %016llx\n",
+                static_cast<unsigned long long>(begin + old_rows.size()),
+                static_cast<unsigned long long>(Fnv1a64(old_rows)));
+  manifest += line;
+  WriteFile(dir + "/records.chunks", manifest);
+  std::filesystem::remove(dir + "/summary.json");
+  const McFolderResult resumed = ResumeInto(study, dir, 40);
+  ASSERT_EQ(resumed.exit_code, 0);
+  EXPECT_EQ(resumed.resumed_from, 40u);
+  EXPECT_EQ(ReadFile(reference + "/records.csv"), ReadFile(dir + "/records.csv"));
+  EXPECT_EQ(ReadFile(reference + "/summary.json"), ReadFile(dir + "/summary.json"));
 }
 
 }  // namespace

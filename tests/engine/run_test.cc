@@ -1,5 +1,6 @@
 // Tests for engine/run.h: one run is the study's closed loop simulated from its perturbed initial
-// state and judged against its envelope; an unphysical dispersed plant is an outcome, not a crash.
+// state and judged against its envelope; an unphysical dispersed plant is an invalid sample (not
+// simulated), one that cannot hover is flown and fails.
 #include "engine/run.h"
 #include "engine/study_reader.h"
 
@@ -56,20 +57,65 @@ TEST(RunTest, TraceIsRecordedWhenAsked) {
   EXPECT_EQ(trace.back().time_s, result.outcome.time_s);
 }
 
-TEST(RunTest, UnphysicalDispersedPlantIsAnOutcome) {
+TEST(RunTest, UnphysicalDispersedPlantIsAnInvalidSampleNotSimulated) {
   const Study study = PaperCases();
   Perturbation p{};
   p[static_cast<std::size_t>(PerturbationTarget::kMass)] = -0.3;  // 0.235 - 0.3 < 0
   Simulator simulator(study.simulation.solver);
   const RunResult result = RunOne(study, 0, p, 0, &simulator);
-  EXPECT_EQ(result.outcome.kind, OutcomeKind::kSolverFailure);
-  EXPECT_THAT(result.outcome.message, HasSubstr("dispersed plant is invalid: vehicle.mass_kg = -0.065"));
+  EXPECT_EQ(ToString(result.outcome.kind), "invalid_sample");
+  EXPECT_THAT(result.outcome.message, HasSubstr("dispersed plant is not physical: plant.mass_kg = -0.065"));
   EXPECT_THAT(result.outcome.message, HasSubstr("Violated constraint: mass_kg > 0"));
+  EXPECT_EQ(result.outcome.steps, 0);  // not simulated
   EXPECT_FALSE(result.verdict.contact);
   EXPECT_FALSE(result.verdict.success);
   for (const double m : result.verdict.margins) EXPECT_TRUE(std::isnan(m));
   // The simulator is untouched and still runs the next sample.
   EXPECT_EQ(RunOne(study, 0, Perturbation{}, 0, &simulator).outcome.kind, OutcomeKind::kContact);
+}
+
+TEST(RunTest, EachNonPhysicalPlantOrWindNamesItsConstraint) {
+  const Study study = PaperCases();
+  struct Bad { PerturbationTarget target; double value; const char* constraint; };
+  const Bad cases[] = {
+      {PerturbationTarget::kInertia, -0.002, "inertia_kgm2 > 0"},
+      {PerturbationTarget::kThrustCoefficient, -0.002, "thrust_coefficient_Ns2 > 0"},
+      {PerturbationTarget::kMotorGain, -25.0, "motor_gain_per_s > 0"},
+      {PerturbationTarget::kMaxThrustRatio, -2.0, "max_thrust_ratio > 0"},
+      {PerturbationTarget::kMinThrustRatio, -0.1, "min_thrust_ratio >= 0"},
+      {PerturbationTarget::kDrag, -0.01, "drag_coefficient_Nspm >= 0"},
+      {PerturbationTarget::kGustDuration, -0.1, "gust_duration_s >= 0"},
+  };
+  Simulator simulator(study.simulation.solver);
+  for (const Bad& bad : cases) {
+    Perturbation p{};
+    p[static_cast<std::size_t>(bad.target)] = bad.value;
+    const RunResult result = RunOne(study, 0, p, 0, &simulator);
+    EXPECT_EQ(ToString(result.outcome.kind), "invalid_sample") << ToString(bad.target);
+    EXPECT_THAT(result.outcome.message, HasSubstr(std::string("Violated constraint: ") + bad.constraint));
+  }
+}
+
+TEST(RunTest, APlantTooHeavyToHoverIsFlownAndFailsAsCannotHover) {
+  const Study study = PaperCases();
+  Perturbation p{};
+  p[static_cast<std::size_t>(PerturbationTarget::kMass)] = 0.2;  // 0.435 kg > 1.8 * 0.235 = 0.423 kg
+  Simulator simulator(study.simulation.solver);
+  for (std::size_t controller = 0; controller < study.controllers.size(); ++controller) {
+    const RunResult result = RunOne(study, controller, p, 0, &simulator);
+    // The same plant flown by hand: the recorded end is the real one.
+    Simulator other(study.simulation.solver);
+    const Outcome flown =
+        other.Run(MakeClosedLoop(study, controller, p), MakeInitialState(study, p), study.simulation.max_time_s);
+    EXPECT_EQ(ToString(result.outcome.kind), "cannot_hover");
+    EXPECT_THAT(result.outcome.message, HasSubstr("dispersed plant cannot hover: plant.max_thrust_ratio = "));
+    EXPECT_THAT(result.outcome.message, HasSubstr("Violated constraint: max_thrust_ratio > 1"));
+    EXPECT_THAT(result.outcome.message, HasSubstr("flown anyway: it ended in " + ToString(flown.kind) + " at t = "));
+    EXPECT_EQ(result.outcome.time_s, flown.time_s);
+    EXPECT_EQ(result.outcome.state, flown.state);
+    EXPECT_GT(result.outcome.steps, 0);
+    EXPECT_FALSE(result.verdict.success);  // a real failure, whatever the flight did
+  }
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 // values the runs give, a stop before the first block leaves the record marked interrupted, and a
 // study without samples is bad input.
 #include "reports/gate_record.h"
+#include "reports/baseline.h"
+#include "reports/gate.h"
 
 #include <algorithm>
 #include <array>
@@ -115,6 +117,58 @@ TEST(GateRecordTest, StudyWithoutSamplesIsBadInput) {
   const Status status = GateRecordSkeleton(study, "test", &record);
   EXPECT_EQ(status.code, StatusCode::kBadInput);
   EXPECT_FALSE(status.message.empty());
+}
+
+// Invalid samples (a mass dispersion that reaches below -0.235 kg) are counted apart from solver
+// failures, the success rate is over the valid samples, and the gate compares their count on its own.
+TEST(GateRecordTest, InvalidSamplesAreCountedApartAndTheGateComparesThemSeparately) {
+  std::string text = Replaced(ShippedGateStudy(), "samples: 2000", "samples: 100");
+  text = Replaced(text, "    z0_m: !Uniform {min: -0.03, max: 0.03}\n",
+                  "    z0_m: !Uniform {min: -0.03, max: 0.03}\n    mass_kg: !Gaussian {mean: 0, stddev: 0.2}\n");
+  Study study;
+  std::string error;
+  ASSERT_TRUE(LoadStudyFromText(text, "gate_heavy.yaml", &study, &error)) << error;
+  GateRecord record;
+  bool interrupted = true;
+  ASSERT_TRUE(RecordGateStudy(study, {2, nullptr}, "test", &record, &interrupted).ok());
+  const VariantRecord& v = record.variants[0];
+  ASSERT_TRUE(v.outcomes.count("invalid_sample")) << "no invalid sample in 100 draws";
+  const std::int64_t invalid = v.outcomes.at("invalid_sample");
+  EXPECT_GT(invalid, 0);
+  EXPECT_EQ(v.solver_failures, 0);  // an invalid plant is not a solver failure
+  // The record survives the baseline file.
+  GateRecord parsed;
+  ASSERT_TRUE(ParseBaseline(BaselineToJson(record, true), "b.json", &parsed, &error)) << error;
+  GateReport report;
+  CompareWithBaseline(study.gate, parsed, record, &report);
+  EXPECT_TRUE(report.passed()) << report.ToText();
+  bool found = false;
+  for (const GateCheck& c : report.checks) {
+    if (c.variant == v.name && c.check == "invalid samples") {
+      found = true;
+      EXPECT_EQ(c.baseline_text, std::to_string(invalid));
+      EXPECT_EQ(c.current_text, std::to_string(invalid));
+      EXPECT_FALSE(c.regressed);
+    }
+    if (c.variant == v.name && c.check == "success rate") {
+      EXPECT_THAT(c.current_text, HasSubstr("/" + std::to_string(100 - invalid) + ")"));
+    }
+    if (c.variant == v.name && c.check == "solver failures") EXPECT_EQ(c.current_text, "0");
+  }
+  EXPECT_TRUE(found) << report.ToText();
+  // A change in the invalid count (what perch accepts as a plant) fails the gate, apart from solver failures.
+  GateRecord edited = record;
+  for (VariantRecord& r : edited.variants) {
+    r.outcomes["invalid_sample"] -= 1;
+    r.outcomes["cannot_hover"] += 1;
+  }
+  GateRecord changed;
+  ASSERT_TRUE(ParseBaseline(BaselineToJson(edited, true), "b.json", &changed, &error)) << error;
+  GateReport second;
+  CompareWithBaseline(study.gate, changed, record, &second);
+  EXPECT_FALSE(second.passed());
+  EXPECT_THAT(second.ToText(), HasSubstr("REGRESSED: " + v.name + " invalid samples: " + std::to_string(invalid - 1) +
+                                         " -> " + std::to_string(invalid)));
 }
 
 }  // namespace

@@ -134,7 +134,7 @@ TEST(GateDecisionTest, TableNamesWhatRegressedByHowMuchWithTheEvidence) {
   EXPECT_THAT(text, HasSubstr("REGRESSED: V vs V success rate: 0.3000 (300/1000) -> 0.2620 (262/1000) (-0.0380"));
   EXPECT_THAT(text, HasSubstr("McNemar one-sided p = "));
   EXPECT_THAT(text, HasSubstr("(lost 40, gained 2)"));
-  EXPECT_THAT(text, HasSubstr("gate: FAILED: 1 of 2 checks regressed"));
+  EXPECT_THAT(text, HasSubstr("gate: FAILED: 1 of 3 checks regressed"));
   EXPECT_EQ(report.ToJson()["checks"][0]["regressed"], true);
 }
 

@@ -136,6 +136,26 @@ TEST(HtmlReportTest, WindAndNoiseStudyRunsAndReportsItsConditions) {
   fs::remove_all(dir);
 }
 
+// Invalid samples (a mass dispersion below -0.235 kg) are reported apart, beside every rate.
+TEST(HtmlReportTest, InvalidSamplesAreReportedApartFromTheRates) {
+  const std::string dir = ReportDir() + "_invalid";
+  fs::remove_all(dir);
+  fs::create_directories(dir + "_study");
+  const std::string study = dir + "_study/heavy.yaml";
+  std::ofstream(study) << "name: heavy\nmonte_carlo:\n  samples: 40\n  seed: 5\n  perturbations:\n"
+                          "    mass_kg: !Uniform {min: -0.4, max: 0.0}\n";
+  const std::string command = std::string(PERCH_BINARY_DIR) + "/perch mc " + study + " --quiet --out " + dir +
+                              " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  const std::string html = Read(dir + "/index.html");
+  EXPECT_NE(html.find("Invalid samples (dispersed plant or wind not physical"), std::string::npos);
+  EXPECT_NE(html.find("Violated constraints: mass_kg &gt; 0 ("), std::string::npos);
+  EXPECT_NE(html.find("<th>successes / valid samples</th><th>rate</th><th>invalid samples</th>"), std::string::npos);
+  EXPECT_NE(html.find(" invalid left out)</h3>"), std::string::npos);
+  fs::remove_all(dir);
+  fs::remove_all(dir + "_study");
+}
+
 TEST(HtmlReportTest, WithoutMatplotlibThePageSaysSoAndKeepsItsTables) {
   const std::string dir = ReportDir() + "_nofigures";
   WriteSweep(dir);

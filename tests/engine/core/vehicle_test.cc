@@ -73,5 +73,30 @@ TEST(VehicleTest, RejectsEachInvalidParameter) {
   EXPECT_TRUE(VehicleParams{}.IsValid(&error)) << error;
 }
 
+// A dispersed plant is judged in two steps: is it a plant at all (else invalid_sample), and can it
+// hover (else cannot_hover, flown and failed).
+TEST(VehicleTest, PhysicalAndAbleToHoverAreTwoChecksNamingTheirPath) {
+  std::string error;
+  VehicleParams heavy;
+  heavy.max_thrust_ratio = 0.9;
+  EXPECT_TRUE(heavy.IsPhysical(&error, "plant"));
+  EXPECT_FALSE(heavy.CanHover(&error, "plant"));
+  EXPECT_EQ(error, "plant.max_thrust_ratio = 0.9. Violated constraint: max_thrust_ratio > 1 (the rotors must be able "
+                   "to hover)");
+  VehicleParams light;
+  light.min_thrust_ratio = 1.2;
+  EXPECT_TRUE(light.IsPhysical(&error, "plant"));
+  EXPECT_FALSE(light.CanHover(&error, "plant"));
+  EXPECT_THAT(error, HasSubstr("plant.min_thrust_ratio = 1.2. Violated constraint: min_thrust_ratio < 1"));
+  VehicleParams inverted;
+  inverted.min_thrust_ratio = 2.0;
+  EXPECT_FALSE(inverted.IsPhysical(&error, "plant"));
+  EXPECT_EQ(error, "plant.min_thrust_ratio = 2. Violated constraint: min_thrust_ratio < max_thrust_ratio");
+  VehicleParams hollow;
+  hollow.mass_kg = -0.065;
+  EXPECT_FALSE(hollow.IsPhysical(&error, "plant"));
+  EXPECT_EQ(error, "plant.mass_kg = -0.065. Violated constraint: mass_kg > 0");
+}
+
 }  // namespace
 }  // namespace perch
