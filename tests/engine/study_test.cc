@@ -190,6 +190,44 @@ TEST(StudyTest, RejectsNegativeControllerGain) {
                         "pitch_gain_Nmprad >= 0"));
 }
 
+// Every type reads `mixer:` (TVLQR and the tracking laws alike), defaulting to the paper's
+// per-rotor clip, and the loop of each entry uses its own.
+TEST(StudyTest, EveryControllerTypeHasAMixer) {
+  const Study study = LoadOrDie(
+      "controllers:\n  - {name: G, type: gtc}\n  - {name: L, type: tvlqr, mixer: moment_first}\n"
+      "  - {name: M, type: mod, mixer: per_rotor_clip}\n");
+  ASSERT_EQ(study.controllers.size(), 3u);
+  EXPECT_EQ(study.controllers[0].mixer, MixerKind::kPerRotorClip);
+  EXPECT_EQ(study.controllers[1].mixer, MixerKind::kMomentFirst);
+  EXPECT_EQ(study.controllers[2].mixer, MixerKind::kPerRotorClip);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(MakeClosedLoop(study, i, {}).mixer, study.controllers[i].mixer) << i;
+  const YAML::Node resolved = YAML::Load(study.resolved_yaml);
+  EXPECT_EQ(resolved["controllers"][1]["mixer"].as<std::string>(), "moment_first");
+}
+
+TEST(StudyTest, RejectsUnknownMixer) {
+  EXPECT_THAT(LoadError("controllers:\n  - name: L\n    type: tvlqr\n    mixer: attitude_first\n"),
+              AllOf(HasSubstr("study.yaml:4:"), HasSubstr("controllers[0].mixer"), HasSubstr("attitude_first"),
+                    HasSubstr("per_rotor_clip"), HasSubstr("moment_first")));
+}
+
+// The plan's first command (m g, I thetaddot_d(0)) saturates a vehicle with little thrust margin:
+// each entry's initial rotors then come from its own mixer. With max_thrust_ratio 1.3 the nose
+// pair would need more than F_max (checked below, so the test cannot pass vacuously).
+TEST(StudyTest, InitialRotorsGoThroughEachEntrysMixer) {
+  const Study study = LoadOrDie(
+      "vehicle: {max_thrust_ratio: 1.3}\n"
+      "controllers:\n  - {name: C, type: gtc}\n  - {name: F, type: gtc, mixer: moment_first}\n");
+  const ReferencePoint& start = study.plan.start();
+  const ThrustMoment first{start.thrust_N, study.vehicle.inertia_kgm2 * start.pitch_accel_radps2};
+  const RotorSpeeds clip = MixToRotorSpeeds(MixerKind::kPerRotorClip, study.vehicle, first);
+  const RotorSpeeds shifted = MixToRotorSpeeds(MixerKind::kMomentFirst, study.vehicle, first);
+  ASSERT_NE(clip[0], shifted[0]) << "the start must saturate for the test to mean anything";
+  EXPECT_EQ(study.controllers[0].initial_rotors_radps, clip);
+  EXPECT_EQ(study.controllers[1].initial_rotors_radps, shifted);
+  EXPECT_EQ(MakeInitialState(study, 1, {})[kRotor1], shifted[0]);
+}
+
 TEST(StudyTest, RejectsControllerWithoutType) {
   EXPECT_THAT(LoadError("controllers:\n  - name: GTC\n"),
               HasSubstr("study.yaml:2: controllers[0].type is missing or empty. Expected a controller type"));
