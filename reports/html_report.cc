@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/core/format.h"
 #include "reports/output_files.h"
 #include "engine/core/text_file.h"
 
@@ -29,6 +30,17 @@ std::string Num(const nlohmann::json& v, const char* format = "%.4g") {
   char b[64];
   std::snprintf(b, sizeof(b), format, v.get<double>());
   return b;
+}
+
+// The two-sided McNemar p, or "p < 1e-300 (log10 p = ...)" where it underflowed; summaries
+// written before the log10 field show the p-value alone.
+std::string PairedPValue(const nlohmann::json& pair) {
+  const nlohmann::json& p = pair["mcnemar_p_two_sided"];
+  const auto log10_p = pair.find("mcnemar_log10_p_two_sided");
+  if (!p.is_number() || log10_p == pair.end() || !log10_p->is_number() || p.get<double>() >= 1e-300) {
+    return Num(p, "%.3g");
+  }
+  return HtmlEscape(PValueText(p.get<double>(), log10_p->get<double>()));
 }
 
 std::string Interval(const nlohmann::json& v) {
@@ -135,7 +147,7 @@ void McTables(const nlohmann::json& s, std::ostringstream& out) {
     for (const auto& p : s["paired"]) {
       out << "<tr><td>" << HtmlEscape(p.value("a", "") + " vs " + p.value("b", "")) << "</td><td>"
           << p.value("both_succeed", 0) << "</td><td>" << p.value("only_a", 0) << "</td><td>" << p.value("only_b", 0)
-          << "</td><td>" << p.value("neither", 0) << "</td><td>" << Num(p["mcnemar_p_two_sided"], "%.3g")
+          << "</td><td>" << p.value("neither", 0) << "</td><td>" << PairedPValue(p)
           << "</td></tr>\n";
     }
     out << "</table>\n";

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "engine/core/format.h"
+
 namespace perch {
 namespace {
 
@@ -84,7 +86,11 @@ nlohmann::json PairedJson(const McSummary& summary) {
                        {"neither", p.neither},
                        {"mcnemar_p_two_sided", m.p_two_sided},
                        {"mcnemar_p_a_better", m.p_a_better},
-                       {"mcnemar_p_b_better", m.p_b_better}});
+                       {"mcnemar_p_b_better", m.p_b_better},
+                       // Finite where the p-values underflow to 0 (engine/core/statistics.h).
+                       {"mcnemar_log10_p_two_sided", m.log10_p_two_sided},
+                       {"mcnemar_log10_p_a_better", m.log10_p_a_better},
+                       {"mcnemar_log10_p_b_better", m.log10_p_b_better}});
     }
   }
   return pairs;
@@ -162,12 +168,13 @@ std::string SummaryText(const McSummary& summary) {
       const PairedTable p = summary.Paired(a, b);
       const McNemarResult m = McNemarExact(p.only_a, p.only_b);
       std::snprintf(line, sizeof(line),
-                    "paired %s vs %s: both %lld, only %s %lld, only %s %lld, neither %lld; McNemar exact p = %.4g "
+                    "paired %s vs %s: both %lld, only %s %lld, only %s %lld, neither %lld; McNemar exact %s "
                     "(two-sided)\n",
                     study.controllers[a].name.c_str(), study.controllers[b].name.c_str(),
                     static_cast<long long>(p.both), study.controllers[a].name.c_str(),
                     static_cast<long long>(p.only_a), study.controllers[b].name.c_str(),
-                    static_cast<long long>(p.only_b), static_cast<long long>(p.neither), m.p_two_sided);
+                    static_cast<long long>(p.only_b), static_cast<long long>(p.neither),
+                    PValueText(m.p_two_sided, m.log10_p_two_sided).c_str());
       out << line;
     }
   }

@@ -141,6 +141,28 @@ double BinomialUpperTail(std::int64_t k, std::int64_t n, double q) {
                             BoostPolicy());
 }
 
+// Below this a tail is summed in log space: log10 of a subnormal has lost digits, and 0 has none.
+constexpr double kSmallestDirectTail = 1e-290;
+
+// ln P(X >= k), X ~ Binomial(n, 1/2), for n / 2 < k <= n, as the log-sum-exp of the terms
+// ln C(n, j) - n ln 2, j = k .. n. They fall off by (n - j) / (j + 1) < 1 from the first, so the
+// sum stops once a term is below 1e-18 of the first (or at j = n).
+double LogBinomialUpperTailHalfBySum(std::int64_t k, std::int64_t n) {
+  const double nd = static_cast<double>(n);
+  const double kd = static_cast<double>(k);
+  const double log_first = std::lgamma(nd + 1.0) - std::lgamma(kd + 1.0) - std::lgamma(nd - kd + 1.0) -
+                           nd * std::log(2.0);
+  constexpr double kNegligible = -41.5;  // ln 1e-18
+  double sum = 1.0;                      // the terms over the first one
+  double log_ratio = 0.0;
+  for (std::int64_t j = k; j < n; ++j) {
+    log_ratio += std::log(static_cast<double>(n - j) / static_cast<double>(j + 1));
+    if (log_ratio < kNegligible) break;
+    sum += std::exp(log_ratio);
+  }
+  return log_first + std::log(sum);
+}
+
 // P(X <= k - 1) = P(X < k) for 1 <= k <= n: the complement of the above, evaluated directly so
 // that small lower tails keep their relative accuracy.
 double BinomialLowerTailBelow(std::int64_t k, std::int64_t n, double q) {
@@ -272,13 +294,26 @@ McNemarResult McNemarExact(std::int64_t only_a, std::int64_t only_b) {
     ThrowInvalid(kFunction, "only_a = " + ToString(only_a) + ", only_b = " + ToString(only_b),
                  "only_a + only_b fits in std::int64_t");
   }
-  McNemarResult result{only_a, only_b, 1.0, 1.0, 1.0};
+  McNemarResult result{only_a, only_b, 1.0, 1.0, 1.0, 0.0, 0.0, 0.0};
   const std::int64_t discordant = only_a + only_b;
   if (discordant == 0) return result;
   result.p_a_better = BinomialUpperTail(only_a, discordant, 0.5);
   result.p_b_better = BinomialUpperTail(only_b, discordant, 0.5);
   result.p_two_sided = std::min(1.0, 2.0 * std::min(result.p_a_better, result.p_b_better));
+  result.log10_p_a_better = Log10BinomialUpperTailHalf(only_a, discordant);
+  result.log10_p_b_better = Log10BinomialUpperTailHalf(only_b, discordant);
+  result.log10_p_two_sided =
+      std::min(0.0, std::log10(2.0) + std::min(result.log10_p_a_better, result.log10_p_b_better));
   return result;
+}
+
+double Log10BinomialUpperTailHalf(std::int64_t k, std::int64_t n) {
+  constexpr std::string_view kFunction = "Log10BinomialUpperTailHalf";
+  CheckCounts(kFunction, "k", k, "n", n);
+  const double p = BinomialUpperTail(k, n, 0.5);
+  if (p >= kSmallestDirectTail) return std::log10(p);
+  // Only a tail far beyond the mean gets here (P(X >= k) >= 1/2 for k <= n / 2).
+  return LogBinomialUpperTailHalfBySum(k, n) / std::log(10.0);
 }
 
 PairedTable Tabulate(std::span<const bool> a, std::span<const bool> b) {

@@ -43,12 +43,22 @@ struct McNemarResult {
   double p_two_sided;   // min(1, 2 * min(p_a_better, p_b_better)).
   double p_a_better;    // One-sided, H1: A better. P(X >= only_a | H0), X ~ Binomial(n, 1/2).
   double p_b_better;    // One-sided, H1: B better. P(X >= only_b | H0).
+  // The same three as log10, finite where the p-values underflow to 0 (a million discordant
+  // pairs one way: log10 p = -301030.0); print them with PValueText (engine/core/format.h).
+  double log10_p_two_sided;
+  double log10_p_a_better;
+  double log10_p_b_better;
 };
 
 // Exact binomial tail sums through the regularised incomplete beta function, which stays
 // accurate for counts in the millions (no factorials, no term-by-term sums). No discordant
-// pairs gives every p-value == 1.
+// pairs gives every p-value == 1. The log10 p-values are log10 of those while the tail is a
+// normal double (>= 1e-290), and below that the exact tail summed in log space (lgamma and
+// log-sum-exp over its terms, which then fall off geometrically).
 McNemarResult McNemarExact(std::int64_t only_a, std::int64_t only_b);
+
+// log10 P(X >= k), X ~ Binomial(n, 1/2), for 0 <= k <= n, computed as McNemarExact does.
+double Log10BinomialUpperTailHalf(std::int64_t k, std::int64_t n);
 
 // Counts of a 2x2 table of paired binary outcomes.
 struct PairedTable {

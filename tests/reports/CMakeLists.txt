@@ -14,3 +14,4 @@ endif()
 perch_test(html_report_test SOURCES html_report_test.cc LIBS perch_sweeps)
 add_dependencies(html_report_test perch)  # the wind study runs through the binary
 perch_test(sensitivity_report_test SOURCES sensitivity_report_test.cc LIBS perch_reports GTest::gmock)
+perch_test(summary_report_test SOURCES summary_report_test.cc LIBS perch_reports GTest::gmock)

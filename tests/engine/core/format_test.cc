@@ -27,6 +27,15 @@ TEST(FormatTest, ShortestDecimalThatRoundTrips) {
   }
 }
 
+// A p-value that underflowed (or lost its digits) prints its log10, never "0".
+TEST(FormatTest, PValueTextShowsLog10BelowTheDoubleRange) {
+  EXPECT_EQ(PValueText(0.0, -412.34), "p < 1e-300 (log10 p = -412.3)");
+  EXPECT_EQ(PValueText(4.9e-324, -323.3), "p < 1e-300 (log10 p = -323.3)");
+  EXPECT_EQ(PValueText(0.0123456, -1.9085), "p = 0.01235");
+  EXPECT_EQ(PValueText(2e-300, -299.7, "%.3g"), "p = 2e-300");
+  EXPECT_EQ(PValueText(1.0, 0.0), "p = 1");
+}
+
 TEST(FormatTest, ViolatedConstraintUsesTheCeresWording) {
   EXPECT_EQ(ViolatedConstraint("vehicle.mass_kg", -1.0, "mass_kg > 0"),
             "vehicle.mass_kg = -1. Violated constraint: mass_kg > 0");

@@ -10,6 +10,7 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <boost/math/special_functions/erf.hpp>
@@ -244,6 +245,59 @@ TEST(McNemarExactTest, ExtremeTailUnderflowsToZero) {
   EXPECT_EQ(result.p_b_better, 0.0);
   EXPECT_EQ(result.p_two_sided, 0.0);
   EXPECT_EQ(result.p_a_better, 1.0);
+}
+
+// log10 p against closed forms. All discordant pairs one way: P(X >= n | n) = 2^-n; all but one:
+// P(X >= n - 1 | n) = (n + 1) 2^-n. n = 2000 and 3000 underflow double (2^-2000 ~ 1e-602).
+TEST(McNemarExactTest, Log10PMatchesClosedFormsBeyondUnderflow) {
+  const McNemarResult all = McNemarExact(0, 2000);
+  EXPECT_EQ(all.p_b_better, 0.0);
+  EXPECT_NEAR(all.log10_p_b_better, -2000.0 * std::log10(2.0), 1e-9);
+  EXPECT_NEAR(all.log10_p_two_sided, -1999.0 * std::log10(2.0), 1e-9);
+  EXPECT_EQ(all.log10_p_a_better, 0.0);
+
+  const McNemarResult all_but_one = McNemarExact(1, 2999);
+  EXPECT_NEAR(all_but_one.log10_p_b_better, std::log10(3001.0) - 3000.0 * std::log10(2.0), 1e-9);
+  EXPECT_NEAR(all_but_one.log10_p_a_better, 0.0, 1e-15);  // P(X >= 1) = 1 - 2^-3000
+
+  // A normal-range tail: log10 of the p-value itself (11 / 1024, as above).
+  const McNemarResult small = McNemarExact(1, 9);
+  EXPECT_NEAR(small.log10_p_b_better, std::log10(11.0 / 1024.0), 1e-14);
+  EXPECT_NEAR(small.log10_p_two_sided, std::log10(2.0 * 11.0 / 1024.0), 1e-14);
+}
+
+// Large counts against the Bahadur-Rao asymptote of the binomial tail, a closed form independent
+// of the term sum: with a = k / n > 1/2 and D = a ln(2a) + (1 - a) ln(2(1 - a)),
+//   ln P(X >= k) = -n D - ln(2 pi n a (1 - a)) / 2 - ln(1 - (1 - a) / a) + O(1 / (n (2a - 1)^2)),
+// so the tolerance is a few times that order. And against 30-digit values from mpmath:
+// log10(binomial(n, k) 2^-n hyp2f1(1, k - n; k + 1; -1)), the exact tail.
+TEST(McNemarExactTest, Log10PMatchesLargeDeviationAsymptoteForMillions) {
+  struct Case {
+    std::int64_t lost, gained;
+    double mpmath_log10_p;  // NaN: not pinned
+  };
+  const double kNotPinned = std::numeric_limits<double>::quiet_NaN();
+  for (const Case& c : {Case{700000, 300000, -35737.8172531572923}, Case{1500000, 1200000, -7255.82099007663766},
+                        Case{2000000, 0, kNotPinned}}) {
+    const double n = static_cast<double>(c.lost + c.gained);
+    const double a = static_cast<double>(c.lost) / n;
+    double log_p = -n * std::log(2.0);  // exact when gained = 0: 2^-n
+    double tolerance = 1e-9;
+    if (c.gained > 0) {
+      const double d = a * std::log(2.0 * a) + (1.0 - a) * std::log(2.0 * (1.0 - a));
+      log_p = -n * d - 0.5 * std::log(2.0 * M_PI * n * a * (1.0 - a)) - std::log(1.0 - (1.0 - a) / a);
+      tolerance = 3.0 / (n * (2.0 * a - 1.0) * (2.0 * a - 1.0));
+    }
+    const McNemarResult m = McNemarExact(c.gained, c.lost);
+    EXPECT_EQ(m.p_b_better, 0.0) << c.lost << " vs " << c.gained;
+    EXPECT_NEAR(m.log10_p_b_better, log_p / std::log(10.0), tolerance) << c.lost << " vs " << c.gained;
+    if (!std::isnan(c.mpmath_log10_p)) EXPECT_NEAR(m.log10_p_b_better, c.mpmath_log10_p, 1e-7);
+  }
+}
+
+TEST(McNemarExactTest, Log10PRejectsCountsOutOfRange) {
+  EXPECT_EQ(InvalidArgumentMessage([] { Log10BinomialUpperTailHalf(5, 4); }),
+            "Log10BinomialUpperTailHalf: invalid argument. k = 5, n = 4. Violated constraint: 0 <= k <= n");
 }
 
 TEST(McNemarExactTest, RejectsNegativeCounts) {
