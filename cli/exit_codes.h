@@ -8,6 +8,10 @@ enum ExitCode : int {
   kExitCheckFailed = 1,   // a check found a problem (the gate found a regression)
   kExitBadInput = 2,      // bad input or usage, CLI11's parse errors included
   kExitRuntimeFailure = 3,  // a run-time failure, e.g. I/O
+  // Not an error: the run finished and every file is whole, but the stopping target it was given
+  // was not met (perch mc --until-halfwidth stopped at --max-samples; summary.json says
+  // "target_reached": false).
+  kExitTargetNotReached = 4,
   kExitInterrupted = 130, // SIGINT
 };
 

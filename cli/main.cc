@@ -23,7 +23,7 @@ int Main(int argc, char** argv) {
                                                                   : " (SUNDIALS: Debian binary, unoptimised)"));
   app.require_subcommand(0, 1);
   app.footer("Exit codes: 0 success, 1 a check failed, 2 bad input or usage, 3 run-time failure (I/O), "
-             "130 interrupted.");
+             "4 finished but its target not reached (mc --until-halfwidth at --max-samples), 130 interrupted.");
 
   static std::atomic<bool> stop_requested{false};
   const CliContext context{PERCH_VERSION, &stop_requested};

@@ -82,7 +82,12 @@ std::string SummaryLines(const McSummary& summary, const RunFolder& folder, cons
   if (options.until_halfwidth > 0.0) {
     text += "until-halfwidth " + std::to_string(options.until_halfwidth) + ": " +
             (report.stopped_by_halfwidth ? "reached" : "NOT reached") + " after " + std::to_string(report.done) +
-            " samples\n";
+            " samples" +
+            (report.stopped_by_halfwidth || report.interrupted
+                 ? std::string()
+                 : " (the --max-samples cap; summary.json: \"target_reached\": false; exit " +
+                       std::to_string(kExitTargetNotReached) + ")") +
+            "\n";
   }
   return text;
 }
@@ -161,8 +166,11 @@ McFolderResult RunMonteCarloIntoFolder(const Study& study, const McFolderOptions
   } else {
     results = SummaryJson(summary, provenance);
     if (options.until_halfwidth > 0.0) {
-      results["until_halfwidth"] = {
-          {"target", options.until_halfwidth}, {"reached", report.stopped_by_halfwidth}, {"samples_used", report.done}};
+      // Beside "complete": a run can be whole (complete) and still not have met its target.
+      results["target_reached"] = report.stopped_by_halfwidth;
+      results["until_halfwidth"] = {{"target", options.until_halfwidth},
+                                    {"max_samples", options.max_samples},
+                                    {"samples_used", report.done}};
     }
   }
   const nlohmann::json info =
@@ -172,7 +180,9 @@ McFolderResult RunMonteCarloIntoFolder(const Study& study, const McFolderOptions
   outcome.samples_done = report.done;
   outcome.resumed_from = start;
   outcome.summary_text = SummaryLines(summary, folder, range, options, report);
-  outcome.exit_code = report.interrupted ? kExitInterrupted : kExitSuccess;
+  outcome.exit_code = report.interrupted ? kExitInterrupted
+                      : options.until_halfwidth > 0.0 && !report.stopped_by_halfwidth ? kExitTargetNotReached
+                                                                                      : kExitSuccess;
   return outcome;
 }
 
@@ -219,7 +229,9 @@ int RunMcCommand(const McArguments& args, const CliContext& context) {
   std::signal(SIGINT, OnInterrupt);
   const McFolderResult result = RunMonteCarloIntoFolder(study, run);
   std::signal(SIGINT, SIG_DFL);
-  if (result.exit_code != kExitSuccess && result.exit_code != kExitInterrupted) return result.exit_code;
+  const bool written = result.exit_code == kExitSuccess || result.exit_code == kExitInterrupted ||
+                       result.exit_code == kExitTargetNotReached;
+  if (!written) return result.exit_code;
   if (!args.quiet && result.writer) {
     std::cout << PlanSummary(study) << result.summary_text;
     std::cout << (result.interrupted ? "INTERRUPTED: partial results (" : "wrote ") << out_dir
@@ -254,7 +266,8 @@ void AddMcCommand(CLI::App& app, const CliContext& context, CommandList* command
   command->add_option("--out", mc->out, "Output folder (default perch-out/<study name>/mc)");
   command->add_option("--until-halfwidth", mc->until_halfwidth,
                       "Keep adding samples, in index order, until every variant's 95% Wilson interval is "
-                      "narrower than +-H (checked after each block of 1024 samples)")
+                      "narrower than +-H (checked after each block of 1024 samples). Stopping at --max-samples "
+                      "without reaching it writes every file but exits 4 (summary.json: \"target_reached\": false)")
       ->check(CLI::Range(1e-6, 0.5));
   command->add_option("--max-samples", mc->max_samples, "Cap for --until-halfwidth (default 10000000)")
       ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 40));

@@ -11,11 +11,13 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "engine/core/format.h"
 #include "engine/run.h"
 #include "engine/study_reader.h"
 #include "cli/cli_support.h"
+#include "cli/exit_codes.h"
 #include "reports/mc_merge.h"
 #include "reports/records_csv.h"
 
@@ -189,7 +191,30 @@ TEST(McRunTest, UntilHalfwidthStopsWhenEveryIntervalIsNarrowEnough) {
   // on a block boundary.
   EXPECT_LE(result.samples_done, 1024u);
   EXPECT_EQ(result.samples_done % 256, 0u);
-  EXPECT_NE(ReadFile(options.folder.dir + "/summary.json").find("\"reached\": true"), std::string::npos);
+  const nlohmann::json summary = nlohmann::json::parse(ReadFile(options.folder.dir + "/summary.json"));
+  EXPECT_EQ(summary["target_reached"], true);
+  EXPECT_EQ(summary["complete"], true);
+}
+
+// At the cap without the target: the files are whole (complete), but summary.json and the exit
+// status say the target was not reached.
+TEST(McRunTest, UntilHalfwidthStoppedByTheCapSaysTheTargetWasNotReached) {
+  const Study study = LoadOrDie(StudyWith("pseudo_random"));
+  McFolderOptions options;
+  options.folder.dir = TempDir("halfwidth_cap");
+  options.quiet = true;
+  options.run.block_size = 256;
+  options.run.until_halfwidth = 0.01;  // needs ~9600 samples at p = 0.5
+  options.run.max_samples = 512;
+  const McFolderResult result = RunMonteCarloIntoFolder(study, options);
+  EXPECT_EQ(result.exit_code, kExitTargetNotReached);
+  EXPECT_NE(result.exit_code, 0);
+  EXPECT_EQ(result.samples_done, 512u);
+  const nlohmann::json summary = nlohmann::json::parse(ReadFile(options.folder.dir + "/summary.json"));
+  EXPECT_EQ(summary["target_reached"], false);
+  EXPECT_EQ(summary["complete"], true);
+  EXPECT_EQ(summary["until_halfwidth"]["max_samples"], 512);
+  EXPECT_NE(result.summary_text.find("NOT reached"), std::string::npos);
 }
 
 // --- Shards, merge, checkpoint and resume (issue 7) ---
