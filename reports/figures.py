@@ -102,7 +102,8 @@ def sweep_figures(figs, sweep):
                 figs.save(fig, f"map_{v['name']}_{field}", f"{v['name']} {name}",
                           "Per grid point; cyan: the 50 % success boundary.", section)
             # Most-failing criterion as categories.
-            fails = v["most_failing"]
+            # null: a point that did not run (an interrupted sweep); shown as its own category.
+            fails = [["not run" if f is None else f for f in row] for row in v["most_failing"]]
             names = sorted({f for row in fails for f in row})
             index = {n: i for i, n in enumerate(names)}
             data = np.array([[index[f] for f in row] for row in fails], dtype=float)

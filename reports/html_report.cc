@@ -169,7 +169,11 @@ void SweepTables(const nlohmann::json& s, std::ostringstream& out) {
   out << "<table><tr><th>runs used</th><th>uniform grid</th><th>share</th><th>points evaluated</th></tr>"
       << "<tr><td>" << s.value("runs", 0ULL) << "</td><td>" << s.value("uniform_runs", 0ULL) << "</td><td>"
       << Num(s.value("run_fraction_of_uniform", 0.0) * 100.0, "%.1f") << " %</td><td>" << s.value("nodes_evaluated", 0ULL)
-      << " of " << s.value("nodes", 0ULL) << "</td></tr></table>\n";
+      << " of " << s.value("nodes", 0ULL)
+      << (s.value("nodes_not_run", 0ULL) > 0 ? "; " + std::to_string(s.value("nodes_not_run", 0ULL)) +
+                                                   " not run (empty in the maps)"
+                                             : std::string())
+      << "</td></tr></table>\n";
   if (s.contains("sensitivity_seed") && s["sensitivity_seed"].is_object()) {
     const nlohmann::json& seed = s["sensitivity_seed"];
     std::string unseeded;
@@ -191,9 +195,13 @@ void SweepTables(const nlohmann::json& s, std::ostringstream& out) {
          "<th>most-failing criterion (points)</th></tr>\n";
   for (const auto& v : s["variants"]) {
     double sum = 0.0;
-    long long n = 0, above = 0;
+    long long n = 0, above = 0, not_run = 0;
     std::map<std::string, long long> failing;
     auto visit = [&](const nlohmann::json& rate, const nlohmann::json& fail) {
+      if (!rate.is_number()) {  // a point that did not run (an interrupted sweep)
+        ++not_run;
+        return;
+      }
       sum += rate.get<double>();
       ++n;
       if (rate.get<double>() >= 0.5) ++above;
@@ -211,7 +219,9 @@ void SweepTables(const nlohmann::json& s, std::ostringstream& out) {
     std::string f;
     for (const auto& [name, count] : failing) f += (f.empty() ? "" : ", ") + name + " " + std::to_string(count);
     out << "<tr><td>" << HtmlEscape(v.value("name", "")) << "</td><td>" << Num(n ? sum / n : 0.0, "%.4f")
-        << "</td><td>" << above << " / " << n << "</td><td>" << HtmlEscape(f) << "</td></tr>\n";
+        << "</td><td>" << above << " / " << n
+        << (not_run > 0 ? " (" + std::to_string(not_run) + " points not run)" : std::string()) << "</td><td>"
+        << HtmlEscape(f) << "</td></tr>\n";
   }
   out << "</table>\n<p>Per-point values (rate, Wilson interval, contact speed quantiles, |W|, most-failing "
          "criterion) are in <a href=\"sweep_cells.csv\">sweep_cells.csv</a>; the 50 % boundary as segments in "

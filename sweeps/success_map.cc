@@ -85,6 +85,7 @@ std::vector<ContourSegment> MarchingSquares(const std::vector<double>& xs, const
       const std::array<double, 4> cv = {v(i, j), v(i + 1, j), v(i + 1, j + 1), v(i, j + 1)};
       const std::array<std::array<double, 2>, 4> cp = {{{xs[i], ys[j]}, {xs[i + 1], ys[j]},
                                                         {xs[i + 1], ys[j + 1]}, {xs[i], ys[j + 1]}}};
+      if (std::any_of(cv.begin(), cv.end(), [](double value) { return std::isnan(value); })) continue;
       int mask = 0;
       for (int c = 0; c < 4; ++c) mask |= (cv[c] >= level ? 1 : 0) << c;
       if (mask == 0 || mask == 15) continue;
@@ -125,6 +126,7 @@ std::vector<ContourSegment> MarchingSquares(const std::vector<double>& xs, const
 std::vector<double> LevelCrossings(const std::vector<double>& xs, const std::vector<double>& values, double level) {
   std::vector<double> out;
   for (std::size_t i = 0; i + 1 < xs.size() && i + 1 < values.size(); ++i) {
+    if (std::isnan(values[i]) || std::isnan(values[i + 1])) continue;
     const bool a = values[i] >= level, b = values[i + 1] >= level;
     if (a == b) continue;
     const double t = (level - values[i]) / (values[i + 1] - values[i]);
@@ -167,7 +169,7 @@ nlohmann::json SuccessMapJson(const Grid& grid, const SuccessMap& map) {
       for (int f = 0; f < 7; ++f) row[f].push_back(NumberOrNull(values[f]));
       row[7].push_back(c.evaluated);
       row[8].push_back(c.samples);
-      row[9].push_back(c.most_failing);
+      row[9].push_back(c.most_failing.empty() ? nlohmann::json(nullptr) : nlohmann::json(c.most_failing));
     }
     const char* names[] = {"success_rate", "wilson_lower", "wilson_upper", "median_u_mps", "p95_u_mps",
                            "median_abs_w_mps", "p95_abs_w_mps", "evaluated", "samples", "most_failing"};
@@ -189,7 +191,8 @@ nlohmann::json SuccessMapJson(const Grid& grid, const SuccessMap& map) {
 std::string SuccessMapsCsv(const Grid& grid, const std::vector<SuccessMap>& maps) {
   std::ostringstream out;
   out << "# perch sweep cells; one row per grid point and controller; evaluated = 0 marks a point filled from "
-         "a settled coarse cell (adaptive); empty = not available\n";
+         "a settled coarse cell (adaptive), or, with an empty success_rate and most_failing, a point that did not "
+         "run (an interrupted sweep); empty = not available\n";
   out << "controller,i,j," << ToString(grid.axes()[0].target) << ","
       << (grid.dimensions() == 2 ? ToString(grid.axes()[1].target) : std::string("unused"))
       << ",evaluated,samples,successes,success_rate,wilson_lower,wilson_upper,median_u_mps,p95_u_mps,"

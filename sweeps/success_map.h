@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -15,15 +16,22 @@
 
 namespace perch {
 
+// A grid point's statistics for one variant. Default-constructed it is a point that did not run
+// (an interrupted sweep, or an adaptive level never reached): not evaluated, every statistic NaN
+// (empty in CSV, null in JSON) and no most-failing criterion.
 struct MapCell {
-  bool evaluated = false;  // false: filled from the corners of a settled coarse cell (adaptive)
+  bool evaluated = false;  // false: not run, or filled from the corners of a settled coarse cell (adaptive)
   std::int64_t samples = 0;
   std::int64_t successes = 0;
-  double success_rate = 0.0;
-  double wilson_lower = 0.0, wilson_upper = 1.0;  // NaN when not evaluated
-  double median_u_mps = 0.0, p95_u_mps = 0.0;     // NaN without any contact
-  double median_abs_w_mps = 0.0, p95_abs_w_mps = 0.0;
-  std::string most_failing = "none";  // a criterion name, "no_contact", or "none"
+  double success_rate = kNotRun;
+  double wilson_lower = kNotRun, wilson_upper = kNotRun;  // NaN when not evaluated
+  double median_u_mps = kNotRun, p95_u_mps = kNotRun;     // NaN without any contact
+  double median_abs_w_mps = kNotRun, p95_abs_w_mps = kNotRun;
+  std::string most_failing;  // a criterion name, "no_contact", or "none"; empty: not run
+
+  static constexpr double kNotRun = std::numeric_limits<double>::quiet_NaN();
+  // Neither evaluated nor filled in: there is nothing at this point.
+  bool not_run() const { return !evaluated && most_failing.empty(); }
 };
 
 struct ContourSegment {
@@ -45,10 +53,11 @@ MapCell SummarizeCell(const CellStats& stats);
 MapCell BlendCells(const std::array<const MapCell*, 4>& corners, const std::array<double, 4>& weights);
 
 // Marching squares on values[i * ny + j] at (xs[i], ys[j]), level `level`; the ambiguous saddle is
-// resolved by the cell's mean. Segment ends are linear interpolations along cell edges.
+// resolved by the cell's mean. A cell with a NaN corner (a point not run) has no segment. Segment ends are linear interpolations along cell edges.
 std::vector<ContourSegment> MarchingSquares(const std::vector<double>& xs, const std::vector<double>& ys,
                                             const std::vector<double>& values, double level);
-// Positions along xs where values cross `level` (linear interpolation; exact hits once).
+// Positions along xs where values cross `level` (linear interpolation; exact hits once); none
+// between a point and a NaN neighbour (not run).
 std::vector<double> LevelCrossings(const std::vector<double>& xs, const std::vector<double>& values, double level);
 
 // Computes contour (2-D) or crossings (1-D) of map->cells' success rates.

@@ -106,18 +106,22 @@ struct SweepRun {
   SweepResult* result;
   std::size_t variants;
   std::vector<CellStats> stats;
-  std::vector<std::vector<MapCell>> cells;  // [variant][node]
+  std::vector<std::vector<MapCell>> cells;  // [variant][node]; MapCell{} until evaluated: not run
+  std::vector<bool> scheduled;              // per node: handed to an evaluation (run or cut short)
 
   SweepRun(const Study& s, const Grid& g, SweepResult* r)
       : study(s), grid(g), result(r), variants(s.controllers.size()),
-        stats(g.node_count() * variants), cells(variants, std::vector<MapCell>(g.node_count())) {}
+        stats(g.node_count() * variants), cells(variants, std::vector<MapCell>(g.node_count())),
+        scheduled(g.node_count(), false) {}
 
-  // Evaluates the nodes not yet evaluated; false when stopped or when a block could not be stored.
+  // Evaluates the nodes not yet scheduled; false when stopped or when a block could not be stored.
+  // A node counts as evaluated only when all its samples ran: one an interruption cut short (or
+  // never reached) keeps the not-run cell, and its partial runs stay in records.csv only.
   bool Evaluate(const std::vector<std::size_t>& nodes, const std::string& label) {
     std::vector<std::size_t> todo;
     for (std::size_t n : nodes) {
-      if (!result->evaluated[n]) {
-        result->evaluated[n] = true;
+      if (!scheduled[n]) {
+        scheduled[n] = true;
         todo.push_back(n);
       }
     }
@@ -126,13 +130,17 @@ struct SweepRun {
     eval.progress_label = "perch sweep " + study.name + " " + label;
     const GridEvaluationReport report = EvaluateNodes(study, grid, todo, result->samples, eval, &stats);
     result->samples += report.runs;
-    result->nodes_evaluated += todo.size();
-    result->nodes_per_level.push_back(todo.size());
     result->wall_seconds += report.wall_seconds;
     result->threads = std::max(result->threads, report.threads);
+    std::uint64_t completed = 0;
     for (std::size_t n : todo) {
+      if (stats[n * variants].samples != static_cast<std::int64_t>(grid.samples_per_node())) continue;
+      result->evaluated[n] = true;
+      ++completed;
       for (std::size_t k = 0; k < variants; ++k) cells[k][n] = SummarizeCell(stats[n * variants + k]);
     }
+    result->nodes_evaluated += completed;
+    result->nodes_per_level.push_back(completed);
     if (report.interrupted) result->interrupted = true;
     return !report.interrupted && !report.failed;
   }
@@ -192,7 +200,8 @@ void FillSettled(SweepRun* run, const std::vector<Square>& settled) {
     for (int a = 0; a <= s.step; ++a) {
       for (int b = 0; b <= jmax; ++b) {
         const std::size_t node = grid.Node(s.i0 + a, s.j0 + b);
-        if (run->result->evaluated[node] || cells[0][node].samples < 0) continue;
+        // A node scheduled for evaluation is the evaluation's (not run if it was cut short).
+        if (run->scheduled[node] || cells[0][node].samples < 0) continue;
         const double u = static_cast<double>(a) / s.step, v = jmax > 0 ? static_cast<double>(b) / s.step : 0.0;
         const std::array<double, 4> w = {(1 - u) * (1 - v), u * (1 - v), u * v, (1 - u) * v};
         for (std::size_t k = 0; k < run->variants; ++k) {
@@ -288,6 +297,17 @@ bool RunSweep(const Study& study, const SweepOptions& options, SweepResult* resu
   return true;
 }
 
+namespace {
+
+// Points with nothing at them: neither evaluated nor filled from a settled square.
+std::uint64_t NodesNotRun(const SweepResult& result) {
+  if (result.maps.empty()) return 0;
+  const std::vector<MapCell>& cells = result.maps.front().cells;
+  return static_cast<std::uint64_t>(std::count_if(cells.begin(), cells.end(), [](const MapCell& c) { return c.not_run(); }));
+}
+
+}  // namespace
+
 nlohmann::json SweepJson(const Study& study, const Grid& grid, const SweepOptions& options,
                          const SweepResult& result) {
   nlohmann::json j;
@@ -334,6 +354,7 @@ nlohmann::json SweepJson(const Study& study, const Grid& grid, const SweepOption
   }
   j["nodes"] = grid.node_count();
   j["nodes_evaluated"] = result.nodes_evaluated;
+  j["nodes_not_run"] = NodesNotRun(result);
   j["nodes_per_level"] = result.nodes_per_level;
   j["samples"] = result.samples;
   j["uniform_samples"] = result.uniform_samples;
@@ -362,12 +383,22 @@ std::string SweepSummaryText(const Study& study, const Grid& grid, const SweepOp
   out << ", " << (grid.inner_monte_carlo() ? std::to_string(grid.samples_per_node()) + " inner samples per point"
                                            : std::string("one deterministic run per point"))
       << "\n";
+  const std::uint64_t not_run = NodesNotRun(result);
+  if (not_run > 0) {
+    out << "  " << not_run << " of " << grid.node_count()
+        << " points not run (interrupted): they are left out of every number below and empty in the maps\n";
+  }
   for (const SuccessMap& m : result.maps) {
     double sum = 0.0;
-    for (const MapCell& c : m.cells) sum += c.success_rate;
+    std::size_t points = 0;
+    for (const MapCell& c : m.cells) {
+      if (c.not_run()) continue;
+      sum += c.success_rate;
+      ++points;
+    }
     char line[256];
     std::snprintf(line, sizeof(line), "  %s: mean success rate over the grid %.4f; 50%% boundary: %zu %s\n",
-                  m.variant.c_str(), sum / m.cells.size(),
+                  m.variant.c_str(), points > 0 ? sum / points : std::nan(""),
                   grid.dimensions() == 2 ? m.contour.size() : m.crossings.size(),
                   grid.dimensions() == 2 ? "segments" : "crossings");
     out << line;

@@ -6,6 +6,10 @@
 // README "Sweeps" gives the numbers.)
 #include "sweeps/sweep.h"
 
+#include <atomic>
+#include <cmath>
+#include <string>
+
 #include <gtest/gtest.h>
 
 #include "tests/sweeps/sweep_test_study.h"
@@ -157,6 +161,95 @@ TEST(SweepTest, JsonCarriesRunCountsAndMaps) {
   EXPECT_EQ(j["sensitivity_seed"]["variants"][0]["seeded"], true);
   EXPECT_TRUE(j["sensitivity_seed"]["variants"][0]["jacobian"].contains("u0_mps"));
   EXPECT_NE(SweepSummaryText(study, grid, options, result).find("sensitivity seed:"), std::string::npos);
+}
+
+// ---- Interrupted sweeps: a point that did not run reads as not run everywhere ----
+
+// Raises the stop flag when the first evaluation (the coarse level, or the whole uniform grid)
+// finishes, so that every later level is interrupted before it runs a sample.
+class StopAfterFirstLevel : public ProgressReporter {
+ public:
+  explicit StopAfterFirstLevel(std::atomic<bool>* stop) : stop_(stop) {}
+  void Start(const std::string&, std::uint64_t) override {}
+  void Update(std::uint64_t) override {}
+  void Finish(std::uint64_t) override { stop_->store(true); }
+
+ private:
+  std::atomic<bool>* stop_;
+};
+
+void ExpectNotRun(const MapCell& c, const std::string& where) {
+  EXPECT_FALSE(c.evaluated) << where;
+  EXPECT_TRUE(std::isnan(c.success_rate)) << where;
+  EXPECT_TRUE(std::isnan(c.median_u_mps)) << where;
+  EXPECT_EQ(c.most_failing, "") << where;
+  EXPECT_EQ(c.samples, 0) << where;
+}
+
+TEST(SweepInterruptTest, AUniformSweepStoppedBeforeItRunsHasNoEvaluatedPoint) {
+  const Study study = LoadSweepTestStudy("  axes: [{target: u0_mps, min: -0.3, max: 0.3, points: 5},\n"
+                                         "         {target: z0_m, min: -0.03, max: 0.03, points: 3}]\n"
+                                         "  refinement_levels: 1\n");
+  std::atomic<bool> stop{true};
+  SweepOptions options;
+  options.stop = &stop;
+  SweepResult result;
+  std::string error;
+  ASSERT_TRUE(RunSweep(study, options, &result, &error)) << error;
+  EXPECT_TRUE(result.interrupted);
+  EXPECT_EQ(result.nodes_evaluated, 0u);
+  for (const SuccessMap& m : result.maps) {
+    for (std::size_t n = 0; n < m.cells.size(); ++n) ExpectNotRun(m.cells[n], m.variant + " node " + std::to_string(n));
+    EXPECT_TRUE(m.contour.empty()) << m.variant;
+  }
+  const Grid grid(study, study.sweep);
+  const nlohmann::json j = SweepJson(study, grid, options, result);
+  EXPECT_EQ(j["complete"], false);
+  EXPECT_EQ(j["nodes_not_run"].get<std::uint64_t>(), 15u);
+  EXPECT_TRUE(j["variants"][0]["success_rate"][0][0].is_null());
+  EXPECT_TRUE(j["variants"][0]["most_failing"][0][0].is_null());
+  EXPECT_EQ(j["variants"][0]["evaluated"][0][0], false);
+  const std::string csv = SuccessMapsCsv(grid, result.maps);
+  // controller,i,j,u0,z0,evaluated,samples,successes,success_rate,...,most_failing: all empty.
+  EXPECT_NE(csv.find("\nGTC,0,0,-0.3,-0.03,0,0,0,,,,,,,,\n"), std::string::npos) << csv;
+  EXPECT_EQ(csv.find(",none\n"), std::string::npos) << csv;
+  const std::string text = SweepSummaryText(study, grid, options, result);
+  EXPECT_NE(text.find("15 of 15 points not run"), std::string::npos) << text;
+}
+
+TEST(SweepInterruptTest, AnAdaptiveSweepStoppedAfterItsCoarseLevelKeepsOnlyThoseAsEvaluated) {
+  const Study study = LoadSweepTestStudy("  axes: [{target: u0_mps, min: -0.3, max: 0.3, points: 9},\n"
+                                         "         {target: z0_m, min: -0.03, max: 0.03, points: 5}]\n"
+                                         "  refinement_levels: 2\n  seed_with_sensitivities: false\n");
+  std::atomic<bool> stop{false};
+  StopAfterFirstLevel progress(&stop);
+  SweepOptions options;
+  options.adaptive = true;
+  options.stop = &stop;
+  options.progress = &progress;
+  SweepResult result;
+  std::string error;
+  ASSERT_TRUE(RunSweep(study, options, &result, &error)) << error;
+  ASSERT_TRUE(result.interrupted);
+  const Grid grid(study, study.sweep);
+  std::size_t evaluated = 0;
+  for (std::size_t n = 0; n < grid.node_count(); ++n) {
+    const bool coarse = grid.I(n) % 4 == 0 && grid.J(n) % 4 == 0;
+    EXPECT_EQ(result.evaluated[n], coarse) << n;
+    evaluated += result.evaluated[n] ? 1 : 0;
+    for (const SuccessMap& m : result.maps) {
+      if (coarse) {
+        EXPECT_TRUE(m.cells[n].evaluated);
+        EXPECT_FALSE(std::isnan(m.cells[n].success_rate));
+      } else if (!std::isnan(m.cells[n].success_rate)) {
+        // Only a point of a settled coarse square may be filled in, and it says so.
+        EXPECT_FALSE(m.cells[n].evaluated);
+        EXPECT_NE(m.cells[n].most_failing, "");
+      }
+    }
+  }
+  EXPECT_EQ(evaluated, 6u);  // (0, 4, 8) x (0, 4)
+  EXPECT_EQ(result.nodes_evaluated, 6u);
 }
 
 }  // namespace
