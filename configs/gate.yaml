@@ -38,7 +38,7 @@ gate:
   significance: 0.01              # one-sided level of the success-rate tests
   max_success_rate_drop: 0.0      # any significant drop fails
   max_solver_failure_increase: 0
-  envelope_tolerances:            # contact quantiles over all contacts, in the quantity's unit
+  envelope_tolerances:            # how much worse (toward the nearest success bound) a contact quantile may get, in its unit
     u_mps: {q05: 0.05, q50: 0.03, q95: 0.05}
     w_mps: {q05: 0.05, q95: 0.05}
     pitch_rad: {q05: 0.03, q95: 0.03}

@@ -410,7 +410,9 @@ const std::vector<Field<GateSpec>>& GateFields() {
               Spec("max_success_rate_drop").About("a drop must also exceed this to count").AtLeast(0).Below(1), true),
       Bind<G>(&G::max_solver_failure_increase,
               Spec("max_solver_failure_increase").About("allowed rise in solver failures").AtLeast(0), true),
-      Nested<G>(Spec("envelope_tolerances").About("{quantity: {qNN: tolerance}}: how far a contact quantile may move")),
+      Nested<G>(Spec("envelope_tolerances")
+                    .About("{quantity: {qNN: tolerance, two_sided: false}}: how far a contact quantile may "
+                           "get worse (toward its nearest success bound; two_sided: either way)")),
       Bind<G>(&G::reference, Spec("reference").About("A/B gating: the reference controller")),
       Bind<G>(&G::candidate, Spec("candidate").About("A/B gating: the candidate controller")),
   };
@@ -774,8 +776,9 @@ void RequireDragForWind(ConfigMap& root, const Study& study) {
 
 // `gate:` (engine/gate_spec.h), checked against the names of the study's controller variants for
 // reference/candidate.
-// envelope_tolerances: {u_mps: {q05: 0.03, q95: 0.03}, ...}: quantities in the order of
-// GateEnvelopeQuantities(), quantiles in file order.
+// envelope_tolerances: {u_mps: {q05: 0.03, q95: 0.03, two_sided: false}, ...}: quantities in the
+// order of GateEnvelopeQuantities(), quantiles in file order; two_sided (default false) for all of
+// a quantity's quantiles.
 void ReadEnvelopeTolerances(ConfigMap envelope, GateSpec* gate) {
   for (const std::string& quantity : GateEnvelopeQuantities()) {
     if (!envelope.Has(quantity)) continue;
@@ -787,8 +790,10 @@ void ReadEnvelopeTolerances(ConfigMap envelope, GateSpec* gate) {
     YAML::Node resolved(YAML::NodeType::Map);
     ConfigMap quantiles(node, envelope.KeyPath(quantity), std::make_shared<const std::string>(envelope.file()),
                         resolved);
+    const std::size_t first = gate->envelope.size();
     for (const auto& entry : node) {
       const std::string key = entry.first.Scalar();
+      if (key == "two_sided") continue;  // read below, for every quantile of the quantity
       EnvelopeTolerance t;
       t.quantity = quantity;
       t.quantile = key;
@@ -800,6 +805,13 @@ void ReadEnvelopeTolerances(ConfigMap envelope, GateSpec* gate) {
       quantiles.Require(key, t.tolerance >= 0.0, t.tolerance, key + " >= 0");
       gate->envelope.push_back(t);
     }
+    // Directional by default (an improvement never fails); recorded either way.
+    bool two_sided = false;
+    quantiles.Read("two_sided", &two_sided);
+    if (gate->envelope.size() == first) {
+      envelope.Fail(quantity, envelope.KeyPath(quantity) + " names no quantile. Expected e.g. {q05: 0.03, q95: 0.03}");
+    }
+    for (std::size_t i = first; i < gate->envelope.size(); ++i) gate->envelope[i].two_sided = two_sided;
     envelope.RecordResolved(quantity, resolved);
   }
   envelope.RejectUnknownKeys();
@@ -889,6 +901,8 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
     for (const ControllerSpec& c : study.controllers) controller_names.push_back(c.name);
     ReadGate(root.Child("gate"), controller_names, &study.gate);
   }
+  study.gate.bounds = {study.success.min_normal_speed_mps, study.success.max_normal_speed_mps,
+                       study.plan_options.target_z_m};
   root.RejectUnknownKeys();
   if (overrides.samples >= 0) {
     if (overrides.samples < 1) throw ConfigError("--samples = 0. Violated constraint: samples >= 1");

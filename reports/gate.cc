@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 
+#include "engine/core/format.h"
 #include "engine/core/statistics.h"
 
 namespace perch {
@@ -30,6 +31,8 @@ std::string Rate(std::int64_t successes, std::int64_t samples) {
 }
 
 std::string PValue(double p) { return Printf("%.3g", p); }
+
+std::string VariantLabel(const GateCheck& c) { return c.variant + (c.variant_changed ? " (changed)" : ""); }
 
 GateCheck SuccessRateCheck(const GateSpec& spec, const std::string& label, const VariantRecord& base,
                            const VariantRecord& cur, bool paired) {
@@ -57,10 +60,11 @@ GateCheck SuccessRateCheck(const GateSpec& spec, const std::string& label, const
     // One-sided, H1: the baseline succeeds more often. Only the discordant samples carry information.
     const McNemarResult m = McNemarExact(lost, gained);
     c.p_value = m.p_a_better;
+    c.log10_p_value = m.log10_p_a_better;
     c.regressed = c.p_value < spec.significance && drop > spec.max_success_rate_drop;
     c.allowed_text = "p >= " + PValue(spec.significance) + (spec.max_success_rate_drop > 0.0 ? " or drop <= " + margin : "");
-    c.evidence_text = "McNemar one-sided p = " + PValue(c.p_value) + " (lost " + std::to_string(lost) + ", gained " +
-                      std::to_string(gained) + ")";
+    c.evidence_text = "McNemar one-sided " + PValueText(c.p_value, c.log10_p_value, "%.3g") + " (lost " +
+                      std::to_string(lost) + ", gained " + std::to_string(gained) + ")";
   } else {
     // Counts only: the (1 - significance) lower bound on the drop, from Newcombe's bound on the
     // opposite difference. It treats the arms as independent, which is conservative for runs on
@@ -99,12 +103,17 @@ const double* Quantile(const VariantRecord& v, const std::string& quantity, cons
   return value == q->second.end() ? nullptr : &value->second;
 }
 
-GateCheck EnvelopeCheck(const EnvelopeTolerance& t, const std::string& label, const VariantRecord& base,
-                        const VariantRecord& cur) {
+// Directional by default: only a move toward the quantity's nearest success bound counts against
+// the tolerance (EnvelopeWorsening); two_sided: any move.
+GateCheck EnvelopeCheck(const GateSpec& spec, const EnvelopeTolerance& t, const std::string& label,
+                        const VariantRecord& base, const VariantRecord& cur) {
   GateCheck c;
   c.variant = label;
   c.check = t.quantity + " " + t.quantile;
-  c.allowed_text = "|change| <= " + Printf("%g", t.tolerance);
+  c.two_sided = t.two_sided;
+  c.allowed_text = t.two_sided ? "|change| <= " + Printf("%g", t.tolerance)
+                               : "worse by <= " + Printf("%g", t.tolerance) + " (worse: " +
+                                     EnvelopeWorseDirection(spec.bounds, t.quantity) + ")";
   const double* b = Quantile(base, t.quantity, t.quantile);
   const double* now = Quantile(cur, t.quantity, t.quantile);
   c.baseline_value = b ? *b : kNaN;
@@ -112,9 +121,15 @@ GateCheck EnvelopeCheck(const EnvelopeTolerance& t, const std::string& label, co
   c.baseline_text = b ? Printf("%.4f", *b) : "no contact";
   c.current_text = now ? Printf("%.4f", *now) : "no contact";
   c.evidence_text = "over " + std::to_string(base.contacts) + " -> " + std::to_string(cur.contacts) + " contacts";
+  c.worsening = kNaN;
   if (b && now) {
     c.change_text = Signed(*now - *b);
-    c.regressed = !(std::fabs(*now - *b) <= t.tolerance);
+    c.worsening = EnvelopeWorsening(spec.bounds, t.quantity, *b, *now);
+    if (!t.two_sided) {
+      c.evidence_text += c.worsening > 0.0 ? "; worse by " + Printf("%.4f", c.worsening)
+                                           : "; not worse (" + Signed(c.worsening) + ")";
+    }
+    c.regressed = t.two_sided ? !(std::fabs(*now - *b) <= t.tolerance) : !(c.worsening <= t.tolerance);
   } else {
     c.change_text = "-";
     c.regressed = b != nullptr;  // contacts before, none now; none before is nothing to hold against
@@ -122,11 +137,14 @@ GateCheck EnvelopeCheck(const EnvelopeTolerance& t, const std::string& label, co
   return c;
 }
 
+// `changed`: against a baseline, the variant's resolved options differ from the baseline's.
 void CompareVariant(const GateSpec& spec, const std::string& label, const VariantRecord& base,
-                    const VariantRecord& cur, bool paired, GateReport* report) {
+                    const VariantRecord& cur, bool paired, bool changed, GateReport* report) {
+  const std::size_t first = report->checks.size();
   report->checks.push_back(SuccessRateCheck(spec, label, base, cur, paired));
   report->checks.push_back(SolverFailureCheck(spec, label, base, cur));
-  for (const EnvelopeTolerance& t : spec.envelope) report->checks.push_back(EnvelopeCheck(t, label, base, cur));
+  for (const EnvelopeTolerance& t : spec.envelope) report->checks.push_back(EnvelopeCheck(spec, t, label, base, cur));
+  for (std::size_t i = first; i < report->checks.size(); ++i) report->checks[i].variant_changed = changed;
 }
 
 }  // namespace
@@ -145,7 +163,7 @@ std::string GateReport::ToText() const {
                                            "evidence", "verdict"};
   std::vector<std::vector<std::string>> rows;
   for (const GateCheck& c : checks) {
-    rows.push_back({c.variant, c.check, c.baseline_text, c.current_text, c.change_text, c.allowed_text,
+    rows.push_back({VariantLabel(c), c.check, c.baseline_text, c.current_text, c.change_text, c.allowed_text,
                     c.evidence_text, c.regressed ? "REGRESSED" : "ok"});
   }
   std::vector<std::size_t> width(header.size());
@@ -169,7 +187,7 @@ std::string GateReport::ToText() const {
   for (const GateCheck& c : checks) {
     if (!c.regressed) continue;
     ++regressions;
-    out << "REGRESSED: " << c.variant << " " << c.check << ": " << c.baseline_text << " -> " << c.current_text
+    out << "REGRESSED: " << VariantLabel(c) << " " << c.check << ": " << c.baseline_text << " -> " << c.current_text
         << " (" << c.change_text << "; allowed " << c.allowed_text << "; " << c.evidence_text << ")";
     if (!c.newly_failing.empty()) {
       out << "; first samples that now fail:";
@@ -194,6 +212,7 @@ nlohmann::json GateReport::ToJson() const {
   nlohmann::json list = nlohmann::json::array();
   for (const GateCheck& c : checks) {
     nlohmann::json j = {{"variant", c.variant},
+                        {"changed", c.variant_changed},
                         {"check", c.check},
                         {"baseline", number(c.baseline_value)},
                         {"current", number(c.current_value)},
@@ -201,6 +220,11 @@ nlohmann::json GateReport::ToJson() const {
                         {"evidence", c.evidence_text},
                         {"regressed", c.regressed}};
     if (c.p_value >= 0.0) j["p_value"] = c.p_value;
+    if (c.p_value >= 0.0 && c.bound == -1.0) j["log10_p_value"] = c.log10_p_value;
+    if (c.check != "success rate" && c.check != "solver failures") {
+      j["two_sided"] = c.two_sided;
+      j["worsening"] = number(c.worsening);
+    }
     if (c.bound != -1.0) j["lower_bound_on_drop"] = c.bound;
     if (!c.newly_failing.empty()) j["first_newly_failing_samples"] = c.newly_failing;
     list.push_back(j);
@@ -245,16 +269,14 @@ void CompareWithBaseline(const GateSpec& spec, const GateRecord& baseline, const
     const VariantRecord& base = *baseline.Find(cur.name);
     const bool paired = base.has_per_sample_outcomes() && cur.has_per_sample_outcomes() &&
                         base.success.size() == cur.success.size();
-    std::string label = cur.name;
-    if (base.options_hash != cur.options_hash) label += " (changed)";
-    CompareVariant(spec, label, base, cur, paired, report);
+    CompareVariant(spec, cur.name, base, cur, paired, base.options_hash != cur.options_hash, report);
   }
 }
 
 void CompareCandidate(const GateSpec& spec, const VariantRecord& reference, const VariantRecord& candidate,
                       GateReport* report) {
   CompareVariant(spec, candidate.name + " vs " + reference.name, reference, candidate,
-                 reference.has_per_sample_outcomes() && candidate.has_per_sample_outcomes(), report);
+                 reference.has_per_sample_outcomes() && candidate.has_per_sample_outcomes(), false, report);
 }
 
 }  // namespace perch

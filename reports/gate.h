@@ -22,11 +22,19 @@ const std::vector<std::string>& DefaultBaselineQuantiles();  // q01 q05 q50 q95 
 
 struct GateCheck {
   std::string variant;  // "GTC"; in A/B mode "GTC-retuned vs GTC"
+  // Against a baseline: the variant's resolved options differ from the baseline's (the text table
+  // shows "GTC (changed)"; the JSON keeps the name and says "changed": true).
+  bool variant_changed = false;
   std::string check;    // "success rate", "solver failures", "u_mps q95"
   std::string baseline_text, current_text, change_text, allowed_text, evidence_text;
   double baseline_value = 0.0;  // rate, count or quantile value; NaN when there is none
   double current_value = 0.0;
   double p_value = -1.0;        // success rate: the one-sided p-value; -1 otherwise
+  double log10_p_value = 0.0;   // paired success rate: its log10, finite where p_value underflows
+  // Envelope rows: how much worse the quantile got (> 0 worse, in its unit; EnvelopeWorsening), and
+  // whether the row judged any change (two_sided) or only a worsening. NaN without both quantiles.
+  double worsening = 0.0;
+  bool two_sided = false;
   double bound = -1.0;          // counts-only success rate: the lower confidence bound on the drop; -1 otherwise
   bool regressed = false;
   std::vector<std::uint64_t> newly_failing;  // paired success rate: the first samples that now fail

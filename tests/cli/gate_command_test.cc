@@ -13,6 +13,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "cli/exit_codes.h"
 
@@ -137,6 +138,42 @@ TEST_F(GateCommandTest, ChangeWithinNoisePasses) {
       Gate(StudyWithOptions("within_noise", "    position_gain_Npm: 5.93\n    pitch_gain_Nmprad: 0.4545\n"));
   EXPECT_EQ(r.exit_code, kExitSuccess) << r.out << r.err;
   EXPECT_THAT(r.out, HasSubstr("GTC (changed)"));
+}
+
+// Issue 13, 2.5: stiffer GTC gains raise success (0.147 -> 0.159) and move every envelope quantile
+// away from the success bounds or within tolerance; the gate used to fail 5 checks for moves the
+// other way. Only a move toward the nearest success bound counts now; two_sided: true restores the
+// old judgement. The --report JSON names the variant without "(changed)" and says so in a field.
+TEST_F(GateCommandTest, AChangeThatOnlyImprovesRobustnessPasses) {
+  const std::string stiff_gtc = "controllers:\n  - name: GTC\n    type: gtc\n    position_gain_Npm: 8.46\n"
+                                "    velocity_gain_Nspm: 2.82\n  - name: Mod\n    type: mod\n";
+  GateArguments args;
+  args.config = StudyWith("stiff", kShippedControllers, stiff_gtc);
+  args.baseline = PERCH_SOURCE_DIR "/configs/baselines/gate.json";
+  args.report = dir_ + "/stiff_report.json";
+  args.threads = 2;
+  std::ostringstream out, err;
+  EXPECT_EQ(RunGate(args, "test", nullptr, out, err), kExitSuccess) << out.str() << err.str();
+  EXPECT_THAT(out.str(), HasSubstr("0.1470 (294/2000)  0.1590 (318/2000)"));
+  EXPECT_THAT(out.str(), HasSubstr("gate: PASSED"));
+  const nlohmann::json report = nlohmann::json::parse(ReadText(args.report));
+  for (const nlohmann::json& check : report["checks"]) {
+    EXPECT_THAT(check["variant"].get<std::string>(), Not(HasSubstr("(changed)")));
+    EXPECT_EQ(check["changed"], check["variant"] == "GTC") << check.dump();
+  }
+
+  std::string text = ReadText(args.config);
+  const std::string u_tolerances = "u_mps: {q05: 0.05, q50: 0.03, q95: 0.05}";
+  ASSERT_NE(text.find(u_tolerances), std::string::npos);
+  text.replace(text.find(u_tolerances), u_tolerances.size(), "u_mps: {q05: 0.05, q50: 0.03, q95: 0.05, two_sided: true}");
+  args.config = dir_ + "/stiff_two_sided.yaml";
+  std::ofstream(args.config) << text;
+  args.report.clear();
+  std::ostringstream out2, err2;
+  EXPECT_EQ(RunGate(args, "test", nullptr, out2, err2), kExitCheckFailed) << out2.str() << err2.str();
+  EXPECT_THAT(out2.str(), HasSubstr("REGRESSED: GTC (changed) u_mps q05"));
+  EXPECT_THAT(out2.str(), HasSubstr("REGRESSED: GTC (changed) u_mps q95"));
+  EXPECT_THAT(out2.str(), HasSubstr("gate: FAILED: 2 of 24 checks regressed"));
 }
 
 TEST_F(GateCommandTest, CountsOnlyBaselineCatchesTheDegradedControllerAndPassesTheShippedOne) {

@@ -61,6 +61,33 @@ TEST(GateSpecTest, ReadsEveryKeyInOrder) {
   EXPECT_THAT(study.resolved_yaml, HasSubstr("q95: 0.04"));
 }
 
+// Envelope tolerances are directional unless a quantity's map says two_sided: true (recorded in
+// the resolved study either way); "worse" is measured against the study's own success bounds.
+TEST(GateSpecTest, TwoSidedPerQuantityAndBoundsFromTheStudy) {
+  Study study;
+  std::string error;
+  ASSERT_TRUE(LoadStudyFromText(StudyText("plan: {target_z_m: 0.2}\n"
+                                          "success: {min_normal_speed_mps: 0.25, max_normal_speed_mps: 1.0}\n"
+                                          "gate:\n  envelope_tolerances:\n"
+                                          "    u_mps: {two_sided: true, q05: 0.02, q95: 0.04}\n"
+                                          "    w_mps: {q95: 0.05}\n"),
+                                "s.yaml", &study, &error))
+      << error;
+  const GateSpec& g = study.gate;
+  ASSERT_EQ(g.envelope.size(), 3u);
+  EXPECT_TRUE(g.envelope[0].two_sided);
+  EXPECT_TRUE(g.envelope[1].two_sided);
+  EXPECT_FALSE(g.envelope[2].two_sided);
+  EXPECT_EQ(g.bounds.min_normal_speed_mps, 0.25);
+  EXPECT_EQ(g.bounds.max_normal_speed_mps, 1.0);
+  EXPECT_EQ(g.bounds.target_z_m, 0.2);
+  EXPECT_THAT(study.resolved_yaml, HasSubstr("w_mps:\n      q95: 0.05\n      two_sided: false"));
+  EXPECT_THAT(LoadError("gate:\n  envelope_tolerances:\n    u_mps: {q95: 0.1, two_sided: maybe}\n"),
+              HasSubstr("gate.envelope_tolerances.u_mps.two_sided = maybe. Expected true or false"));
+  EXPECT_THAT(LoadError("gate:\n  envelope_tolerances:\n    u_mps: {two_sided: true}\n"),
+              HasSubstr("gate.envelope_tolerances.u_mps names no quantile"));
+}
+
 TEST(GateSpecTest, QuantileKeys) {
   double p = 0.0;
   EXPECT_TRUE(ParseQuantileKey("q01", &p));

@@ -4,14 +4,19 @@
 // each enum's allowed names are the ones the loader's message lists.
 #include "engine/study_reader.h"
 
+#include <charconv>
 #include <cstdint>
+#include <cstdio>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include "controllers/registry.h"
+#include "engine/core/config_reader.h"
 #include "engine/core/format.h"
 
 namespace perch {
@@ -144,6 +149,75 @@ TEST(StudyReaderTablesTest, WriteConstraintsInTheCeresForm) {
   EXPECT_EQ(rate.Constraint(), "r < 0.5");
   rate.constraint_words = "a rate in words";
   EXPECT_EQ(rate.Constraint(), "a rate in words");
+}
+
+// ---- Documented defaults: a default written out as its documented decimal is the same value ----
+
+// `text` as the documented decimal of a number that is not an integer: 15 significant digits
+// (every decimal of up to 15 digits round-trips through a double); other scalars unchanged.
+std::string DocumentedDecimal(const std::string& text) {
+  if (text.find_first_of(".eE") == std::string::npos) return text;  // an integer, a name or a switch
+  double value = 0.0;
+  const auto parsed = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (parsed.ec != std::errc() || parsed.ptr != text.data() + text.size()) return text;
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.15g", value);
+  return buffer;
+}
+
+// A copy of `node` with every number written as its documented decimal.
+YAML::Node WithDocumentedDecimals(const YAML::Node& node) {
+  if (node.IsScalar()) return YAML::Node(DocumentedDecimal(node.Scalar()));
+  YAML::Node out(node.Type());
+  if (node.IsMap()) {
+    for (const auto& entry : node) out[entry.first.Scalar()] = WithDocumentedDecimals(entry.second);
+  } else if (node.IsSequence()) {
+    for (const auto& item : node) out.push_back(WithDocumentedDecimals(item));
+  }
+  return out;
+}
+
+// Every numeric default of the section tables prints as a decimal that reads back as the same
+// double (a default computed as 2 * 0.235 * 5 = 2.3499999999999996 would document as 2.35, and a
+// study that writes 2.35 would then run, and hash, differently from one that leaves it out).
+TEST(StudyReaderDefaultsTest, EveryTableDefaultReadsBackFromItsDocumentedDecimal) {
+  for (const SectionSpec& section : StudySections()) {
+    for (const FieldSpec& field : section.fields) {
+      if (field.type != FieldType::kNumber) continue;
+      double value = 0.0;
+      const std::string& text = field.default_value;
+      ASSERT_EQ(std::from_chars(text.data(), text.data() + text.size(), value).ec, std::errc())
+          << section.path << "." << field.key << " = " << text;
+      const std::string documented = DocumentedDecimal(text);
+      double back = 0.0;
+      std::from_chars(documented.data(), documented.data() + documented.size(), back);
+      EXPECT_EQ(back, value) << section.path << "." << field.key << ": default " << text << " documents as "
+                             << documented;
+    }
+  }
+}
+
+// The resolved study of an empty file (every table's defaults and the default controllers'
+// options), and a study of one entry of each registered controller type: written back with each
+// number as its documented decimal, they load to the same resolved text. So writing a default
+// explicitly never makes a variant's options differ (the gate's "(changed)").
+TEST(StudyReaderDefaultsTest, WritingEveryDefaultExplicitlyResolvesToTheSameStudy) {
+  std::vector<std::string> studies = {std::string("sweep: {axes: [") + kAxis + "]}\ngate: {}\n"};
+  for (const std::string& type : RegisteredControllerTypes()) {
+    studies.push_back("controllers: [{name: X, type: " + type + "}]\n");
+  }
+  for (const std::string& text : studies) {
+    Study defaults, explicit_study;
+    std::string error;
+    ASSERT_TRUE(LoadStudyFromText(text, "defaults.yaml", &defaults, &error)) << error;
+    const YAML::Node written = WithDocumentedDecimals(YAML::Load(defaults.resolved_yaml));
+    ASSERT_TRUE(LoadStudyFromText(YAML::Dump(written), "explicit.yaml", &explicit_study, &error)) << error;
+    const std::string before = EmitSequenceEntry(defaults.resolved_yaml, "controllers", 0);
+    const std::string after = EmitSequenceEntry(explicit_study.resolved_yaml, "controllers", 0);
+    EXPECT_EQ(after, before) << text << DescribeYamlDifference(defaults.resolved_yaml, explicit_study.resolved_yaml);
+    EXPECT_EQ(explicit_study.resolved_yaml, defaults.resolved_yaml)
+        << text << DescribeYamlDifference(defaults.resolved_yaml, explicit_study.resolved_yaml);
+  }
 }
 
 }  // namespace

@@ -104,16 +104,103 @@ TEST(GateDecisionTest, CountsOnlyUsesTheTwoProportionLowerBound) {
 
 TEST(GateDecisionTest, EnvelopeToleranceIsInclusiveAndMissingContactsFail) {
   GateSpec spec;
-  spec.envelope.push_back({"u_mps", "q95", 0.95, 0.25});
+  spec.envelope.push_back({"u_mps", "q95", 0.95, 0.25, /*two_sided=*/true});
   const VariantRecord base = Variant(100, 30);
   VariantRecord at_limit = base, beyond = base, no_contact = base;
   at_limit.envelope["u_mps"]["q95"] = 1.25;
   beyond.envelope["u_mps"]["q95"] = 0.74;
   no_contact.envelope.clear();
   EXPECT_FALSE(Find(Compare(spec, base, at_limit), "u_mps q95").regressed);
-  EXPECT_TRUE(Find(Compare(spec, base, beyond), "u_mps q95").regressed);
+  EXPECT_TRUE(Find(Compare(spec, base, beyond), "u_mps q95").regressed);  // two-sided: a move either way
   EXPECT_TRUE(Find(Compare(spec, base, no_contact), "u_mps q95").regressed);
   EXPECT_FALSE(Find(Compare(spec, no_contact, base), "u_mps q95").regressed);
+}
+
+// Issue 13, 2.5: a change that only improves robustness never fails the gate. Worse is toward (or
+// past) the quantile's nearest success bound: for U the nearer of U_min 0.3 and U_max 1.2, for W,
+// pitch - pi/2, q and z - target_z away from 0, for time later.
+TEST(GateDecisionTest, EnvelopeChecksJudgeOnlyAMoveTowardTheNearestSuccessBound) {
+  struct Row {
+    std::string quantity;
+    double before, better, worse;  // each moved by more than the tolerance 0.05
+  };
+  const double half_pi = std::acos(0.0);
+  const Row rows[] = {
+      {"u_mps", 1.10, 0.95, 1.16},  // near U_max: lower is better; up to U_max and past it worse
+      {"u_mps", 0.40, 0.55, 0.34},  // near U_min: higher is better
+      {"w_mps", -0.15, -0.05, -0.21},
+      {"w_mps", 0.12, 0.02, 0.18},
+      {"pitch_rad", half_pi + 0.09, half_pi + 0.01, half_pi + 0.15},
+      {"pitch_rad", half_pi - 0.09, half_pi - 0.01, half_pi - 0.15},
+      {"q_radps", -1.0, -0.5, -1.2},
+      {"z_m", 0.08, 0.02, 0.14},
+      {"time_s", 0.45, 0.38, 0.51},
+  };
+  for (const Row& row : rows) {
+    GateSpec spec;
+    spec.envelope.push_back({row.quantity, "q95", 0.95, 0.05});
+    VariantRecord base = Variant(100, 30), better = base, worse = base;
+    base.envelope[row.quantity]["q95"] = row.before;
+    better.envelope[row.quantity]["q95"] = row.better;
+    worse.envelope[row.quantity]["q95"] = row.worse;
+    const std::string check = row.quantity + " q95";
+    const GateCheck improved = Find(Compare(spec, base, better), check);
+    EXPECT_FALSE(improved.regressed) << check << " " << row.before << " -> " << row.better;
+    EXPECT_LT(improved.worsening, 0.0) << check;
+    const GateCheck worsened = Find(Compare(spec, base, worse), check);
+    EXPECT_TRUE(worsened.regressed) << check << " " << row.before << " -> " << row.worse;
+    EXPECT_GT(worsened.worsening, 0.05) << check;
+    EXPECT_THAT(worsened.allowed_text, HasSubstr("worse by <= 0.05"));
+    // two_sided: true restores "either way".
+    spec.envelope[0].two_sided = true;
+    EXPECT_TRUE(Find(Compare(spec, base, better), check).regressed) << check;
+  }
+}
+
+// Crossing the middle of the U band: the worsening is the fall in distance to the nearer bound,
+// and the bounds are the study's success envelope.
+TEST(GateDecisionTest, EnvelopeWorseningUsesTheStudysSuccessBounds) {
+  EnvelopeBounds bounds;  // U in [0.3, 1.2]
+  EXPECT_NEAR(EnvelopeWorsening(bounds, "u_mps", 0.5, 0.9), 0.2 - 0.3 + 0.0, 1e-12);  // margin 0.2 -> 0.3: better
+  EXPECT_NEAR(EnvelopeWorsening(bounds, "u_mps", 0.7, 1.1), 0.4 - 0.1, 1e-12);  // margin 0.4 -> 0.1
+  EXPECT_NEAR(EnvelopeWorsening(bounds, "u_mps", 1.1, 1.3), 0.1 - (-0.1), 1e-12);  // past U_max
+  bounds.target_z_m = 0.5;
+  EXPECT_NEAR(EnvelopeWorsening(bounds, "z_m", 0.45, 0.58), 0.08 - 0.05, 1e-12);
+  EXPECT_EQ(EnvelopeWorseDirection(bounds, "u_mps"), "toward the nearer of U_min 0.3, U_max 1.2");
+  EXPECT_EQ(EnvelopeWorseDirection(bounds, "time_s"), "later");
+}
+
+// The "(changed)" mark is for the text table; the JSON keeps the variant's name and a field.
+TEST(GateDecisionTest, ChangedVariantIsAFieldInTheJsonNotPartOfTheName) {
+  GateSpec spec;
+  GateRecord baseline, current;
+  baseline.variants.push_back(Variant(100, 30));
+  current.variants.push_back(Variant(100, 30));
+  baseline.variants[0].options_hash = "aaaa";
+  current.variants[0].options_hash = "bbbb";
+  GateReport report;
+  CompareWithBaseline(spec, baseline, current, &report);
+  const nlohmann::json json = report.ToJson();
+  for (const nlohmann::json& check : json["checks"]) {
+    EXPECT_EQ(check["variant"], "V");
+    EXPECT_EQ(check["changed"], true);
+  }
+  EXPECT_THAT(report.ToText(), HasSubstr("V (changed)"));
+  GateReport same;
+  current.variants[0].options_hash = "aaaa";
+  CompareWithBaseline(spec, baseline, current, &same);
+  EXPECT_EQ(same.ToJson()["checks"][0]["changed"], false);
+  EXPECT_THAT(same.ToText(), Not(HasSubstr("(changed)")));
+}
+
+// A paired p-value beyond double's range prints its log10 rather than 0.
+TEST(GateDecisionTest, UnderflowingPairedPValuePrintsItsLog10) {
+  const GateSpec spec;
+  const VariantRecord base = Variant(2000, 2000);
+  const GateCheck all_lost = Find(Compare(spec, base, Changed(base, 2000, 0)), "success rate");
+  EXPECT_EQ(all_lost.p_value, 0.0);
+  EXPECT_TRUE(all_lost.regressed);
+  EXPECT_THAT(all_lost.evidence_text, HasSubstr("McNemar one-sided p < 1e-300 (log10 p = -602.1)"));
 }
 
 TEST(GateDecisionTest, SolverFailuresMayRiseOnlyByTheAllowance) {
