@@ -18,3 +18,4 @@ perch_test(sensitivity_report_test SOURCES sensitivity_report_test.cc LIBS perch
 # (tests/reports/mc_merge_test.sh).
 add_test(NAME mc_merge_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mc_merge_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
 set_tests_properties(mc_merge_test PROPERTIES TIMEOUT 120)
+perch_test(summary_report_test SOURCES summary_report_test.cc LIBS perch_reports GTest::gmock)
