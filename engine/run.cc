@@ -29,8 +29,8 @@ RunResult RunOne(const Study& study, std::size_t controller_index, const Perturb
     result.outcome.kind = OutcomeKind::kInvalidSample;
     result.outcome.message = "sampled wind is not physical: " + error;
   } else {
-    result.outcome = simulator->Run(loop, MakeInitialState(study, perturbation), study.simulation.max_time_s, trace,
-                                    study.simulation.trace_interval_s);
+    result.outcome = simulator->Run(loop, MakeInitialState(study, controller_index, perturbation),
+                                    study.simulation.max_time_s, trace, study.simulation.trace_interval_s);
     if (!loop.plant.CanHover(&error, "plant")) MarkCannotHover(error, &result.outcome);
   }
   result.verdict = Judge(study.success, study.plan_options.target_z_m, result.outcome);

@@ -411,7 +411,9 @@ const std::vector<Field<GateSpec>>& GateFields() {
               Spec("max_success_rate_drop").About("a drop must also exceed this to count").AtLeast(0).Below(1), true),
       Bind<G>(&G::max_solver_failure_increase,
               Spec("max_solver_failure_increase").About("allowed rise in solver failures").AtLeast(0), true),
-      Nested<G>(Spec("envelope_tolerances").About("{quantity: {qNN: tolerance}}: how far a contact quantile may move")),
+      Nested<G>(Spec("envelope_tolerances")
+                    .About("{quantity: {qNN: tolerance, two_sided: false}}: how far a contact quantile may "
+                           "get worse (toward its nearest success bound; two_sided: either way)")),
       Bind<G>(&G::reference, Spec("reference").About("A/B gating: the reference controller")),
       Bind<G>(&G::candidate, Spec("candidate").About("A/B gating: the candidate controller")),
   };
@@ -513,6 +515,8 @@ std::vector<ControllerSpec> ReadControllers(ConfigMap& root, const VehicleParams
     // form records the one it runs on (so the gate's per-controller hash sees it).
     spec.flight_computer = entry.Has("flight_computer") ? FlightComputer{} : default_computer;
     ReadFlightComputer(entry.Child("flight_computer"), &spec.flight_computer);
+    // Every type has a mixer (controllers/mixer.h): read here, so no factory can forget it.
+    entry.ReadEnum("mixer", &spec.mixer);
     spec.controller = MakeController(spec.type, context, entry);
     specs.push_back(std::move(spec));
   }
@@ -798,8 +802,9 @@ void RequireDragForWind(ConfigMap& root, const Study& study) {
 
 // `gate:` (engine/gate_spec.h), checked against the names of the study's controller variants for
 // reference/candidate.
-// envelope_tolerances: {u_mps: {q05: 0.03, q95: 0.03}, ...}: quantities in the order of
-// GateEnvelopeQuantities(), quantiles in file order.
+// envelope_tolerances: {u_mps: {q05: 0.03, q95: 0.03, two_sided: false}, ...}: quantities in the
+// order of GateEnvelopeQuantities(), quantiles in file order; two_sided (default false) for all of
+// a quantity's quantiles.
 void ReadEnvelopeTolerances(ConfigMap envelope, GateSpec* gate) {
   for (const std::string& quantity : GateEnvelopeQuantities()) {
     if (!envelope.Has(quantity)) continue;
@@ -811,8 +816,10 @@ void ReadEnvelopeTolerances(ConfigMap envelope, GateSpec* gate) {
     YAML::Node resolved(YAML::NodeType::Map);
     ConfigMap quantiles(node, envelope.KeyPath(quantity), std::make_shared<const std::string>(envelope.file()),
                         resolved);
+    const std::size_t first = gate->envelope.size();
     for (const auto& entry : node) {
       const std::string key = entry.first.Scalar();
+      if (key == "two_sided") continue;  // read below, for every quantile of the quantity
       EnvelopeTolerance t;
       t.quantity = quantity;
       t.quantile = key;
@@ -824,6 +831,13 @@ void ReadEnvelopeTolerances(ConfigMap envelope, GateSpec* gate) {
       quantiles.Require(key, t.tolerance >= 0.0, t.tolerance, key + " >= 0");
       gate->envelope.push_back(t);
     }
+    // Directional by default (an improvement never fails); recorded either way.
+    bool two_sided = false;
+    quantiles.Read("two_sided", &two_sided);
+    if (gate->envelope.size() == first) {
+      envelope.Fail(quantity, envelope.KeyPath(quantity) + " names no quantile. Expected e.g. {q05: 0.03, q95: 0.03}");
+    }
+    for (std::size_t i = first; i < gate->envelope.size(); ++i) gate->envelope[i].two_sided = two_sided;
     envelope.RecordResolved(quantity, resolved);
   }
   envelope.RejectUnknownKeys();
@@ -907,7 +921,16 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
         root.Fail("cases_file", "case " + c.name + " in " + cases_file + ": " + error);
       }
       study.cases.push_back(c);
+      // The resolved study holds the file's cases inline: it must load beside a run's results,
+      // where the file is not (perch replay RUN_DIR, perch merge, the report).
+      YAML::Node entry(YAML::NodeType::Map);
+      entry["name"] = c.name;
+      for (std::size_t t = 0; t < kPerturbationCount; ++t) {
+        entry[ToString(static_cast<PerturbationTarget>(t))] = FormatDouble(c.perturbation[t]);
+      }
+      resolved["cases"].push_back(entry);
     }
+    resolved["cases_file"] = "";
   }
   study.monte_carlo = ReadMonteCarlo(root.Child("monte_carlo"), study.vehicle);
   if (root.Has("sweep")) study.sweep = ReadSweep(root.Child("sweep"), study.monte_carlo, study.vehicle);
@@ -917,6 +940,8 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
     for (const ControllerSpec& c : study.controllers) controller_names.push_back(c.name);
     ReadGate(root.Child("gate"), controller_names, &study.gate);
   }
+  study.gate.bounds = {study.success.min_normal_speed_mps, study.success.max_normal_speed_mps,
+                       study.plan_options.target_z_m};
   root.RejectUnknownKeys();
   if (overrides.samples >= 0) {
     if (overrides.samples < 1) throw ConfigError("--samples = 0. Violated constraint: samples >= 1");
@@ -935,7 +960,9 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
                                  ". Violated constraint: samples < 2^32 with sampler latin_hypercube");
   }
 
-  study.initial_rotors_radps = InitialRotorSpeeds(study.vehicle, study.plan, study.simulation.initial_rotors);
+  for (ControllerSpec& spec : study.controllers) {
+    spec.initial_rotors_radps = InitialRotorSpeeds(spec.mixer, study.vehicle, study.plan, study.simulation.initial_rotors);
+  }
   YAML::Emitter out;
   out << resolved;
   study.resolved_yaml = std::string(out.c_str()) + "\n";

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "engine/core/format.h"
+
 namespace perch {
 namespace {
 
@@ -92,7 +94,11 @@ nlohmann::json PairedJson(const McSummary& summary) {
                        {"neither", p.neither},
                        {"mcnemar_p_two_sided", m.p_two_sided},
                        {"mcnemar_p_a_better", m.p_a_better},
-                       {"mcnemar_p_b_better", m.p_b_better}});
+                       {"mcnemar_p_b_better", m.p_b_better},
+                       // Finite where the p-values underflow to 0 (engine/core/statistics.h).
+                       {"mcnemar_log10_p_two_sided", m.log10_p_two_sided},
+                       {"mcnemar_log10_p_a_better", m.log10_p_a_better},
+                       {"mcnemar_log10_p_b_better", m.log10_p_b_better}});
     }
   }
   return pairs;
@@ -196,12 +202,12 @@ std::string SummaryText(const McSummary& summary) {
       const McNemarResult m = McNemarExact(p.only_a, p.only_b);
       std::snprintf(line, sizeof(line),
                     "paired %s vs %s: both %lld, only %s %lld, only %s %lld, neither %lld (%zu invalid); McNemar "
-                    "exact p = %.4g (two-sided)\n",
+                    "exact %s (two-sided)\n",
                     study.controllers[a].name.c_str(), study.controllers[b].name.c_str(),
                     static_cast<long long>(p.both), study.controllers[a].name.c_str(),
                     static_cast<long long>(p.only_a), study.controllers[b].name.c_str(),
                     static_cast<long long>(p.only_b), static_cast<long long>(p.neither),
-                    summary.invalid_indices().size(), m.p_two_sided);
+                    summary.invalid_indices().size(), PValueText(m.p_two_sided, m.log10_p_two_sided).c_str());
       out << line;
     }
   }

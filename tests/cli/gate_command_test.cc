@@ -13,6 +13,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "cli/exit_codes.h"
 
@@ -116,7 +117,7 @@ TEST_F(GateCommandTest, ShippedBaselineFileMatchesTheShippedControllers) {
 
 TEST_F(GateCommandTest, GainsCutFail) {
   // k_p and k_v halved in both variants.
-  const Result r = Gate(StudyWithOptions("gains_cut", "    position_gain_Npm: 2.9375\n    velocity_gain_Nspm: 1.175\n"));
+  const Result r = Gate(StudyWithOptions("gains_cut", "    position_gain_Npm: 4.23\n    velocity_gain_Nspm: 0.987\n"));
   EXPECT_EQ(r.exit_code, kExitCheckFailed) << r.out << r.err;
   EXPECT_THAT(r.out, HasSubstr("REGRESSED: GTC (changed) success rate: "));
   EXPECT_THAT(r.out, HasSubstr("REGRESSED: Mod (changed) success rate: "));
@@ -132,16 +133,52 @@ TEST_F(GateCommandTest, FeedforwardRemovedFails) {
 }
 
 TEST_F(GateCommandTest, ChangeWithinNoisePasses) {
-  // k_p + 1 % and k_theta + 1 %: a few samples change outcome, in both directions.
-  const Result r =
-      Gate(StudyWithOptions("within_noise", "    position_gain_Npm: 5.93\n    pitch_gain_Nmprad: 0.4545\n"));
+  // k_p + 1 %: a few samples change outcome (GTC lost 5, gained 2; Mod lost 6, one-sided p = 0.016).
+  // (k_theta + 1 % is not noise: it loses 39 GTC samples and gains none.)
+  const Result r = Gate(StudyWithOptions("within_noise", "    position_gain_Npm: 8.545\n"));
   EXPECT_EQ(r.exit_code, kExitSuccess) << r.out << r.err;
   EXPECT_THAT(r.out, HasSubstr("GTC (changed)"));
 }
 
+// Issue 13, 2.5: stiffer GTC gains raise success (0.147 -> 0.159) and move every envelope quantile
+// away from the success bounds or within tolerance; the gate used to fail 5 checks for moves the
+// other way. Only a move toward the nearest success bound counts now; two_sided: true restores the
+// old judgement. The --report JSON names the variant without "(changed)" and says so in a field.
+TEST_F(GateCommandTest, AChangeThatOnlyImprovesRobustnessPasses) {
+  const std::string stiff_gtc = "controllers:\n  - name: GTC\n    type: gtc\n    position_gain_Npm: 8.46\n"
+                                "    velocity_gain_Nspm: 2.82\n  - name: Mod\n    type: mod\n";
+  GateArguments args;
+  args.config = StudyWith("stiff", kShippedControllers, stiff_gtc);
+  args.baseline = PERCH_SOURCE_DIR "/configs/baselines/gate.json";
+  args.report = dir_ + "/stiff_report.json";
+  args.threads = 2;
+  std::ostringstream out, err;
+  EXPECT_EQ(RunGate(args, "test", nullptr, out, err), kExitSuccess) << out.str() << err.str();
+  EXPECT_THAT(out.str(), HasSubstr("0.1470 (294/2000)  0.1590 (318/2000)"));
+  EXPECT_THAT(out.str(), HasSubstr("gate: PASSED"));
+  const nlohmann::json report = nlohmann::json::parse(ReadText(args.report));
+  for (const nlohmann::json& check : report["checks"]) {
+    EXPECT_THAT(check["variant"].get<std::string>(), Not(HasSubstr("(changed)")));
+    EXPECT_EQ(check["changed"], check["variant"] == "GTC") << check.dump();
+  }
+
+  std::string text = ReadText(args.config);
+  const std::string u_tolerances = "u_mps: {q05: 0.05, q50: 0.03, q95: 0.05}";
+  ASSERT_NE(text.find(u_tolerances), std::string::npos);
+  text.replace(text.find(u_tolerances), u_tolerances.size(), "u_mps: {q05: 0.05, q50: 0.03, q95: 0.05, two_sided: true}");
+  args.config = dir_ + "/stiff_two_sided.yaml";
+  std::ofstream(args.config) << text;
+  args.report.clear();
+  std::ostringstream out2, err2;
+  EXPECT_EQ(RunGate(args, "test", nullptr, out2, err2), kExitCheckFailed) << out2.str() << err2.str();
+  EXPECT_THAT(out2.str(), HasSubstr("REGRESSED: GTC (changed) u_mps q05"));
+  EXPECT_THAT(out2.str(), HasSubstr("REGRESSED: GTC (changed) u_mps q95"));
+  EXPECT_THAT(out2.str(), HasSubstr("gate: FAILED: 2 of 26 checks regressed"));
+}
+
 TEST_F(GateCommandTest, CountsOnlyBaselineCatchesTheDegradedControllerAndPassesTheShippedOne) {
   EXPECT_EQ(Gate(PERCH_SOURCE_DIR "/configs/gate.yaml", "counts.json").exit_code, kExitSuccess);
-  const Result r = Gate(StudyWithOptions("gains_cut_counts", "    position_gain_Npm: 2.9375\n    velocity_gain_Nspm: 1.175\n"),
+  const Result r = Gate(StudyWithOptions("gains_cut_counts", "    position_gain_Npm: 4.23\n    velocity_gain_Nspm: 0.987\n"),
                         "counts.json");
   EXPECT_EQ(r.exit_code, kExitCheckFailed) << r.out << r.err;
   EXPECT_THAT(r.out, HasSubstr("counts only: two-proportion lower bound"));
@@ -188,8 +225,8 @@ TEST_F(GateCommandTest, RenamedVariantIsBadInput) {
 TEST_F(GateCommandTest, AbGatingInOneRunWithoutBaseline) {
   const std::string degraded = StudyWith(
       "ab_degraded", kShippedControllers,
-      kShippedControllers + "  - name: GTC-soft\n    type: gtc\n    position_gain_Npm: 2.9375\n"
-                            "    velocity_gain_Nspm: 1.175\n"
+      kShippedControllers + "  - name: GTC-soft\n    type: gtc\n    position_gain_Npm: 4.23\n"
+                            "    velocity_gain_Nspm: 0.987\n"
                             "  - name: GTC-copy\n    type: gtc\n");
   std::string text = ReadText(degraded);
   std::ofstream(dir_ + "/ab_fail.yaml") << text << "  reference: GTC\n  candidate: GTC-soft\n";

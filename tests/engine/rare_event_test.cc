@@ -3,9 +3,12 @@
 #include "engine/rare_event.h"
 
 #include <cmath>
+#include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 
+#include "engine/core/text_file.h"
 #include "engine/study_reader.h"
 
 namespace perch {
@@ -22,7 +25,8 @@ TEST(RareEventTest, ImportanceEstimateAgreesWithPlainMonteCarlo) {
   ASSERT_TRUE(EstimateRareFailure(study, static_cast<std::size_t>(study.FindController("Mod")), options, &r, &error))
       << error;
   ASSERT_FALSE(r.design_points.empty());
-  // Mod fails in about 4 % of this study's samples. The two 95 % intervals must overlap, and the
+  // Mod fails in about 0.05 % of this study's samples (3998 of 4000 pass in `perch mc`). The two
+  // 95 % intervals must overlap, and the
   // importance estimate must lie within 4 of its standard errors of the plain estimate.
   const double plain = static_cast<double>(r.plain_failures) / r.plain_samples;
   EXPECT_LT(r.importance.lower, r.plain_upper);
@@ -30,6 +34,61 @@ TEST(RareEventTest, ImportanceEstimateAgreesWithPlainMonteCarlo) {
   EXPECT_NEAR(r.importance.probability, plain, 4 * r.importance.standard_error + 4 * std::sqrt(plain / r.plain_samples));
   // The proposal puts failures in front of the estimator: far more failing samples than plain sampling would.
   EXPECT_GT(r.importance.hits, static_cast<std::int64_t>(4 * plain * options.samples));
+}
+
+// Regression: with no failing draw the estimate printed the interval [0, 0] (a zero standard error).
+// With rare_mod's errors narrowed to sigma 0.03 m/s and 4 mm, LQR never fails the height criterion
+// and no design point exists, so every draw is nominal: the bound is Clopper-Pearson's for 0
+// failures in all of them.
+TEST(RareEventTest, NoFailingDrawGivesTheZeroFailureBoundOfTheNominalDraws) {
+  std::string text;
+  ASSERT_TRUE(ReadWholeFile(std::string(PERCH_SOURCE_DIR) + "/configs/rare_mod.yaml", &text));
+  for (const auto& [wide, narrow] : {std::pair<std::string, std::string>{"stddev: 0.08}", "stddev: 0.03}"},
+                                     std::pair<std::string, std::string>{"stddev: 0.01}", "stddev: 0.004}"}}) {
+    for (std::size_t at = text.find(wide); at != std::string::npos; at = text.find(wide, at)) {
+      text.replace(at, wide.size(), narrow);
+    }
+  }
+  Study study;
+  std::string error;
+  ASSERT_TRUE(LoadStudyFromText(text, "rare_narrow.yaml", &study, &error)) << error;
+  RareOptions options;
+  options.samples = 300;
+  options.criterion = "height";
+  std::uint64_t seen = 0;
+  options.on_block = [&](std::uint64_t first, std::span<const Perturbation> p, std::span<const RunResult>) {
+    EXPECT_EQ(first, seen);
+    seen += p.size();
+  };
+  RareResult r;
+  ASSERT_TRUE(EstimateRareFailure(study, static_cast<std::size_t>(study.FindController("LQR")), options, &r, &error))
+      << error;
+  EXPECT_EQ(seen, 300u);
+  ASSERT_EQ(r.importance.hits, 0);
+  EXPECT_TRUE(r.zero_failure_bound);
+  EXPECT_EQ(r.nominal_draws, 300);
+  EXPECT_EQ(r.importance.lower, 0.0);
+  EXPECT_NEAR(r.importance.upper, 1.0 - std::pow(0.025, 1.0 / 300), 1e-12);
+}
+
+// With design points, only the nominal component's draws (about a0 of them) are plain samples.
+TEST(RareEventTest, CountsTheNominalComponentsDraws) {
+  Study study;
+  std::string error;
+  ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/rare_mod.yaml", &study, &error)) << error;
+  RareOptions options;
+  options.samples = 400;
+  RareResult r;
+  ASSERT_TRUE(EstimateRareFailure(study, static_cast<std::size_t>(study.FindController("Mod")), options, &r, &error))
+      << error;
+  ASSERT_FALSE(r.design_points.empty());
+  EXPECT_EQ(r.nominal_fraction, options.nominal_fraction);
+  EXPECT_GT(r.nominal_draws, 40);  // 80 expected; 5 binomial standard deviations below
+  EXPECT_LT(r.nominal_draws, 120);
+  EXPECT_LE(r.nominal_failures, r.importance.hits);
+  for (const RareResult::DesignPoint& p : r.design_points) {
+    for (std::size_t d = 0; d < p.shift.size(); ++d) EXPECT_EQ(p.shift[d], p.beta * p.direction[d]);
+  }
 }
 
 TEST(RareEventTest, RejectsAStudyWithoutPerturbationsAndAnUnknownCriterion) {
