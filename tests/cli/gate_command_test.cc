@@ -140,13 +140,14 @@ TEST_F(GateCommandTest, ChangeWithinNoisePasses) {
   EXPECT_THAT(r.out, HasSubstr("GTC (changed)"));
 }
 
-// Issue 13, 2.5: stiffer GTC gains raise success (0.147 -> 0.159) and move every envelope quantile
-// away from the success bounds or within tolerance; the gate used to fail 5 checks for moves the
-// other way. Only a move toward the nearest success bound counts now; two_sided: true restores the
+// Issue 13, 2.5: stiffer GTC gains raised success (0.147 -> 0.159 under the defaults of the time)
+// and moved every envelope quantile away from the success bounds or within tolerance, yet the gate
+// failed 5 checks for moves the other way. Here GTC's pitch-rate gain 0.06 -> 0.065 raises success
+// 0.7135 -> 0.8350 and moves u q95 0.077 m/s away from U_max. Only a move toward the nearest success bound counts now; two_sided: true restores the
 // old judgement. The --report JSON names the variant without "(changed)" and says so in a field.
 TEST_F(GateCommandTest, AChangeThatOnlyImprovesRobustnessPasses) {
-  const std::string stiff_gtc = "controllers:\n  - name: GTC\n    type: gtc\n    position_gain_Npm: 8.46\n"
-                                "    velocity_gain_Nspm: 2.82\n  - name: Mod\n    type: mod\n";
+  const std::string stiff_gtc = "controllers:\n  - name: GTC\n    type: gtc\n    pitch_rate_gain_Nmsprad: 0.065\n"
+                                "  - name: Mod\n    type: mod\n";
   GateArguments args;
   args.config = StudyWith("stiff", kShippedControllers, stiff_gtc);
   args.baseline = PERCH_SOURCE_DIR "/configs/baselines/gate.json";
@@ -154,7 +155,7 @@ TEST_F(GateCommandTest, AChangeThatOnlyImprovesRobustnessPasses) {
   args.threads = 2;
   std::ostringstream out, err;
   EXPECT_EQ(RunGate(args, "test", nullptr, out, err), kExitSuccess) << out.str() << err.str();
-  EXPECT_THAT(out.str(), HasSubstr("0.1470 (294/2000)  0.1590 (318/2000)"));
+  EXPECT_THAT(out.str(), HasSubstr("0.7135 (1427/2000)  0.8350 (1670/2000)"));
   EXPECT_THAT(out.str(), HasSubstr("gate: PASSED"));
   const nlohmann::json report = nlohmann::json::parse(ReadText(args.report));
   for (const nlohmann::json& check : report["checks"]) {
@@ -171,9 +172,8 @@ TEST_F(GateCommandTest, AChangeThatOnlyImprovesRobustnessPasses) {
   args.report.clear();
   std::ostringstream out2, err2;
   EXPECT_EQ(RunGate(args, "test", nullptr, out2, err2), kExitCheckFailed) << out2.str() << err2.str();
-  EXPECT_THAT(out2.str(), HasSubstr("REGRESSED: GTC (changed) u_mps q05"));
   EXPECT_THAT(out2.str(), HasSubstr("REGRESSED: GTC (changed) u_mps q95"));
-  EXPECT_THAT(out2.str(), HasSubstr("gate: FAILED: 2 of 24 checks regressed"));
+  EXPECT_THAT(out2.str(), HasSubstr("gate: FAILED: 1 of 24 checks regressed"));
 }
 
 TEST_F(GateCommandTest, CountsOnlyBaselineCatchesTheDegradedControllerAndPassesTheShippedOne) {
