@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "engine/study_reader.h"
 
@@ -68,7 +69,10 @@ TEST(HostileConfigsTest, EveryFileIsRefusedAtLoadTimeNamingFileLineAndKey) {
 TEST(HostileConfigsTest, TheCliExitsWithTwoAndNeverCrashes) {
   const std::string perch = std::string(PERCH_BINARY_DIR) + "/perch";
   ASSERT_TRUE(std::filesystem::exists(perch)) << perch;
-  const std::string out = (std::filesystem::temp_directory_path() / "perch_hostile_out").string();
+  // One folder per process: a fixed name let another checkout's run leave its records there.
+  const std::string out =
+      (std::filesystem::temp_directory_path() / ("perch_hostile_out_" + std::to_string(::getpid()))).string();
+  std::filesystem::remove_all(out);
   for (const std::string& file : CorpusFiles()) {
     for (const std::string& command : {perch + " validate '" + file + "'",
                                        perch + " mc '" + file + "' --quiet --force --out '" + out + "'"}) {
@@ -79,6 +83,7 @@ TEST(HostileConfigsTest, TheCliExitsWithTwoAndNeverCrashes) {
     }
   }
   EXPECT_FALSE(std::filesystem::exists(out + "/records.csv"));
+  std::filesystem::remove_all(out);
 }
 
 }  // namespace
