@@ -17,6 +17,7 @@
 #include "engine/core/config_reader.h"
 #include "engine/core/format.h"
 #include "engine/core/text_file.h"
+#include "engine/sampling/plant_validity.h"
 
 namespace perch {
 namespace {
@@ -410,7 +411,9 @@ const std::vector<Field<GateSpec>>& GateFields() {
               Spec("max_success_rate_drop").About("a drop must also exceed this to count").AtLeast(0).Below(1), true),
       Bind<G>(&G::max_solver_failure_increase,
               Spec("max_solver_failure_increase").About("allowed rise in solver failures").AtLeast(0), true),
-      Nested<G>(Spec("envelope_tolerances").About("{quantity: {qNN: tolerance}}: how far a contact quantile may move")),
+      Nested<G>(Spec("envelope_tolerances")
+                    .About("{quantity: {qNN: tolerance, two_sided: false}}: how far a contact quantile may "
+                           "get worse (toward its nearest success bound; two_sided: either way)")),
       Bind<G>(&G::reference, Spec("reference").About("A/B gating: the reference controller")),
       Bind<G>(&G::candidate, Spec("candidate").About("A/B gating: the candidate controller")),
   };
@@ -528,7 +531,7 @@ Perturbation ReadPerturbationValues(ConfigMap& map) {
   return p;
 }
 
-std::vector<Case> ReadCases(ConfigMap& root) {
+std::vector<Case> ReadCases(ConfigMap& root, const VehicleParams& vehicle) {
   std::vector<Case> cases;
   for (ConfigMap& entry : root.ChildList("cases")) {
     Case c;
@@ -538,6 +541,8 @@ std::vector<Case> ReadCases(ConfigMap& root) {
       if (other.name == c.name) entry.Fail("name", "case name " + c.name + " is used twice");
     }
     c.perturbation = ReadPerturbationValues(entry);
+    std::string error;
+    if (!CheckPerturbationIsPhysical(vehicle, c.perturbation, &error)) entry.Fail("name", "case " + c.name + ": " + error);
     entry.RejectUnknownKeys();
     cases.push_back(c);
   }
@@ -601,7 +606,9 @@ Distribution ReadDistribution(ConfigMap& parent, const std::string& key) {
   return d;
 }
 
-void ReadPerturbations(ConfigMap perturbations, MonteCarloSpec* mc) {
+// A dispersion none of whose values leaves a physical plant is refused (engine/plant_validity.h);
+// one that only may is `perch validate`'s warning.
+void ReadPerturbations(ConfigMap perturbations, const VehicleParams& vehicle, MonteCarloSpec* mc) {
   for (std::size_t i = 0; i < kPerturbationCount; ++i) {
     const auto target = static_cast<PerturbationTarget>(i);
     const std::string key = ToString(target);
@@ -609,15 +616,20 @@ void ReadPerturbations(ConfigMap perturbations, MonteCarloSpec* mc) {
       perturbations.Raw(key);  // known, so an unknown key's message lists every target
       continue;
     }
-    mc->perturbations.push_back({target, ReadDistribution(perturbations, key)});
+    const Distribution distribution = ReadDistribution(perturbations, key);
+    std::string error;
+    if (!CheckDispersionIsPhysicalSomewhere(vehicle, target, distribution, perturbations.KeyPath(key), &error)) {
+      perturbations.Fail(key, error);
+    }
+    mc->perturbations.push_back({target, distribution});
   }
   perturbations.RejectUnknownKeys();
 }
 
-MonteCarloSpec ReadMonteCarlo(ConfigMap map) {
+MonteCarloSpec ReadMonteCarlo(ConfigMap map, const VehicleParams& vehicle) {
   MonteCarloSpec mc;
   ReadFields(map, MonteCarloFields(), &mc,
-             {{"perturbations", [&] { ReadPerturbations(map.Child("perturbations"), &mc); }}});
+             {{"perturbations", [&] { ReadPerturbations(map.Child("perturbations"), vehicle, &mc); }}});
   map.RejectUnknownKeys();
   return mc;
 }
@@ -682,10 +694,24 @@ void RequireRefinableAxes(const ConfigMap& map, const SweepSpec& sweep) {
 }
 
 // `sweep:` (engine/sweep_spec.h). Checked against the monte_carlo section it draws inner samples from.
-SweepSpec ReadSweep(ConfigMap map, const MonteCarloSpec& mc) {
+// A grid axis none of whose points leaves a physical plant is refused, as such a dispersion is.
+void RequirePhysicalAxes(ConfigMap& map, const SweepSpec& sweep, const VehicleParams& vehicle) {
+  for (std::size_t i = 0; i < sweep.axes.size(); ++i) {
+    const SweepAxis& a = sweep.axes[i];
+    std::string error;
+    if (!CheckDispersionIsPhysicalSomewhere(vehicle, a.target, Distribution::Uniform(a.min, a.max),
+                                            map.KeyPath("axes") + "[" + std::to_string(i) + "] (" +
+                                                ToString(a.target) + " over [min, max])",
+                                            &error)) {
+      map.Fail("axes", error);
+    }
+  }
+}
+
+SweepSpec ReadSweep(ConfigMap map, const MonteCarloSpec& mc, const VehicleParams& vehicle) {
   SweepSpec sweep;
   ReadFields(map, SweepFields(), &sweep,
-             {{"axes", [&] { ReadSweepAxes(map, &sweep); }},
+             {{"axes", [&] { ReadSweepAxes(map, &sweep); RequirePhysicalAxes(map, sweep, vehicle); }},
               {"inner_samples", [&] { RequireInnerDesign(map, sweep, mc); }},
               {"refinement_levels", [&] { RequireRefinableAxes(map, sweep); }}});
   map.RejectUnknownKeys();
@@ -776,8 +802,9 @@ void RequireDragForWind(ConfigMap& root, const Study& study) {
 
 // `gate:` (engine/gate_spec.h), checked against the names of the study's controller variants for
 // reference/candidate.
-// envelope_tolerances: {u_mps: {q05: 0.03, q95: 0.03}, ...}: quantities in the order of
-// GateEnvelopeQuantities(), quantiles in file order.
+// envelope_tolerances: {u_mps: {q05: 0.03, q95: 0.03, two_sided: false}, ...}: quantities in the
+// order of GateEnvelopeQuantities(), quantiles in file order; two_sided (default false) for all of
+// a quantity's quantiles.
 void ReadEnvelopeTolerances(ConfigMap envelope, GateSpec* gate) {
   for (const std::string& quantity : GateEnvelopeQuantities()) {
     if (!envelope.Has(quantity)) continue;
@@ -789,8 +816,10 @@ void ReadEnvelopeTolerances(ConfigMap envelope, GateSpec* gate) {
     YAML::Node resolved(YAML::NodeType::Map);
     ConfigMap quantiles(node, envelope.KeyPath(quantity), std::make_shared<const std::string>(envelope.file()),
                         resolved);
+    const std::size_t first = gate->envelope.size();
     for (const auto& entry : node) {
       const std::string key = entry.first.Scalar();
+      if (key == "two_sided") continue;  // read below, for every quantile of the quantity
       EnvelopeTolerance t;
       t.quantity = quantity;
       t.quantile = key;
@@ -802,6 +831,13 @@ void ReadEnvelopeTolerances(ConfigMap envelope, GateSpec* gate) {
       quantiles.Require(key, t.tolerance >= 0.0, t.tolerance, key + " >= 0");
       gate->envelope.push_back(t);
     }
+    // Directional by default (an improvement never fails); recorded either way.
+    bool two_sided = false;
+    quantiles.Read("two_sided", &two_sided);
+    if (gate->envelope.size() == first) {
+      envelope.Fail(quantity, envelope.KeyPath(quantity) + " names no quantile. Expected e.g. {q05: 0.03, q95: 0.03}");
+    }
+    for (std::size_t i = first; i < gate->envelope.size(); ++i) gate->envelope[i].two_sided = two_sided;
     envelope.RecordResolved(quantity, resolved);
   }
   envelope.RejectUnknownKeys();
@@ -863,7 +899,7 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
   }
   ReadFlightComputer(root.Child("flight_computer"), &study.flight_computer);
   study.controllers = ReadControllers(root, study.vehicle, study.plan, study.flight_computer);
-  study.cases = ReadCases(root);
+  study.cases = ReadCases(root, study.vehicle);
   std::string cases_file;
   root.Read("cases_file", &cases_file);
   if (!cases_file.empty()) {
@@ -880,6 +916,10 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
       for (const Case& other : study.cases) {
         if (other.name == c.name) root.Fail("cases_file", "case name " + c.name + " in " + cases_file + " is used twice");
       }
+      std::string error;
+      if (!CheckPerturbationIsPhysical(study.vehicle, c.perturbation, &error)) {
+        root.Fail("cases_file", "case " + c.name + " in " + cases_file + ": " + error);
+      }
       study.cases.push_back(c);
       // The resolved study holds the file's cases inline: it must load beside a run's results,
       // where the file is not (perch replay RUN_DIR, perch merge, the report).
@@ -892,14 +932,16 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
     }
     resolved["cases_file"] = "";
   }
-  study.monte_carlo = ReadMonteCarlo(root.Child("monte_carlo"));
-  if (root.Has("sweep")) study.sweep = ReadSweep(root.Child("sweep"), study.monte_carlo);
+  study.monte_carlo = ReadMonteCarlo(root.Child("monte_carlo"), study.vehicle);
+  if (root.Has("sweep")) study.sweep = ReadSweep(root.Child("sweep"), study.monte_carlo, study.vehicle);
   RequireDragForWind(root, study);
   if (root.Has("gate")) {
     std::vector<std::string> controller_names;
     for (const ControllerSpec& c : study.controllers) controller_names.push_back(c.name);
     ReadGate(root.Child("gate"), controller_names, &study.gate);
   }
+  study.gate.bounds = {study.success.min_normal_speed_mps, study.success.max_normal_speed_mps,
+                       study.plan_options.target_z_m};
   root.RejectUnknownKeys();
   if (overrides.samples >= 0) {
     if (overrides.samples < 1) throw ConfigError("--samples = 0. Violated constraint: samples >= 1");

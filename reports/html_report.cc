@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/core/format.h"
 #include "reports/output_files.h"
 #include "engine/core/text_file.h"
 
@@ -29,6 +30,17 @@ std::string Num(const nlohmann::json& v, const char* format = "%.4g") {
   char b[64];
   std::snprintf(b, sizeof(b), format, v.get<double>());
   return b;
+}
+
+// The two-sided McNemar p, or "p < 1e-300 (log10 p = ...)" where it underflowed; summaries
+// written before the log10 field show the p-value alone.
+std::string PairedPValue(const nlohmann::json& pair) {
+  const nlohmann::json& p = pair["mcnemar_p_two_sided"];
+  const auto log10_p = pair.find("mcnemar_log10_p_two_sided");
+  if (!p.is_number() || log10_p == pair.end() || !log10_p->is_number() || p.get<double>() >= 1e-300) {
+    return Num(p, "%.3g");
+  }
+  return HtmlEscape(PValueText(p.get<double>(), log10_p->get<double>()));
 }
 
 std::string Interval(const nlohmann::json& v) {
@@ -82,16 +94,34 @@ void ConditionsTables(const nlohmann::json& s, std::ostringstream& out) {
   out << "</table>\n";
 }
 
+// The samples whose dispersed plant or wind is not physical, apart from every rate.
+void InvalidSamples(const nlohmann::json& s, std::ostringstream& out) {
+  const long long invalid = s.value("invalid_samples", 0LL);
+  out << "<p>Invalid samples (dispersed plant or wind not physical: not simulated, in no rate, interval, paired "
+         "count or quantile): <b>"
+      << invalid << "</b> of " << s.value("samples", 0) << ".";
+  if (invalid > 0 && s.contains("invalid") && s["invalid"].contains("by_constraint")) {
+    out << " Violated constraints:";
+    for (auto it = s["invalid"]["by_constraint"].begin(); it != s["invalid"]["by_constraint"].end(); ++it) {
+      out << " " << HtmlEscape(it.key()) << " (" << it.value().get<long long>() << ")";
+    }
+    out << ".";
+  }
+  out << "</p>\n";
+}
+
 void McTables(const nlohmann::json& s, std::ostringstream& out) {
   out << "<h2>Monte Carlo summary</h2>\n<p>" << s.value("samples", 0) << " samples (sampler "
       << HtmlEscape(s.value("sampler", "?")) << ", seed " << s.value("seed", 0) << ")"
       << (s.value("complete", true) ? "" : " &mdash; <b>incomplete (interrupted)</b>") << ".</p>\n";
-  out << "<table><tr><th>controller</th><th>successes</th><th>rate</th><th>Wilson 95 %</th>"
-         "<th>Clopper-Pearson 95 %</th></tr>\n";
+  InvalidSamples(s, out);
+  out << "<table><tr><th>controller</th><th>successes / valid samples</th><th>rate</th><th>invalid samples</th>"
+         "<th>Wilson 95 %</th><th>Clopper-Pearson 95 %</th></tr>\n";
   for (const auto& v : s["variants"]) {
     out << "<tr><td>" << HtmlEscape(v.value("name", "")) << "</td><td>" << v.value("successes", 0) << " / "
-        << v.value("samples", 0) << "</td><td>" << Num(v["success_rate"], "%.4f") << "</td><td>"
-        << Interval(v["wilson_95"]) << "</td><td>" << Interval(v["clopper_pearson_95"]) << "</td></tr>\n";
+        << v.value("valid_samples", v.value("samples", 0)) << "</td><td>" << Num(v["success_rate"], "%.4f")
+        << "</td><td>" << v.value("invalid_samples", 0) << "</td><td>" << Interval(v["wilson_95"]) << "</td><td>"
+        << Interval(v["clopper_pearson_95"]) << "</td></tr>\n";
   }
   out << "</table>\n<h3>Failures per criterion (among contacts) and outcomes</h3>\n<table><tr><th>controller</th>";
   const nlohmann::json& first = s["variants"][0];
@@ -130,12 +160,13 @@ void McTables(const nlohmann::json& s, std::ostringstream& out) {
   }
   out << "</table>\n";
   if (s.contains("paired") && s["paired"].is_array()) {
-    out << "<h3>Paired comparison (same samples)</h3>\n<table><tr><th>pair</th><th>both</th><th>only A</th>"
+    out << "<h3>Paired comparison (the same valid samples; " << s.value("invalid_samples", 0LL)
+        << " invalid left out)</h3>\n<table><tr><th>pair</th><th>both</th><th>only A</th>"
            "<th>only B</th><th>neither</th><th>McNemar exact p</th></tr>\n";
     for (const auto& p : s["paired"]) {
       out << "<tr><td>" << HtmlEscape(p.value("a", "") + " vs " + p.value("b", "")) << "</td><td>"
           << p.value("both_succeed", 0) << "</td><td>" << p.value("only_a", 0) << "</td><td>" << p.value("only_b", 0)
-          << "</td><td>" << p.value("neither", 0) << "</td><td>" << Num(p["mcnemar_p_two_sided"], "%.3g")
+          << "</td><td>" << p.value("neither", 0) << "</td><td>" << PairedPValue(p)
           << "</td></tr>\n";
     }
     out << "</table>\n";
@@ -157,7 +188,11 @@ void SweepTables(const nlohmann::json& s, std::ostringstream& out) {
   out << "<table><tr><th>runs used</th><th>uniform grid</th><th>share</th><th>points evaluated</th></tr>"
       << "<tr><td>" << s.value("runs", 0ULL) << "</td><td>" << s.value("uniform_runs", 0ULL) << "</td><td>"
       << Num(s.value("run_fraction_of_uniform", 0.0) * 100.0, "%.1f") << " %</td><td>" << s.value("nodes_evaluated", 0ULL)
-      << " of " << s.value("nodes", 0ULL) << "</td></tr></table>\n";
+      << " of " << s.value("nodes", 0ULL)
+      << (s.value("nodes_not_run", 0ULL) > 0 ? "; " + std::to_string(s.value("nodes_not_run", 0ULL)) +
+                                                   " not run (empty in the maps)"
+                                             : std::string())
+      << "</td></tr></table>\n";
   if (s.contains("sensitivity_seed") && s["sensitivity_seed"].is_object()) {
     const nlohmann::json& seed = s["sensitivity_seed"];
     std::string unseeded;
@@ -179,9 +214,13 @@ void SweepTables(const nlohmann::json& s, std::ostringstream& out) {
          "<th>most-failing criterion (points)</th></tr>\n";
   for (const auto& v : s["variants"]) {
     double sum = 0.0;
-    long long n = 0, above = 0;
+    long long n = 0, above = 0, not_run = 0;
     std::map<std::string, long long> failing;
     auto visit = [&](const nlohmann::json& rate, const nlohmann::json& fail) {
+      if (!rate.is_number()) {  // a point that did not run (an interrupted sweep)
+        ++not_run;
+        return;
+      }
       sum += rate.get<double>();
       ++n;
       if (rate.get<double>() >= 0.5) ++above;
@@ -199,7 +238,9 @@ void SweepTables(const nlohmann::json& s, std::ostringstream& out) {
     std::string f;
     for (const auto& [name, count] : failing) f += (f.empty() ? "" : ", ") + name + " " + std::to_string(count);
     out << "<tr><td>" << HtmlEscape(v.value("name", "")) << "</td><td>" << Num(n ? sum / n : 0.0, "%.4f")
-        << "</td><td>" << above << " / " << n << "</td><td>" << HtmlEscape(f) << "</td></tr>\n";
+        << "</td><td>" << above << " / " << n
+        << (not_run > 0 ? " (" + std::to_string(not_run) + " points not run)" : std::string()) << "</td><td>"
+        << HtmlEscape(f) << "</td></tr>\n";
   }
   out << "</table>\n<p>Per-point values (rate, Wilson interval, contact speed quantiles, |W|, most-failing "
          "criterion) are in <a href=\"sweep_cells.csv\">sweep_cells.csv</a>; the 50 % boundary as segments in "

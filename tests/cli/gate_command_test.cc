@@ -13,6 +13,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "cli/exit_codes.h"
 
@@ -101,7 +102,7 @@ std::string GateCommandTest::shipped_;
 TEST_F(GateCommandTest, ShippedControllersPass) {
   const Result r = Gate(PERCH_SOURCE_DIR "/configs/gate.yaml");
   EXPECT_EQ(r.exit_code, kExitSuccess) << r.out << r.err;
-  EXPECT_THAT(r.out, HasSubstr("gate: PASSED: all 24 checks within bounds"));
+  EXPECT_THAT(r.out, HasSubstr("gate: PASSED: all 26 checks within bounds"));
   EXPECT_THAT(r.out, HasSubstr("McNemar one-sided p = 1 (lost 0, gained 0)"));
   EXPECT_THAT(r.out, Not(HasSubstr("GTC (changed)")));
 }
@@ -137,6 +138,42 @@ TEST_F(GateCommandTest, ChangeWithinNoisePasses) {
   const Result r = Gate(StudyWithOptions("within_noise", "    position_gain_Npm: 8.545\n"));
   EXPECT_EQ(r.exit_code, kExitSuccess) << r.out << r.err;
   EXPECT_THAT(r.out, HasSubstr("GTC (changed)"));
+}
+
+// Issue 13, 2.5: stiffer GTC gains raised success (0.147 -> 0.159 under the defaults of the time)
+// and moved every envelope quantile away from the success bounds or within tolerance, yet the gate
+// failed 5 checks for moves the other way. Here GTC's pitch-rate gain 0.06 -> 0.065 raises success
+// 0.7135 -> 0.8350 and moves u q95 0.077 m/s away from U_max. Only a move toward the nearest success bound counts now; two_sided: true restores the
+// old judgement. The --report JSON names the variant without "(changed)" and says so in a field.
+TEST_F(GateCommandTest, AChangeThatOnlyImprovesRobustnessPasses) {
+  const std::string stiff_gtc = "controllers:\n  - name: GTC\n    type: gtc\n    pitch_rate_gain_Nmsprad: 0.065\n"
+                                "  - name: Mod\n    type: mod\n";
+  GateArguments args;
+  args.config = StudyWith("stiff", kShippedControllers, stiff_gtc);
+  args.baseline = PERCH_SOURCE_DIR "/configs/baselines/gate.json";
+  args.report = dir_ + "/stiff_report.json";
+  args.threads = 2;
+  std::ostringstream out, err;
+  EXPECT_EQ(RunGate(args, "test", nullptr, out, err), kExitSuccess) << out.str() << err.str();
+  EXPECT_THAT(out.str(), HasSubstr("0.7135 (1427/2000)  0.8350 (1670/2000)"));
+  EXPECT_THAT(out.str(), HasSubstr("gate: PASSED"));
+  const nlohmann::json report = nlohmann::json::parse(ReadText(args.report));
+  for (const nlohmann::json& check : report["checks"]) {
+    EXPECT_THAT(check["variant"].get<std::string>(), Not(HasSubstr("(changed)")));
+    EXPECT_EQ(check["changed"], check["variant"] == "GTC") << check.dump();
+  }
+
+  std::string text = ReadText(args.config);
+  const std::string u_tolerances = "u_mps: {q05: 0.05, q50: 0.03, q95: 0.05}";
+  ASSERT_NE(text.find(u_tolerances), std::string::npos);
+  text.replace(text.find(u_tolerances), u_tolerances.size(), "u_mps: {q05: 0.05, q50: 0.03, q95: 0.05, two_sided: true}");
+  args.config = dir_ + "/stiff_two_sided.yaml";
+  std::ofstream(args.config) << text;
+  args.report.clear();
+  std::ostringstream out2, err2;
+  EXPECT_EQ(RunGate(args, "test", nullptr, out2, err2), kExitCheckFailed) << out2.str() << err2.str();
+  EXPECT_THAT(out2.str(), HasSubstr("REGRESSED: GTC (changed) u_mps q95"));
+  EXPECT_THAT(out2.str(), HasSubstr("gate: FAILED: 1 of 26 checks regressed"));
 }
 
 TEST_F(GateCommandTest, CountsOnlyBaselineCatchesTheDegradedControllerAndPassesTheShippedOne) {
