@@ -285,6 +285,18 @@ McFolderResult ResumeInto(const Study& study, const std::string& dir, std::uint6
 
 std::vector<std::string> ChunkLines(const std::string& dir) { return Lines(ReadFile(dir + "/records.chunks")); }
 
+// A manifest line "chunk FIRST SAMPLES END HASH": its samples and the byte offset where it ends.
+struct ChunkLine {
+  std::uint64_t first = 0, samples = 0, end = 0;
+};
+ChunkLine ParseChunkLine(const std::string& line) {
+  std::istringstream in(line);
+  std::string word;
+  ChunkLine c;
+  in >> word >> c.first >> c.samples >> c.end;
+  return c;
+}
+
 TEST(McResumeTest, ATornLastChunkIsRedoneAndTheFilesEndIdentical) {
   const Study study = LoadOrDie(StudyWith("pseudo_random"));
   const std::string reference = TempDir("resume_ref"), dir = TempDir("resume_torn");
@@ -297,11 +309,9 @@ TEST(McResumeTest, ATornLastChunkIsRedoneAndTheFilesEndIdentical) {
   for (std::size_t i = 0; i < 5; ++i) manifest += chunks[i] + "\n";
   manifest += chunks[5].substr(0, 9);  // a torn manifest line too
   WriteFile(dir + "/records.chunks", manifest);
-  std::istringstream third(chunks[4]);  // "chunk FIRST SAMPLES END HASH"
-  std::string word;
-  std::uint64_t first = 0, samples = 0, end_of_third = 0;
-  third >> word >> first >> samples >> end_of_third;
-  ASSERT_EQ(first + samples, 120u);
+  const ChunkLine third = ParseChunkLine(chunks[4]);
+  ASSERT_EQ(third.first + third.samples, 120u);
+  const std::uint64_t end_of_third = third.end;
   ASSERT_EQ(::truncate((dir + "/records.csv").c_str(), static_cast<off_t>(end_of_third + 300)), 0);
   std::filesystem::remove(dir + "/summary.json");
   const McFolderResult resumed = ResumeInto(study, dir, 40);
@@ -573,11 +583,9 @@ TEST(McInvalidSampleTest, AResumeOverInvalidSamplesEndsIdenticalToAnUninterrupte
   std::string manifest;
   for (std::size_t i = 0; i < 5; ++i) manifest += chunks[i] + "\n";
   WriteFile(dir + "/records.chunks", manifest);
-  std::istringstream third(chunks[4]);
-  std::string word;
-  std::uint64_t first = 0, samples = 0, end_of_third = 0;
-  third >> word >> first >> samples >> end_of_third;
-  ASSERT_EQ(first + samples, 120u);
+  const ChunkLine third = ParseChunkLine(chunks[4]);
+  ASSERT_EQ(third.first + third.samples, 120u);
+  const std::uint64_t end_of_third = third.end;
   ASSERT_NE(ReadFile(dir + "/records.csv").substr(0, end_of_third).find(",invalid_sample,"), std::string::npos);
   ASSERT_EQ(::truncate((dir + "/records.csv").c_str(), static_cast<off_t>(end_of_third + 100)), 0);
   std::filesystem::remove(dir + "/summary.json");
@@ -623,14 +631,7 @@ TEST(McInvalidSampleTest, OlderRecordsStillLoadAndAResumeRedoesTheirInvalidPlant
   // Rewrite chunk 2 (samples 40..79) as the old perch wrote it, fixing its checksum line.
   const std::string records = ReadFile(dir + "/records.csv");
   std::vector<std::string> chunks = ChunkLines(dir);
-  auto chunk_end = [&](std::size_t line) {
-    std::istringstream in(chunks[line]);
-    std::string word;
-    std::uint64_t first = 0, samples = 0, end = 0;
-    in >> word >> first >> samples >> end;
-    return end;
-  };
-  const std::uint64_t begin = chunk_end(2), end = chunk_end(3);
+  const std::uint64_t begin = ParseChunkLine(chunks[2]).end, end = ParseChunkLine(chunks[3]).end;
   std::string old_rows;
   const std::string zeros = ",0,0,0,0,0,0,0";
   std::istringstream rows(records.substr(begin, end - begin));
