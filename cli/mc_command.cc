@@ -136,7 +136,7 @@ McFolderResult RunMonteCarloIntoFolder(const Study& study, const McFolderOptions
   RunFolder folder(study, columns);
   McSummary summary(study);
   std::uint64_t start = range.first;
-  if (Status s = OpenFolder(folder_run.folder, RunIdentity(config_hash, range, options), range, ranks, &folder,
+  if (Status s = OpenFolder(folder_run.folder, RunIdentity(config_hash, study.input_files, range, options), range, ranks, &folder,
                             &summary, &start);
       !s.ok()) {
     return fail(s);

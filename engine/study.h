@@ -37,6 +37,15 @@ struct Case {
   Perturbation perturbation{};
 };
 
+// A file the study read besides itself, with its content hash (engine/core/hash.h, ConfigHash): a
+// resume compares these (reports/run_folder.h, RunIdentity), since the resolved study names the file
+// but a run must not mix two versions of it.
+struct InputFile {
+  std::string key;   // the study key that named it ("cases_file")
+  std::string path;  // as the study wrote it
+  std::string hash;  // ConfigHash of its bytes
+};
+
 struct Study {
   std::string name = "study";
   std::string source;  // file the study came from ("<embedded>" for the default)
@@ -54,6 +63,7 @@ struct Study {
 
   Plan plan;                        // built from vehicle and plan_options at load time
   std::string resolved_yaml;        // every value used, defaults included
+  std::vector<InputFile> input_files;  // files read besides the study (its cases_file), in reading order
 
   // Index of the controller named `name`, or -1.
   int FindController(const std::string& name) const;

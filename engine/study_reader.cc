@@ -16,6 +16,7 @@
 #include "controllers/registry.h"
 #include "engine/core/config_reader.h"
 #include "engine/core/format.h"
+#include "engine/core/hash.h"
 #include "engine/core/text_file.h"
 #include "engine/sampling/plant_validity.h"
 
@@ -719,10 +720,16 @@ SweepSpec ReadSweep(ConfigMap map, const MonteCarloSpec& mc, const VehicleParams
 }
 
 // Case rows from CSV: a header `name,<target>,<target>...` (targets as in perturbation.h), then one
-// case per line. Lines starting with # are comments.
-std::vector<Case> ReadCasesCsv(const std::string& path, const std::string& shown_path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(shown_path + ": cannot open the cases file for reading");
+// case per line. Lines starting with # are comments. *content_hash: the file's ConfigHash, which
+// a resume compares (reports/run_folder.h, RunIdentity).
+std::vector<Case> ReadCasesCsv(const std::string& path, const std::string& shown_path, std::string* content_hash) {
+  std::string bytes;
+  if (const FileRead read = ReadFile(path, kDataFileLimitBytes, &bytes); read != FileRead::kOk) {
+    throw ConfigError(read == FileRead::kCannotOpen ? shown_path + ": cannot open the cases file for reading"
+                                                    : FileReadMessage(read, shown_path, kDataFileLimitBytes));
+  }
+  *content_hash = ConfigHash(bytes);
+  std::istringstream in(std::move(bytes));
   std::vector<Case> cases;
   std::vector<PerturbationTarget> columns;
   std::string line;
@@ -912,7 +919,10 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
                                   (std::filesystem::exists(path, ec) ? "is not a regular file" : "no such file") +
                                   " (" + path.string() + "; a relative path is relative to the study file's folder)");
     }
-    for (Case& c : ReadCasesCsv(path.string(), cases_file)) {
+    std::string content_hash;
+    const std::vector<Case> file_cases = ReadCasesCsv(path.string(), cases_file, &content_hash);
+    study.input_files.push_back({"cases_file", cases_file, content_hash});
+    for (const Case& c : file_cases) {
       for (const Case& other : study.cases) {
         if (other.name == c.name) root.Fail("cases_file", "case name " + c.name + " in " + cases_file + " is used twice");
       }
@@ -1044,9 +1054,10 @@ bool LoadDerivedStudy(const Study& base, const StudyDerivation& derivation, Stud
 
 bool LoadStudyFromFile(const std::string& path, Study* study, std::string* error, const StudyOverrides& overrides) {
   std::string text;
-  const FileRead read = ReadFile(path, &text);
+  const FileRead read = ReadFile(path, kStudyFileLimitBytes, &text);
   if (read != FileRead::kOk) {
-    *error = path + (read == FileRead::kCannotOpen ? ": cannot open the study file for reading" : ": read error");
+    *error = read == FileRead::kCannotOpen ? path + ": cannot open the study file for reading"
+                                           : FileReadMessage(read, path, kStudyFileLimitBytes);
     return false;
   }
   return LoadStudyFromText(text, path, study, error, overrides);

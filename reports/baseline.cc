@@ -295,14 +295,14 @@ bool ParseBaseline(const std::string& text, const std::string& file, GateRecord*
 
 bool ReadBaselineFile(const std::string& path, GateRecord* record, std::string* error) {
   std::string text;
-  const FileRead read = ReadFile(path, &text);
+  const FileRead read = ReadFile(path, kDataFileLimitBytes, &text);
   if (read == FileRead::kCannotOpen) {
     *error = path + ": cannot open the baseline for reading (create one with `perch gate STUDY --update-baseline " +
              path + "`)";
     return false;
   }
-  if (read == FileRead::kReadError) {
-    *error = path + ": read error";
+  if (read != FileRead::kOk) {
+    *error = FileReadMessage(read, path, kDataFileLimitBytes);
     return false;
   }
   return ParseBaseline(text, path, record, error);

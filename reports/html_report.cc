@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 
 bool ReadJson(const std::string& path, nlohmann::json* json) {
   std::string text;
-  if (!ReadWholeFile(path, &text)) return false;
+  if (!ReadWholeFile(path, kDataFileLimitBytes, &text)) return false;
   *json = nlohmann::json::parse(text, nullptr, false);
   return !json->is_discarded();
 }
@@ -277,7 +277,7 @@ bool WriteHtmlReport(const std::string& dir, const HtmlReportStatus& status, std
   ReadJson(dir + "/run_info.json", &info);
   const bool has_figures = status.figures_available && ReadJson(dir + "/figures/figures.json", &figures);
   std::string config;
-  const bool has_config = ReadWholeFile(dir + "/study.resolved.yaml", &config);
+  const bool has_config = ReadWholeFile(dir + "/study.resolved.yaml", kStudyFileLimitBytes, &config);
   const std::string study = has_sweep ? sweep.value("study", "") : summary.value("study", "");
 
   std::ostringstream out;

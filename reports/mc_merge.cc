@@ -26,8 +26,8 @@ struct Shard {
 Status ReadShard(const std::string& dir, Shard* shard) {
   shard->dir = dir;
   std::string text, error;
-  if (!ReadWholeFile(dir + "/shard.json", &text)) {
-    return Status::BadInput(dir + "/shard.json: missing or unreadable. Is " + dir +
+  if (const FileRead read = ReadFile(dir + "/shard.json", kDataFileLimitBytes, &text); read != FileRead::kOk) {
+    return Status::BadInput(FileReadMessage(read, dir + "/shard.json", kDataFileLimitBytes) + ". Is " + dir +
                             " a finished `perch mc --shard K/N` folder?");
   }
   const nlohmann::json json = nlohmann::json::parse(text, nullptr, false);
@@ -38,8 +38,9 @@ Status ReadShard(const std::string& dir, Shard* shard) {
     return Status::BadInput(dir + ": shard " + std::to_string(shard->info.shard) +
                             " is not complete; rerun it with --resume, then merge");
   }
-  if (!ReadWholeFile(dir + "/study.resolved.yaml", &shard->resolved_yaml)) {
-    return Status::BadInput(dir + "/study.resolved.yaml: missing or unreadable");
+  const std::string resolved = dir + "/study.resolved.yaml";
+  if (const FileRead read = ReadFile(resolved, kStudyFileLimitBytes, &shard->resolved_yaml); read != FileRead::kOk) {
+    return Status::BadInput(FileReadMessage(read, resolved, kStudyFileLimitBytes));
   }
   return Status::Ok();
 }

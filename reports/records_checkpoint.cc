@@ -5,7 +5,6 @@
 #include <cinttypes>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <vector>
 
@@ -40,6 +39,50 @@ std::string IoError(const std::string& path, const char* what) {
 
 enum class ScanStatus { kOk, kIncompatible, kIoError };
 
+// records.chunks of `dir`, whole (a regular file of at most kDataFileLimitBytes).
+bool ReadManifest(const std::string& dir, std::string* text, std::string* error) {
+  const std::string path = dir + "/" + kChunksFileName;
+  const FileRead read = ReadFile(path, kDataFileLimitBytes, text);
+  if (read == FileRead::kOk) return true;
+  *error = (read == FileRead::kCannotOpen ? path + ": missing or unreadable"
+                                          : FileReadMessage(read, path, kDataFileLimitBytes)) +
+           ", so " + dir + " holds no resumable perch run";
+  return false;
+}
+
+// The identity of a manifest's "run ..." line (its second line); empty when there is none.
+std::string ManifestIdentity(const std::string& manifest) {
+  const std::size_t first_end = manifest.find('\n');
+  if (first_end == std::string::npos) return "";
+  const std::size_t second_end = manifest.find('\n', first_end + 1);
+  const std::string line = manifest.substr(first_end + 1, second_end == std::string::npos ? std::string::npos
+                                                                                          : second_end - first_end - 1);
+  return line.starts_with("run ") ? line.substr(4) : "";
+}
+
+// records.csv must be a regular file that holds at least the header the manifest's run wrote.
+bool CheckRecordsFile(const std::string& path, const std::string& preamble, std::string* error) {
+  const FileRead kind = CheckRegularFile(path);
+  if (kind == FileRead::kCannotOpen) {
+    *error = path + ": missing beside its " + kChunksFileName + ", so the run's records are gone; use --force to "
+                    "start over";
+    return false;
+  }
+  if (kind != FileRead::kOk) {
+    *error = FileReadMessage(kind, path, kDataFileLimitBytes);
+    return false;
+  }
+  std::error_code ec;
+  const std::uint64_t size = std::filesystem::file_size(path, ec);
+  if (!ec && size < preamble.size()) {
+    *error = path + ": " + (size == 0 ? std::string("empty (0 bytes)") : "only " + std::to_string(size) + " bytes") +
+             ", shorter than its comment and header lines: the file was truncated or replaced; use --force to start "
+             "over";
+    return false;
+  }
+  return true;
+}
+
 struct ScanResult {
   std::string identity;
   std::string good_manifest;  // comment, run line and the intact chunk lines
@@ -54,8 +97,7 @@ ScanStatus ScanChunks(const std::string& dir, const std::string& preamble, std::
   const std::string records_path = dir + "/" + kRecordsFileName;
   const std::string chunks_path = dir + "/" + kChunksFileName;
   std::string text;
-  if (!ReadWholeFile(chunks_path, &text)) {
-    *error = chunks_path + ": missing or unreadable, so " + dir + " holds no resumable perch run";
+  if (!ReadManifest(dir, &text, error) || !CheckRecordsFile(records_path, preamble, error)) {
     return ScanStatus::kIncompatible;
   }
   std::FILE* records = std::fopen(records_path.c_str(), "rb");
@@ -121,6 +163,17 @@ ScanStatus ScanChunks(const std::string& dir, const std::string& preamble, std::
 
 }  // namespace
 
+bool ReadRunIdentity(const std::string& dir, std::string* identity, std::string* error) {
+  std::string manifest;
+  if (!ReadManifest(dir, &manifest, error)) return false;
+  *identity = ManifestIdentity(manifest);
+  if (identity->empty()) {
+    *error = dir + "/" + kChunksFileName + ": not a perch records.chunks file (version 1)";
+    return false;
+  }
+  return true;
+}
+
 std::string IdentityValue(const std::string& identity, const std::string& key) {
   std::istringstream words(identity);
   for (std::string word; words >> word;) {
@@ -171,11 +224,13 @@ bool RecordsCheckpoint::Resume(const std::string& dir, const std::string& preamb
   ScanResult scan;
   // The identity is compared before any chunk is visited, so a different run is refused cheaply.
   {
-    std::ifstream manifest(chunks_path_);
-    std::string line;
-    std::getline(manifest, line);
-    if (std::getline(manifest, line) && line.starts_with("run ") && line.substr(4) != identity) {
-      const std::string theirs = line.substr(4);
+    std::string manifest;
+    if (!ReadManifest(dir, &manifest, error)) {
+      *incompatible = true;
+      return false;
+    }
+    const std::string theirs = ManifestIdentity(manifest);
+    if (!theirs.empty() && theirs != identity) {
       std::istringstream words(identity);
       for (std::string word; words >> word;) {
         const std::string key = word.substr(0, word.find('='));
@@ -256,12 +311,10 @@ bool ReadCheckpointedRecords(const std::string& dir, const std::string& preamble
                              std::string* identity, std::uint64_t* end_sample, std::string* error) {
   ScanResult scan;
   // The identity names the first sample; read it before scanning so chunk order can be checked.
-  std::ifstream manifest(dir + "/" + kChunksFileName);
-  std::string line;
-  std::getline(manifest, line);
-  std::getline(manifest, line);
+  std::string manifest;
+  if (!ReadManifest(dir, &manifest, error)) return false;
   std::uint64_t first_sample = 0;
-  const std::string first = IdentityValue(line.starts_with("run ") ? line.substr(4) : "", "first");
+  const std::string first = IdentityValue(ManifestIdentity(manifest), "first");
   if (!first.empty()) std::from_chars(first.data(), first.data() + first.size(), first_sample);
   if (ScanChunks(dir, preamble, first_sample, visit, &scan, error) != ScanStatus::kOk) return false;
   if (!scan.all_intact) {

@@ -60,6 +60,9 @@ class RecordsCheckpoint {
 bool ReadCheckpointedRecords(const std::string& dir, const std::string& preamble, const ChunkVisitor& visit,
                              std::string* identity, std::uint64_t* end_sample, std::string* error);
 
+// The identity of the run in `dir` (its records.chunks' run line). False with *error when there is none.
+bool ReadRunIdentity(const std::string& dir, std::string* identity, std::string* error);
+
 // The value of `key` in an identity line ("config=... first=0 ..."), empty when absent.
 std::string IdentityValue(const std::string& identity, const std::string& key);
 

@@ -56,10 +56,13 @@ Status PrepareResultFolder(const std::string& dir, bool force) {
   return Status::Ok();
 }
 
-std::string RunIdentity(const std::string& config_hash, const McRange& range, const McOptions& options) {
+std::string RunIdentity(const std::string& config_hash, const std::vector<InputFile>& inputs, const McRange& range,
+                        const McOptions& options) {
   const bool sharded = options.shard_count > 0;
   const std::uint64_t block = std::max<std::uint64_t>(1, options.block_size);
-  return "config=" + config_hash + " first=" + std::to_string(range.first) + " end=" + std::to_string(range.end) +
+  std::string files;  // none for every shipped study: their identity lines stay as they were
+  for (const InputFile& input : inputs) files += " " + input.key + "=" + input.hash;
+  return "config=" + config_hash + files + " first=" + std::to_string(range.first) + " end=" + std::to_string(range.end) +
          " block=" + std::to_string(block) + " until_halfwidth=" + FormatDouble(options.until_halfwidth) +
          (options.until_halfwidth > 0.0 ? " max_samples=" + std::to_string(options.max_samples) : "") +
          (sharded ? " shard=" + std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count) : "");
@@ -85,11 +88,34 @@ Status RunFolder::Open(const RunFolderOptions& options, const std::string& ident
   return Start(options, identity, first);
 }
 
+// An input file whose content changed since the run started (its KEY=HASH word differs): named
+// before anything else is compared, since the resolved study names the file but may not show the change.
+namespace {
+Status CheckInputFilesUnchanged(const std::string& dir, const std::vector<InputFile>& inputs) {
+  if (inputs.empty()) return Status::Ok();
+  std::string theirs, error;
+  if (!ReadRunIdentity(dir, &theirs, &error)) return Status::BadInput("--resume refused: " + error);
+  for (const InputFile& input : inputs) {
+    const std::string then = IdentityValue(theirs, input.key);
+    if (then == input.hash) continue;
+    return Status::BadInput(
+        "--resume refused: " + input.key + " " + input.path + " " +
+        (then.empty() ? std::string("was not part of the run in ") + dir + " (or was not hashed by the perch that started it)"
+                      : "has changed since the run in " + dir + " was started (content hash " + then + " then, " +
+                            input.hash + " now)") +
+        "; resuming would mix rows of two versions. Resume with the file as it was, or use --force to start over");
+  }
+  return Status::Ok();
+}
+}  // namespace
+
 Status RunFolder::Resume(const std::string& identity, std::uint64_t first, McSummary* summary) {
+  if (Status s = CheckInputFilesUnchanged(dir_, study_.input_files); !s.ok()) return s;
   std::string before;
-  if (!ReadWholeFile(dir_ + "/study.resolved.yaml", &before)) {
-    return Status::BadInput(dir_ + "/study.resolved.yaml: missing, so the run there cannot be checked; use --force "
-                                   "to start over");
+  const std::string resolved = dir_ + "/study.resolved.yaml";
+  if (const FileRead read = ReadFile(resolved, kStudyFileLimitBytes, &before); read != FileRead::kOk) {
+    return Status::BadInput(FileReadMessage(read, resolved, kStudyFileLimitBytes) +
+                            ", so the run there cannot be checked; use --force to start over");
   }
   const std::string difference = DescribeStudyDifference(before, study_.resolved_yaml);
   if (!difference.empty()) {

@@ -24,8 +24,11 @@ struct RunFolderOptions {
   bool force = false;   // a non-empty dir: replace perch's result files in it
 };
 
-// The identity line of a run's records.chunks: a resume must present the same.
-std::string RunIdentity(const std::string& config_hash, const McRange& range, const McOptions& options);
+// The identity line of a run's records.chunks: a resume must present the same. It holds the hash of
+// the resolved study, the sample range and options, and one word KEY=HASH per input file the study
+// read (Study::input_files: a cases_file's content, which the resolved study only names).
+std::string RunIdentity(const std::string& config_hash, const std::vector<InputFile>& inputs, const McRange& range,
+                        const McOptions& options);
 
 // Removes the files perch writes into a run folder (and their temporaries), and nothing else.
 void RemoveRunFiles(const std::string& dir);

@@ -95,7 +95,9 @@ Status ReplaySource::OpenFolder(const std::string& dir) {
 Status ReplaySource::OpenRare(const std::string& dir) {
   const std::string file = dir + "/" + kRareFileName;
   std::string text, error;
-  if (!ReadWholeFile(file, &text)) return Status::BadInput(file + ": unreadable");
+  if (const FileRead read = ReadFile(file, kDataFileLimitBytes, &text); read != FileRead::kOk) {
+    return Status::BadInput(FileReadMessage(read, file, kDataFileLimitBytes));
+  }
   RareProposal proposal;
   if (!ReadRareProposal(nlohmann::json::parse(text, nullptr, false), &proposal, &error)) {
     return Status::BadInput(dir + "/" + error);

@@ -1,0 +1,131 @@
+#!/usr/bin/env bash
+# Input files, numbers and JSON that perch must refuse (issue 14, items 5, 12, 15, 16, 17, 18): each
+# command must exit with the expected code, within a timeout (no hang on a FIFO or /dev/zero), with
+# a message that names the file or option and says what was expected.
+# Usage: bad_inputs_test.sh PERCH_BINARY SOURCE_DIR
+set -uo pipefail
+perch=$1
+source_dir=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+fail() { echo "FAIL: $*" >&2; failures=$((failures + 1)); }
+
+# expect CODE TEXT -- ARGS...: perch ARGS exits CODE (under a 120 s timeout: figures take a while) and stderr holds TEXT.
+expect() {
+  local code=$1 text=$2
+  shift 3
+  local err
+  err=$(timeout 120 "$perch" "$@" 2>&1 >/dev/null </dev/null)
+  local got=$?
+  if [ $got -ne "$code" ]; then
+    fail "perch $* exited $got, expected $code: $err"
+  elif ! grep -qF -- "$text" <<<"$err"; then
+    fail "perch $* did not say \"$text\": $err"
+  fi
+}
+
+# A small study whose cases come from a CSV beside it.
+cat >"$work/cases.yaml" <<'YAML'
+name: bad_inputs
+controllers:
+  - name: GTC
+    type: gtc
+cases_file: cases.csv
+YAML
+{
+  echo "name,u0_mps"
+  for i in $(seq 0 1999); do echo "c$i,0.0$((i % 10))"; done
+} >"$work/cases.csv"
+
+# ---- Item 15: special and oversized files are refused, with the path named, and never hang ----
+mkfifo "$work/fifo"
+expect 2 "$work/fifo: is a FIFO" -- validate "$work/fifo"
+expect 2 "/dev/zero: is a character device" -- validate /dev/zero
+expect 2 "$work: is a folder" -- validate "$work"
+truncate -s $((64 * 1024 * 1024 + 1)) "$work/huge.yaml"
+expect 2 "larger than 64 MiB" -- validate "$work/huge.yaml"
+sed 's|cases.csv|fifo|' "$work/cases.yaml" >"$work/fifo_cases.yaml"
+expect 2 "fifo" -- validate "$work/fifo_cases.yaml"
+sed 's|cases.csv|/dev/zero|' "$work/cases.yaml" >"$work/zero_cases.yaml"
+expect 2 "/dev/zero" -- validate "$work/zero_cases.yaml"
+expect 2 "$work/fifo: is a FIFO" -- gate "$source_dir/configs/gate.yaml" --baseline "$work/fifo"
+expect 2 "/dev/zero: is a character device" -- gate "$source_dir/configs/gate.yaml" --baseline /dev/zero
+
+# ---- Resume files: a FIFO records.chunks, an empty or missing records.csv ----
+"$perch" mc "$work/cases.yaml" --quiet --no-report --out "$work/run" || fail "the cases run"
+cp -r "$work/run" "$work/run_fifo"
+rm "$work/run_fifo/records.chunks" && mkfifo "$work/run_fifo/records.chunks"
+expect 2 "records.chunks: is a FIFO" -- mc "$work/cases.yaml" --quiet --no-report --resume --out "$work/run_fifo"
+cp -r "$work/run" "$work/run_empty"
+: >"$work/run_empty/records.csv"
+expect 2 "records.csv: empty (0 bytes)" -- mc "$work/cases.yaml" --quiet --no-report --resume --out "$work/run_empty"
+cp -r "$work/run" "$work/run_missing"
+rm "$work/run_missing/records.csv"
+expect 2 "records.csv: missing" -- mc "$work/cases.yaml" --quiet --no-report --resume --out "$work/run_missing"
+
+# ---- Item 5: a resume after the cases file changed is refused, naming the file ----
+sed -i 's/^c7,0.07$/c7,0.5/' "$work/cases.csv"
+expect 2 "cases.csv" -- mc "$work/cases.yaml" --quiet --no-report --resume --out "$work/run"
+
+# ---- Item 12: numbers on the command line ----
+mc_study=$source_dir/configs/paper_mc.yaml
+expect 2 "--until-halfwidth" -- mc "$mc_study" --until-halfwidth nan --out "$work/nan"
+expect 2 "expected an integer" -- mc "$mc_study" --samples 1e4 --out "$work/1e4"
+expect 2 "expected an integer" -- mc "$mc_study" --seed 0x10 --out "$work/hex"
+resolved=$("$perch" validate "$mc_study" --samples 010 2>/dev/null) || true
+"$perch" mc "$mc_study" --samples 010 --seed 18446744073709551615 --quiet --no-report --out "$work/octal" ||
+  fail "--samples 010 --seed 2^64-1"
+grep -q "samples: 10$" "$work/octal/study.resolved.yaml" || fail "--samples 010 is not 10: $(grep samples: "$work/octal/study.resolved.yaml")"
+grep -q "seed: 18446744073709551615$" "$work/octal/study.resolved.yaml" ||
+  fail "--seed 2^64-1 is not kept: $(grep seed: "$work/octal/study.resolved.yaml")"
+expect 2 "--seed" -- mc "$mc_study" --seed 18446744073709551616 --out "$work/seed65"
+expect 2 "--seed" -- mc "$mc_study" --seed -1 --out "$work/seedneg"
+
+# ---- Item 16: malformed JSON gives exit 2 naming the file and key ----
+for k in 1 2; do
+  "$perch" mc "$mc_study" --samples 40 --shard $k/2 --quiet --out "$work/shard$k" || fail "shard $k"
+done
+cp -r "$work/shard1" "$work/bad_shard"
+/usr/bin/python3 - "$work/bad_shard/shard.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1])); d["first_sample"] = "zero"; json.dump(d, open(sys.argv[1], "w"))
+PY
+expect 2 "first_sample" -- merge "$work/bad_shard" "$work/shard2" --out "$work/merged_bad"
+cp -r "$work/shard1" "$work/huge_shard"
+/usr/bin/python3 - "$work/huge_shard/shard.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1])); d["shards"] = 2**40; json.dump(d, open(sys.argv[1], "w"))
+PY
+expect 2 "shards" -- merge "$work/huge_shard" "$work/shard2" --out "$work/merged_huge"
+if grep -q "beyond 0 of 0" <<<"$("$perch" merge "$work/huge_shard" "$work/shard2" --out "$work/merged_huge" 2>&1)"; then
+  fail "shards: 2^40 still says beyond 0 of 0"
+fi
+"$perch" mc "$mc_study" --samples 40 --quiet --out "$work/whole" --no-report || fail "whole run"
+/usr/bin/python3 - "$work/whole/summary.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1])); d["samples"] = "many"; d["variants"][0]["successes"] = "many"
+json.dump(d, open(sys.argv[1], "w"))
+PY
+expect 2 "summary.json" -- report "$work/whole" --quiet
+
+baseline=$work/gate.json
+cp "$source_dir/configs/baselines/gate.json" "$baseline"
+/usr/bin/python3 - "$baseline" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1])); d["sample_set"]["seed"] = "seven"; json.dump(d, open(sys.argv[1], "w"), indent=2)
+PY
+# ---- Item 17: the checksum error does not print the checksum a forger needs ----
+err=$(timeout 60 "$perch" gate "$source_dir/configs/gate.yaml" --baseline "$baseline" 2>&1 >/dev/null)
+code=$?
+[ $code -eq 2 ] || fail "an edited baseline exited $code: $err"
+grep -q "checksum" <<<"$err" || fail "an edited baseline did not mention the checksum: $err"
+expected=$(/usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["checksum"])' "$source_dir/configs/baselines/gate.json")
+computed_any=$(grep -o 'fnv1a64:[0-9a-f]*' <<<"$err" | grep -v "$expected")
+[ -z "$computed_any" ] || fail "the checksum error prints the computed checksum: $err"
+
+# ---- Item 18: rare on a study without a random perturbation ----
+expect 2 "no random perturbation" -- rare "$source_dir/configs/paper_cases.yaml" --controller GTC --samples 10
+
+[ $failures -eq 0 ] || { echo "$failures failure(s)" >&2; exit 1; }
+echo "all bad inputs refused"
