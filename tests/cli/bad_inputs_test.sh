@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Input files, numbers and JSON that perch must refuse (issue 14, items 5, 12, 15, 16, 17, 18): each
-# command must exit with the expected code, within a timeout (no hang on a FIFO or /dev/zero), with
+# command must exit with the expected code, within a timeout (no hang on a FIFO or /dev/urandom), with
 # a message that names the file or option and says what was expected.
+# /dev/urandom stands for /dev/zero (both endless character devices; a test elsewhere once replaced
+# /dev/zero itself with a regular file on a machine where perch ran as root).
 # Usage: bad_inputs_test.sh PERCH_BINARY SOURCE_DIR
 set -uo pipefail
 perch=$1
@@ -41,16 +43,16 @@ YAML
 # ---- Item 15: special and oversized files are refused, with the path named, and never hang ----
 mkfifo "$work/fifo"
 expect 2 "$work/fifo: is a FIFO" -- validate "$work/fifo"
-expect 2 "/dev/zero: is a character device" -- validate /dev/zero
+expect 2 "/dev/urandom: is a character device" -- validate /dev/urandom
 expect 2 "$work: is a folder" -- validate "$work"
 truncate -s $((64 * 1024 * 1024 + 1)) "$work/huge.yaml"
 expect 2 "larger than 64 MiB" -- validate "$work/huge.yaml"
 sed 's|cases.csv|fifo|' "$work/cases.yaml" >"$work/fifo_cases.yaml"
 expect 2 "fifo" -- validate "$work/fifo_cases.yaml"
-sed 's|cases.csv|/dev/zero|' "$work/cases.yaml" >"$work/zero_cases.yaml"
-expect 2 "/dev/zero" -- validate "$work/zero_cases.yaml"
+sed 's|cases.csv|/dev/urandom|' "$work/cases.yaml" >"$work/zero_cases.yaml"
+expect 2 "/dev/urandom" -- validate "$work/zero_cases.yaml"
 expect 2 "$work/fifo: is a FIFO" -- gate "$source_dir/configs/gate.yaml" --baseline "$work/fifo"
-expect 2 "/dev/zero: is a character device" -- gate "$source_dir/configs/gate.yaml" --baseline /dev/zero
+expect 2 "/dev/urandom: is a character device" -- gate "$source_dir/configs/gate.yaml" --baseline /dev/urandom
 
 # ---- Resume files: a FIFO records.chunks, an empty or missing records.csv ----
 "$perch" mc "$work/cases.yaml" --quiet --no-report --out "$work/run" || fail "the cases run"

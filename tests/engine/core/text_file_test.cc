@@ -61,9 +61,9 @@ TEST_F(TextFileTest, AFifoIsRefusedWithoutWaitingForAWriter) {
 
 TEST_F(TextFileTest, ADeviceAndAFolderAreRefused) {
   std::string text = "old";
-  EXPECT_EQ(ReadFile("/dev/zero", kDataFileLimitBytes, &text), FileRead::kNotRegular);
-  EXPECT_EQ(FileReadMessage(FileRead::kNotRegular, "/dev/zero", kDataFileLimitBytes),
-            "/dev/zero: is a character device. Expected a regular file");
+  EXPECT_EQ(ReadFile("/dev/urandom", kDataFileLimitBytes, &text), FileRead::kNotRegular);  // endless, like /dev/zero
+  EXPECT_EQ(FileReadMessage(FileRead::kNotRegular, "/dev/urandom", kDataFileLimitBytes),
+            "/dev/urandom: is a character device. Expected a regular file");
   EXPECT_EQ(ReadFile(dir_, kDataFileLimitBytes, &text), FileRead::kNotRegular);
   EXPECT_EQ(FileReadMessage(FileRead::kNotRegular, dir_, kDataFileLimitBytes),
             dir_ + ": is a folder. Expected a regular file");
