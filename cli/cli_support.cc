@@ -83,6 +83,30 @@ ReportOptions ReportOptionsFor(bool quiet) {
   return options;
 }
 
+void ThrowOptionError(const std::string& name, const std::string& text, const std::string& why) {
+  std::string lower = why;
+  if (!lower.empty()) lower[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(lower[0])));
+  throw CLI::ValidationError(name, name + " = " + text + ": " + lower);
+}
+
+CLI::Option* AddNumberOption(CLI::App* app, const std::string& name, double* value, double min, double max,
+                             const std::string& help) {
+  const auto parse = [name, value, min, max](const std::string& text) {
+    double parsed = 0.0;
+    std::string why;
+    if (!ParseNumber(text, &parsed, &why)) ThrowOptionError(name, text, why);
+    if (!(parsed >= min && parsed <= max)) {
+      ThrowOptionError(name, text, "Violated constraint: " + FormatDouble(min) + " <= " + name + " <= " + FormatDouble(max));
+    }
+    *value = parsed;
+  };
+  return app->add_option_function<std::string>(name, parse, help)->type_name("NUMBER");
+}
+
+CLI::Option* AddThreadsOption(CLI::App* app, int* threads) {
+  return AddIntegerOption(app, "--threads", threads, 1, 1024, "Worker threads (default: all cores)");
+}
+
 int ExitCodeOf(const Status& status) {
   switch (status.code) {
     case StatusCode::kOk: return kExitSuccess;

@@ -3,9 +3,17 @@
 // the exit code of a library's Status. Messages go to stderr as "perch: ...".
 #pragma once
 
+#include <cstdint>
+#include <functional>
 #include <iostream>
+#include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "engine/core/format.h"
 
 #include "cli/exit_codes.h"
 #include "engine/core/status.h"
@@ -39,6 +47,54 @@ std::string PlanSummary(const Study& study);
 
 // The report's notices on stderr as "perch report: ...", unless quiet.
 ReportOptions ReportOptionsFor(bool quiet);
+
+// Numeric options, parsed as the study's YAML values are (engine/core/format.h): decimal only, the
+// whole text (`--samples 010` is ten, `1e4` is "expected an integer", `nan` is refused), then
+// range-checked, so that no option silently clamps, wraps or reads octal. Bad values are usage
+// errors (exit 2) naming the option.
+[[noreturn]] void ThrowOptionError(const std::string& name, const std::string& text, const std::string& why);
+
+// `set` receives the value when the option is given.
+template <typename Integer>
+  requires std::is_integral_v<Integer>
+CLI::Option* AddIntegerOption(CLI::App* app, const std::string& name, std::function<void(Integer)> set, Integer min,
+                              Integer max, const std::string& help) {
+  const auto parse = [name, set, min, max](const std::string& text) {
+    Integer parsed_value{};
+    Integer* value = &parsed_value;
+    std::string why;
+    bool ok = false;
+    std::string range = std::to_string(min) + " <= " + name + " <= " + std::to_string(max);
+    if constexpr (std::is_unsigned_v<Integer>) {
+      std::uint64_t parsed = 0;
+      ok = ParseUnsigned(text, &parsed, &why);
+      if (ok && (parsed < min || parsed > max)) ok = false, why = "Violated constraint: " + range;
+      if (ok) *value = static_cast<Integer>(parsed);
+    } else {
+      std::int64_t parsed = 0;
+      ok = ParseInteger(text, &parsed, &why);
+      if (ok && (parsed < min || parsed > max)) ok = false, why = "Violated constraint: " + range;
+      if (ok) *value = static_cast<Integer>(parsed);
+    }
+    if (!ok && why.starts_with("Violated constraint: 0 <= value")) why = "Violated constraint: " + range;
+    if (!ok) ThrowOptionError(name, text, why);
+    set(parsed_value);
+  };
+  return app->add_option_function<std::string>(name, parse, help)->type_name("INT");
+}
+template <typename Integer>
+  requires std::is_integral_v<Integer>
+CLI::Option* AddIntegerOption(CLI::App* app, const std::string& name, Integer* value, Integer min, Integer max,
+                              const std::string& help) {
+  return AddIntegerOption<Integer>(app, name, [value](Integer v) { *value = v; }, min, max, help);
+}
+
+// A finite number with min <= value <= max (nan and inf refused).
+CLI::Option* AddNumberOption(CLI::App* app, const std::string& name, double* value, double min, double max,
+                             const std::string& help);
+
+// --threads N, 1 <= N <= 1024 (0, the default, is every core).
+CLI::Option* AddThreadsOption(CLI::App* app, int* threads);
 
 // kExitSuccess, kExitBadInput or kExitRuntimeFailure.
 int ExitCodeOf(const Status& status);

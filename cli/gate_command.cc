@@ -130,7 +130,7 @@ void AddGateCommand(CLI::App& app, const CliContext& context, CommandList* comma
                  "uses the two-proportion bound instead of McNemar)")
       ->needs(update);
   gate->add_option("--report", args->report, "Also write the verdict table as JSON to this file");
-  gate->add_option("--threads", args->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  AddThreadsOption(gate, &args->threads);
   const std::string version = context.engine_version;
   const std::atomic<bool>* stop = context.stop;
   commands->Add(gate, [args, version, stop] { return RunGate(*args, version, stop, std::cout, std::cerr); });

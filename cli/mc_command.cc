@@ -267,19 +267,19 @@ void AddMcCommand(CLI::App& app, const CliContext& context, CommandList* command
             "the contact envelope and the paired comparison; writes records.csv, summary.json, run_info.json and the "
             "resolved study. Ctrl-C stops after the current block, keeps what is done and exits 130.");
   command->add_option("config", mc->config, "Study YAML file (e.g. configs/paper_mc.yaml)")->required();
-  command->add_option("--samples", mc->samples, "Number of samples (replaces monte_carlo.samples)")
-      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 40));
-  command->add_option("--seed", mc->seed, "Master seed (replaces monte_carlo.seed)")
-      ->check(CLI::Range(std::int64_t{0}, std::numeric_limits<std::int64_t>::max()));
-  command->add_option("--threads", mc->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  AddIntegerOption(command, "--samples", &mc->samples, std::int64_t{1}, std::int64_t{1} << 40,
+                   "Number of samples (replaces monte_carlo.samples)");
+  AddIntegerOption<std::uint64_t>(
+      command, "--seed", [mc](std::uint64_t seed) { mc->seed = seed; }, 0, std::numeric_limits<std::uint64_t>::max(),
+      "Master seed, 0 to 2^64 - 1 (replaces monte_carlo.seed)");
+  AddThreadsOption(command, &mc->threads);
   command->add_option("--out", mc->out, "Output folder (default perch-out/<study name>/mc)");
-  command->add_option("--until-halfwidth", mc->until_halfwidth,
+  AddNumberOption(command, "--until-halfwidth", &mc->until_halfwidth, 1e-6, 0.5,
                       "Keep adding samples, in index order, until every variant's 95% Wilson interval is "
                       "narrower than +-H (checked after each block of 1024 samples). Stopping at --max-samples "
-                      "without reaching it writes every file but exits 4 (summary.json: \"target_reached\": false)")
-      ->check(CLI::Range(1e-6, 0.5));
-  command->add_option("--max-samples", mc->max_samples, "Cap for --until-halfwidth (default 10000000)")
-      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 40));
+                      "without reaching it writes every file but exits 4 (summary.json: \"target_reached\": false)");
+  AddIntegerOption(command, "--max-samples", &mc->max_samples, std::int64_t{1}, std::int64_t{1} << 40,
+                   "Cap for --until-halfwidth (default 10000000)");
   command->add_flag("--quiet", mc->quiet, "No progress and no table");
   command->add_flag("--no-report", mc->no_report, "Do not draw figures or write index.html at the end");
   command->add_flag("--resume", mc->resume,

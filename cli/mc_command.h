@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "cli/cli_command.h"
@@ -16,7 +17,7 @@ struct McArguments {
   std::string config;  // empty: the embedded default study
   std::string out;
   std::int64_t samples = -1;
-  std::int64_t seed = -1;
+  std::optional<std::uint64_t> seed;  // --seed; none: the study's
   int threads = 0;
   bool quiet = false;
   double until_halfwidth = 0.0;

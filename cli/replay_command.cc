@@ -121,7 +121,9 @@ void AddReplayCommand(CLI::App& app, const CliContext& /*context*/, CommandList*
                 "run = grid point x inner sample; rare's = importance draw); or a study file, for its own Monte "
                 "Carlo design or cases (refused for a study with a sweep: section).");
   replay->add_option("path", args->path, "Run folder (RUN_DIR) or study YAML file")->required();
-  replay->add_option("--sample", args->sample, "Sample index, as in the `sample` column of records.csv")->required();
+  AddIntegerOption(replay, "--sample", &args->sample, std::int64_t{0}, std::numeric_limits<std::int64_t>::max(),
+                   "Sample index, as in the `sample` column of records.csv")
+      ->required();
   replay->add_option("--controller", args->controller, "Only this controller (default: every recorded one)");
   replay->add_option("--out", args->out, "Output CSV (default perch-out/<study>/replay_<sample>_<controller>.csv)");
   replay->add_option("--records", args->records,

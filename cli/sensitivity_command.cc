@@ -59,10 +59,9 @@ void AddSensitivityCommand(CLI::App& app, const CliContext& /*context*/, Command
       "sensitivity.json.");
   command->add_option("config", args->config, "Study YAML file")->required();
   command->add_option("--controller", args->controller, "Only this controller (default: all)");
-  command->add_option("--mc-samples", args->mc_samples,
-                      "Monte Carlo samples for the comparison (default 2000, capped at the study's; 0: none)")
-      ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 30));
-  command->add_option("--threads", args->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  AddIntegerOption(command, "--mc-samples", &args->mc_samples, std::int64_t{0}, std::int64_t{1} << 30,
+                   "Monte Carlo samples for the comparison (default 2000, capped at the study's; 0: none)");
+  AddThreadsOption(command, &args->threads);
   command->add_option("--out", args->out, "Output folder (default perch-out/<study>/sensitivity)");
   commands->Add(command, [args] { return RunSensitivity(*args); });
 }

@@ -112,7 +112,7 @@ void AddSweepCommand(CLI::App& app, const CliContext& context, CommandList* comm
                   "unless sweep.seed_with_sensitivities is false, also cells that the success boundary linearised "
                   "from one sensitivity run per controller at the nominal point passes through");
   sweep->add_option("--out", args->out, "Output folder (default perch-out/<study name>/sweep)");
-  sweep->add_option("--threads", args->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  AddThreadsOption(sweep, &args->threads);
   sweep->add_flag("--no-report", args->no_report, "Do not draw figures or write index.html");
   sweep->add_flag("--quiet", args->quiet, "No progress and no summary");
   commands->Add(sweep, [args, context] { return RunSweepCommand(*args, context); });

@@ -119,8 +119,12 @@ bool InRange(const FieldSpec& spec, double value) {
   return lower_ok && upper_ok;
 }
 
-void CheckRange(const ConfigMap& map, const FieldSpec& spec, double value) {
-  if (spec.has_range()) map.Require(spec.key, InRange(spec, value), value, spec.Constraint());
+// An integer is echoed as written (9223372036854775807, not its nearest double).
+template <typename T>
+void CheckRange(const ConfigMap& map, const FieldSpec& spec, T value) {
+  if (!spec.has_range()) return;
+  const std::string text = std::is_integral_v<T> ? std::to_string(value) : FormatDouble(static_cast<double>(value));
+  map.Require(spec.key, InRange(spec, static_cast<double>(value)), text, spec.Constraint());
 }
 
 // Reads the member behind `access` (a member pointer or a function returning a reference); with
@@ -136,18 +140,12 @@ Field<S> Bind(Access access, FieldSpec spec, bool checked_on_read = false) {
   Field<S> field{spec, nullptr};
   field.read = [access, spec, checked_on_read](ConfigMap& map, S* s) {
     T& member = std::invoke(access, *s);
-    if constexpr (std::is_same_v<T, std::uint64_t>) {
-      // Read as a signed integer so that a negative value gets the range message, not a wrap.
-      std::int64_t wide = static_cast<std::int64_t>(member);
-      map.Read(spec.key, &wide);
-      if (checked_on_read) CheckRange(map, spec, static_cast<double>(wide));
-      member = static_cast<std::uint64_t>(wide);
-    } else if constexpr (NamedEnum<T>) {
+    if constexpr (NamedEnum<T>) {
       map.ReadEnum(spec.key, &member);
     } else {
-      map.Read(spec.key, &member);
+      map.Read(spec.key, &member);  // a std::uint64_t (a seed) takes 0 ... 2^64 - 1, a negative value refused
       if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
-        if (checked_on_read) CheckRange(map, spec, static_cast<double>(member));
+        if (checked_on_read) CheckRange(map, spec, member);
       }
     }
   };
@@ -958,9 +956,9 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
     study.monte_carlo.samples = overrides.samples;
     resolved["monte_carlo"]["samples"] = overrides.samples;
   }
-  if (overrides.seed >= 0) {
-    study.monte_carlo.seed = static_cast<std::uint64_t>(overrides.seed);
-    resolved["monte_carlo"]["seed"] = overrides.seed;
+  if (overrides.seed) {
+    study.monte_carlo.seed = *overrides.seed;
+    resolved["monte_carlo"]["seed"] = *overrides.seed;
   }
   // Latin hypercube keeps one permutation of all samples per dimension, indexed in 32 bits
   // (engine/sampling/sampler.h): checked here, after --samples, so it fails at load time, not mid-run.

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -17,7 +18,7 @@ namespace perch {
 // Command-line values that replace the study file's (and appear in its resolved form).
 struct StudyOverrides {
   std::int64_t samples = -1;  // monte_carlo.samples; -1: keep
-  std::int64_t seed = -1;     // monte_carlo.seed; -1: keep
+  std::optional<std::uint64_t> seed;  // monte_carlo.seed, 0 ... 2^64 - 1; none: keep
 };
 
 // Load and validate. On failure returns false with *error = "FILE:LINE: message" and leaves

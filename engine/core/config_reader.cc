@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cctype>
-#include <charconv>
 #include <cmath>
 
 #include <yaml-cpp/yaml.h>
@@ -106,27 +105,20 @@ void ConfigMap::Require(const std::string& key, bool ok, double value, const std
   if (!ok) Fail(key, ViolatedConstraint(KeyPath(key), value, constraint));
 }
 
+void ConfigMap::Require(const std::string& key, bool ok, const std::string& value_text,
+                        const std::string& constraint) const {
+  if (!ok) Fail(key, KeyPath(key) + " = " + value_text + ". Violated constraint: " + constraint);
+}
+
 void ConfigMap::Read(const std::string& key, double* value) {
   MarkUsed(key);
   if (const YAML::Node* node = Find(key)) {
+    // engine/core/format.h parses every number a user writes: YAML 1.2's .nan and .inf are refused
+    // as non-finite, 1e-400 as an underflow.
     const std::string text = node->IsScalar() ? node->Scalar() : Describe(*node);
     double parsed = 0.0;
-    const char* begin = text.data() + (text.starts_with('+') ? 1 : 0);
-    const char* end = text.data() + text.size();
-    const auto result = std::from_chars(begin, end, parsed);
-    // YAML 1.2's spellings of the non-finite values (.nan .NaN .NAN, [-+].inf .Inf .INF) and the
-    // C ones that from_chars would accept (nan, inf, infinity), in any case, with a sign.
-    std::string unsigned_text = text.starts_with('+') || text.starts_with('-') ? text.substr(1) : text;
-    for (char& c : unsigned_text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    const bool special = unsigned_text == ".nan" || unsigned_text == ".inf" || unsigned_text == "nan" ||
-                         unsigned_text == "inf" || unsigned_text == "infinity";
-    if (special) {
-      Fail(key, KeyPath(key) + " = " + text + ". Violated constraint: a finite number");
-    }
-    if (!node->IsScalar() || result.ec != std::errc() || result.ptr != end || text.empty()) {
-      Fail(key, KeyPath(key) + " = " + text + ". Expected a number");
-    }
-    if (!std::isfinite(parsed)) Fail(key, KeyPath(key) + " = " + text + ". Violated constraint: a finite number");
+    std::string why = "Expected a number";
+    if (!node->IsScalar() || !ParseNumber(text, &parsed, &why)) Fail(key, KeyPath(key) + " = " + text + ". " + why);
     *value = parsed;
   }
   yaml_->resolved[key] = FormatDouble(*value);
@@ -152,10 +144,24 @@ void ConfigMap::Read(const std::string& key, std::int64_t* value) {
   if (const YAML::Node* node = Find(key)) {
     const std::string text = node->IsScalar() ? node->Scalar() : Describe(*node);
     std::int64_t parsed = 0;
-    const char* end = text.data() + text.size();
-    const auto result = std::from_chars(text.data(), end, parsed);
-    if (!node->IsScalar() || result.ec != std::errc() || result.ptr != end || text.empty()) {
-      Fail(key, KeyPath(key) + " = " + text + ". Expected an integer");
+    std::string why = "Expected an integer";
+    if (!node->IsScalar() || !ParseInteger(text, &parsed, &why)) Fail(key, KeyPath(key) + " = " + text + ". " + why);
+    *value = parsed;
+  }
+  yaml_->resolved[key] = *value;
+}
+
+void ConfigMap::Read(const std::string& key, std::uint64_t* value) {
+  MarkUsed(key);
+  if (const YAML::Node* node = Find(key)) {
+    const std::string text = node->IsScalar() ? node->Scalar() : Describe(*node);
+    std::uint64_t parsed = 0;
+    std::string why = "Expected an integer";
+    if (!node->IsScalar() || !ParseUnsigned(text, &parsed, &why)) {
+      if (why.starts_with("Violated constraint: 0 <= value")) {
+        why = "Violated constraint: " + key + (text.starts_with('-') ? " >= 0" : " <= 2^64 - 1");
+      }
+      Fail(key, KeyPath(key) + " = " + text + ". " + why);
     }
     *value = parsed;
   }

@@ -45,6 +45,7 @@ class ConfigMap {
   void Read(const std::string& key, double* value);
   void Read(const std::string& key, bool* value);
   void Read(const std::string& key, std::int64_t* value);
+  void Read(const std::string& key, std::uint64_t* value);  // 0 ... 2^64 - 1 (a seed)
   void Read(const std::string& key, int* value);
   void Read(const std::string& key, std::string* value);
   // Reads one of the names of the enum's table (engine/core/enum_names.h).
@@ -53,6 +54,8 @@ class ConfigMap {
 
   // Range checks on a value already read, with the key's location in the message.
   void Require(const std::string& key, bool ok, double value, const std::string& constraint) const;
+  // The same with the value as written (an integer beyond 2^53 keeps its digits).
+  void Require(const std::string& key, bool ok, const std::string& value_text, const std::string& constraint) const;
 
   bool Has(const std::string& key) const;
   // A nested map (absent: an empty one).

@@ -2,7 +2,10 @@
 
 #include <charconv>
 #include <cmath>
+#include <cctype>
 #include <cstdio>
+#include <cstdlib>
+#include <system_error>
 
 namespace perch {
 
@@ -12,6 +15,101 @@ std::string FormatDouble(double value) {
   char buffer[64];
   const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
   return std::string(buffer, result.ptr);
+}
+
+namespace {
+
+// nan, inf, infinity and YAML 1.2's .nan, .inf, in any case, with or without a sign.
+bool IsNonFiniteSpelling(std::string_view text) {
+  if (text.starts_with('+') || text.starts_with('-')) text.remove_prefix(1);
+  std::string lower(text);
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return lower == ".nan" || lower == ".inf" || lower == "nan" || lower == "inf" || lower == "infinity";
+}
+
+// Decimal digits only after an optional sign (from_chars would take what follows "0x" as hex nowhere,
+// but be explicit: an integer here is what a person writes in base ten).
+bool IsDecimalInteger(std::string_view text) {
+  if (text.starts_with('+') || text.starts_with('-')) text.remove_prefix(1);
+  return !text.empty() && text.find_first_not_of("0123456789") == std::string_view::npos;
+}
+
+}  // namespace
+
+bool ParseNumber(std::string_view text, double* value, std::string* why) {
+  if (IsNonFiniteSpelling(text)) {
+    *why = "Violated constraint: a finite number";
+    return false;
+  }
+  const std::string_view digits = text.starts_with('+') ? text.substr(1) : text;
+  double parsed = 0.0;
+  const auto result = std::from_chars(digits.data(), digits.data() + digits.size(), parsed);
+  if (digits.empty() || digits.starts_with('+') || result.ptr != digits.data() + digits.size() ||
+      (result.ec != std::errc() && result.ec != std::errc::result_out_of_range)) {
+    *why = "Expected a number";
+    return false;
+  }
+  if (result.ec == std::errc::result_out_of_range) {
+    // from_chars leaves the value alone here: strtod tells an overflow (huge) from an underflow (0).
+    const double rounded = std::strtod(std::string(digits).c_str(), nullptr);
+    *why = std::isinf(rounded) || std::fabs(rounded) > 1.0
+               ? "The number overflows: its magnitude is above the largest double, about 1.8e308"
+               : "The number underflows: its magnitude is below the smallest double, about 4.9e-324 (write 0 "
+                 "if zero is meant)";
+    return false;
+  }
+  if (!std::isfinite(parsed)) {
+    *why = "Violated constraint: a finite number";
+    return false;
+  }
+  *value = parsed;
+  return true;
+}
+
+bool ParseInteger(std::string_view text, std::int64_t* value, std::string* why) {
+  if (!IsDecimalInteger(text)) {
+    *why = "Expected an integer";
+    return false;
+  }
+  const std::string_view digits = text.starts_with('+') ? text.substr(1) : text;
+  std::int64_t parsed = 0;
+  const auto result = std::from_chars(digits.data(), digits.data() + digits.size(), parsed);
+  if (result.ec == std::errc::result_out_of_range) {
+    *why = "The integer is outside the 64-bit range -9223372036854775808 ... 9223372036854775807";
+    return false;
+  }
+  if (result.ec != std::errc() || result.ptr != digits.data() + digits.size()) {
+    *why = "Expected an integer";
+    return false;
+  }
+  *value = parsed;
+  return true;
+}
+
+bool ParseUnsigned(std::string_view text, std::uint64_t* value, std::string* why) {
+  if (!IsDecimalInteger(text)) {
+    *why = "Expected an integer";
+    return false;
+  }
+  if (text.starts_with('-')) {
+    std::int64_t negative = 0;
+    *why = ParseInteger(text, &negative, why) && negative == 0 ? "" : "Violated constraint: 0 <= value <= 2^64 - 1";
+    if (why->empty()) *value = 0;
+    return why->empty();
+  }
+  const std::string_view digits = text.starts_with('+') ? text.substr(1) : text;
+  std::uint64_t parsed = 0;
+  const auto result = std::from_chars(digits.data(), digits.data() + digits.size(), parsed);
+  if (result.ec == std::errc::result_out_of_range) {
+    *why = "Violated constraint: 0 <= value <= 2^64 - 1 (18446744073709551615)";
+    return false;
+  }
+  if (result.ec != std::errc() || result.ptr != digits.data() + digits.size()) {
+    *why = "Expected an integer";
+    return false;
+  }
+  *value = parsed;
+  return true;
 }
 
 std::string PValueText(double p, double log10_p, const char* format) {

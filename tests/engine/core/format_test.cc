@@ -41,5 +41,59 @@ TEST(FormatTest, ViolatedConstraintUsesTheCeresWording) {
             "vehicle.mass_kg = -1. Violated constraint: mass_kg > 0");
 }
 
+// One parser for every number a user writes (YAML, cases files, options): decimal, whole text.
+TEST(ParseNumberTest, FiniteDecimalsOnlyWithTheReasonOtherwise) {
+  double v = 7.0;
+  std::string why;
+  EXPECT_TRUE(ParseNumber("+1.5e3", &v, &why));
+  EXPECT_EQ(v, 1500.0);
+  EXPECT_TRUE(ParseNumber("1e-310", &v, &why));  // subnormal, still representable
+  EXPECT_FALSE(ParseNumber("1e-400", &v, &why));
+  EXPECT_NE(why.find("underflows"), std::string::npos) << why;
+  EXPECT_FALSE(ParseNumber("-1e400", &v, &why));
+  EXPECT_NE(why.find("overflows"), std::string::npos) << why;
+  for (const char* text : {"nan", "-.inf", "Infinity"}) {
+    EXPECT_FALSE(ParseNumber(text, &v, &why)) << text;
+    EXPECT_EQ(why, "Violated constraint: a finite number") << text;
+  }
+  for (const char* text : {"", "1,5", "0x10", "++1", "1e", " 1"}) {
+    EXPECT_FALSE(ParseNumber(text, &v, &why)) << text;
+    EXPECT_EQ(why, "Expected a number") << text;
+  }
+  EXPECT_EQ(v, 1e-310);  // untouched by the failures
+}
+
+TEST(ParseIntegerTest, DecimalLikeYamlNeverOctalOrHex) {
+  std::int64_t v = 0;
+  std::string why;
+  EXPECT_TRUE(ParseInteger("010", &v, &why));
+  EXPECT_EQ(v, 10);
+  EXPECT_TRUE(ParseInteger("9223372036854775807", &v, &why));
+  EXPECT_EQ(v, INT64_MAX);
+  EXPECT_TRUE(ParseInteger("-9223372036854775808", &v, &why));
+  EXPECT_EQ(v, INT64_MIN);
+  EXPECT_FALSE(ParseInteger("9223372036854775808", &v, &why));
+  EXPECT_NE(why.find("outside the 64-bit range"), std::string::npos) << why;
+  for (const char* text : {"1e4", "0x10", "1.0", "", "-", "12abc"}) {
+    EXPECT_FALSE(ParseInteger(text, &v, &why)) << text;
+    EXPECT_EQ(why, "Expected an integer") << text;
+  }
+}
+
+TEST(ParseUnsignedTest, TheWholeUint64Range) {
+  std::uint64_t v = 0;
+  std::string why;
+  EXPECT_TRUE(ParseUnsigned("18446744073709551615", &v, &why));
+  EXPECT_EQ(v, UINT64_MAX);
+  EXPECT_TRUE(ParseUnsigned("9223372036854775808", &v, &why));  // 2^63: once clamped to 2^63 - 1
+  EXPECT_EQ(v, std::uint64_t{1} << 63);
+  EXPECT_FALSE(ParseUnsigned("18446744073709551616", &v, &why));
+  EXPECT_NE(why.find("2^64 - 1"), std::string::npos) << why;
+  EXPECT_FALSE(ParseUnsigned("-1", &v, &why));
+  EXPECT_NE(why.find("0 <= value"), std::string::npos) << why;
+  EXPECT_FALSE(ParseUnsigned("1e4", &v, &why));
+  EXPECT_EQ(why, "Expected an integer");
+}
+
 }  // namespace
 }  // namespace perch
