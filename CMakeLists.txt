@@ -52,6 +52,10 @@ find_package(Boost REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 include_directories(${CMAKE_SOURCE_DIR})
+# nlohmann's exceptions name the JSON pointer of the value (/variants/0/successes), so that a
+# hand-edited JSON file is refused naming its key. It changes nlohmann::json's layout: every target
+# must see the same setting, hence here, for all.
+add_compile_definitions(JSON_DIAGNOSTICS=1)
 
 add_subdirectory(engine)
 add_subdirectory(controllers)

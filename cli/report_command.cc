@@ -21,9 +21,10 @@ void AddReportCommand(CLI::App& app, const CliContext& /*context*/, CommandList*
   report->add_flag("--quiet", *quiet, "Print nothing on success");
   commands->Add(report, [dir, quiet] {
     std::string error;
-    if (!MakeReport(*dir, ReportOptionsFor(*quiet), &error)) {
+    bool bad_input = false;
+    if (!MakeReport(*dir, ReportOptionsFor(*quiet), &error, &bad_input)) {
       std::cerr << "perch: " << error << "\n";
-      return error.find("no summary.json") != std::string::npos ? kExitBadInput : kExitRuntimeFailure;
+      return bad_input ? kExitBadInput : kExitRuntimeFailure;
     }
     if (!*quiet) std::cout << "wrote " << *dir << "/index.html\n";
     return kExitSuccess;

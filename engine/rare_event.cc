@@ -131,8 +131,18 @@ void RunPlainCheck(const Study& single, const Study& study, int criterion, std::
 
 bool EstimateRareFailure(const Study& study, std::size_t controller_index, const RareOptions& options,
                          RareResult* result, std::string* error) {
-  if (!study.has_monte_carlo_perturbations()) {
-    *error = study.source + ": rare-failure estimation needs monte_carlo.perturbations";
+  // Checked before CVODES is asked for sensitivities to no parameter (CVodeSensInit: NS <= 0).
+  std::string fixed;
+  bool any_random = false;
+  for (const PerturbationSpec& p : study.monte_carlo.perturbations) {
+    if (!p.distribution.IsFixed()) any_random = true;
+    else fixed += (fixed.empty() ? "" : ", ") + ToString(p.target);
+  }
+  if (!any_random) {
+    *error = study.source + ": rare-failure estimation needs a random perturbation in monte_carlo.perturbations (a " +
+             "!Uniform, !Gaussian or !TruncatedGaussian): " + study.source +
+             (fixed.empty() ? " has none" : " has only fixed ones (" + fixed + "), so nothing is random") +
+             ". For fixed errors use perch simulate or perch cases";
     return false;
   }
   int criterion = -1;

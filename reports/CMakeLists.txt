@@ -10,6 +10,7 @@ add_library(perch_reports STATIC
   summary_report.cc
   run_folder.cc
   shard_info.cc
+  json_fields.cc
   mc_merge.cc
   baseline.cc
   gate.cc

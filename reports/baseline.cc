@@ -14,6 +14,7 @@
 #include "engine/mc_summary.h"
 #include "engine/monte_carlo.h"
 #include "engine/core/text_file.h"
+#include "reports/json_fields.h"
 
 namespace perch {
 namespace {
@@ -42,29 +43,7 @@ std::string Checksum(nlohmann::json document) {
   return "fnv1a64:" + ConfigHash(document.dump());
 }
 
-// Typed access to a parsed baseline with messages that name the field.
-class Fields {
- public:
-  explicit Fields(const std::string& file) : file_(file) {}
-  [[noreturn]] void Fail(const std::string& what) const { throw std::runtime_error(file_ + ": " + what); }
-  const nlohmann::json& Get(const nlohmann::json& object, const std::string& key, const std::string& path) const {
-    if (!object.is_object() || !object.contains(key)) Fail("missing field " + path + key);
-    return object.at(key);
-  }
-  std::string String(const nlohmann::json& object, const std::string& key, const std::string& path) const {
-    const nlohmann::json& v = Get(object, key, path);
-    if (!v.is_string()) Fail("field " + path + key + " is not a string");
-    return v.get<std::string>();
-  }
-  std::int64_t Count(const nlohmann::json& object, const std::string& key, const std::string& path) const {
-    const nlohmann::json& v = Get(object, key, path);
-    if (!v.is_number_integer() || v.get<std::int64_t>() < 0) Fail("field " + path + key + " is not a count (an integer >= 0)");
-    return v.get<std::int64_t>();
-  }
-
- private:
-  std::string file_;
-};
+using Fields = JsonFields;  // typed access with messages that name the field (reports/json_fields.h)
 
 bool IsSolverFailure(const std::string& outcome) {
   return outcome == ToString(OutcomeKind::kTooManySteps) || outcome == ToString(OutcomeKind::kNonFinite) ||
@@ -103,18 +82,14 @@ VariantRecord ParseVariant(const Fields& f, const nlohmann::json& v, const std::
   for (const auto& [quantity, quantiles] : envelope.items()) {
     if (!quantiles.is_object()) f.Fail("field " + path + "envelope." + quantity + " is not an object");
     for (const auto& [key, value] : quantiles.items()) {
-      if (!value.is_number()) f.Fail("field " + path + "envelope." + quantity + "." + key + " is not a number");
-      r.envelope[quantity][key] = value.get<double>();
+      r.envelope[quantity][key] = f.NumberValue(value, path + "envelope." + quantity + "." + key);
     }
   }
   if (v.contains("success_bits")) {
     const nlohmann::json& bits = v.at("success_bits");
     std::vector<std::string> lines;
     if (!bits.is_array()) f.Fail("field " + path + "success_bits is not a list of hex lines");
-    for (const nlohmann::json& line : bits) {
-      if (!line.is_string()) f.Fail("field " + path + "success_bits holds a non-string");
-      lines.push_back(line.get<std::string>());
-    }
+    for (const nlohmann::json& line : bits) lines.push_back(f.StringValue(line, path + "success_bits[]"));
     if (!UnpackOutcomes(lines, r.samples, &r.success)) {
       f.Fail("field " + path + "success_bits does not hold " + std::to_string(r.samples) +
              " per-sample outcomes in hex (4 samples per digit, zero padding)");
@@ -253,15 +228,16 @@ bool ParseBaseline(const std::string& text, const std::string& file, GateRecord*
       f.Fail(std::string("not a perch gate baseline (field format is not \"") + kBaselineFormatName + "\")");
     }
     const nlohmann::json& version = f.Get(doc, "format_version", "");
-    if (!version.is_number_integer() || version.get<std::int64_t>() != kBaselineFormatVersion) {
+    if (!version.is_number_integer() || version != kBaselineFormatVersion) {
       f.Fail("format_version = " + version.dump() + ". This perch reads version " +
              std::to_string(kBaselineFormatVersion) + "; regenerate the baseline with --update-baseline");
     }
     const std::string stored = f.String(doc, "checksum", "");
     const std::string computed = Checksum(doc);
     if (stored != computed) {
-      f.Fail("checksum mismatch (stored " + stored + ", computed " + computed +
-             "): the file is corrupted or was edited by hand. Regenerate it with `perch gate STUDY "
+      // Neither checksum is printed: the message would hand anyone the value that makes an edit pass.
+      // It is a corruption check all the same, not a seal (docs/gate.md): anyone can recompute it.
+      f.Fail("checksum mismatch: the file is corrupted or was edited by hand. Regenerate it with `perch gate STUDY "
              "--update-baseline FILE` (docs/gate.md)");
     }
     GateRecord r;
@@ -272,7 +248,7 @@ bool ParseBaseline(const std::string& text, const std::string& file, GateRecord*
     r.identity.samples_hash = f.String(set, "samples_hash", "sample_set.");
     r.identity.sampler = f.String(set, "sampler", "sample_set.");
     r.identity.samples = f.Count(set, "samples", "sample_set.");
-    r.identity.seed = static_cast<std::uint64_t>(f.Count(set, "seed", "sample_set."));
+    r.identity.seed = f.Unsigned(set, "seed", "sample_set.");
     const nlohmann::json& sections = f.Get(set, "sections", "sample_set.");
     if (!sections.is_object()) f.Fail("field sample_set.sections is not an object");
     for (const auto& [key, value] : sections.items()) {
@@ -287,7 +263,13 @@ bool ParseBaseline(const std::string& text, const std::string& file, GateRecord*
     }
     *record = std::move(r);
     return true;
-  } catch (const std::exception& e) {  // Fields' messages, and nlohmann's for values out of range
+  } catch (const JsonFieldError& e) {
+    *error = e.what();
+    return false;
+  } catch (const nlohmann::json::exception& e) {  // a value the readers above do not check (JSON_DIAGNOSTICS names it)
+    *error = file + ": not a valid baseline: " + e.what();
+    return false;
+  } catch (const std::exception& e) {
     *error = e.what();
     return false;
   }

@@ -266,7 +266,10 @@ std::string HtmlEscape(const std::string& text) {
   return out;
 }
 
-bool WriteHtmlReport(const std::string& dir, const HtmlReportStatus& status, std::string* error) {
+namespace {
+
+bool RenderHtmlReportOrThrow(const std::string& dir, const HtmlReportStatus& status, const char** reading,
+                             std::string* html, std::string* error) {
   nlohmann::json summary, sweep, info, figures, traces;
   const bool has_mc = ReadJson(dir + "/summary.json", &summary);
   const bool has_sweep = ReadJson(dir + "/sweep.json", &sweep);
@@ -278,6 +281,7 @@ bool WriteHtmlReport(const std::string& dir, const HtmlReportStatus& status, std
   const bool has_figures = status.figures_available && ReadJson(dir + "/figures/figures.json", &figures);
   std::string config;
   const bool has_config = ReadWholeFile(dir + "/study.resolved.yaml", kStudyFileLimitBytes, &config);
+  *reading = has_sweep ? "sweep.json" : "summary.json";
   const std::string study = has_sweep ? sweep.value("study", "") : summary.value("study", "");
 
   std::ostringstream out;
@@ -286,10 +290,13 @@ bool WriteHtmlReport(const std::string& dir, const HtmlReportStatus& status, std
       << HtmlEscape(study) << "</h1>\n<p>" << (has_sweep ? "Sweep" : "Monte Carlo batch")
       << " results of the study below. Every number comes from the files beside this page.</p>\n";
   if (has_mc) {
+    *reading = "summary.json";
     McTables(summary, out);
     ConditionsTables(summary, out);
   }
+  *reading = "sweep.json";
   if (has_sweep) SweepTables(sweep, out);
+  *reading = "run_info.json";
   if (info.is_object()) {
     out << "<p>Run: " << Num(info["wall_seconds"], "%.2f") << " s wall time on " << info.value("threads", 0)
         << " threads.</p>\n";
@@ -300,6 +307,7 @@ bool WriteHtmlReport(const std::string& dir, const HtmlReportStatus& status, std
                                                                            : status.figures_note)
         << ". The tables above are complete without them.</p>\n";
   } else {
+    *reading = "figures/figures.json";
     std::string section;
     for (const auto& f : figures) {
       const std::string s = f.value("section", "");
@@ -319,7 +327,40 @@ bool WriteHtmlReport(const std::string& dir, const HtmlReportStatus& status, std
   out << "<h2>Resolved configuration</h2>\n<p>Every value used, defaults included (<a "
          "href=\"study.resolved.yaml\">study.resolved.yaml</a>):</p>\n<pre>"
       << HtmlEscape(has_config ? config : "(study.resolved.yaml is missing)") << "</pre>\n</body></html>\n";
-  return WriteFileAtomically(dir + "/index.html", out.str(), error);
+  *html = out.str();
+  return true;
+}
+
+}  // namespace
+
+namespace {
+
+// The page from the files in `dir`. A value of the wrong type in one of them (a hand-edited
+// summary.json) is bad input naming the file and the value's JSON pointer (JSON_DIAGNOSTICS is on
+// for every target, CMakeLists.txt), never an exception that ends as "internal error".
+bool RenderHtmlReport(const std::string& dir, const HtmlReportStatus& status, std::string* html, std::string* error) {
+  const char* reading = "summary.json";
+  try {
+    return RenderHtmlReportOrThrow(dir, status, &reading, html, error);
+  } catch (const nlohmann::json::exception& e) {
+    std::string what = e.what();
+    if (what.starts_with("[json.exception.")) what = what.substr(what.find(']') + 1);
+    if (what.starts_with(" (")) what = "field " + what.substr(2, what.find(')') - 2) + ":" + what.substr(what.find(')') + 1);
+    *error = dir + "/" + reading + ": " + what + ". Expected the file as perch wrote it; rerun the command to regenerate it";
+    return false;
+  }
+}
+
+}  // namespace
+
+bool CheckHtmlReportInputs(const std::string& dir, std::string* error) {
+  std::string html;
+  return RenderHtmlReport(dir, HtmlReportStatus{}, &html, error);
+}
+
+bool WriteHtmlReport(const std::string& dir, const HtmlReportStatus& status, std::string* error) {
+  std::string html;
+  return RenderHtmlReport(dir, status, &html, error) && WriteFileAtomically(dir + "/index.html", html, error);
 }
 
 }  // namespace perch

@@ -17,6 +17,10 @@ struct HtmlReportStatus {
 // Writes DIR/index.html atomically. False with *error when DIR holds no result files or on I/O.
 bool WriteHtmlReport(const std::string& dir, const HtmlReportStatus& status, std::string* error);
 
+// Reads and renders DIR's files without writing anything: false with *error naming the file and the
+// key when one holds a value of the wrong type (bad input). perch report checks this first.
+bool CheckHtmlReportInputs(const std::string& dir, std::string* error);
+
 // `text` with &, <, >, " escaped.
 std::string HtmlEscape(const std::string& text);
 

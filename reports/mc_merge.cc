@@ -69,15 +69,21 @@ Status CheckShardSet(const std::vector<Shard>& shards) {
                               shards[i - 1].dir + ", " + shards[i].dir + ")");
     }
   }
-  const int count = head.info.shards;
-  std::string missing;
-  for (int k = 1, i = 0; k <= count; ++k) {
-    if (i < static_cast<int>(shards.size()) && shards[i].info.shard == k) ++i;
-    else missing += (missing.empty() ? "" : ", ") + std::to_string(k);
-  }
-  if (!missing.empty() || static_cast<int>(shards.size()) != count) {
-    return Status::BadInput("shard(s) " + (missing.empty() ? std::string("beyond ") + std::to_string(count) : missing) +
-                            " of " + std::to_string(count) + " missing");
+  // Each shard index is in 1..shards (FromJson) and given once: the run is whole when all are here.
+  const std::int64_t count = head.info.shards;
+  const std::int64_t absent = count - static_cast<std::int64_t>(shards.size());
+  if (absent > 0) {
+    constexpr int kListed = 10;  // a count of 2^31 - 1 must not list two billion numbers
+    std::string missing;
+    int listed = 0;
+    for (std::int64_t k = 1, i = 0; k <= count && listed < kListed; ++k) {
+      if (i < static_cast<std::int64_t>(shards.size()) && shards[i].info.shard == k) ++i;
+      else missing += (listed++ == 0 ? "" : ", ") + std::to_string(k);
+    }
+    if (absent > kListed) missing += ", ... (" + std::to_string(absent) + " in all)";
+    return Status::BadInput("shard(s) " + missing + " of " + std::to_string(count) + " missing: " + head.dir +
+                            "/shard.json says the run has " + std::to_string(count) + " shards, " +
+                            std::to_string(shards.size()) + " given");
   }
   return Status::Ok();
 }

@@ -1,5 +1,7 @@
 #include "reports/rare_report.h"
 
+#include "reports/json_fields.h"
+
 #include "reports/output_files.h"
 #include "reports/records_checkpoint.h"
 #include "reports/run_folder.h"
@@ -52,35 +54,29 @@ nlohmann::json RareJson(const Study& study, const RareOptions& options, const Ra
 }
 
 bool ReadRareProposal(const nlohmann::json& json, RareProposal* proposal, std::string* error) {
-  const auto bad = [&](const std::string& what) {
-    *error = std::string(kRareFileName) + ": " + what;
-    return false;
-  };
-  if (!json.is_object() || json.value("schema_version", 0) != kRareSchemaVersion) {
-    return bad("not a perch rare.json of schema " + std::to_string(kRareSchemaVersion));
-  }
-  if (!json.contains("controller") || !json["controller"].is_string()) return bad("controller: missing");
-  if (!json.contains("proposal") || !json["proposal"].is_object()) return bad("proposal: missing");
-  const nlohmann::json& p = json["proposal"];
-  if (!p.contains("samples") || !p["samples"].is_number_unsigned()) return bad("proposal.samples: missing");
-  if (!p.contains("nominal_fraction") || !p["nominal_fraction"].is_number()) {
-    return bad("proposal.nominal_fraction: missing");
-  }
-  if (!p.contains("design_points") || !p["design_points"].is_array()) return bad("proposal.design_points: missing");
-  proposal->controller = json["controller"].get<std::string>();
-  proposal->samples = p["samples"].get<std::uint64_t>();
-  proposal->nominal_fraction = p["nominal_fraction"].get<double>();
-  proposal->shifts.clear();
-  for (const nlohmann::json& point : p["design_points"]) {
-    if (!point.contains("shift") || !point["shift"].is_array()) return bad("proposal.design_points[].shift: missing");
-    std::vector<double> shift;
-    for (const nlohmann::json& v : point["shift"]) {
-      if (!v.is_number()) return bad("proposal.design_points[].shift: not a number");
-      shift.push_back(v.get<double>());
+  const JsonFields f(kRareFileName);
+  try {
+    if (!json.is_object() || !json.contains("schema_version") || json["schema_version"] != kRareSchemaVersion) {
+      f.Fail("not a perch rare.json of schema " + std::to_string(kRareSchemaVersion));
     }
-    proposal->shifts.push_back(shift);
+    RareProposal read;
+    read.controller = f.String(json, "controller", "");
+    const nlohmann::json& p = f.Object(json, "proposal", "");
+    read.samples = f.Unsigned(p, "samples", "proposal.");
+    read.nominal_fraction = f.Number(p, "nominal_fraction", "proposal.");
+    const nlohmann::json& points = f.Array(p, "design_points", "proposal.");
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const std::string path = "proposal.design_points[" + std::to_string(i) + "].";
+      std::vector<double> shift;
+      for (const nlohmann::json& v : f.Array(points[i], "shift", path)) shift.push_back(f.NumberValue(v, path + "shift[]"));
+      read.shifts.push_back(shift);
+    }
+    *proposal = std::move(read);
+    return true;
+  } catch (const JsonFieldError& e) {
+    *error = e.what();
+    return false;
   }
-  return true;
 }
 
 Status WriteRareFolder(const std::string& dir, bool force, const Study& study, const nlohmann::json& rare,

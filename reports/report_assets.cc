@@ -173,9 +173,14 @@ std::string PythonInterpreter() {
   return "python3";
 }
 
-bool MakeReport(const std::string& dir, const ReportOptions& options, std::string* error) {
+bool MakeReport(const std::string& dir, const ReportOptions& options, std::string* error, bool* bad_input) {
   if (!fs::exists(dir + "/summary.json") && !fs::exists(dir + "/sweep.json")) {
     *error = dir + ": no summary.json or sweep.json: not the output folder of perch mc or perch sweep";
+    if (bad_input != nullptr) *bad_input = true;
+    return false;
+  }
+  if (!CheckHtmlReportInputs(dir, error)) {
+    if (bad_input != nullptr) *bad_input = true;
     return false;
   }
   HtmlReportStatus status;

@@ -17,8 +17,9 @@ struct ReportOptions {
 
 // Builds DIR/{traces,paper,figures}/ and DIR/index.html from DIR's results. Missing Python or
 // matplotlib is not an error: the page then says that figures are unavailable. False with *error
-// when DIR holds no results or a file cannot be written.
-bool MakeReport(const std::string& dir, const ReportOptions& options, std::string* error);
+// when DIR holds no results or a file cannot be written. A result file holding a value of the wrong
+// type is found before anything is written, and sets *bad_input (when given).
+bool MakeReport(const std::string& dir, const ReportOptions& options, std::string* error, bool* bad_input = nullptr);
 
 // The figure script and interpreter perch uses: $PERCH_FIGURES_SCRIPT or the source tree's
 // reports/figures.py; $PERCH_PYTHON, else /usr/bin/python3 (Debian's, where python3-matplotlib

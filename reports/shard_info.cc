@@ -1,5 +1,9 @@
 #include "reports/shard_info.h"
 
+#include <limits>
+
+#include "reports/json_fields.h"
+
 namespace perch {
 
 nlohmann::json ToJson(const ShardInfo& shard) {
@@ -24,35 +28,41 @@ nlohmann::json ToJson(const ShardInfo& shard) {
 }
 
 bool FromJson(const nlohmann::json& json, ShardInfo* shard, std::string* error) {
+  const JsonFields f("");  // the caller names the file
   try {
+    if (!json.is_object()) f.Fail("not a perch shard description (expected a JSON object)");
     ShardInfo s;
-    s.shard = json.at("shard").get<int>();
-    s.shards = json.at("shards").get<int>();
-    s.first_sample = json.at("first_sample").get<std::uint64_t>();
-    s.end_sample = json.at("end_sample").get<std::uint64_t>();
-    s.complete = json.value("complete", false);
-    s.study = json.value("study", std::string("study"));
-    for (const auto& c : json.at("controllers")) {
-      s.controllers.push_back({c.value("name", std::string()), c.value("type", std::string())});
+    // perch mc --shard K/N takes N < 2^31 (an int): anything else was not written by perch.
+    s.shards = static_cast<int>(f.Integer(json, "shards", "", 1, std::numeric_limits<int>::max()));
+    s.shard = static_cast<int>(f.Integer(json, "shard", "", 1, s.shards));
+    s.first_sample = f.Unsigned(json, "first_sample", "");
+    s.end_sample = f.Unsigned(json, "end_sample", "");
+    if (s.end_sample < s.first_sample) {
+      f.Fail("field end_sample = " + std::to_string(s.end_sample) + " is below first_sample = " +
+             std::to_string(s.first_sample));
     }
-    for (const auto& name : json.at("columns")) {
+    s.complete = json.contains("complete") && f.Boolean(json, "complete", "");
+    s.study = json.contains("study") ? f.String(json, "study", "") : "study";
+    const nlohmann::json& controllers = f.Array(json, "controllers", "");
+    for (std::size_t k = 0; k < controllers.size(); ++k) {
+      const std::string path = "controllers[" + std::to_string(k) + "].";
+      s.controllers.push_back({f.String(controllers[k], "name", path), f.String(controllers[k], "type", path)});
+    }
+    for (const auto& name : f.Array(json, "columns", "")) {
       PerturbationTarget t;
-      if (!name.is_string() || !FromString(name.get<std::string>(), &t)) {
-        *error = "unknown column " + name.dump();
-        return false;
-      }
+      if (!FromString(f.StringValue(name, "columns[]"), &t)) f.Fail("unknown column " + name.dump());
       s.columns.push_back(t);
     }
-    s.provenance.config_hash = json.at("config_hash").get<std::string>();
-    s.provenance.engine_version = json.value("engine_version", std::string());
-    s.provenance.seed = json.at("seed").get<std::uint64_t>();
-    s.provenance.sampler = json.value("sampler", std::string());
-    s.provenance.samples_requested = json.at("samples_requested").get<std::uint64_t>();
+    s.provenance.config_hash = f.String(json, "config_hash", "");
+    s.provenance.engine_version = json.contains("engine_version") ? f.String(json, "engine_version", "") : "";
+    s.provenance.seed = f.Unsigned(json, "seed", "");
+    s.provenance.sampler = json.contains("sampler") ? f.String(json, "sampler", "") : "";
+    s.provenance.samples_requested = f.Unsigned(json, "samples_requested", "");
     s.provenance.complete = s.complete;
     *shard = std::move(s);
     return true;
-  } catch (const nlohmann::json::exception&) {
-    *error = "not a perch shard description";
+  } catch (const JsonFieldError& e) {
+    *error = e.what();
     return false;
   }
 }

@@ -127,7 +127,9 @@ computed_any=$(grep -o 'fnv1a64:[0-9a-f]*' <<<"$err" | grep -v "$expected")
 [ -z "$computed_any" ] || fail "the checksum error prints the computed checksum: $err"
 
 # ---- Item 18: rare on a study without a random perturbation ----
-expect 2 "no random perturbation" -- rare "$source_dir/configs/paper_cases.yaml" --controller GTC --samples 10
+printf 'monte_carlo:\n  perturbations:\n    u0_mps: !Fixed {value: 0.1}\n' >"$work/fixed.yaml"
+expect 2 "has only fixed ones (u0_mps)" -- rare "$work/fixed.yaml" --controller GTC --samples 10
+expect 2 "needs a random perturbation" -- rare "$source_dir/configs/paper_cases.yaml" --controller GTC --samples 10
 
 [ $failures -eq 0 ] || { echo "$failures failure(s)" >&2; exit 1; }
 echo "all bad inputs refused"

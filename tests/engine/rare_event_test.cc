@@ -42,7 +42,7 @@ TEST(RareEventTest, ImportanceEstimateAgreesWithPlainMonteCarlo) {
 // failures in all of them.
 TEST(RareEventTest, NoFailingDrawGivesTheZeroFailureBoundOfTheNominalDraws) {
   std::string text;
-  ASSERT_TRUE(ReadWholeFile(std::string(PERCH_SOURCE_DIR) + "/configs/rare_mod.yaml", &text));
+  ASSERT_TRUE(ReadWholeFile(std::string(PERCH_SOURCE_DIR) + "/configs/rare_mod.yaml", kStudyFileLimitBytes, &text));
   for (const auto& [wide, narrow] : {std::pair<std::string, std::string>{"stddev: 0.08}", "stddev: 0.03}"},
                                      std::pair<std::string, std::string>{"stddev: 0.01}", "stddev: 0.004}"}}) {
     for (std::size_t at = text.find(wide); at != std::string::npos; at = text.find(wide, at)) {
@@ -98,11 +98,27 @@ TEST(RareEventTest, RejectsAStudyWithoutPerturbationsAndAnUnknownCriterion) {
   RareResult r;
   EXPECT_FALSE(EstimateRareFailure(study, 0, {}, &r, &error));
   EXPECT_NE(error.find("monte_carlo.perturbations"), std::string::npos) << error;
+  EXPECT_NE(error.find("x.yaml has none"), std::string::npos) << error;
   ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/rare_mod.yaml", &study, &error)) << error;
   RareOptions options;
   options.criterion = "speed";
   EXPECT_FALSE(EstimateRareFailure(study, 0, options, &r, &error));
   EXPECT_NE(error.find("--criterion speed"), std::string::npos) << error;
+}
+
+// Only fixed perturbations: nothing is random, so there is no probability to estimate. Refused
+// before CVODES is asked for sensitivities to no parameter ("CVodeSensInit: NS <= 0 illegal").
+TEST(RareEventTest, RejectsAStudyWhosePerturbationsAreAllFixed) {
+  Study study;
+  std::string error;
+  ASSERT_TRUE(LoadStudyFromText("monte_carlo:\n  perturbations:\n    u0_mps: 0.1\n    z0_m: !Fixed {value: 0.01}\n",
+                                "fixed.yaml", &study, &error))
+      << error;
+  RareResult r;
+  EXPECT_FALSE(EstimateRareFailure(study, 0, {}, &r, &error));
+  EXPECT_EQ(error.find("CVODES"), std::string::npos) << error;
+  EXPECT_NE(error.find("fixed.yaml: rare-failure estimation needs a random perturbation"), std::string::npos) << error;
+  EXPECT_NE(error.find("only fixed ones (z0_m, u0_mps)"), std::string::npos) << error;
 }
 
 }  // namespace
