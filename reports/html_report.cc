@@ -316,7 +316,8 @@ bool RenderHtmlReportOrThrow(const std::string& dir, const HtmlReportStatus& sta
         section = s;
       }
       const std::string png = f.value("png", ""), svg = f.value("svg", "");
-      if (png.empty() || !fs::exists(dir + "/" + png)) continue;
+      std::error_code ec;  // a name too long or unreadable is a missing figure, never an exception
+      if (png.empty() || !fs::exists(dir + "/" + png, ec)) continue;
       out << "<figure><img src=\"" << HtmlEscape(png) << "\" alt=\"" << HtmlEscape(f.value("title", "")) << "\">"
           << "<figcaption><b>" << HtmlEscape(f.value("title", "")) << ".</b> " << HtmlEscape(f.value("caption", ""));
       if (!svg.empty()) out << " (<a href=\"" << HtmlEscape(svg) << "\">SVG</a>)";

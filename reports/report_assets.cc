@@ -12,6 +12,7 @@
 #include "engine/core/format.h"
 #include "engine/run.h"
 #include "engine/study_reader.h"
+#include "engine/core/text_file.h"
 #include "reports/html_report.h"
 #include "reports/output_files.h"
 #include "reports/records_csv.h"
@@ -79,7 +80,8 @@ nlohmann::json OutcomeJson(const RunResult& r) {
 
 bool WriteRepresentativeTraces(const std::string& dir, const Study& study, std::string* error) {
   const std::string records = dir + "/records.csv";
-  if (!fs::exists(records)) return true;
+  std::error_code ec;
+  if (!fs::exists(records, ec)) return true;
   if (!EnsureDirectory(dir + "/traces", error)) return false;
   Simulator simulator(study.simulation.solver);
   nlohmann::json index = nlohmann::json::array();
@@ -174,12 +176,16 @@ std::string PythonInterpreter() {
 }
 
 bool MakeReport(const std::string& dir, const ReportOptions& options, std::string* error, bool* bad_input) {
-  if (!fs::exists(dir + "/summary.json") && !fs::exists(dir + "/sweep.json")) {
+  std::error_code ec;  // a folder perch may not read is bad input below, not an exception
+  if (!fs::exists(dir + "/summary.json", ec) && !fs::exists(dir + "/sweep.json", ec)) {
     *error = dir + ": no summary.json or sweep.json: not the output folder of perch mc or perch sweep";
     if (bad_input != nullptr) *bad_input = true;
     return false;
   }
-  if (!CheckHtmlReportInputs(dir, error)) {
+  // records.csv is read by the traces and by the figure script: a FIFO there would hang both.
+  const FileRead records = CheckRegularFile(dir + "/records.csv");
+  if (records == FileRead::kNotRegular) *error = FileReadMessage(records, dir + "/records.csv", kDataFileLimitBytes);
+  if (records == FileRead::kNotRegular || !CheckHtmlReportInputs(dir, error)) {
     if (bad_input != nullptr) *bad_input = true;
     return false;
   }
@@ -204,7 +210,7 @@ bool MakeReport(const std::string& dir, const ReportOptions& options, std::strin
     if (!WriteFileAtomically(dir + "/figures/criteria.json", criteria.dump(2) + "\n", error)) return false;
   }
   const std::string script = FiguresScriptPath();
-  if (!fs::exists(script)) {
+  if (!fs::exists(script, ec)) {
     status.figures_note = "figures are unavailable: the figure script " + script + " is missing";
   } else {
     const std::string log = dir + "/figures/figures.log";

@@ -10,6 +10,7 @@ perch=$1
 source_dir=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
+[ -n "${KEEP_WORK:-}" ] && trap - EXIT && echo "work: $work"
 failures=0
 fail() { echo "FAIL: $*" >&2; failures=$((failures + 1)); }
 
@@ -109,7 +110,10 @@ import json, sys
 d = json.load(open(sys.argv[1])); d["samples"] = "many"; d["variants"][0]["successes"] = "many"
 json.dump(d, open(sys.argv[1], "w"))
 PY
-expect 2 "summary.json" -- report "$work/whole" --quiet
+expect 2 "summary.json: field /samples" -- report "$work/whole" --quiet
+"$perch" mc "$mc_study" --samples 40 --quiet --out "$work/fifo_records" --no-report || fail "fifo_records run"
+rm "$work/fifo_records/records.csv" && mkfifo "$work/fifo_records/records.csv"
+expect 2 "records.csv: is a FIFO" -- report "$work/fifo_records" --quiet
 
 baseline=$work/gate.json
 cp "$source_dir/configs/baselines/gate.json" "$baseline"

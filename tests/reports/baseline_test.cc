@@ -8,12 +8,14 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "engine/core/hash.h"
 #include "engine/study_reader.h"
 
 namespace perch {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 TEST(PackOutcomesTest, FourSamplesPerHexDigitFirstSampleInTheHighBit) {
   EXPECT_EQ(PackOutcomes({1, 0, 0, 0, 1, 1, 1, 1, 0, 1}), std::vector<std::string>{"8f4"});
@@ -103,6 +105,31 @@ TEST(BaselineJsonTest, ChecksumIgnoresLayoutButCatchesAnyChangedValue) {
   EXPECT_FALSE(ParseBaseline(edited, "b.json", &back, &error));
   EXPECT_THAT(error, HasSubstr("b.json: checksum mismatch"));
   EXPECT_THAT(error, HasSubstr("corrupted or was edited by hand"));
+  // Neither checksum is printed: the computed one would let anyone make the edit pass.
+  EXPECT_THAT(error, Not(HasSubstr("fnv1a64:")));
+}
+
+// A baseline whose checksum was recomputed after an edit is still read strictly: a string where a
+// number belongs names the field (bad input), never an exception; a seed >= 2^63 is a valid seed.
+TEST(BaselineJsonTest, AValueOfTheWrongTypeNamesItsFieldEvenWithAValidChecksum) {
+  const auto with_checksum = [](nlohmann::json doc) {
+    doc.erase("checksum");
+    doc["checksum"] = "fnv1a64:" + ConfigHash(doc.dump());
+    return doc.dump(2);
+  };
+  nlohmann::json doc = nlohmann::json::parse(BaselineToJson(SyntheticRecord(), true));
+  GateRecord back;
+  std::string error;
+  doc["sample_set"]["seed"] = std::uint64_t{1} << 63;
+  ASSERT_TRUE(ParseBaseline(with_checksum(doc), "b.json", &back, &error)) << error;
+  EXPECT_EQ(back.identity.seed, std::uint64_t{1} << 63);
+  doc["sample_set"]["seed"] = "seven";
+  EXPECT_FALSE(ParseBaseline(with_checksum(doc), "b.json", &back, &error));
+  EXPECT_THAT(error, HasSubstr("b.json: field sample_set.seed = \"seven\". Expected an integer"));
+  doc["sample_set"]["seed"] = 3;
+  doc["variants"][0]["envelope"]["u_mps"]["q05"] = "fast";
+  EXPECT_FALSE(ParseBaseline(with_checksum(doc), "b.json", &back, &error));
+  EXPECT_THAT(error, HasSubstr("field variants[0].envelope.u_mps.q05 = \"fast\". Expected a number"));
 }
 
 TEST(BaselineJsonTest, RejectsNonJsonOtherFormatsAndInconsistentRecords) {
