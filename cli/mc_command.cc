@@ -20,18 +20,20 @@
 namespace perch {
 namespace {
 
-// "K/N" with 1 <= K <= N; false otherwise.
+// "K/N" with 1 <= K <= N < 2^31, both decimal (engine/core/format.h); false otherwise.
 bool ParseShard(const std::string& text, int* index, int* count) {
   const std::size_t slash = text.find('/');
   if (slash == std::string::npos) return false;
-  try {
-    std::size_t used_k = 0, used_n = 0;
-    *index = std::stoi(text.substr(0, slash), &used_k);
-    *count = std::stoi(text.substr(slash + 1), &used_n);
-    return used_k == slash && used_n == text.size() - slash - 1 && *index >= 1 && *index <= *count;
-  } catch (const std::exception&) {
+  std::int64_t k = 0, n = 0;
+  std::string why;
+  if (!ParseInteger(std::string_view(text).substr(0, slash), &k, &why) ||
+      !ParseInteger(std::string_view(text).substr(slash + 1), &n, &why) || k < 1 || k > n ||
+      n > std::numeric_limits<int>::max()) {
     return false;
   }
+  *index = static_cast<int>(k);
+  *count = static_cast<int>(n);
+  return true;
 }
 
 // A shard's statistics are only a part: shard.json says what the shard is, perch merge does the rest.

@@ -762,11 +762,11 @@ std::vector<Case> ReadCasesCsv(const std::string& path, const std::string& shown
     c.perturbation.fill(0.0);
     for (std::size_t i = 0; i < columns.size(); ++i) {
       const std::string& text = fields[i + 1];
-      std::size_t used = 0;
       double value = 0.0;
-      try { value = std::stod(text, &used); } catch (const std::exception&) { used = 0; }
-      if (used != text.size() || text.empty() || !std::isfinite(value)) {
-        throw ConfigError(where + ToString(columns[i]) + " = " + text + ". Expected a finite number");
+      std::string why;  // the YAML values' parser (engine/core/format.h): 1e-400 underflows here too
+      if (!ParseNumber(text, &value, &why)) {
+        throw ConfigError(where + ToString(columns[i]) + " = " + text + ". " +
+                          (why == "Expected a number" ? "Expected a finite number" : why));
       }
       c.perturbation[static_cast<std::size_t>(columns[i])] = value;
     }

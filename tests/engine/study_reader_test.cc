@@ -15,11 +15,13 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <stdlib.h>
 #include <yaml-cpp/yaml.h>
 
 #include "controllers/registry.h"
 #include "engine/core/config_reader.h"
 #include "engine/core/format.h"
+#include "engine/core/hash.h"
 
 namespace perch {
 namespace {
@@ -173,6 +175,32 @@ TEST(StudyReaderTest, ResolvedStudyHoldsTheCasesOfItsCasesFile) {
     EXPECT_EQ(again.cases[i].perturbation, study.cases[i].perturbation);
   }
   EXPECT_EQ(again.resolved_yaml, study.resolved_yaml);
+  std::filesystem::remove_all(dir);
+}
+
+// The cases file's content hash travels with the study (Study::input_files), for the run identity:
+// a resume must not mix rows of two versions of the file (issue 14, item 5). Its numbers are parsed
+// as the YAML's are.
+TEST(StudyReaderTest, TheCasesFileIsHashedAndItsNumbersParsedAsYamlNumbers) {
+  char pattern[] = "/tmp/perch_study_reader_inputs.XXXXXX";
+  ASSERT_NE(::mkdtemp(pattern), nullptr);
+  const std::filesystem::path dir = pattern;
+  std::ofstream(dir / "s.yaml") << "controllers: [{name: GTC, type: gtc}]\ncases_file: cases.csv\n";
+  const auto load = [&](const std::string& csv, Study* study, std::string* error) {
+    std::ofstream(dir / "cases.csv", std::ios::trunc) << csv;
+    return LoadStudyFromFile((dir / "s.yaml").string(), study, error);
+  };
+  Study a, b, c;
+  std::string error;
+  ASSERT_TRUE(load("name,u0_mps\nA,0.1\n", &a, &error)) << error;
+  ASSERT_EQ(a.input_files.size(), 1u);
+  EXPECT_EQ(a.input_files[0].key, "cases_file");
+  EXPECT_EQ(a.input_files[0].path, "cases.csv");
+  EXPECT_EQ(a.input_files[0].hash, ConfigHash("name,u0_mps\nA,0.1\n"));
+  ASSERT_TRUE(load("name,u0_mps\nA,0.2\n", &b, &error)) << error;
+  EXPECT_NE(b.input_files[0].hash, a.input_files[0].hash);
+  EXPECT_FALSE(load("name,u0_mps\nA,1e-400\n", &c, &error));
+  EXPECT_NE(error.find("u0_mps = 1e-400. The number underflows"), std::string::npos) << error;
   std::filesystem::remove_all(dir);
 }
 
