@@ -68,8 +68,13 @@ rm "$work/run_missing/records.csv"
 expect 2 "records.csv: missing" -- mc "$work/cases.yaml" --quiet --no-report --resume --out "$work/run_missing"
 
 # ---- Item 5: a resume after the cases file changed is refused, naming the file ----
+# Even an edit the resolved study does not show (a comment line) is a different input file.
+cp "$work/cases.csv" "$work/cases.csv.orig"
+echo "# an added comment" >>"$work/cases.csv"
+expect 2 "cases_file cases.csv has changed since the run" -- mc "$work/cases.yaml" --quiet --no-report --resume --out "$work/run"
+cp "$work/cases.csv.orig" "$work/cases.csv"
 sed -i 's/^c7,0.07$/c7,0.5/' "$work/cases.csv"
-expect 2 "cases.csv" -- mc "$work/cases.yaml" --quiet --no-report --resume --out "$work/run"
+expect 2 "cases_file cases.csv has changed since the run" -- mc "$work/cases.yaml" --quiet --no-report --resume --out "$work/run"
 
 # ---- Item 12: numbers on the command line ----
 mc_study=$source_dir/configs/paper_mc.yaml
