@@ -60,25 +60,19 @@ template <typename Integer>
 CLI::Option* AddIntegerOption(CLI::App* app, const std::string& name, std::function<void(Integer)> set, Integer min,
                               Integer max, const std::string& help) {
   const auto parse = [name, set, min, max](const std::string& text) {
-    Integer parsed_value{};
-    Integer* value = &parsed_value;
+    // Both parsers share one range check: an unsigned option reads 0 ... 2^64 - 1, a signed one int64.
+    using Wide = std::conditional_t<std::is_unsigned_v<Integer>, std::uint64_t, std::int64_t>;
+    Wide parsed = 0;
     std::string why;
     bool ok = false;
-    std::string range = std::to_string(min) + " <= " + name + " <= " + std::to_string(max);
-    if constexpr (std::is_unsigned_v<Integer>) {
-      std::uint64_t parsed = 0;
-      ok = ParseUnsigned(text, &parsed, &why);
-      if (ok && (parsed < min || parsed > max)) ok = false, why = "Violated constraint: " + range;
-      if (ok) *value = static_cast<Integer>(parsed);
-    } else {
-      std::int64_t parsed = 0;
-      ok = ParseInteger(text, &parsed, &why);
-      if (ok && (parsed < min || parsed > max)) ok = false, why = "Violated constraint: " + range;
-      if (ok) *value = static_cast<Integer>(parsed);
+    if constexpr (std::is_unsigned_v<Integer>) ok = ParseUnsigned(text, &parsed, &why);
+    else ok = ParseInteger(text, &parsed, &why);
+    if (!ok && !why.starts_with("Violated constraint: 0 <= value")) ThrowOptionError(name, text, why);
+    if (!ok || parsed < static_cast<Wide>(min) || parsed > static_cast<Wide>(max)) {
+      ThrowOptionError(name, text,
+                       "Violated constraint: " + std::to_string(min) + " <= " + name + " <= " + std::to_string(max));
     }
-    if (!ok && why.starts_with("Violated constraint: 0 <= value")) why = "Violated constraint: " + range;
-    if (!ok) ThrowOptionError(name, text, why);
-    set(parsed_value);
+    set(static_cast<Integer>(parsed));
   };
   return app->add_option_function<std::string>(name, parse, help)->type_name("INT");
 }
