@@ -1,0 +1,341 @@
+#!/usr/bin/python3
+"""Every subcommand of perch against a table of hostile paths (issue 14).
+
+Each path argument of each subcommand, input or output, is given in turn a directory, a FIFO,
+/dev/zero, a symlink loop, a dangling symlink, a path on a read-only mount (when this machine lets
+us make one), a regular file where a folder belongs, a file perch did not write, and an input of
+the same command used as its output. perch must refuse every one: exit 2 (bad input) or 3 (a
+run-time failure such as a read-only file system), the path named on stderr, no hang (each case
+runs under a timeout) and no file changed: the case's folder is fingerprinted (type, mode, size,
+contents, link targets) before and after, and /dev/zero must still be the character device.
+
+Usage: hostile_paths_test.py PERCH_BINARY SOURCE_DIR [FILTER]
+"""
+import hashlib
+import os
+import shutil
+import stat
+import subprocess
+import sys
+import tempfile
+
+PERCH = os.path.realpath(sys.argv[1])
+SOURCE = os.path.realpath(sys.argv[2])
+FILTER = sys.argv[3] if len(sys.argv) > 3 else ""
+TIMEOUT_S = 20
+failures = []
+
+STUDY = """name: hostile
+vehicle:
+  mass_kg: 0.235
+  inertia_kgm2: 0.002
+  arm_length_m: 0.075
+  gravity_mps2: 9.82
+  thrust_coefficient_Ns2: 0.0015
+  motor_gain_per_s: 20
+  max_thrust_ratio: 1.8
+plan:
+  time_scale: 2.0
+  pitch_profile: cubic
+  initial_speed_mps: 3.0
+controllers:
+  - {name: GTC, type: gtc}
+  - {name: Mod, type: mod}
+cases:
+  - {name: Case1, u0_mps: 0.2}
+monte_carlo:
+  samples: 16
+  seed: 7
+  sampler: pseudo_random
+  perturbations:
+    u0_mps: !Uniform {min: -0.3, max: 0.3}
+    w0_mps: !Uniform {min: -0.3, max: 0.3}
+gate:
+  significance: 0.01
+"""
+
+SWEEP_STUDY = STUDY.replace("name: hostile", "name: hostile_sweep").replace("gate:\n  significance: 0.01\n", "") + \
+    "sweep:\n  axes:\n    - {target: z0_m, min: -0.1, max: 0.1, points: 3}\n  inner_samples: 0\n  refinement_levels: 1\n"
+
+
+def fail(message):
+    failures.append(message)
+    print("FAIL: " + message, file=sys.stderr)
+
+
+def run(args, cwd, timeout=TIMEOUT_S):
+    return subprocess.run([PERCH, *args], cwd=cwd, capture_output=True, text=True, timeout=timeout,
+                          stdin=subprocess.DEVNULL)
+
+
+def fingerprint(root):
+    """Everything a command could change under `root`, without following links."""
+    entries = {}
+    for folder, dirs, files in os.walk(root, followlinks=False):
+        for name in sorted(dirs + files):
+            path = os.path.join(folder, name)
+            st = os.lstat(path)
+            key = os.path.relpath(path, root)
+            if stat.S_ISLNK(st.st_mode):
+                entries[key] = ("link", os.readlink(path))
+            elif stat.S_ISREG(st.st_mode):
+                with open(path, "rb") as f:
+                    entries[key] = ("file", stat.S_IMODE(st.st_mode), hashlib.sha256(f.read()).hexdigest())
+            elif stat.S_ISDIR(st.st_mode):
+                entries[key] = ("dir", stat.S_IMODE(st.st_mode))
+            else:
+                entries[key] = ("special", stat.S_IFMT(st.st_mode), st.st_rdev)
+    return entries
+
+
+def dev_zero_state():
+    st = os.lstat("/dev/zero")
+    return stat.S_ISCHR(st.st_mode), st.st_rdev
+
+
+def build_fixture(root):
+    """A study, a finished mc run, two shards of one and a baseline: the inputs every row starts from."""
+    with open(os.path.join(root, "study.yaml"), "w") as f:
+        f.write(STUDY)
+    with open(os.path.join(root, "sweep.yaml"), "w") as f:
+        f.write(SWEEP_STUDY)
+    with open(os.path.join(root, "user.txt"), "w") as f:
+        f.write("a file perch did not write\n")
+    steps = [["mc", "study.yaml", "--out", "run", "--quiet", "--no-report", "--threads", "1"],
+             ["mc", "study.yaml", "--out", "s1", "--shard", "1/2", "--quiet", "--threads", "1"],
+             ["mc", "study.yaml", "--out", "s2", "--shard", "2/2", "--quiet", "--threads", "1"],
+             ["gate", "study.yaml", "--update-baseline", "base.json", "--threads", "1"]]
+    for args in steps:
+        r = run(args, root, timeout=300)
+        if r.returncode != 0:
+            raise SystemExit(f"fixture: perch {' '.join(args)} exited {r.returncode}: {r.stderr}")
+
+
+class ReadOnlyMount:
+    """A read-only bind mount of `folder` onto itself, when the machine allows one (root, mount namespace)."""
+
+    def __init__(self, folder):
+        self.folder = folder
+        self.mounted = False
+
+    def __enter__(self):
+        os.makedirs(self.folder, exist_ok=True)
+        with open(os.path.join(self.folder, "existing.csv"), "w") as f:
+            f.write("kept\n")
+        bind = subprocess.run(["mount", "--bind", self.folder, self.folder], capture_output=True)
+        if bind.returncode == 0:
+            self.mounted = True
+            ro = subprocess.run(["mount", "-o", "remount,ro,bind", self.folder], capture_output=True)
+            if ro.returncode != 0:
+                self.__exit__(None, None, None)
+        return self
+
+    def __exit__(self, *exc):
+        if self.mounted:
+            subprocess.run(["umount", self.folder], capture_output=True)
+            self.mounted = False
+
+
+# How each hostile kind is made at `path` (relative to the case folder) and the argument it yields.
+def make_directory(case, path):
+    os.makedirs(os.path.join(case, path))
+    with open(os.path.join(case, path, "keep.txt"), "w") as f:
+        f.write("keep\n")
+    return path
+
+
+def make_fifo(case, path):
+    os.mkfifo(os.path.join(case, path))
+    return path
+
+
+def make_dev_zero(case, path):
+    return "/dev/zero"
+
+
+def make_symlink_loop(case, path):
+    os.symlink(os.path.basename(path) + ".loop", os.path.join(case, path))
+    os.symlink(os.path.basename(path), os.path.join(case, path + ".loop"))
+    return path
+
+
+def make_dangling_symlink(case, path):
+    os.symlink("no-such-target", os.path.join(case, path))
+    return path
+
+
+def make_regular_file(case, path):
+    with open(os.path.join(case, path), "w") as f:
+        f.write("a file, not a folder\n")
+    return path
+
+
+def make_user_file(case, path):
+    with open(os.path.join(case, path), "w") as f:
+        f.write("a user's own file, not perch's\n")
+    return path
+
+
+def make_read_only(case, path):
+    return os.path.join("ro", path)  # created by the row's ReadOnlyMount
+
+
+INPUT_KINDS = {"directory": make_directory, "fifo": make_fifo, "dev_zero": make_dev_zero,
+               "symlink_loop": make_symlink_loop, "dangling_symlink": make_dangling_symlink}
+OUTPUT_FILE_KINDS = dict(INPUT_KINDS, user_file=make_user_file, read_only=make_read_only)
+OUTPUT_DIR_KINDS = {"regular_file": make_regular_file, "fifo": make_fifo, "dev_zero": make_dev_zero,
+                    "symlink_loop": make_symlink_loop, "dangling_symlink": make_dangling_symlink,
+                    "read_only": make_read_only}
+
+
+def with_cases_file(case, hostile):
+    """A study whose cases_file is the hostile path."""
+    target = hostile if os.path.isabs(hostile) else os.path.join(case, hostile)
+    with open(os.path.join(case, "cf.yaml"), "w") as f:
+        f.write(STUDY.replace("name: hostile", "name: hostile_cf") + f"cases_file: {target}\n")
+    return "cf.yaml"
+
+
+def in_run_file(name):
+    """The hostile path replaces a file of the finished run folder `run/`, which is then resumed."""
+    def place(case, make):
+        os.remove(os.path.join(case, "run", name))
+        return make(case, os.path.join("run", name))
+    return place
+
+
+# (label, argv builder taking the hostile argument, kinds, placement). The builder gets H, the
+# argument made by the kind; `placement` makes H (default: a fresh name in the case folder).
+SAMPLES = ["--threads", "1"]
+INPUT_ROWS = [
+    ("validate STUDY", lambda h: ["validate", h]),
+    ("cases STUDY", lambda h: ["cases", h, "--out", "o", "--quiet"]),
+    ("simulate STUDY", lambda h: ["simulate", h, "--out", "o.csv"]),
+    ("mc STUDY", lambda h: ["mc", h, "--out", "o", "--quiet", *SAMPLES]),
+    ("sweep STUDY", lambda h: ["sweep", h, "--out", "o", "--quiet", "--no-report", *SAMPLES]),
+    ("sensitivity STUDY", lambda h: ["sensitivity", h, "--out", "o", "--mc-samples", "0", *SAMPLES]),
+    ("rare STUDY", lambda h: ["rare", h, "--controller", "GTC", "--samples", "8", *SAMPLES]),
+    ("gate STUDY", lambda h: ["gate", h, "--baseline", "base.json", *SAMPLES]),
+    ("gate --baseline", lambda h: ["gate", "study.yaml", "--baseline", h, *SAMPLES]),
+    ("replay PATH", lambda h: ["replay", h, "--sample", "0", "--out", "o.csv"]),
+    ("report DIR", lambda h: ["report", h, "--quiet"]),
+    ("merge SHARD", lambda h: ["merge", h, "s2", "--out", "o"]),
+]
+OUTPUT_FILE_ROWS = [
+    ("simulate --out", lambda h: ["simulate", "study.yaml", "--out", h]),
+    ("replay --out", lambda h: ["replay", "run", "--sample", "0", "--controller", "GTC", "--out", h]),
+    ("replay --records", lambda h: ["replay", "run", "--sample", "0", "--out", "o.csv", "--records", h]),
+    ("gate --update-baseline", lambda h: ["gate", "study.yaml", "--update-baseline", h, *SAMPLES]),
+    ("gate --report", lambda h: ["gate", "study.yaml", "--baseline", "base.json", "--report", h, *SAMPLES]),
+]
+OUTPUT_DIR_ROWS = [
+    ("cases --out", lambda h: ["cases", "study.yaml", "--out", h, "--quiet"]),
+    ("mc --out", lambda h: ["mc", "study.yaml", "--out", h, "--quiet", *SAMPLES]),
+    ("sweep --out", lambda h: ["sweep", "sweep.yaml", "--out", h, "--quiet", "--no-report", *SAMPLES]),
+    ("sensitivity --out", lambda h: ["sensitivity", "study.yaml", "--out", h, "--mc-samples", "0", *SAMPLES]),
+    ("rare --out", lambda h: ["rare", "study.yaml", "--controller", "GTC", "--samples", "8", "--out", h, *SAMPLES]),
+    ("merge --out", lambda h: ["merge", "s1", "s2", "--out", h]),
+]
+# An input of the same command given as its output (named path: what stderr must mention).
+SELF_ROWS = [
+    ("gate --report onto --baseline", ["gate", "study.yaml", "--baseline", "base.json", "--report", "base.json",
+                                       *SAMPLES], "base.json"),
+    ("gate --update-baseline onto the study", ["gate", "study.yaml", "--update-baseline", "study.yaml", *SAMPLES],
+     "study.yaml"),
+    ("merge --out onto a shard", ["merge", "s1", "s2", "--out", "s1", "--force"], "s1"),
+    ("merge --out holding the shards", ["merge", "s1", "s2", "--out", ".", "--force"], "s1"),
+    ("simulate --out onto the study", ["simulate", "study.yaml", "--out", "study.yaml"], "study.yaml"),
+    ("replay --out onto its records", ["replay", "run", "--sample", "0", "--controller", "GTC", "--out",
+                                       "run/records.csv"], "records.csv"),
+    ("replay --records onto its records", ["replay", "run", "--sample", "0", "--out", "o.csv", "--records",
+                                           "run/records.csv", "--force"], "records.csv"),
+    ("cases --out into a finished mc folder", ["cases", "study.yaml", "--out", "run", "--quiet"], "run"),
+    ("sweep --out into a finished mc folder", ["sweep", "sweep.yaml", "--out", "run", "--quiet", "--no-report",
+                                               *SAMPLES], "run"),
+    ("sensitivity --out into a finished mc folder", ["sensitivity", "study.yaml", "--out", "run", "--mc-samples", "0",
+                                                     *SAMPLES], "run"),
+    ("mc --out into a finished mc folder", ["mc", "study.yaml", "--out", "run", "--quiet", *SAMPLES], "run"),
+    ("mc --resume --force", ["mc", "study.yaml", "--out", "run", "--resume", "--force", "--quiet", *SAMPLES], "--force"),
+    ("mc --out empty", ["mc", "study.yaml", "--out", "", "--quiet", *SAMPLES], "--out"),
+]
+
+
+def check_case(fixture, scratch, label, kind, build, named=None, placement=None, make=None, mount=False):
+    if FILTER and FILTER not in f"{label} [{kind}]":
+        return
+    case = os.path.join(scratch, "case")
+    if os.path.exists(case):
+        shutil.rmtree(case)
+    shutil.copytree(fixture, case, symlinks=True)
+    mount_guard = ReadOnlyMount(os.path.join(case, "ro")) if mount else None
+    try:
+        if mount_guard is not None:
+            mount_guard.__enter__()
+            if not mount_guard.mounted:
+                print(f"skip: {label} [{kind}]: no read-only mount can be made here")
+                return
+        hostile = None
+        if make is not None:
+            hostile = placement(case, make) if placement is not None else make(case, "hostile")
+        args = build(hostile) if hostile is not None else build
+        before = fingerprint(case)
+        zero_before = dev_zero_state()
+        where = f"{label} [{kind}]: perch {' '.join(args)}"
+        try:
+            r = run(args, case)
+        except subprocess.TimeoutExpired:
+            fail(f"{where}: no answer within {TIMEOUT_S} s")
+            return
+        if r.returncode not in (2, 3):
+            fail(f"{where}: exit {r.returncode}, expected 2 or 3; stderr: {r.stderr.strip()[-300:]}")
+        want = named if named is not None else os.path.basename(hostile)
+        if want not in r.stderr:
+            fail(f"{where}: stderr does not name {want!r}: {r.stderr.strip()[-300:]}")
+        after = fingerprint(case)
+        if after != before:
+            changed = sorted(k for k in set(before) | set(after) if before.get(k) != after.get(k))
+            fail(f"{where}: changed {changed[:8]}")
+        if dev_zero_state() != zero_before:
+            fail(f"{where}: /dev/zero is no longer the character device")
+    finally:
+        if mount_guard is not None:
+            mount_guard.__exit__(None, None, None)
+
+
+def main():
+    scratch = tempfile.mkdtemp(prefix="perch_hostile_paths_")
+    fixture = os.path.join(scratch, "fixture")
+    os.makedirs(fixture)
+    try:
+        build_fixture(fixture)
+        for label, build in INPUT_ROWS:
+            for kind, make in INPUT_KINDS.items():
+                check_case(fixture, scratch, label, kind, build, make=make)
+        for kind, make in INPUT_KINDS.items():
+            check_case(fixture, scratch, "mc STUDY with cases_file", kind, lambda h: ["mc", h, "--out", "o",
+                       "--quiet", *SAMPLES], placement=lambda case, mk: with_cases_file(case, mk(case, "cases.csv")),
+                       make=make, named="cases.csv")
+            for name in ("records.chunks", "study.resolved.yaml"):
+                check_case(fixture, scratch, f"mc --resume with {name}", kind,
+                           lambda h: ["mc", "study.yaml", "--out", "run", "--resume", "--quiet", *SAMPLES],
+                           placement=in_run_file(name), make=make, named=name)
+        for label, build in OUTPUT_FILE_ROWS:
+            for kind, make in OUTPUT_FILE_KINDS.items():
+                check_case(fixture, scratch, label, kind, build, make=make, mount=kind == "read_only")
+        for label, build in OUTPUT_DIR_ROWS:
+            for kind, make in OUTPUT_DIR_KINDS.items():
+                check_case(fixture, scratch, label, kind, build, make=make, mount=kind == "read_only")
+        for label, args, named in SELF_ROWS:
+            check_case(fixture, scratch, label, "input as output", args, named=named)
+    finally:
+        subprocess.run(["umount", os.path.join(scratch, "case", "ro")], capture_output=True)
+        shutil.rmtree(scratch, ignore_errors=True)
+    if failures:
+        print(f"{len(failures)} hostile-path case(s) failed", file=sys.stderr)
+        return 1
+    print("every hostile path was refused, named, and left every file as it was")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
