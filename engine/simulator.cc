@@ -71,8 +71,11 @@ bool SimulationOptions::IsValid(std::string* error) const {
     *error = ViolatedConstraint("simulation.floor_z_m", floor_z_m, "finite");
     return false;
   }
-  if (!(trace_interval_s > 0.0 && trace_interval_s <= max_time_s)) {
-    *error = ViolatedConstraint("simulation.trace_interval_s", trace_interval_s, "0 < trace_interval_s <= max_time_s");
+  // A trace holds max_time_s / trace_interval_s rows: bounded, so that `perch simulate` cannot be
+  // asked for more memory than a machine has (1e-300 s asked for 1e303 rows).
+  if (!(trace_interval_s > 0.0 && trace_interval_s <= max_time_s &&
+        max_time_s / trace_interval_s <= kMaxTraceRows)) {
+    *error = ViolatedConstraint("simulation.trace_interval_s", trace_interval_s, kTraceIntervalConstraint);
     return false;
   }
   return true;
@@ -457,12 +460,22 @@ struct Simulator::Impl {
     run.trace->push_back(row);
   }
 
-  // The runs decided before integrating: a non-finite initial state, or the pad already at the wall.
+  // The runs decided before integrating: a non-finite initial state, a start below the floor, or
+  // the pad already at the wall. CVODE reports neither root at t0, and the floor's only fires on a
+  // downward crossing: a start below the floor would otherwise fly on under it.
   bool EndsAtStart(const RunState& run, const State& initial, Outcome* outcome) const {
     if (!AllFinite(initial.data(), kStateSize)) {
       outcome->kind = OutcomeKind::kNonFinite;
       outcome->state = initial;
       outcome->message = "initial state is not finite";
+      return true;
+    }
+    if (initial[kZ] < run.loop.floor_z_m) {
+      outcome->kind = OutcomeKind::kGroundStrike;
+      outcome->state = initial;
+      outcome->message = "z = " + FormatDouble(initial[kZ]) + " m at t = 0 is below the floor at " +
+                         FormatDouble(run.loop.floor_z_m) + " m";
+      if (run.trace != nullptr) Record(run, 0.0, initial.data());
       return true;
     }
     if (initial[kX] + run.loop.mechanism_offset_m >= run.loop.wall_x_m) {

@@ -96,10 +96,15 @@ inline constexpr EnumName<InitialRotors> kInitialRotorsNames[] = {
     {InitialRotors::kPlan, "plan"}};
 constexpr std::span<const EnumName<InitialRotors>> NamesOf(InitialRotors) { return kInitialRotorsNames; }
 
+// The longest time series a run may record (perch simulate), about 0.2 GB of TraceRow.
+inline constexpr double kMaxTraceRows = 1e6;
+inline constexpr const char* kTraceIntervalConstraint =
+    "max_time_s / 1e6 <= trace_interval_s <= max_time_s (a trace holds at most 1e6 rows)";
+
 struct SimulationOptions {
   SolverOptions solver;
   double max_time_s = 1.0;     // simulated time limit: no contact by then is a timeout
-  double floor_z_m = -1.0;     // a ground strike is z falling below this height
+  double floor_z_m = -1.0;     // a ground strike is z falling below this height (or starting below it)
   InitialRotors initial_rotors = InitialRotors::kPlan;
   double trace_interval_s = 0.001;  // sampling of time series (perch simulate)
 
@@ -129,7 +134,7 @@ struct ClosedLoop {
 
 enum class OutcomeKind {
   kContact,        // the pad reached the wall plane
-  kGroundStrike,   // z fell below the floor
+  kGroundStrike,   // z fell below the floor, or started below it (at t = 0)
   kTimeout,        // neither by max_time_s
   kTooManySteps,   // the solver's step limit was reached
   kNonFinite,      // the state or the command became NaN or infinite

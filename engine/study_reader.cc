@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <optional>
+#include <set>
 #include <sstream>
+#include <string_view>
 #include <stdexcept>
 #include <type_traits>
 #include <utility>
@@ -18,6 +21,7 @@
 #include "engine/core/format.h"
 #include "engine/core/text_file.h"
 #include "engine/sampling/plant_validity.h"
+#include "engine/sampling/sampler.h"
 
 namespace perch {
 namespace {
@@ -29,6 +33,54 @@ void RequireValid(const ConfigMap& map, bool ok, const std::string& error) {
   const std::string path = error.substr(0, error.find(" = "));
   const std::string key = path.substr(path.rfind('.') + 1);
   map.Fail(key, error);
+}
+
+// Study, controller and case names become folder and file names (perch-out/<study>, simulate's
+// trace files) and unquoted fields of records.csv and cases.csv. A file name holds 255 bytes, and
+// perch adds its own suffixes: 100 is the limit.
+constexpr std::size_t kMaxNameBytes = 100;
+
+// A name as a message shows it: control bytes (a NUL, a line break) as \xNN.
+std::string ShowName(const std::string& name) {
+  std::string shown;
+  for (const unsigned char c : name) {
+    if (c >= 0x20 && c != 0x7f) {
+      shown += static_cast<char>(c);
+    } else {
+      char hex[8];
+      std::snprintf(hex, sizeof(hex), "\\x%02x", c);
+      shown += hex;
+    }
+  }
+  return shown;
+}
+
+// Empty when `name` is one plain path component that a CSV field holds unquoted; else the rule it breaks.
+std::string NameViolation(const std::string& name) {
+  if (name.empty()) return "a non-empty name";
+  if (name.size() > kMaxNameBytes) {
+    return "at most " + std::to_string(kMaxNameBytes) + " bytes (it names files and folders), not " +
+           std::to_string(name.size());
+  }
+  if (name == "." || name == "..") return "not . or .. (it names files and folders)";
+  for (const unsigned char c : name) {
+    if (c < 0x20 || c == 0x7f || std::string_view("/\\,\"'").find(static_cast<char>(c)) != std::string_view::npos) {
+      return "no slash, backslash, comma, quote or control character (it names files and CSV fields)";
+    }
+  }
+  return "";
+}
+
+// `what` (e.g. "controllers[1].name") names the value in the message; the throw points at `key` of `map`.
+void RequireName(const ConfigMap& map, const std::string& key, const std::string& what, const std::string& name) {
+  const std::string violation = NameViolation(name);
+  if (!violation.empty()) map.Fail(key, what + " = " + ShowName(name) + ". Violated constraint: " + violation);
+}
+
+// Names must differ within one list (controllers, cases); `seen` holds the list's names so far.
+void RequireNewName(const ConfigMap& map, const std::string& key, const std::string& kind, const std::string& name,
+                    std::set<std::string>* seen) {
+  if (!seen->insert(name).second) map.Fail(key, kind + " name " + name + " is used twice");
 }
 
 // ---- Section tables: the one place a key's type, unit, default, range and meaning are written ----
@@ -215,6 +267,7 @@ const std::vector<Field<PlanOptions>>& PlanFields() {
       Bind<P>(&P::time_scale, Spec("time_scale")
                                   .About("S in T_est = S sqrt(pi / beta_max)")
                                   .AtLeast(1)
+                                  .AtMost(kMaxTimeScale)
                                   .Note("(T_est cannot be shorter than the bang-bang minimum)")),
       Bind<P>(&P::pitch_profile, Spec("pitch_profile").About("shape of the planned pitch")),
       Bind<P>(&P::speed_specification,
@@ -222,17 +275,25 @@ const std::vector<Field<PlanOptions>>& PlanFields() {
       Bind<P>(&P::initial_speed_mps, Spec("initial_speed_mps")
                                          .Unit("m/s")
                                          .About("initial horizontal speed U0 (speed_specification = "
-                                                "initial_speed); > 0 then")),
+                                                "initial_speed); > 0 then")
+                                         .AtMost(kMaxSpeedMps)),
       Bind<P>(&P::contact_speed_mps, Spec("contact_speed_mps")
                                          .Unit("m/s")
                                          .About("desired contact speed (speed_specification = contact_speed); "
-                                                "> 0 then")),
-      Bind<P>(&P::wall_x_m, Spec("wall_x_m").Unit("m").About("the wall plane")),
-      Bind<P>(&P::target_z_m, Spec("target_z_m").Unit("m").About("height of the perching point")),
+                                                "> 0 then")
+                                         .AtMost(kMaxSpeedMps)),
+      Bind<P>(&P::wall_x_m,
+              Spec("wall_x_m").Unit("m").About("the wall plane").AtLeast(-kMaxDistanceM).AtMost(kMaxDistanceM)),
+      Bind<P>(&P::target_z_m, Spec("target_z_m")
+                                  .Unit("m")
+                                  .About("height of the perching point")
+                                  .AtLeast(-kMaxDistanceM)
+                                  .AtMost(kMaxDistanceM)),
       Bind<P>(&P::mechanism_offset_m, Spec("mechanism_offset_m")
                                           .Unit("m")
                                           .About("pad distance ahead of the centre of mass at pitch pi/2")
-                                          .AtLeast(0)),
+                                          .AtLeast(0)
+                                          .AtMost(kMaxOffsetM)),
       Bind<P>(&P::table_intervals, Spec("table_intervals")
                                        .About("tabulation resolution of the reference")
                                        .AtLeast(16)
@@ -256,7 +317,7 @@ const std::vector<Field<SimulationOptions>>& SimulationFields() {
                                         .Unit("s")
                                         .About("sampling of time series (perch simulate); <= max_time_s")
                                         .Above(0)
-                                        .Words("0 < trace_interval_s <= max_time_s")),
+                                        .Words(kTraceIntervalConstraint)),
       Bind<S>(wall,
               Spec("max_wall_seconds")
                   .Unit("s")
@@ -486,6 +547,7 @@ std::vector<ControllerSpec> ReadControllers(ConfigMap& root, const VehicleParams
   std::vector<ConfigMap> entries = root.ChildList("controllers");
   if (given && entries.empty()) root.Fail("controllers", "controllers is empty. Expected at least one controller");
   const ControllerContext context{nominal, &plan};
+  std::set<std::string> names;
   if (!given) {
     // Default: the paper's two variants with the default gains.
     YAML::Node defaults = YAML::Load("[{name: GTC, type: gtc}, {name: Mod, type: mod}]");
@@ -503,14 +565,8 @@ std::vector<ControllerSpec> ReadControllers(ConfigMap& root, const VehicleParams
     entry.Read("type", &spec.type);
     if (spec.name.empty()) entry.Fail("name", entry.KeyPath("name") + " is missing or empty. Expected a name");
     if (spec.type.empty()) entry.Fail("type", entry.KeyPath("type") + " is missing or empty. Expected a controller type");
-    // Names go into records.csv rows and file names: no separators, quotes or line breaks.
-    if (spec.name.find_first_of(",\"\n\r/\\") != std::string::npos) {
-      entry.Fail("name", entry.KeyPath("name") + " = " + spec.name +
-                             ". Violated constraint: no comma, quote, slash or line break");
-    }
-    for (const ControllerSpec& other : specs) {
-      if (other.name == spec.name) entry.Fail("name", "controller name " + spec.name + " is used twice");
-    }
+    RequireName(entry, "name", entry.KeyPath("name"), spec.name);
+    RequireNewName(entry, "name", "controller", spec.name, &names);
     // An entry's own flight_computer replaces the study's whole; either way the entry's resolved
     // form records the one it runs on (so the gate's per-controller hash sees it).
     spec.flight_computer = entry.Has("flight_computer") ? FlightComputer{} : default_computer;
@@ -531,15 +587,15 @@ Perturbation ReadPerturbationValues(ConfigMap& map) {
   return p;
 }
 
-std::vector<Case> ReadCases(ConfigMap& root, const VehicleParams& vehicle) {
+// `names` collects the case names (the cases_file's rows are checked against them).
+std::vector<Case> ReadCases(ConfigMap& root, const VehicleParams& vehicle, std::set<std::string>* names) {
   std::vector<Case> cases;
   for (ConfigMap& entry : root.ChildList("cases")) {
     Case c;
     entry.Read("name", &c.name);
     if (c.name.empty()) entry.Fail("name", entry.KeyPath("name") + " is missing or empty. Expected a case name");
-    for (const Case& other : cases) {
-      if (other.name == c.name) entry.Fail("name", "case name " + c.name + " is used twice");
-    }
+    RequireName(entry, "name", entry.KeyPath("name"), c.name);
+    RequireNewName(entry, "name", "case", c.name, names);
     c.perturbation = ReadPerturbationValues(entry);
     std::string error;
     if (!CheckPerturbationIsPhysical(vehicle, c.perturbation, &error)) entry.Fail("name", "case " + c.name + ": " + error);
@@ -559,6 +615,7 @@ Distribution ReadDistribution(ConfigMap& parent, const std::string& key) {
     parent.Read(key, &value);
     return Distribution::Fixed(value);
   }
+  if (node.IsScalar()) RequireUntagged(parent, key, node);  // `!Uniform 0.3`: a tag on a number
   if (!node.IsMap()) parent.Fail(key, parent.KeyPath(key) + " is not a distribution. Expected a number or a map "
                                       "such as !Uniform {min: -0.2, max: 0.2}");
   YAML::Node resolved(YAML::NodeType::Map);
@@ -742,7 +799,10 @@ std::vector<Case> ReadCasesCsv(const std::string& path, const std::string& shown
       if (fields.empty() || fields[0] != "name") throw ConfigError(where + "the first column must be `name`");
       for (std::size_t i = 1; i < fields.size(); ++i) {
         PerturbationTarget t;
-        if (!FromString(fields[i], &t)) throw ConfigError(where + "unknown perturbation column " + fields[i]);
+        if (!FromString(fields[i], &t)) throw ConfigError(where + "unknown perturbation column " + ShowName(fields[i]));
+        if (std::find(columns.begin(), columns.end(), t) != columns.end()) {
+          throw ConfigError(where + "column " + fields[i] + " is given twice. Expected each target at most once");
+        }
         columns.push_back(t);
       }
       header = false;
@@ -754,6 +814,8 @@ std::vector<Case> ReadCasesCsv(const std::string& path, const std::string& shown
     }
     Case c;
     c.name = fields[0];
+    const std::string violation = NameViolation(c.name);
+    if (!violation.empty()) throw ConfigError(where + "name = " + ShowName(c.name) + ". Violated constraint: " + violation);
     c.perturbation.fill(0.0);
     for (std::size_t i = 0; i < columns.size(); ++i) {
       const std::string& text = fields[i + 1];
@@ -761,7 +823,7 @@ std::vector<Case> ReadCasesCsv(const std::string& path, const std::string& shown
       double value = 0.0;
       try { value = std::stod(text, &used); } catch (const std::exception&) { used = 0; }
       if (used != text.size() || text.empty() || !std::isfinite(value)) {
-        throw ConfigError(where + ToString(columns[i]) + " = " + text + ". Expected a finite number");
+        throw ConfigError(where + ToString(columns[i]) + " = " + ShowName(text) + ". Expected a finite number");
       }
       c.perturbation[static_cast<std::size_t>(columns[i])] = value;
     }
@@ -807,8 +869,9 @@ void RequireDragForWind(ConfigMap& root, const Study& study) {
 // a quantity's quantiles.
 void ReadEnvelopeTolerances(ConfigMap envelope, GateSpec* gate) {
   for (const std::string& quantity : GateEnvelopeQuantities()) {
+    const YAML::Node node = envelope.Raw(quantity);  // known either way: an unknown key's message lists them all
     if (!envelope.Has(quantity)) continue;
-    const YAML::Node node = envelope.Raw(quantity);
+    RequireUntagged(envelope, quantity, node);
     if (!node.IsMap() || node.size() == 0) {
       envelope.Fail(quantity, envelope.KeyPath(quantity) +
                                   " is not a map of quantiles to tolerances. Expected e.g. {q05: 0.03, q95: 0.03}");
@@ -875,19 +938,39 @@ void ReadGate(ConfigMap map, const std::vector<std::string>& controller_names, G
   map.RejectUnknownKeys();
 }
 
+// The permutations are allocated up front (UnitSampler): refused here rather than as a bad_alloc.
+void RequireLatinHypercubeMemory(const ConfigMap& root, const MonteCarloSpec& mc) {
+  if (mc.sampler != SamplerKind::kLatinHypercube) return;
+  std::uint64_t dimensions = 0;
+  for (const PerturbationSpec& p : mc.perturbations) dimensions += p.distribution.IsFixed() ? 0 : 1;
+  const double bytes = 4.0 * static_cast<double>(dimensions) * static_cast<double>(mc.samples);
+  if (bytes <= static_cast<double>(kMaxLatinHypercubeBytes)) return;
+  char gib[32];
+  std::snprintf(gib, sizeof(gib), "%.1f GiB", bytes / static_cast<double>(std::uint64_t{1} << 30));
+  root.Fail("monte_carlo", "monte_carlo.samples = " + std::to_string(mc.samples) + " with sampler latin_hypercube "
+                           "would need " + gib + " for its permutations (" + std::to_string(dimensions) +
+                           " random dimensions x samples x 4 bytes). Violated constraint: at most 4 GiB (sobol and "
+                           "pseudo_random need no memory per sample)");
+}
+
 Study ReadStudy(const YAML::Node& document, const std::string& source, const StudyOverrides& overrides) {
+  // An empty file, one of comments only, or `~`: nothing that says it is a study.
+  if (!document || document.IsNull()) {
+    throw ConfigError(source + ":1: the study is empty (no YAML map, or a null document). Expected a map of keys "
+                               "such as name, vehicle, plan, monte_carlo");
+  }
   auto file = std::make_shared<const std::string>(source);
   YAML::Node resolved(YAML::NodeType::Map);
   ConfigMap root(document, "", file, resolved);
   Study study;
   study.source = source;
   root.Read("name", &study.name);
-  // The name is a folder name under perch-out/: one plain path component.
-  if (study.name.empty() || study.name == "." || study.name == ".." ||
-      study.name.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_.-") !=
-          std::string::npos) {
-    root.Fail("name", "name = " + study.name + ". Violated constraint: letters, digits, '_', '.', '-' only "
-                                               "(it names the output folder), not . or ..");
+  // The name is a folder name under perch-out/: one plain path component, of the plainest characters.
+  RequireName(root, "name", "name", study.name);
+  if (study.name.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_.-") !=
+      std::string::npos) {
+    root.Fail("name", "name = " + ShowName(study.name) + ". Violated constraint: letters, digits, '_', '.', '-' only "
+                                                       "(it names the output folder), not . or ..");
   }
   ReadVehicle(root.Child("vehicle"), &study.vehicle);
   ReadPlan(root.Child("plan"), &study.plan_options);
@@ -897,9 +980,17 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
     std::string error;
     if (!Plan::Build(study.vehicle, study.plan_options, &study.plan, &error)) root.Fail("plan", error);
   }
+  // Every run of the nominal plan would end at t = 0 as a ground strike.
+  if (study.plan.start().z_m < study.simulation.floor_z_m) {
+    root.Fail("simulation", "the plan starts at z = " + FormatDouble(study.plan.start().z_m) +
+                                " m, below simulation.floor_z_m = " + FormatDouble(study.simulation.floor_z_m) +
+                                " m. Violated constraint: floor_z_m <= the plan's start z (raise plan.target_z_m or "
+                                "lower simulation.floor_z_m)");
+  }
   ReadFlightComputer(root.Child("flight_computer"), &study.flight_computer);
   study.controllers = ReadControllers(root, study.vehicle, study.plan, study.flight_computer);
-  study.cases = ReadCases(root, study.vehicle);
+  std::set<std::string> case_names;
+  study.cases = ReadCases(root, study.vehicle, &case_names);
   std::string cases_file;
   root.Read("cases_file", &cases_file);
   if (!cases_file.empty()) {
@@ -912,9 +1003,15 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
                                   (std::filesystem::exists(path, ec) ? "is not a regular file" : "no such file") +
                                   " (" + path.string() + "; a relative path is relative to the study file's folder)");
     }
-    for (Case& c : ReadCasesCsv(path.string(), cases_file)) {
-      for (const Case& other : study.cases) {
-        if (other.name == c.name) root.Fail("cases_file", "case name " + c.name + " in " + cases_file + " is used twice");
+    std::vector<Case> file_cases;
+    try {
+      file_cases = ReadCasesCsv(path.string(), cases_file);
+    } catch (const ConfigError& e) {
+      root.Fail("cases_file", e.what());  // the study's line, then the file's
+    }
+    for (Case& c : file_cases) {
+      if (!case_names.insert(c.name).second) {
+        root.Fail("cases_file", "case name " + c.name + " in " + cases_file + " is used twice");
       }
       std::string error;
       if (!CheckPerturbationIsPhysical(study.vehicle, c.perturbation, &error)) {
@@ -959,6 +1056,7 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
     root.Fail("monte_carlo", "monte_carlo.samples = " + std::to_string(study.monte_carlo.samples) +
                                  ". Violated constraint: samples < 2^32 with sampler latin_hypercube");
   }
+  RequireLatinHypercubeMemory(root, study.monte_carlo);
 
   for (ControllerSpec& spec : study.controllers) {
     spec.initial_rotors_radps = InitialRotorSpeeds(spec.mixer, study.vehicle, study.plan, study.simulation.initial_rotors);
@@ -1043,6 +1141,11 @@ bool LoadDerivedStudy(const Study& base, const StudyDerivation& derivation, Stud
 }
 
 bool LoadStudyFromFile(const std::string& path, Study* study, std::string* error, const StudyOverrides& overrides) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {  // it opens, and reads as an empty study
+    *error = path + ": is a directory. Expected a study YAML file";
+    return false;
+  }
   std::string text;
   const FileRead read = ReadFile(path, &text);
   if (read != FileRead::kOk) {

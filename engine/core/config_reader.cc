@@ -4,6 +4,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 
 #include <yaml-cpp/yaml.h>
 
@@ -23,14 +24,80 @@ std::string Describe(const YAML::Node& node) {
   return "null";
 }
 
+// yaml-cpp's tag of an untagged node: "?" (plain), "!" (quoted), "" (built in code).
+bool Untagged(const YAML::Node& node) { return node.Tag().empty() || node.Tag() == "?" || node.Tag() == "!"; }
+
+// "!!str" for the YAML core schema's tags, the local tag as written otherwise.
+std::string ShownTag(const std::string& tag) {
+  const std::string core = "tag:yaml.org,2002:";
+  return tag.starts_with(core) ? "!!" + tag.substr(core.size()) : tag;
+}
+
+// YAML allows tab, line feed and carriage return among the C0 control characters, nothing else
+// (YAML 1.2 section 5.1). yaml-cpp words a NUL as "unknown escape character": name the byte instead.
+void RejectControlCharacters(const std::string& text, const std::string& file) {
+  int line = 1;
+  std::size_t line_start = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == '\n') {
+      ++line;
+      line_start = i + 1;
+      continue;
+    }
+    if ((c >= 0x20 && c != 0x7f) || c == '\t' || c == '\r') continue;
+    char byte[8];
+    std::snprintf(byte, sizeof(byte), "0x%02x", c);
+    const std::string what = c == 0 ? "a NUL character (byte 0)" : std::string("a control character (byte ") + byte + ")";
+    throw ConfigError(file + ":" + std::to_string(line) + ": YAML syntax error: " + what + " at line " +
+                      std::to_string(line) + ", column " + std::to_string(i - line_start + 1) +
+                      ". Expected text (YAML allows tab, line feed and carriage return only)");
+  }
+}
+
+// The line of the `---` that starts the second document: the first after the first document's
+// own start (yaml-cpp marks a document at its first content, or at the end for a null one).
+std::string SecondDocumentLine(const std::string& text, const YAML::Node& first) {
+  const int first_line = first.Mark().line >= 0 ? first.Mark().line + 1 : 0;
+  int line = 1;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if ((i == 0 || text[i - 1] == '\n') && line > first_line && text.compare(i, 3, "---") == 0) {
+      return std::to_string(line);
+    }
+    if (text[i] == '\n') ++line;
+  }
+  return "?";
+}
+
 }  // namespace
 
 YAML::Node ParseYaml(const std::string& text, const std::string& file) {
+  RejectControlCharacters(text, file);
+  std::vector<YAML::Node> documents;
   try {
-    return YAML::Load(text);
+    documents = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
     throw ConfigError(file + ":" + LineOf(e.mark) + ": YAML syntax error: " + e.msg);
   }
+  if (documents.size() > 1) {
+    throw ConfigError(file + ":" + SecondDocumentLine(text, documents[0]) +
+                      ": a second YAML document (after ---). Expected one study per file");
+  }
+  if (documents.empty()) return YAML::Node(YAML::NodeType::Null);
+  if (!Untagged(documents[0])) {
+    throw ConfigError(file + ":" + LineOf(documents[0].Mark()) + ": the document has the YAML tag " +
+                      ShownTag(documents[0].Tag()) + ". Expected an untagged map");
+  }
+  return documents[0];
+}
+
+// Only a distribution's position takes a tag (the study reader reads those from Raw nodes);
+// anywhere else a tag would be silently dropped.
+void RequireUntagged(const ConfigMap& map, const std::string& key, const YAML::Node& node) {
+  if (Untagged(node)) return;
+  map.Fail(key, map.KeyPath(key) + " = " + ShownTag(node.Tag()) + " " + Describe(node) +
+                    ": a YAML tag where none is allowed. Expected an untagged value (tags such as !Uniform "
+                    "are for distributions under monte_carlo.perturbations)");
 }
 
 struct ConfigMap::Yaml {
@@ -65,6 +132,10 @@ ConfigMap::ConfigMap(const YAML::Node& node, std::string path, std::shared_ptr<c
                         (path_.empty() ? "the document" : path_) + " is not a plain name");
     }
     const std::string key = entry.first.Scalar();
+    if (!Untagged(entry.first)) {
+      throw ConfigError(*file_ + ":" + LineOf(entry.first.Mark()) + ": the key " + KeyPath(key) + " has the YAML tag " +
+                        ShownTag(entry.first.Tag()) + ". Expected a plain name");
+    }
     for (const Yaml::Entry& seen : yaml_->entries) {
       if (seen.key == key) {
         throw ConfigError(*file_ + ":" + LineOf(entry.first.Mark()) + ": duplicate key " + KeyPath(key) +
@@ -109,6 +180,7 @@ void ConfigMap::Require(const std::string& key, bool ok, double value, const std
 void ConfigMap::Read(const std::string& key, double* value) {
   MarkUsed(key);
   if (const YAML::Node* node = Find(key)) {
+    RequireUntagged(*this, key, *node);
     const std::string text = node->IsScalar() ? node->Scalar() : Describe(*node);
     double parsed = 0.0;
     const char* begin = text.data() + (text.starts_with('+') ? 1 : 0);
@@ -135,6 +207,7 @@ void ConfigMap::Read(const std::string& key, double* value) {
 void ConfigMap::Read(const std::string& key, bool* value) {
   MarkUsed(key);
   if (const YAML::Node* node = Find(key)) {
+    RequireUntagged(*this, key, *node);
     const std::string text = node->IsScalar() ? node->Scalar() : Describe(*node);
     if (text == "true" || text == "True") {
       *value = true;
@@ -150,6 +223,7 @@ void ConfigMap::Read(const std::string& key, bool* value) {
 void ConfigMap::Read(const std::string& key, std::int64_t* value) {
   MarkUsed(key);
   if (const YAML::Node* node = Find(key)) {
+    RequireUntagged(*this, key, *node);
     const std::string text = node->IsScalar() ? node->Scalar() : Describe(*node);
     std::int64_t parsed = 0;
     const char* end = text.data() + text.size();
@@ -174,6 +248,7 @@ void ConfigMap::Read(const std::string& key, int* value) {
 void ConfigMap::Read(const std::string& key, std::string* value) {
   MarkUsed(key);
   if (const YAML::Node* node = Find(key)) {
+    RequireUntagged(*this, key, *node);
     if (!node->IsScalar()) Fail(key, KeyPath(key) + " is " + Describe(*node) + ". Expected a text value");
     *value = node->Scalar();
   }
@@ -189,6 +264,7 @@ ConfigMap ConfigMap::Child(const std::string& key) {
   if (node != nullptr && !node->IsNull() && !node->IsMap()) {
     Fail(key, KeyPath(key) + " is " + Describe(*node) + ". Expected a map of keys to values");
   }
+  if (node != nullptr) RequireUntagged(*this, key, *node);
   return ConfigMap(node != nullptr ? *node : YAML::Node(), KeyPath(key), file_, yaml_->resolved[key]);
 }
 
@@ -200,6 +276,7 @@ std::vector<ConfigMap> ConfigMap::ChildList(const std::string& key) {
   yaml_->resolved[key] = list;
   if (node == nullptr || node->IsNull()) return children;
   if (!node->IsSequence()) Fail(key, KeyPath(key) + " is " + Describe(*node) + ". Expected a list");
+  RequireUntagged(*this, key, *node);
   for (std::size_t i = 0; i < node->size(); ++i) {
     const YAML::Node item = (*node)[i];
     YAML::Node item_resolved(YAML::NodeType::Map);
@@ -207,6 +284,10 @@ std::vector<ConfigMap> ConfigMap::ChildList(const std::string& key) {
     if (!item.IsMap()) {
       throw ConfigError(*file_ + ":" + LineOf(item.Mark()) + ": " + KeyPath(key) + "[" + std::to_string(i) +
                         "] is " + Describe(item) + ". Expected a map of keys to values");
+    }
+    if (!Untagged(item)) {
+      throw ConfigError(*file_ + ":" + LineOf(item.Mark()) + ": " + KeyPath(key) + "[" + std::to_string(i) +
+                        "] has the YAML tag " + ShownTag(item.Tag()) + ". Expected an untagged map");
     }
     children.emplace_back(item, KeyPath(key) + "[" + std::to_string(i) + "]", file_, list[i]);
   }
@@ -227,7 +308,7 @@ void ConfigMap::RejectUnknownKeys() const {
       std::string known;
       for (const std::string& k : used_) known += (known.empty() ? "" : ", ") + k;
       throw ConfigError(*file_ + ":" + LineOf(entry.key_mark) + ": unknown key " + KeyPath(entry.key) +
-                        " (known keys here: " + known + ")");
+                        (known.empty() ? " (no key is known here)" : " (known keys here: " + known + ")"));
     }
   }
 }

@@ -94,8 +94,13 @@ void ConfigMap::ReadEnum(const std::string& key, Enum* value) {
   }
 }
 
+// Fails at `key` of `map` when `node` (its value) carries a YAML tag (`!Uniform`, `!!str`): only
+// distribution positions take one, and their reader handles it.
+void RequireUntagged(const ConfigMap& map, const std::string& key, const YAML::Node& node);
+
 // Parses YAML text (a file's contents) into a node; throws ConfigError with "FILE:LINE: ..." on a
-// syntax error. Duplicate keys are caught later by ConfigMap, at every level.
+// syntax error, a control character YAML does not allow (a NUL), or a second document after `---`.
+// Empty text is a null node. Duplicate keys are caught later by ConfigMap, at every level.
 YAML::Node ParseYaml(const std::string& text, const std::string& file);
 
 // The first difference between two YAML documents, as "KEY: A (before) vs B (now)"; empty when

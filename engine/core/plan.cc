@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "engine/core/format.h"
@@ -10,6 +11,7 @@ namespace perch {
 namespace {
 
 constexpr double kHalfPi = std::numbers::pi / 2.0;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 // Cubic Hermite interpolation on [0, 1] with end values p0, p1 and end slopes m0, m1 (already
 // multiplied by the interval length).
@@ -21,31 +23,34 @@ double Hermite(double s, double p0, double m0, double p1, double m1) {
 }  // namespace
 
 bool PlanOptions::IsValid(std::string* error) const {
-  if (!std::isfinite(time_scale) || time_scale < 1.0) {
-    *error = ViolatedConstraint("plan.time_scale", time_scale,
-                                "time_scale >= 1 (T_est cannot be shorter than the bang-bang minimum)");
-    return false;
-  }
-  if (speed_specification == SpeedSpecification::kInitialSpeed &&
-      (!std::isfinite(initial_speed_mps) || initial_speed_mps <= 0.0)) {
-    *error = ViolatedConstraint("plan.initial_speed_mps", initial_speed_mps, "initial_speed_mps > 0");
-    return false;
-  }
-  if (speed_specification == SpeedSpecification::kContactSpeed &&
-      (!std::isfinite(contact_speed_mps) || contact_speed_mps <= 0.0)) {
-    *error = ViolatedConstraint("plan.contact_speed_mps", contact_speed_mps, "contact_speed_mps > 0");
-    return false;
-  }
-  const struct { const char* name; double value; } finite[] = {
-      {"plan.wall_x_m", wall_x_m}, {"plan.target_z_m", target_z_m}, {"plan.mechanism_offset_m", mechanism_offset_m}};
-  for (const auto& f : finite) {
-    if (!std::isfinite(f.value)) {
-      *error = ViolatedConstraint(f.name, f.value, "finite");
+  // Physical bounds of a micro quadrotor's perch (docs/model.md): past them the plan and its
+  // contacts are numbers, not flights (wall_x_m = 1e300 gave contacts at nonsense positions).
+  // A speed bounds only its upper end here: > 0 is checked where the speed is used, below.
+  const struct { const char* name; double value, lo, hi; const char* constraint; } bounded[] = {
+      {"plan.time_scale", time_scale, 1.0, kMaxTimeScale,
+       "1 <= time_scale <= 100 (T_est cannot be shorter than the bang-bang minimum)"},
+      {"plan.initial_speed_mps", initial_speed_mps, -kInfinity, kMaxSpeedMps, "initial_speed_mps <= 50"},
+      {"plan.contact_speed_mps", contact_speed_mps, -kInfinity, kMaxSpeedMps, "contact_speed_mps <= 50"},
+      {"plan.wall_x_m", wall_x_m, -kMaxDistanceM, kMaxDistanceM, "-100 <= wall_x_m <= 100"},
+      {"plan.target_z_m", target_z_m, -kMaxDistanceM, kMaxDistanceM, "-100 <= target_z_m <= 100"},
+      {"plan.mechanism_offset_m", mechanism_offset_m, 0.0, kMaxOffsetM, "0 <= mechanism_offset_m <= 1"},
+  };
+  for (const auto& b : bounded) {
+    if (!std::isfinite(b.value)) {
+      *error = ViolatedConstraint(b.name, b.value, "finite");
+      return false;
+    }
+    if (b.value < b.lo || b.value > b.hi) {
+      *error = ViolatedConstraint(b.name, b.value, b.constraint);
       return false;
     }
   }
-  if (mechanism_offset_m < 0.0) {
-    *error = ViolatedConstraint("plan.mechanism_offset_m", mechanism_offset_m, "mechanism_offset_m >= 0");
+  if (speed_specification == SpeedSpecification::kInitialSpeed && initial_speed_mps <= 0.0) {
+    *error = ViolatedConstraint("plan.initial_speed_mps", initial_speed_mps, "initial_speed_mps > 0");
+    return false;
+  }
+  if (speed_specification == SpeedSpecification::kContactSpeed && contact_speed_mps <= 0.0) {
+    *error = ViolatedConstraint("plan.contact_speed_mps", contact_speed_mps, "contact_speed_mps > 0");
     return false;
   }
   if (table_intervals < 16 || table_intervals > 1000000) {

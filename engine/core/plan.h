@@ -27,6 +27,12 @@ inline constexpr EnumName<SpeedSpecification> kSpeedSpecificationNames[] = {
     {SpeedSpecification::kInitialSpeed, "initial_speed"}, {SpeedSpecification::kContactSpeed, "contact_speed"}};
 constexpr std::span<const EnumName<SpeedSpecification>> NamesOf(SpeedSpecification) { return kSpeedSpecificationNames; }
 
+// Bounds a micro quadrotor's perch can have (PlanOptions::IsValid; docs/model.md).
+inline constexpr double kMaxTimeScale = 100.0;  // T_est = 100 T_min: tens of seconds
+inline constexpr double kMaxSpeedMps = 50.0;    // initial and contact speed
+inline constexpr double kMaxDistanceM = 100.0;  // |wall_x_m|, |target_z_m|
+inline constexpr double kMaxOffsetM = 1.0;      // mechanism_offset_m
+
 struct PlanOptions {
   double time_scale = 2.0;  // S in T_est = S * sqrt(pi / beta_max)
   PitchProfile pitch_profile = PitchProfile::kCubic;

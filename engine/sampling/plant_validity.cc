@@ -91,13 +91,6 @@ double RegionProbability(const Distribution& d, const DispersionRegion& r) {
   return std::max(0.0, d.ProbabilityBelow(r.hi, r.hi_inclusive) - d.ProbabilityBelow(r.lo, !r.lo_inclusive));
 }
 
-bool RegionHoldsSupport(const Distribution& d, const DispersionRegion& r) {
-  const double lo = d.SupportMin(), hi = d.SupportMax();
-  const bool from = r.lo < lo || (r.lo_inclusive && r.lo == lo);
-  const bool to = r.hi > hi || (r.hi_inclusive && r.hi == hi);
-  return from && to;
-}
-
 std::string DescribeRegion(const DispersionRegion& r) {
   if (r.lo == -kInf) return std::string("d ") + (r.hi_inclusive ? "<= " : "< ") + FormatDouble(r.hi);
   if (r.hi == kInf) return std::string("d ") + (r.lo_inclusive ? ">= " : "> ") + FormatDouble(r.lo);
@@ -105,17 +98,54 @@ std::string DescribeRegion(const DispersionRegion& r) {
          FormatDouble(r.hi);
 }
 
+namespace {
+
+bool Contains(const DispersionRegion& r, double x) {
+  return (r.lo < x || (r.lo_inclusive && r.lo == x)) && (r.hi > x || (r.hi_inclusive && r.hi == x));
+}
+
+// The regions whose union holds every value in [lo, hi] (infinite ends: the open half-lines), in
+// the order they cover it; empty when some value of it lies in none.
+std::vector<DispersionRegion> CoverOf(const std::vector<DispersionRegion>& regions, double lo, double hi) {
+  std::vector<DispersionRegion> cover;
+  double x = lo;
+  bool open = std::isinf(lo);  // open: the values just above x are left to cover; else x itself too
+  while (cover.size() <= regions.size()) {
+    const DispersionRegion* next = nullptr;
+    for (const DispersionRegion& r : regions) {
+      const bool covers = open ? (r.lo <= x && r.hi > x) : Contains(r, x);
+      if (covers && (next == nullptr || r.hi > next->hi)) next = &r;
+    }
+    if (next == nullptr) return {};
+    cover.push_back(*next);
+    if (next->hi > hi || (next->hi == hi && (next->hi_inclusive || std::isinf(hi)))) return cover;
+    x = next->hi;
+    open = next->hi_inclusive;
+  }
+  return {};
+}
+
+}  // namespace
+
 bool CheckDispersionIsPhysicalSomewhere(const VehicleParams& nominal, PerturbationTarget target,
                                         const Distribution& distribution, const std::string& path,
                                         std::string* error) {
-  for (const DispersionRegion& r : PlantRegions(nominal, target)) {
-    if (r.effect != PlantEffect::kNotPhysical || !RegionHoldsSupport(distribution, r)) continue;
-    *error = path + " = " + distribution.ToString() + ": every value leaves no physical plant (" +
-             DescribeRegion(r) + " breaks " + r.constraint + "). Violated constraint: some value of the dispersion " +
-             "keeps " + r.constraint;
-    return false;
+  const std::vector<DispersionRegion> cover =
+      CoverOf(PlantRegions(nominal, target), distribution.SupportMin(), distribution.SupportMax());
+  if (cover.empty()) return true;
+  bool physical_everywhere_broken = true;
+  std::string regions, constraints;
+  for (const DispersionRegion& r : cover) {
+    physical_everywhere_broken = physical_everywhere_broken && r.effect == PlantEffect::kNotPhysical;
+    regions += (regions.empty() ? "" : "; ") + DescribeRegion(r) + " breaks " + r.constraint;
+    if (constraints.find(r.constraint) == std::string::npos) {
+      constraints += (constraints.empty() ? "" : " and ") + r.constraint;
+    }
   }
-  return true;
+  *error = path + " = " + distribution.ToString() + ": every value leaves " +
+           (physical_everywhere_broken ? "no physical plant" : "no physical plant that can hover") + " (" + regions +
+           "). Violated constraint: some value of the dispersion keeps " + constraints;
+  return false;
 }
 
 bool CheckPerturbationIsPhysical(const VehicleParams& nominal, const Perturbation& perturbation, std::string* error) {
@@ -126,6 +156,10 @@ bool CheckPerturbationIsPhysical(const VehicleParams& nominal, const Perturbatio
   }
   if (!PerturbedWind(perturbation).IsValid(&why)) {
     *error = "its wind is not physical: " + why;
+    return false;
+  }
+  if (!PerturbedPlant(nominal, perturbation).CanHover(&why, "plant")) {
+    *error = "its plant cannot hover, so the case could only fail: " + why;
     return false;
   }
   return true;

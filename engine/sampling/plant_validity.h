@@ -2,7 +2,8 @@
 // target, the values that leave no physical plant (the sample is recorded as invalid_sample and not
 // simulated) or a physical one that cannot hover (flown, and a failure: cannot_hover), with the other
 // targets at their nominal values, and the probability the target's distribution puts on them. The
-// loader refuses a dispersion whose whole support is non-physical; `perch validate` warns about the
+// loader refuses a dispersion whose whole support is non-physical or cannot hover (every sample would
+// be invalid or a failure by construction: a typo, such as a sign); `perch validate` warns about the
 // others.
 #pragma once
 
@@ -36,19 +37,18 @@ std::vector<DispersionRegion> PlantRegions(const VehicleParams& nominal, Perturb
 
 // P(d in region) under `d`.
 double RegionProbability(const Distribution& d, const DispersionRegion& region);
-// True when every value `d` can draw lies in the region.
-bool RegionHoldsSupport(const Distribution& d, const DispersionRegion& region);
 
 // "d <= -0.235", "-0.235 < d <= -0.1", "d >= 0.188".
 std::string DescribeRegion(const DispersionRegion& region);
 
 // The load-time check: false with *error when every value of `distribution` (a dispersion of
-// `target`, written at `path`) leaves no physical plant.
+// `target`, written at `path`, or a sweep axis as a uniform over its range) leaves no physical plant
+// that can hover, the values covered by one region or by several together.
 bool CheckDispersionIsPhysicalSomewhere(const VehicleParams& nominal, PerturbationTarget target,
                                         const Distribution& distribution, const std::string& path, std::string* error);
 
 // The load-time check of one fixed perturbation (a case): false with *error ("plant.mass_kg = -0.065.
-// Violated constraint: mass_kg > 0") when its plant or its wind is not physical.
+// Violated constraint: mass_kg > 0") when its plant or its wind is not physical, or its plant cannot hover.
 bool CheckPerturbationIsPhysical(const VehicleParams& nominal, const Perturbation& perturbation, std::string* error);
 
 // `perch validate`'s warnings, one line each: every region a dispersion of `perturbations` reaches,

@@ -46,6 +46,23 @@ TEST(RunTest, RunOneIsTheSimulationOfTheCaseJudgedByTheStudysEnvelope) {
   }
 }
 
+// Issue 14: a sample whose perturbed start is below the floor flew on under it; it is a ground
+// strike at t = 0 and a failure, for every controller.
+TEST(RunTest, APerturbedStartBelowTheFloorIsAGroundStrikeAtTimeZeroAndAFailure) {
+  const Study study = PaperCases();
+  Perturbation p{};
+  p[static_cast<std::size_t>(PerturbationTarget::kZ0)] = -1.0;  // z = -1.475 m, the floor at -1 m
+  ASSERT_LT(study.plan.start().z_m - 1.0, study.simulation.floor_z_m);
+  for (std::size_t controller = 0; controller < study.controllers.size(); ++controller) {
+    Simulator simulator(study.simulation.solver);
+    const RunResult result = RunOne(study, controller, p, 0, &simulator);
+    EXPECT_EQ(ToString(result.outcome.kind), "ground_strike");
+    EXPECT_EQ(result.outcome.time_s, 0.0);
+    EXPECT_FALSE(result.verdict.contact);
+    EXPECT_FALSE(result.verdict.success);
+  }
+}
+
 TEST(RunTest, TraceIsRecordedWhenAsked) {
   const Study study = PaperCases();
   Simulator simulator(study.simulation.solver);

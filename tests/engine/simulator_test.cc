@@ -175,6 +175,41 @@ TEST(SimulatorTest, FreeFallHitsTheFloorAtSqrtTwoHOverG) {
   EXPECT_THAT(outcome.message, HasSubstr("z fell below the floor at 0 m"));
 }
 
+// Issue 14: the floor's root fires only on a downward crossing, so a start below the floor flew on
+// under it (z = -2.89 m at a timeout, or a contact reported as a success).
+TEST(SimulatorTest, StartingBelowTheFloorIsAGroundStrikeAtTimeZero) {
+  StubLoop s;
+  const double hover_thrust_N = s.vehicle.mass_kg * s.vehicle.gravity_mps2;
+  const FixedCommandController hover(hover_thrust_N, 0.0);
+  s.loop.controller = &hover;
+  s.loop.wall_x_m = 0.5;
+  s.loop.floor_z_m = 0.0;
+  const double omega_hover = std::sqrt(hover_thrust_N / 4.0 / s.vehicle.thrust_coefficient_Ns2);
+  State initial{};
+  initial[kX] = -0.5;
+  initial[kU] = 2.0;
+  for (std::size_t i = 0; i < 4; ++i) initial[kRotor1 + i] = omega_hover;
+  Simulator simulator(SolverOptions{});
+  for (const double z0 : {-2.0, -1e-9}) {
+    initial[kZ] = z0;
+    std::vector<TraceRow> trace;
+    const Outcome outcome = simulator.Run(s.loop, initial, 1.0, &trace);
+    EXPECT_EQ(outcome.kind, OutcomeKind::kGroundStrike) << "z0 = " << z0;
+    EXPECT_EQ(outcome.time_s, 0.0);
+    EXPECT_EQ(outcome.state, initial);
+    EXPECT_EQ(outcome.steps, 0);
+    EXPECT_THAT(outcome.message, HasSubstr("at t = 0 is below the floor at 0 m"));
+    ASSERT_EQ(trace.size(), 1u);
+  }
+  // Just above it, hovering level into the wall: unaffected, the contact of the level coast at
+  // (0.5 - (-0.5)) / 2 = 0.5 s with z where it started.
+  initial[kZ] = 1e-9;
+  const Outcome above = simulator.Run(s.loop, initial, 1.0);
+  ASSERT_EQ(above.kind, OutcomeKind::kContact) << above.message;
+  EXPECT_NEAR(above.time_s, 0.5, 1e-9);
+  EXPECT_NEAR(above.state[kZ], 1e-9, 1e-12);
+}
+
 TEST(SimulatorTest, CoastingIntoTheWallStopsWhenThePadTouches) {
   // Level flight at hover thrust and constant U: contact when x + offset = wall.
   StubLoop s;
@@ -385,14 +420,16 @@ TEST(SimulatorTest, RejectsBadSolverOptions) {
 
 TEST(SimulatorTest, RejectsBadSimulationOptions) {
   struct BadCase { SimulationOptions options; const char* message; };
-  SimulationOptions time, floor, trace;
+  SimulationOptions time, floor, trace, tiny_trace;
+  tiny_trace.trace_interval_s = 1e-300;  // issue 14: 1e303 trace rows, allocated until bad_alloc
   time.max_time_s = 0.0;
   floor.floor_z_m = std::numeric_limits<double>::quiet_NaN();
   trace.trace_interval_s = 2.0;
   const BadCase cases[] = {
       {time, "simulation.max_time_s = 0. Violated constraint: 0 < max_time_s <= 1000"},
       {floor, "simulation.floor_z_m = nan. Violated constraint: finite"},
-      {trace, "simulation.trace_interval_s = 2. Violated constraint: 0 < trace_interval_s <= max_time_s"},
+      {trace, "simulation.trace_interval_s = 2. Violated constraint: max_time_s / 1e6 <= trace_interval_s <= max_time_s"},
+      {tiny_trace, "simulation.trace_interval_s = 1e-300. Violated constraint: max_time_s / 1e6 <= trace_interval_s"},
   };
   for (const BadCase& c : cases) {
     std::string error;

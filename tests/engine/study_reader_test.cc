@@ -13,6 +13,8 @@
 #include <system_error>
 #include <vector>
 
+#include <unistd.h>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
@@ -173,6 +175,67 @@ TEST(StudyReaderTest, ResolvedStudyHoldsTheCasesOfItsCasesFile) {
     EXPECT_EQ(again.cases[i].perturbation, study.cases[i].perturbation);
   }
   EXPECT_EQ(again.resolved_yaml, study.resolved_yaml);
+  std::filesystem::remove_all(dir);
+}
+
+// Issue 14: a folder, an empty file or `~` loaded as a study of defaults, and a second YAML
+// document was dropped. Every command loads through LoadStudyFromFile.
+TEST(StudyReaderTest, RefusesAFolderAnEmptyFileANullDocumentAndASecondDocument) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("perch_study_reader_not_a_study_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir / "folder.yaml");
+  std::ofstream(dir / "empty.yaml").flush();
+  std::ofstream(dir / "null.yaml") << "~\n";
+  std::ofstream(dir / "scalar.yaml") << "3\n";
+  std::ofstream(dir / "two.yaml") << "name: a\n---\nname: b\n";
+  std::ofstream(dir / "end_marker.yaml") << "name: a\n---\n";
+  std::ofstream(dir / "three.yaml") << "---\nname: a\n--- # b\nname: b\n---\nname: c\n";
+  const std::pair<const char*, const char*> expected[] = {
+      {"folder.yaml", "folder.yaml: is a directory. Expected a study YAML file"},
+      {"empty.yaml", "empty.yaml:1: the study is empty"},
+      {"null.yaml", "null.yaml:1: the study is empty"},
+      {"scalar.yaml", "the document is 3. Expected a map of keys to values"},
+      {"two.yaml", "two.yaml:2: a second YAML document (after ---). Expected one study per file"},
+      {"three.yaml", "three.yaml:3: a second YAML document"},
+      {"end_marker.yaml", "end_marker.yaml:2: a second YAML document"},
+  };
+  for (const auto& [file, message] : expected) {
+    Study study;
+    std::string error;
+    EXPECT_FALSE(LoadStudyFromFile((dir / file).string(), &study, &error)) << file;
+    EXPECT_THAT(error, HasSubstr(message)) << file;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// Issue 14: the duplicate-name checks were O(n^2) (44 s for a 200k-row cases_file). They use a
+// sorted set now; what remains is linear, mostly yaml-cpp building and emitting the resolved study
+// (20 values per case). `perch validate` on a 50k-row file, Release, on a loaded 2-core machine:
+// 20.6 s before, 9.4 s after; 200k rows: 41 s after. The test checks the set's answers on 20k rows,
+// not a time (too noisy on a shared machine).
+TEST(StudyReaderTest, ALargeCasesFileLoadsAndARepeatedNameInItIsFound) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("perch_study_reader_large_cases_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream csv(dir / "cases.csv");
+    csv << "name,u0_mps\n";
+    for (int i = 0; i < 20000; ++i) csv << "C" << i << "," << (i % 100) * 0.001 << "\n";
+  }
+  std::ofstream(dir / "s.yaml") << "name: large\ncontrollers: [{name: GTC, type: gtc}]\n"
+                                   "cases: [{name: C19999x}]\ncases_file: cases.csv\n";
+  Study study;
+  std::string error;
+  ASSERT_TRUE(LoadStudyFromFile((dir / "s.yaml").string(), &study, &error)) << error;
+  EXPECT_EQ(study.cases.size(), 20001u);
+  // A name repeated within the file, or one of an inline case, is found and named.
+  std::ofstream(dir / "cases.csv", std::ios::app) << "C12345,0\n";
+  EXPECT_FALSE(LoadStudyFromFile((dir / "s.yaml").string(), &study, &error));
+  EXPECT_THAT(error, HasSubstr("case name C12345 in cases.csv is used twice"));
+  std::ofstream(dir / "s.yaml") << "name: large\ncontrollers: [{name: GTC, type: gtc}]\n"
+                                   "cases: [{name: C7}]\ncases_file: cases.csv\n";
+  EXPECT_FALSE(LoadStudyFromFile((dir / "s.yaml").string(), &study, &error));
+  EXPECT_THAT(error, HasSubstr("case name C7 in cases.csv is used twice"));
   std::filesystem::remove_all(dir);
 }
 

@@ -210,7 +210,7 @@ TEST(PlanTest, ContactSpeedSpecificationGivesThatContactSpeed) {
   PlanOptions options;
   options.speed_specification = SpeedSpecification::kContactSpeed;
   options.contact_speed_mps = 0.8;
-  options.initial_speed_mps = 123.0;  // ignored under this specification
+  options.initial_speed_mps = 12.0;  // ignored under this specification (but within bounds)
   const Plan plan = BuildOrDie(options);
   // 1e-12 m/s: U0 = U_c - delta_U, and contact U = U0 + delta_U, so only rounding remains.
   EXPECT_NEAR(plan.contact().u_mps, 0.8, 1e-12);
@@ -312,7 +312,7 @@ TEST(PlanTest, RejectsTimeScaleBelowOne) {
   Plan plan;
   std::string error;
   EXPECT_FALSE(Plan::Build(PaperVehicle(), options, &plan, &error));
-  EXPECT_THAT(error, HasSubstr("plan.time_scale = 0.5. Violated constraint: time_scale >= 1"));
+  EXPECT_THAT(error, HasSubstr("plan.time_scale = 0.5. Violated constraint: 1 <= time_scale <= 100"));
 }
 
 TEST(PlanTest, RejectsAnInitialSpeedThatNeverReachesTheWall) {
@@ -346,9 +346,29 @@ TEST(PlanTest, RejectsOtherBadOptions) {
   intervals.table_intervals = 8;
   PlanOptions wall;
   wall.wall_x_m = std::numeric_limits<double>::infinity();
+  // Issue 14: past a micro quadrotor's physical bounds the plan's contacts were nonsense.
+  PlanOptions far_wall;
+  far_wall.wall_x_m = 1e300;
+  PlanOptions high_target;
+  high_target.target_z_m = -100.5;
+  PlanOptions fast;
+  fast.initial_speed_mps = 1e300;
+  PlanOptions fast_contact;
+  fast_contact.speed_specification = SpeedSpecification::kContactSpeed;
+  fast_contact.contact_speed_mps = 51;
+  PlanOptions long_plan;
+  long_plan.time_scale = 150;
+  PlanOptions long_arm;
+  long_arm.mechanism_offset_m = 2;
   const BadCase cases[] = {
+      {far_wall, "plan.wall_x_m = 1e+300. Violated constraint: -100 <= wall_x_m <= 100"},
+      {high_target, "plan.target_z_m = -100.5. Violated constraint: -100 <= target_z_m <= 100"},
+      {fast, "plan.initial_speed_mps = 1e+300. Violated constraint: initial_speed_mps <= 50"},
+      {fast_contact, "plan.contact_speed_mps = 51. Violated constraint: contact_speed_mps <= 50"},
+      {long_plan, "plan.time_scale = 150. Violated constraint: 1 <= time_scale <= 100"},
+      {long_arm, "plan.mechanism_offset_m = 2. Violated constraint: 0 <= mechanism_offset_m <= 1"},
       {zero_speed, "plan.initial_speed_mps = 0. Violated constraint: initial_speed_mps > 0"},
-      {offset, "plan.mechanism_offset_m = -0.01. Violated constraint: mechanism_offset_m >= 0"},
+      {offset, "plan.mechanism_offset_m = -0.01. Violated constraint: 0 <= mechanism_offset_m <= 1"},
       {intervals, "plan.table_intervals = 8. Violated constraint: 16 <= table_intervals <= 1000000"},
       {wall, "plan.wall_x_m = inf. Violated constraint: finite"},
   };

@@ -103,13 +103,30 @@ TEST(PlantValidityTest, ADispersionNonPhysicalEverywhereIsRefusedNamingItsPath) 
                                                  "x", &error));
   EXPECT_TRUE(CheckDispersionIsPhysicalSomewhere(nominal, PerturbationTarget::kMass, Distribution::Normal(-10, 0.1),
                                                  "x", &error));
-  // Too heavy everywhere is a real failure, not a refusal.
-  EXPECT_TRUE(CheckDispersionIsPhysicalSomewhere(nominal, PerturbationTarget::kMass, Distribution::Uniform(0.3, 0.4),
-                                                 "x", &error));
+  // Issue 14: too heavy everywhere, or no plant that can hover by two regions together, is refused
+  // too: every sample would be a failure by construction.
+  EXPECT_FALSE(CheckDispersionIsPhysicalSomewhere(nominal, PerturbationTarget::kMass, Distribution::Uniform(0.3, 0.4),
+                                                  "x", &error));
+  EXPECT_EQ(error, "x = Uniform{min: 0.3, max: 0.4}: every value leaves no physical plant that can hover (d >= 0.188 "
+                   "breaks max_thrust_ratio > 1 (the rotors must be able to hover)). Violated constraint: some value "
+                   "of the dispersion keeps max_thrust_ratio > 1 (the rotors must be able to hover)");
+  EXPECT_FALSE(CheckDispersionIsPhysicalSomewhere(nominal, PerturbationTarget::kMaxThrustRatio,
+                                                  Distribution::Uniform(-3, -1), "x", &error));
+  EXPECT_THAT(error, HasSubstr("(d <= -1.8 breaks max_thrust_ratio > 0; -1.8 < d <= -0.8 breaks max_thrust_ratio > 1"));
+  EXPECT_FALSE(CheckDispersionIsPhysicalSomewhere(nominal, PerturbationTarget::kMaxThrustRatio,
+                                                  Distribution::Fixed(-0.8), "x", &error));
+  // One value that flies is enough: the end of the cannot-hover region is inclusive, just past it is not.
+  EXPECT_TRUE(CheckDispersionIsPhysicalSomewhere(nominal, PerturbationTarget::kMaxThrustRatio,
+                                                 Distribution::Uniform(-3, -0.79), "x", &error));
+  EXPECT_TRUE(CheckDispersionIsPhysicalSomewhere(nominal, PerturbationTarget::kMass,
+                                                 Distribution::TruncatedNormal(0.3, 0.1, 0.1, 0.4), "x", &error));
   Perturbation p{};
   p[static_cast<std::size_t>(PerturbationTarget::kMass)] = -0.3;
   EXPECT_FALSE(CheckPerturbationIsPhysical(nominal, p, &error));
   EXPECT_THAT(error, HasSubstr("its plant is not physical: plant.mass_kg = -0.065"));
+  p[static_cast<std::size_t>(PerturbationTarget::kMass)] = 0.3;  // physical, too heavy to hover
+  EXPECT_FALSE(CheckPerturbationIsPhysical(nominal, p, &error));
+  EXPECT_THAT(error, HasSubstr("its plant cannot hover, so the case could only fail: plant.max_thrust_ratio = "));
 }
 
 TEST(PlantValidityTest, WarningsStateEachProbabilityAndTheTotal) {

@@ -1,0 +1,3 @@
+# expect: cases[0].name = a,b. Violated constraint
+cases:
+  - {name: "a,b"}

@@ -1,0 +1,3 @@
+# expect: cases[0].name = /../../../../ESCAPED. Violated constraint: no slash
+cases:
+  - {name: "/../../../../ESCAPED"}

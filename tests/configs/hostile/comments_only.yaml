@@ -1,0 +1,2 @@
+# expect: the study is empty
+# nothing but comments

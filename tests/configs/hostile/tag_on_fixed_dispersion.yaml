@@ -1,0 +1,4 @@
+# expect: monte_carlo.perturbations.mass_kg = !Uniform 0.01: a YAML tag
+monte_carlo:
+  perturbations:
+    mass_kg: !Uniform 0.01
