@@ -42,10 +42,11 @@ TEST_P(SensitivityTest, AgreesWithCentralFiniteDifferencesOfFullRuns) {
   // Away from rotor saturation the right-hand side is smooth; a small-amplitude plan (slower S)
   // keeps the rotor commands inside their limits, which the result must confirm. (At 4.5 m/s Mod's
   // thrust-direction command saturates a rotor in the last instant before contact, where f_des is
-  // nearly horizontal.)
+  // nearly horizontal.) This plan starts at z = -1.07 m: the floor goes below it (the default -1 m
+  // would refuse the study, issue 14).
   const Study study = LoadOrDie(std::string(R"(
 plan: {time_scale: 3.0, initial_speed_mps: 6.0}
-simulation: {solver: {relative_tolerance: 1e-11, absolute_tolerance: 1e-13, max_steps: 200000}}
+simulation: {floor_z_m: -2, solver: {relative_tolerance: 1e-11, absolute_tolerance: 1e-13, max_steps: 200000}}
 controllers: [{name: C, type: )") + GetParam() + "}]\n");
   ContactSensitivity sens;
   std::string error;

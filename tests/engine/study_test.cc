@@ -73,8 +73,9 @@ TEST(StudyTest, PaperCasesLoadWithSevenCasesAndFourControllers) {
   EXPECT_GT(study.plan.duration_s(), 0.0);  // the plan is built at load time
 }
 
-TEST(StudyTest, EmptyDocumentTakesEveryDefault) {
-  const Study study = LoadOrDie("");
+// An empty map; an empty file or `~` is refused (issue 14: a folder read as one; study_reader_test).
+TEST(StudyTest, EmptyMapTakesEveryDefault) {
+  const Study study = LoadOrDie("{}");
   EXPECT_EQ(study.name, "study");
   EXPECT_EQ(study.vehicle.mass_kg, VehicleParams{}.mass_kg);
   EXPECT_EQ(study.plan_options.time_scale, PlanOptions{}.time_scale);
