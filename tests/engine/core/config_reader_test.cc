@@ -257,6 +257,43 @@ TEST(ConfigReaderTest, ReportsYamlSyntaxErrorsWithTheirLine) {
   }
 }
 
+// Issue 14: a tag on an ordinary value was dropped (`!Uniform 0.3` read as 0.3); now every typed
+// read, nested map, list and list item refuses one, naming key and tag. Quoted and plain values
+// carry yaml-cpp's non-specific tags and are untagged.
+TEST(ConfigReaderTest, RejectsATagOnAnOrdinaryValueNamingKeyAndTag) {
+  double number = 0.0;
+  std::string text;
+  EXPECT_THAT(ErrorOf("a: !Uniform 0.3\n", [&](ConfigMap& m) { m.Read("a", &number); }),
+              HasSubstr("f.yaml:1: a = !Uniform 0.3: a YAML tag where none is allowed"));
+  EXPECT_THAT(ErrorOf("a: !!str 0.3\n", [&](ConfigMap& m) { m.Read("a", &text); }),
+              HasSubstr("f.yaml:1: a = !!str 0.3: a YAML tag where none is allowed"));
+  EXPECT_THAT(ErrorOf("s: !Uniform {x: 1}\n", [&](ConfigMap& m) { m.Child("s"); }),
+              HasSubstr("f.yaml:1: s = !Uniform a map: a YAML tag where none is allowed"));
+  EXPECT_THAT(ErrorOf("l: !!seq [{x: 1}]\n", [&](ConfigMap& m) { m.ChildList("l"); }),
+              HasSubstr("l = !!seq a list: a YAML tag"));
+  EXPECT_THAT(ErrorOf("l: [!M {x: 1}]\n", [&](ConfigMap& m) { m.ChildList("l"); }),
+              HasSubstr("f.yaml:1: l[0] has the YAML tag !M. Expected an untagged map"));
+  EXPECT_THAT(ErrorOf("!K a: 1\n", [&](ConfigMap&) {}), HasSubstr("f.yaml:1: the key a has the YAML tag !K"));
+  EXPECT_THAT(ErrorOf("--- !S\na: 1\n", [&](ConfigMap&) {}), HasSubstr("the document has the YAML tag !S"));
+  EXPECT_EQ(ErrorOf("a: '0.3'\nb: \"x\"\n", [&](ConfigMap& m) { m.Read("a", &number); m.Read("b", &text); }), "");
+}
+
+// Issue 14: yaml-cpp called a NUL "unknown escape character"; a second document was dropped.
+TEST(ConfigReaderTest, RejectsControlCharactersAndASecondDocument) {
+  EXPECT_THAT(ErrorOf(std::string("a: 1\nb: \"x\0y\"\n", 14), [](ConfigMap&) {}),
+              HasSubstr("f.yaml:2: YAML syntax error: a NUL character (byte 0) at line 2, column 6"));
+  EXPECT_THAT(ErrorOf("a: 1\x01\n", [](ConfigMap&) {}), HasSubstr("a control character (byte 0x01) at line 1"));
+  EXPECT_EQ(ErrorOf("a: 1\t# tab\r\n", [](ConfigMap&) {}), "");
+  EXPECT_THAT(ErrorOf("a: 1\n---\nb: 2\n", [](ConfigMap&) {}),
+              HasSubstr("f.yaml:2: a second YAML document (after ---)"));
+}
+
+// Issue 14: a map whose reader marks nothing as known said "(known keys here: )".
+TEST(ConfigReaderTest, AnUnknownKeyWhereNoneIsKnownSaysSo) {
+  EXPECT_THAT(ErrorOf("a: 1\n", [](ConfigMap& m) { m.RejectUnknownKeys(); }),
+              HasSubstr("f.yaml:1: unknown key a (no key is known here)"));
+}
+
 TEST(ConfigReaderTest, ChildMapsRecordTheirResolvedValuesUnderTheirKey) {
   Reader r("vehicle:\n  mass_kg: 0.3\n");
   ConfigMap vehicle = r.root.Child("vehicle");
