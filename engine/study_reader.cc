@@ -938,6 +938,15 @@ void ReadGate(ConfigMap map, const std::vector<std::string>& controller_names, G
   map.RejectUnknownKeys();
 }
 
+// A nominal plan starting below the floor: every run would end at t = 0 as a ground strike.
+void RequireStartAboveFloor(const ConfigMap& root, const Study& study) {
+  if (study.plan.start().z_m >= study.simulation.floor_z_m) return;
+  root.Fail("simulation", "the plan starts at z = " + FormatDouble(study.plan.start().z_m) +
+                              " m, below simulation.floor_z_m = " + FormatDouble(study.simulation.floor_z_m) +
+                              " m. Violated constraint: floor_z_m <= the plan's start z (raise plan.target_z_m or "
+                              "lower simulation.floor_z_m)");
+}
+
 // The permutations are allocated up front (UnitSampler): refused here rather than as a bad_alloc.
 void RequireLatinHypercubeMemory(const ConfigMap& root, const MonteCarloSpec& mc) {
   if (mc.sampler != SamplerKind::kLatinHypercube) return;
@@ -980,13 +989,7 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
     std::string error;
     if (!Plan::Build(study.vehicle, study.plan_options, &study.plan, &error)) root.Fail("plan", error);
   }
-  // Every run of the nominal plan would end at t = 0 as a ground strike.
-  if (study.plan.start().z_m < study.simulation.floor_z_m) {
-    root.Fail("simulation", "the plan starts at z = " + FormatDouble(study.plan.start().z_m) +
-                                " m, below simulation.floor_z_m = " + FormatDouble(study.simulation.floor_z_m) +
-                                " m. Violated constraint: floor_z_m <= the plan's start z (raise plan.target_z_m or "
-                                "lower simulation.floor_z_m)");
-  }
+  RequireStartAboveFloor(root, study);
   ReadFlightComputer(root.Child("flight_computer"), &study.flight_computer);
   study.controllers = ReadControllers(root, study.vehicle, study.plan, study.flight_computer);
   std::set<std::string> case_names;
