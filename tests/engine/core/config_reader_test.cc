@@ -282,6 +282,9 @@ TEST(ConfigReaderTest, RejectsATagOnAnOrdinaryValueNamingKeyAndTag) {
 TEST(ConfigReaderTest, RejectsControlCharactersAndASecondDocument) {
   EXPECT_THAT(ErrorOf(std::string("a: 1\nb: \"x\0y\"\n", 14), [](ConfigMap&) {}),
               HasSubstr("f.yaml:2: YAML syntax error: a NUL character (byte 0) at line 2, column 6"));
+  // The reproducer: a NUL after a backslash was "unknown escape character".
+  EXPECT_THAT(ErrorOf(std::string("a: \"x\\\0y\"\n", 10), [](ConfigMap&) {}),
+              HasSubstr("f.yaml:1: YAML syntax error: a NUL character (byte 0) at line 1, column 7"));
   EXPECT_THAT(ErrorOf("a: 1\x01\n", [](ConfigMap&) {}), HasSubstr("a control character (byte 0x01) at line 1"));
   EXPECT_EQ(ErrorOf("a: 1\t# tab\r\n", [](ConfigMap&) {}), "");
   EXPECT_THAT(ErrorOf("a: 1\n---\nb: 2\n", [](ConfigMap&) {}),
