@@ -209,10 +209,10 @@ TEST(StudyReaderTest, RefusesAFolderAnEmptyFileANullDocumentAndASecondDocument) 
 }
 
 // Issue 14: the duplicate-name checks were O(n^2) (44 s for a 200k-row cases_file). They use a
-// sorted set now; what remains is linear, mostly yaml-cpp building and emitting the resolved study
-// (20 values per case). `perch validate` on a 50k-row file, Release, on a loaded 2-core machine:
-// 20.6 s before, 9.4 s after; 200k rows: 200 s before, 41 to 59 s after. The test checks the set's answers on 20k rows,
-// not a time (too noisy on a shared machine).
+// sorted set now; what remains is about linear, mostly yaml-cpp building and emitting the resolved
+// study (20 values per case). `perch validate`, Release, on a loaded 2-core machine: 50k rows 20.6 s
+// before, 9.4 s after; 200k rows 200 s before, 41 to 59 s after. The test checks the set's answers
+// on 20k rows, not a time (too noisy on a shared machine).
 TEST(StudyReaderTest, ALargeCasesFileLoadsAndARepeatedNameInItIsFound) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() /
                                     ("perch_study_reader_large_cases_" + std::to_string(::getpid()));
