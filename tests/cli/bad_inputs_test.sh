@@ -45,7 +45,7 @@ YAML
 mkfifo "$work/fifo"
 expect 2 "$work/fifo: is a FIFO" -- validate "$work/fifo"
 expect 2 "/dev/urandom: is a character device" -- validate /dev/urandom
-expect 2 "$work: is a folder" -- validate "$work"
+expect 2 "$work: is a directory" -- validate "$work"
 truncate -s $((64 * 1024 * 1024 + 1)) "$work/huge.yaml"
 expect 2 "larger than 64 MiB" -- validate "$work/huge.yaml"
 sed 's|cases.csv|fifo|' "$work/cases.yaml" >"$work/fifo_cases.yaml"
