@@ -7,7 +7,9 @@ us make one), a regular file where a folder belongs, a file perch did not write,
 the same command used as its output. perch must refuse every one: exit 2 (bad input) or 3 (a
 run-time failure such as a read-only file system), the path named on stderr, no hang (each case
 runs under a timeout) and no file changed: the case's folder is fingerprinted (type, mode, size,
-contents, link targets) before and after, and /dev/zero must still be the character device.
+contents, link targets, device numbers) before and after. The /dev/zero cases use a device node
+(1, 5) made in the case folder (skipped where mknod is not allowed): an earlier perch, run as root,
+replaced the machine's /dev/zero with a regular file by temp-file-plus-rename.
 
 Usage: hostile_paths_test.py PERCH_BINARY SOURCE_DIR [FILTER]
 """
@@ -24,6 +26,7 @@ SOURCE = os.path.realpath(sys.argv[2])
 FILTER = sys.argv[3] if len(sys.argv) > 3 else ""
 TIMEOUT_S = 20
 failures = []
+DEVICES = False  # whether device nodes can be made (root): set in main()
 
 STUDY = """name: hostile
 vehicle:
@@ -88,11 +91,6 @@ def fingerprint(root):
     return entries
 
 
-def dev_zero_state():
-    st = os.lstat("/dev/zero")
-    return stat.S_ISCHR(st.st_mode), st.st_rdev
-
-
 def build_fixture(root):
     """A study, a finished mc run, two shards of one and a baseline: the inputs every row starts from."""
     with open(os.path.join(root, "study.yaml"), "w") as f:
@@ -150,7 +148,24 @@ def make_fifo(case, path):
 
 
 def make_dev_zero(case, path):
+    """A character device like /dev/zero (1, 5), made in the case folder: were perch to replace it,
+    only this copy would be lost, never the machine's /dev/zero."""
+    os.mknod(os.path.join(case, path), 0o666 | stat.S_IFCHR, os.makedev(1, 5))
+    return path
+
+
+def the_dev_zero(case, path):
+    """The machine's own /dev/zero, for inputs only: reading it must be refused, not attempted."""
     return "/dev/zero"
+
+
+def can_make_devices(scratch):
+    try:
+        os.mknod(os.path.join(scratch, "probe"), 0o666 | stat.S_IFCHR, os.makedev(1, 5))
+        os.remove(os.path.join(scratch, "probe"))
+        return True
+    except OSError:
+        return False
 
 
 def make_symlink_loop(case, path):
@@ -180,9 +195,12 @@ def make_read_only(case, path):
     return os.path.join("ro", path)  # created by the row's ReadOnlyMount
 
 
+OUTPUT_FILE_KINDS = {"directory": make_directory, "fifo": make_fifo, "dev_zero": make_dev_zero,
+                     "symlink_loop": make_symlink_loop, "dangling_symlink": make_dangling_symlink,
+                     "user_file": make_user_file, "read_only": make_read_only}
 INPUT_KINDS = {"directory": make_directory, "fifo": make_fifo, "dev_zero": make_dev_zero,
-               "symlink_loop": make_symlink_loop, "dangling_symlink": make_dangling_symlink}
-OUTPUT_FILE_KINDS = dict(INPUT_KINDS, user_file=make_user_file, read_only=make_read_only)
+               "/dev/zero": the_dev_zero, "symlink_loop": make_symlink_loop,
+               "dangling_symlink": make_dangling_symlink}
 OUTPUT_DIR_KINDS = {"regular_file": make_regular_file, "fifo": make_fifo, "dev_zero": make_dev_zero,
                     "symlink_loop": make_symlink_loop, "dangling_symlink": make_dangling_symlink,
                     "read_only": make_read_only}
@@ -275,11 +293,13 @@ def check_case(fixture, scratch, label, kind, build, named=None, placement=None,
                 print(f"skip: {label} [{kind}]: no read-only mount can be made here")
                 return
         hostile = None
+        if make is make_dev_zero and not DEVICES:
+            print(f"skip: {label} [{kind}]: no device node can be made here")
+            return
         if make is not None:
             hostile = placement(case, make) if placement is not None else make(case, "hostile")
         args = build(hostile) if hostile is not None else build
         before = fingerprint(case)
-        zero_before = dev_zero_state()
         where = f"{label} [{kind}]: perch {' '.join(args)}"
         try:
             r = run(args, case)
@@ -295,8 +315,6 @@ def check_case(fixture, scratch, label, kind, build, named=None, placement=None,
         if after != before:
             changed = sorted(k for k in set(before) | set(after) if before.get(k) != after.get(k))
             fail(f"{where}: changed {changed[:8]}")
-        if dev_zero_state() != zero_before:
-            fail(f"{where}: /dev/zero is no longer the character device")
     finally:
         if mount_guard is not None:
             mount_guard.__exit__(None, None, None)
@@ -306,6 +324,8 @@ def main():
     scratch = tempfile.mkdtemp(prefix="perch_hostile_paths_")
     fixture = os.path.join(scratch, "fixture")
     os.makedirs(fixture)
+    global DEVICES
+    DEVICES = can_make_devices(scratch)
     try:
         build_fixture(fixture)
         for label, build in INPUT_ROWS:
