@@ -5,7 +5,6 @@
 #include "cli/cli_support.h"
 #include "cli/commands.h"
 #include "reports/case_report.h"
-#include "reports/output_files.h"
 
 namespace perch {
 namespace {
@@ -14,6 +13,7 @@ struct CasesArguments {
   std::string config;
   std::string out;
   bool quiet = false;
+  bool force = false;
 };
 
 int RunCasesCommand(const CasesArguments& args) {
@@ -24,16 +24,19 @@ int RunCasesCommand(const CasesArguments& args) {
     return kExitBadInput;
   }
   const std::string out_dir = args.out.empty() ? DefaultOutputDir(study) : args.out;
-  std::string error;
-  if (!EnsureDirectory(out_dir, &error)) {
-    std::cerr << "perch: " << error << "\n";
-    return kExitRuntimeFailure;
-  }
+  OutputFolder folder;
+  OutputFolderOptions options;
+  options.dir = out_dir;
+  options.command = "perch cases";
+  options.force = args.force;
+  options.inputs = {args.config};
+  options.writes = {"study.resolved.yaml", "cases.csv", "cases.json"};
+  if (const int code = OpenOutputFolderOrComplain(folder, options); code != kExitSuccess) return code;
   const std::vector<CaseResult> results = RunCases(study);
   if (!args.quiet) std::cout << PlanSummary(study) << CaseTableText(study, results);
-  const bool written = WriteOrComplain(out_dir + "/study.resolved.yaml", study.resolved_yaml) &&
-                       WriteOrComplain(out_dir + "/cases.csv", CaseCsv(study, results)) &&
-                       WriteOrComplain(out_dir + "/cases.json", CaseJson(study, results).dump(2) + "\n");
+  const bool written = WriteOrComplain(folder, "study.resolved.yaml", study.resolved_yaml) &&
+                       WriteOrComplain(folder, "cases.csv", CaseCsv(study, results)) &&
+                       WriteOrComplain(folder, "cases.json", CaseJson(study, results).dump(2) + "\n");
   if (!written) return kExitRuntimeFailure;
   if (!args.quiet) std::cout << "wrote " << out_dir << "/{cases.csv,cases.json,study.resolved.yaml}\n";
   return kExitSuccess;
@@ -48,7 +51,9 @@ void AddCasesCommand(CLI::App& app, const CliContext& /*context*/, CommandList* 
                "(T_att, z, U, W, theta, q and the verdict per criterion); writes cases.csv, cases.json and the "
                "resolved study to the output folder.");
   cases->add_option("config", args->config, "Study YAML file (e.g. configs/paper_cases.yaml)")->required();
-  cases->add_option("--out", args->out, "Output folder (default perch-out/<study name>)");
+  cases->add_option("--out", args->out, "Output folder (default perch-out/<study name>)")->check(NonEmptyPath());
+  cases->add_flag("--force", args->force,
+                  "Replace perch's files in a non-empty output folder (those its .perch-files lists; nothing else)");
   cases->add_flag("--quiet", args->quiet, "Print nothing on success");
   commands->Add(cases, [args] { return RunCasesCommand(*args); });
 }

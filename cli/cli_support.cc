@@ -1,5 +1,6 @@
 #include "cli/cli_support.h"
 
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -11,6 +12,15 @@ namespace perch {
 namespace {
 
 constexpr const char* kDefaultOutputRoot = "perch-out";
+
+std::atomic<bool> g_stop{false};
+std::atomic<int> g_signal{0};
+
+extern "C" void OnStopSignal(int signal_number) {
+  g_signal.store(signal_number);
+  g_stop.store(true);
+  std::signal(signal_number, SIG_DFL);  // a second one ends the process at once
+}
 
 }  // namespace
 
@@ -58,6 +68,13 @@ bool WriteOrComplain(const std::string& path, const std::string& content) {
   return false;
 }
 
+bool WriteOrComplain(OutputFolder& folder, const std::string& name, const std::string& content) {
+  std::string error;
+  if (folder.WriteFile(name, content, &error)) return true;
+  std::cerr << "perch: " << error << "\n";
+  return false;
+}
+
 bool EnsureParentOrComplain(const std::string& file) {
   const std::filesystem::path parent = std::filesystem::path(file).parent_path();
   std::string error;
@@ -81,6 +98,37 @@ ReportOptions ReportOptionsFor(bool quiet) {
   ReportOptions options;
   if (!quiet) options.notice = [](const std::string& line) { std::cerr << "perch report: " << line << "\n"; };
   return options;
+}
+
+StopOnSignals::StopOnSignals() {
+  g_stop.store(false);
+  g_signal.store(0);
+  std::signal(SIGINT, OnStopSignal);
+  std::signal(SIGTERM, OnStopSignal);
+}
+
+StopOnSignals::~StopOnSignals() {
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+}
+
+std::atomic<bool>* StopOnSignals::flag() { return &g_stop; }
+
+int StopOnSignals::ExitCode() { return g_signal.load() == SIGTERM ? kExitTerminated : kExitInterrupted; }
+
+CLI::Validator NonEmptyPath() {
+  return CLI::Validator(
+      [](std::string& value) { return value.empty() ? std::string("expected a path, not an empty string") : ""; },
+      "PATH");
+}
+
+int OpenOutputFolderOrComplain(OutputFolder& folder, const OutputFolderOptions& options) {
+  return ReportStatus(folder.Open(options));
+}
+
+int CheckOutputFileOrComplain(const std::string& path, const std::string& option,
+                              const std::vector<std::string>& inputs, bool force, const std::string& content) {
+  return ReportStatus(CheckOutputFile(path, option, inputs, force, FileSignature(content)));
 }
 
 int ExitCodeOf(const Status& status) {

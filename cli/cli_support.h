@@ -3,13 +3,17 @@
 // the exit code of a library's Status. Messages go to stderr as "perch: ...".
 #pragma once
 
+#include <atomic>
 #include <iostream>
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
 #include "cli/exit_codes.h"
 #include "engine/core/status.h"
 #include "engine/study_reader.h"
+#include "reports/output_folder.h"
 #include "reports/report_assets.h"
 
 namespace perch {
@@ -31,6 +35,9 @@ std::vector<std::size_t> ChosenControllersOrComplain(const Study& study, const s
 // WriteFileAtomically, printing the error.
 bool WriteOrComplain(const std::string& path, const std::string& content);
 
+// OutputFolder::WriteFile of `name` (relative to the folder), printing the error.
+bool WriteOrComplain(OutputFolder& folder, const std::string& name, const std::string& content);
+
 // Creates the parent folder of `file` when it has one, printing the error.
 bool EnsureParentOrComplain(const std::string& file);
 
@@ -39,6 +46,30 @@ std::string PlanSummary(const Study& study);
 
 // The report's notices on stderr as "perch report: ...", unless quiet.
 ReportOptions ReportOptionsFor(bool quiet);
+
+// While alive, SIGINT and SIGTERM raise flag() instead of ending the process (a second one ends it
+// at once): mc, sweep and gate finish the current block, write what they have marked incomplete and
+// exit ExitCode(). One at a time.
+class StopOnSignals {
+ public:
+  StopOnSignals();
+  ~StopOnSignals();  // the default handlers back
+  StopOnSignals(const StopOnSignals&) = delete;
+  StopOnSignals& operator=(const StopOnSignals&) = delete;
+  std::atomic<bool>* flag();
+  // kExitTerminated after SIGTERM, else kExitInterrupted (SIGINT, or the flag raised otherwise).
+  static int ExitCode();
+};
+
+// CLI11 check of a path option: an empty string is refused (it does not mean the default).
+CLI::Validator NonEmptyPath();
+
+// Opens `folder` and prints why not: kExitSuccess, or the exit code of its Status.
+int OpenOutputFolderOrComplain(OutputFolder& folder, const OutputFolderOptions& options);
+
+// CheckOutputFile (reports/output_folder.h) for a single output file; prints why not.
+int CheckOutputFileOrComplain(const std::string& path, const std::string& option,
+                              const std::vector<std::string>& inputs, bool force, const std::string& content);
 
 // kExitSuccess, kExitBadInput or kExitRuntimeFailure.
 int ExitCodeOf(const Status& status);

@@ -12,7 +12,8 @@ enum ExitCode : int {
   // was not met (perch mc --until-halfwidth stopped at --max-samples; summary.json says
   // "target_reached": false).
   kExitTargetNotReached = 4,
-  kExitInterrupted = 130, // SIGINT
+  kExitInterrupted = 130, // SIGINT (128 + 2): stopped after the current block, partial results marked
+  kExitTerminated = 143,  // SIGTERM (128 + 15, what batch schedulers send at the time limit): as SIGINT
 };
 
 }  // namespace perch

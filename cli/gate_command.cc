@@ -9,7 +9,9 @@
 #include "cli/exit_codes.h"
 #include "reports/gate.h"
 #include "reports/gate_record.h"
+#include "reports/baseline.h"
 #include "reports/output_files.h"
+#include "reports/output_folder.h"
 
 namespace perch {
 namespace {
@@ -83,6 +85,20 @@ int RunGate(const GateArguments& args, const std::string& engine_version, const 
     err << "perch gate: invalid study: " << status.message << "\n";
     return kExitBadInput;
   }
+  // The outputs, before anything runs: never an input, a folder or a special file.
+  const std::vector<std::string> inputs = {args.config, args.baseline};
+  if (updating) {
+    const int code = ReportStatus(CheckOutputFile(args.update_baseline, "--update-baseline", inputs, args.force,
+                                                  FileSignature(BaselineToJson(current, false))),
+                                  "perch gate", err);
+    if (code != kExitSuccess) return code;
+  }
+  if (!args.report.empty()) {
+    const int code = ReportStatus(CheckOutputFile(args.report, "--report", inputs, args.force,
+                                                  FileSignature(GateReport{}.ToJson().dump(2))),
+                                  "perch gate", err);
+    if (code != kExitSuccess) return code;
+  }
   GateRecord baseline;
   std::string error;
   if (!args.baseline.empty()) {
@@ -98,7 +114,7 @@ int RunGate(const GateArguments& args, const std::string& engine_version, const 
   if (!recorded.ok()) return ReportStatus(recorded, "perch gate", err);
   if (interrupted) {
     err << "perch gate: interrupted; nothing compared or written\n";
-    return kExitInterrupted;
+    return StopOnSignals::ExitCode();
   }
   if (updating) return WriteBaseline(args, current, out, err);
 
@@ -120,20 +136,27 @@ void AddGateCommand(CLI::App& app, const CliContext& context, CommandList* comma
               "bounds, 1 regression (with a table), 2 bad input (study, missing, corrupted or mismatched baseline). "
               "docs/gate.md explains the tests.");
   gate->add_option("config", args->config, "Gate study YAML file (e.g. configs/gate.yaml)")->required();
-  CLI::Option* baseline = gate->add_option("--baseline", args->baseline, "Baseline JSON to compare against");
+  CLI::Option* baseline =
+      gate->add_option("--baseline", args->baseline, "Baseline JSON to compare against")->check(NonEmptyPath());
   CLI::Option* update = gate->add_option("--update-baseline", args->update_baseline,
                                          "Write a baseline of the current controllers to this file instead of "
-                                         "comparing");
+                                         "comparing")
+                            ->check(NonEmptyPath());
   baseline->excludes(update);
   gate->add_flag("--counts-only", args->counts_only,
                  "With --update-baseline: store counts and quantiles only, no per-sample outcomes (the gate then "
                  "uses the two-proportion bound instead of McNemar)")
       ->needs(update);
-  gate->add_option("--report", args->report, "Also write the verdict table as JSON to this file");
+  gate->add_option("--report", args->report, "Also write the verdict table as JSON to this file")
+      ->check(NonEmptyPath());
+  gate->add_flag("--force", args->force,
+                 "Replace an existing --report or --update-baseline file that perch did not write (never an input)");
   gate->add_option("--threads", args->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   const std::string version = context.engine_version;
-  const std::atomic<bool>* stop = context.stop;
-  commands->Add(gate, [args, version, stop] { return RunGate(*args, version, stop, std::cout, std::cerr); });
+  commands->Add(gate, [args, version] {
+    StopOnSignals stop;  // SIGINT and SIGTERM: the gate stops after its current block
+    return RunGate(*args, version, stop.flag(), std::cout, std::cerr);
+  });
 }
 
 }  // namespace perch

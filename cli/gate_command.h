@@ -20,6 +20,7 @@ struct GateArguments {
   std::string update_baseline;  // write a baseline here instead of comparing
   bool counts_only = false;     // with update_baseline: keep counts, not per-sample outcomes
   std::string report;           // also write the verdict table as JSON here
+  bool force = false;           // replace a --report or --update-baseline file perch did not write
   int threads = 0;              // 0: all cores
 };
 

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli/cli_support.h"
 #include "cli/commands.h"
 #include "cli/embedded_config.h"
 #include "cli/exit_codes.h"
@@ -22,8 +23,15 @@ int Main(int argc, char** argv) {
                                         (PERCH_SUNDIALS_OPTIMISED ? " (SUNDIALS: optimised build)"
                                                                   : " (SUNDIALS: Debian binary, unoptimised)"));
   app.require_subcommand(0, 1);
-  app.footer("Exit codes: 0 success, 1 a check failed, 2 bad input or usage, 3 run-time failure (I/O), "
-             "4 finished but its target not reached (mc --until-halfwidth at --max-samples), 130 interrupted.");
+  app.footer("Exit codes: 0 success, 1 a check failed, 2 bad input or usage, 3 run-time failure (I/O, or another "
+             "perch holds the output folder's lock), 4 finished but its target not reached (mc --until-halfwidth at "
+             "--max-samples), 130 interrupted (SIGINT), 143 terminated (SIGTERM); both keep what is done, marked "
+             "incomplete.");
+  McArguments defaults;  // no subcommand: the embedded default study
+  CLI::Option* out = app.add_option("--out", defaults.out,
+                                    "With no subcommand: the output folder (default perch-out/<study name>/mc, "
+                                    "replaced on every run; a folder given here must be empty)")
+                         ->check(NonEmptyPath());
 
   static std::atomic<bool> stop_requested{false};
   const CliContext context{PERCH_VERSION, &stop_requested};
@@ -46,9 +54,16 @@ int Main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? kExitSuccess : kExitBadInput;
   }
-  if (const CommandRunner* run = commands.Chosen()) return (*run)();
-  McArguments defaults;  // no subcommand: the embedded default study
-  defaults.force = true;  // into perch-out/<study>/mc, perch's own folder: rerunnable
+  if (const CommandRunner* run = commands.Chosen()) {
+    if (out->count() > 0) {
+      std::cerr << "perch: --out before the subcommand applies to bare `perch` only; give it after the subcommand\n";
+      return kExitBadInput;
+    }
+    return (*run)();
+  }
+  // Into perch-out/<study>/mc, perch's own folder: forced, so that it can be rerun (`bash setup.sh
+  // run` twice); --force removes only perch's files there. A folder the user names follows the rule.
+  defaults.force = defaults.out.empty();
   return RunMcCommand(defaults, context);
 }
 

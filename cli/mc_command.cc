@@ -1,7 +1,6 @@
 #include "cli/mc_command.h"
 #include "cli/commands.h"
 
-#include <csignal>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -98,11 +97,11 @@ std::string SummaryLines(const McSummary& summary, const RunFolder& folder, cons
 // Rank 0 prepares the folder (fresh, forced or resumed) and tells the others where to start.
 Status OpenFolder(const RunFolderOptions& folder_options, const std::string& identity,
                   const McRange& range, McRanks& ranks, RunFolder* folder, McSummary* summary,
-                  std::uint64_t* start) {
+                  std::uint64_t* start, OutputFolder* output) {
   Status status;
   std::uint64_t shared[2] = {0, range.first};
   if (ranks.rank() == 0) {
-    status = folder->Open(folder_options, identity, range.first, summary);
+    status = folder->Open(folder_options, identity, range.first, summary, output);
     shared[0] = static_cast<std::uint64_t>(status.code);
     shared[1] = folder->start();
   }
@@ -136,8 +135,10 @@ McFolderResult RunMonteCarloIntoFolder(const Study& study, const McFolderOptions
   RunFolder folder(study, columns);
   McSummary summary(study);
   std::uint64_t start = range.first;
+  OutputFolder own_output;
+  OutputFolder* output = folder_run.output != nullptr ? folder_run.output : &own_output;
   if (Status s = OpenFolder(folder_run.folder, RunIdentity(config_hash, range, options), range, ranks, &folder,
-                            &summary, &start);
+                            &summary, &start, output);
       !s.ok()) {
     return fail(s);
   }
@@ -183,22 +184,11 @@ McFolderResult RunMonteCarloIntoFolder(const Study& study, const McFolderOptions
   outcome.samples_done = report.done;
   outcome.resumed_from = start;
   outcome.summary_text = SummaryLines(summary, folder, range, options, report);
-  outcome.exit_code = report.interrupted ? kExitInterrupted
+  outcome.exit_code = report.interrupted ? StopOnSignals::ExitCode()
                       : options.until_halfwidth > 0.0 && !report.stopped_by_halfwidth ? kExitTargetNotReached
                                                                                       : kExitSuccess;
   return outcome;
 }
-
-namespace {
-
-std::atomic<bool> g_stop_requested{false};
-
-extern "C" void OnInterrupt(int) {
-  g_stop_requested.store(true);
-  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the process at once
-}
-
-}  // namespace
 
 int RunMcCommand(const McArguments& args, const CliContext& context) {
   // MPI only when an MPI launcher started us (engine/mpi_ranks.h); rank 0 alone reports.
@@ -225,21 +215,25 @@ int RunMcCommand(const McArguments& args, const CliContext& context) {
   options.threads = args.threads;
   options.until_halfwidth = args.until_halfwidth;
   options.max_samples = static_cast<std::uint64_t>(args.max_samples);
-  options.stop = &g_stop_requested;
+  StopOnSignals stop;
+  options.stop = stop.flag();
   options.ranks = &ranks;
   if (!args.shard.empty() && !ParseShard(args.shard, &options.shard_index, &options.shard_count)) {
     std::cerr << "perch: --shard " << args.shard << ". Violated constraint: K/N with 1 <= K <= N\n";
     return kExitBadInput;
   }
   const std::string out_dir = args.out.empty() ? DefaultOutputDir(study, "mc") : args.out;
-  run.folder = {out_dir, args.resume, args.force};
+  const bool reporting = !args.no_report && options.shard_count == 0;
+  run.folder = {out_dir, args.resume, args.force, {args.config}, {}};
+  run.folder.writes = {options.shard_count > 0 ? "shard.json" : "summary.json"};
+  if (reporting) run.folder.writes.insert(run.folder.writes.end(), {"index.html", "figures/", "traces/", "paper/"});
+  OutputFolder output;  // held (locked) through the report
+  run.output = &output;
   run.quiet = args.quiet;
   run.engine_version = context.engine_version;
-  std::signal(SIGINT, OnInterrupt);
   const McFolderResult result = RunMonteCarloIntoFolder(study, run);
-  std::signal(SIGINT, SIG_DFL);
   const bool written = result.exit_code == kExitSuccess || result.exit_code == kExitInterrupted ||
-                       result.exit_code == kExitTargetNotReached;
+                       result.exit_code == kExitTerminated || result.exit_code == kExitTargetNotReached;
   if (!written) return result.exit_code;
   if (!args.quiet && result.writer) {
     std::cout << PlanSummary(study) << result.summary_text;
@@ -248,9 +242,9 @@ int RunMcCommand(const McArguments& args, const CliContext& context) {
               << (result.interrupted ? ", marked incomplete)" : "") << "\n";
   }
   // The report of a whole, finished run (a shard has no summary.json until perch merge).
-  if (!args.no_report && result.writer && !result.interrupted && options.shard_count == 0) {
+  if (reporting && result.writer && !result.interrupted) {
     std::string error;
-    if (!MakeReport(out_dir, ReportOptionsFor(args.quiet), &error)) {
+    if (!MakeReport(output, ReportOptionsFor(args.quiet), &error)) {
       std::cerr << "perch: " << error << "\n";
       return kExitRuntimeFailure;
     }
@@ -265,14 +259,15 @@ void AddMcCommand(CLI::App& app, const CliContext& context, CommandList* command
       "mc", "Monte Carlo batch: every sample of the study's monte_carlo design (or its cases) through every "
             "controller with the same perturbations; prints success rates with intervals, failures per criterion, "
             "the contact envelope and the paired comparison; writes records.csv, summary.json, run_info.json and the "
-            "resolved study. Ctrl-C stops after the current block, keeps what is done and exits 130.");
+            "resolved study. Ctrl-C (SIGINT) or SIGTERM stops after the current block, keeps what is done, marks it "
+            "incomplete and exits 130 or 143.");
   command->add_option("config", mc->config, "Study YAML file (e.g. configs/paper_mc.yaml)")->required();
   command->add_option("--samples", mc->samples, "Number of samples (replaces monte_carlo.samples)")
       ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 40));
   command->add_option("--seed", mc->seed, "Master seed (replaces monte_carlo.seed)")
       ->check(CLI::Range(std::int64_t{0}, std::numeric_limits<std::int64_t>::max()));
   command->add_option("--threads", mc->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
-  command->add_option("--out", mc->out, "Output folder (default perch-out/<study name>/mc)");
+  command->add_option("--out", mc->out, "Output folder (default perch-out/<study name>/mc)")->check(NonEmptyPath());
   command->add_option("--until-halfwidth", mc->until_halfwidth,
                       "Keep adding samples, in index order, until every variant's 95% Wilson interval is "
                       "narrower than +-H (checked after each block of 1024 samples). Stopping at --max-samples "
@@ -282,10 +277,12 @@ void AddMcCommand(CLI::App& app, const CliContext& context, CommandList* command
       ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 40));
   command->add_flag("--quiet", mc->quiet, "No progress and no table");
   command->add_flag("--no-report", mc->no_report, "Do not draw figures or write index.html at the end");
-  command->add_flag("--resume", mc->resume,
+  CLI::Option* resume = command->add_flag("--resume", mc->resume,
                     "Continue the run in the output folder from its last intact records chunk (a torn chunk is "
                     "redone); the study and options must be the same. Starts the run when the folder is empty");
-  command->add_flag("--force", mc->force, "Replace the results in a non-empty output folder");
+  command->add_flag("--force", mc->force,
+                    "Replace perch's files in a non-empty output folder (those its .perch-files lists; nothing else)")
+      ->excludes(resume);
   command->add_option("--shard", mc->shard,
                       "Run only shard K of N (1 <= K <= N, contiguous sample ranges) and write a shard folder; "
                       "join the N folders with `perch merge`");

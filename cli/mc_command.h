@@ -32,6 +32,7 @@ struct McArguments {
 struct McFolderOptions {
   McOptions run;
   RunFolderOptions folder;
+  OutputFolder* output = nullptr;  // opened on rank 0 and kept (locked) for the report; null: one of its own
   bool quiet = false;  // no progress
   std::string engine_version;
 };

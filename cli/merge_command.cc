@@ -17,8 +17,11 @@ void AddMergeCommand(CLI::App& app, const CliContext& /*context*/, CommandList* 
                "every shard is present once, finished, intact (the checksums in records.chunks) and of the same "
                "study.");
   merge->add_option("dirs", options->shard_dirs, "Shard folders, in any order")->required();
-  merge->add_option("--out", options->out_dir, "Output folder")->required();
-  merge->add_flag("--force", options->force, "Replace the results in a non-empty output folder");
+  merge->add_option("--out", options->out_dir, "Output folder (never a shard folder, nor one inside or around one)")
+      ->required()
+      ->check(NonEmptyPath());
+  merge->add_flag("--force", options->force,
+                  "Replace perch's files in a non-empty output folder (those its .perch-files lists; nothing else)");
   merge->add_flag("--quiet", *quiet, "Print nothing on success");
   commands->Add(merge, [options, quiet]() -> int {
     const MergeResult result = MergeShards(*options);

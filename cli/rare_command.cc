@@ -13,6 +13,7 @@
 #include "engine/study_reader.h"
 #include "engine/rare_event.h"
 #include "reports/rare_report.h"
+#include "reports/records_checkpoint.h"
 #include "reports/records_csv.h"
 
 namespace perch {
@@ -42,6 +43,16 @@ int RunRare(RareArguments args) {
   if (!LoadStudyOrComplain(args.config, &study)) return kExitBadInput;
   const int k = FindControllerOrComplain(study, args.controller);
   if (k < 0) return kExitBadInput;
+  OutputFolder folder;  // checked and locked before the estimate runs
+  if (!args.out.empty()) {
+    OutputFolderOptions options;
+    options.dir = args.out;
+    options.command = "perch rare";
+    options.force = args.force;
+    options.inputs = {args.config};
+    options.writes = {"study.resolved.yaml", kRecordsFileName, kRareFileName};
+    if (const int code = OpenOutputFolderOrComplain(folder, options); code != kExitSuccess) return code;
+  }
   args.options.samples = static_cast<std::uint64_t>(args.samples);
   args.options.check_samples = static_cast<std::uint64_t>(args.check_samples);
   // --out: every importance draw as a records.csv row, in index order (the sample column).
@@ -77,7 +88,7 @@ int RunRare(RareArguments args) {
                 static_cast<double>(r.plain_failures) / r.plain_samples, r.plain_lower, r.plain_upper);
   }
   if (args.out.empty()) return kExitSuccess;
-  if (Status s = WriteRareFolder(args.out, args.force, study, RareJson(study, args.options, r), records); !s.ok()) {
+  if (Status s = WriteRareFolder(folder, study, RareJson(study, args.options, r), records); !s.ok()) {
     return ReportStatus(s);
   }
   std::printf("wrote %s/{rare.json,records.csv,study.resolved.yaml}\n", args.out.c_str());
@@ -102,8 +113,10 @@ void AddRareCommand(CLI::App& app, const CliContext& /*context*/, CommandList* c
   command->add_option("--threads", args->options.threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   command->add_option("--out", args->out,
                       "Also write DIR/rare.json (estimate and proposal), DIR/records.csv (every importance draw; "
-                      "`perch replay DIR --sample I` reruns draw I) and DIR/study.resolved.yaml");
-  command->add_flag("--force", args->force, "Replace the results in a non-empty --out folder");
+                      "`perch replay DIR --sample I` reruns draw I) and DIR/study.resolved.yaml")
+      ->check(NonEmptyPath());
+  command->add_flag("--force", args->force,
+                    "Replace perch's files in a non-empty --out folder (those its .perch-files lists; nothing else)");
   commands->Add(command, [args] { return RunRare(*args); });
 }
 

@@ -26,6 +26,7 @@ struct ReplayArguments {
   std::string controller;
   std::string out;
   std::string records;
+  bool force = false;
 };
 
 // The CSV of controller k: --out itself for one controller, else BASE_<sample>_<controller>.csv.
@@ -88,6 +89,19 @@ int RunReplayCommand(const ReplayArguments& args) {
   const std::vector<std::size_t> controllers = ReplayedControllers(source, args.controller);
   if (controllers.empty()) return kExitBadInput;
   const Study& study = source.study();
+  // Every output checked before anything runs: none may be an input (or inside the RUN_DIR).
+  std::vector<std::string> files;
+  for (std::size_t k : controllers) {
+    files.push_back(ReplayFile(study, args, k, controllers.size()));
+    const int code = CheckOutputFileOrComplain(files.back(), "--out", {args.path}, args.force, TraceCsv({}));
+    if (code != kExitSuccess) return code;
+  }
+  if (!args.records.empty()) {
+    files.push_back(args.path);  // --records may be neither an input nor one of the traces
+    const int code = CheckOutputFileOrComplain(args.records, "--records", files, args.force,
+                                               RecordsCsvPreamble(source.columns()));
+    if (code != kExitSuccess) return code;
+  }
   PrintHeading(source, args, sample);
   Simulator simulator(study.simulation.solver);
   std::vector<RunResult> results;
@@ -123,9 +137,13 @@ void AddReplayCommand(CLI::App& app, const CliContext& /*context*/, CommandList*
   replay->add_option("path", args->path, "Run folder (RUN_DIR) or study YAML file")->required();
   replay->add_option("--sample", args->sample, "Sample index, as in the `sample` column of records.csv")->required();
   replay->add_option("--controller", args->controller, "Only this controller (default: every recorded one)");
-  replay->add_option("--out", args->out, "Output CSV (default perch-out/<study>/replay_<sample>_<controller>.csv)");
+  replay->add_option("--out", args->out, "Output CSV (default perch-out/<study>/replay_<sample>_<controller>.csv)")
+      ->check(NonEmptyPath());
   replay->add_option("--records", args->records,
-                     "Also write the replayed runs as records.csv rows (same columns as the folder's) to this file");
+                     "Also write the replayed runs as records.csv rows (same columns as the folder's) to this file")
+      ->check(NonEmptyPath());
+  replay->add_flag("--force", args->force,
+                   "Replace an existing --out or --records file that perch did not write (never an input)");
   commands->Add(replay, [args] { return RunReplayCommand(*args); });
 }
 

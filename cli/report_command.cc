@@ -17,11 +17,20 @@ void AddReportCommand(CLI::App& app, const CliContext& /*context*/, CommandList*
       "report", "Write DIR/index.html (summary tables, figures, the resolved config; readable offline) from the "
                 "output folder of perch mc or perch sweep. Figures need python3 with matplotlib; without them the "
                 "page says so and keeps its tables.");
-  report->add_option("dir", *dir, "Output folder of perch mc or perch sweep")->required();
+  report->add_option("dir", *dir, "Output folder of perch mc or perch sweep")->required()->check(NonEmptyPath());
   report->add_flag("--quiet", *quiet, "Print nothing on success");
-  commands->Add(report, [dir, quiet] {
+  commands->Add(report, [dir, quiet]() -> int {
+    // The report goes into the run folder it reads, by design: through its manifest and its lock.
+    OutputFolder folder;
+    OutputFolderOptions options;
+    options.dir = *dir;
+    options.option = "DIR";
+    options.command = "perch report";
+    options.in_place = true;
+    options.writes = {"index.html", "figures/", "traces/", "paper/"};
+    if (const int code = OpenOutputFolderOrComplain(folder, options); code != kExitSuccess) return code;
     std::string error;
-    if (!MakeReport(*dir, ReportOptionsFor(*quiet), &error)) {
+    if (!MakeReport(folder, ReportOptionsFor(*quiet), &error)) {
       std::cerr << "perch: " << error << "\n";
       return error.find("no summary.json") != std::string::npos ? kExitBadInput : kExitRuntimeFailure;
     }

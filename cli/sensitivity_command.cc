@@ -21,6 +21,7 @@ struct SensitivityArguments {
   std::string out;
   std::int64_t mc_samples = 2000;
   int threads = 0;
+  bool force = false;
 };
 
 int RunSensitivity(const SensitivityArguments& args) {
@@ -28,6 +29,15 @@ int RunSensitivity(const SensitivityArguments& args) {
   if (!LoadStudyOrComplain(args.config, &study)) return kExitBadInput;
   const std::vector<std::size_t> controllers = ChosenControllersOrComplain(study, args.controller);
   if (controllers.empty()) return kExitBadInput;
+  const std::string dir = args.out.empty() ? DefaultOutputDir(study, "sensitivity") : args.out;
+  OutputFolder folder;
+  OutputFolderOptions folder_options;
+  folder_options.dir = dir;
+  folder_options.command = "perch sensitivity";
+  folder_options.force = args.force;
+  folder_options.inputs = {args.config};
+  folder_options.writes = {"sensitivity.json"};
+  if (const int code = OpenOutputFolderOrComplain(folder, folder_options); code != kExitSuccess) return code;
   SensitivityAnalysisOptions options;
   options.mc_samples = static_cast<std::uint64_t>(args.mc_samples);
   options.threads = args.threads;
@@ -38,12 +48,10 @@ int RunSensitivity(const SensitivityArguments& args) {
     std::fputs(SensitivityText(analysis).c_str(), stdout);
     analyses.push_back(std::move(analysis));
   }
-  const std::string dir = args.out.empty() ? DefaultOutputDir(study, "sensitivity") : args.out;
-  const std::string file = dir + "/sensitivity.json";
-  if (!EnsureParentOrComplain(file) || !WriteOrComplain(file, SensitivityJson(study.name, analyses).dump(2) + "\n")) {
+  if (!WriteOrComplain(folder, "sensitivity.json", SensitivityJson(study.name, analyses).dump(2) + "\n")) {
     return kExitRuntimeFailure;
   }
-  std::printf("wrote %s\n", file.c_str());
+  std::printf("wrote %s\n", folder.Path("sensitivity.json").c_str());
   return kExitSuccess;
 }
 
@@ -63,7 +71,10 @@ void AddSensitivityCommand(CLI::App& app, const CliContext& /*context*/, Command
                       "Monte Carlo samples for the comparison (default 2000, capped at the study's; 0: none)")
       ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 30));
   command->add_option("--threads", args->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
-  command->add_option("--out", args->out, "Output folder (default perch-out/<study>/sensitivity)");
+  command->add_option("--out", args->out, "Output folder (default perch-out/<study>/sensitivity)")
+      ->check(NonEmptyPath());
+  command->add_flag("--force", args->force,
+                    "Replace perch's files in a non-empty output folder (those its .perch-files lists; nothing else)");
   commands->Add(command, [args] { return RunSensitivity(*args); });
 }
 

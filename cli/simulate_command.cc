@@ -17,6 +17,7 @@ struct SimulateArguments {
   std::string case_name;
   std::string controller;
   std::string out;
+  bool force = false;
 };
 
 int RunSimulateCommand(const SimulateArguments& args) {
@@ -39,6 +40,10 @@ int RunSimulateCommand(const SimulateArguments& args) {
   const std::string out_file = args.out.empty() ? DefaultOutputDir(study) + "/trace_" + chosen.name + "_" +
                                                       study.controllers[controller].name + ".csv"
                                                 : args.out;
+  if (const int code = CheckOutputFileOrComplain(out_file, "--out", {args.config}, args.force, TraceCsv({}));
+      code != kExitSuccess) {
+    return code;
+  }
   if (!EnsureParentOrComplain(out_file)) return kExitRuntimeFailure;
   Simulator simulator(study.simulation.solver);
   std::vector<TraceRow> trace;
@@ -63,7 +68,9 @@ void AddSimulateCommand(CLI::App& app, const CliContext& /*context*/, CommandLis
   simulate->add_option("config", args->config, "Study YAML file")->required();
   simulate->add_option("--case", args->case_name, "Case name from the study's cases (default: the nominal plan)");
   simulate->add_option("--controller", args->controller, "Controller name (default: the study's first)");
-  simulate->add_option("--out", args->out, "Output CSV (default perch-out/<study>/trace_<case>_<controller>.csv)");
+  simulate->add_option("--out", args->out, "Output CSV (default perch-out/<study>/trace_<case>_<controller>.csv)")
+      ->check(NonEmptyPath());
+  simulate->add_flag("--force", args->force, "Replace an existing --out file that perch did not write (never an input)");
   commands->Add(simulate, [args] { return RunSimulateCommand(*args); });
 }
 

@@ -2,7 +2,6 @@
 // --no-report, the report (index.html) in the output folder.
 #include "cli/commands.h"
 
-#include <csignal>
 #include <iostream>
 
 #include <nlohmann/json.hpp>
@@ -23,13 +22,20 @@ struct SweepArguments {
   bool adaptive = false;
   bool no_report = false;
   bool quiet = false;
+  bool force = false;
   int threads = 0;
 };
 
-std::atomic<bool>* g_sweep_stop = nullptr;
-extern "C" void OnSweepInterrupt(int) {
-  if (g_sweep_stop != nullptr) g_sweep_stop->store(true);
-  std::signal(SIGINT, SIG_DFL);
+// The sweep's folder, checked, locked and (--force) cleared before anything runs.
+int OpenSweepFolder(const SweepArguments& args, const std::string& dir, OutputFolder* folder) {
+  OutputFolderOptions options;
+  options.dir = dir;
+  options.command = "perch sweep";
+  options.force = args.force;
+  options.inputs = {args.config};
+  options.writes = {"study.resolved.yaml", "records.csv", "sweep.json", "sweep_cells.csv", "run_info.json"};
+  if (!args.no_report) options.writes.insert(options.writes.end(), {"index.html", "figures/", "traces/", "paper/"});
+  return OpenOutputFolderOrComplain(*folder, options);
 }
 
 int RunSweepCommand(const SweepArguments& args, const CliContext& context) {
@@ -41,24 +47,22 @@ int RunSweepCommand(const SweepArguments& args, const CliContext& context) {
     return kExitBadInput;
   }
   const std::string dir = args.out.empty() ? DefaultOutputDir(study, "sweep") : args.out;
-  const std::string resolved = dir + "/study.resolved.yaml";
-  if (!EnsureParentOrComplain(resolved) || !WriteOrComplain(resolved, study.resolved_yaml)) return kExitRuntimeFailure;
+  OutputFolder folder;
+  if (const int code = OpenSweepFolder(args, dir, &folder); code != kExitSuccess) return code;
+  std::string error;
+  if (!WriteOrComplain(folder, "study.resolved.yaml", study.resolved_yaml)) return kExitRuntimeFailure;
+  if (!folder.Claim("records.csv", &error)) return ReportStatus(Status::Failure(error));
   SweepOptions options;
   options.adaptive = args.adaptive;
   options.threads = args.threads;
   Progress progress(args.quiet);
   options.progress = &progress;
-  options.records_path = dir + "/records.csv";
-  // The CLI's stop flag is const; the sweep gets its own, raised by SIGINT here.
-  static std::atomic<bool> stop{false};
-  g_sweep_stop = &stop;
-  options.stop = &stop;
+  options.records_path = folder.Path("records.csv");
+  StopOnSignals stop;  // SIGINT and SIGTERM: the sweep ends after its current block
+  options.stop = stop.flag();
   (void)context;
-  std::signal(SIGINT, OnSweepInterrupt);
   SweepResult result;
-  std::string error;
   const bool ok = RunSweep(study, options, &result, &error);
-  std::signal(SIGINT, SIG_DFL);
   if (!ok) {
     std::cerr << "perch: " << error << "\n";
     return kExitRuntimeFailure;
@@ -72,19 +76,19 @@ int RunSweepCommand(const SweepArguments& args, const CliContext& context) {
   nlohmann::json info = {{"wall_seconds", result.wall_seconds}, {"threads", result.threads},
                          {"runs", result.samples * study.controllers.size()}, {"interrupted", result.interrupted}};
   if (result.seeded) info["sensitivity_seed_wall_seconds"] = result.seed.wall_seconds;  // included in wall_seconds
-  if (!WriteOrComplain(dir + "/sweep.json", SweepJson(study, grid, options, result).dump(1) + "\n") ||
-      !WriteOrComplain(dir + "/sweep_cells.csv", SuccessMapsCsv(grid, result.maps)) ||
-      !WriteOrComplain(dir + "/run_info.json", info.dump(2) + "\n")) {
+  if (!WriteOrComplain(folder, "sweep.json", SweepJson(study, grid, options, result).dump(1) + "\n") ||
+      !WriteOrComplain(folder, "sweep_cells.csv", SuccessMapsCsv(grid, result.maps)) ||
+      !WriteOrComplain(folder, "run_info.json", info.dump(2) + "\n")) {
     return kExitRuntimeFailure;
   }
   if (!args.quiet) std::cout << SweepSummaryText(study, grid, options, result);
   if (result.interrupted) {
     std::cerr << "perch: INTERRUPTED: partial maps in " << dir << " (sweep.json says \"complete\": false)\n";
-    return kExitInterrupted;
+    return StopOnSignals::ExitCode();
   }
   if (!args.no_report) {
     const ReportOptions report = ReportOptionsFor(args.quiet);
-    if (!MakeReport(dir, report, &error)) {
+    if (!MakeReport(folder, report, &error)) {
       std::cerr << "perch: " << error << "\n";
       return kExitRuntimeFailure;
     }
@@ -111,7 +115,9 @@ void AddSweepCommand(CLI::App& app, const CliContext& context, CommandList* comm
                   "Start from the coarse grid and refine only cells that are not settled (see sweep.refinement_levels); "
                   "unless sweep.seed_with_sensitivities is false, also cells that the success boundary linearised "
                   "from one sensitivity run per controller at the nominal point passes through");
-  sweep->add_option("--out", args->out, "Output folder (default perch-out/<study name>/sweep)");
+  sweep->add_option("--out", args->out, "Output folder (default perch-out/<study name>/sweep)")->check(NonEmptyPath());
+  sweep->add_flag("--force", args->force,
+                  "Replace perch's files in a non-empty output folder (those its .perch-files lists; nothing else)");
   sweep->add_option("--threads", args->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   sweep->add_flag("--no-report", args->no_report, "Do not draw figures or write index.html");
   sweep->add_flag("--quiet", args->quiet, "No progress and no summary");

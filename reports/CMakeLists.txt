@@ -3,6 +3,7 @@
 # and the HTML report with reports/figures.py.
 add_library(perch_reports STATIC
   output_files.cc
+  output_folder.cc
   case_report.cc
   trace_csv.cc
   records_csv.cc

@@ -1,12 +1,13 @@
 #!/usr/bin/python3
 """Figures of a perch output folder (perch mc or perch sweep), as PNG and SVG in DIR/figures/.
 
-Usage: figures.py DIR
+Usage: figures.py DIR [FIGURES_DIR]
 
 Reads what perch wrote: sweep.json (maps and 50 % boundary), records.csv (every run), traces/ (a
 representative success and failure per controller), paper/ (the runs behind the paper's figures).
 Writes DIR/figures/<name>.{png,svg} and DIR/figures/figures.json (file, title, caption, section
-per figure), which the HTML report reads. Uses Debian's python3-matplotlib and python3-numpy.
+per figure), which the HTML report reads; with FIGURES_DIR (perch's staging folder, whose files perch
+records in DIR/.perch-files and moves into DIR/figures/), the files go there instead. Uses Debian's python3-matplotlib and python3-numpy.
 Exit status 0 on success, 3 when matplotlib or numpy is missing, 1 on any other error.
 """
 import csv
@@ -38,22 +39,26 @@ LABELS = {
 
 
 class Figures:
-    def __init__(self, out_dir):
+    """Figures named figures/NAME.{png,svg} in figures.json, written into `figures_dir` (by default
+    OUT_DIR/figures; perch passes a staging folder and moves them into figures/ itself)."""
+
+    def __init__(self, out_dir, figures_dir=None):
         self.out_dir = out_dir
+        self.figures_dir = figures_dir or os.path.join(out_dir, "figures")
         self.entries = []
-        os.makedirs(os.path.join(out_dir, "figures"), exist_ok=True)
+        os.makedirs(self.figures_dir, exist_ok=True)
 
     def save(self, fig, name, title, caption, section):
         base = os.path.join("figures", name)
-        fig.savefig(os.path.join(self.out_dir, base + ".png"), dpi=110, bbox_inches="tight",
+        fig.savefig(os.path.join(self.figures_dir, name + ".png"), dpi=110, bbox_inches="tight",
                     metadata={"Software": None})
-        fig.savefig(os.path.join(self.out_dir, base + ".svg"), bbox_inches="tight", metadata={"Date": None})
+        fig.savefig(os.path.join(self.figures_dir, name + ".svg"), bbox_inches="tight", metadata={"Date": None})
         plt.close(fig)
         self.entries.append({"png": base + ".png", "svg": base + ".svg", "title": title,
                              "caption": caption, "section": section})
 
     def write_index(self):
-        with open(os.path.join(self.out_dir, "figures", "figures.json"), "w") as f:
+        with open(os.path.join(self.figures_dir, "figures.json"), "w") as f:
             json.dump(self.entries, f, indent=1)
 
 
@@ -373,11 +378,11 @@ def paper_figures(figs, out_dir):
 
 
 def main():
-    if len(sys.argv) != 2:
+    if len(sys.argv) not in (2, 3):
         print(__doc__, file=sys.stderr)
         return 1
     out_dir = sys.argv[1]
-    figs = Figures(out_dir)
+    figs = Figures(out_dir, sys.argv[2] if len(sys.argv) == 3 else None)
     criteria = read_json(os.path.join(out_dir, "figures", "criteria.json")) or {}
     sweep = read_json(os.path.join(out_dir, "sweep.json"))
     if sweep is not None:
@@ -388,7 +393,7 @@ def main():
     trace_figures(figs, out_dir)
     paper_figures(figs, out_dir)
     figs.write_index()
-    print(f"wrote {len(figs.entries)} figures to {os.path.join(out_dir, 'figures')}")
+    print(f"wrote {len(figs.entries)} figures to {figs.figures_dir}")
     return 0
 
 

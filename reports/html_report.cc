@@ -10,7 +10,6 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/format.h"
-#include "reports/output_files.h"
 #include "engine/core/text_file.h"
 
 namespace perch {
@@ -266,7 +265,7 @@ std::string HtmlEscape(const std::string& text) {
   return out;
 }
 
-bool WriteHtmlReport(const std::string& dir, const HtmlReportStatus& status, std::string* error) {
+bool HtmlReport(const std::string& dir, const HtmlReportStatus& status, std::string* html, std::string* error) {
   nlohmann::json summary, sweep, info, figures, traces;
   const bool has_mc = ReadJson(dir + "/summary.json", &summary);
   const bool has_sweep = ReadJson(dir + "/sweep.json", &sweep);
@@ -319,7 +318,8 @@ bool WriteHtmlReport(const std::string& dir, const HtmlReportStatus& status, std
   out << "<h2>Resolved configuration</h2>\n<p>Every value used, defaults included (<a "
          "href=\"study.resolved.yaml\">study.resolved.yaml</a>):</p>\n<pre>"
       << HtmlEscape(has_config ? config : "(study.resolved.yaml is missing)") << "</pre>\n</body></html>\n";
-  return WriteFileAtomically(dir + "/index.html", out.str(), error);
+  *html = out.str();
+  return true;
 }
 
 }  // namespace perch

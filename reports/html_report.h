@@ -14,8 +14,9 @@ struct HtmlReportStatus {
   std::string traces_note;   // why representative/paper traces are missing
 };
 
-// Writes DIR/index.html atomically. False with *error when DIR holds no result files or on I/O.
-bool WriteHtmlReport(const std::string& dir, const HtmlReportStatus& status, std::string* error);
+// The text of DIR/index.html from DIR's results (MakeReport writes it). False with *error when DIR
+// holds no result files.
+bool HtmlReport(const std::string& dir, const HtmlReportStatus& status, std::string* html, std::string* error);
 
 // `text` with &, <, >, " escaped.
 std::string HtmlEscape(const std::string& text);

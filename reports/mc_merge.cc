@@ -7,7 +7,7 @@
 #include "engine/core/text_file.h"
 #include "engine/mc_summary.h"
 #include "engine/study_reader.h"
-#include "reports/output_files.h"
+#include "reports/output_folder.h"
 #include "reports/records_checkpoint.h"
 #include "reports/records_csv.h"
 #include "reports/run_folder.h"
@@ -159,9 +159,20 @@ MergeResult MergeShards(const MergeOptions& options) {
   const RecordsLayout layout = MakeRecordsLayout(study, head.info.columns);
   const std::string preamble = RecordsCsvPreamble(head.info.columns);
   const std::uint64_t samples = head.info.provenance.samples_requested;
-  if (result.status = PrepareResultFolder(options.out_dir, options.force); !result.status.ok()) return result;
+  OutputFolder out;
+  OutputFolderOptions out_options;
+  out_options.dir = options.out_dir;
+  out_options.command = "perch merge";
+  out_options.force = options.force;
+  out_options.inputs = options.shard_dirs;
+  out_options.writes = {kRecordsFileName, kChunksFileName, "study.resolved.yaml", "summary.json", "run_info.json"};
+  if (result.status = out.Open(out_options); !result.status.ok()) return result;
   RecordsCheckpoint records;
   std::string error;
+  if (!out.ClaimAll({kRecordsFileName, kChunksFileName}, &error)) {
+    result.status = Status::Failure(error);
+    return result;
+  }
   const std::string identity = "config=" + head.info.provenance.config_hash + " first=0 end=" +
                                std::to_string(samples) + " merged=" + std::to_string(head.info.shards);
   if (!records.Create(options.out_dir, preamble, identity, 0, &error)) {
@@ -177,9 +188,9 @@ MergeResult MergeShards(const MergeOptions& options) {
   SummaryProvenance provenance = head.info.provenance;
   provenance.complete = true;
   const nlohmann::json info = {{"merged_from", options.shard_dirs}, {"shards", head.info.shards}, {"samples", samples}};
-  if (!WriteFileAtomically(options.out_dir + "/study.resolved.yaml", head.resolved_yaml, &error) ||
-      !WriteFileAtomically(options.out_dir + "/summary.json", SummaryJson(summary, provenance).dump(2) + "\n", &error) ||
-      !WriteFileAtomically(options.out_dir + "/run_info.json", info.dump(2) + "\n", &error)) {
+  if (!out.WriteFile("study.resolved.yaml", head.resolved_yaml, &error) ||
+      !out.WriteFile("summary.json", SummaryJson(summary, provenance).dump(2) + "\n", &error) ||
+      !out.WriteFile("run_info.json", info.dump(2) + "\n", &error)) {
     result.status = Status::Failure(error);
     return result;
   }

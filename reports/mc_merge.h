@@ -14,7 +14,7 @@ namespace perch {
 struct MergeOptions {
   std::vector<std::string> shard_dirs;
   std::string out_dir;
-  bool force = false;  // a non-empty out_dir: replace perch's result files in it
+  bool force = false;  // a non-empty out_dir: replace perch's result files in it (never a shard: refused)
 };
 
 struct MergeResult {

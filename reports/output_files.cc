@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace perch {
@@ -25,6 +26,18 @@ bool EnsureDirectory(const std::string& dir, std::string* error) {
 }
 
 bool WriteFileAtomically(const std::string& path, const std::string& content, std::string* error) {
+  // The rename below would replace a FIFO, a device or a symlink (or an empty folder) with a regular
+  // file: refuse anything at `path` that is not one.
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
+    *error = path + ": exists and is not a regular file (" +
+             (S_ISDIR(st.st_mode)    ? "a folder"
+              : S_ISLNK(st.st_mode)  ? "a symlink"
+              : S_ISFIFO(st.st_mode) ? "a FIFO"
+                                     : "a device or socket") +
+             "): perch does not write through it or replace it";
+    return false;
+  }
   const std::string temporary = path + ".tmp." + std::to_string(::getpid());
   const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) {

@@ -10,7 +10,8 @@ namespace perch {
 bool EnsureDirectory(const std::string& dir, std::string* error);
 
 // Writes `content` to `path` atomically (temporary file + rename). False with *error on failure
-// (disk full, permissions), in which case `path` is left as it was.
+// (disk full, permissions), in which case `path` is left as it was. An existing `path` that is not
+// a regular file (a FIFO, device, symlink or folder) is refused and left alone.
 bool WriteFileAtomically(const std::string& path, const std::string& content, std::string* error);
 
 }  // namespace perch

@@ -1,8 +1,6 @@
 #include "reports/rare_report.h"
 
-#include "reports/output_files.h"
 #include "reports/records_checkpoint.h"
-#include "reports/run_folder.h"
 
 namespace perch {
 namespace {
@@ -83,13 +81,12 @@ bool ReadRareProposal(const nlohmann::json& json, RareProposal* proposal, std::s
   return true;
 }
 
-Status WriteRareFolder(const std::string& dir, bool force, const Study& study, const nlohmann::json& rare,
+Status WriteRareFolder(OutputFolder& folder, const Study& study, const nlohmann::json& rare,
                        const std::string& records) {
-  if (Status s = PrepareResultFolder(dir, force); !s.ok()) return s;
   std::string error;
-  if (!WriteFileAtomically(dir + "/study.resolved.yaml", study.resolved_yaml, &error) ||
-      !WriteFileAtomically(dir + "/" + kRecordsFileName, records, &error) ||
-      !WriteFileAtomically(dir + "/" + kRareFileName, rare.dump(2) + "\n", &error)) {
+  if (!folder.WriteFile("study.resolved.yaml", study.resolved_yaml, &error) ||
+      !folder.WriteFile(kRecordsFileName, records, &error) ||
+      !folder.WriteFile(kRareFileName, rare.dump(2) + "\n", &error)) {
     return Status::Failure(error);
   }
   return Status::Ok();

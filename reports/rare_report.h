@@ -13,6 +13,7 @@
 #include "engine/core/status.h"
 #include "engine/rare_event.h"
 #include "engine/study.h"
+#include "reports/output_folder.h"
 
 namespace perch {
 
@@ -31,9 +32,9 @@ struct RareProposal {
 // False with *error naming the key when `json` is not a rare.json of this schema.
 bool ReadRareProposal(const nlohmann::json& json, RareProposal* proposal, std::string* error);
 
-// Writes rare.json, records.csv (`records`: its whole text) and study.resolved.yaml into `dir`. A
-// non-empty dir is refused unless `force`, which removes perch's own files there and nothing else.
-Status WriteRareFolder(const std::string& dir, bool force, const Study& study, const nlohmann::json& rare,
+// Writes rare.json, records.csv (`records`: its whole text) and study.resolved.yaml into `folder`,
+// opened (checked and locked) by the caller before the estimate ran.
+Status WriteRareFolder(OutputFolder& folder, const Study& study, const nlohmann::json& rare,
                        const std::string& records);
 
 }  // namespace perch

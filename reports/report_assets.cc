@@ -1,5 +1,6 @@
 #include "reports/report_assets.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -9,11 +10,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
+
 #include "engine/core/format.h"
 #include "engine/run.h"
 #include "engine/study_reader.h"
 #include "reports/html_report.h"
-#include "reports/output_files.h"
 #include "reports/records_csv.h"
 #include "reports/trace_csv.h"
 
@@ -77,10 +79,10 @@ nlohmann::json OutcomeJson(const RunResult& r) {
           {"pitch_rad", r.outcome.state[kPitch]}, {"q_radps", r.outcome.state[kQ]}};
 }
 
-bool WriteRepresentativeTraces(const std::string& dir, const Study& study, std::string* error) {
-  const std::string records = dir + "/records.csv";
+bool WriteRepresentativeTraces(OutputFolder& folder, const Study& study, std::string* error) {
+  const std::string records = folder.Path("records.csv");
   if (!fs::exists(records)) return true;
-  if (!EnsureDirectory(dir + "/traces", error)) return false;
+  if (!folder.MakeFolder("traces", error)) return false;
   Simulator simulator(study.simulation.solver);
   nlohmann::json index = nlohmann::json::array();
   for (const Pick& pick : PickRepresentatives(records, study)) {
@@ -89,7 +91,7 @@ bool WriteRepresentativeTraces(const std::string& dir, const Study& study, std::
     std::vector<TraceRow> trace;
     const RunResult r = RunOne(study, static_cast<std::size_t>(k), pick.perturbation, pick.sample, &simulator, &trace);
     const std::string file = "traces/" + pick.controller + "_" + pick.kind + ".csv";
-    if (!WriteFileAtomically(dir + "/" + file, TraceCsv(trace), error)) return false;
+    if (!folder.WriteFile(file, TraceCsv(trace), error)) return false;
     nlohmann::json perturbation = nlohmann::json::object();
     for (std::size_t t = 0; t < kPerturbationCount; ++t) {
       if (pick.perturbation[t] != 0.0) perturbation[ToString(PerturbationTarget(t))] = pick.perturbation[t];
@@ -97,7 +99,7 @@ bool WriteRepresentativeTraces(const std::string& dir, const Study& study, std::
     index.push_back({{"controller", pick.controller}, {"kind", pick.kind}, {"sample", pick.sample},
                      {"perturbation", perturbation}, {"result", OutcomeJson(r)}, {"file", file}});
   }
-  return WriteFileAtomically(dir + "/traces/traces.json", index.dump(2) + "\n", error);
+  return folder.WriteFile("traces/traces.json", index.dump(2) + "\n", error);
 }
 
 // The paper's cases behind its trajectory figures, as configs/paper_cases.yaml (Table 2) lists them:
@@ -111,7 +113,7 @@ constexpr PaperCase kPaperFigureCases[] = {{"Case0", 0.0}, {"Case1", 0.2}, {"Cas
 // The paper's figures from perch's own runs: the study's vehicle and plan with its controllers plus
 // an open loop (GTC with every feedback gain zero: the plan's feedforward alone), on the nominal
 // start and on kPaperFigureCases.
-bool WritePaperRuns(const std::string& dir, const Study& study, std::string* error) {
+bool WritePaperRuns(OutputFolder& folder, const Study& study, std::string* error) {
   StudyDerivation derivation;
   derivation.drop_sections = {"cases", "cases_file", "monte_carlo", "sweep"};
   StudyDerivation::Controller open_loop{"OpenLoop", "gtc", {}};
@@ -125,7 +127,7 @@ bool WritePaperRuns(const std::string& dir, const Study& study, std::string* err
   derivation.source_suffix = " (paper figures)";
   Study paper;
   if (!LoadDerivedStudy(study, derivation, &paper, error)) return false;
-  if (!EnsureDirectory(dir + "/paper", error)) return false;
+  if (!folder.MakeFolder("paper", error)) return false;
   Simulator simulator(paper.simulation.solver);
   nlohmann::json index = nlohmann::json::array();
   for (std::size_t i = 0; i < paper.cases.size(); ++i) {
@@ -134,7 +136,7 @@ bool WritePaperRuns(const std::string& dir, const Study& study, std::string* err
       std::vector<TraceRow> trace;
       const RunResult r = RunOne(paper, k, c.perturbation, i, &simulator, &trace);
       const std::string file = "paper/" + c.name + "_" + paper.controllers[k].name + ".csv";
-      if (!WriteFileAtomically(dir + "/" + file, TraceCsv(trace), error)) return false;
+      if (!folder.WriteFile(file, TraceCsv(trace), error)) return false;
       index.push_back({{"case", c.name}, {"controller", paper.controllers[k].name}, {"file", file},
                        {"result", OutcomeJson(r)}});
     }
@@ -150,8 +152,8 @@ bool WritePaperRuns(const std::string& dir, const Study& study, std::string* err
          << FormatDouble(r.pitch_rate_radps) << ',' << FormatDouble(r.pitch_accel_radps2) << ','
          << FormatDouble(r.thrust_N) << '\n';
   }
-  return WriteFileAtomically(dir + "/paper/plan.csv", plan.str(), error) &&
-         WriteFileAtomically(dir + "/paper/runs.json", index.dump(2) + "\n", error);
+  return folder.WriteFile("paper/plan.csv", plan.str(), error) &&
+         folder.WriteFile("paper/runs.json", index.dump(2) + "\n", error);
 }
 
 std::string Quote(const std::string& text) {
@@ -173,7 +175,58 @@ std::string PythonInterpreter() {
   return "python3";
 }
 
-bool MakeReport(const std::string& dir, const ReportOptions& options, std::string* error) {
+namespace {
+
+// Runs the figure script with its figures written into a staging folder (listed in the manifest
+// while it exists), then records each figure in the manifest and moves it into figures/: every
+// figure file perch leaves is listed before it is there. False only on an I/O error.
+bool DrawFigures(OutputFolder& folder, const ReportOptions& options, HtmlReportStatus* status, std::string* error) {
+  const std::string script = FiguresScriptPath();
+  if (!fs::exists(script)) {
+    status->figures_note = "figures are unavailable: the figure script " + script + " is missing";
+    return true;
+  }
+  const std::string staging = ".perch-figures.tmp." + std::to_string(::getpid());
+  if (!folder.Claim("figures/figures.log", error) || !folder.MakeFolder(staging, error)) return false;
+  const std::string log = folder.Path("figures/figures.log");
+  const std::string command = Quote(PythonInterpreter()) + " " + Quote(script) + " " + Quote(folder.dir()) + " " +
+                              Quote(folder.Path(staging)) + " > " + Quote(log) + " 2>&1";
+  if (options.notice) options.notice("drawing figures (" + script + ")");
+  const int rc = std::system(command.c_str());
+  std::vector<std::string> drawn;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(folder.Path(staging), ec)) {
+    if (entry.is_regular_file(ec)) drawn.push_back("figures/" + entry.path().filename().string());
+  }
+  std::sort(drawn.begin(), drawn.end());
+  if (!folder.ClaimAll(drawn, error)) return false;
+  for (const std::string& file : drawn) {
+    fs::rename(folder.Path(staging + "/" + fs::path(file).filename().string()), folder.Path(file), ec);
+    if (ec) {
+      *error = folder.Path(file) + ": cannot move the figure into place: " + ec.message();
+      return false;
+    }
+  }
+  fs::remove_all(folder.Path(staging), ec);
+  if (!folder.Release(staging + "/", error)) return false;
+  std::ifstream in(log);
+  std::string line, last;
+  while (std::getline(in, line)) {
+    if (!line.empty()) last = line;
+  }
+  if (rc == 0) {
+    status->figures_available = true;
+  } else {
+    status->figures_note = "figures are unavailable: " + PythonInterpreter() + " " + script + " failed (" +
+                           (last.empty() ? "exit status " + std::to_string(rc) : last) + ")";
+  }
+  return true;
+}
+
+}  // namespace
+
+bool MakeReport(OutputFolder& folder, const ReportOptions& options, std::string* error) {
+  const std::string& dir = folder.dir();
   if (!fs::exists(dir + "/summary.json") && !fs::exists(dir + "/sweep.json")) {
     *error = dir + ": no summary.json or sweep.json: not the output folder of perch mc or perch sweep";
     return false;
@@ -183,43 +236,25 @@ bool MakeReport(const std::string& dir, const ReportOptions& options, std::strin
   std::string load_error;
   if (LoadStudyFromFile(dir + "/study.resolved.yaml", &study, &load_error)) {
     std::string run_error;
-    if (!WriteRepresentativeTraces(dir, study, &run_error) || !WritePaperRuns(dir, study, &run_error)) {
+    if (!WriteRepresentativeTraces(folder, study, &run_error) || !WritePaperRuns(folder, study, &run_error)) {
       status.traces_note = "trajectories unavailable: " + run_error;
     }
   } else {
     status.traces_note = "trajectories unavailable: the resolved study does not load: " + load_error;
   }
-  if (!EnsureDirectory(dir + "/figures", error)) return false;
+  if (!folder.MakeFolder("figures", error)) return false;
   if (status.traces_note.find("does not load") == std::string::npos) {
     // The success limits, for the U_min / U_max lines of the figures.
     const nlohmann::json criteria = {{"min_normal_speed_mps", study.success.min_normal_speed_mps},
                                      {"max_normal_speed_mps", study.success.max_normal_speed_mps},
                                      {"max_tangential_speed_mps", study.success.max_tangential_speed_mps},
                                      {"pitch_tolerance_rad", study.success.pitch_tolerance_rad}};
-    if (!WriteFileAtomically(dir + "/figures/criteria.json", criteria.dump(2) + "\n", error)) return false;
+    if (!folder.WriteFile("figures/criteria.json", criteria.dump(2) + "\n", error)) return false;
   }
-  const std::string script = FiguresScriptPath();
-  if (!fs::exists(script)) {
-    status.figures_note = "figures are unavailable: the figure script " + script + " is missing";
-  } else {
-    const std::string log = dir + "/figures/figures.log";
-    const std::string command = Quote(PythonInterpreter()) + " " + Quote(script) + " " + Quote(dir) + " > " +
-                                Quote(log) + " 2>&1";
-    if (options.notice) options.notice("drawing figures (" + script + ")");
-    const int rc = std::system(command.c_str());
-    std::ifstream in(log);
-    std::string line, last;
-    while (std::getline(in, line)) {
-      if (!line.empty()) last = line;
-    }
-    if (rc == 0) {
-      status.figures_available = true;
-    } else {
-      status.figures_note = "figures are unavailable: " + PythonInterpreter() + " " + script + " failed (" +
-                            (last.empty() ? "exit status " + std::to_string(rc) : last) + ")";
-    }
-  }
-  return WriteHtmlReport(dir, status, error);
+  if (!DrawFigures(folder, options, &status, error)) return false;
+  std::string html;
+  if (!HtmlReport(dir, status, &html, error)) return false;
+  return folder.WriteFile("index.html", html, error);
 }
 
 }  // namespace perch

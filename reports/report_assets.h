@@ -8,6 +8,8 @@
 #include <functional>
 #include <string>
 
+#include "reports/output_folder.h"
+
 namespace perch {
 
 struct ReportOptions {
@@ -15,10 +17,11 @@ struct ReportOptions {
   std::function<void(const std::string& line)> notice;
 };
 
-// Builds DIR/{traces,paper,figures}/ and DIR/index.html from DIR's results. Missing Python or
-// matplotlib is not an error: the page then says that figures are unavailable. False with *error
-// when DIR holds no results or a file cannot be written.
-bool MakeReport(const std::string& dir, const ReportOptions& options, std::string* error);
+// Builds DIR/{traces,paper,figures}/ and DIR/index.html from the results in `folder` (opened by
+// the caller; every file is recorded in its manifest, so a later --force removes the report too).
+// Missing Python or matplotlib is not an error: the page then says that figures are unavailable.
+// False with *error when DIR holds no results or a file cannot be written.
+bool MakeReport(OutputFolder& folder, const ReportOptions& options, std::string* error);
 
 // The figure script and interpreter perch uses: $PERCH_FIGURES_SCRIPT or the source tree's
 // reports/figures.py; $PERCH_PYTHON, else /usr/bin/python3 (Debian's, where python3-matplotlib

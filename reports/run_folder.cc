@@ -6,55 +6,8 @@
 #include "engine/core/config_reader.h"
 #include "engine/core/format.h"
 #include "engine/core/text_file.h"
-#include "reports/output_files.h"
 
 namespace perch {
-namespace {
-
-// Files perch writes into an mc output folder; --force removes these (and only these).
-constexpr const char* kOwnFiles[] = {"records.csv", "records.chunks", "summary.json", "run_info.json",
-                                     "study.resolved.yaml", "shard.json", "rare.json"};
-
-bool IsOwnFile(const std::string& name) {
-  for (const char* file : kOwnFiles) {
-    if (name == file || name.starts_with(std::string(file) + ".tmp.")) return true;
-  }
-  return false;
-}
-
-bool DirectoryHasEntries(const std::string& dir) {
-  std::error_code ec;
-  return std::filesystem::is_directory(dir, ec) && !std::filesystem::is_empty(dir, ec);
-}
-
-// True when `dir` holds nothing but perch's own files (and temporaries of WriteFileAtomically):
-// what a run killed before its first records chunk leaves behind.
-bool OnlyOwnFiles(const std::string& dir) {
-  std::error_code ec;
-  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
-    if (!IsOwnFile(entry.path().filename().string())) return false;
-  }
-  return true;
-}
-
-}  // namespace
-
-void RemoveRunFiles(const std::string& dir) {
-  std::error_code ec;
-  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
-    if (IsOwnFile(entry.path().filename().string())) std::filesystem::remove(entry.path(), ec);
-  }
-}
-
-Status PrepareResultFolder(const std::string& dir, bool force) {
-  if (DirectoryHasEntries(dir) && !force) {
-    return Status::BadInput(dir + " is not empty: pass --force to replace its results or choose another --out");
-  }
-  std::string error;
-  if (!EnsureDirectory(dir, &error)) return Status::Failure(error);
-  RemoveRunFiles(dir);
-  return Status::Ok();
-}
 
 std::string RunIdentity(const std::string& config_hash, const McRange& range, const McOptions& options) {
   const bool sharded = options.shard_count > 0;
@@ -75,14 +28,35 @@ RunFolder::RunFolder(const Study& study, const std::vector<PerturbationTarget>& 
     : study_(study), columns_(columns), layout_(MakeRecordsLayout(study, columns)) {}
 
 Status RunFolder::Open(const RunFolderOptions& options, const std::string& identity, std::uint64_t first,
-                       McSummary* summary) {
+                       McSummary* summary, OutputFolder* output) {
   dir_ = options.dir;
+  output_ = output;
   start_ = first;
+  OutputFolderOptions folder;
+  folder.dir = dir_;
+  folder.command = "perch mc";
+  folder.force = options.force;
+  folder.resume = options.resume;
+  folder.resumable = true;
+  folder.inputs = options.inputs;
+  folder.writes = options.writes;
+  for (const char* name : {"records.csv", "records.chunks", "study.resolved.yaml", "run_info.json"}) {
+    folder.writes.push_back(name);
+  }
+  if (Status s = output->Open(folder); !s.ok()) return s;
   std::error_code ec;
   if (options.resume && std::filesystem::exists(dir_ + "/" + kChunksFileName, ec)) {
     return Resume(identity, first, summary);
   }
-  return Start(options, identity, first);
+  // A resume of a run killed before its first chunk simply starts it again.
+  if (options.resume) {
+    if (!output->HoldsOnlyPerchFiles()) {
+      return Status::BadInput(dir_ + " is not empty but holds no records.chunks, so there is nothing to resume: "
+                                     "pass --force to replace perch's files in it, or choose another --out");
+    }
+    if (Status s = output->RemovePerchFiles(); !s.ok()) return s;
+  }
+  return Start(identity, first);
 }
 
 Status RunFolder::Resume(const std::string& identity, std::uint64_t first, McSummary* summary) {
@@ -119,19 +93,10 @@ Status RunFolder::Resume(const std::string& identity, std::uint64_t first, McSum
   return Status::Ok();
 }
 
-Status RunFolder::Start(const RunFolderOptions& options, const std::string& identity, std::uint64_t first) {
-  // A resume of a run killed before its first chunk simply starts it again.
-  const bool restartable = options.resume && DirectoryHasEntries(dir_) && OnlyOwnFiles(dir_);
-  if (DirectoryHasEntries(dir_) && !options.force && !restartable) {
-    return Status::BadInput(
-        dir_ + (options.resume ? " is not empty but holds no records.chunks, so there is nothing to resume"
-                               : " is not empty") +
-        ": pass --resume to continue the run there, --force to replace its results, or choose another --out");
-  }
+Status RunFolder::Start(const std::string& identity, std::uint64_t first) {
   std::string error;
-  if (!EnsureDirectory(dir_, &error)) return Status::Failure(error);
-  RemoveRunFiles(dir_);
-  if (!WriteFileAtomically(dir_ + "/study.resolved.yaml", study_.resolved_yaml, &error) ||
+  if (!output_->WriteFile("study.resolved.yaml", study_.resolved_yaml, &error) ||
+      !output_->ClaimAll({kRecordsFileName, kChunksFileName}, &error) ||
       !records_.Create(dir_, RecordsCsvPreamble(columns_), identity, first, &error)) {
     return Status::Failure(error);
   }
@@ -154,8 +119,8 @@ bool RunFolder::Store(std::uint64_t first, std::uint64_t samples, const std::str
 
 Status RunFolder::WriteResults(const std::string& name, const nlohmann::json& results, const nlohmann::json& run_info) {
   std::string error;
-  if (!WriteFileAtomically(dir_ + "/" + name, results.dump(2) + "\n", &error) ||
-      !WriteFileAtomically(dir_ + "/run_info.json", run_info.dump(2) + "\n", &error)) {
+  if (!output_->WriteFile(name, results.dump(2) + "\n", &error) ||
+      !output_->WriteFile("run_info.json", run_info.dump(2) + "\n", &error)) {
     return Status::Failure(error);
   }
   return Status::Ok();

@@ -1,8 +1,8 @@
 // The output folder of `perch mc`: records.csv streamed in checksummed chunks
 // (reports/records_checkpoint.h), the resolved study, and at the end summary.json (or shard.json for
 // `--shard K/N`) and run_info.json. RunFolder is the McRecordSink of engine/monte_carlo.h: it turns
-// blocks into record rows, and on --resume replays the intact chunks into the summary. A fresh run
-// needs an empty folder unless forced; --force removes perch's own files only.
+// blocks into record rows, and on --resume replays the intact chunks into the summary. The folder's
+// rules (lock, manifest, --force, --resume) are reports/output_folder.h's.
 #pragma once
 
 #include <cstdint>
@@ -13,6 +13,7 @@
 
 #include "engine/core/status.h"
 #include "engine/monte_carlo.h"
+#include "reports/output_folder.h"
 #include "reports/records_checkpoint.h"
 #include "reports/records_csv.h"
 
@@ -22,17 +23,12 @@ struct RunFolderOptions {
   std::string dir;
   bool resume = false;  // continue the run in dir from its last intact chunk (or start it)
   bool force = false;   // a non-empty dir: replace perch's result files in it
+  std::vector<std::string> inputs;  // what the run reads (the study file): never its output
+  std::vector<std::string> writes;  // top-level names written after the run (the report): checked up front
 };
 
 // The identity line of a run's records.chunks: a resume must present the same.
 std::string RunIdentity(const std::string& config_hash, const McRange& range, const McOptions& options);
-
-// Removes the files perch writes into a run folder (and their temporaries), and nothing else.
-void RemoveRunFiles(const std::string& dir);
-
-// Makes `dir` ready for a command's results: bad input when it is not empty and not `force`d; else
-// created, with perch's own files in it removed (RemoveRunFiles). perch merge and perch rare --out.
-Status PrepareResultFolder(const std::string& dir, bool force);
 
 // The first difference between two resolved studies, as "KEY: A (before) vs B (now)"; empty when equal.
 std::string DescribeStudyDifference(const std::string& before_yaml, const std::string& now_yaml);
@@ -41,10 +37,12 @@ class RunFolder : public McRecordSink {
  public:
   RunFolder(const Study& study, const std::vector<PerturbationTarget>& columns);
 
-  // Prepares the folder: resumes the run there (replaying its intact chunks into *summary) or starts
-  // a fresh one. A changed study, a folder that is not empty (without force) or holds nothing to
-  // resume is bad input.
-  Status Open(const RunFolderOptions& options, const std::string& identity, std::uint64_t first, McSummary* summary);
+  // Opens `output` on options.dir (the lock, reports/output_folder.h), then resumes the run there
+  // (replaying its intact chunks into *summary) or starts a fresh one. A changed study, a folder
+  // that is not empty (without force) or holds nothing to resume is bad input. `output` outlives
+  // this object's use: the report is written through it after the run.
+  Status Open(const RunFolderOptions& options, const std::string& identity, std::uint64_t first, McSummary* summary,
+              OutputFolder* output);
   std::uint64_t start() const { return start_; }  // the first sample still to run
   bool resumed() const { return resumed_; }
   std::uint64_t dropped_bytes() const { return dropped_bytes_; }  // a torn chunk cut off on resume
@@ -64,13 +62,14 @@ class RunFolder : public McRecordSink {
 
  private:
   Status Resume(const std::string& identity, std::uint64_t first, McSummary* summary);
-  Status Start(const RunFolderOptions& options, const std::string& identity, std::uint64_t first);
+  Status Start(const std::string& identity, std::uint64_t first);
 
   const Study& study_;
   std::vector<PerturbationTarget> columns_;
   RecordsLayout layout_;
   RecordsCheckpoint records_;
   std::string dir_;
+  OutputFolder* output_ = nullptr;
   std::uint64_t start_ = 0;
   std::uint64_t dropped_bytes_ = 0;
   bool resumed_ = false;

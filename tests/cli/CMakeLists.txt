@@ -7,3 +7,8 @@ set_tests_properties(replay_test PROPERTIES TIMEOUT 180)
 # perch validate's warnings for dispersions that can leave no physical plant (issue 13).
 add_test(NAME validate_warning_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_warning_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
+# The output-folder rules of every writing command: lock, manifest, --force, special files, outputs
+# onto inputs, SIGTERM (tests/cli/output_folder_test.py, issue 14).
+add_test(NAME output_folder_test
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/output_folder_test.py $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
+set_tests_properties(output_folder_test PROPERTIES TIMEOUT 600)

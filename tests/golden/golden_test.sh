@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Golden outputs: every shipped config through every subcommand that applies to it, at a small size,
-# and the SHA-256 of every file written (run_info.json aside: it holds timing and the machine) and of
+# and the SHA-256 of every file written (run_info.json aside: it holds timing and the machine; so are
+# the bookkeeping files .perch-lock and .perch-files of reports/output_folder.h) and of
 # what each command prints on stdout, compared with tests/golden/hashes.sha256. It guards byte identity
 # through refactoring. A change that alters outputs on purpose regenerates the hashes in the same
 # commit (`golden_test.sh PERCH SOURCE_DIR --update`) and says why in its message.
@@ -87,7 +88,7 @@ run rare_mod.rare rare configs/rare_mod.yaml --controller LQR --samples 200 --ch
 run rare_mod.rare_height rare configs/rare_mod.yaml --controller LQR --criterion height --samples 200 --threads 2
 run rare_mod.rare_replay replay out/rare_mod/rare --sample 7 --out out/rare_mod/rare_replay/replay.csv
 
-find out stdout -type f ! -name run_info.json -print0 | LC_ALL=C sort -z | xargs -0 sha256sum >hashes.sha256
+find out stdout -type f ! -name run_info.json ! -name .perch-lock ! -name .perch-files -print0 | LC_ALL=C sort -z | xargs -0 sha256sum >hashes.sha256
 if [ "$update" = "--update" ]; then
   cp hashes.sha256 "$stored"
   echo "golden: stored $(wc -l <hashes.sha256) hashes in $stored"

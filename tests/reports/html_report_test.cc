@@ -79,11 +79,24 @@ std::string ReportDir() {
 
 void CheckInChromium(const std::string& dir);
 
+// MakeReport into `dir`, through its output folder as `perch report DIR` opens it.
+bool MakeReportIn(const std::string& dir, std::string* error) {
+  OutputFolder folder;
+  OutputFolderOptions options;
+  options.dir = dir;
+  options.in_place = true;
+  if (Status s = folder.Open(options); !s.ok()) {
+    *error = s.message;
+    return false;
+  }
+  return MakeReport(folder, ReportOptions{}, error);
+}
+
 TEST(HtmlReportTest, ReportOfASweepHasTablesFiguresConfigAndLoadsInChromium) {
   const std::string dir = ReportDir();
   WriteSweep(dir);
   std::string error;
-  ASSERT_TRUE(MakeReport(dir, ReportOptions{}, &error)) << error;
+  ASSERT_TRUE(MakeReportIn(dir, &error)) << error;
   const std::string html = Read(dir + "/index.html");
   EXPECT_NE(html.find("<h2>Sweep summary</h2>"), std::string::npos);
   EXPECT_NE(html.find("<td>GTC</td>"), std::string::npos);
@@ -161,7 +174,7 @@ TEST(HtmlReportTest, WithoutMatplotlibThePageSaysSoAndKeepsItsTables) {
   WriteSweep(dir);
   setenv("PERCH_PYTHON", "/nonexistent/python3", 1);
   std::string error;
-  const bool ok = MakeReport(dir, ReportOptions{}, &error);
+  const bool ok = MakeReportIn(dir, &error);
   unsetenv("PERCH_PYTHON");
   ASSERT_TRUE(ok) << error;
   const std::string html = Read(dir + "/index.html");
@@ -175,7 +188,7 @@ TEST(HtmlReportErrorsTest, FolderWithoutResultsIsAnError) {
   const std::string dir = (fs::temp_directory_path() / ("perch_report_empty_" + std::to_string(getpid()))).string();
   fs::create_directories(dir);
   std::string error;
-  EXPECT_FALSE(MakeReport(dir, ReportOptions{}, &error));
+  EXPECT_FALSE(MakeReportIn(dir, &error));
   EXPECT_NE(error.find("no summary.json or sweep.json"), std::string::npos) << error;
   EXPECT_FALSE(fs::exists(dir + "/index.html"));
   fs::remove_all(dir);
