@@ -25,13 +25,11 @@ int RunCasesCommand(const CasesArguments& args) {
   }
   const std::string out_dir = args.out.empty() ? DefaultOutputDir(study) : args.out;
   OutputFolder folder;
-  OutputFolderOptions options;
-  options.dir = out_dir;
-  options.command = "perch cases";
-  options.force = args.force;
-  options.inputs = {args.config};
-  options.writes = {"study.resolved.yaml", "cases.csv", "cases.json"};
-  if (const int code = OpenOutputFolderOrComplain(folder, options); code != kExitSuccess) return code;
+  if (const int code = OpenOutputFolderOrComplain(folder, out_dir, "perch cases", args.force, args.config,
+                                                  {"study.resolved.yaml", "cases.csv", "cases.json"});
+      code != kExitSuccess) {
+    return code;
+  }
   const std::vector<CaseResult> results = RunCases(study);
   if (!args.quiet) std::cout << PlanSummary(study) << CaseTableText(study, results);
   const bool written = WriteOrComplain(folder, "study.resolved.yaml", study.resolved_yaml) &&

@@ -126,6 +126,17 @@ int OpenOutputFolderOrComplain(OutputFolder& folder, const OutputFolderOptions& 
   return ReportStatus(folder.Open(options));
 }
 
+int OpenOutputFolderOrComplain(OutputFolder& folder, const std::string& dir, const std::string& command, bool force,
+                               const std::string& config, const std::vector<std::string>& writes) {
+  OutputFolderOptions options;
+  options.dir = dir;
+  options.command = command;
+  options.force = force;
+  options.inputs = {config};
+  options.writes = writes;
+  return OpenOutputFolderOrComplain(folder, options);
+}
+
 int CheckOutputFileOrComplain(const std::string& path, const std::string& option,
                               const std::vector<std::string>& inputs, bool force, const std::string& content) {
   return ReportStatus(CheckOutputFile(path, option, inputs, force, FileSignature(content)));

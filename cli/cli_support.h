@@ -66,6 +66,9 @@ CLI::Validator NonEmptyPath();
 
 // Opens `folder` and prints why not: kExitSuccess, or the exit code of its Status.
 int OpenOutputFolderOrComplain(OutputFolder& folder, const OutputFolderOptions& options);
+// The same for the folder `dir` of `command` reading the study `config`, which writes `writes`.
+int OpenOutputFolderOrComplain(OutputFolder& folder, const std::string& dir, const std::string& command, bool force,
+                               const std::string& config, const std::vector<std::string>& writes);
 
 // CheckOutputFile (reports/output_folder.h) for a single output file; prints why not.
 int CheckOutputFileOrComplain(const std::string& path, const std::string& option,

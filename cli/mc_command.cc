@@ -226,7 +226,7 @@ int RunMcCommand(const McArguments& args, const CliContext& context) {
   const bool reporting = !args.no_report && options.shard_count == 0;
   run.folder = {out_dir, args.resume, args.force, {args.config}, {}};
   run.folder.writes = {options.shard_count > 0 ? "shard.json" : "summary.json"};
-  if (reporting) run.folder.writes.insert(run.folder.writes.end(), {"index.html", "figures/", "traces/", "paper/"});
+  if (reporting) run.folder.writes.insert(run.folder.writes.end(), kReportNames.begin(), kReportNames.end());
   OutputFolder output;  // held (locked) through the report
   run.output = &output;
   run.quiet = args.quiet;

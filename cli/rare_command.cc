@@ -45,13 +45,9 @@ int RunRare(RareArguments args) {
   if (k < 0) return kExitBadInput;
   OutputFolder folder;  // checked and locked before the estimate runs
   if (!args.out.empty()) {
-    OutputFolderOptions options;
-    options.dir = args.out;
-    options.command = "perch rare";
-    options.force = args.force;
-    options.inputs = {args.config};
-    options.writes = {"study.resolved.yaml", kRecordsFileName, kRareFileName};
-    if (const int code = OpenOutputFolderOrComplain(folder, options); code != kExitSuccess) return code;
+    const int code = OpenOutputFolderOrComplain(folder, args.out, "perch rare", args.force, args.config,
+                                                {"study.resolved.yaml", kRecordsFileName, kRareFileName});
+    if (code != kExitSuccess) return code;
   }
   args.options.samples = static_cast<std::uint64_t>(args.samples);
   args.options.check_samples = static_cast<std::uint64_t>(args.check_samples);

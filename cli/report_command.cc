@@ -27,7 +27,7 @@ void AddReportCommand(CLI::App& app, const CliContext& /*context*/, CommandList*
     options.option = "DIR";
     options.command = "perch report";
     options.in_place = true;
-    options.writes = {"index.html", "figures/", "traces/", "paper/"};
+    options.writes = kReportNames;
     if (const int code = OpenOutputFolderOrComplain(folder, options); code != kExitSuccess) return code;
     std::string error;
     if (!MakeReport(folder, ReportOptionsFor(*quiet), &error)) {

@@ -31,13 +31,11 @@ int RunSensitivity(const SensitivityArguments& args) {
   if (controllers.empty()) return kExitBadInput;
   const std::string dir = args.out.empty() ? DefaultOutputDir(study, "sensitivity") : args.out;
   OutputFolder folder;
-  OutputFolderOptions folder_options;
-  folder_options.dir = dir;
-  folder_options.command = "perch sensitivity";
-  folder_options.force = args.force;
-  folder_options.inputs = {args.config};
-  folder_options.writes = {"sensitivity.json"};
-  if (const int code = OpenOutputFolderOrComplain(folder, folder_options); code != kExitSuccess) return code;
+  if (const int code =
+          OpenOutputFolderOrComplain(folder, dir, "perch sensitivity", args.force, args.config, {"sensitivity.json"});
+      code != kExitSuccess) {
+    return code;
+  }
   SensitivityAnalysisOptions options;
   options.mc_samples = static_cast<std::uint64_t>(args.mc_samples);
   options.threads = args.threads;

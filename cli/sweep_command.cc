@@ -28,14 +28,10 @@ struct SweepArguments {
 
 // The sweep's folder, checked, locked and (--force) cleared before anything runs.
 int OpenSweepFolder(const SweepArguments& args, const std::string& dir, OutputFolder* folder) {
-  OutputFolderOptions options;
-  options.dir = dir;
-  options.command = "perch sweep";
-  options.force = args.force;
-  options.inputs = {args.config};
-  options.writes = {"study.resolved.yaml", "records.csv", "sweep.json", "sweep_cells.csv", "run_info.json"};
-  if (!args.no_report) options.writes.insert(options.writes.end(), {"index.html", "figures/", "traces/", "paper/"});
-  return OpenOutputFolderOrComplain(*folder, options);
+  std::vector<std::string> writes = {"study.resolved.yaml", "records.csv", "sweep.json", "sweep_cells.csv",
+                                     "run_info.json"};
+  if (!args.no_report) writes.insert(writes.end(), kReportNames.begin(), kReportNames.end());
+  return OpenOutputFolderOrComplain(*folder, dir, "perch sweep", args.force, args.config, writes);
 }
 
 int RunSweepCommand(const SweepArguments& args, const CliContext& context) {

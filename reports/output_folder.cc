@@ -30,6 +30,10 @@ bool IsFolderEntry(const std::string& entry) { return !entry.empty() && entry.ba
 std::string WithoutSlash(const std::string& entry) {
   return IsFolderEntry(entry) ? entry.substr(0, entry.size() - 1) : entry;
 }
+// A listed folder named .perch-*.tmp.* is perch's staging folder (the figures): all of it is perch's.
+bool IsStagingFolder(const std::string& entry) {
+  return IsFolderEntry(entry) && entry.starts_with(".perch-") && entry.find(".tmp.") != std::string::npos;
+}
 
 // A manifest line perch can have written: relative, no "..", not perch's bookkeeping.
 bool IsSafeEntry(const std::string& entry) {
@@ -247,10 +251,10 @@ Status OutputFolder::CheckContents(const OutputFolderOptions& options) const {
   for (const auto& entry : fs::directory_iterator(dir_, ec)) {
     const std::string name = entry.path().filename().string();
     if (name == kLockFileName || name == kManifestFileName) continue;
-    return Status::BadInput(dir_ + " is not empty (it holds " + name + "): pass " +
+    return Status::BadInput(dir_ + " is not empty: pass " +
                             (options.resumable ? "--resume to continue the run there, " : "") +
                             "--force to replace perch's files in it (nothing else is removed), or choose another " +
-                            options.option);
+                            options.option + " (it holds " + name + ")");
   }
   return Status::Ok();
 }
@@ -265,6 +269,10 @@ bool OutputFolder::HoldsOnlyPerchFiles() const {
     const std::string rel = fs::relative(it->path(), dir_, ec).string();
     if (rel == kLockFileName || rel.starts_with(kManifestFileName)) continue;
     const bool folder = it->is_directory(ec) && !it->is_symlink(ec);
+    if (folder && IsStagingFolder(rel + "/") && Listed(rel + "/")) {
+      it.disable_recursion_pending();
+      continue;
+    }
     if (Listed(folder ? rel + "/" : rel)) continue;
     const std::size_t tmp = rel.rfind(".tmp.");
     if (!folder && tmp != std::string::npos && Listed(rel.substr(0, tmp))) continue;
@@ -294,6 +302,7 @@ Status OutputFolder::RemovePerchFiles() {
   std::sort(folders.begin(), folders.end(), [](const std::string& a, const std::string& b) { return a > b; });
   for (const std::string& folder : folders) {
     const fs::path path = Path(WithoutSlash(folder));
+    if (IsStagingFolder(folder) && fs::is_directory(fs::symlink_status(path, ec))) fs::remove_all(path, ec);
     if (fs::is_directory(fs::symlink_status(path, ec)) && fs::is_empty(path, ec)) fs::remove(path, ec);
     if (fs::exists(fs::symlink_status(path, ec))) kept.push_back(folder);
   }

@@ -7,6 +7,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "reports/output_folder.h"
 
@@ -16,6 +17,9 @@ struct ReportOptions {
   // Told what the report is doing that takes a while (drawing the figures); empty: nobody is told.
   std::function<void(const std::string& line)> notice;
 };
+
+// The top-level names a report writes into its run folder (OutputFolderOptions::writes).
+inline const std::vector<std::string> kReportNames = {"index.html", "figures/", "traces/", "paper/"};
 
 // Builds DIR/{traces,paper,figures}/ and DIR/index.html from the results in `folder` (opened by
 // the caller; every file is recorded in its manifest, so a later --force removes the report too).

@@ -9,6 +9,6 @@ add_test(NAME validate_warning_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_warning_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
 # The output-folder rules of every writing command: lock, manifest, --force, special files, outputs
 # onto inputs, SIGTERM (tests/cli/output_folder_test.py, issue 14).
-add_test(NAME output_folder_test
+add_test(NAME output_folder_rules_test
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/output_folder_test.py $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
-set_tests_properties(output_folder_test PROPERTIES TIMEOUT 600)
+set_tests_properties(output_folder_rules_test PROPERTIES TIMEOUT 600)

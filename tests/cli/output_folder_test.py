@@ -19,6 +19,7 @@ Usage: output_folder_test.py PERCH_BINARY SOURCE_DIR
 """
 import hashlib
 import os
+import re
 import shutil
 import signal
 import socket
@@ -81,6 +82,21 @@ def unchanged(path, before, what):
         fail(f"{what}: {path} changed")
 
 
+def terminated_incomplete(process, what, results):
+    """SIGTERM to a running `perch WHAT`: exit 143 and `results` saying "complete": false."""
+    process.send_signal(signal.SIGTERM)
+    try:
+        code = process.wait(timeout=60)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        fail(f"{what} under SIGTERM did not stop within 60 s")
+        return
+    if code != 143:
+        fail(f"{what} under SIGTERM exited {code}, expected 143: {process.stderr.read()[-300:]}")
+    elif not os.path.exists(results) or not re.search(r'"complete": ?false', open(results).read()):
+        fail(f"{what} under SIGTERM: {results} missing or not \"complete\": false")
+
+
 def mc(out, *extra, samples="64"):
     return perch("mc", MC, "--samples", samples, "--threads", "2", "--quiet", "--no-report", "--out", out, *extra,
                  expect=0)
@@ -99,18 +115,7 @@ def test_two_writers_and_sigterm(work):
                    "--resume", expect=3, mention=(str(first.pid), socket.gethostname()), timeout=20)
     for other in (["sweep", SWEEP, "--out", out, "--force"], ["cases", CASES, "--out", out, "--force"]):
         perch(*other, expect=3, mention=(str(first.pid),), timeout=20)
-    first.send_signal(signal.SIGTERM)
-    try:
-        code = first.wait(timeout=60)
-    except subprocess.TimeoutExpired:
-        first.kill()
-        fail("mc under SIGTERM did not stop within 60 s")
-        return
-    if code != 143:
-        fail(f"mc under SIGTERM exited {code}, expected 143: {first.stderr.read()[-300:]}")
-    summary = os.path.join(out, "summary.json")
-    if not os.path.exists(summary) or '"complete": false' not in open(summary).read():
-        fail("mc under SIGTERM: summary.json missing or not \"complete\": false")
+    terminated_incomplete(first, "mc", os.path.join(out, "summary.json"))
     seen = set()
     with open(os.path.join(out, "records.csv")) as f:
         for line in f:
@@ -127,18 +132,27 @@ def test_sweep_sigterm(work):
     run = subprocess.Popen([PERCH, "sweep", SWEEP, "--threads", "1", "--quiet", "--no-report", "--out", out],
                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     time.sleep(1.5)
-    run.send_signal(signal.SIGTERM)
-    try:
-        code = run.wait(timeout=60)
-    except subprocess.TimeoutExpired:
-        run.kill()
-        fail("sweep under SIGTERM did not stop within 60 s")
-        return
-    if code != 143:
-        fail(f"sweep under SIGTERM exited {code}, expected 143")
-    elif '"complete": false' not in open(os.path.join(out, "sweep.json")).read().replace('"complete":false',
-                                                                                          '"complete": false'):
-        fail("sweep under SIGTERM: sweep.json does not say \"complete\": false")
+    terminated_incomplete(run, "sweep", os.path.join(out, "sweep.json"))
+
+
+def test_killed_sweep_over_an_old_sweep(work):
+    """--force removes the old sweep's files before the new sweep writes anything: a kill leaves no
+    old sweep.json ("complete": true) beside new partial records. The old folder has no manifest
+    (a perch before it): its fixed names count as perch's, the user's file stays."""
+    out = os.path.join(work, "old_sweep")
+    os.makedirs(out)
+    for name, text in (("sweep.json", '{"complete": true}\n'), ("records.csv", "old\n"), ("mine.txt", "mine\n")):
+        with open(os.path.join(out, name), "w") as f:
+            f.write(text)
+    run = subprocess.Popen([PERCH, "sweep", SWEEP, "--threads", "1", "--quiet", "--no-report", "--out", out,
+                            "--force"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    time.sleep(1.0)
+    run.kill()
+    run.wait()
+    if os.path.exists(os.path.join(out, "sweep.json")):
+        fail("a killed sweep --force over an old sweep left the old sweep.json")
+    if not os.path.exists(os.path.join(out, "mine.txt")):
+        fail("sweep --force over an old sweep removed the user's mine.txt")
 
 
 def test_merge_onto_a_shard(work):
@@ -287,7 +301,7 @@ def main():
         for test in (test_bad_option_values, test_special_files_as_outputs, test_output_onto_an_input,
                      test_single_files_perch_did_not_write, test_merge_onto_a_shard,
                      test_other_commands_into_a_finished_mc_folder, test_force_keeps_the_users_files,
-                     test_two_writers_and_sigterm, test_sweep_sigterm):
+                     test_two_writers_and_sigterm, test_sweep_sigterm, test_killed_sweep_over_an_old_sweep):
             n = len(failures)
             test(work)
             print(f"{test.__name__}: {'ok' if len(failures) == n else 'FAILED'}")

@@ -11,6 +11,7 @@ if(PERCH_HAVE_MPI)
   add_test(NAME mpi_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
   set_tests_properties(mpi_test PROPERTIES TIMEOUT 120)
 endif()
+perch_test(output_folder_test SOURCES output_folder_test.cc LIBS perch_reports)
 perch_test(html_report_test SOURCES html_report_test.cc LIBS perch_sweeps)
 add_dependencies(html_report_test perch)  # the wind study runs through the binary
 perch_test(sensitivity_report_test SOURCES sensitivity_report_test.cc LIBS perch_reports GTest::gmock)
