@@ -45,9 +45,14 @@ int RunRare(RareArguments args) {
   if (k < 0) return kExitBadInput;
   OutputFolder folder;  // checked and locked before the estimate runs
   if (!args.out.empty()) {
-    const int code = OpenOutputFolderOrComplain(folder, args.out, "perch rare", args.force, args.config,
-                                                {"study.resolved.yaml", kRecordsFileName, kRareFileName});
-    if (code != kExitSuccess) return code;
+    OutputFolderOptions options;
+    options.dir = args.out;
+    options.command = "perch rare";
+    options.force = args.force;
+    options.remove_on_open = false;  // only once the estimate has accepted the study
+    options.inputs = {args.config};
+    options.writes = {"study.resolved.yaml", kRecordsFileName, kRareFileName};
+    if (const int code = OpenOutputFolderOrComplain(folder, options); code != kExitSuccess) return code;
   }
   args.options.samples = static_cast<std::uint64_t>(args.samples);
   args.options.check_samples = static_cast<std::uint64_t>(args.check_samples);
@@ -84,6 +89,9 @@ int RunRare(RareArguments args) {
                 static_cast<double>(r.plain_failures) / r.plain_samples, r.plain_lower, r.plain_upper);
   }
   if (args.out.empty()) return kExitSuccess;
+  if (args.force) {
+    if (Status s = folder.RemovePerchFiles(); !s.ok()) return ReportStatus(s);
+  }
   if (Status s = WriteRareFolder(folder, study, RareJson(study, args.options, r), records); !s.ok()) {
     return ReportStatus(s);
   }

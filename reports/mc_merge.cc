@@ -99,7 +99,8 @@ Status LoadShardStudy(const Shard& head, Study* study) {
   return Status::Ok();
 }
 
-// Appends every shard's chunks, in order, to *records and to *summary.
+// Appends every shard's chunks, in order, to *records and to *summary; with both null, only checks
+// them (every checksum and row), as merge does before it touches the output folder.
 Status CopyRecords(const std::vector<Shard>& shards, const RecordsLayout& layout, const std::string& preamble,
                    RecordsCheckpoint* records, McSummary* summary) {
   std::uint64_t next = 0;
@@ -116,8 +117,8 @@ Status CopyRecords(const std::vector<Shard>& shards, const RecordsLayout& layout
       std::vector<RunResult> parsed;
       std::uint64_t n = 0;
       if (!ParseRecordRows(layout, rows, chunk_first, &parsed, &n, &parse_error) || n != chunk_samples) return false;
-      summary->Add(chunk_first, parsed);
-      if (!records->Append(chunk_first, chunk_samples, rows, &error)) {
+      if (summary != nullptr) summary->Add(chunk_first, parsed);
+      if (records != nullptr && !records->Append(chunk_first, chunk_samples, rows, &error)) {
         write_failed = true;
         return false;
       }
@@ -159,6 +160,8 @@ MergeResult MergeShards(const MergeOptions& options) {
   const RecordsLayout layout = MakeRecordsLayout(study, head.info.columns);
   const std::string preamble = RecordsCsvPreamble(head.info.columns);
   const std::uint64_t samples = head.info.provenance.samples_requested;
+  // Every shard's records checked before the output folder is opened (and, with --force, cleared).
+  if (result.status = CopyRecords(shards, layout, preamble, nullptr, nullptr); !result.status.ok()) return result;
   OutputFolder out;
   OutputFolderOptions out_options;
   out_options.dir = options.out_dir;

@@ -242,7 +242,7 @@ Status OutputFolder::Open(const OutputFolderOptions& options) {
                               "move it away or choose another " + option);
     }
   }
-  return options.force ? RemovePerchFiles() : Status::Ok();
+  return options.force && options.remove_on_open ? RemovePerchFiles() : Status::Ok();
 }
 
 Status OutputFolder::CheckContents(const OutputFolderOptions& options) const {

@@ -32,6 +32,9 @@ struct OutputFolderOptions {
   std::string option = "--out";  // how the user gave dir, for messages
   std::string command;           // "perch mc", written into the lock file
   bool force = false;            // a non-empty dir: remove perch's files there first
+  // With force: remove them in Open (default), or leave that to the caller's RemovePerchFiles once
+  // its own checks have passed (perch rare, whose estimate can still refuse the study).
+  bool remove_on_open = true;
   bool resume = false;           // the command continues what dir holds (perch mc --resume)
   bool resumable = false;        // the command has --resume (said in the message of a non-empty dir)
   bool in_place = false;         // perch report: writes into the run folder it reads; no emptiness rule

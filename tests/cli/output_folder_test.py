@@ -163,7 +163,17 @@ def test_merge_onto_a_shard(work):
     for out in (s1, os.path.join(s1, "inner"), os.path.join(work, "shards")):
         perch("merge", s1, s2, "--out", out, "--force", "--quiet", expect=2, mention=(s1,))
         unchanged(os.path.join(work, "shards"), before, f"merge --out {out} --force")
-    perch("merge", s1, s2, "--out", os.path.join(work, "merged"), "--quiet", expect=0)
+    merged = os.path.join(work, "merged")
+    perch("merge", s1, s2, "--out", merged, "--quiet", expect=0)
+    # A damaged shard is found before --force touches the folder of an earlier merge.
+    bad = os.path.join(work, "s2_damaged")
+    shutil.copytree(s2, bad)
+    with open(os.path.join(bad, "records.csv"), "r+b") as f:
+        f.seek(-8, os.SEEK_END)
+        f.write(b"9" if f.read(1) != b"9" else b"8")
+    merged_before = tree_digest(merged)
+    perch("merge", s1, bad, "--out", merged, "--force", "--quiet", expect=2, mention=(bad,))
+    unchanged(merged, merged_before, "merge --force with a damaged shard")
 
 
 def test_other_commands_into_a_finished_mc_folder(work):
