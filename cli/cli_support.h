@@ -56,7 +56,7 @@ class StopOnSignals {
   ~StopOnSignals();  // the default handlers back
   StopOnSignals(const StopOnSignals&) = delete;
   StopOnSignals& operator=(const StopOnSignals&) = delete;
-  std::atomic<bool>* flag();
+  static std::atomic<bool>* flag();  // lowered by the constructor
   // kExitTerminated after SIGTERM, else kExitInterrupted (SIGINT, or the flag raised otherwise).
   static int ExitCode();
 };

@@ -215,8 +215,7 @@ int RunMcCommand(const McArguments& args, const CliContext& context) {
   options.threads = args.threads;
   options.until_halfwidth = args.until_halfwidth;
   options.max_samples = static_cast<std::uint64_t>(args.max_samples);
-  StopOnSignals stop;
-  options.stop = stop.flag();
+  options.stop = StopOnSignals::flag();
   options.ranks = &ranks;
   if (!args.shard.empty() && !ParseShard(args.shard, &options.shard_index, &options.shard_count)) {
     std::cerr << "perch: --shard " << args.shard << ". Violated constraint: K/N with 1 <= K <= N\n";
@@ -231,7 +230,11 @@ int RunMcCommand(const McArguments& args, const CliContext& context) {
   run.output = &output;
   run.quiet = args.quiet;
   run.engine_version = context.engine_version;
-  const McFolderResult result = RunMonteCarloIntoFolder(study, run);
+  McFolderResult result;
+  {
+    StopOnSignals signals;  // during the run only: Ctrl-C in the report ends perch as usual
+    result = RunMonteCarloIntoFolder(study, run);
+  }
   const bool written = result.exit_code == kExitSuccess || result.exit_code == kExitInterrupted ||
                        result.exit_code == kExitTerminated || result.exit_code == kExitTargetNotReached;
   if (!written) return result.exit_code;

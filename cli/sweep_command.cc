@@ -54,11 +54,14 @@ int RunSweepCommand(const SweepArguments& args, const CliContext& context) {
   Progress progress(args.quiet);
   options.progress = &progress;
   options.records_path = folder.Path("records.csv");
-  StopOnSignals stop;  // SIGINT and SIGTERM: the sweep ends after its current block
-  options.stop = stop.flag();
+  options.stop = StopOnSignals::flag();
   (void)context;
   SweepResult result;
-  const bool ok = RunSweep(study, options, &result, &error);
+  bool ok = false;
+  {
+    StopOnSignals signals;  // SIGINT and SIGTERM: the sweep ends after its current block
+    ok = RunSweep(study, options, &result, &error);
+  }
   if (!ok) {
     std::cerr << "perch: " << error << "\n";
     return kExitRuntimeFailure;
