@@ -148,6 +148,22 @@ OutputFolder::~OutputFolder() {
 
 Status OutputFolder::Open(const OutputFolderOptions& options) {
   dir_ = options.dir;
+  bool exists = false;
+  if (Status s = CheckPath(options, &exists); !s.ok()) return s;
+  // Checked before the lock too, so that a refused folder gets no lock file.
+  if (exists) {
+    if (Status s = CheckContents(options); !s.ok()) return s;
+  }
+  std::string error;
+  if (!EnsureDirectory(dir_, &error)) return Status::Failure(error);
+  if (Status s = Lock(options); !s.ok()) return s;
+  if (Status s = LoadManifest(); !s.ok()) return s;
+  if (Status s = CheckContents(options); !s.ok()) return s;  // again, now that no one else can write
+  if (Status s = CheckWrites(options); !s.ok()) return s;
+  return options.force && options.remove_on_open ? RemovePerchFiles() : Status::Ok();
+}
+
+Status OutputFolder::CheckPath(const OutputFolderOptions& options, bool* exists) const {
   const std::string& option = options.option;
   if (dir_.empty()) return Status::BadInput(option + " \"\": expected a folder path");
   if (options.force && options.resume) {
@@ -155,28 +171,23 @@ Status OutputFolder::Open(const OutputFolderOptions& options) {
                             ", --force replaces it");
   }
   struct stat st {};
-  const bool exists = ::lstat(dir_.c_str(), &st) == 0;
-  if (exists && !S_ISDIR(st.st_mode)) {
+  *exists = ::lstat(dir_.c_str(), &st) == 0;
+  if (*exists && !S_ISDIR(st.st_mode)) {
     struct stat target {};
     if (!S_ISLNK(st.st_mode) || ::stat(dir_.c_str(), &target) != 0 || !S_ISDIR(target.st_mode)) {
       return BadPath(option, dir_, "exists and is " + KindOf(st) +
                                        (S_ISLNK(st.st_mode) ? " that does not lead to a folder" : "") +
                                        ", not a folder");
     }
-  } else if (!exists && options.in_place) {
+  } else if (!*exists && options.in_place) {
     return BadPath(option, dir_, "no such folder");
-  } else if (!exists && errno != ENOENT) {
+  } else if (!*exists && errno != ENOENT) {
     return BadPath(option, dir_, std::string("cannot be checked: ") + std::strerror(errno));
   }
-  if (!options.in_place) {
-    if (Status s = CheckNotAnInput(dir_, option, options.inputs); !s.ok()) return s;
-  }
-  // Checked before the lock too, so that a refused folder gets no lock file.
-  if (exists) {
-    if (Status s = CheckContents(options); !s.ok()) return s;
-  }
-  std::string error;
-  if (!EnsureDirectory(dir_, &error)) return Status::Failure(error);
+  return options.in_place ? Status::Ok() : CheckNotAnInput(dir_, option, options.inputs);
+}
+
+Status OutputFolder::Lock(const OutputFolderOptions& options) {
   const std::string lock = Path(kLockFileName);
   lock_fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
   if (lock_fd_ < 0) return Status::Failure(lock + ": cannot open the lock file: " + std::strerror(errno));
@@ -191,47 +202,59 @@ Status OutputFolder::Open(const OutputFolderOptions& options) {
     if (why != EWOULDBLOCK) return Status::Failure(lock + ": cannot lock: " + std::strerror(why));
     return Status::Failure(dir_ + " is being written by another perch (" +
                            (holder.empty() ? std::string("holder unknown") : "pid host command: " + holder) +
-                           ", lock " + lock + "): wait for it to end, or choose another " + option);
+                           ", lock " + lock + "): wait for it to end, or choose another " + options.option);
   }
   const std::string me = std::to_string(::getpid()) + " " + Hostname() + " " + options.command + "\n";
   if (::ftruncate(lock_fd_, 0) != 0 || ::pwrite(lock_fd_, me.data(), me.size(), 0) != static_cast<ssize_t>(me.size())) {
     return Status::Failure(lock + ": cannot write the lock holder: " + std::strerror(errno));
   }
-  // The manifest, or the fixed names of an older perch's folder.
+  return Status::Ok();
+}
+
+Status OutputFolder::LoadManifest() {
   entries_.clear();
-  std::ifstream manifest(Path(kManifestFileName));
-  if (manifest) {
-    for (std::string line; std::getline(manifest, line);) {
-      if (line.empty() || line[0] == '#') continue;
-      if (!IsSafeEntry(line)) {
-        return Status::BadInput(Path(kManifestFileName) + ": line \"" + line +
-                                "\" is not a path inside the folder: the manifest is damaged; remove the folder's "
-                                "perch files by hand");
-      }
-      if (!Listed(line)) entries_.push_back(line);
+  const std::string file = Path(kManifestFileName);
+  struct stat st {};
+  if (::lstat(file.c_str(), &st) != 0) {
+    AdoptLegacyNames();
+    return Status::Ok();
+  }
+  if (!S_ISREG(st.st_mode)) return Status::BadInput(file + ": exists and is " + KindOf(st) + ", not perch's manifest");
+  std::ifstream manifest(file);
+  for (std::string line; std::getline(manifest, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    if (!IsSafeEntry(line)) {
+      return Status::BadInput(file + ": line \"" + line +
+                              "\" is not a path inside the folder: the manifest is damaged; remove the folder's "
+                              "perch files by hand");
     }
-  } else {
-    std::error_code ec;
-    for (const char* name : kLegacyResultFiles) {
-      if (fs::is_regular_file(fs::symlink_status(Path(name), ec))) entries_.push_back(name);
+    if (!Listed(line)) entries_.push_back(line);
+  }
+  return Status::Ok();
+}
+
+void OutputFolder::AdoptLegacyNames() {
+  std::error_code ec;
+  for (const char* name : kLegacyResultFiles) {
+    if (fs::is_regular_file(fs::symlink_status(Path(name), ec))) entries_.push_back(name);
+  }
+  if (!fs::exists(Path("summary.json"), ec) && !fs::exists(Path("sweep.json"), ec)) return;
+  for (const char* name : kLegacyReport) {
+    const std::string path = Path(WithoutSlash(name));
+    if (!IsFolderEntry(name)) {
+      if (fs::is_regular_file(fs::symlink_status(path, ec))) entries_.push_back(name);
+      continue;
     }
-    if (fs::exists(Path("summary.json"), ec) || fs::exists(Path("sweep.json"), ec)) {
-      for (const char* name : kLegacyReport) {
-        const std::string path = Path(WithoutSlash(name));
-        if (!IsFolderEntry(name)) {
-          if (fs::is_regular_file(fs::symlink_status(path, ec))) entries_.push_back(name);
-          continue;
-        }
-        if (!fs::is_directory(fs::symlink_status(path, ec))) continue;
-        entries_.push_back(name);
-        for (const auto& e : fs::recursive_directory_iterator(path, ec)) {
-          const std::string rel = fs::relative(e.path(), dir_, ec).string();
-          entries_.push_back(e.is_directory() ? rel + "/" : rel);
-        }
-      }
+    if (!fs::is_directory(fs::symlink_status(path, ec))) continue;
+    entries_.push_back(name);
+    for (const auto& e : fs::recursive_directory_iterator(path, ec)) {
+      const std::string rel = fs::relative(e.path(), dir_, ec).string();
+      entries_.push_back(e.is_directory() ? rel + "/" : rel);
     }
   }
-  if (Status s = CheckContents(options); !s.ok()) return s;
+}
+
+Status OutputFolder::CheckWrites(const OutputFolderOptions& options) const {
   for (const std::string& name : options.writes) {
     struct stat w {};
     if (::lstat(Path(WithoutSlash(name)).c_str(), &w) != 0) continue;
@@ -239,10 +262,10 @@ Status OutputFolder::Open(const OutputFolderOptions& options) {
     if (clash) {
       return Status::BadInput(Path(WithoutSlash(name)) + ": exists and perch did not write it (" +
                               std::string(kManifestFileName) + " does not list it), so perch will not replace it; "
-                              "move it away or choose another " + option);
+                              "move it away or choose another " + options.option);
     }
   }
-  return options.force && options.remove_on_open ? RemovePerchFiles() : Status::Ok();
+  return Status::Ok();
 }
 
 Status OutputFolder::CheckContents(const OutputFolderOptions& options) const {
@@ -257,6 +280,17 @@ Status OutputFolder::CheckContents(const OutputFolderOptions& options) const {
                             options.option + " (it holds " + name + ")");
   }
   return Status::Ok();
+}
+
+bool OutputFolder::WithoutSymlinkedFolders(const std::string& relative) const {
+  fs::path at = dir_;
+  const fs::path parent = fs::path(relative).parent_path();
+  for (const fs::path& part : parent) {
+    at /= part;
+    std::error_code ec;
+    if (fs::is_symlink(fs::symlink_status(at, ec))) return false;
+  }
+  return true;
 }
 
 bool OutputFolder::Listed(const std::string& relative) const {
@@ -289,6 +323,7 @@ Status OutputFolder::RemovePerchFiles() {
       folders.push_back(entry);
       continue;
     }
+    if (!WithoutSymlinkedFolders(entry)) continue;  // never follow a symlink out of the folder
     const fs::path path = Path(entry);
     fs::remove(path, ec);
     if (ec) return Status::Failure(path.string() + ": cannot remove: " + ec.message());
@@ -301,6 +336,7 @@ Status OutputFolder::RemovePerchFiles() {
   // Folders deepest first, each only once empty: a user's file inside keeps its folder.
   std::sort(folders.begin(), folders.end(), [](const std::string& a, const std::string& b) { return a > b; });
   for (const std::string& folder : folders) {
+    if (!WithoutSymlinkedFolders(WithoutSlash(folder))) continue;
     const fs::path path = Path(WithoutSlash(folder));
     if (IsStagingFolder(folder) && fs::is_directory(fs::symlink_status(path, ec))) fs::remove_all(path, ec);
     if (fs::is_directory(fs::symlink_status(path, ec)) && fs::is_empty(path, ec)) fs::remove(path, ec);

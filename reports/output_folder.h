@@ -74,7 +74,14 @@ class OutputFolder {
   bool MakeFolder(const std::string& relative, std::string* error);
 
  private:
+  Status CheckPath(const OutputFolderOptions& options, bool* exists) const;
+  Status Lock(const OutputFolderOptions& options);
+  Status LoadManifest();
+  void AdoptLegacyNames();  // a folder without a manifest: an older perch's fixed names
   Status CheckContents(const OutputFolderOptions& options) const;
+  Status CheckWrites(const OutputFolderOptions& options) const;
+  // False when a folder on the way to `relative` is a symlink (which could lead out of dir).
+  bool WithoutSymlinkedFolders(const std::string& relative) const;
   bool Listed(const std::string& relative) const;
   bool SaveManifest(std::string* error) const;
 

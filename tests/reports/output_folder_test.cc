@@ -72,6 +72,25 @@ TEST(OutputFolderTest, ForceRemovesTheManifestsEntriesAndNothingElse) {
   fs::remove_all(dir);
 }
 
+TEST(OutputFolderTest, ForceNeverFollowsASymlinkOutOfTheFolder) {
+  const std::string dir = Fresh("symlinked");
+  {
+    OutputFolder folder;
+    ASSERT_TRUE(folder.Open(At(dir)).ok());
+    std::string error;
+    ASSERT_TRUE(folder.MakeFolder("figures", &error)) << error;
+    ASSERT_TRUE(folder.WriteFile("figures/a.png", "png", &error)) << error;
+  }
+  fs::remove_all(dir + "/figures");
+  Write(dir + "_elsewhere/a.png", "not in the folder");
+  fs::create_directory_symlink(dir + "_elsewhere", dir + "/figures");
+  OutputFolder forced;
+  ASSERT_TRUE(forced.Open(At(dir, true)).ok());
+  EXPECT_EQ(Read(dir + "_elsewhere/a.png"), "not in the folder");
+  fs::remove_all(dir);
+  fs::remove_all(dir + "_elsewhere");
+}
+
 TEST(OutputFolderTest, AFolderOfAnOlderPerchKeepsEverythingButItsFixedNames) {
   const std::string dir = Fresh("legacy");
   Write(dir + "/records.csv", "old");
