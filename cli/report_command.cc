@@ -2,6 +2,7 @@
 // perch mc or perch sweep left in DIR.
 #include "cli/commands.h"
 
+#include <filesystem>
 #include <iostream>
 
 #include "cli/cli_command.h"
@@ -21,6 +22,11 @@ void AddReportCommand(CLI::App& app, const CliContext& /*context*/, CommandList*
   report->add_flag("--quiet", *quiet, "Print nothing on success");
   commands->Add(report, [dir, quiet]() -> int {
     // The report goes into the run folder it reads, by design: through its manifest and its lock.
+    std::string error;
+    if (std::error_code ec; std::filesystem::is_directory(*dir, ec) && !HasReportableResults(*dir, &error)) {
+      std::cerr << "perch: " << error << "\n";
+      return kExitBadInput;  // checked before the lock file is made
+    }
     OutputFolder folder;
     OutputFolderOptions options;
     options.dir = *dir;
@@ -29,7 +35,6 @@ void AddReportCommand(CLI::App& app, const CliContext& /*context*/, CommandList*
     options.in_place = true;
     options.writes = kReportNames;
     if (const int code = OpenOutputFolderOrComplain(folder, options); code != kExitSuccess) return code;
-    std::string error;
     if (!MakeReport(folder, ReportOptionsFor(*quiet), &error)) {
       std::cerr << "perch: " << error << "\n";
       return error.find("no summary.json") != std::string::npos ? kExitBadInput : kExitRuntimeFailure;

@@ -118,6 +118,23 @@ bool IsPerchFile(const std::string& path, const std::string& signature) {
   return !signature.empty() && FileSignature(head) == signature;
 }
 
+namespace {
+
+// A failure (exit 3) when the nearest existing folder above `path` cannot be written (a read-only
+// mount, permissions): found before anything else is written.
+Status CheckWritableParent(const std::string& path, const std::string& option) {
+  fs::path parent = fs::absolute(path).parent_path();
+  std::error_code ec;
+  while (!parent.empty() && !fs::exists(parent, ec) && parent != parent.parent_path()) parent = parent.parent_path();
+  if (::access(parent.c_str(), W_OK) != 0) {
+    return Status::Failure(option + " " + path + ": cannot write into " + parent.string() + ": " +
+                           std::strerror(errno));
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
 Status CheckOutputFile(const std::string& path, const std::string& option, const std::vector<std::string>& inputs,
                        bool force, const std::string& signature) {
   if (path.empty()) return Status::BadInput(option + " \"\": expected a file path");
@@ -133,10 +150,11 @@ Status CheckOutputFile(const std::string& path, const std::string& option, const
                                    signature.substr(0, signature.find('\n')) +
                                    "\"): pass --force to replace it, or choose another path");
     }
-    return Status::Ok();
+    return CheckWritableParent(path, option);
   }
   if (errno != ENOENT) return BadPath(option, path, std::string("cannot be checked: ") + std::strerror(errno));
-  return CheckNotAnInput(path, option, inputs);
+  if (Status s = CheckNotAnInput(path, option, inputs); !s.ok()) return s;
+  return CheckWritableParent(path, option);
 }
 
 OutputFolder::~OutputFolder() {
@@ -184,7 +202,10 @@ Status OutputFolder::CheckPath(const OutputFolderOptions& options, bool* exists)
   } else if (!*exists && errno != ENOENT) {
     return BadPath(option, dir_, std::string("cannot be checked: ") + std::strerror(errno));
   }
-  return options.in_place ? Status::Ok() : CheckNotAnInput(dir_, option, options.inputs);
+  if (!options.in_place) {
+    if (Status s = CheckNotAnInput(dir_, option, options.inputs); !s.ok()) return s;
+  }
+  return CheckWritableParent(dir_ + "/.", option);
 }
 
 Status OutputFolder::Lock(const OutputFolderOptions& options) {

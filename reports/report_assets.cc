@@ -225,12 +225,15 @@ bool DrawFigures(OutputFolder& folder, const ReportOptions& options, HtmlReportS
 
 }  // namespace
 
+bool HasReportableResults(const std::string& dir, std::string* error) {
+  if (fs::exists(dir + "/summary.json") || fs::exists(dir + "/sweep.json")) return true;
+  *error = dir + ": no summary.json or sweep.json: not the output folder of perch mc or perch sweep";
+  return false;
+}
+
 bool MakeReport(OutputFolder& folder, const ReportOptions& options, std::string* error) {
   const std::string& dir = folder.dir();
-  if (!fs::exists(dir + "/summary.json") && !fs::exists(dir + "/sweep.json")) {
-    *error = dir + ": no summary.json or sweep.json: not the output folder of perch mc or perch sweep";
-    return false;
-  }
+  if (!HasReportableResults(dir, error)) return false;
   HtmlReportStatus status;
   Study study;
   std::string load_error;

@@ -21,6 +21,9 @@ struct ReportOptions {
 // The top-level names a report writes into its run folder (OutputFolderOptions::writes).
 inline const std::vector<std::string> kReportNames = {"index.html", "figures/", "traces/", "paper/"};
 
+// True when DIR holds results a report is made of (summary.json or sweep.json); else *error says so.
+bool HasReportableResults(const std::string& dir, std::string* error);
+
 // Builds DIR/{traces,paper,figures}/ and DIR/index.html from the results in `folder` (opened by
 // the caller; every file is recorded in its manifest, so a later --force removes the report too).
 // Missing Python or matplotlib is not an error: the page then says that figures are unavailable.

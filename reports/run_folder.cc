@@ -45,6 +45,16 @@ Status RunFolder::Open(const RunFolderOptions& options, const std::string& ident
   }
   if (Status s = output->Open(folder); !s.ok()) return s;
   std::error_code ec;
+  if (options.resume) {
+    // What a resume reads must be a regular file: a FIFO would hang it, a symlink lead elsewhere.
+    for (const char* name : {kChunksFileName, kRecordsFileName, "study.resolved.yaml"}) {
+      const auto status = std::filesystem::symlink_status(dir_ + "/" + name, ec);
+      if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+        return Status::BadInput(dir_ + "/" + name + ": exists and is not a regular file, so the run there cannot "
+                                                    "be resumed; use --force to start over");
+      }
+    }
+  }
   if (options.resume && std::filesystem::exists(dir_ + "/" + kChunksFileName, ec)) {
     return Resume(identity, first, summary);
   }

@@ -249,6 +249,26 @@ def test_special_files_as_outputs(work):
             fail("/dev/full is no longer a device")
 
 
+def test_resume_and_report_touch_nothing_they_refuse(work):
+    """--resume reads only regular files (a FIFO records.chunks would hang it, a symlink lead out);
+    `perch report` on a folder without results leaves no lock file in it."""
+    run_dir = os.path.join(work, "resumed")
+    mc(run_dir)
+    os.remove(os.path.join(run_dir, "records.chunks"))
+    os.mkfifo(os.path.join(run_dir, "records.chunks"))
+    before = tree_digest(run_dir)
+    perch("mc", MC, "--samples", "64", "--threads", "2", "--quiet", "--no-report", "--out", run_dir, "--resume",
+          expect=2, mention=("records.chunks",), timeout=20)
+    unchanged(run_dir, before, "--resume with a FIFO records.chunks")
+    plain = os.path.join(work, "plain")
+    os.makedirs(plain)
+    with open(os.path.join(plain, "notes.txt"), "w") as f:
+        f.write("mine\n")
+    before = tree_digest(plain)
+    perch("report", plain, expect=2, mention=(plain,), timeout=20)
+    unchanged(plain, before, "report on a folder without results")
+
+
 def test_output_onto_an_input(work):
     inputs = os.path.join(work, "inputs")
     os.makedirs(inputs)
@@ -309,7 +329,8 @@ def main():
     os.chdir(work)
     try:
         for test in (test_bad_option_values, test_special_files_as_outputs, test_output_onto_an_input,
-                     test_single_files_perch_did_not_write, test_merge_onto_a_shard,
+                     test_single_files_perch_did_not_write, test_resume_and_report_touch_nothing_they_refuse,
+                     test_merge_onto_a_shard,
                      test_other_commands_into_a_finished_mc_folder, test_force_keeps_the_users_files,
                      test_two_writers_and_sigterm, test_sweep_sigterm, test_killed_sweep_over_an_old_sweep):
             n = len(failures)
