@@ -2,6 +2,7 @@
 // perch mc or perch sweep left in DIR.
 #include "cli/commands.h"
 
+#include <filesystem>
 #include <iostream>
 
 #include "cli/cli_command.h"
@@ -17,14 +18,27 @@ void AddReportCommand(CLI::App& app, const CliContext& /*context*/, CommandList*
       "report", "Write DIR/index.html (summary tables, figures, the resolved config; readable offline) from the "
                 "output folder of perch mc or perch sweep. Figures need python3 with matplotlib; without them the "
                 "page says so and keeps its tables.");
-  report->add_option("dir", *dir, "Output folder of perch mc or perch sweep")->required();
+  report->add_option("dir", *dir, "Output folder of perch mc or perch sweep")->required()->check(NonEmptyPath());
   report->add_flag("--quiet", *quiet, "Print nothing on success");
-  commands->Add(report, [dir, quiet] {
+  commands->Add(report, [dir, quiet]() -> int {
+    // The report goes into the run folder it reads, by design: through its manifest and its lock.
     std::string error;
-    bool bad_input = false;
-    if (!MakeReport(*dir, ReportOptionsFor(*quiet), &error, &bad_input)) {
+    if (std::error_code ec; std::filesystem::is_directory(*dir, ec) &&
+                            (!HasReportableResults(*dir, &error) || !CheckReportInputs(*dir, &error))) {
       std::cerr << "perch: " << error << "\n";
-      return bad_input ? kExitBadInput : kExitRuntimeFailure;
+      return kExitBadInput;  // checked before the lock file is made
+    }
+    OutputFolder folder;
+    OutputFolderOptions options;
+    options.dir = *dir;
+    options.option = "DIR";
+    options.command = "perch report";
+    options.in_place = true;
+    options.writes = kReportNames;
+    if (const int code = OpenOutputFolderOrComplain(folder, options); code != kExitSuccess) return code;
+    if (!MakeReport(folder, ReportOptionsFor(*quiet), &error)) {
+      std::cerr << "perch: " << error << "\n";
+      return error.find("no summary.json") != std::string::npos ? kExitBadInput : kExitRuntimeFailure;
     }
     if (!*quiet) std::cout << "wrote " << *dir << "/index.html\n";
     return kExitSuccess;

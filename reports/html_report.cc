@@ -10,7 +10,6 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/format.h"
-#include "reports/output_files.h"
 #include "engine/core/text_file.h"
 
 namespace perch {
@@ -268,8 +267,8 @@ std::string HtmlEscape(const std::string& text) {
 
 namespace {
 
-bool RenderHtmlReportOrThrow(const std::string& dir, const HtmlReportStatus& status, const char** reading,
-                             std::string* html, std::string* error) {
+bool HtmlReportOrThrow(const std::string& dir, const HtmlReportStatus& status, const char** reading,
+                       std::string* html, std::string* error) {
   nlohmann::json summary, sweep, info, figures, traces;
   const bool has_mc = ReadJson(dir + "/summary.json", &summary);
   const bool has_sweep = ReadJson(dir + "/sweep.json", &sweep);
@@ -307,8 +306,8 @@ bool RenderHtmlReportOrThrow(const std::string& dir, const HtmlReportStatus& sta
                                                                            : status.figures_note)
         << ". The tables above are complete without them.</p>\n";
   } else {
-    *reading = "figures/figures.json";
     std::string section;
+    *reading = "figures/figures.json";
     for (const auto& f : figures) {
       const std::string s = f.value("section", "");
       if (s != section) {
@@ -334,15 +333,13 @@ bool RenderHtmlReportOrThrow(const std::string& dir, const HtmlReportStatus& sta
 
 }  // namespace
 
-namespace {
-
-// The page from the files in `dir`. A value of the wrong type in one of them (a hand-edited
-// summary.json) is bad input naming the file and the value's JSON pointer (JSON_DIAGNOSTICS is on
-// for every target, CMakeLists.txt), never an exception that ends as "internal error".
-bool RenderHtmlReport(const std::string& dir, const HtmlReportStatus& status, std::string* html, std::string* error) {
+// A value of the wrong type in one of the files (a hand-edited summary.json) is bad input naming the
+// file and the value's JSON pointer (JSON_DIAGNOSTICS is on for every target, CMakeLists.txt), never
+// an exception that ends as "internal error".
+bool HtmlReport(const std::string& dir, const HtmlReportStatus& status, std::string* html, std::string* error) {
   const char* reading = "summary.json";
   try {
-    return RenderHtmlReportOrThrow(dir, status, &reading, html, error);
+    return HtmlReportOrThrow(dir, status, &reading, html, error);
   } catch (const nlohmann::json::exception& e) {
     std::string what = e.what();
     if (what.starts_with("[json.exception.")) what = what.substr(what.find(']') + 1);
@@ -352,16 +349,9 @@ bool RenderHtmlReport(const std::string& dir, const HtmlReportStatus& status, st
   }
 }
 
-}  // namespace
-
 bool CheckHtmlReportInputs(const std::string& dir, std::string* error) {
   std::string html;
-  return RenderHtmlReport(dir, HtmlReportStatus{}, &html, error);
-}
-
-bool WriteHtmlReport(const std::string& dir, const HtmlReportStatus& status, std::string* error) {
-  std::string html;
-  return RenderHtmlReport(dir, status, &html, error) && WriteFileAtomically(dir + "/index.html", html, error);
+  return HtmlReport(dir, HtmlReportStatus{}, &html, error);
 }
 
 }  // namespace perch

@@ -11,3 +11,8 @@ add_test(NAME validate_warning_test
 # on resume, malformed shard.json/summary.json/baseline values, numeric options (issue 14).
 add_test(NAME bad_inputs_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
 set_tests_properties(bad_inputs_test PROPERTIES TIMEOUT 300)
+# The output-folder rules of every writing command: lock, manifest, --force, special files, outputs
+# onto inputs, SIGTERM (tests/cli/output_folder_test.py, issue 14).
+add_test(NAME output_folder_rules_test
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/output_folder_test.py $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
+set_tests_properties(output_folder_rules_test PROPERTIES TIMEOUT 600)

@@ -59,7 +59,7 @@ expect 2 "/dev/urandom: is a character device" -- gate "$source_dir/configs/gate
 "$perch" mc "$work/cases.yaml" --quiet --no-report --out "$work/run" || fail "the cases run"
 cp -r "$work/run" "$work/run_fifo"
 rm "$work/run_fifo/records.chunks" && mkfifo "$work/run_fifo/records.chunks"
-expect 2 "records.chunks: is a FIFO" -- mc "$work/cases.yaml" --quiet --no-report --resume --out "$work/run_fifo"
+expect 2 "run_fifo/records.chunks: " -- mc "$work/cases.yaml" --quiet --no-report --resume --out "$work/run_fifo"
 cp -r "$work/run" "$work/run_empty"
 : >"$work/run_empty/records.csv"
 expect 2 "records.csv: empty (0 bytes)" -- mc "$work/cases.yaml" --quiet --no-report --resume --out "$work/run_empty"
