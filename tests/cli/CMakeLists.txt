@@ -16,3 +16,8 @@ set_tests_properties(bad_inputs_test PROPERTIES TIMEOUT 300)
 add_test(NAME output_folder_rules_test
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/output_folder_test.py $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
 set_tests_properties(output_folder_rules_test PROPERTIES TIMEOUT 600)
+# Every subcommand against a table of hostile paths: directory, FIFO, device, symlink loop, dangling
+# symlink, read-only mount, a file not perch's, an input used as output (issue 14).
+add_test(NAME hostile_paths_test
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/hostile_paths_test.py $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
+set_tests_properties(hostile_paths_test PROPERTIES TIMEOUT 900)

@@ -332,6 +332,8 @@ def main():
             for kind, make in INPUT_KINDS.items():
                 check_case(fixture, scratch, label, kind, build, make=make)
         for kind, make in INPUT_KINDS.items():
+            if make is the_dev_zero:
+                continue  # these rows place the hostile file at a path: the device node row does
             check_case(fixture, scratch, "mc STUDY with cases_file", kind, lambda h: ["mc", h, "--out", "o",
                        "--quiet", *SAMPLES], placement=lambda case, mk: with_cases_file(case, mk(case, "cases.csv")),
                        make=make, named="cases.csv")
