@@ -56,6 +56,11 @@ include_directories(${CMAKE_SOURCE_DIR})
 # hand-edited JSON file is refused naming its key. It changes nlohmann::json's layout: every target
 # must see the same setting, hence here, for all.
 add_compile_definitions(JSON_DIAGNOSTICS=1)
+# GCC 12 reports -Warray-bounds inside nlohmann's diagnostic parent pointers (libstdc++'s
+# _Rb_tree) in every file that builds a json object: false positives, 63 of them in one build.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-array-bounds)
+endif()
 
 add_subdirectory(engine)
 add_subdirectory(controllers)

@@ -66,16 +66,17 @@ bool ParseNumber(std::string_view text, double* value, std::string* why) {
   return true;
 }
 
-bool ParseInteger(std::string_view text, std::int64_t* value, std::string* why) {
-  if (!IsDecimalInteger(text)) {
-    *why = "Expected an integer";
-    return false;
-  }
+namespace {
+
+// The decimal digits of `text` (an optional sign already checked by IsDecimalInteger) into *value;
+// `out_of_range` is the message when they do not fit Int.
+template <typename Int>
+bool ParseDecimal(std::string_view text, Int* value, const char* out_of_range, std::string* why) {
   const std::string_view digits = text.starts_with('+') ? text.substr(1) : text;
-  std::int64_t parsed = 0;
+  Int parsed = 0;
   const auto result = std::from_chars(digits.data(), digits.data() + digits.size(), parsed);
   if (result.ec == std::errc::result_out_of_range) {
-    *why = "The integer is outside the 64-bit range -9223372036854775808 ... 9223372036854775807";
+    *why = out_of_range;
     return false;
   }
   if (result.ec != std::errc() || result.ptr != digits.data() + digits.size()) {
@@ -84,6 +85,17 @@ bool ParseInteger(std::string_view text, std::int64_t* value, std::string* why) 
   }
   *value = parsed;
   return true;
+}
+
+}  // namespace
+
+bool ParseInteger(std::string_view text, std::int64_t* value, std::string* why) {
+  if (!IsDecimalInteger(text)) {
+    *why = "Expected an integer";
+    return false;
+  }
+  return ParseDecimal(text, value, "The integer is outside the 64-bit range -9223372036854775808 ... 9223372036854775807",
+                      why);
 }
 
 bool ParseUnsigned(std::string_view text, std::uint64_t* value, std::string* why) {
@@ -97,19 +109,7 @@ bool ParseUnsigned(std::string_view text, std::uint64_t* value, std::string* why
     if (why->empty()) *value = 0;
     return why->empty();
   }
-  const std::string_view digits = text.starts_with('+') ? text.substr(1) : text;
-  std::uint64_t parsed = 0;
-  const auto result = std::from_chars(digits.data(), digits.data() + digits.size(), parsed);
-  if (result.ec == std::errc::result_out_of_range) {
-    *why = "Violated constraint: 0 <= value <= 2^64 - 1 (18446744073709551615)";
-    return false;
-  }
-  if (result.ec != std::errc() || result.ptr != digits.data() + digits.size()) {
-    *why = "Expected an integer";
-    return false;
-  }
-  *value = parsed;
-  return true;
+  return ParseDecimal(text, value, "Violated constraint: 0 <= value <= 2^64 - 1 (18446744073709551615)", why);
 }
 
 std::string PValueText(double p, double log10_p, const char* format) {
