@@ -103,7 +103,7 @@ ReportOptions ReportOptionsFor(bool quiet) {
 void ThrowOptionError(const std::string& name, const std::string& text, const std::string& why) {
   std::string lower = why;
   if (!lower.empty()) lower[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(lower[0])));
-  throw CLI::ValidationError(name, name + " = " + text + ": " + lower);
+  throw CLI::ValidationError(name + " = " + text + ": " + lower);  // the one-argument form: no "NAME: " prefix twice
 }
 
 CLI::Option* AddNumberOption(CLI::App* app, const std::string& name, double* value, double min, double max,

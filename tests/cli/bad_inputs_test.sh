@@ -80,6 +80,11 @@ expect 2 "cases_file cases.csv has changed since the run" -- mc "$work/cases.yam
 mc_study=$source_dir/configs/paper_mc.yaml
 expect 2 "--until-halfwidth" -- mc "$mc_study" --until-halfwidth nan --out "$work/nan"
 expect 2 "expected an integer" -- mc "$mc_study" --samples 1e4 --out "$work/1e4"
+# The option is named once: "--samples = 1e4: ...", not "--samples: --samples = 1e4: ...".
+twice=$("$perch" mc "$mc_study" --samples 1e4 --out "$work/1e4" 2>&1 >/dev/null </dev/null)
+if grep -qF -- "--samples: --samples" <<<"$twice"; then
+  fail "perch mc --samples 1e4 names the option twice"
+fi
 expect 2 "expected an integer" -- mc "$mc_study" --seed 0x10 --out "$work/hex"
 resolved=$("$perch" validate "$mc_study" --samples 010 2>/dev/null) || true
 "$perch" mc "$mc_study" --samples 010 --seed 18446744073709551615 --quiet --no-report --out "$work/octal" ||
