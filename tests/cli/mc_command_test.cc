@@ -297,23 +297,30 @@ ChunkLine ParseChunkLine(const std::string& line) {
   return c;
 }
 
+// What a kill -9 leaves of a run in blocks of 40: records.chunks names the first three chunks (and
+// `torn_line` bytes of the fourth's line), records.csv keeps `torn_bytes` of the fourth chunk, and
+// there is no summary. Returns the byte offset where the third chunk ends.
+std::uint64_t KeepThreeChunks(const std::string& dir, std::size_t torn_line, off_t torn_bytes) {
+  const std::vector<std::string> chunks = ChunkLines(dir);
+  std::string manifest;
+  for (std::size_t i = 0; i < 5; ++i) manifest += chunks[i] + "\n";  // comment, run line, 3 chunks
+  manifest += chunks[5].substr(0, torn_line);
+  WriteFile(dir + "/records.chunks", manifest);
+  const ChunkLine third = ParseChunkLine(chunks[4]);
+  EXPECT_EQ(third.first + third.samples, 120u);
+  EXPECT_EQ(::truncate((dir + "/records.csv").c_str(), static_cast<off_t>(third.end) + torn_bytes), 0);
+  std::filesystem::remove(dir + "/summary.json");
+  return third.end;
+}
+
 TEST(McResumeTest, ATornLastChunkIsRedoneAndTheFilesEndIdentical) {
   const Study study = LoadOrDie(StudyWith("pseudo_random"));
   const std::string reference = TempDir("resume_ref"), dir = TempDir("resume_torn");
   ASSERT_EQ(RunInto(study, reference, 2, 40).exit_code, 0);
   ASSERT_EQ(RunInto(study, dir, 2, 40).exit_code, 0);
-  // What a kill -9 leaves: three chunks named, the fourth written halfway, no summary.
-  const std::vector<std::string> chunks = ChunkLines(dir);
-  ASSERT_EQ(chunks.size(), 2u + 8u);  // comment, run line, 300 / 40 -> 8 chunks
-  std::string manifest;
-  for (std::size_t i = 0; i < 5; ++i) manifest += chunks[i] + "\n";
-  manifest += chunks[5].substr(0, 9);  // a torn manifest line too
-  WriteFile(dir + "/records.chunks", manifest);
-  const ChunkLine third = ParseChunkLine(chunks[4]);
-  ASSERT_EQ(third.first + third.samples, 120u);
-  const std::uint64_t end_of_third = third.end;
-  ASSERT_EQ(::truncate((dir + "/records.csv").c_str(), static_cast<off_t>(end_of_third + 300)), 0);
-  std::filesystem::remove(dir + "/summary.json");
+  ASSERT_EQ(ChunkLines(dir).size(), 2u + 8u);  // comment, run line, 300 / 40 -> 8 chunks
+  // Three chunks named, the fourth written halfway, a torn manifest line too.
+  KeepThreeChunks(dir, 9, 300);
   const McFolderResult resumed = ResumeInto(study, dir, 40);
   ASSERT_EQ(resumed.exit_code, 0);
   EXPECT_EQ(resumed.resumed_from, 120u);
@@ -579,16 +586,8 @@ TEST(McInvalidSampleTest, AResumeOverInvalidSamplesEndsIdenticalToAnUninterrupte
   ASSERT_EQ(RunInto(study, reference, 2, 40).exit_code, 0);
   ASSERT_EQ(RunInto(study, dir, 2, 40).exit_code, 0);
   // Keep the first three chunks (120 samples, invalid ones among them), tear the fourth.
-  const std::vector<std::string> chunks = ChunkLines(dir);
-  std::string manifest;
-  for (std::size_t i = 0; i < 5; ++i) manifest += chunks[i] + "\n";
-  WriteFile(dir + "/records.chunks", manifest);
-  const ChunkLine third = ParseChunkLine(chunks[4]);
-  ASSERT_EQ(third.first + third.samples, 120u);
-  const std::uint64_t end_of_third = third.end;
+  const std::uint64_t end_of_third = KeepThreeChunks(dir, 0, 100);
   ASSERT_NE(ReadFile(dir + "/records.csv").substr(0, end_of_third).find(",invalid_sample,"), std::string::npos);
-  ASSERT_EQ(::truncate((dir + "/records.csv").c_str(), static_cast<off_t>(end_of_third + 100)), 0);
-  std::filesystem::remove(dir + "/summary.json");
   const McFolderResult resumed = ResumeInto(study, dir, 40);
   ASSERT_EQ(resumed.exit_code, 0);
   EXPECT_EQ(resumed.resumed_from, 120u);
