@@ -4,7 +4,10 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <optional>
+#include <sstream>
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include "engine/core/format.h"
@@ -68,26 +71,57 @@ std::string SecondDocumentLine(const std::string& text, const YAML::Node& first)
   return "?";
 }
 
+// Builds nothing: it only notes where each document starts.
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> marks;
+  void OnDocumentStart(const YAML::Mark& mark) override { marks.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+// Whether the text holds a second document, and where it starts. Never YAML::LoadAll: yaml-cpp
+// 0.7 cannot consume a ',' where a document's root should be (",", "- a\n,"), so LoadAll yields
+// the same null document forever while its memory grows; asking for two documents is bounded.
+std::optional<YAML::Mark> SecondDocument(const std::string& text) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentStarts starts;
+  if (parser.HandleNextDocument(starts) && parser.HandleNextDocument(starts)) return starts.marks.back();
+  return std::nullopt;
+}
+
 }  // namespace
 
 YAML::Node ParseYaml(const std::string& text, const std::string& file) {
   RejectControlCharacters(text, file);
-  std::vector<YAML::Node> documents;
+  YAML::Node document;
+  std::optional<YAML::Mark> second;
   try {
-    documents = YAML::LoadAll(text);
+    document = YAML::Load(text);
+    second = SecondDocument(text);
   } catch (const YAML::Exception& e) {
     throw ConfigError(file + ":" + LineOf(e.mark) + ": YAML syntax error: " + e.msg);
   }
-  if (documents.size() > 1) {
-    throw ConfigError(file + ":" + SecondDocumentLine(text, documents[0]) +
-                      ": a second YAML document (after ---). Expected one study per file");
+  if (second) {
+    const std::string marker_line = SecondDocumentLine(text, document);
+    if (marker_line != "?") {
+      throw ConfigError(file + ":" + marker_line + ": a second YAML document (after ---). Expected one study per file");
+    }
+    throw ConfigError(file + ":" + LineOf(*second) + ": YAML syntax error: text after the end of the document (" +
+                      "a ',' where a value or a key should start?). Expected one study per file");
   }
-  if (documents.empty()) return YAML::Node(YAML::NodeType::Null);
-  if (!Untagged(documents[0])) {
-    throw ConfigError(file + ":" + LineOf(documents[0].Mark()) + ": the document has the YAML tag " +
-                      ShownTag(documents[0].Tag()) + ". Expected an untagged map");
+  if (!Untagged(document)) {
+    throw ConfigError(file + ":" + LineOf(document.Mark()) + ": the document has the YAML tag " +
+                      ShownTag(document.Tag()) + ". Expected an untagged map");
   }
-  return documents[0];
+  return document;
 }
 
 // Only a distribution's position takes a tag (the study reader reads those from Raw nodes);

@@ -291,6 +291,16 @@ TEST(ConfigReaderTest, RejectsControlCharactersAndASecondDocument) {
               HasSubstr("f.yaml:2: a second YAML document (after ---)"));
 }
 
+// The fuzzer's find: yaml-cpp's LoadAll never returned on a ',' where a document's root starts.
+TEST(ConfigReaderTest, AStrayCommaAtTheTopIsASyntaxErrorNotAHang) {
+  for (const std::string text : {",\n", ",#nte_carloarls:\n4\n", "- a\n,\n", "a: 1\n--- ,\n", "&a ,\n"}) {
+    EXPECT_THAT(ErrorOf(text, [](ConfigMap&) {}), HasSubstr("f.yaml:")) << text;
+  }
+  EXPECT_THAT(ErrorOf(",\n", [](ConfigMap&) {}),
+              HasSubstr("f.yaml:1: YAML syntax error: text after the end of the document"));
+  EXPECT_THAT(ErrorOf("a: 1\n--- ,\n", [](ConfigMap&) {}), HasSubstr("f.yaml:2: a second YAML document (after ---)"));
+}
+
 // Issue 14: a map whose reader marks nothing as known said "(known keys here: )".
 TEST(ConfigReaderTest, AnUnknownKeyWhereNoneIsKnownSaysSo) {
   EXPECT_THAT(ErrorOf("a: 1\n", [](ConfigMap& m) { m.RejectUnknownKeys(); }),
