@@ -2,9 +2,10 @@
 # perch set-up: installs Debian packages when missing, builds an optimised SUNDIALS from Debian's
 # own source package (Debian's binary build is compiled without -O2), builds perch, then runs
 # the requested job.
-#   bash setup.sh run [ARGS...]   set up, build, run `perch ARGS...` (no ARGS: the embedded default study)
-#   bash setup.sh test            set up, build, run the whole test suite through CTest
-#   bash setup.sh build           set up and build only
+#   bash setup.sh run [ARGS...]   install the run-time packages, build perch alone, run `perch ARGS...`
+#                                 (no ARGS: the embedded default study)
+#   bash setup.sh test            install everything, build everything, run the whole test suite (CTest)
+#   bash setup.sh build           install everything and build everything (tests, benchmarks, MPI)
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 mode=${1:-build}
@@ -16,22 +17,36 @@ jobs=$(nproc 2>/dev/null || echo 2)
 say() { printf 'setup: %s\n' "$*" >&2; }
 as_root() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }
 
-packages=(build-essential cmake pkg-config ca-certificates dpkg-dev xz-utils
-  libeigen3-dev libsundials-dev libsuitesparse-dev libyaml-cpp-dev libcli11-dev
-  nlohmann-json3-dev libtbb-dev libboost-dev librandom123-dev libgtest-dev libgmock-dev
-  libbenchmark-dev libopenmpi-dev openmpi-bin python3 python3-numpy python3-matplotlib)
+# What each mode needs. `run` installs only what builds and runs `perch` (the report's figures
+# included); `test` and `build` add the test suite, the benchmarks and MPI.
+run_packages=(build-essential cmake pkg-config ca-certificates dpkg-dev xz-utils
+  libeigen3-dev libsuitesparse-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libtbb-dev
+  libboost-dev librandom123-dev python3 python3-numpy python3-matplotlib)
+test_packages=(libgtest-dev libgmock-dev libbenchmark-dev libsundials-dev libopenmpi-dev openmpi-bin)
+case "$mode" in
+  run) packages=("${run_packages[@]}") ;;
+  test | build) packages=("${run_packages[@]}" "${test_packages[@]}") ;;
+  *) say "unknown mode '$mode' (expected run, test or build)"; exit 2 ;;
+esac
 [ -n "${PERCH_EXTRA_PACKAGES:-}" ] && read -r -a extra <<<"$PERCH_EXTRA_PACKAGES" && packages+=("${extra[@]}")
 
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
+installed() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q 'install ok installed'; }
+install_missing() {
+  local missing=() p
+  for p in "$@"; do installed "$p" || missing+=("$p"); done
+  [ ${#missing[@]} -eq 0 ] && return 0
   say "installing ${missing[*]}"
   export DEBIAN_FRONTEND=noninteractive
   as_root apt-get update -qq
   as_root apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
-fi
+}
+
+# Each phase says how long it took, so a slow first set-up shows where the time went.
+phase_start=$SECONDS
+phase_done() { say "$1: $((SECONDS - phase_start)) s"; phase_start=$SECONDS; }
+
+install_missing "${packages[@]}"
+phase_done "packages"
 
 # Optimised SUNDIALS (see README, "Why perch builds its own SUNDIALS").
 sundials_prefix=$deps_dir/sundials
@@ -41,15 +56,29 @@ if [ ! -f "$sundials_prefix/.perch-built" ]; then
   else
     say "WARNING: could not build SUNDIALS from Debian's source package; falling back to Debian's"
     say "WARNING: binary libsundials, which is built without optimisation (about 2.5x slower per run)."
+    install_missing libsundials-dev
   fi
+  phase_done "SUNDIALS build"
 fi
 
-cmake -S "$here" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DPERCH_SUNDIALS_PREFIX="$sundials_prefix" >/dev/null
-cmake --build "$build_dir" -j "$jobs"
+# `run` builds the perch executable alone; a build folder that already has the tests keeps them.
+# MPI is looked for again when an earlier `run` configured the folder without OpenMPI installed.
+configure=(-DCMAKE_BUILD_TYPE=Release -DPERCH_SUNDIALS_PREFIX="$sundials_prefix")
+cache=$build_dir/CMakeCache.txt
+if [ "$mode" = run ]; then
+  [ -f "$cache" ] || configure+=(-DPERCH_BUILD_TESTS=OFF)
+  targets=(--target perch)
+else
+  configure+=(-DPERCH_BUILD_TESTS=ON)
+  [ -f "$cache" ] && grep -q '^PERCH_HAVE_MPI:INTERNAL=OFF' "$cache" && configure+=(-U 'MPI_*')
+  targets=()
+fi
+cmake -S "$here" -B "$build_dir" "${configure[@]}" >/dev/null
+cmake --build "$build_dir" -j "$jobs" "${targets[@]}"
+phase_done "perch build"
 
 case "$mode" in
   run) exec "$build_dir/perch" "$@" ;;
   test) cd "$build_dir" && exec ctest --output-on-failure -j "$jobs" "$@" ;;
   build) ;;
-  *) say "unknown mode '$mode' (expected run, test or build)"; exit 2 ;;
 esac

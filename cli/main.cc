@@ -11,6 +11,7 @@
 #include "cli/embedded_config.h"
 #include "cli/exit_codes.h"
 #include "cli/mc_command.h"
+#include "engine/mpi_ranks.h"
 
 namespace perch {
 namespace {
@@ -20,8 +21,9 @@ int Main(int argc, char** argv) {
                "With no subcommand, runs the embedded default study (" +
                std::string(kEmbeddedDefaultStudyName) + ") and writes perch-out/<study name>/."};
   app.set_version_flag("--version", std::string("perch ") + PERCH_VERSION +
-                                        (PERCH_SUNDIALS_OPTIMISED ? " (SUNDIALS: optimised build)"
-                                                                  : " (SUNDIALS: Debian binary, unoptimised)"));
+                                        (PERCH_SUNDIALS_OPTIMISED ? " (SUNDIALS: optimised build"
+                                                                  : " (SUNDIALS: Debian binary, unoptimised") +
+                                        (McRanks::Available() ? "; MPI: yes)" : "; MPI: no, build with OpenMPI for mpirun)"));
   app.require_subcommand(0, 1);
   app.footer("Exit codes: 0 success, 1 a check failed, 2 bad input or usage, 3 run-time failure (I/O, or another "
              "perch holds the output folder's lock), 4 finished but its target not reached (mc --until-halfwidth at "
