@@ -65,7 +65,10 @@ nlohmann::json RunInfoJson(const Study& study, const McRunReport& report, const 
           {"torn_bytes_dropped", dropped_bytes},
           {"runs_per_second",
            report.wall_seconds > 0 ? ran * study.controllers.size() / report.wall_seconds : 0.0},
-          {"interrupted", report.interrupted}};
+          {"interrupted", report.interrupted},
+          // getrusage's peak, summary and failures.csv included; under mpirun the writing rank's.
+          {"max_rss_bytes", MaxResidentBytes()},
+          {"max_rss_of", ranks > 1 ? "rank 0 (the rank that stores, summarises and writes)" : "this process"}};
 }
 
 // The lines printed above the statistics: a resume, and after them the --until-halfwidth verdict.
@@ -157,6 +160,8 @@ McFolderResult RunMonteCarloIntoFolder(const Study& study, const McFolderOptions
     }
     return fail(Status::Failure(message));
   }
+  // The envelope from contacts.bin; a shard's failures.csv is perch merge's to write.
+  if (Status s = FinishSummary(output, study, options.shard_count == 0, &summary); !s.ok()) return fail(s);
   SummaryProvenance provenance;
   provenance.config_hash = config_hash;
   provenance.engine_version = folder_run.engine_version;
@@ -243,7 +248,7 @@ int RunMcCommand(const McArguments& args, const CliContext& context) {
   if (!args.quiet && result.writer) {
     std::cout << PlanSummary(study) << result.summary_text;
     std::cout << (result.interrupted ? "INTERRUPTED: partial results (" : "wrote ") << out_dir
-              << "/{records.csv,summary.json,run_info.json,study.resolved.yaml}"
+              << "/{records.csv,contacts.bin,summary.json,failures.csv,run_info.json,study.resolved.yaml}"
               << (result.interrupted ? ", marked incomplete)" : "") << "\n";
   }
   // The report of a whole, finished run (a shard has no summary.json until perch merge).

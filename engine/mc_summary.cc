@@ -1,5 +1,7 @@
 #include "engine/mc_summary.h"
 
+#include <stdexcept>
+
 namespace perch {
 
 McSummary::McSummary(const Study& study) : study_(study), tallies_(study.controllers.size()) {
@@ -12,11 +14,10 @@ std::string ViolatedConstraintOf(const std::string& message) {
   return at == std::string::npos ? message : message.substr(at + marker.size());
 }
 
-void McSummary::Add(std::uint64_t first_index, std::span<const RunResult> results) {
+void McSummary::Add(std::uint64_t /*first_index*/, std::span<const RunResult> results) {
   const std::size_t variants = tallies_.size();
   const std::size_t samples = results.size() / variants;
   for (std::size_t j = 0; j < samples; ++j) {
-    const std::uint64_t index = first_index + j;
     const RunResult* invalid = nullptr;
     for (std::size_t k = 0; k < variants; ++k) {
       const RunResult& r = results[j * variants + k];
@@ -30,22 +31,18 @@ void McSummary::Add(std::uint64_t first_index, std::span<const RunResult> result
         continue;
       }
       if (r.verdict.success) ++t.successes;
-      if (r.outcome.kind == OutcomeKind::kWallClockLimit) t.wall_clock_indices.push_back(index);
+      if (r.outcome.kind == OutcomeKind::kWallClockLimit) ++t.wall_clock;
       if (!r.verdict.contact) {
-        t.no_contact_indices.push_back(index);
+        ++t.no_contact;
         continue;
       }
+      ++t.contacts;
       for (std::size_t c = 0; c < kCriterionCount; ++c) {
-        if (!(r.verdict.margins[c] >= 0.0)) {
-          ++t.criterion_failures[c];
-          t.failing_indices[c].push_back(index);
-        }
+        if (!(r.verdict.margins[c] >= 0.0)) ++t.criterion_failures[c];
       }
-      const ContactValues values = ContactQuantities(r.outcome);
-      for (std::size_t q = 0; q < kContactQuantityCount; ++q) t.contact_values[q].push_back(values[q]);
     }
     if (invalid != nullptr) {
-      invalid_indices_.push_back(index);
+      ++invalid_samples_;
       ++invalid_constraints_[ViolatedConstraintOf(invalid->outcome.message)];
       continue;  // in no paired count
     }
@@ -70,5 +67,34 @@ double McSummary::SuccessHalfWidth(std::size_t variant) const {
 }
 
 PairedTable McSummary::Paired(std::size_t a, std::size_t b) const { return paired_[a][b]; }
+
+bool McSummary::SetContactEnvelopes(const RepeatableScan& scan, std::string* error) {
+  std::vector<Envelope> streams;
+  if (!SummarizeEnvelopes(tallies_.size() * kContactQuantityCount, scan, kEnvelopeProbabilities, &streams, error)) {
+    return false;
+  }
+  std::vector<ContactEnvelope> envelopes(tallies_.size());
+  for (std::size_t k = 0; k < tallies_.size(); ++k) {
+    for (std::size_t q = 0; q < kContactQuantityCount; ++q) {
+      Envelope& e = streams[ContactStream(k, q)];
+      if (e.count != tallies_[k].contacts) {
+        *error = study_.controllers[k].name + " " + ToString(ContactQuantity(q)) + ": the contact values hold " +
+                 std::to_string(e.count) + " contacts, the tally " + std::to_string(tallies_[k].contacts) +
+                 " (expected the same samples)";
+        return false;
+      }
+      envelopes[k][q] = std::move(e);
+    }
+  }
+  envelopes_ = std::move(envelopes);
+  return true;
+}
+
+const ContactEnvelope& McSummary::envelope(std::size_t variant) const {
+  if (envelopes_.size() != tallies_.size()) {
+    throw std::logic_error("McSummary::envelope: SetContactEnvelopes has not run");
+  }
+  return envelopes_[variant];
+}
 
 }  // namespace perch

@@ -1,7 +1,10 @@
 // Robustness statistics of a Monte Carlo batch, accumulated block by block in sample order:
 // per variant the success rate with Wilson and Clopper-Pearson intervals, failures per criterion
-// and per outcome, the contact-state envelope with order-statistic quantile intervals, and the
-// failing sample indices; between variants the paired table and McNemar's exact test.
+// and per outcome, and the contact-state envelope with order-statistic quantile intervals; between
+// variants the paired table and McNemar's exact test. Its memory does not grow with the sample
+// count: it keeps counts only. The envelope's exact order statistics come from a repeatable scan of
+// the contact values (SetContactEnvelopes), which the caller keeps where it likes (perch mc: in the
+// run folder's contacts.bin, reports/contact_spill.h), and so do the failing samples' indices.
 // A sample whose dispersed plant or wind is not physical (outcome invalid_sample) is the sample's,
 // not a controller's: it is counted apart, with the constraint it violates, and every rate, interval
 // and paired count is over the valid samples only.
@@ -26,14 +29,24 @@ struct VariantTally {
   std::int64_t invalid = 0;  // outcome invalid_sample: not simulated, in no rate
   std::int64_t successes = 0;
   std::int64_t valid() const { return samples - invalid; }  // the denominator of every rate
+  std::int64_t contacts = 0;    // valid samples with contact: the count of every envelope quantity
+  std::int64_t no_contact = 0;  // valid samples without contact
+  std::int64_t wall_clock = 0;  // stopped by simulation.max_wall_seconds
   std::array<std::int64_t, kCriterionCount> criterion_failures{};  // among contacts
   std::map<std::string, std::int64_t> outcomes;                      // outcome name -> count
-  std::array<std::vector<double>, kContactQuantityCount> contact_values;  // per ContactQuantity, contacts only
-  std::array<std::vector<std::uint64_t>, kCriterionCount> failing_indices;
-  std::vector<std::uint64_t> no_contact_indices;  // valid samples without contact
-  std::vector<std::uint64_t> wall_clock_indices;  // stopped by simulation.max_wall_seconds
   std::int64_t steps = 0;
 };
+
+// The probabilities of the contact envelope's quantiles (summary.json, the printed table).
+inline constexpr double kEnvelopeProbabilities[] = {0.01, 0.05, 0.5, 0.95, 0.99};
+
+// Per ContactQuantity, the envelope of one variant's contacts.
+using ContactEnvelope = std::array<Envelope, kContactQuantityCount>;
+
+// The stream of variant k's quantity q in the scan SetContactEnvelopes reads.
+constexpr std::size_t ContactStream(std::size_t variant, std::size_t quantity) {
+  return variant * kContactQuantityCount + quantity;
+}
 
 class McSummary {
  public:
@@ -45,11 +58,18 @@ class McSummary {
   // Over the samples valid for both (the plant is the sample's, so that is every valid sample).
   PairedTable Paired(std::size_t a, std::size_t b) const;
 
-  // The invalid samples (invalid for some variant: in practice for all, since the plant and the
-  // wind are the sample's), in order, and how many violate each constraint (the text after
+  // The number of invalid samples (invalid for some variant: in practice for all, since the plant
+  // and the wind are the sample's) and how many violate each constraint (the text after
   // "Violated constraint: " of the outcome's message).
-  const std::vector<std::uint64_t>& invalid_indices() const { return invalid_indices_; }
+  std::int64_t invalid_samples() const { return invalid_samples_; }
   const std::map<std::string, std::int64_t>& invalid_constraints() const { return invalid_constraints_; }
+
+  // The contact envelopes, exact, from `scan`: every contact value of the samples added, stream
+  // ContactStream(k, q) for variant k and quantity q (SummarizeEnvelopes, engine/core/statistics.h).
+  // False with *error when the scan fails or its counts are not the tallies' contacts.
+  bool SetContactEnvelopes(const RepeatableScan& scan, std::string* error);
+  // Variant k's envelopes; SetContactEnvelopes must have run (always checked).
+  const ContactEnvelope& envelope(std::size_t variant) const;
 
   const Study& study() const { return study_; }
   std::size_t variants() const { return tallies_.size(); }
@@ -59,8 +79,9 @@ class McSummary {
   std::vector<VariantTally> tallies_;
   // paired_[a][b] for a < b, updated per sample.
   std::vector<std::vector<PairedTable>> paired_;
-  std::vector<std::uint64_t> invalid_indices_;
+  std::int64_t invalid_samples_ = 0;
   std::map<std::string, std::int64_t> invalid_constraints_;
+  std::vector<ContactEnvelope> envelopes_;  // empty until SetContactEnvelopes
 };
 
 // The constraint an invalid_sample's message names: the text after "Violated constraint: ", or the

@@ -19,7 +19,7 @@ class BlockWriter {
 
   SinkVerdict Write(std::uint64_t first, std::uint64_t samples, const std::string& bytes,
                     std::span<const RunResult> results) {
-    if (!sink_->Store(first, samples, bytes, &error_)) return SinkVerdict::kFailed;
+    if (!sink_->Store(first, samples, bytes, results, &error_)) return SinkVerdict::kFailed;
     summary_->Add(first, results);
     next_ = first + samples;
     if (progress_) progress_(next_);

@@ -71,8 +71,10 @@ class McRecordSink {
   // The results back from those bytes; false with *error when they are malformed.
   virtual bool Decode(std::uint64_t first, const std::string& bytes, std::vector<RunResult>* results,
                       std::uint64_t* samples, std::string* error) = 0;
-  // Keeps a block; blocks come in sample order. False with *error (e.g. disk full) stops the run.
-  virtual bool Store(std::uint64_t first, std::uint64_t samples, const std::string& bytes, std::string* error) = 0;
+  // Keeps a block (its bytes and its results, as above); blocks come in sample order. False with
+  // *error (e.g. disk full) stops the run.
+  virtual bool Store(std::uint64_t first, std::uint64_t samples, const std::string& bytes,
+                     std::span<const RunResult> results, std::string* error) = 0;
 };
 
 // Called on rank 0 after every stored block with one past the last sample stored.

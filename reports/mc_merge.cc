@@ -7,6 +7,7 @@
 #include "engine/core/text_file.h"
 #include "engine/mc_summary.h"
 #include "engine/study_reader.h"
+#include "reports/contact_spill.h"
 #include "reports/output_folder.h"
 #include "reports/records_checkpoint.h"
 #include "reports/records_csv.h"
@@ -106,10 +107,12 @@ Status LoadShardStudy(const Shard& head, Study* study) {
   return Status::Ok();
 }
 
-// Appends every shard's chunks, in order, to *records and to *summary; with both null, only checks
-// them (every checksum and row), as merge does before it touches the output folder.
+// Appends every shard's chunks, in order, to *records, their contact records to *contacts and
+// their rows to *summary; with all null, only checks them (every checksum and row, and that each
+// shard's contacts.bin holds its rows' contact records), as merge does before it touches the
+// output folder.
 Status CopyRecords(const std::vector<Shard>& shards, const RecordsLayout& layout, const std::string& preamble,
-                   RecordsCheckpoint* records, McSummary* summary) {
+                   RecordsCheckpoint* records, ContactSpill* contacts, McSummary* summary) {
   std::uint64_t next = 0;
   std::string error;
   bool write_failed = false;
@@ -118,12 +121,35 @@ Status CopyRecords(const std::vector<Shard>& shards, const RecordsLayout& layout
       return Status::BadInput(s.dir + ": shard " + std::to_string(s.info.shard) + " starts at sample " +
                               std::to_string(s.info.first_sample) + ", expected " + std::to_string(next));
     }
-    std::string shard_identity, parse_error;
+    std::string shard_identity, parse_error, contact_bytes;
     std::uint64_t shard_end = 0;
+    ContactSpillReader shard_contacts;
+    std::uint64_t contacts_first = 0, contact_records = 0;
+    const std::string contacts_path = s.dir + "/" + kContactsFileName;
+    if (!shard_contacts.Open(contacts_path, layout.controller_names.size(), &contacts_first, &contact_records, &error)) {
+      return Status::BadInput(error);
+    }
+    if (contacts_first != s.info.first_sample ||
+        contact_records != (s.info.end_sample - s.info.first_sample) * layout.controller_names.size()) {
+      return Status::BadInput(contacts_path + ": holds " + std::to_string(contact_records) + " records from sample " +
+                              std::to_string(contacts_first) + ", expected those of samples [" +
+                              std::to_string(s.info.first_sample) + ", " + std::to_string(s.info.end_sample) + ")");
+    }
     const ChunkVisitor visit = [&](std::uint64_t chunk_first, std::uint64_t chunk_samples, std::string_view rows) {
       std::vector<RunResult> parsed;
       std::uint64_t n = 0;
       if (!ParseRecordRows(layout, rows, chunk_first, &parsed, &n, &parse_error) || n != chunk_samples) return false;
+      contact_bytes.clear();
+      EncodeContactRecords(parsed, &contact_bytes);
+      if (!shard_contacts.Matches(contact_bytes)) {
+        parse_error = contacts_path + ": its records of samples from " + std::to_string(chunk_first) +
+                      " differ from records.csv's";
+        return false;
+      }
+      if (contacts != nullptr && !contacts->Append(contact_bytes, &error)) {
+        write_failed = true;
+        return false;
+      }
       if (summary != nullptr) summary->Add(chunk_first, parsed);
       if (records != nullptr && !records->Append(chunk_first, chunk_samples, rows, &error)) {
         write_failed = true;
@@ -168,18 +194,23 @@ MergeResult MergeShards(const MergeOptions& options) {
   const std::string preamble = RecordsCsvPreamble(head.info.columns);
   const std::uint64_t samples = head.info.provenance.samples_requested;
   // Every shard's records checked before the output folder is opened (and, with --force, cleared).
-  if (result.status = CopyRecords(shards, layout, preamble, nullptr, nullptr); !result.status.ok()) return result;
+  if (result.status = CopyRecords(shards, layout, preamble, nullptr, nullptr, nullptr); !result.status.ok()) {
+    return result;
+  }
   OutputFolder out;
   OutputFolderOptions out_options;
   out_options.dir = options.out_dir;
   out_options.command = "perch merge";
   out_options.force = options.force;
   out_options.inputs = options.shard_dirs;
-  out_options.writes = {kRecordsFileName, kChunksFileName, "study.resolved.yaml", "summary.json", "run_info.json"};
+  out_options.writes = {kRecordsFileName,      kChunksFileName, kContactsFileName, kFailuresFileName,
+                        "study.resolved.yaml", "summary.json",  "run_info.json"};
   if (result.status = out.Open(out_options); !result.status.ok()) return result;
   RecordsCheckpoint records;
   std::string error;
-  if (!out.ClaimAll({kRecordsFileName, kChunksFileName}, &error)) {
+  ContactSpill contacts;
+  if (!out.ClaimAll({kRecordsFileName, kChunksFileName, kContactsFileName}, &error) ||
+      !contacts.Create(out.Path(kContactsFileName), 0, study.controllers.size(), &error)) {
     result.status = Status::Failure(error);
     return result;
   }
@@ -190,14 +221,21 @@ MergeResult MergeShards(const MergeOptions& options) {
     return result;
   }
   McSummary summary(study);
-  if (result.status = CopyRecords(shards, layout, preamble, &records, &summary); !result.status.ok()) return result;
-  if (!records.Close(&error)) {
+  if (result.status = CopyRecords(shards, layout, preamble, &records, &contacts, &summary); !result.status.ok()) {
+    return result;
+  }
+  if (!records.Close(&error) || !contacts.Close(&error)) {
     result.status = Status::Failure(error);
     return result;
   }
+  if (result.status = FinishSummary(&out, study, true, &summary); !result.status.ok()) return result;
   SummaryProvenance provenance = head.info.provenance;
   provenance.complete = true;
-  const nlohmann::json info = {{"merged_from", options.shard_dirs}, {"shards", head.info.shards}, {"samples", samples}};
+  const nlohmann::json info = {{"merged_from", options.shard_dirs},
+                               {"shards", head.info.shards},
+                               {"samples", samples},
+                               {"max_rss_bytes", MaxResidentBytes()},
+                               {"max_rss_of", "this perch merge process"}};
   if (!out.WriteFile("study.resolved.yaml", head.resolved_yaml, &error) ||
       !out.WriteFile("summary.json", SummaryJson(summary, provenance).dump(2) + "\n", &error) ||
       !out.WriteFile("run_info.json", info.dump(2) + "\n", &error)) {

@@ -26,8 +26,23 @@ bool EnsureDirectory(const std::string& dir, std::string* error) {
 }
 
 bool WriteFileAtomically(const std::string& path, const std::string& content, std::string* error) {
-  // The rename below would replace a FIFO, a device or a symlink (or an empty folder) with a regular
-  // file: refuse anything at `path` that is not one.
+  AtomicFileWriter writer;
+  return writer.Open(path, error) && writer.Append(content, error) && writer.Commit(error);
+}
+
+AtomicFileWriter::~AtomicFileWriter() { Discard(); }
+
+void AtomicFileWriter::Discard() {
+  if (fd_ < 0) return;
+  ::close(fd_);
+  ::unlink(temporary_.c_str());
+  fd_ = -1;
+}
+
+bool AtomicFileWriter::Open(const std::string& path, std::string* error) {
+  Discard();
+  // The rename in Commit would replace a FIFO, a device or a symlink (or an empty folder) with a
+  // regular file: refuse anything at `path` that is not one.
   struct stat st {};
   if (::lstat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
     *error = path + ": exists and is not a regular file (" +
@@ -38,32 +53,42 @@ bool WriteFileAtomically(const std::string& path, const std::string& content, st
              "): perch does not write through it or replace it";
     return false;
   }
-  const std::string temporary = path + ".tmp." + std::to_string(::getpid());
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) {
+  path_ = path;
+  temporary_ = path + ".tmp." + std::to_string(::getpid());
+  fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) {
     *error = path + ": cannot write: " + std::strerror(errno);
     return false;
   }
+  return true;
+}
+
+bool AtomicFileWriter::Append(std::string_view bytes, std::string* error) {
   std::size_t written = 0;
-  while (written < content.size()) {
-    const ssize_t n = ::write(fd, content.data() + written, content.size() - written);
+  while (written < bytes.size()) {
+    const ssize_t n = ::write(fd_, bytes.data() + written, bytes.size() - written);
     if (n < 0) {
       if (errno == EINTR) continue;
-      *error = path + ": write failed: " + std::strerror(errno);
-      ::close(fd);
-      ::unlink(temporary.c_str());
+      *error = path_ + ": write failed: " + std::strerror(errno);
+      Discard();
       return false;
     }
     written += static_cast<std::size_t>(n);
   }
+  return true;
+}
+
+bool AtomicFileWriter::Commit(std::string* error) {
+  const int fd = fd_;
+  fd_ = -1;
   if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    *error = path + ": write failed: " + std::strerror(errno);
-    ::unlink(temporary.c_str());
+    *error = path_ + ": write failed: " + std::strerror(errno);
+    ::unlink(temporary_.c_str());
     return false;
   }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    *error = path + ": cannot rename into place: " + std::strerror(errno);
-    ::unlink(temporary.c_str());
+  if (std::rename(temporary_.c_str(), path_.c_str()) != 0) {
+    *error = path_ + ": cannot rename into place: " + std::strerror(errno);
+    ::unlink(temporary_.c_str());
     return false;
   }
   return true;

@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <filesystem>
 
+#include <sys/resource.h>
+
 #include "engine/core/config_reader.h"
 #include "engine/core/format.h"
 #include "engine/core/text_file.h"
+#include "reports/summary_report.h"
 
 namespace perch {
 
@@ -43,14 +46,15 @@ Status RunFolder::Open(const RunFolderOptions& options, const std::string& ident
   folder.resumable = true;
   folder.inputs = options.inputs;
   folder.writes = options.writes;
-  for (const char* name : {"records.csv", "records.chunks", "study.resolved.yaml", "run_info.json"}) {
+  for (const char* name : {kRecordsFileName, kChunksFileName, kContactsFileName, kFailuresFileName,
+                           "study.resolved.yaml", "run_info.json"}) {
     folder.writes.push_back(name);
   }
   if (Status s = output->Open(folder); !s.ok()) return s;
   std::error_code ec;
   if (options.resume) {
     // What a resume reads must be a regular file: a FIFO would hang it, a symlink lead elsewhere.
-    for (const char* name : {kChunksFileName, kRecordsFileName, "study.resolved.yaml"}) {
+    for (const char* name : {kChunksFileName, kRecordsFileName, kContactsFileName, "study.resolved.yaml"}) {
       const auto status = std::filesystem::symlink_status(dir_ + "/" + name, ec);
       if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
         return Status::BadInput(dir_ + "/" + name + ": exists and is not a regular file, so the run there cannot "
@@ -107,6 +111,17 @@ Status RunFolder::Resume(const std::string& identity, std::uint64_t first, McSum
                             " was started with: " + difference +
                             ". Resume with the same study and options, or use --force to start over");
   }
+  // contacts.bin must hold every intact chunk's contact records: a chunk whose records it lacks
+  // (a kill between the two files) or that differ is redone.
+  const std::string contacts_path = dir_ + "/" + kContactsFileName;
+  ContactSpillReader contacts;
+  std::uint64_t contacts_first = 0, contact_records = 0;
+  std::string error;
+  if (!contacts.Open(contacts_path, study_.controllers.size(), &contacts_first, &contact_records, &error) ||
+      contacts_first != first) {
+    return Status::BadInput("--resume refused: " + (error.empty() ? contacts_path + ": starts at another sample" : error) +
+                            "; a run of an older perch (without contacts.bin) cannot be resumed: use --force to start over");
+  }
   const ChunkVisitor visit = [&](std::uint64_t chunk_first, std::uint64_t chunk_samples, std::string_view rows) {
     std::vector<RunResult> parsed;
     std::uint64_t n = 0;
@@ -116,15 +131,18 @@ Status RunFolder::Resume(const std::string& identity, std::uint64_t first, McSum
       redid_older_records_ = true;
       return false;  // ends the intact part here: redone as today's perch records it
     }
+    contact_bytes_.clear();
+    EncodeContactRecords(parsed, &contact_bytes_);
+    if (!contacts.Matches(contact_bytes_)) return false;
     summary->Add(chunk_first, parsed);
     return true;
   };
   bool incompatible = false;
-  std::string error;
   if (!records_.Resume(dir_, RecordsCsvPreamble(columns_), identity, first, visit, &start_, &dropped_bytes_,
                        &incompatible, &error)) {
     return incompatible ? Status::BadInput("--resume refused: " + error) : Status::Failure(error);
   }
+  if (!contacts_.Reopen(contacts_path, first, study_.controllers.size(), start_, &error)) return Status::Failure(error);
   resumed_ = true;
   return Status::Ok();
 }
@@ -132,7 +150,8 @@ Status RunFolder::Resume(const std::string& identity, std::uint64_t first, McSum
 Status RunFolder::Start(const std::string& identity, std::uint64_t first) {
   std::string error;
   if (!output_->WriteFile("study.resolved.yaml", study_.resolved_yaml, &error) ||
-      !output_->ClaimAll({kRecordsFileName, kChunksFileName}, &error) ||
+      !output_->ClaimAll({kRecordsFileName, kChunksFileName, kContactsFileName}, &error) ||
+      !contacts_.Create(dir_ + "/" + kContactsFileName, first, study_.controllers.size(), &error) ||
       !records_.Create(dir_, RecordsCsvPreamble(columns_), identity, first, &error)) {
     return Status::Failure(error);
   }
@@ -149,8 +168,37 @@ bool RunFolder::Decode(std::uint64_t first, const std::string& bytes, std::vecto
   return ParseRecordRows(layout_, bytes, first, results, samples, error);
 }
 
-bool RunFolder::Store(std::uint64_t first, std::uint64_t samples, const std::string& bytes, std::string* error) {
-  return records_.Append(first, samples, bytes, error);
+bool RunFolder::Store(std::uint64_t first, std::uint64_t samples, const std::string& bytes,
+                      std::span<const RunResult> results, std::string* error) {
+  // The contact records first: the records chunk's manifest line is what makes a block done.
+  contact_bytes_.clear();
+  EncodeContactRecords(results, &contact_bytes_);
+  return contacts_.Append(contact_bytes_, error) && records_.Append(first, samples, bytes, error);
+}
+
+Status FinishSummary(OutputFolder* output, const Study& study, bool write_failures, McSummary* summary) {
+  const std::string contacts = output->Path(kContactsFileName);
+  std::string error;
+  if (!summary->SetContactEnvelopes(ContactScan(contacts, study.controllers.size()), &error)) {
+    return Status::Failure("the contact envelope: " + error);
+  }
+  if (!write_failures) return Status::Ok();
+  std::uint64_t rows = 0;
+  if (!output->Claim(kFailuresFileName, &error) ||
+      !WriteFailuresCsv(contacts, study, output->Path(kFailuresFileName), &rows, &error)) {
+    return Status::Failure(error);
+  }
+  if (rows != FailureCount(*summary)) {
+    return Status::Failure(output->Path(kFailuresFileName) + ": internal error: " + std::to_string(rows) +
+                           " rows, the summary counts " + std::to_string(FailureCount(*summary)) + " failed runs");
+  }
+  return Status::Ok();
+}
+
+std::uint64_t MaxResidentBytes() {
+  struct rusage usage {};
+  if (::getrusage(RUSAGE_SELF, &usage) != 0) return 0;
+  return static_cast<std::uint64_t>(usage.ru_maxrss) * 1024;  // Linux: KiB
 }
 
 Status RunFolder::WriteResults(const std::string& name, const nlohmann::json& results, const nlohmann::json& run_info) {

@@ -1,6 +1,7 @@
 // The output folder of `perch mc`: records.csv streamed in checksummed chunks
-// (reports/records_checkpoint.h), the resolved study, and at the end summary.json (or shard.json for
-// `--shard K/N`) and run_info.json. RunFolder is the McRecordSink of engine/monte_carlo.h: it turns
+// (reports/records_checkpoint.h) with the contact quantities beside it in contacts.bin
+// (reports/contact_spill.h), the resolved study, and at the end summary.json and failures.csv (or
+// shard.json for `--shard K/N`) and run_info.json. RunFolder is the McRecordSink of engine/monte_carlo.h: it turns
 // blocks into record rows, and on --resume replays the intact chunks into the summary. The folder's
 // rules (lock, manifest, --force, --resume) are reports/output_folder.h's.
 #pragma once
@@ -13,6 +14,7 @@
 
 #include "engine/core/status.h"
 #include "engine/monte_carlo.h"
+#include "reports/contact_spill.h"
 #include "reports/output_folder.h"
 #include "reports/records_checkpoint.h"
 #include "reports/records_csv.h"
@@ -36,6 +38,13 @@ std::string RunIdentity(const std::string& config_hash, const std::vector<InputF
 // The first difference between two resolved studies, as "KEY: A (before) vs B (now)"; empty when equal.
 std::string DescribeStudyDifference(const std::string& before_yaml, const std::string& now_yaml);
 
+// The end of a run, a resume or a merge: the contact envelopes of *summary from `output`'s
+// contacts.bin and, with write_failures, failures.csv from it (one row per run that did not succeed).
+Status FinishSummary(OutputFolder* output, const Study& study, bool write_failures, McSummary* summary);
+
+// The peak resident memory of this process so far (getrusage's ru_maxrss), in bytes.
+std::uint64_t MaxResidentBytes();
+
 class RunFolder : public McRecordSink {
  public:
   RunFolder(const Study& study, const std::vector<PerturbationTarget>& columns);
@@ -57,9 +66,10 @@ class RunFolder : public McRecordSink {
               std::string* bytes) override;
   bool Decode(std::uint64_t first, const std::string& bytes, std::vector<RunResult>* results, std::uint64_t* samples,
               std::string* error) override;
-  bool Store(std::uint64_t first, std::uint64_t samples, const std::string& bytes, std::string* error) override;
+  bool Store(std::uint64_t first, std::uint64_t samples, const std::string& bytes, std::span<const RunResult> results,
+             std::string* error) override;
 
-  bool Close(std::string* error) { return records_.Close(error); }
+  bool Close(std::string* error) { return records_.Close(error) && contacts_.Close(error); }
   // Writes `name` (summary.json or shard.json) and run_info.json.
   Status WriteResults(const std::string& name, const nlohmann::json& results, const nlohmann::json& run_info);
 
@@ -71,6 +81,8 @@ class RunFolder : public McRecordSink {
   std::vector<PerturbationTarget> columns_;
   RecordsLayout layout_;
   RecordsCheckpoint records_;
+  ContactSpill contacts_;
+  std::string contact_bytes_;
   std::string dir_;
   OutputFolder* output_ = nullptr;
   std::uint64_t start_ = 0;

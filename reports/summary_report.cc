@@ -5,19 +5,18 @@
 #include <sstream>
 
 #include "engine/core/format.h"
+#include "reports/contact_spill.h"
 
 namespace perch {
 namespace {
 
-constexpr double kEnvelopeProbabilities[] = {0.01, 0.05, 0.5, 0.95, 0.99};
-
 nlohmann::json NumberOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 // Per contact quantity: count, min, max and the quantiles with their 95 % intervals.
-nlohmann::json EnvelopeJson(const VariantTally& t) {
+nlohmann::json EnvelopeJson(const ContactEnvelope& envelopes) {
   nlohmann::json envelope = nlohmann::json::object();
   for (std::size_t q = 0; q < kContactQuantityCount; ++q) {
-    const Envelope e = SummarizeEnvelope(t.contact_values[q], kEnvelopeProbabilities);
+    const Envelope& e = envelopes[q];
     nlohmann::json quantiles = nlohmann::json::array();
     for (const QuantileEstimate& qe : e.quantiles) {
       quantiles.push_back({{"p", qe.probability},
@@ -35,7 +34,9 @@ double SuccessRate(const VariantTally& t) {
   return t.valid() > 0 ? static_cast<double>(t.successes) / static_cast<double>(t.valid()) : 0.0;
 }
 
-nlohmann::json VariantJson(const Study& study, std::size_t k, const VariantTally& t) {
+nlohmann::json VariantJson(const McSummary& summary, std::size_t k) {
+  const Study& study = summary.study();
+  const VariantTally& t = summary.tally(k);
   const Interval wilson = WilsonInterval(t.successes, t.valid());
   const Interval cp = ClopperPearsonInterval(t.successes, t.valid());
   nlohmann::json v;
@@ -50,15 +51,10 @@ nlohmann::json VariantJson(const Study& study, std::size_t k, const VariantTally
   v["clopper_pearson_95"] = {cp.lower, cp.upper};
   v["outcomes"] = t.outcomes;
   nlohmann::json failures = nlohmann::json::object();
-  nlohmann::json failing = nlohmann::json::object();
-  for (std::size_t c = 0; c < kCriterionCount; ++c) {
-    failures[ToString(Criterion(c))] = t.criterion_failures[c];
-    failing[ToString(Criterion(c))] = t.failing_indices[c];
-  }
-  failing["no_contact"] = t.no_contact_indices;
+  for (std::size_t c = 0; c < kCriterionCount; ++c) failures[ToString(Criterion(c))] = t.criterion_failures[c];
   v["criterion_failures"] = failures;
-  v["failing_samples"] = failing;
-  v["contact_envelope"] = EnvelopeJson(t);
+  v["no_contact"] = t.no_contact;
+  v["contact_envelope"] = EnvelopeJson(summary.envelope(k));
   v["solver_steps"] = t.steps;
   const FlightComputer& fc = study.controllers[k].flight_computer;
   nlohmann::json noise = nlohmann::json::object();
@@ -87,7 +83,7 @@ nlohmann::json PairedJson(const McSummary& summary) {
       pairs.push_back({{"a", study.controllers[a].name},
                        {"b", study.controllers[b].name},
                        {"valid_samples", p.both + p.only_a + p.only_b + p.neither},
-                       {"invalid_samples", summary.invalid_indices().size()},
+                       {"invalid_samples", summary.invalid_samples()},
                        {"both_succeed", p.both},
                        {"only_a", p.only_a},
                        {"only_b", p.only_b},
@@ -104,18 +100,28 @@ nlohmann::json PairedJson(const McSummary& summary) {
   return pairs;
 }
 
-// The samples whose dispersed plant or wind is not physical: which, and which constraint they break.
+// The samples whose dispersed plant or wind is not physical: how many break which constraint (which
+// samples: failures.csv, outcome invalid_sample).
 nlohmann::json InvalidJson(const McSummary& summary) {
   return {{"meaning", "the sample's dispersed plant or wind is not physical (outcome invalid_sample): not simulated, "
                       "left out of every success rate, interval, paired count and quantile"},
-          {"samples", summary.invalid_indices()},
+          {"samples_in", std::string(kFailuresFileName) + " (outcome invalid_sample)"},
           {"by_constraint", summary.invalid_constraints()}};
+}
+
+// Where the runs that did not succeed are listed, one row each: summary.json holds counts only.
+nlohmann::json FailuresJson(const McSummary& summary) {
+  return {{"file", kFailuresFileName},
+          {"rows", FailureCount(summary)},
+          {"columns", {"sample", "controller", "outcome", "criteria"}},
+          {"meaning", "one row per run (sample, controller) that did not succeed, in sample order; criteria: the "
+                      "failing criteria among contacts joined by ';', no_contact, or invalid_sample"}};
 }
 
 // "invalid samples: 30 of 100 (...): mass_kg > 0 30", or nothing when every sample is valid.
 std::string InvalidText(const McSummary& summary) {
-  if (summary.invalid_indices().empty()) return "";
-  std::string text = "invalid samples: " + std::to_string(summary.invalid_indices().size()) + " of " +
+  if (summary.invalid_samples() == 0) return "";
+  std::string text = "invalid samples: " + std::to_string(summary.invalid_samples()) + " of " +
                      std::to_string(summary.tally(0).samples) +
                      " (dispersed plant or wind not physical: not simulated, in no rate below):";
   for (const auto& [constraint, count] : summary.invalid_constraints()) {
@@ -126,6 +132,14 @@ std::string InvalidText(const McSummary& summary) {
 }
 
 }  // namespace
+
+std::uint64_t FailureCount(const McSummary& summary) {
+  std::uint64_t failed = 0;
+  for (std::size_t k = 0; k < summary.variants(); ++k) {
+    failed += static_cast<std::uint64_t>(summary.tally(k).samples - summary.tally(k).successes);
+  }
+  return failed;
+}
 
 nlohmann::json SummaryJson(const McSummary& summary, const SummaryProvenance& provenance) {
   const Study& study = summary.study();
@@ -139,24 +153,26 @@ nlohmann::json SummaryJson(const McSummary& summary, const SummaryProvenance& pr
   doc["samples_requested"] = provenance.samples_requested;
   doc["samples"] = summary.variants() == 0 ? 0 : summary.tally(0).samples;
   doc["valid_samples"] = summary.variants() == 0 ? 0 : summary.tally(0).valid();
-  doc["invalid_samples"] = summary.invalid_indices().size();
+  doc["invalid_samples"] = summary.invalid_samples();
   doc["invalid"] = InvalidJson(summary);
+  doc["failures"] = FailuresJson(summary);
   doc["complete"] = provenance.complete;
   nlohmann::json variants = nlohmann::json::array();
-  for (std::size_t k = 0; k < summary.variants(); ++k) variants.push_back(VariantJson(study, k, summary.tally(k)));
+  for (std::size_t k = 0; k < summary.variants(); ++k) variants.push_back(VariantJson(summary, k));
   doc["variants"] = variants;
   doc["disturbances"] = DisturbancesJson(study);
   doc["paired"] = PairedJson(summary);
   // Only when it happened, so a summary without it stays what it always was.
   nlohmann::json wall = nlohmann::json::object();
   for (std::size_t k = 0; k < summary.variants(); ++k) {
-    if (!summary.tally(k).wall_clock_indices.empty()) wall[study.controllers[k].name] = summary.tally(k).wall_clock_indices;
+    if (summary.tally(k).wall_clock > 0) wall[study.controllers[k].name] = summary.tally(k).wall_clock;
   }
   if (!wall.empty()) {
     doc["reproducible"] = false;
     doc["not_reproducible"] = {{"reason", "runs stopped by simulation.max_wall_seconds, a wall-clock limit: another "
                                           "machine or load may stop other runs"},
-                               {"samples", wall}};
+                               {"runs", wall},
+                               {"samples_in", std::string(kFailuresFileName) + " (outcome wall_clock_limit)"}};
   }
   return doc;
 }
@@ -188,7 +204,7 @@ std::string SummaryText(const McSummary& summary) {
                   "median", "q95", "q99", "max");
     out << line;
     for (std::size_t q = 0; q < kContactQuantityCount; ++q) {
-      const Envelope e = SummarizeEnvelope(t.contact_values[q], kEnvelopeProbabilities);
+      const Envelope& e = summary.envelope(k)[q];
       if (e.count == 0) continue;
       std::snprintf(line, sizeof(line), "  %-10s %10.4f %10.4f %10.4f %10.4f %10.4f %10.4f %10.4f\n",
                     ToString(ContactQuantity(q)).c_str(), e.min, e.quantiles[0].value, e.quantiles[1].value,
@@ -207,7 +223,7 @@ std::string SummaryText(const McSummary& summary) {
                     static_cast<long long>(p.both), study.controllers[a].name.c_str(),
                     static_cast<long long>(p.only_a), study.controllers[b].name.c_str(),
                     static_cast<long long>(p.only_b), static_cast<long long>(p.neither),
-                    summary.invalid_indices().size(), PValueText(m.p_two_sided, m.log10_p_two_sided).c_str());
+                    static_cast<std::size_t>(summary.invalid_samples()), PValueText(m.p_two_sided, m.log10_p_two_sided).c_str());
       out << line;
     }
   }

@@ -13,7 +13,10 @@ namespace perch {
 
 // 2: success rates, intervals and paired counts over the valid samples; valid_samples,
 // invalid_samples and `invalid` (issue 13).
-inline constexpr int kSummarySchemaVersion = 2;
+// 3: no per-sample content (issue 15): the failing samples, the invalid ones and those stopped by the
+// wall clock are rows of failures.csv ("failures"); per variant "no_contact", per controller the
+// count of wall-clock runs ("not_reproducible"."runs").
+inline constexpr int kSummarySchemaVersion = 3;
 
 struct SummaryProvenance {
   std::string config_hash;
@@ -24,6 +27,10 @@ struct SummaryProvenance {
   std::string sampler;
 };
 
+// The runs (sample, controller) that did not succeed: the rows of failures.csv.
+std::uint64_t FailureCount(const McSummary& summary);
+
+// Both need the summary's contact envelopes (McSummary::SetContactEnvelopes).
 nlohmann::json SummaryJson(const McSummary& summary, const SummaryProvenance& provenance);
 std::string SummaryText(const McSummary& summary);
 

@@ -3,6 +3,7 @@
 #include "engine/core/statistics.h"
 
 #include <algorithm>
+#include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstddef>
@@ -205,29 +206,32 @@ std::optional<std::int64_t> SmallestUpperRank(std::int64_t n, double p, double b
   return good;
 }
 
-// Hyndman-Fan type 7 on sorted, finite, non-empty values, evaluated as numpy does
-// (numpy/lib/function_base.py, _quantile and _lerp): interpolate from the nearer end point so
-// that gamma = 1 returns the upper value exactly.
-double Type7Quantile(std::span<const double> sorted, double probability) {
-  const std::size_t n = sorted.size();
+// Hyndman-Fan type 7 on n >= 1 sorted, finite values, the i-th (0-based) of which is at(i),
+// evaluated as numpy does (numpy/lib/function_base.py, _quantile and _lerp): interpolate from the
+// nearer end point so that gamma = 1 returns the upper value exactly.
+template <class OrderStatistic>
+double Type7Quantile(std::size_t n, const OrderStatistic& at, double probability) {
   const double virtual_index = static_cast<double>(n - 1) * probability;
-  if (virtual_index >= static_cast<double>(n - 1)) return sorted[n - 1];
+  if (virtual_index >= static_cast<double>(n - 1)) return at(n - 1);
   const double previous_index = std::floor(virtual_index);
   const auto j = static_cast<std::size_t>(previous_index);
   const double gamma = virtual_index - previous_index;
-  const double a = sorted[j];
-  const double b = sorted[j + 1];
+  const double a = at(j);
+  const double b = at(j + 1);
   const double difference = b - a;
   if (gamma >= 0.5) return b - difference * (1.0 - gamma);
   return a + difference * gamma;
 }
 
-QuantileEstimate EstimateQuantileUnchecked(std::span<const double> sorted, double probability,
-                                           double confidence) {
-  const auto n = static_cast<std::int64_t>(sorted.size());
+// The estimate from n >= 1 order statistics, the i-th (0-based) of which is at(i): the same code
+// for values in memory (at = sorted[i]) and for values selected from a scan (SummarizeEnvelopes),
+// which first runs it with an `at` that records the ranks it asks for.
+template <class OrderStatistic>
+QuantileEstimate EstimateQuantileFrom(std::size_t size, const OrderStatistic& at, double probability,
+                                      double confidence) {
+  const auto n = static_cast<std::int64_t>(size);
   const double alpha = 1.0 - confidence;
-  QuantileEstimate estimate{probability, Type7Quantile(sorted, probability), sorted.front(),
-                            sorted.back(), false};
+  QuantileEstimate estimate{probability, Type7Quantile(size, at, probability), at(0), at(size - 1), false};
 
   std::optional<std::int64_t> lower_rank = LargestLowerRank(n, probability, 0.5 * alpha);
   std::optional<std::int64_t> upper_rank = SmallestUpperRank(n, probability, 0.5 * alpha);
@@ -249,10 +253,15 @@ QuantileEstimate EstimateQuantileUnchecked(std::span<const double> sorted, doubl
       exact = true;
     }
   }
-  if (lower_rank) estimate.lower = sorted[static_cast<std::size_t>(*lower_rank - 1)];
-  if (upper_rank) estimate.upper = sorted[static_cast<std::size_t>(*upper_rank - 1)];
+  if (lower_rank) estimate.lower = at(static_cast<std::size_t>(*lower_rank - 1));
+  if (upper_rank) estimate.upper = at(static_cast<std::size_t>(*upper_rank - 1));
   estimate.interval_exact = exact;
   return estimate;
+}
+
+QuantileEstimate EstimateQuantileUnchecked(std::span<const double> sorted, double probability,
+                                           double confidence) {
+  return EstimateQuantileFrom(sorted.size(), [&](std::size_t i) { return sorted[i]; }, probability, confidence);
 }
 
 }  // namespace
@@ -373,6 +382,220 @@ Envelope SummarizeEnvelope(std::vector<double> values, std::span<const double> p
     envelope.quantiles.push_back(EstimateQuantileUnchecked(values, probability, confidence));
   }
   return envelope;
+}
+
+namespace {
+
+// A 64-bit key whose unsigned order is the order of the doubles (finite ones; -0.0 as +0.0).
+std::uint64_t OrderedKey(double value) {
+  if (value == 0.0) value = 0.0;
+  const auto bits = std::bit_cast<std::uint64_t>(value);
+  return (bits >> 63) != 0 ? ~bits : bits | (std::uint64_t{1} << 63);
+}
+
+double FromOrderedKey(std::uint64_t key) {
+  return std::bit_cast<double>((key >> 63) != 0 ? key & ~(std::uint64_t{1} << 63) : ~key);
+}
+
+constexpr int kDigitBits = 12;
+constexpr std::uint64_t kCollectAtMost = 4096;
+
+// The values of one stream whose keys share their top `depth` bits (`prefix`): a histogram of the
+// next digit, or (few values) the values themselves.
+struct SelectionCell {
+  std::size_t stream = 0;
+  int depth = 0;
+  std::uint64_t prefix = 0;
+  bool collect = false;
+  std::uint64_t lo = 0, hi = ~std::uint64_t{0};  // the key range
+  std::vector<std::uint64_t> histogram;
+  std::vector<double> values;
+  int Width() const { return std::min(kDigitBits, 64 - depth); }
+};
+
+// One wanted order statistic: rank_in_cell among the values of its current cell.
+struct SelectionTarget {
+  std::size_t stream = 0;
+  std::uint64_t rank = 0;  // 0-based among all of the stream's values
+  std::uint64_t rank_in_cell = 0;
+  std::uint64_t cell_count = 0;
+  int depth = 0;
+  std::uint64_t prefix = 0;
+  bool done = false;
+  double value = 0.0;
+};
+
+SelectionCell MakeCell(std::size_t stream, int depth, std::uint64_t prefix, std::uint64_t count) {
+  SelectionCell cell;
+  cell.stream = stream;
+  cell.depth = depth;
+  cell.prefix = prefix;
+  if (depth > 0) {
+    cell.lo = prefix << (64 - depth);
+    cell.hi = depth == 64 ? cell.lo : cell.lo | ((std::uint64_t{1} << (64 - depth)) - 1);
+  }
+  cell.collect = count <= kCollectAtMost;
+  if (!cell.collect) cell.histogram.assign(std::size_t{1} << cell.Width(), 0);
+  return cell;
+}
+
+struct StreamTotals {
+  std::uint64_t count = 0;
+  double min = 0.0, max = 0.0;
+  bool finite = true;
+};
+
+// One scan into the cells (per stream, sorted by key range and disjoint); with totals, counts too.
+bool FillCells(const RepeatableScan& scan, std::vector<std::vector<SelectionCell>>* by_stream,
+               std::vector<StreamTotals>* totals, std::string* error) {
+  const StreamChunkVisitor visit = [&](std::size_t stream, std::span<const double> values) {
+    std::vector<SelectionCell>& cells = (*by_stream)[stream];
+    StreamTotals& t = (*totals)[stream];
+    for (double v : values) {
+      if (!std::isfinite(v)) {
+        t.finite = false;
+        continue;
+      }
+      if (v == 0.0) v = 0.0;
+      if (t.count == 0 || v < t.min) t.min = v;
+      if (t.count == 0 || v > t.max) t.max = v;
+      ++t.count;
+      if (cells.empty()) continue;
+      const std::uint64_t key = OrderedKey(v);
+      auto it = std::upper_bound(cells.begin(), cells.end(), key,
+                                 [](std::uint64_t k, const SelectionCell& c) { return k < c.lo; });
+      if (it == cells.begin()) continue;
+      SelectionCell& cell = *--it;
+      if (key > cell.hi) continue;
+      if (cell.collect) {
+        cell.values.push_back(v);
+      } else {
+        ++cell.histogram[(key >> (64 - cell.depth - cell.Width())) & ((std::uint64_t{1} << cell.Width()) - 1)];
+      }
+    }
+  };
+  return scan(visit, error);
+}
+
+// Moves each target one digit down its cell's histogram, or takes its value from the collected ones.
+void AdvanceTargets(std::vector<std::vector<SelectionCell>>* by_stream, std::vector<SelectionTarget>* targets) {
+  for (SelectionTarget& target : *targets) {
+    if (target.done) continue;
+    std::vector<SelectionCell>& cells = (*by_stream)[target.stream];
+    SelectionCell* cell = nullptr;
+    for (SelectionCell& c : cells) {
+      if (c.depth == target.depth && c.prefix == target.prefix) cell = &c;
+    }
+    if (cell->collect) {
+      std::sort(cell->values.begin(), cell->values.end());  // sorted once: the others find it sorted
+      target.value = cell->values[target.rank_in_cell];
+      target.done = true;
+      continue;
+    }
+    std::uint64_t below = 0;
+    std::size_t digit = 0;
+    while (below + cell->histogram[digit] <= target.rank_in_cell) below += cell->histogram[digit++];
+    target.rank_in_cell -= below;
+    target.cell_count = cell->histogram[digit];
+    target.prefix = (target.prefix << cell->Width()) | digit;
+    target.depth += cell->Width();
+    if (target.depth == 64) {
+      target.value = FromOrderedKey(target.prefix);
+      target.done = true;
+    }
+  }
+}
+
+// The cells the unfinished targets are in, per stream, sorted by key range.
+std::vector<std::vector<SelectionCell>> CellsOf(std::size_t streams, const std::vector<SelectionTarget>& targets) {
+  std::vector<std::vector<SelectionCell>> by_stream(streams);
+  for (const SelectionTarget& t : targets) {
+    if (t.done) continue;
+    std::vector<SelectionCell>& cells = by_stream[t.stream];
+    const bool known = std::any_of(cells.begin(), cells.end(), [&](const SelectionCell& c) {
+      return c.depth == t.depth && c.prefix == t.prefix;
+    });
+    if (!known) cells.push_back(MakeCell(t.stream, t.depth, t.prefix, t.cell_count));
+  }
+  for (auto& cells : by_stream) {
+    std::sort(cells.begin(), cells.end(), [](const SelectionCell& a, const SelectionCell& b) { return a.lo < b.lo; });
+  }
+  return by_stream;
+}
+
+// The 0-based ranks the estimates of `probabilities` read from n order statistics.
+std::vector<std::uint64_t> WantedRanks(std::uint64_t n, std::span<const double> probabilities, double confidence) {
+  std::vector<std::uint64_t> ranks;
+  const auto record = [&](std::size_t i) {
+    ranks.push_back(i);
+    return 0.0;
+  };
+  for (double p : probabilities) EstimateQuantileFrom(n, record, p, confidence);
+  std::sort(ranks.begin(), ranks.end());
+  ranks.erase(std::unique(ranks.begin(), ranks.end()), ranks.end());
+  return ranks;
+}
+
+}  // namespace
+
+bool SummarizeEnvelopes(std::size_t streams, const RepeatableScan& scan, std::span<const double> probabilities,
+                        std::vector<Envelope>* envelopes, std::string* error, double confidence) {
+  constexpr std::string_view kFunction = "SummarizeEnvelopes";
+  CheckConfidence(kFunction, confidence);
+  for (std::size_t i = 0; i < probabilities.size(); ++i) {
+    CheckProbability(kFunction, "probabilities[" + std::to_string(i) + "]", probabilities[i]);
+  }
+  // First scan: counts, extremes and the top digit of every stream.
+  std::vector<std::vector<SelectionCell>> cells(streams);
+  for (std::size_t s = 0; s < streams; ++s) cells[s].push_back(MakeCell(s, 0, 0, kCollectAtMost + 1));
+  std::vector<StreamTotals> totals(streams);
+  if (!FillCells(scan, &cells, &totals, error)) return false;
+  std::vector<SelectionTarget> targets;
+  for (std::size_t s = 0; s < streams; ++s) {
+    if (!totals[s].finite) {
+      *error = "stream " + std::to_string(s) + " holds a value that is not finite (expected finite values only)";
+      return false;
+    }
+    if (totals[s].count == 0) continue;
+    for (std::uint64_t rank : WantedRanks(totals[s].count, probabilities, confidence)) {
+      SelectionTarget t;
+      t.stream = s;
+      t.rank = rank;
+      t.rank_in_cell = rank;
+      targets.push_back(t);
+    }
+  }
+  AdvanceTargets(&cells, &targets);
+  while (std::any_of(targets.begin(), targets.end(), [](const SelectionTarget& t) { return !t.done; })) {
+    cells = CellsOf(streams, targets);
+    std::vector<StreamTotals> again(streams);
+    if (!FillCells(scan, &cells, &again, error)) return false;
+    for (std::size_t s = 0; s < streams; ++s) {
+      if (again[s].count != totals[s].count) {
+        *error = "stream " + std::to_string(s) + " passed " + std::to_string(again[s].count) + " values, " +
+                 std::to_string(totals[s].count) + " the first time (expected the same values on every scan)";
+        return false;
+      }
+    }
+    AdvanceTargets(&cells, &targets);
+  }
+  envelopes->assign(streams, Envelope{0, std::numeric_limits<double>::quiet_NaN(),
+                                      std::numeric_limits<double>::quiet_NaN(), {}});
+  for (std::size_t s = 0; s < streams; ++s) {
+    Envelope& e = (*envelopes)[s];
+    e.count = static_cast<std::int64_t>(totals[s].count);
+    if (e.count == 0) continue;
+    e.min = totals[s].min;
+    e.max = totals[s].max;
+    const auto at = [&](std::size_t rank) {
+      for (const SelectionTarget& t : targets) {
+        if (t.stream == s && t.rank == rank) return t.value;
+      }
+      throw std::logic_error("SummarizeEnvelopes: internal error: rank " + std::to_string(rank) + " not selected");
+    };
+    for (double p : probabilities) e.quantiles.push_back(EstimateQuantileFrom(totals[s].count, at, p, confidence));
+  }
+  return true;
 }
 
 double TwoProportionUpperBoundOnDrop(std::int64_t successes_baseline,

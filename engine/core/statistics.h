@@ -3,7 +3,9 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <span>
+#include <string>
 #include <vector>
 
 namespace perch {
@@ -117,6 +119,25 @@ struct Envelope {
 // configuration fails on every batch).
 Envelope SummarizeEnvelope(std::vector<double> values, std::span<const double> probabilities,
                            double confidence = 0.95);
+
+// Values too many to hold (the contact quantities of 10^7 runs), read in chunks by a scan that can
+// be repeated: each call of the scan passes every value of every stream once, as spans of one
+// stream's values, and returns false with *error when it cannot (a file that went bad).
+using StreamChunkVisitor = std::function<void(std::size_t stream, std::span<const double> values)>;
+using RepeatableScan = std::function<bool(const StreamChunkVisitor& visit, std::string* error)>;
+
+// SummarizeEnvelope of each of `streams` streams, with exact order statistics, in memory bounded
+// independently of the count: the first scan counts each stream and takes its min and max and a
+// histogram of the top 12 bits of an order-preserving 64-bit key of each value; each further scan
+// narrows every wanted order statistic to the next 12 bits of its key within its bucket, and once a
+// bucket holds at most 4096 values it collects and sorts them. About four scans; at most about
+// 64 KiB per wanted order statistic (5 quantiles: at most 20 per stream). The results are those of
+// SummarizeEnvelope on all of a stream's values, bit for bit, except that -0.0 counts as +0.0 (which
+// std::sort leaves in either order). A non-finite value is an error (false, *error naming the stream),
+// as are a failed scan and a scan that passes a different count the second time.
+// Bad probabilities or confidence throw as in SummarizeEnvelope.
+bool SummarizeEnvelopes(std::size_t streams, const RepeatableScan& scan, std::span<const double> probabilities,
+                        std::vector<Envelope>* envelopes, std::string* error, double confidence = 0.95);
 
 // One-sided upper confidence bound on p_baseline - p_candidate (the drop in success rate),
 // by Newcombe's hybrid score method (Newcombe 1998, "Interval estimation for the difference

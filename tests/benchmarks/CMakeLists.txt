@@ -37,3 +37,11 @@ target_link_libraries(perch_naive_cvode PRIVATE perch_core perch_sampling
   ${PERCH_SYSTEM_LIBDIR}/libsundials_sunnonlinsolfixedpoint.so ${PERCH_SYSTEM_LIBDIR}/libsundials_sunlinsolklu.so
   ${PERCH_SYSTEM_LIBDIR}/libsundials_sunmatrixsparse.so)
 set_target_properties(perch_naive_cvode PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
+
+# Issue 15's 10^6 and 10^7-sample GTC+Mod runs: wall time and max RSS (tests/benchmarks/scale_benchmark.sh).
+# Opt-in (`cmake --build build --target benchmark_scale`), never in CTest: about 12 minutes on 2 cores.
+add_custom_target(benchmark_scale
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scale_benchmark.sh $<TARGET_FILE:perch>
+  DEPENDS perch
+  USES_TERMINAL
+  COMMENT "perch mc at 10^6 and 10^7 samples (GTC+Mod): wall time and max RSS")

@@ -549,7 +549,7 @@ TEST(McInvalidSampleTest, RatesAreOverTheValidSamplesAndTheInvalidOnesAreReporte
   EXPECT_EQ(summary.at("samples"), 400);
   EXPECT_EQ(summary.at("invalid_samples"), invalid);
   EXPECT_EQ(summary.at("valid_samples"), 400 - invalid);
-  EXPECT_EQ(summary.at("invalid").at("samples").size(), invalid_samples.size());
+  EXPECT_FALSE(summary.at("invalid").contains("samples"));  // failures.csv lists them
   EXPECT_EQ(summary.at("invalid").at("by_constraint").at("mass_kg > 0"), invalid);
   for (const nlohmann::json& v : summary.at("variants")) {
     const std::int64_t successes = v.at("successes");
@@ -562,10 +562,24 @@ TEST(McInvalidSampleTest, RatesAreOverTheValidSamplesAndTheInvalidOnesAreReporte
     EXPECT_EQ(v.at("outcomes").at("invalid_sample"), invalid);
     EXPECT_GT(v.at("outcomes").at("cannot_hover").get<std::int64_t>(), 0);
     EXPECT_FALSE(v.at("outcomes").contains("solver_failure"));
-    // No invalid sample is listed as a failure without contact.
-    for (const nlohmann::json& i : v.at("failing_samples").at("no_contact")) {
-      EXPECT_FALSE(invalid_samples.count(std::to_string(i.get<std::uint64_t>()))) << i;
-    }
+  }
+  // failures.csv (header on its first line) lists each invalid sample once per controller as
+  // invalid_sample, and no invalid sample as a failure without contact.
+  const std::vector<std::string> failures = Lines(ReadFile(dir + "/failures.csv"));
+  ASSERT_FALSE(failures.empty());
+  EXPECT_EQ(failures[0], "sample,controller,outcome,criteria");
+  std::map<std::string, int> invalid_rows;
+  for (std::size_t i = 1; i < failures.size(); ++i) {
+    const std::string& line = failures[i];
+    const std::string sample = line.substr(0, line.find(','));
+    const std::string criteria = line.substr(line.rfind(',') + 1);
+    if (criteria == "invalid_sample") ++invalid_rows[sample];
+    if (criteria == "no_contact") EXPECT_FALSE(invalid_samples.count(sample)) << line;
+  }
+  EXPECT_EQ(invalid_rows.size(), invalid_samples.size());
+  for (const auto& [sample, rows] : invalid_rows) {
+    EXPECT_TRUE(invalid_samples.count(sample)) << sample;
+    EXPECT_EQ(rows, static_cast<int>(summary.at("variants").size())) << sample;
   }
   for (const nlohmann::json& p : summary.at("paired")) {
     const std::int64_t sum = p.at("both_succeed").get<std::int64_t>() + p.at("only_a").get<std::int64_t>() +

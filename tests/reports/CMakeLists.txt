@@ -21,3 +21,8 @@ perch_test(sensitivity_report_test SOURCES sensitivity_report_test.cc LIBS perch
 add_test(NAME mc_merge_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mc_merge_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
 set_tests_properties(mc_merge_test PROPERTIES TIMEOUT 120)
 perch_test(summary_report_test SOURCES summary_report_test.cc LIBS perch_reports GTest::gmock)
+perch_test(contact_spill_test SOURCES contact_spill_test.cc LIBS perch_reports GTest::gmock)
+# Memory independent of N: max RSS (run_info.json) at 200k samples within 8 MiB of 20k, summary.json
+# without per-sample content (tests/reports/mc_memory_test.sh; about 30 s on 2 cores).
+add_test(NAME mc_memory_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mc_memory_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
+set_tests_properties(mc_memory_test PROPERTIES TIMEOUT 180)

@@ -38,10 +38,10 @@ echo "after the kills: ${last:-0} of $samples samples in intact chunks"
 if [ -f "$work/killed/records.csv" ]; then printf '123,GTC,0.1' >>"$work/killed/records.csv"; fi
 out=$("$perch" mc "$config" --samples $samples --out "$work/killed" --threads 2 --resume --no-report 2>&1) || fail "final resume: $out"
 grep "resumed at sample" <<<"$out" || echo "(the last kill came before the first chunk: a fresh start)"
-for f in records.csv summary.json study.resolved.yaml; do
+for f in records.csv contacts.bin summary.json failures.csv study.resolved.yaml; do
   cmp "$work/reference/$f" "$work/killed/$f" || fail "$f differs after kill -9 and resume"
 done
-echo "kill -9 and resume: identical records.csv, summary.json, study.resolved.yaml"
+echo "kill -9 and resume: identical records.csv, contacts.bin, summary.json, failures.csv, study.resolved.yaml"
 
 # A changed study is refused, naming the key.
 msg=$("$perch" mc "$config" --samples $samples --seed 99 --out "$work/killed" --quiet --no-report --resume 2>&1)

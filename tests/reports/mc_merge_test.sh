@@ -22,7 +22,7 @@ for config in "$source_dir"/configs/*.yaml; do
     "$perch" mc "$config" --samples 30 --threads 1 --shard "$k/3" --quiet --out "$name/shard$k" || fail "$name: shard $k"
   done
   "$perch" merge "$name/shard3" "$name/shard1" "$name/shard2" --out "$name/merged" --quiet || fail "$name: merge"
-  for file in records.csv summary.json study.resolved.yaml; do
+  for file in records.csv contacts.bin summary.json failures.csv study.resolved.yaml; do
     cmp -s "$name/single/$file" "$name/merged/$file" ||
       fail "$name: merged $file differs from the single run's: $(diff "$name/single/$file" "$name/merged/$file" | head -n 6)"
   done

@@ -18,7 +18,7 @@ flags=(-np 2 --oversubscribe --mca btl self,vader)
 [ "$(id -u)" -eq 0 ] && flags+=(--allow-run-as-root)
 if command -v mpirun >/dev/null; then
   mpirun "${flags[@]}" "$perch" mc "$config" --samples $samples --out "$work/mpi" --quiet --no-report || fail "mpirun run"
-  for f in records.csv summary.json study.resolved.yaml records.chunks; do
+  for f in records.csv contacts.bin summary.json failures.csv study.resolved.yaml records.chunks; do
     cmp "$work/threads/$f" "$work/mpi/$f" || fail "$f differs between mpirun -np 2 and the threaded run"
   done
   grep -q '"ranks": 2' "$work/mpi/run_info.json" || fail "run_info.json does not show 2 ranks"
@@ -31,7 +31,7 @@ for k in 1 2 3; do
   "$perch" mc "$config" --samples $samples --shard $k/3 --out "$work/shard$k" --quiet --no-report || fail "shard $k"
 done
 "$perch" merge "$work/shard2" "$work/shard3" "$work/shard1" --out "$work/merged" --quiet || fail "merge"
-for f in records.csv summary.json study.resolved.yaml; do
+for f in records.csv contacts.bin summary.json failures.csv study.resolved.yaml; do
   cmp "$work/threads/$f" "$work/merged/$f" || fail "$f differs between the merged shards and the threaded run"
 done
 echo "--shard 1..3/3 + merge: identical"

@@ -3,6 +3,7 @@
 #include "reports/summary_report.h"
 
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,14 @@ void AddDiscordant(std::int64_t samples, McSummary* summary) {
     block[2 * j + 1].outcome.kind = OutcomeKind::kTimeout;
   }
   summary->Add(0, block);
+  // A's contacts all at the zero state: the envelope from a scan of them (contacts.bin's role).
+  const RepeatableScan scan = [samples](const StreamChunkVisitor& visit, std::string*) {
+    const std::vector<double> zeros(static_cast<std::size_t>(samples), 0.0);
+    for (std::size_t q = 0; q < kContactQuantityCount; ++q) visit(ContactStream(0, q), zeros);
+    return true;
+  };
+  std::string error;
+  ASSERT_TRUE(summary->SetContactEnvelopes(scan, &error)) << error;
 }
 
 TEST(SummaryReportTest, UnderflowingMcNemarPKeepsItsLog10) {
@@ -55,6 +64,27 @@ TEST(SummaryReportTest, UnderflowingMcNemarPKeepsItsLog10) {
   const std::string text = SummaryText(summary);
   EXPECT_THAT(text, HasSubstr("McNemar exact p < 1e-300 (log10 p = -330.8) (two-sided)"));
   EXPECT_THAT(text, Not(HasSubstr("p = 0 ")));
+  // Counts only: the 1100 runs of B that failed are failures.csv's rows, not listed here.
+  EXPECT_EQ(doc["failures"]["rows"], 1100);
+  EXPECT_EQ(doc["variants"][1]["no_contact"], 1100);
+  EXPECT_FALSE(doc["variants"][1].contains("failing_samples"));
+  EXPECT_EQ(doc["variants"][0]["contact_envelope"]["u_mps"]["count"], 1100);
+}
+
+TEST(SummaryReportTest, TheEnvelopeNeedsItsScan) {
+  Study study;
+  std::string error;
+  ASSERT_TRUE(LoadStudyFromText(kTwoControllers, "paired.yaml", &study, &error)) << error;
+  McSummary summary(study);
+  std::vector<RunResult> block(2);
+  block[0].outcome.kind = OutcomeKind::kContact;
+  block[0].verdict.contact = true;
+  summary.Add(0, block);
+  EXPECT_THROW(SummaryJson(summary, SummaryProvenance{}), std::logic_error);
+  // A scan that misses A's contact is refused by name.
+  const RepeatableScan empty = [](const StreamChunkVisitor&, std::string*) { return true; };
+  EXPECT_FALSE(summary.SetContactEnvelopes(empty, &error));
+  EXPECT_THAT(error, HasSubstr("A u_mps: the contact values hold 0 contacts, the tally 1"));
 }
 
 TEST(SummaryReportTest, OrdinaryMcNemarPPrintsAsBefore) {

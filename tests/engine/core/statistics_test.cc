@@ -552,6 +552,89 @@ TEST(SummarizeEnvelopeTest, RejectsBadInputs) {
             "constraint: 0 <= probabilities[1] <= 1");
 }
 
+// The selection from repeated scans against the sort of all values, bit for bit: streams of every
+// size from 0 to past the collect threshold, ties, negative values, values in one octave (where
+// the top 12 bits of the key say nothing), a scan that hands the values over in odd chunks.
+RepeatableScan ChunkedScan(const std::vector<std::vector<double>>& streams, std::size_t chunk) {
+  return [&streams, chunk](const StreamChunkVisitor& visit, std::string*) {
+    for (std::size_t start = 0;; start += chunk) {
+      bool any = false;
+      for (std::size_t s = 0; s < streams.size(); ++s) {
+        if (start >= streams[s].size()) continue;
+        any = true;
+        const std::size_t n = std::min(chunk, streams[s].size() - start);
+        visit(s, std::span<const double>(streams[s]).subspan(start, n));
+      }
+      if (!any) return true;
+    }
+  };
+}
+
+TEST(SummarizeEnvelopesTest, MatchesTheSortOfAllValuesBitForBit) {
+  std::uint64_t state = 12345;
+  const auto next = [&] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) * 0x1.0p-53;
+  };
+  std::vector<std::vector<double>> streams(7);
+  for (double& v : streams[1] = std::vector<double>(1)) v = 0.3;
+  for (double& v : streams[2] = std::vector<double>(3)) v = next() - 0.5;
+  for (double& v : streams[3] = std::vector<double>(5000)) v = 1.0 + next();           // one octave
+  for (double& v : streams[4] = std::vector<double>(120000)) v = 0.5 + 0.5 * next();   // one octave, many
+  for (double& v : streams[5] = std::vector<double>(60000)) v = std::floor(10.0 * next()) - 4.0;  // ties
+  for (double& v : streams[6] = std::vector<double>(30000)) v = (next() - 0.5) * std::exp(40.0 * next());
+  const std::array<double, 5> probabilities = {0.01, 0.05, 0.5, 0.95, 0.99};
+  std::vector<Envelope> selected;
+  std::string error;
+  ASSERT_TRUE(SummarizeEnvelopes(streams.size(), ChunkedScan(streams, 777), probabilities, &selected, &error)) << error;
+  ASSERT_EQ(selected.size(), streams.size());
+  for (std::size_t s = 0; s < streams.size(); ++s) {
+    const Envelope sorted = SummarizeEnvelope(streams[s], probabilities);
+    EXPECT_EQ(selected[s].count, sorted.count) << s;
+    if (sorted.count == 0) {
+      EXPECT_TRUE(std::isnan(selected[s].min) && selected[s].quantiles.empty()) << s;
+      continue;
+    }
+    EXPECT_EQ(selected[s].min, sorted.min) << s;
+    EXPECT_EQ(selected[s].max, sorted.max) << s;
+    ASSERT_EQ(selected[s].quantiles.size(), sorted.quantiles.size()) << s;
+    for (std::size_t i = 0; i < probabilities.size(); ++i) {
+      EXPECT_EQ(selected[s].quantiles[i].value, sorted.quantiles[i].value) << s << " p " << probabilities[i];
+      EXPECT_EQ(selected[s].quantiles[i].lower, sorted.quantiles[i].lower) << s << " p " << probabilities[i];
+      EXPECT_EQ(selected[s].quantiles[i].upper, sorted.quantiles[i].upper) << s << " p " << probabilities[i];
+      EXPECT_EQ(selected[s].quantiles[i].interval_exact, sorted.quantiles[i].interval_exact) << s;
+    }
+  }
+}
+
+TEST(SummarizeEnvelopesTest, RefusesNonFiniteValuesAndAScanThatChanges) {
+  const std::array<double, 1> probabilities = {0.5};
+  std::vector<Envelope> envelopes;
+  std::string error;
+  const std::vector<double> bad = {1.0, std::numeric_limits<double>::infinity()};
+  const RepeatableScan with_inf = [&](const StreamChunkVisitor& visit, std::string*) {
+    visit(0, bad);
+    return true;
+  };
+  EXPECT_FALSE(SummarizeEnvelopes(1, with_inf, probabilities, &envelopes, &error));
+  EXPECT_EQ(error, "stream 0 holds a value that is not finite (expected finite values only)");
+  std::vector<double> growing(5000, 1.0);
+  for (std::size_t i = 0; i < growing.size(); ++i) growing[i] += static_cast<double>(i) * 1e-3;
+  const RepeatableScan changing = [&](const StreamChunkVisitor& visit, std::string*) {
+    visit(0, growing);
+    growing.push_back(2.0);
+    return true;
+  };
+  EXPECT_FALSE(SummarizeEnvelopes(1, changing, probabilities, &envelopes, &error));
+  EXPECT_EQ(error, "stream 0 passed 5001 values, 5000 the first time (expected the same values on every scan)");
+  const RepeatableScan failing = [](const StreamChunkVisitor&, std::string* why) {
+    *why = "contacts.bin: read failed";
+    return false;
+  };
+  EXPECT_FALSE(SummarizeEnvelopes(1, failing, probabilities, &envelopes, &error));
+  EXPECT_EQ(error, "contacts.bin: read failed");
+}
+
 // ---------------------------------------------------------------------------------------------
 // Two independent proportions.
 
