@@ -28,7 +28,8 @@ print(f"{n} samples x GTC+Mod: wall {end - start:.1f} s (run {info['wall_seconds
       f"{info['runs_per_second']:.0f} runs/s), max RSS {info['max_rss_bytes'] / mib:.1f} MiB")
 for name in ("records.csv", "contacts.bin", "failures.csv", "summary.json"):
     size = os.path.getsize(os.path.join(out, name))
-    print(f"  {name}: {size / mib:.1f} MiB ({size / n:.1f} B per sample)")
+    shown = f"{size / mib:.1f} MiB" if size >= mib else f"{size} B"
+    print(f"  {name}: {shown} ({size / n:.1f} B per sample)")
 PY
   rm -rf "$out"
 done
