@@ -32,6 +32,10 @@ endif()
 
 # Prefer the optimised SUNDIALS that setup.sh builds from Debian's source package.
 set(PERCH_SUNDIALS_PREFIX "${CMAKE_SOURCE_DIR}/.deps/sundials" CACHE PATH "Project-local SUNDIALS build")
+# Looked for afresh at every configure: a SUNDIALS_DIR cached by an earlier one (Debian's, from
+# before the optimised copy was built) would otherwise win over PATHS, and perch would link the
+# -O0 library for good while calling itself optimised.
+unset(SUNDIALS_DIR CACHE)
 if(EXISTS "${PERCH_SUNDIALS_PREFIX}/.perch-built")
   find_package(SUNDIALS REQUIRED CONFIG PATHS "${PERCH_SUNDIALS_PREFIX}" NO_DEFAULT_PATH)
   set(PERCH_SUNDIALS_OPTIMISED ON)

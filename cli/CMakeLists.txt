@@ -27,6 +27,6 @@ target_link_libraries(perch_cli PUBLIC perch_sweeps perch_reports CLI11::CLI11)
 
 add_executable(perch main.cc)
 target_compile_definitions(perch PRIVATE PERCH_VERSION="${PROJECT_VERSION}"
-                                         PERCH_SUNDIALS_OPTIMISED=$<BOOL:${PERCH_SUNDIALS_OPTIMISED}>)
+                                         PERCH_SUNDIALS_PREFIX="${PERCH_SUNDIALS_PREFIX}")
 target_link_libraries(perch PRIVATE perch_cli)
 set_target_properties(perch PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")

@@ -1,6 +1,7 @@
 // perch: the command-line tool. Registers one subcommand per file (cli/commands.h); with none, runs
 // the embedded default study. Exit codes follow cli/exit_codes.h.
 #include <atomic>
+#include <filesystem>
 #include <iostream>
 #include <string>
 
@@ -11,19 +12,31 @@
 #include "cli/embedded_config.h"
 #include "cli/exit_codes.h"
 #include "cli/mc_command.h"
+#include "engine/core/ode_integration.h"
 #include "engine/mpi_ranks.h"
 
 namespace perch {
 namespace {
 
+// Which SUNDIALS runs is read from the loaded library, not from the build's intent: a binary linked
+// against Debian's copy (or given it by LD_LIBRARY_PATH) says so.
+std::string VersionText() {
+  const std::string cvodes = LoadedCvodesLibrary();
+  std::error_code error;
+  const auto prefix = std::filesystem::weakly_canonical(PERCH_SUNDIALS_PREFIX "/lib", error);
+  const auto loaded = std::filesystem::weakly_canonical(cvodes, error).parent_path();
+  const bool optimised = !cvodes.empty() && !prefix.empty() && loaded == prefix;
+  return std::string("perch ") + PERCH_VERSION + " (SUNDIALS: " +
+         (optimised ? "optimised build" : "Debian binary, unoptimised") + ", " +
+         (cvodes.empty() ? "library not found" : cvodes) + "; MPI: " +
+         (McRanks::Available() ? "yes)" : "no, build with OpenMPI for mpirun)");
+}
+
 int Main(int argc, char** argv) {
   CLI::App app{"perch: Monte Carlo robustness analysis of quadrotor perching controllers.\n"
                "With no subcommand, runs the embedded default study (" +
                std::string(kEmbeddedDefaultStudyName) + ") and writes perch-out/<study name>/."};
-  app.set_version_flag("--version", std::string("perch ") + PERCH_VERSION +
-                                        (PERCH_SUNDIALS_OPTIMISED ? " (SUNDIALS: optimised build"
-                                                                  : " (SUNDIALS: Debian binary, unoptimised") +
-                                        (McRanks::Available() ? "; MPI: yes)" : "; MPI: no, build with OpenMPI for mpirun)"));
+  app.set_version_flag("--version", VersionText());
   app.require_subcommand(0, 1);
   app.footer("Exit codes: 0 success, 1 a check failed, 2 bad input or usage, 3 run-time failure (I/O, or another "
              "perch holds the output folder's lock), 4 finished but its target not reached (mc --until-halfwidth at "

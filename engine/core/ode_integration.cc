@@ -1,5 +1,7 @@
 #include "engine/core/ode_integration.h"
 
+#include <dlfcn.h>
+
 #include <cstdlib>
 
 #include <cvodes/cvodes.h>
@@ -166,6 +168,12 @@ bool IntegrateWithSensitivities(const SensitivityProblem& problem, const OdeOpti
   N_VDestroyVectorArray(ys, ns);
   N_VDestroy(y);
   return ok;
+}
+
+std::string LoadedCvodesLibrary() {
+  Dl_info info;
+  if (dladdr(reinterpret_cast<void*>(&CVodeCreate), &info) == 0 || info.dli_fname == nullptr) return "";
+  return info.dli_fname;
 }
 
 }  // namespace perch

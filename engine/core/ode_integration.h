@@ -26,6 +26,10 @@ bool IntegrateOde(std::size_t n, const OdeRightHandSide& f, double t0, const std
                   const std::vector<double>& output_times, std::vector<std::vector<double>>* outputs,
                   std::string* error, const OdeOptions& options = {});
 
+// The file of the CVODES library this process runs (found with dladdr): the optimised copy that
+// setup.sh builds and Debian's -O0 one have the same soname, so only the loaded path tells them apart.
+std::string LoadedCvodesLibrary();
+
 }  // namespace perch
 
 namespace perch {

@@ -21,3 +21,11 @@ set_tests_properties(output_folder_rules_test PROPERTIES TIMEOUT 600)
 add_test(NAME hostile_paths_test
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/hostile_paths_test.py $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
 set_tests_properties(hostile_paths_test PROPERTIES TIMEOUT 900)
+
+# A build configured with setup.sh's optimised SUNDIALS must also run it: once, a SUNDIALS_DIR
+# cached from before that copy existed linked Debian's -O0 library while --version said optimised.
+if(PERCH_SUNDIALS_OPTIMISED)
+  add_test(NAME optimised_sundials_loaded_test
+           COMMAND sh -c "out=$(\"$1\" --version) && echo \"$out\" && case \"$out\" in *'SUNDIALS: optimised build'*) ;; *) exit 1 ;; esac"
+                   _ $<TARGET_FILE:perch>)
+endif()
