@@ -23,8 +23,8 @@ plan:
 
 simulation:
   solver:
-    max_steps: 100000          # a discrete run restarts CVODE at each of its ~250 ticks
-    relative_tolerance: 1.0e-8     # restarts at every tick cost accuracy: 1e-8 keeps contact U within 1e-4 m/s (docs/performance.md)
+    max_steps: 100000          # a discrete run stops at each of its ~250 ticks (3-4 steps per tick)
+    relative_tolerance: 1.0e-8     # for the continuous TVLQR; the 500 Hz GTC and Mod meet 1e-4 m/s at the default 1e-6 (docs/performance.md)
 
 flight_computer:               # every controller's, unless an entry has its own
   rate_hz: 500                 # zero-order hold between ticks

@@ -46,6 +46,12 @@ bool SolverOptions::IsValid(std::string* error) const {
                                     " (0: CVODE's default)");
     return false;
   }
+  if (discrete_max_order < 0 || discrete_max_order > order_cap) {
+    *error = ViolatedConstraint("solver.discrete_max_order", discrete_max_order,
+                                "0 <= discrete_max_order <= " + std::to_string(order_cap) + " for " + ToString(method) +
+                                    " (0: max_order's)");
+    return false;
+  }
   if (!(nonlinear_convergence_coefficient >= 0.0 && nonlinear_convergence_coefficient < 1.0)) {
     *error = ViolatedConstraint("solver.nonlinear_convergence_coefficient", nonlinear_convergence_coefficient,
                                 "0 <= nonlinear_convergence_coefficient < 1 (0: CVODE's default 0.1)");
@@ -182,7 +188,32 @@ struct RunData {
   bool held = false;
   RotorSpeeds held_command{};
   ControlOutput held_control;
+  // SolverOptions::exact_rotor_lag on a discrete loop: the rotors follow the closed form from the
+  // last tick, and CVODE's four rotor entries are constants it carries but nobody reads.
+  bool exact_lag = false;
+  double segment_start_s = 0.0;            // the last tick t_k
+  RotorSpeeds segment_start_radps{};       // omega(t_k)
+  RotorSpeeds segment_target_radps{};      // the held command clipped to the plant's motor limits
 };
+
+// A new segment of the exact rotor lag at tick time t_s from the rotor speeds there.
+void BeginRotorSegment(double t_s, const double* state, RunData* data) {
+  data->segment_start_s = t_s;
+  for (std::size_t i = 0; i < 4; ++i) data->segment_start_radps[i] = state[kRotor1 + i];
+  data->segment_target_radps = ClipRotorCommand(data->loop->plant, data->held_command);
+}
+
+// The rotor entries of `state` at t_s: the exact response to the held command since the last tick
+// (exact lag), or left as integrated. expm1 keeps omega(t_k) bit for bit and the small differences
+// accurate.
+void FillRotors(const RunData& data, double t_s, double* state) {
+  if (!data.exact_lag) return;
+  const double approach = -std::expm1(-data.loop->plant.motor_gain_per_s * (t_s - data.segment_start_s));
+  for (std::size_t i = 0; i < 4; ++i) {
+    const double start = data.segment_start_radps[i];
+    state[kRotor1 + i] = start + (data.segment_target_radps[i] - start) * approach;
+  }
+}
 
 bool AllFinite(const double* v, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) {
@@ -197,6 +228,7 @@ int ClosedLoopRhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user_data) {
   double* dv = N_VGetArrayPointer(ydot);
   State state;
   for (std::size_t i = 0; i < kStateSize; ++i) state[i] = yv[i];
+  FillRotors(*data, t, state.data());
   if (!AllFinite(state.data(), kStateSize)) {
     data->non_finite = true;
     return -1;  // unrecoverable: CVODE stops with CV_RHSFUNC_FAIL
@@ -205,6 +237,9 @@ int ClosedLoopRhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user_data) {
   const RotorSpeeds command = data->held ? data->held_command : ClosedLoopCommand(*data->loop, t, state, &control);
   State derivative;
   StateDerivative(data->loop->plant, state, command, &derivative, data->loop->wind.At(t));
+  if (data->exact_lag) {
+    for (std::size_t i = kRotor1; i < kStateSize; ++i) derivative[i] = 0.0;  // solved in closed form
+  }
   if (!AllFinite(derivative.data(), kStateSize)) {
     data->non_finite = true;
     return -1;
@@ -221,8 +256,15 @@ int ClosedLoopJacobianFn(sunrealtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix m
   const double* yv = N_VGetArrayPointer(y);
   State state;
   for (std::size_t i = 0; i < kStateSize; ++i) state[i] = yv[i];
+  FillRotors(*data, t, state.data());
   StateMatrix J;
   ClosedLoopJacobian(*data->loop, t, state, &J);
+  if (data->exact_lag) {
+    // CVODE's rotor entries are constants nothing reads: their rows and columns are zero.
+    for (std::size_t r = 0; r < kStateSize; ++r) {
+      for (std::size_t c = kRotor1; c < kStateSize; ++c) J[r][c] = J[c][r] = 0.0;
+    }
+  }
   if (SUNMatGetID(matrix) == SUNMATRIX_DENSE) {
     for (std::size_t col = 0; col < kStateSize; ++col) {
       double* column = SUNDenseMatrix_Column(matrix, static_cast<sunindextype>(col));
@@ -302,7 +344,7 @@ class TickSchedule {
   }
 
   // At an event time t with the state y(t): stores the pose samples due, then runs the tick due.
-  // Returns true when a tick changed the held command (CVODE must restart).
+  // Returns true when a tick ran (the held command jumps there).
   bool Process(double t_s, const double* y, RunData* data) {
     if (Delayed()) {
       for (; PoseTime(next_pose_) <= t_s + tolerance_s_; ++next_pose_) {
@@ -408,6 +450,9 @@ struct Simulator::Impl {
     for (std::size_t i = 0; i < kStateSize; ++i) yv[i] = initial[i];
     if (cvode_mem != nullptr) {
       Check(CVodeReInit(cvode_mem, 0.0, y), "CVodeReInit");
+      // TickCrossing::kReinitLastStep's initial step outlives CVodeReInit: back to CVODE's estimate.
+      if (initial_step_set) Check(CVodeSetInitStep(cvode_mem, 0.0), "CVodeSetInitStep");
+      initial_step_set = false;
       return;
     }
     const bool adams = options.method == IntegrationMethod::kAdams;
@@ -420,6 +465,7 @@ struct Simulator::Impl {
     // The step limit is counted per run in Run(); CVODE's own per-call limit stays out of the way.
     Check(CVodeSetMaxNumSteps(cvode_mem, -1), "CVodeSetMaxNumSteps");
     if (options.max_order > 0) Check(CVodeSetMaxOrd(cvode_mem, options.max_order), "CVodeSetMaxOrd");
+    applied_max_order = MaxOrder(false);
     Check(CVodeRootInit(cvode_mem, 2, ContactRoots), "CVodeRootInit");
     int directions[2] = {+1, -1};
     Check(CVodeSetRootDirection(cvode_mem, directions), "CVodeSetRootDirection");
@@ -446,11 +492,18 @@ struct Simulator::Impl {
     }
   }
 
+  // The order cap of a continuous or a discrete loop (CVODE's default resolved).
+  int MaxOrder(bool discrete) const {
+    const int base = options.max_order > 0 ? options.max_order : (options.method == IntegrationMethod::kAdams ? 12 : 5);
+    return discrete && options.discrete_max_order > 0 ? std::min(base, options.discrete_max_order) : base;
+  }
+
   // A trace row at (t, y): the held command of a discrete loop, or the controller's at (t, y).
   void Record(const RunState& run, double t, const double* yv) const {
     TraceRow row;
     row.time_s = t;
     for (std::size_t i = 0; i < kStateSize; ++i) row.state[i] = yv[i];
+    FillRotors(data, t, row.state.data());
     if (data.held) {
       row.control = data.held_control;
       row.rotor_command_radps = data.held_command;
@@ -493,14 +546,21 @@ struct Simulator::Impl {
     if (run->loop.IsDiscrete()) {
       run->ticks.emplace(run->loop, initial, &pose_samples);
       run->ticks->Process(0.0, initial.data(), &data);  // tick 0: the command held from t = 0
+      data.exact_lag = options.exact_rotor_lag;
+      BeginRotorSegment(0.0, initial.data(), &data);
     }
     Prepare(initial);
+    const int max_order = MaxOrder(run->ticks.has_value());
+    if (max_order != applied_max_order) {  // CVodeReInit keeps the cap: set only on a change
+      Check(CVodeSetMaxOrd(cvode_mem, max_order), "CVodeSetMaxOrd");
+      applied_max_order = max_order;
+    }
     // The reference by time has a jump at the plan's end T_est (the pitch acceleration of the cubic
     // profile, and the jerk the lag compensation feeds forward, drop to zero), and GTC's contact
     // comes close to it. A multistep method stepping across the jump carries it in its history;
     // stopping there and restarting (CVodeReInit) keeps the error estimate honest:
     // docs/performance.md has the measurement (contact-speed error 4e-4 -> below 1e-4 m/s at the
-    // same tolerance). A discrete loop sees the jump only at its ticks, where it restarts anyway.
+    // same tolerance). A discrete loop sees the jump only at its ticks, which it stops at anyway.
     run->plan_end_s = run->loop.plan != nullptr ? run->loop.plan->duration_s() : 0.0;
     run->restart_pending = !run->ticks && options.restart_at_plan_end && run->plan_end_s > 0.0 &&
                            run->plan_end_s < run->max_time_s;
@@ -564,20 +624,42 @@ struct Simulator::Impl {
     }
   }
 
-  // At a stop time: the plan's end or a discrete loop's event (ticks run there, CVODE restarts
-  // where the held command jumps), then the next stop. False when the run has reached its end.
+  // At a stop time: the plan's end (CVODE restarts) or a discrete loop's event (ticks run there
+  // and CVODE crosses them as options.tick_crossing says), then the next stop. False when the run
+  // has reached its end.
   bool ContinueAfterStop(RunState* run) {
     // A pose sample can fall an ulp short of max_time_s (k / rate - delay): CVODE cannot step that far.
     if (run->max_time_s - run->t <= 4.0 * std::numeric_limits<double>::epsilon() * run->max_time_s) return false;
     bool restart = run->restart_pending;
     run->restart_pending = false;
-    if (run->ticks) restart = run->ticks->Process(run->t, N_VGetArrayPointer(y), &data);
+    if (run->ticks) restart = Tick(run);
     if (restart) {
+      double last_step_s = 0.0;
+      if (run->ticks && options.tick_crossing == TickCrossing::kReinitLastStep) {
+        Check(CVodeGetLastStep(cvode_mem, &last_step_s), "CVodeGetLastStep");
+      }
       AddCounters(run);
       Check(CVodeReInit(cvode_mem, run->t, y), "CVodeReInit");
+      if (last_step_s > 0.0) {
+        Check(CVodeSetInitStep(cvode_mem, last_step_s), "CVodeSetInitStep");
+        initial_step_set = true;
+      }
     }
     Check(CVodeSetStopTime(cvode_mem, NextStop(*run)), "CVodeSetStopTime");
     return true;
+  }
+
+  // A discrete loop's events at run->t (the rotors there first, for the tick's measurement and the
+  // next segment of the exact lag). True when CVODE must restart: a tick moved the held command and
+  // tick_crossing re-initialises.
+  bool Tick(RunState* run) {
+    State now;
+    const double* yv = N_VGetArrayPointer(y);
+    for (std::size_t i = 0; i < kStateSize; ++i) now[i] = yv[i];
+    FillRotors(data, run->t, now.data());
+    if (!run->ticks->Process(run->t, now.data(), &data)) return false;
+    if (data.exact_lag) BeginRotorSegment(run->t, now.data(), &data);
+    return options.tick_crossing != TickCrossing::kContinue;
   }
 
   // The final trace row, the counters, the final state and why the run ended.
@@ -590,6 +672,7 @@ struct Simulator::Impl {
     outcome.rhs_evaluations = run->rhs;
     outcome.time_s = run->t;
     for (std::size_t i = 0; i < kStateSize; ++i) outcome.state[i] = yv[i];
+    FillRotors(data, run->t, outcome.state.data());
     Classify(*run, &outcome);
     return outcome;
   }
@@ -633,6 +716,8 @@ struct Simulator::Impl {
   SUNMatrix matrix = nullptr;
   SUNLinearSolver linear_solver = nullptr;
   RunData data;
+  bool initial_step_set = false;
+  int applied_max_order = 0;      // the order cap CVODE has now (MaxOrder)  // CVodeSetInitStep is in force (TickCrossing::kReinitLastStep)
   std::vector<std::array<double, 3>> pose_samples;  // TickSchedule's ring, kept across runs
 };
 

@@ -63,6 +63,22 @@ enum class StateVectorKind {
   kSerial,  // SUNDIALS' NVECTOR_SERIAL
 };
 
+// How CVODE crosses a discrete flight computer's tick, where the held command jumps (unused by a
+// continuous loop). Not a study key: none changes the model, and docs/performance.md ("Discrete
+// flight computers") measures each against a tight run; the default won.
+enum class TickCrossing {
+  kContinue,        // stop at the tick (CVodeSetStopTime) and step on without CVodeReInit: the
+                    // state is continuous across a tick, only its derivative jumps (the default)
+  kReinit,          // CVodeReInit at every tick, from CVODE's own initial-step estimate (perch
+                    // before issue 15: ~10 steps per 2 ms tick at order 1 and 2)
+  kReinitLastStep,  // CVodeReInit at every tick with CVodeSetInitStep = the last accepted step
+};
+inline constexpr EnumName<TickCrossing> kTickCrossingNames[] = {
+    {TickCrossing::kContinue, "continue"},
+    {TickCrossing::kReinit, "reinit"},
+    {TickCrossing::kReinitLastStep, "reinit_last_step"}};
+constexpr std::span<const EnumName<TickCrossing>> NamesOf(TickCrossing) { return kTickCrossingNames; }
+
 // Defaults chosen by measurement (perch_benchmark --tune) against the accuracy target of
 // docs/performance.md: worst contact-speed error <= 1e-4 m/s against an rtol 1e-10 run over the
 // benchmark's samples of paper_mc, and no success flag flipped, for GTC and Mod.
@@ -81,6 +97,16 @@ struct SolverOptions {
   // Stop at the plan's end T_est, where the time-indexed reference jumps, and restart there.
   bool restart_at_plan_end = true;
   StateVectorKind state_vector = StateVectorKind::kFixed;
+  // A discrete flight computer only (not study keys, above). With exact_rotor_lag the rotors'
+  // first-order lag d(omega)/dt = k_m (c - omega) under the held, clipped command c is solved in
+  // closed form between ticks, omega(t) = omega_k + (c - omega_k) (1 - exp(-k_m (t - t_k))), and
+  // CVODE integrates the rigid body only: its forces are then continuous across a tick (only their
+  // slope jumps). false: CVODE integrates all ten states, the rotors' derivative jumping at a tick.
+  TickCrossing tick_crossing = TickCrossing::kContinue;
+  bool exact_rotor_lag = true;
+  // The order cap on a discrete loop (0: max_order's). The forces' slope jumps at every 2 ms tick,
+  // so orders above 2 buy nothing there and their history carries the kink further.
+  int discrete_max_order = 2;
 
   bool IsValid(std::string* error) const;
 };
@@ -210,7 +236,8 @@ class Simulator {
 
   // Integrates from t = 0 until contact, strike, max_time_s or failure. With `trace`, also records
   // rows every trace_interval_s and at the final time. A discrete loop stops at every tick (and,
-  // with a pose delay, at every pose sample) and restarts CVODE where the held command jumps.
+  // with a pose delay, at every pose sample), where the held command jumps, and crosses it as
+  // SolverOptions::tick_crossing says.
   Outcome Run(const ClosedLoop& loop, const State& initial, double max_time_s,
               std::vector<TraceRow>* trace = nullptr, double trace_interval_s = 0.001);
 

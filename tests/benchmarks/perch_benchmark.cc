@@ -13,11 +13,13 @@
 // contact-speed error against perch's simulator at rtol 1e-10, atol 1e-12, and the number of
 // samples whose success flag (or outcome kind) differs from that reference. Then the batch
 // runner's speed-up from 1 to 2 threads, a discrete 500 Hz flight computer against the continuous
-// law (configs/wind_noise.yaml), a stiff variant (fast motors, high gains) for Adams /
+// law at the default tolerance, every way of crossing a tick (configs/wind_noise.yaml), a stiff variant (fast motors, high gains) for Adams /
 // BDF-dense / BDF-KLU, and with --tune the sweep of solver settings behind the defaults.
 //   perch_benchmark [--samples N] [--repetitions R] [--tune] [--no-naive] [--profile] [--scaling]
+//                   [--flight-computer] [--fc-rtol RTOL]
 // --profile runs perch's production path only (for valgrind --tool=callgrind); --scaling the
-// 1 -> 2 thread measurement only.
+// 1 -> 2 thread measurement only; --flight-computer the discrete flight computer's tables only
+// (with --profile: its discrete controllers only), at the default rtol or --fc-rtol's.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -107,7 +109,7 @@ Score Time(const std::string& name, const Bench& b, const Reference& ref, Run ru
   return score;
 }
 
-Reference MakeReference(const Bench& b, std::size_t k) {
+SolverOptions ReferenceSolver(const Bench& b) {
   SolverOptions tight = b.study.simulation.solver;
   tight.method = IntegrationMethod::kAdams;
   tight.relative_tolerance = 1e-10;
@@ -115,6 +117,10 @@ Reference MakeReference(const Bench& b, std::size_t k) {
   tight.max_order = 0;
   tight.nonlinear_convergence_coefficient = 0.0;
   tight.max_steps = 10000000;
+  return tight;
+}
+
+Reference MakeReference(const Bench& b, std::size_t k, const SolverOptions& tight) {
   Simulator simulator(tight);
   Reference ref;
   for (std::size_t i = 0; i < b.perturbations.size(); ++i) {
@@ -126,6 +132,8 @@ Reference MakeReference(const Bench& b, std::size_t k) {
   }
   return ref;
 }
+
+Reference MakeReference(const Bench& b, std::size_t k) { return MakeReference(b, k, ReferenceSolver(b)); }
 
 // Event functions of engine/simulator.cc: contact when g_wall rises through 0, strike when g_floor falls.
 double WallGap(const ClosedLoop& loop, const State& s) { return s[kX] + loop.mechanism_offset_m - loop.wall_x_m; }
@@ -345,10 +353,101 @@ Score TimeSolver(const std::string& name, const Bench& b, std::size_t k, const R
   return Time(name, b, ref, [&](std::size_t i) { return RunOne(study, k, b.perturbations[i], i, &simulator).outcome; });
 }
 
+// Issue 15, target 1: the discrete 500 Hz flight computer of configs/wind_noise.yaml (zero-order
+// hold, 4 ms pose delay, sensor noise) against the same law run continuously, both at the default
+// tolerance, one table per law, every way of crossing a tick (SolverOptions::tick_crossing,
+// exact_rotor_lag) as a row. The discrete rows' reference is the most conservative method, a
+// restart at every tick with the exact rotor lag, at rtol 1e-10; the table's last line says how
+// far the other tight method (restarts, integrated rotors) lies from it.
+struct TickLever {
+  const char* name;
+  TickCrossing crossing;
+  bool exact_rotor_lag;
+  int discrete_max_order = 2;
+};
+constexpr TickLever kTickLevers[] = {
+    {"reinit every tick, order 4 (perch before issue 15)", TickCrossing::kReinit, false, 0},
+    {"reinit, initial step = last step, order 4", TickCrossing::kReinitLastStep, false, 0},
+    {"stop time, no reinit, order 4", TickCrossing::kContinue, false, 0},
+    {"stop time, no reinit, order 2", TickCrossing::kContinue, false, 2},
+    {"exact rotor lag, reinit every tick, order 4", TickCrossing::kReinit, true, 0},
+    {"exact rotor lag, reinit, initial step = last step, order 4", TickCrossing::kReinitLastStep, true, 0},
+    {"exact rotor lag, stop time, no reinit, order 4", TickCrossing::kContinue, true, 0},
+    {"exact rotor lag, stop time, no reinit, order 3", TickCrossing::kContinue, true, 3},
+    {"exact rotor lag, stop time, no reinit, order 2 (default)", TickCrossing::kContinue, true, 2},
+};
+
+SolverOptions WithLever(SolverOptions options, const TickLever& lever) {
+  options.tick_crossing = lever.crossing;
+  options.exact_rotor_lag = lever.exact_rotor_lag;
+  options.discrete_max_order = lever.discrete_max_order;
+  return options;
+}
+
+// Worst contact-speed difference and flips between two references of the same runs.
+Score CompareReferences(const std::string& name, const Study& study, const Reference& a, const Reference& b) {
+  Score score;
+  score.name = name;
+  for (std::size_t i = 0; i < a.outcomes.size(); ++i) {
+    ScoreAgainst(study, b, i, a.outcomes[i].kind, a.outcomes[i].state[kU], a.success[i], &score);
+  }
+  return score;
+}
+
+void FlightComputerTable(const Bench& wind, std::size_t continuous, std::size_t discrete, double rtol) {
+  SolverOptions solver = wind.study.simulation.solver;
+  solver.relative_tolerance = rtol;
+  solver.absolute_tolerance = SolverOptions{}.absolute_tolerance;
+  const SolverOptions tight = ReferenceSolver(wind);
+  const Reference continuous_ref = MakeReference(wind, continuous, tight);
+  const Reference discrete_ref = MakeReference(wind, discrete, WithLever(tight, kTickLevers[4]));
+  const std::string& law = wind.study.controllers[continuous].name;
+  std::vector<Score> scores = {TimeSolver(law + " continuous", wind, continuous, continuous_ref, solver)};
+  for (const TickLever& lever : kTickLevers) {
+    scores.push_back(TimeSolver(wind.study.controllers[discrete].name + ", " + lever.name, wind, discrete,
+                                discrete_ref, WithLever(solver, lever)));
+  }
+  char title[256];
+  std::snprintf(title, sizeof title, "Flight computer, %s (wind_noise, rtol %g, atol %g)", law.c_str(),
+                solver.relative_tolerance, solver.absolute_tolerance);
+  PrintTable(title, scores, wind.perturbations.size(), scores.front().name);
+  const Score check = CompareReferences("", wind.study, MakeReference(wind, discrete, WithLever(tight, kTickLevers[0])),
+                                        discrete_ref);
+  std::printf("(reference check: the rtol 1e-10 runs with integrated rotors differ from the reference by %.2e m/s, "
+              "%d flips)\n", check.worst_speed_error_mps, check.flips);
+}
+
+// The GTC, Mod and LQR rows (wind_noise's controllers 0-2 run continuously, 3-5 at 500 Hz), at
+// the default rtol or at --fc-rtol's.
+bool FlightComputerTables(std::uint64_t samples, int repetitions, double rtol) {
+  Bench wind;
+  wind.repetitions = repetitions;
+  if (!Load(std::string(PERCH_SOURCE_DIR) + "/configs/wind_noise.yaml", samples, &wind)) return false;
+  for (std::size_t k = 0; k < 3; ++k) FlightComputerTable(wind, k, k + 3, rtol);
+  return true;
+}
+
+// --profile --flight-computer: the discrete controllers of wind_noise at the default tolerance.
+bool ProfileFlightComputer(std::uint64_t samples, int repetitions) {
+  Bench wind;
+  if (!Load(std::string(PERCH_SOURCE_DIR) + "/configs/wind_noise.yaml", samples, &wind)) return false;
+  SolverOptions solver = wind.study.simulation.solver;
+  solver.relative_tolerance = SolverOptions{}.relative_tolerance;
+  wind.study.simulation.solver = solver;
+  for (std::size_t k = 3; k < 6; ++k) {
+    Simulator simulator(solver);
+    for (int rep = 0; rep < repetitions; ++rep) {
+      for (std::size_t i = 0; i < wind.perturbations.size(); ++i) RunOne(wind.study, k, wind.perturbations[i], i, &simulator);
+    }
+  }
+  return true;
+}
+
 int Main(int argc, char** argv) {
   std::uint64_t samples = 256;
   int repetitions = 5;
-  bool tune = false, naive = true, profile = false, scaling_only = false;
+  bool tune = false, naive = true, profile = false, scaling_only = false, flight_computer_only = false;
+  double flight_computer_rtol = SolverOptions{}.relative_tolerance;
   for (int a = 1; a < argc; ++a) {
     if (!std::strcmp(argv[a], "--samples") && a + 1 < argc) samples = std::strtoull(argv[++a], nullptr, 10);
     else if (!std::strcmp(argv[a], "--repetitions") && a + 1 < argc) repetitions = std::atoi(argv[++a]);
@@ -356,8 +455,11 @@ int Main(int argc, char** argv) {
     else if (!std::strcmp(argv[a], "--no-naive")) naive = false;
     else if (!std::strcmp(argv[a], "--profile")) profile = true;
     else if (!std::strcmp(argv[a], "--scaling")) scaling_only = true;
+    else if (!std::strcmp(argv[a], "--flight-computer")) flight_computer_only = true;
+    else if (!std::strcmp(argv[a], "--fc-rtol") && a + 1 < argc) flight_computer_rtol = std::strtod(argv[++a], nullptr);
     else {
-      std::fprintf(stderr, "usage: perch_benchmark [--samples N] [--repetitions R] [--tune] [--no-naive] [--profile] [--scaling]\n");
+      std::fprintf(stderr, "usage: perch_benchmark [--samples N] [--repetitions R] [--tune] [--no-naive] [--profile] "
+                           "[--scaling] [--flight-computer] [--fc-rtol RTOL]\n");
       return 2;
     }
   }
@@ -372,6 +474,8 @@ int Main(int argc, char** argv) {
               ToString(solver.method).c_str(), solver.relative_tolerance, solver.absolute_tolerance, solver.max_order,
               solver.nonlinear_convergence_coefficient, PERCH_SUNDIALS_OPTIMISED ? "yes" : "NO");
 
+  if (profile && flight_computer_only) return ProfileFlightComputer(samples, repetitions) ? 0 : 2;
+  if (flight_computer_only) return FlightComputerTables(samples, repetitions, flight_computer_rtol) ? 0 : 2;
   if (profile) {
     for (std::size_t k = 0; k < b.study.controllers.size(); ++k) {
       Simulator simulator(solver);
@@ -453,26 +557,7 @@ int Main(int argc, char** argv) {
               static_cast<unsigned long long>(batch_samples), b.study.controllers.size(), repetitions, one, two, one / two);
   if (scaling_only) return 0;
 
-  // Discrete flight computer (configs/wind_noise.yaml): what the 500 Hz ticks and their restarts
-  // cost against the same law run continuously, at the study's tolerance and at the default one.
-  Bench wind;
-  wind.repetitions = repetitions;
-  if (!Load(std::string(PERCH_SOURCE_DIR) + "/configs/wind_noise.yaml", samples, &wind)) return 2;
-  for (const auto& [continuous, discrete] : {std::pair<std::size_t, std::size_t>{0, 3}, {1, 4}}) {
-    std::vector<Score> scores;
-    for (std::size_t k : {continuous, discrete}) {
-      const Reference ref = MakeReference(wind, k);
-      SolverOptions loose = wind.study.simulation.solver;
-      loose.relative_tolerance = SolverOptions{}.relative_tolerance;
-      char study_rtol[64], default_rtol[64];
-      std::snprintf(study_rtol, sizeof study_rtol, ", study rtol %g", wind.study.simulation.solver.relative_tolerance);
-      std::snprintf(default_rtol, sizeof default_rtol, ", default rtol %g", loose.relative_tolerance);
-      scores.push_back(TimeSolver(wind.study.controllers[k].name + study_rtol, wind, k, ref, wind.study.simulation.solver));
-      scores.push_back(TimeSolver(wind.study.controllers[k].name + default_rtol, wind, k, ref, loose));
-    }
-    PrintTable("Flight computer, " + wind.study.controllers[continuous].name + " (wind_noise)", scores,
-               wind.perturbations.size(), scores.front().name);
-  }
+  if (!FlightComputerTables(samples, repetitions, flight_computer_rtol)) return 2;
 
   // Stiff variant: fast motors (k_m = 200 1/s) and high gains (tests/benchmarks/stiff_mc.yaml).
   Bench stiff;

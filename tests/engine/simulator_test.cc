@@ -395,17 +395,19 @@ TEST(SimulatorTest, InitialRotorSpeeds) {
 
 TEST(SimulatorTest, RejectsBadSolverOptions) {
   struct BadCase { SolverOptions options; const char* message; };
-  SolverOptions rtol, atol, steps, order;
+  SolverOptions rtol, atol, steps, order, discrete_order;
   rtol.relative_tolerance = 0.0;
   atol.absolute_tolerance = -1e-8;
   steps.max_steps = 0;
   order.method = IntegrationMethod::kBdf;
   order.max_order = 6;
+  discrete_order.discrete_max_order = 13;
   const BadCase cases[] = {
       {rtol, "solver.relative_tolerance = 0. Violated constraint: 0 < relative_tolerance < 1"},
       {atol, "solver.absolute_tolerance = -1e-08. Violated constraint: absolute_tolerance > 0"},
       {steps, "solver.max_steps = 0. Violated constraint: 1 <= max_steps <= 1e8"},
       {order, "solver.max_order = 6. Violated constraint: 0 <= max_order <= 5 for bdf"},
+      {discrete_order, "solver.discrete_max_order = 13. Violated constraint: 0 <= discrete_max_order <= 12 for adams"},
   };
   for (const BadCase& c : cases) {
     std::string error;

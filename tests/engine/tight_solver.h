@@ -11,6 +11,7 @@ inline SolverOptions TightSolver() {
   tight.relative_tolerance = 1e-11;
   tight.absolute_tolerance = 1e-13;
   tight.max_steps = 1000000;
+  tight.discrete_max_order = 0;  // the discrete loop's order cap is for default tolerances
   return tight;
 }
 

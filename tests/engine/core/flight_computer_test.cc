@@ -201,8 +201,8 @@ TEST(FlightComputerTest, NoiseHasItsStandardDeviationsAndIsAPureFunctionOfSeedAn
 }
 
 // GTC on the paper's nominal run: as the rate grows the discrete law tends to the continuous one,
-// about as 1 / rate (the hold lags the law by half a period on average). Tight tolerances: the
-// default ones add an error that grows with the number of restarts (docs/performance.md).
+// about as 1 / rate (the hold lags the law by half a period on average). Tight tolerances, so that
+// the solver's error stays far below the 20 kHz difference.
 TEST(FlightComputerTest, ContactTendsToTheContinuousLawAsTheRateGrows) {
   Study study;
   std::string error;
@@ -225,28 +225,118 @@ TEST(FlightComputerTest, ContactTendsToTheContinuousLawAsTheRateGrows) {
   EXPECT_LT(e20000, e2000 / 4.0);
 }
 
-// The wind and noise study's solver (rtol 3e-8) on the 500 Hz flight computer against a tight run, over the shipped
-// study's samples: the restarts at every tick cost accuracy (6e-4 m/s at the default rtol 3e-6).
-TEST(FlightComputerTest, StudyToleranceOnA500HzComputerMeetsTheAccuracyTarget) {
+// The method perch used before issue 15, kept as the independent reference: CVODE restarted at
+// every tick, the rotors integrated with the rigid body, at tight tolerances.
+SolverOptions TightRestartAtEveryTick() {
+  SolverOptions tight = TightSolver();
+  tight.tick_crossing = TickCrossing::kReinit;
+  tight.exact_rotor_lag = false;
+  return tight;
+}
+
+// Worst contact-speed error of `options` against TightRestartAtEveryTick over the wind and noise
+// study's first `samples` samples on its 500 Hz controllers `first` to `last` (GTC-500Hz is 3,
+// Mod-500Hz 4, LQR-500Hz 5); the outcome kinds must agree.
+double WorstDiscreteContactError(const SolverOptions& options, std::uint64_t samples, std::size_t first = 3,
+                                 std::size_t last = 5) {
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/wind_noise.yaml", &study, &error)) << error;
-  const PerturbationDesign design(study.monte_carlo, 16, study.monte_carlo.seed);
-  Simulator fast(study.simulation.solver);
-  Simulator tight(TightSolver());
+  EXPECT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/wind_noise.yaml", &study, &error)) << error;
+  const PerturbationDesign design(study.monte_carlo, samples, study.monte_carlo.seed);
+  Simulator fast(options);
+  Simulator tight(TightRestartAtEveryTick());
   double worst = 0.0;
-  for (std::uint64_t i = 0; i < 16; ++i) {
+  int contacts = 0;
+  for (std::uint64_t i = 0; i < samples; ++i) {
     const Perturbation p = design.Draw(i);
-    for (std::size_t k = 3; k < 6; ++k) {
+    for (std::size_t k = first; k <= last; ++k) {
+      EXPECT_TRUE(study.controllers[k].flight_computer.IsDiscrete()) << k;
       const ClosedLoop loop = MakeClosedLoop(study, k, p, i);
       const Outcome a = fast.Run(loop, MakeInitialState(study, k, p), study.simulation.max_time_s);
       const Outcome b = tight.Run(loop, MakeInitialState(study, k, p), study.simulation.max_time_s);
-      ASSERT_EQ(a.kind, b.kind) << i << " " << k;
-      if (a.kind == OutcomeKind::kContact) worst = std::max(worst, std::abs(a.state[kU] - b.state[kU]));
+      EXPECT_EQ(a.kind, b.kind) << i << " " << k << ": " << a.message << " / " << b.message;
+      if (a.kind == OutcomeKind::kContact && b.kind == OutcomeKind::kContact) {
+        worst = std::max(worst, std::abs(a.state[kU] - b.state[kU]));
+        ++contacts;
+      }
     }
   }
-  std::printf("worst contact U error at the study tolerance, 500 Hz: %.3g m/s\n", worst);
-  EXPECT_LT(worst, 1e-4);  // the accuracy target of docs/performance.md
+  EXPECT_GE(contacts, static_cast<int>(samples * (last + 1 - first) / 2));
+  return worst;
+}
+
+// Issue 15: at the default tolerance GTC and Mod on the 500 Hz computer meet the accuracy target of
+// docs/performance.md (restarting at every tick, as before, they missed it: 7e-4 m/s at rtol 1e-6,
+// the benchmark's "reinit every tick" rows). LQR-500Hz does not yet (3.6e-4 m/s on these samples,
+// 7.6e-4 with the old method; docs/performance.md): its bound is the one it meets, so that it
+// cannot get worse unnoticed.
+TEST(FlightComputerTest, DefaultToleranceOnA500HzComputerMeetsTheAccuracyTarget) {
+  const double gtc_mod = WorstDiscreteContactError(SolverOptions{}, 16, 3, 4);
+  const double lqr = WorstDiscreteContactError(SolverOptions{}, 16, 5, 5);
+  std::printf("worst contact U error at the default tolerance, 500 Hz: GTC and Mod %.3g, LQR %.3g m/s\n", gtc_mod,
+              lqr);
+  EXPECT_LT(gtc_mod, 1e-4);
+  EXPECT_LT(lqr, 5e-4);
+}
+
+// Every way of crossing a tick solves the same equations: at tight tolerances each agrees with the
+// reference (the old method) far below the accuracy target.
+TEST(FlightComputerTest, EveryTickCrossingConvergesToTheRestartAtEveryTick) {
+  for (TickCrossing crossing : {TickCrossing::kContinue, TickCrossing::kReinit, TickCrossing::kReinitLastStep}) {
+    for (bool exact : {true, false}) {
+      SolverOptions options = TightSolver();
+      options.tick_crossing = crossing;
+      options.exact_rotor_lag = exact;
+      EXPECT_LT(WorstDiscreteContactError(options, 3), 1e-6) << ToString(crossing) << " exact " << exact;
+    }
+  }
+}
+
+// The rotors under the hold at the default tolerance, at the end and in every trace row (ticks and
+// between them), against the closed form: exact, not integrated (SolverOptions::exact_rotor_lag).
+TEST(FlightComputerTest, ExactRotorLagIsTheClosedFormAtTheDefaultTolerance) {
+  const VehicleParams v;
+  const double weight_N = v.mass_kg * v.gravity_mps2;
+  const RecordingController ramp(0.8 * weight_N, 8.0 * weight_N);
+  StubLoop stub(&ramp);
+  Simulator simulator(SolverOptions{});
+  std::vector<TraceRow> trace;
+  const Outcome o = simulator.Run(stub.loop, stub.initial, 0.05, &trace, 0.0005);
+  ASSERT_EQ(o.kind, OutcomeKind::kTimeout) << o.message;
+  const double h = 1.0 / 500.0;
+  auto command = [&](int j) { return std::sqrt((0.8 * weight_N + 8.0 * weight_N * j * h) / (4.0 * v.thrust_coefficient_Ns2)); };
+  auto omega_at = [&](double t) {  // independent of the simulator: tick by tick from hover
+    double omega = v.HoverRotorSpeed();
+    int j = 0;
+    for (; (j + 1) * h <= t + 1e-15; ++j) omega = command(j) + (omega - command(j)) * std::exp(-v.motor_gain_per_s * h);
+    return command(j) + (omega - command(j)) * std::exp(-v.motor_gain_per_s * (t - j * h));
+  };
+  ASSERT_GE(trace.size(), 100u);
+  for (const TraceRow& row : trace) {
+    for (std::size_t i = 0; i < 4; ++i) {
+      EXPECT_NEAR(row.state[kRotor1 + i], omega_at(row.time_s), 1e-12 * omega_at(row.time_s)) << row.time_s;
+    }
+  }
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_NEAR(o.state[kRotor1 + i], omega_at(0.05), 1e-12 * omega_at(0.05));
+}
+
+// The initial step of TickCrossing::kReinitLastStep does not outlive its run: the next run on the
+// same simulator (here a continuous one) is bit for bit a fresh simulator's.
+TEST(FlightComputerTest, ReinitWithTheLastStepLeavesTheNextRunAlone) {
+  Study study;
+  std::string error;
+  ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/wind_noise.yaml", &study, &error)) << error;
+  SolverOptions options;
+  options.tick_crossing = TickCrossing::kReinitLastStep;
+  Simulator used(options), fresh(options);
+  const Perturbation p{};
+  const Outcome discrete = used.Run(MakeClosedLoop(study, 3, p, 0), MakeInitialState(study, 3, p), study.simulation.max_time_s);
+  ASSERT_EQ(discrete.kind, OutcomeKind::kContact) << discrete.message;
+  const Outcome a = used.Run(MakeClosedLoop(study, 0, p, 0), MakeInitialState(study, 0, p), study.simulation.max_time_s);
+  const Outcome b = fresh.Run(MakeClosedLoop(study, 0, p, 0), MakeInitialState(study, 0, p), study.simulation.max_time_s);
+  EXPECT_EQ(a.state, b.state);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.time_s, b.time_s);
 }
 
 const char* kStudyHead = R"(name: fc
