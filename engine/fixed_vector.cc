@@ -1,8 +1,12 @@
 // Every operation below mirrors the same-named one in SUNDIALS 6.4.1's
 // src/nvector/serial/nvector_serial.c, special cases and order of arithmetic included (Debian's
 // source package; both built with -ffp-contract=off), so results are bitwise those of the serial
-// vector. The fused and vector-array operations stay NULL, as in the serial vector's default, so
-// CVODES uses the same generic fallbacks for both.
+// vector. The fused and vector-array operations that CVODES calls on every step
+// (N_VLinearCombination, N_VScaleAddMulti, N_VScaleVectorArray) are not the serial vector's own
+// (which it leaves disabled by default) but SUNDIALS' generic fallbacks of
+// src/sundials/sundials_nvector.c inlined: the same single-vector operations in the same order,
+// without a call through the ops table per vector. Results are therefore bitwise those of the
+// serial vector with its default (fallback) operations, aliasing included.
 #include "engine/fixed_vector.h"
 
 #include <cfloat>
@@ -266,6 +270,22 @@ sunrealtype MinQuotient(N_Vector num, N_Vector denom) {
   return min;
 }
 
+// The fallbacks of sundials_nvector.c, one vector after the other as there (so an output that is
+// also an input is read as the fallback reads it). SUNDIALS' fused operations return 0 on success.
+int LinearCombination(int nvec, sunrealtype* c, N_Vector* x, N_Vector z) {
+  Scale(c[0], x[0], z);
+  for (int i = 1; i < nvec; ++i) LinearSum(c[i], x[i], 1.0, z, z);
+  return 0;
+}
+int ScaleAddMulti(int nvec, sunrealtype* a, N_Vector x, N_Vector* y, N_Vector* z) {
+  for (int i = 0; i < nvec; ++i) LinearSum(a[i], x, 1.0, y[i], z[i]);
+  return 0;
+}
+int ScaleVectorArray(int nvec, sunrealtype* c, N_Vector* x, N_Vector* z) {
+  for (int i = 0; i < nvec; ++i) Scale(c[i], x[i], z[i]);
+  return 0;
+}
+
 }  // namespace
 
 N_Vector NewFixedVector(SUNContext context) {
@@ -309,6 +329,9 @@ N_Vector NewFixedVector(SUNContext context) {
   ops->nvminquotientlocal = MinQuotient;
   ops->nvwsqrsumlocal = WSqrSumLocal;
   ops->nvwsqrsummasklocal = WSqrSumMaskLocal;
+  ops->nvlinearcombination = LinearCombination;
+  ops->nvscaleaddmulti = ScaleAddMulti;
+  ops->nvscalevectorarray = ScaleVectorArray;
   auto* content = new (std::nothrow) FixedContent;
   if (content == nullptr) {
     N_VFreeEmpty(v);

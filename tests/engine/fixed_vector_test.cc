@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -132,6 +133,73 @@ TEST(FixedVectorTest, EveryOperationMatchesTheSerialVectorBitForBit) {
   N_VConst(3.0, clone);
   EXPECT_EQ(outside[N - 1], 3.0);
   N_VDestroy(clone);
+}
+
+// Sets of Pair, one per vector of a fused operation's array argument.
+struct Pairs {
+  Pairs(sundials::Context& context, int count, double seed) {
+    for (int i = 0; i < count; ++i) pairs.push_back(std::make_unique<Pair>(context, seed + 0.61 * i));
+  }
+  std::vector<N_Vector> Fixed() const {
+    std::vector<N_Vector> v;
+    for (const auto& p : pairs) v.push_back(p->fixed);
+    return v;
+  }
+  std::vector<N_Vector> Serial() const {
+    std::vector<N_Vector> v;
+    for (const auto& p : pairs) v.push_back(p->serial);
+    return v;
+  }
+  std::vector<std::unique_ptr<Pair>> pairs;
+};
+
+// The fixed vector's fused operations against SUNDIALS' generic fallbacks, which the serial vector
+// uses (its own fused operations are disabled by default): bit for bit, through every special
+// case of the linear sum and scale they call (coefficients +-1, general) and with the output
+// aliasing an input, as CVODES calls them (N_VScaleAddMulti on zn in place, N_VScaleVectorArray
+// in place in cvRescale, N_VLinearCombination into a fresh vector in CVodeGetDky).
+TEST(FixedVectorTest, FusedOperationsMatchTheSerialFallbacksBitForBit) {
+  sundials::Context context;
+  Pair probe(context, 0.0);
+  ASSERT_NE(probe.fixed->ops->nvlinearcombination, nullptr);
+  ASSERT_NE(probe.fixed->ops->nvscaleaddmulti, nullptr);
+  ASSERT_NE(probe.fixed->ops->nvscalevectorarray, nullptr);
+  ASSERT_EQ(probe.serial->ops->nvlinearcombination, nullptr);  // the serial vector runs the fallbacks
+  const std::vector<std::vector<double>> coefficient_sets = {
+      {1.0}, {-1.0}, {0.37}, {1.0, -1.0, 0.37, 2.5, -0.8}, {0.5, 1.0, 1.0, -1.0, 1.0e-3}, {-1.0, 0.25, -1.0, 1.0, 3.0}};
+  for (const std::vector<double>& set : coefficient_sets) {
+    std::vector<double> c = set;
+    const int n = static_cast<int>(c.size());
+    const std::string tag = "nvec " + std::to_string(n) + ", c0 " + std::to_string(c[0]);
+    {  // N_VLinearCombination into a separate vector, into X[0] and into the last X
+      for (int alias : {-1, 0, n - 1}) {
+        Pairs x(context, n, 0.9);
+        Pair z(context, 7.3);
+        std::vector<N_Vector> xf = x.Fixed(), xs = x.Serial();
+        N_Vector zf = alias < 0 ? z.fixed : xf[alias], zs = alias < 0 ? z.serial : xs[alias];
+        ASSERT_EQ(N_VLinearCombination(n, c.data(), xf.data(), zf), 0);
+        ASSERT_EQ(N_VLinearCombination(n, c.data(), xs.data(), zs), 0);
+        ExpectSame(zf, zs, "linear combination, " + tag + ", output alias " + std::to_string(alias));
+      }
+    }
+    for (bool in_place : {false, true}) {  // N_VScaleAddMulti: Z[i] = c[i] x + Y[i]
+      Pair x(context, 0.2);
+      Pairs y(context, n, 1.4), z(context, n, 5.1);
+      std::vector<N_Vector> yf = y.Fixed(), ys = y.Serial();
+      std::vector<N_Vector> zf = in_place ? yf : z.Fixed(), zs = in_place ? ys : z.Serial();
+      ASSERT_EQ(N_VScaleAddMulti(n, c.data(), x.fixed, yf.data(), zf.data()), 0);
+      ASSERT_EQ(N_VScaleAddMulti(n, c.data(), x.serial, ys.data(), zs.data()), 0);
+      for (int i = 0; i < n; ++i) ExpectSame(zf[i], zs[i], "scale add multi, " + tag + ", vector " + std::to_string(i));
+    }
+    for (bool in_place : {false, true}) {  // N_VScaleVectorArray: Z[i] = c[i] X[i]
+      Pairs x(context, n, 2.2), z(context, n, 3.3);
+      std::vector<N_Vector> xf = x.Fixed(), xs = x.Serial();
+      std::vector<N_Vector> zf = in_place ? xf : z.Fixed(), zs = in_place ? xs : z.Serial();
+      ASSERT_EQ(N_VScaleVectorArray(n, c.data(), xf.data(), zf.data()), 0);
+      ASSERT_EQ(N_VScaleVectorArray(n, c.data(), xs.data(), zs.data()), 0);
+      for (int i = 0; i < n; ++i) ExpectSame(zf[i], zs[i], "scale vector array, " + tag + ", vector " + std::to_string(i));
+    }
+  }
 }
 
 bool SameOutcome(const Outcome& a, const Outcome& b) {
