@@ -31,8 +31,43 @@ void Linearise(const VehicleParams& v, const ReferencePoint& r, Matrix6* a, Matr
   (*b)(5, 1) = 1.0 / v.inertia_kgm2;
 }
 
-}  // namespace
+// -dS/dt = A'S + SA - S B R^-1 B' S + Q, the right-hand side of the backward Riccati flow.
+template <typename Derived>
+Matrix6 RiccatiFlow(const Matrix6& a, const Matrix62& b, const Eigen::Matrix2d& r_inverse, const Matrix6& q,
+                    const Eigen::MatrixBase<Derived>& s) {
+  return a.transpose() * s + s * a - s * b * r_inverse * b.transpose() * s + q;
+}
 
+// S_inf at the plan's end: the Riccati flow with A and B frozen at T_est, from S = Q until it is
+// stationary. The terminal linearisation is stabilisable (the thrust acts on U, the moment on q,
+// and pitch couples W), so the flow converges to the stabilising solution; its slowest mode is the
+// closed loop's, well under a second, so 60 s of flow leave it at rest to rounding.
+Matrix6 InfiniteHorizonCost(const VehicleParams& nominal, const Plan& plan, const Eigen::Matrix2d& r_inverse,
+                            const Matrix6& q) {
+  Matrix6 a;
+  Matrix62 b;
+  Linearise(nominal, plan.AtTime(plan.duration_s()), &a, &b);
+  OdeRightHandSide frozen = [&](double, const double* y, double* dy) {
+    Eigen::Map<Matrix6> ds(dy);
+    ds = RiccatiFlow(a, b, r_inverse, q, Eigen::Map<const Matrix6>(y));
+    return 0;
+  };
+  const std::vector<double> start(q.data(), q.data() + 36);
+  std::vector<std::vector<double>> out;
+  std::string error;
+  if (!IntegrateOde(36, frozen, 0.0, start, {59.0, 60.0}, &out, &error)) {
+    throw std::runtime_error("TVLQR: the infinite-horizon terminal cost could not be integrated: " + error);
+  }
+  const Matrix6 s59 = Eigen::Map<const Matrix6>(out[0].data()), s60 = Eigen::Map<const Matrix6>(out[1].data());
+  if (!s60.allFinite() || (s60 - s59).norm() > 1e-8 * s60.norm()) {
+    throw std::runtime_error("TVLQR: the infinite-horizon terminal cost did not converge (|S(60 s) - S(59 s)| = " +
+                             std::to_string((s60 - s59).norm()) + " against |S| = " + std::to_string(s60.norm()) +
+                             "); use terminal_cost: scaled_state_weight");
+  }
+  return 0.5 * (s60 + s60.transpose());
+}
+
+}  // namespace
 
 TvlqrController::TvlqrController(const TvlqrOptions& options, const VehicleParams& nominal, const Plan& plan)
     : options_(options), nominal_(nominal), duration_s_(plan.duration_s()) {
@@ -43,7 +78,9 @@ TvlqrController::TvlqrController(const TvlqrOptions& options, const VehicleParam
   Eigen::Matrix2d r_inverse = Eigen::Matrix2d::Zero();
   r_inverse(0, 0) = options.thrust_deviation_N * options.thrust_deviation_N;
   r_inverse(1, 1) = options.moment_deviation_Nm * options.moment_deviation_Nm;
-  const Matrix6 q_final = options.terminal_weight_scale * q;
+  const Matrix6 q_final = options.terminal_cost == TerminalCost::kInfiniteHorizon
+                              ? InfiniteHorizonCost(nominal_, plan, r_inverse, q)
+                              : Matrix6(options.terminal_weight_scale * q);
 
   // Backward in time as forward in tau = T - t: dS/dtau = A'S + SA - S B R^-1 B' S + Q.
   const double T = duration_s_;
@@ -53,7 +90,7 @@ TvlqrController::TvlqrController(const TvlqrOptions& options, const VehicleParam
     Linearise(nominal_, plan.AtTime(T - tau), &a, &b);
     const Eigen::Map<const Matrix6> s(y);
     Eigen::Map<Matrix6> ds(dy);
-    ds = a.transpose() * s + s * a - s * b * r_inverse * b.transpose() * s + q;
+    ds = RiccatiFlow(a, b, r_inverse, q, s);
     return 0;
   };
   const int n = options.gain_intervals;
@@ -127,6 +164,7 @@ namespace {
 std::unique_ptr<Controller> MakeTvlqr(const ControllerContext& context, ConfigMap& options) {
   TvlqrOptions o;
   options.ReadEnum("indexing", &o.indexing);
+  options.ReadEnum("terminal_cost", &o.terminal_cost);
   const struct { const char* key; double* value; } positive[] = {
       {"x_error_m", &o.x_error_m},           {"z_error_m", &o.z_error_m},
       {"pitch_error_rad", &o.pitch_error_rad}, {"u_error_mps", &o.u_error_mps},

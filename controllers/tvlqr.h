@@ -12,17 +12,36 @@
 // controllers/reference_indexing.h). The motor lag is not in the LQR model; as in the tracking law
 // (controllers/tracking.h), lag_compensation adds I thetadddot_d / k_m.
 // Weights default to Bryson's rule (Q_ii = 1 / acceptable error^2) with the tolerances below.
+// The terminal cost S(T_est) is by default the infinite-horizon one, S_inf of the algebraic
+// Riccati equation at the plan's end (as LQR-trees take S at the goal from the time-invariant LQR
+// there): the gain is then continuous across T_est, where it is held, and stays a stabilising
+// gain of the terminal linearisation. A scaled state weight Q_f = scale * Q (the previous
+// default) puts a terminal gain spike of (scale x) R^-1 B' Q on the vehicle just where it is held:
+// rotor commands rail to rail, 2.7x the integrator steps of GTC and contact speeds that no
+// tolerance reproduces (docs/performance.md, "TVLQR and the accuracy target").
 #pragma once
 
 #include <array>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "controllers/controller.h"
 #include "controllers/reference_indexing.h"
+#include "engine/core/enum_names.h"
 #include "engine/core/vehicle.h"
 
 namespace perch {
+
+// What S(T_est) is.
+enum class TerminalCost {
+  kInfiniteHorizon,    // S_inf: A'S + SA - S B R^-1 B' S + Q = 0 with A, B at T_est (the default)
+  kScaledStateWeight,  // Q_f = terminal_weight_scale * Q
+};
+inline constexpr EnumName<TerminalCost> kTerminalCostNames[] = {
+    {TerminalCost::kInfiniteHorizon, "infinite_horizon"},
+    {TerminalCost::kScaledStateWeight, "scaled_state_weight"}};
+constexpr std::span<const EnumName<TerminalCost>> NamesOf(TerminalCost) { return kTerminalCostNames; }
 
 struct TvlqrOptions {
   ReferenceIndexing indexing = ReferenceIndexing::kTime;
@@ -30,7 +49,8 @@ struct TvlqrOptions {
   double x_error_m = 0.05, z_error_m = 0.02, pitch_error_rad = 0.05;
   double u_error_mps = 0.2, w_error_mps = 0.1, q_error_radps = 0.5;
   double thrust_deviation_N = 1.0, moment_deviation_Nm = 0.05;
-  double terminal_weight_scale = 10.0;  // Q_f = scale * Q
+  TerminalCost terminal_cost = TerminalCost::kInfiniteHorizon;
+  double terminal_weight_scale = 10.0;  // Q_f = scale * Q, with terminal_cost: scaled_state_weight
   int gain_intervals = 400;             // tabulation of K(t) over [0, T_est]
   bool lag_compensation = true;
 };

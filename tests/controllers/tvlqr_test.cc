@@ -1,13 +1,18 @@
 // TVLQR: the Riccati solution against the closed form of a time-invariant case, gains along the
-// plan, and the nominal closed loop landing at the planned contact.
+// plan, the infinite-horizon terminal cost against the algebraic Riccati equation solved here, the
+// nominal closed loop landing at the planned contact, and the accuracy target at the default
+// solver tolerance.
 #include "controllers/tvlqr.h"
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
 #include <numbers>
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "engine/monte_carlo.h"
 #include "engine/run.h"
 #include "engine/study_reader.h"
 
@@ -27,7 +32,7 @@ TEST(TvlqrTest, TerminalGainIsTheClosedFormOfTheTerminalWeight) {
   // the moment column is 1/I in the q row: K_moment,q = (dev_M^2 / I) * scale / q_err^2.
   const Study study = LoadOrDie(
       "controllers: [{name: L, type: tvlqr, u_error_mps: 0.2, q_error_radps: 0.5, thrust_deviation_N: 1.0, "
-      "moment_deviation_Nm: 0.05, terminal_weight_scale: 10}]");
+      "moment_deviation_Nm: 0.05, terminal_cost: scaled_state_weight, terminal_weight_scale: 10}]");
   const auto* lqr = dynamic_cast<const TvlqrController*>(study.controllers[0].controller.get());
   ASSERT_NE(lqr, nullptr);
   const TvlqrController::Gain g = lqr->GainAt(study.plan.duration_s());
@@ -39,8 +44,8 @@ TEST(TvlqrTest, TerminalGainIsTheClosedFormOfTheTerminalWeight) {
 
 TEST(TvlqrTest, GainAtTheStartAgreesWithAnIndependentRk4RiccatiIntegration) {
   // The test's own fixed-step RK4 of -dS/dt = A'S + SA - S B R^-1 B' S + Q, with A and B derived here
-  // from the plan (independently of the controller's code), 20000 steps backward.
-  const Study study = LoadOrDie("controllers: [{name: L, type: tvlqr}]");
+  // from the plan (independently of the controller's code), 20000 steps backward from Q_f = 10 Q.
+  const Study study = LoadOrDie("controllers: [{name: L, type: tvlqr, terminal_cost: scaled_state_weight}]");
   const auto* lqr = dynamic_cast<const TvlqrController*>(study.controllers[0].controller.get());
   ASSERT_NE(lqr, nullptr);
   const TvlqrOptions o;
@@ -95,6 +100,94 @@ TEST(TvlqrTest, GainAtTheStartAgreesWithAnIndependentRk4RiccatiIntegration) {
       EXPECT_NEAR(g[row * 6 + col], k_ref(row, col), 1e-6 * scale) << row << "," << col;
     }
   }
+}
+
+TEST(TvlqrTest, InfiniteHorizonTerminalGainSolvesTheAlgebraicRiccatiEquation) {
+  // The default terminal cost: S(T_est) = S_inf of A'S + SA - S B R^-1 B' S + Q = 0 at the plan's
+  // end. Solved here independently from the stable invariant subspace of the Hamiltonian
+  // [A, -B R^-1 B'; -Q, -A'] (S = X2 X1^-1), with A and B at theta = pi/2 written out by hand.
+  const Study study = LoadOrDie("controllers: [{name: L, type: tvlqr}]");
+  const auto* lqr = dynamic_cast<const TvlqrController*>(study.controllers[0].controller.get());
+  ASSERT_NE(lqr, nullptr);
+  const TvlqrOptions o;
+  ASSERT_EQ(o.terminal_cost, TerminalCost::kInfiniteHorizon);
+  const double m = study.vehicle.mass_kg, inertia = study.vehicle.inertia_kgm2;
+  const ReferencePoint end = study.plan.AtTime(study.plan.duration_s());
+  using M6 = Eigen::Matrix<double, 6, 6>;
+  M6 a = M6::Zero(), q = M6::Zero();
+  Eigen::Matrix<double, 6, 2> b = Eigen::Matrix<double, 6, 2>::Zero();
+  a(0, 3) = a(1, 4) = a(2, 5) = 1.0;
+  a(3, 2) = -end.thrust_N / m * std::cos(end.pitch_rad);
+  a(4, 2) = -end.thrust_N / m * std::sin(end.pitch_rad);
+  b(3, 0) = -std::sin(end.pitch_rad) / m;
+  b(4, 0) = std::cos(end.pitch_rad) / m;
+  b(5, 1) = 1.0 / inertia;
+  const double err[6] = {o.x_error_m, o.z_error_m, o.pitch_error_rad, o.u_error_mps, o.w_error_mps, o.q_error_radps};
+  for (int i = 0; i < 6; ++i) q(i, i) = 1.0 / (err[i] * err[i]);
+  Eigen::Matrix2d r_inv = Eigen::Matrix2d::Zero();
+  r_inv(0, 0) = o.thrust_deviation_N * o.thrust_deviation_N;
+  r_inv(1, 1) = o.moment_deviation_Nm * o.moment_deviation_Nm;
+  Eigen::Matrix<double, 12, 12> h;
+  h << a, -b * r_inv * b.transpose(), -q, -a.transpose();
+  const Eigen::EigenSolver<Eigen::Matrix<double, 12, 12>> eigen(h);
+  Eigen::Matrix<std::complex<double>, 12, 6> stable;
+  int count = 0;
+  for (int i = 0; i < 12; ++i) {
+    if (eigen.eigenvalues()[i].real() < 0.0 && count < 6) stable.col(count++) = eigen.eigenvectors().col(i);
+  }
+  ASSERT_EQ(count, 6);
+  const Eigen::Matrix<std::complex<double>, 6, 6> x1 = stable.topRows(6), x2 = stable.bottomRows(6);
+  const M6 s = (x2 * x1.inverse()).real();
+  const Eigen::Matrix<double, 2, 6> k_ref = r_inv * b.transpose() * s;
+  const TvlqrController::Gain g = lqr->GainAt(study.plan.duration_s());
+  for (int row = 0; row < 2; ++row) {
+    const double scale = k_ref.row(row).cwiseAbs().maxCoeff();
+    for (int col = 0; col < 6; ++col) {
+      // The controller's S_inf is a 60 s Riccati flow at rtol 1e-9: agreement to 1e-6 of the row.
+      EXPECT_NEAR(g[row * 6 + col], k_ref(row, col), 1e-6 * scale) << row << "," << col;
+    }
+  }
+}
+
+TEST(TvlqrTest, DefaultToleranceMeetsTheAccuracyTargetOnPaperMcSamples) {
+  // docs/performance.md's accuracy target for the time-indexed LQR of configs/paper_mc.yaml: worst
+  // contact-speed error <= 1e-4 m/s against an rtol 1e-10 run, no outcome or success flipped. With
+  // the previous terminal cost (Q_f = 10 Q) samples 14 and 21 of these missed it by 5x-9x (8.7e-4
+  // and 5.4e-4 m/s), and no tolerance fixed it: rtol 1e-10 and 1e-12 runs differed by 6.5e-3 m/s.
+  Study study;
+  std::string error;
+  ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_mc.yaml", &study, &error)) << error;
+  std::size_t k = study.controllers.size();
+  for (std::size_t i = 0; i < study.controllers.size(); ++i) {
+    if (study.controllers[i].name == "LQR") k = i;
+  }
+  ASSERT_LT(k, study.controllers.size());
+  const std::uint64_t samples = 24;
+  SampleSource draw;
+  std::vector<PerturbationTarget> columns;
+  ASSERT_TRUE(MakeSampleSource(study, samples, &draw, &columns, &error)) << error;
+  Study tight = study;
+  tight.simulation.solver.relative_tolerance = 1e-10;
+  tight.simulation.solver.absolute_tolerance = 1e-12;
+  tight.simulation.solver.max_order = 0;
+  tight.simulation.solver.nonlinear_convergence_coefficient = 0.0;
+  tight.simulation.solver.max_steps = 10000000;
+  Simulator default_sim(study.simulation.solver), tight_sim(tight.simulation.solver);
+  double worst_mps = 0.0;
+  int contacts = 0;
+  for (std::uint64_t i = 0; i < samples; ++i) {
+    const Perturbation p = draw(i);
+    const RunResult run = RunOne(study, k, p, i, &default_sim);
+    const RunResult ref = RunOne(tight, k, p, i, &tight_sim);
+    EXPECT_EQ(run.outcome.kind, ref.outcome.kind) << "sample " << i;
+    EXPECT_EQ(run.verdict.success, ref.verdict.success) << "sample " << i;
+    if (run.outcome.kind == OutcomeKind::kContact && ref.outcome.kind == OutcomeKind::kContact) {
+      ++contacts;
+      worst_mps = std::max(worst_mps, std::abs(run.outcome.state[kU] - ref.outcome.state[kU]));
+    }
+  }
+  EXPECT_GE(contacts, 20);
+  EXPECT_LE(worst_mps, 1e-4);
 }
 
 TEST(TvlqrTest, NominalCaseLandsAtThePlannedContactInBothIndexings) {
