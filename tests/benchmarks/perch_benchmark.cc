@@ -4,7 +4,8 @@
 // runge_kutta_dopri5 loop in the same run:
 //   * perch: RunOne with the study's solver options (the production path);
 //   * odeint dopri5: controlled Dormand-Prince with dense output at the same tolerances, contact
-//     and floor found by a sign change between steps and bisection on the dense output;
+//     and floor found by a sign change between steps and bisection on the dense output; and the
+//     same tightened until its worst contact-speed error is perch's (OdeintAtPerchAccuracy);
 //   * rk4 1 ms: fixed-step classical Runge-Kutta, the crossing refined by bisection on the cubic
 //     Hermite interpolant of the step (one extra right-hand side per run);
 //   * naive CVODE and perch on Debian's own libsundials: perch_naive_cvode, a separate executable
@@ -345,6 +346,32 @@ Score TimeSolver(const std::string& name, const Bench& b, std::size_t k, const R
   return Time(name, b, ref, [&](std::size_t i) { return RunOne(study, k, b.perturbations[i], i, &simulator).outcome; });
 }
 
+// odeint dopri5 tightened until its worst contact-speed error is no larger than `target_mps` (perch's
+// own at its tolerance): rtol and atol divided by 2 together from perch's, each candidate scored
+// once, the first that meets the target timed with the full repetitions. The row that answers
+// "what does odeint cost at perch's accuracy" (issue 15); no ratio target rides on it.
+Score OdeintAtPerchAccuracy(const Bench& b, std::size_t k, const Reference& ref, const SolverOptions& solver,
+                            double target_mps) {
+  auto odeint_at = [&](const Bench& bench, double rtol, double atol) {
+    char name[96];
+    std::snprintf(name, sizeof name, "odeint dopri5, rtol %.3g (perch's |dU|)", rtol);
+    return Time(name, bench, ref, [&, rtol, atol](std::size_t i) {
+      const Perturbation& p = bench.perturbations[i];
+      return OdeintDopri5(MakeClosedLoop(bench.study, k, p), MakeInitialState(bench.study, k, p),
+                          bench.study.simulation.max_time_s, rtol, atol);
+    });
+  };
+  Bench once = b;
+  once.repetitions = 1;
+  double rtol = solver.relative_tolerance, atol = solver.absolute_tolerance;
+  for (int halvings = 0; halvings < 40; ++halvings) {
+    if (odeint_at(once, rtol, atol).worst_speed_error_mps <= target_mps) break;
+    rtol /= 2;
+    atol /= 2;
+  }
+  return odeint_at(b, rtol, atol);
+}
+
 int Main(int argc, char** argv) {
   std::uint64_t samples = 256;
   int repetitions = 5;
@@ -437,6 +464,7 @@ int Main(int argc, char** argv) {
     SolverOptions serial = solver;
     serial.state_vector = StateVectorKind::kSerial;
     scores.push_back(TimeSolver("perch, NVECTOR_SERIAL", b, k, refs[k], serial));
+    scores.push_back(OdeintAtPerchAccuracy(b, k, refs[k], solver, scores.front().worst_speed_error_mps));
     for (const char* method : {"naive", "perch_on_system"}) {
       auto it = system_scores.find(method);
       if (it != system_scores.end() && it->second.size() > k) scores.push_back(it->second[k]);
