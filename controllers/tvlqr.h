@@ -12,13 +12,13 @@
 // controllers/reference_indexing.h). The motor lag is not in the LQR model; as in the tracking law
 // (controllers/tracking.h), lag_compensation adds I thetadddot_d / k_m.
 // Weights default to Bryson's rule (Q_ii = 1 / acceptable error^2) with the tolerances below.
-// The terminal cost S(T_est) is by default the infinite-horizon one, S_inf of the algebraic
-// Riccati equation at the plan's end (as LQR-trees take S at the goal from the time-invariant LQR
-// there): the gain is then continuous across T_est, where it is held, and stays a stabilising
-// gain of the terminal linearisation. A scaled state weight Q_f = scale * Q (the previous
-// default) puts a terminal gain spike of (scale x) R^-1 B' Q on the vehicle just where it is held:
-// rotor commands rail to rail, 2.7x the integrator steps of GTC and contact speeds that no
-// tolerance reproduces (docs/performance.md, "TVLQR and the accuracy target").
+// The terminal cost S(T_est) is Q_f = terminal_weight_scale * Q (the default), or with
+// terminal_cost: infinite_horizon the S_inf of the algebraic Riccati equation at the plan's end (as
+// LQR-trees take S at the goal from the time-invariant LQR there). The gain at T_est is held after
+// it, and Q_f = 10 Q makes it a spike: rotor commands rail to rail, 2.7x the integrator steps of
+// GTC and contact speeds that no tolerance reproduces; S_inf removes that (1.05e-4 m/s at the
+// default tolerance) but halves the success rate on paper_mc (0.47 -> 0.22), so the default stays
+// (docs/performance.md, "TVLQR and the accuracy target").
 #pragma once
 
 #include <array>
@@ -35,12 +35,12 @@ namespace perch {
 
 // What S(T_est) is.
 enum class TerminalCost {
-  kInfiniteHorizon,    // S_inf: A'S + SA - S B R^-1 B' S + Q = 0 with A, B at T_est (the default)
-  kScaledStateWeight,  // Q_f = terminal_weight_scale * Q
+  kScaledStateWeight,  // Q_f = terminal_weight_scale * Q (the default)
+  kInfiniteHorizon,    // S_inf: A'S + SA - S B R^-1 B' S + Q = 0 with A, B at T_est
 };
 inline constexpr EnumName<TerminalCost> kTerminalCostNames[] = {
-    {TerminalCost::kInfiniteHorizon, "infinite_horizon"},
-    {TerminalCost::kScaledStateWeight, "scaled_state_weight"}};
+    {TerminalCost::kScaledStateWeight, "scaled_state_weight"},
+    {TerminalCost::kInfiniteHorizon, "infinite_horizon"}};
 constexpr std::span<const EnumName<TerminalCost>> NamesOf(TerminalCost) { return kTerminalCostNames; }
 
 struct TvlqrOptions {
@@ -49,7 +49,7 @@ struct TvlqrOptions {
   double x_error_m = 0.05, z_error_m = 0.02, pitch_error_rad = 0.05;
   double u_error_mps = 0.2, w_error_mps = 0.1, q_error_radps = 0.5;
   double thrust_deviation_N = 1.0, moment_deviation_Nm = 0.05;
-  TerminalCost terminal_cost = TerminalCost::kInfiniteHorizon;
+  TerminalCost terminal_cost = TerminalCost::kScaledStateWeight;
   double terminal_weight_scale = 10.0;  // Q_f = scale * Q, with terminal_cost: scaled_state_weight
   int gain_intervals = 400;             // tabulation of K(t) over [0, T_est]
   bool lag_compensation = true;

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <memory>
 #include <numbers>
 
 #include <Eigen/Dense>
@@ -103,14 +104,13 @@ TEST(TvlqrTest, GainAtTheStartAgreesWithAnIndependentRk4RiccatiIntegration) {
 }
 
 TEST(TvlqrTest, InfiniteHorizonTerminalGainSolvesTheAlgebraicRiccatiEquation) {
-  // The default terminal cost: S(T_est) = S_inf of A'S + SA - S B R^-1 B' S + Q = 0 at the plan's
-  // end. Solved here independently from the stable invariant subspace of the Hamiltonian
+  // terminal_cost: infinite_horizon: S(T_est) = S_inf of A'S + SA - S B R^-1 B' S + Q = 0 at the
+  // plan's end. Solved here independently from the stable invariant subspace of the Hamiltonian
   // [A, -B R^-1 B'; -Q, -A'] (S = X2 X1^-1), with A and B at theta = pi/2 written out by hand.
-  const Study study = LoadOrDie("controllers: [{name: L, type: tvlqr}]");
+  const Study study = LoadOrDie("controllers: [{name: L, type: tvlqr, terminal_cost: infinite_horizon}]");
   const auto* lqr = dynamic_cast<const TvlqrController*>(study.controllers[0].controller.get());
   ASSERT_NE(lqr, nullptr);
-  const TvlqrOptions o;
-  ASSERT_EQ(o.terminal_cost, TerminalCost::kInfiniteHorizon);
+  const TvlqrOptions o;  // the weights' defaults, as in the study
   const double m = study.vehicle.mass_kg, inertia = study.vehicle.inertia_kgm2;
   const ReferencePoint end = study.plan.AtTime(study.plan.duration_s());
   using M6 = Eigen::Matrix<double, 6, 6>;
@@ -149,11 +149,12 @@ TEST(TvlqrTest, InfiniteHorizonTerminalGainSolvesTheAlgebraicRiccatiEquation) {
   }
 }
 
-TEST(TvlqrTest, DefaultToleranceMeetsTheAccuracyTargetOnPaperMcSamples) {
-  // docs/performance.md's accuracy target for the time-indexed LQR of configs/paper_mc.yaml: worst
-  // contact-speed error <= 1e-4 m/s against an rtol 1e-10 run, no outcome or success flipped. With
-  // the previous terminal cost (Q_f = 10 Q) samples 14 and 21 of these missed it by 5x-9x (8.7e-4
-  // and 5.4e-4 m/s), and no tolerance fixed it: rtol 1e-10 and 1e-12 runs differed by 6.5e-3 m/s.
+TEST(TvlqrTest, InfiniteHorizonCostMeetsTheAccuracyTargetAtTheDefaultTolerance) {
+  // docs/performance.md's accuracy target for the time-indexed LQR of configs/paper_mc.yaml with
+  // terminal_cost: infinite_horizon: worst contact-speed error <= 1e-4 m/s against an rtol 1e-10
+  // run, no outcome or success flipped. With the default terminal cost (Q_f = 10 Q) samples 14 and
+  // 21 of these miss it by 5x-9x (8.7e-4 and 5.4e-4 m/s), and no tolerance fixes that: rtol 1e-10
+  // and 1e-12 runs differ by 6.5e-3 m/s.
   Study study;
   std::string error;
   ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_mc.yaml", &study, &error)) << error;
@@ -162,6 +163,9 @@ TEST(TvlqrTest, DefaultToleranceMeetsTheAccuracyTargetOnPaperMcSamples) {
     if (study.controllers[i].name == "LQR") k = i;
   }
   ASSERT_LT(k, study.controllers.size());
+  TvlqrOptions options;
+  options.terminal_cost = TerminalCost::kInfiniteHorizon;
+  study.controllers[k].controller = std::make_shared<TvlqrController>(options, study.vehicle, study.plan);
   const std::uint64_t samples = 24;
   SampleSource draw;
   std::vector<PerturbationTarget> columns;
