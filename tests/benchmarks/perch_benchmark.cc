@@ -354,7 +354,7 @@ Score OdeintAtPerchAccuracy(const Bench& b, std::size_t k, const Reference& ref,
                             double target_mps) {
   auto odeint_at = [&](const Bench& bench, double rtol, double atol) {
     char name[96];
-    std::snprintf(name, sizeof name, "odeint dopri5, rtol %.3g (perch's |dU|)", rtol);
+    std::snprintf(name, sizeof name, "odeint dopri5 at perch's error, rtol %.3g", rtol);
     return Time(name, bench, ref, [&, rtol, atol](std::size_t i) {
       const Perturbation& p = bench.perturbations[i];
       return OdeintDopri5(MakeClosedLoop(bench.study, k, p), MakeInitialState(bench.study, k, p),
