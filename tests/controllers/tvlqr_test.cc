@@ -232,5 +232,15 @@ TEST(TvlqrTest, RejectsNonPositiveWeights) {
   EXPECT_NE(error.find("z_error_m > 0"), std::string::npos) << error;
 }
 
+TEST(TvlqrTest, RejectsAnUnknownTerminalCost) {
+  Study study;
+  std::string error;
+  EXPECT_FALSE(LoadStudyFromText("controllers: [{name: L, type: tvlqr, terminal_cost: riccati}]", "bad.yaml", &study,
+                                 &error));
+  EXPECT_NE(error.find("terminal_cost"), std::string::npos) << error;
+  EXPECT_NE(error.find("riccati"), std::string::npos) << error;
+  EXPECT_NE(error.find("infinite_horizon"), std::string::npos) << error;  // the accepted values
+}
+
 }  // namespace
 }  // namespace perch
