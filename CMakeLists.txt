@@ -50,6 +50,9 @@ find_package(nlohmann_json REQUIRED)
 find_package(TBB REQUIRED)
 find_package(Boost REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+# zstd for records.csv.zst (Debian's libzstd-dev), through pkg-config.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 
 include_directories(${CMAKE_SOURCE_DIR})
 # nlohmann's exceptions name the JSON pointer of the value (/variants/0/successes), so that a

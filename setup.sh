@@ -19,7 +19,10 @@ as_root() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }
 packages=(build-essential cmake pkg-config ca-certificates dpkg-dev xz-utils
   libeigen3-dev libsundials-dev libsuitesparse-dev libyaml-cpp-dev libcli11-dev
   nlohmann-json3-dev libtbb-dev libboost-dev librandom123-dev libgtest-dev libgmock-dev
-  libbenchmark-dev libopenmpi-dev openmpi-bin python3 python3-numpy python3-matplotlib)
+  libbenchmark-dev libopenmpi-dev openmpi-bin python3 python3-numpy python3-matplotlib
+  libzstd-dev python3-zstandard python3-pandas)
+# libzstd-dev: records.csv.zst (perch mc --records csv.zst); python3-zstandard: the report's figures
+# of a records.csv.zst and the tests; python3-pandas: tests/reports/csv_readers_test.py only.
 [ -n "${PERCH_EXTRA_PACKAGES:-}" ] && read -r -a extra <<<"$PERCH_EXTRA_PACKAGES" && packages+=("${extra[@]}")
 
 missing=()

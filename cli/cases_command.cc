@@ -26,17 +26,17 @@ int RunCasesCommand(const CasesArguments& args) {
   const std::string out_dir = args.out.empty() ? DefaultOutputDir(study) : args.out;
   OutputFolder folder;
   if (const int code = OpenOutputFolderOrComplain(folder, out_dir, "perch cases", args.force, args.config,
-                                                  {"study.resolved.yaml", "cases.csv", "cases.json"});
+                                                  {"study.resolved.yaml", "cases.csv", "cases.schema.json", "cases.json"});
       code != kExitSuccess) {
     return code;
   }
   const std::vector<CaseResult> results = RunCases(study);
   if (!args.quiet) std::cout << PlanSummary(study) << CaseTableText(study, results);
   const bool written = WriteOrComplain(folder, "study.resolved.yaml", study.resolved_yaml) &&
-                       WriteOrComplain(folder, "cases.csv", CaseCsv(study, results)) &&
+                       WriteTableOrComplain(folder, "cases.csv", CaseCsv(study, results), CasesSchema()) &&
                        WriteOrComplain(folder, "cases.json", CaseJson(study, results).dump(2) + "\n");
   if (!written) return kExitRuntimeFailure;
-  if (!args.quiet) std::cout << "wrote " << out_dir << "/{cases.csv,cases.json,study.resolved.yaml}\n";
+  if (!args.quiet) std::cout << "wrote " << out_dir << "/{cases.csv,cases.schema.json,cases.json,study.resolved.yaml}\n";
   return kExitSuccess;
 }
 

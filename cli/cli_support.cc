@@ -75,6 +75,18 @@ bool WriteOrComplain(OutputFolder& folder, const std::string& name, const std::s
   return false;
 }
 
+bool WriteTableOrComplain(const std::string& path, const std::string& csv, const TableSchema& schema) {
+  return WriteOrComplain(SchemaSidecarPath(path), TableSchemaJson(schema)) && WriteOrComplain(path, csv);
+}
+
+bool WriteTableOrComplain(OutputFolder& folder, const std::string& name, const std::string& csv,
+                          const TableSchema& schema) {
+  std::string error;
+  if (folder.WriteTable(name, csv, schema, &error)) return true;
+  std::cerr << "perch: " << error << "\n";
+  return false;
+}
+
 bool EnsureParentOrComplain(const std::string& file) {
   const std::filesystem::path parent = std::filesystem::path(file).parent_path();
   std::string error;
@@ -164,6 +176,14 @@ int OpenOutputFolderOrComplain(OutputFolder& folder, const std::string& dir, con
 int CheckOutputFileOrComplain(const std::string& path, const std::string& option,
                               const std::vector<std::string>& inputs, bool force, const std::string& content) {
   return ReportStatus(CheckOutputFile(path, option, inputs, force, FileSignature(content)));
+}
+
+int CheckTableFileOrComplain(const std::string& path, const std::string& option, const std::vector<std::string>& inputs,
+                             bool force, const std::string& csv, const TableSchema& schema) {
+  const int code = CheckOutputFileOrComplain(path, option, inputs, force, csv);
+  if (code != kExitSuccess) return code;
+  return CheckOutputFileOrComplain(SchemaSidecarPath(path), option + " (its schema sidecar)", inputs, force,
+                                   TableSchemaJson(schema));
 }
 
 int ExitCodeOf(const Status& status) {

@@ -43,6 +43,16 @@ bool WriteOrComplain(const std::string& path, const std::string& content);
 // OutputFolder::WriteFile of `name` (relative to the folder), printing the error.
 bool WriteOrComplain(OutputFolder& folder, const std::string& name, const std::string& content);
 
+// A CSV and its Table Schema sidecar (reports/table_schema.h), the sidecar first; printing the error.
+bool WriteTableOrComplain(const std::string& path, const std::string& csv, const TableSchema& schema);
+bool WriteTableOrComplain(OutputFolder& folder, const std::string& name, const std::string& csv,
+                          const TableSchema& schema);
+
+// CheckOutputFileOrComplain of a CSV file and of its sidecar (SchemaSidecarPath, which perch wrote
+// when the CSV is perch's).
+int CheckTableFileOrComplain(const std::string& path, const std::string& option, const std::vector<std::string>& inputs,
+                             bool force, const std::string& csv, const TableSchema& schema);
+
 // Creates the parent folder of `file` when it has one, printing the error.
 bool EnsureParentOrComplain(const std::string& file);
 

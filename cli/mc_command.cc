@@ -139,8 +139,13 @@ McFolderResult RunMonteCarloIntoFolder(const Study& study, const McFolderOptions
   std::uint64_t start = range.first;
   OutputFolder own_output;
   OutputFolder* output = folder_run.output != nullptr ? folder_run.output : &own_output;
-  if (Status s = OpenFolder(folder_run.folder, RunIdentity(config_hash, study.input_files, range, options), range, ranks, &folder,
-                            &summary, &start, output);
+  if (options.shard_count > 0 && !KeepsEveryRow(folder_run.folder.records)) {
+    return fail(Status::BadInput("--shard with --records " + ToString(folder_run.folder.records) +
+                                 ": perch merge rebuilds the statistics from every shard's rows. Use --records csv "
+                                 "or csv.zst for shards"));
+  }
+  const std::string identity = RunIdentity(config_hash, study.input_files, range, options, folder_run.folder.records);
+  if (Status s = OpenFolder(folder_run.folder, identity, range, ranks, &folder, &summary, &start, output);
       !s.ok()) {
     return fail(s);
   }
@@ -192,6 +197,23 @@ McFolderResult RunMonteCarloIntoFolder(const Study& study, const McFolderOptions
   return outcome;
 }
 
+// --records csv | csv.zst | failures | none, from the format's name table.
+void AddRecordsOption(CLI::App* command, RecordsFormat* format) {
+  command
+      ->add_option_function<std::string>(
+          "--records",
+          [format](const std::string& name) {
+            if (!FromString(name, format)) {
+              ThrowOptionError("--records", name, "expected one of " + EnumNameList<RecordsFormat>());
+            }
+          },
+          "What the run keeps per sample: csv (records.csv, every row; default), csv.zst (records.csv.zst: every row, "
+          "zstd-compressed per chunk, resumable; pandas reads it), failures (failing_records.csv: the rows with "
+          "success = 0 only) or none. The statistics are the same for all four; --resume, --shard and the report's "
+          "record figures need csv or csv.zst")
+      ->type_name("FORMAT");
+}
+
 int RunMcCommand(const McArguments& args, const CliContext& context) {
   // MPI only when an MPI launcher started us (engine/mpi_ranks.h); rank 0 alone reports.
   McRanks ranks;
@@ -225,7 +247,7 @@ int RunMcCommand(const McArguments& args, const CliContext& context) {
   }
   const std::string out_dir = args.out.empty() ? DefaultOutputDir(study, "mc") : args.out;
   const bool reporting = !args.no_report && options.shard_count == 0;
-  run.folder = {out_dir, args.resume, args.force, {args.config}, {}};
+  run.folder = {out_dir, args.resume, args.force, {args.config}, {}, args.records};
   run.folder.writes = {options.shard_count > 0 ? "shard.json" : "summary.json"};
   if (reporting) run.folder.writes.insert(run.folder.writes.end(), kReportNames.begin(), kReportNames.end());
   OutputFolder output;  // held (locked) through the report
@@ -242,8 +264,9 @@ int RunMcCommand(const McArguments& args, const CliContext& context) {
   if (!written) return result.exit_code;
   if (!args.quiet && result.writer) {
     std::cout << PlanSummary(study) << result.summary_text;
-    std::cout << (result.interrupted ? "INTERRUPTED: partial results (" : "wrote ") << out_dir
-              << "/{records.csv,summary.json,run_info.json,study.resolved.yaml}"
+    const std::string records = RecordsFileName(args.records);
+    std::cout << (result.interrupted ? "INTERRUPTED: partial results (" : "wrote ") << out_dir << "/{"
+              << (records.empty() ? "" : records + "," + SchemaSidecarPath(records) + ",") << "summary.json,run_info.json,study.resolved.yaml}"
               << (result.interrupted ? ", marked incomplete)" : "") << "\n";
   }
   // The report of a whole, finished run (a shard has no summary.json until perch merge).
@@ -280,6 +303,7 @@ void AddMcCommand(CLI::App& app, const CliContext& context, CommandList* command
                       "without reaching it writes every file but exits 4 (summary.json: \"target_reached\": false)");
   AddIntegerOption(command, "--max-samples", &mc->max_samples, std::int64_t{1}, std::int64_t{1} << 40,
                    "Cap for --until-halfwidth (default 10000000)");
+  AddRecordsOption(command, &mc->records);
   command->add_flag("--quiet", mc->quiet, "No progress and no table");
   command->add_flag("--no-report", mc->no_report, "Do not draw figures or write index.html at the end");
   CLI::Option* resume = command->add_flag("--resume", mc->resume,

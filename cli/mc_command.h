@@ -26,6 +26,7 @@ struct McArguments {
   bool force = false;
   std::string shard;  // "K/N"
   bool no_report = false;  // --no-report: skip index.html and figures (reports/report_assets.h)
+  RecordsFormat records = RecordsFormat::kCsv;  // --records
 };
 
 // The glue of `perch mc`: a Monte Carlo run (engine/monte_carlo.h) into a run folder

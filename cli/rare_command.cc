@@ -51,7 +51,7 @@ int RunRare(RareArguments args) {
     options.force = args.force;
     options.remove_on_open = false;  // only once the estimate has accepted the study
     options.inputs = {args.config};
-    options.writes = {"study.resolved.yaml", kRecordsFileName, kRareFileName};
+    options.writes = {"study.resolved.yaml", kRecordsFileName, "records.schema.json", kRareFileName};
     if (const int code = OpenOutputFolderOrComplain(folder, options); code != kExitSuccess) return code;
   }
   args.options.samples = static_cast<std::uint64_t>(args.samples);
@@ -92,10 +92,10 @@ int RunRare(RareArguments args) {
   if (args.force) {
     if (Status s = folder.RemovePerchFiles(); !s.ok()) return ReportStatus(s);
   }
-  if (Status s = WriteRareFolder(folder, study, RareJson(study, args.options, r), records); !s.ok()) {
+  if (Status s = WriteRareFolder(folder, study, RareJson(study, args.options, r), records, RecordsSchema(columns)); !s.ok()) {
     return ReportStatus(s);
   }
-  std::printf("wrote %s/{rare.json,records.csv,study.resolved.yaml}\n", args.out.c_str());
+  std::printf("wrote %s/{rare.json,records.csv,records.schema.json,study.resolved.yaml}\n", args.out.c_str());
   return kExitSuccess;
 }
 

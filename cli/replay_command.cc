@@ -93,13 +93,14 @@ int RunReplayCommand(const ReplayArguments& args) {
   std::vector<std::string> files;
   for (std::size_t k : controllers) {
     files.push_back(ReplayFile(study, args, k, controllers.size()));
-    const int code = CheckOutputFileOrComplain(files.back(), "--out", {args.path}, args.force, TraceCsv({}));
+    const int code =
+        CheckTableFileOrComplain(files.back(), "--out", {args.path}, args.force, TraceCsv({}), TraceSchema());
     if (code != kExitSuccess) return code;
   }
   if (!args.records.empty()) {
     files.push_back(args.path);  // --records may be neither an input nor one of the traces
-    const int code = CheckOutputFileOrComplain(args.records, "--records", files, args.force,
-                                               RecordsCsvPreamble(source.columns()));
+    const int code = CheckTableFileOrComplain(args.records, "--records", files, args.force,
+                                              RecordsCsvPreamble(source.columns()), RecordsSchema(source.columns()));
     if (code != kExitSuccess) return code;
   }
   PrintHeading(source, args, sample);
@@ -111,7 +112,9 @@ int RunReplayCommand(const ReplayArguments& args) {
     std::vector<TraceRow> trace;
     const RunResult result = RunOne(study, k, sample.perturbation, sample.run_index, &simulator, &trace);
     const std::string file = ReplayFile(study, args, k, controllers.size());
-    if (!EnsureParentOrComplain(file) || !WriteOrComplain(file, TraceCsv(trace))) return kExitRuntimeFailure;
+    if (!EnsureParentOrComplain(file) || !WriteTableOrComplain(file, TraceCsv(trace), TraceSchema())) {
+      return kExitRuntimeFailure;
+    }
     PrintOutcome(study, k, result, file);
     results.push_back(result);
     layout.controller_names.push_back(study.controllers[k].name);
@@ -119,7 +122,10 @@ int RunReplayCommand(const ReplayArguments& args) {
   if (!args.records.empty()) {
     std::string rows = RecordsCsvPreamble(source.columns());
     FormatRecordRows(layout, static_cast<std::uint64_t>(args.sample), {&sample.perturbation, 1}, results, &rows);
-    if (!EnsureParentOrComplain(args.records) || !WriteOrComplain(args.records, rows)) return kExitRuntimeFailure;
+    if (!EnsureParentOrComplain(args.records) ||
+        !WriteTableOrComplain(args.records, rows, RecordsSchema(source.columns()))) {
+      return kExitRuntimeFailure;
+    }
   }
   return kExitSuccess;
 }

@@ -40,7 +40,7 @@ int RunSimulateCommand(const SimulateArguments& args) {
   const std::string out_file = args.out.empty() ? DefaultOutputDir(study) + "/trace_" + chosen.name + "_" +
                                                       study.controllers[controller].name + ".csv"
                                                 : args.out;
-  if (const int code = CheckOutputFileOrComplain(out_file, "--out", {args.config}, args.force, TraceCsv({}));
+  if (const int code = CheckTableFileOrComplain(out_file, "--out", {args.config}, args.force, TraceCsv({}), TraceSchema());
       code != kExitSuccess) {
     return code;
   }
@@ -49,12 +49,12 @@ int RunSimulateCommand(const SimulateArguments& args) {
   std::vector<TraceRow> trace;
   const RunResult result =
       RunOne(study, static_cast<std::size_t>(controller), chosen.perturbation, case_index, &simulator, &trace);
-  if (!WriteOrComplain(out_file, TraceCsv(trace))) return kExitRuntimeFailure;
+  if (!WriteTableOrComplain(out_file, TraceCsv(trace), TraceSchema())) return kExitRuntimeFailure;
   const Outcome& o = result.outcome;
   std::printf("%s-%s: %s at t = %.4f s, z = %.4f m, U = %.4f m/s, W = %.4f m/s, theta = %.4f rad, q = %.4f rad/s: %s\n",
               chosen.name.c_str(), study.controllers[controller].name.c_str(), ToString(o.kind).c_str(), o.time_s,
               o.state[kZ], o.state[kU], o.state[kW], o.state[kPitch], o.state[kQ], VerdictText(result).c_str());
-  std::printf("wrote %s (%zu rows)\n", out_file.c_str(), trace.size());
+  std::printf("wrote %s (%zu rows; units in %s)\n", out_file.c_str(), trace.size(), SchemaSidecarPath(out_file).c_str());
   return kExitSuccess;
 }
 

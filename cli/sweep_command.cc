@@ -10,6 +10,7 @@
 #include "cli/cli_support.h"
 #include "cli/progress.h"
 #include "engine/study.h"
+#include "reports/records_csv.h"
 #include "reports/report_assets.h"
 #include "sweeps/sweep.h"
 
@@ -28,8 +29,8 @@ struct SweepArguments {
 
 // The sweep's folder, checked, locked and (--force) cleared before anything runs.
 int OpenSweepFolder(const SweepArguments& args, const std::string& dir, OutputFolder* folder) {
-  std::vector<std::string> writes = {"study.resolved.yaml", "records.csv", "sweep.json", "sweep_cells.csv",
-                                     "run_info.json"};
+  std::vector<std::string> writes = {"study.resolved.yaml", "records.csv", "records.schema.json", "sweep.json",
+                                     "sweep_cells.csv", "sweep_cells.schema.json", "run_info.json"};
   if (!args.no_report) writes.insert(writes.end(), kReportNames.begin(), kReportNames.end());
   return OpenOutputFolderOrComplain(*folder, dir, "perch sweep", args.force, args.config, writes);
 }
@@ -46,7 +47,11 @@ int RunSweepCommand(const SweepArguments& args, const CliContext& context) {
   OutputFolder folder;
   if (const int code = OpenSweepFolder(args, dir, &folder); code != kExitSuccess) return code;
   std::string error;
-  if (!WriteOrComplain(folder, "study.resolved.yaml", study.resolved_yaml)) return kExitRuntimeFailure;
+  const Grid grid(study, study.sweep);
+  if (!WriteOrComplain(folder, "study.resolved.yaml", study.resolved_yaml) ||
+      !WriteOrComplain(folder, "records.schema.json", TableSchemaJson(RecordsSchema(grid.RecordColumns())))) {
+    return kExitRuntimeFailure;
+  }
   if (!folder.Claim("records.csv", &error)) return ReportStatus(Status::Failure(error));
   SweepOptions options;
   options.adaptive = args.adaptive;
@@ -71,12 +76,11 @@ int RunSweepCommand(const SweepArguments& args, const CliContext& context) {
     std::cerr << "perch sweep: " << study.controllers[k].name << ": no sensitivity seed (" << result.seed.notes[k]
               << "); it refined by the plain rule\n";
   }
-  const Grid grid(study, study.sweep);
   nlohmann::json info = {{"wall_seconds", result.wall_seconds}, {"threads", result.threads},
                          {"runs", result.samples * study.controllers.size()}, {"interrupted", result.interrupted}};
   if (result.seeded) info["sensitivity_seed_wall_seconds"] = result.seed.wall_seconds;  // included in wall_seconds
   if (!WriteOrComplain(folder, "sweep.json", SweepJson(study, grid, options, result).dump(1) + "\n") ||
-      !WriteOrComplain(folder, "sweep_cells.csv", SuccessMapsCsv(grid, result.maps)) ||
+      !WriteTableOrComplain(folder, "sweep_cells.csv", SuccessMapsCsv(grid, result.maps), SweepCellsSchema(grid)) ||
       !WriteOrComplain(folder, "run_info.json", info.dump(2) + "\n")) {
     return kExitRuntimeFailure;
   }
@@ -93,7 +97,7 @@ int RunSweepCommand(const SweepArguments& args, const CliContext& context) {
     }
   }
   if (!args.quiet) {
-    std::cout << "wrote " << dir << "/{sweep.json,sweep_cells.csv,records.csv,study.resolved.yaml"
+    std::cout << "wrote " << dir << "/{sweep.json,sweep_cells.csv,records.csv,*.schema.json,study.resolved.yaml"
               << (args.no_report ? "" : ",index.html,figures/") << "}\n";
   }
   return kExitSuccess;

@@ -20,7 +20,9 @@ add_library(perch_reports STATIC
   report_assets.cc
   sensitivity_report.cc
   rare_report.cc
+  table_schema.cc
+  zstd_frames.cc
 )
-target_link_libraries(perch_reports PUBLIC perch_engine nlohmann_json::nlohmann_json Boost::boost)
+target_link_libraries(perch_reports PUBLIC perch_engine nlohmann_json::nlohmann_json Boost::boost PRIVATE PkgConfig::ZSTD)
 # The report runs reports/figures.py from the source tree.
 set_source_files_properties(report_assets.cc PROPERTIES COMPILE_DEFINITIONS PERCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

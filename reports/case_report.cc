@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "engine/core/format.h"
+#include "reports/records_csv.h"
 
 namespace perch {
 
@@ -53,18 +54,22 @@ std::string CaseTableText(const Study& study, const std::vector<CaseResult>& res
   return out.str();
 }
 
+TableSchema CasesSchema() {
+  TableSchema schema;
+  schema.name = "perch cases";
+  schema.version = kCasesSchemaVersion;
+  schema.description = "One row per case and controller (case-major), as the paper's Table 3.";
+  schema.primary_key = {"case", "controller"};
+  schema.fields.push_back({"case", "string", "case name (the study's cases)", "", {}});
+  schema.fields.push_back({"controller", "string", "controller variant name", "", {}});
+  for (TableField& f : RunResultFields()) schema.fields.push_back(std::move(f));
+  return schema;
+}
+
 std::string CaseCsv(const Study& study, const std::vector<CaseResult>& results) {
   (void)study;
   std::ostringstream out;
-  out << "# perch cases, schema " << kCasesSchemaVersion
-      << "; units in column names; margins are positive inside the success envelope\n";
-  out << "case,controller,outcome,success,time_s,x_m,z_m,pitch_rad,u_mps,w_mps,q_radps";
-  for (std::size_t c = 0; c < kCriterionCount; ++c) {
-    std::string unit = UnitOf(Criterion(c));
-    for (char& ch : unit) ch = ch == '/' ? 'p' : ch;
-    out << ",margin_" << ToString(Criterion(c)) << "_" << unit;
-  }
-  out << ",steps,rhs_evaluations,message\n";
+  out << CsvHeader(CasesSchema()) << '\n';
   for (const CaseResult& r : results) {
     const Outcome& o = r.run.outcome;
     out << r.case_name << ',' << r.controller_name << ',' << ToString(o.kind) << ',' << (r.run.verdict.success ? 1 : 0)

@@ -9,10 +9,12 @@
 
 #include "engine/run.h"
 #include "engine/study.h"
+#include "reports/table_schema.h"
 
 namespace perch {
 
-inline constexpr int kCasesSchemaVersion = 1;
+// 2: cases.csv has its header on the first line (1 had a "#" comment line above it).
+inline constexpr int kCasesSchemaVersion = 2;
 
 struct CaseResult {
   std::string case_name;
@@ -28,6 +30,8 @@ std::vector<CaseResult> RunCases(const Study& study);
 std::string VerdictText(const RunResult& run);
 
 std::string CaseTableText(const Study& study, const std::vector<CaseResult>& results);
+// The columns of cases.csv: the header and the sidecar cases.schema.json.
+TableSchema CasesSchema();
 std::string CaseCsv(const Study& study, const std::vector<CaseResult>& results);
 nlohmann::json CaseJson(const Study& study, const std::vector<CaseResult>& results);
 

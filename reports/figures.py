@@ -7,10 +7,12 @@ Reads what perch wrote: sweep.json (maps and 50 % boundary), records.csv (every 
 representative success and failure per controller), paper/ (the runs behind the paper's figures).
 Writes DIR/figures/<name>.{png,svg} and DIR/figures/figures.json (file, title, caption, section
 per figure), which the HTML report reads; with FIGURES_DIR (perch's staging folder, whose files perch
-records in DIR/.perch-files and moves into DIR/figures/), the files go there instead. Uses Debian's python3-matplotlib and python3-numpy.
+records in DIR/.perch-files and moves into DIR/figures/), the files go there instead. Uses Debian's python3-matplotlib and python3-numpy,
+and python3-zstandard for records.csv.zst (perch mc --records csv.zst). Every CSV has its header on the first line.
 Exit status 0 on success, 3 when matplotlib or numpy is missing, 1 on any other error.
 """
 import csv
+import io
 import json
 import math
 import os
@@ -185,13 +187,32 @@ def read_json(path):
         return json.load(f)
 
 
-def read_records(path):
-    rows = {}
+def open_records(out_dir):
+    """records.csv, else records.csv.zst (one zstd frame per chunk, read as one stream), as text;
+    None when the folder has neither (--records failures or none) or zstandard is missing."""
+    path = os.path.join(out_dir, "records.csv")
+    if os.path.exists(path):
+        return open(path, newline="")
+    path += ".zst"
     if not os.path.exists(path):
+        return None
+    try:
+        import zstandard
+    except ImportError:
+        print("records.csv.zst needs python3-zstandard; record figures skipped", file=sys.stderr)
+        return None
+    raw = open(path, "rb")
+    return io.TextIOWrapper(zstandard.ZstdDecompressor().stream_reader(raw, read_across_frames=True),
+                            encoding="utf-8", newline="")
+
+
+def read_records(out_dir):
+    rows = {}
+    f = open_records(out_dir)
+    if f is None:
         return rows
-    with open(path) as f:
-        lines = (line for line in f if not line.startswith("#"))
-        for r in csv.DictReader(lines):
+    with f:
+        for r in csv.DictReader(f):
             if r.get("outcome") != "contact":
                 continue
             rows.setdefault(r["controller"], []).append(
@@ -224,13 +245,15 @@ def disturbance_figures(figs, out_dir, bins=8):
     """Success rate of each controller against each sampled disturbance (the plant and wind targets
     summary.json lists), in equal-count bins of records.csv."""
     summary_path = os.path.join(out_dir, "summary.json")
-    path = os.path.join(out_dir, "records.csv")
-    if not os.path.exists(summary_path) or not os.path.exists(path):
+    if not os.path.exists(summary_path):
+        return
+    records = open_records(out_dir)
+    if records is None:
         return
     with open(summary_path) as f:
         targets = [d["target"] for d in json.load(f).get("disturbances", [])]
-    with open(path) as f:
-        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
+    with records:
+        rows = list(csv.DictReader(records))
     columns = [t for t in targets if rows and "d_" + t in rows[0] and len({r["d_" + t] for r in rows}) > bins]
     if not columns:
         return
@@ -276,9 +299,8 @@ def disturbance_figures(figs, out_dir, bins=8):
 
 
 def read_trace(path):
-    with open(path) as f:
-        lines = (line for line in f if not line.startswith("#"))
-        rows = list(csv.DictReader(lines))
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
     return {k: np.array([float(r[k]) for r in rows]) for k in rows[0].keys()} if rows else None
 
 
@@ -388,7 +410,7 @@ def main():
     if sweep is not None:
         criteria = criteria or sweep.get("success", {})
         sweep_figures(figs, sweep)
-    histogram_figures(figs, read_records(os.path.join(out_dir, "records.csv")), criteria)
+    histogram_figures(figs, read_records(out_dir), criteria)
     disturbance_figures(figs, out_dir)
     trace_figures(figs, out_dir)
     paper_figures(figs, out_dir)

@@ -26,6 +26,7 @@ struct Shard {
 Status ReadShard(const std::string& dir, Shard* shard) {
   shard->dir = dir;
   std::string text, error;
+  if (!CheckRecordsVersion(dir, &error)) return Status::BadInput("merge refused: " + error);
   if (const FileRead read = ReadFile(dir + "/shard.json", kDataFileLimitBytes, &text); read != FileRead::kOk) {
     return Status::BadInput(FileReadMessage(read, dir + "/shard.json", kDataFileLimitBytes) + ". Is " + dir +
                             " a finished `perch mc --shard K/N` folder?");
@@ -175,16 +176,27 @@ MergeResult MergeShards(const MergeOptions& options) {
   out_options.command = "perch merge";
   out_options.force = options.force;
   out_options.inputs = options.shard_dirs;
-  out_options.writes = {kRecordsFileName, kChunksFileName, "study.resolved.yaml", "summary.json", "run_info.json"};
+  // The merged records in the first shard's format (csv or csv.zst: a shard keeps every row).
+  std::string head_identity, error;
+  if (!ReadRunIdentity(head.dir, &head_identity, &error)) {
+    result.status = Status::BadInput(error);
+    return result;
+  }
+  const RecordsFormat format = RecordsFormatOf(head_identity);
+  const std::string records_file = RecordsFileName(format);
+  const std::string schema_file = SchemaSidecarPath(kRecordsFileName);
+  out_options.writes = {records_file, schema_file, kChunksFileName, "study.resolved.yaml", "summary.json",
+                        "run_info.json"};
   if (result.status = out.Open(out_options); !result.status.ok()) return result;
   RecordsCheckpoint records;
-  std::string error;
-  if (!out.ClaimAll({kRecordsFileName, kChunksFileName}, &error)) {
+  if (!out.WriteFile(schema_file, TableSchemaJson(RecordsSchema(head.info.columns)), &error) ||
+      !out.ClaimAll({records_file, kChunksFileName}, &error)) {
     result.status = Status::Failure(error);
     return result;
   }
   const std::string identity = "config=" + head.info.provenance.config_hash + " first=0 end=" +
-                               std::to_string(samples) + " merged=" + std::to_string(head.info.shards);
+                               std::to_string(samples) + " merged=" + std::to_string(head.info.shards) +
+                               (format != RecordsFormat::kCsv ? " records=" + ToString(format) : "");
   if (!records.Create(options.out_dir, preamble, identity, 0, &error)) {
     result.status = Status::Failure(error);
     return result;

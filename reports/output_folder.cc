@@ -412,6 +412,13 @@ bool OutputFolder::WriteFile(const std::string& relative, const std::string& con
   return Claim(relative, error) && WriteFileAtomically(Path(relative), content, error);
 }
 
+bool OutputFolder::WriteTable(const std::string& relative, const std::string& csv, const TableSchema& schema,
+                              std::string* error) {
+  const std::string sidecar = SchemaSidecarPath(relative);
+  return ClaimAll({sidecar, relative}, error) && WriteFileAtomically(Path(sidecar), TableSchemaJson(schema), error) &&
+         WriteFileAtomically(Path(relative), csv, error);
+}
+
 bool OutputFolder::MakeFolder(const std::string& relative, std::string* error) {
   return Claim(relative + "/", error) && EnsureDirectory(Path(relative), error);
 }

@@ -7,7 +7,8 @@
 //    writer is refused at once (exit 3, naming them); the kernel releases the lock when the process
 //    ends, however it ends. Under mpirun only rank 0 opens the folder.
 //  - A manifest, DIR/.perch-files: every file and folder perch writes into DIR is recorded there
-//    (rewritten atomically) before it is created, so a kill never leaves an unrecorded perch file.
+//    (rewritten atomically) before it is created, the Table Schema sidecar of each CSV
+//    (records.schema.json beside records.csv) included, so a kill never leaves an unrecorded perch file.
 //    --force removes exactly the manifest's entries (and their temporaries), never anything else.
 //    perch never replaces an existing file that the manifest does not list.
 //  - A non-empty folder (anything besides .perch-lock and an empty manifest) needs --force, or
@@ -21,6 +22,7 @@
 #include <vector>
 
 #include "engine/core/status.h"
+#include "reports/table_schema.h"
 
 namespace perch {
 
@@ -72,6 +74,9 @@ class OutputFolder {
   // Claim, then WriteFileAtomically / EnsureDirectory.
   bool WriteFile(const std::string& relative, const std::string& content, std::string* error);
   bool MakeFolder(const std::string& relative, std::string* error);
+  // A CSV and its Table Schema sidecar (reports/table_schema.h: "a/b.csv" beside "a/b.schema.json"),
+  // both claimed first.
+  bool WriteTable(const std::string& relative, const std::string& csv, const TableSchema& schema, std::string* error);
 
  private:
   Status CheckPath(const OutputFolderOptions& options, bool* exists) const;

@@ -79,10 +79,10 @@ bool ReadRareProposal(const nlohmann::json& json, RareProposal* proposal, std::s
 }
 
 Status WriteRareFolder(OutputFolder& folder, const Study& study, const nlohmann::json& rare,
-                       const std::string& records) {
+                       const std::string& records, const TableSchema& records_schema) {
   std::string error;
   if (!folder.WriteFile("study.resolved.yaml", study.resolved_yaml, &error) ||
-      !folder.WriteFile(kRecordsFileName, records, &error) ||
+      !folder.WriteTable(kRecordsFileName, records, records_schema, &error) ||
       !folder.WriteFile(kRareFileName, rare.dump(2) + "\n", &error)) {
     return Status::Failure(error);
   }

@@ -32,9 +32,9 @@ struct RareProposal {
 // False with *error naming the key when `json` is not a rare.json of this schema.
 bool ReadRareProposal(const nlohmann::json& json, RareProposal* proposal, std::string* error);
 
-// Writes rare.json, records.csv (`records`: its whole text) and study.resolved.yaml into `folder`,
-// opened (checked and locked) by the caller before the estimate ran.
+// Writes rare.json, records.csv (`records`: its whole text) with its sidecar records.schema.json and
+// study.resolved.yaml into `folder`, opened (checked and locked) by the caller before the estimate ran.
 Status WriteRareFolder(OutputFolder& folder, const Study& study, const nlohmann::json& rare,
-                       const std::string& records);
+                       const std::string& records, const TableSchema& records_schema);
 
 }  // namespace perch

@@ -36,24 +36,52 @@ RecordsLayout MakeRecordsLayout(const Study& study, std::vector<PerturbationTarg
   return layout;
 }
 
-std::string RecordsCsvHeader(const std::vector<PerturbationTarget>& columns) {
-  std::string header = "sample,controller";
-  for (PerturbationTarget t : columns) header += ",d_" + ToString(t);
-  header += ",outcome,success,time_s,x_m,z_m,pitch_rad,u_mps,w_mps,q_radps";
+std::vector<TableField> RunResultFields() {
+  std::vector<TableField> fields;
+  fields.push_back({"outcome", "string", "how the run ended", "", EnumNames<OutcomeKind>()});
+  fields.push_back({"success", "integer", "1 when every success criterion holds at contact, else 0", "", {"0", "1"}});
+  fields.push_back(NumberField("time_s", "time of contact (or of the end of the run)"));
+  for (const char* name : {"x_m", "z_m", "pitch_rad", "u_mps", "w_mps", "q_radps"}) {
+    fields.push_back(NumberField(name, std::string("state at that time: ") + name +
+                                           " (ground frame, x towards the wall, z up, pitch positive nose-up)"));
+  }
   for (std::size_t c = 0; c < kCriterionCount; ++c) {
     std::string unit = UnitOf(Criterion(c));
-    for (char& ch : unit) ch = ch == '/' ? 'p' : ch;
-    header += ",margin_" + ToString(Criterion(c)) + "_" + unit;
+    for (char& ch : unit) ch = ch == '/' ? 'p' : ch;  // "m/s" -> "mps" in the name
+    fields.push_back(NumberField("margin_" + ToString(Criterion(c)) + "_" + unit,
+                                 "signed margin of criterion " + ToString(Criterion(c)) +
+                                     ": positive inside the success envelope"));
   }
-  header += ",steps,rhs_evaluations,message";
-  return header;
+  fields.push_back({"steps", "integer", "integrator steps taken", "", {}});
+  fields.push_back({"rhs_evaluations", "integer", "right-hand-side evaluations", "", {}});
+  fields.push_back({"message", "string", "the outcome's message (commas, quotes and newlines replaced by ';')", "", {}});
+  return fields;
+}
+
+TableSchema RecordsSchema(const std::vector<PerturbationTarget>& columns) {
+  TableSchema schema;
+  schema.name = "perch records";
+  schema.version = kRecordsSchemaVersion;
+  schema.description =
+      "One row per sample and controller variant, in sample order. The state is the contact state (or the "
+      "state where the run ended); empty time and state columns mark an invalid_sample (never simulated); "
+      "empty margins mark a run without contact.";
+  schema.primary_key = {"sample", "controller"};
+  schema.fields.push_back({"sample", "integer", "sample index of the study's design (the --sample of perch replay)", "", {}});
+  schema.fields.push_back({"controller", "string", "controller variant name (the study's controllers)", "", {}});
+  for (PerturbationTarget t : columns) {
+    schema.fields.push_back(NumberField("d_" + ToString(t), "perturbation of " + ToString(t) + " (additive)"));
+  }
+  for (TableField& f : RunResultFields()) schema.fields.push_back(std::move(f));
+  return schema;
+}
+
+std::string RecordsCsvHeader(const std::vector<PerturbationTarget>& columns) {
+  return CsvHeader(RecordsSchema(columns));
 }
 
 std::string RecordsCsvPreamble(const std::vector<PerturbationTarget>& columns) {
-  return "# perch records, schema " + std::to_string(kRecordsSchemaVersion) +
-         "; one row per sample and controller; d_* are the perturbations (additive, units in the name); "
-         "margins are positive inside the success envelope, empty without contact\n" +
-         RecordsCsvHeader(columns) + "\n";
+  return RecordsCsvHeader(columns) + "\n";
 }
 
 void FormatRecordRows(const RecordsLayout& layout, std::uint64_t first_index,
@@ -94,6 +122,23 @@ void FormatRecordRows(const RecordsLayout& layout, std::uint64_t first_index,
       for (char ch : r.outcome.message) buffer += (ch == ',' || ch == '\n' || ch == '"') ? ';' : ch;
       buffer += '\n';
     }
+  }
+}
+
+void FailingRecordRows(const RecordsLayout& layout, std::string_view rows, std::string* out) {
+  // success is the field after sample, controller, the perturbation columns and outcome.
+  const std::size_t success_field = 2 + layout.columns.size() + 1;
+  std::size_t pos = 0;
+  while (pos < rows.size()) {
+    const std::size_t end = std::min(rows.find('\n', pos), rows.size() - 1) + 1;
+    const std::string_view line = rows.substr(pos, end - pos);
+    std::size_t field_start = 0;
+    for (std::size_t f = 0; f < success_field && field_start != std::string_view::npos; ++f) {
+      field_start = line.find(',', field_start);
+      if (field_start != std::string_view::npos) ++field_start;
+    }
+    if (field_start != std::string_view::npos && line.substr(field_start, 2) == "0,") out->append(line);
+    pos = end;
   }
 }
 

@@ -1,7 +1,8 @@
 // Per-sample records of a Monte Carlo batch as CSV text: one row per sample and controller variant,
 // with the perturbation values, the outcome, the contact state, each criterion's signed margin and
 // the solver's work; an invalid_sample (never simulated) has empty time and state columns. The
-// header names units and the schema (unchanged by invalid_sample, so older records still read). Rows are written with shortest
+// header is the first line; units, types and the schema version are in the Table Schema sidecar
+// records.schema.json (reports/table_schema.h, RecordsSchema). Rows are written with shortest
 // round-trip numbers, so parsing a row gives back every value the summary uses bit for bit: that
 // is how a resumed run, a merge of shards and MPI rank 0 rebuild the statistics from records.
 #pragma once
@@ -15,10 +16,12 @@
 #include "engine/core/perturbation.h"
 #include "engine/run.h"
 #include "engine/study.h"
+#include "reports/table_schema.h"
 
 namespace perch {
 
-inline constexpr int kRecordsSchemaVersion = 1;
+// 2: the header on the first line (1 had a "#" comment line above it).
+inline constexpr int kRecordsSchemaVersion = 2;
 
 // What the text of a records file depends on besides the results: the variant names (in study
 // order) and the perturbation columns.
@@ -28,15 +31,23 @@ struct RecordsLayout {
 };
 RecordsLayout MakeRecordsLayout(const Study& study, std::vector<PerturbationTarget> columns);
 
+// The columns of one run's result, from outcome to message (records.csv and cases.csv).
+std::vector<TableField> RunResultFields();
+// The columns of records.csv with their types, units and descriptions: the header and the sidecar.
+TableSchema RecordsSchema(const std::vector<PerturbationTarget>& columns);
 // The CSV header line (without newline), for tests and readers.
 std::string RecordsCsvHeader(const std::vector<PerturbationTarget>& columns);
-// The comment line and the header line, each ending in a newline: the first bytes of records.csv.
+// The header line ending in a newline: the first bytes of records.csv.
 std::string RecordsCsvPreamble(const std::vector<PerturbationTarget>& columns);
 
 // The rows of one block (as handed over by the batch runner), appended to *out.
 void FormatRecordRows(const RecordsLayout& layout, std::uint64_t first_index,
                       std::span<const Perturbation> perturbations, std::span<const RunResult> results,
                       std::string* out);
+
+// Appends the rows of `rows` (whole lines written by FormatRecordRows) whose success is 0 to *out:
+// what --records failures keeps (an invalid_sample is not a success, so it is kept too).
+void FailingRecordRows(const RecordsLayout& layout, std::string_view rows, std::string* out);
 
 // Parses rows written by FormatRecordRows back into the fields the summary uses (outcome kind,
 // time, contact state, steps, rhs evaluations, message; verdict success, contact and margins).

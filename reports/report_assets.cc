@@ -19,6 +19,7 @@
 #include "reports/html_report.h"
 #include "reports/records_csv.h"
 #include "reports/trace_csv.h"
+#include "reports/zstd_frames.h"
 
 #ifndef PERCH_SOURCE_DIR
 #define PERCH_SOURCE_DIR "."
@@ -36,14 +37,24 @@ struct Pick {
   Perturbation perturbation{};
 };
 
-// The first success and the first failure of each controller, in record order (records.csv of
-// perch mc, a shard of it, or perch sweep, read with reports/records_csv.h; a row that does not
-// parse ends the search).
+// The records a report reads: records.csv, else records.csv.zst (perch mc --records csv.zst); ""
+// when the folder has neither (--records failures or none: no record figures, no traces).
+std::string ReportRecordsFile(const std::string& dir) {
+  std::error_code ec;
+  for (const char* name : {"records.csv", "records.csv.zst"}) {
+    if (fs::exists(dir + "/" + name, ec)) return name;
+  }
+  return "";
+}
+
+// The first success and the first failure of each controller, in record order (records.csv or
+// records.csv.zst of perch mc, a shard of it, or perch sweep, read with reports/records_csv.h; a
+// row that does not parse ends the search).
 std::vector<Pick> PickRepresentatives(const std::string& records_path, const Study& study) {
   std::vector<Pick> picks;
-  std::ifstream in(records_path);
+  CsvLineReader in;
   std::string line;
-  while (std::getline(in, line) && line.starts_with('#')) continue;  // the comment line
+  if (!in.Open(records_path) || !in.ReadLine(&line)) return picks;
   std::vector<PerturbationTarget> columns;
   std::string error;
   if (!ParseRecordsHeader(line, &columns, &error)) return picks;
@@ -54,7 +65,7 @@ std::vector<Pick> PickRepresentatives(const std::string& records_path, const Stu
   std::uint64_t sample = 0;
   while (found.size() < 2 * variants) {
     rows.clear();
-    for (std::size_t k = 0; k < variants && std::getline(in, line); ++k) rows += line + '\n';
+    for (std::size_t k = 0; k < variants && in.ReadLine(&line); ++k) rows += line + '\n';
     // Read, not counted: a shard starts beyond 0 and an adaptive sweep's run numbers have gaps.
     if (!ParseRecordSample(rows, &sample)) break;
     std::vector<RunResult> results;
@@ -81,9 +92,9 @@ nlohmann::json OutcomeJson(const RunResult& r) {
 }
 
 bool WriteRepresentativeTraces(OutputFolder& folder, const Study& study, std::string* error) {
-  const std::string records = folder.Path("records.csv");
-  std::error_code ec;
-  if (!fs::exists(records, ec)) return true;
+  const std::string name = ReportRecordsFile(folder.dir());
+  if (name.empty()) return true;
+  const std::string records = folder.Path(name);
   if (!folder.MakeFolder("traces", error)) return false;
   Simulator simulator(study.simulation.solver);
   nlohmann::json index = nlohmann::json::array();
@@ -93,7 +104,7 @@ bool WriteRepresentativeTraces(OutputFolder& folder, const Study& study, std::st
     std::vector<TraceRow> trace;
     const RunResult r = RunOne(study, static_cast<std::size_t>(k), pick.perturbation, pick.sample, &simulator, &trace);
     const std::string file = "traces/" + pick.controller + "_" + pick.kind + ".csv";
-    if (!folder.WriteFile(file, TraceCsv(trace), error)) return false;
+    if (!folder.WriteTable(file, TraceCsv(trace), TraceSchema(), error)) return false;
     nlohmann::json perturbation = nlohmann::json::object();
     for (std::size_t t = 0; t < kPerturbationCount; ++t) {
       if (pick.perturbation[t] != 0.0) perturbation[ToString(PerturbationTarget(t))] = pick.perturbation[t];
@@ -111,6 +122,20 @@ struct PaperCase {
   double u0_mps;
 };
 constexpr PaperCase kPaperFigureCases[] = {{"Case0", 0.0}, {"Case1", 0.2}, {"Case2", -0.2}};
+
+// paper/plan.csv: the planned reference at 401 equally spaced times.
+TableSchema PlanSchema() {
+  TableSchema schema;
+  schema.name = "perch plan";
+  schema.version = 1;
+  schema.description = "The study's planned perching trajectory (the reference), at 401 equally spaced times.";
+  schema.primary_key = {"time_s"};
+  for (const char* name : {"time_s", "x_m", "z_m", "u_mps", "w_mps", "pitch_rad", "pitch_rate_radps",
+                           "pitch_accel_radps2", "thrust_N"}) {
+    schema.fields.push_back(NumberField(name, std::string("reference: ") + name));
+  }
+  return schema;
+}
 
 // The paper's figures from perch's own runs: the study's vehicle and plan with its controllers plus
 // an open loop (GTC with every feedback gain zero: the plan's feedforward alone), on the nominal
@@ -138,14 +163,15 @@ bool WritePaperRuns(OutputFolder& folder, const Study& study, std::string* error
       std::vector<TraceRow> trace;
       const RunResult r = RunOne(paper, k, c.perturbation, i, &simulator, &trace);
       const std::string file = "paper/" + c.name + "_" + paper.controllers[k].name + ".csv";
-      if (!folder.WriteFile(file, TraceCsv(trace), error)) return false;
+      if (!folder.WriteTable(file, TraceCsv(trace), TraceSchema(), error)) return false;
       index.push_back({{"case", c.name}, {"controller", paper.controllers[k].name}, {"file", file},
                        {"result", OutcomeJson(r)}});
     }
   }
   // The plan itself, for the pitch time history.
   std::ostringstream plan;
-  plan << "time_s,x_m,z_m,u_mps,w_mps,pitch_rad,pitch_rate_radps,pitch_accel_radps2,thrust_N\n";
+  const TableSchema schema = PlanSchema();
+  plan << CsvHeader(schema) << '\n';
   const double duration = paper.plan.duration_s();
   for (int i = 0; i <= 400; ++i) {
     const ReferencePoint r = paper.plan.AtTime(duration * i / 400.0);
@@ -154,7 +180,7 @@ bool WritePaperRuns(OutputFolder& folder, const Study& study, std::string* error
          << FormatDouble(r.pitch_rate_radps) << ',' << FormatDouble(r.pitch_accel_radps2) << ','
          << FormatDouble(r.thrust_N) << '\n';
   }
-  return folder.WriteFile("paper/plan.csv", plan.str(), error) &&
+  return folder.WriteTable("paper/plan.csv", plan.str(), schema, error) &&
          folder.WriteFile("paper/runs.json", index.dump(2) + "\n", error);
 }
 
@@ -228,10 +254,12 @@ bool DrawFigures(OutputFolder& folder, const ReportOptions& options, HtmlReportS
 }  // namespace
 
 bool CheckReportInputs(const std::string& dir, std::string* error) {
-  const FileRead records = CheckRegularFile(dir + "/records.csv");
-  if (records == FileRead::kNotRegular) {
-    *error = FileReadMessage(records, dir + "/records.csv", kDataFileLimitBytes);
-    return false;
+  for (const char* name : {"records.csv", "records.csv.zst"}) {
+    const FileRead records = CheckRegularFile(dir + "/" + name);
+    if (records == FileRead::kNotRegular) {
+      *error = FileReadMessage(records, dir + "/" + name, kDataFileLimitBytes);
+      return false;
+    }
   }
   return CheckHtmlReportInputs(dir, error);
 }

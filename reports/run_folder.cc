@@ -10,7 +10,7 @@
 namespace perch {
 
 std::string RunIdentity(const std::string& config_hash, const std::vector<InputFile>& inputs, const McRange& range,
-                        const McOptions& options) {
+                        const McOptions& options, RecordsFormat records) {
   const bool sharded = options.shard_count > 0;
   const std::uint64_t block = std::max<std::uint64_t>(1, options.block_size);
   std::string files;  // none for every shipped study: their identity lines stay as they were
@@ -18,7 +18,8 @@ std::string RunIdentity(const std::string& config_hash, const std::vector<InputF
   return "config=" + config_hash + files + " first=" + std::to_string(range.first) + " end=" + std::to_string(range.end) +
          " block=" + std::to_string(block) + " until_halfwidth=" + FormatDouble(options.until_halfwidth) +
          (options.until_halfwidth > 0.0 ? " max_samples=" + std::to_string(options.max_samples) : "") +
-         (sharded ? " shard=" + std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count) : "");
+         (sharded ? " shard=" + std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count) : "") +
+         (records != RecordsFormat::kCsv ? " records=" + ToString(records) : "");
 }
 
 std::string DescribeStudyDifference(const std::string& before_yaml, const std::string& now_yaml) {
@@ -35,6 +36,13 @@ Status RunFolder::Open(const RunFolderOptions& options, const std::string& ident
   dir_ = options.dir;
   output_ = output;
   start_ = first;
+  format_ = options.records;
+  if (options.resume && !KeepsEveryRow(format_)) {
+    return Status::BadInput("--resume with --records " + ToString(format_) +
+                            ": the folder keeps no rows of the passing samples, so the statistics cannot be rebuilt "
+                            "from it. Rerun without --resume (--force to replace the folder), or run with --records "
+                            "csv.zst to keep every row compressed and resumable");
+  }
   OutputFolderOptions folder;
   folder.dir = dir_;
   folder.command = "perch mc";
@@ -43,7 +51,8 @@ Status RunFolder::Open(const RunFolderOptions& options, const std::string& ident
   folder.resumable = true;
   folder.inputs = options.inputs;
   folder.writes = options.writes;
-  for (const char* name : {"records.csv", "records.chunks", "study.resolved.yaml", "run_info.json"}) {
+  for (const char* name : {"records.csv", "records.csv.zst", "failing_records.csv", "records.schema.json", "failing_records.schema.json",
+                           "records.chunks", "study.resolved.yaml", "run_info.json"}) {
     folder.writes.push_back(name);
   }
   if (Status s = output->Open(folder); !s.ok()) return s;
@@ -94,6 +103,8 @@ Status CheckInputFilesUnchanged(const std::string& dir, const std::vector<InputF
 }  // namespace
 
 Status RunFolder::Resume(const std::string& identity, std::uint64_t first, McSummary* summary) {
+  std::string version_error;
+  if (!CheckRecordsVersion(dir_, &version_error)) return Status::BadInput("--resume refused: " + version_error);
   if (Status s = CheckInputFilesUnchanged(dir_, study_.input_files); !s.ok()) return s;
   std::string before;
   const std::string resolved = dir_ + "/study.resolved.yaml";
@@ -131,8 +142,13 @@ Status RunFolder::Resume(const std::string& identity, std::uint64_t first, McSum
 
 Status RunFolder::Start(const std::string& identity, std::uint64_t first) {
   std::string error;
-  if (!output_->WriteFile("study.resolved.yaml", study_.resolved_yaml, &error) ||
-      !output_->ClaimAll({kRecordsFileName, kChunksFileName}, &error) ||
+  if (!output_->WriteFile("study.resolved.yaml", study_.resolved_yaml, &error)) return Status::Failure(error);
+  if (format_ == RecordsFormat::kNone) return Status::Ok();
+  const std::string file = RecordsFileName(format_);
+  TableSchema schema = RecordsSchema(columns_);
+  if (format_ == RecordsFormat::kFailures) schema.description += " --records failures: the rows with success = 0 only.";
+  if (!output_->WriteFile(SchemaSidecarPath(file), TableSchemaJson(schema), &error) ||
+      !output_->ClaimAll({file, kChunksFileName}, &error) ||
       !records_.Create(dir_, RecordsCsvPreamble(columns_), identity, first, &error)) {
     return Status::Failure(error);
   }
@@ -150,7 +166,11 @@ bool RunFolder::Decode(std::uint64_t first, const std::string& bytes, std::vecto
 }
 
 bool RunFolder::Store(std::uint64_t first, std::uint64_t samples, const std::string& bytes, std::string* error) {
-  return records_.Append(first, samples, bytes, error);
+  if (format_ == RecordsFormat::kNone) return true;
+  if (format_ != RecordsFormat::kFailures) return records_.Append(first, samples, bytes, error);
+  failing_rows_.clear();
+  FailingRecordRows(layout_, bytes, &failing_rows_);
+  return records_.Append(first, samples, failing_rows_, error);
 }
 
 Status RunFolder::WriteResults(const std::string& name, const nlohmann::json& results, const nlohmann::json& run_info) {

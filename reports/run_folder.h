@@ -25,13 +25,17 @@ struct RunFolderOptions {
   bool force = false;   // a non-empty dir: replace perch's result files in it
   std::vector<std::string> inputs;  // what the run reads (the study file): never its output
   std::vector<std::string> writes;  // top-level names written after the run (the report): checked up front
+  // What the records keep (--records): csv and csv.zst every row (resumable), failures the failing
+  // rows only, none nothing; the summary is computed from the results either way.
+  RecordsFormat records = RecordsFormat::kCsv;
 };
 
 // The identity line of a run's records.chunks: a resume must present the same. It holds the hash of
 // the resolved study, the sample range and options, and one word KEY=HASH per input file the study
-// read (Study::input_files: a cases_file's content, which the resolved study only names).
+// read (Study::input_files: a cases_file's content, which the resolved study only names), and
+// "records=FORMAT" unless the records are plain csv.
 std::string RunIdentity(const std::string& config_hash, const std::vector<InputFile>& inputs, const McRange& range,
-                        const McOptions& options);
+                        const McOptions& options, RecordsFormat records = RecordsFormat::kCsv);
 
 // The first difference between two resolved studies, as "KEY: A (before) vs B (now)"; empty when equal.
 std::string DescribeStudyDifference(const std::string& before_yaml, const std::string& now_yaml);
@@ -71,6 +75,8 @@ class RunFolder : public McRecordSink {
   std::vector<PerturbationTarget> columns_;
   RecordsLayout layout_;
   RecordsCheckpoint records_;
+  RecordsFormat format_ = RecordsFormat::kCsv;
+  std::string failing_rows_;  // --records failures: the failing rows of the block being stored
   std::string dir_;
   OutputFolder* output_ = nullptr;
   std::uint64_t start_ = 0;

@@ -188,15 +188,41 @@ nlohmann::json SuccessMapJson(const Grid& grid, const SuccessMap& map) {
   return j;
 }
 
+TableSchema SweepCellsSchema(const Grid& grid) {
+  TableSchema schema;
+  schema.name = "perch sweep cells";
+  schema.version = kSweepCellsSchemaVersion;
+  schema.description =
+      "One row per grid point and controller. evaluated = 0 marks a point filled from a settled coarse cell "
+      "(adaptive), or, with an empty success_rate and most_failing, a point that did not run (an interrupted "
+      "sweep); an empty cell is a value that is not available.";
+  schema.primary_key = {"controller", "i", "j"};
+  const std::string first = ToString(grid.axes()[0].target);
+  const std::string second = grid.dimensions() == 2 ? ToString(grid.axes()[1].target) : std::string("unused");
+  schema.fields = {
+      {"controller", "string", "controller variant name", "", {}},
+      {"i", "integer", "grid index along the first axis", "", {}},
+      {"j", "integer", "grid index along the second axis (0 for a 1-D sweep)", "", {}},
+      NumberField(first, "value of the first swept error at this point"),
+      grid.dimensions() == 2 ? NumberField(second, "value of the second swept error at this point")
+                             : TableField{second, "number", "empty: a 1-D sweep has no second axis", "", {}},
+      {"evaluated", "integer", "1 when the point ran, 0 when filled or not run", "", {"0", "1"}},
+      {"samples", "integer", "valid samples at this point", "", {}},
+      {"successes", "integer", "successful samples at this point", "", {}},
+      {"success_rate", "number", "successes / samples", "1", {}},
+      {"wilson_lower", "number", "lower end of the 95 % Wilson interval of the success rate", "1", {}},
+      {"wilson_upper", "number", "upper end of the 95 % Wilson interval of the success rate", "1", {}},
+      NumberField("median_u_mps", "median normal speed at contact"),
+      NumberField("p95_u_mps", "95th percentile of the normal speed at contact"),
+      NumberField("median_abs_w_mps", "median |tangential speed| at contact"),
+      NumberField("p95_abs_w_mps", "95th percentile of |tangential speed| at contact"),
+      {"most_failing", "string", "the criterion that failed most often at this point", "", {}}};
+  return schema;
+}
+
 std::string SuccessMapsCsv(const Grid& grid, const std::vector<SuccessMap>& maps) {
   std::ostringstream out;
-  out << "# perch sweep cells; one row per grid point and controller; evaluated = 0 marks a point filled from "
-         "a settled coarse cell (adaptive), or, with an empty success_rate and most_failing, a point that did not "
-         "run (an interrupted sweep); empty = not available\n";
-  out << "controller,i,j," << ToString(grid.axes()[0].target) << ","
-      << (grid.dimensions() == 2 ? ToString(grid.axes()[1].target) : std::string("unused"))
-      << ",evaluated,samples,successes,success_rate,wilson_lower,wilson_upper,median_u_mps,p95_u_mps,"
-         "median_abs_w_mps,p95_abs_w_mps,most_failing\n";
+  out << CsvHeader(SweepCellsSchema(grid)) << '\n';
   for (const SuccessMap& m : maps) {
     for (std::size_t node = 0; node < grid.node_count(); ++node) {
       const MapCell& c = m.cells[node];

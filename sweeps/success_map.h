@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "reports/table_schema.h"
 #include "sweeps/grid.h"
 
 namespace perch {
@@ -64,6 +65,10 @@ std::vector<double> LevelCrossings(const std::vector<double>& xs, const std::vec
 void ComputeBoundary(const Grid& grid, SuccessMap* map);
 
 nlohmann::json SuccessMapJson(const Grid& grid, const SuccessMap& map);
+// The columns of sweep_cells.csv (the header and the sidecar sweep_cells.schema.json); version 2
+// has the header on the first line (1 had a "#" comment line above it).
+inline constexpr int kSweepCellsSchemaVersion = 2;
+TableSchema SweepCellsSchema(const Grid& grid);
 // One row per node and variant, with the axis values.
 std::string SuccessMapsCsv(const Grid& grid, const std::vector<SuccessMap>& maps);
 

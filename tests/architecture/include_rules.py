@@ -8,7 +8,8 @@ on every #include and CMakeLists.txt of the production tree:
 3. Each folder's CMake targets compile only that folder's files (no target_sources, no source
    path outside it) and link only perch targets below them.
 4. SUNDIALS headers only in the simulator, the fixed vector and the ODE helpers; TBB only in the
-   batch runner; MPI only in the rank code; yaml-cpp only in the config reader and the study reader.
+   batch runner; MPI only in the rank code; yaml-cpp only in the config reader and the study reader;
+   zstd only in reports/zstd_frames.cc.
    No other header reaches one of them through its includes.
 
 Usage: include_rules.py ROOT        check the tree at ROOT (exit 1 listing every violation)
@@ -38,6 +39,7 @@ RESTRICTED = {
                   "engine/core/ode_integration.cc"}),
     "TBB": (re.compile(r"^(tbb|oneapi)/"), {"engine/batch.cc"}),
     "MPI": (re.compile(r"^mpi\.h$"), {"engine/mpi_ranks.cc"}),
+    "zstd": (re.compile(r"^zstd\.h$"), {"reports/zstd_frames.cc"}),
     "yaml-cpp": (re.compile(r"^yaml-cpp/"),
                  {"engine/core/config_reader.cc", "engine/study_reader.cc"}),
 }

@@ -66,6 +66,16 @@ expect 2 "records.csv: empty (0 bytes)" -- mc "$work/cases.yaml" --quiet --no-re
 cp -r "$work/run" "$work/run_missing"
 rm "$work/run_missing/records.csv"
 expect 2 "records.csv: missing" -- mc "$work/cases.yaml" --quiet --no-report --resume --out "$work/run_missing"
+# A folder of records schema 1 (an older perch: a "#" comment line above the header, records.chunks 1)
+# is refused by --resume and by merge, saying what to do.
+cp -r "$work/run" "$work/run_old"
+{ echo "# perch records, schema 1; one row per sample and controller"; cat "$work/run/records.csv"; } >"$work/run_old/records.csv"
+sed -i '1s/^# perch records.chunks 2/# perch records.chunks 1/' "$work/run_old/records.chunks"
+expect 2 "written by an older perch" -- mc "$work/cases.yaml" --quiet --no-report --resume --out "$work/run_old"
+expect 2 "start it over with --force" -- mc "$work/cases.yaml" --quiet --no-report --resume --out "$work/run_old"
+"$perch" mc "$work/cases.yaml" --quiet --no-report --shard 1/1 --out "$work/shard_old" || fail "the shard run"
+sed -i '1s/^# perch records.chunks 2/# perch records.chunks 1/' "$work/shard_old/records.chunks"
+expect 2 "merge refused: " -- merge "$work/shard_old" --out "$work/merged_old"
 
 # ---- Item 5: a resume after the cases file changed is refused, naming the file ----
 # Even an edit the resolved study does not show (a comment line) is a different input file.

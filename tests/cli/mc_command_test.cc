@@ -28,6 +28,7 @@
 #include "cli/exit_codes.h"
 #include "reports/mc_merge.h"
 #include "reports/records_csv.h"
+#include "reports/zstd_frames.h"
 
 namespace perch {
 namespace {
@@ -77,9 +78,11 @@ std::string TempDir(const std::string& name) {
   return dir;
 }
 
-McFolderResult RunInto(const Study& study, const std::string& dir, int threads, std::uint64_t block) {
+McFolderResult RunInto(const Study& study, const std::string& dir, int threads, std::uint64_t block,
+                       RecordsFormat records = RecordsFormat::kCsv) {
   McFolderOptions options;
   options.folder.dir = dir;
+  options.folder.records = records;
   options.run.threads = threads;
   options.run.block_size = block;
   options.quiet = true;
@@ -95,12 +98,34 @@ TEST_P(DeterminismTest, RecordsAndSummaryIdenticalForThreadsAndBlockSizes) {
   ASSERT_EQ(RunInto(study, a, 1, 1024).exit_code, 0);
   ASSERT_EQ(RunInto(study, b, 2, 7).exit_code, 0);
   const std::string records = ReadFile(a + "/records.csv");
-  EXPECT_EQ(Lines(records).size(), 2u + 300u * 2u);  // comment, header, one row per sample and controller
+  EXPECT_EQ(Lines(records).size(), 1u + 300u * 2u);  // header, one row per sample and controller
   EXPECT_EQ(records, ReadFile(b + "/records.csv"));
   EXPECT_EQ(ReadFile(a + "/summary.json"), ReadFile(b + "/summary.json"));
 }
 
 INSTANTIATE_TEST_SUITE_P(Samplers, DeterminismTest, ::testing::Values("pseudo_random", "sobol", "latin_hypercube"));
+
+// --records csv.zst: the same bytes for any thread count and block size, decompressing to the
+// records.csv of --records csv; the summary is the same for every format.
+TEST(McRecordsFormatTest, CompressedRecordsAreDeterministicAndTheSummaryIndependentOfTheFormat) {
+  const Study study = LoadOrDie(StudyWith("sobol"));
+  const std::string plain = TempDir("format_csv"), a = TempDir("format_zst_a"), b = TempDir("format_zst_b");
+  ASSERT_EQ(RunInto(study, plain, 2, 64).exit_code, 0);
+  ASSERT_EQ(RunInto(study, a, 1, 1024, RecordsFormat::kCsvZst).exit_code, 0);
+  ASSERT_EQ(RunInto(study, b, 2, 1024, RecordsFormat::kCsvZst).exit_code, 0);
+  const std::string compressed = ReadFile(a + "/records.csv.zst");
+  EXPECT_EQ(compressed, ReadFile(b + "/records.csv.zst"));
+  std::string text, error;
+  ASSERT_TRUE(DecompressFrames(compressed, &text, &error)) << error;
+  EXPECT_EQ(text, ReadFile(plain + "/records.csv"));
+  EXPECT_FALSE(std::filesystem::exists(a + "/records.csv"));
+  EXPECT_EQ(ReadFile(plain + "/records.schema.json"), ReadFile(a + "/records.schema.json"));
+  for (RecordsFormat format : {RecordsFormat::kCsvZst, RecordsFormat::kFailures, RecordsFormat::kNone}) {
+    const std::string dir = TempDir("format_" + ToString(format) + "_summary");
+    ASSERT_EQ(RunInto(study, dir, 2, 64, format).exit_code, 0);
+    EXPECT_EQ(ReadFile(plain + "/summary.json"), ReadFile(dir + "/summary.json")) << ToString(format);
+  }
+}
 
 TEST(McRunTest, PrefixStableForPseudoRandomAndSobol) {
   for (const std::string sampler : {"pseudo_random", "sobol"}) {
@@ -113,8 +138,8 @@ TEST(McRunTest, PrefixStableForPseudoRandomAndSobol) {
     ASSERT_EQ(RunInto(large, b, 2, 64).exit_code, 0);
     const std::vector<std::string> la = Lines(ReadFile(a + "/records.csv"));
     const std::vector<std::string> lb = Lines(ReadFile(b + "/records.csv"));
-    ASSERT_EQ(la.size(), 2u + 600u);
-    ASSERT_EQ(lb.size(), 2u + 1200u);
+    ASSERT_EQ(la.size(), 1u + 600u);  // the header, then the rows
+    ASSERT_EQ(lb.size(), 1u + 1200u);
     for (std::size_t i = 0; i < la.size(); ++i) EXPECT_EQ(la[i], lb[i]) << sampler << " line " << i;
   }
 }
@@ -135,9 +160,9 @@ monte_carlo:
   ASSERT_EQ(result.exit_code, 0);
   EXPECT_EQ(result.samples_done, 200u);
   const std::vector<std::string> lines = Lines(ReadFile(dir + "/records.csv"));
-  ASSERT_EQ(lines.size(), 2u + 400u);
+  ASSERT_EQ(lines.size(), 1u + 400u);
   int failed = 0, ran = 0;
-  for (std::size_t i = 2; i < lines.size(); ++i) {
+  for (std::size_t i = 1; i < lines.size(); ++i) {
     if (lines[i].find(",invalid_sample,") != std::string::npos) {
       EXPECT_NE(lines[i].find("dispersed plant is not physical: plant.mass_kg = "), std::string::npos) << lines[i];
       ++failed;
@@ -164,7 +189,7 @@ TEST(McRunTest, ReplayOfOneSampleReproducesItsRecordBitForBit) {
     for (std::size_t k = 0; k < study.controllers.size(); ++k) {
       std::vector<TraceRow> trace;  // replay writes a time series: the outcome must not change
       const RunResult r = RunOne(study, k, draw(sample), sample, &simulator, &trace);
-      const std::string& row = lines[2 + sample * study.controllers.size() + k];
+      const std::string& row = lines[1 + sample * study.controllers.size() + k];
       const std::string expected_prefix = std::to_string(sample) + "," + study.controllers[k].name + ",";
       EXPECT_EQ(row.rfind(expected_prefix, 0), 0u) << row;
       EXPECT_NE(row.find("," + FormatDouble(r.outcome.state[kU]) + ","), std::string::npos) << row;
@@ -448,8 +473,8 @@ monte_carlo:
   const std::string dir = TempDir("wall");
   ASSERT_EQ(RunInto(study, dir, 1, 4).exit_code, 0);
   const std::vector<std::string> lines = Lines(ReadFile(dir + "/records.csv"));
-  ASSERT_EQ(lines.size(), 2u + 8u);
-  for (std::size_t i = 2; i < lines.size(); ++i) {
+  ASSERT_EQ(lines.size(), 1u + 8u);
+  for (std::size_t i = 1; i < lines.size(); ++i) {
     EXPECT_NE(lines[i].find(",wall_clock_limit,0,"), std::string::npos) << lines[i];
     EXPECT_NE(lines[i].find("not reproducible"), std::string::npos) << lines[i];
   }
@@ -486,7 +511,7 @@ std::map<std::string, std::string> Row(const std::vector<std::string>& lines, st
     if (!line.empty() && line.back() == ',') fields.push_back("");
     return fields;
   };
-  const std::vector<std::string> names = split(lines[1]), values = split(lines[i]);
+  const std::vector<std::string> names = split(lines[0]), values = split(lines[i]);
   std::map<std::string, std::string> row;
   for (std::size_t k = 0; k < names.size(); ++k) row[names[k]] = k < values.size() ? values[k] : "";
   return row;
@@ -497,9 +522,9 @@ TEST(McInvalidSampleTest, NonPhysicalPlantsAreInvalidSamplesWithEmptyStateAndHea
   const std::string dir = TempDir("heavy");
   ASSERT_EQ(RunInto(study, dir, 2, 64).exit_code, 0);
   const std::vector<std::string> lines = Lines(ReadFile(dir + "/records.csv"));
-  ASSERT_EQ(lines.size(), 2u + 400u * study.controllers.size());
+  ASSERT_EQ(lines.size(), 1u + 400u * study.controllers.size());
   int invalid = 0, cannot_hover = 0, solver_failures = 0;
-  for (std::size_t i = 2; i < lines.size(); ++i) {
+  for (std::size_t i = 1; i < lines.size(); ++i) {
     const std::map<std::string, std::string> row = Row(lines, i);
     const double d_mass = std::stod(row.at("d_mass_kg"));
     if (row.at("outcome") == "invalid_sample") {
@@ -540,7 +565,7 @@ TEST(McInvalidSampleTest, RatesAreOverTheValidSamplesAndTheInvalidOnesAreReporte
   const nlohmann::json summary = nlohmann::json::parse(ReadFile(dir + "/summary.json"));
   const std::vector<std::string> lines = Lines(ReadFile(dir + "/records.csv"));
   std::set<std::string> invalid_samples;
-  for (std::size_t i = 2; i < lines.size(); ++i) {
+  for (std::size_t i = 1; i < lines.size(); ++i) {
     const std::map<std::string, std::string> row = Row(lines, i);
     if (row.at("outcome") == "invalid_sample") invalid_samples.insert(row.at("sample"));
   }
@@ -650,7 +675,7 @@ TEST(McInvalidSampleTest, OlderRecordsStillLoadAndAResumeRedoesTheirInvalidPlant
   std::uint64_t parsed_samples = 0;
   std::string error;
   std::vector<PerturbationTarget> columns;
-  ASSERT_TRUE(ParseRecordsHeader(Lines(records)[1], &columns, &error)) << error;
+  ASSERT_TRUE(ParseRecordsHeader(Lines(records)[0], &columns, &error)) << error;
   ASSERT_TRUE(ParseRecordRows(MakeRecordsLayout(study, columns), old_rows, 40, &parsed, &parsed_samples, &error))
       << error;
   EXPECT_EQ(parsed_samples, 40u);

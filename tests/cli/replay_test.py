@@ -36,13 +36,12 @@ def perch(*args, expect=0):
 
 
 def read_rows(path):
-    """The rows of a perch CSV (its '#' comment line skipped) as dicts of strings."""
+    """The rows of a perch CSV (its header on the first line) as dicts of strings."""
     if not os.path.exists(path):
         fail(f"{path}: missing")
         return [{"sample": "0", "success": "1"}]
     with open(path, newline="") as f:
-        lines = [line for line in f if not line.startswith("#")]
-    return list(csv.DictReader(lines))
+        return list(csv.DictReader(f))
 
 
 def pick_samples(records, count=2):

@@ -8,6 +8,9 @@ perch_test(json_fields_test SOURCES json_fields_test.cc LIBS perch_reports GTest
 # (tests/reports/mc_interrupt_test.sh); mpirun -np 2 and --shard + merge against the threaded run.
 add_test(NAME mc_interrupt_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mc_interrupt_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
 set_tests_properties(mc_interrupt_test PROPERTIES TIMEOUT 120)
+# The same with --records csv.zst: a kill leaves a torn zstd frame, cut off like a torn CSV line.
+add_test(NAME mc_interrupt_zst_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mc_interrupt_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR} csv.zst)
+set_tests_properties(mc_interrupt_zst_test PROPERTIES TIMEOUT 120)
 if(PERCH_HAVE_MPI)
   add_test(NAME mpi_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
   set_tests_properties(mpi_test PROPERTIES TIMEOUT 120)
@@ -21,3 +24,9 @@ perch_test(sensitivity_report_test SOURCES sensitivity_report_test.cc LIBS perch
 add_test(NAME mc_merge_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mc_merge_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
 set_tests_properties(mc_merge_test PROPERTIES TIMEOUT 120)
 perch_test(summary_report_test SOURCES summary_report_test.cc LIBS perch_reports GTest::gmock)
+# Every CSV perch writes through pandas, csv.DictReader and numpy.genfromtxt with no other arguments,
+# against its Table Schema sidecar; --records csv.zst, failures and none (tests/reports/csv_readers_test.py).
+add_test(NAME csv_readers_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/csv_readers_test.py $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
+set_tests_properties(csv_readers_test PROPERTIES TIMEOUT 300)
+perch_test(table_schema_test SOURCES table_schema_test.cc LIBS perch_reports GTest::gmock)
+perch_test(records_checkpoint_test SOURCES records_checkpoint_test.cc LIBS perch_reports GTest::gmock)

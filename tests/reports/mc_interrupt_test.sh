@@ -2,16 +2,22 @@
 # perch mc under kill -9 at several points, resumed to completion, must end with the files of an
 # uninterrupted run; a resume with a changed study is refused naming the difference; a full disk
 # (a 64 KiB tmpfs, when this machine lets us mount one) gives a clear error and an intact checkpoint.
-# Usage: mc_interrupt_test.sh PERCH_BINARY SOURCE_DIR
+# FORMAT (default csv) is the --records format: csv.zst checks the same with one zstd frame per chunk,
+# where a kill leaves a torn frame.
+# Usage: mc_interrupt_test.sh PERCH_BINARY SOURCE_DIR [FORMAT]
 set -uo pipefail
 perch=$1
 config=$2/configs/paper_mc.yaml
+format=${3:-csv}
+records=records.csv
+[ "$format" = csv.zst ] && records=records.csv.zst
 work=$(mktemp -d /tmp/perch_interrupt.XXXXXX)
 trap 'mountpoint -q "$work/full" 2>/dev/null && umount "$work/full"; rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
 samples=8000
 
-"$perch" mc "$config" --samples $samples --out "$work/reference" --quiet --no-report --threads 2 || fail "reference run"
+"$perch" mc "$config" --samples $samples --out "$work/reference" --quiet --no-report --threads 2 --records "$format" ||
+  fail "reference run"
 
 # Kill the run as soon as records.chunks names at least N chunks (N = 0: at once), at growing N, and
 # resume each time; each kill lands wherever the run happens to be (inside a chunk, between files).
@@ -21,7 +27,8 @@ chunks_done() {
   echo "${n:-0}"
 }
 for n in 0 1 3 5; do
-  "$perch" mc "$config" --samples $samples --out "$work/killed" --quiet --no-report --threads 2 --resume &
+  "$perch" mc "$config" --samples $samples --out "$work/killed" --quiet --no-report --threads 2 --resume \
+    --records "$format" &
   pid=$!
   for _ in $(seq 1 3000); do
     [ "$(chunks_done)" -ge $n ] && break
@@ -34,17 +41,29 @@ done
 last=$(tail -n 1 "$work/killed/records.chunks" 2>/dev/null | awk '$1 == "chunk" { print $2 + $3 }')
 echo "after the kills: ${last:-0} of $samples samples in intact chunks"
 [ "${last:-0}" -lt $samples ] || fail "the kills came too late to test anything"
-# A torn tail on top: bytes past the last named chunk must be cut off and redone.
-if [ -f "$work/killed/records.csv" ]; then printf '123,GTC,0.1' >>"$work/killed/records.csv"; fi
-out=$("$perch" mc "$config" --samples $samples --out "$work/killed" --threads 2 --resume --no-report 2>&1) || fail "final resume: $out"
+# A torn tail on top: bytes past the last named chunk (half a row, or the start of a zstd frame)
+# must be cut off and redone.
+if [ -f "$work/killed/$records" ]; then
+  if [ "$format" = csv.zst ]; then
+    printf '123,GTC,0.1\n' | zstd -q -c | head -c 9 >>"$work/killed/$records"
+  else
+    printf '123,GTC,0.1' >>"$work/killed/$records"
+  fi
+fi
+out=$("$perch" mc "$config" --samples $samples --out "$work/killed" --threads 2 --resume --no-report --records "$format" 2>&1) ||
+  fail "final resume: $out"
 grep "resumed at sample" <<<"$out" || echo "(the last kill came before the first chunk: a fresh start)"
-for f in records.csv summary.json study.resolved.yaml; do
+for f in $records records.schema.json summary.json study.resolved.yaml; do
   cmp "$work/reference/$f" "$work/killed/$f" || fail "$f differs after kill -9 and resume"
 done
-echo "kill -9 and resume: identical records.csv, summary.json, study.resolved.yaml"
+echo "kill -9 and resume: identical $records, records.schema.json, summary.json, study.resolved.yaml"
+if [ "$format" = csv.zst ]; then
+  zstd -q -t "$work/killed/$records" || fail "$records is not a valid zstd stream after the resume"
+fi
 
 # A changed study is refused, naming the key.
-msg=$("$perch" mc "$config" --samples $samples --seed 99 --out "$work/killed" --quiet --no-report --resume 2>&1)
+msg=$("$perch" mc "$config" --samples $samples --seed 99 --out "$work/killed" --quiet --no-report --resume \
+  --records "$format" 2>&1)
 rc=$?
 [ $rc -eq 2 ] || fail "resume with a changed seed: exit $rc, expected 2"
 grep -q "monte_carlo.seed" <<<"$msg" || fail "resume refusal does not name monte_carlo.seed: $msg"

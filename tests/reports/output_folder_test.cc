@@ -145,7 +145,7 @@ TEST(OutputFolderTest, PathsThatAreNotFoldersOrAreInputsAreRefused) {
 
 TEST(OutputFileTest, SpecialFilesInputsAndFilesPerchDidNotWriteAreRefused) {
   const std::string dir = Fresh("files");
-  const std::string trace = "# perch trace, schema 1; ...\ntime_s\n";
+  const std::string trace = "time_s,x_m\n";  // a trace's header: its first line is its signature
   Write(dir + "/perch.csv", trace + "0\n");
   Write(dir + "/theirs.csv", "a,b\n");
   Write(dir + "/study.yaml", "name: x\n");
