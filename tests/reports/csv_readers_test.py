@@ -199,7 +199,7 @@ def run_all(work):
     for folder in ("csv", "csv.zst", "failures", "merged", "cases", "rare", "sweep"):
         check_manifest(out(folder))
     expected = ["csv/records.csv", "csv/traces", "csv/paper/plan.csv", "cases/cases.csv", "sweep/sweep_cells.csv",
-                "sweep/records.csv", "simulate/trace.csv", "replay/trace.csv", "replay/records.csv",
+                "sweep/records.csv", "simulate/trace.csv", "replay/trace", "replay/records.csv",
                 "rare/records.csv", "failures/failing_records.csv"]
     for prefix in expected:
         if not any(c.startswith(prefix) for c in checked):
