@@ -180,10 +180,14 @@ int CheckOutputFileOrComplain(const std::string& path, const std::string& option
 
 int CheckTableFileOrComplain(const std::string& path, const std::string& option, const std::vector<std::string>& inputs,
                              bool force, const std::string& csv, const TableSchema& schema) {
-  const int code = CheckOutputFileOrComplain(path, option, inputs, force, csv);
+  // A CSV perch wrote with other columns (the records of another study) has another header line:
+  // its sidecar, perch's, marks it as perch's.
+  const std::string sidecar = SchemaSidecarPath(path);
+  const std::string sidecar_text = TableSchemaJson(schema);
+  const bool ours = IsPerchFile(sidecar, FileSignature(sidecar_text));
+  const int code = CheckOutputFileOrComplain(path, option, inputs, force || ours, csv);
   if (code != kExitSuccess) return code;
-  return CheckOutputFileOrComplain(SchemaSidecarPath(path), option + " (its schema sidecar)", inputs, force,
-                                   TableSchemaJson(schema));
+  return CheckOutputFileOrComplain(sidecar, option + " (its schema sidecar)", inputs, force, sidecar_text);
 }
 
 int ExitCodeOf(const Status& status) {

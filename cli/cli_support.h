@@ -48,8 +48,9 @@ bool WriteTableOrComplain(const std::string& path, const std::string& csv, const
 bool WriteTableOrComplain(OutputFolder& folder, const std::string& name, const std::string& csv,
                           const TableSchema& schema);
 
-// CheckOutputFileOrComplain of a CSV file and of its sidecar (SchemaSidecarPath, which perch wrote
-// when the CSV is perch's).
+// CheckOutputFileOrComplain of a CSV file and of its sidecar (SchemaSidecarPath). The CSV is perch's
+// when its first line is the header perch writes, or when its sidecar is perch's (a records file
+// of a study with other columns).
 int CheckTableFileOrComplain(const std::string& path, const std::string& option, const std::vector<std::string>& inputs,
                              bool force, const std::string& csv, const TableSchema& schema);
 
