@@ -220,6 +220,20 @@ RepeatableScan ContactScan(const std::string& path, std::uint64_t controllers) {
   };
 }
 
+TableSchema FailuresSchema() {
+  TableSchema schema;
+  schema.name = "perch failures";
+  schema.version = kFailuresSchemaVersion;
+  schema.description = "One row per run (sample and controller) that did not succeed, in sample order.";
+  schema.primary_key = {"sample", "controller"};
+  schema.fields.push_back({"sample", "integer", "sample index", "", {}});
+  schema.fields.push_back({"controller", "string", "controller variant name", "", {}});
+  schema.fields.push_back({"outcome", "string", "how the run ended", "", {}});
+  schema.fields.push_back({"criteria", "string",
+                           "the failing success criteria joined by ';', or no_contact, or invalid_sample", "", {}});
+  return schema;
+}
+
 bool WriteFailuresCsv(const std::string& path, const Study& study, const std::string& out_path, std::uint64_t* rows,
                       std::string* error) {
   const std::uint64_t controllers = study.controllers.size();
@@ -228,7 +242,7 @@ bool WriteFailuresCsv(const std::string& path, const Study& study, const std::st
   if (!reader.Open(path, controllers, &first, &records, error)) return false;
   AtomicFileWriter out;
   if (!out.Open(out_path, error)) return false;
-  std::string text = "sample,controller,outcome,criteria\n";
+  std::string text = CsvHeader(FailuresSchema()) + "\n";
   std::string bytes;
   *rows = 0;
   for (std::uint64_t done = 0; done < records;) {

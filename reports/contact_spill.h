@@ -21,6 +21,7 @@
 #include "engine/core/statistics.h"
 #include "engine/run.h"
 #include "engine/study.h"
+#include "reports/table_schema.h"
 
 namespace perch {
 
@@ -80,6 +81,10 @@ class ContactSpillReader {
 // The scan McSummary::SetContactEnvelopes reads: every contact record of `path`, stream
 // ContactStream(k, q), chunk by chunk.
 RepeatableScan ContactScan(const std::string& path, std::uint64_t controllers);
+
+inline constexpr int kFailuresSchemaVersion = 1;
+// failures.csv's columns (its header and its sidecar failures.schema.json).
+TableSchema FailuresSchema();
 
 // failures.csv at `out_path` from `path`: one row per run that did not succeed, in sample order,
 // "sample,controller,outcome,criteria" (criteria: the failing criteria joined by ';', no_contact, or

@@ -13,7 +13,7 @@
 namespace perch {
 
 std::string RunIdentity(const std::string& config_hash, const std::vector<InputFile>& inputs, const McRange& range,
-                        const McOptions& options) {
+                        const McOptions& options, RecordsFormat records) {
   const bool sharded = options.shard_count > 0;
   const std::uint64_t block = std::max<std::uint64_t>(1, options.block_size);
   std::string files;  // none for every shipped study: their identity lines stay as they were
@@ -21,7 +21,8 @@ std::string RunIdentity(const std::string& config_hash, const std::vector<InputF
   return "config=" + config_hash + files + " first=" + std::to_string(range.first) + " end=" + std::to_string(range.end) +
          " block=" + std::to_string(block) + " until_halfwidth=" + FormatDouble(options.until_halfwidth) +
          (options.until_halfwidth > 0.0 ? " max_samples=" + std::to_string(options.max_samples) : "") +
-         (sharded ? " shard=" + std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count) : "");
+         (sharded ? " shard=" + std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count) : "") +
+         (records != RecordsFormat::kCsv ? " records=" + ToString(records) : "");
 }
 
 std::string DescribeStudyDifference(const std::string& before_yaml, const std::string& now_yaml) {
@@ -38,6 +39,13 @@ Status RunFolder::Open(const RunFolderOptions& options, const std::string& ident
   dir_ = options.dir;
   output_ = output;
   start_ = first;
+  format_ = options.records;
+  if (options.resume && !KeepsEveryRow(format_)) {
+    return Status::BadInput("--resume with --records " + ToString(format_) +
+                            ": the folder keeps no rows of the passing samples, so the statistics cannot be rebuilt "
+                            "from it. Rerun without --resume (--force to replace the folder), or run with --records "
+                            "csv.zst to keep every row compressed and resumable");
+  }
   OutputFolderOptions folder;
   folder.dir = dir_;
   folder.command = "perch mc";
@@ -46,7 +54,9 @@ Status RunFolder::Open(const RunFolderOptions& options, const std::string& ident
   folder.resumable = true;
   folder.inputs = options.inputs;
   folder.writes = options.writes;
-  for (const char* name : {kRecordsFileName, kChunksFileName, kContactsFileName, kFailuresFileName,
+  for (const char* name : {"records.csv", "records.csv.zst", "failing_records.csv", "records.schema.json",
+                           "failing_records.schema.json", kChunksFileName, kContactsFileName, kFailuresFileName,
+                           "failures.schema.json",
                            "study.resolved.yaml", "run_info.json"}) {
     folder.writes.push_back(name);
   }
@@ -54,7 +64,8 @@ Status RunFolder::Open(const RunFolderOptions& options, const std::string& ident
   std::error_code ec;
   if (options.resume) {
     // What a resume reads must be a regular file: a FIFO would hang it, a symlink lead elsewhere.
-    for (const char* name : {kChunksFileName, kRecordsFileName, kContactsFileName, "study.resolved.yaml"}) {
+    for (const std::string& name : {std::string(kChunksFileName), RecordsFileName(format_), std::string(kContactsFileName),
+                                    std::string("study.resolved.yaml")}) {
       const auto status = std::filesystem::symlink_status(dir_ + "/" + name, ec);
       if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
         return Status::BadInput(dir_ + "/" + name + ": exists and is not a regular file, so the run there cannot "
@@ -98,6 +109,8 @@ Status CheckInputFilesUnchanged(const std::string& dir, const std::vector<InputF
 }  // namespace
 
 Status RunFolder::Resume(const std::string& identity, std::uint64_t first, McSummary* summary) {
+  std::string version_error;
+  if (!CheckRecordsVersion(dir_, &version_error)) return Status::BadInput("--resume refused: " + version_error);
   if (Status s = CheckInputFilesUnchanged(dir_, study_.input_files); !s.ok()) return s;
   std::string before;
   const std::string resolved = dir_ + "/study.resolved.yaml";
@@ -149,9 +162,18 @@ Status RunFolder::Resume(const std::string& identity, std::uint64_t first, McSum
 
 Status RunFolder::Start(const std::string& identity, std::uint64_t first) {
   std::string error;
+  // contacts.bin whatever --records says: the summary's envelopes and failures.csv come from it.
   if (!output_->WriteFile("study.resolved.yaml", study_.resolved_yaml, &error) ||
-      !output_->ClaimAll({kRecordsFileName, kChunksFileName, kContactsFileName}, &error) ||
-      !contacts_.Create(dir_ + "/" + kContactsFileName, first, study_.controllers.size(), &error) ||
+      !output_->Claim(kContactsFileName, &error) ||
+      !contacts_.Create(dir_ + "/" + kContactsFileName, first, study_.controllers.size(), &error)) {
+    return Status::Failure(error);
+  }
+  if (format_ == RecordsFormat::kNone) return Status::Ok();
+  const std::string file = RecordsFileName(format_);
+  TableSchema schema = RecordsSchema(columns_);
+  if (format_ == RecordsFormat::kFailures) schema.description += " --records failures: the rows with success = 0 only.";
+  if (!output_->WriteFile(SchemaSidecarPath(file), TableSchemaJson(schema), &error) ||
+      !output_->ClaimAll({file, kChunksFileName}, &error) ||
       !records_.Create(dir_, RecordsCsvPreamble(columns_), identity, first, &error)) {
     return Status::Failure(error);
   }
@@ -173,7 +195,12 @@ bool RunFolder::Store(std::uint64_t first, std::uint64_t samples, const std::str
   // The contact records first: the records chunk's manifest line is what makes a block done.
   contact_bytes_.clear();
   EncodeContactRecords(results, &contact_bytes_);
-  return contacts_.Append(contact_bytes_, error) && records_.Append(first, samples, bytes, error);
+  if (!contacts_.Append(contact_bytes_, error)) return false;
+  if (format_ == RecordsFormat::kNone) return true;
+  if (format_ != RecordsFormat::kFailures) return records_.Append(first, samples, bytes, error);
+  failing_rows_.clear();
+  FailingRecordRows(layout_, bytes, &failing_rows_);
+  return records_.Append(first, samples, failing_rows_, error);
 }
 
 Status FinishSummary(OutputFolder* output, const Study& study, bool write_failures, McSummary* summary) {
@@ -184,7 +211,8 @@ Status FinishSummary(OutputFolder* output, const Study& study, bool write_failur
   }
   if (!write_failures) return Status::Ok();
   std::uint64_t rows = 0;
-  if (!output->Claim(kFailuresFileName, &error) ||
+  if (!output->WriteFile(SchemaSidecarPath(kFailuresFileName), TableSchemaJson(FailuresSchema()), &error) ||
+      !output->Claim(kFailuresFileName, &error) ||
       !WriteFailuresCsv(contacts, study, output->Path(kFailuresFileName), &rows, &error)) {
     return Status::Failure(error);
   }
