@@ -27,8 +27,11 @@ perch_test(summary_report_test SOURCES summary_report_test.cc LIBS perch_reports
 perch_test(contact_spill_test SOURCES contact_spill_test.cc LIBS perch_reports GTest::gmock)
 # Memory independent of N: max RSS (run_info.json) at 200k samples within 8 MiB of 20k, summary.json
 # without per-sample content (tests/reports/mc_memory_test.sh; about 30 s on 2 cores).
-add_test(NAME mc_memory_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mc_memory_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
-set_tests_properties(mc_memory_test PROPERTIES TIMEOUT 180)
+# Not under the sanitizers: ASan's shadow memory and quarantine are resident memory of their own.
+if(NOT PERCH_SANITIZE)
+  add_test(NAME mc_memory_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mc_memory_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(mc_memory_test PROPERTIES TIMEOUT 180)
+endif()
 # Every CSV perch writes through pandas, csv.DictReader and numpy.genfromtxt with no other arguments,
 # against its Table Schema sidecar; --records csv.zst, failures and none (tests/reports/csv_readers_test.py).
 add_test(NAME csv_readers_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/csv_readers_test.py $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
