@@ -4,8 +4,7 @@ add_executable(perch_benchmark perch_benchmark.cc)
 target_link_libraries(perch_benchmark PRIVATE perch_reports Boost::boost)
 target_compile_definitions(perch_benchmark PRIVATE
   PERCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  PERCH_NAIVE_CVODE_PATH="$<TARGET_FILE:perch_naive_cvode>"
-  PERCH_SUNDIALS_OPTIMISED=$<BOOL:${PERCH_SUNDIALS_OPTIMISED}>)
+  PERCH_NAIVE_CVODE_PATH="$<TARGET_FILE:perch_naive_cvode>")
 set_target_properties(perch_benchmark PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
 add_dependencies(perch_benchmark perch_naive_cvode)
 

@@ -39,6 +39,7 @@
 #include <boost/numeric/odeint.hpp>
 
 #include "engine/batch.h"
+#include "engine/core/ode_integration.h"
 #include "engine/run.h"
 #include "engine/simulator.h"
 #include "engine/study_reader.h"
@@ -496,10 +497,10 @@ int Main(int argc, char** argv) {
   if (!Load(study_path, samples, &b)) return 2;
   const SolverOptions& solver = b.study.simulation.solver;
   std::printf("perch_benchmark: %s, %llu samples, best of %d repetitions; perch's solver: %s, rtol %g, atol %g, "
-              "max_order %d, nonlinear_convergence_coefficient %g; SUNDIALS optimised build: %s\n",
+              "max_order %d, nonlinear_convergence_coefficient %g; CVODES loaded from %s\n",
               study_path.c_str(), static_cast<unsigned long long>(samples), repetitions,
               ToString(solver.method).c_str(), solver.relative_tolerance, solver.absolute_tolerance, solver.max_order,
-              solver.nonlinear_convergence_coefficient, PERCH_SUNDIALS_OPTIMISED ? "yes" : "NO");
+              solver.nonlinear_convergence_coefficient, LoadedCvodesLibrary().c_str());
 
   if (profile && flight_computer_only) return ProfileFlightComputer(samples, repetitions) ? 0 : 2;
   if (flight_computer_only) return FlightComputerTables(samples, repetitions, flight_computer_rtol) ? 0 : 2;
