@@ -14,7 +14,7 @@ std::string ViolatedConstraintOf(const std::string& message) {
   return at == std::string::npos ? message : message.substr(at + marker.size());
 }
 
-void McSummary::Add(std::uint64_t /*first_index*/, std::span<const RunResult> results) {
+void McSummary::Add(std::span<const RunResult> results) {
   const std::size_t variants = tallies_.size();
   const std::size_t samples = results.size() / variants;
   for (std::size_t j = 0; j < samples; ++j) {

@@ -51,7 +51,7 @@ constexpr std::size_t ContactStream(std::size_t variant, std::size_t quantity) {
 class McSummary {
  public:
   explicit McSummary(const Study& study);
-  void Add(std::uint64_t first_index, std::span<const RunResult> results);  // a block, in order
+  void Add(std::span<const RunResult> results);  // a block of samples (counts only: the order does not matter)
 
   double SuccessHalfWidth(std::size_t variant) const;  // Wilson 95 % half-width over the valid samples
   const VariantTally& tally(std::size_t variant) const { return tallies_[variant]; }

@@ -20,7 +20,7 @@ class BlockWriter {
   SinkVerdict Write(std::uint64_t first, std::uint64_t samples, const std::string& bytes,
                     std::span<const RunResult> results) {
     if (!sink_->Store(first, samples, bytes, results, &error_)) return SinkVerdict::kFailed;
-    summary_->Add(first, results);
+    summary_->Add(results);
     next_ = first + samples;
     if (progress_) progress_(next_);
     return Narrow() ? SinkVerdict::kStop : SinkVerdict::kContinue;

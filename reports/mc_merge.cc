@@ -151,7 +151,7 @@ Status CopyRecords(const std::vector<Shard>& shards, const RecordsLayout& layout
         write_failed = true;
         return false;
       }
-      if (summary != nullptr) summary->Add(chunk_first, parsed);
+      if (summary != nullptr) summary->Add(parsed);
       if (records != nullptr && !records->Append(chunk_first, chunk_samples, rows, &error)) {
         write_failed = true;
         return false;

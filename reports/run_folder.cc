@@ -147,7 +147,7 @@ Status RunFolder::Resume(const std::string& identity, std::uint64_t first, McSum
     contact_bytes_.clear();
     EncodeContactRecords(parsed, &contact_bytes_);
     if (!contacts.Matches(contact_bytes_)) return false;
-    summary->Add(chunk_first, parsed);
+    summary->Add(parsed);
     return true;
   };
   bool incompatible = false;

@@ -74,7 +74,7 @@ TEST(ContactSpillTest, RecordsScanAsTheEnvelopeAndListTheFailures) {
   Study study;
   ASSERT_TRUE(LoadStudyFromText(kTwoControllers, "spill.yaml", &study, &error)) << error;
   McSummary summary(study);
-  summary.Add(0, Block(0, 6));
+  summary.Add(Block(0, 6));
   ASSERT_TRUE(summary.SetContactEnvelopes(ContactScan(path, 2), &error)) << error;
   const Envelope& u = summary.envelope(0)[static_cast<std::size_t>(ContactQuantity::kU)];
   EXPECT_EQ(u.count, 6);

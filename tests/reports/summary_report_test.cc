@@ -37,7 +37,7 @@ void AddDiscordant(std::int64_t samples, McSummary* summary) {
     a.verdict.success = true;
     block[2 * j + 1].outcome.kind = OutcomeKind::kTimeout;
   }
-  summary->Add(0, block);
+  summary->Add(block);
   // A's contacts all at the zero state: the envelope from a scan of them (contacts.bin's role).
   const RepeatableScan scan = [samples](const StreamChunkVisitor& visit, std::string*) {
     const std::vector<double> zeros(static_cast<std::size_t>(samples), 0.0);
@@ -79,7 +79,7 @@ TEST(SummaryReportTest, TheEnvelopeNeedsItsScan) {
   std::vector<RunResult> block(2);
   block[0].outcome.kind = OutcomeKind::kContact;
   block[0].verdict.contact = true;
-  summary.Add(0, block);
+  summary.Add(block);
   EXPECT_THROW(SummaryJson(summary, SummaryProvenance{}), std::logic_error);
   // A scan that misses A's contact is refused by name.
   const RepeatableScan empty = [](const StreamChunkVisitor&, std::string*) { return true; };
