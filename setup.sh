@@ -19,13 +19,15 @@ as_root() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }
 
 # What each mode needs. `run` installs only what builds and runs `perch` (the report's figures
 # included); `test` and `build` add the test suite, the benchmarks and MPI.
+# libnlopt-cxx-dev: perch tune's optimiser (NLopt). pybind11-dev, python3-dev: the Python module
+# (build/python/); python3-yaml, python3-jsonschema: the study-schema test.
 # libzstd-dev: records.csv.zst (perch mc --records csv.zst); python3-zstandard: the report's figures
 # of a records.csv.zst; python3-pandas: tests/reports/csv_readers_test.py only; zstd: the resume test.
 run_packages=(build-essential cmake pkg-config ca-certificates dpkg-dev xz-utils
   libeigen3-dev libsuitesparse-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libtbb-dev
-  libboost-dev librandom123-dev libzstd-dev python3 python3-numpy python3-matplotlib python3-zstandard)
+  libboost-dev librandom123-dev libzstd-dev libnlopt-cxx-dev python3 python3-numpy python3-matplotlib python3-zstandard)
 test_packages=(libgtest-dev libgmock-dev libbenchmark-dev libsundials-dev libopenmpi-dev openmpi-bin
-  python3-pandas zstd)
+  python3-pandas zstd pybind11-dev python3-dev python3-yaml python3-jsonschema)
 case "$mode" in
   run) packages=("${run_packages[@]}") ;;
   test | build) packages=("${run_packages[@]}" "${test_packages[@]}") ;;
