@@ -48,6 +48,7 @@ void AddCasesCommand(CLI::App& app, const CliContext& /*context*/, CommandList* 
       "cases", "Run every explicit case of a study through every controller and print the paper's Table 3 columns "
                "(T_att, z, U, W, theta, q and the verdict per criterion); writes cases.csv, cases.json and the "
                "resolved study to the output folder.");
+  SetExample(cases, "perch cases configs/paper_cases.yaml --out runs/paper_cases");
   cases->add_option("config", args->config, "Study YAML file (e.g. configs/paper_cases.yaml)")->required();
   cases->add_option("--out", args->out, "Output folder (default perch-out/<study name>)")->check(NonEmptyPath());
   cases->add_flag("--force", args->force,

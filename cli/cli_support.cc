@@ -204,4 +204,6 @@ int ReportStatus(const Status& status, const std::string& prefix, std::ostream& 
   return ExitCodeOf(status);
 }
 
+void SetExample(CLI::App* command, const std::string& example) { command->footer("Example:\n  " + example); }
+
 }  // namespace perch

@@ -121,6 +121,9 @@ class StopOnSignals {
 // CLI11 check of a path option: an empty string is refused (it does not mean the default).
 CLI::Validator NonEmptyPath();
 
+// The subcommand's --help ends with one example command line (a shipped config where it takes one).
+void SetExample(CLI::App* command, const std::string& example);
+
 // Opens `folder` and prints why not: kExitSuccess, or the exit code of its Status.
 int OpenOutputFolderOrComplain(OutputFolder& folder, const OutputFolderOptions& options);
 // The same for the folder `dir` of `command` reading the study `config`, which writes `writes`.

@@ -135,6 +135,7 @@ void AddGateCommand(CLI::App& app, const CliContext& context, CommandList* comma
               "gate.candidate against gate.reference; or write a new baseline (--update-baseline). Exit 0 within "
               "bounds, 1 regression (with a table), 2 bad input (study, missing, corrupted or mismatched baseline). "
               "docs/gate.md explains the tests.");
+  SetExample(gate, "perch gate configs/gate.yaml --baseline configs/baselines/gate.json");
   gate->add_option("config", args->config, "Gate study YAML file (e.g. configs/gate.yaml)")->required();
   CLI::Option* baseline =
       gate->add_option("--baseline", args->baseline, "Baseline JSON to compare against")->check(NonEmptyPath());

@@ -295,6 +295,7 @@ void AddMcCommand(CLI::App& app, const CliContext& context, CommandList* command
             "the contact envelope and the paired comparison; writes records.csv, summary.json, run_info.json and the "
             "resolved study. Ctrl-C (SIGINT) or SIGTERM stops after the current block, keeps what is done, marks it "
             "incomplete and exits 130 or 143.");
+  SetExample(command, "perch mc configs/paper_mc.yaml --samples 2000 --threads 2 --out runs/paper_mc");
   command->add_option("config", mc->config, "Study YAML file (e.g. configs/paper_mc.yaml)")->required();
   AddIntegerOption(command, "--samples", &mc->samples, std::int64_t{1}, std::int64_t{1} << 40,
                    "Number of samples (replaces monte_carlo.samples)");

@@ -16,6 +16,7 @@ void AddMergeCommand(CLI::App& app, const CliContext& /*context*/, CommandList* 
                "one folder: records.csv and summary.json identical byte for byte to the single run's. Checks that "
                "every shard is present once, finished, intact (the checksums in records.chunks) and of the same "
                "study.");
+  SetExample(merge, "perch merge runs/shard1 runs/shard2 --out runs/paper_mc   (after perch mc configs/paper_mc.yaml --shard 1/2 --out runs/shard1, and 2/2)");
   merge->add_option("dirs", options->shard_dirs, "Shard folders, in any order")->required();
   merge->add_option("--out", options->out_dir, "Output folder (never a shard folder, nor one inside or around one)")
       ->required()

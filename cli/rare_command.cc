@@ -107,6 +107,7 @@ void AddRareCommand(CLI::App& app, const CliContext& /*context*/, CommandList* c
       "rare", "Estimate a rare failure probability of one controller by importance sampling: the proposal is shifted "
               "to the design point along the worst-case direction the contact sensitivities give; the estimate is "
               "unbiased under the study's own distributions, with its standard error and interval.");
+  SetExample(command, "perch rare configs/rare_mod.yaml --controller Mod --out runs/rare_mod");
   command->add_option("config", args->config, "Study YAML file with monte_carlo.perturbations")->required();
   command->add_option("--controller", args->controller, "Controller name")->required();
   command->add_option("--criterion", args->options.criterion, "A criterion name, or `any` (default)");

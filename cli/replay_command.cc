@@ -140,6 +140,7 @@ void AddReplayCommand(CLI::App& app, const CliContext& /*context*/, CommandList*
                 "study.resolved.yaml (seed, samples and cases included) and its own sample numbering (a sweep's "
                 "run = grid point x inner sample; rare's = importance draw); or a study file, for its own Monte "
                 "Carlo design or cases (refused for a study with a sweep: section).");
+  SetExample(replay, "perch replay runs/paper_mc --sample 17 --controller Mod   (writes the time series of sample 17)");
   replay->add_option("path", args->path, "Run folder (RUN_DIR) or study YAML file")->required();
   AddIntegerOption(replay, "--sample", &args->sample, std::int64_t{0}, std::numeric_limits<std::int64_t>::max(),
                    "Sample index, as in the `sample` column of records.csv")

@@ -18,6 +18,7 @@ void AddReportCommand(CLI::App& app, const CliContext& /*context*/, CommandList*
       "report", "Write DIR/index.html (summary tables, figures, the resolved config; readable offline) from the "
                 "output folder of perch mc or perch sweep. Figures need python3 with matplotlib; without them the "
                 "page says so and keeps its tables.");
+  SetExample(report, "perch report runs/paper_mc   (rewrites runs/paper_mc/index.html)");
   report->add_option("dir", *dir, "Output folder of perch mc or perch sweep")->required()->check(NonEmptyPath());
   report->add_flag("--quiet", *quiet, "Print nothing on success");
   commands->Add(report, [dir, quiet]() -> int {

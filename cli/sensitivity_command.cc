@@ -63,6 +63,7 @@ void AddSensitivityCommand(CLI::App& app, const CliContext& /*context*/, Command
       "nominal point by CVODES forward sensitivity analysis (the moving contact time included), a linearised "
       "envelope beside a Monte Carlo one, and the worst-case direction of error per criterion; writes "
       "sensitivity.json.");
+  SetExample(command, "perch sensitivity configs/paper_mc.yaml --controller GTC --out runs/sensitivity_gtc");
   command->add_option("config", args->config, "Study YAML file")->required();
   command->add_option("--controller", args->controller, "Only this controller (default: all)");
   AddIntegerOption(command, "--mc-samples", &args->mc_samples, std::int64_t{0}, std::int64_t{1} << 30,

@@ -65,6 +65,7 @@ void AddSimulateCommand(CLI::App& app, const CliContext& /*context*/, CommandLis
   CLI::App* simulate = app.add_subcommand(
       "simulate", "Run one case with one controller and write its full time series (state, reference, commands) "
                   "as CSV for plotting.");
+  SetExample(simulate, "perch simulate configs/paper_cases.yaml --case Case1 --controller Mod --out runs/case1_mod.csv");
   simulate->add_option("config", args->config, "Study YAML file")->required();
   simulate->add_option("--case", args->case_name, "Case name from the study's cases (default: the nominal plan)");
   simulate->add_option("--controller", args->controller, "Controller name (default: the study's first)");

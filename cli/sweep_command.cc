@@ -77,7 +77,8 @@ int RunSweepCommand(const SweepArguments& args, const CliContext& context) {
               << "); it refined by the plain rule\n";
   }
   nlohmann::json info = {{"wall_seconds", result.wall_seconds}, {"threads", result.threads},
-                         {"runs", result.samples * study.controllers.size()}, {"interrupted", result.interrupted}};
+                         {"samples", result.samples}, {"runs", result.samples * study.controllers.size()},
+                         {"interrupted", result.interrupted}};
   if (result.seeded) info["sensitivity_seed_wall_seconds"] = result.seed.wall_seconds;  // included in wall_seconds
   if (!WriteOrComplain(folder, "sweep.json", SweepJson(study, grid, options, result).dump(1) + "\n") ||
       !WriteTableOrComplain(folder, "sweep_cells.csv", SuccessMapsCsv(grid, result.maps), SweepCellsSchema(grid)) ||
@@ -112,6 +113,7 @@ void AddSweepCommand(CLI::App& app, const CliContext& context, CommandList* comm
                "deterministic run or an inner Monte Carlo), every controller with the same draws; writes the "
                "success-rate maps with intervals, contact-speed and |W| maps, the most-failing criterion and the 50% "
                "boundary (sweep.json, sweep_cells.csv), every run (records.csv) and the report (index.html).");
+  SetExample(sweep, "perch sweep configs/sweep_u0_w0.yaml --adaptive --out runs/sweep_u0_w0");
   sweep->add_option("config", args->config, "Study YAML file with a sweep: section (e.g. configs/sweep_u0_z0.yaml)")
       ->required();
   sweep->add_flag("--adaptive", args->adaptive,

@@ -14,6 +14,7 @@ void AddValidateCommand(CLI::App& app, const CliContext& /*context*/, CommandLis
   CLI::App* validate = app.add_subcommand(
       "validate", "Check a study file and print the resolved study (every value used, defaults included) "
                   "without running it.");
+  SetExample(validate, "perch validate configs/paper_mc.yaml");
   validate->add_option("config", *config, "Study YAML file")->required();
   commands->Add(validate, [config] {
     Study study;

@@ -37,9 +37,14 @@ void McSummary::Add(std::span<const RunResult> results) {
         continue;
       }
       ++t.contacts;
+      std::size_t failing = 0, last = 0;
       for (std::size_t c = 0; c < kCriterionCount; ++c) {
-        if (!(r.verdict.margins[c] >= 0.0)) ++t.criterion_failures[c];
+        if (r.verdict.margins[c] >= 0.0) continue;
+        ++t.criterion_failures[c];
+        ++failing;
+        last = c;
       }
+      if (failing == 1) ++t.sole_criterion_failures[last];
     }
     if (invalid != nullptr) {
       ++invalid_samples_;

@@ -33,6 +33,8 @@ struct VariantTally {
   std::int64_t no_contact = 0;  // valid samples without contact
   std::int64_t wall_clock = 0;  // stopped by simulation.max_wall_seconds
   std::array<std::int64_t, kCriterionCount> criterion_failures{};  // among contacts
+  // Contacts that fail this criterion and no other: what fixing that one limit alone would recover.
+  std::array<std::int64_t, kCriterionCount> sole_criterion_failures{};
   std::map<std::string, std::int64_t> outcomes;                      // outcome name -> count
   std::int64_t steps = 0;
 };

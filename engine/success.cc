@@ -61,4 +61,24 @@ Verdict Judge(const SuccessCriteria& criteria, double target_z_m, const Outcome&
   return v;
 }
 
+std::uint32_t FailingCriteria(const Verdict& verdict) {
+  std::uint32_t failing = 0;
+  for (std::size_t c = 0; c < kCriterionCount; ++c) {
+    if (verdict.contact && !(verdict.margins[c] >= 0.0)) failing |= 1u << c;
+  }
+  return failing;
+}
+
+std::string FailureText(OutcomeKind outcome, bool contact, std::uint32_t failing) {
+  if (outcome == OutcomeKind::kInvalidSample) return "invalid_sample";
+  if (!contact) return "no_contact";
+  std::string text;
+  for (std::size_t c = 0; c < kCriterionCount; ++c) {
+    if ((failing & (1u << c)) == 0) continue;
+    if (!text.empty()) text += ';';
+    text += ToString(Criterion(c));
+  }
+  return text;
+}
+
 }  // namespace perch

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 
 #include "engine/core/enum_names.h"
@@ -55,5 +56,11 @@ struct Verdict {
 };
 
 Verdict Judge(const SuccessCriteria& criteria, double target_z_m, const Outcome& outcome);
+
+// The criteria a contact fails, bit c for Criterion c (0 without contact).
+std::uint32_t FailingCriteria(const Verdict& verdict);
+// What a run failed on, as failures.csv writes it: "invalid_sample", "no_contact", or the failing
+// criteria joined by ';' ("" for a success).
+std::string FailureText(OutcomeKind outcome, bool contact, std::uint32_t failing);
 
 }  // namespace perch

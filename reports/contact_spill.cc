@@ -66,10 +66,7 @@ void EncodeContactRecords(std::span<const RunResult> results, std::string* bytes
     ContactValues values{};
     if (r.verdict.contact) values = ContactQuantities(r.outcome);
     PutBytes(values.data(), sizeof(values), bytes);
-    std::uint16_t failing = 0;
-    for (std::size_t c = 0; c < kCriterionCount; ++c) {
-      if (r.verdict.contact && !(r.verdict.margins[c] >= 0.0)) failing |= static_cast<std::uint16_t>(1u << c);
-    }
+    const auto failing = static_cast<std::uint16_t>(FailingCriteria(r.verdict));
     const std::uint8_t tail[2] = {static_cast<std::uint8_t>(r.outcome.kind),
                                   static_cast<std::uint8_t>((r.verdict.contact ? kContactFlag : 0) |
                                                             (r.verdict.success ? kSuccessFlag : 0))};
@@ -254,19 +251,7 @@ bool WriteFailuresCsv(const std::string& path, const Study& study, const std::st
       const std::uint64_t index = done + i;
       text += std::to_string(first + index / controllers) + ',' + study.controllers[index % controllers].name + ',' +
               ToString(r.outcome) + ',';
-      if (r.outcome == OutcomeKind::kInvalidSample) {
-        text += "invalid_sample";
-      } else if (!r.contact) {
-        text += "no_contact";
-      } else {
-        bool any = false;
-        for (std::size_t c = 0; c < kCriterionCount; ++c) {
-          if ((r.failing & (1u << c)) == 0) continue;
-          if (any) text += ';';
-          text += ToString(Criterion(c));
-          any = true;
-        }
-      }
+      text += FailureText(r.outcome, r.contact, r.failing);
       text += '\n';
       ++*rows;
     }

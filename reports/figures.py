@@ -64,8 +64,63 @@ class Figures:
             json.dump(self.entries, f, indent=1)
 
 
+# One colour per way a run fails, the same in every figure; success is pale, never a warning colour.
+FAILURE_COLORS = {
+    "min_normal_speed": "#1f77b4", "max_normal_speed": "#ff7f0e", "tangential_speed": "#9467bd",
+    "pitch": "#8c564b", "pitch_rate": "#d62728", "height": "#bcbd22", "contact_time": "#17becf",
+    "several criteria": "#222222", "no_contact": "#7f7f7f",
+}
+SUCCESS_COLOR = "#dff0d8"
+# Criterion name -> the suffix of its margin column in records.csv (margin_<suffix>).
+CRITERIA = {
+    "min_normal_speed": "min_normal_speed_mps", "max_normal_speed": "max_normal_speed_mps",
+    "tangential_speed": "tangential_speed_mps", "pitch": "pitch_rad", "pitch_rate": "pitch_rate_radps",
+    "height": "height_m", "contact_time": "contact_time_s",
+}
+NOT_RUN_COLOR = "#ffffff"
+Z95 = 1.959964
+
+
 def label(target):
-    return LABELS.get(target, target)
+    """The axis label of a perturbation target: the initial errors by symbol, any other target as
+    the delta from its nominal value that perch samples; a controller's option (a gain-axis sweep)
+    as its absolute value."""
+    if target in LABELS:
+        return LABELS[target]
+    if target.startswith("controllers."):
+        return target
+    return "delta " + target + " (from nominal)"
+
+
+def wilson(k, m):
+    """Rate k/m and its 95 % Wilson interval (lower, upper)."""
+    p = k / m
+    centre = (p + Z95 * Z95 / (2 * m)) / (1 + Z95 * Z95 / m)
+    half = Z95 * math.sqrt(p * (1 - p) / m + Z95 * Z95 / (4 * m * m)) / (1 + Z95 * Z95 / m)
+    return p, centre - half, centre + half
+
+
+def binned_success(x, ok, edges):
+    """Per bin of `edges` (bins hold edges[b] <= x < edges[b+1], the last one closed): bin centre,
+    success rate and Wilson interval, for the bins that hold a run."""
+    bins = len(edges) - 1
+    which = np.clip(np.searchsorted(edges, x, side="right") - 1, 0, bins - 1)
+    rows = []
+    for b in range(bins):
+        m = int((which == b).sum())
+        if m == 0:
+            continue
+        rate, low, high = wilson(int(ok[which == b].sum()), m)
+        rows.append((0.5 * (edges[b] + edges[b + 1]), rate, low, high))
+    return [np.array(c) for c in zip(*rows)] if rows else [np.array([])] * 4
+
+
+def failure_kind(columns, i):
+    """What run i failed on: its one failing criterion, "several criteria", or "no_contact"."""
+    if columns["outcome"][i] != "contact":
+        return "no_contact"
+    failing = [c for c in CRITERIA if float(columns["margin_" + CRITERIA[c]][i]) < 0.0]
+    return failing[0] if len(failing) == 1 else "several criteria"
 
 
 def grid_array(values):
@@ -110,12 +165,15 @@ def sweep_figures(figs, sweep):
                           "Per grid point; cyan: the 50 % success boundary.", section)
             # Most-failing criterion as categories.
             # null: a point that did not run (an interrupted sweep); shown as its own category.
+            # Each criterion in its colour of every figure; "none" (every run succeeds) pale green.
             fails = [["not run" if f is None else f for f in row] for row in v["most_failing"]]
             names = sorted({f for row in fails for f in row})
             index = {n: i for i, n in enumerate(names)}
             data = np.array([[index[f] for f in row] for row in fails], dtype=float)
             fig, ax = plt.subplots(figsize=(5.6, 4.2))
-            cmap = plt.get_cmap("tab10", max(len(names), 1))
+            colors = [SUCCESS_COLOR if n == "none" else NOT_RUN_COLOR if n == "not run"
+                      else FAILURE_COLORS.get(n, "#e377c2") for n in names]
+            cmap = matplotlib.colors.ListedColormap(colors or ["#ffffff"])
             mesh = ax.pcolormesh(x, y, data.T, shading="nearest", cmap=cmap, vmin=-0.5, vmax=len(names) - 0.5)
             bar = fig.colorbar(mesh, ax=ax, ticks=range(len(names)))
             bar.ax.set_yticklabels(names)
@@ -124,7 +182,7 @@ def sweep_figures(figs, sweep):
             ax.set_ylabel(label(axes[1]["target"]))
             ax.set_title(f"{v['name']}: criterion failing most")
             figs.save(fig, f"map_{v['name']}_most_failing", f"{v['name']} most-failing criterion",
-                      "The criterion that fails in most runs at each point (none: every run succeeds).", section)
+                      "The criterion that fails in most runs at each point (none, pale green: every run succeeds).", section)
         names = [v["name"] for v in variants]
         # Difference maps against the paper's baseline GTC: Mod (the paper's claim) and, when the
         # study has it, the time-indexed TVLQR.
@@ -146,36 +204,37 @@ def sweep_figures(figs, sweep):
             figs.save(fig, f"map_difference_{other}_minus_GTC", f"Difference map {other} - GTC",
                       f"Blue: {other} succeeds more often; red: GTC does. Lines: each controller's 50 % boundary.",
                       section)
-    # Contact speed against the first swept error: quantile bands over the other axis (2-D) or the
-    # inner samples' median and p95 (1-D).
+    # Contact speed against the first swept error, one panel per controller (overlapping translucent
+    # bands of several controllers blend into one colour): quantile bands over the other axis (2-D)
+    # or the inner samples' median and p95 (1-D).
     x = np.array(axes[0]["values"])
-    fig, ax = plt.subplots(figsize=(6, 4))
-    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    for n, v in enumerate(variants):
+    crit = sweep.get("success", {})
+    fig, panels = plt.subplots(1, len(variants), figsize=(3.3 * len(variants) + 0.6, 3.4), sharey=True,
+                               squeeze=False)
+    for ax, v in zip(panels[0], variants):
         med = np.array(v["median_u_mps"], dtype=float) if len(axes) == 1 else grid_array(v["median_u_mps"])
-        c = colors[n % len(colors)]
         if len(axes) == 2:
             bands = np.array([[np.nan] * 5 if np.all(np.isnan(row)) else np.nanpercentile(row, [5, 25, 50, 75, 95])
                               for row in med])
-            ax.fill_between(x, bands[:, 0], bands[:, 4], color=c, alpha=0.15, lw=0)
-            ax.fill_between(x, bands[:, 1], bands[:, 3], color=c, alpha=0.3, lw=0)
-            ax.plot(x, bands[:, 2], color=c, label=f"{v['name']} median (bands 5-95 %, 25-75 % over "
-                                                   f"{axes[1]['target']})")
+            ax.fill_between(x, bands[:, 0], bands[:, 4], color="C0", alpha=0.2, lw=0, label="5-95 %")
+            ax.fill_between(x, bands[:, 1], bands[:, 3], color="C0", alpha=0.45, lw=0, label="25-75 %")
+            ax.plot(x, bands[:, 2], color="C0", label="median")
         else:
-            p95 = np.array(v["p95_u_mps"], dtype=float)
-            ax.plot(x, med, color=c, label=f"{v['name']} median")
-            ax.plot(x, p95, color=c, ls=":", label=f"{v['name']} 95th percentile")
-    crit = sweep.get("success", {})
-    for key, text in (("min_normal_speed_mps", "U_min"), ("max_normal_speed_mps", "U_max")):
-        if key in crit:
-            ax.axhline(crit[key], color="r", ls="--", lw=1)
-            ax.text(x[0], crit[key], f" {text} = {crit[key]:g} m/s", color="r", va="bottom")
-    ax.set_xlabel(label(axes[0]["target"]))
-    ax.set_ylabel("contact speed U (m/s)")
-    ax.legend(fontsize=7)
-    ax.set_title("Contact speed against the swept error")
+            ax.plot(x, med, color="C0", label="median")
+            ax.plot(x, np.array(v["p95_u_mps"], dtype=float), color="C0", ls=":", label="95th percentile")
+        for key, text in (("min_normal_speed_mps", "U_min"), ("max_normal_speed_mps", "U_max")):
+            if key in crit:
+                ax.axhline(crit[key], color="r", ls="--", lw=1)
+                ax.text(x[0], crit[key], f" {text}", color="r", va="bottom", fontsize=7)
+        ax.set_title(v["name"])
+        ax.set_xlabel(label(axes[0]["target"]))
+    panels[0][0].set_ylabel("contact speed U (m/s)")
+    panels[0][0].legend(fontsize=6)
+    fig.tight_layout()
+    over = f"quantiles over {label(axes[1]['target'])} of the per-point median" if len(axes) == 2 else \
+        "median and 95th percentile of the inner samples"
     figs.save(fig, "contact_speed_vs_error", "Contact speed against the swept error",
-              "Quantile bands of the per-point median contact speed; dashed red: the success limits U_min and U_max.",
+              f"One panel per controller: {over} contact speed; dashed red: the success limits U_min and U_max.",
               section)
 
 
@@ -206,33 +265,47 @@ def open_records(out_dir):
                             encoding="utf-8", newline="")
 
 
-def read_records(out_dir):
-    rows = {}
+def read_record_columns(out_dir):
+    """records.csv (or .zst) as columns: name -> numpy array (float, or str for the text columns);
+    None without records."""
     f = open_records(out_dir)
     if f is None:
-        return rows
+        return None
     with f:
-        for r in csv.DictReader(f):
-            if r.get("outcome") != "contact":
-                continue
-            rows.setdefault(r["controller"], []).append(
-                (float(r["u_mps"]), float(r["w_mps"]), float(r["pitch_rad"]), r["success"] == "1"))
-    return rows
+        reader = csv.reader(f)
+        header = next(reader, None)
+        if header is None:
+            return None
+        data = list(zip(*reader))
+    if not data:
+        return None
+    columns = {}
+    for name, values in zip(header, data):
+        if name in ("controller", "outcome", "message"):
+            columns[name] = np.array(values, dtype=object)
+        else:
+            columns[name] = np.array([float(v) if v != "" else np.nan for v in values])
+    return columns
 
 
-def histogram_figures(figs, records, criteria):
-    if not records:
+def controllers_of(columns):
+    return list(dict.fromkeys(columns["controller"]))
+
+
+def histogram_figures(figs, columns, criteria):
+    if columns is None:
         return
-    for col, name, unit in ((0, "U", "m/s"), (1, "W", "m/s"), (2, "theta", "rad")):
+    contact = columns["outcome"] == "contact"
+    for col, name, unit in (("u_mps", "U", "m/s"), ("w_mps", "W", "m/s"), ("pitch_rad", "theta", "rad")):
         fig, ax = plt.subplots(figsize=(5.5, 3.6))
-        for controller, rows in records.items():
-            values = np.array([r[col] for r in rows])
+        for controller in controllers_of(columns):
+            values = columns[col][contact & (columns["controller"] == controller)]
             ax.hist(values, bins=60, histtype="step", lw=1.3, label=f"{controller} ({len(values)} contacts)")
-        if col == 0:
+        if col == "u_mps":
             for key in ("min_normal_speed_mps", "max_normal_speed_mps"):
                 if key in criteria:
                     ax.axvline(criteria[key], color="r", ls="--", lw=1)
-        if col == 2:
+        if col == "pitch_rad":
             ax.axvline(math.pi / 2, color="r", ls="--", lw=1)
         ax.set_xlabel(f"contact {name} ({unit})")
         ax.set_ylabel("runs")
@@ -241,50 +314,43 @@ def histogram_figures(figs, records, criteria):
                   f"Histogram of {name} at contact over every run that reached the wall.", "Contact distributions")
 
 
-def disturbance_figures(figs, out_dir, bins=8):
+def varying_targets(columns, targets, bins):
+    """The targets of `targets` whose d_ column holds more than `bins` distinct values."""
+    return [t for t in targets if "d_" + t in columns and len(np.unique(columns["d_" + t])) > bins]
+
+
+def success_panel(ax, columns, target, controller, bins, band):
+    """Success rate of `controller` in `bins` equal-count bins of target's delta, with 95 % Wilson
+    intervals as error bars or (band=True) a shaded band."""
+    mine = columns["controller"] == controller
+    x = columns["d_" + target][mine]
+    valid = columns["outcome"][mine] != "invalid_sample"
+    edges = np.quantile(x[valid], np.linspace(0.0, 1.0, bins + 1))
+    centres, rates, low, high = binned_success(x[valid], columns["success"][mine][valid] == 1, edges)
+    if band:
+        ax.fill_between(centres, low, high, color="C0", alpha=0.3, lw=0)
+        ax.plot(centres, rates, color="C0", marker="o", ms=2.5, lw=1)
+    else:
+        ax.errorbar(centres, rates, yerr=[rates - low, high - rates], marker="o", ms=3, lw=1, capsize=2,
+                    label=controller)
+
+
+def disturbance_figures(figs, summary, columns, bins=8):
     """Success rate of each controller against each sampled disturbance (the plant and wind targets
     summary.json lists), in equal-count bins of records.csv."""
-    summary_path = os.path.join(out_dir, "summary.json")
-    if not os.path.exists(summary_path):
+    if summary is None or columns is None:
         return
-    records = open_records(out_dir)
-    if records is None:
+    targets = varying_targets(columns, [d["target"] for d in summary.get("disturbances", [])], bins)
+    if not targets:
         return
-    with open(summary_path) as f:
-        targets = [d["target"] for d in json.load(f).get("disturbances", [])]
-    with records:
-        rows = list(csv.DictReader(records))
-    columns = [t for t in targets if rows and "d_" + t in rows[0] and len({r["d_" + t] for r in rows}) > bins]
-    if not columns:
-        return
-    controllers = list(dict.fromkeys(r["controller"] for r in rows))
-    n = len(columns)
+    n = len(targets)
     ncols = min(3, n)
     nrows = (n + ncols - 1) // ncols
     fig, axes = plt.subplots(nrows, ncols, figsize=(4.2 * ncols, 3.2 * nrows), squeeze=False)
-    for i, target in enumerate(columns):
+    for i, target in enumerate(targets):
         ax = axes[i // ncols][i % ncols]
-        values = np.array([float(r["d_" + target]) for r in rows if r["controller"] == controllers[0]])
-        edges = np.quantile(values, np.linspace(0.0, 1.0, bins + 1))
-        for controller in controllers:
-            x = np.array([float(r["d_" + target]) for r in rows if r["controller"] == controller])
-            ok = np.array([r["success"] == "1" for r in rows if r["controller"] == controller])
-            which = np.clip(np.searchsorted(edges, x, side="right") - 1, 0, bins - 1)
-            centres, rates, low, high = [], [], [], []
-            for b in range(bins):
-                k = int(ok[which == b].sum())
-                m = int((which == b).sum())
-                if m == 0:
-                    continue
-                p = k / m  # Wilson 95 % interval
-                z = 1.959964
-                centre = (p + z * z / (2 * m)) / (1 + z * z / m)
-                half = z * math.sqrt(p * (1 - p) / m + z * z / (4 * m * m)) / (1 + z * z / m)
-                centres.append(0.5 * (edges[b] + edges[b + 1]))
-                rates.append(p)
-                low.append(p - (centre - half))
-                high.append(centre + half - p)
-            ax.errorbar(centres, rates, yerr=[low, high], marker="o", ms=3, lw=1, capsize=2, label=controller)
+        for controller in controllers_of(columns):
+            success_panel(ax, columns, target, controller, bins, band=False)
         ax.set_xlabel(label(target))
         ax.set_ylabel("success rate")
         ax.set_ylim(-0.02, 1.02)
@@ -294,8 +360,129 @@ def disturbance_figures(figs, out_dir, bins=8):
     fig.tight_layout()
     figs.save(fig, "success_vs_disturbance", "Success against each disturbance",
               f"Success rate of each controller in {bins} equal-count bins of each sampled plant or wind "
-              "parameter (records.csv), with 95 % Wilson intervals; the other errors vary within each bin.",
-              "Disturbances")
+              "parameter's delta from its nominal value (records.csv), with 95 % Wilson intervals; the other "
+              "errors vary within each bin.", "Disturbances")
+
+
+HEADLINE = "Headline"
+
+
+def forest_figure(figs, summary):
+    """Each controller's success rate with its 95 % Wilson interval, invalid samples noted."""
+    variants = summary["variants"]
+    fig, ax = plt.subplots(figsize=(4.2, 0.45 * len(variants) + 0.9))
+    for i, v in enumerate(variants):
+        low, high = v["wilson_95"]
+        ax.errorbar([v["success_rate"]], [i], xerr=[[v["success_rate"] - low], [high - v["success_rate"]]],
+                    fmt="o", color="C0", capsize=3)
+        ax.text(min(high + 0.03, 0.80), i, f"{v['success_rate']:.3f}", va="center", fontsize=8)
+    ax.set_yticks(range(len(variants)))
+    ax.set_yticklabels([v["name"] for v in variants])
+    ax.invert_yaxis()
+    ax.set_xlim(0, 1)
+    ax.set_xlabel("success rate (95 % Wilson interval)")
+    invalid = summary.get("invalid_samples", 0)
+    ax.set_title(f"{summary.get('valid_samples', 0)} valid samples"
+                 + (f", {invalid} invalid (in no rate)" if invalid else ", none invalid"), fontsize=8)
+    ax.grid(axis="x", color="0.9")
+    fig.tight_layout()
+    figs.save(fig, "headline_success_rates", "Success rate per controller",
+              "Each controller's success rate over the valid samples, with its 95 % Wilson interval; invalid "
+              "samples (a dispersed plant or wind that is not physical) are counted in the title and in no rate.",
+              HEADLINE)
+
+
+def success_vs_error_figure(figs, summary, columns, bins=8):
+    """Small multiples: a row per controller, a column per sampled initial error."""
+    targets = varying_targets(columns, [e["target"] for e in summary.get("initial_errors", [])], bins)
+    controllers = controllers_of(columns)
+    if not targets:
+        return
+    fig, axes = plt.subplots(len(controllers), len(targets), figsize=(2.3 * len(targets) + 0.7,
+                                                                      1.25 * len(controllers) + 0.7),
+                             sharex="col", sharey=True, squeeze=False)
+    for r, controller in enumerate(controllers):
+        for c, target in enumerate(targets):
+            ax = axes[r][c]
+            success_panel(ax, columns, target, controller, bins, band=True)
+            ax.set_ylim(-0.02, 1.02)
+            ax.set_yticks([0, 0.5, 1])
+            ax.grid(color="0.92")
+            if c == 0:
+                ax.set_ylabel(controller, fontsize=8)
+            if r == len(controllers) - 1:
+                ax.set_xlabel(label(target), fontsize=8)
+    fig.suptitle("success rate against each initial error", fontsize=9)
+    fig.tight_layout()
+    figs.save(fig, "headline_success_vs_initial_error", "Success against each initial error",
+              f"A row per controller: the success rate in {bins} equal-count bins of each sampled initial error, "
+              "with its 95 % Wilson band; the other errors vary within each bin.", HEADLINE)
+
+
+def largest_effects(columns, targets, controllers):
+    """Targets by effect, largest first: the largest spread, over the controllers, between the
+    success rates of the target's lowest and highest decile bins."""
+    effects = []
+    for target in targets:
+        effect = 0.0
+        for controller in controllers:
+            mine = (columns["controller"] == controller) & (columns["outcome"] != "invalid_sample")
+            x = columns["d_" + target][mine]
+            ok = columns["success"][mine] == 1
+            low, high = np.quantile(x, [0.1, 0.9])
+            if (x <= low).any() and (x >= high).any():
+                effect = max(effect, abs(ok[x <= low].mean() - ok[x >= high].mean()))
+        effects.append((effect, target))
+    effects.sort(key=lambda e: -e[0])
+    return effects
+
+
+def failure_scatter_figure(figs, summary, columns, bins=8):
+    """Failures over the two targets with the largest effect, coloured by what each run failed on."""
+    targets = varying_targets(columns, [e["target"] for e in summary.get("initial_errors", [])]
+                              + [d["target"] for d in summary.get("disturbances", [])], bins)
+    if len(targets) < 2:
+        return
+    controllers = controllers_of(columns)
+    effects = largest_effects(columns, targets, controllers)
+    (ex, tx), (ey, ty) = effects[0], effects[1]
+    fig, axes = plt.subplots(1, len(controllers), figsize=(2.9 * len(controllers) + 1.6, 3.1), sharex=True,
+                             sharey=True, squeeze=False)
+    seen = {}
+    for ax, controller in zip(axes[0], controllers):
+        idx = np.nonzero((columns["controller"] == controller) & (columns["outcome"] != "invalid_sample"))[0]
+        ok = columns["success"][idx] == 1
+        ax.scatter(columns["d_" + tx][idx[ok]], columns["d_" + ty][idx[ok]], s=2, color=SUCCESS_COLOR,
+                   rasterized=True)
+        kinds = np.array([failure_kind(columns, i) for i in idx[~ok]], dtype=object)
+        for kind in FAILURE_COLORS:
+            pick = idx[~ok][kinds == kind]
+            if len(pick):
+                seen[kind] = ax.scatter(columns["d_" + tx][pick], columns["d_" + ty][pick], s=3,
+                                        color=FAILURE_COLORS[kind], rasterized=True)
+        ax.set_title(f"{controller}: {int((~ok).sum())} failures", fontsize=8)
+        ax.set_xlabel(label(tx), fontsize=8)
+    axes[0][0].set_ylabel(label(ty), fontsize=8)
+    order = [k for k in FAILURE_COLORS if k in seen]
+    if order:
+        fig.legend([seen[k] for k in order], [k.replace("_", " ") for k in order], loc="center right", fontsize=7,
+                   markerscale=3, title="failed on", title_fontsize=7)
+    fig.tight_layout(rect=(0, 0, 0.88 if order else 1, 1))
+    figs.save(fig, "headline_failure_map", "Where each controller fails",
+              f"Failures over the two perturbation targets with the largest effect ({tx}: {ex:.2f}, {ty}: "
+              f"{ey:.2f}, the largest spread between the success rates of a target's lowest and highest decile "
+              "bins over all controllers), coloured by the one criterion a run failed (or several criteria, or no "
+              "contact); pale green: successes.", HEADLINE)
+
+
+def headline_figures(figs, summary, columns):
+    if summary is None or not summary.get("variants"):
+        return
+    forest_figure(figs, summary)
+    if columns is None:
+        return
+    success_vs_error_figure(figs, summary, columns)
+    failure_scatter_figure(figs, summary, columns)
 
 
 def read_trace(path):
@@ -358,11 +545,17 @@ def trace_figures(figs, out_dir):
             if t is None:
                 continue
             p = ", ".join(f"{k} {v:+.3g}" for k, v in item["perturbation"].items())
-            traces.append((f"{item['controller']} sample {item['sample']} ({p}): {item['result']['outcome']}", t))
+            what = item["result"].get("failed_on") or item["result"]["outcome"]
+            if kind == "failure":
+                what = "failed on " + what.replace(";", ", ")
+            traces.append((f"{item['controller']} sample {item['sample']} ({p}): {what}", t))
         if traces:
             trajectory_figure(figs, f"Representative {kind}", f"trajectory_{kind}", traces, "Representative trajectories",
-                              f"First {kind} of each controller in records.csv, rerun with its time series: x-z path "
-                              "with the body drawn at intervals (dotted: the plan), pitch, U and W against time.")
+                              ("The first success" if kind == "success" else
+                               "A typical failure (of the controller's most common failure kind, the run nearest "
+                               "their mean perturbation)") +
+                              " of each controller in records.csv, rerun with its time series: x-z path with the "
+                              "body drawn at intervals (dotted: the plan), pitch, U and W against time.")
 
 
 def paper_figures(figs, out_dir):
@@ -410,8 +603,11 @@ def main():
     if sweep is not None:
         criteria = criteria or sweep.get("success", {})
         sweep_figures(figs, sweep)
-    histogram_figures(figs, read_records(out_dir), criteria)
-    disturbance_figures(figs, out_dir)
+    summary = read_json(os.path.join(out_dir, "summary.json"))
+    columns = read_record_columns(out_dir)
+    headline_figures(figs, summary, columns)
+    histogram_figures(figs, columns, criteria)
+    disturbance_figures(figs, summary, columns)
     trace_figures(figs, out_dir)
     paper_figures(figs, out_dir)
     figs.write_index()

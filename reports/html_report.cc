@@ -58,6 +58,10 @@ figure img { max-width: 100%; border: 1px solid #ddd; }
 figcaption { font-size: 0.88em; color: #444; }
 pre { background: #f7f7f7; border: 1px solid #ddd; padding: 0.8em; overflow-x: auto; font-size: 0.85em; }
 .note { background: #fff4d6; border: 1px solid #e0c060; padding: 0.5em 0.8em; }
+.headline { display: flex; gap: 1em; align-items: flex-start; }
+.headline .lead { flex: 0 0 390px; font-size: 0.92em; } .headline .lead p { margin: 0.3em 0 0.6em; }
+.headline figure { width: auto; margin: 0; } .headline .lead figure img { width: 390px; }
+.headline .wide img { width: 690px; } figure.wide { width: auto; }
 )";
 
 // How each controller ran (continuous or a discrete flight computer) and what the plant and the air
@@ -107,6 +111,88 @@ void InvalidSamples(const nlohmann::json& s, std::ostringstream& out) {
     out << ".";
   }
   out << "</p>\n";
+}
+
+// "u0_mps ~ Uniform[-0.3, 0.3], ..." for a list of {target, distribution}.
+std::string DistributionList(const nlohmann::json& list) {
+  std::string text;
+  for (const auto& d : list) {
+    text += (text.empty() ? "" : "; ") + d.value("target", "") + " ~ " + d.value("distribution", "");
+  }
+  return text;
+}
+
+// The first two sentences: what was sampled, and what counts as a perch.
+void HeadlineSentences(const nlohmann::json& s, std::ostringstream& out) {
+  const nlohmann::json none = nlohmann::json::array();
+  const std::string errors = DistributionList(s.value("initial_errors", none));
+  const std::string disturbances = DistributionList(s.value("disturbances", none));
+  out << "<p><b>Perturbation box.</b> " << s.value("samples", 0) << " samples, each adding to the planned start "
+      << (errors.empty() ? std::string("no initial error") : HtmlEscape(errors)) << " (deltas from nominal)"
+      << (disturbances.empty() ? std::string(", with the nominal vehicle in still air")
+                               : "; the plant and the air: " + HtmlEscape(disturbances))
+      << ".</p>\n";
+  if (!s.contains("success_criteria")) return;
+  const nlohmann::json& c = s["success_criteria"];
+  out << "<p><b>Success envelope.</b> A run succeeds when it touches the wall by t &le; "
+      << Num(c["max_contact_time_s"]) << " s with " << Num(c["min_normal_speed_mps"]) << " &le; U &le; "
+      << Num(c["max_normal_speed_mps"]) << " m/s, |W| &le; " << Num(c["max_tangential_speed_mps"])
+      << " m/s, |&theta; &minus; 90&deg;| &le; " << Num(c["pitch_tolerance_rad"]) << " rad, |q| &le; "
+      << Num(c["max_pitch_rate_radps"]) << " rad/s and |z &minus; z<sub>target</sub>| &le; "
+      << Num(c["height_tolerance_m"]) << " m.</p>\n";
+}
+
+void FigureTag(const std::string& dir, const nlohmann::json& f, const char* css_class, std::ostringstream& out) {
+  const std::string png = f.value("png", ""), svg = f.value("svg", "");
+  std::error_code ec;  // a name too long or unreadable is a missing figure, never an exception
+  if (png.empty() || !fs::exists(dir + "/" + png, ec)) return;
+  out << "<figure" << (*css_class ? std::string(" class=\"") + css_class + "\"" : std::string()) << "><img src=\""
+      << HtmlEscape(png) << "\" alt=\"" << HtmlEscape(f.value("title", "")) << "\">"
+      << "<figcaption><b>" << HtmlEscape(f.value("title", "")) << ".</b> " << HtmlEscape(f.value("caption", ""));
+  if (!svg.empty()) out << " (<a href=\"" << HtmlEscape(svg) << "\">SVG</a>)";
+  out << "</figcaption></figure>\n";
+}
+
+constexpr const char* kHeadlineSection = "Headline";  // figures.py's section of the headline figures
+
+// The answer first: the two sentences beside the success-rate forest plot, the success against each
+// initial error, where each controller fails and on what.
+void Headline(const std::string& dir, const nlohmann::json& s, const nlohmann::json& figures,
+              std::ostringstream& out) {
+  std::map<std::string, const nlohmann::json*> headline;
+  for (const auto& f : figures) {
+    if (f.value("section", "") == kHeadlineSection) headline[f.value("png", "")] = &f;
+  }
+  auto figure = [&](const char* name, const char* css_class) {
+    const auto it = headline.find(std::string("figures/") + name + ".png");
+    if (it != headline.end()) FigureTag(dir, *it->second, css_class, out);
+  };
+  out << "<div class=\"headline\"><div class=\"lead\">\n";
+  HeadlineSentences(s, out);
+  figure("headline_success_rates", "");
+  out << "</div>\n";
+  figure("headline_success_vs_initial_error", "wide");
+  out << "</div>\n";
+  figure("headline_failure_map", "wide");
+  out << "<h3>What each controller fails on</h3>\n<p>Among the runs that reach the wall: the runs that fail "
+         "that criterion alone (what relaxing that one limit would recover), and in brackets every run that "
+         "fails it, with others (the counts overlap).</p>\n<table><tr><th>controller</th>";
+  const nlohmann::json& first = s["variants"][0];
+  for (auto it = first["criterion_failures"].begin(); it != first["criterion_failures"].end(); ++it) {
+    out << "<th>" << HtmlEscape(it.key()) << "</th>";
+  }
+  out << "<th>no contact</th></tr>\n";
+  for (const auto& v : s["variants"]) {
+    out << "<tr><td>" << HtmlEscape(v.value("name", "")) << "</td>";
+    const nlohmann::json sole = v.value("sole_criterion_failures", nlohmann::json::object());
+    for (auto it = v["criterion_failures"].begin(); it != v["criterion_failures"].end(); ++it) {
+      const auto alone = sole.find(it.key());
+      out << "<td>" << (alone != sole.end() ? std::to_string(alone->get<long long>()) : std::string("&ndash;"))
+          << " (" << it.value().get<long long>() << ")</td>";
+    }
+    out << "<td>" << v.value("no_contact", 0LL) << "</td></tr>\n";
+  }
+  out << "</table>\n";
 }
 
 void McTables(const nlohmann::json& s, std::ostringstream& out) {
@@ -209,7 +295,7 @@ void SweepTables(const nlohmann::json& s, std::ostringstream& out) {
            "them while the plain rule found them settled (" << seeded << " of " << total << " controllers seeded"
         << (unseeded.empty() ? "" : "; plain rule only for " + HtmlEscape(unseeded)) << ").</p>\n";
   }
-  out << "<table><tr><th>controller</th><th>mean success rate over the grid</th><th>points with rate &ge; 0.5</th>"
+  out << "<table><tr><th>controller</th><th>grid average of the success rate (unweighted mean over the points)</th><th>points with rate &ge; 0.5</th>"
          "<th>most-failing criterion (points)</th></tr>\n";
   for (const auto& v : s["variants"]) {
     double sum = 0.0;
@@ -290,6 +376,7 @@ bool HtmlReportOrThrow(const std::string& dir, const HtmlReportStatus& status, c
       << " results of the study below. Every number comes from the files beside this page.</p>\n";
   if (has_mc) {
     *reading = "summary.json";
+    Headline(dir, summary, has_figures ? figures : nlohmann::json::array(), out);
     McTables(summary, out);
     ConditionsTables(summary, out);
   }
@@ -310,17 +397,12 @@ bool HtmlReportOrThrow(const std::string& dir, const HtmlReportStatus& status, c
     *reading = "figures/figures.json";
     for (const auto& f : figures) {
       const std::string s = f.value("section", "");
+      if (s == kHeadlineSection && has_mc) continue;  // at the top of the page
       if (s != section) {
         out << "<h3>" << HtmlEscape(s) << "</h3>\n";
         section = s;
       }
-      const std::string png = f.value("png", ""), svg = f.value("svg", "");
-      std::error_code ec;  // a name too long or unreadable is a missing figure, never an exception
-      if (png.empty() || !fs::exists(dir + "/" + png, ec)) continue;
-      out << "<figure><img src=\"" << HtmlEscape(png) << "\" alt=\"" << HtmlEscape(f.value("title", "")) << "\">"
-          << "<figcaption><b>" << HtmlEscape(f.value("title", "")) << ".</b> " << HtmlEscape(f.value("caption", ""));
-      if (!svg.empty()) out << " (<a href=\"" << HtmlEscape(svg) << "\">SVG</a>)";
-      out << "</figcaption></figure>\n";
+      FigureTag(dir, f, "", out);
     }
   }
   if (!status.traces_note.empty()) out << "<p class=\"note\">" << HtmlEscape(status.traces_note) << "</p>\n";

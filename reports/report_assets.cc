@@ -1,6 +1,8 @@
 #include "reports/report_assets.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +16,7 @@
 
 #include "engine/core/format.h"
 #include "engine/run.h"
+#include "engine/success.h"
 #include "engine/study_reader.h"
 #include "engine/core/text_file.h"
 #include "reports/html_report.h"
@@ -35,6 +38,7 @@ struct Pick {
   std::string kind;  // "success" or "failure"
   std::uint64_t sample = 0;
   Perturbation perturbation{};
+  std::string why;  // how this run was chosen, for the figure's legend
 };
 
 // The records a report reads: records.csv, else records.csv.zst (perch mc --records csv.zst); ""
@@ -47,40 +51,131 @@ std::string ReportRecordsFile(const std::string& dir) {
   return "";
 }
 
-// The first success and the first failure of each controller, in record order (records.csv or
-// records.csv.zst of perch mc, a shard of it, or perch sweep, read with reports/records_csv.h; a
-// row that does not parse ends the search).
-std::vector<Pick> PickRepresentatives(const std::string& records_path, const Study& study) {
-  std::vector<Pick> picks;
+// Calls visit(sample, results, perturbation) for every sample of records.csv or records.csv.zst of
+// perch mc, a shard of it, or perch sweep (read with reports/records_csv.h), in record order, while
+// visit returns true; a row that does not parse ends the scan.
+template <typename Visit>
+void ForEachRecordedSample(const std::string& records_path, const Study& study, std::vector<std::string>* names,
+                           Visit visit) {
   CsvLineReader in;
   std::string line;
-  if (!in.Open(records_path) || !in.ReadLine(&line)) return picks;
+  if (!in.Open(records_path) || !in.ReadLine(&line)) return;
   std::vector<PerturbationTarget> columns;
   std::string error;
-  if (!ParseRecordsHeader(line, &columns, &error)) return picks;
+  if (!ParseRecordsHeader(line, &columns, &error)) return;
   const RecordsLayout layout = MakeRecordsLayout(study, columns);
+  *names = layout.controller_names;
   const std::size_t variants = layout.controller_names.size();
-  std::map<std::string, bool> found;  // controller + kind
   std::string rows;
   std::uint64_t sample = 0;
-  while (found.size() < 2 * variants) {
+  for (;;) {
     rows.clear();
     for (std::size_t k = 0; k < variants && in.ReadLine(&line); ++k) rows += line + '\n';
     // Read, not counted: a shard starts beyond 0 and an adaptive sweep's run numbers have gaps.
-    if (!ParseRecordSample(rows, &sample)) break;
+    if (!ParseRecordSample(rows, &sample)) return;
     std::vector<RunResult> results;
     std::vector<Perturbation> perturbations;
     std::uint64_t samples = 0;
-    if (rows.empty() || !ParseRecordRows(layout, rows, sample, &results, &samples, &error, &perturbations)) break;
-    for (std::size_t k = 0; k < variants; ++k) {
+    if (rows.empty() || !ParseRecordRows(layout, rows, sample, &results, &samples, &error, &perturbations)) return;
+    if (!visit(sample, results, perturbations[0])) return;
+  }
+}
+
+// One controller's failures of one kind (the same failing criteria, or no contact): how many, and
+// the running sums for the mean and spread of their perturbations.
+struct FailureMode {
+  std::int64_t count = 0;
+  Perturbation sum{}, sum_squares{};
+};
+
+// Per controller, the first success in record order and a typical failure: of the failures of its
+// most common kind (the same failing criteria, or no contact), the one nearest their mean
+// perturbation, each target in units of its spread over those failures. The first failure in
+// record order would show one sample for every controller (often sample 0), whatever each fails on.
+std::vector<Pick> PickRepresentatives(const std::string& records_path, const Study& study) {
+  std::vector<std::string> names;
+  std::map<std::string, std::uint64_t> first_success;
+  std::map<std::string, Perturbation> success_perturbation;
+  std::map<std::string, std::map<std::string, FailureMode>> modes;  // controller -> failure text -> mode
+  std::map<std::string, std::int64_t> failures;
+  ForEachRecordedSample(records_path, study, &names, [&](std::uint64_t sample, const std::vector<RunResult>& results,
+                                                         const Perturbation& p) {
+    for (std::size_t k = 0; k < results.size(); ++k) {
       // An invalid sample has no flight to show, and it is no controller's failure.
       if (results[k].outcome.kind == OutcomeKind::kInvalidSample) continue;
-      const std::string& controller = layout.controller_names[k];
-      const std::string kind = results[k].verdict.success ? "success" : "failure";
-      if (found.count(controller + kind)) continue;
-      found[controller + kind] = true;
-      picks.push_back({controller, kind, sample, perturbations[0]});
+      if (results[k].verdict.success) {
+        if (first_success.emplace(names[k], sample).second) success_perturbation[names[k]] = p;
+        continue;
+      }
+      FailureMode& mode = modes[names[k]][FailureText(results[k].outcome.kind, results[k].verdict.contact,
+                                                      FailingCriteria(results[k].verdict))];
+      ++mode.count;
+      ++failures[names[k]];
+      for (std::size_t t = 0; t < kPerturbationCount; ++t) {
+        mode.sum[t] += p[t];
+        mode.sum_squares[t] += p[t] * p[t];
+      }
     }
+    return true;
+  });
+  struct Typical {
+    std::string mode;
+    Perturbation mean{}, scale{};
+    double best = std::numeric_limits<double>::infinity();
+    std::uint64_t sample = 0;
+    Perturbation perturbation{};
+  };
+  std::map<std::string, Typical> typical;
+  for (const auto& [controller, by_mode] : modes) {
+    const auto most = std::max_element(by_mode.begin(), by_mode.end(), [](const auto& a, const auto& b) {
+      return a.second.count < b.second.count;  // the first of equal counts, in name order
+    });
+    Typical& t = typical[controller];
+    t.mode = most->first;
+    const double n = static_cast<double>(most->second.count);
+    for (std::size_t i = 0; i < kPerturbationCount; ++i) {
+      t.mean[i] = most->second.sum[i] / n;
+      const double variance = most->second.sum_squares[i] / n - t.mean[i] * t.mean[i];
+      t.scale[i] = variance > 0.0 ? std::sqrt(variance) : 0.0;  // a target that does not vary is left out
+    }
+  }
+  if (!typical.empty()) {
+    ForEachRecordedSample(records_path, study, &names, [&](std::uint64_t sample,
+                                                           const std::vector<RunResult>& results,
+                                                           const Perturbation& p) {
+      for (std::size_t k = 0; k < results.size(); ++k) {
+        const RunResult& r = results[k];
+        if (r.outcome.kind == OutcomeKind::kInvalidSample || r.verdict.success) continue;
+        const auto it = typical.find(names[k]);
+        if (it == typical.end()) continue;
+        Typical& t = it->second;
+        if (FailureText(r.outcome.kind, r.verdict.contact, FailingCriteria(r.verdict)) != t.mode) continue;
+        double distance = 0.0;
+        for (std::size_t i = 0; i < kPerturbationCount; ++i) {
+          if (t.scale[i] > 0.0) distance += std::pow((p[i] - t.mean[i]) / t.scale[i], 2);
+        }
+        if (distance < t.best) {  // strictly: the earliest of equally near failures
+          t.best = distance;
+          t.sample = sample;
+          t.perturbation = p;
+        }
+      }
+      return true;
+    });
+  }
+  std::vector<Pick> picks;
+  for (const std::string& controller : names) {
+    if (const auto it = first_success.find(controller); it != first_success.end()) {
+      picks.push_back({controller, "success", it->second, success_perturbation[controller], "first success"});
+    }
+  }
+  for (const std::string& controller : names) {
+    const auto it = typical.find(controller);
+    if (it == typical.end()) continue;
+    const Typical& t = it->second;
+    const std::string why = "typical failure: " + t.mode + " (" + std::to_string(modes[controller][t.mode].count) +
+                            " of " + std::to_string(failures[controller]) + " failures)";
+    picks.push_back({controller, "failure", t.sample, t.perturbation, why});
   }
   return picks;
 }
@@ -88,7 +183,8 @@ std::vector<Pick> PickRepresentatives(const std::string& records_path, const Stu
 nlohmann::json OutcomeJson(const RunResult& r) {
   return {{"outcome", ToString(r.outcome.kind)}, {"success", r.verdict.success}, {"time_s", r.outcome.time_s},
           {"z_m", r.outcome.state[kZ]}, {"u_mps", r.outcome.state[kU]}, {"w_mps", r.outcome.state[kW]},
-          {"pitch_rad", r.outcome.state[kPitch]}, {"q_radps", r.outcome.state[kQ]}};
+          {"pitch_rad", r.outcome.state[kPitch]}, {"q_radps", r.outcome.state[kQ]},
+          {"failed_on", FailureText(r.outcome.kind, r.verdict.contact, FailingCriteria(r.verdict))}};
 }
 
 bool WriteRepresentativeTraces(OutputFolder& folder, const Study& study, std::string* error) {
@@ -110,7 +206,8 @@ bool WriteRepresentativeTraces(OutputFolder& folder, const Study& study, std::st
       if (pick.perturbation[t] != 0.0) perturbation[ToString(PerturbationTarget(t))] = pick.perturbation[t];
     }
     index.push_back({{"controller", pick.controller}, {"kind", pick.kind}, {"sample", pick.sample},
-                     {"perturbation", perturbation}, {"result", OutcomeJson(r)}, {"file", file}});
+                     {"chosen_as", pick.why}, {"perturbation", perturbation}, {"result", OutcomeJson(r)},
+                     {"file", file}});
   }
   return folder.WriteFile("traces/traces.json", index.dump(2) + "\n", error);
 }

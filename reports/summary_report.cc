@@ -53,6 +53,9 @@ nlohmann::json VariantJson(const McSummary& summary, std::size_t k) {
   nlohmann::json failures = nlohmann::json::object();
   for (std::size_t c = 0; c < kCriterionCount; ++c) failures[ToString(Criterion(c))] = t.criterion_failures[c];
   v["criterion_failures"] = failures;
+  nlohmann::json sole = nlohmann::json::object();
+  for (std::size_t c = 0; c < kCriterionCount; ++c) sole[ToString(Criterion(c))] = t.sole_criterion_failures[c];
+  v["sole_criterion_failures"] = sole;
   v["no_contact"] = t.no_contact;
   v["contact_envelope"] = EnvelopeJson(summary.envelope(k));
   v["solver_steps"] = t.steps;
@@ -71,6 +74,25 @@ nlohmann::json DisturbancesJson(const Study& study) {
     disturbances.push_back({{"target", ToString(p.target)}, {"distribution", p.distribution.ToString()}});
   }
   return disturbances;
+}
+
+// The sampled initial-state errors (the perturbation box of the report's first sentence).
+nlohmann::json InitialErrorsJson(const Study& study) {
+  nlohmann::json errors = nlohmann::json::array();
+  for (const PerturbationSpec& p : study.monte_carlo.perturbations) {
+    if (IsVehicleParameter(p.target) || IsWindParameter(p.target)) continue;
+    errors.push_back({{"target", ToString(p.target)}, {"distribution", p.distribution.ToString()}});
+  }
+  return errors;
+}
+
+// The success envelope every run is judged against (the report's second sentence).
+nlohmann::json SuccessCriteriaJson(const Study& study) {
+  const SuccessCriteria& c = study.success;
+  return {{"min_normal_speed_mps", c.min_normal_speed_mps},   {"max_normal_speed_mps", c.max_normal_speed_mps},
+          {"max_tangential_speed_mps", c.max_tangential_speed_mps}, {"pitch_tolerance_rad", c.pitch_tolerance_rad},
+          {"max_pitch_rate_radps", c.max_pitch_rate_radps},   {"height_tolerance_m", c.height_tolerance_m},
+          {"max_contact_time_s", c.max_contact_time_s}};
 }
 
 nlohmann::json PairedJson(const McSummary& summary) {
@@ -160,7 +182,9 @@ nlohmann::json SummaryJson(const McSummary& summary, const SummaryProvenance& pr
   nlohmann::json variants = nlohmann::json::array();
   for (std::size_t k = 0; k < summary.variants(); ++k) variants.push_back(VariantJson(summary, k));
   doc["variants"] = variants;
+  doc["initial_errors"] = InitialErrorsJson(study);
   doc["disturbances"] = DisturbancesJson(study);
+  doc["success_criteria"] = SuccessCriteriaJson(study);
   doc["paired"] = PairedJson(summary);
   // Only when it happened, so a summary without it stays what it always was.
   nlohmann::json wall = nlohmann::json::object();
@@ -198,6 +222,10 @@ std::string SummaryText(const McSummary& summary) {
     out << "\n  failures by criterion (among contacts):";
     for (std::size_t c = 0; c < kCriterionCount; ++c) {
       out << " " << ToString(Criterion(c)) << " " << t.criterion_failures[c];
+    }
+    out << "\n  failing that criterion alone:";
+    for (std::size_t c = 0; c < kCriterionCount; ++c) {
+      out << " " << ToString(Criterion(c)) << " " << t.sole_criterion_failures[c];
     }
     out << "\n";
     std::snprintf(line, sizeof(line), "  %-10s %10s %10s %10s %10s %10s %10s %10s\n", "contact", "min", "q01", "q05",

@@ -394,17 +394,21 @@ std::string SweepSummaryText(const Study& study, const Grid& grid, const SweepOp
       ++points;
     }
     char line[256];
-    std::snprintf(line, sizeof(line), "  %s: mean success rate over the grid %.4f; 50%% boundary: %zu %s\n",
+    std::snprintf(line, sizeof(line), "  %s: grid average of the success rate (unweighted over the points) %.4f; 50%% boundary: %zu %s\n",
                   m.variant.c_str(), points > 0 ? sum / points : std::nan(""),
                   grid.dimensions() == 2 ? m.contour.size() : m.crossings.size(),
                   grid.dimensions() == 2 ? "segments" : "crossings");
     out << line;
   }
   char line[256];
-  std::snprintf(line, sizeof(line), "  runs: %llu (%llu of %zu points) vs %llu for the uniform grid: %.1f %%\n",
+  // Samples, the unit of the progress line; each runs through every controller.
+  std::snprintf(line, sizeof(line),
+                "  samples: %llu (%llu of %zu points; each through %zu controllers: %llu runs) vs %llu for the "
+                "uniform grid: %.1f %%\n",
+                static_cast<unsigned long long>(result.samples), static_cast<unsigned long long>(result.nodes_evaluated),
+                grid.node_count(), study.controllers.size(),
                 static_cast<unsigned long long>(result.samples * study.controllers.size()),
-                static_cast<unsigned long long>(result.nodes_evaluated), grid.node_count(),
-                static_cast<unsigned long long>(result.uniform_samples * study.controllers.size()),
+                static_cast<unsigned long long>(result.uniform_samples),
                 result.uniform_samples ? 100.0 * result.samples / result.uniform_samples : 0.0);
   out << line;
   if (result.seeded) {

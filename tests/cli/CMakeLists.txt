@@ -4,6 +4,9 @@ perch_test(gate_command_test SOURCES gate_command_test.cc LIBS perch_cli GTest::
 # perch replay RUN_DIR against the records of every kind of folder (tests/cli/replay_test.py).
 add_test(NAME replay_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/replay_test.py $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
 set_tests_properties(replay_test PROPERTIES TIMEOUT 180)
+# Every subcommand's --help shows one example it accepts (issue 17).
+add_test(NAME help_examples_test
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/help_examples_test.py $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
 # perch validate's warnings for dispersions that can leave no physical plant (issue 13).
 add_test(NAME validate_warning_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_warning_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})

@@ -1,15 +1,19 @@
-// The report (reports/html_report.h, reports/report_assets.h) of a small sweep: the page's content,
-// that it stands alone offline, what it says without matplotlib, and a real browser's view of it
-// (headless Chromium: the page loads, every image loads, the screenshot is not blank).
+// The report (reports/html_report.h, reports/report_assets.h) of a small sweep and a small Monte
+// Carlo batch: the page's content, that it stands alone offline, what it says without matplotlib,
+// and a real browser's view of it (headless Chromium: the page loads, every image loads, the
+// screenshot is not blank; a Monte Carlo report's headline figures sit in the first 1280x800 screen).
 #include "reports/html_report.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "engine/study_reader.h"
 #include "reports/output_files.h"
@@ -78,6 +82,7 @@ std::string ReportDir() {
 }
 
 void CheckInChromium(const std::string& dir);
+void CheckHeadlineInFirstScreen(const std::string& dir);
 
 // MakeReport into `dir`, through its output folder as `perch report DIR` opens it.
 bool MakeReportIn(const std::string& dir, std::string* error) {
@@ -149,6 +154,107 @@ TEST(HtmlReportTest, WindAndNoiseStudyRunsAndReportsItsConditions) {
   fs::remove_all(dir);
 }
 
+std::vector<std::vector<std::string>> ReadCsv(const std::string& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(Read(path));
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream cells_in(line);
+    std::string cell;
+    while (std::getline(cells_in, cell, ',')) cells.push_back(cell);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+// A Monte Carlo report leads with the answer (issue 17): the perturbation box and the success
+// envelope in a sentence each, the headline figures before any table, the runs that fail one
+// criterion alone (counted here again from records.csv's margins), a typical failure per controller
+// (its most common failure kind, from failures.csv) and, in Chromium at 1280x800, the headline
+// figures loaded inside the first screen.
+TEST(HtmlReportTest, MonteCarloReportLeadsWithTheAnswer) {
+  const std::string dir = ReportDir() + "_mc";
+  fs::remove_all(dir);
+  const std::string command = std::string(PERCH_BINARY_DIR) + "/perch mc " + PERCH_SOURCE_DIR +
+                              "/configs/paper_mc.yaml --samples 300 --quiet --out " + dir + " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  const std::string html = Read(dir + "/index.html");
+  const std::size_t box = html.find("<b>Perturbation box.</b> 300 samples");
+  const std::size_t envelope = html.find("<b>Success envelope.</b> A run succeeds when it touches the wall by t &le; ");
+  const std::size_t tables = html.find("<h2>Monte Carlo summary</h2>");
+  ASSERT_NE(box, std::string::npos) << html.substr(0, 2000);
+  ASSERT_NE(envelope, std::string::npos);
+  ASSERT_NE(tables, std::string::npos);
+  EXPECT_LT(box, tables);
+  EXPECT_LT(envelope, tables);
+  EXPECT_NE(html.find("u0_mps ~ Uniform"), std::string::npos);
+  EXPECT_LT(html.find("<h3>What each controller fails on</h3>"), tables);
+
+  // The sole-criterion counts of summary.json against records.csv's margins.
+  const nlohmann::json summary = nlohmann::json::parse(Read(dir + "/summary.json"));
+  const std::vector<std::vector<std::string>> records = ReadCsv(dir + "/records.csv");
+  ASSERT_GT(records.size(), 1u);
+  const std::vector<std::string>& header = records[0];
+  std::map<std::string, std::map<std::string, long long>> sole;  // controller -> criterion -> runs
+  std::map<std::string, long long> total_sole;
+  for (std::size_t r = 1; r < records.size(); ++r) {
+    std::map<std::string, std::string> row;
+    for (std::size_t c = 0; c < header.size() && c < records[r].size(); ++c) row[header[c]] = records[r][c];
+    if (row["outcome"] != "contact") continue;
+    std::vector<std::string> failing;
+    for (const auto& [name, value] : row) {
+      if (name.starts_with("margin_") && std::stod(value) < 0.0) failing.push_back(name);
+    }
+    if (failing.size() == 1) {
+      ++sole[row["controller"]][failing[0]];
+      ++total_sole[row["controller"]];
+    }
+  }
+  long long sole_runs = 0;
+  for (const auto& v : summary["variants"]) {
+    long long sum = 0;
+    for (auto it = v["sole_criterion_failures"].begin(); it != v["sole_criterion_failures"].end(); ++it) {
+      sum += it.value().get<long long>();
+      EXPECT_LE(it.value().get<long long>(), v["criterion_failures"][it.key()].get<long long>()) << it.key();
+    }
+    EXPECT_EQ(sum, total_sole[v["name"].get<std::string>()]) << v["name"];
+    sole_runs += sum;
+  }
+  EXPECT_GT(sole_runs, 0) << "the check above needs runs that fail one criterion alone";
+  EXPECT_EQ(summary["success_criteria"]["max_pitch_rate_radps"].get<double>(), 2.0);
+  ASSERT_EQ(summary["initial_errors"].size(), 3u);
+
+  // Each controller's failure trace is of its most common failure kind (failures.csv).
+  std::map<std::string, std::map<std::string, long long>> kinds;
+  const std::vector<std::vector<std::string>> failures = ReadCsv(dir + "/failures.csv");
+  for (std::size_t r = 1; r < failures.size(); ++r) ++kinds[failures[r][1]][failures[r][3]];
+  const nlohmann::json traces = nlohmann::json::parse(Read(dir + "/traces/traces.json"));
+  std::size_t failure_traces = 0;
+  for (const auto& t : traces) {
+    if (t["kind"] != "failure") continue;
+    ++failure_traces;
+    const auto& by_kind = kinds[t["controller"].get<std::string>()];
+    const auto most = std::max_element(by_kind.begin(), by_kind.end(),
+                                       [](const auto& a, const auto& b) { return a.second < b.second; });
+    ASSERT_NE(most, by_kind.end());
+    EXPECT_EQ(t["result"]["failed_on"].get<std::string>(), most->first) << t.dump();
+    EXPECT_NE(t["chosen_as"].get<std::string>().find("typical failure: " + most->first), std::string::npos);
+  }
+  EXPECT_EQ(failure_traces, kinds.size());
+
+  if (!MatplotlibAvailable()) GTEST_SKIP() << "python3 matplotlib is missing: figure and browser checks skipped";
+  const std::vector<std::string> images = ImageSources(html);
+  for (const std::string name : {"figures/headline_success_rates.png", "figures/headline_success_vs_initial_error.png",
+                                  "figures/headline_failure_map.png"}) {
+    const auto at = std::find(images.begin(), images.end(), name);
+    ASSERT_NE(at, images.end()) << name;
+    EXPECT_LT(html.find("<img src=\"" + name), tables) << name << " comes after the tables";
+  }
+  CheckHeadlineInFirstScreen(dir);
+  fs::remove_all(dir);
+}
+
 // Invalid samples (a mass dispersion below -0.235 kg) are reported apart, beside every rate.
 TEST(HtmlReportTest, InvalidSamplesAreReportedApartFromTheRates) {
   const std::string dir = ReportDir() + "_invalid";
@@ -204,14 +310,14 @@ std::string FindChromium() {
 
 // Runs headless Chromium on `url` with a fresh profile; `mode` is --dump-dom or --screenshot=FILE.
 int RunChromium(const std::string& chromium, const std::string& mode, const std::string& url,
-                const std::string& out_file) {
+                const std::string& out_file, const std::string& window = "1200,1600") {
   const std::string profile = (fs::temp_directory_path() / ("perch_chromium_" + std::to_string(getpid()))).string();
   fs::remove_all(profile);
   fs::create_directories(profile);
   const std::string command = "timeout 120 " + chromium +
                               " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
                               "--disable-background-networking --disable-component-update --disable-sync "
-                              "--hide-scrollbars --window-size=1200,1600 --virtual-time-budget=10000 --user-data-dir=" +
+                              "--hide-scrollbars --window-size=" + window + " --virtual-time-budget=10000 --user-data-dir=" +
                               profile + " " + mode + " '" + url + "' > '" + out_file + "' 2> /dev/null";
   const int rc = std::system(command.c_str());
   fs::remove_all(profile);
@@ -256,6 +362,33 @@ void CheckInChromium(const std::string& dir) {
   EXPECT_EQ(png.substr(1, 3), "PNG");
   EXPECT_GT(fs::file_size(shot), 10 * fs::file_size(blank))
       << "screenshot " << fs::file_size(shot) << " bytes, blank page " << fs::file_size(blank) << " bytes";
+}
+
+// At 1280x800, the figures of the headline block are decoded and lie inside the first screen (no
+// scrolling), and there are two of them (the success-rate forest plot and success against error).
+void CheckHeadlineInFirstScreen(const std::string& dir) {
+  const std::string chromium = FindChromium();
+  if (chromium.empty()) GTEST_SKIP() << "headless Chromium is not installed: the first-screen check is skipped";
+  std::string probe = Read(dir + "/index.html");
+  probe.insert(probe.rfind("</body>"),
+               "<script>window.addEventListener('load', () => { "
+               "const all = Array.from(document.querySelectorAll('.headline img')); "
+               "const ok = all.filter(i => i.complete && i.naturalWidth > 0).length; "
+               "const seen = all.filter(i => { const r = i.getBoundingClientRect(); "
+               "return r.height > 100 && r.top >= 0 && r.bottom <= 800 && r.right <= 1280; }).length; "
+               "document.body.setAttribute('data-headline', ok + ' loaded, ' + seen + ' in the first 1280x800 of ' + "
+               "all.length); });</script>");
+  std::string error;
+  ASSERT_TRUE(WriteFileAtomically(dir + "/probe.html", probe, &error)) << error;
+  ASSERT_EQ(RunChromium(chromium, "--dump-dom", "file://" + dir + "/probe.html", dir + "/probe.dom", "1280,800"), 0);
+  const std::string dom = Read(dir + "/probe.dom");
+  // (Headless Chromium's --dump-dom reports a viewport shorter than the window; the screen of a
+  // 1280x800 window, as the screenshot below shows it, is what a reader sees first.)
+  EXPECT_NE(dom.find("data-headline=\"2 loaded, 2 in the first 1280x800 of 2\""), std::string::npos)
+      << dom.substr(dom.find("<body"), 160);
+  RunChromium(chromium, "--screenshot=" + dir + "/first_screen.png", "file://" + dir + "/index.html",
+              dir + "/shot.log", "1280,800");
+  EXPECT_TRUE(fs::exists(dir + "/first_screen.png"));
 }
 
 }  // namespace
