@@ -75,6 +75,25 @@ add_subdirectory(sweeps)
 add_subdirectory(reports)
 add_subdirectory(cli)
 
+# The Python module (python/, build/python/perch), for Debian's /usr/bin/python3 (pybind11-dev,
+# python3-dev): built when both are found, skipped with a message otherwise.
+option(PERCH_BUILD_PYTHON "Build the Python module into build/python (needs pybind11-dev and python3-dev)" ON)
+if(PERCH_BUILD_PYTHON)
+  set(PERCH_PYTHON_EXECUTABLE "/usr/bin/python3" CACHE FILEPATH "The interpreter the Python module is built for")
+  set(Python_EXECUTABLE "${PERCH_PYTHON_EXECUTABLE}")
+  find_package(Python COMPONENTS Interpreter Development.Module)
+  if(Python_FOUND)
+    find_package(pybind11 CONFIG)
+  endif()
+  if(Python_FOUND AND pybind11_FOUND)
+    add_subdirectory(python)
+    message(STATUS "perch: Python module for ${Python_EXECUTABLE} (Python ${Python_VERSION}, pybind11 ${pybind11_VERSION})")
+  else()
+    message(STATUS "perch: Python module NOT built: needs ${PERCH_PYTHON_EXECUTABLE} with its headers (python3-dev) "
+                   "and pybind11 (pybind11-dev); bash setup.sh build installs both")
+  endif()
+endif()
+
 if(PERCH_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()

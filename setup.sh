@@ -5,7 +5,8 @@
 #   bash setup.sh run [ARGS...]   install the run-time packages, build perch alone, run `perch ARGS...`
 #                                 (no ARGS: the embedded default study)
 #   bash setup.sh test            install everything, build everything, run the whole test suite (CTest)
-#   bash setup.sh build           install everything and build everything (tests, benchmarks, MPI)
+#   bash setup.sh build           install everything and build everything (tests, benchmarks, MPI, the
+#                                 Python module: PYTHONPATH=build/python /usr/bin/python3 -c "import perch")
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 mode=${1:-build}

@@ -17,6 +17,10 @@ add_subdirectory(sweeps)
 add_subdirectory(reports)
 add_subdirectory(cli)
 add_subdirectory(golden)
+# The Python module's tests: only where it was built, and never under ASan (.ci/sanitize.sh).
+if(TARGET perch_python AND NOT PERCH_SANITIZE)
+  add_subdirectory(python)
+endif()
 add_subdirectory(benchmarks)  # perch_benchmark: built, not registered with CTest
 
 # The architecture rules (tests/architecture/include_rules.py): layer order of every #include,

@@ -3,13 +3,14 @@
 on every #include and CMakeLists.txt of the production tree:
 
 1. Folders depend in one order: engine/core < {controllers, engine/sampling} < engine < reports
-   < sweeps < cli. No include goes against it, and the two middle folders do not include each other.
+   < sweeps < {cli, python}. No include goes against it, and folders of one rank (the two middle
+   ones, cli/ and the Python module's python/) do not include each other.
 2. Only cli/ includes CLI11, writes to stdout or stderr, or knows exit codes (cli/exit_codes.h).
 3. Each folder's CMake targets compile only that folder's files (no target_sources, no source
    path outside it) and link only perch targets below them.
 4. SUNDIALS headers only in the simulator, the fixed vector and the ODE helpers; TBB only in the
    batch runner; MPI only in the rank code; yaml-cpp only in the config reader and the study reader;
-   zstd only in reports/zstd_frames.cc.
+   zstd only in reports/zstd_frames.cc; pybind11 and Python's C API only in python/perch_module.cc.
    No other header reaches one of them through its includes.
 
 Usage: include_rules.py ROOT        check the tree at ROOT (exit 1 listing every violation)
@@ -29,6 +30,7 @@ LAYERS = [  # (folder, rank); a file belongs to the longest folder that contains
     ("reports", 3),
     ("sweeps", 4),
     ("cli", 5),
+    ("python", 5),  # the Python module's binding code: beside cli/, never included by a library
 ]
 SOURCE_ENDINGS = (".h", ".cc", ".cc.in")
 
@@ -40,6 +42,7 @@ RESTRICTED = {
     "TBB": (re.compile(r"^(tbb|oneapi)/"), {"engine/batch.cc"}),
     "MPI": (re.compile(r"^mpi\.h$"), {"engine/mpi_ranks.cc"}),
     "zstd": (re.compile(r"^zstd\.h$"), {"reports/zstd_frames.cc"}),
+    "pybind11": (re.compile(r"^(pybind11/|Python\.h$)"), {"python/perch_module.cc"}),
     "yaml-cpp": (re.compile(r"^yaml-cpp/"),
                  {"engine/core/config_reader.cc", "engine/study_reader.cc"}),
 }
@@ -58,7 +61,7 @@ def folder_of(path):
 
 
 def production_files(root):
-    for top in ("engine", "controllers", "sweeps", "reports", "cli"):
+    for top in ("engine", "controllers", "sweeps", "reports", "cli", "python"):
         for dirpath, _, names in os.walk(os.path.join(root, top)):
             for name in names:
                 if name.endswith(SOURCE_ENDINGS) or name == "CMakeLists.txt":
@@ -163,7 +166,7 @@ def self_test(root):
     """A copy of the tree with one engine -> reports include planted must fail rule 1."""
     work = tempfile.mkdtemp(prefix="perch_include_rules.")
     try:
-        for top in ("engine", "controllers", "sweeps", "reports", "cli"):
+        for top in ("engine", "controllers", "sweeps", "reports", "cli", "python"):
             shutil.copytree(os.path.join(root, top), os.path.join(work, top))
         planted = os.path.join(work, "engine", "batch.cc")
         with open(planted, encoding="utf-8") as f:

@@ -1,0 +1,205 @@
+"""perch from Python: load a study, run its Monte Carlo batch, its cases, one simulation or a replay.
+
+The functions call perch's own libraries (no executable, no files written); the results are the
+CLI's to the bit: the columns of records.csv, cases.csv and the trace CSVs, as dicts of numpy arrays.
+
+    import perch
+    study = perch.load_study("configs/paper_mc.yaml", samples=2000, seed=7)
+    result = perch.run_mc(study, threads=2)
+    print(result.summary["variants"][0]["success_rate"])
+    df = result.to_pandas()          # one row per sample and controller, as records.csv
+
+Errors: perch.StudyError (a ValueError) for bad input, with perch's message (file, key, value and
+the violated constraint); perch.RunError (a RuntimeError) for a failure while running. Ctrl-C during
+run_mc raises perch.Interrupted (a KeyboardInterrupt) whose .partial holds the finished samples.
+"""
+import sys as _sys
+import time as _time
+
+from . import _perch
+
+__all__ = ["load_study", "run_mc", "run_cases", "simulate", "replay", "Study", "Records", "Trace",
+           "StudyError", "RunError", "Interrupted", "__version__"]
+
+__version__ = _perch.version
+Study = _perch.Study
+
+
+class StudyError(ValueError):
+    """Bad input: a study that does not load, an unknown case or controller, a bad sample index."""
+
+
+class RunError(RuntimeError):
+    """A failure while running (I/O of a run folder, an internal check)."""
+
+
+class Interrupted(KeyboardInterrupt):
+    """Ctrl-C during run_mc. .partial is the Records of the samples finished before it (their
+    summary says "complete": false)."""
+
+    def __init__(self, partial):
+        super().__init__(f"interrupted after {partial.samples_done} samples (.partial holds them)")
+        self.partial = partial
+
+
+_perch._set_errors(StudyError, RunError)
+
+
+class _Columns(dict):
+    """A dict of numpy arrays, one per column, all of one length."""
+
+    def to_pandas(self):
+        """The columns as a pandas DataFrame (pandas must be installed)."""
+        try:
+            import pandas
+        except ImportError as e:  # pragma: no cover - depends on the machine
+            raise ImportError("to_pandas() needs pandas (Debian: python3-pandas; pip: pandas)") from e
+        return pandas.DataFrame(dict(self), copy=False)
+
+    @property
+    def rows(self):
+        """The number of rows (len() is the number of columns, as for any dict)."""
+        return len(next(iter(self.values()))) if self else 0
+
+    def __repr__(self):
+        return f"<perch.{type(self).__name__}: {self.rows} rows, columns {', '.join(self.keys())}>"
+
+
+class Records(_Columns):
+    """run_mc's and run_cases' results: the columns of records.csv (or cases.csv), one row per
+    sample (case) and controller. run_mc's also have .summary (summary.json as a dict),
+    .samples_done, .interrupted and .run_info."""
+
+    summary = None
+    samples_done = 0
+    interrupted = False
+    run_info = None
+
+
+class Trace(_Columns):
+    """One run's time series (the columns of perch simulate's CSV) with .outcome (how it ended, the
+    contact state, each criterion's margin and the verdict), .controller and .case (simulate) or
+    .sample and .record (replay: the run's records.csv row as a dict)."""
+
+    outcome = None
+    controller = None
+    case = None
+    sample = None
+    record = None
+
+
+class _Bar:
+    """A tqdm-like bar on stderr when stderr is a terminal; nothing otherwise."""
+
+    def __init__(self, label, stream=None):
+        self.label = label
+        self.stream = stream or _sys.stderr
+        self.start = _time.monotonic()
+        self.last = 0.0
+        self.drawn = False
+
+    def __call__(self, done, total):
+        now = _time.monotonic()
+        if done < total and now - self.last < 0.2:
+            return
+        self.last = now
+        elapsed = now - self.start
+        rate = done / elapsed if elapsed > 0 else 0.0
+        eta = (total - done) / rate if rate > 0 else 0.0
+        width = 30
+        filled = int(width * done / total) if total else width
+        self.stream.write(f"\r{self.label} [{'#' * filled}{'.' * (width - filled)}] {100.0 * done / max(total, 1):3.0f}% "
+                          f"{done}/{total}  {rate:.0f} samples/s  ETA {eta:.0f} s ")
+        self.stream.flush()
+        self.drawn = True
+
+    def close(self):
+        if self.drawn:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+def _is_terminal(stream):
+    try:
+        return stream.isatty()
+    except (AttributeError, ValueError):
+        return False
+
+
+def load_study(path, **overrides):
+    """Load and validate a study YAML file, as every perch command does.
+
+    Overrides, by keyword, as the CLI's options: samples= (monte_carlo.samples, 1 ... 2^40) and
+    seed= (monte_carlo.seed, 0 ... 2^64 - 1). They go through the reader's validation and appear in
+    the study's resolved_yaml. Raises StudyError with perch's message when the study is invalid."""
+    unknown = set(overrides) - {"samples", "seed"}
+    if unknown:
+        raise TypeError(f"load_study: unknown override(s) {', '.join(sorted(unknown))}; "
+                        "expected samples= or seed= (monte_carlo.samples, monte_carlo.seed)")
+    return _perch.load_study(str(path), overrides.get("samples"), overrides.get("seed"))
+
+
+def run_mc(study, samples=None, seed=None, threads=None, progress=None, block_size=256):
+    """perch mc without its folder: every sample of the study's Monte Carlo design (or its cases)
+    through every controller. samples= and seed= replace the study's (as perch mc --samples
+    --seed); threads= (default: all cores) does not change any result. progress: None draws a bar
+    when stderr is a terminal, False draws nothing, a callable is called as progress(done, total)
+    after each block of block_size samples. Ctrl-C raises Interrupted after the current block."""
+    if threads is None:
+        threads = 0
+    elif threads < 1:
+        raise StudyError(f"threads = {threads}. Violated constraint: threads >= 1 (None: all cores)")
+    if block_size < 1:
+        raise StudyError(f"block_size = {block_size}. Violated constraint: block_size >= 1")
+    bar = None
+    if progress is None and _is_terminal(_sys.stderr):
+        bar = progress = _Bar(f"perch mc {study.name}")
+    elif progress is None or progress is False:
+        progress = None
+    try:
+        columns, summary, done, interrupted, info = _perch.run_mc(study, samples, seed, threads, progress, block_size)
+    finally:
+        if bar is not None:
+            bar.close()
+    result = Records(columns)
+    result.summary = summary
+    result.samples_done = done
+    result.interrupted = interrupted
+    result.run_info = info
+    if interrupted:
+        raise Interrupted(result)
+    return result
+
+
+def run_cases(study):
+    """perch cases without its folder: every explicit case through every controller, the columns
+    of cases.csv (case-major). StudyError when the study has no cases."""
+    return Records(_perch.run_cases(study))
+
+
+def _trace(columns, outcome, controller, **attributes):
+    trace = Trace(columns)
+    trace.outcome = outcome
+    trace.controller = controller
+    for key, value in attributes.items():
+        setattr(trace, key, value)
+    return trace
+
+
+def simulate(study, case=None, controller=None):
+    """perch simulate: one case (default: the nominal plan) with one controller (default: the
+    study's first), as a Trace (time series columns and .outcome)."""
+    columns, outcome, case_name, controller_name = _perch.simulate(study, case, controller)
+    return _trace(columns, outcome, controller_name, case=case_name)
+
+
+def replay(run_dir, sample, controller=None):
+    """perch replay: sample `sample` of a folder perch wrote (mc, shard, merge, cases, sweep, rare)
+    or of a study file's own design, rerun exactly. With controller= a Trace; without, a dict
+    {controller name: Trace} of every recorded controller. Each Trace's .record is its records.csv
+    row (a dict of one-element arrays), equal to the folder's row."""
+    runs = _perch.replay(str(run_dir), sample, controller)
+    traces = {}
+    for name, columns, outcome, record in runs:
+        traces[name] = _trace(columns, outcome, name, sample=sample, record=Records(record))
+    return traces[runs[0][0]] if controller is not None else traces

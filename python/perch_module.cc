@@ -1,0 +1,484 @@
+// The binding code of perch's Python module (the extension perch._perch; python/perch/__init__.py is
+// the public face). It calls the libraries exactly as cli/ does: the study reader, RunMonteCarlo,
+// RunCases, RunOne and ReplaySource. Results leave as columns typed by the writers' own Table Schemas
+// (RecordsSchema, CasesSchema, TraceSchema), filled from the text the CSV writers produce, so a
+// column here is the CLI's column bit for bit (shortest round-trip numbers parse back exactly).
+// The GIL is released while anything runs; progress and Ctrl-C reach Python between blocks.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <atomic>
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "engine/contact_quantities.h"
+#include "engine/core/hash.h"
+#include "engine/monte_carlo.h"
+#include "engine/run.h"
+#include "engine/study_reader.h"
+#include "reports/case_report.h"
+#include "reports/records_csv.h"
+#include "reports/summary_report.h"
+#include "reports/trace_csv.h"
+#include "sweeps/replay_source.h"
+
+namespace py = pybind11;
+
+namespace perch {
+namespace {
+
+// perch's errors as Python exceptions: bad input (a study, a path, a sample index) is StudyError, a
+// run-time failure RunError. Both are created in perch/__init__.py and registered here.
+PyObject* g_study_error = nullptr;
+PyObject* g_run_error = nullptr;
+
+[[noreturn]] void Raise(PyObject* type, const std::string& message) {
+  PyErr_SetString(type, message.c_str());
+  throw py::error_already_set();
+}
+
+void RaiseStatus(const Status& status) {
+  Raise(status.code == StatusCode::kBadInput ? g_study_error : g_run_error, status.message);
+}
+
+// ---- Columns from CSV text, typed by a Table Schema ----
+
+// One column being filled: numbers (an empty cell is NaN, as pandas reads it), integers or text.
+struct Column {
+  std::string name;
+  char kind = 'n';  // 'n' number, 'i' integer, 's' string
+  std::vector<double> numbers;
+  std::vector<std::int64_t> integers;
+  std::vector<std::string> strings;
+};
+
+class ColumnTable {
+ public:
+  explicit ColumnTable(const TableSchema& schema) {
+    for (const TableField& f : schema.fields) {
+      Column c;
+      c.name = f.name;
+      c.kind = f.type == "number" ? 'n' : f.type == "integer" ? 'i' : 's';
+      columns_.push_back(std::move(c));
+    }
+  }
+
+  // Rows of a CSV file without its header, each ending in a newline. Commas never appear inside a
+  // cell (the writers replace them in messages), so a row splits on every comma.
+  bool AppendRows(std::string_view text, std::string* error) {
+    std::size_t pos = 0;
+    while (pos < text.size()) {
+      std::size_t end = text.find('\n', pos);
+      if (end == std::string_view::npos) end = text.size();
+      const std::string_view line = text.substr(pos, end - pos);
+      pos = end + 1;
+      std::size_t start = 0;
+      for (std::size_t i = 0; i < columns_.size(); ++i) {
+        const std::size_t comma = i + 1 == columns_.size() ? line.size() : line.find(',', start);
+        if (comma == std::string_view::npos) return Fail(error, line, "too few cells");
+        if (!Append(&columns_[i], line.substr(start, comma - start))) {
+          return Fail(error, line, "column " + columns_[i].name + " does not parse");
+        }
+        start = comma + 1;
+      }
+      ++rows_;
+    }
+    return true;
+  }
+
+  std::size_t rows() const { return rows_; }
+
+  // Each column as a numpy array that owns its vector (no copy of the numbers); text as an object
+  // array of str.
+  py::dict ToDict() {
+    py::dict out;
+    for (Column& c : columns_) {
+      if (c.kind == 'n') {
+        out[py::str(c.name)] = Owning(std::move(c.numbers));
+      } else if (c.kind == 'i') {
+        out[py::str(c.name)] = Owning(std::move(c.integers));
+      } else {
+        py::array strings(py::dtype("O"), py::array::ShapeContainer{static_cast<py::ssize_t>(c.strings.size())});
+        auto* cells = static_cast<PyObject**>(strings.mutable_data());
+        for (std::size_t i = 0; i < c.strings.size(); ++i) {
+          Py_XDECREF(cells[i]);
+          cells[i] = py::str(c.strings[i]).release().ptr();
+        }
+        out[py::str(c.name)] = strings;
+      }
+    }
+    return out;
+  }
+
+ private:
+  template <typename T>
+  static py::array Owning(std::vector<T>&& values) {
+    auto* held = new std::vector<T>(std::move(values));
+    py::capsule owner(held, [](void* p) { delete static_cast<std::vector<T>*>(p); });
+    return py::array_t<T>({static_cast<py::ssize_t>(held->size())}, held->data(), owner);
+  }
+
+  static bool Append(Column* c, std::string_view cell) {
+    if (c->kind == 's') {
+      c->strings.emplace_back(cell);
+      return true;
+    }
+    if (c->kind == 'n') {
+      double v = std::numeric_limits<double>::quiet_NaN();
+      if (!cell.empty()) {
+        const auto r = std::from_chars(cell.data(), cell.data() + cell.size(), v);
+        if (r.ec != std::errc() || r.ptr != cell.data() + cell.size()) return false;
+      }
+      c->numbers.push_back(v);
+      return true;
+    }
+    std::int64_t v = 0;
+    const auto r = std::from_chars(cell.data(), cell.data() + cell.size(), v);
+    if (cell.empty() || r.ec != std::errc() || r.ptr != cell.data() + cell.size()) return false;
+    c->integers.push_back(v);
+    return true;
+  }
+
+  static bool Fail(std::string* error, std::string_view line, const std::string& what) {
+    *error = "internal error: a row the writer produced does not match its schema (" + what + "): " + std::string(line);
+    return false;
+  }
+
+  std::vector<Column> columns_;
+  std::size_t rows_ = 0;
+};
+
+// The rows of a whole CSV file (its header line, checked against the schema, dropped).
+py::dict CsvColumns(const TableSchema& schema, const std::string& csv) {
+  const std::size_t header_end = csv.find('\n');
+  if (header_end == std::string::npos || csv.substr(0, header_end) != CsvHeader(schema)) {
+    Raise(g_run_error, "internal error: the CSV header is not its schema's");
+  }
+  ColumnTable table(schema);
+  std::string error;
+  if (!table.AppendRows(std::string_view(csv).substr(header_end + 1), &error)) Raise(g_run_error, error);
+  return table.ToDict();
+}
+
+// ---- The study ----
+
+// A loaded study with what it was loaded from, so that run_mc can load it again with other overrides.
+struct PyStudy {
+  Study study;
+  std::string path;
+  StudyOverrides overrides;
+};
+
+StudyOverrides MakeOverrides(std::optional<std::int64_t> samples, std::optional<std::uint64_t> seed,
+                             const StudyOverrides& base) {
+  StudyOverrides o = base;
+  if (samples) o.samples = *samples;
+  if (seed) o.seed = *seed;
+  return o;
+}
+
+std::shared_ptr<PyStudy> LoadStudy(const std::string& path, std::optional<std::int64_t> samples,
+                                   std::optional<std::uint64_t> seed) {
+  // The CLI's --samples range (1 ... 2^40): the reader checks the study key, this the override.
+  if (samples && (*samples < 1 || *samples > (std::int64_t{1} << 40))) {
+    Raise(g_study_error, "samples = " + std::to_string(*samples) + ". Violated constraint: 1 <= samples <= 2^40");
+  }
+  auto loaded = std::make_shared<PyStudy>();
+  loaded->path = path;
+  loaded->overrides = MakeOverrides(samples, seed, {});
+  std::string error;
+  bool ok = false;
+  {
+    py::gil_scoped_release release;
+    ok = LoadStudyFromFile(path, &loaded->study, &error, loaded->overrides);
+  }
+  if (!ok) Raise(g_study_error, "invalid study: " + error);
+  if (samples && !loaded->study.has_monte_carlo_perturbations()) {
+    Raise(g_study_error, "samples: the study has no monte_carlo.perturbations; its " +
+                             std::to_string(loaded->study.cases.size()) + " cases are the samples");
+  }
+  return loaded;
+}
+
+// ---- Monte Carlo ----
+
+// The sink of a run in memory: the record rows as FormatRecordRows writes them (records.csv),
+// parsed into columns block by block, and each variant's contact values for the exact envelopes.
+class MemorySink : public McRecordSink {
+ public:
+  MemorySink(const Study& study, const std::vector<PerturbationTarget>& columns)
+      : layout_(MakeRecordsLayout(study, columns)), table_(RecordsSchema(columns)),
+        streams_(study.controllers.size() * kContactQuantityCount) {}
+
+  void Encode(std::uint64_t first, std::span<const Perturbation> perturbations, std::span<const RunResult> results,
+              std::string* bytes) override {
+    FormatRecordRows(layout_, first, perturbations, results, bytes);
+  }
+  bool Decode(std::uint64_t, const std::string&, std::vector<RunResult>*, std::uint64_t*, std::string* error) override {
+    *error = "the Python module runs in one process (no MPI ranks)";
+    return false;
+  }
+  bool Store(std::uint64_t, std::uint64_t, const std::string& bytes, std::span<const RunResult> results,
+             std::string* error) override {
+    const std::size_t variants = layout_.controller_names.size();
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      if (!results[i].verdict.contact) continue;
+      const ContactValues values = ContactQuantities(results[i].outcome);
+      for (std::size_t q = 0; q < kContactQuantityCount; ++q) streams_[ContactStream(i % variants, q)].push_back(values[q]);
+    }
+    return table_.AppendRows(bytes, error);
+  }
+
+  // The scan McSummary::SetContactEnvelopes reads: every stream once, from memory.
+  RepeatableScan Scan() const {
+    return [this](const StreamChunkVisitor& visit, std::string*) {
+      for (std::size_t s = 0; s < streams_.size(); ++s) visit(s, streams_[s]);
+      return true;
+    };
+  }
+  ColumnTable& table() { return table_; }
+
+ private:
+  RecordsLayout layout_;
+  ColumnTable table_;
+  std::vector<std::vector<double>> streams_;
+};
+
+py::object JsonToPython(const nlohmann::json& value) {
+  return py::module_::import("json").attr("loads")(value.dump());
+}
+
+// perch mc without its folder: (records dict, summary dict, samples done, interrupted, run info).
+py::tuple RunMc(const PyStudy& given, std::optional<std::int64_t> samples, std::optional<std::uint64_t> seed,
+                int threads, const py::object& progress, std::uint64_t block_size) {
+  std::shared_ptr<PyStudy> reloaded;
+  if (samples || seed) {
+    const StudyOverrides o = MakeOverrides(samples, seed, given.overrides);
+    reloaded = LoadStudy(given.path, o.samples >= 0 ? std::optional<std::int64_t>(o.samples) : std::nullopt, o.seed);
+  }
+  const Study& study = reloaded ? reloaded->study : given.study;
+  McOptions options;
+  options.threads = threads;
+  options.block_size = block_size;
+  std::atomic<bool> stop{false};
+  options.stop = &stop;
+  McRange range;
+  if (Status s = ResolveMcRange(study, options, &range); !s.ok()) RaiseStatus(s);
+  SampleSource draw;
+  std::vector<PerturbationTarget> columns;
+  std::string error;
+  if (!MakeSampleSource(study, range.samples, &draw, &columns, &error)) Raise(g_study_error, "invalid study: " + error);
+  MemorySink sink(study, columns);
+  McSummary summary(study);
+  // After each block, on this thread: the GIL back for Python's signal check (Ctrl-C lowers no
+  // flag of ours: Python's handler only marks the signal) and the progress callable.
+  bool python_error = false;
+  const McProgress report_progress = [&](std::uint64_t next) {
+    py::gil_scoped_acquire acquire;
+    if (PyErr_CheckSignals() != 0) {
+      PyErr_Clear();  // KeyboardInterrupt: raised again by perch/__init__.py with the partial result
+      stop = true;
+      return;
+    }
+    if (!progress.is_none()) {
+      try {
+        progress(next - range.first, range.end - range.first);
+      } catch (py::error_already_set& e) {
+        e.restore();  // re-raised after the run
+        python_error = true;
+        stop = true;
+      }
+    }
+  };
+  McRunReport report;
+  {
+    py::gil_scoped_release release;
+    report = RunMonteCarlo(study, options, range, range.first, draw, &sink, &summary, report_progress);
+  }
+  if (python_error) throw py::error_already_set();
+  if (report.failed) Raise(g_run_error, report.error);
+  if (!summary.SetContactEnvelopes(sink.Scan(), &error)) Raise(g_run_error, "the contact envelope: " + error);
+  SummaryProvenance provenance;
+  provenance.config_hash = ConfigHash(study.resolved_yaml);
+  provenance.engine_version = PERCH_VERSION;
+  provenance.seed = study.monte_carlo.seed;
+  provenance.sampler = range.cases_only ? "cases" : ToString(study.monte_carlo.sampler);
+  provenance.samples_requested = range.samples;
+  provenance.complete = !report.interrupted;
+  const nlohmann::json info = {{"wall_seconds", report.wall_seconds},
+                               {"threads", report.threads},
+                               {"samples", report.done - range.first},
+                               {"interrupted", report.interrupted}};
+  return py::make_tuple(sink.table().ToDict(), JsonToPython(SummaryJson(summary, provenance)),
+                        report.done - range.first, report.interrupted, JsonToPython(info));
+}
+
+// ---- Cases, one simulation, a replay ----
+
+py::dict RunCasesColumns(const PyStudy& given) {
+  const Study& study = given.study;
+  if (study.cases.empty()) {
+    Raise(g_study_error, "invalid study: " + study.source + ": the study has no cases. Expected a `cases:` list");
+  }
+  std::vector<CaseResult> results;
+  {
+    py::gil_scoped_release release;
+    results = RunCases(study);
+  }
+  return CsvColumns(CasesSchema(), CaseCsv(study, results));
+}
+
+// A run's outcome as a dict: the record's fields (RunResultFields) and the verdict as perch words it.
+py::dict OutcomeDict(const RunResult& result) {
+  RecordsLayout layout;
+  layout.controller_names = {"-"};
+  std::string rows;
+  const Perturbation none{};
+  FormatRecordRows(layout, 0, {&none, 1}, {&result, 1}, &rows);
+  py::dict record = CsvColumns(RecordsSchema({}), RecordsCsvPreamble({}) + rows);
+  py::dict out;
+  for (const TableField& f : RunResultFields()) out[py::str(f.name)] = record[py::str(f.name)].attr("item")(0);
+  out["verdict"] = VerdictText(result);
+  return out;
+}
+
+// One run with its time series (TraceSchema's columns) and its outcome.
+struct TracedRun {
+  py::dict trace;
+  py::dict outcome;
+  RunResult result;
+};
+
+TracedRun RunTraced(const Study& study, std::size_t controller, const Perturbation& perturbation,
+                    std::uint64_t run_index) {
+  std::vector<TraceRow> trace;
+  TracedRun run;
+  {
+    py::gil_scoped_release release;
+    Simulator simulator(study.simulation.solver);
+    run.result = RunOne(study, controller, perturbation, run_index, &simulator, &trace);
+  }
+  run.trace = CsvColumns(TraceSchema(), TraceCsv(trace));
+  run.outcome = OutcomeDict(run.result);
+  return run;
+}
+
+std::size_t ControllerIndex(const Study& study, const std::optional<std::string>& name) {
+  if (!name) return 0;
+  const int k = study.FindController(*name);
+  if (k < 0) {
+    std::string names;
+    for (const ControllerSpec& c : study.controllers) names += (names.empty() ? "" : ", ") + c.name;
+    Raise(g_study_error, "controller " + *name + ": no such controller in " + study.source + ". Expected one of: " + names);
+  }
+  return static_cast<std::size_t>(k);
+}
+
+// perch simulate: (trace, outcome, case name, controller name).
+py::tuple Simulate(const PyStudy& given, const std::optional<std::string>& case_name,
+                   const std::optional<std::string>& controller) {
+  const Study& study = given.study;
+  Case chosen{"nominal", {}};
+  std::uint64_t case_index = 0;  // selects the sensor noise of a discrete flight computer
+  if (case_name) {
+    bool found = false;
+    for (std::size_t i = 0; i < study.cases.size() && !found; ++i) {
+      if (study.cases[i].name == *case_name) {
+        chosen = study.cases[i];
+        case_index = i;
+        found = true;
+      }
+    }
+    if (!found) Raise(g_study_error, "case " + *case_name + ": no such case in " + study.source);
+  }
+  const std::size_t k = ControllerIndex(study, controller);
+  const TracedRun run = RunTraced(study, k, chosen.perturbation, case_index);
+  return py::make_tuple(run.trace, run.outcome, chosen.name, study.controllers[k].name);
+}
+
+// perch replay: per controller recorded (or the one named), (controller, trace, outcome, record),
+// the record being that run's records.csv row as a dict of one-element arrays.
+py::list Replay(const std::string& path, std::int64_t sample, const std::optional<std::string>& controller) {
+  ReplaySource source;
+  if (Status s = source.Open(path); !s.ok()) RaiseStatus(s);
+  if (sample < 0) Raise(g_study_error, "sample = " + std::to_string(sample) + ". Violated constraint: sample >= 0");
+  ReplaySample chosen;
+  if (Status s = source.Sample(static_cast<std::uint64_t>(sample), &chosen); !s.ok()) RaiseStatus(s);
+  const Study& study = source.study();
+  std::vector<std::size_t> controllers = source.controllers();
+  if (controller) {
+    const std::size_t k = ControllerIndex(study, controller);
+    bool recorded = false;
+    for (std::size_t r : controllers) recorded = recorded || r == k;
+    if (!recorded) {
+      Raise(g_study_error, "controller " + *controller + ": the " + ToString(source.kind()) + " records hold only " +
+                               study.controllers[controllers[0]].name);
+    }
+    controllers = {k};
+  }
+  py::list out;
+  for (std::size_t k : controllers) {
+    const TracedRun run = RunTraced(study, k, chosen.perturbation, chosen.run_index);
+    RecordsLayout layout = MakeRecordsLayout(study, source.columns());
+    layout.controller_names = {study.controllers[k].name};
+    std::string rows = RecordsCsvPreamble(source.columns());
+    FormatRecordRows(layout, static_cast<std::uint64_t>(sample), {&chosen.perturbation, 1}, {&run.result, 1}, &rows);
+    out.append(py::make_tuple(study.controllers[k].name, run.trace, run.outcome,
+                              CsvColumns(RecordsSchema(source.columns()), rows)));
+  }
+  return out;
+}
+
+}  // namespace
+}  // namespace perch
+
+PYBIND11_MODULE(_perch, m) {
+  using namespace perch;
+  m.doc() = "perch's binding code; use the package perch (perch/__init__.py)";
+  py::class_<PyStudy, std::shared_ptr<PyStudy>>(m, "Study", "A validated study (perch.load_study)")
+      .def_property_readonly("name", [](const PyStudy& s) { return s.study.name; })
+      .def_property_readonly("source", [](const PyStudy& s) { return s.study.source; })
+      .def_property_readonly("controllers",
+                             [](const PyStudy& s) {
+                               std::vector<std::string> names;
+                               for (const ControllerSpec& c : s.study.controllers) names.push_back(c.name);
+                               return names;
+                             })
+      .def_property_readonly("cases",
+                             [](const PyStudy& s) {
+                               std::vector<std::string> names;
+                               for (const Case& c : s.study.cases) names.push_back(c.name);
+                               return names;
+                             })
+      .def_property_readonly("samples", [](const PyStudy& s) { return s.study.monte_carlo.samples; })
+      .def_property_readonly("seed", [](const PyStudy& s) { return s.study.monte_carlo.seed; })
+      .def_property_readonly("has_monte_carlo", [](const PyStudy& s) { return s.study.has_monte_carlo_perturbations(); })
+      .def_property_readonly("resolved_yaml", [](const PyStudy& s) { return s.study.resolved_yaml; })
+      .def("__repr__", [](const PyStudy& s) {
+        return "<perch.Study " + s.study.name + " from " + s.study.source + ": " +
+               std::to_string(s.study.controllers.size()) + " controllers, " + std::to_string(s.study.cases.size()) +
+               " cases" +
+               (s.study.has_monte_carlo_perturbations()
+                    ? ", " + std::to_string(s.study.monte_carlo.samples) + " Monte Carlo samples"
+                    : std::string()) +
+               ">";
+      });
+  m.def("_set_errors", [](py::object study_error, py::object run_error) {
+    g_study_error = study_error.inc_ref().ptr();
+    g_run_error = run_error.inc_ref().ptr();
+  });
+  m.def("load_study", &LoadStudy, py::arg("path"), py::arg("samples") = py::none(), py::arg("seed") = py::none());
+  m.def("run_mc", &RunMc, py::arg("study"), py::arg("samples"), py::arg("seed"), py::arg("threads"),
+        py::arg("progress"), py::arg("block_size"));
+  m.def("run_cases", &RunCasesColumns, py::arg("study"));
+  m.def("simulate", &Simulate, py::arg("study"), py::arg("case"), py::arg("controller"));
+  m.def("replay", &Replay, py::arg("run_dir"), py::arg("sample"), py::arg("controller"));
+  m.attr("version") = PERCH_VERSION;
+}
