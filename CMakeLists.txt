@@ -87,6 +87,15 @@ if(PERCH_BUILD_PYTHON)
   endif()
   if(Python_FOUND AND pybind11_FOUND)
     add_subdirectory(python)
+    # The static libraries go into a shared module, so they are position-independent code. Debian's
+    # GCC builds position-independent executables by default (-fPIE): -fPIC adds symbol
+    # interposition, which -fno-semantic-interposition turns off again (docs/python.md, "Build").
+    foreach(library perch_core perch_ode perch_sampling perch_controllers perch_engine perch_reports perch_sweeps)
+      set_target_properties(${library} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+      if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+        target_compile_options(${library} PRIVATE -fno-semantic-interposition)
+      endif()
+    endforeach()
     message(STATUS "perch: Python module for ${Python_EXECUTABLE} (Python ${Python_VERSION}, pybind11 ${pybind11_VERSION})")
   else()
     message(STATUS "perch: Python module NOT built: needs ${PERCH_PYTHON_EXECUTABLE} with its headers (python3-dev) "

@@ -13,13 +13,3 @@ add_custom_command(TARGET perch_python POST_BUILD
                    COMMAND ${CMAKE_COMMAND} -E copy_if_different "${CMAKE_CURRENT_SOURCE_DIR}/perch/__init__.py"
                            "${CMAKE_BINARY_DIR}/python/perch/__init__.py")
 
-# The static libraries go into a shared module, so they are position-independent code. Debian's
-# GCC builds position-independent executables by default (-fPIE), so -fPIC changes only symbol
-# interposition, which -fno-semantic-interposition turns off again: the code of perch itself is
-# the same (docs/python.md, "Build").
-foreach(library perch_core perch_ode perch_sampling perch_controllers perch_engine perch_reports perch_sweeps)
-  set_target_properties(${library} PROPERTIES POSITION_INDEPENDENT_CODE ON)
-  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    target_compile_options(${library} PRIVATE -fno-semantic-interposition)
-  endif()
-endforeach()
