@@ -279,21 +279,31 @@ py::tuple RunMc(const PyStudy& given, std::optional<std::int64_t> samples, std::
   McSummary summary(study);
   // After each block, on this thread: the GIL back for Python's signal check (Ctrl-C lowers no
   // flag of ours: Python's handler only marks the signal) and the progress callable.
+  // A Ctrl-C met in the last block still raises perch.Interrupted (with every sample in .partial).
   bool python_error = false;
+  bool signalled = false;
   const McProgress report_progress = [&](std::uint64_t next) {
+    if (python_error) return;  // its exception is pending until the run ends
     py::gil_scoped_acquire acquire;
     if (PyErr_CheckSignals() != 0) {
-      PyErr_Clear();  // KeyboardInterrupt: raised again by perch/__init__.py with the partial result
-      stop = true;
+      if (!PyErr_ExceptionMatches(PyExc_KeyboardInterrupt)) {
+        python_error = stop = true;  // a handler of the user's raised something else: re-raised after the run
+        return;
+      }
+      PyErr_Clear();  // raised again by perch/__init__.py as perch.Interrupted, with the partial result
+      signalled = stop = true;
       return;
     }
     if (!progress.is_none()) {
       try {
         progress(next - range.first, range.end - range.first);
       } catch (py::error_already_set& e) {
-        e.restore();  // re-raised after the run
-        python_error = true;
-        stop = true;
+        if (e.matches(PyExc_KeyboardInterrupt)) {
+          signalled = stop = true;  // Ctrl-C inside the progress callable
+        } else {
+          e.restore();  // re-raised after the run
+          python_error = stop = true;
+        }
       }
     }
   };
@@ -317,7 +327,7 @@ py::tuple RunMc(const PyStudy& given, std::optional<std::int64_t> samples, std::
                                {"samples", report.done - range.first},
                                {"interrupted", report.interrupted}};
   return py::make_tuple(sink.table().ToDict(), JsonToPython(SummaryJson(summary, provenance)),
-                        report.done - range.first, report.interrupted, JsonToPython(info));
+                        report.done - range.first, report.interrupted || signalled, JsonToPython(info));
 }
 
 // ---- Cases, one simulation, a replay ----

@@ -247,6 +247,18 @@ class Running(unittest.TestCase):
         with self.assertRaises(ZeroDivisionError):
             perch.run_mc(perch.load_study(STUDY, samples=200, seed=1), progress=boom, block_size=50)
 
+    def test_a_keyboard_interrupt_inside_the_progress_callable_is_interrupted_too(self):
+        def interrupt(done, total):
+            if done >= 100:
+                raise KeyboardInterrupt
+        with self.assertRaises(perch.Interrupted) as raised:
+            perch.run_mc(perch.load_study(STUDY, samples=400, seed=1), threads=1, progress=interrupt, block_size=50)
+        partial = raised.exception.partial
+        self.assertGreaterEqual(partial.samples_done, 100)
+        self.assertLess(partial.samples_done, 400)
+        self.assertFalse(partial.summary["complete"])
+        self.assertEqual(partial.rows, 4 * partial.samples_done)
+
     def test_sigint_raises_interrupted_with_the_partial_samples(self):
         child = r'''
 import os, sys, json
