@@ -16,6 +16,7 @@ Usage: perch_module_test.py BUILD_PYTHON_DIR PERCH_BINARY SOURCE_DIR
 import csv
 import math
 import os
+import shutil
 import signal
 import struct
 import subprocess
@@ -80,6 +81,10 @@ class McParity(unittest.TestCase, ColumnsEqual):
         cls.study = perch.load_study(STUDY, samples=SAMPLES, seed=SEED)
         cls.result = perch.run_mc(cls.study, threads=2, progress=False)
 
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
     def test_records_equal_the_cli_records(self):
         rows = read_csv(os.path.join(self.out, "records.csv"))
         self.assertEqual(len(rows), SAMPLES * len(self.study.controllers))
@@ -133,19 +138,20 @@ class McParity(unittest.TestCase, ColumnsEqual):
 
 class CasesAndSimulate(unittest.TestCase, ColumnsEqual):
     def test_run_cases_equals_cases_csv(self):
-        out = tempfile.mkdtemp(prefix="perch_python_cases.")
-        cli("cases", CASES, "--out", out, "--quiet", "--force")
-        study = perch.load_study(CASES)
-        self.assert_columns_equal_csv(perch.run_cases(study), read_csv(os.path.join(out, "cases.csv")),
-                                      "run_cases vs cases.csv")
+        with tempfile.TemporaryDirectory(prefix="perch_python_cases.") as out:
+            cli("cases", CASES, "--out", out, "--quiet", "--force")
+            rows = read_csv(os.path.join(out, "cases.csv"))
+        self.assert_columns_equal_csv(perch.run_cases(perch.load_study(CASES)), rows, "run_cases vs cases.csv")
 
     def test_simulate_equals_perch_simulate(self):
         study = perch.load_study(CASES)
         case, controller = study.cases[1], study.controllers[-1]
         trace = perch.simulate(study, case, controller)
-        out = os.path.join(tempfile.mkdtemp(prefix="perch_python_sim."), "trace.csv")
-        cli("simulate", CASES, "--case", case, "--controller", controller, "--out", out)
-        self.assert_columns_equal_csv(trace, read_csv(out), "simulate vs perch simulate")
+        with tempfile.TemporaryDirectory(prefix="perch_python_sim.") as folder:
+            out = os.path.join(folder, "trace.csv")
+            cli("simulate", CASES, "--case", case, "--controller", controller, "--out", out)
+            rows = read_csv(out)
+        self.assert_columns_equal_csv(trace, rows, "simulate vs perch simulate")
         self.assertEqual((trace.case, trace.controller), (case, controller))
         self.assertIn(trace.outcome["success"], (0, 1))
         self.assertTrue(trace.outcome["verdict"] == "pass" or trace.outcome["verdict"].startswith("FAIL"))
