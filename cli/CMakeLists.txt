@@ -13,6 +13,7 @@ add_library(perch_cli STATIC
   cases_command.cc
   simulate_command.cc
   validate_command.cc
+  schema_command.cc
   mc_command.cc
   replay_command.cc
   merge_command.cc

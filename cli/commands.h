@@ -9,6 +9,7 @@ namespace perch {
 void AddCasesCommand(CLI::App& app, const CliContext& context, CommandList* commands);
 void AddSimulateCommand(CLI::App& app, const CliContext& context, CommandList* commands);
 void AddValidateCommand(CLI::App& app, const CliContext& context, CommandList* commands);
+void AddSchemaCommand(CLI::App& app, const CliContext& context, CommandList* commands);
 void AddMcCommand(CLI::App& app, const CliContext& context, CommandList* commands);
 void AddReplayCommand(CLI::App& app, const CliContext& context, CommandList* commands);
 void AddMergeCommand(CLI::App& app, const CliContext& context, CommandList* commands);

@@ -54,6 +54,7 @@ int Main(int argc, char** argv) {
   AddCasesCommand(app, context, &commands);
   AddSimulateCommand(app, context, &commands);
   AddValidateCommand(app, context, &commands);
+  AddSchemaCommand(app, context, &commands);
   AddMcCommand(app, context, &commands);
   AddReplayCommand(app, context, &commands);
   AddMergeCommand(app, context, &commands);

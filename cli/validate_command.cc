@@ -1,5 +1,6 @@
 // `perch validate CONFIG`: check a study and print every value it resolves to, without running it;
-// warn (stderr) where a dispersion can leave no physical plant, with its probability.
+// warn (stderr) where a dispersion can leave no physical plant, with its probability; and, for each
+// relative dispersion, the absolute (additive) spread it resolves to.
 #include <iostream>
 #include <memory>
 
@@ -23,7 +24,14 @@ void AddValidateCommand(CLI::App& app, const CliContext& /*context*/, CommandLis
       std::cerr << "perch: warning: " << study.source << ": " << line << "\n";
     }
     std::cout << "# " << study.source << ": valid. Resolved study (every value used):\n"
-              << study.resolved_yaml << "# " << PlanSummary(study);
+              << study.resolved_yaml;
+    // A relative dispersion's numbers are fractions of the nominal value: say what they resolve to.
+    // (Additive ones, the default, are their own absolute spread and print nothing more.)
+    for (const PerturbationSpec& p : study.monte_carlo.perturbations) {
+      if (p.scale != DispersionScale::kRelative) continue;
+      std::cout << "# monte_carlo.perturbations." << ToString(p.target) << ": " << DescribeDispersion(p) << "\n";
+    }
+    std::cout << "# " << PlanSummary(study);
     return static_cast<int>(kExitSuccess);
   });
 }

@@ -122,6 +122,11 @@ class Spec {
     spec_.constraint_words = std::move(words);
     return *this;
   }
+  // The names a text key read in code accepts (a Bind'ed enum gets its table's names by itself).
+  Spec& OneOf(std::vector<std::string> names) {
+    spec_.allowed = std::move(names);
+    return *this;
+  }
   operator FieldSpec() const { return spec_; }
 
  private:
@@ -454,7 +459,7 @@ const std::vector<Field<SweepSpec>>& SweepFields() {
 const std::vector<Field<SweepAxis>>& SweepAxisFields() {
   using A = SweepAxis;
   static const std::vector<Field<A>> fields = {
-      Nested<A>(Spec("target").About("a perturbation target, e.g. u0_mps")),
+      Nested<A>(Spec("target").About("a perturbation target, e.g. u0_mps").OneOf(EnumNames<PerturbationTarget>())),
       Bind<A>(&A::min, Spec("min").About("first grid value (in the target's unit)")),
       Bind<A>(&A::max, Spec("max").About("last grid value; > min")),
       Bind<A>(&A::points, Spec("points").About("grid points including both ends").AtLeast(2).AtMost(4097)),
@@ -606,8 +611,11 @@ std::vector<Case> ReadCases(ConfigMap& root, const VehicleParams& vehicle, std::
 
 // A distribution, written as a tagged map (`!Uniform {min: -0.2, max: 0.2}`, `!Gaussian {mean, stddev}`,
 // `!TruncatedGaussian {mean, stddev, min, max}`, `!Fixed {value}`), the same as a plain map with a
-// `distribution:` key (uniform, normal, truncated_normal, fixed), or a bare number (fixed).
-Distribution ReadDistribution(ConfigMap& parent, const std::string& key) {
+// `distribution:` key (uniform, normal, truncated_normal, fixed), or a bare number (fixed). A map may
+// say `scale: relative` (*scale; additive when absent, and then not written to the resolved study, so
+// that it stays as it was before relative dispersions).
+Distribution ReadDistribution(ConfigMap& parent, const std::string& key, DispersionScale* scale) {
+  *scale = DispersionScale::kAdditive;
   const YAML::Node node = parent.Raw(key);
   if (node.IsScalar() && (node.Tag().empty() || node.Tag() == "?" || node.Tag() == "!")) {
     double value = 0.0;
@@ -621,13 +629,15 @@ Distribution ReadDistribution(ConfigMap& parent, const std::string& key) {
   ConfigMap map(node, parent.KeyPath(key), std::make_shared<const std::string>(parent.file()), resolved);
   std::string kind;
   const std::string tag = node.Tag();
-  if (tag == "!Uniform") kind = "uniform";
-  else if (tag == "!Gaussian" || tag == "!Normal") kind = "normal";
-  else if (tag == "!TruncatedGaussian" || tag == "!TruncatedNormal") kind = "truncated_normal";
-  else if (tag == "!Fixed") kind = "fixed";
-  else if (!tag.empty() && tag != "?") {
-    parent.Fail(key, parent.KeyPath(key) + " has tag " + tag +
-                         ". Violated constraint: one of !Uniform, !Gaussian, !TruncatedGaussian, !Fixed");
+  if (!tag.empty() && tag != "?") {
+    for (const DistributionTag& known : kDistributionTags) {
+      if (known.tag == tag) kind = ToString(known.kind);
+    }
+    if (kind.empty()) {
+      std::string tags;
+      for (const DistributionTag& known : kDistributionTags) tags += (tags.empty() ? "" : ", ") + std::string(known.tag);
+      parent.Fail(key, parent.KeyPath(key) + " has tag " + tag + ". Violated constraint: one of " + tags);
+    }
   }
   if (kind.empty()) {
     map.Read("distribution", &kind);
@@ -637,23 +647,22 @@ Distribution ReadDistribution(ConfigMap& parent, const std::string& key) {
   DistributionKind dk;
   if (!FromString(kind, &dk)) {
     map.Fail("distribution", map.KeyPath("distribution") + " = " + kind +
-                                 ". Violated constraint: one of fixed, uniform, normal, truncated_normal");
+                                 ". Violated constraint: one of " + EnumNameList<DistributionKind>());
   }
   Distribution d;
   d.kind = dk;
   resolved["distribution"] = ToString(dk);
-  switch (dk) {
-    case DistributionKind::kFixed: map.Read("value", &d.value); break;
-    case DistributionKind::kUniform: map.Read("min", &d.min); map.Read("max", &d.max); break;
-    case DistributionKind::kNormal: map.Read("mean", &d.mean); map.Read("stddev", &d.stddev); break;
-    case DistributionKind::kTruncatedNormal:
-      map.Read("mean", &d.mean); map.Read("stddev", &d.stddev); map.Read("min", &d.min); map.Read("max", &d.max);
-      break;
-  }
-  for (const char* required : {"value", "min", "max", "mean", "stddev"}) {
-    if (map.resolved()[required] && !map.Has(required)) {
-      map.Fail(required, map.KeyPath(required) + " is missing. Expected a number for a " + kind + " distribution");
+  for (const std::string_view name : ParameterNames(dk)) {
+    const std::string parameter(name);
+    if (!map.Has(parameter)) {
+      map.Fail(parameter, map.KeyPath(parameter) + " is missing. Expected a number for a " + kind + " distribution");
     }
+    map.Read(parameter, ParameterOf(&d, name));
+  }
+  if (map.Has("scale")) {
+    map.ReadEnum("scale", scale);
+  } else {
+    map.Raw("scale");  // known, so an unknown key's message lists it
   }
   map.RejectUnknownKeys();
   std::string error;
@@ -662,8 +671,34 @@ Distribution ReadDistribution(ConfigMap& parent, const std::string& key) {
   return d;
 }
 
+// `scale: relative` multiplies the written numbers by the nominal value: only a plant parameter
+// with one, and a positive one (a fraction of 0 would be no dispersion, of a negative one a flipped one).
+Distribution ResolveRelative(ConfigMap& perturbations, PerturbationTarget target, const VehicleParams& vehicle,
+                             const Distribution& written) {
+  const std::string key = ToString(target);
+  const std::optional<double> nominal = NominalValue(vehicle, target);
+  if (!nominal) {
+    perturbations.Fail(key, perturbations.KeyPath(key) + ".scale = relative. Violated constraint: a plant "
+                            "parameter (mass_kg ... drag_coefficient_Nspm); the initial-state errors and the air have "
+                            "no nominal value to be a fraction of (use an additive dispersion)");
+  }
+  if (!(*nominal > 0.0)) {
+    perturbations.Fail(key, perturbations.KeyPath(key) + ".scale = relative with the nominal " + key + " = " +
+                                FormatDouble(*nominal) + ". Violated constraint: nominal value > 0 (use an additive "
+                                "dispersion)");
+  }
+  const Distribution absolute = written.Scaled(*nominal);
+  std::string error;
+  if (!absolute.IsValid(&error)) {
+    perturbations.Fail(key, perturbations.KeyPath(key) + " (relative, times the nominal " + FormatDouble(*nominal) +
+                                "): " + error);
+  }
+  return absolute;
+}
+
 // A dispersion none of whose values leaves a physical plant is refused (engine/plant_validity.h);
-// one that only may is `perch validate`'s warning.
+// one that only may is `perch validate`'s warning. A relative one is checked as the additive one it
+// resolves to.
 void ReadPerturbations(ConfigMap perturbations, const VehicleParams& vehicle, MonteCarloSpec* mc) {
   for (std::size_t i = 0; i < kPerturbationCount; ++i) {
     const auto target = static_cast<PerturbationTarget>(i);
@@ -672,12 +707,20 @@ void ReadPerturbations(ConfigMap perturbations, const VehicleParams& vehicle, Mo
       perturbations.Raw(key);  // known, so an unknown key's message lists every target
       continue;
     }
-    const Distribution distribution = ReadDistribution(perturbations, key);
+    PerturbationSpec spec;
+    spec.target = target;
+    spec.written = ReadDistribution(perturbations, key, &spec.scale);
+    spec.distribution = spec.written;
+    if (spec.scale == DispersionScale::kRelative) {
+      spec.distribution = ResolveRelative(perturbations, target, vehicle, spec.written);
+      spec.nominal = *NominalValue(vehicle, target);
+    }
     std::string error;
-    if (!CheckDispersionIsPhysicalSomewhere(vehicle, target, distribution, perturbations.KeyPath(key), &error)) {
+    if (!CheckDispersionIsPhysicalSomewhere(vehicle, target, spec.distribution, perturbations.KeyPath(key),
+                                            &error)) {
       perturbations.Fail(key, error);
     }
-    mc->perturbations.push_back({target, distribution});
+    mc->perturbations.push_back(spec);
   }
   perturbations.RejectUnknownKeys();
 }
@@ -1110,6 +1153,173 @@ const std::vector<SectionSpec>& StudySections() {
       Describe("gate", "how perch gate judges a controller change (engine/gate_spec.h)", GateFields()),
   };
   return sections;
+}
+
+namespace {
+
+std::vector<FieldSpec> PerturbationTargetFields() {
+  std::vector<FieldSpec> fields;
+  for (std::size_t i = 0; i < kPerturbationCount; ++i) {
+    const auto target = static_cast<PerturbationTarget>(i);
+    FieldSpec field;
+    field.key = ToString(target);
+    field.default_value = "0";
+    field.description = IsVehicleParameter(target) ? "dispersion of the plant parameter (added to its nominal value)"
+                        : IsWindParameter(target) ? "the air (acts through drag_coefficient_Nspm)"
+                                                  : "error added to the planned initial state";
+    fields.push_back(field);
+  }
+  return fields;
+}
+
+// "k >= 0", "k > 0", "10 <= k <= 100000" as bounds; anything else stays words.
+void ParseConstraint(const std::string& constraint, FieldSpec* field) {
+  std::istringstream in(constraint);
+  std::vector<std::string> words;
+  for (std::string word; in >> word;) words.push_back(word);
+  auto bound = [](const std::string& op, const std::string& number, FieldBound* b) {
+    double value = 0.0;
+    std::string why;
+    if (!ParseNumber(number, &value, &why)) return false;
+    *b = {true, value, op.size() == 2, ""};
+    return true;
+  };
+  const std::string& key = field->key;
+  if (words.size() == 3 && words[0] == key && (words[1] == ">=" || words[1] == ">") &&
+      bound(words[1], words[2], &field->lower)) {
+    return;
+  }
+  if (words.size() == 3 && words[0] == key && (words[1] == "<=" || words[1] == "<") &&
+      bound(words[1], words[2], &field->upper)) {
+    return;
+  }
+  if (words.size() == 5 && words[2] == key && (words[1] == "<=" || words[1] == "<") &&
+      (words[3] == "<=" || words[3] == "<") && bound(words[1], words[0], &field->lower) &&
+      bound(words[3], words[4], &field->upper)) {
+    return;
+  }
+  field->constraint_words = field->constraint_words.empty() ? constraint : field->constraint_words + "; " + constraint;
+}
+
+FieldSpec FieldOfRecord(const ReadRecord& record) {
+  FieldSpec field;
+  field.key = record.key;
+  if (!FromString(record.type, &field.type)) throw std::logic_error("unknown read type " + record.type);
+  field.default_value = record.default_text;
+  field.allowed = record.allowed;
+  for (const std::string& constraint : record.constraints) ParseConstraint(constraint, &field);
+  return field;
+}
+
+// Each registered type's factory, run on an empty entry with the default vehicle and plan, logs the
+// options it reads: the type's options are whatever its code reads, never a list kept beside it.
+std::vector<ControllerTypeSpec> ControllerTypeSpecs() {
+  const VehicleParams vehicle;
+  Plan plan;
+  std::string error;
+  if (!Plan::Build(vehicle, PlanOptions{}, &plan, &error)) throw std::logic_error("default plan: " + error);
+  std::vector<ControllerTypeSpec> types;
+  for (const std::string& type : RegisteredControllerTypes()) {
+    std::vector<ReadRecord> log;
+    ConfigMap options(YAML::Node(YAML::NodeType::Map), "controllers[]",
+                      std::make_shared<const std::string>("<controller " + type + ">"), YAML::Node(YAML::NodeType::Map));
+    options.LogReadsTo(&log);
+    try {
+      MakeController(type, ControllerContext{vehicle, &plan}, options);
+    } catch (const ConfigError& e) {
+      throw std::logic_error("controller type " + type + " refuses its defaults: " + e.what());
+    }
+    ControllerTypeSpec spec{type, {}};
+    for (const ReadRecord& record : log) spec.options.push_back(FieldOfRecord(record));
+    types.push_back(std::move(spec));
+  }
+  return types;
+}
+
+std::vector<FieldSpec> ControllerEntryFields() {
+  auto text = [](std::string key, std::string about) {
+    FieldSpec f;
+    f.key = std::move(key);
+    f.type = FieldType::kText;
+    f.description = std::move(about);
+    return f;
+  };
+  FieldSpec type = text("type", "the controller type (its options follow from it)");
+  type.type = FieldType::kEnum;
+  type.allowed = RegisteredControllerTypes();
+  FieldSpec mixer = text("mixer", "how a thrust and moment command becomes four rotor speeds (controllers/mixer.h)");
+  mixer.type = FieldType::kEnum;
+  mixer.allowed = EnumNames<MixerKind>();
+  mixer.default_value = ToString(ControllerSpec{}.mixer);
+  FieldSpec computer = text("flight_computer", "this entry's own flight computer, replacing the study's whole");
+  computer.type = FieldType::kSection;
+  return {text("name", "the name reported (GTC); unique, a plain file name"), type, computer, mixer};
+}
+
+std::vector<FieldSpec> RootFields() {
+  FieldSpec name;
+  name.key = "name";
+  name.type = FieldType::kText;
+  name.default_value = Study{}.name;
+  name.description = "the study's name, which names its output folder perch-out/<name>";
+  FieldSpec controllers;
+  controllers.key = "controllers";
+  controllers.type = FieldType::kSection;
+  controllers.description = "the controller variants compared (default: GTC and Mod with their default gains)";
+  FieldSpec cases;
+  cases.key = "cases";
+  cases.type = FieldType::kSection;
+  cases.description = "explicit cases: a name and fixed perturbation values";
+  FieldSpec cases_file;
+  cases_file.key = "cases_file";
+  cases_file.type = FieldType::kText;
+  cases_file.description = "a CSV of more cases (header name,<target>,...), relative to the study file";
+  return {name, controllers, cases, cases_file};
+}
+
+std::vector<LoaderOnlyRule> LoaderOnlyRules() {
+  return {
+      {"yaml", "One YAML document per file; no repeated key; a YAML tag only on a distribution; no NUL or other "
+               "control character; integers within 64 bits; numbers finite and not underflowing (1e-400)."},
+      {"names", "Study, controller and case names are plain file names (at most 100 bytes; no slash, backslash, "
+                "comma, quote or control character; not . or ..), a study name of letters, digits, _ . - only; "
+                "controller names and case names unique."},
+      {"distribution", "A distribution's min < max, stddev > 0, and a truncated normal keeps a probability mass >= "
+                       "1e-12 inside [min, max]."},
+      {"relative", "scale: relative only on a plant parameter (mass_kg ... drag_coefficient_Nspm) whose nominal "
+                   "value is > 0."},
+      {"plant", "A dispersion or sweep axis must leave a physical plant that can hover for some of its values "
+                "(perch validate warns about the share that does not); a case's plant must be physical and hover; "
+                "the nominal vehicle must be able to fly the plan."},
+      {"wind", "A wind or gust needs drag_coefficient_Nspm > 0 (in monte_carlo.perturbations, or in the case)."},
+      {"plan", "The plan starts above simulation.floor_z_m; the speed that speed_specification names is > 0; "
+               "success.min_normal_speed_mps < max_normal_speed_mps; simulation.trace_interval_s <= max_time_s; "
+               "solver.max_order within the method's (12 adams, 5 bdf); a flight computer's pose delay needs a "
+               "rate."},
+      {"sweep", "sweep.axes: 1 or 2, each target once, max > min, (points - 1) divisible by 2^refinement_levels; "
+                "inner_samples > 0 needs a random perturbation besides the swept targets."},
+      {"gate", "gate.reference and gate.candidate: both or neither, two different controllers of the study; an "
+               "envelope tolerance names at least one quantile."},
+      {"samples", "With sampler latin_hypercube: samples < 2^32 and at most 4 GiB of permutations."},
+      {"files", "cases_file names a readable CSV whose header and rows follow the case rules."},
+  };
+}
+
+}  // namespace
+
+const StudyFormatSpec& StudyFormat() {
+  static const StudyFormatSpec format = [] {
+    StudyFormatSpec f;
+    f.root = RootFields();
+    f.sections = StudySections();
+    f.perturbation_targets = PerturbationTargetFields();
+    f.controller_entry = ControllerEntryFields();
+    f.controller_types = ControllerTypeSpecs();
+    f.envelope_quantities = GateEnvelopeQuantities();
+    f.loader_only_rules = LoaderOnlyRules();
+    return f;
+  }();
+  return format;
 }
 
 bool LoadStudyFromText(const std::string& yaml_text, const std::string& source_name, Study* study,

@@ -7,10 +7,12 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
 #include "engine/core/enum_names.h"
+#include "engine/sampling/distribution.h"
 #include "engine/study.h"
 
 namespace perch {
@@ -97,5 +99,49 @@ struct SectionSpec {
 
 // Every table-driven section, in reading order.
 const std::vector<SectionSpec>& StudySections();
+
+// The YAML tags of a distribution and the kind each reads as (a tag is the same as `distribution:
+// <kind>` in a plain map).
+struct DistributionTag {
+  std::string_view tag;
+  DistributionKind kind;
+};
+inline constexpr DistributionTag kDistributionTags[] = {
+    {"!Uniform", DistributionKind::kUniform},
+    {"!Gaussian", DistributionKind::kNormal},
+    {"!Normal", DistributionKind::kNormal},
+    {"!TruncatedGaussian", DistributionKind::kTruncatedNormal},
+    {"!TruncatedNormal", DistributionKind::kTruncatedNormal},
+    {"!Fixed", DistributionKind::kFixed}};
+
+// A controller type and the options its factory reads (logged from the factory itself, run on an
+// empty entry: key, type, default, enum names, and the constraints it checks as bounds or words).
+struct ControllerTypeSpec {
+  std::string type;
+  std::vector<FieldSpec> options;
+};
+
+// A rule the loader checks that a JSON Schema of the format cannot state (it relates two values, or
+// needs the physics); `id` names it for the tests that exercise it.
+struct LoaderOnlyRule {
+  std::string id;
+  std::string text;
+};
+
+// The whole format as the loader reads it: the section tables, and the parts read in code described
+// from the same lists that code uses (the perturbation targets, the registered controller types and
+// their factories, the gate's envelope quantities). A section added to StudySections() appears here
+// by itself; the top-level keys are `root` plus every section path without a dot.
+struct StudyFormatSpec {
+  std::vector<FieldSpec> root;                // the top-level keys read in code: name, controllers, cases, cases_file
+  std::vector<SectionSpec> sections;          // StudySections()
+  // The keys of monte_carlo.perturbations and of a case (numbers; the unit is the name's suffix).
+  std::vector<FieldSpec> perturbation_targets;
+  std::vector<FieldSpec> controller_entry;    // the keys every controllers[] entry takes besides its type's
+  std::vector<ControllerTypeSpec> controller_types;
+  std::vector<std::string> envelope_quantities;  // the keys of gate.envelope_tolerances
+  std::vector<LoaderOnlyRule> loader_only_rules;
+};
+const StudyFormatSpec& StudyFormat();
 
 }  // namespace perch

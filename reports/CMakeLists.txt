@@ -22,6 +22,7 @@ add_library(perch_reports STATIC
   sensitivity_report.cc
   rare_report.cc
   table_schema.cc
+  study_schema.cc
   zstd_frames.cc
 )
 target_link_libraries(perch_reports PUBLIC perch_engine nlohmann_json::nlohmann_json Boost::boost PRIVATE PkgConfig::ZSTD)

@@ -142,6 +142,7 @@ struct ConfigMap::Yaml {
     YAML::Node value;
   };
   std::vector<Entry> entries;  // in file order
+  std::vector<ReadRecord>* log = nullptr;  // LogReadsTo
 };
 
 ConfigMap::~ConfigMap() = default;
@@ -206,12 +207,33 @@ void ConfigMap::Fail(const std::string& key, const std::string& message) const {
   throw ConfigError(Location(key) + ": " + message);
 }
 
+void ConfigMap::LogReadsTo(std::vector<ReadRecord>* log) { yaml_->log = log; }
+
+void ConfigMap::Log(const std::string& key, const char* type, const std::string& default_text) const {
+  if (yaml_->log != nullptr) yaml_->log->push_back({key, type, default_text, {}, {}});
+}
+
+void ConfigMap::LogEnum(const std::string& key, std::vector<std::string> allowed) const {
+  if (yaml_->log == nullptr || yaml_->log->empty() || yaml_->log->back().key != key) return;
+  yaml_->log->back().type = "enum";
+  yaml_->log->back().allowed = std::move(allowed);
+}
+
+void ConfigMap::LogConstraint(const std::string& key, const std::string& constraint) const {
+  if (yaml_->log == nullptr) return;
+  for (ReadRecord& record : *yaml_->log) {
+    if (record.key == key) record.constraints.push_back(constraint);
+  }
+}
+
 void ConfigMap::Require(const std::string& key, bool ok, double value, const std::string& constraint) const {
+  LogConstraint(key, constraint);
   if (!ok) Fail(key, ViolatedConstraint(KeyPath(key), value, constraint));
 }
 
 void ConfigMap::Require(const std::string& key, bool ok, const std::string& value_text,
                         const std::string& constraint) const {
+  LogConstraint(key, constraint);
   if (!ok) Fail(key, KeyPath(key) + " = " + value_text + ". Violated constraint: " + constraint);
 }
 
@@ -228,6 +250,7 @@ void ConfigMap::Read(const std::string& key, double* value) {
     *value = parsed;
   }
   yaml_->resolved[key] = FormatDouble(*value);
+  Log(key, "number", FormatDouble(*value));
 }
 
 void ConfigMap::Read(const std::string& key, bool* value) {
@@ -244,6 +267,7 @@ void ConfigMap::Read(const std::string& key, bool* value) {
     }
   }
   yaml_->resolved[key] = *value;
+  Log(key, "boolean", *value ? "true" : "false");
 }
 
 void ConfigMap::Read(const std::string& key, std::int64_t* value) {
@@ -257,6 +281,7 @@ void ConfigMap::Read(const std::string& key, std::int64_t* value) {
     *value = parsed;
   }
   yaml_->resolved[key] = *value;
+  Log(key, "integer", std::to_string(*value));
 }
 
 void ConfigMap::Read(const std::string& key, std::uint64_t* value) {
@@ -275,6 +300,7 @@ void ConfigMap::Read(const std::string& key, std::uint64_t* value) {
     *value = parsed;
   }
   yaml_->resolved[key] = *value;
+  Log(key, "integer", std::to_string(*value));
 }
 
 void ConfigMap::Read(const std::string& key, int* value) {
@@ -294,6 +320,7 @@ void ConfigMap::Read(const std::string& key, std::string* value) {
     *value = node->Scalar();
   }
   yaml_->resolved[key] = *value;
+  Log(key, "text", *value);
 }
 
 ConfigMap ConfigMap::Child(const std::string& key) {

@@ -29,6 +29,16 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// One key a reader asked for, as a ConfigMap logs it (ConfigMap::LogReadsTo): how tools describe
+// a format that is read in code, such as a controller type's options (from its factory itself).
+struct ReadRecord {
+  std::string key;
+  std::string type;          // "number", "integer", "boolean", "text" or "enum"
+  std::string default_text;  // the value it kept when absent, as the resolved study writes it
+  std::vector<std::string> allowed;      // "enum": the accepted names
+  std::vector<std::string> constraints;  // the constraints of Require on it ("gain >= 0")
+};
+
 class ConfigMap {
  public:
   // `node` must be a map (or null, read as an empty map). `path` is the dotted key path of this
@@ -67,6 +77,10 @@ class ConfigMap {
   // Records a value computed by the reader of a Raw node.
   void RecordResolved(const std::string& key, const YAML::Node& value);
 
+  // From now on, append a ReadRecord to *log for each key a Read asks for (and note its Require
+  // constraints): for describing options read in code. *log must outlive the map and its copies.
+  void LogReadsTo(std::vector<ReadRecord>* log);
+
   // Throws on the first key that no Read/Child/Raw asked for.
   void RejectUnknownKeys() const;
 
@@ -80,6 +94,9 @@ class ConfigMap {
  private:
   const YAML::Node* Find(const std::string& key) const;
   void MarkUsed(const std::string& key);
+  void Log(const std::string& key, const char* type, const std::string& default_text) const;
+  void LogEnum(const std::string& key, std::vector<std::string> allowed) const;
+  void LogConstraint(const std::string& key, const std::string& constraint) const;
 
   struct Yaml;  // the map's node, its entries in file order and the resolved node (config_reader.cc)
   std::unique_ptr<Yaml> yaml_;
@@ -92,6 +109,7 @@ template <NamedEnum Enum>
 void ConfigMap::ReadEnum(const std::string& key, Enum* value) {
   std::string text = ToString(*value);
   Read(key, &text);
+  LogEnum(key, EnumNames<Enum>());
   if (!FromString(text, value)) {
     Fail(key, KeyPath(key) + " = " + text + ". Violated constraint: one of " + EnumNameList<Enum>());
   }

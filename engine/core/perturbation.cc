@@ -17,6 +17,19 @@ bool IsWindParameter(PerturbationTarget target) {
   return i >= static_cast<std::size_t>(PerturbationTarget::kWindU) && i < kPerturbationCount;
 }
 
+std::optional<double> NominalValue(const VehicleParams& nominal, PerturbationTarget target) {
+  switch (target) {
+    case PerturbationTarget::kMass: return nominal.mass_kg;
+    case PerturbationTarget::kInertia: return nominal.inertia_kgm2;
+    case PerturbationTarget::kMotorGain: return nominal.motor_gain_per_s;
+    case PerturbationTarget::kThrustCoefficient: return nominal.thrust_coefficient_Ns2;
+    case PerturbationTarget::kMaxThrustRatio: return nominal.max_thrust_ratio;
+    case PerturbationTarget::kMinThrustRatio: return nominal.min_thrust_ratio;
+    case PerturbationTarget::kDrag: return nominal.drag_coefficient_Nspm;
+    default: return std::nullopt;
+  }
+}
+
 State PerturbedInitialState(const Plan& plan, const RotorSpeeds& initial_rotors_radps, const Perturbation& p) {
   const ReferencePoint& start = plan.start();
   State s{};

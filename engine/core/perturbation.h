@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstddef>
+#include <optional>
 #include <string>
 
 #include "engine/core/enum_names.h"
@@ -69,6 +70,9 @@ constexpr std::span<const EnumName<PerturbationTarget>> NamesOf(PerturbationTarg
 // Mass through drag: the plant's parameters (not the initial state, not the air).
 bool IsVehicleParameter(PerturbationTarget target);
 bool IsWindParameter(PerturbationTarget target);
+// The nominal value a plant target's dispersion is added to, which a relative dispersion is a
+// fraction of; none for the initial-state errors and the air, whose nominal is "as planned" / calm.
+std::optional<double> NominalValue(const VehicleParams& nominal, PerturbationTarget target);
 
 // One value per target; zero means "as planned".
 using Perturbation = std::array<double, kPerturbationCount>;

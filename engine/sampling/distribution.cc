@@ -289,6 +289,38 @@ bool Distribution::IsValid(std::string* error) const {
                          ". Violated constraint: kind is a DistributionKind");
 }
 
+Distribution Distribution::Scaled(double factor) const {
+  Distribution d = *this;
+  for (const std::string_view name : ParameterNames(kind)) *ParameterOf(&d, name) *= factor;
+  return d;
+}
+
+std::span<const std::string_view> ParameterNames(DistributionKind kind) {
+  static constexpr std::string_view kFixedNames[] = {"value"};
+  static constexpr std::string_view kUniformNames[] = {"min", "max"};
+  static constexpr std::string_view kNormalNames[] = {"mean", "stddev"};
+  static constexpr std::string_view kTruncatedNames[] = {"mean", "stddev", "min", "max"};
+  switch (kind) {
+    case DistributionKind::kFixed: return kFixedNames;
+    case DistributionKind::kUniform: return kUniformNames;
+    case DistributionKind::kNormal: return kNormalNames;
+    case DistributionKind::kTruncatedNormal: return kTruncatedNames;
+  }
+  throw std::logic_error("ParameterNames: unknown DistributionKind");
+}
+
+double* ParameterOf(Distribution* d, std::string_view name) {
+  for (const std::string_view known : ParameterNames(d->kind)) {
+    if (known != name) continue;
+    if (name == "value") return &d->value;
+    if (name == "mean") return &d->mean;
+    if (name == "stddev") return &d->stddev;
+    if (name == "min") return &d->min;
+    return &d->max;
+  }
+  return nullptr;
+}
+
 std::string Distribution::ToString() const {
   switch (kind) {
     case DistributionKind::kFixed: return "Fixed{value: " + FormatDouble(value) + "}";

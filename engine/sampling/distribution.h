@@ -25,6 +25,14 @@ inline constexpr EnumName<DistributionKind> kDistributionKindNames[] = {
     {DistributionKind::kTruncatedNormal, "truncated_normal"}};
 constexpr std::span<const EnumName<DistributionKind>> NamesOf(DistributionKind) { return kDistributionKindNames; }
 
+// How a study's numbers of one dispersion are read: as the delta itself, added to the nominal value
+// (additive, the default), or as fractions of the nominal value (relative: `stddev: 0.05` is 5 % of
+// it). The loader turns a relative dispersion into the additive one it resolves to, once.
+enum class DispersionScale { kAdditive, kRelative };
+inline constexpr EnumName<DispersionScale> kDispersionScaleNames[] = {{DispersionScale::kAdditive, "additive"},
+                                                                       {DispersionScale::kRelative, "relative"}};
+constexpr std::span<const EnumName<DispersionScale>> NamesOf(DispersionScale) { return kDispersionScaleNames; }
+
 // A plain struct so a config loader can fill it field by field; the named factories are the
 // normal way to build one. Only the fields of `kind` are meaningful, the others are ignored.
 // Nothing is validated on construction: call IsValid() once at load time (Ceres style); the other
@@ -72,6 +80,9 @@ struct Distribution {
 
   bool IsFixed() const { return kind == DistributionKind::kFixed; }
 
+  // The same distribution of `factor` times the variable (factor > 0): every parameter times factor.
+  Distribution Scaled(double factor) const;
+
   // E.g. "Uniform{min: -0.3, max: 0.3}". Numbers use the shortest representation that parses
   // back to the same double (std::to_chars), so the resolved config written with results
   // reproduces the run exactly.
@@ -84,6 +95,11 @@ struct Distribution {
   double min = 0.0;     // Uniform, TruncatedNormal.
   double max = 0.0;     // Uniform, TruncatedNormal.
 };
+
+// The parameters of each kind, in the order a config reader reads and the resolved study writes
+// them ("min", "max" for kUniform), and the member each names (null for a name `kind` lacks).
+std::span<const std::string_view> ParameterNames(DistributionKind kind);
+double* ParameterOf(Distribution* d, std::string_view name);
 
 // Smallest probability mass of the parent normal that TruncatedNormal bounds may enclose.
 inline constexpr double kMinTruncatedMass = 1e-12;

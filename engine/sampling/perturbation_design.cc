@@ -3,7 +3,15 @@
 #include <array>
 #include <stdexcept>
 
+#include "engine/core/format.h"
+
 namespace perch {
+
+std::string DescribeDispersion(const PerturbationSpec& spec) {
+  if (spec.scale == DispersionScale::kAdditive) return spec.distribution.ToString();
+  return spec.written.ToString() + " relative to the nominal " + FormatDouble(spec.nominal) + " = " +
+         spec.distribution.ToString() + " additive";
+}
 
 PerturbationDesign::PerturbationDesign(const MonteCarloSpec& spec, std::uint64_t sample_count, std::uint64_t seed)
     : specs_(spec.perturbations) {

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "engine/core/perturbation.h"
@@ -15,8 +16,18 @@ namespace perch {
 
 struct PerturbationSpec {
   PerturbationTarget target = PerturbationTarget::kU0;
-  Distribution distribution;
+  Distribution distribution;  // of the delta added to the nominal value, in the target's unit
+  // As the study wrote it: with kRelative, `written` holds fractions of the nominal value and
+  // `distribution` is `written` times the nominal (the loader resolves it once); else the two are equal.
+  DispersionScale scale = DispersionScale::kAdditive;
+  Distribution written;
+  double nominal = 0.0;  // kRelative: the nominal value `written` was scaled by
 };
+
+// "Normal{mean: 0, stddev: 0.025}" for an additive dispersion; for a relative one, what it was written
+// as and what it resolves to: "Normal{mean: 0, stddev: 0.05} relative to the nominal 0.5 =
+// Normal{mean: 0, stddev: 0.025} additive".
+std::string DescribeDispersion(const PerturbationSpec& spec);
 
 struct MonteCarloSpec {
   std::int64_t samples = 1000;

@@ -177,7 +177,7 @@ std::vector<std::string> DispersionWarnings(const VehicleParams& nominal,
       if (!(probability > 0.0)) continue;
       const bool physical = r.effect == PlantEffect::kNotPhysical;
       if (physical) invalid += probability;
-      lines.push_back("monte_carlo.perturbations." + ToString(p.target) + " = " + p.distribution.ToString() +
+      lines.push_back("monte_carlo.perturbations." + ToString(p.target) + " = " + DescribeDispersion(p) +
                       (physical ? " can leave no physical plant: " : " can leave a plant that cannot hover: ") +
                       "P(" + DescribeRegion(r) + ", which breaks " + r.constraint + ") = " + Probability(probability) +
                       (physical ? "; such samples are recorded as invalid_sample, not simulated and left out of "
