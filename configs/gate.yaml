@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/study.schema.json
 # The project's own regression gate (`perch gate`, docs/gate.md): paper_mc's vehicle, plan and
 # initial-error perturbations, 2000 samples with a fixed seed, each through the shipped GTC and Mod
 # (common random numbers). .ci/gate.sh compares a run with configs/baselines/gate.json.

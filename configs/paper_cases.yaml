@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/study.schema.json
 # The paper's seven cases (Table 2), read as errors on the planned initial state: U0 = 3 m/s,
 # W0 solved so that W = 0 at contact. "Perching trajectory generation and control for perching
 # maneuvering with quadrotor" (Sun, Chang, Bai), sections 2-4. Every key not given here takes the

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/study.schema.json
 # The default study (`perch` with no arguments runs this file, embedded at build time): the
 # paper's vehicle, plan and controllers under uniform initial errors in U0, W0 and z0, each
 # sample run through GTC and Mod with the same errors (common random numbers).

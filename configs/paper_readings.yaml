@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/study.schema.json
 # The four readings of the paper's two controllers: the attitude command (section 4.1's GTC after
 # Lee et al., thrust_direction, or the plan's pitch, planned) times the mixer (section 2's
 # per-rotor clip, or moment_first), for GTC and Mod. The vehicle, plan, cases and error box are

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/study.schema.json
 # A rare-failure study: small initial errors (sigma 0.08 m/s in U0 and W0, 1 cm in z0) under which
 # Mod almost always perches (about 5 failures in 10,000), GTC and LQR fail more often.
 # `perch rare configs/rare_mod.yaml --controller Mod --check-samples 20000`

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/study.schema.json
 # Sweep ΔU0 × drag for GTC, Mod and TVLQR: how unmodelled drag (docs/disturbances.md) moves the
 # band of initial speeds that perch. Each grid point an inner Monte Carlo of 16 samples over the
 # remaining error in W0 (uniform +-0.05 m/s), the same 16 draws at every point.

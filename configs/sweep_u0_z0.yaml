@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/study.schema.json
 # Sweep ΔU0 × Δz0 for GTC, Mod and the two TVLQR variants: the paper's vehicle, plan and controllers
 # (as configs/paper_mc.yaml), each grid point an inner Monte Carlo of 16 samples over the
 # remaining error in W0 (uniform +-0.05 m/s), the same 16 draws at every point.

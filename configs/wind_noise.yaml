@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/study.schema.json
 # Beyond the paper: the default study's vehicle, plan, controllers and initial errors, with dispersed
 # motors (lag constant and thrust coefficient), flown in wind
 # (a steady wind plus one 1-cosine gust, acting through a linear drag the plan and the controllers
