@@ -24,5 +24,8 @@ perch_test(sensitivity_test SOURCES sensitivity_test.cc LIBS perch_engine)
 # The hostile-config corpus (tests/configs/hostile), in process and through the perch binary.
 perch_test(hostile_configs_test SOURCES hostile_configs_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
 add_dependencies(hostile_configs_test perch)
+# The JSON Schema of `perch schema` against the loader, with Debian's python3-yaml and python3-jsonschema:
+# every shipped config valid, every hostile one refused (or breaking a rule only perch checks).
+add_test(NAME study_schema_py_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/study_schema_test.py $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
 perch_test(sweep_spec_test SOURCES sweep_spec_test.cc LIBS perch_sweeps)
 perch_test(rare_event_test SOURCES rare_event_test.cc LIBS perch_engine)

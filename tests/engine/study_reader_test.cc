@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -24,11 +25,13 @@
 #include "engine/core/config_reader.h"
 #include "engine/core/format.h"
 #include "engine/core/hash.h"
+#include "engine/sampling/plant_validity.h"
 
 namespace perch {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 // A sweep needs one axis; with it, every section of a study is present in the resolved form.
 constexpr const char* kAxis = "{target: u0_mps, min: -0.1, max: 0.1, points: 5}";
@@ -334,6 +337,87 @@ TEST(StudyReaderDefaultsTest, WritingEveryDefaultExplicitlyResolvesToTheSameStud
     EXPECT_EQ(explicit_study.resolved_yaml, defaults.resolved_yaml)
         << text << DescribeYamlDifference(defaults.resolved_yaml, explicit_study.resolved_yaml);
   }
+}
+
+
+// ---- Relative dispersions (scale: relative) ----
+
+const PerturbationSpec& Dispersion(const Study& study, PerturbationTarget target) {
+  for (const PerturbationSpec& p : study.monte_carlo.perturbations) {
+    if (p.target == target) return p;
+  }
+  throw std::logic_error("no dispersion of " + ToString(target));
+}
+
+TEST(StudyReaderRelativeTest, AFractionOfTheNominalValueResolvesToTheAdditiveDelta) {
+  Study study;
+  std::string error;
+  ASSERT_TRUE(LoadStudyFromText("vehicle: {mass_kg: 0.5}\nmonte_carlo:\n  perturbations:\n"
+                                "    mass_kg: !Normal {mean: 0.01, stddev: 0.05, scale: relative}\n"
+                                "    inertia_kgm2: {distribution: uniform, min: -0.1, max: 0.2, scale: relative}\n",
+                                "s.yaml", &study, &error))
+      << error;
+  const PerturbationSpec& mass = Dispersion(study, PerturbationTarget::kMass);
+  EXPECT_EQ(mass.scale, DispersionScale::kRelative);
+  EXPECT_EQ(mass.distribution.kind, DistributionKind::kNormal);
+  EXPECT_EQ(mass.distribution.mean, 0.01 * 0.5);
+  EXPECT_EQ(mass.distribution.stddev, 0.05 * 0.5);
+  EXPECT_EQ(mass.written.stddev, 0.05);
+  const PerturbationSpec& inertia = Dispersion(study, PerturbationTarget::kInertia);
+  EXPECT_EQ(inertia.distribution.min, -0.1 * study.vehicle.inertia_kgm2);
+  EXPECT_EQ(inertia.distribution.max, 0.2 * study.vehicle.inertia_kgm2);
+  EXPECT_EQ(DescribeDispersion(mass),
+            "Normal{mean: 0.01, stddev: 0.05} relative to the nominal 0.5 = Normal{mean: 0.005, stddev: 0.025} additive");
+  // The resolved study keeps what was written, scale included, and loads to the same design.
+  EXPECT_THAT(study.resolved_yaml, HasSubstr("scale: relative"));
+  Study again;
+  ASSERT_TRUE(LoadStudyFromText(study.resolved_yaml, "resolved.yaml", &again, &error)) << error;
+  EXPECT_EQ(again.resolved_yaml, study.resolved_yaml);
+  EXPECT_EQ(Dispersion(again, PerturbationTarget::kMass).distribution.stddev, mass.distribution.stddev);
+}
+
+// Additive stays the default, and an additive study's resolved form gains no `scale` key (the shipped
+// configs' outputs stay byte for byte as before).
+TEST(StudyReaderRelativeTest, AdditiveIsTheDefaultAndWritesNoScale) {
+  Study study;
+  std::string error;
+  ASSERT_TRUE(LoadStudyFromText("monte_carlo: {perturbations: {mass_kg: !Normal {mean: 0, stddev: 0.01}}}\n",
+                                "s.yaml", &study, &error))
+      << error;
+  const PerturbationSpec& mass = Dispersion(study, PerturbationTarget::kMass);
+  EXPECT_EQ(mass.scale, DispersionScale::kAdditive);
+  EXPECT_EQ(mass.distribution.stddev, 0.01);
+  EXPECT_THAT(study.resolved_yaml, Not(HasSubstr("scale")));
+  ASSERT_TRUE(LoadStudyFromText("monte_carlo: {perturbations: {mass_kg: !Normal {mean: 0, stddev: 0.01, "
+                                "scale: additive}}}\n", "s.yaml", &study, &error))
+      << error;
+  EXPECT_EQ(Dispersion(study, PerturbationTarget::kMass).distribution.stddev, 0.01);
+}
+
+// The invalid-plant warning of perch validate reads the resolved spread, and says it was relative.
+TEST(StudyReaderRelativeTest, TheInvalidPlantWarningAppliesToTheResolvedSpread) {
+  Study study;
+  std::string error;
+  ASSERT_TRUE(LoadStudyFromText("monte_carlo: {perturbations: {mass_kg: !Normal {mean: 0, stddev: 0.5, "
+                                "scale: relative}}}\n", "s.yaml", &study, &error))
+      << error;
+  const std::vector<std::string> warnings = DispersionWarnings(study.vehicle, study.monte_carlo.perturbations);
+  std::string all;
+  for (const std::string& line : warnings) all += line + "\n";
+  EXPECT_THAT(all, HasSubstr("monte_carlo.perturbations.mass_kg = Normal{mean: 0, stddev: 0.5} relative to "
+                                     "the nominal 0.235 = Normal{mean: 0, stddev: 0.1175} additive can leave no "
+                                     "physical plant"));
+}
+
+TEST(StudyReaderRelativeTest, RefusedWhereThereIsNoPositiveNominalValue) {
+  EXPECT_THAT(LoadError("monte_carlo: {perturbations: {z0_m: !Uniform {min: -1, max: 1, scale: relative}}}\n"),
+              HasSubstr("monte_carlo.perturbations.z0_m.scale = relative. Violated constraint: a plant parameter"));
+  EXPECT_THAT(LoadError("monte_carlo: {perturbations: {wind_u_mps: !Fixed {value: 0.1, scale: relative}}}\n"),
+              HasSubstr("wind_u_mps.scale = relative. Violated constraint"));
+  EXPECT_THAT(LoadError("monte_carlo: {perturbations: {mass_kg: !Normal {mean: 0, stddev: 0, scale: relative}}}\n"),
+              HasSubstr("stddev = 0. Violated constraint: stddev > 0"));
+  EXPECT_THAT(LoadError("monte_carlo: {perturbations: {mass_kg: !Normal {mean: 0, stddev: 1, scale: half}}}\n"),
+              HasSubstr("mass_kg.scale = half. Violated constraint: one of additive, relative"));
 }
 
 }  // namespace

@@ -4,6 +4,10 @@ perch_test(baseline_test SOURCES baseline_test.cc LIBS perch_reports GTest::gmoc
 perch_test(gate_test SOURCES gate_test.cc LIBS perch_reports GTest::gmock)
 perch_test(gate_record_test SOURCES gate_record_test.cc LIBS perch_reports GTest::gmock)
 perch_test(json_fields_test SOURCES json_fields_test.cc LIBS perch_reports GTest::gmock)
+# The study format (reports/study_schema.h): the schema agrees with the loader's tables, and
+# docs/study.schema.json and docs/study-format.md are what `perch schema` prints now.
+perch_test(study_schema_test SOURCES study_schema_test.cc LIBS perch_reports GTest::gmock)
+add_test(NAME study_format_docs_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_format_docs_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
 # perch mc through the CLI: kill -9 and --resume, a changed study, a non-empty folder, a full disk
 # (tests/reports/mc_interrupt_test.sh); mpirun -np 2 and --shard + merge against the threaded run.
 add_test(NAME mc_interrupt_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mc_interrupt_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})

@@ -319,5 +319,31 @@ TEST(ConfigReaderTest, ChildMapsRecordTheirResolvedValuesUnderTheirKey) {
   EXPECT_EQ(vehicle.Location("mass_kg"), "f.yaml:2");
 }
 
+// What LogReadsTo records is what the reader asked for: how the schema learns a controller's options.
+TEST(ConfigReaderTest, LogsEachReadWithTypeDefaultEnumNamesAndConstraints) {
+  Reader r("gain: 2\n");
+  std::vector<ReadRecord> log;
+  r.root.LogReadsTo(&log);
+  double gain = 1.5;
+  std::int64_t steps = 7;
+  bool on = true;
+  std::string label = "x";
+  r.root.Read("gain", &gain);
+  r.root.Require("gain", gain >= 0, gain, "gain >= 0");
+  r.root.Read("steps", &steps);
+  r.root.Read("on", &on);
+  r.root.Read("label", &label);
+  ASSERT_EQ(log.size(), 4u);
+  EXPECT_EQ(log[0].key, "gain");
+  EXPECT_EQ(log[0].type, "number");
+  EXPECT_EQ(log[0].default_text, "2");  // the value it holds after the read
+  EXPECT_EQ(log[0].constraints, std::vector<std::string>{"gain >= 0"});
+  EXPECT_EQ(log[1].type, "integer");
+  EXPECT_EQ(log[1].default_text, "7");
+  EXPECT_EQ(log[2].type, "boolean");
+  EXPECT_EQ(log[3].type, "text");
+  EXPECT_TRUE(log[3].constraints.empty());
+}
+
 }  // namespace
 }  // namespace perch

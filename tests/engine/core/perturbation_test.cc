@@ -143,5 +143,17 @@ TEST(PerturbationTest, RatioDispersionsMoveTheRotorSpeedLimits) {
   EXPECT_NEAR(combined.MaxRotorSpeed(), std::sqrt(2.0 * hover_N / nominal.thrust_coefficient_Ns2), 1e-12);
 }
 
+TEST(PerturbationTest, NominalValueIsThePlantParameterAndNoneForStateOrAir) {
+  VehicleParams v;
+  EXPECT_EQ(NominalValue(v, PerturbationTarget::kMass), v.mass_kg);
+  EXPECT_EQ(NominalValue(v, PerturbationTarget::kInertia), v.inertia_kgm2);
+  EXPECT_EQ(NominalValue(v, PerturbationTarget::kMaxThrustRatio), v.max_thrust_ratio);
+  EXPECT_EQ(NominalValue(v, PerturbationTarget::kDrag), v.drag_coefficient_Nspm);
+  for (std::size_t i = 0; i < kPerturbationCount; ++i) {
+    const auto t = static_cast<PerturbationTarget>(i);
+    EXPECT_EQ(NominalValue(v, t).has_value(), IsVehicleParameter(t)) << ToString(t);
+  }
+}
+
 }  // namespace
 }  // namespace perch

@@ -331,5 +331,30 @@ TEST(DistributionTest, ToStringNumbersRoundTripExactly) {
   }
 }
 
+TEST(DistributionScaledTest, MultipliesEveryParameterOfItsKind) {
+  const Distribution t = Distribution::TruncatedNormal(0.1, 0.2, -0.3, 0.4).Scaled(2.0);
+  EXPECT_EQ(t.mean, 0.2);
+  EXPECT_EQ(t.stddev, 0.4);
+  EXPECT_EQ(t.min, -0.6);
+  EXPECT_EQ(t.max, 0.8);
+  EXPECT_EQ(Distribution::Fixed(0.5).Scaled(0.5).value, 0.25);
+  const Distribution u = Distribution::Uniform(-1, 3).Scaled(0.25);
+  EXPECT_EQ(u.min, -0.25);
+  EXPECT_EQ(u.max, 0.75);
+  EXPECT_EQ(u.mean, 0.0);  // not a parameter of a uniform: untouched
+}
+
+TEST(DistributionScaledTest, NamesTheParametersOfEachKind) {
+  for (const auto& entry : kDistributionKindNames) {
+    Distribution d;
+    d.kind = entry.value;
+    EXPECT_FALSE(ParameterNames(entry.value).empty()) << entry.name;
+    for (const std::string_view name : ParameterNames(entry.value)) EXPECT_NE(ParameterOf(&d, name), nullptr) << name;
+  }
+  Distribution normal = Distribution::Normal(0, 1);
+  EXPECT_EQ(ParameterOf(&normal, "min"), nullptr);
+  EXPECT_EQ(ParameterOf(&normal, "stddev"), &normal.stddev);
+}
+
 }  // namespace
 }  // namespace perch
