@@ -716,8 +716,11 @@ void ReadPerturbations(ConfigMap perturbations, const VehicleParams& vehicle, Mo
       spec.nominal = *NominalValue(vehicle, target);
     }
     std::string error;
-    if (!CheckDispersionIsPhysicalSomewhere(vehicle, target, spec.distribution, perturbations.KeyPath(key),
-                                            &error)) {
+    const std::string shown = spec.scale == DispersionScale::kRelative
+                                  ? perturbations.KeyPath(key) + " (scale: relative, times the nominal " +
+                                        FormatDouble(spec.nominal) + ")"
+                                  : perturbations.KeyPath(key);
+    if (!CheckDispersionIsPhysicalSomewhere(vehicle, target, spec.distribution, shown, &error)) {
       perturbations.Fail(key, error);
     }
     mc->perturbations.push_back(spec);
@@ -1284,8 +1287,11 @@ std::vector<LoaderOnlyRule> LoaderOnlyRules() {
       {"names", "Study, controller and case names are plain file names (at most 100 bytes; no slash, backslash, "
                 "comma, quote or control character; not . or ..), a study name of letters, digits, _ . - only; "
                 "controller names and case names unique."},
-      {"distribution", "A distribution's min < max, stddev > 0, and a truncated normal keeps a probability mass >= "
-                       "1e-12 inside [min, max]."},
+      {"tags", "A map in a distribution position carries its tag (!Uniform {min, max}) or a distribution: key. "
+               "The schema also accepts the bare parameters, because editors that drop custom tags "
+               "(yaml-language-server) check only the map under the tag."},
+      {"distribution", "A distribution's min < max (and max - min finite), and a truncated normal keeps a "
+                       "probability mass >= 1e-12 inside [min, max]."},
       {"relative", "scale: relative only on a plant parameter (mass_kg ... drag_coefficient_Nspm) whose nominal "
                    "value is > 0."},
       {"plant", "A dispersion or sweep axis must leave a physical plant that can hover for some of its values "

@@ -181,6 +181,14 @@ void AddDistributionDefs(Json* defs) {
                      {"additionalProperties", false}});
   }
   forms.push_back({{"description", "a plain map naming its kind"}, {"oneOf", plain}});
+  // yaml-language-server drops a custom tag and checks the map under it (yaml.customTags): so that
+  // editors do not flag every `!Uniform {min, max}`, the bare parameters of a kind pass too. perch
+  // itself wants the tag or `distribution:` there (the loader-only rule "tags").
+  Json bare = Json::array();
+  for (const EnumName<DistributionKind>& kind : kDistributionKindNames) {
+    bare.push_back(Ref("distribution." + std::string(kind.name)));
+  }
+  forms.push_back({{"description", "the parameters under a tag, as editors that drop tags see them"}, {"oneOf", bare}});
   (*defs)["distribution"] = {{"description", "a number, a tagged map (!Uniform {min, max}) or a map with "
                                               "distribution: <kind>; additive unless scale: relative"},
                              {"anyOf", forms}};
@@ -191,7 +199,7 @@ Json PerturbationsSchema(const StudyFormatSpec& format) {
   for (const FieldSpec& target : format.perturbation_targets) {
     const FieldSpec field = TargetField(target);
     Json p = Ref("distribution");
-    p["description"] = field.description + (field.unit.empty() ? "" : " (" + field.unit + ")");
+    p["description"] = field.description;
     if (!field.unit.empty()) p["x-unit"] = field.unit;
     properties[field.key] = p;
   }
@@ -241,7 +249,7 @@ Json ControllerSchema(const StudyFormatSpec& format) {
   return {{"type", "object"},
           {"description", "one controller variant: name, type and the type's options"},
           {"properties", properties},
-          {"required", {"name", "type"}},
+          {"required", Json::array({"name", "type"})},
           {"allOf", by_type},
           {"unevaluatedProperties", false}};
 }
@@ -272,6 +280,7 @@ Json RootProperties(const StudyFormatSpec& format) {
   for (const SectionSpec& section : format.sections) {
     if (section.path.find('.') != std::string::npos) continue;
     properties[section.path] = Ref(DefName(section.path));
+    properties[section.path]["description"] = section.description;
   }
   for (std::size_t i = 1; i < format.root.size(); ++i) add_root(format.root[i]);
   return properties;
@@ -310,23 +319,41 @@ Json StudySchema() {
 std::string Code(const std::string& text) { return "`" + text + "`"; }
 
 // A JSON value as the page shows it (strings bare).
-std::string Shown(const Json& value) { return value.is_string() ? value.get<std::string>() : value.dump(); }
+std::string Shown(const Json& value) {
+  if (value.is_string()) return value.get<std::string>().empty() ? "\"\"" : value.get<std::string>();
+  return value.is_number_float() ? FormatDouble(value.get<double>()) : value.dump();
+}
 
-// "section.simulation.solver" -> the page's anchor of that section's heading.
-std::string SectionLink(const std::string& ref) {
-  std::string def = ref.substr(ref.rfind('/') + 1);
+// The page's heading of a $defs entry: a section's path, or the heading of the parts read in code.
+std::string HeadingOf(const std::string& def) {
+  if (def == "perturbations") return "monte_carlo.perturbations";
+  if (def == "envelope_tolerances" || def == "quantile_tolerances") return "gate.envelope_tolerances";
+  if (def == "controller") return "controllers[]";
+  if (def == "case") return "cases[]";
+  if (def.starts_with("distribution")) return "Distributions";
   std::string label = def.starts_with("section.") ? def.substr(8) : def;
   const std::size_t item = label.find(".item");
   if (item != std::string::npos) label.replace(item, 5, "[]");
+  return label;
+}
+
+// A link to the heading of `ref` ("#/$defs/section.simulation.solver"), with GitHub's anchor.
+std::string SectionLink(const std::string& ref) {
+  const std::string label = HeadingOf(ref.substr(ref.rfind('/') + 1));
   std::string anchor;
   for (const char c : label) {
-    if (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-') anchor += c;
+    if (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-') {
+      anchor += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    }
   }
   return "[" + Code(label) + "](#" + anchor + ")";
 }
 
 std::string TypeText(const Json& p) {
-  if (p.contains("$ref")) return "map: " + SectionLink(p["$ref"]);
+  if (p.contains("$ref")) {
+    const std::string ref = p["$ref"];
+    return (ref.ends_with("/distribution") ? "distribution: " : "map: ") + SectionLink(ref);
+  }
   if (p.contains("enum")) {
     std::string names;
     for (const Json& name : p["enum"]) names += (names.empty() ? "" : ", ") + Code(name.get<std::string>());
@@ -406,12 +433,13 @@ std::string EditorSection(const Json& defs) {
   if (!tags.empty()) tags.erase(tags.size() - 2, 1);  // the last comma
   return "## Editors\n\n"
          "Every shipped config starts with `# yaml-language-server: $schema=../docs/study.schema.json`, so editors "
-         "that use yaml-language-server (VS Code's YAML extension, Neovim with yamlls, Helix, Zed) complete and check "
+         "that use yaml-language-server (VS Code's YAML extension, Neovim's yamlls) complete and check "
          "keys. Put the same first line, with the path to this repository's `docs/study.schema.json`, in a study of "
          "your own. The language server must be told about perch's tags, or it reports them as unknown; in VS Code's "
          "`settings.json` (for yamlls in Neovim, the same list under `settings.yaml.customTags`):\n\n"
          "```json\n\"yaml.customTags\": [\n" + tags + "]\n```\n\n"
-         "The server checks a tagged map against the schema's tag form above.\n\n";
+         "The server then drops the tag and checks the map under it, which the schema takes as the bare "
+         "parameters of a distribution; perch itself needs the tag there (rule **tags** below).\n\n";
 }
 
 std::string StudyFormatPage(const Json& schema) {
@@ -429,10 +457,7 @@ std::string StudyFormatPage(const Json& schema) {
   out += "## Top level\n\n" + PropertyTable(schema["properties"]);
   for (const auto& [name, def] : defs.items()) {
     if (!name.starts_with("section.")) continue;
-    std::string label = name.substr(8);
-    const std::size_t item = label.find(".item");
-    if (item != std::string::npos) label.replace(item, 5, "[]");
-    out += "## " + label + "\n\n" + def.value("description", "") + ".\n\n" + PropertyTable(def["properties"]);
+    out += "## " + HeadingOf(name) + "\n\n" + def.value("description", "") + ".\n\n" + PropertyTable(def["properties"]);
   }
   out += "## controllers[]\n\n" + defs["controller"]["description"].get<std::string>() +
          ". Keys of every entry (`name` and `type` are required):\n\n" + PropertyTable(defs["controller"]["properties"]);

@@ -31,7 +31,6 @@ namespace perch {
 namespace {
 
 using ::testing::HasSubstr;
-using ::testing::Not;
 
 // A sweep needs one axis; with it, every section of a study is present in the resolved form.
 constexpr const char* kAxis = "{target: u0_mps, min: -0.1, max: 0.1, points: 5}";
@@ -387,7 +386,9 @@ TEST(StudyReaderRelativeTest, AdditiveIsTheDefaultAndWritesNoScale) {
   const PerturbationSpec& mass = Dispersion(study, PerturbationTarget::kMass);
   EXPECT_EQ(mass.scale, DispersionScale::kAdditive);
   EXPECT_EQ(mass.distribution.stddev, 0.01);
-  EXPECT_THAT(study.resolved_yaml, Not(HasSubstr("scale")));
+  const YAML::Node written = YAML::Load(study.resolved_yaml)["monte_carlo"]["perturbations"]["mass_kg"];
+  ASSERT_TRUE(written.IsMap());
+  EXPECT_FALSE(written["scale"]) << study.resolved_yaml;
   ASSERT_TRUE(LoadStudyFromText("monte_carlo: {perturbations: {mass_kg: !Normal {mean: 0, stddev: 0.01, "
                                 "scale: additive}}}\n", "s.yaml", &study, &error))
       << error;

@@ -16,8 +16,10 @@ import glob
 import json
 import os
 import re
+import shutil
 import subprocess
 import sys
+import tempfile
 
 import jsonschema
 import yaml
@@ -35,13 +37,9 @@ LOADER_ONLY = {
     "cases_file_empty_name.yaml": "files",
     "cases_file_is_folder.yaml": "files",
     "controller_name_with_comma.yaml": "names",
-    "deep_nesting.yaml": "yaml",
     "duplicate_controller.yaml": "names",
     "duplicate_key.yaml": "yaml",
-    "far_wall.yaml": "plan",
-    "fast_start.yaml": "plan",
     "flight_computer_delay_without_rate.yaml": "plan",
-    "infinite_tolerance.yaml": "yaml",
     "lhs_out_of_memory.yaml": "samples",
     "lhs_too_many.yaml": "samples",
     "long_study_name.yaml": "names",
@@ -49,18 +47,19 @@ LOADER_ONLY = {
     "missing_cases_file.yaml": "files",
     "name_with_path.yaml": "names",
     "nan_inertia.yaml": "yaml",
-    "overflowing_integer.yaml": "yaml",
     "relative_on_initial_state.yaml": "relative",
+    "relative_zero_nominal.yaml": "relative",
     "relative_mass_nonphysical_everywhere.yaml": "plant",
+    "seed_beyond_uint64.yaml": "yaml",
     "start_below_floor.yaml": "plan",
     "sweep_axis_cannot_hover.yaml": "plant",
     "sweep_axis_nonphysical.yaml": "plant",
     "thrust_ratio_cannot_hover_everywhere.yaml": "plant",
     "thrust_ratio_invalid_by_two_regions.yaml": "plant",
     "tiny_trace_interval.yaml": "plan",
-    "two_documents.yaml": "yaml",
-    "underflowing_number.yaml": "yaml",
+    "truncated_no_mass.yaml": "distribution",
     "uniform_inverted.yaml": "distribution",
+    "untagged_distribution_map.yaml": "tags",
     "wind_without_drag.yaml": "wind",
 }
 
@@ -171,14 +170,19 @@ def main():
         "controllers: [{name: A, type: gtc, position_gain_Npm: 1}]": True,
         "controllers: [{name: A, type: mod, gain_intervals: 100}]": False,  # a tvlqr option on mod
     }
+    work = tempfile.mkdtemp()
     for text, valid in forms.items():
         document = load(text)
         if bool(not errors_of(validator, document)) != valid:
             failures.append(f"{text}: the schema {'refuses' if valid else 'accepts'} it ({document})")
-        run = subprocess.run([perch, "validate", "/dev/stdin"], input=text + "\n", capture_output=True, text=True)
+        study = os.path.join(work, "form.yaml")
+        with open(study, "w", encoding="utf-8") as f:
+            f.write(text + "\n")
+        run = subprocess.run([perch, "validate", study], capture_output=True, text=True)
         if (run.returncode == 0) != valid:
             failures.append(f"{text}: perch validate exited {run.returncode}: {run.stderr.strip()}")
 
+    shutil.rmtree(work)
     for failure in failures:
         print("FAIL:", failure)
     print(f"{len(shipped)} shipped configs, {len(hostile)} hostile configs ({len(LOADER_ONLY)} loader-only), "

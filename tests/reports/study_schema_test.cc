@@ -91,7 +91,8 @@ TEST(StudySchemaTest, TopLevelKeysAreTheLoaders) {
     known.insert(key);
   }
   std::set<std::string> schema_keys;
-  for (const auto& [key, value] : Schema()["properties"].items()) schema_keys.insert(key);
+  const Json schema = Schema();
+  for (const auto& [key, value] : schema["properties"].items()) schema_keys.insert(key);
   EXPECT_EQ(schema_keys, known);
 }
 
