@@ -116,6 +116,8 @@ inline constexpr DistributionTag kDistributionTags[] = {
 
 // A controller type and the options its factory reads (logged from the factory itself, run on an
 // empty entry: key, type, default, enum names, and the constraints it checks as bounds or words).
+// An option a factory reads only under a condition its defaults do not meet would be missed: a
+// factory reads every key unconditionally (the registry's RejectUnknownKeys needs that anyway).
 struct ControllerTypeSpec {
   std::string type;
   std::vector<FieldSpec> options;
