@@ -424,7 +424,7 @@ const std::vector<Field<MonteCarloSpec>>& MonteCarloFields() {
       Nested<M>(Spec("perturbations")
                     .About("a distribution per perturbation target (a number, !Uniform {min, max}, "
                            "!Gaussian {mean, stddev}, !TruncatedGaussian {mean, stddev, min, max}, !Fixed "
-                           "{value})")),
+                           "{value}); additive deltas unless scale: relative (fractions of the nominal value)")),
   };
   return fields;
 }
