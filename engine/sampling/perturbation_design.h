@@ -15,6 +15,10 @@
 namespace perch {
 
 struct PerturbationSpec {
+  PerturbationSpec() = default;
+  // An additive dispersion ({target, distribution}, as most code builds one): `written` is the same.
+  PerturbationSpec(PerturbationTarget t, const Distribution& d) : target(t), distribution(d), written(d) {}
+
   PerturbationTarget target = PerturbationTarget::kU0;
   Distribution distribution;  // of the delta added to the nominal value, in the target's unit
   // As the study wrote it: with kRelative, `written` holds fractions of the nominal value and
