@@ -17,6 +17,7 @@ add_library(perch_cli STATIC
   replay_command.cc
   merge_command.cc
   sweep_command.cc
+  ablate_command.cc
   report_command.cc
   gate_command.cc
   sensitivity_command.cc

@@ -13,6 +13,7 @@ void AddMcCommand(CLI::App& app, const CliContext& context, CommandList* command
 void AddReplayCommand(CLI::App& app, const CliContext& context, CommandList* commands);
 void AddMergeCommand(CLI::App& app, const CliContext& context, CommandList* commands);
 void AddSweepCommand(CLI::App& app, const CliContext& context, CommandList* commands);
+void AddAblateCommand(CLI::App& app, const CliContext& context, CommandList* commands);
 void AddReportCommand(CLI::App& app, const CliContext& context, CommandList* commands);
 void AddGateCommand(CLI::App& app, const CliContext& context, CommandList* commands);
 void AddSensitivityCommand(CLI::App& app, const CliContext& context, CommandList* commands);

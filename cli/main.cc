@@ -58,6 +58,7 @@ int Main(int argc, char** argv) {
   AddReplayCommand(app, context, &commands);
   AddMergeCommand(app, context, &commands);
   AddSweepCommand(app, context, &commands);
+  AddAblateCommand(app, context, &commands);
   AddReportCommand(app, context, &commands);
   AddGateCommand(app, context, &commands);
   AddSensitivityCommand(app, context, &commands);

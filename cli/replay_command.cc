@@ -110,7 +110,8 @@ int RunReplayCommand(const ReplayArguments& args) {
   layout.controller_names.clear();
   for (std::size_t k : controllers) {
     std::vector<TraceRow> trace;
-    const RunResult result = RunOne(study, k, sample.perturbation, sample.run_index, &simulator, &trace);
+    const ControllerSpec& controller = sample.controllers ? sample.controllers->at(k) : study.controllers[k];
+    const RunResult result = RunOne(study, controller, sample.perturbation, sample.run_index, &simulator, &trace);
     const std::string file = ReplayFile(study, args, k, controllers.size());
     if (!EnsureParentOrComplain(file) || !WriteTableOrComplain(file, TraceCsv(trace), TraceSchema())) {
       return kExitRuntimeFailure;

@@ -71,6 +71,7 @@ int RunSweepCommand(const SweepArguments& args, const CliContext& context) {
     std::cerr << "perch: " << error << "\n";
     return kExitRuntimeFailure;
   }
+  if (!result.seed_notice.empty()) std::cerr << "perch sweep: notice: " << result.seed_notice << "\n";
   for (std::size_t k = 0; result.seeded && k < study.controllers.size(); ++k) {
     if (result.seed.models[k]) continue;
     std::cerr << "perch sweep: " << study.controllers[k].name << ": no sensitivity seed (" << result.seed.notes[k]

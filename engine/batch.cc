@@ -44,8 +44,10 @@ BatchReport RunBatch(const Study& study, const std::function<Perturbation(std::u
           const std::uint64_t index = options.first_sample + begin + j;
           perturbations[j] = draw(index);
           const std::uint64_t run_index = options.run_index ? options.run_index(index) : index;
+          const std::vector<ControllerSpec>& controllers =
+              options.controllers ? options.controllers(index) : study.controllers;
           for (std::size_t k = 0; k < variants; ++k) {
-            results[j * variants + k] = RunOne(study, k, perturbations[j], run_index, &simulator);
+            results[j * variants + k] = RunOne(study, controllers.at(k), perturbations[j], run_index, &simulator);
           }
         }
       });

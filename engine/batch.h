@@ -10,6 +10,7 @@
 #include <functional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "engine/run.h"
 #include "engine/study.h"
@@ -34,6 +35,9 @@ struct BatchOptions {
   // The run index of sample i (RunOne's `run_index`, which selects a discrete flight computer's
   // sensor noise); null: i itself. A sweep numbers its runs by grid point (sweeps/grid.h).
   std::function<std::uint64_t(std::uint64_t)> run_index;
+  // The controller entries sample i runs through (as many as the study's, in its order); null: the
+  // study's. A sweep over a controller option builds them per grid point (sweeps/grid.h).
+  std::function<const std::vector<ControllerSpec>&(std::uint64_t)> controllers;
 };
 
 enum class SinkVerdict { kContinue, kStop, kFailed };

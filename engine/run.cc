@@ -18,7 +18,12 @@ void MarkCannotHover(const std::string& constraint, Outcome* outcome) {
 
 RunResult RunOne(const Study& study, std::size_t controller_index, const Perturbation& perturbation,
                  std::uint64_t run_index, Simulator* simulator, std::vector<TraceRow>* trace) {
-  const ClosedLoop loop = MakeClosedLoop(study, controller_index, perturbation, run_index);
+  return RunOne(study, study.controllers.at(controller_index), perturbation, run_index, simulator, trace);
+}
+
+RunResult RunOne(const Study& study, const ControllerSpec& controller, const Perturbation& perturbation,
+                 std::uint64_t run_index, Simulator* simulator, std::vector<TraceRow>* trace) {
+  const ClosedLoop loop = MakeClosedLoop(study, controller, perturbation, run_index);
   RunResult result;
   std::string error;
   if (!loop.plant.IsPhysical(&error, "plant")) {
@@ -29,7 +34,7 @@ RunResult RunOne(const Study& study, std::size_t controller_index, const Perturb
     result.outcome.kind = OutcomeKind::kInvalidSample;
     result.outcome.message = "sampled wind is not physical: " + error;
   } else {
-    result.outcome = simulator->Run(loop, MakeInitialState(study, controller_index, perturbation),
+    result.outcome = simulator->Run(loop, MakeInitialState(study, controller, perturbation),
                                     study.simulation.max_time_s, trace, study.simulation.trace_interval_s);
     if (!loop.plant.CanHover(&error, "plant")) MarkCannotHover(error, &result.outcome);
   }

@@ -17,5 +17,8 @@ struct RunResult {
 // `run_index`: the sample index of a Monte Carlo run, the case index of a case (MakeClosedLoop).
 RunResult RunOne(const Study& study, std::size_t controller_index, const Perturbation& perturbation,
                  std::uint64_t run_index, Simulator* simulator, std::vector<TraceRow>* trace = nullptr);
+// The same with the controller entry given instead of the study's (MakeClosedLoop).
+RunResult RunOne(const Study& study, const ControllerSpec& controller, const Perturbation& perturbation,
+                 std::uint64_t run_index, Simulator* simulator, std::vector<TraceRow>* trace = nullptr);
 
 }  // namespace perch

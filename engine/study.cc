@@ -11,9 +11,13 @@ int Study::FindController(const std::string& controller_name) const {
 
 ClosedLoop MakeClosedLoop(const Study& study, std::size_t controller_index, const Perturbation& perturbation,
                           std::uint64_t run_index) {
+  return MakeClosedLoop(study, study.controllers.at(controller_index), perturbation, run_index);
+}
+
+ClosedLoop MakeClosedLoop(const Study& study, const ControllerSpec& spec, const Perturbation& perturbation,
+                          std::uint64_t run_index) {
   ClosedLoop loop;
   loop.plan = &study.plan;
-  const ControllerSpec& spec = study.controllers.at(controller_index);
   loop.controller = spec.controller.get();
   loop.mixer = spec.mixer;
   loop.flight_computer = &spec.flight_computer;
@@ -29,7 +33,11 @@ ClosedLoop MakeClosedLoop(const Study& study, std::size_t controller_index, cons
 }
 
 State MakeInitialState(const Study& study, std::size_t controller_index, const Perturbation& perturbation) {
-  return PerturbedInitialState(study.plan, study.controllers.at(controller_index).initial_rotors_radps, perturbation);
+  return MakeInitialState(study, study.controllers.at(controller_index), perturbation);
+}
+
+State MakeInitialState(const Study& study, const ControllerSpec& controller, const Perturbation& perturbation) {
+  return PerturbedInitialState(study.plan, controller.initial_rotors_radps, perturbation);
 }
 
 }  // namespace perch

@@ -7,10 +7,12 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "controllers/controller.h"
+#include "engine/ablation_spec.h"
 #include "engine/gate_spec.h"
 #include "engine/core/perturbation.h"
 #include "engine/core/plan.h"
@@ -27,7 +29,10 @@ struct ControllerSpec {
   std::string type;  // registry name ("gtc")
   std::shared_ptr<const Controller> controller;
   MixerKind mixer = MixerKind::kPerRotorClip;  // `mixer:` (controllers/mixer.h)
-  RotorSpeeds initial_rotors_radps{};  // from simulation.initial_rotors, through this entry's mixer
+  // The entry's own `initial_rotors:` when it has one (the ablation's variants do), else none: the
+  // study's simulation.initial_rotors.
+  std::optional<InitialRotors> initial_rotors;
+  RotorSpeeds initial_rotors_radps{};  // from initial_rotors or simulation.initial_rotors, through this entry's mixer
   // This entry's own `flight_computer:` if it has one (replacing the study's whole), else the study's.
   FlightComputer flight_computer;
 };
@@ -60,6 +65,7 @@ struct Study {
   bool has_monte_carlo_perturbations() const { return !monte_carlo.perturbations.empty(); }
   GateSpec gate;                 // `gate:`, how `perch gate` judges a controller change
   SweepSpec sweep;               // `sweep:`; empty axes without one (perch sweep needs it)
+  AblationSpec ablation;         // `ablation:`, what perch ablate runs without options
 
   Plan plan;                        // built from vehicle and plan_options at load time
   std::string resolved_yaml;        // every value used, defaults included
@@ -73,7 +79,12 @@ struct Study {
 // Monte Carlo run, the case index of a case) selects the sensor noise of a discrete flight computer.
 ClosedLoop MakeClosedLoop(const Study& study, std::size_t controller_index, const Perturbation& perturbation,
                           std::uint64_t run_index = 0);
+// The same with the controller entry given (a sweep over a controller option builds one per grid
+// point, sweeps/grid.h); everything else is the study's.
+ClosedLoop MakeClosedLoop(const Study& study, const ControllerSpec& controller, const Perturbation& perturbation,
+                          std::uint64_t run_index = 0);
 // The controller's planned start (its own initial rotor speeds) plus the sample's errors.
 State MakeInitialState(const Study& study, std::size_t controller_index, const Perturbation& perturbation);
+State MakeInitialState(const Study& study, const ControllerSpec& controller, const Perturbation& perturbation);
 
 }  // namespace perch

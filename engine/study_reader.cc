@@ -454,7 +454,9 @@ const std::vector<Field<SweepSpec>>& SweepFields() {
 const std::vector<Field<SweepAxis>>& SweepAxisFields() {
   using A = SweepAxis;
   static const std::vector<Field<A>> fields = {
-      Nested<A>(Spec("target").About("a perturbation target, e.g. u0_mps")),
+      Nested<A>(Spec("target").About("a perturbation target, e.g. u0_mps (an additive error), or a numeric option "
+                                     "of one controller, e.g. controllers.Mod.position_gain_Npm (absolute values; "
+                                     "only that variant changes)")),
       Bind<A>(&A::min, Spec("min").About("first grid value (in the target's unit)")),
       Bind<A>(&A::max, Spec("max").About("last grid value; > min")),
       Bind<A>(&A::points, Spec("points").About("grid points including both ends").AtLeast(2).AtMost(4097)),
@@ -476,6 +478,17 @@ const std::vector<Field<GateSpec>>& GateFields() {
                            "get worse (toward its nearest success bound; two_sided: either way)")),
       Bind<G>(&G::reference, Spec("reference").About("A/B gating: the reference controller")),
       Bind<G>(&G::candidate, Spec("candidate").About("A/B gating: the candidate controller")),
+  };
+  return fields;
+}
+
+const std::vector<Field<AblationSpec>>& AblationFields() {
+  using B = AblationSpec;
+  static const std::vector<Field<B>> fields = {
+      Bind<B>(&B::controller, Spec("controller").About("the controller variant perch ablate takes apart (its "
+                                                       "--controller replaces it); empty: --controller is needed")),
+      Bind<B>(&B::factorial, Spec("factorial").About("every combination of the modelling choices; false: one "
+                                                     "choice changed at a time against the variant as configured")),
   };
   return fields;
 }
@@ -539,6 +552,39 @@ void ReadFlightComputer(ConfigMap map, FlightComputer* computer) {
   }
 }
 
+// One entry of `controllers:` (`names`: the entries' names so far). Its initial rotor speeds are set
+// by the caller (SetInitialRotors), once the simulation section is known.
+ControllerSpec ReadControllerEntry(ConfigMap& entry, const ControllerContext& context,
+                                   const FlightComputer& default_computer, std::set<std::string>* names) {
+  ControllerSpec spec;
+  entry.Read("name", &spec.name);
+  entry.Read("type", &spec.type);
+  if (spec.name.empty()) entry.Fail("name", entry.KeyPath("name") + " is missing or empty. Expected a name");
+  if (spec.type.empty()) entry.Fail("type", entry.KeyPath("type") + " is missing or empty. Expected a controller type");
+  RequireName(entry, "name", entry.KeyPath("name"), spec.name);
+  RequireNewName(entry, "name", "controller", spec.name, names);
+  // An entry's own flight_computer replaces the study's whole; either way the entry's resolved
+  // form records the one it runs on (so the gate's per-controller hash sees it).
+  spec.flight_computer = entry.Has("flight_computer") ? FlightComputer{} : default_computer;
+  ReadFlightComputer(entry.Child("flight_computer"), &spec.flight_computer);
+  // Every type has a mixer (controllers/mixer.h): read here, so no factory can forget it.
+  entry.ReadEnum("mixer", &spec.mixer);
+  // An entry's own initial_rotors (the ablation's variants) replaces simulation.initial_rotors; read
+  // only when given, so an entry without it resolves as before (the study's value is recorded there).
+  if (entry.Has("initial_rotors")) {
+    InitialRotors rotors = InitialRotors::kPlan;
+    entry.ReadEnum("initial_rotors", &rotors);
+    spec.initial_rotors = rotors;
+  }
+  spec.controller = MakeController(spec.type, context, entry);
+  return spec;
+}
+
+void SetInitialRotors(const Study& study, ControllerSpec* spec) {
+  spec->initial_rotors_radps = InitialRotorSpeeds(spec->mixer, study.vehicle, study.plan,
+                                                  spec->initial_rotors.value_or(study.simulation.initial_rotors));
+}
+
 std::vector<ControllerSpec> ReadControllers(ConfigMap& root, const VehicleParams& nominal, const Plan& plan,
                                             const FlightComputer& default_computer) {
   std::vector<ControllerSpec> specs;
@@ -558,23 +604,7 @@ std::vector<ControllerSpec> ReadControllers(ConfigMap& root, const VehicleParams
       entries.emplace_back(defaults[i], "controllers[" + std::to_string(i) + "]", file, resolved[i]);
     }
   }
-  for (ConfigMap& entry : entries) {
-    ControllerSpec spec;
-    entry.Read("name", &spec.name);
-    entry.Read("type", &spec.type);
-    if (spec.name.empty()) entry.Fail("name", entry.KeyPath("name") + " is missing or empty. Expected a name");
-    if (spec.type.empty()) entry.Fail("type", entry.KeyPath("type") + " is missing or empty. Expected a controller type");
-    RequireName(entry, "name", entry.KeyPath("name"), spec.name);
-    RequireNewName(entry, "name", "controller", spec.name, &names);
-    // An entry's own flight_computer replaces the study's whole; either way the entry's resolved
-    // form records the one it runs on (so the gate's per-controller hash sees it).
-    spec.flight_computer = entry.Has("flight_computer") ? FlightComputer{} : default_computer;
-    ReadFlightComputer(entry.Child("flight_computer"), &spec.flight_computer);
-    // Every type has a mixer (controllers/mixer.h): read here, so no factory can forget it.
-    entry.ReadEnum("mixer", &spec.mixer);
-    spec.controller = MakeController(spec.type, context, entry);
-    specs.push_back(std::move(spec));
-  }
+  for (ConfigMap& entry : entries) specs.push_back(ReadControllerEntry(entry, context, default_computer, &names));
   return specs;
 }
 
@@ -690,31 +720,117 @@ MonteCarloSpec ReadMonteCarlo(ConfigMap map, const VehicleParams& vehicle) {
   return mc;
 }
 
+// Controller entry `entry` (its resolved form) built again with `options` (key, value as YAML text)
+// replacing its own, as ReadControllers builds an entry, with its initial rotor speeds. `path`
+// names the entry in messages. Throws ConfigError.
+ControllerSpec RebuildEntry(const Study& study, const YAML::Node& entry,
+                            const std::vector<std::pair<std::string, std::string>>& options, const std::string& path) {
+  YAML::Node copy = YAML::Clone(entry);
+  for (const auto& [key, value] : options) copy[key] = value;
+  YAML::Node resolved(YAML::NodeType::Map);
+  ConfigMap map(copy, path, std::make_shared<const std::string>(study.source), resolved);
+  std::set<std::string> names;
+  ControllerSpec spec = ReadControllerEntry(map, ControllerContext{study.vehicle, &study.plan}, study.flight_computer, &names);
+  SetInitialRotors(study, &spec);
+  return spec;
+}
+
+// The numeric options of a resolved controller entry (name and type aside), as a message lists them.
+std::string NumericOptions(const YAML::Node& entry) {
+  std::string list;
+  for (const auto& item : entry) {
+    const std::string key = item.first.Scalar();
+    double value = 0.0;
+    std::string why;
+    if (key == "name" || key == "type" || !item.second.IsScalar() || !ParseNumber(item.second.Scalar(), &value, &why)) {
+      continue;
+    }
+    list += (list.empty() ? "" : ", ") + key;
+  }
+  return list;
+}
+
+// What an axis over a controller option is checked against: the controllers read so far and their
+// resolved entries.
+struct AxisContext {
+  const Study& study;
+  YAML::Node controllers;  // the resolved `controllers:` sequence
+};
+
+// `target: controllers.<name>.<option>`: the variant must exist and the option be one of its numeric
+// options (its value as configured is kept, the point a gain map marks).
+void ReadControllerAxisTarget(ConfigMap& entry, const std::string& target, const AxisContext& context, SweepAxis* axis) {
+  const std::string rest = target.substr(std::string("controllers.").size());
+  const std::size_t dot = rest.rfind('.');
+  if (dot == std::string::npos || dot == 0 || dot + 1 == rest.size()) {
+    entry.Fail("target", entry.KeyPath("target") + " = " + target +
+                             ". Violated constraint: controllers.<controller name>.<option>, e.g. "
+                             "controllers.Mod.position_gain_Npm");
+  }
+  axis->controller = rest.substr(0, dot);
+  axis->option = rest.substr(dot + 1);
+  const int k = context.study.FindController(axis->controller);
+  if (k < 0) {
+    std::string known;
+    for (const ControllerSpec& c : context.study.controllers) known += (known.empty() ? "" : ", ") + c.name;
+    entry.Fail("target", entry.KeyPath("target") + " = " + target + ". Violated constraint: " + axis->controller +
+                             " is one of the study's controllers (" + known + ")");
+  }
+  const YAML::Node resolved = context.controllers[static_cast<std::size_t>(k)];
+  const YAML::Node value = resolved[axis->option];
+  std::string why;
+  if (axis->option == "name" || axis->option == "type" || !value || !value.IsScalar() ||
+      !ParseNumber(value.Scalar(), &axis->configured_value, &why)) {
+    entry.Fail("target", entry.KeyPath("target") + " = " + target + ". Violated constraint: " + axis->option +
+                             " is a numeric option of " + axis->controller + " (" + NumericOptions(resolved) + ")");
+  }
+}
+
+// Every grid value of a controller-option axis must build the controller (a gain >= 0, an integer
+// where the option is one): refused here, at load time, rather than mid-sweep.
+void RequireBuildableAxisValues(ConfigMap& entry, const SweepAxis& axis, const AxisContext& context) {
+  const int k = context.study.FindController(axis.controller);
+  const YAML::Node resolved = context.controllers[static_cast<std::size_t>(k)];
+  for (int i = 0; i < axis.points; ++i) {
+    const std::string value = FormatDouble(axis.Value(i));
+    try {
+      RebuildEntry(context.study, resolved, {{axis.option, value}}, "controllers." + axis.controller);
+    } catch (const ConfigError& e) {
+      entry.Fail("target", entry.KeyPath("target") + " = " + axis.TargetName() + " at grid value " + value +
+                               " (point " + std::to_string(i) + "): the controller refuses it: " + e.what());
+    }
+  }
+}
+
 // One entry of `sweep.axes`; `earlier` are the entries before it.
-SweepAxis ReadSweepAxis(ConfigMap& entry, const std::vector<SweepAxis>& earlier) {
+SweepAxis ReadSweepAxis(ConfigMap& entry, const std::vector<SweepAxis>& earlier, const AxisContext& context) {
   SweepAxis axis;
   auto read_target = [&] {
     std::string target;
     entry.Read("target", &target);
-    if (!FromString(target, &axis.target)) {
+    if (target.starts_with("controllers.")) {
+      ReadControllerAxisTarget(entry, target, context, &axis);
+    } else if (!FromString(target, &axis.target)) {
       entry.Fail("target", entry.KeyPath("target") + " = " + target +
-                               ". Violated constraint: a perturbation target such as u0_mps or z0_m");
+                               ". Violated constraint: a perturbation target such as u0_mps or z0_m, or a controller "
+                               "option such as controllers.Mod.position_gain_Npm");
     }
     for (const SweepAxis& other : earlier) {
-      if (other.target == axis.target) entry.Fail("target", "sweep target " + target + " is used twice");
+      if (other.TargetName() == axis.TargetName()) entry.Fail("target", "sweep target " + target + " is used twice");
     }
   };
   auto check_grid = [&] {
     entry.Require("min", std::isfinite(axis.min), axis.min, "min is finite");
     entry.Require("max", std::isfinite(axis.max) && axis.max > axis.min, axis.max, "max > min");
     CheckRange(entry, SpecOf(SweepAxisFields(), "points"), axis.points);
+    if (axis.sets_controller_option()) RequireBuildableAxisValues(entry, axis, context);
   };
   ReadFields(entry, SweepAxisFields(), &axis, {{"target", read_target}, {"points", check_grid}});
   entry.RejectUnknownKeys();
   return axis;
 }
 
-void ReadSweepAxes(ConfigMap& map, SweepSpec* sweep) {
+void ReadSweepAxes(ConfigMap& map, const AxisContext& context, SweepSpec* sweep) {
   if (!map.Has("axes")) map.Fail("axes", map.KeyPath("axes") + " is missing. Expected 1 or 2 axes such as "
                                         "[{target: u0_mps, min: -0.2, max: 0.2, points: 17}]");
   std::vector<ConfigMap> axes = map.ChildList("axes");
@@ -722,7 +838,7 @@ void ReadSweepAxes(ConfigMap& map, SweepSpec* sweep) {
     map.Fail("axes", map.KeyPath("axes") + " has " + std::to_string(axes.size()) +
                          " entries. Violated constraint: 1 or 2 axes");
   }
-  for (ConfigMap& entry : axes) sweep->axes.push_back(ReadSweepAxis(entry, sweep->axes));
+  for (ConfigMap& entry : axes) sweep->axes.push_back(ReadSweepAxis(entry, sweep->axes, context));
 }
 
 // inner_samples > 0 draws the monte_carlo perturbations that are not swept: there must be one.
@@ -731,7 +847,7 @@ void RequireInnerDesign(const ConfigMap& map, const SweepSpec& sweep, const Mont
   bool remaining = false;
   for (const PerturbationSpec& p : mc.perturbations) {
     bool swept = false;
-    for (const SweepAxis& a : sweep.axes) swept = swept || a.target == p.target;
+    for (const SweepAxis& a : sweep.axes) swept = swept || (!a.sets_controller_option() && a.target == p.target);
     remaining = remaining || (!swept && !p.distribution.IsFixed());
   }
   if (!remaining) {
@@ -744,7 +860,7 @@ void RequireInnerDesign(const ConfigMap& map, const SweepSpec& sweep, const Mont
 void RequireRefinableAxes(const ConfigMap& map, const SweepSpec& sweep) {
   for (const SweepAxis& a : sweep.axes) {
     map.Require("refinement_levels", (a.points - 1) % (1 << sweep.refinement_levels) == 0, sweep.refinement_levels,
-                "(points - 1) of every axis divisible by 2^refinement_levels (" + ToString(a.target) +
+                "(points - 1) of every axis divisible by 2^refinement_levels (" + a.TargetName() +
                     " has points = " + std::to_string(a.points) + ")");
   }
 }
@@ -754,6 +870,7 @@ void RequireRefinableAxes(const ConfigMap& map, const SweepSpec& sweep) {
 void RequirePhysicalAxes(ConfigMap& map, const SweepSpec& sweep, const VehicleParams& vehicle) {
   for (std::size_t i = 0; i < sweep.axes.size(); ++i) {
     const SweepAxis& a = sweep.axes[i];
+    if (a.sets_controller_option()) continue;  // not a perturbation: the plant stays nominal
     std::string error;
     if (!CheckDispersionIsPhysicalSomewhere(vehicle, a.target, Distribution::Uniform(a.min, a.max),
                                             map.KeyPath("axes") + "[" + std::to_string(i) + "] (" +
@@ -764,10 +881,10 @@ void RequirePhysicalAxes(ConfigMap& map, const SweepSpec& sweep, const VehiclePa
   }
 }
 
-SweepSpec ReadSweep(ConfigMap map, const MonteCarloSpec& mc, const VehicleParams& vehicle) {
+SweepSpec ReadSweep(ConfigMap map, const MonteCarloSpec& mc, const VehicleParams& vehicle, const AxisContext& context) {
   SweepSpec sweep;
   ReadFields(map, SweepFields(), &sweep,
-             {{"axes", [&] { ReadSweepAxes(map, &sweep); RequirePhysicalAxes(map, sweep, vehicle); }},
+             {{"axes", [&] { ReadSweepAxes(map, context, &sweep); RequirePhysicalAxes(map, sweep, vehicle); }},
               {"inner_samples", [&] { RequireInnerDesign(map, sweep, mc); }},
               {"refinement_levels", [&] { RequireRefinableAxes(map, sweep); }}});
   map.RejectUnknownKeys();
@@ -852,7 +969,7 @@ void RequireDragForWind(ConfigMap& root, const Study& study) {
     }
   }
   for (const SweepAxis& a : study.sweep.axes) {
-    if (IsWindParameter(a.target) && wind.empty()) wind = "sweep axis " + ToString(a.target);
+    if (!a.sets_controller_option() && IsWindParameter(a.target) && wind.empty()) wind = "sweep axis " + ToString(a.target);
   }
   if (!wind.empty() && (drag == nullptr || is_zero(drag->distribution))) {
     root.Fail("monte_carlo", wind + " sets a wind, but the plant has no drag for it to act through. Expected "
@@ -940,6 +1057,25 @@ void ReadGate(ConfigMap map, const std::vector<std::string>& controller_names, G
   ReadFields(map, GateFields(), gate,
              {{"envelope_tolerances", [&] { ReadEnvelopeTolerances(map.Child("envelope_tolerances"), gate); }}});
   RequireAbPair(map, controller_names, *gate);
+  map.RejectUnknownKeys();
+}
+
+// `ablation:` (engine/ablation_spec.h); its controller must be one of the study's.
+void ReadAblation(ConfigMap map, const Study& study, AblationSpec* ablation) {
+  ReadFields(map, AblationFields(), ablation, {{"controller", [&] {
+                                                 if (ablation->controller.empty() ||
+                                                     study.FindController(ablation->controller) >= 0) {
+                                                   return;
+                                                 }
+                                                 std::string known;
+                                                 for (const ControllerSpec& c : study.controllers) {
+                                                   known += (known.empty() ? "" : ", ") + c.name;
+                                                 }
+                                                 map.Fail("controller", map.KeyPath("controller") + " = " +
+                                                                            ablation->controller +
+                                                                            ". Violated constraint: one of the "
+                                                                            "study's controllers (" + known + ")");
+                                               }}});
   map.RejectUnknownKeys();
 }
 
@@ -1040,13 +1176,17 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
     resolved["cases_file"] = "";
   }
   study.monte_carlo = ReadMonteCarlo(root.Child("monte_carlo"), study.vehicle);
-  if (root.Has("sweep")) study.sweep = ReadSweep(root.Child("sweep"), study.monte_carlo, study.vehicle);
+  if (root.Has("sweep")) {
+    study.sweep = ReadSweep(root.Child("sweep"), study.monte_carlo, study.vehicle,
+                            AxisContext{study, root.resolved()["controllers"]});
+  }
   RequireDragForWind(root, study);
   if (root.Has("gate")) {
     std::vector<std::string> controller_names;
     for (const ControllerSpec& c : study.controllers) controller_names.push_back(c.name);
     ReadGate(root.Child("gate"), controller_names, &study.gate);
   }
+  if (root.Has("ablation")) ReadAblation(root.Child("ablation"), study, &study.ablation);
   study.gate.bounds = {study.success.min_normal_speed_mps, study.success.max_normal_speed_mps,
                        study.plan_options.target_z_m};
   root.RejectUnknownKeys();
@@ -1068,9 +1208,7 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
   }
   RequireLatinHypercubeMemory(root, study.monte_carlo);
 
-  for (ControllerSpec& spec : study.controllers) {
-    spec.initial_rotors_radps = InitialRotorSpeeds(spec.mixer, study.vehicle, study.plan, study.simulation.initial_rotors);
-  }
+  for (ControllerSpec& spec : study.controllers) SetInitialRotors(study, &spec);
   YAML::Emitter out;
   out << resolved;
   study.resolved_yaml = std::string(out.c_str()) + "\n";
@@ -1108,6 +1246,7 @@ const std::vector<SectionSpec>& StudySections() {
       Describe("sweep", "a grid over one or two perturbation targets (engine/sweep_spec.h)", SweepFields()),
       Describe("sweep.axes[]", "one swept target", SweepAxisFields()),
       Describe("gate", "how perch gate judges a controller change (engine/gate_spec.h)", GateFields()),
+      Describe("ablation", "which modelling choices perch ablate changes (engine/ablation_spec.h)", AblationFields()),
   };
   return sections;
 }
@@ -1126,6 +1265,26 @@ bool LoadStudyFromText(const std::string& yaml_text, const std::string& source_n
 bool LoadDerivedStudy(const Study& base, const StudyDerivation& derivation, Study* study, std::string* error) {
   YAML::Node doc = YAML::Load(base.resolved_yaml);
   for (const std::string& key : derivation.drop_sections) doc.remove(key);
+  if (!derivation.controller_copies.empty()) {
+    YAML::Node copies(YAML::NodeType::Sequence);
+    for (const StudyDerivation::ControllerCopy& c : derivation.controller_copies) {
+      YAML::Node copy;
+      bool found = false;
+      for (const YAML::Node& entry : doc["controllers"]) {
+        if (found || entry["name"].Scalar() != c.from) continue;
+        copy = YAML::Clone(entry);  // a fresh node: assigning into `entry` would write into the tree
+        found = true;
+      }
+      if (!found) {
+        *error = base.source + ": no controller " + c.from + " to copy";
+        return false;
+      }
+      copy["name"] = c.name;
+      for (const auto& [key, value] : c.options) copy[key] = value;
+      copies.push_back(copy);
+    }
+    doc["controllers"] = copies;
+  }
   for (const StudyDerivation::Controller& c : derivation.extra_controllers) {
     YAML::Node entry(YAML::NodeType::Map);
     entry["name"] = c.name;
@@ -1148,6 +1307,39 @@ bool LoadDerivedStudy(const Study& base, const StudyDerivation& derivation, Stud
   YAML::Emitter out;
   out << doc;
   return LoadStudyFromText(out.c_str(), base.source + derivation.source_suffix, study, error);
+}
+
+std::vector<std::pair<std::string, std::string>> ResolvedControllerOptions(const Study& study, std::size_t index) {
+  std::vector<std::pair<std::string, std::string>> options;
+  const YAML::Node doc = YAML::Load(study.resolved_yaml);
+  for (const auto& item : doc["controllers"][index]) {
+    if (item.second.IsScalar()) options.emplace_back(item.first.Scalar(), item.second.Scalar());
+  }
+  return options;
+}
+
+bool RebuildController(const Study& study, std::size_t index,
+                       const std::vector<std::vector<std::pair<std::string, std::string>>>& option_sets,
+                       std::vector<ControllerSpec>* specs, std::string* error) {
+  try {
+    const YAML::Node doc = YAML::Load(study.resolved_yaml);
+    const YAML::Node entry = doc["controllers"][index];
+    if (!entry || !entry.IsMap()) {
+      *error = study.source + ": the resolved study has no controller entry " + std::to_string(index);
+      return false;
+    }
+    specs->clear();
+    for (const auto& options : option_sets) {
+      specs->push_back(RebuildEntry(study, entry, options, "controllers." + study.controllers.at(index).name));
+    }
+    return true;
+  } catch (const ConfigError& e) {
+    *error = e.what();
+    return false;
+  } catch (const YAML::Exception& e) {
+    *error = study.source + ": the resolved study does not parse: " + e.what();
+    return false;
+  }
 }
 
 bool LoadStudyFromFile(const std::string& path, Study* study, std::string* error, const StudyOverrides& overrides) {

@@ -41,12 +41,32 @@ struct StudyDerivation {
     std::string name;
     std::vector<std::pair<std::string, double>> perturbation;  // target key, value; zeros left out
   };
+  // Replaces the study's controllers when not empty: copies of the entry named `from`, renamed, with
+  // `options` (key, value as YAML text) set (perch ablate's variants).
+  struct ControllerCopy {
+    std::string from;
+    std::string name;
+    std::vector<std::pair<std::string, std::string>> options;
+  };
   std::vector<std::string> drop_sections;
+  std::vector<ControllerCopy> controller_copies;
   std::vector<Controller> extra_controllers;
   std::vector<CaseEntry> cases;  // empty: no cases
   std::string source_suffix;     // appended to the base study's source in messages
 };
 bool LoadDerivedStudy(const Study& base, const StudyDerivation& derivation, Study* study, std::string* error);
+
+// The scalar keys of controller entry `index` as the study resolved them (name, type, mixer, every
+// option read, defaults included), in order, each with its value as text.
+std::vector<std::pair<std::string, std::string>> ResolvedControllerOptions(const Study& study, std::size_t index);
+
+// Controller `index` of `study` built again once per entry of `option_sets`, each a list of options
+// (key, value as YAML text) replacing the entry's own, as the loader builds a controller entry
+// (initial rotor speeds included): the grid points of a sweep over controller options
+// (sweeps/grid.h). False with *error (the option's message) when an option is refused.
+bool RebuildController(const Study& study, std::size_t index,
+                       const std::vector<std::vector<std::pair<std::string, std::string>>>& option_sets,
+                       std::vector<ControllerSpec>* specs, std::string* error);
 
 // ---- The format, as the loader reads it ----
 

@@ -1,6 +1,8 @@
-// The `sweep:` section of a study: one or two perturbation targets swept over a uniform grid,
-// each grid point either one deterministic run or an inner Monte Carlo over the study's other
-// monte_carlo perturbations, and the knobs of adaptive refinement (sweeps/sweep.h).
+// The `sweep:` section of a study: one or two targets swept over a uniform grid, each a
+// perturbation target (an additive error) or a numeric option of one controller variant
+// (`controllers.<name>.<option>`, absolute values: only that variant changes), each grid point either
+// one deterministic run or an inner Monte Carlo over the study's other monte_carlo perturbations,
+// and the knobs of adaptive refinement (sweeps/sweep.h).
 #pragma once
 
 #include <cstdint>
@@ -12,12 +14,23 @@
 namespace perch {
 
 struct SweepAxis {
-  PerturbationTarget target = PerturbationTarget::kU0;
-  double min = 0.0;  // additive error on `target`, in its unit (u0_mps: m/s)
+  PerturbationTarget target = PerturbationTarget::kU0;  // unused when the axis sets a controller option
+  // A controller option axis (`target: controllers.Mod.position_gain_Npm`): the variant's name and the
+  // option's key; both empty for a perturbation axis.
+  std::string controller;
+  std::string option;
+  // The option's value as the study configures it (the point a gain map marks); 0 for a perturbation axis.
+  double configured_value = 0.0;
+  double min = 0.0;  // additive error on `target` in its unit (u0_mps: m/s), or the option's absolute value
   double max = 0.0;
   int points = 2;    // grid points including both ends: the target (finest) resolution
   double Value(int index) const {
     return index == points - 1 ? max : min + (max - min) * static_cast<double>(index) / (points - 1);
+  }
+  bool sets_controller_option() const { return !controller.empty(); }
+  // As the study writes it: "u0_mps" or "controllers.Mod.position_gain_Npm".
+  std::string TargetName() const {
+    return sets_controller_option() ? "controllers." + controller + "." + option : ToString(target);
   }
 };
 
@@ -36,10 +49,18 @@ struct SweepSpec {
   double refine_halfwidth = 0.1;
   // Adaptive: also refine a square whose corners agree when the success boundary, with the contact
   // state linearised over the swept plane from one forward-sensitivity run per controller at the
-  // nominal point, passes through it (sweeps/sensitivity_seed.h). false: the plain rule only.
+  // nominal point, passes through it (sweeps/sensitivity_seed.h). false: the plain rule only. The
+  // sensitivities are with respect to perturbation targets: a grid with an axis over a controller
+  // option refines by the plain rule, with a notice (SweepResult::seed_notice).
   bool seed_with_sensitivities = true;
 
   bool enabled() const { return !axes.empty(); }
+  bool sets_controller_options() const {
+    for (const SweepAxis& a : axes) {
+      if (a.sets_controller_option()) return true;
+    }
+    return false;
+  }
 };
 
 }  // namespace perch

@@ -18,6 +18,7 @@ add_library(perch_reports STATIC
   gate.cc
   gate_record.cc
   html_report.cc
+  ablation_report.cc
   report_assets.cc
   sensitivity_report.cc
   rare_report.cc

@@ -65,7 +65,28 @@ class Figures:
 
 
 def label(target):
+    if target.startswith("controllers."):  # controllers.Mod.position_gain_Npm: the variant's option
+        return target[len("controllers."):]
     return LABELS.get(target, target)
+
+
+def mark_configured(ax, axes, variant):
+    """The point the study configures on a map of `variant`: its own values of the options swept
+    (a star where both axes are its options, a dashed line where one is)."""
+    mine = [a.get("controller") == variant for a in axes]
+    if not any(mine):
+        return
+    if all(mine):
+        x, y = axes[0]["configured_value"], axes[1]["configured_value"]
+        ax.plot([x], [y], marker="*", ms=14, color="r", mec="k", ls="none",
+                label=f"configured ({axes[0]['option']} {x:g}, {axes[1]['option']} {y:g})")
+    elif mine[0]:
+        ax.axvline(axes[0]["configured_value"], color="r", ls="--", lw=1.2,
+                   label=f"configured {axes[0]['option']} {axes[0]['configured_value']:g}")
+    else:
+        ax.axhline(axes[1]["configured_value"], color="r", ls="--", lw=1.2,
+                   label=f"configured {axes[1]['option']} {axes[1]['configured_value']:g}")
+    ax.legend(fontsize=7, loc="lower right")
 
 
 def grid_array(values):
@@ -89,12 +110,16 @@ def sweep_figures(figs, sweep):
             fig, ax = plt.subplots(figsize=(5.2, 4.2))
             mesh = ax.pcolormesh(x, y, rate.T, shading="nearest", cmap="viridis", vmin=0, vmax=1)
             contour_segments(ax, v, "w")
+            mark_configured(ax, axes, v["name"])
             fig.colorbar(mesh, ax=ax, label="success rate")
             ax.set_xlabel(label(axes[0]["target"]))
             ax.set_ylabel(label(axes[1]["target"]))
             ax.set_title(f"{v['name']}: success rate (white: 50 % boundary)")
+            marked = " The red star (line) is the study's own value of the swept options." \
+                if any(a.get("controller") == v["name"] for a in axes) else ""
             figs.save(fig, f"map_{v['name']}", f"{v['name']} success-rate map",
-                      "Success rate per grid point; the white line is the 50 % contour (marching squares).", section)
+                      "Success rate per grid point; the white line is the 50 % contour (marching squares)." + marked,
+                      section)
             for field, name, unit in (("median_u_mps", "median contact U", "m/s"),
                                       ("p95_u_mps", "95th percentile contact U", "m/s"),
                                       ("median_abs_w_mps", "median contact |W|", "m/s")):

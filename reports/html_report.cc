@@ -251,6 +251,8 @@ void SweepTables(const nlohmann::json& s, std::ostringstream& out) {
 
 }  // namespace
 
+const char* ReportStyle() { return kStyle; }
+
 std::string HtmlEscape(const std::string& text) {
   std::string out;
   for (char c : text) {

@@ -25,4 +25,7 @@ bool CheckHtmlReportInputs(const std::string& dir, std::string* error);
 // `text` with &, <, >, " escaped.
 std::string HtmlEscape(const std::string& text);
 
+// The report pages' inline style sheet (index.html of mc, sweep and ablate).
+const char* ReportStyle();
+
 }  // namespace perch

@@ -1,10 +1,12 @@
-# sweeps/: grids over one or two perturbation targets run through the batch runner, success maps,
-# adaptive refinement seeded with the contact sensitivities, and the sweep's files.
+# sweeps/: grids over one or two perturbation targets or controller options run through the batch
+# runner, success maps, adaptive refinement seeded with the contact sensitivities, the sweep's files,
+# and the modelling-choice ablation (variants of one controller on the same samples).
 add_library(perch_sweeps STATIC
   grid.cc
   success_map.cc
   sensitivity_seed.cc
   sweep.cc
   replay_source.cc
+  ablation.cc
 )
 target_link_libraries(perch_sweeps PUBLIC perch_reports)

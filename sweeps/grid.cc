@@ -5,17 +5,20 @@
 #include <stdexcept>
 
 #include "engine/batch.h"
+#include "engine/core/format.h"
+#include "engine/study_reader.h"
 
 namespace perch {
 
-Grid::Grid(const Study& study, const SweepSpec& spec) : axes_(spec.axes) {
+Grid::Grid(const Study& study, const SweepSpec& spec) : axes_(spec.axes), study_(&study) {
   if (axes_.empty() || axes_.size() > 2) throw std::invalid_argument("Grid: 1 or 2 axes expected");
+  BuildControllerSets(study);
   if (spec.inner_samples > 0) {
     MonteCarloSpec inner = study.monte_carlo;
     inner.perturbations.clear();
     for (const PerturbationSpec& p : study.monte_carlo.perturbations) {
       bool swept = false;
-      for (const SweepAxis& a : axes_) swept = swept || a.target == p.target;
+      for (const SweepAxis& a : axes_) swept = swept || (!a.sets_controller_option() && a.target == p.target);
       if (!swept) {
         inner.perturbations.push_back(p);
         inner_targets_.push_back(p.target);
@@ -26,16 +29,64 @@ Grid::Grid(const Study& study, const SweepSpec& spec) : axes_(spec.axes) {
   }
 }
 
+// Axis a's index at `node` counts in the set only when the axis sets a controller option.
+std::size_t Grid::ControllerSet(std::size_t node) const {
+  std::size_t set = 0;
+  for (int a = 0; a < dimensions(); ++a) {
+    if (!axes_[a].sets_controller_option()) continue;
+    set = set * axes_[a].points + static_cast<std::size_t>(a == 0 ? I(node) : J(node));
+  }
+  return set;
+}
+
+void Grid::BuildControllerSets(const Study& study) {
+  if (std::none_of(axes_.begin(), axes_.end(), [](const SweepAxis& a) { return a.sets_controller_option(); })) return;
+  std::size_t sets = 1;
+  for (const SweepAxis& a : axes_) sets *= a.sets_controller_option() ? static_cast<std::size_t>(a.points) : 1;
+  controller_sets_.assign(sets, study.controllers);
+  // Set s's index along each controller-option axis, as ControllerSet numbers them.
+  auto index_along = [&](std::size_t s, std::size_t axis) {
+    std::size_t below = 1;
+    for (std::size_t b = axis + 1; b < axes_.size(); ++b) below *= axes_[b].sets_controller_option() ? axes_[b].points : 1;
+    return static_cast<int>((s / below) % static_cast<std::size_t>(axes_[axis].points));
+  };
+  for (std::size_t k = 0; k < study.controllers.size(); ++k) {
+    std::vector<std::vector<std::pair<std::string, std::string>>> options(sets);
+    bool touched = false;
+    for (std::size_t a = 0; a < axes_.size(); ++a) {
+      if (!axes_[a].sets_controller_option() || axes_[a].controller != study.controllers[k].name) continue;
+      touched = true;
+      for (std::size_t s = 0; s < sets; ++s) {
+        options[s].emplace_back(axes_[a].option, FormatDouble(axes_[a].Value(index_along(s, a))));
+      }
+    }
+    if (!touched) continue;
+    std::vector<ControllerSpec> built;
+    std::string error;
+    if (!RebuildController(study, k, options, &built, &error)) throw std::invalid_argument("Grid: " + error);
+    for (std::size_t s = 0; s < sets; ++s) controller_sets_[s][k] = std::move(built[s]);
+  }
+}
+
+const std::vector<ControllerSpec>& Grid::ControllersAt(std::size_t node) const {
+  return controller_sets_.empty() ? study_->controllers : controller_sets_[ControllerSet(node)];
+}
+
 Perturbation Grid::Draw(std::size_t node, std::uint64_t sample) const {
   Perturbation p = inner_ ? inner_->Draw(sample) : Perturbation{};
-  p[static_cast<std::size_t>(axes_[0].target)] = axes_[0].Value(I(node));
-  if (dimensions() == 2) p[static_cast<std::size_t>(axes_[1].target)] = axes_[1].Value(J(node));
+  for (int a = 0; a < dimensions(); ++a) {
+    if (!axes_[a].sets_controller_option()) {
+      p[static_cast<std::size_t>(axes_[a].target)] = axes_[a].Value(a == 0 ? I(node) : J(node));
+    }
+  }
   return p;
 }
 
 std::vector<PerturbationTarget> Grid::RecordColumns() const {
   std::vector<PerturbationTarget> columns;
-  for (const SweepAxis& a : axes_) columns.push_back(a.target);
+  for (const SweepAxis& a : axes_) {
+    if (!a.sets_controller_option()) columns.push_back(a.target);
+  }
   for (PerturbationTarget t : inner_targets_) columns.push_back(t);
   std::sort(columns.begin(), columns.end());
   return columns;
@@ -133,6 +184,11 @@ GridEvaluationReport EvaluateNodes(const Study& study, const Grid& grid, const s
   batch.block_size = 256;
   batch.stop = options.stop;
   batch.run_index = [&grid, &nodes, per_node](std::uint64_t i) { return grid.RunIndex(nodes[i / per_node], i % per_node); };
+  if (grid.sets_controller_options()) {
+    batch.controllers = [&grid, &nodes, per_node](std::uint64_t i) -> const std::vector<ControllerSpec>& {
+      return grid.ControllersAt(nodes[i / per_node]);
+    };
+  }
   const BatchReport b = RunBatch(
       study, [&grid, &nodes, per_node](std::uint64_t i) { return grid.Draw(nodes[i / per_node], i % per_node); },
       batch, &sink);

@@ -1,6 +1,8 @@
-// A 1-D or 2-D grid over one or two perturbation targets and the evaluation of any set of its
-// points through the batch runner: each point is one deterministic run or an inner Monte Carlo
-// over the study's remaining perturbations, every controller variant with the same draws.
+// A 1-D or 2-D grid over one or two perturbation targets or controller options and the evaluation
+// of any set of its points through the batch runner: each point is one deterministic run or an
+// inner Monte Carlo over the study's remaining perturbations, every controller variant with the
+// same draws. An axis over a controller option (`controllers.Mod.position_gain_Npm`) rebuilds that
+// variant with the point's value; the other variants run as the study configures them.
 #pragma once
 
 #include <array>
@@ -50,15 +52,22 @@ class Grid {
   // The inner design's targets (the study's monte_carlo perturbations minus the swept ones).
   const std::vector<PerturbationTarget>& inner_targets() const { return inner_targets_; }
 
-  // The perturbation of inner sample `sample` at `node`; a pure function of its arguments.
+  // The perturbation of inner sample `sample` at `node`; a pure function of its arguments. An axis
+  // over a controller option leaves the perturbation alone.
   Perturbation Draw(std::size_t node, std::uint64_t sample) const;
+  // Whether some axis sets a controller option, and the controller entries `node` runs through: the
+  // study's, with each such axis's variant rebuilt at the node's value (built once per distinct set
+  // of values, at construction).
+  bool sets_controller_options() const { return !controller_sets_.empty(); }
+  const std::vector<ControllerSpec>& ControllersAt(std::size_t node) const;
 
   // The run number of inner sample `sample` at `node`: node * samples_per_node() + sample. It is the
   // `sample` column of the sweep's records.csv and the run index that selects a discrete flight
   // computer's sensor noise, so a run has one number and one set of bits whichever points ran
   // before it (uniform or adaptive) and `perch replay` maps it back with PointOf.
   std::uint64_t RunIndex(std::size_t node, std::uint64_t sample) const { return node * samples_per_node_ + sample; }
-  // The perturbation columns of the sweep's records.csv: the swept targets and the inner ones, sorted.
+  // The perturbation columns of the sweep's records.csv: the swept targets and the inner ones, sorted
+  // (an axis over a controller option is no column: a run's grid point follows from its number).
   std::vector<PerturbationTarget> RecordColumns() const;
   // The inverse of RunIndex; false when `run` lies beyond the grid.
   bool PointOf(std::uint64_t run, std::size_t* node, std::uint64_t* sample) const;
@@ -68,6 +77,11 @@ class Grid {
   std::uint64_t samples_per_node_ = 1;
   std::shared_ptr<const PerturbationDesign> inner_;
   std::vector<PerturbationTarget> inner_targets_;
+  const Study* study_ = nullptr;
+  // Per combination of the controller-option axes' indices (ControllerSet), the controller entries.
+  std::vector<std::vector<ControllerSpec>> controller_sets_;
+  std::size_t ControllerSet(std::size_t node) const;
+  void BuildControllerSets(const Study& study);
 };
 
 struct GridEvaluationOptions {

@@ -123,15 +123,17 @@ Status ReplaySource::Sample(std::uint64_t sample, ReplaySample* out) const {
   }
   out->run_index = sample;
   out->where.clear();
+  out->controllers = nullptr;
   if (grid_) {
     std::size_t node = 0;
     std::uint64_t inner = 0;
     grid_->PointOf(sample, &node, &inner);
     out->perturbation = grid_->Draw(node, inner);
-    out->where = "grid point " + std::to_string(node) + " (" + ToString(grid_->axes()[0].target) + " index " +
+    if (grid_->sets_controller_options()) out->controllers = &grid_->ControllersAt(node);
+    out->where = "grid point " + std::to_string(node) + " (" + grid_->axes()[0].TargetName() + " index " +
                  std::to_string(grid_->I(node)) +
                  (grid_->dimensions() == 2
-                      ? ", " + ToString(grid_->axes()[1].target) + " index " + std::to_string(grid_->J(node))
+                      ? ", " + grid_->axes()[1].TargetName() + " index " + std::to_string(grid_->J(node))
                       : std::string()) +
                  "), inner sample " + std::to_string(inner);
   } else if (rare_) {

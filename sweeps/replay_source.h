@@ -29,6 +29,9 @@ struct ReplaySample {
   Perturbation perturbation{};
   std::uint64_t run_index = 0;  // RunOne's run_index
   std::string where;            // sweep: the grid point and inner sample; else empty
+  // A sweep over a controller option: the controller entries of the sample's grid point (owned by
+  // the source); null: the study's.
+  const std::vector<ControllerSpec>* controllers = nullptr;
 };
 
 class ReplaySource {

@@ -197,8 +197,8 @@ TableSchema SweepCellsSchema(const Grid& grid) {
       "(adaptive), or, with an empty success_rate and most_failing, a point that did not run (an interrupted "
       "sweep); an empty cell is a value that is not available.";
   schema.primary_key = {"controller", "i", "j"};
-  const std::string first = ToString(grid.axes()[0].target);
-  const std::string second = grid.dimensions() == 2 ? ToString(grid.axes()[1].target) : std::string("unused");
+  const std::string first = grid.axes()[0].TargetName();
+  const std::string second = grid.dimensions() == 2 ? grid.axes()[1].TargetName() : std::string("unused");
   schema.fields = {
       {"controller", "string", "controller variant name", "", {}},
       {"i", "integer", "grid index along the first axis", "", {}},

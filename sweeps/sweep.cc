@@ -232,7 +232,14 @@ void RunAdaptive(SweepRun* run) {
       if (i + coarse < grid.points(0) && inside_j) active.push_back({i, j, coarse});
     }
   }
-  if (spec.seed_with_sensitivities && coarse > 1) {
+  if (spec.seed_with_sensitivities && coarse > 1 && grid.sets_controller_options()) {
+    std::string axes;
+    for (const SweepAxis& a : grid.axes()) {
+      if (a.sets_controller_option()) axes += (axes.empty() ? "" : ", ") + a.TargetName();
+    }
+    result->seed_notice = "no sensitivity seed: the sensitivities are with respect to perturbation targets, and " +
+                          axes + " is a controller option; the refinement uses the plain rule";
+  } else if (spec.seed_with_sensitivities && coarse > 1) {
     result->seeded = true;
     result->seed = BuildSensitivitySeed(run->study, grid);
     result->wall_seconds += result->seed.wall_seconds;
@@ -316,8 +323,15 @@ nlohmann::json SweepJson(const Study& study, const Grid& grid, const SweepOption
   for (const SweepAxis& a : grid.axes()) {
     nlohmann::json values = nlohmann::json::array();
     for (int i = 0; i < a.points; ++i) values.push_back(a.Value(i));
-    axes.push_back({{"target", ToString(a.target)}, {"min", a.min}, {"max", a.max}, {"points", a.points},
-                    {"values", values}});
+    nlohmann::json axis = {{"target", a.TargetName()}, {"min", a.min}, {"max", a.max}, {"points", a.points},
+                           {"values", values}};
+    if (a.sets_controller_option()) {
+      // The variant's own value of the option (the point a gain map marks) and what the axis is.
+      axis["controller"] = a.controller;
+      axis["option"] = a.option;
+      axis["configured_value"] = a.configured_value;
+    }
+    axes.push_back(axis);
   }
   j["axes"] = axes;
   j["inner_samples"] = study.sweep.inner_samples;
@@ -327,6 +341,7 @@ nlohmann::json SweepJson(const Study& study, const Grid& grid, const SweepOption
   j["refinement_levels"] = study.sweep.refinement_levels;
   j["refine_halfwidth"] = study.sweep.refine_halfwidth;
   j["seed_with_sensitivities"] = study.sweep.seed_with_sensitivities;
+  if (!result.seed_notice.empty()) j["sensitivity_seed_notice"] = result.seed_notice;
   if (result.seeded) {
     nlohmann::json seed;
     seed["squares_refined_by_seed_only"] = result.seed_only_squares;
@@ -337,7 +352,7 @@ nlohmann::json SweepJson(const Study& study, const Grid& grid, const SweepOption
       if (const auto& model = result.seed.models[k]) {
         nlohmann::json jacobian;
         for (std::size_t a = 0; a < model->columns.size(); ++a) {
-          jacobian[ToString(grid.axes()[a].target)] = ContactValuesJson(model->columns[a]);
+          jacobian[grid.axes()[a].TargetName()] = ContactValuesJson(model->columns[a]);
         }
         m["nominal_contact"] = ContactValuesJson(model->nominal);
         m["jacobian"] = jacobian;
@@ -374,7 +389,7 @@ std::string SweepSummaryText(const Study& study, const Grid& grid, const SweepOp
   std::ostringstream out;
   out << "sweep " << study.name << " (" << (options.adaptive ? "adaptive" : "uniform") << "): ";
   for (int a = 0; a < grid.dimensions(); ++a) {
-    out << (a ? " x " : "") << ToString(grid.axes()[a].target) << " [" << grid.axes()[a].min << ", "
+    out << (a ? " x " : "") << grid.axes()[a].TargetName() << " [" << grid.axes()[a].min << ", "
         << grid.axes()[a].max << "] in " << grid.axes()[a].points << " points";
   }
   out << ", " << (grid.inner_monte_carlo() ? std::to_string(grid.samples_per_node()) + " inner samples per point"

@@ -41,6 +41,10 @@ struct SweepResult {
   SensitivitySeed seed;
   std::vector<std::uint64_t> seed_only_squares_per_level;
   std::uint64_t seed_only_squares = 0;
+  // Adaptive with sweep.seed_with_sensitivities on a grid with an axis over a controller option:
+  // why there is no seed (the sensitivities are with respect to perturbations only), for the
+  // caller to tell the user; empty otherwise.
+  std::string seed_notice;
   bool interrupted = false;
   double wall_seconds = 0.0;
   int threads = 0;

@@ -7,6 +7,9 @@ set_tests_properties(replay_test PROPERTIES TIMEOUT 180)
 # perch validate's warnings for dispersions that can leave no physical plant (issue 13).
 add_test(NAME validate_warning_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_warning_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
+# perch ablate: files, the study it ran against perch mc, bad controllers, a foreign folder, Ctrl-C.
+add_test(NAME ablate_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ablate_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
+set_tests_properties(ablate_test PROPERTIES TIMEOUT 120)
 # Files, numbers and JSON that must be refused: FIFOs, devices, oversized files, an edited cases file
 # on resume, malformed shard.json/summary.json/baseline values, numeric options (issue 14).
 add_test(NAME bad_inputs_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})

@@ -233,6 +233,7 @@ INPUT_ROWS = [
     ("sweep STUDY", lambda h: ["sweep", h, "--out", "o", "--quiet", "--no-report", *SAMPLES]),
     ("sensitivity STUDY", lambda h: ["sensitivity", h, "--out", "o", "--mc-samples", "0", *SAMPLES]),
     ("rare STUDY", lambda h: ["rare", h, "--controller", "GTC", "--samples", "8", *SAMPLES]),
+    ("ablate STUDY", lambda h: ["ablate", h, "--controller", "GTC", "--samples", "8", "--out", "o", "--quiet", *SAMPLES]),
     ("gate STUDY", lambda h: ["gate", h, "--baseline", "base.json", *SAMPLES]),
     ("gate --baseline", lambda h: ["gate", "study.yaml", "--baseline", h, *SAMPLES]),
     ("replay PATH", lambda h: ["replay", h, "--sample", "0", "--out", "o.csv"]),
@@ -253,6 +254,8 @@ OUTPUT_DIR_ROWS = [
     ("sensitivity --out", lambda h: ["sensitivity", "study.yaml", "--out", h, "--mc-samples", "0", *SAMPLES]),
     ("rare --out", lambda h: ["rare", "study.yaml", "--controller", "GTC", "--samples", "8", "--out", h, *SAMPLES]),
     ("merge --out", lambda h: ["merge", "s1", "s2", "--out", h]),
+    ("ablate --out", lambda h: ["ablate", "study.yaml", "--controller", "GTC", "--samples", "8", "--out", h, "--quiet",
+                                *SAMPLES]),
 ]
 # An input of the same command given as its output (named path: what stderr must mention).
 SELF_ROWS = [
@@ -273,6 +276,8 @@ SELF_ROWS = [
     ("sensitivity --out into a finished mc folder", ["sensitivity", "study.yaml", "--out", "run", "--mc-samples", "0",
                                                      *SAMPLES], "run"),
     ("mc --out into a finished mc folder", ["mc", "study.yaml", "--out", "run", "--quiet", *SAMPLES], "run"),
+    ("ablate --out into a finished mc folder", ["ablate", "study.yaml", "--controller", "GTC", "--samples", "8", "--out",
+                                                "run", "--quiet", *SAMPLES], "run"),
     ("mc --resume --force", ["mc", "study.yaml", "--out", "run", "--resume", "--force", "--quiet", *SAMPLES], "--force"),
     ("mc --out empty", ["mc", "study.yaml", "--out", "", "--quiet", *SAMPLES], "--out"),
 ]

@@ -57,7 +57,8 @@ YAML::Node ResolvedSection(const YAML::Node& node, const std::string& path) {
 TEST(StudyReaderTablesTest, ListEveryResolvedKeyInOrderWithItsDefault) {
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromText(std::string("sweep: {axes: [") + kAxis + "]}\ngate: {}\n", "s.yaml", &study, &error))
+  ASSERT_TRUE(LoadStudyFromText(std::string("sweep: {axes: [") + kAxis + "]}\ngate: {}\nablation: {}\n", "s.yaml", &study,
+                                &error))
       << error;
   const YAML::Node resolved = YAML::Load(study.resolved_yaml);
   for (const SectionSpec& section : StudySections()) {

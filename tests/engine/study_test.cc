@@ -229,6 +229,35 @@ TEST(StudyTest, InitialRotorsGoThroughEachEntrysMixer) {
   EXPECT_EQ(MakeInitialState(study, 1, {})[kRotor1], shifted[0]);
 }
 
+// An entry's own initial_rotors (perch ablate's variants carry one) replaces simulation.initial_rotors
+// for that entry alone, and is recorded only where it is given (the other entries resolve as before).
+TEST(StudyTest, AnEntrysOwnInitialRotorsReplaceTheStudys) {
+  const Study study = LoadOrDie("controllers:\n  - {name: C, type: gtc}\n  - {name: H, type: gtc, initial_rotors: hover}\n");
+  ASSERT_EQ(study.simulation.initial_rotors, InitialRotors::kPlan);
+  const RotorSpeeds plan = InitialRotorSpeeds(MixerKind::kPerRotorClip, study.vehicle, study.plan, InitialRotors::kPlan);
+  const RotorSpeeds hover = InitialRotorSpeeds(MixerKind::kPerRotorClip, study.vehicle, study.plan, InitialRotors::kHover);
+  ASSERT_NE(plan, hover) << "the plan's first command must differ from hover for the test to mean anything";
+  EXPECT_FALSE(study.controllers[0].initial_rotors.has_value());
+  EXPECT_EQ(study.controllers[0].initial_rotors_radps, plan);
+  EXPECT_EQ(study.controllers[1].initial_rotors_radps, hover);
+  const YAML::Node resolved = YAML::Load(study.resolved_yaml);
+  EXPECT_FALSE(resolved["controllers"][0]["initial_rotors"]);
+  EXPECT_EQ(resolved["controllers"][1]["initial_rotors"].as<std::string>(), "hover");
+  EXPECT_THAT(LoadError("controllers:\n  - {name: C, type: gtc, initial_rotors: spinning}\n"),
+              AllOf(HasSubstr("controllers[0].initial_rotors = spinning"), HasSubstr("one of hover, plan")));
+}
+
+// `ablation:` names one of the study's controllers; it is recorded when given.
+TEST(StudyTest, ReadsTheAblationSection) {
+  const Study study = LoadOrDie("controllers: [{name: G, type: gtc}]\nablation: {controller: G, factorial: true}\n");
+  EXPECT_EQ(study.ablation.controller, "G");
+  EXPECT_TRUE(study.ablation.factorial);
+  EXPECT_THAT(study.resolved_yaml, HasSubstr("ablation:\n  controller: G\n  factorial: true"));
+  EXPECT_THAT(LoadError("controllers: [{name: G, type: gtc}]\nablation: {controller: Mod}\n"),
+              HasSubstr("ablation.controller = Mod. Violated constraint: one of the study's controllers (G)"));
+  EXPECT_THAT(LoadError("ablation: {factors: [mixer]}\n"), HasSubstr("factors"));
+}
+
 TEST(StudyTest, RejectsControllerWithoutType) {
   EXPECT_THAT(LoadError("controllers:\n  - name: GTC\n"),
               HasSubstr("study.yaml:2: controllers[0].type is missing or empty. Expected a controller type"));

@@ -117,5 +117,66 @@ TEST(SweepSpecTest, RejectsBadHalfwidth) {
   EXPECT_NE(e.find("0 < refine_halfwidth <= 0.5"), std::string::npos) << e;
 }
 
+// ---- Axes over a controller option (`controllers.<name>.<option>`) ----
+
+TEST(SweepSpecTest, ReadsControllerOptionAxisWithTheConfiguredValue) {
+  const Study study = LoadSweepTestStudy(
+      "  axes:\n    - {target: controllers.Mod.position_gain_Npm, min: 2, max: 10, points: 5}\n"
+      "    - {target: u0_mps, min: -0.1, max: 0.1, points: 5}\n");
+  ASSERT_EQ(study.sweep.axes.size(), 2u);
+  const SweepAxis& a = study.sweep.axes[0];
+  EXPECT_TRUE(a.sets_controller_option());
+  EXPECT_EQ(a.controller, "Mod");
+  EXPECT_EQ(a.option, "position_gain_Npm");
+  EXPECT_EQ(a.configured_value, 5.875);  // sweep_test_study.h's Mod
+  EXPECT_EQ(a.TargetName(), "controllers.Mod.position_gain_Npm");
+  EXPECT_FALSE(study.sweep.axes[1].sets_controller_option());
+  EXPECT_TRUE(study.sweep.sets_controller_options());
+  EXPECT_NE(study.resolved_yaml.find("target: controllers.Mod.position_gain_Npm"), std::string::npos)
+      << study.resolved_yaml;
+}
+
+TEST(SweepSpecTest, RejectsControllerAxisOfAnUnknownController) {
+  const std::string e = LoadError("  axes: [{target: controllers.LQR.position_gain_Npm, min: 1, max: 2, points: 5}]\n");
+  EXPECT_NE(e.find("LQR is one of the study's controllers (GTC, Mod)"), std::string::npos) << e;
+}
+
+TEST(SweepSpecTest, RejectsControllerAxisOfAnUnknownOption) {
+  const std::string e = LoadError("  axes: [{target: controllers.Mod.gain_Npm, min: 1, max: 2, points: 5}]\n");
+  EXPECT_NE(e.find("gain_Npm is a numeric option of Mod (position_gain_Npm, velocity_gain_Nspm"), std::string::npos)
+      << e;
+}
+
+TEST(SweepSpecTest, RejectsControllerAxisOfANonNumericOption) {
+  const std::string e = LoadError("  axes: [{target: controllers.Mod.mixer, min: 1, max: 2, points: 5}]\n");
+  EXPECT_NE(e.find("mixer is a numeric option of Mod"), std::string::npos) << e;
+}
+
+TEST(SweepSpecTest, RejectsControllerAxisWithoutAnOption) {
+  const std::string e = LoadError("  axes: [{target: controllers.Mod, min: 1, max: 2, points: 5}]\n");
+  EXPECT_NE(e.find("controllers.<controller name>.<option>"), std::string::npos) << e;
+}
+
+TEST(SweepSpecTest, RejectsControllerAxisValueTheControllerRefuses) {
+  // A gain < 0 at the first grid point: refused at load time, naming the value and the controller's rule.
+  const std::string e = LoadError("  axes: [{target: controllers.GTC.pitch_gain_Nmprad, min: -1, max: 1, points: 5}]\n");
+  EXPECT_NE(e.find("at grid value -1 (point 0): the controller refuses it"), std::string::npos) << e;
+  EXPECT_NE(e.find("pitch_gain_Nmprad >= 0"), std::string::npos) << e;
+}
+
+TEST(SweepSpecTest, RejectsTheSameControllerOptionTwice) {
+  const std::string e = LoadError(
+      "  axes:\n    - {target: controllers.Mod.pitch_gain_Nmprad, min: 0.1, max: 1, points: 5}\n"
+      "    - {target: controllers.Mod.pitch_gain_Nmprad, min: 0.1, max: 1, points: 5}\n");
+  EXPECT_NE(e.find("sweep target controllers.Mod.pitch_gain_Nmprad is used twice"), std::string::npos) << e;
+}
+
+// inner_samples draws every monte_carlo perturbation when no axis is one: a gain axis leaves w0 random.
+TEST(SweepSpecTest, ControllerAxisLeavesEveryPerturbationToTheInnerDesign) {
+  const Study study = LoadSweepTestStudy(
+      "  axes: [{target: controllers.Mod.position_gain_Npm, min: 2, max: 10, points: 5}]\n  inner_samples: 4\n");
+  EXPECT_EQ(study.sweep.inner_samples, 4);
+}
+
 }  // namespace
 }  // namespace perch

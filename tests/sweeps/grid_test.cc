@@ -109,5 +109,75 @@ TEST(GridTest, RunsAreNumberedByPointSoNoiseDoesNotDependOnWhichPointsRan) {
   EXPECT_FALSE(grid.PointOf(grid.node_count() * grid.samples_per_node(), &node, &inner));
 }
 
+// ---- An axis over a controller option: only that variant changes ----
+
+std::vector<std::size_t> AllNodes(const Grid& grid) {
+  std::vector<std::size_t> all;
+  for (std::size_t n = 0; n < grid.node_count(); ++n) all.push_back(n);
+  return all;
+}
+
+void ExpectSameCell(const CellStats& a, const CellStats& b, const std::string& where) {
+  EXPECT_EQ(a.samples, b.samples) << where;
+  EXPECT_EQ(a.successes, b.successes) << where;
+  EXPECT_EQ(a.no_contact, b.no_contact) << where;
+  EXPECT_EQ(a.criterion_failures, b.criterion_failures) << where;
+  EXPECT_EQ(a.contact_u_mps, b.contact_u_mps) << where;  // bit for bit
+  EXPECT_EQ(a.contact_abs_w_mps, b.contact_abs_w_mps) << where;
+}
+
+// Mod's k_p over {3.875, 5.875, 7.875} (5.875 is its configured value, exactly the middle point) times
+// u0, against the 1-D sweep over u0 alone: GTC is bit-identical at every k_p, Mod at its own k_p is
+// bit-identical too (the rebuilt controller is the configured one), and Mod changes with k_p.
+TEST(GridTest, ControllerOptionAxisChangesOnlyThatVariant) {
+  const std::string u0 = "    - {target: u0_mps, min: -0.15, max: 0.15, points: 5}\n";
+  const Study gains = LoadSweepTestStudy("  axes:\n    - {target: controllers.Mod.position_gain_Npm, min: 3.875, max: "
+                                         "7.875, points: 3}\n" + u0 + "  inner_samples: 6\n  refinement_levels: 1\n");
+  const Study plain = LoadSweepTestStudy("  axes:\n" + u0 + "  inner_samples: 6\n  refinement_levels: 1\n");
+  const Grid g(gains, gains.sweep), p(plain, plain.sweep);
+  ASSERT_TRUE(g.sets_controller_options());
+  ASSERT_FALSE(p.sets_controller_options());
+  EXPECT_EQ(g.axes()[0].Value(1), 5.875);
+  EXPECT_EQ(g.RecordColumns(), p.RecordColumns());  // the gain is no perturbation column
+  GridEvaluationOptions options;
+  options.threads = 2;
+  std::vector<CellStats> a, b;
+  EvaluateNodes(gains, g, AllNodes(g), options, &a);
+  EvaluateNodes(plain, p, AllNodes(p), options, &b);
+  const std::size_t gtc = 0, mod = 1;
+  bool mod_changes = false;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 5; ++j) {
+      const std::size_t n = g.Node(i, j), m = p.Node(j, 0);
+      EXPECT_EQ(g.Draw(n, 2), p.Draw(m, 2));  // the same perturbations
+      ExpectSameCell(a[n * 2 + gtc], b[m * 2 + gtc], "GTC at k_p index " + std::to_string(i));
+      if (i == 1) ExpectSameCell(a[n * 2 + mod], b[m * 2 + mod], "Mod at its own k_p");
+      mod_changes = mod_changes || a[g.Node(0, j) * 2 + mod].contact_u_mps != a[g.Node(2, j) * 2 + mod].contact_u_mps;
+    }
+  }
+  EXPECT_TRUE(mod_changes) << "Mod's contacts must depend on its k_p";
+  EXPECT_EQ(g.ControllersAt(g.Node(0, 0))[gtc].controller, gains.controllers[gtc].controller);  // not rebuilt
+  EXPECT_NE(g.ControllersAt(g.Node(0, 0))[mod].controller, g.ControllersAt(g.Node(2, 0))[mod].controller);
+  EXPECT_EQ(g.ControllersAt(g.Node(0, 0))[mod].controller, g.ControllersAt(g.Node(0, 4))[mod].controller);
+}
+
+TEST(GridTest, ControllerOptionGridIsIndependentOfThreads) {
+  const Study study = LoadSweepTestStudy(
+      "  axes:\n    - {target: controllers.Mod.position_gain_Npm, min: 3, max: 9, points: 3}\n"
+      "    - {target: controllers.Mod.pitch_gain_Nmprad, min: 0.2, max: 0.6, points: 3}\n  inner_samples: 3\n"
+      "  refinement_levels: 1\n");
+  const Grid grid(study, study.sweep);
+  GridEvaluationOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  std::vector<CellStats> a, b;
+  EvaluateNodes(study, grid, AllNodes(grid), one, &a);
+  EvaluateNodes(study, grid, AllNodes(grid), two, &b);
+  ASSERT_EQ(a.size(), 18u);
+  for (std::size_t i = 0; i < a.size(); ++i) ExpectSameCell(a[i], b[i], "cell " + std::to_string(i));
+  // Both axes set Mod's options: nine distinct Mods, one per point.
+  EXPECT_NE(grid.ControllersAt(grid.Node(1, 0))[1].controller, grid.ControllersAt(grid.Node(1, 2))[1].controller);
+}
+
 }  // namespace
 }  // namespace perch

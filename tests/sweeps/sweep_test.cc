@@ -252,5 +252,29 @@ TEST(SweepInterruptTest, AnAdaptiveSweepStoppedAfterItsCoarseLevelKeepsOnlyThose
   EXPECT_EQ(result.nodes_evaluated, 6u);
 }
 
+// The sensitivities are with respect to perturbations: a grid over a controller option refines by the
+// plain rule, says so, and still finds the uniform grid's boundary.
+TEST(SweepTest, ControllerOptionAxisRefinesByThePlainRuleWithANotice) {
+  const Study study = LoadSweepTestStudy(
+      "  axes:\n    - {target: controllers.Mod.position_gain_Npm, min: 1, max: 17, points: 9}\n"
+      "    - {target: u0_mps, min: -0.3, max: 0.3, points: 9}\n  refinement_levels: 2\n");
+  ASSERT_TRUE(study.sweep.seed_with_sensitivities);
+  const Pair p = RunBoth(study);
+  EXPECT_FALSE(p.adaptive.seeded);
+  EXPECT_NE(p.adaptive.seed_notice.find("controllers.Mod.position_gain_Npm is a controller option; the refinement "
+                                        "uses the plain rule"),
+            std::string::npos)
+      << p.adaptive.seed_notice;
+  EXPECT_TRUE(p.uniform.seed_notice.empty());  // a uniform sweep does not refine
+  ExpectSameBoundary(p);
+  const Grid grid(study, study.sweep);
+  const nlohmann::json j = SweepJson(study, grid, SweepOptions{.adaptive = true}, p.adaptive);
+  EXPECT_EQ(j["axes"][0]["target"], "controllers.Mod.position_gain_Npm");
+  EXPECT_EQ(j["axes"][0]["configured_value"], 5.875);
+  EXPECT_EQ(j["axes"][0]["controller"], "Mod");
+  EXPECT_FALSE(j["axes"][1].contains("configured_value"));
+  EXPECT_EQ(j["sensitivity_seed_notice"], p.adaptive.seed_notice);
+}
+
 }  // namespace
 }  // namespace perch

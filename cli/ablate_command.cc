@@ -1,0 +1,149 @@
+// `perch ablate CONFIG --controller NAME [--factorial]`: the named variant under each modelling
+// choice perch offers (sweeps/ablation.h), one choice changed at a time or every combination, on the
+// same samples; writes ablation.json, the study it ran (study.resolved.yaml, the variants as its
+// controllers), run_info.json and, unless --no-report, index.html.
+#include "cli/commands.h"
+
+#include <iostream>
+#include <limits>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/cli_command.h"
+#include "cli/cli_support.h"
+#include "cli/progress.h"
+#include "reports/ablation_report.h"
+#include "sweeps/ablation.h"
+
+namespace perch {
+namespace {
+
+struct AblateArguments {
+  std::string config;
+  std::string controller;
+  bool factorial = false;
+  std::string out;
+  std::int64_t samples = -1;
+  std::optional<std::uint64_t> seed;
+  int threads = 0;
+  bool no_report = false;
+  bool quiet = false;
+  bool force = false;
+};
+
+// --controller, else the study's ablation.controller; empty after printing why when neither names one.
+std::string ChosenController(const AblateArguments& args, const Study& study) {
+  if (!args.controller.empty()) return args.controller;
+  if (!study.ablation.controller.empty()) return study.ablation.controller;
+  std::string known;
+  for (const ControllerSpec& c : study.controllers) known += (known.empty() ? "" : ", ") + c.name;
+  std::cerr << "perch ablate: no controller to take apart. Expected --controller NAME (one of " << known
+            << ") or ablation.controller in " << study.source << "\n";
+  return "";
+}
+
+bool WriteResults(OutputFolder& folder, const AblationPlan& plan, const AblationResult& result,
+                  const nlohmann::json& ablation, bool report) {
+  const nlohmann::json info = {{"wall_seconds", result.wall_seconds}, {"threads", result.threads},
+                               {"runs", result.samples * plan.variants.size()}, {"interrupted", result.interrupted}};
+  if (!WriteOrComplain(folder, "ablation.json", ablation.dump(1) + "\n") ||
+      !WriteOrComplain(folder, "run_info.json", info.dump(2) + "\n")) {
+    return false;
+  }
+  if (!report) return true;
+  std::string html, error;
+  if (!AblationHtml(ablation, plan.study.resolved_yaml, &html, &error)) {
+    std::cerr << "perch: " << error << "\n";
+    return false;
+  }
+  return WriteOrComplain(folder, "index.html", html);
+}
+
+int RunAblateCommand(const AblateArguments& args) {
+  Study study;
+  StudyOverrides overrides;
+  overrides.samples = args.samples;
+  overrides.seed = args.seed;
+  if (!LoadStudyOrComplain(args.config, &study, overrides)) return kExitBadInput;
+  const std::string controller = ChosenController(args, study);
+  if (controller.empty()) return kExitBadInput;
+  AblationPlan plan;
+  std::string error;
+  if (!MakeAblationPlan(study, controller, args.factorial || study.ablation.factorial, &plan, &error)) {
+    std::cerr << "perch ablate: " << error << "\n";
+    return kExitBadInput;
+  }
+  const std::string dir = args.out.empty() ? DefaultOutputDir(study, "ablate_" + controller) : args.out;
+  OutputFolder folder;
+  std::vector<std::string> writes = {"study.resolved.yaml", "ablation.json", "run_info.json"};
+  if (!args.no_report) writes.push_back("index.html");
+  if (const int code = OpenOutputFolderOrComplain(folder, dir, "perch ablate", args.force, args.config, writes);
+      code != kExitSuccess) {
+    return code;
+  }
+  if (!WriteOrComplain(folder, "study.resolved.yaml", plan.study.resolved_yaml)) return kExitRuntimeFailure;
+  AblationOptions options;
+  options.threads = args.threads;
+  Progress progress(args.quiet);
+  options.progress = &progress;
+  options.stop = StopOnSignals::flag();
+  AblationResult result;
+  bool ok = false;
+  {
+    StopOnSignals signals;  // SIGINT and SIGTERM: the ablation ends after its current block
+    ok = RunAblation(plan, options, &result, &error);
+  }
+  if (!ok) {
+    std::cerr << "perch ablate: " << error << "\n";
+    return kExitBadInput;  // the study has nothing to sample
+  }
+  const nlohmann::json ablation = AblationJson(plan, result);
+  if (!WriteResults(folder, plan, result, ablation, !args.no_report)) return kExitRuntimeFailure;
+  if (!args.quiet) std::cout << AblationSummaryText(ablation);
+  if (result.interrupted) {
+    std::cerr << "perch: INTERRUPTED: partial ablation in " << dir << " (ablation.json says \"complete\": false)\n";
+    return StopOnSignals::ExitCode();
+  }
+  if (!args.quiet) {
+    std::cout << "wrote " << dir << "/{ablation.json,study.resolved.yaml,run_info.json"
+              << (args.no_report ? "" : ",index.html") << "}\n";
+  }
+  return kExitSuccess;
+}
+
+}  // namespace
+
+void AddAblateCommand(CLI::App& app, const CliContext& /*context*/, CommandList* commands) {
+  auto args = std::make_shared<AblateArguments>();
+  CLI::App* ablate = app.add_subcommand(
+      "ablate",
+      "Which modelling choice drives the verdict: run one controller variant under each modelling choice perch "
+      "offers (mixer, pitch_command, lag_compensation, acceleration_feedforward, pitch_accel_feedforward, "
+      "initial_rotors), one changed at a time against the variant as configured (or every combination with "
+      "--factorial), all on the same samples of the study's monte_carlo design (or its cases). Prints and writes "
+      "(ablation.json, index.html) each variant's success rate with its Wilson interval, McNemar's exact p against "
+      "the configured variant and the criterion whose failure count changes most. Ctrl-C (SIGINT) or SIGTERM "
+      "stops after the current block, writes what is done marked incomplete and exits 130 or 143.");
+  ablate->add_option("config", args->config, "Study YAML file (e.g. configs/paper_mc.yaml)")->required();
+  ablate->add_option("--controller", args->controller,
+                     "The variant to take apart (replaces ablation.controller; one of the study's controllers)");
+  ablate->add_flag("--factorial", args->factorial,
+                   "Every combination of the choices' values (2^6 = 64 variants for gtc and mod) instead of one at a "
+                   "time; adds each choice's main effect");
+  AddIntegerOption(ablate, "--samples", &args->samples, std::int64_t{1}, std::int64_t{1} << 40,
+                   "Number of samples (replaces monte_carlo.samples)");
+  AddIntegerOption<std::uint64_t>(
+      ablate, "--seed", [args](std::uint64_t seed) { args->seed = seed; }, 0,
+      std::numeric_limits<std::uint64_t>::max(), "Master seed, 0 to 2^64 - 1 (replaces monte_carlo.seed)");
+  AddThreadsOption(ablate, &args->threads);
+  ablate->add_option("--out", args->out, "Output folder (default perch-out/<study name>/ablate_<controller>)")
+      ->check(NonEmptyPath());
+  ablate->add_flag("--force", args->force,
+                   "Replace perch's files in a non-empty output folder (those its .perch-files lists; nothing else)");
+  ablate->add_flag("--no-report", args->no_report, "Do not write index.html");
+  ablate->add_flag("--quiet", args->quiet, "No progress and no table");
+  ablate->footer("Example: perch ablate configs/paper_mc.yaml --controller Mod --samples 2000 --out perch-out/ablate_mod");
+  commands->Add(ablate, [args] { return RunAblateCommand(*args); });
+}
+
+}  // namespace perch
