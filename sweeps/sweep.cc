@@ -233,12 +233,14 @@ void RunAdaptive(SweepRun* run) {
     }
   }
   if (spec.seed_with_sensitivities && coarse > 1 && grid.sets_controller_options()) {
-    std::string axes;
+    std::vector<std::string> options;
     for (const SweepAxis& a : grid.axes()) {
-      if (a.sets_controller_option()) axes += (axes.empty() ? "" : ", ") + a.TargetName();
+      if (a.sets_controller_option()) options.push_back(a.TargetName());
     }
     result->seed_notice = "no sensitivity seed: the sensitivities are with respect to perturbation targets, and " +
-                          axes + " is a controller option; the refinement uses the plain rule";
+                          (options.size() == 1 ? options[0] + " is a controller option"
+                                               : options[0] + " and " + options[1] + " are controller options") +
+                          "; the refinement uses the plain rule";
   } else if (spec.seed_with_sensitivities && coarse > 1) {
     result->seeded = true;
     result->seed = BuildSensitivitySeed(run->study, grid);

@@ -149,6 +149,13 @@ def main():
         adaptive = read_rows("adaptive/records.csv")
         check_folder("adaptive", work, samples=pick_samples(adaptive) + [adaptive[len(adaptive) // 2]["sample"]])
 
+        # A sweep over controller options: the replay rebuilds the grid point's controller (a replay with
+        # the study's own Mod would give other bits wherever the swept gains differ from its values).
+        small_sweep("configs/sweep_gains_mod.yaml", "gains_small.yaml")
+        perch("sweep", "gains_small.yaml", "--threads", "2", "--no-report", "--quiet", "--out", "gains")
+        gains = read_rows("gains/records.csv")
+        check_folder("gains", work, samples=sorted(set(pick_samples(gains) + ["0"]), key=int))
+
         # The STUDY form refuses a study with a sweep, pointing to the run-folder form.
         run = perch("replay", "sweep_small.yaml", "--sample", "5", expect=2)
         if "sweep" not in run.stderr or "RUN_DIR" not in run.stderr:
