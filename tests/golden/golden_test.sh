@@ -87,6 +87,9 @@ run rare_mod.rare rare configs/rare_mod.yaml --controller LQR --samples 200 --ch
   --out out/rare_mod/rare
 run rare_mod.rare_height rare configs/rare_mod.yaml --controller LQR --criterion height --samples 200 --threads 2
 run rare_mod.rare_replay replay out/rare_mod/rare --sample 7 --out out/rare_mod/rare_replay/replay.csv
+run paper_mc.ablate ablate configs/paper_mc.yaml --controller Mod --samples 64 --threads 2 --out out/paper_mc/ablate
+run paper_mc.ablate_factorial ablate configs/paper_mc.yaml --controller GTC --factorial --samples 32 --threads 2 \
+  --no-report --out out/paper_mc/ablate_factorial
 
 find out stdout -type f ! -name run_info.json ! -name .perch-lock ! -name .perch-files -print0 | LC_ALL=C sort -z | xargs -0 sha256sum >hashes.sha256
 if [ "$update" = "--update" ]; then
