@@ -21,6 +21,7 @@ add_library(perch_cli STATIC
   gate_command.cc
   sensitivity_command.cc
   rare_command.cc
+  tune_command.cc
   "${CMAKE_CURRENT_BINARY_DIR}/embedded_config.cc"
 )
 target_link_libraries(perch_cli PUBLIC perch_sweeps perch_reports CLI11::CLI11)

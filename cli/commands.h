@@ -17,5 +17,6 @@ void AddReportCommand(CLI::App& app, const CliContext& context, CommandList* com
 void AddGateCommand(CLI::App& app, const CliContext& context, CommandList* commands);
 void AddSensitivityCommand(CLI::App& app, const CliContext& context, CommandList* commands);
 void AddRareCommand(CLI::App& app, const CliContext& context, CommandList* commands);
+void AddTuneCommand(CLI::App& app, const CliContext& context, CommandList* commands);
 
 }  // namespace perch

@@ -62,6 +62,7 @@ int Main(int argc, char** argv) {
   AddGateCommand(app, context, &commands);
   AddSensitivityCommand(app, context, &commands);
   AddRareCommand(app, context, &commands);
+  AddTuneCommand(app, context, &commands);
 
   try {
     app.parse(argc, argv);

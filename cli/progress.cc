@@ -28,19 +28,21 @@ std::string Progress::Line(std::uint64_t done) const {
   const double rate = elapsed > 0 ? done / elapsed : 0.0;
   const double eta = rate > 0 && total_ > done ? (total_ - done) / rate : 0.0;
   const double fraction = total_ > 0 ? static_cast<double>(done) / total_ : 1.0;
-  char text[256];
+  char text[384];
+  const char* unit = unit_.c_str();
+  const std::string detail = detail_.empty() ? "" : "  " + detail_;
   if (terminal_) {
     constexpr int kWidth = 30;
     const int filled = static_cast<int>(fraction * kWidth);
     std::string bar(filled, '#');
     bar.resize(kWidth, '.');
-    std::snprintf(text, sizeof(text), "\r%s [%s] %3.0f%% %llu/%llu  %.0f samples/s  ETA %.0f s ", label_.c_str(),
+    std::snprintf(text, sizeof(text), "\r%s [%s] %3.0f%% %llu/%llu  %.0f %s/s  ETA %.0f s%s ", label_.c_str(),
                   bar.c_str(), 100.0 * fraction, static_cast<unsigned long long>(done),
-                  static_cast<unsigned long long>(total_), rate, eta);
+                  static_cast<unsigned long long>(total_), rate, unit, eta, detail.c_str());
   } else {
-    std::snprintf(text, sizeof(text), "%s: %llu/%llu samples (%.0f%%), %.0f samples/s, ETA %.0f s\n", label_.c_str(),
-                  static_cast<unsigned long long>(done), static_cast<unsigned long long>(total_), 100.0 * fraction,
-                  rate, eta);
+    std::snprintf(text, sizeof(text), "%s: %llu/%llu %s (%.0f%%), %.0f %s/s, ETA %.0f s%s\n", label_.c_str(),
+                  static_cast<unsigned long long>(done), static_cast<unsigned long long>(total_), unit,
+                  100.0 * fraction, rate, unit, eta, detail.c_str());
   }
   return text;
 }

@@ -17,11 +17,17 @@ class Progress : public ProgressReporter {
   void Start(const std::string& label, std::uint64_t total) override;
   void Update(std::uint64_t done) override;
   void Finish(std::uint64_t done) override;
+  // Text shown after the counts until replaced (perch tune: the best value so far); empty: none.
+  void SetDetail(std::string detail) { detail_ = std::move(detail); }
+  // What is counted ("samples" unless set).
+  void SetUnit(std::string unit) { unit_ = std::move(unit); }
 
  private:
   std::string Line(std::uint64_t done) const;
 
   std::string label_;
+  std::string detail_;
+  std::string unit_ = "samples";
   std::uint64_t total_;
   bool quiet_;
   bool terminal_;

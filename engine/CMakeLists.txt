@@ -14,6 +14,7 @@ add_library(perch_engine STATIC
   study.cc
   study_reader.cc
   gate_spec.cc
+  tune_spec.cc
   run.cc
   batch.cc
   sensitivity.cc

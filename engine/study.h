@@ -19,6 +19,7 @@
 #include "engine/core/vehicle.h"
 #include "engine/sampling/perturbation_design.h"
 #include "engine/sweep_spec.h"
+#include "engine/tune_spec.h"
 
 namespace perch {
 
@@ -60,6 +61,7 @@ struct Study {
   bool has_monte_carlo_perturbations() const { return !monte_carlo.perturbations.empty(); }
   GateSpec gate;                 // `gate:`, how `perch gate` judges a controller change
   SweepSpec sweep;               // `sweep:`; empty axes without one (perch sweep needs it)
+  TuneSpec tune;                 // `tune:`, what perch tune tunes; its defaults without one
 
   Plan plan;                        // built from vehicle and plan_options at load time
   std::string resolved_yaml;        // every value used, defaults included

@@ -480,6 +480,68 @@ const std::vector<Field<GateSpec>>& GateFields() {
   return fields;
 }
 
+const std::vector<Field<TuneSpec>>& TuneFields() {
+  using T = TuneSpec;
+  static const std::vector<Field<T>> fields = {
+      Nested<T>(Spec("parameters")
+                    .About("{option: {min, max, scale}}: the tuned numeric options of the controller entry "
+                           "(section tune.parameters.*); empty: the type's defaults (gtc, mod: the four feedback "
+                           "gains; tvlqr: the six state tolerances and thrust_deviation_N)")),
+      Bind<T>(&T::relative_min,
+              Spec("relative_min").About("a bound not given: this times the variant's value").Above(0), true),
+      Bind<T>(&T::relative_max,
+              Spec("relative_max").About("a bound not given: this times the variant's value; > relative_min").Above(0),
+              true),
+      Bind<T>(&T::training_samples,
+              Spec("training_samples")
+                  .About("samples every candidate runs (the same ones: common random numbers)")
+                  .AtLeast(1)
+                  .AtMost(double{1 << 24}, "2^24"),
+              true),
+      Bind<T>(&T::validation_samples,
+              Spec("validation_samples")
+                  .About("held-out samples the tuned and untuned variants run")
+                  .AtLeast(1)
+                  .AtMost(double{1 << 26}, "2^26"),
+              true),
+      Bind<T>(&T::seed, Spec("seed").About("seed of the training samples and of the optimiser's randomness")),
+      Bind<T>(&T::validation_seed,
+              Spec("validation_seed").About("seed of the held-out samples; != seed")),
+      Bind<T>(&T::max_evaluations,
+              Spec("max_evaluations")
+                  .About("candidates evaluated in all, the initial point included")
+                  .AtLeast(2)
+                  .AtMost(1000000, "1000000"),
+              true),
+      Bind<T>(&T::algorithm, Spec("algorithm").About("NLopt pipeline: global stage + local polish")),
+      Bind<T>(&T::global_fraction,
+              Spec("global_fraction").About("share of max_evaluations given to the global stage").AtLeast(0).AtMost(1),
+              true),
+      Bind<T>(&T::temperature,
+              Spec("temperature").About("of the surrogate's logistic, in normalised margin").Above(0).AtMost(100),
+              true),
+      Bind<T>(&T::no_contact_margin,
+              Spec("no_contact_margin")
+                  .About("the normalised margin given to a run without contact")
+                  .AtLeast(-100)
+                  .AtMost(0),
+              true),
+      Bind<T>(&T::margin_scale,
+              Spec("margin_scale").About("divisor of each margin: envelope (its half-width) or none")),
+  };
+  return fields;
+}
+
+const std::vector<Field<TuneParameter>>& TuneParameterFields() {
+  using P = TuneParameter;
+  static const std::vector<Field<P>> fields = {
+      Bind<P>(&P::min, Spec("min").About("lower bound; 0: tune.relative_min x the variant's value").AtLeast(0), true),
+      Bind<P>(&P::max, Spec("max").About("upper bound; 0: tune.relative_max x the variant's value").AtLeast(0), true),
+      Bind<P>(&P::scale, Spec("scale").About("search scale: log (bounds > 0) or linear")),
+  };
+  return fields;
+}
+
 template <typename S>
 SectionSpec Describe(std::string path, std::string description, const std::vector<Field<S>>& fields) {
   SectionSpec section{std::move(path), std::move(description), {}};
@@ -943,6 +1005,44 @@ void ReadGate(ConfigMap map, const std::vector<std::string>& controller_names, G
   map.RejectUnknownKeys();
 }
 
+// `tune.parameters`: a map of option names to {min, max, scale}, in file order.
+void ReadTuneParameters(ConfigMap& map, TuneSpec* tune) {
+  ConfigMap parameters = map.Child("parameters");  // refuses a non-map; absent: {} in the resolved form
+  const YAML::Node node = map.Raw("parameters");
+  if (!node || node.IsNull()) return;
+  for (const auto& entry : node) {
+    TuneParameter p;
+    p.key = entry.first.Scalar();
+    for (const TuneParameter& other : tune->parameters) {
+      if (other.key == p.key) parameters.Fail(p.key, "tune parameter " + p.key + " is given twice");
+    }
+    ConfigMap fields = parameters.Child(p.key);
+    ReadFields(fields, TuneParameterFields(), &p);
+    fields.RejectUnknownKeys();
+    if (p.min > 0.0 && p.max > 0.0) fields.Require("max", p.max > p.min, p.max, "max > min");
+    tune->parameters.push_back(p);
+  }
+}
+
+// `tune:` (engine/tune_spec.h). Which controller is tuned is perch tune's --controller; whether each
+// parameter is a numeric option of it is checked there (sweeps/tuner.h).
+TuneSpec ReadTune(ConfigMap map) {
+  TuneSpec tune;
+  ReadFields(map, TuneFields(), &tune,
+             {{"parameters", [&] { ReadTuneParameters(map, &tune); }},
+              {"relative_max",
+               [&] {
+                 map.Require("relative_max", tune.relative_max > tune.relative_min, tune.relative_max,
+                             "relative_max > relative_min");
+               }},
+              {"validation_seed", [&] {
+                 map.Require("validation_seed", tune.validation_seed != tune.seed, std::to_string(tune.validation_seed),
+                             "validation_seed != seed (the held-out samples must be others than the training ones)");
+               }}});
+  map.RejectUnknownKeys();
+  return tune;
+}
+
 // A nominal plan starting below the floor: every run would end at t = 0 as a ground strike.
 void RequireStartAboveFloor(const ConfigMap& root, const Study& study) {
   if (study.plan.start().z_m >= study.simulation.floor_z_m) return;
@@ -1047,6 +1147,7 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
     for (const ControllerSpec& c : study.controllers) controller_names.push_back(c.name);
     ReadGate(root.Child("gate"), controller_names, &study.gate);
   }
+  if (root.Has("tune")) study.tune = ReadTune(root.Child("tune"));
   study.gate.bounds = {study.success.min_normal_speed_mps, study.success.max_normal_speed_mps,
                        study.plan_options.target_z_m};
   root.RejectUnknownKeys();
@@ -1108,6 +1209,8 @@ const std::vector<SectionSpec>& StudySections() {
       Describe("sweep", "a grid over one or two perturbation targets (engine/sweep_spec.h)", SweepFields()),
       Describe("sweep.axes[]", "one swept target", SweepAxisFields()),
       Describe("gate", "how perch gate judges a controller change (engine/gate_spec.h)", GateFields()),
+      Describe("tune", "what perch tune tunes, on which samples, how (engine/tune_spec.h)", TuneFields()),
+      Describe("tune.parameters.*", "one tuned option of the controller entry", TuneParameterFields()),
   };
   return sections;
 }
@@ -1126,6 +1229,21 @@ bool LoadStudyFromText(const std::string& yaml_text, const std::string& source_n
 bool LoadDerivedStudy(const Study& base, const StudyDerivation& derivation, Study* study, std::string* error) {
   YAML::Node doc = YAML::Load(base.resolved_yaml);
   for (const std::string& key : derivation.drop_sections) doc.remove(key);
+  if (!derivation.name.empty()) doc["name"] = derivation.name;
+  if (derivation.record_tune && !doc["tune"]) doc["tune"] = YAML::Node(YAML::NodeType::Map);
+  for (const StudyDerivation::Option& option : derivation.options) {
+    for (YAML::Node entry : doc["controllers"]) {
+      if (entry["name"].Scalar() == option.controller) entry[option.key] = FormatDouble(option.value);
+    }
+  }
+  if (!derivation.keep_controllers.empty()) {
+    YAML::Node kept(YAML::NodeType::Sequence);
+    for (const YAML::Node& entry : doc["controllers"]) {
+      const auto& keep = derivation.keep_controllers;
+      if (std::find(keep.begin(), keep.end(), entry["name"].Scalar()) != keep.end()) kept.push_back(entry);
+    }
+    doc["controllers"] = kept;
+  }
   for (const StudyDerivation::Controller& c : derivation.extra_controllers) {
     YAML::Node entry(YAML::NodeType::Map);
     entry["name"] = c.name;
@@ -1148,6 +1266,20 @@ bool LoadDerivedStudy(const Study& base, const StudyDerivation& derivation, Stud
   YAML::Emitter out;
   out << doc;
   return LoadStudyFromText(out.c_str(), base.source + derivation.source_suffix, study, error);
+}
+
+std::vector<std::pair<std::string, double>> ControllerNumericOptions(const Study& study, std::size_t controller_index) {
+  std::vector<std::pair<std::string, double>> options;
+  const YAML::Node controllers = YAML::Load(study.resolved_yaml)["controllers"];
+  if (!controllers.IsSequence() || controller_index >= controllers.size()) return options;
+  for (const auto& entry : controllers[controller_index]) {
+    double value = 0.0;
+    std::string why;
+    if (entry.second.IsScalar() && ParseNumber(entry.second.Scalar(), &value, &why)) {
+      options.emplace_back(entry.first.Scalar(), value);
+    }
+  }
+  return options;
 }
 
 bool LoadStudyFromFile(const std::string& path, Study* study, std::string* error, const StudyOverrides& overrides) {

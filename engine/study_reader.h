@@ -45,8 +45,23 @@ struct StudyDerivation {
   std::vector<Controller> extra_controllers;
   std::vector<CaseEntry> cases;  // empty: no cases
   std::string source_suffix;     // appended to the base study's source in messages
+  // Options of existing controller entries set to new values (perch tune's candidates), and the
+  // entries kept (empty: all), in the study's order.
+  struct Option {
+    std::string controller;  // the entry's name
+    std::string key;
+    double value = 0.0;
+  };
+  std::vector<Option> options;
+  std::vector<std::string> keep_controllers;
+  std::string name;            // the study's new name; empty: the base's
+  bool record_tune = false;    // give the study a `tune:` section (its defaults) if it has none
 };
 bool LoadDerivedStudy(const Study& base, const StudyDerivation& derivation, Study* study, std::string* error);
+
+// The numeric options controller entry `controller_index` ran with (defaults included, as
+// study.resolved.yaml records them: every scalar that reads as a number), in the entry's order.
+std::vector<std::pair<std::string, double>> ControllerNumericOptions(const Study& study, std::size_t controller_index);
 
 // ---- The format, as the loader reads it ----
 

@@ -399,6 +399,39 @@ def paper_figures(figs, out_dir):
                               "error); dotted: the reference each law used.")
 
 
+def tune_figures(figs, tune):
+    """perch tune's convergence: per controller, each evaluation's exact training rate and surrogate,
+    and the best surrogate so far, with the stage boundaries."""
+    for c in tune.get("controllers", []):
+        evals = c.get("evaluations", [])
+        if not evals:
+            continue
+        fig, ax = plt.subplots(figsize=(7, 4))
+        n = np.arange(len(evals))
+        rate = np.array([e["rate"] for e in evals])
+        surrogate = np.array([e["surrogate"] for e in evals])
+        ax.plot(n, rate, ".", color="0.6", ms=3, label="training rate (exact)")
+        ax.plot(n, surrogate, ".", color="tab:blue", ms=2, alpha=0.4, label="surrogate")
+        best = np.maximum.accumulate(surrogate)
+        ax.plot(n, best, "-", color="tab:blue", label="best surrogate so far")
+        best_index = c.get("best_evaluation", int(np.argmax(surrogate)))
+        ax.plot([best_index], [rate[best_index]], "*", color="tab:red", ms=12, label="tuned point (training rate)")
+        boundary = 1
+        for stage in c.get("stages", []):
+            ax.axvline(boundary - 0.5, color="k", lw=0.5, ls=":")
+            ax.text(boundary, 0.02, stage.get("algorithm", ""), fontsize=8, transform=ax.get_xaxis_transform())
+            boundary += stage.get("evaluations", 0)
+        ax.set_xlabel("evaluation")
+        ax.set_ylabel("success rate / surrogate on the training samples")
+        ax.set_ylim(0, 1.02)
+        ax.legend(fontsize=8, loc="lower right")
+        name = c.get("controller", "controller")
+        figs.save(fig, "tune_convergence_" + "".join(ch if ch.isalnum() else "_" for ch in name),
+                  f"Tuning {name}: convergence",
+                  f"{len(evals)} evaluations on {tune.get('training_samples')} training samples, algorithm "
+                  f"{tune.get('algorithm')}; the star is the tuned point (highest surrogate).", "Tuning")
+
+
 def main():
     if len(sys.argv) not in (2, 3):
         print(__doc__, file=sys.stderr)
@@ -410,6 +443,9 @@ def main():
     if sweep is not None:
         criteria = criteria or sweep.get("success", {})
         sweep_figures(figs, sweep)
+    tune = read_json(os.path.join(out_dir, "tune.json"))
+    if tune is not None:
+        tune_figures(figs, tune)
     histogram_figures(figs, read_records(out_dir), criteria)
     disturbance_figures(figs, out_dir)
     trace_figures(figs, out_dir)

@@ -251,6 +251,46 @@ void SweepTables(const nlohmann::json& s, std::ostringstream& out) {
 
 }  // namespace
 
+// perch tune's results (tune.json): per controller the tuned values, the training and held-out
+// rates with intervals, the paired test and the train-vs-validation gap.
+void TuneTables(const nlohmann::json& t, std::ostringstream& out) {
+  out << "<h2>Tuning</h2>\n<p>Algorithm <b>" << HtmlEscape(t.value("algorithm", "")) << "</b>, "
+      << t.value("max_evaluations", 0LL) << " evaluations per controller on " << t.value("training_samples", 0LL)
+      << " training samples (seed " << t.value("seed", 0ULL) << "); held out: " << t.value("validation_samples", 0LL)
+      << " samples (seed " << t.value("validation_seed", 0ULL) << ")"
+      << (t.value("complete", true) ? "" : " &mdash; <b>incomplete (interrupted): the best point so far</b>")
+      << ". The study with the tuned values: <a href=\"tuned.yaml\">tuned.yaml</a>; every evaluation: <a "
+         "href=\"tune.json\">tune.json</a>.</p>\n";
+  out << "<table><tr><th>controller</th><th>option</th><th>untuned</th><th>tuned</th><th>bounds</th></tr>\n";
+  for (const auto& c : t["controllers"]) {
+    for (const auto& p : c["parameters"]) {
+      out << "<tr><td>" << HtmlEscape(c.value("controller", "")) << "</td><td>" << HtmlEscape(p.value("key", ""))
+          << "</td><td>" << Num(p["initial"]) << "</td><td>" << Num(p["tuned"]) << "</td><td>[" << Num(p["min"])
+          << ", " << Num(p["max"]) << "] " << HtmlEscape(p.value("scale", "")) << "</td></tr>\n";
+    }
+  }
+  out << "</table>\n<table><tr><th>controller</th><th>training untuned</th><th>training tuned</th><th>held-out "
+         "untuned (95 % Wilson)</th><th>held-out tuned (95 % Wilson)</th><th>McNemar one-sided p</th><th>train "
+         "&minus; held-out</th></tr>\n";
+  for (const auto& c : t["controllers"]) {
+    const nlohmann::json& train = c["training"];
+    out << "<tr><td>" << HtmlEscape(c.value("controller", "")) << "</td><td>" << Num(train["untuned"]["rate"], "%.4f")
+        << "</td><td>" << Num(train["tuned"]["rate"], "%.4f") << "</td>";
+    if (c.contains("validation")) {
+      const nlohmann::json& v = c["validation"];
+      out << "<td>" << Num(v["untuned"]["rate"], "%.4f") << " " << Interval(v["untuned"]["wilson95"]) << "</td><td>"
+          << Num(v["tuned"]["rate"], "%.4f") << " " << Interval(v["tuned"]["wilson95"]) << "</td><td>"
+          << Num(v["mcnemar"]["p_tuned_better"], "%.3g")
+          << (v.value("significantly_better", false) ? " (significantly better)" : "") << "</td><td>"
+          << Num(v["train_minus_validation"], "%+.4f") << "</td>";
+    } else {
+      out << "<td colspan=\"4\">not validated (interrupted)</td>";
+    }
+    out << "</tr>\n";
+  }
+  out << "</table>\n";
+}
+
 std::string HtmlEscape(const std::string& text) {
   std::string out;
   for (char c : text) {
@@ -269,24 +309,26 @@ namespace {
 
 bool HtmlReportOrThrow(const std::string& dir, const HtmlReportStatus& status, const char** reading,
                        std::string* html, std::string* error) {
-  nlohmann::json summary, sweep, info, figures, traces;
+  nlohmann::json summary, sweep, tune, info, figures, traces;
   const bool has_mc = ReadJson(dir + "/summary.json", &summary);
   const bool has_sweep = ReadJson(dir + "/sweep.json", &sweep);
-  if (!has_mc && !has_sweep) {
-    *error = dir + ": neither summary.json nor sweep.json can be read";
+  const bool has_tune = !has_mc && !has_sweep && ReadJson(dir + "/tune.json", &tune);
+  if (!has_mc && !has_sweep && !has_tune) {
+    *error = dir + ": neither summary.json, sweep.json nor tune.json can be read";
     return false;
   }
   ReadJson(dir + "/run_info.json", &info);
   const bool has_figures = status.figures_available && ReadJson(dir + "/figures/figures.json", &figures);
   std::string config;
   const bool has_config = ReadWholeFile(dir + "/study.resolved.yaml", kStudyFileLimitBytes, &config);
-  *reading = has_sweep ? "sweep.json" : "summary.json";
-  const std::string study = has_sweep ? sweep.value("study", "") : summary.value("study", "");
+  *reading = has_tune ? "tune.json" : has_sweep ? "sweep.json" : "summary.json";
+  const std::string study =
+      has_tune ? tune.value("study", "") : has_sweep ? sweep.value("study", "") : summary.value("study", "");
 
   std::ostringstream out;
   out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>perch report: "
       << HtmlEscape(study) << "</title>\n<style>" << kStyle << "</style></head>\n<body>\n<h1>perch report: "
-      << HtmlEscape(study) << "</h1>\n<p>" << (has_sweep ? "Sweep" : "Monte Carlo batch")
+      << HtmlEscape(study) << "</h1>\n<p>" << (has_tune ? "Tuning" : has_sweep ? "Sweep" : "Monte Carlo batch")
       << " results of the study below. Every number comes from the files beside this page.</p>\n";
   if (has_mc) {
     *reading = "summary.json";
@@ -295,6 +337,8 @@ bool HtmlReportOrThrow(const std::string& dir, const HtmlReportStatus& status, c
   }
   *reading = "sweep.json";
   if (has_sweep) SweepTables(sweep, out);
+  *reading = "tune.json";
+  if (has_tune) TuneTables(tune, out);
   *reading = "run_info.json";
   if (info.is_object()) {
     out << "<p>Run: " << Num(info["wall_seconds"], "%.2f") << " s wall time on " << info.value("threads", 0)

@@ -265,8 +265,10 @@ bool CheckReportInputs(const std::string& dir, std::string* error) {
 }
 
 bool HasReportableResults(const std::string& dir, std::string* error) {
-  if (fs::exists(dir + "/summary.json") || fs::exists(dir + "/sweep.json")) return true;
-  *error = dir + ": no summary.json or sweep.json: not the output folder of perch mc or perch sweep";
+  if (fs::exists(dir + "/summary.json") || fs::exists(dir + "/sweep.json") || fs::exists(dir + "/tune.json")) {
+    return true;
+  }
+  *error = dir + ": no summary.json, sweep.json or tune.json: not the output folder of perch mc, sweep or tune";
   return false;
 }
 

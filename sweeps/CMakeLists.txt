@@ -6,5 +6,9 @@ add_library(perch_sweeps STATIC
   sensitivity_seed.cc
   sweep.cc
   replay_source.cc
+  tuner.cc
 )
 target_link_libraries(perch_sweeps PUBLIC perch_reports)
+# NLopt (Debian's libnlopt-cxx-dev): only the tuner uses it (tests/architecture/include_rules.py).
+find_package(NLopt REQUIRED CONFIG)
+target_link_libraries(perch_sweeps PRIVATE NLopt::nlopt)

@@ -9,7 +9,7 @@ on every #include and CMakeLists.txt of the production tree:
    path outside it) and link only perch targets below them.
 4. SUNDIALS headers only in the simulator, the fixed vector and the ODE helpers; TBB only in the
    batch runner; MPI only in the rank code; yaml-cpp only in the config reader and the study reader;
-   zstd only in reports/zstd_frames.cc.
+   zstd only in reports/zstd_frames.cc; NLopt only in the tuner (sweeps/tuner.cc).
    No other header reaches one of them through its includes.
 
 Usage: include_rules.py ROOT        check the tree at ROOT (exit 1 listing every violation)
@@ -40,6 +40,7 @@ RESTRICTED = {
     "TBB": (re.compile(r"^(tbb|oneapi)/"), {"engine/batch.cc"}),
     "MPI": (re.compile(r"^mpi\.h$"), {"engine/mpi_ranks.cc"}),
     "zstd": (re.compile(r"^zstd\.h$"), {"reports/zstd_frames.cc"}),
+    "NLopt": (re.compile(r"^nlopt\.h(pp)?$"), {"sweeps/tuner.cc"}),
     "yaml-cpp": (re.compile(r"^yaml-cpp/"),
                  {"engine/core/config_reader.cc", "engine/study_reader.cc"}),
 }

@@ -29,3 +29,7 @@ if(PERCH_SUNDIALS_OPTIMISED)
            COMMAND sh -c "out=$(\"$1\" --version) && echo \"$out\" && case \"$out\" in *'SUNDIALS: optimised build'*) ;; *) exit 1 ;; esac"
                    _ $<TARGET_FILE:perch>)
 endif()
+# perch tune through the binary: tuned.yaml runs, the held-out rates are a plain perch mc's with the
+# validation seed, bad input, Ctrl-C (tests/cli/tune_test.py, issue 16).
+add_test(NAME tune_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tune_test.py $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
+set_tests_properties(tune_test PROPERTIES TIMEOUT 300)

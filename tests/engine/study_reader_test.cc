@@ -32,6 +32,8 @@ using ::testing::HasSubstr;
 
 // A sweep needs one axis; with it, every section of a study is present in the resolved form.
 constexpr const char* kAxis = "{target: u0_mps, min: -0.1, max: 0.1, points: 5}";
+// And one tuned parameter (tune.parameters.*).
+constexpr const char* kTuneParameter = "tune: {parameters: {position_gain_Npm: {}}}\n";
 
 std::string LoadError(const std::string& text) {
   Study study;
@@ -51,13 +53,15 @@ YAML::Node ResolvedSection(const YAML::Node& node, const std::string& path) {
     part.resize(part.size() - 2);
     return ResolvedSection(node[part][0], rest);
   }
+  if (part == "*") return ResolvedSection(node.begin()->second, rest);  // the map's first entry
   return ResolvedSection(node[part], rest);
 }
 
 TEST(StudyReaderTablesTest, ListEveryResolvedKeyInOrderWithItsDefault) {
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromText(std::string("sweep: {axes: [") + kAxis + "]}\ngate: {}\n", "s.yaml", &study, &error))
+  ASSERT_TRUE(LoadStudyFromText(std::string("sweep: {axes: [") + kAxis + "]}\ngate: {}\n" + kTuneParameter, "s.yaml",
+                                &study, &error))
       << error;
   const YAML::Node resolved = YAML::Load(study.resolved_yaml);
   for (const SectionSpec& section : StudySections()) {
@@ -86,6 +90,7 @@ std::string StudyWith(const std::string& path, const std::string& key, const std
     return "sweep: {axes: [" + axis + "}]}\n";
   }
   if (path == "sweep") return std::string("sweep: {axes: [") + kAxis + "], " + entry + "}\n";
+  if (path == "tune.parameters.*") return "tune: {parameters: {position_gain_Npm: {" + entry + "}}}\n";
   const std::size_t dot = path.find('.');
   if (dot != std::string::npos) return path.substr(0, dot) + ": {" + path.substr(dot + 1) + ": {" + entry + "}}\n";
   return path + ": {" + entry + "}\n";
@@ -318,7 +323,7 @@ TEST(StudyReaderDefaultsTest, EveryTableDefaultReadsBackFromItsDocumentedDecimal
 // number as its documented decimal, they load to the same resolved text. So writing a default
 // explicitly never makes a variant's options differ (the gate's "(changed)").
 TEST(StudyReaderDefaultsTest, WritingEveryDefaultExplicitlyResolvesToTheSameStudy) {
-  std::vector<std::string> studies = {std::string("sweep: {axes: [") + kAxis + "]}\ngate: {}\n"};
+  std::vector<std::string> studies = {std::string("sweep: {axes: [") + kAxis + "]}\ngate: {}\n" + kTuneParameter};
   for (const std::string& type : RegisteredControllerTypes()) {
     studies.push_back("controllers: [{name: X, type: " + type + "}]\n");
   }

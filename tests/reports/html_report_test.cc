@@ -189,7 +189,7 @@ TEST(HtmlReportErrorsTest, FolderWithoutResultsIsAnError) {
   fs::create_directories(dir);
   std::string error;
   EXPECT_FALSE(MakeReportIn(dir, &error));
-  EXPECT_NE(error.find("no summary.json or sweep.json"), std::string::npos) << error;
+  EXPECT_NE(error.find("no summary.json, sweep.json or tune.json"), std::string::npos) << error;
   EXPECT_FALSE(fs::exists(dir + "/index.html"));
   fs::remove_all(dir);
 }

@@ -6,3 +6,5 @@ perch_test(sensitivity_seed_test SOURCES sensitivity_seed_test.cc LIBS perch_swe
 add_custom_target(sweep_adaptive_check
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/adaptive_full_check.sh" "$<TARGET_FILE:perch>" "${CMAKE_SOURCE_DIR}"
   DEPENDS perch USES_TERMINAL)
+# perch tune's library: determinism over threads, a known optimum, the held-out seed (sweeps/tuner.h).
+perch_test(tuner_test SOURCES tuner_test.cc LIBS perch_sweeps GTest::gmock)
