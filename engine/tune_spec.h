@@ -52,7 +52,7 @@ struct TuneSpec {
   std::uint64_t seed = 16;             // the training samples and the optimiser's own randomness
   std::uint64_t validation_seed = 17;  // the held-out samples
   std::int64_t max_evaluations = 1500;
-  TuneAlgorithm algorithm = TuneAlgorithm::kCrs2Bobyqa;
+  TuneAlgorithm algorithm = TuneAlgorithm::kDirectBobyqa;  // the better of docs/tuning.md's comparison
   double global_fraction = 0.7;  // share of max_evaluations given to the global stage
   double temperature = 0.05;     // of the logistic, in normalised margin
   double no_contact_margin = -1.0;  // the normalised margin of a run without contact
