@@ -478,7 +478,7 @@ std::string TuneSummaryText(const Study& study, const std::vector<TuneResult>& r
     const double held = static_cast<double>(v.tuned_successes) / static_cast<double>(v.samples);
     std::snprintf(line, sizeof(line),
                   "  held out (%lld samples, seed %llu): tuned %.4f [%.4f, %.4f], untuned %.4f [%.4f, %.4f]; "
-                  "McNemar one-sided p = %s (%s); train - held-out = %+.4f\n",
+                  "McNemar one-sided %s (%s); train - held-out = %+.4f\n",
                   static_cast<long long>(v.samples), static_cast<unsigned long long>(v.seed), held, tuned.lower,
                   tuned.upper, static_cast<double>(v.untuned_successes) / static_cast<double>(v.samples),
                   untuned.lower, untuned.upper, PValueText(v.mcnemar.p_a_better, v.mcnemar.log10_p_a_better).c_str(),
