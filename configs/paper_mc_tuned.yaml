@@ -149,9 +149,6 @@ controllers:
     terminal_weight_scale: 10
     gain_intervals: 400
     lag_compensation: true
-cases:
-  []
-cases_file: ""
 monte_carlo:
   samples: 10000
   seed: 20261212
