@@ -185,7 +185,9 @@ void AddTuneCommand(CLI::App& app, const CliContext& context, CommandList* comma
   tune->add_option("--controller", args->controllers,
                    "Controller entry to tune, by name (repeat for several: each is tuned in turn, all written "
                    "into one tuned.yaml)")
-      ->required();
+      ->required()
+      ->expected(1)  // one name per --controller: `--controller A STUDY` leaves STUDY positional
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   tune->add_option("--out", args->out, "Output folder (default perch-out/<study name>/tune)")->check(NonEmptyPath());
   tune->add_flag("--force", args->force,
                  "Replace perch's files in a non-empty output folder (those its .perch-files lists; nothing else)");
