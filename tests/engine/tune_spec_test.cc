@@ -65,7 +65,7 @@ TEST(TuneSpecTest, TheSectionIsReadInOrderAndRecordedInTheResolvedStudy) {
   EXPECT_EQ(study.tune.max_evaluations, 40);
   EXPECT_THAT(study.resolved_yaml, HasSubstr("tune:\n  parameters:\n    pitch_gain_Nmprad:\n      min: 0.1\n"));
   EXPECT_THAT(study.resolved_yaml, HasSubstr("  max_evaluations: 40\n"));
-  EXPECT_THAT(study.resolved_yaml, HasSubstr("  algorithm: crs2+bobyqa\n"));
+  EXPECT_THAT(study.resolved_yaml, HasSubstr("  algorithm: direct_l+bobyqa\n"));
   // Without a tune section the resolved study has none (the shipped studies' outputs are unchanged).
   ASSERT_TRUE(LoadStudyFromText("name: plain\n", "p.yaml", &study, &error)) << error;
   EXPECT_THAT(study.resolved_yaml, ::testing::Not(HasSubstr("tune:")));
