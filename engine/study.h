@@ -21,6 +21,7 @@
 #include "engine/core/vehicle.h"
 #include "engine/sampling/perturbation_design.h"
 #include "engine/sweep_spec.h"
+#include "engine/tune_spec.h"
 
 namespace perch {
 
@@ -66,6 +67,7 @@ struct Study {
   GateSpec gate;                 // `gate:`, how `perch gate` judges a controller change
   SweepSpec sweep;               // `sweep:`; empty axes without one (perch sweep needs it)
   AblationSpec ablation;         // `ablation:`, what perch ablate runs without options
+  TuneSpec tune;                 // `tune:`, what perch tune tunes; its defaults without one
 
   Plan plan;                        // built from vehicle and plan_options at load time
   std::string resolved_yaml;        // every value used, defaults included
