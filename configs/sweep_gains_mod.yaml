@@ -2,7 +2,8 @@
 # grid point an inner Monte Carlo of 128 samples of the default study's error box (configs/paper_mc.yaml:
 # U0, W0 uniform +-0.3 m/s, z0 +-0.03 m), the same 128 draws at every point. A sweep axis over a
 # controller option takes absolute values and changes only that variant; the map marks Mod's own
-# values of the two gains (the point this study names). Centred on Mod's default gains.
+# values of the two gains (the point this study names): Mod's tuned gains of configs/paper_mc_tuned.yaml
+# (perch tune, docs/tuning.md), at the centre of the grid.
 # `perch sweep configs/sweep_gains_mod.yaml [--adaptive]`.
 name: sweep_gains_mod
 
@@ -21,12 +22,12 @@ plan:
   initial_speed_mps: 3.0
 
 controllers:
-  - name: Mod                  # the gains the map marks (the defaults of controllers/tracking.h)
+  - name: Mod                  # the gains the map marks: Mod's tuned gains (configs/paper_mc_tuned.yaml)
     type: mod
-    position_gain_Npm: 8.46
-    velocity_gain_Nspm: 1.974
-    pitch_gain_Nmprad: 0.45
-    pitch_rate_gain_Nmsprad: 0.06
+    position_gain_Npm: 8.06733910765991
+    velocity_gain_Nspm: 3.1466716149705176
+    pitch_gain_Nmprad: 0.40623816332346363
+    pitch_rate_gain_Nmsprad: 0.10125046983039807
 
 monte_carlo:                   # the inner design of each grid point: the default study's error box
   seed: 20261212
@@ -38,8 +39,8 @@ monte_carlo:                   # the inner design of each grid point: the defaul
 
 sweep:
   axes:
-    - {target: controllers.Mod.position_gain_Npm, min: 0.46, max: 16.46, points: 33}
-    - {target: controllers.Mod.pitch_gain_Nmprad, min: 0.05, max: 0.85, points: 33}
+    - {target: controllers.Mod.position_gain_Npm, min: 0.0673391, max: 16.0673391, points: 33}
+    - {target: controllers.Mod.pitch_gain_Nmprad, min: 0.00623816, max: 0.80623816, points: 33}
   inner_samples: 128
   refinement_levels: 3         # --adaptive: coarse grid of every 8th point, refined 3 times
   refine_halfwidth: 0.1
