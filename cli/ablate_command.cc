@@ -142,7 +142,7 @@ void AddAblateCommand(CLI::App& app, const CliContext& /*context*/, CommandList*
                    "Replace perch's files in a non-empty output folder (those its .perch-files lists; nothing else)");
   ablate->add_flag("--no-report", args->no_report, "Do not write index.html");
   ablate->add_flag("--quiet", args->quiet, "No progress and no table");
-  ablate->footer("Example: perch ablate configs/paper_mc.yaml --controller Mod --samples 2000 --out perch-out/ablate_mod");
+  SetExample(ablate, "perch ablate configs/paper_mc.yaml --controller Mod --samples 2000 --out perch-out/ablate_mod");
   commands->Add(ablate, [args] { return RunAblateCommand(*args); });
 }
 

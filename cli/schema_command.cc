@@ -17,7 +17,8 @@ void AddSchemaCommand(CLI::App& app, const CliContext& /*context*/, CommandList*
                 "{\"!Uniform\": {\"min\": ..., \"max\": ...}}), the perturbation targets and each controller "
                 "type's options. docs/study.schema.json is its output.");
   schema->add_flag("--markdown", *markdown, "Print the reference page docs/study-format.md instead");
-  schema->footer(std::string("Example: perch schema > docs/study.schema.json\nBoth checked-in files: ") +
+  // SetExample's form, with the command that regenerates both checked-in files after it.
+  schema->footer(std::string("Example:\n  perch schema > docs/study.schema.json\nBoth checked-in files: ") +
                  kRegenerateStudyFormatDocs);
   commands->Add(schema, [markdown] {
     std::cout << (*markdown ? StudyFormatMarkdown() : StudySchemaJson());

@@ -181,6 +181,7 @@ void AddTuneCommand(CLI::App& app, const CliContext& context, CommandList* comma
       "held-out samples (Wilson intervals, one-sided McNemar test). Writes tuned.yaml (the study with the tuned "
       "values, runnable as `perch mc tuned.yaml`), tune.json (every evaluation) and the report (index.html).\n"
       "Example: perch tune configs/paper_mc.yaml --controller Mod --out perch-out/tune-mod");
+  SetExample(tune, "perch tune configs/paper_mc.yaml --controller Mod --out runs/tune_mod");
   tune->add_option("config", args->config, "Study YAML file (e.g. configs/paper_mc.yaml)")->required();
   tune->add_option("--controller", args->controllers,
                    "Controller entry to tune, by name (repeat for several: each is tuned in turn, all written "

@@ -15,7 +15,8 @@ cp configs/paper_mc.yaml "$work/paper_mc.yaml"
 printf '\ntune:\n  max_evaluations: 400\n  training_samples: 1000\n' >>"$work/paper_mc.yaml"
 "$perch" tune "$work/paper_mc.yaml" --controller GTC --controller Mod --controller LQR --controller LQR-x \
   --out perch-out/paper_mc/tune --force
-# The shipped copy says how to regenerate it and leaves out the resolved form's empty cases list.
-sed -e "1s|perch mc tuned.yaml|perch mc configs/paper_mc_tuned.yaml (regenerate: sh configs/make_tuned.sh)|" \
-  -e '/^cases:$/{N;/\n  \[\]$/d;}' -e '/^cases_file: ""$/d' perch-out/paper_mc/tune/tuned.yaml >configs/paper_mc_tuned.yaml
+# The shipped copy names the study schema for editors (docs/study-format.md), says how to regenerate
+# it and leaves out the resolved form's empty cases list.
+{ echo '# yaml-language-server: $schema=../docs/study.schema.json'; sed -e "1s|perch mc tuned.yaml|perch mc configs/paper_mc_tuned.yaml (regenerate: sh configs/make_tuned.sh)|" \
+  -e '/^cases:$/{N;/\n  \[\]$/d;}' -e '/^cases_file: ""$/d' perch-out/paper_mc/tune/tuned.yaml; } >configs/paper_mc_tuned.yaml
 echo "wrote configs/paper_mc_tuned.yaml"

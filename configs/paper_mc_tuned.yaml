@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/study.schema.json
 # paper_mc with the values perch tune found (tune.json) for: GTC Mod LQR LQR-x. Run it with: perch mc configs/paper_mc_tuned.yaml (regenerate: sh configs/make_tuned.sh)
 name: paper_mc_tuned
 vehicle:

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/study.schema.json
 # How flat is Mod's optimum: its success rate over its position gain k_p x pitch gain k_theta, each
 # grid point an inner Monte Carlo of 128 samples of the default study's error box (configs/paper_mc.yaml:
 # U0, W0 uniform +-0.3 m/s, z0 +-0.03 m), the same 128 draws at every point. A sweep axis over a

@@ -1545,7 +1545,12 @@ std::vector<LoaderOnlyRule> LoaderOnlyRules() {
                "solver.max_order within the method's (12 adams, 5 bdf); a flight computer's pose delay needs a "
                "rate."},
       {"sweep", "sweep.axes: 1 or 2, each target once, max > min, (points - 1) divisible by 2^refinement_levels; "
-                "inner_samples > 0 needs a random perturbation besides the swept targets."},
+                "inner_samples > 0 needs a random perturbation besides the swept targets. A target "
+                "controllers.NAME.OPTION names one of the study's controllers and a numeric option of it, and "
+                "every grid value must be one that controller accepts."},
+      {"ablation", "ablation.controller names one of the study's controllers."},
+      {"tune", "tune.validation_seed != tune.seed; relative_max > relative_min; a parameter's max > min; "
+               "which parameters the variant has is checked by perch tune."},
       {"gate", "gate.reference and gate.candidate: both or neither, two different controllers of the study; an "
                "envelope tolerance names at least one quantile."},
       {"samples", "With sampler latin_hypercube: samples < 2^32 and at most 4 GiB of permutations."},

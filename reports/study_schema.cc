@@ -106,6 +106,8 @@ Json NestedSchema(const StudyFormatSpec& format, const std::string& path, const 
     schema = Ref(DefName(path));
   } else if (FindSection(format, path + "[]") != nullptr) {
     schema = {{"type", "array"}, {"items", Ref(DefName(path + "[]"))}};
+  } else if (FindSection(format, path + ".*") != nullptr) {  // a map keyed by names, e.g. tune.parameters
+    schema = {{"type", Json::array({"object", "null"})}, {"additionalProperties", Ref(DefName(path + ".*"))}};
   } else if (path == kPerturbationsPath) {
     schema = Ref("perturbations");
   } else if (path == kEnvelopePath) {

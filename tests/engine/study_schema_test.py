@@ -61,6 +61,10 @@ LOADER_ONLY = {
     "uniform_inverted.yaml": "distribution",
     "untagged_distribution_map.yaml": "tags",
     "wind_without_drag.yaml": "wind",
+    "ablation_unknown_controller.yaml": "ablation",
+    "sweep_controller_axis_negative_gain.yaml": "sweep",
+    "sweep_controller_axis_unknown_option.yaml": "sweep",
+    "tune_same_seeds.yaml": "tune",
 }
 
 

@@ -80,7 +80,8 @@ TEST(StudySchemaTest, IsDraft2020WithEverySectionTableInReadingOrder) {
 // given): the schema's top level must be exactly those.
 TEST(StudySchemaTest, TopLevelKeysAreTheLoaders) {
   const std::string error = LoadError(
-      "sweep: {axes: [{target: u0_mps, min: -0.1, max: 0.1, points: 5}]}\ngate: {}\nno_such_key: 1\n");
+      "sweep: {axes: [{target: u0_mps, min: -0.1, max: 0.1, points: 5}]}\ngate: {}\nablation: {}\ntune: {}\n"
+      "no_such_key: 1\n");
   const std::string marker = "known keys here: ";
   ASSERT_THAT(error, HasSubstr(marker));
   std::set<std::string> known;
