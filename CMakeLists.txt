@@ -36,7 +36,7 @@ set(PERCH_SUNDIALS_PREFIX "${CMAKE_SOURCE_DIR}/.deps/sundials" CACHE PATH "Proje
 # before the optimised copy was built) would otherwise win over PATHS, and perch would link the
 # -O0 library for good while calling itself optimised.
 unset(SUNDIALS_DIR CACHE)
-if(EXISTS "${PERCH_SUNDIALS_PREFIX}/.perch-built")
+if(EXISTS "${PERCH_SUNDIALS_PREFIX}/.perch-built-arkode")
   find_package(SUNDIALS REQUIRED CONFIG PATHS "${PERCH_SUNDIALS_PREFIX}" NO_DEFAULT_PATH)
   set(PERCH_SUNDIALS_OPTIMISED ON)
 else()

@@ -56,7 +56,7 @@ phase_done "packages"
 
 # Optimised SUNDIALS (see README, "Why perch builds its own SUNDIALS").
 sundials_prefix=$deps_dir/sundials
-if [ ! -f "$sundials_prefix/.perch-built" ]; then
+if [ ! -f "$sundials_prefix/.perch-built-arkode" ]; then
   if bash "$here/engine/build_sundials.sh" "$deps_dir" "$jobs"; then
     say "optimised SUNDIALS installed in $sundials_prefix"
   else

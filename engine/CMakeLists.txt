@@ -29,7 +29,7 @@ add_library(perch_engine STATIC
 # symbol, so the controllers are linked whole wherever the engine is used.
 target_link_libraries(perch_engine
   PUBLIC perch_core perch_sampling perch_ode TBB::tbb "$<LINK_LIBRARY:WHOLE_ARCHIVE,perch_controllers>"
-  PRIVATE SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
+  PRIVATE SUNDIALS::cvodes_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
           SUNDIALS::sunlinsoldense_shared SUNDIALS::sunnonlinsolfixedpoint_shared
           SUNDIALS::sunlinsolklu_shared SUNDIALS::sunmatrixsparse_shared)
 

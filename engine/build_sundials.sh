@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Builds CVODES (and only what perch links) from Debian's own SUNDIALS source package with -O2
+# Builds CVODES and ARKODE (and only what perch links) from Debian's own SUNDIALS source package with -O2
 # into DEPS_DIR/sundials. Debian's binary package passes -DCMAKE_C_FLAGS=-fcommon, which drops
 # dpkg-buildflags' -O2: its library runs at -O0.
 #   build_sundials.sh DEPS_DIR JOBS
@@ -35,10 +35,11 @@ cmake -S "$src_dir" -B "$src_root/build" -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_C_FLAGS="-O2 -fcommon -ffp-contract=off" -DCMAKE_C_FLAGS_RELEASE="-O2" \
   -DCMAKE_INSTALL_PREFIX="$prefix" -DCMAKE_INSTALL_LIBDIR=lib \
   -DBUILD_SHARED_LIBS=ON -DBUILD_STATIC_LIBS=OFF \
-  -DBUILD_ARKODE=OFF -DBUILD_CVODE=OFF -DBUILD_CVODES=ON -DBUILD_IDA=OFF -DBUILD_IDAS=OFF -DBUILD_KINSOL=OFF \
+  -DBUILD_ARKODE=ON -DBUILD_CVODE=OFF -DBUILD_CVODES=ON -DBUILD_IDA=OFF -DBUILD_IDAS=OFF -DBUILD_KINSOL=OFF \
   -DEXAMPLES_ENABLE_C=OFF -DEXAMPLES_ENABLE_CXX=OFF -DEXAMPLES_INSTALL=OFF \
   -DENABLE_KLU=ON -DKLU_INCLUDE_DIR=/usr/include/suitesparse -DKLU_LIBRARY_DIR=/usr/lib/$(gcc -print-multiarch) \
   -DSUNDIALS_INDEX_SIZE=64 >/dev/null
 cmake --build "$src_root/build" -j "$jobs" >/dev/null
 cmake --install "$src_root/build" >/dev/null
-touch "$prefix/.perch-built"
+# The marker names what this copy holds: setup.sh and CMakeLists.txt rebuild one that lacks ARKODE.
+touch "$prefix/.perch-built-arkode"

@@ -1,5 +1,7 @@
-// The closed loop's CVODES integration (engine/core/ode_integration.cc holds the auxiliary ODEs'
-// own; engine/fixed_vector.cc, the state's N_Vector, sees SUNDIALS' vector header only).
+// The closed loop's SUNDIALS integration: CVODES for a continuous loop, ARKODE's ERKStep for a
+// discrete flight computer's, by default (SolverOptions::continuous_integrator, discrete_integrator). engine/core/
+// ode_integration.cc holds the auxiliary ODEs' own; engine/fixed_vector.cc, the state's N_Vector,
+// sees SUNDIALS' vector header only.
 #include "engine/simulator.h"
 
 #include <algorithm>
@@ -10,6 +12,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include <arkode/arkode_erkstep.h>
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.hpp>
@@ -44,6 +47,10 @@ bool SolverOptions::IsValid(std::string* error) const {
     *error = ViolatedConstraint("solver.max_order", max_order,
                                 "0 <= max_order <= " + std::to_string(order_cap) + " for " + ToString(method) +
                                     " (0: CVODE's default)");
+    return false;
+  }
+  if (erk_order < 3 || erk_order > 5) {
+    *error = ViolatedConstraint("solver.erk_order", erk_order, "3 <= erk_order <= 5");
     return false;
   }
   if (discrete_max_order < 0 || discrete_max_order > order_cap) {
@@ -311,8 +318,11 @@ void CaptureError(int /*error_code*/, const char* module, const char* function, 
   data->solver_message = std::string(module) + "/" + function + ": " + msg;
 }
 
-std::string FlagName(int flag) {
-  char* name = CVodeGetReturnFlagName(flag);
+// CVODE's and ARKODE's return values, which Integrate and Classify read as one.
+static_assert(CV_SUCCESS == ARK_SUCCESS && CV_TSTOP_RETURN == ARK_TSTOP_RETURN && CV_ROOT_RETURN == ARK_ROOT_RETURN);
+
+std::string FlagName(int flag, bool erk) {
+  char* name = erk ? ERKStepGetReturnFlagName(flag) : CVodeGetReturnFlagName(flag);
   std::string text = name != nullptr ? name : std::to_string(flag);
   std::free(name);
   return text;
@@ -409,12 +419,13 @@ struct RunState {
   bool restart_pending = false;  // the stop at the plan's end is still ahead
 
   double t = 0.0;
-  int flag = 0;  // CVODE's last return
+  int flag = 0;  // the integrator's last return (CVODE's and ARKODE's codes agree, FlagName)
   std::int64_t steps_taken = 0;   // against SolverOptions::max_steps
   std::int64_t output_index = 1;  // the next trace row is at output_index * trace_interval_s
   bool step_limit = false;
   bool wall_limit = false;  // issue 7: the optional, non-deterministic wall-clock limit
-  // Counters of the segments before a restart (CVodeReInit zeroes CVODE's own).
+  // Counters of the segments before a restart (CVodeReInit zeroes CVODE's own; ERKStepReset keeps
+  // ARKODE's).
   long steps = 0, rhs = 0;
 };
 
@@ -428,6 +439,7 @@ struct Simulator::Impl {
   }
   ~Impl() {
     if (cvode_mem != nullptr) CVodeFree(&cvode_mem);
+    if (erk_mem != nullptr) ERKStepFree(&erk_mem);
     if (linear_solver != nullptr) SUNLinSolFree(linear_solver);
     if (matrix != nullptr) SUNMatDestroy(matrix);
     if (nonlinear_solver != nullptr) SUNNonlinSolFree(nonlinear_solver);
@@ -441,13 +453,19 @@ struct Simulator::Impl {
   }
 
   void Check(int flag, const char* call) const {
-    if (flag < 0) throw std::runtime_error(std::string("CVODES ") + call + " failed: " + FlagName(flag));
+    if (flag < 0) {
+      throw std::runtime_error(std::string(erk ? "ARKODE " : "CVODES ") + call + " failed: " + FlagName(flag, erk));
+    }
   }
 
   // First run: create and configure; later runs: CVodeReInit only (no allocation).
   void Prepare(const State& initial) {
     double* yv = N_VGetArrayPointer(y);
     for (std::size_t i = 0; i < kStateSize; ++i) yv[i] = initial[i];
+    if (erk) {
+      PrepareErk();
+      return;
+    }
     if (cvode_mem != nullptr) {
       Check(CVodeReInit(cvode_mem, 0.0, y), "CVodeReInit");
       // TickCrossing::kReinitLastStep's initial step outlives CVodeReInit: back to CVODE's estimate.
@@ -490,6 +508,43 @@ struct Simulator::Impl {
     if (options.nonlinear_convergence_coefficient > 0.0) {
       Check(CVodeSetNonlinConvCoef(cvode_mem, options.nonlinear_convergence_coefficient), "CVodeSetNonlinConvCoef");
     }
+  }
+
+  // ARKODE's ERKStep: the same tolerances, roots and error capture as CVODE.
+  // ERKStepReInit is a first initialisation (counters, step-size history and adaptivity state
+  // cleared), so a run does not depend on the one before it on this simulator.
+  void PrepareErk() {
+    if (erk_mem != nullptr) {
+      Check(ERKStepReInit(erk_mem, ClosedLoopRhs, 0.0, y), "ERKStepReInit");
+      return;
+    }
+    erk_mem = ERKStepCreate(ClosedLoopRhs, 0.0, y, context);
+    if (erk_mem == nullptr) throw std::runtime_error("ARKODE ERKStepCreate failed");
+    Check(ERKStepSStolerances(erk_mem, options.relative_tolerance, options.absolute_tolerance), "ERKStepSStolerances");
+    Check(ERKStepSetUserData(erk_mem, &data), "ERKStepSetUserData");
+    Check(ERKStepSetErrHandlerFn(erk_mem, CaptureError, &data), "ERKStepSetErrHandlerFn");
+    Check(ERKStepSetMaxNumSteps(erk_mem, -1), "ERKStepSetMaxNumSteps");
+    const ARKODE_ERKTableID table = options.erk_order == 3   ? ARKODE_BOGACKI_SHAMPINE_4_2_3
+                                    : options.erk_order == 4 ? ARKODE_ZONNEVELD_5_3_4
+                                                                      : ARKODE_DORMAND_PRINCE_7_4_5;
+    Check(ERKStepSetTableNum(erk_mem, table), "ERKStepSetTableNum");
+    Check(ERKStepRootInit(erk_mem, 2, ContactRoots), "ERKStepRootInit");
+    int directions[2] = {+1, -1};
+    Check(ERKStepSetRootDirection(erk_mem, directions), "ERKStepSetRootDirection");
+    Check(ERKStepSetNoInactiveRootWarn(erk_mem), "ERKStepSetNoInactiveRootWarn");
+  }
+
+  // The integrator's calls that both paths make, on the one this run uses.
+  void SetStopTime(double t_s) {
+    if (erk) Check(ERKStepSetStopTime(erk_mem, t_s), "ERKStepSetStopTime");
+    else Check(CVodeSetStopTime(cvode_mem, t_s), "CVodeSetStopTime");
+  }
+  int StepOnce(RunState* run) {
+    return erk ? ERKStepEvolve(erk_mem, run->max_time_s, y, &run->t, ARK_ONE_STEP)
+               : CVode(cvode_mem, run->max_time_s, y, &run->t, CV_ONE_STEP);
+  }
+  int Interpolate(double t_s) {
+    return erk ? ERKStepGetDky(erk_mem, t_s, 0, dky) : CVodeGetDky(cvode_mem, t_s, 0, dky);
   }
 
   // The order cap of a continuous or a discrete loop (CVODE's default resolved).
@@ -541,8 +596,11 @@ struct Simulator::Impl {
     return false;
   }
 
-  // Tick 0 of a discrete loop, CVODE (re)initialised at the initial state, the first stop time.
+  // Tick 0 of a discrete loop, the integrator (re)initialised at the initial state, the first stop time.
   void Start(RunState* run, const State& initial) {
+    // A study that asks for BDF (a stiff plant) keeps it on every loop: ERK is the non-stiff choice.
+    erk = options.method == IntegrationMethod::kAdams &&
+          (run->loop.IsDiscrete() ? options.discrete_integrator : options.continuous_integrator) == Integrator::kErk;
     if (run->loop.IsDiscrete()) {
       run->ticks.emplace(run->loop, initial, &pose_samples);
       run->ticks->Process(0.0, initial.data(), &data);  // tick 0: the command held from t = 0
@@ -551,7 +609,7 @@ struct Simulator::Impl {
     }
     Prepare(initial);
     const int max_order = MaxOrder(run->ticks.has_value());
-    if (max_order != applied_max_order) {  // CVodeReInit keeps the cap: set only on a change
+    if (!erk && max_order != applied_max_order) {  // CVodeReInit keeps the cap: set only on a change
       Check(CVodeSetMaxOrd(cvode_mem, max_order), "CVodeSetMaxOrd");
       applied_max_order = max_order;
     }
@@ -564,7 +622,7 @@ struct Simulator::Impl {
     run->plan_end_s = run->loop.plan != nullptr ? run->loop.plan->duration_s() : 0.0;
     run->restart_pending = !run->ticks && options.restart_at_plan_end && run->plan_end_s > 0.0 &&
                            run->plan_end_s < run->max_time_s;
-    Check(CVodeSetStopTime(cvode_mem, NextStop(*run)), "CVodeSetStopTime");
+    SetStopTime(NextStop(*run));
     if (run->trace != nullptr) Record(*run, 0.0, N_VGetArrayPointer(y));
   }
 
@@ -577,6 +635,13 @@ struct Simulator::Impl {
 
   void AddCounters(RunState* run) const {
     long segment_steps = 0, segment_rhs = 0, jacobian_rhs = 0;
+    if (erk) {
+      ERKStepGetNumSteps(erk_mem, &segment_steps);
+      ERKStepGetNumRhsEvals(erk_mem, &segment_rhs);
+      run->steps += segment_steps;
+      run->rhs += segment_rhs;
+      return;
+    }
     CVodeGetNumSteps(cvode_mem, &segment_steps);
     CVodeGetNumRhsEvals(cvode_mem, &segment_rhs);
     // The dense difference quotients' evaluations (0 with the analytic Jacobian).
@@ -591,7 +656,7 @@ struct Simulator::Impl {
   void Integrate(RunState* run) {
     const auto wall_start = std::chrono::steady_clock::now();
     while (true) {
-      run->flag = CVode(cvode_mem, run->max_time_s, y, &run->t, CV_ONE_STEP);
+      run->flag = StepOnce(run);
       if (run->flag < 0) break;
       // A non-finite right-hand side returns -1, which should stop CVODE (CV_RHSFUNC_FAIL). SUNDIALS
       // 6.4's fixed-point solver (Adams) instead breaks out of its iteration and reports a
@@ -620,7 +685,7 @@ struct Simulator::Impl {
   void RecordStepRows(RunState* run) {
     for (double tout = run->output_index * run->trace_interval_s; tout < run->t && tout <= run->max_time_s;
          tout = ++run->output_index * run->trace_interval_s) {
-      if (CVodeGetDky(cvode_mem, tout, 0, dky) == CV_SUCCESS) Record(*run, tout, N_VGetArrayPointer(dky));
+      if (Interpolate(tout) == CV_SUCCESS) Record(*run, tout, N_VGetArrayPointer(dky));
     }
   }
 
@@ -633,7 +698,9 @@ struct Simulator::Impl {
     bool restart = run->restart_pending;
     run->restart_pending = false;
     if (run->ticks) restart = Tick(run);
-    if (restart) {
+    if (restart && erk) {
+      Check(ERKStepReset(erk_mem, run->t, y), "ERKStepReset");  // keeps the step size and the counters
+    } else if (restart) {
       double last_step_s = 0.0;
       if (run->ticks && options.tick_crossing == TickCrossing::kReinitLastStep) {
         Check(CVodeGetLastStep(cvode_mem, &last_step_s), "CVodeGetLastStep");
@@ -645,13 +712,15 @@ struct Simulator::Impl {
         initial_step_set = true;
       }
     }
-    Check(CVodeSetStopTime(cvode_mem, NextStop(*run)), "CVodeSetStopTime");
+    SetStopTime(NextStop(*run));
     return true;
   }
 
   // A discrete loop's events at run->t (the rotors there first, for the tick's measurement and the
-  // next segment of the exact lag). True when CVODE must restart: a tick moved the held command and
-  // tick_crossing re-initialises.
+  // next segment of the exact lag). True when the integrator must restart: a tick moved the held
+  // command and tick_crossing re-initialises CVODE, or ERK integrates the rotors, whose derivative
+  // jumps (its first stage, the last one of the step before, is then stale). With the exact lag the
+  // right-hand side is continuous across a tick and ERK steps on.
   bool Tick(RunState* run) {
     State now;
     const double* yv = N_VGetArrayPointer(y);
@@ -659,6 +728,7 @@ struct Simulator::Impl {
     FillRotors(data, run->t, now.data());
     if (!run->ticks->Process(run->t, now.data(), &data)) return false;
     if (data.exact_lag) BeginRotorSegment(run->t, now.data(), &data);
+    if (erk) return !data.exact_lag;
     return options.tick_crossing != TickCrossing::kContinue;
   }
 
@@ -684,7 +754,8 @@ struct Simulator::Impl {
       outcome->message = "state or derivative became non-finite";
     } else if (run.flag == CV_ROOT_RETURN) {
       int roots[2] = {0, 0};
-      Check(CVodeGetRootInfo(cvode_mem, roots), "CVodeGetRootInfo");
+      if (erk) Check(ERKStepGetRootInfo(erk_mem, roots), "ERKStepGetRootInfo");
+      else Check(CVodeGetRootInfo(cvode_mem, roots), "CVodeGetRootInfo");
       // Wall first: if both fire in the same step, the pad touched the wall at that instant.
       outcome->kind = roots[0] != 0 ? OutcomeKind::kContact : OutcomeKind::kGroundStrike;
       if (outcome->kind == OutcomeKind::kGroundStrike) {
@@ -703,7 +774,7 @@ struct Simulator::Impl {
       outcome->message = "no contact within " + FormatDouble(run.max_time_s) + " s";
     } else {
       outcome->kind = OutcomeKind::kSolverFailure;
-      outcome->message = FlagName(run.flag) + ": " + data.solver_message;
+      outcome->message = FlagName(run.flag, erk) + ": " + data.solver_message;
     }
   }
 
@@ -712,6 +783,8 @@ struct Simulator::Impl {
   N_Vector y = nullptr;
   N_Vector dky = nullptr;
   void* cvode_mem = nullptr;
+  void* erk_mem = nullptr;  // ARKODE's ERKStep, created at the first run that uses it
+  bool erk = false;         // this run integrates with erk_mem (its loop's Integrator is kErk)
   SUNNonlinearSolver nonlinear_solver = nullptr;
   SUNMatrix matrix = nullptr;
   SUNLinearSolver linear_solver = nullptr;

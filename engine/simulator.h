@@ -79,6 +79,20 @@ inline constexpr EnumName<TickCrossing> kTickCrossingNames[] = {
     {TickCrossing::kReinitLastStep, "reinit_last_step"}};
 constexpr std::span<const EnumName<TickCrossing>> NamesOf(TickCrossing) { return kTickCrossingNames; }
 
+// Which SUNDIALS integrator a run uses (SolverOptions::continuous_integrator and
+// discrete_integrator). Not study keys, like TickCrossing: neither changes the model. Between two
+// ticks a discrete loop is smooth (the held command, the exact rotor lag), and at a tick only the
+// forces' slope jumps: a one-step method loses nothing there, a multistep method the history it
+// has built up. docs/performance.md measures both on both kinds of loop against a tight run.
+enum class Integrator {
+  kCvode,  // CVODES with `method` and the settings below (Adams by default; BDF if asked)
+  kErk,         // ARKODE's ERKStep, an explicit Runge-Kutta pair (SolverOptions::erk_order)
+};
+inline constexpr EnumName<Integrator> kIntegratorNames[] = {
+    {Integrator::kCvode, "cvode"},
+    {Integrator::kErk, "erk"}};
+constexpr std::span<const EnumName<Integrator>> NamesOf(Integrator) { return kIntegratorNames; }
+
 // Defaults chosen by measurement (perch_benchmark --tune) against the accuracy target of
 // docs/performance.md: worst contact-speed error <= 1e-4 m/s against an rtol 1e-10 run over the
 // benchmark's samples of paper_mc, and no success flag flipped, for GTC and Mod.
@@ -107,6 +121,15 @@ struct SolverOptions {
   // The order cap on a discrete loop (0: max_order's). The forces' slope jumps at every 2 ms tick,
   // so orders above 2 buy nothing there and their history carries the kink further.
   int discrete_max_order = 2;
+  // The integrator of a continuous and of a discrete loop, and the ERK pair's order (3:
+  // Bogacki-Shampine 3(2), 4: Zonneveld 4(3), 5: Dormand-Prince 5(4)), at the tolerances above.
+  // kErk applies with method adams only (BDF, the stiff choice, is kept on every loop). On a
+  // continuous loop ERK loses to Adams and is kept for the benchmark only: it takes more steps, and
+  // the reference's jump at T_est (evaluated on its near side at the restart) can fail its error
+  // test repeatedly there (docs/performance.md).
+  Integrator continuous_integrator = Integrator::kCvode;
+  Integrator discrete_integrator = Integrator::kErk;
+  int erk_order = 4;
 
   bool IsValid(std::string* error) const;
 };

@@ -31,7 +31,8 @@ endforeach()
 add_executable(perch_naive_cvode ${PERCH_NAIVE_SOURCES})
 target_include_directories(perch_naive_cvode PRIVATE /usr/include/suitesparse)
 target_link_libraries(perch_naive_cvode PRIVATE perch_core perch_sampling
-  ${PERCH_SYSTEM_LIBDIR}/libsundials_cvodes.so ${PERCH_SYSTEM_LIBDIR}/libsundials_nvecserial.so
+  ${PERCH_SYSTEM_LIBDIR}/libsundials_cvodes.so ${PERCH_SYSTEM_LIBDIR}/libsundials_arkode.so
+  ${PERCH_SYSTEM_LIBDIR}/libsundials_nvecserial.so
   ${PERCH_SYSTEM_LIBDIR}/libsundials_sunlinsoldense.so ${PERCH_SYSTEM_LIBDIR}/libsundials_sunmatrixdense.so
   ${PERCH_SYSTEM_LIBDIR}/libsundials_sunnonlinsolfixedpoint.so ${PERCH_SYSTEM_LIBDIR}/libsundials_sunlinsolklu.so
   ${PERCH_SYSTEM_LIBDIR}/libsundials_sunmatrixsparse.so)

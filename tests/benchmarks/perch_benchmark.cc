@@ -119,6 +119,7 @@ SolverOptions ReferenceSolver(const Bench& b) {
   tight.max_order = 0;
   tight.nonlinear_convergence_coefficient = 0.0;
   tight.max_steps = 10000000;
+  tight.discrete_integrator = Integrator::kCvode;  // the reference is not the method under test
   return tight;
 }
 
@@ -366,6 +367,8 @@ struct TickLever {
   TickCrossing crossing;
   bool exact_rotor_lag;
   int discrete_max_order = 2;
+  Integrator integrator = Integrator::kCvode;
+  int erk_order = 4;
 };
 constexpr TickLever kTickLevers[] = {
     {"reinit every tick, order 4 (perch before issue 15)", TickCrossing::kReinit, false, 0},
@@ -376,13 +379,24 @@ constexpr TickLever kTickLevers[] = {
     {"exact rotor lag, reinit, initial step = last step, order 4", TickCrossing::kReinitLastStep, true, 0},
     {"exact rotor lag, stop time, no reinit, order 4", TickCrossing::kContinue, true, 0},
     {"exact rotor lag, stop time, no reinit, order 3", TickCrossing::kContinue, true, 3},
-    {"exact rotor lag, stop time, no reinit, order 2 (default)", TickCrossing::kContinue, true, 2},
+    {"exact rotor lag, stop time, no reinit, order 2 (CVODE's best)", TickCrossing::kContinue, true, 2},
+    {"ARKODE ERK 3(2) Bogacki-Shampine, integrated rotors", TickCrossing::kContinue, false, 2,
+     Integrator::kErk, 3},
+    {"ARKODE ERK 4(3) Zonneveld, integrated rotors", TickCrossing::kContinue, false, 2, Integrator::kErk, 4},
+    {"ARKODE ERK 5(4) Dormand-Prince, integrated rotors", TickCrossing::kContinue, false, 2,
+     Integrator::kErk, 5},
+    {"ARKODE ERK 3(2) Bogacki-Shampine, exact rotor lag", TickCrossing::kContinue, true, 2, Integrator::kErk, 3},
+    {"ARKODE ERK 4(3) Zonneveld, exact rotor lag (default)", TickCrossing::kContinue, true, 2, Integrator::kErk, 4},
+    {"ARKODE ERK 5(4) Dormand-Prince, exact rotor lag", TickCrossing::kContinue, true, 2,
+     Integrator::kErk, 5},
 };
 
 SolverOptions WithLever(SolverOptions options, const TickLever& lever) {
   options.tick_crossing = lever.crossing;
   options.exact_rotor_lag = lever.exact_rotor_lag;
   options.discrete_max_order = lever.discrete_max_order;
+  options.discrete_integrator = lever.integrator;
+  options.erk_order = lever.erk_order;
   return options;
 }
 
@@ -570,6 +584,14 @@ int Main(int argc, char** argv) {
     serial.state_vector = StateVectorKind::kSerial;
     scores.push_back(TimeSolver("perch, NVECTOR_SERIAL", b, k, refs[k], serial));
     scores.push_back(OdeintAtPerchAccuracy(b, k, refs[k], solver, scores.front().worst_speed_error_mps));
+    // ARKODE's explicit pairs on the continuous loop (the default integrator of a discrete one).
+    for (int order : {3, 4, 5}) {
+      SolverOptions erk = solver;
+      erk.continuous_integrator = Integrator::kErk;
+      erk.erk_order = order;
+      static const char* const kPairs[] = {"3(2) Bogacki-Shampine", "4(3) Zonneveld", "5(4) Dormand-Prince"};
+      scores.push_back(TimeSolver(std::string("perch, ARKODE ERK ") + kPairs[order - 3], b, k, refs[k], erk));
+    }
     for (const char* method : {"naive", "perch_on_system"}) {
       auto it = system_scores.find(method);
       if (it != system_scores.end() && it->second.size() > k) scores.push_back(it->second[k]);

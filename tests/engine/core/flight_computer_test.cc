@@ -229,6 +229,7 @@ TEST(FlightComputerTest, ContactTendsToTheContinuousLawAsTheRateGrows) {
 // every tick, the rotors integrated with the rigid body, at tight tolerances.
 SolverOptions TightRestartAtEveryTick() {
   SolverOptions tight = TightSolver();
+  tight.discrete_integrator = Integrator::kCvode;
   tight.tick_crossing = TickCrossing::kReinit;
   tight.exact_rotor_lag = false;
   return tight;
@@ -265,18 +266,18 @@ double WorstDiscreteContactError(const SolverOptions& options, std::uint64_t sam
   return worst;
 }
 
-// Issue 15: at the default tolerance GTC and Mod on the 500 Hz computer meet the accuracy target of
-// docs/performance.md (restarting at every tick, as before, they missed it: 7e-4 m/s at rtol 1e-6,
-// the benchmark's "reinit every tick" rows). LQR-500Hz does not yet (3.6e-4 m/s on these samples,
-// 7.6e-4 with the old method; docs/performance.md): its bound is the one it meets, so that it
-// cannot get worse unnoticed.
+// Issue 15: at the default tolerance GTC, Mod and LQR on the 500 Hz computer meet the accuracy
+// target of docs/performance.md. Restarting CVODE at every tick, as before, GTC and Mod missed it
+// (7e-4 m/s at rtol 1e-6, the benchmark's "reinit every tick" rows), and CVODE's best crossing
+// still misses it for LQR-500Hz (3.4e-3); ARKODE's ERK, the default, meets it for all three with
+// a margin of about 1000 on these samples (5e-8 and 1e-7 m/s).
 TEST(FlightComputerTest, DefaultToleranceOnA500HzComputerMeetsTheAccuracyTarget) {
   const double gtc_mod = WorstDiscreteContactError(SolverOptions{}, 16, 3, 4);
   const double lqr = WorstDiscreteContactError(SolverOptions{}, 16, 5, 5);
   std::printf("worst contact U error at the default tolerance, 500 Hz: GTC and Mod %.3g, LQR %.3g m/s\n", gtc_mod,
               lqr);
   EXPECT_LT(gtc_mod, 1e-4);
-  EXPECT_LT(lqr, 5e-4);
+  EXPECT_LT(lqr, 1e-4);
 }
 
 // Every way of crossing a tick solves the same equations: at tight tolerances each agrees with the
@@ -285,11 +286,56 @@ TEST(FlightComputerTest, EveryTickCrossingConvergesToTheRestartAtEveryTick) {
   for (TickCrossing crossing : {TickCrossing::kContinue, TickCrossing::kReinit, TickCrossing::kReinitLastStep}) {
     for (bool exact : {true, false}) {
       SolverOptions options = TightSolver();
+      options.discrete_integrator = Integrator::kCvode;
       options.tick_crossing = crossing;
       options.exact_rotor_lag = exact;
       EXPECT_LT(WorstDiscreteContactError(options, 3), 1e-6) << ToString(crossing) << " exact " << exact;
     }
   }
+}
+
+// ARKODE's explicit Runge-Kutta pairs solve the same equations as CVODE's restarts: every order,
+// with the exact lag and with the rotors integrated (where a tick resets ERK's first stage).
+TEST(FlightComputerTest, EveryErkOrderConvergesToTheRestartAtEveryTick) {
+  for (int order : {3, 4, 5}) {
+    for (bool exact : {true, false}) {
+      SolverOptions options = TightSolver();
+      options.discrete_integrator = Integrator::kErk;
+      options.erk_order = order;
+      options.exact_rotor_lag = exact;
+      EXPECT_LT(WorstDiscreteContactError(options, 3), 1e-6) << "order " << order << " exact " << exact;
+    }
+  }
+}
+
+// CVODE's best crossing (the default before ARKODE's ERK) still meets the target for GTC and Mod.
+TEST(FlightComputerTest, CvodeAdamsOnA500HzComputerMeetsTheAccuracyTarget) {
+  SolverOptions options;
+  options.discrete_integrator = Integrator::kCvode;
+  EXPECT_LT(WorstDiscreteContactError(options, 16, 3, 4), 1e-4);
+}
+
+// ERKStepReInit starts a run afresh (counters, step-size and error history): a discrete run after
+// other discrete runs on the same simulator is bit for bit a fresh simulator's, so a replayed
+// sample reproduces its batch record whatever ran before it on that thread.
+TEST(FlightComputerTest, AnErkRunDoesNotDependOnTheRunBeforeIt) {
+  Study study;
+  std::string error;
+  ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/wind_noise.yaml", &study, &error)) << error;
+  const PerturbationDesign design(study.monte_carlo, 3, study.monte_carlo.seed);
+  Simulator used{SolverOptions{}}, fresh{SolverOptions{}};
+  for (std::uint64_t i = 0; i < 2; ++i) {
+    const Perturbation p = design.Draw(i);
+    for (std::size_t k : {3u, 5u}) used.Run(MakeClosedLoop(study, k, p, i), MakeInitialState(study, k, p), study.simulation.max_time_s);
+  }
+  const Perturbation p = design.Draw(2);
+  const Outcome a = used.Run(MakeClosedLoop(study, 4, p, 2), MakeInitialState(study, 4, p), study.simulation.max_time_s);
+  const Outcome b = fresh.Run(MakeClosedLoop(study, 4, p, 2), MakeInitialState(study, 4, p), study.simulation.max_time_s);
+  ASSERT_EQ(a.kind, OutcomeKind::kContact) << a.message;
+  EXPECT_EQ(a.state, b.state);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.rhs_evaluations, b.rhs_evaluations);
+  EXPECT_EQ(a.time_s, b.time_s);
 }
 
 // The rotors under the hold at the default tolerance, at the end and in every trace row (ticks and
