@@ -1,8 +1,9 @@
 // perch's speed benchmark (not a test: run it by hand, `bash setup.sh build && build/perch_benchmark`;
-// docs/performance.md explains the figures). For the closed loop of configs/paper_mc.yaml and the
-// same sampled perturbations it times, single-threaded and as a ratio to a Boost.Odeint
-// runge_kutta_dopri5 loop in the same run:
-//   * perch: RunOne with the study's solver options (the production path);
+// docs/performance.md explains the figures). For the closed loop of configs/paper_mc.yaml (or
+// --study's) and the same sampled perturbations it times, single-threaded and as a ratio to a
+// Boost.Odeint runge_kutta_dopri5 loop in the same run:
+//   * perch: RunOne with the study's solver options (the production path), and the same loop on
+//     ARKODE's explicit Runge-Kutta pairs instead of CVODE (SolverOptions::continuous_integrator);
 //   * odeint dopri5: controlled Dormand-Prince with dense output at the same tolerances, contact
 //     and floor found by a sign change between steps and bisection on the dense output; and the
 //     same tightened until its worst contact-speed error is perch's (OdeintAtPerchAccuracy);
@@ -14,10 +15,11 @@
 // contact-speed error against perch's simulator at rtol 1e-10, atol 1e-12, and the number of
 // samples whose success flag (or outcome kind) differs from that reference. Then the batch
 // runner's speed-up from 1 to 2 threads, a discrete 500 Hz flight computer against the continuous
-// law at the default tolerance, every way of crossing a tick (configs/wind_noise.yaml), a stiff variant (fast motors, high gains) for Adams /
+// law at the default tolerance, every way of crossing a tick with CVODE and ARKODE's ERK pairs
+// (configs/wind_noise.yaml), a stiff variant (fast motors, high gains) for Adams /
 // BDF-dense / BDF-KLU, and with --tune the sweep of solver settings behind the defaults.
 //   perch_benchmark [--samples N] [--repetitions R] [--tune] [--no-naive] [--profile] [--scaling]
-//                   [--flight-computer] [--fc-rtol RTOL]
+//                   [--flight-computer] [--fc-rtol RTOL] [--study STUDY]
 // --profile runs perch's production path only (for valgrind --tool=callgrind); --scaling the
 // 1 -> 2 thread measurement only; --flight-computer the discrete flight computer's tables only
 // (with --profile: its discrete controllers only), at the default rtol or --fc-rtol's.
@@ -490,6 +492,8 @@ int Main(int argc, char** argv) {
   int repetitions = 5;
   bool tune = false, naive = true, profile = false, scaling_only = false, flight_computer_only = false;
   double flight_computer_rtol = SolverOptions{}.relative_tolerance;
+  // The continuous loops' tables run this study's controllers (the tuned study, a TVLQR variant...).
+  std::string study_path = std::string(PERCH_SOURCE_DIR) + "/configs/paper_mc.yaml";
   for (int a = 1; a < argc; ++a) {
     if (!std::strcmp(argv[a], "--samples") && a + 1 < argc) samples = std::strtoull(argv[++a], nullptr, 10);
     else if (!std::strcmp(argv[a], "--repetitions") && a + 1 < argc) repetitions = std::atoi(argv[++a]);
@@ -499,13 +503,13 @@ int Main(int argc, char** argv) {
     else if (!std::strcmp(argv[a], "--scaling")) scaling_only = true;
     else if (!std::strcmp(argv[a], "--flight-computer")) flight_computer_only = true;
     else if (!std::strcmp(argv[a], "--fc-rtol") && a + 1 < argc) flight_computer_rtol = std::strtod(argv[++a], nullptr);
+    else if (!std::strcmp(argv[a], "--study") && a + 1 < argc) study_path = argv[++a];
     else {
       std::fprintf(stderr, "usage: perch_benchmark [--samples N] [--repetitions R] [--tune] [--no-naive] [--profile] "
-                           "[--scaling] [--flight-computer] [--fc-rtol RTOL]\n");
+                           "[--scaling] [--flight-computer] [--fc-rtol RTOL] [--study STUDY]\n");
       return 2;
     }
   }
-  const std::string study_path = std::string(PERCH_SOURCE_DIR) + "/configs/paper_mc.yaml";
   Bench b;
   b.repetitions = repetitions;
   if (!Load(study_path, samples, &b)) return 2;
@@ -596,7 +600,7 @@ int Main(int argc, char** argv) {
       auto it = system_scores.find(method);
       if (it != system_scores.end() && it->second.size() > k) scores.push_back(it->second[k]);
     }
-    PrintTable(spec.name + ": " + std::to_string(b.perturbations.size()) + " samples of paper_mc", scores,
+    PrintTable(spec.name + ": " + std::to_string(b.perturbations.size()) + " samples of " + b.study.name, scores,
                b.perturbations.size(), "odeint dopri5");
   }
 
