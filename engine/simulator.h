@@ -1,10 +1,11 @@
 // Closed-loop simulation of one run: the plant of engine/core/model.h driven by a controller and the
-// mixer, integrated by SUNDIALS CVODES, with wall contact and ground strike located by CVODE's
-// root finding. This header is CVODE-free; engine/simulator.cc includes CVODES for the closed loop
-// (engine/fixed_vector.{h,cc}, its N_Vector, see SUNDIALS' vector header only) and
-// engine/core/ode_integration.cc for the auxiliary ODEs; no other file does. A Simulator
-// is one worker's integrator: it owns its SUNContext and its CVODE memory and reuses them across
-// runs (CVodeReInit). Not thread-safe; use one per thread.
+// mixer, integrated by SUNDIALS CVODES (a discrete flight computer's loop by ARKODE's ERKStep,
+// SolverOptions::discrete_integrator), with wall contact and ground strike located by the
+// integrator's root finding. This header is SUNDIALS-free; engine/simulator.cc includes CVODES and
+// ARKODE for the closed loop (engine/fixed_vector.{h,cc}, its N_Vector, see SUNDIALS' vector header
+// only) and engine/core/ode_integration.cc CVODES for the auxiliary ODEs; no other file does. A
+// Simulator is one worker's integrator: it owns its SUNContext and its CVODE and ERKStep memories
+// and reuses them across runs (CVodeReInit, ERKStepReInit). Not thread-safe; use one per thread.
 #pragma once
 
 #include <array>

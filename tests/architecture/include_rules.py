@@ -37,7 +37,7 @@ SOURCE_ENDINGS = (".h", ".cc", ".cc.in")
 
 # Rule 4: third-party headers and the files allowed to include them.
 RESTRICTED = {
-    "SUNDIALS": (re.compile(r"^(cvodes?|sundials|nvector|sunlinsol|sunmatrix|sunnonlinsol)/"),
+    "SUNDIALS": (re.compile(r"^(cvodes?|arkode|sundials|nvector|sunlinsol|sunmatrix|sunnonlinsol)/"),
                  {"engine/simulator.cc", "engine/fixed_vector.h", "engine/fixed_vector.cc",
                   "engine/core/ode_integration.cc"}),
     "TBB": (re.compile(r"^(tbb|oneapi)/"), {"engine/batch.cc"}),
