@@ -272,7 +272,9 @@ int RunMcCommand(const McArguments& args, const CliContext& context) {
     const std::string records = RecordsFileName(args.records);
     std::cout << (result.interrupted ? "INTERRUPTED: partial results (" : "wrote ") << out_dir << "/{"
               << (records.empty() ? "" : records + "," + SchemaSidecarPath(records) + ",")
-              << "contacts.bin,summary.json,failures.csv,failures.schema.json,run_info.json,study.resolved.yaml}"
+              << (options.shard_count > 0 ? "contacts.bin,shard.json,"  // perch merge writes the rest
+                                          : "contacts.bin,summary.json,failures.csv,failures.schema.json,")
+              << "run_info.json,study.resolved.yaml}"
               << (result.interrupted ? ", marked incomplete)" : "") << "\n";
   }
   // The report of a whole, finished run (a shard has no summary.json until perch merge).

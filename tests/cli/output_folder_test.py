@@ -13,10 +13,13 @@ changed (a checksum of the folder before and after):
   - an output that is an input (gate --report == --baseline, --update-baseline == the study,
     replay --out inside RUN_DIR): refused, the input unchanged;
   - --out "" and --resume --force: refused;
-  - a single-file output that perch did not write needs --force.
+  - a single-file output that perch did not write needs --force;
+  - the closing "wrote DIR/{...}" line names only files that are there (a shard's named summary.json
+    and failures.csv, which perch merge writes).
 
 Usage: output_folder_test.py PERCH_BINARY SOURCE_DIR
 """
+import glob
 import hashlib
 import os
 import re
@@ -323,6 +326,26 @@ def test_single_files_perch_did_not_write(work):
     perch("simulate", CASES, "--out", out, expect=2, mention=(out,), timeout=20)
 
 
+def wrote_files_exist(run, what):
+    """Every file a `wrote DIR/{a,b,...}` line of `run`'s stdout names exists (globs match one or more)."""
+    lines = [m for m in re.finditer(r"^wrote (\S+)/\{([^}]*)\}", run.stdout, re.M)] if run else []
+    if not lines:
+        fail(f"{what}: no 'wrote DIR/{{...}}' line in: {run.stdout[-300:] if run else ''}")
+    for line in lines:
+        for name in line.group(2).split(","):
+            if not glob.glob(os.path.join(line.group(1), name)):
+                fail(f"{what}: the wrote line names {name}, which is not in {line.group(1)}")
+
+
+def test_wrote_line_names_what_is_there(work):
+    folders = {name: os.path.join(work, "wrote", name) for name in ("mc", "s1", "s2", "merged")}
+    base = ("mc", MC, "--samples", "64", "--threads", "2", "--no-report")
+    wrote_files_exist(perch(*base, "--out", folders["mc"], expect=0), "mc")
+    wrote_files_exist(perch(*base, "--shard", "1/2", "--out", folders["s1"], expect=0), "mc --shard 1/2")
+    perch(*base, "--shard", "2/2", "--out", folders["s2"], "--quiet", expect=0)
+    wrote_files_exist(perch("merge", folders["s1"], folders["s2"], "--out", folders["merged"], expect=0), "merge")
+
+
 def main():
     work = tempfile.mkdtemp(prefix="perch_output_folder.")
     cwd = os.getcwd()
@@ -330,7 +353,7 @@ def main():
     try:
         for test in (test_bad_option_values, test_special_files_as_outputs, test_output_onto_an_input,
                      test_single_files_perch_did_not_write, test_resume_and_report_touch_nothing_they_refuse,
-                     test_merge_onto_a_shard,
+                     test_merge_onto_a_shard, test_wrote_line_names_what_is_there,
                      test_other_commands_into_a_finished_mc_folder, test_force_keeps_the_users_files,
                      test_two_writers_and_sigterm, test_sweep_sigterm, test_killed_sweep_over_an_old_sweep):
             n = len(failures)
