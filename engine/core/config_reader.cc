@@ -187,7 +187,10 @@ const YAML::Node* ConfigMap::Find(const std::string& key) const {
   return nullptr;
 }
 
-bool ConfigMap::Has(const std::string& key) const { return Find(key) != nullptr; }
+bool ConfigMap::Has(const std::string& key) const {
+  if (std::find(asked_.begin(), asked_.end(), key) == asked_.end()) asked_.push_back(key);
+  return Find(key) != nullptr;
+}
 
 void ConfigMap::MarkUsed(const std::string& key) {
   if (std::find(used_.begin(), used_.end(), key) == used_.end()) used_.push_back(key);
@@ -375,6 +378,9 @@ void ConfigMap::RejectUnknownKeys() const {
     if (std::find(used_.begin(), used_.end(), entry.key) == used_.end()) {
       std::string known;
       for (const std::string& k : used_) known += (known.empty() ? "" : ", ") + k;
+      for (const std::string& k : asked_) {
+        if (std::find(used_.begin(), used_.end(), k) == used_.end()) known += (known.empty() ? "" : ", ") + k;
+      }
       throw ConfigError(*file_ + ":" + LineOf(entry.key_mark) + ": unknown key " + KeyPath(entry.key) +
                         (known.empty() ? " (no key is known here)" : " (known keys here: " + known + ")"));
     }

@@ -67,6 +67,8 @@ class ConfigMap {
   // The same with the value as written (an integer beyond 2^53 keeps its digits).
   void Require(const std::string& key, bool ok, const std::string& value_text, const std::string& constraint) const;
 
+  // Whether the map gives `key`; a key asked about is one the reader knows, so an unknown key's
+  // message lists it (an optional section the study leaves out included).
   bool Has(const std::string& key) const;
   // A nested map (absent: an empty one).
   ConfigMap Child(const std::string& key);
@@ -103,6 +105,7 @@ class ConfigMap {
   std::string path_;
   std::shared_ptr<const std::string> file_;
   std::vector<std::string> used_;
+  mutable std::vector<std::string> asked_;  // keys Has() was asked about: known, not read
 };
 
 template <NamedEnum Enum>

@@ -76,25 +76,28 @@ TEST(StudySchemaTest, IsDraft2020WithEverySectionTableInReadingOrder) {
   }
 }
 
-// The loader's unknown-key message lists every top-level key it knows (sweep and gate are read when
-// given): the schema's top level must be exactly those.
+// The loader's unknown-key message lists every top-level key it knows, the optional sections
+// (sweep, gate, ablation, tune) whether the study gives them or not: a user who typed `tunee:` is
+// told `tune` exists. The schema's top level must be exactly those keys.
 TEST(StudySchemaTest, TopLevelKeysAreTheLoaders) {
-  const std::string error = LoadError(
-      "sweep: {axes: [{target: u0_mps, min: -0.1, max: 0.1, points: 5}]}\ngate: {}\nablation: {}\ntune: {}\n"
-      "no_such_key: 1\n");
-  const std::string marker = "known keys here: ";
-  ASSERT_THAT(error, HasSubstr(marker));
-  std::set<std::string> known;
-  std::stringstream list(error.substr(error.find(marker) + marker.size()));
-  for (std::string key; std::getline(list, key, ',');) {
-    key.erase(0, key.find_first_not_of(' '));
-    if (key.ends_with(")")) key.pop_back();
-    known.insert(key);
-  }
   std::set<std::string> schema_keys;
   const Json schema = Schema();
   for (const auto& [key, value] : schema["properties"].items()) schema_keys.insert(key);
-  EXPECT_EQ(schema_keys, known);
+  for (const std::string& optional_sections :
+       {std::string("sweep: {axes: [{target: u0_mps, min: -0.1, max: 0.1, points: 5}]}\ngate: {}\nablation: {}\ntune: {}\n"),
+        std::string()}) {
+    const std::string error = LoadError(optional_sections + "no_such_key: 1\n");
+    const std::string marker = "known keys here: ";
+    ASSERT_THAT(error, HasSubstr(marker));
+    std::set<std::string> known;
+    std::stringstream list(error.substr(error.find(marker) + marker.size()));
+    for (std::string key; std::getline(list, key, ',');) {
+      key.erase(0, key.find_first_not_of(' '));
+      if (key.ends_with(")")) key.pop_back();
+      known.insert(key);
+    }
+    EXPECT_EQ(schema_keys, known) << (optional_sections.empty() ? "without" : "with") << " the optional sections";
+  }
 }
 
 TEST(StudySchemaTest, ListsEveryPerturbationTargetAndDistributionTag) {
