@@ -55,6 +55,10 @@ monte_carlo:
     w0_mps: !Uniform {min: -0.3, max: 0.3}
 gate:
   significance: 0.01
+tune:
+  max_evaluations: 2
+  training_samples: 4
+  validation_samples: 4
 """
 
 SWEEP_STUDY = STUDY.replace("name: hostile", "name: hostile_sweep").replace("gate:\n  significance: 0.01\n", "") + \
@@ -234,6 +238,7 @@ INPUT_ROWS = [
     ("sensitivity STUDY", lambda h: ["sensitivity", h, "--out", "o", "--mc-samples", "0", *SAMPLES]),
     ("rare STUDY", lambda h: ["rare", h, "--controller", "GTC", "--samples", "8", *SAMPLES]),
     ("ablate STUDY", lambda h: ["ablate", h, "--controller", "GTC", "--samples", "8", "--out", "o", "--quiet", *SAMPLES]),
+    ("tune STUDY", lambda h: ["tune", h, "--controller", "GTC", "--out", "o", "--quiet", "--no-report", *SAMPLES]),
     ("gate STUDY", lambda h: ["gate", h, "--baseline", "base.json", *SAMPLES]),
     ("gate --baseline", lambda h: ["gate", "study.yaml", "--baseline", h, *SAMPLES]),
     ("replay PATH", lambda h: ["replay", h, "--sample", "0", "--out", "o.csv"]),
@@ -256,6 +261,8 @@ OUTPUT_DIR_ROWS = [
     ("merge --out", lambda h: ["merge", "s1", "s2", "--out", h]),
     ("ablate --out", lambda h: ["ablate", "study.yaml", "--controller", "GTC", "--samples", "8", "--out", h, "--quiet",
                                 *SAMPLES]),
+    ("tune --out", lambda h: ["tune", "study.yaml", "--controller", "GTC", "--out", h, "--quiet", "--no-report",
+                              *SAMPLES]),
 ]
 # An input of the same command given as its output (named path: what stderr must mention).
 SELF_ROWS = [
@@ -278,6 +285,8 @@ SELF_ROWS = [
     ("mc --out into a finished mc folder", ["mc", "study.yaml", "--out", "run", "--quiet", *SAMPLES], "run"),
     ("ablate --out into a finished mc folder", ["ablate", "study.yaml", "--controller", "GTC", "--samples", "8", "--out",
                                                 "run", "--quiet", *SAMPLES], "run"),
+    ("tune --out into a finished mc folder", ["tune", "study.yaml", "--controller", "GTC", "--out", "run", "--quiet",
+                                              "--no-report", *SAMPLES], "run"),
     ("mc --resume --force", ["mc", "study.yaml", "--out", "run", "--resume", "--force", "--quiet", *SAMPLES], "--force"),
     ("mc --out empty", ["mc", "study.yaml", "--out", "", "--quiet", *SAMPLES], "--out"),
 ]
