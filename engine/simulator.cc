@@ -1,7 +1,7 @@
-// The closed loop's SUNDIALS integration: CVODES for a continuous loop, ARKODE's ERKStep for a
-// discrete flight computer's, by default (SolverOptions::continuous_integrator, discrete_integrator). engine/core/
-// ode_integration.cc holds the auxiliary ODEs' own; engine/fixed_vector.cc, the state's N_Vector,
-// sees SUNDIALS' vector header only.
+// The closed loop's SUNDIALS integration: by default CVODES for a continuous loop and ARKODE's
+// ERKStep for a discrete flight computer's (SolverOptions::continuous_integrator and
+// discrete_integrator). engine/core/ode_integration.cc holds the auxiliary ODEs' own;
+// engine/fixed_vector.cc, the state's N_Vector, sees SUNDIALS' vector header only.
 #include "engine/simulator.h"
 
 #include <algorithm>
@@ -524,9 +524,9 @@ struct Simulator::Impl {
     Check(ERKStepSetUserData(erk_mem, &data), "ERKStepSetUserData");
     Check(ERKStepSetErrHandlerFn(erk_mem, CaptureError, &data), "ERKStepSetErrHandlerFn");
     Check(ERKStepSetMaxNumSteps(erk_mem, -1), "ERKStepSetMaxNumSteps");
-    const ARKODE_ERKTableID table = options.erk_order == 3   ? ARKODE_BOGACKI_SHAMPINE_4_2_3
+    const ARKODE_ERKTableID table = options.erk_order == 3 ? ARKODE_BOGACKI_SHAMPINE_4_2_3
                                     : options.erk_order == 4 ? ARKODE_ZONNEVELD_5_3_4
-                                                                      : ARKODE_DORMAND_PRINCE_7_4_5;
+                                                             : ARKODE_DORMAND_PRINCE_7_4_5;
     Check(ERKStepSetTableNum(erk_mem, table), "ERKStepSetTableNum");
     Check(ERKStepRootInit(erk_mem, 2, ContactRoots), "ERKStepRootInit");
     int directions[2] = {+1, -1};
