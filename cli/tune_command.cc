@@ -170,7 +170,7 @@ int RunTuneCommand(const TuneArguments& args) {
 
 }  // namespace
 
-void AddTuneCommand(CLI::App& app, const CliContext& context, CommandList* commands) {
+void AddTuneCommand(CLI::App& app, const CliContext& /*context*/, CommandList* commands) {
   auto args = std::make_shared<TuneArguments>();
   CLI::App* tune = app.add_subcommand(
       "tune",
@@ -179,8 +179,7 @@ void AddTuneCommand(CLI::App& app, const CliContext& context, CommandList* comma
       "rate over the study's perturbations: a smooth surrogate of it on fixed training samples, NLopt's global "
       "search then a local polish, every candidate on all cores. Then runs the tuned and untuned variant on "
       "held-out samples (Wilson intervals, one-sided McNemar test). Writes tuned.yaml (the study with the tuned "
-      "values, runnable as `perch mc tuned.yaml`), tune.json (every evaluation) and the report (index.html).\n"
-      "Example: perch tune configs/paper_mc.yaml --controller Mod --out perch-out/tune-mod");
+      "values, runnable as `perch mc tuned.yaml`), tune.json (every evaluation) and the report (index.html).");
   SetExample(tune, "perch tune configs/paper_mc.yaml --controller Mod --out runs/tune_mod");
   tune->add_option("config", args->config, "Study YAML file (e.g. configs/paper_mc.yaml)")->required();
   tune->add_option("--controller", args->controllers,
@@ -195,7 +194,6 @@ void AddTuneCommand(CLI::App& app, const CliContext& context, CommandList* comma
   AddThreadsOption(tune, &args->threads);
   tune->add_flag("--no-report", args->no_report, "Do not draw figures or write index.html");
   tune->add_flag("--quiet", args->quiet, "No progress and no summary");
-  (void)context;
   commands->Add(tune, [args] { return RunTuneCommand(*args); });
 }
 

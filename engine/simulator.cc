@@ -638,14 +638,12 @@ struct Simulator::Impl {
     if (erk) {
       ERKStepGetNumSteps(erk_mem, &segment_steps);
       ERKStepGetNumRhsEvals(erk_mem, &segment_rhs);
-      run->steps += segment_steps;
-      run->rhs += segment_rhs;
-      return;
+    } else {
+      CVodeGetNumSteps(cvode_mem, &segment_steps);
+      CVodeGetNumRhsEvals(cvode_mem, &segment_rhs);
+      // The dense difference quotients' evaluations (0 with the analytic Jacobian).
+      if (linear_solver != nullptr) CVodeGetNumLinRhsEvals(cvode_mem, &jacobian_rhs);
     }
-    CVodeGetNumSteps(cvode_mem, &segment_steps);
-    CVodeGetNumRhsEvals(cvode_mem, &segment_rhs);
-    // The dense difference quotients' evaluations (0 with the analytic Jacobian).
-    if (linear_solver != nullptr) CVodeGetNumLinRhsEvals(cvode_mem, &jacobian_rhs);
     run->steps += segment_steps;
     run->rhs += segment_rhs + jacobian_rhs;
   }

@@ -87,7 +87,7 @@ constexpr std::span<const EnumName<TickCrossing>> NamesOf(TickCrossing) { return
 // has built up. docs/performance.md measures both on both kinds of loop against a tight run.
 enum class Integrator {
   kCvode,  // CVODES with `method` and the settings below (Adams by default; BDF if asked)
-  kErk,         // ARKODE's ERKStep, an explicit Runge-Kutta pair (SolverOptions::erk_order)
+  kErk,    // ARKODE's ERKStep, an explicit Runge-Kutta pair (SolverOptions::erk_order)
 };
 inline constexpr EnumName<Integrator> kIntegratorNames[] = {
     {Integrator::kCvode, "cvode"},
