@@ -71,6 +71,8 @@ fi
 # MPI is looked for again when an earlier `run` configured the folder without OpenMPI installed.
 configure=(-DCMAKE_BUILD_TYPE=Release -DPERCH_SUNDIALS_PREFIX="$sundials_prefix")
 cache=$build_dir/CMakeCache.txt
+# A developer's machine with ccache rebuilds a second worktree from the cache; CI has none.
+command -v ccache >/dev/null && configure+=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 if [ "$mode" = run ]; then
   [ -f "$cache" ] || configure+=(-DPERCH_BUILD_TESTS=OFF)
   targets=(--target perch)

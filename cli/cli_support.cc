@@ -195,12 +195,17 @@ int ExitCodeOf(const Status& status) {
     case StatusCode::kOk: return kExitSuccess;
     case StatusCode::kBadInput: return kExitBadInput;
     case StatusCode::kFailure: return kExitRuntimeFailure;
+    case StatusCode::kInternal: return kExitRuntimeFailure;
+    case StatusCode::kStopped: return StopOnSignals::ExitCode();
+    case StatusCode::kTargetNotReached: return kExitTargetNotReached;
   }
   return kExitRuntimeFailure;
 }
 
 int ReportStatus(const Status& status, const std::string& prefix, std::ostream& err) {
-  if (!status.ok()) err << prefix << ": " << status.message << "\n";
+  if (!status.ok()) {
+    err << prefix << ": " << (status.code == StatusCode::kInternal ? "internal error: " : "") << status.message << "\n";
+  }
   return ExitCodeOf(status);
 }
 
