@@ -77,7 +77,7 @@ int RunAblateCommand(const AblateArguments& args) {
   OutputFolder folder;
   std::vector<std::string> writes = {"study.resolved.yaml", "ablation.json", "run_info.json"};
   if (!args.no_report) writes.push_back("index.html");
-  if (const int code = OpenOutputFolderOrComplain(folder, dir, "perch ablate", args.force, args.config, writes);
+  if (const int code = OpenOutputFolderOrComplain(folder, dir, "perch ablate", args.force, CommandInputs(args.config, study), writes);
       code != kExitSuccess) {
     return code;
   }

@@ -25,7 +25,7 @@ int RunCasesCommand(const CasesArguments& args) {
   }
   const std::string out_dir = args.out.empty() ? DefaultOutputDir(study) : args.out;
   OutputFolder folder;
-  if (const int code = OpenOutputFolderOrComplain(folder, out_dir, "perch cases", args.force, args.config,
+  if (const int code = OpenOutputFolderOrComplain(folder, out_dir, "perch cases", args.force, CommandInputs(args.config, study),
                                                   {"study.resolved.yaml", "cases.csv", "cases.schema.json", "cases.json"});
       code != kExitSuccess) {
     return code;

@@ -162,13 +162,20 @@ int OpenOutputFolderOrComplain(OutputFolder& folder, const OutputFolderOptions& 
   return ReportStatus(folder.Open(options));
 }
 
+std::vector<std::string> CommandInputs(const std::string& config, const Study& study) {
+  std::vector<std::string> inputs;
+  if (!config.empty()) inputs.push_back(config);
+  for (const InputFile& file : study.input_files) inputs.push_back(file.opened);
+  return inputs;
+}
+
 int OpenOutputFolderOrComplain(OutputFolder& folder, const std::string& dir, const std::string& command, bool force,
-                               const std::string& config, const std::vector<std::string>& writes) {
+                               const std::vector<std::string>& inputs, const std::vector<std::string>& writes) {
   OutputFolderOptions options;
   options.dir = dir;
   options.command = command;
   options.force = force;
-  options.inputs = {config};
+  options.inputs = inputs;
   options.writes = writes;
   return OpenOutputFolderOrComplain(folder, options);
 }

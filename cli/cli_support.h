@@ -124,11 +124,15 @@ CLI::Validator NonEmptyPath();
 // The subcommand's --help ends with one example command line (a shipped config where it takes one).
 void SetExample(CLI::App* command, const std::string& example);
 
+// What a command reads and so may never write, replace or remove, --force or not: the study file
+// `config` (empty: the embedded study) and every file the study read (its cases_file).
+std::vector<std::string> CommandInputs(const std::string& config, const Study& study);
+
 // Opens `folder` and prints why not: kExitSuccess, or the exit code of its Status.
 int OpenOutputFolderOrComplain(OutputFolder& folder, const OutputFolderOptions& options);
-// The same for the folder `dir` of `command` reading the study `config`, which writes `writes`.
+// The same for the folder `dir` of `command` reading `inputs` (CommandInputs), which writes `writes`.
 int OpenOutputFolderOrComplain(OutputFolder& folder, const std::string& dir, const std::string& command, bool force,
-                               const std::string& config, const std::vector<std::string>& writes);
+                               const std::vector<std::string>& inputs, const std::vector<std::string>& writes);
 
 // CheckOutputFile (reports/output_folder.h) for a single output file; prints why not.
 int CheckOutputFileOrComplain(const std::string& path, const std::string& option,

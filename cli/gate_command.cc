@@ -86,7 +86,8 @@ int RunGate(const GateArguments& args, const std::string& engine_version, const 
     return kExitBadInput;
   }
   // The outputs, before anything runs: never an input, a folder or a special file.
-  const std::vector<std::string> inputs = {args.config, args.baseline};
+  std::vector<std::string> inputs = CommandInputs(args.config, study);
+  if (!args.baseline.empty()) inputs.push_back(args.baseline);
   if (updating) {
     const int code = ReportStatus(CheckOutputFile(args.update_baseline, "--update-baseline", inputs, args.force,
                                                   FileSignature(BaselineToJson(current, false))),

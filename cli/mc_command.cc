@@ -252,7 +252,7 @@ int RunMcCommand(const McArguments& args, const CliContext& context) {
   }
   const std::string out_dir = args.out.empty() ? DefaultOutputDir(study, "mc") : args.out;
   const bool reporting = !args.no_report && options.shard_count == 0;
-  run.folder = {out_dir, args.resume, args.force, {args.config}, {}, args.records};
+  run.folder = {out_dir, args.resume, args.force, CommandInputs(args.config, study), {}, args.records};
   run.folder.writes = {options.shard_count > 0 ? "shard.json" : "summary.json"};
   if (reporting) run.folder.writes.insert(run.folder.writes.end(), kReportNames.begin(), kReportNames.end());
   OutputFolder output;  // held (locked) through the report

@@ -50,7 +50,7 @@ int RunRare(RareArguments args) {
     options.command = "perch rare";
     options.force = args.force;
     options.remove_on_open = false;  // only once the estimate has accepted the study
-    options.inputs = {args.config};
+    options.inputs = CommandInputs(args.config, study);
     options.writes = {"study.resolved.yaml", kRecordsFileName, "records.schema.json", kRareFileName};
     if (const int code = OpenOutputFolderOrComplain(folder, options); code != kExitSuccess) return code;
   }

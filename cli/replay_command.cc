@@ -90,15 +90,16 @@ int RunReplayCommand(const ReplayArguments& args) {
   if (controllers.empty()) return kExitBadInput;
   const Study& study = source.study();
   // Every output checked before anything runs: none may be an input (or inside the RUN_DIR).
-  std::vector<std::string> files;
+  const std::vector<std::string> inputs = CommandInputs(args.path, study);
+  std::vector<std::string> files = inputs;
   for (std::size_t k : controllers) {
-    files.push_back(ReplayFile(study, args, k, controllers.size()));
-    const int code =
-        CheckTableFileOrComplain(files.back(), "--out", {args.path}, args.force, TraceCsv({}), TraceSchema());
+    const std::string file = ReplayFile(study, args, k, controllers.size());
+    const int code = CheckTableFileOrComplain(file, "--out", inputs, args.force, TraceCsv({}), TraceSchema());
+    files.push_back(file);
     if (code != kExitSuccess) return code;
   }
   if (!args.records.empty()) {
-    files.push_back(args.path);  // --records may be neither an input nor one of the traces
+    // --records may be neither an input nor one of the traces
     const int code = CheckTableFileOrComplain(args.records, "--records", files, args.force,
                                               RecordsCsvPreamble(source.columns()), RecordsSchema(source.columns()));
     if (code != kExitSuccess) return code;

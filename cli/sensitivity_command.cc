@@ -32,7 +32,7 @@ int RunSensitivity(const SensitivityArguments& args) {
   const std::string dir = args.out.empty() ? DefaultOutputDir(study, "sensitivity") : args.out;
   OutputFolder folder;
   if (const int code =
-          OpenOutputFolderOrComplain(folder, dir, "perch sensitivity", args.force, args.config, {"sensitivity.json"});
+          OpenOutputFolderOrComplain(folder, dir, "perch sensitivity", args.force, CommandInputs(args.config, study), {"sensitivity.json"});
       code != kExitSuccess) {
     return code;
   }

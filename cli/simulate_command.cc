@@ -40,7 +40,7 @@ int RunSimulateCommand(const SimulateArguments& args) {
   const std::string out_file = args.out.empty() ? DefaultOutputDir(study) + "/trace_" + chosen.name + "_" +
                                                       study.controllers[controller].name + ".csv"
                                                 : args.out;
-  if (const int code = CheckTableFileOrComplain(out_file, "--out", {args.config}, args.force, TraceCsv({}), TraceSchema());
+  if (const int code = CheckTableFileOrComplain(out_file, "--out", CommandInputs(args.config, study), args.force, TraceCsv({}), TraceSchema());
       code != kExitSuccess) {
     return code;
   }

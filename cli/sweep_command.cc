@@ -28,11 +28,11 @@ struct SweepArguments {
 };
 
 // The sweep's folder, checked, locked and (--force) cleared before anything runs.
-int OpenSweepFolder(const SweepArguments& args, const std::string& dir, OutputFolder* folder) {
+int OpenSweepFolder(const SweepArguments& args, const Study& study, const std::string& dir, OutputFolder* folder) {
   std::vector<std::string> writes = {"study.resolved.yaml", "records.csv", "records.schema.json", "sweep.json",
                                      "sweep_cells.csv", "sweep_cells.schema.json", "run_info.json"};
   if (!args.no_report) writes.insert(writes.end(), kReportNames.begin(), kReportNames.end());
-  return OpenOutputFolderOrComplain(*folder, dir, "perch sweep", args.force, args.config, writes);
+  return OpenOutputFolderOrComplain(*folder, dir, "perch sweep", args.force, CommandInputs(args.config, study), writes);
 }
 
 int RunSweepCommand(const SweepArguments& args, const CliContext& context) {
@@ -45,7 +45,7 @@ int RunSweepCommand(const SweepArguments& args, const CliContext& context) {
   }
   const std::string dir = args.out.empty() ? DefaultOutputDir(study, "sweep") : args.out;
   OutputFolder folder;
-  if (const int code = OpenSweepFolder(args, dir, &folder); code != kExitSuccess) return code;
+  if (const int code = OpenSweepFolder(args, study, dir, &folder); code != kExitSuccess) return code;
   std::string error;
   const Grid grid(study, study.sweep);
   if (!WriteOrComplain(folder, "study.resolved.yaml", study.resolved_yaml) ||

@@ -138,7 +138,7 @@ int RunTuneCommand(const TuneArguments& args) {
   OutputFolder folder;
   std::vector<std::string> writes = {"study.resolved.yaml", "tuned.yaml", "tune.json"};
   if (!args.no_report) writes.insert(writes.end(), kReportNames.begin(), kReportNames.end());
-  if (const int code = OpenOutputFolderOrComplain(folder, dir, "perch tune", args.force, args.config, writes);
+  if (const int code = OpenOutputFolderOrComplain(folder, dir, "perch tune", args.force, CommandInputs(args.config, study), writes);
       code != kExitSuccess) {
     return code;
   }

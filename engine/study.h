@@ -49,6 +49,7 @@ struct Case {
 struct InputFile {
   std::string key;   // the study key that named it ("cases_file")
   std::string path;  // as the study wrote it
+  std::string opened;  // the path read (a relative `path` is relative to the study file's folder)
   std::string hash;  // ConfigHash of its bytes
 };
 

@@ -1300,7 +1300,7 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
     } catch (const ConfigError& e) {
       root.Fail("cases_file", e.what());  // the study's line, then the file's
     }
-    study.input_files.push_back({"cases_file", cases_file, content_hash});
+    study.input_files.push_back({"cases_file", cases_file, path.string(), content_hash});
     for (Case& c : file_cases) {
       if (!case_names.insert(c.name).second) {
         root.Fail("cases_file", "case name " + c.name + " in " + cases_file + " is used twice");

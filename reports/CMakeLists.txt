@@ -5,6 +5,7 @@ add_library(perch_reports STATIC
   output_files.cc
   output_folder.cc
   case_report.cc
+  child_process.cc
   trace_csv.cc
   records_csv.cc
   records_checkpoint.cc

@@ -19,6 +19,7 @@
 #include "engine/success.h"
 #include "engine/study_reader.h"
 #include "engine/core/text_file.h"
+#include "reports/child_process.h"
 #include "reports/html_report.h"
 #include "reports/records_csv.h"
 #include "reports/trace_csv.h"
@@ -281,12 +282,6 @@ bool WritePaperRuns(OutputFolder& folder, const Study& study, std::string* error
          folder.WriteFile("paper/runs.json", index.dump(2) + "\n", error);
 }
 
-std::string Quote(const std::string& text) {
-  std::string q = "'";
-  for (char c : text) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
 }  // namespace
 
 std::string FiguresScriptPath() {
@@ -312,12 +307,14 @@ bool DrawFigures(OutputFolder& folder, const ReportOptions& options, HtmlReportS
     return true;
   }
   const std::string staging = ".perch-figures.tmp." + std::to_string(::getpid());
-  if (!folder.Claim("figures/figures.log", error) || !folder.MakeFolder(staging, error)) return false;
-  const std::string log = folder.Path("figures/figures.log");
-  const std::string command = Quote(PythonInterpreter()) + " " + Quote(script) + " " + Quote(folder.dir()) + " " +
-                              Quote(folder.Path(staging)) + " > " + Quote(log) + " 2>&1";
+  if (!folder.MakeFolder(staging, error)) return false;
   if (options.notice) options.notice("drawing figures (" + script + ")");
-  const int rc = std::system(command.c_str());
+  ChildResult run;
+  if (Status s = RunChild({PythonInterpreter(), script, folder.dir(), folder.Path(staging)}, &run); !s.ok()) {
+    run.exit_status = -1;
+    run.output = s.message + "\n";
+  }
+  const int rc = run.exit_status;
   std::vector<std::string> drawn;
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(folder.Path(staging), ec)) {
@@ -334,7 +331,9 @@ bool DrawFigures(OutputFolder& folder, const ReportOptions& options, HtmlReportS
   }
   fs::remove_all(folder.Path(staging), ec);
   if (!folder.Release(staging + "/", error)) return false;
-  std::ifstream in(log);
+  // The script's output goes through the folder's checked writer: never through a planted symlink.
+  if (!folder.WriteFile("figures/figures.log", run.output, error)) return false;
+  std::istringstream in(run.output);
   std::string line, last;
   while (std::getline(in, line)) {
     if (!line.empty()) last = line;

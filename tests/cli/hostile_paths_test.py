@@ -11,6 +11,11 @@ contents, link targets, device numbers) before and after. The /dev/zero cases us
 (1, 5) made in the case folder (skipped where mknod is not allowed): an earlier perch, run as root,
 replaced the machine's /dev/zero with a regular file by temp-file-plus-rename.
 
+Every input of a command is also never written (issue 25, item 1): every writing command is given,
+with --force, the folder that holds its study, the study's cases_file and the gate's baseline, and
+each of those files as an output file; each must be refused, naming the input, with nothing
+changed. And `perch report` never writes through a symlink planted in the folder (item 2).
+
 Usage: hostile_paths_test.py PERCH_BINARY SOURCE_DIR [FILTER]
 """
 import hashlib
@@ -26,6 +31,7 @@ SOURCE = os.path.realpath(sys.argv[2])
 FILTER = sys.argv[3] if len(sys.argv) > 3 else ""
 TIMEOUT_S = 20
 failures = []
+checked = []  # the cases run, so that a filter that matches nothing is seen
 DEVICES = False  # whether device nodes can be made (root): set in main()
 
 STUDY = """name: hostile
@@ -103,7 +109,15 @@ def build_fixture(root):
         f.write(SWEEP_STUDY)
     with open(os.path.join(root, "user.txt"), "w") as f:
         f.write("a file perch did not write\n")
-    steps = [["mc", "study.yaml", "--out", "run", "--quiet", "--no-report", "--threads", "1"],
+    os.makedirs(os.path.join(root, "data"))
+    with open(os.path.join(root, "data", "cases.csv"), "w") as f:
+        f.write("name,u0_mps\na,0.1\n")
+    with open(os.path.join(root, "outer.yaml"), "w") as f:
+        f.write(STUDY.replace("name: hostile", "name: hostile_outer") + "cases_file: data/cases.csv\n")
+    with open(os.path.join(root, "outer_sweep.yaml"), "w") as f:
+        f.write(SWEEP_STUDY.replace("name: hostile_sweep", "name: hostile_outer_sweep") + "cases_file: data/cases.csv\n")
+    steps = [["gate", "outer.yaml", "--update-baseline", "data/base.json", "--threads", "1"],
+             ["mc", "study.yaml", "--out", "run", "--quiet", "--no-report", "--threads", "1"],
              ["mc", "study.yaml", "--out", "s1", "--shard", "1/2", "--quiet", "--threads", "1"],
              ["mc", "study.yaml", "--out", "s2", "--shard", "2/2", "--quiet", "--threads", "1"],
              ["gate", "study.yaml", "--update-baseline", "base.json", "--threads", "1"]]
@@ -292,6 +306,73 @@ SELF_ROWS = [
 ]
 
 
+# Every writing command against every kind of input it reads: a study whose cases_file is
+# data/cases.csv, and a baseline data/base.json. The folder data/ holding them as --out (with
+# --force), and each input file as an output file (with --force). (label, argv builder taking the
+# output path, the inputs the command reads.)
+DATA_STUDY, DATA_SWEEP, DATA_CASES, DATA_BASE = "outer.yaml", "outer_sweep.yaml", "data/cases.csv", "data/base.json"
+READS = [DATA_STUDY, DATA_CASES]
+INPUT_DIR_ROWS = [
+    ("cases --out", lambda o: ["cases", DATA_STUDY, "--out", o, "--quiet", "--force"]),
+    ("mc --out", lambda o: ["mc", DATA_STUDY, "--out", o, "--quiet", "--force", *SAMPLES]),
+    ("sweep --out", lambda o: ["sweep", DATA_SWEEP, "--out", o, "--quiet", "--no-report", "--force", *SAMPLES]),
+    ("sensitivity --out", lambda o: ["sensitivity", DATA_STUDY, "--out", o, "--mc-samples", "0", "--force", *SAMPLES]),
+    ("rare --out", lambda o: ["rare", DATA_STUDY, "--controller", "GTC", "--samples", "8", "--out", o, "--force",
+                              *SAMPLES]),
+    ("ablate --out", lambda o: ["ablate", DATA_STUDY, "--controller", "GTC", "--samples", "8", "--out", o, "--quiet",
+                                "--force", *SAMPLES]),
+    ("tune --out", lambda o: ["tune", DATA_STUDY, "--controller", "GTC", "--out", o, "--quiet", "--no-report",
+                              "--force", *SAMPLES]),
+]
+INPUT_FILE_ROWS = [
+    ("simulate --out", lambda o: ["simulate", DATA_STUDY, "--out", o, "--force"], READS),
+    ("replay STUDY --out", lambda o: ["replay", DATA_STUDY, "--sample", "0", "--controller", "GTC", "--out", o,
+                                      "--force"], READS),
+    ("replay --records", lambda o: ["replay", DATA_STUDY, "--sample", "0", "--out", "o.csv", "--records", o,
+                                    "--force"], READS),
+    ("gate --report", lambda o: ["gate", DATA_STUDY, "--baseline", DATA_BASE, "--report", o, "--force", *SAMPLES],
+     READS + [DATA_BASE]),
+    ("gate --update-baseline", lambda o: ["gate", DATA_STUDY, "--update-baseline", o, "--force", *SAMPLES], READS),
+]
+
+
+def check_inputs_never_written(fixture, scratch):
+    for label, build in INPUT_DIR_ROWS:
+        check_case(fixture, scratch, label, "the folder of its inputs", build("data"), named="data")
+    for label, build, reads in INPUT_FILE_ROWS:
+        for path in reads:
+            check_case(fixture, scratch, label, f"its input {path}", build(path), named=os.path.basename(path))
+
+
+def check_report_through_symlink(fixture, scratch):
+    """perch report of a folder whose figures/figures.log is a symlink to a user's file."""
+    if FILTER and FILTER not in "report through a symlink":
+        return
+    case = os.path.join(scratch, "case")
+    if os.path.exists(case):
+        shutil.rmtree(case)
+    shutil.copytree(fixture, case, symlinks=True)
+    first = run(["report", "run", "--quiet"], case, timeout=300)  # figures.log is now perch's, listed
+    log = os.path.join(case, "run", "figures", "figures.log")
+    if first.returncode != 0 or not os.path.isfile(log):
+        fail(f"report through a symlink: the first report failed (exit {first.returncode}): {first.stderr[-300:]}")
+        return
+    os.remove(log)
+    os.symlink("../../user.txt", log)
+    before = fingerprint(case)
+    checked.append("report through a symlink")
+    r = run(["report", "run", "--quiet"], case, timeout=300)
+    with open(os.path.join(case, "user.txt")) as f:
+        if f.read() != "a file perch did not write\n":
+            fail(f"report through a symlink: perch report wrote through run/figures/figures.log (exit {r.returncode})")
+    if os.path.islink(log) and r.returncode == 0:
+        fail("report through a symlink: exit 0 but figures/figures.log is still the planted symlink")
+    changed = [k for k in set(before) | set(fingerprint(case)) if not k.startswith("run/") and
+               before.get(k) != fingerprint(case).get(k)]
+    if changed:
+        fail(f"report through a symlink: changed {sorted(changed)[:8]} outside the run folder")
+
+
 def check_case(fixture, scratch, label, kind, build, named=None, placement=None, make=None, mount=False):
     if FILTER and FILTER not in f"{label} [{kind}]":
         return
@@ -313,6 +394,7 @@ def check_case(fixture, scratch, label, kind, build, named=None, placement=None,
         if make is not None:
             hostile = placement(case, make) if placement is not None else make(case, "hostile")
         args = build(hostile) if hostile is not None else build
+        checked.append(label)
         before = fingerprint(case)
         where = f"{label} [{kind}]: perch {' '.join(args)}"
         try:
@@ -363,13 +445,18 @@ def main():
                 check_case(fixture, scratch, label, kind, build, make=make, mount=kind == "read_only")
         for label, args, named in SELF_ROWS:
             check_case(fixture, scratch, label, "input as output", args, named=named)
+        check_inputs_never_written(fixture, scratch)
+        check_report_through_symlink(fixture, scratch)
     finally:
         subprocess.run(["umount", os.path.join(scratch, "case", "ro")], capture_output=True)
         shutil.rmtree(scratch, ignore_errors=True)
     if failures:
         print(f"{len(failures)} hostile-path case(s) failed", file=sys.stderr)
         return 1
-    print("every hostile path was refused, named, and left every file as it was")
+    if not checked:
+        print("no case matched the filter", file=sys.stderr)
+        return 1
+    print(f"every hostile path was refused, named, and left every file as it was ({len(checked)} cases)")
     return 0
 
 
