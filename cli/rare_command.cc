@@ -68,9 +68,9 @@ int RunRare(RareArguments args) {
     };
   }
   RareResult r;
-  std::string error;
-  if (!EstimateRareFailure(study, static_cast<std::size_t>(k), args.options, &r, &error)) {
-    std::cerr << "perch: " << error << "\n";
+  // Every failure exits 2, as before the Status (the sensitivities' kFailure included).
+  if (Status estimated = EstimateRareFailure(study, static_cast<std::size_t>(k), args.options, &r); !estimated.ok()) {
+    std::cerr << "perch: " << estimated.message << "\n";
     return kExitBadInput;
   }
   std::printf("%s: failure (%s) probability by importance sampling\n", r.controller.c_str(), args.options.criterion.c_str());

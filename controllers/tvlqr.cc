@@ -54,9 +54,9 @@ Matrix6 InfiniteHorizonCost(const VehicleParams& nominal, const Plan& plan, cons
   };
   const std::vector<double> start(q.data(), q.data() + 36);
   std::vector<std::vector<double>> out;
-  std::string error;
-  if (!IntegrateOde(36, frozen, 0.0, start, {59.0, 60.0}, &out, &error)) {
-    throw std::runtime_error("TVLQR: the infinite-horizon terminal cost could not be integrated: " + error);
+  if (Status integrated = IntegrateOde(36, frozen, 0.0, start, {59.0, 60.0}, &out); !integrated.ok()) {
+    throw std::runtime_error("TVLQR: the infinite-horizon terminal cost could not be integrated: " +
+                             integrated.message);
   }
   const Matrix6 s59 = Eigen::Map<const Matrix6>(out[0].data()), s60 = Eigen::Map<const Matrix6>(out[1].data());
   if (!s60.allFinite() || (s60 - s59).norm() > 1e-8 * s60.norm()) {
@@ -98,9 +98,8 @@ TvlqrController::TvlqrController(const TvlqrOptions& options, const VehicleParam
   for (int k = 0; k <= n; ++k) taus[k] = T * k / n;
   std::vector<double> s0(q_final.data(), q_final.data() + 36);
   std::vector<std::vector<double>> solution;
-  std::string error;
-  if (!IntegrateOde(36, riccati, 0.0, s0, taus, &solution, &error)) {
-    throw std::runtime_error("TVLQR: the Riccati equation could not be integrated: " + error);
+  if (Status integrated = IntegrateOde(36, riccati, 0.0, s0, taus, &solution); !integrated.ok()) {
+    throw std::runtime_error("TVLQR: the Riccati equation could not be integrated: " + integrated.message);
   }
   gains_.resize(n + 1);
   for (int k = 0; k <= n; ++k) {

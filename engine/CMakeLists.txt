@@ -9,6 +9,8 @@ add_subdirectory(sampling)
 # symbols).
 add_library(perch_engine STATIC
   success.cc
+  simulation_options.cc
+  closed_loop.cc
   simulator.cc
   fixed_vector.cc
   study.cc

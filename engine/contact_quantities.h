@@ -9,7 +9,7 @@
 #include <span>
 
 #include "engine/core/enum_names.h"
-#include "engine/simulator.h"
+#include "engine/outcome.h"
 
 namespace perch {
 

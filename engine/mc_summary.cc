@@ -73,26 +73,27 @@ double McSummary::SuccessHalfWidth(std::size_t variant) const {
 
 PairedTable McSummary::Paired(std::size_t a, std::size_t b) const { return paired_[a][b]; }
 
-bool McSummary::SetContactEnvelopes(const RepeatableScan& scan, std::string* error) {
+Status McSummary::SetContactEnvelopes(const RepeatableScan& scan) {
   std::vector<Envelope> streams;
-  if (!SummarizeEnvelopes(tallies_.size() * kContactQuantityCount, scan, kEnvelopeProbabilities, &streams, error)) {
-    return false;
+  if (Status summarized =
+          SummarizeEnvelopes(tallies_.size() * kContactQuantityCount, scan, kEnvelopeProbabilities, &streams);
+      !summarized.ok()) {
+    return summarized;
   }
   std::vector<ContactEnvelope> envelopes(tallies_.size());
   for (std::size_t k = 0; k < tallies_.size(); ++k) {
     for (std::size_t q = 0; q < kContactQuantityCount; ++q) {
       Envelope& e = streams[ContactStream(k, q)];
       if (e.count != tallies_[k].contacts) {
-        *error = study_.controllers[k].name + " " + ToString(ContactQuantity(q)) + ": the contact values hold " +
-                 std::to_string(e.count) + " contacts, the tally " + std::to_string(tallies_[k].contacts) +
-                 " (expected the same samples)";
-        return false;
+        return Status::Failure(study_.controllers[k].name + " " + ToString(ContactQuantity(q)) +
+                               ": the contact values hold " + std::to_string(e.count) + " contacts, the tally " +
+                               std::to_string(tallies_[k].contacts) + " (expected the same samples)");
       }
       envelopes[k][q] = std::move(e);
     }
   }
   envelopes_ = std::move(envelopes);
-  return true;
+  return Status::Ok();
 }
 
 const ContactEnvelope& McSummary::envelope(std::size_t variant) const {

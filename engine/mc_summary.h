@@ -68,8 +68,8 @@ class McSummary {
 
   // The contact envelopes, exact, from `scan`: every contact value of the samples added, stream
   // ContactStream(k, q) for variant k and quantity q (SummarizeEnvelopes, engine/core/statistics.h).
-  // False with *error when the scan fails or its counts are not the tallies' contacts.
-  bool SetContactEnvelopes(const RepeatableScan& scan, std::string* error);
+  // The scan's Status when it fails; kFailure when its counts are not the tallies' contacts.
+  Status SetContactEnvelopes(const RepeatableScan& scan);
   // Variant k's envelopes; SetContactEnvelopes must have run (always checked).
   const ContactEnvelope& envelope(std::size_t variant) const;
 

@@ -48,14 +48,14 @@ class FailureSink : public BatchSink {
 };
 
 // -1 for "any" (not a success), else the criterion's index.
-bool ParseCriterion(const std::string& name, int* criterion, std::string* error) {
+Status ParseCriterion(const std::string& name, int* criterion) {
   *criterion = -1;
-  if (name == "any") return true;
+  if (name == "any") return Status::Ok();
   for (std::size_t c = 0; c < kCriterionCount; ++c) {
     if (ToString(Criterion(c)) == name) *criterion = static_cast<int>(c);
   }
-  if (*criterion < 0) *error = "--criterion " + name + ": not a criterion name (or `any`)";
-  return *criterion >= 0;
+  if (*criterion < 0) return Status::BadInput("--criterion " + name + ": not a criterion name (or `any`)");
+  return Status::Ok();
 }
 
 // dx/dz at z = 0 for each random target: maps its sensitivity into standard-normal units.
@@ -129,8 +129,8 @@ void RunPlainCheck(const Study& single, const Study& study, int criterion, std::
 
 }  // namespace
 
-bool EstimateRareFailure(const Study& study, std::size_t controller_index, const RareOptions& options,
-                         RareResult* result, std::string* error) {
+Status EstimateRareFailure(const Study& study, std::size_t controller_index, const RareOptions& options,
+                           RareResult* result) {
   // Checked before CVODES is asked for sensitivities to no parameter (CVodeSensInit: NS <= 0).
   std::string fixed;
   bool any_random = false;
@@ -139,14 +139,14 @@ bool EstimateRareFailure(const Study& study, std::size_t controller_index, const
     else fixed += (fixed.empty() ? "" : ", ") + ToString(p.target);
   }
   if (!any_random) {
-    *error = study.source + ": rare-failure estimation needs a random perturbation in monte_carlo.perturbations (a " +
-             "!Uniform, !Gaussian or !TruncatedGaussian): " + study.source +
-             (fixed.empty() ? " has none" : " has only fixed ones (" + fixed + "), so nothing is random") +
-             ". For fixed errors use perch simulate or perch cases";
-    return false;
+    return Status::BadInput(
+        study.source + ": rare-failure estimation needs a random perturbation in monte_carlo.perturbations (a " +
+        "!Uniform, !Gaussian or !TruncatedGaussian): " + study.source +
+        (fixed.empty() ? " has none" : " has only fixed ones (" + fixed + "), so nothing is random") +
+        ". For fixed errors use perch simulate or perch cases");
   }
   int criterion = -1;
-  if (!ParseCriterion(options.criterion, &criterion, error)) return false;
+  if (Status parsed = ParseCriterion(options.criterion, &criterion); !parsed.ok()) return parsed;
   Study single = study;
   single.controllers = {study.controllers.at(controller_index)};
   result->controller = single.controllers[0].name;
@@ -155,7 +155,7 @@ bool EstimateRareFailure(const Study& study, std::size_t controller_index, const
   const std::vector<PerturbationSpec>& random = unshifted.random_targets();
   for (const PerturbationSpec& s : random) result->targets.push_back(s.target);
   ContactSensitivity sens;
-  if (!ComputeContactSensitivity(single, 0, result->targets, &sens, error)) return false;
+  if (Status computed = ComputeContactSensitivity(single, 0, result->targets, &sens); !computed.ok()) return computed;
   const std::vector<double> dxdz = NormalScales(random);
   Simulator simulator(study.simulation.solver);
   std::vector<std::vector<double>> shifts;
@@ -192,7 +192,7 @@ bool EstimateRareFailure(const Study& study, std::size_t controller_index, const
         result->nominal_draws > 0 ? ClopperPearsonInterval(0, result->nominal_draws).upper : 1.0;
   }
   if (options.check_samples > 0) RunPlainCheck(single, study, criterion, options.check_samples, batch, result);
-  return true;
+  return Status::Ok();
 }
 
 }  // namespace perch

@@ -50,7 +50,9 @@ struct RareResult {
   double plain_lower = 0.0, plain_upper = 0.0;  // Clopper-Pearson 95 %
 };
 
-bool EstimateRareFailure(const Study& study, std::size_t controller_index, const RareOptions& options,
-                         RareResult* result, std::string* error);
+// kBadInput for a study without a random perturbation or an unknown criterion; the sensitivities'
+// Status when they fail (engine/sensitivity.h).
+Status EstimateRareFailure(const Study& study, std::size_t controller_index, const RareOptions& options,
+                           RareResult* result);
 
 }  // namespace perch

@@ -25,18 +25,17 @@ RunResult RunOne(const Study& study, const ControllerSpec& controller, const Per
                  std::uint64_t run_index, Simulator* simulator, std::vector<TraceRow>* trace) {
   const ClosedLoop loop = MakeClosedLoop(study, controller, perturbation, run_index);
   RunResult result;
-  std::string error;
-  if (!loop.plant.IsPhysical(&error, "plant")) {
+  if (Status physical = loop.plant.IsPhysical("plant"); !physical.ok()) {
     // No physical plant (e.g. a negative mass): nothing to simulate, and no controller to blame.
     result.outcome.kind = OutcomeKind::kInvalidSample;
-    result.outcome.message = "dispersed plant is not physical: " + error;
-  } else if (!loop.wind.IsValid(&error)) {
+    result.outcome.message = "dispersed plant is not physical: " + physical.message;
+  } else if (Status wind = loop.wind.IsValid(); !wind.ok()) {
     result.outcome.kind = OutcomeKind::kInvalidSample;
-    result.outcome.message = "sampled wind is not physical: " + error;
+    result.outcome.message = "sampled wind is not physical: " + wind.message;
   } else {
     result.outcome = simulator->Run(loop, MakeInitialState(study, controller, perturbation),
                                     study.simulation.max_time_s, trace, study.simulation.trace_interval_s);
-    if (!loop.plant.CanHover(&error, "plant")) MarkCannotHover(error, &result.outcome);
+    if (Status hover = loop.plant.CanHover("plant"); !hover.ok()) MarkCannotHover(hover.message, &result.outcome);
   }
   result.verdict = Judge(study.success, study.plan_options.target_z_m, result.outcome);
   return result;

@@ -120,19 +120,17 @@ ContactValues MarginGradient(Criterion c, const ContactValues& y, double target_
   return g;
 }
 
-bool ComputeContactSensitivity(const Study& study, std::size_t controller_index,
-                               const std::vector<PerturbationTarget>& parameters, ContactSensitivity* result,
-                               std::string* error) {
+Status ComputeContactSensitivity(const Study& study, std::size_t controller_index,
+                                 const std::vector<PerturbationTarget>& parameters, ContactSensitivity* result) {
   const ClosedLoop base = MakeClosedLoop(study, controller_index, Perturbation{});
   const State initial = MakeInitialState(study, controller_index, Perturbation{});
   result->controller = study.controllers.at(controller_index).name;
   if (base.IsDiscrete()) {
     // The held command jumps at every tick: the flow is not differentiable in the initial state
     // across a tick whose time does not move with it, and noise makes the run random.
-    *error = result->controller + " runs on a discrete flight computer (flight_computer.rate_hz = " +
-             FormatDouble(base.flight_computer->rate_hz) +
-             "): sensitivities need the continuous one (rate_hz: 0)";
-    return false;
+    return Status::BadInput(result->controller + " runs on a discrete flight computer (flight_computer.rate_hz = " +
+                            FormatDouble(base.flight_computer->rate_hz) +
+                            "): sensitivities need the continuous one (rate_hz: 0)");
   }
   result->parameters = parameters;
   const SensitivityProblem problem = MakeSensitivityProblem(study, base, initial, parameters);
@@ -141,10 +139,10 @@ bool ComputeContactSensitivity(const Study& study, std::size_t controller_index,
   options.absolute_tolerance = 1e-12;
   options.stiff = false;
   SensitivityResult s;
-  if (!IntegrateWithSensitivities(problem, options, &s, error)) return false;
+  if (Status integrated = IntegrateWithSensitivities(problem, options, &s); !integrated.ok()) return integrated;
   if (!s.event_found) {
-    *error = "the nominal run of " + result->controller + " does not reach the wall: no contact sensitivities";
-    return false;
+    return Status::Failure("the nominal run of " + result->controller +
+                           " does not reach the wall: no contact sensitivities");
   }
   Outcome& nominal = result->nominal;
   nominal.kind = OutcomeKind::kContact;
@@ -154,7 +152,7 @@ bool ComputeContactSensitivity(const Study& study, std::size_t controller_index,
   result->columns = ContactColumns(problem, s, parameters.size());
   result->saturated_fraction = SaturatedFraction(study, base, initial);
   result->rotor_saturation = result->saturated_fraction > 0.0;
-  return true;
+  return Status::Ok();
 }
 
 }  // namespace perch

@@ -29,9 +29,10 @@ struct ContactSensitivity {
 // The default parameter set: u0, w0, z0, pitch0 and mass, inertia, motor gain, C_F.
 std::vector<PerturbationTarget> DefaultSensitivityParameters();
 
-bool ComputeContactSensitivity(const Study& study, std::size_t controller_index,
-                               const std::vector<PerturbationTarget>& parameters, ContactSensitivity* result,
-                               std::string* error);
+// kBadInput for a controller on a discrete flight computer, kFailure when the integration fails
+// or the nominal run does not reach the wall.
+Status ComputeContactSensitivity(const Study& study, std::size_t controller_index,
+                                 const std::vector<PerturbationTarget>& parameters, ContactSensitivity* result);
 
 // d(margin of `criterion`)/d(contact quantities) at the contact state `y` (engine/success.h's
 // margins; the absolute-value criteria take the sign of the deviation at y).

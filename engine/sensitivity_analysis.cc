@@ -140,9 +140,9 @@ Status AnalyzeSensitivity(const Study& study, std::size_t controller_index, cons
                           SensitivityAnalysis* analysis) {
   SensitivityAnalysis a;
   const std::vector<PerturbationTarget> parameters = DefaultSensitivityParameters();
-  std::string error;
-  if (!ComputeContactSensitivity(study, controller_index, parameters, &a.sensitivity, &error)) {
-    return Status::Failure(study.controllers[controller_index].name + ": " + error);
+  if (Status computed = ComputeContactSensitivity(study, controller_index, parameters, &a.sensitivity);
+      !computed.ok()) {
+    return Status::Failure(study.controllers[controller_index].name + ": " + computed.message);
   }
   a.nominal = ContactQuantities(a.sensitivity.nominal);
   const ParameterScales scales = ScalesOf(study, parameters);

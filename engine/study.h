@@ -16,7 +16,7 @@
 #include "engine/gate_spec.h"
 #include "engine/core/perturbation.h"
 #include "engine/core/plan.h"
-#include "engine/simulator.h"
+#include "engine/closed_loop.h"
 #include "engine/success.h"
 #include "engine/core/vehicle.h"
 #include "engine/sampling/perturbation_design.h"

@@ -29,8 +29,9 @@ namespace {
 
 
 // IsValid() messages start with the key path ("vehicle.mass_kg = ..."): point at that key's line.
-void RequireValid(const ConfigMap& map, bool ok, const std::string& error) {
-  if (ok) return;
+void RequireValid(const ConfigMap& map, const Status& status) {
+  if (status.ok()) return;
+  const std::string& error = status.message;
   const std::string path = error.substr(0, error.find(" = "));
   const std::string key = path.substr(path.rfind('.') + 1);
   map.Fail(key, error);
@@ -570,36 +571,31 @@ SectionSpec Describe(std::string path, std::string description, const std::vecto
 void ReadVehicle(ConfigMap map, VehicleParams* v) {
   ReadFields(map, VehicleFields(), v);
   map.RejectUnknownKeys();
-  std::string error;
-  RequireValid(map, v->IsValid(&error), error);
+  RequireValid(map, v->IsValid());
 }
 
 void ReadPlan(ConfigMap map, PlanOptions* p) {
   ReadFields(map, PlanFields(), p);
   map.RejectUnknownKeys();
-  std::string error;
-  RequireValid(map, p->IsValid(&error), error);
+  RequireValid(map, p->IsValid());
 }
 
 void ReadSolver(ConfigMap solver, SolverOptions* s) {
   ReadFields(solver, SolverFields(), s);
   solver.RejectUnknownKeys();
-  std::string error;
-  RequireValid(solver, s->IsValid(&error), error);
+  RequireValid(solver, s->IsValid());
 }
 
 void ReadSimulation(ConfigMap map, SimulationOptions* s) {
   ReadFields(map, SimulationFields(), s, {{"solver", [&] { ReadSolver(map.Child("solver"), &s->solver); }}});
   map.RejectUnknownKeys();
-  std::string error;
-  RequireValid(map, s->IsValid(&error), error);
+  RequireValid(map, s->IsValid());
 }
 
 void ReadSuccess(ConfigMap map, SuccessCriteria* c) {
   ReadFields(map, SuccessFields(), c);
   map.RejectUnknownKeys();
-  std::string error;
-  RequireValid(map, c->IsValid(&error), error);
+  RequireValid(map, c->IsValid());
 }
 
 // Keys absent from `map` keep *computer's values (and are recorded as used).
@@ -611,8 +607,8 @@ void ReadFlightComputer(ConfigMap map, FlightComputer* computer) {
                                                         noise->RejectUnknownKeys();
                                                       }}});
   map.RejectUnknownKeys();
-  std::string error;
-  if (!computer->IsValid(&error, map.path())) {
+  if (Status valid = computer->IsValid(map.path()); !valid.ok()) {
+    const std::string& error = valid.message;
     const std::string path = error.substr(0, error.find(" = "));
     const std::string key = path.substr(path.rfind('.') + 1);
     (path.find(".noise.") != std::string::npos ? *noise : map).Fail(key, error);
@@ -693,8 +689,9 @@ std::vector<Case> ReadCases(ConfigMap& root, const VehicleParams& vehicle, std::
     RequireName(entry, "name", entry.KeyPath("name"), c.name);
     RequireNewName(entry, "name", "case", c.name, names);
     c.perturbation = ReadPerturbationValues(entry);
-    std::string error;
-    if (!CheckPerturbationIsPhysical(vehicle, c.perturbation, &error)) entry.Fail("name", "case " + c.name + ": " + error);
+    if (Status physical = CheckPerturbationIsPhysical(vehicle, c.perturbation); !physical.ok()) {
+      entry.Fail("name", "case " + c.name + ": " + physical.message);
+    }
     entry.RejectUnknownKeys();
     cases.push_back(c);
   }
@@ -757,8 +754,7 @@ Distribution ReadDistribution(ConfigMap& parent, const std::string& key, Dispers
     map.Raw("scale");  // known, so an unknown key's message lists it
   }
   map.RejectUnknownKeys();
-  std::string error;
-  if (!d.IsValid(&error)) parent.Fail(key, parent.KeyPath(key) + ": " + error);
+  if (Status valid = d.IsValid(); !valid.ok()) parent.Fail(key, parent.KeyPath(key) + ": " + valid.message);
   parent.RecordResolved(key, resolved);
   return d;
 }
@@ -780,10 +776,9 @@ Distribution ResolveRelative(ConfigMap& perturbations, PerturbationTarget target
                                 "dispersion)");
   }
   const Distribution absolute = written.Scaled(*nominal);
-  std::string error;
-  if (!absolute.IsValid(&error)) {
+  if (Status valid = absolute.IsValid(); !valid.ok()) {
     perturbations.Fail(key, perturbations.KeyPath(key) + " (relative, times the nominal " + FormatDouble(*nominal) +
-                                "): " + error);
+                                "): " + valid.message);
   }
   return absolute;
 }
@@ -807,13 +802,13 @@ void ReadPerturbations(ConfigMap perturbations, const VehicleParams& vehicle, Mo
       spec.distribution = ResolveRelative(perturbations, target, vehicle, spec.written);
       spec.nominal = *NominalValue(vehicle, target);
     }
-    std::string error;
     const std::string shown = spec.scale == DispersionScale::kRelative
                                   ? perturbations.KeyPath(key) + " (scale: relative, times the nominal " +
                                         FormatDouble(spec.nominal) + ")"
                                   : perturbations.KeyPath(key);
-    if (!CheckDispersionIsPhysicalSomewhere(vehicle, target, spec.distribution, shown, &error)) {
-      perturbations.Fail(key, error);
+    if (Status somewhere = CheckDispersionIsPhysicalSomewhere(vehicle, target, spec.distribution, shown);
+        !somewhere.ok()) {
+      perturbations.Fail(key, somewhere.message);
     }
     mc->perturbations.push_back(spec);
   }
@@ -979,12 +974,11 @@ void RequirePhysicalAxes(ConfigMap& map, const SweepSpec& sweep, const VehiclePa
   for (std::size_t i = 0; i < sweep.axes.size(); ++i) {
     const SweepAxis& a = sweep.axes[i];
     if (a.sets_controller_option()) continue;  // not a perturbation: the plant stays nominal
-    std::string error;
-    if (!CheckDispersionIsPhysicalSomewhere(vehicle, a.target, Distribution::Uniform(a.min, a.max),
-                                            map.KeyPath("axes") + "[" + std::to_string(i) + "] (" +
-                                                ToString(a.target) + " over [min, max])",
-                                            &error)) {
-      map.Fail("axes", error);
+    if (Status somewhere = CheckDispersionIsPhysicalSomewhere(
+            vehicle, a.target, Distribution::Uniform(a.min, a.max),
+            map.KeyPath("axes") + "[" + std::to_string(i) + "] (" + ToString(a.target) + " over [min, max])");
+        !somewhere.ok()) {
+      map.Fail("axes", somewhere.message);
     }
   }
 }
@@ -1272,9 +1266,8 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
   ReadPlan(root.Child("plan"), &study.plan_options);
   ReadSimulation(root.Child("simulation"), &study.simulation);
   ReadSuccess(root.Child("success"), &study.success);
-  {
-    std::string error;
-    if (!Plan::Build(study.vehicle, study.plan_options, &study.plan, &error)) root.Fail("plan", error);
+  if (Status built = Plan::Build(study.vehicle, study.plan_options, &study.plan); !built.ok()) {
+    root.Fail("plan", built.message);
   }
   RequireStartAboveFloor(root, study);
   ReadFlightComputer(root.Child("flight_computer"), &study.flight_computer);
@@ -1305,9 +1298,8 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
       if (!case_names.insert(c.name).second) {
         root.Fail("cases_file", "case name " + c.name + " in " + cases_file + " is used twice");
       }
-      std::string error;
-      if (!CheckPerturbationIsPhysical(study.vehicle, c.perturbation, &error)) {
-        root.Fail("cases_file", "case " + c.name + " in " + cases_file + ": " + error);
+      if (Status physical = CheckPerturbationIsPhysical(study.vehicle, c.perturbation); !physical.ok()) {
+        root.Fail("cases_file", "case " + c.name + " in " + cases_file + ": " + physical.message);
       }
       study.cases.push_back(c);
       // The resolved study holds the file's cases inline: it must load beside a run's results,
@@ -1461,8 +1453,9 @@ FieldSpec FieldOfRecord(const ReadRecord& record) {
 std::vector<ControllerTypeSpec> ControllerTypeSpecs() {
   const VehicleParams vehicle;
   Plan plan;
-  std::string error;
-  if (!Plan::Build(vehicle, PlanOptions{}, &plan, &error)) throw std::logic_error("default plan: " + error);
+  if (Status built = Plan::Build(vehicle, PlanOptions{}, &plan); !built.ok()) {
+    throw std::logic_error("default plan: " + built.message);
+  }
   std::vector<ControllerTypeSpec> types;
   for (const std::string& type : RegisteredControllerTypes()) {
     std::vector<ReadRecord> log;

@@ -22,24 +22,23 @@ std::string UnitOf(Criterion criterion) {
   return "";
 }
 
-bool SuccessCriteria::IsValid(std::string* error) const {
+Status SuccessCriteria::IsValid() const {
   const struct { const char* name; double value; } positive[] = {
       {"max_normal_speed_mps", max_normal_speed_mps}, {"max_tangential_speed_mps", max_tangential_speed_mps},
       {"pitch_tolerance_rad", pitch_tolerance_rad},   {"max_pitch_rate_radps", max_pitch_rate_radps},
       {"height_tolerance_m", height_tolerance_m},     {"max_contact_time_s", max_contact_time_s}};
   for (const auto& p : positive) {
     if (!(p.value > 0.0 && std::isfinite(p.value))) {
-      *error = ViolatedConstraint(std::string("success.") + p.name, p.value, std::string(p.name) + " > 0");
-      return false;
+      return Status::BadInput(
+          ViolatedConstraint(std::string("success.") + p.name, p.value, std::string(p.name) + " > 0"));
     }
   }
   if (!(min_normal_speed_mps >= 0.0 && min_normal_speed_mps < max_normal_speed_mps)) {
-    *error = ViolatedConstraint("success.min_normal_speed_mps", min_normal_speed_mps,
-                                "0 <= min_normal_speed_mps < max_normal_speed_mps (" +
-                                    FormatDouble(max_normal_speed_mps) + ")");
-    return false;
+    return Status::BadInput(ViolatedConstraint(
+        "success.min_normal_speed_mps", min_normal_speed_mps,
+        "0 <= min_normal_speed_mps < max_normal_speed_mps (" + FormatDouble(max_normal_speed_mps) + ")"));
   }
-  return true;
+  return Status::Ok();
 }
 
 Verdict Judge(const SuccessCriteria& criteria, double target_z_m, const Outcome& outcome) {

@@ -9,7 +9,8 @@
 #include <string>
 
 #include "engine/core/enum_names.h"
-#include "engine/simulator.h"
+#include "engine/core/status.h"
+#include "engine/outcome.h"
 
 namespace perch {
 
@@ -45,7 +46,7 @@ struct SuccessCriteria {
   double height_tolerance_m = 0.05;
   double max_contact_time_s = 0.6;
 
-  bool IsValid(std::string* error) const;
+  Status IsValid() const;  // kBadInput naming the key
 };
 
 struct Verdict {

@@ -238,9 +238,9 @@ class MemorySink : public McRecordSink {
 
   // The scan McSummary::SetContactEnvelopes reads: every stream once, from memory.
   RepeatableScan Scan() const {
-    return [this](const StreamChunkVisitor& visit, std::string*) {
+    return [this](const StreamChunkVisitor& visit) {
       for (std::size_t s = 0; s < streams_.size(); ++s) visit(s, streams_[s]);
-      return true;
+      return Status::Ok();
     };
   }
   ColumnTable& table() { return table_; }
@@ -314,7 +314,9 @@ py::tuple RunMc(const PyStudy& given, std::optional<std::int64_t> samples, std::
   }
   if (python_error) throw py::error_already_set();
   if (report.failed) Raise(g_run_error, report.error);
-  if (!summary.SetContactEnvelopes(sink.Scan(), &error)) Raise(g_run_error, "the contact envelope: " + error);
+  if (Status envelopes = summary.SetContactEnvelopes(sink.Scan()); !envelopes.ok()) {
+    Raise(g_run_error, "the contact envelope: " + envelopes.message);
+  }
   SummaryProvenance provenance;
   provenance.config_hash = ConfigHash(study.resolved_yaml);
   provenance.engine_version = PERCH_VERSION;

@@ -194,15 +194,16 @@ bool ContactSpillReader::Matches(std::string_view expected) {
 }
 
 RepeatableScan ContactScan(const std::string& path, std::uint64_t controllers) {
-  return [path, controllers](const StreamChunkVisitor& visit, std::string* error) {
+  return [path, controllers](const StreamChunkVisitor& visit) {
     ContactSpillReader reader;
     std::uint64_t first = 0, records = 0;
-    if (!reader.Open(path, controllers, &first, &records, error)) return false;
+    std::string error;
+    if (!reader.Open(path, controllers, &first, &records, &error)) return Status::Failure(error);
     std::vector<std::vector<double>> streams(controllers * kContactQuantityCount);
     std::string bytes;
     for (std::uint64_t done = 0; done < records;) {
       const std::uint64_t n = std::min<std::uint64_t>(kRecordsPerRead, records - done);
-      if (!reader.Read(n * kContactRecordBytes, &bytes, error)) return false;
+      if (!reader.Read(n * kContactRecordBytes, &bytes, &error)) return Status::Failure(error);
       for (auto& s : streams) s.clear();
       for (std::uint64_t i = 0; i < n; ++i) {
         const ContactRecord r = DecodeRecord(bytes.data() + i * kContactRecordBytes);
@@ -213,7 +214,7 @@ RepeatableScan ContactScan(const std::string& path, std::uint64_t controllers) {
       for (std::size_t s = 0; s < streams.size(); ++s) visit(s, streams[s]);
       done += n;
     }
-    return true;
+    return Status::Ok();
   };
 }
 

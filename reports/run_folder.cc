@@ -205,10 +205,11 @@ bool RunFolder::Store(std::uint64_t first, std::uint64_t samples, const std::str
 
 Status FinishSummary(OutputFolder* output, const Study& study, bool write_failures, McSummary* summary) {
   const std::string contacts = output->Path(kContactsFileName);
-  std::string error;
-  if (!summary->SetContactEnvelopes(ContactScan(contacts, study.controllers.size()), &error)) {
-    return Status::Failure("the contact envelope: " + error);
+  if (Status envelopes = summary->SetContactEnvelopes(ContactScan(contacts, study.controllers.size()));
+      !envelopes.ok()) {
+    return Status::Failure("the contact envelope: " + envelopes.message);
   }
+  std::string error;
   if (!write_failures) return Status::Ok();
   std::uint64_t rows = 0;
   if (!output->WriteFile(SchemaSidecarPath(kFailuresFileName), TableSchemaJson(FailuresSchema()), &error) ||

@@ -84,7 +84,9 @@ SensitivitySeed BuildSensitivitySeed(const Study& study, const Grid& grid) {
     std::string error;
     bool ok = false;
     try {
-      ok = ComputeContactSensitivity(study, k, parameters, &sensitivity, &error);
+      const Status computed = ComputeContactSensitivity(study, k, parameters, &sensitivity);
+      ok = computed.ok();
+      error = computed.message;
     } catch (const std::exception& e) {
       error = e.what();
     }

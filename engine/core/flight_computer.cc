@@ -19,34 +19,31 @@ std::size_t FlightComputer::PendingPoseCapacity() const {
   return IsDiscrete() ? static_cast<std::size_t>(std::floor(pose_delay_s * rate_hz)) + 2 : 0;
 }
 
-bool FlightComputer::IsValid(std::string* error, const std::string& key_path) const {
+Status FlightComputer::IsValid(const std::string& key_path) const {
   if (!(rate_hz >= 0.0 && rate_hz <= 100000.0)) {
-    *error = ViolatedConstraint(key_path + ".rate_hz", rate_hz, "0 <= rate_hz <= 100000 (0: continuous)");
-    return false;
+    return Status::BadInput(
+        ViolatedConstraint(key_path + ".rate_hz", rate_hz, "0 <= rate_hz <= 100000 (0: continuous)"));
   }
   if (!(pose_delay_s >= 0.0 && pose_delay_s <= 1.0)) {
-    *error = ViolatedConstraint(key_path + ".pose_delay_s", pose_delay_s, "0 <= pose_delay_s <= 1");
-    return false;
+    return Status::BadInput(ViolatedConstraint(key_path + ".pose_delay_s", pose_delay_s, "0 <= pose_delay_s <= 1"));
   }
   for (std::size_t i = 0; i < noise_stddev.size(); ++i) {
     if (!(noise_stddev[i] >= 0.0 && std::isfinite(noise_stddev[i]))) {
-      *error = ViolatedConstraint(key_path + ".noise." + kSensorNoiseKeys[i], noise_stddev[i],
-                                  "a finite standard deviation >= 0");
-      return false;
+      return Status::BadInput(ViolatedConstraint(key_path + ".noise." + kSensorNoiseKeys[i], noise_stddev[i],
+                                                 "a finite standard deviation >= 0"));
     }
   }
   if (!IsDiscrete() && (pose_delay_s > 0.0 || HasNoise())) {
-    *error = ViolatedConstraint(key_path + ".rate_hz", rate_hz,
-                                "rate_hz > 0 when pose_delay_s or noise is set (a continuous law has no ticks to "
-                                "draw noise or delay samples at)");
-    return false;
+    return Status::BadInput(
+        ViolatedConstraint(key_path + ".rate_hz", rate_hz,
+                           "rate_hz > 0 when pose_delay_s or noise is set (a continuous law has no ticks to "
+                           "draw noise or delay samples at)"));
   }
   if (IsDiscrete() && pose_delay_s * rate_hz > 10000.0) {
-    *error = ViolatedConstraint(key_path + ".pose_delay_s", pose_delay_s,
-                                "pose_delay_s * rate_hz <= 10000 ticks");
-    return false;
+    return Status::BadInput(
+        ViolatedConstraint(key_path + ".pose_delay_s", pose_delay_s, "pose_delay_s * rate_hz <= 10000 ticks"));
   }
-  return true;
+  return Status::Ok();
 }
 
 State MeasuredState(const FlightComputer& computer, const State& now, const std::array<double, 3>& delayed_pose,

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "engine/core/model.h"
+#include "engine/core/status.h"
 
 namespace perch {
 
@@ -30,7 +31,7 @@ struct FlightComputer {
   // How many pose samples can wait for their tick at once (the simulator's ring buffer).
   std::size_t PendingPoseCapacity() const;
   // Messages name <key_path>.<key>: the study's flight_computer or a controller's.
-  bool IsValid(std::string* error, const std::string& key_path = "flight_computer") const;
+  Status IsValid(const std::string& key_path = "flight_computer") const;  // kBadInput
 };
 
 // The noise channels' YAML names (under flight_computer.noise), in RigidBodyValues order.

@@ -30,10 +30,11 @@ void CaptureError(int, const char* module, const char* function, char* msg, void
 
 }  // namespace
 
-bool IntegrateOde(std::size_t n, const OdeRightHandSide& f, double t0, const std::vector<double>& y0,
-                  const std::vector<double>& output_times, std::vector<std::vector<double>>* outputs,
-                  std::string* error, const OdeOptions& options) {
+Status IntegrateOde(std::size_t n, const OdeRightHandSide& f, double t0, const std::vector<double>& y0,
+                    const std::vector<double>& output_times, std::vector<std::vector<double>>* outputs,
+                    const OdeOptions& options) {
   sundials::Context context;
+  std::string error;
   OdeData data{&f, ""};
   N_Vector y = N_VNew_Serial(static_cast<sunindextype>(n), context);
   for (std::size_t i = 0; i < n; ++i) N_VGetArrayPointer(y)[i] = y0[i];
@@ -64,20 +65,20 @@ bool IntegrateOde(std::size_t n, const OdeRightHandSide& f, double t0, const std
     const int flag = CVode(mem, output_times[k], y, &t, CV_NORMAL);
     if (flag < 0) {
       char* name = CVodeGetReturnFlagName(flag);
-      *error = std::string(name != nullptr ? name : "CVODE failure") + ": " + data.message;
+      error = std::string(name != nullptr ? name : "CVODE failure") + ": " + data.message;
       std::free(name);
       ok = false;
       break;
     }
     for (std::size_t i = 0; i < n; ++i) (*outputs)[k][i] = N_VGetArrayPointer(y)[i];
   }
-  if (!ok && error->empty()) *error = "CVODES set-up failed: " + data.message;
+  if (!ok && error.empty()) error = "CVODES set-up failed: " + data.message;
   if (mem != nullptr) CVodeFree(&mem);
   if (linear != nullptr) SUNLinSolFree(linear);
   if (matrix != nullptr) SUNMatDestroy(matrix);
   if (nonlinear != nullptr) SUNNonlinSolFree(nonlinear);
   N_VDestroy(y);
-  return ok;
+  return ok ? Status::Ok() : Status::Failure(error);
 }
 
 namespace {
@@ -105,9 +106,10 @@ void CaptureSensitivityError(int, const char* module, const char* function, char
 
 }  // namespace
 
-bool IntegrateWithSensitivities(const SensitivityProblem& problem, const OdeOptions& options,
-                                SensitivityResult* result, std::string* error) {
+Status IntegrateWithSensitivities(const SensitivityProblem& problem, const OdeOptions& options,
+                                  SensitivityResult* result) {
   const std::size_t n = problem.n;
+  std::string error;
   const int ns = static_cast<int>(problem.plist.size());
   sundials::Context context;
   SensitivityData data{&problem, problem.p, ""};
@@ -144,7 +146,7 @@ bool IntegrateWithSensitivities(const SensitivityProblem& problem, const OdeOpti
     const int flag = CVode(mem, problem.t_max, y, &t, CV_NORMAL);
     if (flag < 0) {
       char* name = CVodeGetReturnFlagName(flag);
-      *error = std::string(name != nullptr ? name : "CVODE failure") + ": " + data.message;
+      error = std::string(name != nullptr ? name : "CVODE failure") + ": " + data.message;
       std::free(name);
       ok = false;
     } else {
@@ -161,13 +163,13 @@ bool IntegrateWithSensitivities(const SensitivityProblem& problem, const OdeOpti
       result->steps = steps;
     }
   }
-  if (!ok && error->empty()) *error = "CVODES sensitivity set-up failed: " + data.message;
+  if (!ok && error.empty()) error = "CVODES sensitivity set-up failed: " + data.message;
   if (mem != nullptr) CVodeFree(&mem);
   if (linear != nullptr) SUNLinSolFree(linear);
   if (matrix != nullptr) SUNMatDestroy(matrix);
   N_VDestroyVectorArray(ys, ns);
   N_VDestroy(y);
-  return ok;
+  return ok ? Status::Ok() : Status::Failure(error);
 }
 
 std::string LoadedCvodesLibrary() {

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/status.h"
+
 namespace perch {
 
 struct OdeOptions {
@@ -21,10 +23,10 @@ struct OdeOptions {
 using OdeRightHandSide = std::function<int(double t, const double* y, double* dydt)>;
 
 // Integrates from t0 with y(t0) = y0 through the increasing `output_times` (all >= t0) and stores
-// y at each in outputs[i] (n values). False with *error holding CVODE's message on failure.
-bool IntegrateOde(std::size_t n, const OdeRightHandSide& f, double t0, const std::vector<double>& y0,
-                  const std::vector<double>& output_times, std::vector<std::vector<double>>* outputs,
-                  std::string* error, const OdeOptions& options = {});
+// y at each in outputs[i] (n values). kFailure with CVODE's message when the integration fails.
+Status IntegrateOde(std::size_t n, const OdeRightHandSide& f, double t0, const std::vector<double>& y0,
+                    const std::vector<double>& output_times, std::vector<std::vector<double>>* outputs,
+                    const OdeOptions& options = {});
 
 // The file of the CVODES library this process runs (found with dladdr): the optimised copy that
 // setup.sh builds and Debian's -O0 one have the same soname, so only the loaded path tells them apart.
@@ -59,7 +61,8 @@ struct SensitivityResult {
   long steps = 0;
 };
 
-bool IntegrateWithSensitivities(const SensitivityProblem& problem, const OdeOptions& options,
-                                SensitivityResult* result, std::string* error);
+// kFailure with CVODES' message when the integration fails.
+Status IntegrateWithSensitivities(const SensitivityProblem& problem, const OdeOptions& options,
+                                  SensitivityResult* result);
 
 }  // namespace perch

@@ -22,7 +22,7 @@ double Hermite(double s, double p0, double m0, double p1, double m1) {
 
 }  // namespace
 
-bool PlanOptions::IsValid(std::string* error) const {
+Status PlanOptions::IsValid() const {
   // Physical bounds of a micro quadrotor's perch (docs/model.md): past them the plan and its
   // contacts are numbers, not flights (wall_x_m = 1e300 gave contacts at nonsense positions).
   // A speed bounds only its upper end here: > 0 is checked where the speed is used, below.
@@ -37,27 +37,23 @@ bool PlanOptions::IsValid(std::string* error) const {
   };
   for (const auto& b : bounded) {
     if (!std::isfinite(b.value)) {
-      *error = ViolatedConstraint(b.name, b.value, "finite");
-      return false;
+      return Status::BadInput(ViolatedConstraint(b.name, b.value, "finite"));
     }
     if (b.value < b.lo || b.value > b.hi) {
-      *error = ViolatedConstraint(b.name, b.value, b.constraint);
-      return false;
+      return Status::BadInput(ViolatedConstraint(b.name, b.value, b.constraint));
     }
   }
   if (speed_specification == SpeedSpecification::kInitialSpeed && initial_speed_mps <= 0.0) {
-    *error = ViolatedConstraint("plan.initial_speed_mps", initial_speed_mps, "initial_speed_mps > 0");
-    return false;
+    return Status::BadInput(ViolatedConstraint("plan.initial_speed_mps", initial_speed_mps, "initial_speed_mps > 0"));
   }
   if (speed_specification == SpeedSpecification::kContactSpeed && contact_speed_mps <= 0.0) {
-    *error = ViolatedConstraint("plan.contact_speed_mps", contact_speed_mps, "contact_speed_mps > 0");
-    return false;
+    return Status::BadInput(ViolatedConstraint("plan.contact_speed_mps", contact_speed_mps, "contact_speed_mps > 0"));
   }
   if (table_intervals < 16 || table_intervals > 1000000) {
-    *error = ViolatedConstraint("plan.table_intervals", table_intervals, "16 <= table_intervals <= 1000000");
-    return false;
+    return Status::BadInput(
+        ViolatedConstraint("plan.table_intervals", table_intervals, "16 <= table_intervals <= 1000000"));
   }
-  return true;
+  return Status::Ok();
 }
 
 Plan::Pitch Plan::PitchAt(double t_s) const {
@@ -79,8 +75,9 @@ Plan::Pitch Plan::PitchAt(double t_s) const {
   return {0.0, 0.0, 0.0, 0.0};
 }
 
-bool Plan::Build(const VehicleParams& nominal, const PlanOptions& options, Plan* plan, std::string* error) {
-  if (!nominal.IsValid(error) || !options.IsValid(error)) return false;
+Status Plan::Build(const VehicleParams& nominal, const PlanOptions& options, Plan* plan) {
+  if (Status vehicle = nominal.IsValid(); !vehicle.ok()) return vehicle;
+  if (Status checked = options.IsValid(); !checked.ok()) return checked;
   Plan p;
   p.options_ = options;
   p.gravity_mps2_ = nominal.gravity_mps2;
@@ -132,10 +129,9 @@ bool Plan::Build(const VehicleParams& nominal, const PlanOptions& options, Plan*
   const double w0 = -delta_w;  // W = 0 at contact
   const double contact_u = u0 + delta_u;
   if (!(contact_u > 0.0)) {
-    *error = "plan: the planned contact speed would be " + FormatDouble(contact_u) +
-             " m/s with initial speed " + FormatDouble(u0) +
-             " m/s. Violated constraint: contact speed > 0 (the reference must reach the wall)";
-    return false;
+    return Status::BadInput("plan: the planned contact speed would be " + FormatDouble(contact_u) +
+                            " m/s with initial speed " + FormatDouble(u0) +
+                            " m/s. Violated constraint: contact speed > 0 (the reference must reach the wall)");
   }
   const double contact_x = options.wall_x_m - options.mechanism_offset_m;
   const double x0 = contact_x - (u0 * T + drift_x);
@@ -170,7 +166,7 @@ bool Plan::Build(const VehicleParams& nominal, const PlanOptions& options, Plan*
   p.t_of_x_[0] = 0.0;
   p.t_of_x_[n] = T;
   *plan = std::move(p);
-  return true;
+  return Status::Ok();
 }
 
 ReferencePoint Plan::Interpolate(double t_s) const {

@@ -8,6 +8,7 @@
 
 #include "engine/core/enum_names.h"
 #include "engine/core/model.h"
+#include "engine/core/status.h"
 #include "engine/core/vehicle.h"
 
 namespace perch {
@@ -44,7 +45,7 @@ struct PlanOptions {
   double mechanism_offset_m = 0.0;  // pad distance ahead of the centre of mass at theta = pi/2
   int table_intervals = 2000;       // tabulation resolution of the reference (cubic Hermite)
 
-  bool IsValid(std::string* error) const;
+  Status IsValid() const;  // kBadInput
 };
 
 // One point of the reference trajectory (all in the ground frame of engine/core/model.h).
@@ -67,9 +68,9 @@ struct ReferencePoint {
 // same extensions, so AtPosition(x) = AtTime(t(x)) everywhere.
 class Plan {
  public:
-  // Returns false and sets *error when the vehicle or options are invalid or the plan is
-  // infeasible (e.g. a contact speed <= 0, which would never reach the wall).
-  static bool Build(const VehicleParams& nominal, const PlanOptions& options, Plan* plan, std::string* error);
+  // kBadInput when the vehicle or options are invalid or the plan is infeasible (e.g. a contact
+  // speed <= 0, which would never reach the wall); *plan is set only on success.
+  static Status Build(const VehicleParams& nominal, const PlanOptions& options, Plan* plan);
 
   ReferencePoint AtTime(double t_s) const;
   ReferencePoint AtPosition(double x_m) const;

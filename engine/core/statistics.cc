@@ -172,38 +172,37 @@ double BinomialLowerTailBelow(std::int64_t k, std::int64_t n, double q) {
                              BoostPolicy());
 }
 
-// Largest rank l in [1, n] with P(B < l) <= budget, B ~ Binomial(n, p); nullopt when even
-// l = 1 (P(B = 0) = (1 - p)^n) exceeds the budget. P(B < l) increases with l: bisection.
-std::optional<std::int64_t> LargestLowerRank(std::int64_t n, double p, double budget) {
-  if (budget < 0.0 || BinomialLowerTailBelow(1, n, p) > budget) return std::nullopt;
-  std::int64_t good = 1;
-  std::int64_t bad = n + 1;  // Sentinel: P(B < n + 1) = 1 > budget since budget < 1.
-  while (bad - good > 1) {
-    const std::int64_t middle = good + (bad - good) / 2;
-    if (BinomialLowerTailBelow(middle, n, p) <= budget) {
-      good = middle;
+// The boundary of a predicate that holds at `holds_at`, fails at `fails_at` (a sentinel, never
+// evaluated) and changes once between them, from either side: the rank nearest `fails_at` at which
+// it holds, by bisection. Both rank searches below are this one, mirrored.
+template <class Predicate>
+std::int64_t BisectRankBoundary(std::int64_t holds_at, std::int64_t fails_at, const Predicate& holds) {
+  while (std::max(holds_at, fails_at) - std::min(holds_at, fails_at) > 1) {
+    const std::int64_t low = std::min(holds_at, fails_at);
+    const std::int64_t middle = low + (std::max(holds_at, fails_at) - low) / 2;
+    if (holds(middle)) {
+      holds_at = middle;
     } else {
-      bad = middle;
+      fails_at = middle;
     }
   }
-  return good;
+  return holds_at;
+}
+
+// Largest rank l in [1, n] with P(B < l) <= budget, B ~ Binomial(n, p); nullopt when even
+// l = 1 (P(B = 0) = (1 - p)^n) exceeds the budget. P(B < l) increases with l.
+std::optional<std::int64_t> LargestLowerRank(std::int64_t n, double p, double budget) {
+  if (budget < 0.0 || BinomialLowerTailBelow(1, n, p) > budget) return std::nullopt;
+  // Sentinel n + 1: P(B < n + 1) = 1 > budget since budget < 1.
+  return BisectRankBoundary(1, n + 1, [&](std::int64_t l) { return BinomialLowerTailBelow(l, n, p) <= budget; });
 }
 
 // Smallest rank u in [1, n] with P(B >= u) <= budget; nullopt when even u = n (P(B = n) = p^n)
-// exceeds the budget. P(B >= u) decreases with u: bisection.
+// exceeds the budget. P(B >= u) decreases with u.
 std::optional<std::int64_t> SmallestUpperRank(std::int64_t n, double p, double budget) {
   if (budget < 0.0 || BinomialUpperTail(n, n, p) > budget) return std::nullopt;
-  std::int64_t good = n;
-  std::int64_t bad = 0;  // Sentinel: P(B >= 0) = 1 > budget.
-  while (good - bad > 1) {
-    const std::int64_t middle = bad + (good - bad) / 2;
-    if (BinomialUpperTail(middle, n, p) <= budget) {
-      good = middle;
-    } else {
-      bad = middle;
-    }
-  }
-  return good;
+  // Sentinel 0: P(B >= 0) = 1 > budget.
+  return BisectRankBoundary(n, 0, [&](std::int64_t u) { return BinomialUpperTail(u, n, p) <= budget; });
 }
 
 // Hyndman-Fan type 7 on n >= 1 sorted, finite values, the i-th (0-based) of which is at(i),
@@ -446,8 +445,8 @@ struct StreamTotals {
 };
 
 // One scan into the cells (per stream, sorted by key range and disjoint); with totals, counts too.
-bool FillCells(const RepeatableScan& scan, std::vector<std::vector<SelectionCell>>* by_stream,
-               std::vector<StreamTotals>* totals, std::string* error) {
+Status FillCells(const RepeatableScan& scan, std::vector<std::vector<SelectionCell>>* by_stream,
+                 std::vector<StreamTotals>* totals) {
   const StreamChunkVisitor visit = [&](std::size_t stream, std::span<const double> values) {
     std::vector<SelectionCell>& cells = (*by_stream)[stream];
     StreamTotals& t = (*totals)[stream];
@@ -474,7 +473,7 @@ bool FillCells(const RepeatableScan& scan, std::vector<std::vector<SelectionCell
       }
     }
   };
-  return scan(visit, error);
+  return scan(visit);
 }
 
 // Moves each target one digit down its cell's histogram, or takes its value from the collected ones.
@@ -538,8 +537,8 @@ std::vector<std::uint64_t> WantedRanks(std::uint64_t n, std::span<const double> 
 
 }  // namespace
 
-bool SummarizeEnvelopes(std::size_t streams, const RepeatableScan& scan, std::span<const double> probabilities,
-                        std::vector<Envelope>* envelopes, std::string* error, double confidence) {
+Status SummarizeEnvelopes(std::size_t streams, const RepeatableScan& scan, std::span<const double> probabilities,
+                          std::vector<Envelope>* envelopes, double confidence) {
   constexpr std::string_view kFunction = "SummarizeEnvelopes";
   CheckConfidence(kFunction, confidence);
   for (std::size_t i = 0; i < probabilities.size(); ++i) {
@@ -549,12 +548,12 @@ bool SummarizeEnvelopes(std::size_t streams, const RepeatableScan& scan, std::sp
   std::vector<std::vector<SelectionCell>> cells(streams);
   for (std::size_t s = 0; s < streams; ++s) cells[s].push_back(MakeCell(s, 0, 0, kCollectAtMost + 1));
   std::vector<StreamTotals> totals(streams);
-  if (!FillCells(scan, &cells, &totals, error)) return false;
+  if (Status scanned = FillCells(scan, &cells, &totals); !scanned.ok()) return scanned;
   std::vector<SelectionTarget> targets;
   for (std::size_t s = 0; s < streams; ++s) {
     if (!totals[s].finite) {
-      *error = "stream " + std::to_string(s) + " holds a value that is not finite (expected finite values only)";
-      return false;
+      return Status::BadInput("stream " + std::to_string(s) +
+                              " holds a value that is not finite (expected finite values only)");
     }
     if (totals[s].count == 0) continue;
     for (std::uint64_t rank : WantedRanks(totals[s].count, probabilities, confidence)) {
@@ -569,12 +568,13 @@ bool SummarizeEnvelopes(std::size_t streams, const RepeatableScan& scan, std::sp
   while (std::any_of(targets.begin(), targets.end(), [](const SelectionTarget& t) { return !t.done; })) {
     cells = CellsOf(streams, targets);
     std::vector<StreamTotals> again(streams);
-    if (!FillCells(scan, &cells, &again, error)) return false;
+    if (Status scanned = FillCells(scan, &cells, &again); !scanned.ok()) return scanned;
     for (std::size_t s = 0; s < streams; ++s) {
       if (again[s].count != totals[s].count) {
-        *error = "stream " + std::to_string(s) + " passed " + std::to_string(again[s].count) + " values, " +
-                 std::to_string(totals[s].count) + " the first time (expected the same values on every scan)";
-        return false;
+        // The values changed under the scan (a file rewritten while it was read): not the input's fault.
+        return Status::Failure("stream " + std::to_string(s) + " passed " + std::to_string(again[s].count) +
+                               " values, " + std::to_string(totals[s].count) +
+                               " the first time (expected the same values on every scan)");
       }
     }
     AdvanceTargets(&cells, &targets);
@@ -595,7 +595,7 @@ bool SummarizeEnvelopes(std::size_t streams, const RepeatableScan& scan, std::sp
     };
     for (double p : probabilities) e.quantiles.push_back(EstimateQuantileFrom(totals[s].count, at, p, confidence));
   }
-  return true;
+  return Status::Ok();
 }
 
 double TwoProportionUpperBoundOnDrop(std::int64_t successes_baseline,

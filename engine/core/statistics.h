@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/status.h"
+
 namespace perch {
 
 // Every function here is pure and deterministic. Bad arguments (negative counts, successes >
@@ -122,9 +124,9 @@ Envelope SummarizeEnvelope(std::vector<double> values, std::span<const double> p
 
 // Values too many to hold (the contact quantities of 10^7 runs), read in chunks by a scan that can
 // be repeated: each call of the scan passes every value of every stream once, as spans of one
-// stream's values, and returns false with *error when it cannot (a file that went bad).
+// stream's values, and returns a Status saying why when it cannot (a file that went bad).
 using StreamChunkVisitor = std::function<void(std::size_t stream, std::span<const double> values)>;
-using RepeatableScan = std::function<bool(const StreamChunkVisitor& visit, std::string* error)>;
+using RepeatableScan = std::function<Status(const StreamChunkVisitor& visit)>;
 
 // SummarizeEnvelope of each of `streams` streams, with exact order statistics, in memory bounded
 // independently of the count: the first scan counts each stream and takes its min and max and a
@@ -133,11 +135,11 @@ using RepeatableScan = std::function<bool(const StreamChunkVisitor& visit, std::
 // bucket holds at most 4096 values it collects and sorts them. About four scans; at most about
 // 64 KiB per wanted order statistic (5 quantiles: at most 20 per stream). The results are those of
 // SummarizeEnvelope on all of a stream's values, bit for bit, except that -0.0 counts as +0.0 (which
-// std::sort leaves in either order). A non-finite value is an error (false, *error naming the stream),
-// as are a failed scan and a scan that passes a different count the second time.
+// std::sort leaves in either order). A non-finite value is kBadInput naming the stream, a failed
+// scan returns the scan's Status, and a scan that passes a different count the second time is kFailure.
 // Bad probabilities or confidence throw as in SummarizeEnvelope.
-bool SummarizeEnvelopes(std::size_t streams, const RepeatableScan& scan, std::span<const double> probabilities,
-                        std::vector<Envelope>* envelopes, std::string* error, double confidence = 0.95);
+Status SummarizeEnvelopes(std::size_t streams, const RepeatableScan& scan, std::span<const double> probabilities,
+                          std::vector<Envelope>* envelopes, double confidence = 0.95);
 
 // One-sided upper confidence bound on p_baseline - p_candidate (the drop in success rate),
 // by Newcombe's hybrid score method (Newcombe 1998, "Interval estimation for the difference

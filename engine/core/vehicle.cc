@@ -16,7 +16,7 @@ double VehicleParams::MinRotorSpeed() const {
   return std::sqrt(MinThrustPerRotorN() / thrust_coefficient_Ns2);
 }
 
-bool VehicleParams::IsPhysical(std::string* error, const std::string& path) const {
+Status VehicleParams::IsPhysical(const std::string& path) const {
   const std::string prefix = path + ".";
   struct Positive { const char* name; double value; };
   const Positive positives[] = {
@@ -30,52 +30,48 @@ bool VehicleParams::IsPhysical(std::string* error, const std::string& path) cons
   };
   for (const Positive& p : positives) {
     if (!std::isfinite(p.value) || p.value <= 0.0) {
-      *error = ViolatedConstraint(prefix + p.name, p.value, std::string(p.name) + " > 0");
-      return false;
+      return Status::BadInput(ViolatedConstraint(prefix + p.name, p.value, std::string(p.name) + " > 0"));
     }
   }
   if (!std::isfinite(moment_coefficient_Nms2) || moment_coefficient_Nms2 < 0.0) {
-    *error = ViolatedConstraint(prefix + "moment_coefficient_Nms2", moment_coefficient_Nms2,
-                                "moment_coefficient_Nms2 >= 0");
-    return false;
+    return Status::BadInput(ViolatedConstraint(prefix + "moment_coefficient_Nms2", moment_coefficient_Nms2,
+                                               "moment_coefficient_Nms2 >= 0"));
   }
   if (!std::isfinite(drag_coefficient_Nspm) || drag_coefficient_Nspm < 0.0) {
-    *error = ViolatedConstraint(prefix + "drag_coefficient_Nspm", drag_coefficient_Nspm, "drag_coefficient_Nspm >= 0");
-    return false;
+    return Status::BadInput(
+        ViolatedConstraint(prefix + "drag_coefficient_Nspm", drag_coefficient_Nspm, "drag_coefficient_Nspm >= 0"));
   }
   // The constraints carry no values of their own, so that samples breaking one group together
   // (summary.json's invalid.by_constraint).
   if (!std::isfinite(min_thrust_ratio) || min_thrust_ratio < 0.0) {
-    *error = ViolatedConstraint(prefix + "min_thrust_ratio", min_thrust_ratio, "min_thrust_ratio >= 0");
-    return false;
+    return Status::BadInput(ViolatedConstraint(prefix + "min_thrust_ratio", min_thrust_ratio, "min_thrust_ratio >= 0"));
   }
   if (min_thrust_ratio >= max_thrust_ratio) {
-    *error = ViolatedConstraint(prefix + "min_thrust_ratio", min_thrust_ratio, "min_thrust_ratio < max_thrust_ratio");
-    return false;
+    return Status::BadInput(
+        ViolatedConstraint(prefix + "min_thrust_ratio", min_thrust_ratio, "min_thrust_ratio < max_thrust_ratio"));
   }
-  return true;
+  return Status::Ok();
 }
 
-bool VehicleParams::CanHover(std::string* error, const std::string& path) const {
+Status VehicleParams::CanHover(const std::string& path) const {
   if (max_thrust_ratio <= 1.0) {
-    *error = ViolatedConstraint(path + ".max_thrust_ratio", max_thrust_ratio,
-                                "max_thrust_ratio > 1 (the rotors must be able to hover)");
-    return false;
+    return Status::BadInput(ViolatedConstraint(path + ".max_thrust_ratio", max_thrust_ratio,
+                                               "max_thrust_ratio > 1 (the rotors must be able to hover)"));
   }
   if (min_thrust_ratio >= 1.0) {
-    *error = ViolatedConstraint(path + ".min_thrust_ratio", min_thrust_ratio,
-                                "min_thrust_ratio < 1 (the rotors must be able to hover)");
-    return false;
+    return Status::BadInput(ViolatedConstraint(path + ".min_thrust_ratio", min_thrust_ratio,
+                                               "min_thrust_ratio < 1 (the rotors must be able to hover)"));
   }
-  return true;
+  return Status::Ok();
 }
 
-bool VehicleParams::IsValid(std::string* error) const {
+Status VehicleParams::IsValid() const {
   if (!(min_thrust_ratio >= 0.0 && min_thrust_ratio < 1.0)) {
-    *error = ViolatedConstraint("vehicle.min_thrust_ratio", min_thrust_ratio, "0 <= min_thrust_ratio < 1");
-    return false;
+    return Status::BadInput(
+        ViolatedConstraint("vehicle.min_thrust_ratio", min_thrust_ratio, "0 <= min_thrust_ratio < 1"));
   }
-  return IsPhysical(error) && CanHover(error);
+  if (Status physical = IsPhysical(); !physical.ok()) return physical;
+  return CanHover();
 }
 
 }  // namespace perch

@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include "engine/core/status.h"
+
 namespace perch {
 
 struct VehicleParams {
@@ -29,19 +31,19 @@ struct VehicleParams {
   double MaxRotorSpeed() const;    // rad/s
   double MinRotorSpeed() const;    // rad/s
 
-  // Ceres-style checks, each naming `path`.key ("vehicle.mass_kg = -1. Violated constraint:
+  // Ceres-style checks (kBadInput), each naming `path`.key ("vehicle.mass_kg = -1. Violated constraint:
   // mass_kg > 0"). A Monte Carlo sample's dispersed plant that is not physical is not simulated
   // (outcome invalid_sample); one that is physical but cannot hover is flown and fails
   // (cannot_hover). The nominal vehicle must be both (IsValid).
   // Physical: mass, inertia, arm, gravity, C_F, k_m and the maximum thrust positive, the yaw and
   // drag coefficients non-negative, 0 <= min_thrust_ratio < max_thrust_ratio (the motors' speed
   // limits exist and are ordered), every value finite.
-  bool IsPhysical(std::string* error, const std::string& path = "vehicle") const;
+  Status IsPhysical(const std::string& path = "vehicle") const;
   // Can hover: min_thrust_ratio < 1 < max_thrust_ratio (assumes IsPhysical).
-  bool CanHover(std::string* error, const std::string& path = "vehicle") const;
+  Status CanHover(const std::string& path = "vehicle") const;
   // IsPhysical and CanHover, with min_thrust_ratio checked as the vehicle section's one range
   // "0 <= min_thrust_ratio < 1" (engine/study_reader.h's table).
-  bool IsValid(std::string* error) const;
+  Status IsValid() const;
 };
 
 }  // namespace perch

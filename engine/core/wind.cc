@@ -22,21 +22,20 @@ AirVelocity Wind::At(double t_s) const {
   return v;
 }
 
-bool Wind::IsValid(std::string* error) const {
+Status Wind::IsValid() const {
   const struct { const char* name; double value; } values[] = {
       {"wind_u_mps", steady.u_mps},       {"wind_w_mps", steady.w_mps},     {"gust_u_mps", gust_peak.u_mps},
       {"gust_w_mps", gust_peak.w_mps},    {"gust_start_s", gust_start_s}, {"gust_duration_s", gust_duration_s}};
   for (const auto& v : values) {
     if (!std::isfinite(v.value)) {
-      *error = ViolatedConstraint(v.name, v.value, "finite");
-      return false;
+      return Status::BadInput(ViolatedConstraint(v.name, v.value, "finite"));
     }
   }
   if (gust_duration_s < 0.0) {
-    *error = ViolatedConstraint("gust_duration_s", gust_duration_s, "gust_duration_s >= 0 (0: no gust)");
-    return false;
+    return Status::BadInput(
+        ViolatedConstraint("gust_duration_s", gust_duration_s, "gust_duration_s >= 0 (0: no gust)"));
   }
-  return true;
+  return Status::Ok();
 }
 
 }  // namespace perch

@@ -12,6 +12,8 @@
 
 #include <string>
 
+#include "engine/core/status.h"
+
 namespace perch {
 
 struct AirVelocity {
@@ -29,7 +31,7 @@ struct Wind {
   // The air velocity at time t.
   AirVelocity At(double t_s) const;
   // Rejects a non-finite value or a negative gust duration (a sample may draw one).
-  bool IsValid(std::string* error) const;
+  Status IsValid() const;  // kBadInput
 };
 
 }  // namespace perch

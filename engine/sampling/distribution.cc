@@ -34,15 +34,10 @@ double PhiErf(double x) { return boost::math::erf(x, DoublePolicy()); }
 // is tiny against the bounds) instead of inf * 0 = nan.
 double XTimesDensity(double x) { return std::isfinite(x) ? x * PhiDensity(x) : 0.0; }
 
-bool Fail(std::string* error, const std::string& message) {
-  if (error != nullptr) *error = message;
-  return false;
-}
-
-bool CheckFinite(const char* name, double value, std::string* error) {
-  if (std::isfinite(value)) return true;
-  return Fail(error, std::string(name) + " = " + FormatDouble(value) + ". Violated constraint: " +
-                         name + " is finite");
+Status CheckFinite(const char* name, double value) {
+  if (std::isfinite(value)) return Status::Ok();
+  return Status::BadInput(std::string(name) + " = " + FormatDouble(value) + ". Violated constraint: " + name +
+                          " is finite");
 }
 
 // Standardised bounds of a truncated normal.
@@ -253,40 +248,41 @@ double Distribution::StdDev() const {
   throw std::logic_error("Distribution::StdDev: unknown DistributionKind");
 }
 
-bool Distribution::IsValid(std::string* error) const {
+Status Distribution::IsValid() const {
   const auto check_stddev = [&]() {
-    if (!CheckFinite("mean", mean, error) || !CheckFinite("stddev", stddev, error)) return false;
-    if (stddev > 0.0) return true;
-    return Fail(error, "stddev = " + FormatDouble(stddev) + ". Violated constraint: stddev > 0");
+    if (Status status = CheckFinite("mean", mean); !status.ok()) return status;
+    if (Status status = CheckFinite("stddev", stddev); !status.ok()) return status;
+    if (stddev > 0.0) return Status::Ok();
+    return Status::BadInput("stddev = " + FormatDouble(stddev) + ". Violated constraint: stddev > 0");
   };
   const auto check_bounds = [&]() {
-    if (!CheckFinite("min", min, error) || !CheckFinite("max", max, error)) return false;
+    if (Status status = CheckFinite("min", min); !status.ok()) return status;
+    if (Status status = CheckFinite("max", max); !status.ok()) return status;
     if (!(min < max)) {
-      return Fail(error, "min = " + FormatDouble(min) + ", max = " + FormatDouble(max) +
-                             ". Violated constraint: min < max");
+      return Status::BadInput("min = " + FormatDouble(min) + ", max = " + FormatDouble(max) +
+                              ". Violated constraint: min < max");
     }
     if (!std::isfinite(max - min)) {
-      return Fail(error, "max - min = " + FormatDouble(max - min) +
-                             ". Violated constraint: max - min is finite");
+      return Status::BadInput("max - min = " + FormatDouble(max - min) + ". Violated constraint: max - min is finite");
     }
-    return true;
+    return Status::Ok();
   };
   switch (kind) {
-    case DistributionKind::kFixed: return CheckFinite("value", value, error);
+    case DistributionKind::kFixed: return CheckFinite("value", value);
     case DistributionKind::kUniform: return check_bounds();
     case DistributionKind::kNormal: return check_stddev();
     case DistributionKind::kTruncatedNormal: {
-      if (!check_stddev() || !check_bounds()) return false;
+      if (Status status = check_stddev(); !status.ok()) return status;
+      if (Status status = check_bounds(); !status.ok()) return status;
       const double mass = NormalMass(Standardise(*this));
-      if (mass >= kMinTruncatedMass) return true;
-      return Fail(error, "probability mass of Normal{mean: " + FormatDouble(mean) +
-                             ", stddev: " + FormatDouble(stddev) + "} in [min, max] = " +
-                             FormatDouble(mass) + ". Violated constraint: mass >= " +
-                             FormatDouble(kMinTruncatedMass));
+      if (mass >= kMinTruncatedMass) return Status::Ok();
+      return Status::BadInput("probability mass of Normal{mean: " + FormatDouble(mean) +
+                              ", stddev: " + FormatDouble(stddev) + "} in [min, max] = " + FormatDouble(mass) +
+                              ". Violated constraint: mass >= " + FormatDouble(kMinTruncatedMass));
     }
   }
-  return Fail(error, "kind = " + std::to_string(static_cast<int>(kind)) +
-                         ". Violated constraint: kind is a DistributionKind");
+  return Status::BadInput("kind = " + std::to_string(static_cast<int>(kind)) +
+                          ". Violated constraint: kind is a DistributionKind");
 }
 
 Distribution Distribution::Scaled(double factor) const {

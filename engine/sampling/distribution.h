@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "engine/core/enum_names.h"
+#include "engine/core/status.h"
 
 namespace perch {
 
@@ -64,10 +65,9 @@ struct Distribution {
   // Checks: parameters finite, stddev > 0, min < max, max - min finite, and for TruncatedNormal
   // a probability mass of at least kMinTruncatedMass inside [min, max] (less than that means the
   // bounds are a typo, e.g. a unit error, and no sample would be representative). On failure
-  // writes e.g. "stddev = -1. Violated constraint: stddev > 0" to *error (if non-null); the
-  // message names fields relative to the distribution so the caller can prefix the parameter's
-  // path ("wind.speed_mps.").
-  bool IsValid(std::string* error) const;
+  // kBadInput with e.g. "stddev = -1. Violated constraint: stddev > 0"; the message names fields
+  // relative to the distribution so the caller can prefix the parameter's path ("wind.speed_mps.").
+  Status IsValid() const;
 
   // P(X <= x) (inclusive) or P(X < x), and P(X >= x) or P(X > x): the two differ for Fixed only.
   // Each comes from its own tail (complements for the upper one), so a small probability keeps

@@ -127,12 +127,11 @@ std::vector<DispersionRegion> CoverOf(const std::vector<DispersionRegion>& regio
 
 }  // namespace
 
-bool CheckDispersionIsPhysicalSomewhere(const VehicleParams& nominal, PerturbationTarget target,
-                                        const Distribution& distribution, const std::string& path,
-                                        std::string* error) {
+Status CheckDispersionIsPhysicalSomewhere(const VehicleParams& nominal, PerturbationTarget target,
+                                          const Distribution& distribution, const std::string& path) {
   const std::vector<DispersionRegion> cover =
       CoverOf(PlantRegions(nominal, target), distribution.SupportMin(), distribution.SupportMax());
-  if (cover.empty()) return true;
+  if (cover.empty()) return Status::Ok();
   bool physical_everywhere_broken = true;
   std::string regions, constraints;
   for (const DispersionRegion& r : cover) {
@@ -142,27 +141,22 @@ bool CheckDispersionIsPhysicalSomewhere(const VehicleParams& nominal, Perturbati
       constraints += (constraints.empty() ? "" : " and ") + r.constraint;
     }
   }
-  *error = path + " = " + distribution.ToString() + ": every value leaves " +
-           (physical_everywhere_broken ? "no physical plant" : "no physical plant that can hover") + " (" + regions +
-           "). Violated constraint: some value of the dispersion keeps " + constraints;
-  return false;
+  return Status::BadInput(path + " = " + distribution.ToString() + ": every value leaves " +
+                          (physical_everywhere_broken ? "no physical plant" : "no physical plant that can hover") +
+                          " (" + regions + "). Violated constraint: some value of the dispersion keeps " + constraints);
 }
 
-bool CheckPerturbationIsPhysical(const VehicleParams& nominal, const Perturbation& perturbation, std::string* error) {
-  std::string why;
-  if (!PerturbedPlant(nominal, perturbation).IsPhysical(&why, "plant")) {
-    *error = "its plant is not physical: " + why;
-    return false;
+Status CheckPerturbationIsPhysical(const VehicleParams& nominal, const Perturbation& perturbation) {
+  if (Status physical = PerturbedPlant(nominal, perturbation).IsPhysical("plant"); !physical.ok()) {
+    return Status::BadInput("its plant is not physical: " + physical.message);
   }
-  if (!PerturbedWind(perturbation).IsValid(&why)) {
-    *error = "its wind is not physical: " + why;
-    return false;
+  if (Status wind = PerturbedWind(perturbation).IsValid(); !wind.ok()) {
+    return Status::BadInput("its wind is not physical: " + wind.message);
   }
-  if (!PerturbedPlant(nominal, perturbation).CanHover(&why, "plant")) {
-    *error = "its plant cannot hover, so the case could only fail: " + why;
-    return false;
+  if (Status hover = PerturbedPlant(nominal, perturbation).CanHover("plant"); !hover.ok()) {
+    return Status::BadInput("its plant cannot hover, so the case could only fail: " + hover.message);
   }
-  return true;
+  return Status::Ok();
 }
 
 std::vector<std::string> DispersionWarnings(const VehicleParams& nominal,

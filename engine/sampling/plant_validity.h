@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "engine/core/perturbation.h"
+#include "engine/core/status.h"
 #include "engine/core/vehicle.h"
 #include "engine/sampling/distribution.h"
 #include "engine/sampling/perturbation_design.h"
@@ -41,15 +42,15 @@ double RegionProbability(const Distribution& d, const DispersionRegion& region);
 // "d <= -0.235", "-0.235 < d <= -0.1", "d >= 0.188".
 std::string DescribeRegion(const DispersionRegion& region);
 
-// The load-time check: false with *error when every value of `distribution` (a dispersion of
+// The load-time check: kBadInput when every value of `distribution` (a dispersion of
 // `target`, written at `path`, or a sweep axis as a uniform over its range) leaves no physical plant
 // that can hover, the values covered by one region or by several together.
-bool CheckDispersionIsPhysicalSomewhere(const VehicleParams& nominal, PerturbationTarget target,
-                                        const Distribution& distribution, const std::string& path, std::string* error);
+Status CheckDispersionIsPhysicalSomewhere(const VehicleParams& nominal, PerturbationTarget target,
+                                          const Distribution& distribution, const std::string& path);
 
-// The load-time check of one fixed perturbation (a case): false with *error ("plant.mass_kg = -0.065.
+// The load-time check of one fixed perturbation (a case): kBadInput ("plant.mass_kg = -0.065.
 // Violated constraint: mass_kg > 0") when its plant or its wind is not physical, or its plant cannot hover.
-bool CheckPerturbationIsPhysical(const VehicleParams& nominal, const Perturbation& perturbation, std::string* error);
+Status CheckPerturbationIsPhysical(const VehicleParams& nominal, const Perturbation& perturbation);
 
 // `perch validate`'s warnings, one line each: every region a dispersion of `perturbations` reaches,
 // with its probability, and the probability that a sample is invalid (the targets drawn

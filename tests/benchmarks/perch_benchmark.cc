@@ -11,7 +11,7 @@
 //     Hermite interpolant of the step (one extra right-hand side per run);
 //   * naive CVODE and perch on Debian's own libsundials: perch_naive_cvode, a separate executable
 //     (see there), started by this one.
-// All call the same right-hand side (engine/simulator.h's ClosedLoopDerivative). Accuracy: worst
+// All call the same right-hand side (engine/closed_loop.h's ClosedLoopDerivative). Accuracy: worst
 // contact-speed error against perch's simulator at rtol 1e-10, atol 1e-12, and the number of
 // samples whose success flag (or outcome kind) differs from that reference. Then the batch
 // runner's speed-up from 1 to 2 threads, a discrete 500 Hz flight computer against the continuous

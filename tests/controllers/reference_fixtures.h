@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/status_testing.h"
+
 #include "engine/core/model.h"
 #include "engine/core/plan.h"
 #include "engine/core/vehicle.h"
@@ -14,8 +16,8 @@ namespace perch {
 
 inline Plan DefaultPlan(const VehicleParams& v) {
   Plan plan;
-  std::string error;
-  EXPECT_TRUE(Plan::Build(v, PlanOptions{}, &plan, &error)) << error;
+  Status status;
+  EXPECT_TRUE(IsOk(status = Plan::Build(v, PlanOptions{}, &plan)));
   return plan;
 }
 

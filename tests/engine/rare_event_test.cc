@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/status_testing.h"
+
 #include "engine/core/text_file.h"
 #include "engine/study_reader.h"
 
@@ -17,13 +19,13 @@ namespace {
 TEST(RareEventTest, ImportanceEstimateAgreesWithPlainMonteCarlo) {
   Study study;
   std::string error;
+  Status status;
   ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/rare_mod.yaml", &study, &error)) << error;
   RareOptions options;
   options.samples = 1500;
   options.check_samples = 8000;
   RareResult r;
-  ASSERT_TRUE(EstimateRareFailure(study, static_cast<std::size_t>(study.FindController("Mod")), options, &r, &error))
-      << error;
+  ASSERT_TRUE(IsOk(status = EstimateRareFailure(study, static_cast<std::size_t>(study.FindController("Mod")), options, &r)));
   ASSERT_FALSE(r.design_points.empty());
   // Mod fails in about 0.05 % of this study's samples (3998 of 4000 pass in `perch mc`). The two
   // 95 % intervals must overlap, and the
@@ -51,6 +53,7 @@ TEST(RareEventTest, NoFailingDrawGivesTheZeroFailureBoundOfTheNominalDraws) {
   }
   Study study;
   std::string error;
+  Status status;
   ASSERT_TRUE(LoadStudyFromText(text, "rare_narrow.yaml", &study, &error)) << error;
   RareOptions options;
   options.samples = 300;
@@ -61,8 +64,7 @@ TEST(RareEventTest, NoFailingDrawGivesTheZeroFailureBoundOfTheNominalDraws) {
     seen += p.size();
   };
   RareResult r;
-  ASSERT_TRUE(EstimateRareFailure(study, static_cast<std::size_t>(study.FindController("LQR")), options, &r, &error))
-      << error;
+  ASSERT_TRUE(IsOk(status = EstimateRareFailure(study, static_cast<std::size_t>(study.FindController("LQR")), options, &r)));
   EXPECT_EQ(seen, 300u);
   ASSERT_EQ(r.importance.hits, 0);
   EXPECT_TRUE(r.zero_failure_bound);
@@ -75,12 +77,12 @@ TEST(RareEventTest, NoFailingDrawGivesTheZeroFailureBoundOfTheNominalDraws) {
 TEST(RareEventTest, CountsTheNominalComponentsDraws) {
   Study study;
   std::string error;
+  Status status;
   ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/rare_mod.yaml", &study, &error)) << error;
   RareOptions options;
   options.samples = 400;
   RareResult r;
-  ASSERT_TRUE(EstimateRareFailure(study, static_cast<std::size_t>(study.FindController("Mod")), options, &r, &error))
-      << error;
+  ASSERT_TRUE(IsOk(status = EstimateRareFailure(study, static_cast<std::size_t>(study.FindController("Mod")), options, &r)));
   ASSERT_FALSE(r.design_points.empty());
   EXPECT_EQ(r.nominal_fraction, options.nominal_fraction);
   EXPECT_GT(r.nominal_draws, 40);  // 80 expected; 5 binomial standard deviations below
@@ -94,16 +96,17 @@ TEST(RareEventTest, CountsTheNominalComponentsDraws) {
 TEST(RareEventTest, RejectsAStudyWithoutPerturbationsAndAnUnknownCriterion) {
   Study study;
   std::string error;
+  Status status;
   ASSERT_TRUE(LoadStudyFromText("cases: [{name: A}]", "x.yaml", &study, &error)) << error;
   RareResult r;
-  EXPECT_FALSE(EstimateRareFailure(study, 0, {}, &r, &error));
-  EXPECT_NE(error.find("monte_carlo.perturbations"), std::string::npos) << error;
-  EXPECT_NE(error.find("x.yaml has none"), std::string::npos) << error;
+  EXPECT_FALSE(IsOk(status = EstimateRareFailure(study, 0, {}, &r)));
+  EXPECT_NE(status.message.find("monte_carlo.perturbations"), std::string::npos) << status.message;
+  EXPECT_NE(status.message.find("x.yaml has none"), std::string::npos) << status.message;
   ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/rare_mod.yaml", &study, &error)) << error;
   RareOptions options;
   options.criterion = "speed";
-  EXPECT_FALSE(EstimateRareFailure(study, 0, options, &r, &error));
-  EXPECT_NE(error.find("--criterion speed"), std::string::npos) << error;
+  EXPECT_FALSE(IsOk(status = EstimateRareFailure(study, 0, options, &r)));
+  EXPECT_NE(status.message.find("--criterion speed"), std::string::npos) << status.message;
 }
 
 // Only fixed perturbations: nothing is random, so there is no probability to estimate. Refused
@@ -111,14 +114,15 @@ TEST(RareEventTest, RejectsAStudyWithoutPerturbationsAndAnUnknownCriterion) {
 TEST(RareEventTest, RejectsAStudyWhosePerturbationsAreAllFixed) {
   Study study;
   std::string error;
+  Status status;
   ASSERT_TRUE(LoadStudyFromText("monte_carlo:\n  perturbations:\n    u0_mps: 0.1\n    z0_m: !Fixed {value: 0.01}\n",
                                 "fixed.yaml", &study, &error))
       << error;
   RareResult r;
-  EXPECT_FALSE(EstimateRareFailure(study, 0, {}, &r, &error));
-  EXPECT_EQ(error.find("CVODES"), std::string::npos) << error;
-  EXPECT_NE(error.find("fixed.yaml: rare-failure estimation needs a random perturbation"), std::string::npos) << error;
-  EXPECT_NE(error.find("only fixed ones (z0_m, u0_mps)"), std::string::npos) << error;
+  EXPECT_FALSE(IsOk(status = EstimateRareFailure(study, 0, {}, &r)));
+  EXPECT_EQ(status.message.find("CVODES"), std::string::npos) << status.message;
+  EXPECT_NE(status.message.find("fixed.yaml: rare-failure estimation needs a random perturbation"), std::string::npos) << status.message;
+  EXPECT_NE(status.message.find("only fixed ones (z0_m, u0_mps)"), std::string::npos) << status.message;
 }
 
 }  // namespace

@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/status_testing.h"
+
 #include "engine/run.h"
 #include "engine/simulator.h"
 #include "engine/study_reader.h"
@@ -49,8 +51,8 @@ plan: {time_scale: 3.0, initial_speed_mps: 6.0}
 simulation: {floor_z_m: -2, solver: {relative_tolerance: 1e-11, absolute_tolerance: 1e-13, max_steps: 200000}}
 controllers: [{name: C, type: )") + GetParam() + "}]\n");
   ContactSensitivity sens;
-  std::string error;
-  ASSERT_TRUE(ComputeContactSensitivity(study, 0, DefaultSensitivityParameters(), &sens, &error)) << error;
+  Status status;
+  ASSERT_TRUE(IsOk(status = ComputeContactSensitivity(study, 0, DefaultSensitivityParameters(), &sens)));
   EXPECT_FALSE(sens.rotor_saturation) << "the test case must avoid the clip kinks";
   Simulator simulator(study.simulation.solver);
   for (std::size_t j = 0; j < sens.parameters.size(); ++j) {
@@ -87,8 +89,8 @@ TEST(SensitivityStandaloneTest, InitialSpeedRaisesTheContactSpeedUnderTimeIndexe
   // The paper's Case1 effect, as a derivative: more initial speed, faster and earlier contact.
   const Study study = LoadOrDie("controllers: [{name: GTC, type: gtc}]");
   ContactSensitivity sens;
-  std::string error;
-  ASSERT_TRUE(ComputeContactSensitivity(study, 0, {PerturbationTarget::kU0}, &sens, &error)) << error;
+  Status status;
+  ASSERT_TRUE(IsOk(status = ComputeContactSensitivity(study, 0, {PerturbationTarget::kU0}, &sens)));
   EXPECT_GT(sens.columns[0][0], 0.0);  // dU_c / dU0
   EXPECT_LT(sens.columns[0][5], 0.0);  // dT_att / dU0
 }

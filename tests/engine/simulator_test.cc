@@ -1,18 +1,20 @@
 // Tests for engine/simulator.h: contact time and state against a tight-tolerance reference run,
 // root finding against closed forms (free fall to the floor, coasting into the wall), each
 // non-contact outcome with its reason, reuse of one Simulator after a failed run, Adams against
-// BDF, and the option checks.
+// BDF and KLU. The closed loop's own pieces are tests/engine/closed_loop_test.cc's, the options'
+// checks tests/engine/simulation_options_test.cc's.
 #include "engine/simulator.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numbers>
 #include <string>
 #include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "tests/status_testing.h"
 
 #include "controllers/controller.h"
 #include "engine/study_reader.h"
@@ -79,8 +81,8 @@ class NanAfterController : public Controller {
 // stubs ignore, but the loop needs).
 struct StubLoop {
   StubLoop() {
-    std::string error;
-    EXPECT_TRUE(Plan::Build(vehicle, PlanOptions{}, &plan, &error)) << error;
+    Status status;
+    EXPECT_TRUE(IsOk(status = Plan::Build(vehicle, PlanOptions{}, &plan)));
     loop.plan = &plan;
     loop.nominal = vehicle;
     loop.plant = vehicle;
@@ -365,141 +367,6 @@ TEST(SimulatorTest, TraceRowsAreEvenlySpacedAndEndAtTheOutcome) {
   EXPECT_EQ(untraced.state, outcome.state);
 }
 
-TEST(SimulatorTest, InitialRotorSpeeds) {
-  const VehicleParams v;
-  Plan plan;
-  std::string error;
-  ASSERT_TRUE(Plan::Build(v, PlanOptions{}, &plan, &error)) << error;
-  const double hover = std::sqrt(v.mass_kg * v.gravity_mps2 / 4.0 / v.thrust_coefficient_Ns2);
-  for (const MixerKind mixer : {MixerKind::kPerRotorClip, MixerKind::kMomentFirst}) {
-    for (const double w : InitialRotorSpeeds(mixer, v, plan, InitialRotors::kHover)) EXPECT_NEAR(w, hover, 1e-12);
-  }
-
-  // kPlan: the mixer's speeds for thrust m g and moment I thetaddot_d(0) = I 3 pi / T^2, which is
-  // within the rotor limits, so F_nose = m g / 4 + M / (4 L) and F_tail = m g / 4 - M / (4 L).
-  const double T = plan.duration_s();
-  const double moment_Nm = v.inertia_kgm2 * 3.0 * std::numbers::pi / (T * T);
-  const double f_nose = v.mass_kg * v.gravity_mps2 / 4.0 + moment_Nm / (4.0 * v.arm_length_m);
-  const double f_tail = v.mass_kg * v.gravity_mps2 / 4.0 - moment_Nm / (4.0 * v.arm_length_m);
-  ASSERT_LT(f_nose, v.MaxThrustPerRotorN());
-  ASSERT_GT(f_tail, 0.0);
-  for (const MixerKind mixer : {MixerKind::kPerRotorClip, MixerKind::kMomentFirst}) {
-    const RotorSpeeds planned = InitialRotorSpeeds(mixer, v, plan, InitialRotors::kPlan);
-    // 1e-10 rad/s on ~20 rad/s: square roots of sums computed in another order.
-    EXPECT_NEAR(planned[0], std::sqrt(f_tail / v.thrust_coefficient_Ns2), 1e-10);
-    EXPECT_NEAR(planned[1], std::sqrt(f_tail / v.thrust_coefficient_Ns2), 1e-10);
-    EXPECT_NEAR(planned[2], std::sqrt(f_nose / v.thrust_coefficient_Ns2), 1e-10);
-    EXPECT_NEAR(planned[3], std::sqrt(f_nose / v.thrust_coefficient_Ns2), 1e-10);
-  }
-}
-
-TEST(SimulatorTest, RejectsBadSolverOptions) {
-  struct BadCase { SolverOptions options; const char* message; };
-  SolverOptions rtol, atol, steps, order, discrete_order;
-  rtol.relative_tolerance = 0.0;
-  atol.absolute_tolerance = -1e-8;
-  steps.max_steps = 0;
-  order.method = IntegrationMethod::kBdf;
-  order.max_order = 6;
-  discrete_order.discrete_max_order = 13;
-  const BadCase cases[] = {
-      {rtol, "solver.relative_tolerance = 0. Violated constraint: 0 < relative_tolerance < 1"},
-      {atol, "solver.absolute_tolerance = -1e-08. Violated constraint: absolute_tolerance > 0"},
-      {steps, "solver.max_steps = 0. Violated constraint: 1 <= max_steps <= 1e8"},
-      {order, "solver.max_order = 6. Violated constraint: 0 <= max_order <= 5 for bdf"},
-      {discrete_order, "solver.discrete_max_order = 13. Violated constraint: 0 <= discrete_max_order <= 12 for adams"},
-  };
-  for (const BadCase& c : cases) {
-    std::string error;
-    EXPECT_FALSE(c.options.IsValid(&error));
-    EXPECT_THAT(error, HasSubstr(c.message));
-  }
-  SolverOptions adams_order;
-  adams_order.max_order = 12;
-  std::string error;
-  EXPECT_TRUE(adams_order.IsValid(&error)) << error;
-}
-
-TEST(SimulatorTest, RejectsBadSimulationOptions) {
-  struct BadCase { SimulationOptions options; const char* message; };
-  SimulationOptions time, floor, trace, tiny_trace;
-  tiny_trace.trace_interval_s = 1e-300;  // issue 14: 1e303 trace rows, allocated until bad_alloc
-  time.max_time_s = 0.0;
-  floor.floor_z_m = std::numeric_limits<double>::quiet_NaN();
-  trace.trace_interval_s = 2.0;
-  const BadCase cases[] = {
-      {time, "simulation.max_time_s = 0. Violated constraint: 0 < max_time_s <= 1000"},
-      {floor, "simulation.floor_z_m = nan. Violated constraint: finite"},
-      {trace, "simulation.trace_interval_s = 2. Violated constraint: max_time_s / 1e6 <= trace_interval_s <= max_time_s"},
-      {tiny_trace, "simulation.trace_interval_s = 1e-300. Violated constraint: max_time_s / 1e6 <= trace_interval_s"},
-  };
-  for (const BadCase& c : cases) {
-    std::string error;
-    EXPECT_FALSE(c.options.IsValid(&error));
-    EXPECT_THAT(error, HasSubstr(c.message));
-  }
-}
-
-// The analytic Jacobian against central differences of the closed-loop right-hand side, on states
-// along the nominal runs of both controllers, away from the kinks of the motor and mixer limits
-// (a state whose rotor commands sit within 1 rad/s of a limit, or whose mixer saturates, is
-// skipped) and of the plan's ends (the cubic pitch profile's jerk, which the lag compensation
-// feeds forward, jumps at t = 0 and t = T_est: by position, Mod's command has a step in x there).
-// Entries outside the declared pattern must be exactly zero.
-TEST(SimulatorTest, AnalyticJacobianMatchesDifferencesOfTheRightHandSide) {
-  const Study study = LoadPaperCases();
-  Simulator simulator(study.simulation.solver);
-  int checked = 0;
-  // Still air, and with drag in a steady wind and a gust (the drag's diagonal entries in U and W).
-  Perturbation windy = FindCase(study, "Case1").perturbation;
-  windy[static_cast<std::size_t>(PerturbationTarget::kDrag)] = 0.05;
-  windy[static_cast<std::size_t>(PerturbationTarget::kWindU)] = 0.7;
-  windy[static_cast<std::size_t>(PerturbationTarget::kWindW)] = -0.3;
-  windy[static_cast<std::size_t>(PerturbationTarget::kGustU)] = 1.0;
-  windy[static_cast<std::size_t>(PerturbationTarget::kGustStart)] = 0.1;
-  windy[static_cast<std::size_t>(PerturbationTarget::kGustDuration)] = 0.2;
-  for (std::size_t run = 0; run < 2 * study.controllers.size(); ++run) {
-    const std::size_t controller = run % study.controllers.size();
-    const Perturbation p = run < study.controllers.size() ? FindCase(study, "Case1").perturbation : windy;
-    const ClosedLoop loop = MakeClosedLoop(study, controller, p);
-    std::vector<TraceRow> trace;
-    simulator.Run(loop, MakeInitialState(study, controller, p), study.simulation.max_time_s, &trace, 0.02);
-    for (const TraceRow& row : trace) {
-      bool near_kink = false;
-      for (double omega : row.rotor_command_radps) {
-        near_kink |= omega < loop.plant.MinRotorSpeed() + 1.0 || omega > loop.plant.MaxRotorSpeed() - 1.0;
-      }
-      const double half_span = 0.5 * (loop.nominal.MaxThrustPerRotorN() - loop.nominal.MinThrustPerRotorN());
-      near_kink |= std::abs(row.control.command.moment_Nm / (4.0 * loop.nominal.arm_length_m)) > 0.99 * half_span;
-      near_kink |= row.control.reference.time_s < 0.01 || row.control.reference.time_s > study.plan.duration_s() - 0.01;
-      if (near_kink) continue;
-      StateMatrix analytic;
-      ClosedLoopJacobian(loop, row.time_s, row.state, &analytic);
-      for (std::size_t col = 0; col < kStateSize; ++col) {
-        const double h = 1e-5 * std::max(1.0, std::abs(row.state[col]));
-        State plus = row.state, minus = row.state, d_plus, d_minus;
-        plus[col] += h;
-        minus[col] -= h;
-        ClosedLoopDerivative(loop, row.time_s, plus, &d_plus);
-        ClosedLoopDerivative(loop, row.time_s, minus, &d_minus);
-        for (std::size_t r = 0; r < kStateSize; ++r) {
-          const double numeric = (d_plus[r] - d_minus[r]) / (plus[col] - minus[col]);
-          if (!ClosedLoopJacobianPattern(r, col)) {
-            EXPECT_EQ(analytic[r][col], 0.0) << r << "," << col;
-            EXPECT_EQ(numeric, 0.0) << "pattern misses " << r << "," << col;
-            continue;
-          }
-          // Central differences of step 1e-5 on entries up to ~1e4 (rotor rows): relative 1e-5.
-          EXPECT_NEAR(analytic[r][col], numeric, 1e-6 + 1e-5 * std::abs(numeric))
-              << study.controllers[controller].name << " t = " << row.time_s << " entry " << r << "," << col;
-        }
-      }
-      ++checked;
-    }
-  }
-  EXPECT_GE(checked, 20);
-}
-
 // BDF with KLU on the analytic Jacobian, and BDF-dense on the analytic and on CVODE's own
 // difference-quotient Jacobian, against Adams on the paper cases (bounds as in the test above:
 // each method within ~1e-5 of the truth at rtol 1e-6).
@@ -538,20 +405,6 @@ TEST(SimulatorTest, BdfWithKluAndDenseAgreeWithAdams) {
   }
 }
 
-TEST(SimulatorTest, KluNeedsTheAnalyticJacobian) {
-  SolverOptions options;
-  options.method = IntegrationMethod::kBdf;
-  options.linear_solver = LinearSolverKind::kKlu;
-  options.jacobian = JacobianSource::kDifferenceQuotient;
-  std::string error;
-  EXPECT_FALSE(options.IsValid(&error));
-  EXPECT_THAT(error, HasSubstr("solver.jacobian = difference_quotient. Violated constraint: jacobian = analytic"));
-  SolverOptions coefficient;
-  coefficient.nonlinear_convergence_coefficient = 1.0;
-  EXPECT_FALSE(coefficient.IsValid(&error));
-  EXPECT_THAT(error, HasSubstr("solver.nonlinear_convergence_coefficient = 1. Violated constraint"));
-}
-
 // A new Outcome is "not run", not a failure; the runs above show that each way a run ends writes a
 // kind of its own, the two that end before integrating included.
 TEST(SimulatorTest, ANewOutcomeIsNotRunAndEveryRunSetsItsKind) {
@@ -579,26 +432,6 @@ TEST(SimulatorTest, EnumsRoundTripThroughText) {
     OutcomeKind parsed = OutcomeKind::kContact;
     ASSERT_TRUE(FromString(ToString(k), &parsed)) << ToString(k);
     EXPECT_EQ(parsed, k);
-  }
-  for (const IntegrationMethod m : {IntegrationMethod::kAdams, IntegrationMethod::kBdf}) {
-    IntegrationMethod parsed = IntegrationMethod::kAdams;
-    ASSERT_TRUE(FromString(ToString(m), &parsed));
-    EXPECT_EQ(parsed, m);
-  }
-  for (const InitialRotors r : {InitialRotors::kHover, InitialRotors::kPlan}) {
-    InitialRotors parsed = InitialRotors::kHover;
-    ASSERT_TRUE(FromString(ToString(r), &parsed));
-    EXPECT_EQ(parsed, r);
-  }
-  for (const LinearSolverKind k : {LinearSolverKind::kDense, LinearSolverKind::kKlu}) {
-    LinearSolverKind parsed = LinearSolverKind::kDense;
-    ASSERT_TRUE(FromString(ToString(k), &parsed));
-    EXPECT_EQ(parsed, k);
-  }
-  for (const JacobianSource j : {JacobianSource::kAnalytic, JacobianSource::kDifferenceQuotient}) {
-    JacobianSource parsed = JacobianSource::kAnalytic;
-    ASSERT_TRUE(FromString(ToString(j), &parsed));
-    EXPECT_EQ(parsed, j);
   }
   OutcomeKind untouched = OutcomeKind::kTimeout;
   EXPECT_FALSE(FromString("crash", &untouched));

@@ -9,6 +9,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/status_testing.h"
+
 namespace perch {
 namespace {
 
@@ -151,12 +153,12 @@ TEST(SuccessTest, RejectsBadCriteria) {
       {nan_time, "success.max_contact_time_s = nan. Violated constraint: max_contact_time_s > 0"},
   };
   for (const BadCase& bad : cases) {
-    std::string error;
-    EXPECT_FALSE(bad.criteria.IsValid(&error));
-    EXPECT_THAT(error, HasSubstr(bad.message));
+    Status status;
+    EXPECT_FALSE(IsOk(status = bad.criteria.IsValid()));
+    EXPECT_THAT(status.message, HasSubstr(bad.message));
   }
-  std::string error;
-  EXPECT_TRUE(SuccessCriteria{}.IsValid(&error)) << error;
+  Status status;
+  EXPECT_TRUE(IsOk(status = SuccessCriteria{}.IsValid()));
 }
 
 }  // namespace

@@ -11,6 +11,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/status_testing.h"
+
 #include "engine/mc_summary.h"
 #include "engine/study_reader.h"
 
@@ -75,7 +77,7 @@ TEST(ContactSpillTest, RecordsScanAsTheEnvelopeAndListTheFailures) {
   ASSERT_TRUE(LoadStudyFromText(kTwoControllers, "spill.yaml", &study, &error)) << error;
   McSummary summary(study);
   summary.Add(Block(0, 6));
-  ASSERT_TRUE(summary.SetContactEnvelopes(ContactScan(path, 2), &error)) << error;
+  ASSERT_TRUE(IsOk(summary.SetContactEnvelopes(ContactScan(path, 2))));
   const Envelope& u = summary.envelope(0)[static_cast<std::size_t>(ContactQuantity::kU)];
   EXPECT_EQ(u.count, 6);
   EXPECT_EQ(u.min, 0.0);

@@ -10,6 +10,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/status_testing.h"
+
 #include "engine/study_reader.h"
 
 namespace perch {
@@ -39,13 +41,12 @@ void AddDiscordant(std::int64_t samples, McSummary* summary) {
   }
   summary->Add(block);
   // A's contacts all at the zero state: the envelope from a scan of them (contacts.bin's role).
-  const RepeatableScan scan = [samples](const StreamChunkVisitor& visit, std::string*) {
+  const RepeatableScan scan = [samples](const StreamChunkVisitor& visit) {
     const std::vector<double> zeros(static_cast<std::size_t>(samples), 0.0);
     for (std::size_t q = 0; q < kContactQuantityCount; ++q) visit(ContactStream(0, q), zeros);
-    return true;
+    return Status::Ok();
   };
-  std::string error;
-  ASSERT_TRUE(summary->SetContactEnvelopes(scan, &error)) << error;
+  ASSERT_TRUE(IsOk(summary->SetContactEnvelopes(scan)));
 }
 
 TEST(SummaryReportTest, UnderflowingMcNemarPKeepsItsLog10) {
@@ -82,9 +83,10 @@ TEST(SummaryReportTest, TheEnvelopeNeedsItsScan) {
   summary.Add(block);
   EXPECT_THROW(SummaryJson(summary, SummaryProvenance{}), std::logic_error);
   // A scan that misses A's contact is refused by name.
-  const RepeatableScan empty = [](const StreamChunkVisitor&, std::string*) { return true; };
-  EXPECT_FALSE(summary.SetContactEnvelopes(empty, &error));
-  EXPECT_THAT(error, HasSubstr("A u_mps: the contact values hold 0 contacts, the tally 1"));
+  const RepeatableScan empty = [](const StreamChunkVisitor&) { return Status::Ok(); };
+  const Status status = summary.SetContactEnvelopes(empty);
+  EXPECT_FALSE(IsOk(status));
+  EXPECT_THAT(status.message, HasSubstr("A u_mps: the contact values hold 0 contacts, the tally 1"));
 }
 
 TEST(SummaryReportTest, OrdinaryMcNemarPPrintsAsBefore) {

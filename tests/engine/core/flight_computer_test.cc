@@ -16,6 +16,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/status_testing.h"
+
 #include "controllers/controller.h"
 #include "engine/batch.h"
 #include "engine/sensitivity.h"
@@ -30,25 +32,25 @@ namespace {
 using ::testing::HasSubstr;
 
 TEST(FlightComputerTest, OptionChecksNameTheKey) {
-  std::string error;
+  Status status;
   FlightComputer fc;
-  EXPECT_TRUE(fc.IsValid(&error)) << error;  // continuous
+  EXPECT_TRUE(IsOk(status = fc.IsValid()));  // continuous
   fc.rate_hz = -1.0;
-  EXPECT_FALSE(fc.IsValid(&error));
-  EXPECT_THAT(error, HasSubstr("flight_computer.rate_hz = -1. Violated constraint: 0 <= rate_hz"));
+  EXPECT_FALSE(IsOk(status = fc.IsValid()));
+  EXPECT_THAT(status.message, HasSubstr("flight_computer.rate_hz = -1. Violated constraint: 0 <= rate_hz"));
   fc = {};
   fc.noise_stddev[2] = 0.01;  // noise on a continuous law
-  EXPECT_FALSE(fc.IsValid(&error));
-  EXPECT_THAT(error, HasSubstr("rate_hz > 0 when pose_delay_s or noise is set"));
+  EXPECT_FALSE(IsOk(status = fc.IsValid()));
+  EXPECT_THAT(status.message, HasSubstr("rate_hz > 0 when pose_delay_s or noise is set"));
   fc.rate_hz = 500.0;
-  EXPECT_TRUE(fc.IsValid(&error)) << error;
+  EXPECT_TRUE(IsOk(status = fc.IsValid()));
   fc.noise_stddev[4] = -0.1;
-  EXPECT_FALSE(fc.IsValid(&error));
-  EXPECT_THAT(error, HasSubstr("flight_computer.noise.w_mps = -0.1"));
+  EXPECT_FALSE(IsOk(status = fc.IsValid()));
+  EXPECT_THAT(status.message, HasSubstr("flight_computer.noise.w_mps = -0.1"));
   fc.noise_stddev[4] = 0.0;
   fc.pose_delay_s = 2.0;
-  EXPECT_FALSE(fc.IsValid(&error));
-  EXPECT_THAT(error, HasSubstr("flight_computer.pose_delay_s = 2"));
+  EXPECT_FALSE(IsOk(status = fc.IsValid()));
+  EXPECT_THAT(status.message, HasSubstr("flight_computer.pose_delay_s = 2"));
 }
 
 TEST(FlightComputerTest, MeasuredStateTakesTheDelayedPoseAndAddsScaledNoise) {
@@ -86,8 +88,8 @@ class RecordingController : public Controller {
 
 struct StubLoop {
   explicit StubLoop(const Controller* controller) {
-    std::string error;
-    EXPECT_TRUE(Plan::Build(vehicle, PlanOptions{}, &plan, &error)) << error;
+    Status status;
+    EXPECT_TRUE(IsOk(status = Plan::Build(vehicle, PlanOptions{}, &plan)));
     loop.plan = &plan;
     loop.controller = controller;
     loop.nominal = vehicle;
@@ -466,11 +468,12 @@ TEST(FlightComputerTest, BdfOnADiscreteLoopAgreesWithATightAdamsRun) {
 TEST(FlightComputerTest, SensitivitiesRefuseADiscreteComputerByName) {
   Study study;
   std::string error;
+  Status status;
   ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/wind_noise.yaml", &study, &error)) << error;
   ContactSensitivity result;
-  EXPECT_FALSE(ComputeContactSensitivity(study, 3, DefaultSensitivityParameters(), &result, &error));
-  EXPECT_THAT(error, HasSubstr("GTC-500Hz runs on a discrete flight computer (flight_computer.rate_hz = 500)"));
-  EXPECT_TRUE(ComputeContactSensitivity(study, 0, DefaultSensitivityParameters(), &result, &error)) << error;
+  EXPECT_FALSE(IsOk(status = ComputeContactSensitivity(study, 3, DefaultSensitivityParameters(), &result)));
+  EXPECT_THAT(status.message, HasSubstr("GTC-500Hz runs on a discrete flight computer (flight_computer.rate_hz = 500)"));
+  EXPECT_TRUE(IsOk(status = ComputeContactSensitivity(study, 0, DefaultSensitivityParameters(), &result)));
 }
 
 class CollectingSink : public BatchSink {

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/status_testing.h"
+
 #include "controllers/controller.h"
 #include "engine/core/plan.h"
 #include "engine/simulator.h"
@@ -170,8 +172,8 @@ class ConstantThrustController : public Controller {
 TEST(ModelTest, MotorLagStepResponseMatchesTheExponential) {
   const VehicleParams v = PaperVehicle();
   Plan plan;  // the controller ignores it, but the closed loop needs one
-  std::string error;
-  ASSERT_TRUE(Plan::Build(v, PlanOptions{}, &plan, &error)) << error;
+  Status status;
+  ASSERT_TRUE(IsOk(status = Plan::Build(v, PlanOptions{}, &plan)));
 
   const double command_radps = 24.0;  // below omega_max = 26.3 rad/s: no clipping
   const ConstantThrustController controller(4.0 * v.thrust_coefficient_Ns2 * command_radps * command_radps);

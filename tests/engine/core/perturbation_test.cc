@@ -10,13 +10,15 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/status_testing.h"
+
 namespace perch {
 namespace {
 
 Plan DefaultPlan() {
   Plan plan;
-  std::string error;
-  EXPECT_TRUE(Plan::Build(VehicleParams{}, PlanOptions{}, &plan, &error)) << error;
+  Status status;
+  EXPECT_TRUE(IsOk(status = Plan::Build(VehicleParams{}, PlanOptions{}, &plan)));
   return plan;
 }
 

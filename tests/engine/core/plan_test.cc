@@ -14,6 +14,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/status_testing.h"
+
 namespace perch {
 namespace {
 
@@ -25,8 +27,8 @@ constexpr double kHalfPi = kPi / 2.0;
 
 Plan BuildOrDie(const PlanOptions& options, const VehicleParams& v = PaperVehicle()) {
   Plan plan;
-  std::string error;
-  EXPECT_TRUE(Plan::Build(v, options, &plan, &error)) << error;
+  Status status;
+  EXPECT_TRUE(IsOk(status = Plan::Build(v, options, &plan)));
   return plan;
 }
 
@@ -310,9 +312,9 @@ TEST(PlanTest, RejectsTimeScaleBelowOne) {
   PlanOptions options;
   options.time_scale = 0.5;
   Plan plan;
-  std::string error;
-  EXPECT_FALSE(Plan::Build(PaperVehicle(), options, &plan, &error));
-  EXPECT_THAT(error, HasSubstr("plan.time_scale = 0.5. Violated constraint: 1 <= time_scale <= 100"));
+  Status status;
+  EXPECT_FALSE(IsOk(status = Plan::Build(PaperVehicle(), options, &plan)));
+  EXPECT_THAT(status.message, HasSubstr("plan.time_scale = 0.5. Violated constraint: 1 <= time_scale <= 100"));
 }
 
 TEST(PlanTest, RejectsAnInitialSpeedThatNeverReachesTheWall) {
@@ -320,10 +322,10 @@ TEST(PlanTest, RejectsAnInitialSpeedThatNeverReachesTheWall) {
   PlanOptions options;
   options.initial_speed_mps = 1.0;
   Plan plan;
-  std::string error;
-  EXPECT_FALSE(Plan::Build(PaperVehicle(), options, &plan, &error));
-  EXPECT_THAT(error, HasSubstr("planned contact speed would be -1.38"));
-  EXPECT_THAT(error, HasSubstr("Violated constraint: contact speed > 0"));
+  Status status;
+  EXPECT_FALSE(IsOk(status = Plan::Build(PaperVehicle(), options, &plan)));
+  EXPECT_THAT(status.message, HasSubstr("planned contact speed would be -1.38"));
+  EXPECT_THAT(status.message, HasSubstr("Violated constraint: contact speed > 0"));
 }
 
 TEST(PlanTest, RejectsNonPositiveContactSpeed) {
@@ -331,9 +333,9 @@ TEST(PlanTest, RejectsNonPositiveContactSpeed) {
   options.speed_specification = SpeedSpecification::kContactSpeed;
   options.contact_speed_mps = -0.1;
   Plan plan;
-  std::string error;
-  EXPECT_FALSE(Plan::Build(PaperVehicle(), options, &plan, &error));
-  EXPECT_THAT(error, HasSubstr("plan.contact_speed_mps = -0.1. Violated constraint: contact_speed_mps > 0"));
+  Status status;
+  EXPECT_FALSE(IsOk(status = Plan::Build(PaperVehicle(), options, &plan)));
+  EXPECT_THAT(status.message, HasSubstr("plan.contact_speed_mps = -0.1. Violated constraint: contact_speed_mps > 0"));
 }
 
 TEST(PlanTest, RejectsOtherBadOptions) {
@@ -374,9 +376,9 @@ TEST(PlanTest, RejectsOtherBadOptions) {
   };
   for (const BadCase& c : cases) {
     Plan plan;
-    std::string error;
-    EXPECT_FALSE(Plan::Build(PaperVehicle(), c.options, &plan, &error));
-    EXPECT_THAT(error, HasSubstr(c.message));
+    Status status;
+    EXPECT_FALSE(IsOk(status = Plan::Build(PaperVehicle(), c.options, &plan)));
+    EXPECT_THAT(status.message, HasSubstr(c.message));
   }
 }
 
@@ -384,9 +386,9 @@ TEST(PlanTest, RejectsAnInvalidVehicle) {
   VehicleParams v = PaperVehicle();
   v.inertia_kgm2 = 0.0;
   Plan plan;
-  std::string error;
-  EXPECT_FALSE(Plan::Build(v, PlanOptions{}, &plan, &error));
-  EXPECT_THAT(error, HasSubstr("vehicle.inertia_kgm2 = 0. Violated constraint: inertia_kgm2 > 0"));
+  Status status;
+  EXPECT_FALSE(IsOk(status = Plan::Build(v, PlanOptions{}, &plan)));
+  EXPECT_THAT(status.message, HasSubstr("vehicle.inertia_kgm2 = 0. Violated constraint: inertia_kgm2 > 0"));
 }
 
 TEST(PlanTest, EnumsRoundTripThroughText) {

@@ -16,6 +16,8 @@
 #include <boost/math/special_functions/erf.hpp>
 #include <gtest/gtest.h>
 
+#include "tests/status_testing.h"
+
 namespace perch {
 namespace {
 
@@ -381,6 +383,32 @@ TEST(EstimateQuantileTest, MedianOfHundredUsesRanks40And61) {
   EXPECT_GE(BinomialRangeProbability(40, 60, 100, 0.5L), 0.95L);
 }
 
+// The rank bisection against closed forms: n = 10, p = 0.5 has P(B = k) = C(10, k) / 1024, so
+// P(B <= 1) = 11/1024 = 0.0107 <= 0.025 < P(B <= 2) = 56/1024 = 0.0547 gives l = 2, and by symmetry
+// P(B >= 9) = 11/1024 <= 0.025 < P(B >= 8) gives u = 9; coverage 1 - 22/1024 = 0.9785.
+TEST(EstimateQuantileTest, TenFairCoinRanksMatchClosedForm) {
+  const QuantileEstimate estimate = EstimateQuantile(Ranks(10), 0.5);
+  EXPECT_EQ(estimate.lower, 2.0);
+  EXPECT_EQ(estimate.upper, 9.0);
+  EXPECT_TRUE(estimate.interval_exact);
+}
+
+// The lower and upper rank searches are one bisection run from opposite sides: B ~ Binomial(n, p)
+// and n - B ~ Binomial(n, 1 - p), so the lower rank at p mirrors the upper rank at 1 - p,
+// l(p) = n + 1 - u(1 - p) (p and 1 - p exact in binary here).
+TEST(EstimateQuantileTest, LowerAndUpperRanksMirror) {
+  for (const std::int64_t n : {7, 10, 64, 101, 1000}) {
+    const std::vector<double> values = Ranks(n);
+    for (const double p : {0.125, 0.25, 0.375, 0.5}) {
+      SCOPED_TRACE("n = " + std::to_string(n) + ", p = " + std::to_string(p));
+      const QuantileEstimate low = EstimateQuantile(values, p);
+      const QuantileEstimate high = EstimateQuantile(values, 1.0 - p);
+      EXPECT_EQ(low.lower, static_cast<double>(n + 1) - high.upper);
+      EXPECT_EQ(low.upper, static_cast<double>(n + 1) - high.lower);
+    }
+  }
+}
+
 // For a grid of (n, p), against the direct binomial sums: whenever the interval is flagged
 // exact its coverage P(l <= B <= u - 1) reaches the confidence; when both ends are interior
 // each tail is at most alpha / 2 and moving either end inward would break that (the
@@ -556,7 +584,7 @@ TEST(SummarizeEnvelopeTest, RejectsBadInputs) {
 // size from 0 to past the collect threshold, ties, negative values, values in one octave (where
 // the top 12 bits of the key say nothing), a scan that hands the values over in odd chunks.
 RepeatableScan ChunkedScan(const std::vector<std::vector<double>>& streams, std::size_t chunk) {
-  return [&streams, chunk](const StreamChunkVisitor& visit, std::string*) {
+  return [&streams, chunk](const StreamChunkVisitor& visit) {
     for (std::size_t start = 0;; start += chunk) {
       bool any = false;
       for (std::size_t s = 0; s < streams.size(); ++s) {
@@ -565,7 +593,7 @@ RepeatableScan ChunkedScan(const std::vector<std::vector<double>>& streams, std:
         const std::size_t n = std::min(chunk, streams[s].size() - start);
         visit(s, std::span<const double>(streams[s]).subspan(start, n));
       }
-      if (!any) return true;
+      if (!any) return Status::Ok();
     }
   };
 }
@@ -585,8 +613,8 @@ TEST(SummarizeEnvelopesTest, MatchesTheSortOfAllValuesBitForBit) {
   for (double& v : streams[6] = std::vector<double>(30000)) v = (next() - 0.5) * std::exp(40.0 * next());
   const std::array<double, 5> probabilities = {0.01, 0.05, 0.5, 0.95, 0.99};
   std::vector<Envelope> selected;
-  std::string error;
-  ASSERT_TRUE(SummarizeEnvelopes(streams.size(), ChunkedScan(streams, 777), probabilities, &selected, &error)) << error;
+  Status status;
+  ASSERT_TRUE(IsOk(status = SummarizeEnvelopes(streams.size(), ChunkedScan(streams, 777), probabilities, &selected)));
   ASSERT_EQ(selected.size(), streams.size());
   for (std::size_t s = 0; s < streams.size(); ++s) {
     const Envelope sorted = SummarizeEnvelope(streams[s], probabilities);
@@ -610,29 +638,28 @@ TEST(SummarizeEnvelopesTest, MatchesTheSortOfAllValuesBitForBit) {
 TEST(SummarizeEnvelopesTest, RefusesNonFiniteValuesAndAScanThatChanges) {
   const std::array<double, 1> probabilities = {0.5};
   std::vector<Envelope> envelopes;
-  std::string error;
+  Status status;
   const std::vector<double> bad = {1.0, std::numeric_limits<double>::infinity()};
-  const RepeatableScan with_inf = [&](const StreamChunkVisitor& visit, std::string*) {
+  const RepeatableScan with_inf = [&](const StreamChunkVisitor& visit) {
     visit(0, bad);
-    return true;
+    return Status::Ok();
   };
-  EXPECT_FALSE(SummarizeEnvelopes(1, with_inf, probabilities, &envelopes, &error));
-  EXPECT_EQ(error, "stream 0 holds a value that is not finite (expected finite values only)");
+  EXPECT_FALSE(IsOk(status = SummarizeEnvelopes(1, with_inf, probabilities, &envelopes)));
+  EXPECT_EQ(status.message, "stream 0 holds a value that is not finite (expected finite values only)");
+  EXPECT_TRUE(HasCode(status, StatusCode::kBadInput));
   std::vector<double> growing(5000, 1.0);
   for (std::size_t i = 0; i < growing.size(); ++i) growing[i] += static_cast<double>(i) * 1e-3;
-  const RepeatableScan changing = [&](const StreamChunkVisitor& visit, std::string*) {
+  const RepeatableScan changing = [&](const StreamChunkVisitor& visit) {
     visit(0, growing);
     growing.push_back(2.0);
-    return true;
+    return Status::Ok();
   };
-  EXPECT_FALSE(SummarizeEnvelopes(1, changing, probabilities, &envelopes, &error));
-  EXPECT_EQ(error, "stream 0 passed 5001 values, 5000 the first time (expected the same values on every scan)");
-  const RepeatableScan failing = [](const StreamChunkVisitor&, std::string* why) {
-    *why = "contacts.bin: read failed";
-    return false;
-  };
-  EXPECT_FALSE(SummarizeEnvelopes(1, failing, probabilities, &envelopes, &error));
-  EXPECT_EQ(error, "contacts.bin: read failed");
+  EXPECT_FALSE(IsOk(status = SummarizeEnvelopes(1, changing, probabilities, &envelopes)));
+  EXPECT_EQ(status.message, "stream 0 passed 5001 values, 5000 the first time (expected the same values on every scan)");
+  const RepeatableScan failing = [](const StreamChunkVisitor&) { return Status::Failure("contacts.bin: read failed"); };
+  EXPECT_FALSE(IsOk(status = SummarizeEnvelopes(1, failing, probabilities, &envelopes)));
+  EXPECT_EQ(status.message, "contacts.bin: read failed");
+  EXPECT_TRUE(HasCode(status, StatusCode::kFailure));  // the scan's own Status, passed on
 }
 
 // ---------------------------------------------------------------------------------------------

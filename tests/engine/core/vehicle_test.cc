@@ -65,37 +65,37 @@ TEST(VehicleTest, RejectsEachInvalidParameter) {
   for (const BadCase& bad : cases) {
     VehicleParams v;
     bad.apply(&v);
-    std::string error;
-    EXPECT_FALSE(v.IsValid(&error)) << bad.message;
-    EXPECT_THAT(error, HasSubstr(bad.message));
+    Status status;
+    EXPECT_FALSE(IsOk(status = v.IsValid())) << bad.message;
+    EXPECT_THAT(status.message, HasSubstr(bad.message));
   }
-  std::string error;
-  EXPECT_TRUE(VehicleParams{}.IsValid(&error)) << error;
+  Status status;
+  EXPECT_TRUE(IsOk(status = VehicleParams{}.IsValid()));
 }
 
 // A dispersed plant is judged in two steps: is it a plant at all (else invalid_sample), and can it
 // hover (else cannot_hover, flown and failed).
 TEST(VehicleTest, PhysicalAndAbleToHoverAreTwoChecksNamingTheirPath) {
-  std::string error;
+  Status status;
   VehicleParams heavy;
   heavy.max_thrust_ratio = 0.9;
-  EXPECT_TRUE(heavy.IsPhysical(&error, "plant"));
-  EXPECT_FALSE(heavy.CanHover(&error, "plant"));
-  EXPECT_EQ(error, "plant.max_thrust_ratio = 0.9. Violated constraint: max_thrust_ratio > 1 (the rotors must be able "
+  EXPECT_TRUE(IsOk(status = heavy.IsPhysical("plant")));
+  EXPECT_FALSE(IsOk(status = heavy.CanHover("plant")));
+  EXPECT_EQ(status.message, "plant.max_thrust_ratio = 0.9. Violated constraint: max_thrust_ratio > 1 (the rotors must be able "
                    "to hover)");
   VehicleParams light;
   light.min_thrust_ratio = 1.2;
-  EXPECT_TRUE(light.IsPhysical(&error, "plant"));
-  EXPECT_FALSE(light.CanHover(&error, "plant"));
-  EXPECT_THAT(error, HasSubstr("plant.min_thrust_ratio = 1.2. Violated constraint: min_thrust_ratio < 1"));
+  EXPECT_TRUE(IsOk(status = light.IsPhysical("plant")));
+  EXPECT_FALSE(IsOk(status = light.CanHover("plant")));
+  EXPECT_THAT(status.message, HasSubstr("plant.min_thrust_ratio = 1.2. Violated constraint: min_thrust_ratio < 1"));
   VehicleParams inverted;
   inverted.min_thrust_ratio = 2.0;
-  EXPECT_FALSE(inverted.IsPhysical(&error, "plant"));
-  EXPECT_EQ(error, "plant.min_thrust_ratio = 2. Violated constraint: min_thrust_ratio < max_thrust_ratio");
+  EXPECT_FALSE(IsOk(status = inverted.IsPhysical("plant")));
+  EXPECT_EQ(status.message, "plant.min_thrust_ratio = 2. Violated constraint: min_thrust_ratio < max_thrust_ratio");
   VehicleParams hollow;
   hollow.mass_kg = -0.065;
-  EXPECT_FALSE(hollow.IsPhysical(&error, "plant"));
-  EXPECT_EQ(error, "plant.mass_kg = -0.065. Violated constraint: mass_kg > 0");
+  EXPECT_FALSE(IsOk(status = hollow.IsPhysical("plant")));
+  EXPECT_EQ(status.message, "plant.mass_kg = -0.065. Violated constraint: mass_kg > 0");
 }
 
 }  // namespace

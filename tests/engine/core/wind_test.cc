@@ -10,6 +10,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/status_testing.h"
+
 #include "controllers/controller.h"
 #include "engine/core/model.h"
 #include "engine/core/perturbation.h"
@@ -57,14 +59,14 @@ TEST(WindTest, CalmAndValidity) {
   EXPECT_TRUE(Wind{}.IsCalm());
   EXPECT_TRUE(Gust(1.0, 0.0, 0.1, 0.0).IsCalm());  // no duration, no gust
   EXPECT_FALSE(Gust(1.0, 0.0, 0.1, 0.2).IsCalm());
-  std::string error;
-  EXPECT_TRUE(Gust(1.0, 0.0, -0.1, 0.2).IsValid(&error)) << error;  // a gust already under way at t = 0
-  EXPECT_FALSE(Gust(1.0, 0.0, 0.1, -0.2).IsValid(&error));
-  EXPECT_THAT(error, HasSubstr("gust_duration_s = -0.2. Violated constraint: gust_duration_s >= 0"));
+  Status status;
+  EXPECT_TRUE(IsOk(status = Gust(1.0, 0.0, -0.1, 0.2).IsValid()));  // a gust already under way at t = 0
+  EXPECT_FALSE(IsOk(status = Gust(1.0, 0.0, 0.1, -0.2).IsValid()));
+  EXPECT_THAT(status.message, HasSubstr("gust_duration_s = -0.2. Violated constraint: gust_duration_s >= 0"));
   Wind nan;
   nan.steady.u_mps = std::nan("");
-  EXPECT_FALSE(nan.IsValid(&error));
-  EXPECT_THAT(error, HasSubstr("wind_u_mps = nan"));
+  EXPECT_FALSE(IsOk(status = nan.IsValid()));
+  EXPECT_THAT(status.message, HasSubstr("wind_u_mps = nan"));
 }
 
 TEST(WindTest, PerturbationTargetsBuildTheWind) {
@@ -130,8 +132,8 @@ class HoverCommand : public Controller {
 TEST(WindTest, CoastingInASteadyWindMatchesTheExponentialClosedForm) {
   VehicleParams vehicle;
   Plan plan;
-  std::string error;
-  ASSERT_TRUE(Plan::Build(vehicle, PlanOptions{}, &plan, &error)) << error;
+  Status status;
+  ASSERT_TRUE(IsOk(status = Plan::Build(vehicle, PlanOptions{}, &plan)));
   const HoverCommand hover(vehicle.mass_kg * vehicle.gravity_mps2);
   ClosedLoop loop;
   loop.plan = &plan;

@@ -17,6 +17,8 @@
 #include <boost/multiprecision/cpp_bin_float.hpp>
 #include <gtest/gtest.h>
 
+#include "tests/status_testing.h"
+
 namespace perch {
 namespace {
 
@@ -137,7 +139,7 @@ TEST(DistributionTest, TruncatedNormalQuantileStaysInBoundsAndIsMonotone) {
   const std::vector<double> us = {std::ldexp(1.0, -53), 1e-15, 1e-10, 0.1, 0.5, 0.9,
                                   1.0 - 1e-10, 1.0 - 1e-15, 1.0 - std::ldexp(1.0, -53)};
   for (const Distribution& d : TruncatedCases()) {
-    ASSERT_TRUE(d.IsValid(nullptr)) << d.ToString();
+    ASSERT_TRUE(IsOk(d.IsValid())) << d.ToString();
     double previous = -kInf;
     for (const double u : us) {
       const double x = d.Quantile(u);
@@ -232,20 +234,20 @@ TEST(DistributionTest, QuantileAveragesReproduceMeanAndStdDev) {
 
 // One test per rejected input, each asserting the message names the violated constraint.
 void ExpectInvalid(const Distribution& d, const std::string& message) {
-  std::string error;
-  EXPECT_FALSE(d.IsValid(&error)) << d.ToString();
-  EXPECT_EQ(error, message) << d.ToString();
-  EXPECT_FALSE(d.IsValid(nullptr)) << d.ToString();
+  Status status;
+  EXPECT_FALSE(IsOk(status = d.IsValid())) << d.ToString();
+  EXPECT_EQ(status.message, message) << d.ToString();
+  EXPECT_TRUE(HasCode(status, StatusCode::kBadInput)) << d.ToString();
 }
 
 TEST(DistributionIsValidTest, AcceptsGoodInput) {
-  std::string error = "untouched";
   for (const Distribution& d :
        {Distribution::Fixed(0.0), Distribution::Uniform(-0.3, 0.3), Distribution::Normal(1, 1e-9),
         Distribution::TruncatedNormal(0.0, 1.0, 7.0, 8.0)}) {  // mass 1.28e-12, just above
-    EXPECT_TRUE(d.IsValid(&error)) << d.ToString() << ": " << error;
+    const Status status = d.IsValid();
+    EXPECT_TRUE(IsOk(status)) << d.ToString();
+    EXPECT_EQ(status.message, "");
   }
-  EXPECT_EQ(error, "untouched");
 }
 
 TEST(DistributionIsValidTest, RejectsNonFiniteFixedValue) {
@@ -290,15 +292,15 @@ TEST(DistributionIsValidTest, RejectsTruncatedNormalWithMinNotBelowMax) {
 
 TEST(DistributionIsValidTest, RejectsTruncatedNormalWithNegligibleMass) {
   // Q(8) - Q(9) = 6.2e-16: bounds eight standard deviations out are a unit error, not a design.
-  std::string error;
-  EXPECT_FALSE(Distribution::TruncatedNormal(0.0, 1.0, 8.0, 9.0).IsValid(&error));
-  EXPECT_EQ(error.rfind("probability mass of Normal{mean: 0, stddev: 1} in [min, max] = 6.", 0),
+  Status status;
+  EXPECT_FALSE(IsOk(status = Distribution::TruncatedNormal(0.0, 1.0, 8.0, 9.0).IsValid()));
+  EXPECT_EQ(status.message.rfind("probability mass of Normal{mean: 0, stddev: 1} in [min, max] = 6.", 0),
             0u)
-      << error;
-  EXPECT_NE(error.find(". Violated constraint: mass >= 1e-12"), std::string::npos) << error;
+      << status.message;
+  EXPECT_NE(status.message.find(". Violated constraint: mass >= 1e-12"), std::string::npos) << status.message;
   // The mirror image in the lower tail, and mass that underflows to 0.
-  EXPECT_FALSE(Distribution::TruncatedNormal(0.0, 1.0, -9.0, -8.0).IsValid(&error));
-  EXPECT_NE(error.find("Violated constraint: mass >= 1e-12"), std::string::npos) << error;
+  EXPECT_FALSE(IsOk(status = Distribution::TruncatedNormal(0.0, 1.0, -9.0, -8.0).IsValid()));
+  EXPECT_NE(status.message.find("Violated constraint: mass >= 1e-12"), std::string::npos) << status.message;
   ExpectInvalid(Distribution::TruncatedNormal(0.0, 1.0, 50.0, 60.0),
                 "probability mass of Normal{mean: 0, stddev: 1} in [min, max] = 0. "
                 "Violated constraint: mass >= 1e-12");

@@ -11,6 +11,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/status_testing.h"
+
 namespace perch {
 namespace {
 
@@ -23,9 +25,8 @@ double Phi(double x) { return boost::math::cdf(boost::math::normal_distribution<
 int Classify(const VehicleParams& nominal, PerturbationTarget target, double d) {
   Perturbation p{};
   p[static_cast<std::size_t>(target)] = d;
-  std::string error;
-  if (!PerturbedPlant(nominal, p).IsPhysical(&error, "plant") || !PerturbedWind(p).IsValid(&error)) return 1;
-  return PerturbedPlant(nominal, p).CanHover(&error, "plant") ? 0 : 2;
+  if (!PerturbedPlant(nominal, p).IsPhysical("plant").ok() || !PerturbedWind(p).IsValid().ok()) return 1;
+  return PerturbedPlant(nominal, p).CanHover("plant").ok() ? 0 : 2;
 }
 
 int RegionOf(const std::vector<DispersionRegion>& regions, double d) {
@@ -88,45 +89,45 @@ TEST(PlantValidityTest, ProbabilitiesAreTheDistributionsMassOnTheRegion) {
 
 TEST(PlantValidityTest, ADispersionNonPhysicalEverywhereIsRefusedNamingItsPath) {
   const VehicleParams nominal;
-  std::string error;
-  EXPECT_FALSE(CheckDispersionIsPhysicalSomewhere(nominal, PerturbationTarget::kMass, Distribution::Uniform(-0.5, -0.3),
-                                                  "monte_carlo.perturbations.mass_kg", &error));
-  EXPECT_EQ(error, "monte_carlo.perturbations.mass_kg = Uniform{min: -0.5, max: -0.3}: every value leaves no physical "
+  Status status;
+  EXPECT_FALSE(IsOk(status = CheckDispersionIsPhysicalSomewhere(nominal, PerturbationTarget::kMass, Distribution::Uniform(-0.5, -0.3),
+                                                  "monte_carlo.perturbations.mass_kg")));
+  EXPECT_EQ(status.message, "monte_carlo.perturbations.mass_kg = Uniform{min: -0.5, max: -0.3}: every value leaves no physical "
                    "plant (d <= -0.235 breaks mass_kg > 0). Violated constraint: some value of the dispersion keeps "
                    "mass_kg > 0");
-  EXPECT_FALSE(CheckDispersionIsPhysicalSomewhere(nominal, PerturbationTarget::kInertia, Distribution::Fixed(-0.002),
-                                                  "x", &error));
-  EXPECT_FALSE(CheckDispersionIsPhysicalSomewhere(nominal, PerturbationTarget::kDrag,
-                                                  Distribution::TruncatedNormal(-1, 0.1, -2, -0.5), "x", &error));
+  EXPECT_FALSE(IsOk(status = CheckDispersionIsPhysicalSomewhere(nominal, PerturbationTarget::kInertia, Distribution::Fixed(-0.002),
+                                                  "x")));
+  EXPECT_FALSE(IsOk(status = CheckDispersionIsPhysicalSomewhere(nominal, PerturbationTarget::kDrag,
+                                                  Distribution::TruncatedNormal(-1, 0.1, -2, -0.5), "x")));
   // Partly physical, or a normal's unbounded support: loaded (validate warns).
-  EXPECT_TRUE(CheckDispersionIsPhysicalSomewhere(nominal, PerturbationTarget::kMass, Distribution::Uniform(-0.5, 0.0),
-                                                 "x", &error));
-  EXPECT_TRUE(CheckDispersionIsPhysicalSomewhere(nominal, PerturbationTarget::kMass, Distribution::Normal(-10, 0.1),
-                                                 "x", &error));
+  EXPECT_TRUE(IsOk(status = CheckDispersionIsPhysicalSomewhere(nominal, PerturbationTarget::kMass, Distribution::Uniform(-0.5, 0.0),
+                                                 "x")));
+  EXPECT_TRUE(IsOk(status = CheckDispersionIsPhysicalSomewhere(nominal, PerturbationTarget::kMass, Distribution::Normal(-10, 0.1),
+                                                 "x")));
   // Issue 14: too heavy everywhere, or no plant that can hover by two regions together, is refused
   // too: every sample would be a failure by construction.
-  EXPECT_FALSE(CheckDispersionIsPhysicalSomewhere(nominal, PerturbationTarget::kMass, Distribution::Uniform(0.3, 0.4),
-                                                  "x", &error));
-  EXPECT_EQ(error, "x = Uniform{min: 0.3, max: 0.4}: every value leaves no physical plant that can hover (d >= 0.188 "
+  EXPECT_FALSE(IsOk(status = CheckDispersionIsPhysicalSomewhere(nominal, PerturbationTarget::kMass, Distribution::Uniform(0.3, 0.4),
+                                                  "x")));
+  EXPECT_EQ(status.message, "x = Uniform{min: 0.3, max: 0.4}: every value leaves no physical plant that can hover (d >= 0.188 "
                    "breaks max_thrust_ratio > 1 (the rotors must be able to hover)). Violated constraint: some value "
                    "of the dispersion keeps max_thrust_ratio > 1 (the rotors must be able to hover)");
-  EXPECT_FALSE(CheckDispersionIsPhysicalSomewhere(nominal, PerturbationTarget::kMaxThrustRatio,
-                                                  Distribution::Uniform(-3, -1), "x", &error));
-  EXPECT_THAT(error, HasSubstr("(d <= -1.8 breaks max_thrust_ratio > 0; -1.8 < d <= -0.8 breaks max_thrust_ratio > 1"));
-  EXPECT_FALSE(CheckDispersionIsPhysicalSomewhere(nominal, PerturbationTarget::kMaxThrustRatio,
-                                                  Distribution::Fixed(-0.8), "x", &error));
+  EXPECT_FALSE(IsOk(status = CheckDispersionIsPhysicalSomewhere(nominal, PerturbationTarget::kMaxThrustRatio,
+                                                  Distribution::Uniform(-3, -1), "x")));
+  EXPECT_THAT(status.message, HasSubstr("(d <= -1.8 breaks max_thrust_ratio > 0; -1.8 < d <= -0.8 breaks max_thrust_ratio > 1"));
+  EXPECT_FALSE(IsOk(status = CheckDispersionIsPhysicalSomewhere(nominal, PerturbationTarget::kMaxThrustRatio,
+                                                  Distribution::Fixed(-0.8), "x")));
   // One value that flies is enough: the end of the cannot-hover region is inclusive, just past it is not.
-  EXPECT_TRUE(CheckDispersionIsPhysicalSomewhere(nominal, PerturbationTarget::kMaxThrustRatio,
-                                                 Distribution::Uniform(-3, -0.79), "x", &error));
-  EXPECT_TRUE(CheckDispersionIsPhysicalSomewhere(nominal, PerturbationTarget::kMass,
-                                                 Distribution::TruncatedNormal(0.3, 0.1, 0.1, 0.4), "x", &error));
+  EXPECT_TRUE(IsOk(status = CheckDispersionIsPhysicalSomewhere(nominal, PerturbationTarget::kMaxThrustRatio,
+                                                 Distribution::Uniform(-3, -0.79), "x")));
+  EXPECT_TRUE(IsOk(status = CheckDispersionIsPhysicalSomewhere(nominal, PerturbationTarget::kMass,
+                                                 Distribution::TruncatedNormal(0.3, 0.1, 0.1, 0.4), "x")));
   Perturbation p{};
   p[static_cast<std::size_t>(PerturbationTarget::kMass)] = -0.3;
-  EXPECT_FALSE(CheckPerturbationIsPhysical(nominal, p, &error));
-  EXPECT_THAT(error, HasSubstr("its plant is not physical: plant.mass_kg = -0.065"));
+  EXPECT_FALSE(IsOk(status = CheckPerturbationIsPhysical(nominal, p)));
+  EXPECT_THAT(status.message, HasSubstr("its plant is not physical: plant.mass_kg = -0.065"));
   p[static_cast<std::size_t>(PerturbationTarget::kMass)] = 0.3;  // physical, too heavy to hover
-  EXPECT_FALSE(CheckPerturbationIsPhysical(nominal, p, &error));
-  EXPECT_THAT(error, HasSubstr("its plant cannot hover, so the case could only fail: plant.max_thrust_ratio = "));
+  EXPECT_FALSE(IsOk(status = CheckPerturbationIsPhysical(nominal, p)));
+  EXPECT_THAT(status.message, HasSubstr("its plant cannot hover, so the case could only fail: plant.max_thrust_ratio = "));
 }
 
 TEST(PlantValidityTest, WarningsStateEachProbabilityAndTheTotal) {
