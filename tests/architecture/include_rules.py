@@ -13,6 +13,9 @@ on every #include and CMakeLists.txt of the production tree:
    zstd only in reports/zstd_frames.cc; pybind11 and Python's C API only in python/perch_module.cc;
    NLopt only in the tuner (sweeps/tuner.cc).
    No other header reaches one of them through its includes.
+5. The closed loop (engine/closed_loop.h), the simulation options and the outcome are the
+   integrator-free pieces that the study, the sensitivities and the success criteria use: none of
+   them reaches the simulator (engine/simulator.h) through its includes.
 
 Usage: include_rules.py ROOT        check the tree at ROOT (exit 1 listing every violation)
        include_rules.py --self-test ROOT   also check that a planted engine -> reports include fails
@@ -48,6 +51,9 @@ RESTRICTED = {
     "yaml-cpp": (re.compile(r"^yaml-cpp/"),
                  {"engine/core/config_reader.cc", "engine/study_reader.cc"}),
 }
+
+# Rule 5: headers that must never reach engine/simulator.h.
+INTEGRATOR_FREE = ("engine/closed_loop.h", "engine/simulation_options.h", "engine/outcome.h")
 
 PRINTING = re.compile(r"std::(cout|cerr|clog)\b|\b(std::)?(printf|fprintf|puts|fputs|perror)\s*\(|\bstd(out|err)\b")
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]', re.M)
@@ -130,6 +136,17 @@ def check(root):
             for reached in sorted(seen - {header}):
                 if reached in allowed and reached.endswith(".h") and any(pattern.search(n) for n in direct[reached]):
                     errors.append(f"rule 4: {header} reaches {library} through {reached}")
+    # Rule 5: the integrator-free pieces never reach the simulator.
+    for piece in INTEGRATOR_FREE:
+        seen, stack = set(), [piece]
+        while stack:
+            current = stack.pop()
+            if current in seen:
+                continue
+            seen.add(current)
+            stack.extend(graph.get(current, []))
+        if "engine/simulator.h" in seen - {piece}:
+            errors.append(f"rule 5: {piece} reaches engine/simulator.h: the closed loop and its options are integrator-free")
     # Rule 3: CMake targets.
     targets = {}
     for cmake in cmakes:
