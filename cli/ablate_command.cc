@@ -5,7 +5,6 @@
 #include "cli/commands.h"
 
 #include <iostream>
-#include <limits>
 
 #include <nlohmann/json.hpp>
 
@@ -13,6 +12,7 @@
 #include "cli/cli_support.h"
 #include "cli/progress.h"
 #include "reports/ablation_report.h"
+#include "reports/run_info.h"
 #include "sweeps/ablation.h"
 
 namespace perch {
@@ -23,8 +23,7 @@ struct AblateArguments {
   std::string controller;
   bool factorial = false;
   std::string out;
-  std::int64_t samples = -1;
-  std::optional<std::uint64_t> seed;
+  StudyOverrides overrides;  // --samples, --seed
   int threads = 0;
   bool no_report = false;
   bool quiet = false;
@@ -42,36 +41,45 @@ std::string ChosenController(const AblateArguments& args, const Study& study) {
   return "";
 }
 
-bool WriteResults(OutputFolder& folder, const AblationPlan& plan, const AblationResult& result,
-                  const nlohmann::json& ablation, bool report) {
-  const nlohmann::json info = {{"wall_seconds", result.wall_seconds}, {"threads", result.threads},
-                               {"runs", result.samples * plan.variants.size()}, {"interrupted", result.interrupted}};
-  if (!WriteOrComplain(folder, "ablation.json", ablation.dump(1) + "\n") ||
-      !WriteOrComplain(folder, "run_info.json", info.dump(2) + "\n")) {
-    return false;
+RunInfo AblationRunInfo(const AblationPlan& plan, const AblationResult& result) {
+  RunInfo info;
+  info.command = "perch ablate";
+  info.wall_seconds = result.wall_seconds;
+  info.threads = result.threads;
+  info.samples = result.samples;
+  info.samples_run_now = result.samples;
+  info.variants = plan.variants.size();
+  info.interrupted = result.interrupted;
+  info.max_rss_bytes = MaxResidentBytes();
+  return info;
+}
+
+// ablation.json, run_info.json and (report) index.html; kExitSuccess or the exit code printed why.
+int WriteResults(OutputFolder& folder, const AblationPlan& plan, const AblationResult& result,
+                 const nlohmann::json& ablation, bool report) {
+  if (!WriteOrComplain(folder, "ablation.json", ablation.dump(1) + "\n")) return kExitRuntimeFailure;
+  if (const int code = ReportStatus(WriteRunInfo(folder, AblationRunInfo(plan, result))); code != kExitSuccess) {
+    return code;
   }
-  if (!report) return true;
+  if (!report) return kExitSuccess;
   std::string html, error;
   if (!AblationHtml(ablation, plan.study.resolved_yaml, &html, &error)) {
     std::cerr << "perch: " << error << "\n";
-    return false;
+    return kExitRuntimeFailure;
   }
-  return WriteOrComplain(folder, "index.html", html);
+  return WriteOrComplain(folder, "index.html", html) ? kExitSuccess : kExitRuntimeFailure;
 }
 
 int RunAblateCommand(const AblateArguments& args) {
   Study study;
-  StudyOverrides overrides;
-  overrides.samples = args.samples;
-  overrides.seed = args.seed;
-  if (!LoadStudyOrComplain(args.config, &study, overrides)) return kExitBadInput;
+  if (!LoadStudyOrComplain(args.config, &study, args.overrides)) return kExitBadInput;
   const std::string controller = ChosenController(args, study);
   if (controller.empty()) return kExitBadInput;
   AblationPlan plan;
-  std::string error;
-  if (!MakeAblationPlan(study, controller, args.factorial || study.ablation.factorial, &plan, &error)) {
-    std::cerr << "perch ablate: " << error << "\n";
-    return kExitBadInput;
+  if (const int code = ReportStatus(
+          MakeAblationPlan(study, controller, args.factorial || study.ablation.factorial, &plan), "perch ablate");
+      code != kExitSuccess) {
+    return code;
   }
   const std::string dir = args.out.empty() ? DefaultOutputDir(study, "ablate_" + controller) : args.out;
   OutputFolder folder;
@@ -83,32 +91,22 @@ int RunAblateCommand(const AblateArguments& args) {
   }
   if (!WriteOrComplain(folder, "study.resolved.yaml", plan.study.resolved_yaml)) return kExitRuntimeFailure;
   AblationOptions options;
-  options.threads = args.threads;
   Progress progress(args.quiet);
-  options.progress = &progress;
-  options.stop = StopOnSignals::flag();
+  SetRunControl(&options.control, args.threads, &progress);
   AblationResult result;
-  bool ok = false;
+  Status status;
   {
     StopOnSignals signals;  // SIGINT and SIGTERM: the ablation ends after its current block
-    ok = RunAblation(plan, options, &result, &error);
+    status = RunAblation(plan, options, &result);
   }
-  if (!ok) {
-    std::cerr << "perch ablate: " << error << "\n";
-    return kExitBadInput;  // the study has nothing to sample
-  }
+  if (const int code = ReportStatus(status, "perch ablate"); code != kExitSuccess) return code;
   const nlohmann::json ablation = AblationJson(plan, result);
-  if (!WriteResults(folder, plan, result, ablation, !args.no_report)) return kExitRuntimeFailure;
+  if (const int code = WriteResults(folder, plan, result, ablation, !args.no_report); code != kExitSuccess) return code;
   if (!args.quiet) std::cout << AblationSummaryText(ablation);
-  if (result.interrupted) {
-    std::cerr << "perch: INTERRUPTED: partial ablation in " << dir << " (ablation.json says \"complete\": false)\n";
-    return StopOnSignals::ExitCode();
-  }
-  if (!args.quiet) {
-    std::cout << "wrote " << dir << "/{ablation.json,study.resolved.yaml,run_info.json"
-              << (args.no_report ? "" : ",index.html") << "}\n";
-  }
-  return kExitSuccess;
+  // index.html is the ablation's own page, written above: no MakeReport.
+  return FinishResults(folder, {result.interrupted, "partial ablation", "ablation.json", false, args.quiet,
+                                std::string("ablation.json,study.resolved.yaml,run_info.json") +
+                                    (args.no_report ? "" : ",index.html")});
 }
 
 }  // namespace
@@ -130,11 +128,7 @@ void AddAblateCommand(CLI::App& app, const CliContext& /*context*/, CommandList*
   ablate->add_flag("--factorial", args->factorial,
                    "Every combination of the choices' values (2^6 = 64 variants for gtc and mod) instead of one at a "
                    "time; adds each choice's main effect");
-  AddIntegerOption(ablate, "--samples", &args->samples, std::int64_t{1}, std::int64_t{1} << 40,
-                   "Number of samples (replaces monte_carlo.samples)");
-  AddIntegerOption<std::uint64_t>(
-      ablate, "--seed", [args](std::uint64_t seed) { args->seed = seed; }, 0,
-      std::numeric_limits<std::uint64_t>::max(), "Master seed, 0 to 2^64 - 1 (replaces monte_carlo.seed)");
+  AddOverrideOptions(ablate, &args->overrides);
   AddThreadsOption(ablate, &args->threads);
   ablate->add_option("--out", args->out, "Output folder (default perch-out/<study name>/ablate_<controller>)")
       ->check(NonEmptyPath());

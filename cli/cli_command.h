@@ -3,7 +3,6 @@
 // subcommand lives in its own file and adds one line there.
 #pragma once
 
-#include <atomic>
 #include <functional>
 #include <string>
 #include <utility>
@@ -13,9 +12,10 @@
 
 namespace perch {
 
+// What every subcommand may need from the tool itself. A stop flag is not here: StopOnSignals
+// (cli/cli_support.h) raises its own around the runs that honour it.
 struct CliContext {
   std::string engine_version;
-  const std::atomic<bool>* stop = nullptr;  // set by SIGINT (cli/main.cc)
 };
 
 using CommandRunner = std::function<int()>;  // returns an exit code (cli/exit_codes.h)

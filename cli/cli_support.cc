@@ -41,14 +41,9 @@ bool LoadStudyOrComplain(const std::string& config, Study* study, const StudyOve
 
 int FindControllerOrComplain(const Study& study, const std::string& name, int fallback) {
   if (name.empty()) return fallback;
-  const int k = study.FindController(name);
-  if (k < 0) {
-    std::string names;
-    for (const ControllerSpec& c : study.controllers) names += (names.empty() ? "" : ", ") + c.name;
-    std::cerr << "perch: --controller " << name << ": no such controller in " << study.source
-              << ". Expected one of: " << names << "\n";
-  }
-  return k;
+  std::size_t k = 0;
+  if (ReportStatus(study.ControllerIndex("--controller", name, &k)) != kExitSuccess) return -1;
+  return static_cast<int>(k);
 }
 
 std::vector<std::size_t> ChosenControllersOrComplain(const Study& study, const std::string& name) {
@@ -134,6 +129,47 @@ CLI::Option* AddNumberOption(CLI::App* app, const std::string& name, double* val
 
 CLI::Option* AddThreadsOption(CLI::App* app, int* threads) {
   return AddIntegerOption(app, "--threads", threads, 1, 1024, "Worker threads (default: all cores)");
+}
+
+CLI::Option* AddSamplesOption(CLI::App* app, std::int64_t* samples, std::int64_t max, const std::string& help) {
+  return AddIntegerOption(app, "--samples", samples, std::int64_t{1}, max, help);
+}
+
+CLI::Option* AddSeedOption(CLI::App* app, std::optional<std::uint64_t>* seed) {
+  return AddIntegerOption<std::uint64_t>(
+      app, "--seed", [seed](std::uint64_t value) { *seed = value; }, 0, std::numeric_limits<std::uint64_t>::max(),
+      "Master seed, 0 to 2^64 - 1 (replaces monte_carlo.seed)");
+}
+
+void AddOverrideOptions(CLI::App* app, StudyOverrides* overrides) {
+  AddSamplesOption(app, &overrides->samples, std::int64_t{1} << 40, "Number of samples (replaces monte_carlo.samples)");
+  AddSeedOption(app, &overrides->seed);
+}
+
+void SetRunControl(RunControl* control, int threads, ProgressReporter* progress) {
+  control->threads = threads;
+  control->stop = StopOnSignals::flag();
+  control->progress = progress;
+}
+
+int MakeReportOrComplain(OutputFolder& folder, bool quiet) {
+  std::string error;
+  if (MakeReport(folder, ReportOptionsFor(quiet), &error)) return kExitSuccess;
+  std::cerr << "perch: " << error << "\n";
+  return kExitRuntimeFailure;
+}
+
+int FinishResults(OutputFolder& folder, const ResultsEnd& end) {
+  if (end.interrupted) {
+    std::cerr << "perch: INTERRUPTED: " << end.partial << " in " << folder.dir() << " (" << end.results_file
+              << " says \"complete\": false)\n";
+    return StopOnSignals::ExitCode();
+  }
+  if (end.report) {
+    if (const int code = MakeReportOrComplain(folder, end.quiet); code != kExitSuccess) return code;
+  }
+  if (!end.quiet) std::cout << "wrote " << folder.dir() << "/{" << end.written << "}\n";
+  return kExitSuccess;
 }
 
 StopOnSignals::StopOnSignals() {

@@ -8,6 +8,7 @@
 #include <functional>
 #include <iostream>
 #include <limits>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -17,6 +18,7 @@
 #include "cli/exit_codes.h"
 #include "engine/core/format.h"
 #include "engine/core/status.h"
+#include "engine/run_control.h"
 #include "engine/study_reader.h"
 #include "reports/output_folder.h"
 #include "reports/report_assets.h"
@@ -31,7 +33,7 @@ std::string DefaultOutputDir(const Study& study, const std::string& leaf = "");
 bool LoadStudyOrComplain(const std::string& config, Study* study, const StudyOverrides& overrides = {},
                          const std::string& prefix = "perch", std::ostream& err = std::cerr);
 
-// The index of controller `name` (empty: `fallback`), or -1 after printing why.
+// The index of controller `name` (empty: `fallback`), or -1 after printing why (Study::ControllerIndex).
 int FindControllerOrComplain(const Study& study, const std::string& name, int fallback = 0);
 
 // Every controller's index (empty `name`), or the one `name` names; empty after printing why not.
@@ -62,6 +64,21 @@ std::string PlanSummary(const Study& study);
 
 // The report's notices on stderr as "perch report: ...", unless quiet.
 ReportOptions ReportOptionsFor(bool quiet);
+// MakeReport into `folder` (index.html, figures/), printing why not: kExitSuccess or kExitRuntimeFailure.
+int MakeReportOrComplain(OutputFolder& folder, bool quiet);
+
+// The end every writing command shares once its results are written: an interrupted run says what
+// it kept and exits 130 or 143; a whole one draws the report (unless not asked) and lists what it
+// wrote (unless quiet).
+struct ResultsEnd {
+  bool interrupted = false;
+  std::string partial;       // "partial maps": "INTERRUPTED: partial maps in DIR (FILE says ...)"
+  std::string results_file;  // the file that says "complete": false (sweep.json)
+  bool report = false;       // MakeReport after a whole run
+  bool quiet = false;
+  std::string written;       // "sweep.json,sweep_cells.csv": printed as "wrote DIR/{...}"
+};
+int FinishResults(OutputFolder& folder, const ResultsEnd& end);
 
 // Numeric options, parsed as the study's YAML values are (engine/core/format.h): decimal only, the
 // whole text (`--samples 010` is ten, `1e4` is "expected an integer", `nan` is refused), then
@@ -104,6 +121,17 @@ CLI::Option* AddNumberOption(CLI::App* app, const std::string& name, double* val
 
 // --threads N, 1 <= N <= 1024 (0, the default, is every core).
 CLI::Option* AddThreadsOption(CLI::App* app, int* threads);
+// --samples N, 1 <= N <= max (perch mc and ablate: the study's monte_carlo.samples; perch rare: its
+// importance samples).
+CLI::Option* AddSamplesOption(CLI::App* app, std::int64_t* samples, std::int64_t max, const std::string& help);
+// --seed S, 0 <= S <= 2^64 - 1: the study's monte_carlo.seed.
+CLI::Option* AddSeedOption(CLI::App* app, std::optional<std::uint64_t>* seed);
+// --samples (up to 2^40) and --seed as the overrides of the study (engine/study_overrides.h).
+void AddOverrideOptions(CLI::App* app, StudyOverrides* overrides);
+
+// A run's control from its command line: --threads, the signal flag of StopOnSignals and the
+// progress bar (the block size stays the runner's own).
+void SetRunControl(RunControl* control, int threads, ProgressReporter* progress);
 // While alive, SIGINT and SIGTERM raise flag() instead of ending the process (a second one ends it
 // at once): mc, sweep and gate finish the current block, write what they have marked incomplete and
 // exit ExitCode(). One at a time.

@@ -110,7 +110,8 @@ int RunGate(const GateArguments& args, const std::string& engine_version, const 
     }
   }
   bool interrupted = false;
-  const Status recorded = RecordGateStudy(study, {args.threads, stop}, engine_version, &current, &interrupted);
+  const GateRunOptions options{{.threads = args.threads, .stop = stop}};
+  const Status recorded = RecordGateStudy(study, options, engine_version, &current, &interrupted);
   if (!recorded.ok()) return ReportStatus(recorded, "perch gate", err);
   if (interrupted) {
     err << "perch gate: interrupted; nothing compared or written\n";

@@ -1,6 +1,5 @@
 // perch: the command-line tool. Registers one subcommand per file (cli/commands.h); with none, runs
 // the embedded default study. Exit codes follow cli/exit_codes.h.
-#include <atomic>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -48,8 +47,7 @@ int Main(int argc, char** argv) {
                                     "replaced on every run; a folder given here must be empty)")
                          ->check(NonEmptyPath());
 
-  static std::atomic<bool> stop_requested{false};
-  const CliContext context{PERCH_VERSION, &stop_requested};
+  const CliContext context{PERCH_VERSION};
   CommandList commands;
   AddCasesCommand(app, context, &commands);
   AddSimulateCommand(app, context, &commands);

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string>
 
-#include "engine/batch.h"
+#include "engine/run_control.h"
 
 namespace perch {
 
@@ -18,9 +18,9 @@ class Progress : public ProgressReporter {
   void Update(std::uint64_t done) override;
   void Finish(std::uint64_t done) override;
   // Text shown after the counts until replaced (perch tune: the best value so far); empty: none.
-  void SetDetail(std::string detail) { detail_ = std::move(detail); }
+  void SetDetail(const std::string& detail) override { detail_ = detail; }
   // What is counted ("samples" unless set).
-  void SetUnit(std::string unit) { unit_ = std::move(unit); }
+  void SetUnit(const std::string& unit) override { unit_ = unit; }
 
  private:
   std::string Line(std::uint64_t done) const;

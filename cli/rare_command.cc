@@ -111,11 +111,10 @@ void AddRareCommand(CLI::App& app, const CliContext& /*context*/, CommandList* c
   command->add_option("config", args->config, "Study YAML file with monte_carlo.perturbations")->required();
   command->add_option("--controller", args->controller, "Controller name")->required();
   command->add_option("--criterion", args->options.criterion, "A criterion name, or `any` (default)");
-  AddIntegerOption(command, "--samples", &args->samples, std::int64_t{1}, std::int64_t{1} << 34,
-                   "Importance samples (default 2000)");
+  AddSamplesOption(command, &args->samples, std::int64_t{1} << 34, "Importance samples (default 2000)");
   AddIntegerOption(command, "--check-samples", &args->check_samples, std::int64_t{0}, std::int64_t{1} << 34,
                    "Plain Monte Carlo samples to run beside (default 0)");
-  AddThreadsOption(command, &args->options.threads);
+  AddThreadsOption(command, &args->options.control.threads);
   command->add_option("--out", args->out,
                       "Also write DIR/rare.json (estimate and proposal), DIR/records.csv (every importance draw; "
                       "`perch replay DIR --sample I` reruns draw I) and DIR/study.resolved.yaml")

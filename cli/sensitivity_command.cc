@@ -38,7 +38,7 @@ int RunSensitivity(const SensitivityArguments& args) {
   }
   SensitivityAnalysisOptions options;
   options.mc_samples = static_cast<std::uint64_t>(args.mc_samples);
-  options.threads = args.threads;
+  options.control.threads = args.threads;
   std::vector<SensitivityAnalysis> analyses;
   for (std::size_t k : controllers) {
     SensitivityAnalysis analysis;

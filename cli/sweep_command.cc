@@ -12,6 +12,7 @@
 #include "engine/study.h"
 #include "reports/records_csv.h"
 #include "reports/report_assets.h"
+#include "reports/run_info.h"
 #include "sweeps/sweep.h"
 
 namespace perch {
@@ -27,6 +28,20 @@ struct SweepArguments {
   int threads = 0;
 };
 
+RunInfo SweepRunInfo(const Study& study, const SweepResult& result) {
+  RunInfo info;
+  info.command = "perch sweep";
+  info.wall_seconds = result.wall_seconds;
+  info.threads = result.threads;
+  info.samples = result.samples;
+  info.samples_run_now = result.samples;
+  info.variants = study.controllers.size();
+  info.interrupted = result.interrupted;
+  if (result.seeded) info.sensitivity_seed_wall_seconds = result.seed.wall_seconds;  // included in wall_seconds
+  info.max_rss_bytes = MaxResidentBytes();
+  return info;
+}
+
 // The sweep's folder, checked, locked and (--force) cleared before anything runs.
 int OpenSweepFolder(const SweepArguments& args, const std::string& dir, OutputFolder* folder) {
   std::vector<std::string> writes = {"study.resolved.yaml", "records.csv", "records.schema.json", "sweep.json",
@@ -35,14 +50,10 @@ int OpenSweepFolder(const SweepArguments& args, const std::string& dir, OutputFo
   return OpenOutputFolderOrComplain(*folder, dir, "perch sweep", args.force, args.config, writes);
 }
 
-int RunSweepCommand(const SweepArguments& args, const CliContext& context) {
+int RunSweepCommand(const SweepArguments& args) {
   Study study;
   if (!LoadStudyOrComplain(args.config, &study)) return kExitBadInput;
-  if (!study.sweep.enabled()) {
-    std::cerr << "perch: invalid study: " << study.source
-              << ": the study has no sweep. Expected a `sweep:` section with `axes:`\n";
-    return kExitBadInput;
-  }
+  if (const int code = ReportStatus(RequireSweep(study)); code != kExitSuccess) return code;
   const std::string dir = args.out.empty() ? DefaultOutputDir(study, "sweep") : args.out;
   OutputFolder folder;
   if (const int code = OpenSweepFolder(args, dir, &folder); code != kExitSuccess) return code;
@@ -55,59 +66,38 @@ int RunSweepCommand(const SweepArguments& args, const CliContext& context) {
   if (!folder.Claim("records.csv", &error)) return ReportStatus(Status::Failure(error));
   SweepOptions options;
   options.adaptive = args.adaptive;
-  options.threads = args.threads;
   Progress progress(args.quiet);
-  options.progress = &progress;
+  SetRunControl(&options.control, args.threads, &progress);
   options.records_path = folder.Path("records.csv");
-  options.stop = StopOnSignals::flag();
-  (void)context;
   SweepResult result;
-  bool ok = false;
+  Status status;
   {
     StopOnSignals signals;  // SIGINT and SIGTERM: the sweep ends after its current block
-    ok = RunSweep(study, options, &result, &error);
+    status = RunSweep(study, options, &result);
   }
-  if (!ok) {
-    std::cerr << "perch: " << error << "\n";
-    return kExitRuntimeFailure;
-  }
+  if (!status.ok()) return ReportStatus(status);
   if (!result.seed_notice.empty()) std::cerr << "perch sweep: notice: " << result.seed_notice << "\n";
   for (std::size_t k = 0; result.seeded && k < study.controllers.size(); ++k) {
     if (result.seed.models[k]) continue;
     std::cerr << "perch sweep: " << study.controllers[k].name << ": no sensitivity seed (" << result.seed.notes[k]
               << "); it refined by the plain rule\n";
   }
-  nlohmann::json info = {{"wall_seconds", result.wall_seconds}, {"threads", result.threads},
-                         {"samples", result.samples}, {"runs", result.samples * study.controllers.size()},
-                         {"interrupted", result.interrupted}};
-  if (result.seeded) info["sensitivity_seed_wall_seconds"] = result.seed.wall_seconds;  // included in wall_seconds
   if (!WriteOrComplain(folder, "sweep.json", SweepJson(study, grid, options, result).dump(1) + "\n") ||
-      !WriteTableOrComplain(folder, "sweep_cells.csv", SuccessMapsCsv(grid, result.maps), SweepCellsSchema(grid)) ||
-      !WriteOrComplain(folder, "run_info.json", info.dump(2) + "\n")) {
+      !WriteTableOrComplain(folder, "sweep_cells.csv", SuccessMapsCsv(grid, result.maps), SweepCellsSchema(grid))) {
     return kExitRuntimeFailure;
   }
+  if (const int code = ReportStatus(WriteRunInfo(folder, SweepRunInfo(study, result))); code != kExitSuccess) {
+    return code;
+  }
   if (!args.quiet) std::cout << SweepSummaryText(study, grid, options, result);
-  if (result.interrupted) {
-    std::cerr << "perch: INTERRUPTED: partial maps in " << dir << " (sweep.json says \"complete\": false)\n";
-    return StopOnSignals::ExitCode();
-  }
-  if (!args.no_report) {
-    const ReportOptions report = ReportOptionsFor(args.quiet);
-    if (!MakeReport(folder, report, &error)) {
-      std::cerr << "perch: " << error << "\n";
-      return kExitRuntimeFailure;
-    }
-  }
-  if (!args.quiet) {
-    std::cout << "wrote " << dir << "/{sweep.json,sweep_cells.csv,records.csv,*.schema.json,study.resolved.yaml"
-              << (args.no_report ? "" : ",index.html,figures/") << "}\n";
-  }
-  return kExitSuccess;
+  return FinishResults(folder, {result.interrupted, "partial maps", "sweep.json", !args.no_report, args.quiet,
+                                std::string("sweep.json,sweep_cells.csv,records.csv,*.schema.json,study.resolved.yaml") +
+                                    (args.no_report ? "" : ",index.html,figures/")});
 }
 
 }  // namespace
 
-void AddSweepCommand(CLI::App& app, const CliContext& context, CommandList* commands) {
+void AddSweepCommand(CLI::App& app, const CliContext& /*context*/, CommandList* commands) {
   auto args = std::make_shared<SweepArguments>();
   CLI::App* sweep = app.add_subcommand(
       "sweep", "Sweep one or two perturbation targets over the grid of the study's `sweep:` section (each point one "
@@ -127,7 +117,7 @@ void AddSweepCommand(CLI::App& app, const CliContext& context, CommandList* comm
   AddThreadsOption(sweep, &args->threads);
   sweep->add_flag("--no-report", args->no_report, "Do not draw figures or write index.html");
   sweep->add_flag("--quiet", args->quiet, "No progress and no summary");
-  commands->Add(sweep, [args, context] { return RunSweepCommand(*args, context); });
+  commands->Add(sweep, [args] { return RunSweepCommand(*args); });
 }
 
 }  // namespace perch

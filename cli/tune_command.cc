@@ -44,26 +44,12 @@ std::vector<std::size_t> TunedControllersOrComplain(const Study& study, const st
   return indices;
 }
 
-// The progress line's detail: evaluations done and the best so far.
-std::string BestSoFar(const TuneResult& r) {
-  char text[160];
-  std::snprintf(text, sizeof(text), "best surrogate %.4f, training rate %.4f", r.evaluations[r.best].surrogate,
-                r.TrainingRate(r.best));
-  return text;
-}
-
 // Tunes and validates each controller; false on an error (printed). *interrupted when stopped.
 bool TuneAll(const Study& study, const std::vector<std::size_t>& indices, const TuneArguments& args,
              std::vector<TuneResult>* results, bool* interrupted) {
   Progress progress(args.quiet);
   TunerOptions options;
-  options.threads = args.threads;
-  options.stop = StopOnSignals::flag();
-  options.on_evaluation = [&](const TuneResult& r) {
-    progress.SetDetail(BestSoFar(r));
-    progress.Update(r.evaluations.size());
-  };
-  options.on_validation = [&](std::uint64_t done, std::uint64_t) { progress.Update(done); };
+  SetRunControl(&options.control, args.threads, &progress);
   StopOnSignals signals;  // SIGINT and SIGTERM: keep the best point so far, complete: false
   for (const std::size_t index : indices) {
     TuneResult result;
@@ -89,7 +75,7 @@ bool TuneAll(const Study& study, const std::vector<std::size_t>& indices, const 
     progress.Start("held-out " + study.controllers[index].name,
                    2 * static_cast<std::uint64_t>(study.tune.validation_samples));
     if (!ValidateTuned(study, options, &results->back(), &error)) {
-      if (options.stop->load()) {
+      if (options.control.stopped()) {
         *interrupted = true;
         return true;
       }
@@ -150,22 +136,9 @@ int RunTuneCommand(const TuneArguments& args) {
     if (const int code = WriteTuneOutputs(study, results, args, folder); code != kExitSuccess) return code;
   }
   if (!args.quiet) std::cout << TuneSummaryText(study, results);
-  if (interrupted) {
-    std::cerr << "perch: INTERRUPTED: the best point so far in " << dir << " (tune.json says \"complete\": false)\n";
-    return StopOnSignals::ExitCode();
-  }
-  if (!args.no_report) {
-    std::string error;
-    if (!MakeReport(folder, ReportOptionsFor(args.quiet), &error)) {
-      std::cerr << "perch: " << error << "\n";
-      return kExitRuntimeFailure;
-    }
-  }
-  if (!args.quiet) {
-    std::cout << "wrote " << dir << "/{tuned.yaml,tune.json,study.resolved.yaml" << (args.no_report ? "" : ",index.html,figures/")
-              << "}\n";
-  }
-  return kExitSuccess;
+  return FinishResults(folder, {interrupted, "the best point so far", "tune.json", !args.no_report, args.quiet,
+                                std::string("tuned.yaml,tune.json,study.resolved.yaml") +
+                                    (args.no_report ? "" : ",index.html,figures/")});
 }
 
 }  // namespace

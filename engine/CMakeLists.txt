@@ -13,6 +13,7 @@ add_library(perch_engine STATIC
   fixed_vector.cc
   study.cc
   study_reader.cc
+  study_overrides.cc
   gate_spec.cc
   tune_spec.cc
   run.cc

@@ -18,9 +18,9 @@ BatchReport RunBatch(const Study& study, const std::function<Perturbation(std::u
                      const BatchOptions& options, BatchSink* sink) {
   const auto started = std::chrono::steady_clock::now();
   BatchReport report;
-  report.threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+  report.threads = options.control.threads > 0 ? options.control.threads : tbb::info::default_concurrency();
   const std::size_t variants = study.controllers.size();
-  const std::uint64_t block = std::max<std::uint64_t>(1, options.block_size);
+  const std::uint64_t block = std::max<std::uint64_t>(1, options.control.block_size);
 
   tbb::task_arena arena(report.threads);
   tbb::enumerable_thread_specific<std::unique_ptr<Simulator>> simulators(
@@ -29,7 +29,7 @@ BatchReport RunBatch(const Study& study, const std::function<Perturbation(std::u
   std::vector<RunResult> results;
 
   for (std::uint64_t begin = 0; begin < options.sample_count; begin += block) {
-    if (options.stop != nullptr && options.stop->load()) {
+    if (options.control.stopped()) {
       report.interrupted = true;
       break;
     }
@@ -58,6 +58,7 @@ BatchReport RunBatch(const Study& study, const std::function<Perturbation(std::u
       report.sink_failed = true;
       break;
     }
+    if (options.control.progress != nullptr) options.control.progress->Update(options.first_sample + end);
     if (verdict == SinkVerdict::kStop) {
       report.stopped_by_sink = true;
       break;

@@ -5,7 +5,6 @@
 // block size or completion order. A failed run is an outcome in its record; it never stops the batch.
 #pragma once
 
-#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <span>
@@ -13,25 +12,17 @@
 #include <vector>
 
 #include "engine/run.h"
+#include "engine/run_control.h"
 #include "engine/study.h"
 
 namespace perch {
 
-// Where a long run says how far it is, on the calling thread (cli/progress.h draws it on stderr).
-class ProgressReporter {
- public:
-  virtual ~ProgressReporter() = default;
-  virtual void Start(const std::string& label, std::uint64_t total) = 0;
-  virtual void Update(std::uint64_t done) = 0;
-  virtual void Finish(std::uint64_t done) = 0;
-};
-
 struct BatchOptions {
   std::uint64_t first_sample = 0;
   std::uint64_t sample_count = 0;
-  int threads = 0;                   // 0: all cores
-  std::uint64_t block_size = 1024;   // samples per block handed to the sink
-  const std::atomic<bool>* stop = nullptr;  // when set (SIGINT), the batch ends after the current block
+  // Threads, samples per block handed to the sink, the stop flag (the batch ends after the current
+  // block) and the progress, updated after every block the sink took with one past its last sample.
+  RunControl control;
   // The run index of sample i (RunOne's `run_index`, which selects a discrete flight computer's
   // sensor noise); null: i itself. A sweep numbers its runs by grid point (sweeps/grid.h).
   std::function<std::uint64_t(std::uint64_t)> run_index;
@@ -52,7 +43,7 @@ class BatchSink {
 
 struct BatchReport {
   std::uint64_t samples_done = 0;  // contiguous from first_sample
-  bool interrupted = false;        // stopped by options.stop
+  bool interrupted = false;        // stopped by options.control.stop
   bool stopped_by_sink = false;
   bool sink_failed = false;
   double wall_seconds = 0.0;

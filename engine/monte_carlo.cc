@@ -12,7 +12,7 @@ namespace {
 // the summary and decides whether --until-halfwidth is reached.
 class BlockWriter {
  public:
-  BlockWriter(const Study& study, McRecordSink* sink, McSummary* summary, const McProgress& progress,
+  BlockWriter(const Study& study, McRecordSink* sink, McSummary* summary, ProgressReporter* progress,
               double halfwidth, std::uint64_t next_sample)
       : study_(study), sink_(sink), summary_(summary), progress_(progress), halfwidth_(halfwidth),
         next_(next_sample) {}
@@ -22,7 +22,7 @@ class BlockWriter {
     if (!sink_->Store(first, samples, bytes, results, &error_)) return SinkVerdict::kFailed;
     summary_->Add(results);
     next_ = first + samples;
-    if (progress_) progress_(next_);
+    if (progress_ != nullptr) progress_->Update(next_);
     return Narrow() ? SinkVerdict::kStop : SinkVerdict::kContinue;
   }
   bool Narrow() const {
@@ -40,7 +40,7 @@ class BlockWriter {
   const Study& study_;
   McRecordSink* sink_;
   McSummary* summary_;
-  const McProgress& progress_;
+  ProgressReporter* progress_;
   double halfwidth_;
   std::uint64_t next_;
   std::string error_;
@@ -230,26 +230,25 @@ Status ResolveMcRange(const Study& study, const McOptions& options, McRange* ran
 }
 
 McRunReport RunMonteCarlo(const Study& study, const McOptions& options, const McRange& range, std::uint64_t start,
-                          const SampleSource& draw, McRecordSink* sink, McSummary* summary,
-                          const McProgress& progress) {
+                          const SampleSource& draw, McRecordSink* sink, McSummary* summary) {
   McRanks single(false);  // a single rank, used when the caller gave none
   McRanks& ranks = options.ranks != nullptr ? *options.ranks : single;
   const bool root = ranks.rank() == 0;
-  BlockWriter writer(study, sink, summary, progress, options.until_halfwidth, start);
+  BlockWriter writer(study, sink, summary, options.control.progress, options.until_halfwidth, start);
   BatchOptions batch;
-  batch.threads = options.threads;
-  batch.block_size = std::max<std::uint64_t>(1, options.block_size);
+  batch.control.threads = options.control.threads;
+  batch.control.block_size = std::max<std::uint64_t>(1, options.control.block_size);
   BatchReport report;
   if (root && writer.Narrow()) {
     report.stopped_by_sink = true;
   } else if (ranks.size() == 1) {
     batch.first_sample = start;
     batch.sample_count = range.end - start;
-    batch.stop = options.stop;
+    batch.control.stop = options.control.stop;
     LocalSink local(&writer);
     report = RunBatch(study, draw, batch, &local);
   } else {
-    const BlockPlan plan{start, range.end, batch.block_size, ranks.size()};
+    const BlockPlan plan{start, range.end, batch.control.block_size, ranks.size()};
     report = RunOverRanks(study, draw, plan, ranks, batch, &writer, sink);
   }
   McRunReport result;
@@ -261,6 +260,41 @@ McRunReport RunMonteCarlo(const Study& study, const McOptions& options, const Mc
   result.wall_seconds = report.wall_seconds;
   result.threads = report.threads;
   return result;
+}
+
+Status RunMonteCarloStudy(const Study& study, const McOptions& options, McStore* store, McSummary* summary,
+                          McStudyRun* run) {
+  McRanks single(false);
+  McRanks& ranks = options.ranks != nullptr ? *options.ranks : single;
+  McOptions ranked = options;
+  ranked.ranks = &ranks;
+  run->root = ranks.rank() == 0;
+  if (Status s = ResolveMcRange(study, ranked, &run->range); !s.ok()) return s;
+  SampleSource draw;
+  std::vector<PerturbationTarget> columns;
+  std::string error;
+  if (!MakeSampleSource(study, run->range.samples, &draw, &columns, &error)) {
+    return Status::BadInput("invalid study: " + error);
+  }
+  // Rank 0 opens the store (fresh, forced or resumed) and tells the others where to start.
+  Status status;
+  std::uint64_t shared[2] = {0, run->range.first};
+  if (run->root) {
+    status = store->Open(run->range, columns, summary, &shared[1]);
+    shared[0] = static_cast<std::uint64_t>(status.code);
+  }
+  ranks.Broadcast(shared, 2);
+  run->start = shared[1];
+  if (!run->root) status.code = static_cast<StatusCode>(shared[0]);
+  if (!status.ok()) return status;
+  ProgressReporter* progress = run->root ? options.control.progress : nullptr;  // rank 0 alone says how far
+  ranked.control.progress = progress;
+  if (progress != nullptr) progress->Start("perch mc " + study.name, run->range.end);
+  run->report = RunMonteCarlo(study, ranked, run->range, run->start, draw, store, summary);
+  if (!run->root) return Status::Ok();  // rank 0 stores and closes
+  if (progress != nullptr) progress->Finish(run->report.done);
+  if (run->report.failed) return Status::Failure(run->report.error);
+  return store->Close(summary);
 }
 
 }  // namespace perch

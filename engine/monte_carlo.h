@@ -7,7 +7,6 @@
 // files and prints nothing: reports/run_folder.h is the sink of `perch mc`, cli/ the caller.
 #pragma once
 
-#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <span>
@@ -17,6 +16,7 @@
 #include "engine/batch.h"
 #include "engine/core/status.h"
 #include "engine/mc_summary.h"
+#include "engine/run_control.h"
 #include "engine/study.h"
 
 namespace perch {
@@ -26,11 +26,11 @@ class McRanks;
 using SampleSource = std::function<Perturbation(std::uint64_t)>;
 
 struct McOptions {
-  int threads = 0;                       // 0: all cores
+  // Threads, samples per block (and per stored chunk), the stop flag (stop after the current block)
+  // and the progress, updated on rank 0 after every stored block with one past its last sample.
+  RunControl control;
   double until_halfwidth = 0.0;          // > 0: add samples until every variant's Wilson half-width <= this
   std::uint64_t max_samples = 10000000;  // the cap for until_halfwidth
-  std::uint64_t block_size = 1024;       // samples per block and per stored chunk
-  const std::atomic<bool>* stop = nullptr;  // set (SIGINT): stop after the current block
   int shard_index = 0;                   // 1-based shard of `--shard K/N`; 0: the whole study
   int shard_count = 0;
   McRanks* ranks = nullptr;              // MPI ranks; null: this process alone
@@ -77,12 +77,9 @@ class McRecordSink {
                      std::span<const RunResult> results, std::string* error) = 0;
 };
 
-// Called on rank 0 after every stored block with one past the last sample stored.
-using McProgress = std::function<void(std::uint64_t next_sample)>;
-
 struct McRunReport {
   std::uint64_t done = 0;           // one past the last sample stored (absolute index)
-  bool interrupted = false;         // stopped by options.stop
+  bool interrupted = false;         // stopped by options.control.stop
   bool stopped_by_halfwidth = false;
   bool failed = false;              // the sink refused a block (error says why); rank 0 only
   std::string error;
@@ -90,11 +87,38 @@ struct McRunReport {
   int threads = 0;
 };
 
+// A record sink that also knows what a run already holds and how it ends: the run folder of
+// `perch mc` (reports/run_folder.h) or the Python module's memory. Open and Close run on rank 0 only.
+class McStore : public McRecordSink {
+ public:
+  // Before the run, once its range and columns are known: a fresh start (*start = range.first) or
+  // a resume (*start past it, *summary holding the samples before *start).
+  virtual Status Open(const McRange& range, const std::vector<PerturbationTarget>& columns, McSummary* summary,
+                      std::uint64_t* start) = 0;
+  // After the run: the records closed and the contact envelopes of *summary set.
+  virtual Status Close(McSummary* summary) = 0;
+};
+
+// What RunMonteCarloStudy ran.
+struct McStudyRun {
+  McRange range;
+  std::uint64_t start = 0;  // the first sample this call ran (past range.first when resumed)
+  McRunReport report;
+  bool root = true;         // rank 0: it stored the blocks and holds the whole summary
+};
+
+// The Monte Carlo run of a study into a store: the range of the options, the study's sample source,
+// the store opened on rank 0 (its start shared with every rank), the run, and the store closed on
+// rank 0. Bad options or a study with nothing to sample are bad input; a store that refuses a block
+// or cannot close is a failure (the message is rank 0's; the other ranks return its code only). An
+// interrupted run is ok, with run->report.interrupted set.
+Status RunMonteCarloStudy(const Study& study, const McOptions& options, McStore* store, McSummary* summary,
+                          McStudyRun* run);
+
 // Runs samples [start, range.end) (start > range.first when resuming) through every controller,
 // adding each block to *summary and storing it in *sink on rank 0. `summary` may already hold the
 // samples before `start`; when they reach until_halfwidth nothing is run.
 McRunReport RunMonteCarlo(const Study& study, const McOptions& options, const McRange& range, std::uint64_t start,
-                          const SampleSource& draw, McRecordSink* sink, McSummary* summary,
-                          const McProgress& progress = {});
+                          const SampleSource& draw, McRecordSink* sink, McSummary* summary);
 
 }  // namespace perch

@@ -176,7 +176,7 @@ bool EstimateRareFailure(const Study& study, std::size_t controller_index, const
   const ImportanceDesign design(study.monte_carlo, shifts, options.nominal_fraction, study.monte_carlo.seed);
 
   BatchOptions batch;
-  batch.threads = options.threads;
+  batch.control.threads = options.control.threads;
   batch.sample_count = options.samples;
   FailureSink sink(criterion, &design, &options);
   RunBatch(single, [&design](std::uint64_t i) { double w; return design.Draw(i, &w); }, batch, &sink);

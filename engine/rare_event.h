@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "engine/run.h"
+#include "engine/run_control.h"
 #include "engine/study.h"
 #include "engine/sampling/importance_sampling.h"
 
@@ -22,7 +23,7 @@ struct RareOptions {
   std::uint64_t check_samples = 0;  // plain Monte Carlo samples for a side-by-side check (0: none)
   double max_beta = 6.0;            // how far (in standard-normal units) the design-point search goes
   double nominal_fraction = 0.2;    // the mixture's nominal share (bounds every weight by 1 / it)
-  int threads = 0;
+  RunControl control;               // threads (the stop flag and progress are not read yet)
   // Called with every finished block of importance draws, in index order (e.g. records.csv).
   std::function<void(std::uint64_t first, std::span<const Perturbation>, std::span<const RunResult>)> on_block;
 };

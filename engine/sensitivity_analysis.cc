@@ -81,7 +81,7 @@ Status MonteCarloEnvelope(const Study& study, std::size_t controller_index, cons
   ContactCollector collector;
   BatchOptions batch;
   batch.sample_count = n;
-  batch.threads = options.threads;
+  batch.control.threads = options.control.threads;
   RunBatch(single, draw, batch, &collector);
   const double probabilities[] = {0.05, 0.95};
   for (std::size_t i = 0; i < kContactQuantityCount; ++i) {

@@ -12,6 +12,7 @@
 
 #include "engine/contact_quantities.h"
 #include "engine/core/status.h"
+#include "engine/run_control.h"
 #include "engine/sensitivity.h"
 #include "engine/study.h"
 #include "engine/success.h"
@@ -20,7 +21,7 @@ namespace perch {
 
 struct SensitivityAnalysisOptions {
   std::uint64_t mc_samples = 2000;  // Monte Carlo samples for the comparison, capped at the study's; 0: none
-  int threads = 0;                  // 0: all cores
+  RunControl control;               // threads (the stop flag and progress are not read yet)
 };
 
 // One contact quantity: mean, standard deviation and the 5 % and 95 % quantiles, linearised

@@ -9,6 +9,17 @@ int Study::FindController(const std::string& controller_name) const {
   return -1;
 }
 
+Status Study::ControllerIndex(const std::string& what, const std::string& name, std::size_t* index) const {
+  const int k = FindController(name);
+  if (k >= 0) {
+    *index = static_cast<std::size_t>(k);
+    return Status::Ok();
+  }
+  std::string names;
+  for (const ControllerSpec& c : controllers) names += (names.empty() ? "" : ", ") + c.name;
+  return Status::BadInput(what + " " + name + ": no such controller in " + source + ". Expected one of: " + names);
+}
+
 ClosedLoop MakeClosedLoop(const Study& study, std::size_t controller_index, const Perturbation& perturbation,
                           std::uint64_t run_index) {
   return MakeClosedLoop(study, study.controllers.at(controller_index), perturbation, run_index);

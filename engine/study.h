@@ -15,6 +15,7 @@
 #include "engine/ablation_spec.h"
 #include "engine/gate_spec.h"
 #include "engine/core/perturbation.h"
+#include "engine/core/status.h"
 #include "engine/core/plan.h"
 #include "engine/simulator.h"
 #include "engine/success.h"
@@ -75,6 +76,9 @@ struct Study {
 
   // Index of the controller named `name`, or -1.
   int FindController(const std::string& name) const;
+  // The same for a name the user gave (`what`: the option or key that gave it, "--controller"):
+  // bad input naming the study's controllers when it has none of that name.
+  Status ControllerIndex(const std::string& what, const std::string& name, std::size_t* index) const;
 };
 
 // The closed loop and initial state of one run of the study. `run_index` (the sample index of a

@@ -19,12 +19,14 @@
 #include <vector>
 
 #include "engine/contact_quantities.h"
-#include "engine/core/hash.h"
 #include "engine/monte_carlo.h"
 #include "engine/run.h"
+#include "engine/study_overrides.h"
 #include "engine/study_reader.h"
 #include "reports/case_report.h"
 #include "reports/records_csv.h"
+#include "reports/run_folder.h"
+#include "reports/run_info.h"
 #include "reports/summary_report.h"
 #include "reports/trace_csv.h"
 #include "sweeps/replay_source.h"
@@ -169,53 +171,66 @@ py::dict CsvColumns(const TableSchema& schema, const std::string& csv) {
 
 // ---- The study ----
 
-// A loaded study with what it was loaded from, so that run_mc can load it again with other overrides.
+// A loaded study (perch.Study); run_mc applies its samples= and seed= to a copy, in memory.
 struct PyStudy {
   Study study;
-  std::string path;
-  StudyOverrides overrides;
 };
 
-StudyOverrides MakeOverrides(std::optional<std::int64_t> samples, std::optional<std::uint64_t> seed,
-                             const StudyOverrides& base) {
-  StudyOverrides o = base;
+// samples= and seed= as the study's overrides; the CLI's --samples range (1 ... 2^40): the reader
+// checks the study key, this the override.
+StudyOverrides MakeOverrides(std::optional<std::int64_t> samples, std::optional<std::uint64_t> seed) {
+  if (samples && (*samples < 1 || *samples > (std::int64_t{1} << 40))) {
+    Raise(g_study_error, "samples = " + std::to_string(*samples) + ". Violated constraint: 1 <= samples <= 2^40");
+  }
+  StudyOverrides o;
   if (samples) o.samples = *samples;
-  if (seed) o.seed = *seed;
+  o.seed = seed;
   return o;
+}
+
+void RequireSamplesApply(const Study& study, const StudyOverrides& overrides) {
+  if (overrides.samples >= 0 && !study.has_monte_carlo_perturbations()) {
+    Raise(g_study_error, "samples: the study has no monte_carlo.perturbations; its " +
+                             std::to_string(study.cases.size()) + " cases are the samples");
+  }
 }
 
 std::shared_ptr<PyStudy> LoadStudy(const std::string& path, std::optional<std::int64_t> samples,
                                    std::optional<std::uint64_t> seed) {
-  // The CLI's --samples range (1 ... 2^40): the reader checks the study key, this the override.
-  if (samples && (*samples < 1 || *samples > (std::int64_t{1} << 40))) {
-    Raise(g_study_error, "samples = " + std::to_string(*samples) + ". Violated constraint: 1 <= samples <= 2^40");
-  }
+  const StudyOverrides overrides = MakeOverrides(samples, seed);
   auto loaded = std::make_shared<PyStudy>();
-  loaded->path = path;
-  loaded->overrides = MakeOverrides(samples, seed, {});
   std::string error;
   bool ok = false;
   {
     py::gil_scoped_release release;
-    ok = LoadStudyFromFile(path, &loaded->study, &error, loaded->overrides);
+    ok = LoadStudyFromFile(path, &loaded->study, &error, overrides);
   }
   if (!ok) Raise(g_study_error, "invalid study: " + error);
-  if (samples && !loaded->study.has_monte_carlo_perturbations()) {
-    Raise(g_study_error, "samples: the study has no monte_carlo.perturbations; its " +
-                             std::to_string(loaded->study.cases.size()) + " cases are the samples");
-  }
+  RequireSamplesApply(loaded->study, overrides);
   return loaded;
 }
 
 // ---- Monte Carlo ----
 
-// The sink of a run in memory: the record rows as FormatRecordRows writes them (records.csv),
+// The store of a run in memory: the record rows as FormatRecordRows writes them (records.csv),
 // parsed into columns block by block, and each variant's contact values for the exact envelopes.
-class MemorySink : public McRecordSink {
+class MemoryStore : public McStore {
  public:
-  MemorySink(const Study& study, const std::vector<PerturbationTarget>& columns)
-      : layout_(MakeRecordsLayout(study, columns)), table_(RecordsSchema(columns)),
-        streams_(study.controllers.size() * kContactQuantityCount) {}
+  explicit MemoryStore(const Study& study) : study_(study) {}
+
+  Status Open(const McRange& range, const std::vector<PerturbationTarget>& columns, McSummary*,
+              std::uint64_t* start) override {
+    layout_ = MakeRecordsLayout(study_, columns);
+    table_ = std::make_unique<ColumnTable>(RecordsSchema(columns));
+    streams_.assign(study_.controllers.size() * kContactQuantityCount, {});
+    *start = range.first;
+    return Status::Ok();
+  }
+  Status Close(McSummary* summary) override {
+    std::string error;
+    if (!summary->SetContactEnvelopes(Scan(), &error)) return Status::Failure("the contact envelope: " + error);
+    return Status::Ok();
+  }
 
   void Encode(std::uint64_t first, std::span<const Perturbation> perturbations, std::span<const RunResult> results,
               std::string* bytes) override {
@@ -233,7 +248,7 @@ class MemorySink : public McRecordSink {
       const ContactValues values = ContactQuantities(results[i].outcome);
       for (std::size_t q = 0; q < kContactQuantityCount; ++q) streams_[ContactStream(i % variants, q)].push_back(values[q]);
     }
-    return table_.AppendRows(bytes, error);
+    return table_->AppendRows(bytes, error);
   }
 
   // The scan McSummary::SetContactEnvelopes reads: every stream once, from memory.
@@ -243,11 +258,12 @@ class MemorySink : public McRecordSink {
       return true;
     };
   }
-  ColumnTable& table() { return table_; }
+  ColumnTable& table() { return *table_; }
 
  private:
+  const Study& study_;
   RecordsLayout layout_;
-  ColumnTable table_;
+  std::unique_ptr<ColumnTable> table_;  // once Open knows the columns
   std::vector<std::vector<double>> streams_;
 };
 
@@ -255,79 +271,83 @@ py::object JsonToPython(const nlohmann::json& value) {
   return py::module_::import("json").attr("loads")(value.dump());
 }
 
-// perch mc without its folder: (records dict, summary dict, samples done, interrupted, run info).
-py::tuple RunMc(const PyStudy& given, std::optional<std::int64_t> samples, std::optional<std::uint64_t> seed,
-                int threads, const py::object& progress, std::uint64_t block_size) {
-  std::shared_ptr<PyStudy> reloaded;
-  if (samples || seed) {
-    const StudyOverrides o = MakeOverrides(samples, seed, given.overrides);
-    reloaded = LoadStudy(given.path, o.samples >= 0 ? std::optional<std::int64_t>(o.samples) : std::nullopt, o.seed);
-  }
-  const Study& study = reloaded ? reloaded->study : given.study;
-  McOptions options;
-  options.threads = threads;
-  options.block_size = block_size;
-  std::atomic<bool> stop{false};
-  options.stop = &stop;
-  McRange range;
-  if (Status s = ResolveMcRange(study, options, &range); !s.ok()) RaiseStatus(s);
-  SampleSource draw;
-  std::vector<PerturbationTarget> columns;
-  std::string error;
-  if (!MakeSampleSource(study, range.samples, &draw, &columns, &error)) Raise(g_study_error, "invalid study: " + error);
-  MemorySink sink(study, columns);
-  McSummary summary(study);
-  // After each block, on this thread: the GIL back for Python's signal check (Ctrl-C lowers no
-  // flag of ours: Python's handler only marks the signal) and the progress callable.
-  // A Ctrl-C met in the last block still raises perch.Interrupted (with every sample in .partial).
-  bool python_error = false;
-  bool signalled = false;
-  const McProgress report_progress = [&](std::uint64_t next) {
-    if (python_error) return;  // its exception is pending until the run ends
+// Between blocks, on the run's thread: the GIL back for Python's signal check (Ctrl-C lowers no
+// flag of ours: Python's handler only marks the signal) and the progress callable. A Ctrl-C met in
+// the last block still raises perch.Interrupted (with every sample in .partial).
+class PythonProgress : public ProgressReporter {
+ public:
+  PythonProgress(const py::object& callable, std::atomic<bool>* stop) : callable_(callable), stop_(stop) {}
+  void Start(const std::string&, std::uint64_t total) override { total_ = total; }
+  void Finish(std::uint64_t) override {}
+  void Update(std::uint64_t next) override {
+    if (python_error_) return;  // its exception is pending until the run ends
     py::gil_scoped_acquire acquire;
     if (PyErr_CheckSignals() != 0) {
       if (!PyErr_ExceptionMatches(PyExc_KeyboardInterrupt)) {
-        python_error = stop = true;  // a handler of the user's raised something else: re-raised after the run
+        python_error_ = *stop_ = true;  // a handler of the user's raised something else: re-raised after the run
         return;
       }
       PyErr_Clear();  // raised again by perch/__init__.py as perch.Interrupted, with the partial result
-      signalled = stop = true;
+      signalled_ = *stop_ = true;
       return;
     }
-    if (!progress.is_none()) {
-      try {
-        progress(next - range.first, range.end - range.first);
-      } catch (py::error_already_set& e) {
-        if (e.matches(PyExc_KeyboardInterrupt)) {
-          signalled = stop = true;  // Ctrl-C inside the progress callable
-        } else {
-          e.restore();  // re-raised after the run
-          python_error = stop = true;
-        }
+    if (callable_.is_none()) return;
+    try {
+      callable_(next, total_);  // a run_mc has no shard: its samples start at 0
+    } catch (py::error_already_set& e) {
+      if (e.matches(PyExc_KeyboardInterrupt)) {
+        signalled_ = *stop_ = true;  // Ctrl-C inside the progress callable
+      } else {
+        e.restore();  // re-raised after the run
+        python_error_ = *stop_ = true;
       }
     }
-  };
-  McRunReport report;
+  }
+  bool python_error() const { return python_error_; }
+  bool signalled() const { return signalled_; }
+
+ private:
+  const py::object& callable_;
+  std::atomic<bool>* stop_;
+  std::uint64_t total_ = 0;
+  bool python_error_ = false;
+  bool signalled_ = false;
+};
+
+// perch mc without its folder: (records dict, summary dict, samples done, interrupted, run info).
+py::tuple RunMc(const PyStudy& given, std::optional<std::int64_t> samples, std::optional<std::uint64_t> seed,
+                int threads, const py::object& progress, std::uint64_t block_size) {
+  Study study = given.study;
+  const StudyOverrides overrides = MakeOverrides(samples, seed);
+  RequireSamplesApply(study, overrides);
+  if (Status s = ApplyOverrides(overrides, &study); !s.ok()) RaiseStatus(s);
+  std::atomic<bool> stop{false};
+  PythonProgress reporter(progress, &stop);
+  McOptions options;
+  options.control = {.threads = threads, .block_size = block_size, .stop = &stop, .progress = &reporter};
+  MemoryStore store(study);
+  McSummary summary(study);
+  McStudyRun run;
+  Status status;
   {
     py::gil_scoped_release release;
-    report = RunMonteCarlo(study, options, range, range.first, draw, &sink, &summary, report_progress);
+    status = RunMonteCarloStudy(study, options, &store, &summary, &run);
   }
-  if (python_error) throw py::error_already_set();
-  if (report.failed) Raise(g_run_error, report.error);
-  if (!summary.SetContactEnvelopes(sink.Scan(), &error)) Raise(g_run_error, "the contact envelope: " + error);
-  SummaryProvenance provenance;
-  provenance.config_hash = ConfigHash(study.resolved_yaml);
-  provenance.engine_version = PERCH_VERSION;
-  provenance.seed = study.monte_carlo.seed;
-  provenance.sampler = range.cases_only ? "cases" : ToString(study.monte_carlo.sampler);
-  provenance.samples_requested = range.samples;
-  provenance.complete = !report.interrupted;
-  const nlohmann::json info = {{"wall_seconds", report.wall_seconds},
-                               {"threads", report.threads},
-                               {"samples", report.done - range.first},
-                               {"interrupted", report.interrupted}};
-  return py::make_tuple(sink.table().ToDict(), JsonToPython(SummaryJson(summary, provenance)),
-                        report.done - range.first, report.interrupted || signalled, JsonToPython(info));
+  if (reporter.python_error()) throw py::error_already_set();
+  if (!status.ok()) RaiseStatus(status);
+  const McRange& range = run.range;
+  RunInfo info;
+  info.command = "perch.run_mc";
+  info.wall_seconds = run.report.wall_seconds;
+  info.threads = run.report.threads;
+  info.samples = run.report.done - range.first;
+  info.samples_run_now = info.samples;
+  info.variants = study.controllers.size();
+  info.interrupted = run.report.interrupted;
+  info.max_rss_bytes = MaxResidentBytes();
+  const SummaryProvenance provenance = McProvenance(study, range, !run.report.interrupted, PERCH_VERSION);
+  return py::make_tuple(store.table().ToDict(), JsonToPython(SummaryJson(summary, provenance)), info.samples,
+                        run.report.interrupted || reporter.signalled(), JsonToPython(info.ToJson()));
 }
 
 // ---- Cases, one simulation, a replay ----
@@ -381,14 +401,11 @@ TracedRun RunTraced(const Study& study, std::size_t controller, const Perturbati
 }
 
 std::size_t ControllerIndex(const Study& study, const std::optional<std::string>& name) {
-  if (!name) return 0;
-  const int k = study.FindController(*name);
-  if (k < 0) {
-    std::string names;
-    for (const ControllerSpec& c : study.controllers) names += (names.empty() ? "" : ", ") + c.name;
-    Raise(g_study_error, "controller " + *name + ": no such controller in " + study.source + ". Expected one of: " + names);
+  std::size_t k = 0;
+  if (name) {
+    if (Status s = study.ControllerIndex("controller", *name, &k); !s.ok()) RaiseStatus(s);
   }
-  return static_cast<std::size_t>(k);
+  return k;
 }
 
 // perch simulate: (trace, outcome, case name, controller name).

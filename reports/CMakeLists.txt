@@ -10,6 +10,7 @@ add_library(perch_reports STATIC
   records_checkpoint.cc
   summary_report.cc
   run_folder.cc
+  run_info.cc
   contact_spill.cc
   shard_info.cc
   json_fields.cc

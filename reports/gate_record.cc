@@ -119,8 +119,8 @@ Status RecordGateStudy(const Study& study, const GateRunOptions& options, const 
   GateSink sink(study.controllers.size(), samples);
   BatchOptions batch;
   batch.sample_count = samples;
-  batch.threads = options.threads;
-  batch.stop = options.stop;
+  batch.control.threads = options.control.threads;
+  batch.control.stop = options.control.stop;
   const BatchReport report = RunBatch(study, draw, batch, &sink);
   if (report.interrupted || report.samples_done != samples) {
     *interrupted = true;

@@ -3,18 +3,17 @@
 // stores it: counts, per-sample outcomes and the contact-envelope quantiles.
 #pragma once
 
-#include <atomic>
 #include <string>
 
 #include "engine/core/status.h"
+#include "engine/run_control.h"
 #include "engine/study.h"
 #include "reports/baseline.h"
 
 namespace perch {
 
 struct GateRunOptions {
-  int threads = 0;                          // 0: all cores
-  const std::atomic<bool>* stop = nullptr;  // set (SIGINT): stop after the current block
+  RunControl control;  // threads and the stop flag (stop after the current block); no progress
 };
 
 // The record of a study before it runs: identity and variant names, enough to check a baseline.
@@ -23,7 +22,7 @@ Status GateRecordSkeleton(const Study& study, const std::string& engine_version,
 
 // Every sample through every variant, recorded as the gate compares it: counts, per-sample
 // outcomes, and the envelope quantiles the baseline keeps plus those `study.gate` asks for. Ok with
-// *interrupted set (and the record partial) when stopped by options.stop.
+// *interrupted set (and the record partial) when stopped by options.control.stop.
 Status RecordGateStudy(const Study& study, const GateRunOptions& options, const std::string& engine_version,
                        GateRecord* record, bool* interrupted);
 

@@ -1,6 +1,7 @@
 #include "reports/mc_merge.h"
 
 #include <algorithm>
+#include <chrono>
 
 #include <nlohmann/json.hpp>
 
@@ -12,6 +13,7 @@
 #include "reports/records_checkpoint.h"
 #include "reports/records_csv.h"
 #include "reports/run_folder.h"
+#include "reports/run_info.h"
 #include "reports/shard_info.h"
 #include "reports/summary_report.h"
 
@@ -178,6 +180,7 @@ Status CopyRecords(const std::vector<Shard>& shards, const RecordsLayout& layout
 }  // namespace
 
 MergeResult MergeShards(const MergeOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
   MergeResult result;
   std::vector<Shard> shards;
   for (const std::string& dir : options.shard_dirs) {
@@ -242,14 +245,18 @@ MergeResult MergeShards(const MergeOptions& options) {
   if (result.status = FinishSummary(&out, study, true, &summary); !result.status.ok()) return result;
   SummaryProvenance provenance = head.info.provenance;
   provenance.complete = true;
-  const nlohmann::json info = {{"merged_from", options.shard_dirs},
-                               {"shards", head.info.shards},
-                               {"samples", samples},
-                               {"max_rss_bytes", MaxResidentBytes()},
-                               {"max_rss_of", "this perch merge process"}};
+  RunInfo info;
+  info.command = "perch merge";
+  info.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  info.threads = 1;
+  info.samples = samples;
+  info.variants = study.controllers.size();
+  info.merged_from = options.shard_dirs;
+  info.max_rss_bytes = MaxResidentBytes();
+  info.max_rss_of = "this perch merge process";
   if (!out.WriteFile("study.resolved.yaml", head.resolved_yaml, &error) ||
       !out.WriteFile("summary.json", SummaryJson(summary, provenance).dump(2) + "\n", &error) ||
-      !out.WriteFile("run_info.json", info.dump(2) + "\n", &error)) {
+      !out.WriteFile("run_info.json", info.ToJson().dump(2) + "\n", &error)) {
     result.status = Status::Failure(error);
     return result;
   }

@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <filesystem>
-
-#include <sys/resource.h>
+#include <memory>
 
 #include "engine/core/config_reader.h"
+#include "engine/core/hash.h"
 #include "engine/core/format.h"
 #include "engine/core/text_file.h"
+#include "engine/mpi_ranks.h"
+#include "reports/shard_info.h"
 #include "reports/summary_report.h"
 
 namespace perch {
@@ -15,7 +17,7 @@ namespace perch {
 std::string RunIdentity(const std::string& config_hash, const std::vector<InputFile>& inputs, const McRange& range,
                         const McOptions& options, RecordsFormat records) {
   const bool sharded = options.shard_count > 0;
-  const std::uint64_t block = std::max<std::uint64_t>(1, options.block_size);
+  const std::uint64_t block = std::max<std::uint64_t>(1, options.control.block_size);
   std::string files;  // none for every shipped study: their identity lines stay as they were
   for (const InputFile& input : inputs) files += " " + input.key + "=" + input.hash;
   return "config=" + config_hash + files + " first=" + std::to_string(range.first) + " end=" + std::to_string(range.end) +
@@ -223,17 +225,169 @@ Status FinishSummary(OutputFolder* output, const Study& study, bool write_failur
   return Status::Ok();
 }
 
-std::uint64_t MaxResidentBytes() {
-  struct rusage usage {};
-  if (::getrusage(RUSAGE_SELF, &usage) != 0) return 0;
-  return static_cast<std::uint64_t>(usage.ru_maxrss) * 1024;  // Linux: KiB
+Status RunFolder::WriteResults(const std::string& name, const nlohmann::json& results, const RunInfo& run_info) {
+  std::string error;
+  if (!output_->WriteFile(name, results.dump(2) + "\n", &error)) return Status::Failure(error);
+  return WriteRunInfo(*output_, run_info);
 }
 
-Status RunFolder::WriteResults(const std::string& name, const nlohmann::json& results, const nlohmann::json& run_info) {
-  std::string error;
-  if (!output_->WriteFile(name, results.dump(2) + "\n", &error) ||
-      !output_->WriteFile("run_info.json", run_info.dump(2) + "\n", &error)) {
-    return Status::Failure(error);
+SummaryProvenance McProvenance(const Study& study, const McRange& range, bool complete,
+                               const std::string& engine_version) {
+  SummaryProvenance provenance;
+  provenance.config_hash = ConfigHash(study.resolved_yaml);
+  provenance.engine_version = engine_version;
+  provenance.seed = study.monte_carlo.seed;
+  provenance.sampler = range.cases_only ? "cases" : ToString(study.monte_carlo.sampler);
+  provenance.samples_requested = range.samples;
+  provenance.complete = complete;
+  return provenance;
+}
+
+namespace {
+
+// The run folder as the store of RunMonteCarloStudy (engine/monte_carlo.h): opened once the columns
+// are known, which the RunFolder's record layout needs.
+class FolderStore : public McStore {
+ public:
+  FolderStore(const Study& study, const McFolderOptions& options, OutputFolder* output)
+      : study_(study), options_(options), output_(output) {}
+
+  Status Open(const McRange& range, const std::vector<PerturbationTarget>& columns, McSummary* summary,
+              std::uint64_t* start) override {
+    const RecordsFormat records = options_.folder.records;
+    if (options_.run.shard_count > 0 && !KeepsEveryRow(records)) {
+      return Status::BadInput("--shard with --records " + ToString(records) +
+                              ": perch merge rebuilds the statistics from every shard's rows. Use --records csv "
+                              "or csv.zst for shards");
+    }
+    columns_ = columns;
+    folder_ = std::make_unique<RunFolder>(study_, columns_);
+    const std::string identity =
+        RunIdentity(ConfigHash(study_.resolved_yaml), study_.input_files, range, options_.run, records);
+    const Status status = folder_->Open(options_.folder, identity, range.first, summary, output_);
+    *start = folder_->start();
+    opened_ = status.ok();
+    return status;
+  }
+  Status Close(McSummary* summary) override {
+    std::string error;
+    if (!folder_->Close(&error)) return Status::Failure(error);
+    // The envelope from contacts.bin; a shard's failures.csv is perch merge's to write.
+    return FinishSummary(output_, study_, options_.run.shard_count == 0, summary);
+  }
+  void Encode(std::uint64_t first, std::span<const Perturbation> perturbations, std::span<const RunResult> results,
+              std::string* bytes) override {
+    folder_->Encode(first, perturbations, results, bytes);
+  }
+  bool Decode(std::uint64_t first, const std::string& bytes, std::vector<RunResult>* results, std::uint64_t* samples,
+              std::string* error) override {
+    return folder_->Decode(first, bytes, results, samples, error);
+  }
+  bool Store(std::uint64_t first, std::uint64_t samples, const std::string& bytes, std::span<const RunResult> results,
+             std::string* error) override {
+    return folder_->Store(first, samples, bytes, results, error);
+  }
+
+  RunFolder* folder() const { return folder_.get(); }
+  bool opened() const { return opened_; }
+  const std::vector<PerturbationTarget>& columns() const { return columns_; }
+
+ private:
+  const Study& study_;
+  const McFolderOptions& options_;
+  OutputFolder* output_;
+  std::vector<PerturbationTarget> columns_;
+  std::unique_ptr<RunFolder> folder_;
+  bool opened_ = false;
+};
+
+// A shard's statistics are only a part: shard.json says what the shard is, perch merge does the rest.
+nlohmann::json ShardJson(const Study& study, const McOptions& options, const McRange& range,
+                         const std::vector<PerturbationTarget>& columns, const SummaryProvenance& provenance,
+                         std::uint64_t done) {
+  ShardInfo shard;
+  shard.shard = options.shard_index;
+  shard.shards = options.shard_count;
+  shard.first_sample = range.first;
+  shard.end_sample = range.end;
+  shard.complete = done == range.end;
+  shard.study = study.name;
+  for (const ControllerSpec& c : study.controllers) shard.controllers.push_back({c.name, c.type});
+  shard.columns = columns;
+  shard.provenance = provenance;
+  return ToJson(shard);
+}
+
+// summary.json, or a shard's shard.json.
+nlohmann::json ResultsJson(const Study& study, const McOptions& options, const McStudyRun& run,
+                           const std::vector<PerturbationTarget>& columns, const McSummary& summary,
+                           const SummaryProvenance& provenance) {
+  if (options.shard_count > 0) return ShardJson(study, options, run.range, columns, provenance, run.report.done);
+  nlohmann::json results = SummaryJson(summary, provenance);
+  if (options.until_halfwidth > 0.0) {
+    // Beside "complete": a run can be whole (complete) and still not have met its target.
+    results["target_reached"] = run.report.stopped_by_halfwidth;
+    results["until_halfwidth"] = {{"target", options.until_halfwidth},
+                                  {"max_samples", options.max_samples},
+                                  {"samples_used", run.report.done}};
+  }
+  return results;
+}
+
+RunInfo McRunInfo(const Study& study, const McStudyRun& run, const RunFolder& folder, int ranks) {
+  RunInfo info;
+  info.command = "perch mc";
+  info.wall_seconds = run.report.wall_seconds;
+  info.threads = run.report.threads;
+  info.ranks = ranks;
+  info.samples = run.report.done - run.range.first;
+  info.samples_run_now = run.report.done - run.start;
+  info.variants = study.controllers.size();
+  if (folder.resumed()) info.resumed_from_sample = run.start;
+  info.torn_bytes_dropped = folder.dropped_bytes();
+  info.interrupted = run.report.interrupted;
+  // getrusage's peak, summary and failures.csv included; under mpirun the writing rank's.
+  info.max_rss_bytes = MaxResidentBytes();
+  info.max_rss_of = ranks > 1 ? "rank 0 (the rank that stores, summarises and writes)" : "this process";
+  return info;
+}
+
+}  // namespace
+
+Status RunMonteCarloIntoFolder(const Study& study, const McFolderOptions& options, McFolderSummary* out) {
+  *out = McFolderSummary{};
+  OutputFolder own_output;
+  OutputFolder* output = options.output != nullptr ? options.output : &own_output;
+  FolderStore store(study, options, output);
+  McSummary summary(study);
+  McStudyRun run;
+  const Status status = RunMonteCarloStudy(study, options.run, &store, &summary, &run);
+  out->writer = run.root;
+  out->range = run.range;
+  out->ran = store.opened();
+  if (!status.ok() || !run.root) return status;
+  const RunFolder& folder = *store.folder();
+  const SummaryProvenance provenance = McProvenance(study, run.range, !run.report.interrupted, options.engine_version);
+  const int ranks = options.run.ranks != nullptr ? options.run.ranks->size() : 1;
+  out->info = McRunInfo(study, run, folder, ranks);
+  const std::string name = options.run.shard_count > 0 ? "shard.json" : "summary.json";
+  if (Status s = store.folder()->WriteResults(
+          name, ResultsJson(study, options.run, run, store.columns(), summary, provenance), out->info);
+      !s.ok()) {
+    return s;
+  }
+  out->resumed_from = run.start;
+  out->samples_done = run.report.done;
+  out->resumed = folder.resumed();
+  out->dropped_bytes = folder.dropped_bytes();
+  out->redid_older_records = folder.redid_older_records();
+  out->interrupted = run.report.interrupted;
+  out->stopped_by_halfwidth = run.report.stopped_by_halfwidth;
+  out->summary_text = SummaryText(summary);
+  if (run.report.interrupted) return Status::Stopped("interrupted: partial results, marked incomplete");
+  if (options.run.until_halfwidth > 0.0 && !run.report.stopped_by_halfwidth) {
+    return Status::TargetNotReached("--until-halfwidth: not reached after " + std::to_string(run.report.done) +
+                                    " samples (the --max-samples cap)");
   }
   return Status::Ok();
 }

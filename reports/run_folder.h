@@ -1,9 +1,10 @@
-// The output folder of `perch mc`: records.csv streamed in checksummed chunks
+// The output folder of `perch mc` and the library entry point that runs a study into it
+// (RunMonteCarloIntoFolder): records.csv streamed in checksummed chunks
 // (reports/records_checkpoint.h) with the contact quantities beside it in contacts.bin
 // (reports/contact_spill.h), the resolved study, and at the end summary.json and failures.csv (or
-// shard.json for `--shard K/N`) and run_info.json. RunFolder is the McRecordSink of engine/monte_carlo.h: it turns
-// blocks into record rows, and on --resume replays the intact chunks into the summary. The folder's
-// rules (lock, manifest, --force, --resume) are reports/output_folder.h's.
+// shard.json for `--shard K/N`) and run_info.json (reports/run_info.h). RunFolder is the McRecordSink of
+// engine/monte_carlo.h: it turns blocks into record rows, and on --resume replays the intact chunks into
+// the summary. The folder's rules (lock, manifest, --force, --resume) are reports/output_folder.h's.
 #pragma once
 
 #include <cstdint>
@@ -18,6 +19,8 @@
 #include "reports/output_folder.h"
 #include "reports/records_checkpoint.h"
 #include "reports/records_csv.h"
+#include "reports/run_info.h"
+#include "reports/summary_report.h"
 
 namespace perch {
 
@@ -46,8 +49,10 @@ std::string DescribeStudyDifference(const std::string& before_yaml, const std::s
 // contacts.bin and, with write_failures, failures.csv from it (one row per run that did not succeed).
 Status FinishSummary(OutputFolder* output, const Study& study, bool write_failures, McSummary* summary);
 
-// The peak resident memory of this process so far (getrusage's ru_maxrss), in bytes.
-std::uint64_t MaxResidentBytes();
+// summary.json's provenance of a Monte Carlo run of `study` over `range` (perch mc and the Python
+// module's run_mc alike).
+SummaryProvenance McProvenance(const Study& study, const McRange& range, bool complete,
+                               const std::string& engine_version);
 
 class RunFolder : public McRecordSink {
  public:
@@ -75,7 +80,7 @@ class RunFolder : public McRecordSink {
 
   bool Close(std::string* error) { return records_.Close(error) && contacts_.Close(error); }
   // Writes `name` (summary.json or shard.json) and run_info.json.
-  Status WriteResults(const std::string& name, const nlohmann::json& results, const nlohmann::json& run_info);
+  Status WriteResults(const std::string& name, const nlohmann::json& results, const RunInfo& run_info);
 
  private:
   Status Resume(const std::string& identity, std::uint64_t first, McSummary* summary);
@@ -96,5 +101,39 @@ class RunFolder : public McRecordSink {
   bool resumed_ = false;
   bool redid_older_records_ = false;
 };
+
+// ---- A study's Monte Carlo run into a run folder: perch mc as a library ----
+// In the manner of Ceres' Solve(options, problem, &summary): the caller loads the study and applies
+// its overrides (engine/study_overrides.h), sets the options, and decides what to print and which
+// exit code the Status means; this prints nothing.
+
+struct McFolderOptions {
+  McOptions run;                   // the range and the run control (threads, block size, stop, progress)
+  RunFolderOptions folder;
+  OutputFolder* output = nullptr;  // opened on rank 0 and kept (locked) for the report; null: one of its own
+  std::string engine_version;      // summary.json's provenance
+};
+
+struct McFolderSummary {
+  bool writer = true;        // this process wrote the files (rank 0)
+  bool ran = false;          // the folder was opened and the run started: a failure after it is the run's
+  McRange range;
+  std::uint64_t resumed_from = 0;  // first sample this invocation ran (range.first unless resumed)
+  std::uint64_t samples_done = 0;  // one past the last sample written (absolute index)
+  bool resumed = false;
+  std::uint64_t dropped_bytes = 0;   // a torn chunk cut off on resume
+  bool redid_older_records = false;  // RunFolder::redid_older_records
+  bool interrupted = false;
+  bool stopped_by_halfwidth = false;  // --until-halfwidth reached its target
+  RunInfo info;              // what run_info.json says
+  std::string summary_text;  // SummaryText of the statistics (reports/summary_report.h)
+};
+
+// Runs `study` into options.folder.dir: on rank 0 the folder opened (fresh, --force or --resume),
+// every block stored, then summary.json and failures.csv (a shard: shard.json) and run_info.json.
+// Ok when whole; kStopped when options.run.control.stop ended it (every file written, marked
+// incomplete); kTargetNotReached when --until-halfwidth stopped at its cap (every file written);
+// otherwise why nothing usable was written. Ranks other than 0 return the code only.
+Status RunMonteCarloIntoFolder(const Study& study, const McFolderOptions& options, McFolderSummary* summary);
 
 }  // namespace perch

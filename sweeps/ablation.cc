@@ -89,19 +89,13 @@ std::vector<std::string> AblationFactorKeys() {
   return keys;
 }
 
-bool MakeAblationPlan(const Study& study, const std::string& controller, bool factorial, AblationPlan* plan,
-                      std::string* error) {
-  const int k = study.FindController(controller);
-  if (k < 0) {
-    std::string known;
-    for (const ControllerSpec& c : study.controllers) known += (known.empty() ? "" : ", ") + c.name;
-    *error = "--controller " + controller + ": no such controller in " + study.source + " (it has " + known + ")";
-    return false;
-  }
+Status MakeAblationPlan(const Study& study, const std::string& controller, bool factorial, AblationPlan* plan) {
+  std::size_t k = 0;
+  if (Status s = study.ControllerIndex("--controller", controller, &k); !s.ok()) return s;
   *plan = AblationPlan{};
   plan->controller = controller;
   plan->factorial = factorial;
-  const auto resolved = ResolvedControllerOptions(study, static_cast<std::size_t>(k));
+  const auto resolved = ResolvedControllerOptions(study, k);
   for (const FactorDefinition& d : FactorDefinitions()) {
     AblationFactor f{d.key, d.code, d.levels, ""};
     for (const auto& [key, value] : resolved) {
@@ -113,9 +107,8 @@ bool MakeAblationPlan(const Study& study, const std::string& controller, bool fa
     if (std::find(f.levels.begin(), f.levels.end(), f.configured) == f.levels.end()) {
       std::string known;
       for (const std::string& level : f.levels) known += (known.empty() ? "" : ", ") + level;
-      *error = study.source + ": controller " + controller + " has " + f.key + " = " + f.configured +
-               ", which the ablation does not know (it knows " + known + ")";
-      return false;
+      return Status::BadInput(study.source + ": controller " + controller + " has " + f.key + " = " + f.configured +
+                              ", which the ablation does not know (it knows " + known + ")");
     }
     plan->factors.push_back(std::move(f));
   }
@@ -142,48 +135,45 @@ bool MakeAblationPlan(const Study& study, const std::string& controller, bool fa
     for (std::size_t f = 0; f < plan->factors.size(); ++f) copy.options.emplace_back(plan->factors[f].key, v.values[f]);
     derivation.controller_copies.push_back(std::move(copy));
   }
-  return LoadDerivedStudy(study, derivation, &plan->study, error);
+  std::string error;
+  if (!LoadDerivedStudy(study, derivation, &plan->study, &error)) return Status::BadInput(error);
+  return Status::Ok();
 }
 
 namespace {
 
 class AblationSink : public BatchSink {
  public:
-  AblationSink(McSummary* summary, ProgressReporter* progress) : summary_(summary), progress_(progress) {}
-  SinkVerdict ConsumeBlock(std::uint64_t first_index, std::span<const Perturbation> perturbations,
-                           std::span<const RunResult> results) override {
+  explicit AblationSink(McSummary* summary) : summary_(summary) {}
+  SinkVerdict ConsumeBlock(std::uint64_t, std::span<const Perturbation>, std::span<const RunResult> results) override {
     summary_->Add(results);
-    if (progress_ != nullptr) progress_->Update(first_index + perturbations.size());
-    return SinkVerdict::kContinue;
+    return SinkVerdict::kContinue;  // the batch runner updates the progress
   }
 
  private:
   McSummary* summary_;
-  ProgressReporter* progress_;
 };
 
 }  // namespace
 
-bool RunAblation(const AblationPlan& plan, const AblationOptions& options, AblationResult* result, std::string* error) {
+Status RunAblation(const AblationPlan& plan, const AblationOptions& options, AblationResult* result) {
   const Study& study = plan.study;
   *result = AblationResult{};
   result->planned = study.has_monte_carlo_perturbations() ? static_cast<std::uint64_t>(study.monte_carlo.samples)
                                                           : study.cases.size();
   SampleSource draw;
   std::vector<PerturbationTarget> columns;
-  if (!MakeSampleSource(study, result->planned, &draw, &columns, error)) return false;
+  std::string error;
+  if (!MakeSampleSource(study, result->planned, &draw, &columns, &error)) return Status::BadInput(error);
   McSummary summary(study);
-  AblationSink sink(&summary, options.progress);
+  AblationSink sink(&summary);
   BatchOptions batch;
   batch.sample_count = result->planned;
-  batch.threads = options.threads;
-  batch.stop = options.stop;
-  batch.block_size = 256;  // progress moves; the results do not depend on the block size
-  if (options.progress != nullptr) {
-    options.progress->Start("perch ablate " + study.name + " " + plan.controller, result->planned);
-  }
+  batch.control = options.control;
+  ProgressReporter* progress = options.control.progress;
+  if (progress != nullptr) progress->Start("perch ablate " + study.name + " " + plan.controller, result->planned);
   const BatchReport report = RunBatch(study, draw, batch, &sink);
-  if (options.progress != nullptr) options.progress->Finish(report.samples_done);
+  if (progress != nullptr) progress->Finish(report.samples_done);
   result->samples = report.samples_done;
   result->interrupted = report.interrupted;
   result->wall_seconds = report.wall_seconds;
@@ -192,7 +182,7 @@ bool RunAblation(const AblationPlan& plan, const AblationOptions& options, Ablat
     result->tallies.push_back(summary.tally(k));
     result->against_configured.push_back(k == 0 ? PairedTable{0, 0, 0, 0} : summary.Paired(0, k));
   }
-  return true;
+  return Status::Ok();
 }
 
 namespace {

@@ -8,7 +8,6 @@
 // studies from a study and runs them through the batch runner.
 #pragma once
 
-#include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -16,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/batch.h"
+#include "engine/core/status.h"
 #include "engine/mc_summary.h"
 #include "engine/study.h"
 
@@ -52,15 +52,12 @@ struct AblationPlan {
 
 // One factor at a time: every other value of each factor, alone. Factorial: every combination of
 // all values (2^6 = 64 for gtc and mod), the configured one first. A factor with more than two values
-// contributes each of its other values (one at a time) or all of them (factorial). False with *error
-// when the study has no controller `controller` (bad input).
-bool MakeAblationPlan(const Study& study, const std::string& controller, bool factorial, AblationPlan* plan,
-                      std::string* error);
+// contributes each of its other values (one at a time) or all of them (factorial). Bad input when
+// the study has no controller `controller` or the ablation does not know one of its values.
+Status MakeAblationPlan(const Study& study, const std::string& controller, bool factorial, AblationPlan* plan);
 
 struct AblationOptions {
-  int threads = 0;
-  ProgressReporter* progress = nullptr;  // null: none
-  const std::atomic<bool>* stop = nullptr;
+  RunControl control{.block_size = 256};  // small blocks: progress moves; the results do not depend on them
 };
 
 struct AblationResult {
@@ -74,8 +71,8 @@ struct AblationResult {
 };
 
 // Runs the plan's study: monte_carlo.samples of its design, or its cases when it has no
-// perturbations. False with *error when it has neither.
-bool RunAblation(const AblationPlan& plan, const AblationOptions& options, AblationResult* result, std::string* error);
+// perturbations. Bad input when it has neither; an interrupted run is ok with result->interrupted.
+Status RunAblation(const AblationPlan& plan, const AblationOptions& options, AblationResult* result);
 
 // ablation.json: the factors, and per variant its values, rate, interval, test and most-changed
 // criterion; with factorial, each factor's main effect (the mean rate over the variants at a value,

@@ -104,9 +104,8 @@ namespace {
 class CellSink : public BatchSink {
  public:
   CellSink(const Study& study, const Grid& grid, const std::vector<std::size_t>& nodes,
-           const GridEvaluationOptions& options, ProgressReporter* progress, std::vector<CellStats>* cells)
-      : variants_(study.controllers.size()), grid_(grid), nodes_(nodes), options_(options), progress_(progress),
-        cells_(cells) {}
+           const GridEvaluationOptions& options, std::vector<CellStats>* cells)
+      : variants_(study.controllers.size()), grid_(grid), nodes_(nodes), options_(options), cells_(cells) {}
 
   SinkVerdict ConsumeBlock(std::uint64_t first_index, std::span<const Perturbation> perturbations,
                            std::span<const RunResult> results) override {
@@ -130,8 +129,7 @@ class CellSink : public BatchSink {
         c.contact_abs_w_mps.push_back(std::fabs(r.outcome.state[kW]));
       }
     }
-    if (progress_ != nullptr) progress_->Update(first_index + perturbations.size());
-    return SinkVerdict::kContinue;
+    return SinkVerdict::kContinue;  // the batch runner updates the progress
   }
 
  private:
@@ -158,7 +156,6 @@ class CellSink : public BatchSink {
   const Grid& grid_;
   const std::vector<std::size_t>& nodes_;
   const GridEvaluationOptions& options_;
-  ProgressReporter* progress_;
   std::vector<CellStats>* cells_;
 };
 
@@ -175,14 +172,12 @@ GridEvaluationReport EvaluateNodes(const Study& study, const Grid& grid, const s
   if (nodes.empty()) return report;
   const std::uint64_t per_node = grid.samples_per_node();
   const std::uint64_t count = nodes.size() * per_node;
-  if (options.progress != nullptr) options.progress->Start(options.progress_label, count);
-  CellSink sink(study, grid, nodes, options, options.progress, cells);
+  ProgressReporter* progress = options.control.progress;
+  if (progress != nullptr) progress->Start(options.progress_label, count);
+  CellSink sink(study, grid, nodes, options, cells);
   BatchOptions batch;
   batch.sample_count = count;
-  batch.threads = options.threads;
-  // Small blocks keep progress moving; the batch's results do not depend on the block size.
-  batch.block_size = 256;
-  batch.stop = options.stop;
+  batch.control = options.control;
   batch.run_index = [&grid, &nodes, per_node](std::uint64_t i) { return grid.RunIndex(nodes[i / per_node], i % per_node); };
   if (grid.sets_controller_options()) {
     batch.controllers = [&grid, &nodes, per_node](std::uint64_t i) -> const std::vector<ControllerSpec>& {
@@ -192,7 +187,7 @@ GridEvaluationReport EvaluateNodes(const Study& study, const Grid& grid, const s
   const BatchReport b = RunBatch(
       study, [&grid, &nodes, per_node](std::uint64_t i) { return grid.Draw(nodes[i / per_node], i % per_node); },
       batch, &sink);
-  if (options.progress != nullptr) options.progress->Finish(b.samples_done);
+  if (progress != nullptr) progress->Finish(b.samples_done);
   report.runs = b.samples_done;
   report.interrupted = b.interrupted;
   report.failed = b.sink_failed;

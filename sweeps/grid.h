@@ -6,7 +6,6 @@
 #pragma once
 
 #include <array>
-#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -85,10 +84,9 @@ class Grid {
 };
 
 struct GridEvaluationOptions {
-  int threads = 0;
-  ProgressReporter* progress = nullptr;  // null: none
+  // Small blocks keep progress moving; the batch's results do not depend on the block size.
+  RunControl control{.block_size = 256};
   std::string progress_label = "perch sweep";
-  const std::atomic<bool>* stop = nullptr;
   // Called on the calling thread with every finished block, in evaluation order (e.g. records.csv),
   // one call per stretch of consecutive run numbers (Grid::RunIndex): the first run's number, and
   // the perturbations and results of that stretch.

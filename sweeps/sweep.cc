@@ -259,23 +259,29 @@ void RunAdaptive(SweepRun* run) {
 
 }  // namespace
 
-bool RunSweep(const Study& study, const SweepOptions& options, SweepResult* result, std::string* error) {
+Status RequireSweep(const Study& study) {
+  if (study.sweep.enabled()) return Status::Ok();
+  return Status::BadInput("invalid study: " + study.source +
+                          ": the study has no sweep. Expected a `sweep:` section with `axes:`");
+}
+
+Status RunSweep(const Study& study, const SweepOptions& options, SweepResult* result) {
+  if (Status s = RequireSweep(study); !s.ok()) return s;
   const Grid grid(study, study.sweep);
   *result = SweepResult{};
   result->evaluated.assign(grid.node_count(), false);
   result->uniform_samples = grid.node_count() * grid.samples_per_node();
   SweepRun run(study, grid, result);
-  run.eval.threads = options.threads;
-  run.eval.progress = options.progress;
-  run.eval.stop = options.stop;
+  run.eval.control = options.control;
 
   RecordsStream records;
   const bool recording = !options.records_path.empty();
   bool write_failed = false;
+  std::string error;
   if (recording) {
-    if (!records.Open(options.records_path, study, grid, error)) return false;
+    if (!records.Open(options.records_path, study, grid, &error)) return Status::Failure(error);
     run.eval.on_block = [&](std::uint64_t first, std::span<const Perturbation> p, std::span<const RunResult> r) {
-      if (records.Append(first, p, r, error)) return true;
+      if (records.Append(first, p, r, &error)) return true;
       write_failed = true;
       return false;
     };
@@ -287,12 +293,9 @@ bool RunSweep(const Study& study, const SweepOptions& options, SweepResult* resu
   }
   if (recording) {
     std::string close_error;
-    if (!records.Close(&close_error) && !write_failed) {
-      *error = close_error;
-      return false;
-    }
+    if (!records.Close(&close_error) && !write_failed) return Status::Failure(close_error);
   }
-  if (write_failed) return false;
+  if (write_failed) return Status::Failure(error);
   for (std::size_t k = 0; k < run.variants; ++k) {
     SuccessMap map;
     map.variant = study.controllers[k].name;
@@ -300,7 +303,7 @@ bool RunSweep(const Study& study, const SweepOptions& options, SweepResult* resu
     ComputeBoundary(grid, &map);
     result->maps.push_back(std::move(map));
   }
-  return true;
+  return Status::Ok();
 }
 
 namespace {

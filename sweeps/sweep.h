@@ -6,13 +6,14 @@
 // the per-variant success maps and the sweep's JSON.
 #pragma once
 
-#include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "engine/core/status.h"
+#include "engine/run_control.h"
 #include "engine/study.h"
 #include "sweeps/grid.h"
 #include "sweeps/sensitivity_seed.h"
@@ -22,10 +23,8 @@ namespace perch {
 
 struct SweepOptions {
   bool adaptive = false;
-  int threads = 0;
-  ProgressReporter* progress = nullptr;  // null: none
+  RunControl control{.block_size = 256};  // the grid's (sweeps/grid.h)
   std::string records_path;  // when set, every run is streamed there (reports/records_csv.h)
-  const std::atomic<bool>* stop = nullptr;
 };
 
 struct SweepResult {
@@ -50,9 +49,13 @@ struct SweepResult {
   int threads = 0;
 };
 
-// The study must have a sweep (study.sweep.enabled()). False with *error on an I/O failure of the
-// records file; an interrupted sweep returns true with result->interrupted set (maps partial).
-bool RunSweep(const Study& study, const SweepOptions& options, SweepResult* result, std::string* error);
+// Bad input when the study has no sweep (study.sweep.enabled() false), naming what it needs.
+Status RequireSweep(const Study& study);
+
+// The study must have a sweep (RequireSweep). A failure
+// when the records file cannot be written; an interrupted sweep is ok with result->interrupted set
+// (maps partial).
+Status RunSweep(const Study& study, const SweepOptions& options, SweepResult* result);
 
 // sweep.json: axes, mode, run counts, and every variant's maps and boundary.
 nlohmann::json SweepJson(const Study& study, const Grid& grid, const SweepOptions& options,

@@ -79,9 +79,9 @@ bool RunSamples(const Study& single, const SampleSource& draw, std::uint64_t n, 
                 TermSink* sink, int* threads) {
   BatchOptions batch;
   batch.sample_count = n;
-  batch.threads = options.threads;
-  batch.block_size = std::min<std::uint64_t>(n, 4096);
-  batch.stop = options.stop;
+  batch.control.threads = options.control.threads;
+  batch.control.block_size = std::min<std::uint64_t>(n, 4096);
+  batch.control.stop = options.control.stop;  // the progress counts evaluations, not these samples
   const BatchReport report = RunBatch(single, draw, batch, sink);
   *threads = report.threads;
   return !report.interrupted && report.samples_done == n;
@@ -209,7 +209,7 @@ class Tuning {
   }
 
  private:
-  bool Stopped() const { return options_.stop != nullptr && options_.stop->load(); }
+  bool Stopped() const { return options_.control.stopped(); }
 
   std::vector<double> BestUnit() const {
     std::vector<double> u;
@@ -222,7 +222,10 @@ class Tuning {
     result_->evaluations.push_back(std::move(e));
     const std::size_t last = result_->evaluations.size() - 1;
     if (result_->evaluations[last].surrogate > result_->evaluations[result_->best].surrogate) result_->best = last;
-    if (options_.on_evaluation) options_.on_evaluation(*result_);
+    if (ProgressReporter* progress = options_.control.progress; progress != nullptr) {
+      progress->SetDetail(BestSoFarText(*result_));
+      progress->Update(result_->evaluations.size());
+    }
   }
 
   const Study& study_;
@@ -299,6 +302,13 @@ bool ResolveTuneParameters(const Study& study, std::size_t controller_index, std
   return true;
 }
 
+std::string BestSoFarText(const TuneResult& r) {
+  char text[160];
+  std::snprintf(text, sizeof(text), "best surrogate %.4f, training rate %.4f", r.evaluations[r.best].surrogate,
+                r.TrainingRate(r.best));
+  return text;
+}
+
 bool TuneController(const Study& study, std::size_t controller_index, const TunerOptions& options, TuneResult* result,
                     std::string* error) {
   const auto started = std::chrono::steady_clock::now();
@@ -330,7 +340,7 @@ bool ValidateTuned(const Study& study, const TunerOptions& options, TuneResult* 
     Study single;
     if (!SingleVariant(study, result->controller, result->parameters, *values[arm], &single, error)) return false;
     TermSink sink(n, MarginScales(study.success, tune.margin_scale), tune, [&](std::uint64_t done) {
-      if (options.on_validation) options.on_validation(arm * n + done, 2 * n);
+      if (options.control.progress != nullptr) options.control.progress->Update(arm * n + done);
     });
     int threads = 0;
     if (!RunSamples(single, draw, n, options, &sink, &threads)) {

@@ -7,7 +7,6 @@
 // are the same bits on any number of threads. It prints nothing: cli/tune_command.cc is the caller.
 #pragma once
 
-#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -16,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/statistics.h"
+#include "engine/run_control.h"
 #include "engine/study.h"
 
 namespace perch {
@@ -71,13 +71,15 @@ struct TuneResult {
 };
 
 struct TunerOptions {
-  int threads = 0;                          // 0: all cores
-  const std::atomic<bool>* stop = nullptr;  // set (SIGINT): stop after the current batch block
-  // After each evaluation (progress: evaluations done and best so far).
-  std::function<void(const TuneResult&)> on_evaluation;
-  // During the held-out runs: samples done of `total` (both variants).
-  std::function<void(std::uint64_t done, std::uint64_t total)> on_validation;
+  // Threads, the stop flag (stop after the current batch block) and the progress: while tuning,
+  // updated after each evaluation with the evaluations done and the best so far as its detail
+  // (BestSoFarText); during the held-out runs with the samples done of both variants. The caller
+  // starts and finishes each stretch; the block size is the tuner's own.
+  RunControl control;
 };
+
+// The progress detail while tuning: the best surrogate so far and its training rate.
+std::string BestSoFarText(const TuneResult& result);
 
 // The tuned options of controller `controller_index`: the study's tune.parameters, or the type's
 // defaults, with bounds resolved against the variant's values. False with *error (Ceres style,
@@ -93,7 +95,7 @@ bool TuneController(const Study& study, std::size_t controller_index, const Tune
 
 // Runs the tuned and untuned variant on tune.validation_samples drawn with tune.validation_seed (the
 // samples `perch mc --seed V --samples N` of the tuned study runs) and fills result->validation.
-// False when interrupted (options.stop) or on error.
+// False when interrupted (options.control.stop) or on error.
 bool ValidateTuned(const Study& study, const TunerOptions& options, TuneResult* result, std::string* error);
 
 // The study with each result's best values written into its controller entry: every controller
