@@ -275,8 +275,8 @@ double BatchSeconds(const Study& study, std::uint64_t samples, int threads, int 
   for (int rep = 0; rep < repetitions; ++rep) {
     BatchOptions options;
     options.sample_count = samples;
-    options.threads = threads;
-    options.block_size = 1024;
+    options.control.threads = threads;
+    options.control.block_size = 1024;
     NullSink sink;
     best = std::min(best, RunBatch(study, draw, options, &sink).wall_seconds);
   }

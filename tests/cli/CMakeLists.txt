@@ -1,5 +1,4 @@
 # Tests for cli/ (cli/CMakeLists.txt): the commands in process, through perch_cli.
-perch_test(mc_command_test SOURCES mc_command_test.cc LIBS perch_cli)
 perch_test(gate_command_test SOURCES gate_command_test.cc LIBS perch_cli GTest::gmock)
 # perch replay RUN_DIR against the records of every kind of folder (tests/cli/replay_test.py).
 add_test(NAME replay_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/replay_test.py $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})

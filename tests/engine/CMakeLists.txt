@@ -18,6 +18,7 @@ perch_test(success_test SOURCES success_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
 perch_test(study_test SOURCES study_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
 # The section tables against the loader: keys, defaults, ranges and enum names.
 perch_test(study_reader_test SOURCES study_reader_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
+perch_test(study_overrides_test SOURCES study_overrides_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
 perch_test(gate_spec_test SOURCES gate_spec_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
 perch_test(tune_spec_test SOURCES tune_spec_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
 perch_test(run_test SOURCES run_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})

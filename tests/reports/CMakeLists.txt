@@ -20,6 +20,8 @@ if(PERCH_HAVE_MPI)
   set_tests_properties(mpi_test PROPERTIES TIMEOUT 120)
 endif()
 perch_test(output_folder_test SOURCES output_folder_test.cc LIBS perch_reports)
+# The Monte Carlo run into a folder (reports/run_folder.h), the library entry point of perch mc.
+perch_test(run_folder_test SOURCES run_folder_test.cc LIBS perch_reports)
 perch_test(html_report_test SOURCES html_report_test.cc LIBS perch_sweeps)
 add_dependencies(html_report_test perch)  # the wind study runs through the binary
 perch_test(sensitivity_report_test SOURCES sensitivity_report_test.cc LIBS perch_reports GTest::gmock)

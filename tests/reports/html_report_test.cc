@@ -55,7 +55,7 @@ void WriteSweep(const std::string& dir) {
   SweepOptions options;
   options.records_path = dir + "/records.csv";
   SweepResult result;
-  ASSERT_TRUE(RunSweep(study, options, &result, &error)) << error;
+  ASSERT_TRUE(RunSweep(study, options, &result).ok());
   const Grid grid(study, study.sweep);
   ASSERT_TRUE(WriteFileAtomically(dir + "/study.resolved.yaml", study.resolved_yaml, &error));
   ASSERT_TRUE(WriteFileAtomically(dir + "/sweep.json", SweepJson(study, grid, options, result).dump() + "\n", &error));

@@ -30,7 +30,7 @@ TEST(SensitivityReportTest, EnvelopesDirectionsAndTheirForms) {
   const Study study = LoadOrDie(PERCH_SOURCE_DIR "/configs/paper_mc.yaml");
   SensitivityAnalysisOptions options;
   options.mc_samples = 40;
-  options.threads = 2;
+  options.control.threads = 2;
   SensitivityAnalysis a;
   const Status status = AnalyzeSensitivity(study, 0, options, &a);
   ASSERT_TRUE(status.ok()) << status.message;

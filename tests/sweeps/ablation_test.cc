@@ -40,8 +40,8 @@ Study Load(const std::string& yaml) {
 
 AblationPlan Plan(const Study& study, const std::string& controller, bool factorial) {
   AblationPlan plan;
-  std::string error;
-  EXPECT_TRUE(MakeAblationPlan(study, controller, factorial, &plan, &error)) << error;
+  const Status status = MakeAblationPlan(study, controller, factorial, &plan);
+  EXPECT_TRUE(status.ok()) << status.message;
   return plan;
 }
 
@@ -163,10 +163,11 @@ TEST(AblationTest, TvlqrHasTheChoicesItsEntryHas) {
 TEST(AblationTest, RefusesAControllerTheStudyDoesNotHave) {
   const Study study = Load(AblationYaml("[{name: GTC, type: gtc}]"));
   AblationPlan plan;
-  std::string error;
-  EXPECT_FALSE(MakeAblationPlan(study, "Mod", false, &plan, &error));
-  EXPECT_NE(error.find("--controller Mod: no such controller in ablation_test.yaml (it has GTC)"), std::string::npos)
-      << error;
+  const Status status = MakeAblationPlan(study, "Mod", false, &plan);
+  EXPECT_EQ(status.code, StatusCode::kBadInput);
+  EXPECT_NE(status.message.find("--controller Mod: no such controller in ablation_test.yaml. Expected one of: GTC"),
+            std::string::npos)
+      << status.message;
 }
 
 // Common random numbers: the configured variant's outcomes are those of a plain run of the study's
@@ -177,8 +178,8 @@ TEST(AblationTest, RunsEveryVariantOnTheSameSamplesIndependentlyOfThreads) {
   const AblationPlan plan = Plan(study, "Mod", false);
   AblationResult one, two;
   std::string error;
-  ASSERT_TRUE(RunAblation(plan, AblationOptions{.threads = 1}, &one, &error)) << error;
-  ASSERT_TRUE(RunAblation(plan, AblationOptions{.threads = 2}, &two, &error)) << error;
+  ASSERT_TRUE(RunAblation(plan, AblationOptions{.control = {.threads = 1}}, &one).ok());
+  ASSERT_TRUE(RunAblation(plan, AblationOptions{.control = {.threads = 2}}, &two).ok());
   ASSERT_EQ(one.samples, 24u);
   for (std::size_t k = 0; k < plan.variants.size(); ++k) {
     EXPECT_EQ(one.tallies[k].successes, two.tallies[k].successes);
@@ -210,7 +211,7 @@ TEST(AblationTest, FactorialMainEffectIsTheMeanRateDifference) {
   const AblationPlan plan = Plan(study, "LQR", true);
   AblationResult result;
   std::string error;
-  ASSERT_TRUE(RunAblation(plan, AblationOptions{.threads = 2}, &result, &error)) << error;
+  ASSERT_TRUE(RunAblation(plan, AblationOptions{.control = {.threads = 2}}, &result).ok());
   const nlohmann::json j = AblationJson(plan, result);
   ASSERT_EQ(j["main_effects"].size(), 3u);
   // mixer: variants 0-3 per_rotor_clip, 4-7 moment_first (the first factor varies slowest).

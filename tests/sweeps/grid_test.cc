@@ -49,9 +49,9 @@ TEST(GridTest, EvaluationIsIndependentOfThreadsAndOfOtherNodes) {
   const Study study = LoadSweepTestStudy(kSweep);
   const Grid grid(study, study.sweep);
   GridEvaluationOptions one;
-  one.threads = 1;
+  one.control.threads = 1;
   GridEvaluationOptions two = one;
-  two.threads = 2;
+  two.control.threads = 2;
   std::vector<std::size_t> all;
   for (std::size_t n = 0; n < grid.node_count(); ++n) all.push_back(n);
   std::vector<CellStats> a, b, c;
@@ -87,7 +87,7 @@ TEST(GridTest, RunsAreNumberedByPointSoNoiseDoesNotDependOnWhichPointsRan) {
   std::vector<std::size_t> all;
   for (std::size_t n = 0; n < grid.node_count(); ++n) all.push_back(n);
   GridEvaluationOptions options;
-  options.threads = 2;
+  options.control.threads = 2;
   std::vector<std::uint64_t> numbered;
   options.on_block = [&](std::uint64_t first, std::span<const Perturbation> p, std::span<const RunResult>) {
     for (std::size_t j = 0; j < p.size(); ++j) numbered.push_back(first + j);
@@ -140,7 +140,7 @@ TEST(GridTest, ControllerOptionAxisChangesOnlyThatVariant) {
   EXPECT_EQ(g.axes()[0].Value(1), 5.875);
   EXPECT_EQ(g.RecordColumns(), p.RecordColumns());  // the gain is no perturbation column
   GridEvaluationOptions options;
-  options.threads = 2;
+  options.control.threads = 2;
   std::vector<CellStats> a, b;
   EvaluateNodes(gains, g, AllNodes(g), options, &a);
   EvaluateNodes(plain, p, AllNodes(p), options, &b);
@@ -168,8 +168,8 @@ TEST(GridTest, ControllerOptionGridIsIndependentOfThreads) {
       "  refinement_levels: 1\n");
   const Grid grid(study, study.sweep);
   GridEvaluationOptions one, two;
-  one.threads = 1;
-  two.threads = 2;
+  one.control.threads = 1;
+  two.control.threads = 2;
   std::vector<CellStats> a, b;
   EvaluateNodes(study, grid, AllNodes(grid), one, &a);
   EvaluateNodes(study, grid, AllNodes(grid), two, &b);

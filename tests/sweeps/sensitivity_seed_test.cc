@@ -151,7 +151,7 @@ TEST(SensitivitySeedTest, NoContactAtTheNominalPointIsANoteNotACrash) {
   options.adaptive = true;
   SweepResult result;
   std::string error;
-  ASSERT_TRUE(RunSweep(study, options, &result, &error)) << error;
+  ASSERT_TRUE(RunSweep(study, options, &result).ok());
   EXPECT_TRUE(result.seeded);
   EXPECT_EQ(result.seed_only_squares, 0u);
   const nlohmann::json j = SweepJson(study, grid, options, result);

@@ -30,9 +30,9 @@ Pair RunBoth(const Study& study) {
   Pair p;
   std::string error;
   SweepOptions options;
-  EXPECT_TRUE(RunSweep(study, options, &p.uniform, &error)) << error;
+  EXPECT_TRUE(RunSweep(study, options, &p.uniform).ok());
   options.adaptive = true;
-  EXPECT_TRUE(RunSweep(study, options, &p.adaptive, &error)) << error;
+  EXPECT_TRUE(RunSweep(study, options, &p.adaptive).ok());
   return p;
 }
 
@@ -100,7 +100,7 @@ TEST(SweepTest, SensitivitySeedFindsTheBandThePlainRuleMisses) {
   std::string error;
   SweepOptions options;
   options.adaptive = true;
-  ASSERT_TRUE(RunSweep(WithoutSeed(seeded), options, &plain, &error)) << error;
+  ASSERT_TRUE(RunSweep(WithoutSeed(seeded), options, &plain).ok());
   for (std::size_t k = 0; k < p.uniform.maps.size(); ++k) {
     EXPECT_EQ(p.uniform.maps[k].crossings.size(), 2u) << p.uniform.maps[k].variant;
     EXPECT_TRUE(plain.maps[k].crossings.empty()) << "the plain rule was expected to miss the band";
@@ -129,7 +129,7 @@ TEST(SweepTest, WithoutSeedTheRefinementIsThePlainRules) {
   std::string error;
   SweepOptions options;
   options.adaptive = true;
-  ASSERT_TRUE(RunSweep(d2, options, &seeded, &error)) << error;
+  ASSERT_TRUE(RunSweep(d2, options, &seeded).ok());
   for (std::size_t n = 0; n < seeded.evaluated.size(); ++n) {
     if (p.adaptive.evaluated[n]) {
       EXPECT_TRUE(seeded.evaluated[n]) << n;
@@ -146,7 +146,7 @@ TEST(SweepTest, JsonCarriesRunCountsAndMaps) {
   options.adaptive = true;
   SweepResult result;
   std::string error;
-  ASSERT_TRUE(RunSweep(study, options, &result, &error)) << error;
+  ASSERT_TRUE(RunSweep(study, options, &result).ok());
   const Grid grid(study, study.sweep);
   const nlohmann::json j = SweepJson(study, grid, options, result);
   EXPECT_EQ(j["mode"], "adaptive");
@@ -192,10 +192,10 @@ TEST(SweepInterruptTest, AUniformSweepStoppedBeforeItRunsHasNoEvaluatedPoint) {
                                          "  refinement_levels: 1\n");
   std::atomic<bool> stop{true};
   SweepOptions options;
-  options.stop = &stop;
+  options.control.stop = &stop;
   SweepResult result;
   std::string error;
-  ASSERT_TRUE(RunSweep(study, options, &result, &error)) << error;
+  ASSERT_TRUE(RunSweep(study, options, &result).ok());
   EXPECT_TRUE(result.interrupted);
   EXPECT_EQ(result.nodes_evaluated, 0u);
   for (const SuccessMap& m : result.maps) {
@@ -225,11 +225,11 @@ TEST(SweepInterruptTest, AnAdaptiveSweepStoppedAfterItsCoarseLevelKeepsOnlyThose
   StopAfterFirstLevel progress(&stop);
   SweepOptions options;
   options.adaptive = true;
-  options.stop = &stop;
-  options.progress = &progress;
+  options.control.stop = &stop;
+  options.control.progress = &progress;
   SweepResult result;
   std::string error;
-  ASSERT_TRUE(RunSweep(study, options, &result, &error)) << error;
+  ASSERT_TRUE(RunSweep(study, options, &result).ok());
   ASSERT_TRUE(result.interrupted);
   const Grid grid(study, study.sweep);
   std::size_t evaluated = 0;

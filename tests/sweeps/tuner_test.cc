@@ -53,7 +53,7 @@ class NoRecords : public McRecordSink {
 
 TuneResult TuneOrFail(const Study& study, std::size_t controller, int threads) {
   TunerOptions options;
-  options.threads = threads;
+  options.control.threads = threads;
   TuneResult result;
   std::string error;
   EXPECT_TRUE(TuneController(study, controller, options, &result, &error)) << error;
@@ -176,10 +176,18 @@ TEST(TunerTest, KeepsTheBestPointWhenStoppedAndSaysItIsIncomplete) {
   const Study study = Load("  training_samples: 32\n  max_evaluations: 50\n");
   std::atomic<bool> stop{false};
   TunerOptions options;
-  options.stop = &stop;
-  options.on_evaluation = [&](const TuneResult& r) {
-    if (r.evaluations.size() == 5) stop = true;
-  };
+  // The progress hears of every evaluation: stop after the fifth.
+  struct StopAtFive : ProgressReporter {
+    std::atomic<bool>* stop;
+    explicit StopAtFive(std::atomic<bool>* s) : stop(s) {}
+    void Start(const std::string&, std::uint64_t) override {}
+    void Update(std::uint64_t evaluations) override {
+      if (evaluations == 5) *stop = true;
+    }
+    void Finish(std::uint64_t) override {}
+  } progress(&stop);
+  options.control.stop = &stop;
+  options.control.progress = &progress;
   TuneResult result;
   std::string error;
   ASSERT_TRUE(TuneController(study, 0, options, &result, &error)) << error;

@@ -493,11 +493,11 @@ TEST(FlightComputerTest, WindAndNoiseStudyIsTheSameOnAnyThreadCount) {
   CollectingSink one, two;
   BatchOptions options;
   options.sample_count = 12;
-  options.threads = 1;
-  options.block_size = 1024;
+  options.control.threads = 1;
+  options.control.block_size = 1024;
   RunBatch(study, draw, options, &one);
-  options.threads = 2;
-  options.block_size = 3;
+  options.control.threads = 2;
+  options.control.block_size = 3;
   RunBatch(study, draw, options, &two);
   ASSERT_EQ(one.outcomes.size(), 12u * study.controllers.size());
   ASSERT_EQ(one.outcomes.size(), two.outcomes.size());

@@ -1,6 +1,7 @@
-// The Monte Carlo path end to end: determinism across threads and block sizes, prefix stability,
-// failing samples recorded without stopping the batch, and replay of one sample.
-#include "cli/mc_command.h"
+// The Monte Carlo run into a folder (RunMonteCarloIntoFolder) end to end: determinism across
+// threads and block sizes, prefix stability, failing samples recorded without stopping the batch,
+// replay of one sample, shards, resume and the Status of each way a run ends.
+#include "reports/run_folder.h"
 
 #include <unistd.h>
 
@@ -24,8 +25,6 @@
 #include "engine/core/statistics.h"
 #include "engine/run.h"
 #include "engine/study_reader.h"
-#include "cli/cli_support.h"
-#include "cli/exit_codes.h"
 #include "reports/mc_merge.h"
 #include "reports/records_csv.h"
 #include "reports/zstd_frames.h"
@@ -78,16 +77,26 @@ std::string TempDir(const std::string& name) {
   return dir;
 }
 
-McFolderResult RunInto(const Study& study, const std::string& dir, int threads, std::uint64_t block,
-                       RecordsFormat records = RecordsFormat::kCsv) {
+// The entry point's Status beside its summary.
+struct McOutcome : McFolderSummary {
+  Status status;
+};
+
+McOutcome RunStudy(const Study& study, const McFolderOptions& options) {
+  McOutcome outcome;
+  outcome.status = RunMonteCarloIntoFolder(study, options, &outcome);
+  return outcome;
+}
+
+McOutcome RunInto(const Study& study, const std::string& dir, int threads, std::uint64_t block,
+                  RecordsFormat records = RecordsFormat::kCsv) {
   McFolderOptions options;
   options.folder.dir = dir;
   options.folder.records = records;
-  options.run.threads = threads;
-  options.run.block_size = block;
-  options.quiet = true;
+  options.run.control.threads = threads;
+  options.run.control.block_size = block;
   options.engine_version = "test";
-  return RunMonteCarloIntoFolder(study, options);
+  return RunStudy(study, options);
 }
 
 class DeterminismTest : public ::testing::TestWithParam<std::string> {};
@@ -95,8 +104,8 @@ class DeterminismTest : public ::testing::TestWithParam<std::string> {};
 TEST_P(DeterminismTest, RecordsAndSummaryIdenticalForThreadsAndBlockSizes) {
   const Study study = LoadOrDie(StudyWith(GetParam()));
   const std::string a = TempDir("det_a_" + GetParam()), b = TempDir("det_b_" + GetParam());
-  ASSERT_EQ(RunInto(study, a, 1, 1024).exit_code, 0);
-  ASSERT_EQ(RunInto(study, b, 2, 7).exit_code, 0);
+  ASSERT_EQ(RunInto(study, a, 1, 1024).status.code, StatusCode::kOk);
+  ASSERT_EQ(RunInto(study, b, 2, 7).status.code, StatusCode::kOk);
   const std::string records = ReadFile(a + "/records.csv");
   EXPECT_EQ(Lines(records).size(), 1u + 300u * 2u);  // header, one row per sample and controller
   EXPECT_EQ(records, ReadFile(b + "/records.csv"));
@@ -110,9 +119,9 @@ INSTANTIATE_TEST_SUITE_P(Samplers, DeterminismTest, ::testing::Values("pseudo_ra
 TEST(McRecordsFormatTest, CompressedRecordsAreDeterministicAndTheSummaryIndependentOfTheFormat) {
   const Study study = LoadOrDie(StudyWith("sobol"));
   const std::string plain = TempDir("format_csv"), a = TempDir("format_zst_a"), b = TempDir("format_zst_b");
-  ASSERT_EQ(RunInto(study, plain, 2, 64).exit_code, 0);
-  ASSERT_EQ(RunInto(study, a, 1, 1024, RecordsFormat::kCsvZst).exit_code, 0);
-  ASSERT_EQ(RunInto(study, b, 2, 1024, RecordsFormat::kCsvZst).exit_code, 0);
+  ASSERT_EQ(RunInto(study, plain, 2, 64).status.code, StatusCode::kOk);
+  ASSERT_EQ(RunInto(study, a, 1, 1024, RecordsFormat::kCsvZst).status.code, StatusCode::kOk);
+  ASSERT_EQ(RunInto(study, b, 2, 1024, RecordsFormat::kCsvZst).status.code, StatusCode::kOk);
   const std::string compressed = ReadFile(a + "/records.csv.zst");
   EXPECT_EQ(compressed, ReadFile(b + "/records.csv.zst"));
   std::string text, error;
@@ -122,7 +131,7 @@ TEST(McRecordsFormatTest, CompressedRecordsAreDeterministicAndTheSummaryIndepend
   EXPECT_EQ(ReadFile(plain + "/records.schema.json"), ReadFile(a + "/records.schema.json"));
   for (RecordsFormat format : {RecordsFormat::kCsvZst, RecordsFormat::kFailures, RecordsFormat::kNone}) {
     const std::string dir = TempDir("format_" + ToString(format) + "_summary");
-    ASSERT_EQ(RunInto(study, dir, 2, 64, format).exit_code, 0);
+    ASSERT_EQ(RunInto(study, dir, 2, 64, format).status.code, StatusCode::kOk);
     EXPECT_EQ(ReadFile(plain + "/summary.json"), ReadFile(dir + "/summary.json")) << ToString(format);
   }
 }
@@ -134,8 +143,8 @@ TEST(McRunTest, PrefixStableForPseudoRandomAndSobol) {
     text.replace(text.find("samples: 300"), 12, "samples: 600");
     Study large = LoadOrDie(text);
     const std::string a = TempDir("prefix_a"), b = TempDir("prefix_b");
-    ASSERT_EQ(RunInto(small, a, 2, 64).exit_code, 0);
-    ASSERT_EQ(RunInto(large, b, 2, 64).exit_code, 0);
+    ASSERT_EQ(RunInto(small, a, 2, 64).status.code, StatusCode::kOk);
+    ASSERT_EQ(RunInto(large, b, 2, 64).status.code, StatusCode::kOk);
     const std::vector<std::string> la = Lines(ReadFile(a + "/records.csv"));
     const std::vector<std::string> lb = Lines(ReadFile(b + "/records.csv"));
     ASSERT_EQ(la.size(), 1u + 600u);  // the header, then the rows
@@ -156,8 +165,8 @@ monte_carlo:
     mass_kg: !Uniform {min: -0.4, max: 0.0}
 )");
   const std::string dir = TempDir("failing");
-  const McFolderResult result = RunInto(study, dir, 2, 16);
-  ASSERT_EQ(result.exit_code, 0);
+  const McOutcome result = RunInto(study, dir, 2, 16);
+  ASSERT_EQ(result.status.code, StatusCode::kOk);
   EXPECT_EQ(result.samples_done, 200u);
   const std::vector<std::string> lines = Lines(ReadFile(dir + "/records.csv"));
   ASSERT_EQ(lines.size(), 1u + 400u);
@@ -178,7 +187,7 @@ monte_carlo:
 TEST(McRunTest, ReplayOfOneSampleReproducesItsRecordBitForBit) {
   const Study study = LoadOrDie(StudyWith("sobol"));
   const std::string dir = TempDir("replay");
-  ASSERT_EQ(RunInto(study, dir, 2, 32).exit_code, 0);
+  ASSERT_EQ(RunInto(study, dir, 2, 32).status.code, StatusCode::kOk);
   const std::vector<std::string> lines = Lines(ReadFile(dir + "/records.csv"));
   std::function<Perturbation(std::uint64_t)> draw;
   std::vector<PerturbationTarget> columns;
@@ -205,8 +214,8 @@ TEST(McRunTest, CasesOnlyStudyRunsItsCasesAsSamples) {
   ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_cases.yaml", &study, &error))
       << error;
   const std::string dir = TempDir("cases");
-  const McFolderResult result = RunInto(study, dir, 2, 1024);
-  ASSERT_EQ(result.exit_code, 0);
+  const McOutcome result = RunInto(study, dir, 2, 1024);
+  ASSERT_EQ(result.status.code, StatusCode::kOk);
   EXPECT_EQ(result.samples_done, 7u);
 }
 
@@ -214,12 +223,11 @@ TEST(McRunTest, UntilHalfwidthStopsWhenEveryIntervalIsNarrowEnough) {
   const Study study = LoadOrDie(StudyWith("pseudo_random"));
   McFolderOptions options;
   options.folder.dir = TempDir("halfwidth");
-  options.quiet = true;
-  options.run.block_size = 256;
+  options.run.control.block_size = 256;
   options.run.until_halfwidth = 0.04;
   options.run.max_samples = 100000;
-  const McFolderResult result = RunMonteCarloIntoFolder(study, options);
-  ASSERT_EQ(result.exit_code, 0);
+  const McOutcome result = RunStudy(study, options);
+  ASSERT_EQ(result.status.code, StatusCode::kOk);
   // A Wilson half-width of 0.04 needs at most ~600 samples (p = 0.5); it must stop well before the cap,
   // on a block boundary.
   EXPECT_LE(result.samples_done, 1024u);
@@ -235,19 +243,17 @@ TEST(McRunTest, UntilHalfwidthStoppedByTheCapSaysTheTargetWasNotReached) {
   const Study study = LoadOrDie(StudyWith("pseudo_random"));
   McFolderOptions options;
   options.folder.dir = TempDir("halfwidth_cap");
-  options.quiet = true;
-  options.run.block_size = 256;
+  options.run.control.block_size = 256;
   options.run.until_halfwidth = 0.01;  // needs ~9600 samples at p = 0.5
   options.run.max_samples = 512;
-  const McFolderResult result = RunMonteCarloIntoFolder(study, options);
-  EXPECT_EQ(result.exit_code, kExitTargetNotReached);
-  EXPECT_NE(result.exit_code, 0);
+  const McOutcome result = RunStudy(study, options);
+  EXPECT_EQ(result.status.code, StatusCode::kTargetNotReached);
   EXPECT_EQ(result.samples_done, 512u);
   const nlohmann::json summary = nlohmann::json::parse(ReadFile(options.folder.dir + "/summary.json"));
   EXPECT_EQ(summary["target_reached"], false);
   EXPECT_EQ(summary["complete"], true);
   EXPECT_EQ(summary["until_halfwidth"]["max_samples"], 512);
-  EXPECT_NE(result.summary_text.find("NOT reached"), std::string::npos);
+  EXPECT_NE(result.status.message.find("not reached"), std::string::npos) << result.status.message;
 }
 
 // --- Shards, merge, checkpoint and resume (issue 7) ---
@@ -260,22 +266,21 @@ void WriteFile(const std::string& path, const std::string& text) {
 TEST(McShardTest, ShardsMergeIntoFilesIdenticalToTheSingleRun) {
   const Study study = LoadOrDie(StudyWith("sobol"));
   const std::string single = TempDir("shard_single");
-  ASSERT_EQ(RunInto(study, single, 2, 64).exit_code, 0);
+  ASSERT_EQ(RunInto(study, single, 2, 64).status.code, StatusCode::kOk);
   MergeOptions merge;
   for (int k = 3; k >= 1; --k) {  // any order
     McFolderOptions options;
     options.folder.dir = TempDir("shard_" + std::to_string(k));
-    options.quiet = true;
-    options.run.block_size = 50;  // chunking differs from the single run's: must not matter
+      options.run.control.block_size = 50;  // chunking differs from the single run's: must not matter
     options.engine_version = "test";
     options.run.shard_index = k;
     options.run.shard_count = 3;
-    ASSERT_EQ(RunMonteCarloIntoFolder(study, options).exit_code, 0);
+    ASSERT_EQ(RunStudy(study, options).status.code, StatusCode::kOk);
     EXPECT_FALSE(std::filesystem::exists(options.folder.dir + "/summary.json"));
     merge.shard_dirs.push_back(options.folder.dir);
   }
   merge.out_dir = TempDir("shard_merged");
-  ASSERT_EQ(ExitCodeOf(MergeShards(merge).status), 0);
+  ASSERT_EQ(MergeShards(merge).status.code, StatusCode::kOk);
   EXPECT_EQ(ReadFile(single + "/records.csv"), ReadFile(merge.out_dir + "/records.csv"));
   EXPECT_EQ(ReadFile(single + "/summary.json"), ReadFile(merge.out_dir + "/summary.json"));
   EXPECT_EQ(ReadFile(single + "/study.resolved.yaml"), ReadFile(merge.out_dir + "/study.resolved.yaml"));
@@ -285,7 +290,7 @@ TEST(McShardTest, ShardsMergeIntoFilesIdenticalToTheSingleRun) {
   two.shard_dirs.pop_back();
   two.out_dir = TempDir("shard_two");
   const Status missing = MergeShards(two).status;
-  EXPECT_EQ(ExitCodeOf(missing), kExitBadInput);
+  EXPECT_EQ(missing.code, StatusCode::kBadInput);
   EXPECT_NE(missing.message.find("missing"), std::string::npos) << missing.message;
   std::string rows = ReadFile(merge.shard_dirs[0] + "/records.csv");
   rows[rows.size() - 5] = rows[rows.size() - 5] == '1' ? '2' : '1';
@@ -293,19 +298,18 @@ TEST(McShardTest, ShardsMergeIntoFilesIdenticalToTheSingleRun) {
   MergeOptions damaged = merge;
   damaged.out_dir = TempDir("shard_damaged");
   const Status refused = MergeShards(damaged).status;
-  EXPECT_EQ(ExitCodeOf(refused), kExitBadInput);
+  EXPECT_EQ(refused.code, StatusCode::kBadInput);
   EXPECT_NE(refused.message.find("damaged"), std::string::npos) << refused.message;
 }
 
-McFolderResult ResumeInto(const Study& study, const std::string& dir, std::uint64_t block) {
+McOutcome ResumeInto(const Study& study, const std::string& dir, std::uint64_t block) {
   McFolderOptions options;
   options.folder.dir = dir;
-  options.run.threads = 2;
-  options.run.block_size = block;
-  options.quiet = true;
+  options.run.control.threads = 2;
+  options.run.control.block_size = block;
   options.engine_version = "test";
   options.folder.resume = true;
-  return RunMonteCarloIntoFolder(study, options);
+  return RunStudy(study, options);
 }
 
 std::vector<std::string> ChunkLines(const std::string& dir) { return Lines(ReadFile(dir + "/records.chunks")); }
@@ -341,20 +345,20 @@ std::uint64_t KeepThreeChunks(const std::string& dir, std::size_t torn_line, off
 TEST(McResumeTest, ATornLastChunkIsRedoneAndTheFilesEndIdentical) {
   const Study study = LoadOrDie(StudyWith("pseudo_random"));
   const std::string reference = TempDir("resume_ref"), dir = TempDir("resume_torn");
-  ASSERT_EQ(RunInto(study, reference, 2, 40).exit_code, 0);
-  ASSERT_EQ(RunInto(study, dir, 2, 40).exit_code, 0);
+  ASSERT_EQ(RunInto(study, reference, 2, 40).status.code, StatusCode::kOk);
+  ASSERT_EQ(RunInto(study, dir, 2, 40).status.code, StatusCode::kOk);
   ASSERT_EQ(ChunkLines(dir).size(), 2u + 8u);  // comment, run line, 300 / 40 -> 8 chunks
   // Three chunks named, the fourth written halfway, a torn manifest line too.
   KeepThreeChunks(dir, 9, 300);
-  const McFolderResult resumed = ResumeInto(study, dir, 40);
-  ASSERT_EQ(resumed.exit_code, 0);
+  const McOutcome resumed = ResumeInto(study, dir, 40);
+  ASSERT_EQ(resumed.status.code, StatusCode::kOk);
   EXPECT_EQ(resumed.resumed_from, 120u);
   EXPECT_EQ(ReadFile(reference + "/records.csv"), ReadFile(dir + "/records.csv"));
   EXPECT_EQ(ReadFile(reference + "/summary.json"), ReadFile(dir + "/summary.json"));
   EXPECT_EQ(ReadFile(reference + "/records.chunks"), ReadFile(dir + "/records.chunks"));
   // A resume of a finished run runs nothing and changes nothing.
-  const McFolderResult again = ResumeInto(study, dir, 40);
-  ASSERT_EQ(again.exit_code, 0);
+  const McOutcome again = ResumeInto(study, dir, 40);
+  ASSERT_EQ(again.status.code, StatusCode::kOk);
   EXPECT_EQ(again.resumed_from, 300u);
   EXPECT_EQ(ReadFile(reference + "/summary.json"), ReadFile(dir + "/summary.json"));
 }
@@ -362,13 +366,13 @@ TEST(McResumeTest, ATornLastChunkIsRedoneAndTheFilesEndIdentical) {
 TEST(McResumeTest, ACorruptChunkAndEverythingAfterItIsRedone) {
   const Study study = LoadOrDie(StudyWith("sobol"));
   const std::string reference = TempDir("corrupt_ref"), dir = TempDir("corrupt");
-  ASSERT_EQ(RunInto(study, reference, 2, 64).exit_code, 0);
-  ASSERT_EQ(RunInto(study, dir, 2, 64).exit_code, 0);
+  ASSERT_EQ(RunInto(study, reference, 2, 64).status.code, StatusCode::kOk);
+  ASSERT_EQ(RunInto(study, dir, 2, 64).status.code, StatusCode::kOk);
   std::string rows = ReadFile(dir + "/records.csv");
   rows[rows.size() / 2] ^= 1;  // one flipped bit inside a middle chunk
   WriteFile(dir + "/records.csv", rows);
-  const McFolderResult resumed = ResumeInto(study, dir, 64);
-  ASSERT_EQ(resumed.exit_code, 0);
+  const McOutcome resumed = ResumeInto(study, dir, 64);
+  ASSERT_EQ(resumed.status.code, StatusCode::kOk);
   EXPECT_GT(resumed.resumed_from, 0u);
   EXPECT_LT(resumed.resumed_from, 300u);
   EXPECT_EQ(ReadFile(reference + "/records.csv"), ReadFile(dir + "/records.csv"));
@@ -377,17 +381,17 @@ TEST(McResumeTest, ACorruptChunkAndEverythingAfterItIsRedone) {
 
 TEST(McResumeTest, AResumeWithAChangedStudyIsRefusedNamingTheDifference) {
   const std::string dir = TempDir("changed");
-  ASSERT_EQ(RunInto(LoadOrDie(StudyWith("sobol")), dir, 2, 64).exit_code, 0);
+  ASSERT_EQ(RunInto(LoadOrDie(StudyWith("sobol")), dir, 2, 64).status.code, StatusCode::kOk);
   std::string text = StudyWith("sobol");
   text.replace(text.find("seed: 7"), 7, "seed: 8");
-  testing::internal::CaptureStderr();
-  EXPECT_EQ(ResumeInto(LoadOrDie(text), dir, 64).exit_code, kExitBadInput);
-  const std::string message = testing::internal::GetCapturedStderr();
+  const McOutcome changed = ResumeInto(LoadOrDie(text), dir, 64);
+  EXPECT_EQ(changed.status.code, StatusCode::kBadInput);
+  const std::string message = changed.status.message;
   EXPECT_NE(message.find("monte_carlo.seed: 7 (before) vs 8 (now)"), std::string::npos) << message;
   // A different block size (chunking) is a different run, too.
-  testing::internal::CaptureStderr();
-  EXPECT_EQ(ResumeInto(LoadOrDie(StudyWith("sobol")), dir, 32).exit_code, kExitBadInput);
-  EXPECT_NE(testing::internal::GetCapturedStderr().find("block = 64"), std::string::npos);
+  const McOutcome reblocked = ResumeInto(LoadOrDie(StudyWith("sobol")), dir, 32);
+  EXPECT_EQ(reblocked.status.code, StatusCode::kBadInput);
+  EXPECT_NE(reblocked.status.message.find("block = 64"), std::string::npos) << reblocked.status.message;
 }
 
 TEST(McResumeTest, ANonEmptyFolderNeedsResumeOrForce) {
@@ -395,16 +399,15 @@ TEST(McResumeTest, ANonEmptyFolderNeedsResumeOrForce) {
   const std::string dir = TempDir("nonempty");
   std::filesystem::create_directories(dir);
   WriteFile(dir + "/notes.txt", "mine\n");
-  testing::internal::CaptureStderr();
-  EXPECT_EQ(RunInto(study, dir, 2, 64).exit_code, kExitBadInput);
-  const std::string message = testing::internal::GetCapturedStderr();
+  const McOutcome refused = RunInto(study, dir, 2, 64);
+  EXPECT_EQ(refused.status.code, StatusCode::kBadInput);
+  const std::string message = refused.status.message;
   EXPECT_NE(message.find("is not empty: pass --resume"), std::string::npos) << message;
   EXPECT_FALSE(std::filesystem::exists(dir + "/records.csv"));
   McFolderOptions options;
   options.folder.dir = dir;
-  options.quiet = true;
   options.folder.force = true;
-  ASSERT_EQ(RunMonteCarloIntoFolder(study, options).exit_code, 0);
+  ASSERT_EQ(RunStudy(study, options).status.code, StatusCode::kOk);
   EXPECT_TRUE(std::filesystem::exists(dir + "/notes.txt"));  // --force replaces perch's files only
   EXPECT_TRUE(std::filesystem::exists(dir + "/summary.json"));
 }
@@ -471,7 +474,7 @@ monte_carlo:
     u0_mps: !Uniform {min: -0.1, max: 0.1}
 )");
   const std::string dir = TempDir("wall");
-  ASSERT_EQ(RunInto(study, dir, 1, 4).exit_code, 0);
+  ASSERT_EQ(RunInto(study, dir, 1, 4).status.code, StatusCode::kOk);
   const std::vector<std::string> lines = Lines(ReadFile(dir + "/records.csv"));
   ASSERT_EQ(lines.size(), 1u + 8u);
   for (std::size_t i = 1; i < lines.size(); ++i) {
@@ -483,7 +486,7 @@ monte_carlo:
   EXPECT_NE(summary.find("\"not_reproducible\""), std::string::npos);
   // Without the limit (the default) the summary says nothing about it.
   const std::string plain = TempDir("wall_off");
-  ASSERT_EQ(RunInto(LoadOrDie(StudyWith("sobol")), plain, 2, 64).exit_code, 0);
+  ASSERT_EQ(RunInto(LoadOrDie(StudyWith("sobol")), plain, 2, 64).status.code, StatusCode::kOk);
   EXPECT_EQ(ReadFile(plain + "/summary.json").find("reproducible"), std::string::npos);
 }
 
@@ -520,7 +523,7 @@ std::map<std::string, std::string> Row(const std::vector<std::string>& lines, st
 TEST(McInvalidSampleTest, NonPhysicalPlantsAreInvalidSamplesWithEmptyStateAndHeavyOnesCannotHover) {
   const Study study = LoadOrDie(kHeavyStudy);
   const std::string dir = TempDir("heavy");
-  ASSERT_EQ(RunInto(study, dir, 2, 64).exit_code, 0);
+  ASSERT_EQ(RunInto(study, dir, 2, 64).status.code, StatusCode::kOk);
   const std::vector<std::string> lines = Lines(ReadFile(dir + "/records.csv"));
   ASSERT_EQ(lines.size(), 1u + 400u * study.controllers.size());
   int invalid = 0, cannot_hover = 0, solver_failures = 0;
@@ -560,8 +563,8 @@ TEST(McInvalidSampleTest, NonPhysicalPlantsAreInvalidSamplesWithEmptyStateAndHea
 TEST(McInvalidSampleTest, RatesAreOverTheValidSamplesAndTheInvalidOnesAreReportedApart) {
   const Study study = LoadOrDie(kHeavyStudy);
   const std::string dir = TempDir("heavy_summary");
-  const McFolderResult result = RunInto(study, dir, 2, 64);
-  ASSERT_EQ(result.exit_code, 0);
+  const McOutcome result = RunInto(study, dir, 2, 64);
+  ASSERT_EQ(result.status.code, StatusCode::kOk);
   const nlohmann::json summary = nlohmann::json::parse(ReadFile(dir + "/summary.json"));
   const std::vector<std::string> lines = Lines(ReadFile(dir + "/records.csv"));
   std::set<std::string> invalid_samples;
@@ -622,13 +625,13 @@ TEST(McInvalidSampleTest, RatesAreOverTheValidSamplesAndTheInvalidOnesAreReporte
 TEST(McInvalidSampleTest, AResumeOverInvalidSamplesEndsIdenticalToAnUninterruptedRun) {
   const Study study = LoadOrDie(kHeavyStudy);
   const std::string reference = TempDir("heavy_ref"), dir = TempDir("heavy_resume");
-  ASSERT_EQ(RunInto(study, reference, 2, 40).exit_code, 0);
-  ASSERT_EQ(RunInto(study, dir, 2, 40).exit_code, 0);
+  ASSERT_EQ(RunInto(study, reference, 2, 40).status.code, StatusCode::kOk);
+  ASSERT_EQ(RunInto(study, dir, 2, 40).status.code, StatusCode::kOk);
   // Keep the first three chunks (120 samples, invalid ones among them), tear the fourth.
   const std::uint64_t end_of_third = KeepThreeChunks(dir, 0, 100);
   ASSERT_NE(ReadFile(dir + "/records.csv").substr(0, end_of_third).find(",invalid_sample,"), std::string::npos);
-  const McFolderResult resumed = ResumeInto(study, dir, 40);
-  ASSERT_EQ(resumed.exit_code, 0);
+  const McOutcome resumed = ResumeInto(study, dir, 40);
+  ASSERT_EQ(resumed.status.code, StatusCode::kOk);
   EXPECT_EQ(resumed.resumed_from, 120u);
   EXPECT_EQ(ReadFile(reference + "/records.csv"), ReadFile(dir + "/records.csv"));
   EXPECT_EQ(ReadFile(reference + "/summary.json"), ReadFile(dir + "/summary.json"));
@@ -637,21 +640,20 @@ TEST(McInvalidSampleTest, AResumeOverInvalidSamplesEndsIdenticalToAnUninterrupte
 TEST(McInvalidSampleTest, ShardsWithInvalidSamplesMergeIntoTheSingleRunsFiles) {
   const Study study = LoadOrDie(kHeavyStudy);
   const std::string single = TempDir("heavy_single");
-  ASSERT_EQ(RunInto(study, single, 2, 64).exit_code, 0);
+  ASSERT_EQ(RunInto(study, single, 2, 64).status.code, StatusCode::kOk);
   MergeOptions merge;
   for (int k = 1; k <= 2; ++k) {
     McFolderOptions options;
     options.folder.dir = TempDir("heavy_shard_" + std::to_string(k));
-    options.quiet = true;
-    options.run.block_size = 50;
+      options.run.control.block_size = 50;
     options.engine_version = "test";
     options.run.shard_index = k;
     options.run.shard_count = 2;
-    ASSERT_EQ(RunMonteCarloIntoFolder(study, options).exit_code, 0);
+    ASSERT_EQ(RunStudy(study, options).status.code, StatusCode::kOk);
     merge.shard_dirs.push_back(options.folder.dir);
   }
   merge.out_dir = TempDir("heavy_merged");
-  ASSERT_EQ(ExitCodeOf(MergeShards(merge).status), 0);
+  ASSERT_EQ(MergeShards(merge).status.code, StatusCode::kOk);
   EXPECT_EQ(ReadFile(single + "/records.csv"), ReadFile(merge.out_dir + "/records.csv"));
   const nlohmann::json a = nlohmann::json::parse(ReadFile(single + "/summary.json"));
   const nlohmann::json b = nlohmann::json::parse(ReadFile(merge.out_dir + "/summary.json"));
@@ -664,8 +666,8 @@ TEST(McInvalidSampleTest, ShardsWithInvalidSamplesMergeIntoTheSingleRunsFiles) {
 TEST(McInvalidSampleTest, OlderRecordsStillLoadAndAResumeRedoesTheirInvalidPlants) {
   const Study study = LoadOrDie(kHeavyStudy);
   const std::string reference = TempDir("older_ref"), dir = TempDir("older");
-  ASSERT_EQ(RunInto(study, reference, 2, 40).exit_code, 0);
-  ASSERT_EQ(RunInto(study, dir, 2, 40).exit_code, 0);
+  ASSERT_EQ(RunInto(study, reference, 2, 40).status.code, StatusCode::kOk);
+  ASSERT_EQ(RunInto(study, dir, 2, 40).status.code, StatusCode::kOk);
   // Rewrite chunk 2 (samples 40..79) as the old perch wrote it, fixing its checksum line.
   const std::string records = ReadFile(dir + "/records.csv");
   std::vector<std::string> chunks = ChunkLines(dir);
@@ -704,8 +706,8 @@ TEST(McInvalidSampleTest, OlderRecordsStillLoadAndAResumeRedoesTheirInvalidPlant
   manifest += line;
   WriteFile(dir + "/records.chunks", manifest);
   std::filesystem::remove(dir + "/summary.json");
-  const McFolderResult resumed = ResumeInto(study, dir, 40);
-  ASSERT_EQ(resumed.exit_code, 0);
+  const McOutcome resumed = ResumeInto(study, dir, 40);
+  ASSERT_EQ(resumed.status.code, StatusCode::kOk);
   EXPECT_EQ(resumed.resumed_from, 40u);
   EXPECT_EQ(ReadFile(reference + "/records.csv"), ReadFile(dir + "/records.csv"));
   EXPECT_EQ(ReadFile(reference + "/summary.json"), ReadFile(dir + "/summary.json"));
