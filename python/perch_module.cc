@@ -1,6 +1,7 @@
 // The binding code of perch's Python module (the extension perch._perch; python/perch/__init__.py is
-// the public face). It calls the libraries exactly as cli/ does: the study reader, RunMonteCarlo,
-// RunCases, RunOne and ReplaySource. Results leave as columns typed by the writers' own Table Schemas
+// the public face). It calls the libraries exactly as cli/ does: the study reader and ApplyOverrides,
+// RunMonteCarloStudy (the pipeline under perch mc's RunMonteCarloIntoFolder, with memory as its
+// store), RunCases, RunOne and ReplaySource. Results leave as columns typed by the writers' own Table Schemas
 // (RecordsSchema, CasesSchema, TraceSchema), filled from the text the CSV writers produce, so a
 // column here is the CLI's column bit for bit (shortest round-trip numbers parse back exactly).
 // The GIL is released while anything runs; progress and Ctrl-C reach Python between blocks.

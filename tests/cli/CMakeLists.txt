@@ -38,3 +38,7 @@ endif()
 # validation seed, bad input, Ctrl-C (tests/cli/tune_test.py, issue 16).
 add_test(NAME tune_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tune_test.py $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
 set_tests_properties(tune_test PROPERTIES TIMEOUT 300)
+# The exit code of every subcommand on bad input (2) and on a run-time failure (3): the one table of
+# cli/cli_support.cc (ExitCodeOf) over the libraries' Status (tests/cli/exit_codes_test.sh, issue 24).
+add_test(NAME exit_codes_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exit_codes_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
+set_tests_properties(exit_codes_test PROPERTIES TIMEOUT 300)
