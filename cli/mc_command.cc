@@ -78,6 +78,8 @@ void AddRecordsOption(CLI::App* command, RecordsFormat* format) {
       ->type_name("FORMAT");
 }
 
+namespace {
+
 // The study of `perch mc`, with --samples and --seed applied; kExitSuccess or the exit code printed why.
 int LoadMcStudy(const McArguments& args, Study* study) {
   if (!LoadStudyOrComplain(args.config, study, args.overrides)) return kExitBadInput;
@@ -107,6 +109,8 @@ void PrintMcResults(const McArguments& args, const Study& study, const McFolderS
                         : "contacts.bin,summary.json,failures.csv,failures.schema.json,")
             << "run_info.json,study.resolved.yaml}" << (run.interrupted ? ", marked incomplete)" : "") << "\n";
 }
+
+}  // namespace
 
 int RunMcCommand(const McArguments& args, const CliContext& context) {
   // MPI only when an MPI launcher started us (engine/mpi_ranks.h); rank 0 alone reports.

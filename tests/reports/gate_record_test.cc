@@ -58,7 +58,7 @@ TEST(GateRecordTest, CountsAndEnvelopeAreThoseOfTheRuns) {
   const Study study = SmallGateStudy();
   GateRecord record;
   bool interrupted = true;
-  const Status status = RecordGateStudy(study, {2, nullptr}, "test", &record, &interrupted);
+  const Status status = RecordGateStudy(study, {{.threads = 2}}, "test", &record, &interrupted);
   ASSERT_TRUE(status.ok()) << status.message;
   EXPECT_FALSE(interrupted);
   ASSERT_EQ(record.variants.size(), study.controllers.size());
@@ -103,7 +103,7 @@ TEST(GateRecordTest, StopBeforeTheFirstBlockIsInterrupted) {
   const std::atomic<bool> stop{true};
   GateRecord record;
   bool interrupted = false;
-  EXPECT_TRUE(RecordGateStudy(study, {1, &stop}, "test", &record, &interrupted).ok());
+  EXPECT_TRUE(RecordGateStudy(study, {{.threads = 1, .stop = &stop}}, "test", &record, &interrupted).ok());
   EXPECT_TRUE(interrupted);
 }
 
@@ -130,7 +130,7 @@ TEST(GateRecordTest, InvalidSamplesAreCountedApartAndTheGateComparesThemSeparate
   ASSERT_TRUE(LoadStudyFromText(text, "gate_heavy.yaml", &study, &error)) << error;
   GateRecord record;
   bool interrupted = true;
-  ASSERT_TRUE(RecordGateStudy(study, {2, nullptr}, "test", &record, &interrupted).ok());
+  ASSERT_TRUE(RecordGateStudy(study, {{.threads = 2}}, "test", &record, &interrupted).ok());
   const VariantRecord& v = record.variants[0];
   ASSERT_TRUE(v.outcomes.count("invalid_sample")) << "no invalid sample in 100 draws";
   const std::int64_t invalid = v.outcomes.at("invalid_sample");
