@@ -276,11 +276,12 @@ Status RunMonteCarloStudy(const Study& study, const McOptions& options, McStore*
   if (!MakeSampleSource(study, run->range.samples, &draw, &columns, &error)) {
     return Status::BadInput("invalid study: " + error);
   }
+  store->Prepare(columns);
   // Rank 0 opens the store (fresh, forced or resumed) and tells the others where to start.
   Status status;
   std::uint64_t shared[2] = {0, run->range.first};
   if (run->root) {
-    status = store->Open(run->range, columns, summary, &shared[1]);
+    status = store->Open(run->range, summary, &shared[1]);
     shared[0] = static_cast<std::uint64_t>(status.code);
   }
   ranks.Broadcast(shared, 2);

@@ -88,13 +88,15 @@ struct McRunReport {
 };
 
 // A record sink that also knows what a run already holds and how it ends: the run folder of
-// `perch mc` (reports/run_folder.h) or the Python module's memory. Open and Close run on rank 0 only.
+// `perch mc` (reports/run_folder.h) or the Python module's memory. Prepare runs on every rank (each
+// encodes its blocks), Open and Close on rank 0 only.
 class McStore : public McRecordSink {
  public:
-  // Before the run, once its range and columns are known: a fresh start (*start = range.first) or
-  // a resume (*start past it, *summary holding the samples before *start).
-  virtual Status Open(const McRange& range, const std::vector<PerturbationTarget>& columns, McSummary* summary,
-                      std::uint64_t* start) = 0;
+  // Once the columns that vary are known, before anything is encoded.
+  virtual void Prepare(const std::vector<PerturbationTarget>& columns) = 0;
+  // Before the run: a fresh start (*start = range.first) or a resume (*start past it, *summary
+  // holding the samples before *start).
+  virtual Status Open(const McRange& range, McSummary* summary, std::uint64_t* start) = 0;
   // After the run: the records closed and the contact envelopes of *summary set.
   virtual Status Close(McSummary* summary) = 0;
 };

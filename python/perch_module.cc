@@ -219,11 +219,12 @@ class MemoryStore : public McStore {
  public:
   explicit MemoryStore(const Study& study) : study_(study) {}
 
-  Status Open(const McRange& range, const std::vector<PerturbationTarget>& columns, McSummary*,
-              std::uint64_t* start) override {
+  void Prepare(const std::vector<PerturbationTarget>& columns) override {
     layout_ = MakeRecordsLayout(study_, columns);
     table_ = std::make_unique<ColumnTable>(RecordsSchema(columns));
     streams_.assign(study_.controllers.size() * kContactQuantityCount, {});
+  }
+  Status Open(const McRange& range, McSummary*, std::uint64_t* start) override {
     *start = range.first;
     return Status::Ok();
   }

@@ -245,23 +245,24 @@ SummaryProvenance McProvenance(const Study& study, const McRange& range, bool co
 
 namespace {
 
-// The run folder as the store of RunMonteCarloStudy (engine/monte_carlo.h): opened once the columns
-// are known, which the RunFolder's record layout needs.
+// The run folder as the store of RunMonteCarloStudy (engine/monte_carlo.h): the RunFolder is made once
+// the columns are known (its record layout needs them), on every rank (each encodes its blocks).
 class FolderStore : public McStore {
  public:
   FolderStore(const Study& study, const McFolderOptions& options, OutputFolder* output)
       : study_(study), options_(options), output_(output) {}
 
-  Status Open(const McRange& range, const std::vector<PerturbationTarget>& columns, McSummary* summary,
-              std::uint64_t* start) override {
+  void Prepare(const std::vector<PerturbationTarget>& columns) override {
+    columns_ = columns;
+    folder_ = std::make_unique<RunFolder>(study_, columns_);
+  }
+  Status Open(const McRange& range, McSummary* summary, std::uint64_t* start) override {
     const RecordsFormat records = options_.folder.records;
     if (options_.run.shard_count > 0 && !KeepsEveryRow(records)) {
       return Status::BadInput("--shard with --records " + ToString(records) +
                               ": perch merge rebuilds the statistics from every shard's rows. Use --records csv "
                               "or csv.zst for shards");
     }
-    columns_ = columns;
-    folder_ = std::make_unique<RunFolder>(study_, columns_);
     const std::string identity =
         RunIdentity(ConfigHash(study_.resolved_yaml), study_.input_files, range, options_.run, records);
     const Status status = folder_->Open(options_.folder, identity, range.first, summary, output_);
