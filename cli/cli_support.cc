@@ -31,12 +31,11 @@ std::string DefaultOutputDir(const Study& study, const std::string& leaf) {
 
 bool LoadStudyOrComplain(const std::string& config, Study* study, const StudyOverrides& overrides,
                          const std::string& prefix, std::ostream& err) {
-  std::string error;
-  const bool ok = config.empty()
-                      ? LoadStudyFromText(kEmbeddedDefaultStudy, kEmbeddedDefaultStudyName, study, &error, overrides)
-                      : LoadStudyFromFile(config, study, &error, overrides);
-  if (!ok) err << prefix << ": invalid study: " << error << "\n";
-  return ok;
+  const Status loaded = config.empty()
+                            ? LoadStudyFromText(kEmbeddedDefaultStudy, kEmbeddedDefaultStudyName, study, overrides)
+                            : LoadStudyFromFile(config, study, overrides);
+  if (!loaded.ok()) err << prefix << ": invalid study: " << loaded.message << "\n";
+  return loaded.ok();
 }
 
 int FindControllerOrComplain(const Study& study, const std::string& name, int fallback) {

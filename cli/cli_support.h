@@ -17,7 +17,7 @@
 #include "cli/exit_codes.h"
 #include "engine/core/format.h"
 #include "engine/core/status.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
 #include "reports/output_folder.h"
 #include "reports/report_assets.h"
 

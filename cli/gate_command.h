@@ -10,7 +10,7 @@
 #include <string>
 
 #include "cli/cli_command.h"
-#include "engine/study.h"
+#include "engine/study/study.h"
 
 namespace perch {
 

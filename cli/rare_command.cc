@@ -10,7 +10,7 @@
 
 #include "cli/cli_support.h"
 #include "cli/exit_codes.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
 #include "engine/rare_event.h"
 #include "reports/rare_report.h"
 #include "reports/records_checkpoint.h"

@@ -9,7 +9,7 @@
 
 #include "cli/cli_support.h"
 #include "engine/sensitivity_analysis.h"
-#include "engine/study.h"
+#include "engine/study/study.h"
 #include "reports/sensitivity_report.h"
 
 namespace perch {

@@ -9,7 +9,7 @@
 #include "cli/cli_command.h"
 #include "cli/cli_support.h"
 #include "cli/progress.h"
-#include "engine/study.h"
+#include "engine/study/study.h"
 #include "reports/records_csv.h"
 #include "reports/report_assets.h"
 #include "sweeps/sweep.h"

@@ -1,9 +1,10 @@
 # engine/: the closed-loop simulation and everything that runs it: success criteria, the CVODES
-# simulator and its fixed vector, the study, one run, the batch runner, MPI ranks, sensitivities,
+# simulator and its fixed vector, the study (engine/study/, archived here), one run, the batch runner, MPI ranks, sensitivities,
 # rare-event estimation and the Monte Carlo run as a library (engine/monte_carlo.h). It writes no
 # files and prints nothing. The folders below it have targets of their own.
 add_subdirectory(core)
 add_subdirectory(sampling)
+add_subdirectory(study)
 
 # The CVODES-facing target. Linked with CVODES alone (never CVODE beside it: both export the same
 # symbols).
@@ -11,10 +12,6 @@ add_library(perch_engine STATIC
   success.cc
   simulator.cc
   fixed_vector.cc
-  study.cc
-  study_reader.cc
-  gate_spec.cc
-  tune_spec.cc
   run.cc
   batch.cc
   sensitivity.cc
@@ -28,7 +25,7 @@ add_library(perch_engine STATIC
 # Every controller variant registers itself from a static initialiser that no code refers to by
 # symbol, so the controllers are linked whole wherever the engine is used.
 target_link_libraries(perch_engine
-  PUBLIC perch_core perch_sampling perch_ode TBB::tbb "$<LINK_LIBRARY:WHOLE_ARCHIVE,perch_controllers>"
+  PUBLIC perch_study perch_core perch_sampling perch_ode TBB::tbb "$<LINK_LIBRARY:WHOLE_ARCHIVE,perch_controllers>"
   PRIVATE SUNDIALS::cvodes_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
           SUNDIALS::sunlinsoldense_shared SUNDIALS::sunnonlinsolfixedpoint_shared
           SUNDIALS::sunlinsolklu_shared SUNDIALS::sunmatrixsparse_shared)

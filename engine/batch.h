@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "engine/run.h"
-#include "engine/study.h"
+#include "engine/study/study.h"
 
 namespace perch {
 

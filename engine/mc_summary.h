@@ -19,7 +19,7 @@
 
 #include "engine/contact_quantities.h"
 #include "engine/run.h"
-#include "engine/study.h"
+#include "engine/study/study.h"
 #include "engine/core/statistics.h"
 
 namespace perch {

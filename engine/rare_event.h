@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "engine/run.h"
-#include "engine/study.h"
+#include "engine/study/study.h"
 #include "engine/sampling/importance_sampling.h"
 
 namespace perch {

@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "engine/simulator.h"
-#include "engine/study.h"
+#include "engine/study/study.h"
 #include "engine/success.h"
 
 namespace perch {

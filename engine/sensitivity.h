@@ -10,7 +10,7 @@
 
 #include "engine/contact_quantities.h"
 #include "engine/core/perturbation.h"
-#include "engine/study.h"
+#include "engine/study/study.h"
 #include "engine/success.h"
 
 namespace perch {

@@ -13,7 +13,7 @@
 #include "engine/contact_quantities.h"
 #include "engine/core/status.h"
 #include "engine/sensitivity.h"
-#include "engine/study.h"
+#include "engine/study/study.h"
 #include "engine/success.h"
 
 namespace perch {

@@ -22,7 +22,7 @@
 #include "engine/core/hash.h"
 #include "engine/monte_carlo.h"
 #include "engine/run.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
 #include "reports/case_report.h"
 #include "reports/records_csv.h"
 #include "reports/summary_report.h"
@@ -193,13 +193,12 @@ std::shared_ptr<PyStudy> LoadStudy(const std::string& path, std::optional<std::i
   auto loaded = std::make_shared<PyStudy>();
   loaded->path = path;
   loaded->overrides = MakeOverrides(samples, seed, {});
-  std::string error;
-  bool ok = false;
+  Status status;
   {
     py::gil_scoped_release release;
-    ok = LoadStudyFromFile(path, &loaded->study, &error, loaded->overrides);
+    status = LoadStudyFromFile(path, &loaded->study, loaded->overrides);
   }
-  if (!ok) Raise(g_study_error, "invalid study: " + error);
+  if (!status.ok()) Raise(g_study_error, "invalid study: " + status.message);
   if (samples && !loaded->study.has_monte_carlo_perturbations()) {
     Raise(g_study_error, "samples: the study has no monte_carlo.perturbations; its " +
                              std::to_string(loaded->study.cases.size()) + " cases are the samples");

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/study.h"
+#include "engine/study/study.h"
 
 namespace perch {
 

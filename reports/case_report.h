@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/run.h"
-#include "engine/study.h"
+#include "engine/study/study.h"
 #include "reports/table_schema.h"
 
 namespace perch {

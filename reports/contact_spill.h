@@ -20,7 +20,7 @@
 
 #include "engine/core/statistics.h"
 #include "engine/run.h"
-#include "engine/study.h"
+#include "engine/study/study.h"
 #include "reports/table_schema.h"
 
 namespace perch {

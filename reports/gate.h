@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/gate_spec.h"
+#include "engine/study/gate_spec.h"
 #include "reports/baseline.h"
 
 namespace perch {

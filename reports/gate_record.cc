@@ -10,7 +10,7 @@
 #include "engine/batch.h"
 #include "engine/contact_quantities.h"
 #include "engine/core/statistics.h"
-#include "engine/gate_spec.h"
+#include "engine/study/gate_spec.h"
 #include "engine/monte_carlo.h"
 #include "reports/gate.h"
 

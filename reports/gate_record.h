@@ -7,7 +7,7 @@
 #include <string>
 
 #include "engine/core/status.h"
-#include "engine/study.h"
+#include "engine/study/study.h"
 #include "reports/baseline.h"
 
 namespace perch {

@@ -6,7 +6,7 @@
 
 #include "engine/core/text_file.h"
 #include "engine/mc_summary.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
 #include "reports/contact_spill.h"
 #include "reports/output_folder.h"
 #include "reports/records_checkpoint.h"
@@ -94,10 +94,9 @@ Status CheckShardSet(const std::vector<Shard>& shards) {
 // dispersions and flight computers, which shard.json does not carry. Its variants must be the
 // shard's.
 Status LoadShardStudy(const Shard& head, Study* study) {
-  std::string error;
   const std::string file = head.dir + "/study.resolved.yaml";
-  if (!LoadStudyFromText(head.resolved_yaml, file, study, &error)) {
-    return Status::BadInput(file + ": the shards' study does not load: " + error);
+  if (const Status loaded = LoadStudyFromText(head.resolved_yaml, file, study); !loaded.ok()) {
+    return Status::BadInput(file + ": the shards' study does not load: " + loaded.message);
   }
   bool same = study->name == head.info.study && study->controllers.size() == head.info.controllers.size();
   for (std::size_t k = 0; same && k < study->controllers.size(); ++k) {

@@ -12,7 +12,7 @@
 
 #include "engine/core/status.h"
 #include "engine/rare_event.h"
-#include "engine/study.h"
+#include "engine/study/study.h"
 #include "reports/output_folder.h"
 
 namespace perch {

@@ -15,7 +15,7 @@
 
 #include "engine/core/perturbation.h"
 #include "engine/run.h"
-#include "engine/study.h"
+#include "engine/study/study.h"
 #include "reports/table_schema.h"
 
 namespace perch {

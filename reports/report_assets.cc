@@ -17,7 +17,8 @@
 #include "engine/core/format.h"
 #include "engine/run.h"
 #include "engine/success.h"
-#include "engine/study_reader.h"
+#include "engine/study/derived_study.h"
+#include "engine/study/study_reader.h"
 #include "engine/core/text_file.h"
 #include "reports/html_report.h"
 #include "reports/records_csv.h"
@@ -250,7 +251,10 @@ bool WritePaperRuns(OutputFolder& folder, const Study& study, std::string* error
   }
   derivation.source_suffix = " (paper figures)";
   Study paper;
-  if (!LoadDerivedStudy(study, derivation, &paper, error)) return false;
+  if (const Status loaded = LoadDerivedStudy(study, derivation, &paper); !loaded.ok()) {
+    *error = loaded.message;
+    return false;
+  }
   if (!folder.MakeFolder("paper", error)) return false;
   Simulator simulator(paper.simulation.solver);
   nlohmann::json index = nlohmann::json::array();
@@ -374,14 +378,14 @@ bool MakeReport(OutputFolder& folder, const ReportOptions& options, std::string*
   if (!HasReportableResults(dir, error)) return false;
   HtmlReportStatus status;
   Study study;
-  std::string load_error;
-  if (LoadStudyFromFile(dir + "/study.resolved.yaml", &study, &load_error)) {
+  const Status loaded = LoadStudyFromFile(dir + "/study.resolved.yaml", &study);
+  if (loaded.ok()) {
     std::string run_error;
     if (!WriteRepresentativeTraces(folder, study, &run_error) || !WritePaperRuns(folder, study, &run_error)) {
       status.traces_note = "trajectories unavailable: " + run_error;
     }
   } else {
-    status.traces_note = "trajectories unavailable: the resolved study does not load: " + load_error;
+    status.traces_note = "trajectories unavailable: the resolved study does not load: " + loaded.message;
   }
   if (!folder.MakeFolder("figures", error)) return false;
   if (status.traces_note.find("does not load") == std::string::npos) {

@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/format.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_format.h"
 #include "reports/table_schema.h"
 
 namespace perch {

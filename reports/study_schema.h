@@ -1,5 +1,5 @@
 // The study format as a JSON Schema (draft 2020-12) and as its reference page (docs/study-format.md),
-// both generated from the loader's own description of it (engine/study_reader.h, StudyFormat()), so
+// both generated from the loader's own description of it (engine/study/study_format.h, StudyFormat()), so
 // neither can drift from what the loader accepts. YAML tags have no JSON form: a tagged distribution
 // `!Uniform {min: -0.3, max: 0.3}` is the one-key object {"!Uniform": {"min": -0.3, "max": 0.3}} here.
 #pragma once

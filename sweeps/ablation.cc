@@ -12,7 +12,7 @@
 #include "engine/core/statistics.h"
 #include "engine/monte_carlo.h"
 #include "engine/simulator.h"
-#include "engine/study_reader.h"
+#include "engine/study/derived_study.h"
 
 namespace perch {
 namespace {
@@ -101,7 +101,7 @@ bool MakeAblationPlan(const Study& study, const std::string& controller, bool fa
   *plan = AblationPlan{};
   plan->controller = controller;
   plan->factorial = factorial;
-  const auto resolved = ResolvedControllerOptions(study, static_cast<std::size_t>(k));
+  const auto& resolved = study.controllers[static_cast<std::size_t>(k)].resolved_options;
   for (const FactorDefinition& d : FactorDefinitions()) {
     AblationFactor f{d.key, d.code, d.levels, ""};
     for (const auto& [key, value] : resolved) {
@@ -142,7 +142,9 @@ bool MakeAblationPlan(const Study& study, const std::string& controller, bool fa
     for (std::size_t f = 0; f < plan->factors.size(); ++f) copy.options.emplace_back(plan->factors[f].key, v.values[f]);
     derivation.controller_copies.push_back(std::move(copy));
   }
-  return LoadDerivedStudy(study, derivation, &plan->study, error);
+  const Status loaded = LoadDerivedStudy(study, derivation, &plan->study);
+  if (!loaded.ok()) *error = loaded.message;
+  return loaded.ok();
 }
 
 namespace {

@@ -17,7 +17,7 @@
 
 #include "engine/batch.h"
 #include "engine/mc_summary.h"
-#include "engine/study.h"
+#include "engine/study/study.h"
 
 namespace perch {
 

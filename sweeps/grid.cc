@@ -6,7 +6,7 @@
 
 #include "engine/batch.h"
 #include "engine/core/format.h"
-#include "engine/study_reader.h"
+#include "engine/study/derived_study.h"
 
 namespace perch {
 
@@ -62,8 +62,9 @@ void Grid::BuildControllerSets(const Study& study) {
     }
     if (!touched) continue;
     std::vector<ControllerSpec> built;
-    std::string error;
-    if (!RebuildController(study, k, options, &built, &error)) throw std::invalid_argument("Grid: " + error);
+    if (const Status rebuilt = RebuildController(study, k, options, &built); !rebuilt.ok()) {
+      throw std::invalid_argument("Grid: " + rebuilt.message);
+    }
     for (std::size_t s = 0; s < sets; ++s) controller_sets_[s][k] = std::move(built[s]);
   }
 }

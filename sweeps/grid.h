@@ -16,9 +16,9 @@
 
 #include "engine/batch.h"
 #include "engine/run.h"
-#include "engine/study.h"
+#include "engine/study/study.h"
 #include "engine/sampling/perturbation_design.h"
-#include "engine/sweep_spec.h"
+#include "engine/study/sweep_spec.h"
 
 namespace perch {
 
@@ -35,7 +35,7 @@ struct CellStats {
 
 class Grid {
  public:
-  // `spec` must be enabled (1 or 2 axes); the study is validated (engine/study_reader.cc).
+  // `spec` must be enabled (1 or 2 axes); the study is validated (engine/study/study_reader.cc).
   Grid(const Study& study, const SweepSpec& spec);
 
   int dimensions() const { return static_cast<int>(axes_.size()); }

@@ -6,7 +6,7 @@
 
 #include "engine/core/format.h"
 #include "engine/core/text_file.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
 #include "reports/rare_report.h"
 
 namespace perch {
@@ -36,8 +36,8 @@ std::vector<std::size_t> AllControllers(const Study& study) {
 Status ReplaySource::Open(const std::string& path) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) return OpenFolder(path);
+  if (const Status loaded = LoadStudyFromFile(path, &study_); !loaded.ok()) return loaded.Prefixed("invalid study");
   std::string error;
-  if (!LoadStudyFromFile(path, &study_, &error)) return Status::BadInput("invalid study: " + error);
   if (study_.sweep.enabled()) {
     return Status::BadInput(path + " has a sweep: section, and a sweep numbers its records by grid point and inner "
                                    "sample, not by this study's Monte Carlo design. Replay the sweep's run folder "
@@ -65,8 +65,8 @@ Status ReplaySource::OpenFolder(const std::string& dir) {
   kind_ = mark->kind;
   std::string error;
   const std::string resolved = dir + "/study.resolved.yaml";
-  if (!LoadStudyFromFile(resolved, &study_, &error)) {
-    return Status::BadInput(resolved + ": the run's study does not load: " + error);
+  if (const Status loaded = LoadStudyFromFile(resolved, &study_); !loaded.ok()) {
+    return loaded.Prefixed(resolved + ": the run's study does not load");
   }
   controllers_ = AllControllers(study_);
   switch (kind_) {

@@ -14,7 +14,7 @@
 #include "engine/core/status.h"
 #include "engine/monte_carlo.h"
 #include "engine/sampling/importance_sampling.h"
-#include "engine/study.h"
+#include "engine/study/study.h"
 #include "sweeps/grid.h"
 
 namespace perch {

@@ -12,7 +12,7 @@
 
 #include "engine/contact_quantities.h"
 #include "engine/sensitivity.h"
-#include "engine/study.h"
+#include "engine/study/study.h"
 #include "engine/success.h"
 #include "sweeps/grid.h"
 

@@ -13,7 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/study.h"
+#include "engine/study/study.h"
 #include "sweeps/grid.h"
 #include "sweeps/sensitivity_seed.h"
 #include "sweeps/success_map.h"

@@ -11,7 +11,7 @@
 #include "engine/batch.h"
 #include "engine/core/format.h"
 #include "engine/monte_carlo.h"
-#include "engine/study_reader.h"
+#include "engine/study/derived_study.h"
 
 namespace perch {
 namespace {
@@ -95,7 +95,9 @@ bool SingleVariant(const Study& study, const std::string& name, const std::vecto
   derivation.keep_controllers = {name};
   for (std::size_t i = 0; i < parameters.size(); ++i) derivation.options.push_back({name, parameters[i].key, values[i]});
   derivation.source_suffix = " (tuning " + name + ")";
-  return LoadDerivedStudy(study, derivation, single, error);
+  const Status loaded = LoadDerivedStudy(study, derivation, single);
+  if (!loaded.ok()) *error = loaded.message;
+  return loaded.ok();
 }
 
 double FromUnit(const TunedParameter& p, double u) {
@@ -253,7 +255,7 @@ bool ResolveTuneParameters(const Study& study, std::size_t controller_index, std
                      "validation samples from";
     return false;
   }
-  const auto options = ControllerNumericOptions(study, controller_index);
+  const auto options = study.controllers.at(controller_index).NumericOptions();
   std::vector<TuneParameter> wanted = study.tune.parameters;
   if (wanted.empty()) {
     for (const std::string& key : DefaultTuneKeys(spec.type)) wanted.push_back({key, 0.0, 0.0, TuneScale::kLog});
@@ -369,7 +371,9 @@ bool MakeTunedStudy(const Study& study, const std::vector<TuneResult>& results, 
   // its tune section, so that the settings the values came from travel with them.
   derivation.name = study.name.size() + 6 <= 100 ? study.name + "_tuned" : study.name;
   derivation.record_tune = true;
-  return LoadDerivedStudy(study, derivation, tuned, error);
+  const Status loaded = LoadDerivedStudy(study, derivation, tuned);
+  if (!loaded.ok()) *error = loaded.message;
+  return loaded.ok();
 }
 
 namespace {

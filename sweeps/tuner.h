@@ -1,5 +1,5 @@
 // perch tune as a library: a controller variant's numeric options (the study's `tune:` section,
-// engine/tune_spec.h) tuned to maximise a smooth surrogate of the success rate on fixed training
+// engine/study/tune_spec.h) tuned to maximise a smooth surrogate of the success rate on fixed training
 // samples (common random numbers), by an NLopt pipeline (a global stage, then a local polish), every
 // candidate run through the batch runner on all cores; the tuned and untuned variants then run on
 // held-out samples and are compared (Wilson intervals, the paired McNemar test). The sums over
@@ -16,7 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/statistics.h"
-#include "engine/study.h"
+#include "engine/study/study.h"
 
 namespace perch {
 

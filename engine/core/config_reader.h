@@ -15,7 +15,7 @@
 
 
 // Declared only: yaml-cpp's headers stay in config_reader.cc and in the study reader
-// (engine/study_reader.cc), the files that handle YAML nodes. Everyone else reads keys through ConfigMap.
+// (engine/study/), the files that handle YAML nodes. Everyone else reads keys through ConfigMap.
 namespace YAML {
 class Node;
 }  // namespace YAML

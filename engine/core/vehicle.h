@@ -40,7 +40,7 @@ struct VehicleParams {
   // Can hover: min_thrust_ratio < 1 < max_thrust_ratio (assumes IsPhysical).
   bool CanHover(std::string* error, const std::string& path = "vehicle") const;
   // IsPhysical and CanHover, with min_thrust_ratio checked as the vehicle section's one range
-  // "0 <= min_thrust_ratio < 1" (engine/study_reader.h's table).
+  // "0 <= min_thrust_ratio < 1" (engine/study/section_tables.cc).
   bool IsValid(std::string* error) const;
 };
 

@@ -31,7 +31,7 @@ inline constexpr EnumName<SamplerKind> kSamplerKindNames[] = {{SamplerKind::kPse
 constexpr std::span<const EnumName<SamplerKind>> NamesOf(SamplerKind) { return kSamplerKindNames; }
 
 // Latin hypercube keeps one 32-bit stratum per (dimension, sample): the loader refuses a design
-// that would need more memory than this for them (engine/study_reader.cc).
+// that would need more memory than this for them (engine/study/study_reader.cc).
 inline constexpr std::uint64_t kMaxLatinHypercubeBytes = std::uint64_t{4} << 30;  // 4 GiB
 
 // Draws sample `index` of a design as `dimensions` values strictly inside (0, 1).

@@ -1,4 +1,4 @@
-#include "engine/gate_spec.h"
+#include "engine/study/gate_spec.h"
 
 #include <algorithm>
 #include <cmath>

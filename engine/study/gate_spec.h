@@ -2,7 +2,7 @@
 // the success-rate tests, a practical margin, the contact-envelope quantiles and their tolerances,
 // the allowed rise in solver failures, and an optional reference/candidate pair for A/B gating in
 // one run). Only the judging lives here; reports/gate.h does the comparison and
-// engine/study_reader.cc reads the section.
+// engine/study/section_readers.cc reads the section.
 #pragma once
 
 #include <cstdint>

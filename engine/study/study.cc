@@ -1,6 +1,25 @@
-#include "engine/study.h"
+#include "engine/study/study.h"
+
+#include "engine/core/format.h"
 
 namespace perch {
+
+std::vector<std::pair<std::string, double>> ControllerSpec::NumericOptions() const {
+  std::vector<std::pair<std::string, double>> options;
+  for (const auto& [key, text] : resolved_options) {
+    double value = 0.0;
+    std::string why;
+    if (ParseNumber(text, &value, &why)) options.emplace_back(key, value);
+  }
+  return options;
+}
+
+const std::string* ControllerSpec::FindOption(const std::string& key) const {
+  for (const auto& [option, value] : resolved_options) {
+    if (option == key) return &value;
+  }
+  return nullptr;
+}
 
 int Study::FindController(const std::string& controller_name) const {
   for (std::size_t i = 0; i < controllers.size(); ++i) {

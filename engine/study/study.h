@@ -1,7 +1,7 @@
 // A study: the validated, plain-struct form of a YAML study file (vehicle, plan, simulation,
 // success envelope, controller variants, explicit cases), with its plan built once and the resolved
 // configuration (every value used, defaults included) kept for writing beside the results, and the
-// closed loop of one run built from it. Reading YAML is engine/study_reader.h's; this header
+// closed loop of one run built from it. Reading YAML is engine/study/study_reader.h's; this header
 // reaches no YAML.
 #pragma once
 
@@ -9,26 +9,35 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "controllers/controller.h"
-#include "engine/ablation_spec.h"
-#include "engine/gate_spec.h"
+#include "engine/study/ablation_spec.h"
+#include "engine/study/gate_spec.h"
 #include "engine/core/perturbation.h"
 #include "engine/core/plan.h"
 #include "engine/simulator.h"
 #include "engine/success.h"
 #include "engine/core/vehicle.h"
 #include "engine/sampling/perturbation_design.h"
-#include "engine/sweep_spec.h"
-#include "engine/tune_spec.h"
+#include "engine/study/sweep_spec.h"
+#include "engine/study/tune_spec.h"
 
 namespace perch {
+
+// One scalar key of a controller entry and its value as text, as study.resolved.yaml writes it.
+using ControllerOption = std::pair<std::string, std::string>;
 
 struct ControllerSpec {
   std::string name;  // as reported ("GTC")
   std::string type;  // registry name ("gtc")
   std::shared_ptr<const Controller> controller;
+  // The entry's scalar keys as the loader resolved them (name, type, mixer, its own initial_rotors,
+  // every option its factory read, defaults included), in reading order: what a rebuild with other
+  // options (engine/study/derived_study.h), the ablation and the tuner start from, so nothing reads
+  // the resolved YAML again to learn them.
+  std::vector<ControllerOption> resolved_options;
   MixerKind mixer = MixerKind::kPerRotorClip;  // `mixer:` (controllers/mixer.h)
   // The entry's own `initial_rotors:` when it has one (the ablation's variants do), else none: the
   // study's simulation.initial_rotors.
@@ -36,6 +45,11 @@ struct ControllerSpec {
   RotorSpeeds initial_rotors_radps{};  // from initial_rotors or simulation.initial_rotors, through this entry's mixer
   // This entry's own `flight_computer:` if it has one (replacing the study's whole), else the study's.
   FlightComputer flight_computer;
+
+  // The resolved options whose value reads as a number (defaults included), in the entry's order.
+  std::vector<std::pair<std::string, double>> NumericOptions() const;
+  // The value of resolved option `key`, or null.
+  const std::string* FindOption(const std::string& key) const;
 };
 
 struct Case {

@@ -1,4 +1,4 @@
-#include "engine/tune_spec.h"
+#include "engine/study/tune_spec.h"
 
 #include <algorithm>
 #include <cmath>

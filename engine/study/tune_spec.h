@@ -2,7 +2,7 @@
 // (bounds and scale), on how many training and validation samples with which seeds, the optimiser
 // pipeline and its budget, and the smooth surrogate of the success rate it maximises. Only the
 // specification and the surrogate live here; sweeps/tuner.h runs the search and
-// engine/study_reader.cc reads the section.
+// engine/study/section_readers.cc reads the section.
 #pragma once
 
 #include <array>

@@ -2,14 +2,20 @@
 """The architecture rules of perch (issue "Architecture: dependencies in one direction"), checked
 on every #include and CMakeLists.txt of the production tree:
 
-1. Folders depend in one order: engine/core < {controllers, engine/sampling} < engine < reports
-   < sweeps < {cli, python}. No include goes against it, and folders of one rank (the two middle
-   ones, cli/ and the Python module's python/) do not include each other.
+1. Folders depend in one order: engine/core < {controllers, engine/sampling} < engine's simulation
+   < engine/study < engine < reports < sweeps < {cli, python}. No include goes against it, and
+   folders of one rank (the two middle ones, cli/ and the Python module's python/) do not include
+   each other. engine/ holds two rooms for now: the simulation of one run (SIMULATION_ROOM: the
+   simulator, its options and closed loop, the success criteria, the contact quantities), which
+   the study holds options of and builds closed loops for, below engine/study; and the runners
+   (one run, the batch, Monte Carlo, sensitivities, rare events), which run a Study, above it.
 2. Only cli/ includes CLI11, writes to stdout or stderr, or knows exit codes (cli/exit_codes.h).
 3. Each folder's CMake targets compile only that folder's files (no target_sources, no source
    path outside it) and link only perch targets below them.
 4. SUNDIALS headers only in the simulator, the fixed vector and the ODE helpers; TBB only in the
-   batch runner; MPI only in the rank code; yaml-cpp only in the config reader and the study reader;
+   batch runner; MPI only in the rank code; yaml-cpp only in the config reader and the study
+   reader's .cc files (engine/study/: the section readers, ReadStudy, the format description and
+   the derived studies);
    zstd only in reports/zstd_frames.cc; pybind11 and Python's C API only in python/perch_module.cc;
    NLopt only in the tuner (sweeps/tuner.cc).
    No other header reaches one of them through its includes.
@@ -27,12 +33,21 @@ LAYERS = [  # (folder, rank); a file belongs to the longest folder that contains
     ("engine/core", 0),
     ("controllers", 1),
     ("engine/sampling", 1),
-    ("engine", 2),
-    ("reports", 3),
-    ("sweeps", 4),
-    ("cli", 5),
-    ("python", 5),  # the Python module's binding code: beside cli/, never included by a library
+    ("engine/study", 3),  # the study format and its reader: above the simulation, below the runners
+    ("engine", 4),
+    ("reports", 5),
+    ("sweeps", 6),
+    ("cli", 7),
+    ("python", 7),  # the Python module's binding code: beside cli/, never included by a library
 ]
+# The simulation of one run, a room of engine/ below engine/study (rule 1): its files by name, as
+# engine/ does not yet give it a folder of its own. The closed loop and the simulation options are
+# listed ahead of their own files (issue 24's carve of the simulator).
+SIMULATION_ROOM = ("engine (simulation)", 2, {
+    "engine/simulator.h", "engine/simulator.cc", "engine/fixed_vector.h", "engine/fixed_vector.cc",
+    "engine/success.h", "engine/success.cc", "engine/contact_quantities.h", "engine/contact_quantities.cc",
+    "engine/closed_loop.h", "engine/closed_loop.cc", "engine/simulation_options.h",
+    "engine/simulation_options.cc", "engine/outcome.h"})
 SOURCE_ENDINGS = (".h", ".cc", ".cc.in")
 
 # Rule 4: third-party headers and the files allowed to include them.
@@ -46,7 +61,8 @@ RESTRICTED = {
     "pybind11": (re.compile(r"^(pybind11/|Python\.h$)"), {"python/perch_module.cc"}),
     "NLopt": (re.compile(r"^nlopt\.h(pp)?$"), {"sweeps/tuner.cc"}),
     "yaml-cpp": (re.compile(r"^yaml-cpp/"),
-                 {"engine/core/config_reader.cc", "engine/study_reader.cc"}),
+                 {"engine/core/config_reader.cc", "engine/study/section_readers.cc", "engine/study/study_reader.cc",
+                  "engine/study/study_format.cc", "engine/study/derived_study.cc"}),
 }
 
 PRINTING = re.compile(r"std::(cout|cerr|clog)\b|\b(std::)?(printf|fprintf|puts|fputs|perror)\s*\(|\bstd(out|err)\b")
@@ -54,6 +70,9 @@ INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]', re.M)
 
 
 def folder_of(path):
+    room, rank, files = SIMULATION_ROOM
+    if path in files:
+        return (room, rank)
     best = None
     for folder, rank in LAYERS:
         if path == folder or path.startswith(folder + "/"):

@@ -16,9 +16,12 @@ add_dependencies(perch_benchmark perch_naive_cvode)
 set(PERCH_SYSTEM_LIBDIR "/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}")
 set(PERCH_NAIVE_SOURCES naive_cvode.cc
   ${CMAKE_SOURCE_DIR}/engine/simulator.cc ${CMAKE_SOURCE_DIR}/engine/fixed_vector.cc
-  ${CMAKE_SOURCE_DIR}/engine/study.cc ${CMAKE_SOURCE_DIR}/engine/run.cc
-  ${CMAKE_SOURCE_DIR}/engine/success.cc ${CMAKE_SOURCE_DIR}/engine/gate_spec.cc
-  ${CMAKE_SOURCE_DIR}/engine/study_reader.cc)
+  ${CMAKE_SOURCE_DIR}/engine/run.cc ${CMAKE_SOURCE_DIR}/engine/success.cc)
+# The study's sources (engine/study/, an object library's list) are compiled in with the rest.
+get_target_property(PERCH_STUDY_SOURCES perch_study SOURCES)
+foreach(source ${PERCH_STUDY_SOURCES})
+  list(APPEND PERCH_NAIVE_SOURCES "${CMAKE_SOURCE_DIR}/engine/study/${source}")
+endforeach()
 foreach(library perch_controllers perch_ode)
   if(TARGET ${library})
     get_target_property(library_dir ${library} SOURCE_DIR)

@@ -23,7 +23,7 @@
 
 #include "engine/run.h"
 #include "engine/simulator.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
 #include "engine/success.h"
 #include "engine/sampling/perturbation_design.h"
 
@@ -81,9 +81,8 @@ int Main(int argc, char** argv) {
     return 2;
   }
   Study study;
-  std::string error;
-  if (!LoadStudyFromFile(argv[1], &study, &error)) {
-    std::fprintf(stderr, "perch_naive_cvode: %s\n", error.c_str());
+  if (const Status loaded = LoadStudyFromFile(argv[1], &study); !loaded.ok()) {
+    std::fprintf(stderr, "perch_naive_cvode: %s\n", loaded.message.c_str());
     return 2;
   }
   const std::uint64_t samples = std::strtoull(argv[2], nullptr, 10);

@@ -44,7 +44,7 @@
 #include "engine/core/ode_integration.h"
 #include "engine/run.h"
 #include "engine/simulator.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
 #include "engine/success.h"
 #include "engine/monte_carlo.h"
 
@@ -336,11 +336,11 @@ std::map<std::string, std::vector<Score>> RunNaive(const Bench& b, const std::st
 }
 
 bool Load(const std::string& path, std::uint64_t samples, Bench* b) {
-  std::string error;
-  if (!LoadStudyFromFile(path, &b->study, &error)) {
-    std::fprintf(stderr, "perch_benchmark: %s\n", error.c_str());
+  if (const Status loaded = LoadStudyFromFile(path, &b->study); !loaded.ok()) {
+    std::fprintf(stderr, "perch_benchmark: %s\n", loaded.message.c_str());
     return false;
   }
+  std::string error;
   std::function<Perturbation(std::uint64_t)> draw;
   std::vector<PerturbationTarget> columns;
   if (!MakeSampleSource(b->study, samples, &draw, &columns, &error)) {

@@ -23,12 +23,13 @@
 #include "engine/core/hash.h"
 #include "engine/core/statistics.h"
 #include "engine/run.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
 #include "cli/cli_support.h"
 #include "cli/exit_codes.h"
 #include "reports/mc_merge.h"
 #include "reports/records_csv.h"
 #include "reports/zstd_frames.h"
+#include "tests/status_assertions.h"
 
 namespace perch {
 namespace {
@@ -50,7 +51,7 @@ std::vector<std::string> Lines(const std::string& text) {
 Study LoadOrDie(const std::string& yaml) {
   Study study;
   std::string error;
-  EXPECT_TRUE(LoadStudyFromText(yaml, "test.yaml", &study, &error)) << error;
+  EXPECT_TRUE(IsOk(LoadStudyFromText(yaml, "test.yaml", &study)));
   return study;
 }
 
@@ -202,8 +203,7 @@ TEST(McRunTest, ReplayOfOneSampleReproducesItsRecordBitForBit) {
 TEST(McRunTest, CasesOnlyStudyRunsItsCasesAsSamples) {
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_cases.yaml", &study, &error))
-      << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_cases.yaml", &study)));
   const std::string dir = TempDir("cases");
   const McFolderResult result = RunInto(study, dir, 2, 1024);
   ASSERT_EQ(result.exit_code, 0);

@@ -9,7 +9,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include "engine/run.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
+#include "tests/status_assertions.h"
 
 namespace perch {
 namespace {
@@ -38,7 +39,7 @@ cases:
 TEST(ExampleControllerTest, RunsFromAStudy) {
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromText(kStudy, "example.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromText(kStudy, "example.yaml", &study)));
   ASSERT_EQ(study.controllers.size(), 2u);
   EXPECT_EQ(study.controllers[0].type, "example_pd");
   EXPECT_EQ(YAML::Load(study.resolved_yaml)["controllers"][0]["pitch_gain_Nmprad"].as<double>(), 0.8);
@@ -60,8 +61,8 @@ TEST(ExampleControllerTest, ItsGainIsUsed) {
   const std::string soft = Replaced(kStudy, "0.8\n", "0.2\n");
   Study stiff_study, soft_study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromText(kStudy, "example.yaml", &stiff_study, &error)) << error;
-  ASSERT_TRUE(LoadStudyFromText(soft, "example.yaml", &soft_study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromText(kStudy, "example.yaml", &stiff_study)));
+  ASSERT_TRUE(IsOk(LoadStudyFromText(soft, "example.yaml", &soft_study)));
   Simulator simulator(stiff_study.simulation.solver);
   const RunResult stiff = RunOne(stiff_study, 0, {}, 0, &simulator);
   const RunResult weak = RunOne(soft_study, 0, {}, 0, &simulator);
@@ -76,7 +77,7 @@ TEST(ExampleControllerTest, RejectsAMistypedGain) {
   const std::string text = Replaced(kStudy, "pitch_gain_Nmprad", "pitch_gain");
   Study study;
   std::string error;
-  EXPECT_FALSE(LoadStudyFromText(text, "example.yaml", &study, &error));
+  EXPECT_TRUE(IsBadInput(LoadStudyFromText(text, "example.yaml", &study), &error));
   EXPECT_THAT(error, HasSubstr("example.yaml:5: unknown key controllers[0].pitch_gain"));
 }
 
@@ -84,7 +85,7 @@ TEST(ExampleControllerTest, RejectsANonPositiveGain) {
   const std::string text = Replaced(kStudy, "0.8\n", "0\n");
   Study study;
   std::string error;
-  EXPECT_FALSE(LoadStudyFromText(text, "example.yaml", &study, &error));
+  EXPECT_TRUE(IsBadInput(LoadStudyFromText(text, "example.yaml", &study), &error));
   EXPECT_THAT(error, HasSubstr("example.yaml:5: controllers[0].pitch_gain_Nmprad = 0. Violated constraint: "
                                "pitch_gain_Nmprad > 0"));
 }

@@ -21,8 +21,9 @@
 #include "controllers/registry.h"
 #include "engine/core/config_reader.h"
 #include "engine/simulator.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
 #include "tests/controllers/reference_fixtures.h"
+#include "tests/status_assertions.h"
 
 namespace perch {
 namespace {
@@ -362,7 +363,7 @@ TEST(TrackingTest, BothTypesRejectBadOptionsWithTheSameMessages) {
 void ExpectNominalContactOnPlan(const std::string& controller_name) {
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_cases.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_cases.yaml", &study)));
   const int index = study.FindController(controller_name);
   ASSERT_GE(index, 0);
   Simulator simulator(study.simulation.solver);
@@ -387,7 +388,7 @@ TEST(TrackingTest, NominalClosedLoopLandsOnThePlanByPosition) { ExpectNominalCon
 TEST(TrackingTest, CaseOneLandsSlowerByPositionThanByTime) {
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_cases.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_cases.yaml", &study)));
   Perturbation faster{};
   faster[static_cast<std::size_t>(PerturbationTarget::kU0)] = 0.2;
   Simulator simulator(study.simulation.solver);

@@ -15,7 +15,8 @@
 
 #include "engine/monte_carlo.h"
 #include "engine/run.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
+#include "tests/status_assertions.h"
 
 namespace perch {
 namespace {
@@ -23,7 +24,7 @@ namespace {
 Study LoadOrDie(const std::string& yaml) {
   Study study;
   std::string error;
-  EXPECT_TRUE(LoadStudyFromText(yaml, "tvlqr.yaml", &study, &error)) << error;
+  EXPECT_TRUE(IsOk(LoadStudyFromText(yaml, "tvlqr.yaml", &study)));
   return study;
 }
 
@@ -157,7 +158,7 @@ TEST(TvlqrTest, InfiniteHorizonCostMeetsTheAccuracyTargetAtTheDefaultTolerance) 
   // and 1e-12 runs differ by 6.5e-3 m/s.
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_mc.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_mc.yaml", &study)));
   std::size_t k = study.controllers.size();
   for (std::size_t i = 0; i < study.controllers.size(); ++i) {
     if (study.controllers[i].name == "LQR") k = i;
@@ -227,7 +228,7 @@ TEST(TvlqrTest, PositionIndexingLooksUpThePlanAtTheCurrentX) {
 TEST(TvlqrTest, RejectsNonPositiveWeights) {
   Study study;
   std::string error;
-  EXPECT_FALSE(LoadStudyFromText("controllers: [{name: L, type: tvlqr, z_error_m: 0}]", "bad.yaml", &study, &error));
+  EXPECT_TRUE(IsBadInput(LoadStudyFromText("controllers: [{name: L, type: tvlqr, z_error_m: 0}]", "bad.yaml", &study), &error));
   EXPECT_NE(error.find("bad.yaml:1"), std::string::npos) << error;
   EXPECT_NE(error.find("z_error_m > 0"), std::string::npos) << error;
 }
@@ -235,8 +236,7 @@ TEST(TvlqrTest, RejectsNonPositiveWeights) {
 TEST(TvlqrTest, RejectsAnUnknownTerminalCost) {
   Study study;
   std::string error;
-  EXPECT_FALSE(LoadStudyFromText("controllers: [{name: L, type: tvlqr, terminal_cost: riccati}]", "bad.yaml", &study,
-                                 &error));
+  EXPECT_TRUE(IsBadInput(LoadStudyFromText("controllers: [{name: L, type: tvlqr, terminal_cost: riccati}]", "bad.yaml", &study), &error));
   EXPECT_NE(error.find("terminal_cost"), std::string::npos) << error;
   EXPECT_NE(error.find("riccati"), std::string::npos) << error;
   EXPECT_NE(error.find("infinite_horizon"), std::string::npos) << error;  // the accepted values

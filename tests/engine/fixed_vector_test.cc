@@ -15,8 +15,9 @@
 #include <sundials/sundials_context.hpp>
 
 #include "engine/simulator.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
 #include "engine/sampling/perturbation_design.h"
+#include "tests/status_assertions.h"
 
 namespace perch {
 namespace {
@@ -214,7 +215,7 @@ bool SameOutcome(const Outcome& a, const Outcome& b) {
 TEST(FixedVectorTest, ClosedLoopRunsMatchTheSerialVectorBitForBit) {
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_mc.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_mc.yaml", &study)));
   const std::uint64_t samples = 24;
   const PerturbationDesign design(study.monte_carlo, samples, study.monte_carlo.seed);
   std::vector<Perturbation> perturbations = {Perturbation{}};  // the nominal case first

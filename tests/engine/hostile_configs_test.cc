@@ -14,7 +14,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
+#include "tests/status_assertions.h"
 
 namespace perch {
 namespace {
@@ -58,7 +59,7 @@ TEST(HostileConfigsTest, EveryFileIsRefusedAtLoadTimeNamingFileLineAndKey) {
     ASSERT_FALSE(expect.empty()) << file << ": the first line must be `# expect: <text of the error>`";
     Study study;
     std::string error;
-    EXPECT_FALSE(LoadStudyFromFile(file, &study, &error)) << file;
+    EXPECT_TRUE(IsBadInput(LoadStudyFromFile(file, &study), &error)) << file;
     const std::string prefix = file + ":";
     EXPECT_TRUE(error.rfind(prefix, 0) == 0 && std::regex_search(error.substr(prefix.size()), std::regex("^[0-9]+: ")))
         << file << ": " << error;

@@ -9,7 +9,8 @@
 #include <gtest/gtest.h>
 
 #include "engine/core/text_file.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
+#include "tests/status_assertions.h"
 
 namespace perch {
 namespace {
@@ -17,7 +18,7 @@ namespace {
 TEST(RareEventTest, ImportanceEstimateAgreesWithPlainMonteCarlo) {
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/rare_mod.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/rare_mod.yaml", &study)));
   RareOptions options;
   options.samples = 1500;
   options.check_samples = 8000;
@@ -51,7 +52,7 @@ TEST(RareEventTest, NoFailingDrawGivesTheZeroFailureBoundOfTheNominalDraws) {
   }
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromText(text, "rare_narrow.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromText(text, "rare_narrow.yaml", &study)));
   RareOptions options;
   options.samples = 300;
   options.criterion = "height";
@@ -75,7 +76,7 @@ TEST(RareEventTest, NoFailingDrawGivesTheZeroFailureBoundOfTheNominalDraws) {
 TEST(RareEventTest, CountsTheNominalComponentsDraws) {
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/rare_mod.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/rare_mod.yaml", &study)));
   RareOptions options;
   options.samples = 400;
   RareResult r;
@@ -94,12 +95,12 @@ TEST(RareEventTest, CountsTheNominalComponentsDraws) {
 TEST(RareEventTest, RejectsAStudyWithoutPerturbationsAndAnUnknownCriterion) {
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromText("cases: [{name: A}]", "x.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromText("cases: [{name: A}]", "x.yaml", &study)));
   RareResult r;
   EXPECT_FALSE(EstimateRareFailure(study, 0, {}, &r, &error));
   EXPECT_NE(error.find("monte_carlo.perturbations"), std::string::npos) << error;
   EXPECT_NE(error.find("x.yaml has none"), std::string::npos) << error;
-  ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/rare_mod.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/rare_mod.yaml", &study)));
   RareOptions options;
   options.criterion = "speed";
   EXPECT_FALSE(EstimateRareFailure(study, 0, options, &r, &error));
@@ -111,9 +112,8 @@ TEST(RareEventTest, RejectsAStudyWithoutPerturbationsAndAnUnknownCriterion) {
 TEST(RareEventTest, RejectsAStudyWhosePerturbationsAreAllFixed) {
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromText("monte_carlo:\n  perturbations:\n    u0_mps: 0.1\n    z0_m: !Fixed {value: 0.01}\n",
-                                "fixed.yaml", &study, &error))
-      << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromText("monte_carlo:\n  perturbations:\n    u0_mps: 0.1\n    z0_m: !Fixed {value: 0.01}\n",
+                                "fixed.yaml", &study)));
   RareResult r;
   EXPECT_FALSE(EstimateRareFailure(study, 0, {}, &r, &error));
   EXPECT_EQ(error.find("CVODES"), std::string::npos) << error;

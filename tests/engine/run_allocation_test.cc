@@ -14,8 +14,9 @@
 #include <gtest/gtest.h>
 
 #include "engine/run.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
 #include "engine/sampling/perturbation_design.h"
+#include "tests/status_assertions.h"
 
 extern "C" void* __libc_malloc(std::size_t size);
 extern "C" void* __libc_calloc(std::size_t count, std::size_t size);
@@ -44,7 +45,7 @@ namespace {
 TEST(RunAllocationTest, RunOneAllocatesNothingAfterTheFirstRun) {
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_mc.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_mc.yaml", &study)));
   const PerturbationDesign design(study.monte_carlo, 16, study.monte_carlo.seed);
   SolverOptions adams = study.simulation.solver, dense = adams;
   dense.method = IntegrationMethod::kBdf;

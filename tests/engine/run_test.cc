@@ -2,7 +2,8 @@
 // state and judged against its envelope; an unphysical dispersed plant is an invalid sample (not
 // simulated), one that cannot hover is flown and fails.
 #include "engine/run.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
+#include "tests/status_assertions.h"
 
 #include <cmath>
 #include <string>
@@ -19,8 +20,7 @@ using ::testing::HasSubstr;
 Study PaperCases() {
   Study study;
   std::string error;
-  EXPECT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_cases.yaml", &study, &error))
-      << error;
+  EXPECT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_cases.yaml", &study)));
   return study;
 }
 

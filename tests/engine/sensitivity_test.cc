@@ -13,7 +13,8 @@
 
 #include "engine/run.h"
 #include "engine/simulator.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
+#include "tests/status_assertions.h"
 
 namespace perch {
 namespace {
@@ -21,7 +22,7 @@ namespace {
 Study LoadOrDie(const std::string& yaml) {
   Study study;
   std::string error;
-  EXPECT_TRUE(LoadStudyFromText(yaml, "sens.yaml", &study, &error)) << error;
+  EXPECT_TRUE(IsOk(LoadStudyFromText(yaml, "sens.yaml", &study)));
   return study;
 }
 

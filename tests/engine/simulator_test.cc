@@ -15,8 +15,9 @@
 #include <gtest/gtest.h>
 
 #include "controllers/controller.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
 #include "tests/engine/tight_solver.h"
+#include "tests/status_assertions.h"
 
 namespace perch {
 namespace {
@@ -33,7 +34,7 @@ std::string PaperCasesPath() { return std::string(PERCH_SOURCE_DIR) + "/configs/
 Study LoadPaperCases() {
   Study study;
   std::string error;
-  EXPECT_TRUE(LoadStudyFromFile(PaperCasesPath(), &study, &error)) << error;
+  EXPECT_TRUE(IsOk(LoadStudyFromFile(PaperCasesPath(), &study)));
   std::erase_if(study.controllers, [](const ControllerSpec& c) { return c.type == "tvlqr"; });
   EXPECT_EQ(study.controllers.size(), 2u);
   return study;

@@ -5,12 +5,11 @@
 #include <cstdint>
 #include <string>
 
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   perch::Study study;
-  std::string error;
-  perch::LoadStudyFromText(text, "fuzz.yaml", &study, &error);
+  (void)perch::LoadStudyFromText(text, "fuzz.yaml", &study);
   return 0;
 }

@@ -9,7 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/hash.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
+#include "tests/status_assertions.h"
 
 namespace perch {
 namespace {
@@ -183,7 +184,7 @@ SampleSetIdentity Identify(const std::string& name = "a", const std::string& kp 
   if (!mc_from.empty()) replace(mc_from, mc_to);
   Study study;
   std::string error;
-  EXPECT_TRUE(LoadStudyFromText(text, "s.yaml", &study, &error)) << error;
+  EXPECT_TRUE(IsOk(LoadStudyFromText(text, "s.yaml", &study)));
   SampleSetIdentity id;
   EXPECT_TRUE(IdentifySampleSet(study, &id, &error)) << error;
   return id;

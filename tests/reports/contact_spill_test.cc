@@ -12,7 +12,8 @@
 #include <gtest/gtest.h>
 
 #include "engine/mc_summary.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
+#include "tests/status_assertions.h"
 
 namespace perch {
 namespace {
@@ -72,7 +73,7 @@ TEST(ContactSpillTest, RecordsScanAsTheEnvelopeAndListTheFailures) {
   EXPECT_EQ(std::filesystem::file_size(path), kContactHeaderBytes + 12 * kContactRecordBytes);
 
   Study study;
-  ASSERT_TRUE(LoadStudyFromText(kTwoControllers, "spill.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromText(kTwoControllers, "spill.yaml", &study)));
   McSummary summary(study);
   summary.Add(Block(0, 6));
   ASSERT_TRUE(summary.SetContactEnvelopes(ContactScan(path, 2), &error)) << error;

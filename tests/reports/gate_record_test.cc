@@ -23,7 +23,8 @@
 #include "engine/core/statistics.h"
 #include "engine/run.h"
 #include "engine/sampling/perturbation_design.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
+#include "tests/status_assertions.h"
 
 namespace perch {
 namespace {
@@ -50,7 +51,7 @@ Study SmallGateStudy() {
   text = Replaced(text, "u_mps: {q05: 0.05, q50: 0.03, q95: 0.05}", "u_mps: {q05: 0.05, q50: 0.03, q90: 0.04, q95: 0.05}");
   Study study;
   std::string error;
-  EXPECT_TRUE(LoadStudyFromText(text, "gate_small.yaml", &study, &error)) << error;
+  EXPECT_TRUE(IsOk(LoadStudyFromText(text, "gate_small.yaml", &study)));
   return study;
 }
 
@@ -112,7 +113,7 @@ TEST(GateRecordTest, StudyWithoutSamplesIsBadInput) {
   text = text.substr(0, text.find("monte_carlo:"));
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromText(text, "no_samples.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromText(text, "no_samples.yaml", &study)));
   GateRecord record;
   const Status status = GateRecordSkeleton(study, "test", &record);
   EXPECT_EQ(status.code, StatusCode::kBadInput);
@@ -127,7 +128,7 @@ TEST(GateRecordTest, InvalidSamplesAreCountedApartAndTheGateComparesThemSeparate
                   "    z0_m: !Uniform {min: -0.03, max: 0.03}\n    mass_kg: !Gaussian {mean: 0, stddev: 0.2}\n");
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromText(text, "gate_heavy.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromText(text, "gate_heavy.yaml", &study)));
   GateRecord record;
   bool interrupted = true;
   ASSERT_TRUE(RecordGateStudy(study, {2, nullptr}, "test", &record, &interrupted).ok());

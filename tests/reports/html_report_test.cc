@@ -15,10 +15,11 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
 #include "reports/output_files.h"
 #include "reports/report_assets.h"
 #include "sweeps/sweep.h"
+#include "tests/status_assertions.h"
 
 namespace perch {
 namespace {
@@ -50,7 +51,7 @@ void WriteSweep(const std::string& dir) {
   fs::remove_all(dir);
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromText(kStudy, "report_test.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromText(kStudy, "report_test.yaml", &study)));
   ASSERT_TRUE(EnsureDirectory(dir, &error)) << error;
   SweepOptions options;
   options.records_path = dir + "/records.csv";

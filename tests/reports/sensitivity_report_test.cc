@@ -5,7 +5,8 @@
 // the printed and JSON forms hold every contact quantity, and a discrete flight computer is refused
 // with the controller's name.
 #include "reports/sensitivity_report.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
+#include "tests/status_assertions.h"
 
 #include <cmath>
 #include <string>
@@ -22,7 +23,7 @@ using ::testing::StartsWith;
 Study LoadOrDie(const std::string& path) {
   Study study;
   std::string error;
-  EXPECT_TRUE(LoadStudyFromFile(path, &study, &error)) << error;
+  EXPECT_TRUE(IsOk(LoadStudyFromFile(path, &study)));
   return study;
 }
 

@@ -16,7 +16,8 @@
 
 #include "controllers/registry.h"
 #include "engine/core/format.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_format.h"
+#include "engine/study/study_reader.h"
 
 namespace perch {
 namespace {
@@ -34,9 +35,9 @@ std::string DefName(std::string path) {
 
 std::string LoadError(const std::string& text) {
   Study study;
-  std::string error;
-  if (LoadStudyFromText(text, "study.yaml", &study, &error)) return "";
-  return error;
+  const Status loaded = LoadStudyFromText(text, "study.yaml", &study);
+  EXPECT_TRUE(loaded.ok() || loaded.code == StatusCode::kBadInput) << loaded.message;
+  return loaded.message;
 }
 
 TEST(StudySchemaTest, IsDraft2020WithEverySectionTableInReadingOrder) {

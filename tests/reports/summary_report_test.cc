@@ -10,7 +10,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
+#include "tests/status_assertions.h"
 
 namespace perch {
 namespace {
@@ -51,7 +52,7 @@ void AddDiscordant(std::int64_t samples, McSummary* summary) {
 TEST(SummaryReportTest, UnderflowingMcNemarPKeepsItsLog10) {
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromText(kTwoControllers, "paired.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromText(kTwoControllers, "paired.yaml", &study)));
   McSummary summary(study);
   AddDiscordant(1100, &summary);  // P(X >= 1100 | n = 1100) = 2^-1100 ~ 7e-332: 0 in double
   const nlohmann::json doc = SummaryJson(summary, SummaryProvenance{});
@@ -74,7 +75,7 @@ TEST(SummaryReportTest, UnderflowingMcNemarPKeepsItsLog10) {
 TEST(SummaryReportTest, TheEnvelopeNeedsItsScan) {
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromText(kTwoControllers, "paired.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromText(kTwoControllers, "paired.yaml", &study)));
   McSummary summary(study);
   std::vector<RunResult> block(2);
   block[0].outcome.kind = OutcomeKind::kContact;
@@ -90,7 +91,7 @@ TEST(SummaryReportTest, TheEnvelopeNeedsItsScan) {
 TEST(SummaryReportTest, OrdinaryMcNemarPPrintsAsBefore) {
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromText(kTwoControllers, "paired.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromText(kTwoControllers, "paired.yaml", &study)));
   McSummary summary(study);
   AddDiscordant(10, &summary);  // two-sided 2 * 2^-10
   EXPECT_THAT(SummaryText(summary), HasSubstr("McNemar exact p = 0.001953 (two-sided)"));

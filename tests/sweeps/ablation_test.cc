@@ -14,7 +14,8 @@
 #include "controllers/tracking.h"
 #include "engine/monte_carlo.h"
 #include "engine/run.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
+#include "tests/status_assertions.h"
 
 namespace perch {
 namespace {
@@ -34,7 +35,7 @@ std::string AblationYaml(const std::string& controllers, const std::string& extr
 Study Load(const std::string& yaml) {
   Study study;
   std::string error;
-  EXPECT_TRUE(LoadStudyFromText(yaml, "ablation_test.yaml", &study, &error)) << error;
+  EXPECT_TRUE(IsOk(LoadStudyFromText(yaml, "ablation_test.yaml", &study)));
   return study;
 }
 

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/sweeps/sweep_test_study.h"
+#include "tests/status_assertions.h"
 
 namespace perch {
 namespace {
@@ -82,7 +83,7 @@ TEST(GridTest, RunsAreNumberedByPointSoNoiseDoesNotDependOnWhichPointsRan) {
   yaml.insert(yaml.find("monte_carlo:"), "flight_computer: {rate_hz: 500, noise: {x_m: 0.002, u_mps: 0.02}}\n");
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromText(yaml, "sweep_test.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromText(yaml, "sweep_test.yaml", &study)));
   const Grid grid(study, study.sweep);
   std::vector<std::size_t> all;
   for (std::size_t n = 0; n < grid.node_count(); ++n) all.push_back(n);

@@ -9,7 +9,8 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
+#include "tests/status_assertions.h"
 
 namespace perch {
 
@@ -31,7 +32,7 @@ inline std::string SweepTestYaml(const std::string& sweep, const std::string& pe
 inline Study LoadSweepTestStudy(const std::string& sweep) {
   Study study;
   std::string error;
-  EXPECT_TRUE(LoadStudyFromText(SweepTestYaml(sweep), "sweep_test.yaml", &study, &error)) << error;
+  EXPECT_TRUE(IsOk(LoadStudyFromText(SweepTestYaml(sweep), "sweep_test.yaml", &study)));
   return study;
 }
 

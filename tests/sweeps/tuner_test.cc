@@ -10,7 +10,9 @@
 #include <gtest/gtest.h>
 
 #include "engine/monte_carlo.h"
-#include "engine/study_reader.h"
+#include "engine/study/derived_study.h"
+#include "engine/study/study_reader.h"
+#include "tests/status_assertions.h"
 
 namespace perch {
 namespace {
@@ -35,7 +37,7 @@ std::string TuneTestYaml(const std::string& tune) {
 Study Load(const std::string& tune) {
   Study study;
   std::string error;
-  EXPECT_TRUE(LoadStudyFromText(TuneTestYaml(tune), "tune_test.yaml", &study, &error)) << error;
+  EXPECT_TRUE(IsOk(LoadStudyFromText(TuneTestYaml(tune), "tune_test.yaml", &study)));
   return study;
 }
 
@@ -95,7 +97,7 @@ TEST(TunerTest, FindsTheOptimumOfABruteForceGridOverOneGain) {
     std::string error;
     StudyDerivation at;
     at.options.push_back({"GTC", "position_gain_Npm", value});
-    ASSERT_TRUE(LoadDerivedStudy(study, at, &point, &error)) << error;
+    ASSERT_TRUE(IsOk(LoadDerivedStudy(study, at, &point)));
     point.tune.max_evaluations = 2;
     point.tune.parameters = {{"position_gain_Npm", value * 0.999999, value * 1.000001, TuneScale::kLog}};
     const TuneResult r = TuneOrFail(point, 0, 0);

@@ -20,9 +20,10 @@
 #include "engine/batch.h"
 #include "engine/sensitivity.h"
 #include "engine/simulator.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
 #include "engine/sampling/perturbation_design.h"
 #include "tests/engine/tight_solver.h"
+#include "tests/status_assertions.h"
 
 namespace perch {
 namespace {
@@ -206,7 +207,7 @@ TEST(FlightComputerTest, NoiseHasItsStandardDeviationsAndIsAPureFunctionOfSeedAn
 TEST(FlightComputerTest, ContactTendsToTheContinuousLawAsTheRateGrows) {
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_cases.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_cases.yaml", &study)));
   Simulator simulator(TightSolver());
   auto contact_speed = [&](double rate_hz) {
     study.controllers[0].flight_computer.rate_hz = rate_hz;
@@ -242,7 +243,7 @@ double WorstDiscreteContactError(const SolverOptions& options, std::uint64_t sam
                                  std::size_t last = 5) {
   Study study;
   std::string error;
-  EXPECT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/wind_noise.yaml", &study, &error)) << error;
+  EXPECT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/wind_noise.yaml", &study)));
   const PerturbationDesign design(study.monte_carlo, samples, study.monte_carlo.seed);
   Simulator fast(options);
   Simulator tight(TightRestartAtEveryTick());
@@ -321,7 +322,7 @@ TEST(FlightComputerTest, CvodeAdamsOnA500HzComputerMeetsTheAccuracyTarget) {
 TEST(FlightComputerTest, AnErkRunDoesNotDependOnTheRunBeforeIt) {
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/wind_noise.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/wind_noise.yaml", &study)));
   const PerturbationDesign design(study.monte_carlo, 3, study.monte_carlo.seed);
   Simulator used{SolverOptions{}}, fresh{SolverOptions{}};
   for (std::uint64_t i = 0; i < 2; ++i) {
@@ -371,7 +372,7 @@ TEST(FlightComputerTest, ExactRotorLagIsTheClosedFormAtTheDefaultTolerance) {
 TEST(FlightComputerTest, ReinitWithTheLastStepLeavesTheNextRunAlone) {
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/wind_noise.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/wind_noise.yaml", &study)));
   SolverOptions options;
   options.tick_crossing = TickCrossing::kReinitLastStep;
   Simulator used(options), fresh(options);
@@ -392,11 +393,11 @@ flight_computer: {rate_hz: 500, pose_delay_s: 0.004, noise: {x_m: 0.002, q_radps
 TEST(FlightComputerTest, StudyKeysSetTheDefaultAndAnEntryReplacesIt) {
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromText(std::string(kStudyHead) + R"(controllers:
+  ASSERT_TRUE(IsOk(LoadStudyFromText(std::string(kStudyHead) + R"(controllers:
   - {name: A, type: gtc}
   - {name: B, type: gtc, flight_computer: {rate_hz: 1000}}
   - {name: C, type: mod, flight_computer: {rate_hz: 0}}
-)", "fc.yaml", &study, &error)) << error;
+)", "fc.yaml", &study)));
   EXPECT_EQ(study.controllers[0].flight_computer.rate_hz, 500.0);
   EXPECT_EQ(study.controllers[0].flight_computer.pose_delay_s, 0.004);
   EXPECT_EQ(study.controllers[0].flight_computer.noise_stddev[5], 0.05);
@@ -411,22 +412,21 @@ TEST(FlightComputerTest, StudyKeysSetTheDefaultAndAnEntryReplacesIt) {
 TEST(FlightComputerTest, BadKeysAreRefusedWithTheirPath) {
   Study study;
   std::string error;
-  EXPECT_FALSE(LoadStudyFromText(std::string(kStudyHead) + "controllers:\n  - {name: A, type: gtc, flight_computer: "
-                                 "{rate_hz: 100, noise: {z_m: -1}}}\n", "fc.yaml", &study, &error));
+  EXPECT_TRUE(IsBadInput(LoadStudyFromText(std::string(kStudyHead) + "controllers:\n  - {name: A, type: gtc, flight_computer: "
+                                 "{rate_hz: 100, noise: {z_m: -1}}}\n", "fc.yaml", &study), &error));
   EXPECT_THAT(error, HasSubstr("fc.yaml:4: controllers[0].flight_computer.noise.z_m = -1. Violated constraint"));
-  EXPECT_FALSE(LoadStudyFromText("name: fc\nflight_computer: {noise: {x_m: 0.01}}\n", "fc.yaml", &study, &error));
+  EXPECT_TRUE(IsBadInput(LoadStudyFromText("name: fc\nflight_computer: {noise: {x_m: 0.01}}\n", "fc.yaml", &study), &error));
   EXPECT_THAT(error, HasSubstr("flight_computer.rate_hz = 0. Violated constraint: rate_hz > 0 when"));
-  EXPECT_FALSE(LoadStudyFromText("name: fc\nflight_computer: {rate_hz: 10, noise: {y_m: 0.01}}\n", "fc.yaml", &study,
-                                 &error));
+  EXPECT_TRUE(IsBadInput(LoadStudyFromText("name: fc\nflight_computer: {rate_hz: 10, noise: {y_m: 0.01}}\n", "fc.yaml", &study), &error));
   EXPECT_THAT(error, HasSubstr("y_m"));
-  EXPECT_FALSE(LoadStudyFromText("name: fc\nmonte_carlo:\n  perturbations:\n    wind_u_mps: !Uniform {min: -1, max: 1}\n",
-                                 "fc.yaml", &study, &error));
+  EXPECT_TRUE(IsBadInput(LoadStudyFromText("name: fc\nmonte_carlo:\n  perturbations:\n    wind_u_mps: !Uniform {min: -1, max: 1}\n",
+                                 "fc.yaml", &study), &error));
   EXPECT_THAT(error, HasSubstr("no drag for it to act through"));
-  EXPECT_FALSE(LoadStudyFromText("name: fc\ncases:\n  - {name: windy, gust_u_mps: 1, gust_duration_s: 0.1}\n",
-                                 "fc.yaml", &study, &error));
+  EXPECT_TRUE(IsBadInput(LoadStudyFromText("name: fc\ncases:\n  - {name: windy, gust_u_mps: 1, gust_duration_s: 0.1}\n",
+                                 "fc.yaml", &study), &error));
   EXPECT_THAT(error, HasSubstr("case windy sets a wind"));
-  EXPECT_TRUE(LoadStudyFromText("name: fc\ncases:\n  - {name: windy, gust_u_mps: 1, gust_duration_s: 0.1, "
-                                "drag_coefficient_Nspm: 0.1}\n", "fc.yaml", &study, &error)) << error;
+  EXPECT_TRUE(IsOk(LoadStudyFromText("name: fc\ncases:\n  - {name: windy, gust_u_mps: 1, gust_duration_s: 0.1, "
+                                "drag_coefficient_Nspm: 0.1}\n", "fc.yaml", &study)));
 }
 
 // BDF's Newton matrix for a discrete loop leaves the controller's rows out (the held command does
@@ -434,7 +434,7 @@ TEST(FlightComputerTest, BadKeysAreRefusedWithTheirPath) {
 TEST(FlightComputerTest, BdfOnADiscreteLoopAgreesWithATightAdamsRun) {
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/wind_noise.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/wind_noise.yaml", &study)));
   const PerturbationDesign design(study.monte_carlo, 4, study.monte_carlo.seed);
   SolverOptions bdf = study.simulation.solver;
   bdf.method = IntegrationMethod::kBdf;
@@ -466,7 +466,7 @@ TEST(FlightComputerTest, BdfOnADiscreteLoopAgreesWithATightAdamsRun) {
 TEST(FlightComputerTest, SensitivitiesRefuseADiscreteComputerByName) {
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/wind_noise.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/wind_noise.yaml", &study)));
   ContactSensitivity result;
   EXPECT_FALSE(ComputeContactSensitivity(study, 3, DefaultSensitivityParameters(), &result, &error));
   EXPECT_THAT(error, HasSubstr("GTC-500Hz runs on a discrete flight computer (flight_computer.rate_hz = 500)"));
@@ -487,7 +487,7 @@ class CollectingSink : public BatchSink {
 TEST(FlightComputerTest, WindAndNoiseStudyIsTheSameOnAnyThreadCount) {
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/wind_noise.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/wind_noise.yaml", &study)));
   const PerturbationDesign design(study.monte_carlo, 12, study.monte_carlo.seed);
   auto draw = [&](std::uint64_t i) { return design.Draw(i); };
   CollectingSink one, two;

@@ -2,7 +2,8 @@
 // the order study.resolved.yaml writes them, with the default the loader writes for an empty
 // study; each range in a table is enforced by the loader with the table's own constraint text;
 // each enum's allowed names are the ones the loader's message lists.
-#include "engine/study_reader.h"
+#include "engine/study/study_format.h"
+#include "engine/study/study_reader.h"
 
 #include <charconv>
 #include <cstdint>
@@ -26,6 +27,7 @@
 #include "engine/core/format.h"
 #include "engine/core/hash.h"
 #include "engine/sampling/plant_validity.h"
+#include "tests/status_assertions.h"
 
 namespace perch {
 namespace {
@@ -39,9 +41,9 @@ constexpr const char* kTuneParameter = "tune: {parameters: {position_gain_Npm: {
 
 std::string LoadError(const std::string& text) {
   Study study;
-  std::string error;
-  if (LoadStudyFromText(text, "study.yaml", &study, &error)) return "";
-  return error;
+  const Status loaded = LoadStudyFromText(text, "study.yaml", &study);
+  EXPECT_TRUE(loaded.ok() || loaded.code == StatusCode::kBadInput) << loaded.message;
+  return loaded.message;
 }
 
 // The resolved map of a section path ("simulation.solver", "sweep.axes[]": the first entry). A
@@ -62,9 +64,8 @@ YAML::Node ResolvedSection(const YAML::Node& node, const std::string& path) {
 TEST(StudyReaderTablesTest, ListEveryResolvedKeyInOrderWithItsDefault) {
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromText(std::string("sweep: {axes: [") + kAxis + "]}\ngate: {}\nablation: {}\n" + kTuneParameter,
-                                "s.yaml", &study, &error))
-      << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromText(std::string("sweep: {axes: [") + kAxis + "]}\ngate: {}\nablation: {}\n" + kTuneParameter,
+                                "s.yaml", &study)));
   const YAML::Node resolved = YAML::Load(study.resolved_yaml);
   for (const SectionSpec& section : StudySections()) {
     const YAML::Node map = ResolvedSection(resolved, section.path);
@@ -175,9 +176,9 @@ TEST(StudyReaderTest, ResolvedStudyHoldsTheCasesOfItsCasesFile) {
                                    "cases: [{name: Inline, w0_mps: 0.05}]\ncases_file: cases.csv\n";
   Study study, again;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromFile((dir / "s.yaml").string(), &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromFile((dir / "s.yaml").string(), &study)));
   ASSERT_EQ(study.cases.size(), 3u);
-  ASSERT_TRUE(LoadStudyFromText(study.resolved_yaml, "/elsewhere/study.resolved.yaml", &again, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromText(study.resolved_yaml, "/elsewhere/study.resolved.yaml", &again)));
   ASSERT_EQ(again.cases.size(), 3u);
   for (std::size_t i = 0; i < 3; ++i) {
     EXPECT_EQ(again.cases[i].name, study.cases[i].name);
@@ -195,20 +196,20 @@ TEST(StudyReaderTest, TheCasesFileIsHashedAndItsNumbersParsedAsYamlNumbers) {
   ASSERT_NE(::mkdtemp(pattern), nullptr);
   const std::filesystem::path dir = pattern;
   std::ofstream(dir / "s.yaml") << "controllers: [{name: GTC, type: gtc}]\ncases_file: cases.csv\n";
-  const auto load = [&](const std::string& csv, Study* study, std::string* error) {
+  const auto load = [&](const std::string& csv, Study* study) {
     std::ofstream(dir / "cases.csv", std::ios::trunc) << csv;
-    return LoadStudyFromFile((dir / "s.yaml").string(), study, error);
+    return LoadStudyFromFile((dir / "s.yaml").string(), study);
   };
   Study a, b, c;
   std::string error;
-  ASSERT_TRUE(load("name,u0_mps\nA,0.1\n", &a, &error)) << error;
+  ASSERT_TRUE(IsOk(load("name,u0_mps\nA,0.1\n", &a)));
   ASSERT_EQ(a.input_files.size(), 1u);
   EXPECT_EQ(a.input_files[0].key, "cases_file");
   EXPECT_EQ(a.input_files[0].path, "cases.csv");
   EXPECT_EQ(a.input_files[0].hash, ConfigHash("name,u0_mps\nA,0.1\n"));
-  ASSERT_TRUE(load("name,u0_mps\nA,0.2\n", &b, &error)) << error;
+  ASSERT_TRUE(IsOk(load("name,u0_mps\nA,0.2\n", &b)));
   EXPECT_NE(b.input_files[0].hash, a.input_files[0].hash);
-  EXPECT_FALSE(load("name,u0_mps\nA,1e-400\n", &c, &error));
+  EXPECT_TRUE(IsBadInput(load("name,u0_mps\nA,1e-400\n", &c), &error));
   EXPECT_NE(error.find("u0_mps = 1e-400. The number underflows"), std::string::npos) << error;
   std::filesystem::remove_all(dir);
 }
@@ -237,7 +238,7 @@ TEST(StudyReaderTest, RefusesAFolderAnEmptyFileANullDocumentAndASecondDocument) 
   for (const auto& [file, message] : expected) {
     Study study;
     std::string error;
-    EXPECT_FALSE(LoadStudyFromFile((dir / file).string(), &study, &error)) << file;
+    EXPECT_TRUE(IsBadInput(LoadStudyFromFile((dir / file).string(), &study), &error)) << file;
     EXPECT_THAT(error, HasSubstr(message)) << file;
   }
   std::filesystem::remove_all(dir);
@@ -261,15 +262,15 @@ TEST(StudyReaderTest, ALargeCasesFileLoadsAndARepeatedNameInItIsFound) {
                                    "cases: [{name: C19999x}]\ncases_file: cases.csv\n";
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromFile((dir / "s.yaml").string(), &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromFile((dir / "s.yaml").string(), &study)));
   EXPECT_EQ(study.cases.size(), 20001u);
   // A name repeated within the file, or one of an inline case, is found and named.
   std::ofstream(dir / "cases.csv", std::ios::app) << "C12345,0\n";
-  EXPECT_FALSE(LoadStudyFromFile((dir / "s.yaml").string(), &study, &error));
+  EXPECT_TRUE(IsBadInput(LoadStudyFromFile((dir / "s.yaml").string(), &study), &error));
   EXPECT_THAT(error, HasSubstr("case name C12345 in cases.csv is used twice"));
   std::ofstream(dir / "s.yaml") << "name: large\ncontrollers: [{name: GTC, type: gtc}]\n"
                                    "cases: [{name: C7}]\ncases_file: cases.csv\n";
-  EXPECT_FALSE(LoadStudyFromFile((dir / "s.yaml").string(), &study, &error));
+  EXPECT_TRUE(IsBadInput(LoadStudyFromFile((dir / "s.yaml").string(), &study), &error));
   EXPECT_THAT(error, HasSubstr("case name C7 in cases.csv is used twice"));
   std::filesystem::remove_all(dir);
 }
@@ -332,9 +333,9 @@ TEST(StudyReaderDefaultsTest, WritingEveryDefaultExplicitlyResolvesToTheSameStud
   for (const std::string& text : studies) {
     Study defaults, explicit_study;
     std::string error;
-    ASSERT_TRUE(LoadStudyFromText(text, "defaults.yaml", &defaults, &error)) << error;
+    ASSERT_TRUE(IsOk(LoadStudyFromText(text, "defaults.yaml", &defaults)));
     const YAML::Node written = WithDocumentedDecimals(YAML::Load(defaults.resolved_yaml));
-    ASSERT_TRUE(LoadStudyFromText(YAML::Dump(written), "explicit.yaml", &explicit_study, &error)) << error;
+    ASSERT_TRUE(IsOk(LoadStudyFromText(YAML::Dump(written), "explicit.yaml", &explicit_study)));
     const std::string before = EmitSequenceEntry(defaults.resolved_yaml, "controllers", 0);
     const std::string after = EmitSequenceEntry(explicit_study.resolved_yaml, "controllers", 0);
     EXPECT_EQ(after, before) << text << DescribeYamlDifference(defaults.resolved_yaml, explicit_study.resolved_yaml);
@@ -356,11 +357,10 @@ const PerturbationSpec& Dispersion(const Study& study, PerturbationTarget target
 TEST(StudyReaderRelativeTest, AFractionOfTheNominalValueResolvesToTheAdditiveDelta) {
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromText("vehicle: {mass_kg: 0.5}\nmonte_carlo:\n  perturbations:\n"
+  ASSERT_TRUE(IsOk(LoadStudyFromText("vehicle: {mass_kg: 0.5}\nmonte_carlo:\n  perturbations:\n"
                                 "    mass_kg: !Normal {mean: 0.01, stddev: 0.05, scale: relative}\n"
                                 "    inertia_kgm2: {distribution: uniform, min: -0.1, max: 0.2, scale: relative}\n",
-                                "s.yaml", &study, &error))
-      << error;
+                                "s.yaml", &study)));
   const PerturbationSpec& mass = Dispersion(study, PerturbationTarget::kMass);
   EXPECT_EQ(mass.scale, DispersionScale::kRelative);
   EXPECT_EQ(mass.distribution.kind, DistributionKind::kNormal);
@@ -375,7 +375,7 @@ TEST(StudyReaderRelativeTest, AFractionOfTheNominalValueResolvesToTheAdditiveDel
   // The resolved study keeps what was written, scale included, and loads to the same design.
   EXPECT_THAT(study.resolved_yaml, HasSubstr("scale: relative"));
   Study again;
-  ASSERT_TRUE(LoadStudyFromText(study.resolved_yaml, "resolved.yaml", &again, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromText(study.resolved_yaml, "resolved.yaml", &again)));
   EXPECT_EQ(again.resolved_yaml, study.resolved_yaml);
   EXPECT_EQ(Dispersion(again, PerturbationTarget::kMass).distribution.stddev, mass.distribution.stddev);
 }
@@ -385,18 +385,16 @@ TEST(StudyReaderRelativeTest, AFractionOfTheNominalValueResolvesToTheAdditiveDel
 TEST(StudyReaderRelativeTest, AdditiveIsTheDefaultAndWritesNoScale) {
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromText("monte_carlo: {perturbations: {mass_kg: !Normal {mean: 0, stddev: 0.01}}}\n",
-                                "s.yaml", &study, &error))
-      << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromText("monte_carlo: {perturbations: {mass_kg: !Normal {mean: 0, stddev: 0.01}}}\n",
+                                "s.yaml", &study)));
   const PerturbationSpec& mass = Dispersion(study, PerturbationTarget::kMass);
   EXPECT_EQ(mass.scale, DispersionScale::kAdditive);
   EXPECT_EQ(mass.distribution.stddev, 0.01);
   const YAML::Node written = YAML::Load(study.resolved_yaml)["monte_carlo"]["perturbations"]["mass_kg"];
   ASSERT_TRUE(written.IsMap());
   EXPECT_FALSE(written["scale"]) << study.resolved_yaml;
-  ASSERT_TRUE(LoadStudyFromText("monte_carlo: {perturbations: {mass_kg: !Normal {mean: 0, stddev: 0.01, "
-                                "scale: additive}}}\n", "s.yaml", &study, &error))
-      << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromText("monte_carlo: {perturbations: {mass_kg: !Normal {mean: 0, stddev: 0.01, "
+                                "scale: additive}}}\n", "s.yaml", &study)));
   EXPECT_EQ(Dispersion(study, PerturbationTarget::kMass).distribution.stddev, 0.01);
 }
 
@@ -404,9 +402,8 @@ TEST(StudyReaderRelativeTest, AdditiveIsTheDefaultAndWritesNoScale) {
 TEST(StudyReaderRelativeTest, TheInvalidPlantWarningAppliesToTheResolvedSpread) {
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromText("monte_carlo: {perturbations: {mass_kg: !Normal {mean: 0, stddev: 0.5, "
-                                "scale: relative}}}\n", "s.yaml", &study, &error))
-      << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromText("monte_carlo: {perturbations: {mass_kg: !Normal {mean: 0, stddev: 0.5, "
+                                "scale: relative}}}\n", "s.yaml", &study)));
   const std::vector<std::string> warnings = DispersionWarnings(study.vehicle, study.monte_carlo.perturbations);
   std::string all;
   for (const std::string& line : warnings) all += line + "\n";

@@ -2,7 +2,8 @@
 // documented; each rejected input is reported with the file, the 1-based line, the key path and
 // the violated constraint; defaults appear in the resolved YAML; a study's closed loop and initial
 // state carry its perturbation.
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
+#include "tests/status_assertions.h"
 
 #include <cmath>
 #include <string>
@@ -23,23 +24,24 @@ std::string PaperCasesPath() { return std::string(PERCH_SOURCE_DIR) + "/configs/
 // The load error for `text` (as file "study.yaml"), or "" if it loads.
 std::string LoadError(const std::string& text) {
   Study study;
-  std::string error;
-  if (LoadStudyFromText(text, "study.yaml", &study, &error)) return "";
-  EXPECT_FALSE(error.empty());
-  return error;
+  const Status loaded = LoadStudyFromText(text, "study.yaml", &study);
+  if (loaded.ok()) return "";
+  EXPECT_EQ(loaded.code, StatusCode::kBadInput);
+  EXPECT_FALSE(loaded.message.empty());
+  return loaded.message;
 }
 
 Study LoadOrDie(const std::string& text) {
   Study study;
   std::string error;
-  EXPECT_TRUE(LoadStudyFromText(text, "study.yaml", &study, &error)) << error;
+  EXPECT_TRUE(IsOk(LoadStudyFromText(text, "study.yaml", &study)));
   return study;
 }
 
 TEST(StudyTest, PaperCasesLoadWithSevenCasesAndFourControllers) {
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromFile(PaperCasesPath(), &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromFile(PaperCasesPath(), &study)));
   EXPECT_EQ(study.name, "paper_cases");
   EXPECT_EQ(study.source, PaperCasesPath());
   ASSERT_EQ(study.controllers.size(), 4u);  // the paper's two, and TVLQR by time and by position
@@ -313,14 +315,14 @@ TEST(StudyTest, ReportsMissingFile) {
   Study study;
   std::string error;
   const std::string path = std::string(PERCH_SOURCE_DIR) + "/configs/no_such_study.yaml";
-  EXPECT_FALSE(LoadStudyFromFile(path, &study, &error));
+  EXPECT_TRUE(IsBadInput(LoadStudyFromFile(path, &study), &error));
   EXPECT_THAT(error, HasSubstr(path + ": cannot open the study file for reading"));
 }
 
 TEST(StudyTest, FailedLoadLeavesTheStudyUntouched) {
   Study study = LoadOrDie("name: kept\n");
   std::string error;
-  EXPECT_FALSE(LoadStudyFromText("name: other\nvehicle:\n  mass_kg: -1\n", "study.yaml", &study, &error));
+  EXPECT_TRUE(IsBadInput(LoadStudyFromText("name: other\nvehicle:\n  mass_kg: -1\n", "study.yaml", &study), &error));
   EXPECT_EQ(study.name, "kept");
 }
 

@@ -1,11 +1,12 @@
 // The `sweep:` section of a study (engine/study_reader.cc ReadSweep, engine/sweep_spec.h): what it
 // accepts and one test per rejected input, asserting the message.
-#include "engine/sweep_spec.h"
+#include "engine/study/sweep_spec.h"
 
 #include <gtest/gtest.h>
 
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
 #include "tests/sweeps/sweep_test_study.h"
+#include "tests/status_assertions.h"
 
 namespace perch {
 namespace {
@@ -14,7 +15,7 @@ std::string LoadError(const std::string& sweep, const std::string& perturbations
                                                     "    w0_mps: !Uniform {min: -0.05, max: 0.05}\n") {
   Study study;
   std::string error;
-  EXPECT_FALSE(LoadStudyFromText(SweepTestYaml(sweep, perturbations), "s.yaml", &study, &error));
+  EXPECT_TRUE(IsBadInput(LoadStudyFromText(SweepTestYaml(sweep, perturbations), "s.yaml", &study), &error));
   return error;
 }
 
@@ -53,7 +54,7 @@ TEST(SweepSpecTest, AbsentSectionMeansNoSweep) {
   std::string error;
   std::string yaml = SweepTestYaml("");
   yaml = yaml.substr(0, yaml.find("sweep:"));
-  ASSERT_TRUE(LoadStudyFromText(yaml, "s.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromText(yaml, "s.yaml", &study)));
   EXPECT_FALSE(study.sweep.enabled());
 }
 

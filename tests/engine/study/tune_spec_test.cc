@@ -1,6 +1,6 @@
 // The `tune:` section (engine/tune_spec.h): the surrogate's closed form, the margin scales, and the
 // section as the study reader reads, records and refuses it.
-#include "engine/tune_spec.h"
+#include "engine/study/tune_spec.h"
 
 #include <cmath>
 #include <limits>
@@ -9,7 +9,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
+#include "tests/status_assertions.h"
 
 namespace perch {
 namespace {
@@ -54,10 +55,9 @@ TEST(TuneSpecTest, EnvelopeScalesAreTheHalfWidthsOfTheEnvelope) {
 TEST(TuneSpecTest, TheSectionIsReadInOrderAndRecordedInTheResolvedStudy) {
   Study study;
   std::string error;
-  ASSERT_TRUE(LoadStudyFromText("tune:\n  parameters: {pitch_gain_Nmprad: {min: 0.1, max: 2, scale: linear},\n"
+  ASSERT_TRUE(IsOk(LoadStudyFromText("tune:\n  parameters: {pitch_gain_Nmprad: {min: 0.1, max: 2, scale: linear},\n"
                                 "               position_gain_Npm: {}}\n  max_evaluations: 40\n  seed: 5\n",
-                                "t.yaml", &study, &error))
-      << error;
+                                "t.yaml", &study)));
   ASSERT_EQ(study.tune.parameters.size(), 2u);
   EXPECT_EQ(study.tune.parameters[0].key, "pitch_gain_Nmprad");
   EXPECT_EQ(study.tune.parameters[0].scale, TuneScale::kLinear);
@@ -67,7 +67,7 @@ TEST(TuneSpecTest, TheSectionIsReadInOrderAndRecordedInTheResolvedStudy) {
   EXPECT_THAT(study.resolved_yaml, HasSubstr("  max_evaluations: 40\n"));
   EXPECT_THAT(study.resolved_yaml, HasSubstr("  algorithm: direct_l+bobyqa\n"));
   // Without a tune section the resolved study has none (the shipped studies' outputs are unchanged).
-  ASSERT_TRUE(LoadStudyFromText("name: plain\n", "p.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromText("name: plain\n", "p.yaml", &study)));
   EXPECT_THAT(study.resolved_yaml, ::testing::Not(HasSubstr("tune:")));
 }
 
@@ -87,7 +87,7 @@ TEST(TuneSpecTest, RefusesBadSections) {
   for (const auto& c : cases) {
     Study study;
     std::string error;
-    EXPECT_FALSE(LoadStudyFromText(c.yaml, "bad.yaml", &study, &error)) << c.yaml;
+    EXPECT_TRUE(IsBadInput(LoadStudyFromText(c.yaml, "bad.yaml", &study), &error)) << c.yaml;
     EXPECT_THAT(error, HasSubstr(c.message)) << c.yaml;
     EXPECT_THAT(error, HasSubstr("bad.yaml:")) << c.yaml;
   }
