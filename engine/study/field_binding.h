@@ -98,6 +98,7 @@ std::string DefaultText(const T& value) {
     return ToString(value);
 }
 
+// Whether `value` lies within the spec's bounds (either absent: unbounded on that side).
 bool InRange(const FieldSpec& spec, double value);
 
 // An integer is echoed as written (9223372036854775807, not its nearest double).

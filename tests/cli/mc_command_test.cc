@@ -50,7 +50,6 @@ std::vector<std::string> Lines(const std::string& text) {
 
 Study LoadOrDie(const std::string& yaml) {
   Study study;
-  std::string error;
   EXPECT_TRUE(IsOk(LoadStudyFromText(yaml, "test.yaml", &study)));
   return study;
 }
@@ -202,7 +201,6 @@ TEST(McRunTest, ReplayOfOneSampleReproducesItsRecordBitForBit) {
 
 TEST(McRunTest, CasesOnlyStudyRunsItsCasesAsSamples) {
   Study study;
-  std::string error;
   ASSERT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_cases.yaml", &study)));
   const std::string dir = TempDir("cases");
   const McFolderResult result = RunInto(study, dir, 2, 1024);

@@ -38,7 +38,6 @@ cases:
 
 TEST(ExampleControllerTest, RunsFromAStudy) {
   Study study;
-  std::string error;
   ASSERT_TRUE(IsOk(LoadStudyFromText(kStudy, "example.yaml", &study)));
   ASSERT_EQ(study.controllers.size(), 2u);
   EXPECT_EQ(study.controllers[0].type, "example_pd");

@@ -362,7 +362,6 @@ TEST(TrackingTest, BothTypesRejectBadOptionsWithTheSameMessages) {
 // (0.2 m/s, 0.1 rad, 5 cm), so a degraded tracker fails.
 void ExpectNominalContactOnPlan(const std::string& controller_name) {
   Study study;
-  std::string error;
   ASSERT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_cases.yaml", &study)));
   const int index = study.FindController(controller_name);
   ASSERT_GE(index, 0);
@@ -387,7 +386,6 @@ TEST(TrackingTest, NominalClosedLoopLandsOnThePlanByPosition) { ExpectNominalCon
 // paper's (different contact speed of the plan, 0.613 here against the paper's 0.659).
 TEST(TrackingTest, CaseOneLandsSlowerByPositionThanByTime) {
   Study study;
-  std::string error;
   ASSERT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_cases.yaml", &study)));
   Perturbation faster{};
   faster[static_cast<std::size_t>(PerturbationTarget::kU0)] = 0.2;

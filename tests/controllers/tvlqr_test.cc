@@ -23,7 +23,6 @@ namespace {
 
 Study LoadOrDie(const std::string& yaml) {
   Study study;
-  std::string error;
   EXPECT_TRUE(IsOk(LoadStudyFromText(yaml, "tvlqr.yaml", &study)));
   return study;
 }

@@ -214,7 +214,6 @@ bool SameOutcome(const Outcome& a, const Outcome& b) {
 
 TEST(FixedVectorTest, ClosedLoopRunsMatchTheSerialVectorBitForBit) {
   Study study;
-  std::string error;
   ASSERT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_mc.yaml", &study)));
   const std::uint64_t samples = 24;
   const PerturbationDesign design(study.monte_carlo, samples, study.monte_carlo.seed);

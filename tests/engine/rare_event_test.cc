@@ -113,7 +113,7 @@ TEST(RareEventTest, RejectsAStudyWhosePerturbationsAreAllFixed) {
   Study study;
   std::string error;
   ASSERT_TRUE(IsOk(LoadStudyFromText("monte_carlo:\n  perturbations:\n    u0_mps: 0.1\n    z0_m: !Fixed {value: 0.01}\n",
-                                "fixed.yaml", &study)));
+                                     "fixed.yaml", &study)));
   RareResult r;
   EXPECT_FALSE(EstimateRareFailure(study, 0, {}, &r, &error));
   EXPECT_EQ(error.find("CVODES"), std::string::npos) << error;

@@ -44,7 +44,6 @@ namespace {
 
 TEST(RunAllocationTest, RunOneAllocatesNothingAfterTheFirstRun) {
   Study study;
-  std::string error;
   ASSERT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_mc.yaml", &study)));
   const PerturbationDesign design(study.monte_carlo, 16, study.monte_carlo.seed);
   SolverOptions adams = study.simulation.solver, dense = adams;

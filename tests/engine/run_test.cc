@@ -19,7 +19,6 @@ using ::testing::HasSubstr;
 
 Study PaperCases() {
   Study study;
-  std::string error;
   EXPECT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_cases.yaml", &study)));
   return study;
 }

@@ -21,7 +21,6 @@ namespace {
 
 Study LoadOrDie(const std::string& yaml) {
   Study study;
-  std::string error;
   EXPECT_TRUE(IsOk(LoadStudyFromText(yaml, "sens.yaml", &study)));
   return study;
 }

@@ -33,7 +33,6 @@ std::string PaperCasesPath() { return std::string(PERCH_SOURCE_DIR) + "/configs/
 // "TVLQR"); they are checked in tests/controllers/tvlqr_test.cc.
 Study LoadPaperCases() {
   Study study;
-  std::string error;
   EXPECT_TRUE(IsOk(LoadStudyFromFile(PaperCasesPath(), &study)));
   std::erase_if(study.controllers, [](const ControllerSpec& c) { return c.type == "tvlqr"; });
   EXPECT_EQ(study.controllers.size(), 2u);

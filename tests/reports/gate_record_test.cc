@@ -50,7 +50,6 @@ Study SmallGateStudy() {
   std::string text = Replaced(ShippedGateStudy(), "samples: 2000", "samples: 100");
   text = Replaced(text, "u_mps: {q05: 0.05, q50: 0.03, q95: 0.05}", "u_mps: {q05: 0.05, q50: 0.03, q90: 0.04, q95: 0.05}");
   Study study;
-  std::string error;
   EXPECT_TRUE(IsOk(LoadStudyFromText(text, "gate_small.yaml", &study)));
   return study;
 }
@@ -112,7 +111,6 @@ TEST(GateRecordTest, StudyWithoutSamplesIsBadInput) {
   std::string text = ShippedGateStudy();
   text = text.substr(0, text.find("monte_carlo:"));
   Study study;
-  std::string error;
   ASSERT_TRUE(IsOk(LoadStudyFromText(text, "no_samples.yaml", &study)));
   GateRecord record;
   const Status status = GateRecordSkeleton(study, "test", &record);

@@ -22,7 +22,6 @@ using ::testing::StartsWith;
 
 Study LoadOrDie(const std::string& path) {
   Study study;
-  std::string error;
   EXPECT_TRUE(IsOk(LoadStudyFromFile(path, &study)));
   return study;
 }

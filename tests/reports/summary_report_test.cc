@@ -51,7 +51,6 @@ void AddDiscordant(std::int64_t samples, McSummary* summary) {
 
 TEST(SummaryReportTest, UnderflowingMcNemarPKeepsItsLog10) {
   Study study;
-  std::string error;
   ASSERT_TRUE(IsOk(LoadStudyFromText(kTwoControllers, "paired.yaml", &study)));
   McSummary summary(study);
   AddDiscordant(1100, &summary);  // P(X >= 1100 | n = 1100) = 2^-1100 ~ 7e-332: 0 in double
@@ -90,7 +89,6 @@ TEST(SummaryReportTest, TheEnvelopeNeedsItsScan) {
 
 TEST(SummaryReportTest, OrdinaryMcNemarPPrintsAsBefore) {
   Study study;
-  std::string error;
   ASSERT_TRUE(IsOk(LoadStudyFromText(kTwoControllers, "paired.yaml", &study)));
   McSummary summary(study);
   AddDiscordant(10, &summary);  // two-sided 2 * 2^-10

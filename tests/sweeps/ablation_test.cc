@@ -34,7 +34,6 @@ std::string AblationYaml(const std::string& controllers, const std::string& extr
 
 Study Load(const std::string& yaml) {
   Study study;
-  std::string error;
   EXPECT_TRUE(IsOk(LoadStudyFromText(yaml, "ablation_test.yaml", &study)));
   return study;
 }

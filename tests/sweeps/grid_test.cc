@@ -82,7 +82,6 @@ TEST(GridTest, RunsAreNumberedByPointSoNoiseDoesNotDependOnWhichPointsRan) {
   std::string yaml = SweepTestYaml(kSweep);
   yaml.insert(yaml.find("monte_carlo:"), "flight_computer: {rate_hz: 500, noise: {x_m: 0.002, u_mps: 0.02}}\n");
   Study study;
-  std::string error;
   ASSERT_TRUE(IsOk(LoadStudyFromText(yaml, "sweep_test.yaml", &study)));
   const Grid grid(study, study.sweep);
   std::vector<std::size_t> all;

@@ -31,7 +31,6 @@ inline std::string SweepTestYaml(const std::string& sweep, const std::string& pe
 
 inline Study LoadSweepTestStudy(const std::string& sweep) {
   Study study;
-  std::string error;
   EXPECT_TRUE(IsOk(LoadStudyFromText(SweepTestYaml(sweep), "sweep_test.yaml", &study)));
   return study;
 }

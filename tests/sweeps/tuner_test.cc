@@ -36,7 +36,6 @@ std::string TuneTestYaml(const std::string& tune) {
 
 Study Load(const std::string& tune) {
   Study study;
-  std::string error;
   EXPECT_TRUE(IsOk(LoadStudyFromText(TuneTestYaml(tune), "tune_test.yaml", &study)));
   return study;
 }
@@ -94,7 +93,6 @@ TEST(TunerTest, FindsTheOptimumOfABruteForceGridOverOneGain) {
   for (int i = 0; i < 49; ++i) {
     const double value = std::exp(std::log(p.min) + i / 48.0 * (std::log(p.max) - std::log(p.min)));
     Study point;
-    std::string error;
     StudyDerivation at;
     at.options.push_back({"GTC", "position_gain_Npm", value});
     ASSERT_TRUE(IsOk(LoadDerivedStudy(study, at, &point)));

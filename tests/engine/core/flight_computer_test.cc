@@ -242,7 +242,6 @@ SolverOptions TightRestartAtEveryTick() {
 double WorstDiscreteContactError(const SolverOptions& options, std::uint64_t samples, std::size_t first = 3,
                                  std::size_t last = 5) {
   Study study;
-  std::string error;
   EXPECT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/wind_noise.yaml", &study)));
   const PerturbationDesign design(study.monte_carlo, samples, study.monte_carlo.seed);
   Simulator fast(options);
@@ -321,7 +320,6 @@ TEST(FlightComputerTest, CvodeAdamsOnA500HzComputerMeetsTheAccuracyTarget) {
 // sample reproduces its batch record whatever ran before it on that thread.
 TEST(FlightComputerTest, AnErkRunDoesNotDependOnTheRunBeforeIt) {
   Study study;
-  std::string error;
   ASSERT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/wind_noise.yaml", &study)));
   const PerturbationDesign design(study.monte_carlo, 3, study.monte_carlo.seed);
   Simulator used{SolverOptions{}}, fresh{SolverOptions{}};
@@ -371,7 +369,6 @@ TEST(FlightComputerTest, ExactRotorLagIsTheClosedFormAtTheDefaultTolerance) {
 // same simulator (here a continuous one) is bit for bit a fresh simulator's.
 TEST(FlightComputerTest, ReinitWithTheLastStepLeavesTheNextRunAlone) {
   Study study;
-  std::string error;
   ASSERT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/wind_noise.yaml", &study)));
   SolverOptions options;
   options.tick_crossing = TickCrossing::kReinitLastStep;
@@ -392,7 +389,6 @@ flight_computer: {rate_hz: 500, pose_delay_s: 0.004, noise: {x_m: 0.002, q_radps
 
 TEST(FlightComputerTest, StudyKeysSetTheDefaultAndAnEntryReplacesIt) {
   Study study;
-  std::string error;
   ASSERT_TRUE(IsOk(LoadStudyFromText(std::string(kStudyHead) + R"(controllers:
   - {name: A, type: gtc}
   - {name: B, type: gtc, flight_computer: {rate_hz: 1000}}
@@ -413,27 +409,26 @@ TEST(FlightComputerTest, BadKeysAreRefusedWithTheirPath) {
   Study study;
   std::string error;
   EXPECT_TRUE(IsBadInput(LoadStudyFromText(std::string(kStudyHead) + "controllers:\n  - {name: A, type: gtc, flight_computer: "
-                                 "{rate_hz: 100, noise: {z_m: -1}}}\n", "fc.yaml", &study), &error));
+                                           "{rate_hz: 100, noise: {z_m: -1}}}\n", "fc.yaml", &study), &error));
   EXPECT_THAT(error, HasSubstr("fc.yaml:4: controllers[0].flight_computer.noise.z_m = -1. Violated constraint"));
   EXPECT_TRUE(IsBadInput(LoadStudyFromText("name: fc\nflight_computer: {noise: {x_m: 0.01}}\n", "fc.yaml", &study), &error));
   EXPECT_THAT(error, HasSubstr("flight_computer.rate_hz = 0. Violated constraint: rate_hz > 0 when"));
   EXPECT_TRUE(IsBadInput(LoadStudyFromText("name: fc\nflight_computer: {rate_hz: 10, noise: {y_m: 0.01}}\n", "fc.yaml", &study), &error));
   EXPECT_THAT(error, HasSubstr("y_m"));
   EXPECT_TRUE(IsBadInput(LoadStudyFromText("name: fc\nmonte_carlo:\n  perturbations:\n    wind_u_mps: !Uniform {min: -1, max: 1}\n",
-                                 "fc.yaml", &study), &error));
+                                           "fc.yaml", &study), &error));
   EXPECT_THAT(error, HasSubstr("no drag for it to act through"));
   EXPECT_TRUE(IsBadInput(LoadStudyFromText("name: fc\ncases:\n  - {name: windy, gust_u_mps: 1, gust_duration_s: 0.1}\n",
-                                 "fc.yaml", &study), &error));
+                                           "fc.yaml", &study), &error));
   EXPECT_THAT(error, HasSubstr("case windy sets a wind"));
   EXPECT_TRUE(IsOk(LoadStudyFromText("name: fc\ncases:\n  - {name: windy, gust_u_mps: 1, gust_duration_s: 0.1, "
-                                "drag_coefficient_Nspm: 0.1}\n", "fc.yaml", &study)));
+                                     "drag_coefficient_Nspm: 0.1}\n", "fc.yaml", &study)));
 }
 
 // BDF's Newton matrix for a discrete loop leaves the controller's rows out (the held command does
 // not depend on the state): BDF, dense and KLU, must still agree with a tight Adams run.
 TEST(FlightComputerTest, BdfOnADiscreteLoopAgreesWithATightAdamsRun) {
   Study study;
-  std::string error;
   ASSERT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/wind_noise.yaml", &study)));
   const PerturbationDesign design(study.monte_carlo, 4, study.monte_carlo.seed);
   SolverOptions bdf = study.simulation.solver;
@@ -486,7 +481,6 @@ class CollectingSink : public BatchSink {
 // blocks of 3 or 1024; and the noise and the wind change them.
 TEST(FlightComputerTest, WindAndNoiseStudyIsTheSameOnAnyThreadCount) {
   Study study;
-  std::string error;
   ASSERT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/wind_noise.yaml", &study)));
   const PerturbationDesign design(study.monte_carlo, 12, study.monte_carlo.seed);
   auto draw = [&](std::uint64_t i) { return design.Draw(i); };

@@ -27,7 +27,6 @@ std::string LoadError(const std::string& gate) {
 
 TEST(GateSpecTest, AbsentSectionGivesTheDocumentedDefaults) {
   Study study;
-  std::string error;
   ASSERT_TRUE(IsOk(LoadStudyFromText(StudyText(""), "s.yaml", &study)));
   EXPECT_EQ(study.gate.significance, 0.01);
   EXPECT_EQ(study.gate.max_success_rate_drop, 0.0);
@@ -38,12 +37,11 @@ TEST(GateSpecTest, AbsentSectionGivesTheDocumentedDefaults) {
 
 TEST(GateSpecTest, ReadsEveryKeyInOrder) {
   Study study;
-  std::string error;
   ASSERT_TRUE(IsOk(LoadStudyFromText(StudyText("gate:\n  significance: 0.05\n  max_success_rate_drop: 0.01\n"
-                                          "  max_solver_failure_increase: 3\n"
-                                          "  envelope_tolerances:\n    u_mps: {q95: 0.04, q05: 0.02}\n"
-                                          "    time_s: {q50: 0.01}\n  reference: A\n  candidate: B\n"),
-                                "s.yaml", &study)));
+                                     "  max_solver_failure_increase: 3\n"
+                                     "  envelope_tolerances:\n    u_mps: {q95: 0.04, q05: 0.02}\n"
+                                     "    time_s: {q50: 0.01}\n  reference: A\n  candidate: B\n"),
+                                     "s.yaml", &study)));
   const GateSpec& g = study.gate;
   EXPECT_EQ(g.significance, 0.05);
   EXPECT_EQ(g.max_success_rate_drop, 0.01);
@@ -65,13 +63,12 @@ TEST(GateSpecTest, ReadsEveryKeyInOrder) {
 // the resolved study either way); "worse" is measured against the study's own success bounds.
 TEST(GateSpecTest, TwoSidedPerQuantityAndBoundsFromTheStudy) {
   Study study;
-  std::string error;
   ASSERT_TRUE(IsOk(LoadStudyFromText(StudyText("plan: {target_z_m: 0.2}\n"
-                                          "success: {min_normal_speed_mps: 0.25, max_normal_speed_mps: 1.0}\n"
-                                          "gate:\n  envelope_tolerances:\n"
-                                          "    u_mps: {two_sided: true, q05: 0.02, q95: 0.04}\n"
-                                          "    w_mps: {q95: 0.05}\n"),
-                                "s.yaml", &study)));
+                                     "success: {min_normal_speed_mps: 0.25, max_normal_speed_mps: 1.0}\n"
+                                     "gate:\n  envelope_tolerances:\n"
+                                     "    u_mps: {two_sided: true, q05: 0.02, q95: 0.04}\n"
+                                     "    w_mps: {q95: 0.05}\n"),
+                                     "s.yaml", &study)));
   const GateSpec& g = study.gate;
   ASSERT_EQ(g.envelope.size(), 3u);
   EXPECT_TRUE(g.envelope[0].two_sided);

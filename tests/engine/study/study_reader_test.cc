@@ -63,9 +63,8 @@ YAML::Node ResolvedSection(const YAML::Node& node, const std::string& path) {
 
 TEST(StudyReaderTablesTest, ListEveryResolvedKeyInOrderWithItsDefault) {
   Study study;
-  std::string error;
   ASSERT_TRUE(IsOk(LoadStudyFromText(std::string("sweep: {axes: [") + kAxis + "]}\ngate: {}\nablation: {}\n" + kTuneParameter,
-                                "s.yaml", &study)));
+                                     "s.yaml", &study)));
   const YAML::Node resolved = YAML::Load(study.resolved_yaml);
   for (const SectionSpec& section : StudySections()) {
     const YAML::Node map = ResolvedSection(resolved, section.path);
@@ -175,7 +174,6 @@ TEST(StudyReaderTest, ResolvedStudyHoldsTheCasesOfItsCasesFile) {
   std::ofstream(dir / "s.yaml") << "name: cf\ncontrollers: [{name: GTC, type: gtc}]\n"
                                    "cases: [{name: Inline, w0_mps: 0.05}]\ncases_file: cases.csv\n";
   Study study, again;
-  std::string error;
   ASSERT_TRUE(IsOk(LoadStudyFromFile((dir / "s.yaml").string(), &study)));
   ASSERT_EQ(study.cases.size(), 3u);
   ASSERT_TRUE(IsOk(LoadStudyFromText(study.resolved_yaml, "/elsewhere/study.resolved.yaml", &again)));
@@ -332,7 +330,6 @@ TEST(StudyReaderDefaultsTest, WritingEveryDefaultExplicitlyResolvesToTheSameStud
   }
   for (const std::string& text : studies) {
     Study defaults, explicit_study;
-    std::string error;
     ASSERT_TRUE(IsOk(LoadStudyFromText(text, "defaults.yaml", &defaults)));
     const YAML::Node written = WithDocumentedDecimals(YAML::Load(defaults.resolved_yaml));
     ASSERT_TRUE(IsOk(LoadStudyFromText(YAML::Dump(written), "explicit.yaml", &explicit_study)));
@@ -356,11 +353,10 @@ const PerturbationSpec& Dispersion(const Study& study, PerturbationTarget target
 
 TEST(StudyReaderRelativeTest, AFractionOfTheNominalValueResolvesToTheAdditiveDelta) {
   Study study;
-  std::string error;
   ASSERT_TRUE(IsOk(LoadStudyFromText("vehicle: {mass_kg: 0.5}\nmonte_carlo:\n  perturbations:\n"
-                                "    mass_kg: !Normal {mean: 0.01, stddev: 0.05, scale: relative}\n"
-                                "    inertia_kgm2: {distribution: uniform, min: -0.1, max: 0.2, scale: relative}\n",
-                                "s.yaml", &study)));
+                                     "    mass_kg: !Normal {mean: 0.01, stddev: 0.05, scale: relative}\n"
+                                     "    inertia_kgm2: {distribution: uniform, min: -0.1, max: 0.2, scale: relative}\n",
+                                     "s.yaml", &study)));
   const PerturbationSpec& mass = Dispersion(study, PerturbationTarget::kMass);
   EXPECT_EQ(mass.scale, DispersionScale::kRelative);
   EXPECT_EQ(mass.distribution.kind, DistributionKind::kNormal);
@@ -384,9 +380,8 @@ TEST(StudyReaderRelativeTest, AFractionOfTheNominalValueResolvesToTheAdditiveDel
 // configs' outputs stay byte for byte as before).
 TEST(StudyReaderRelativeTest, AdditiveIsTheDefaultAndWritesNoScale) {
   Study study;
-  std::string error;
   ASSERT_TRUE(IsOk(LoadStudyFromText("monte_carlo: {perturbations: {mass_kg: !Normal {mean: 0, stddev: 0.01}}}\n",
-                                "s.yaml", &study)));
+                                     "s.yaml", &study)));
   const PerturbationSpec& mass = Dispersion(study, PerturbationTarget::kMass);
   EXPECT_EQ(mass.scale, DispersionScale::kAdditive);
   EXPECT_EQ(mass.distribution.stddev, 0.01);
@@ -394,16 +389,15 @@ TEST(StudyReaderRelativeTest, AdditiveIsTheDefaultAndWritesNoScale) {
   ASSERT_TRUE(written.IsMap());
   EXPECT_FALSE(written["scale"]) << study.resolved_yaml;
   ASSERT_TRUE(IsOk(LoadStudyFromText("monte_carlo: {perturbations: {mass_kg: !Normal {mean: 0, stddev: 0.01, "
-                                "scale: additive}}}\n", "s.yaml", &study)));
+                                     "scale: additive}}}\n", "s.yaml", &study)));
   EXPECT_EQ(Dispersion(study, PerturbationTarget::kMass).distribution.stddev, 0.01);
 }
 
 // The invalid-plant warning of perch validate reads the resolved spread, and says it was relative.
 TEST(StudyReaderRelativeTest, TheInvalidPlantWarningAppliesToTheResolvedSpread) {
   Study study;
-  std::string error;
   ASSERT_TRUE(IsOk(LoadStudyFromText("monte_carlo: {perturbations: {mass_kg: !Normal {mean: 0, stddev: 0.5, "
-                                "scale: relative}}}\n", "s.yaml", &study)));
+                                     "scale: relative}}}\n", "s.yaml", &study)));
   const std::vector<std::string> warnings = DispersionWarnings(study.vehicle, study.monte_carlo.perturbations);
   std::string all;
   for (const std::string& line : warnings) all += line + "\n";

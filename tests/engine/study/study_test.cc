@@ -33,14 +33,12 @@ std::string LoadError(const std::string& text) {
 
 Study LoadOrDie(const std::string& text) {
   Study study;
-  std::string error;
   EXPECT_TRUE(IsOk(LoadStudyFromText(text, "study.yaml", &study)));
   return study;
 }
 
 TEST(StudyTest, PaperCasesLoadWithSevenCasesAndFourControllers) {
   Study study;
-  std::string error;
   ASSERT_TRUE(IsOk(LoadStudyFromFile(PaperCasesPath(), &study)));
   EXPECT_EQ(study.name, "paper_cases");
   EXPECT_EQ(study.source, PaperCasesPath());

@@ -51,7 +51,6 @@ TEST(SweepSpecTest, RejectsNonBooleanSeedSwitch) {
 
 TEST(SweepSpecTest, AbsentSectionMeansNoSweep) {
   Study study;
-  std::string error;
   std::string yaml = SweepTestYaml("");
   yaml = yaml.substr(0, yaml.find("sweep:"));
   ASSERT_TRUE(IsOk(LoadStudyFromText(yaml, "s.yaml", &study)));

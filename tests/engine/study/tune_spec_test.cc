@@ -54,10 +54,9 @@ TEST(TuneSpecTest, EnvelopeScalesAreTheHalfWidthsOfTheEnvelope) {
 
 TEST(TuneSpecTest, TheSectionIsReadInOrderAndRecordedInTheResolvedStudy) {
   Study study;
-  std::string error;
   ASSERT_TRUE(IsOk(LoadStudyFromText("tune:\n  parameters: {pitch_gain_Nmprad: {min: 0.1, max: 2, scale: linear},\n"
-                                "               position_gain_Npm: {}}\n  max_evaluations: 40\n  seed: 5\n",
-                                "t.yaml", &study)));
+                                     "               position_gain_Npm: {}}\n  max_evaluations: 40\n  seed: 5\n",
+                                     "t.yaml", &study)));
   ASSERT_EQ(study.tune.parameters.size(), 2u);
   EXPECT_EQ(study.tune.parameters[0].key, "pitch_gain_Nmprad");
   EXPECT_EQ(study.tune.parameters[0].scale, TuneScale::kLinear);
