@@ -10,6 +10,8 @@ add_subdirectory(study)
 # symbols).
 add_library(perch_engine STATIC
   success.cc
+  simulation_options.cc
+  closed_loop.cc
   simulator.cc
   fixed_vector.cc
   run.cc

@@ -23,8 +23,9 @@ namespace perch {
 namespace {
 
 // IsValid() messages start with the key path ("vehicle.mass_kg = ..."): point at that key's line.
-void RequireValid(const ConfigMap& map, bool ok, const std::string& error) {
-  if (ok) return;
+void RequireValid(const ConfigMap& map, const Status& status) {
+  if (status.ok()) return;
+  const std::string& error = status.message;
   const std::string path = error.substr(0, error.find(" = "));
   const std::string key = path.substr(path.rfind('.') + 1);
   map.Fail(key, error);
@@ -35,15 +36,13 @@ void RequireValid(const ConfigMap& map, bool ok, const std::string& error) {
 void ReadVehicle(ConfigMap map, VehicleParams* v) {
   ReadFields(map, VehicleFields(), v);
   map.RejectUnknownKeys();
-  std::string error;
-  RequireValid(map, v->IsValid(&error), error);
+  RequireValid(map, v->IsValid());
 }
 
 void ReadPlan(ConfigMap map, PlanOptions* p) {
   ReadFields(map, PlanFields(), p);
   map.RejectUnknownKeys();
-  std::string error;
-  RequireValid(map, p->IsValid(&error), error);
+  RequireValid(map, p->IsValid());
 }
 
 namespace {
@@ -51,8 +50,7 @@ namespace {
 void ReadSolver(ConfigMap solver, SolverOptions* s) {
   ReadFields(solver, SolverFields(), s);
   solver.RejectUnknownKeys();
-  std::string error;
-  RequireValid(solver, s->IsValid(&error), error);
+  RequireValid(solver, s->IsValid());
 }
 
 }  // namespace
@@ -60,15 +58,13 @@ void ReadSolver(ConfigMap solver, SolverOptions* s) {
 void ReadSimulation(ConfigMap map, SimulationOptions* s) {
   ReadFields(map, SimulationFields(), s, {{"solver", [&] { ReadSolver(map.Child("solver"), &s->solver); }}});
   map.RejectUnknownKeys();
-  std::string error;
-  RequireValid(map, s->IsValid(&error), error);
+  RequireValid(map, s->IsValid());
 }
 
 void ReadSuccess(ConfigMap map, SuccessCriteria* c) {
   ReadFields(map, SuccessFields(), c);
   map.RejectUnknownKeys();
-  std::string error;
-  RequireValid(map, c->IsValid(&error), error);
+  RequireValid(map, c->IsValid());
 }
 
 // Keys absent from `map` keep *computer's values (and are recorded as used).
@@ -80,8 +76,8 @@ void ReadFlightComputer(ConfigMap map, FlightComputer* computer) {
                                                         noise->RejectUnknownKeys();
                                                       }}});
   map.RejectUnknownKeys();
-  std::string error;
-  if (!computer->IsValid(&error, map.path())) {
+  if (Status valid = computer->IsValid(map.path()); !valid.ok()) {
+    const std::string& error = valid.message;
     const std::string path = error.substr(0, error.find(" = "));
     const std::string key = path.substr(path.rfind('.') + 1);
     (path.find(".noise.") != std::string::npos ? *noise : map).Fail(key, error);
@@ -175,8 +171,9 @@ std::vector<Case> ReadCases(ConfigMap& root, const VehicleParams& vehicle, std::
     RequireName(entry, "name", entry.KeyPath("name"), c.name);
     RequireNewName(entry, "name", "case", c.name, names);
     c.perturbation = ReadPerturbationValues(entry);
-    std::string error;
-    if (!CheckPerturbationIsPhysical(vehicle, c.perturbation, &error)) entry.Fail("name", "case " + c.name + ": " + error);
+    if (Status physical = CheckPerturbationIsPhysical(vehicle, c.perturbation); !physical.ok()) {
+      entry.Fail("name", "case " + c.name + ": " + physical.message);
+    }
     entry.RejectUnknownKeys();
     cases.push_back(c);
   }
@@ -241,8 +238,7 @@ Distribution ReadDistribution(ConfigMap& parent, const std::string& key, Dispers
     map.Raw("scale");  // known, so an unknown key's message lists it
   }
   map.RejectUnknownKeys();
-  std::string error;
-  if (!d.IsValid(&error)) parent.Fail(key, parent.KeyPath(key) + ": " + error);
+  if (Status valid = d.IsValid(); !valid.ok()) parent.Fail(key, parent.KeyPath(key) + ": " + valid.message);
   parent.RecordResolved(key, resolved);
   return d;
 }
@@ -264,10 +260,9 @@ Distribution ResolveRelative(ConfigMap& perturbations, PerturbationTarget target
                                 "dispersion)");
   }
   const Distribution absolute = written.Scaled(*nominal);
-  std::string error;
-  if (!absolute.IsValid(&error)) {
+  if (Status valid = absolute.IsValid(); !valid.ok()) {
     perturbations.Fail(key, perturbations.KeyPath(key) + " (relative, times the nominal " + FormatDouble(*nominal) +
-                                "): " + error);
+                                "): " + valid.message);
   }
   return absolute;
 }
@@ -291,13 +286,13 @@ void ReadPerturbations(ConfigMap perturbations, const VehicleParams& vehicle, Mo
       spec.distribution = ResolveRelative(perturbations, target, vehicle, spec.written);
       spec.nominal = *NominalValue(vehicle, target);
     }
-    std::string error;
     const std::string shown = spec.scale == DispersionScale::kRelative
                                   ? perturbations.KeyPath(key) + " (scale: relative, times the nominal " +
                                         FormatDouble(spec.nominal) + ")"
                                   : perturbations.KeyPath(key);
-    if (!CheckDispersionIsPhysicalSomewhere(vehicle, target, spec.distribution, shown, &error)) {
-      perturbations.Fail(key, error);
+    if (Status somewhere = CheckDispersionIsPhysicalSomewhere(vehicle, target, spec.distribution, shown);
+        !somewhere.ok()) {
+      perturbations.Fail(key, somewhere.message);
     }
     mc->perturbations.push_back(spec);
   }
@@ -454,18 +449,17 @@ void RequireRefinableAxes(const ConfigMap& map, const SweepSpec& sweep) {
   }
 }
 
-// `sweep:` (engine/sweep_spec.h). Checked against the monte_carlo section it draws inner samples from.
+// `sweep:` (engine/study/sweep_spec.h). Checked against the monte_carlo section it draws inner samples from.
 // A grid axis none of whose points leaves a physical plant is refused, as such a dispersion is.
 void RequirePhysicalAxes(ConfigMap& map, const SweepSpec& sweep, const VehicleParams& vehicle) {
   for (std::size_t i = 0; i < sweep.axes.size(); ++i) {
     const SweepAxis& a = sweep.axes[i];
     if (a.sets_controller_option()) continue;  // not a perturbation: the plant stays nominal
-    std::string error;
-    if (!CheckDispersionIsPhysicalSomewhere(vehicle, a.target, Distribution::Uniform(a.min, a.max),
-                                            map.KeyPath("axes") + "[" + std::to_string(i) + "] (" +
-                                                ToString(a.target) + " over [min, max])",
-                                            &error)) {
-      map.Fail("axes", error);
+    if (Status somewhere = CheckDispersionIsPhysicalSomewhere(
+            vehicle, a.target, Distribution::Uniform(a.min, a.max),
+            map.KeyPath("axes") + "[" + std::to_string(i) + "] (" + ToString(a.target) + " over [min, max])");
+        !somewhere.ok()) {
+      map.Fail("axes", somewhere.message);
     }
   }
 }
@@ -513,7 +507,7 @@ void RequireDragForWind(ConfigMap& root, const Study& study) {
 
 namespace {
 
-// `gate:` (engine/gate_spec.h), checked against the names of the study's controller variants for
+// `gate:` (engine/study/gate_spec.h), checked against the names of the study's controller variants for
 // reference/candidate.
 // envelope_tolerances: {u_mps: {q05: 0.03, q95: 0.03, two_sided: false}, ...}: quantities in the
 // order of GateEnvelopeQuantities(), quantiles in file order; two_sided (default false) for all of
@@ -583,7 +577,7 @@ void RequireAbPair(const ConfigMap& map, const std::vector<std::string>& control
 
 }  // namespace
 
-// `gate:` (engine/gate_spec.h), checked against the names of the study's controller variants.
+// `gate:` (engine/study/gate_spec.h), checked against the names of the study's controller variants.
 void ReadGate(ConfigMap map, const std::vector<std::string>& controller_names, GateSpec* gate) {
   ReadFields(map, GateFields(), gate,
              {{"envelope_tolerances", [&] { ReadEnvelopeTolerances(map.Child("envelope_tolerances"), gate); }}});
@@ -591,7 +585,7 @@ void ReadGate(ConfigMap map, const std::vector<std::string>& controller_names, G
   map.RejectUnknownKeys();
 }
 
-// `ablation:` (engine/ablation_spec.h); its controller must be one of the study's.
+// `ablation:` (engine/study/ablation_spec.h); its controller must be one of the study's.
 void ReadAblation(ConfigMap map, const Study& study, AblationSpec* ablation) {
   ReadFields(map, AblationFields(), ablation, {{"controller", [&] {
                                                  if (ablation->controller.empty() ||
@@ -633,7 +627,7 @@ void ReadTuneParameters(ConfigMap& map, TuneSpec* tune) {
 
 }  // namespace
 
-// `tune:` (engine/tune_spec.h). Which controller is tuned is perch tune's --controller; whether each
+// `tune:` (engine/study/tune_spec.h). Which controller is tuned is perch tune's --controller; whether each
 // parameter is a numeric option of it is checked there (sweeps/tuner.h).
 TuneSpec ReadTune(ConfigMap map) {
   TuneSpec tune;

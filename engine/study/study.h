@@ -17,7 +17,7 @@
 #include "engine/study/gate_spec.h"
 #include "engine/core/perturbation.h"
 #include "engine/core/plan.h"
-#include "engine/simulator.h"
+#include "engine/closed_loop.h"
 #include "engine/success.h"
 #include "engine/core/vehicle.h"
 #include "engine/sampling/perturbation_design.h"
@@ -63,6 +63,7 @@ struct Case {
 struct InputFile {
   std::string key;   // the study key that named it ("cases_file")
   std::string path;  // as the study wrote it
+  std::string opened;  // the path read (a relative `path` is relative to the study file's folder)
   std::string hash;  // ConfigHash of its bytes
 };
 

@@ -91,8 +91,9 @@ FieldSpec FieldOfRecord(const ReadRecord& record) {
 std::vector<ControllerTypeSpec> ControllerTypeSpecs() {
   const VehicleParams vehicle;
   Plan plan;
-  std::string error;
-  if (!Plan::Build(vehicle, PlanOptions{}, &plan, &error)) throw std::logic_error("default plan: " + error);
+  if (Status built = Plan::Build(vehicle, PlanOptions{}, &plan); !built.ok()) {
+    throw std::logic_error("default plan: " + built.message);
+  }
   std::vector<ControllerTypeSpec> types;
   for (const std::string& type : RegisteredControllerTypes()) {
     std::vector<ReadRecord> log;

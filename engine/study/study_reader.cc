@@ -53,14 +53,13 @@ void ReadCasesFileInto(ConfigMap& root, YAML::Node resolved, std::set<std::strin
   if (const Status read = ReadCasesFile(path.string(), cases_file, &file_cases, &content_hash); !read.ok()) {
     root.Fail("cases_file", read.message);  // the study's line, then the file's
   }
-  study->input_files.push_back({"cases_file", cases_file, content_hash});
+  study->input_files.push_back({"cases_file", cases_file, path.string(), content_hash});
   for (Case& c : file_cases) {
     if (!case_names->insert(c.name).second) {
       root.Fail("cases_file", "case name " + c.name + " in " + cases_file + " is used twice");
     }
-    std::string error;
-    if (!CheckPerturbationIsPhysical(study->vehicle, c.perturbation, &error)) {
-      root.Fail("cases_file", "case " + c.name + " in " + cases_file + ": " + error);
+    if (Status physical = CheckPerturbationIsPhysical(study->vehicle, c.perturbation); !physical.ok()) {
+      root.Fail("cases_file", "case " + c.name + " in " + cases_file + ": " + physical.message);
     }
     study->cases.push_back(c);
     YAML::Node entry(YAML::NodeType::Map);
@@ -127,9 +126,8 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
   ReadPlan(root.Child("plan"), &study.plan_options);
   ReadSimulation(root.Child("simulation"), &study.simulation);
   ReadSuccess(root.Child("success"), &study.success);
-  {
-    std::string error;
-    if (!Plan::Build(study.vehicle, study.plan_options, &study.plan, &error)) root.Fail("plan", error);
+  if (Status built = Plan::Build(study.vehicle, study.plan_options, &study.plan); !built.ok()) {
+    root.Fail("plan", built.message);
   }
   RequireStartAboveFloor(root, study);
   ReadFlightComputer(root.Child("flight_computer"), &study.flight_computer);

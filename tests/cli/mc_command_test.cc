@@ -29,7 +29,7 @@
 #include "reports/mc_merge.h"
 #include "reports/records_csv.h"
 #include "reports/zstd_frames.h"
-#include "tests/status_assertions.h"
+#include "tests/status_testing.h"
 
 namespace perch {
 namespace {

@@ -10,7 +10,7 @@
 
 #include "engine/run.h"
 #include "engine/study/study_reader.h"
-#include "tests/status_assertions.h"
+#include "tests/status_testing.h"
 
 namespace perch {
 namespace {

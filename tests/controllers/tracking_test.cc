@@ -23,7 +23,7 @@
 #include "engine/simulator.h"
 #include "engine/study/study_reader.h"
 #include "tests/controllers/reference_fixtures.h"
-#include "tests/status_assertions.h"
+#include "tests/status_testing.h"
 
 namespace perch {
 namespace {

@@ -17,7 +17,7 @@
 #include "engine/simulator.h"
 #include "engine/study/study_reader.h"
 #include "engine/sampling/perturbation_design.h"
-#include "tests/status_assertions.h"
+#include "tests/status_testing.h"
 
 namespace perch {
 namespace {

@@ -15,7 +15,7 @@
 #include <unistd.h>
 
 #include "engine/study/study_reader.h"
-#include "tests/status_assertions.h"
+#include "tests/status_testing.h"
 
 namespace perch {
 namespace {

@@ -16,7 +16,7 @@
 #include "engine/run.h"
 #include "engine/study/study_reader.h"
 #include "engine/sampling/perturbation_design.h"
-#include "tests/status_assertions.h"
+#include "tests/status_testing.h"
 
 extern "C" void* __libc_malloc(std::size_t size);
 extern "C" void* __libc_calloc(std::size_t count, std::size_t size);

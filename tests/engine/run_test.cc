@@ -3,7 +3,7 @@
 // simulated), one that cannot hover is flown and fails.
 #include "engine/run.h"
 #include "engine/study/study_reader.h"
-#include "tests/status_assertions.h"
+#include "tests/status_testing.h"
 
 #include <cmath>
 #include <string>

@@ -24,7 +24,7 @@
 #include "engine/run.h"
 #include "engine/sampling/perturbation_design.h"
 #include "engine/study/study_reader.h"
-#include "tests/status_assertions.h"
+#include "tests/status_testing.h"
 
 namespace perch {
 namespace {

@@ -19,7 +19,7 @@
 #include "reports/output_files.h"
 #include "reports/report_assets.h"
 #include "sweeps/sweep.h"
-#include "tests/status_assertions.h"
+#include "tests/status_testing.h"
 
 namespace perch {
 namespace {

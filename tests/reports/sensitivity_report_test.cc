@@ -6,7 +6,7 @@
 // with the controller's name.
 #include "reports/sensitivity_report.h"
 #include "engine/study/study_reader.h"
-#include "tests/status_assertions.h"
+#include "tests/status_testing.h"
 
 #include <cmath>
 #include <string>

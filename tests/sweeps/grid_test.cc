@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/sweeps/sweep_test_study.h"
-#include "tests/status_assertions.h"
+#include "tests/status_testing.h"
 
 namespace perch {
 namespace {

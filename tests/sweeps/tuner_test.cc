@@ -12,7 +12,7 @@
 #include "engine/monte_carlo.h"
 #include "engine/study/derived_study.h"
 #include "engine/study/study_reader.h"
-#include "tests/status_assertions.h"
+#include "tests/status_testing.h"
 
 namespace perch {
 namespace {

@@ -27,7 +27,7 @@
 #include "engine/core/format.h"
 #include "engine/core/hash.h"
 #include "engine/sampling/plant_validity.h"
-#include "tests/status_assertions.h"
+#include "tests/status_testing.h"
 
 namespace perch {
 namespace {

@@ -3,7 +3,7 @@
 // the violated constraint; defaults appear in the resolved YAML; a study's closed loop and initial
 // state carry its perturbation.
 #include "engine/study/study_reader.h"
-#include "tests/status_assertions.h"
+#include "tests/status_testing.h"
 
 #include <cmath>
 #include <string>

@@ -6,7 +6,7 @@
 
 #include "engine/study/study_reader.h"
 #include "tests/sweeps/sweep_test_study.h"
-#include "tests/status_assertions.h"
+#include "tests/status_testing.h"
 
 namespace perch {
 namespace {
