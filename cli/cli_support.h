@@ -19,7 +19,7 @@
 #include "engine/core/format.h"
 #include "engine/core/status.h"
 #include "engine/run_control.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
 #include "reports/output_folder.h"
 #include "reports/report_assets.h"
 

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "cli/cli_command.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
 #include "reports/run_folder.h"
 
 namespace perch {

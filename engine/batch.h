@@ -13,7 +13,7 @@
 
 #include "engine/run.h"
 #include "engine/run_control.h"
-#include "engine/study.h"
+#include "engine/study/study.h"
 
 namespace perch {
 

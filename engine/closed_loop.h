@@ -2,7 +2,7 @@
 // controller and the mixer, the wind, the wall and the floor (ClosedLoop), with its state layout,
 // the command it applies, its derivative, its Jacobian and that Jacobian's sparsity pattern, and
 // the rotor speeds a run starts from. The simulator (engine/simulator.h) integrates it; the
-// sensitivities (engine/sensitivity.h) differentiate it; the study (engine/study.h) builds it. A
+// sensitivities (engine/sensitivity.h) differentiate it; the study (engine/study/study.h) builds it. A
 // controller's own state will live here. SUNDIALS-free: the Jacobian is a plain row-major array.
 #pragma once
 

@@ -12,7 +12,7 @@
 
 #include "engine/run.h"
 #include "engine/run_control.h"
-#include "engine/study.h"
+#include "engine/study/study.h"
 #include "engine/sampling/importance_sampling.h"
 
 namespace perch {

@@ -14,7 +14,7 @@
 #include "engine/core/status.h"
 #include "engine/run_control.h"
 #include "engine/sensitivity.h"
-#include "engine/study.h"
+#include "engine/study/study.h"
 #include "engine/success.h"
 
 namespace perch {

@@ -1,7 +1,7 @@
 // How one run is simulated: the integrator's settings (SolverOptions: method, tolerances, limits,
 // how a discrete flight computer's ticks are crossed) and the study's `simulation:` section
 // (SimulationOptions: time limit, floor, the rotors' start, the trace interval). Plain structs,
-// SUNDIALS-free, so that the study (engine/study.h) holds them without the simulator.
+// SUNDIALS-free, so that the study (engine/study/study.h) holds them without the simulator.
 #pragma once
 
 #include <cstdint>

@@ -11,9 +11,8 @@ Status ApplyOverrides(const StudyOverrides& overrides, Study* study) {
   // The resolved form holds every value the study used (a cases_file's cases inline), so loading it
   // with the overrides is the loader's own path: the same checks, the same resolved text.
   Study applied;
-  std::string error;
-  if (!LoadStudyFromText(study->resolved_yaml, study->source, &applied, &error, overrides)) {
-    return Status::BadInput("invalid study: " + error);
+  if (Status loaded = LoadStudyFromText(study->resolved_yaml, study->source, &applied, overrides); !loaded.ok()) {
+    return loaded.Prefixed("invalid study");
   }
   applied.input_files = std::move(study->input_files);
   *study = std::move(applied);

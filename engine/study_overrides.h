@@ -5,8 +5,8 @@
 #pragma once
 
 #include "engine/core/status.h"
-#include "engine/study.h"
-#include "engine/study_reader.h"
+#include "engine/study/study.h"
+#include "engine/study/study_reader.h"
 
 namespace perch {
 

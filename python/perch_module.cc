@@ -23,7 +23,7 @@
 #include "engine/monte_carlo.h"
 #include "engine/run.h"
 #include "engine/study_overrides.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
 #include "reports/case_report.h"
 #include "reports/records_csv.h"
 #include "reports/run_folder.h"
@@ -200,13 +200,12 @@ std::shared_ptr<PyStudy> LoadStudy(const std::string& path, std::optional<std::i
                                    std::optional<std::uint64_t> seed) {
   const StudyOverrides overrides = MakeOverrides(samples, seed);
   auto loaded = std::make_shared<PyStudy>();
-  std::string error;
-  bool ok = false;
+  Status status;
   {
     py::gil_scoped_release release;
-    ok = LoadStudyFromFile(path, &loaded->study, &error, overrides);
+    status = LoadStudyFromFile(path, &loaded->study, overrides);
   }
-  if (!ok) Raise(g_study_error, "invalid study: " + error);
+  if (!status.ok()) Raise(g_study_error, "invalid study: " + status.message);
   RequireSamplesApply(loaded->study, overrides);
   return loaded;
 }

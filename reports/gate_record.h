@@ -7,7 +7,7 @@
 
 #include "engine/core/status.h"
 #include "engine/run_control.h"
-#include "engine/study.h"
+#include "engine/study/study.h"
 #include "reports/baseline.h"
 
 namespace perch {

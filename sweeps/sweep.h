@@ -14,7 +14,7 @@
 
 #include "engine/core/status.h"
 #include "engine/run_control.h"
-#include "engine/study.h"
+#include "engine/study/study.h"
 #include "sweeps/grid.h"
 #include "sweeps/sensitivity_seed.h"
 #include "sweeps/success_map.h"

@@ -2,6 +2,8 @@
 // Status's message, and HasCode checks whose fault a refusal says it is.
 #pragma once
 
+#include <string>
+
 #include <gtest/gtest.h>
 
 #include "engine/core/status.h"
@@ -17,6 +19,13 @@ inline ::testing::AssertionResult HasCode(const Status& status, StatusCode code)
   if (status.code == code) return ::testing::AssertionSuccess();
   return ::testing::AssertionFailure() << "code " << static_cast<int>(status.code) << ", expected "
                                        << static_cast<int>(code) << ": " << status.message;
+}
+
+// Success when `status` is kBadInput (the user's input is refused); its message goes to *message for
+// the test's own checks.
+inline ::testing::AssertionResult IsBadInput(const Status& status, std::string* message = nullptr) {
+  if (message != nullptr) *message = status.message;
+  return HasCode(status, StatusCode::kBadInput);
 }
 
 }  // namespace perch

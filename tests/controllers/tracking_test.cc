@@ -21,8 +21,9 @@
 #include "controllers/registry.h"
 #include "engine/core/config_reader.h"
 #include "engine/simulator.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
 #include "tests/controllers/reference_fixtures.h"
+#include "tests/status_testing.h"
 
 namespace perch {
 namespace {
@@ -361,8 +362,7 @@ TEST(TrackingTest, BothTypesRejectBadOptionsWithTheSameMessages) {
 // (0.2 m/s, 0.1 rad, 5 cm), so a degraded tracker fails.
 void ExpectNominalContactOnPlan(const std::string& controller_name) {
   Study study;
-  std::string error;
-  ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_cases.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_cases.yaml", &study)));
   const int index = study.FindController(controller_name);
   ASSERT_GE(index, 0);
   Simulator simulator(study.simulation.solver);
@@ -386,8 +386,7 @@ TEST(TrackingTest, NominalClosedLoopLandsOnThePlanByPosition) { ExpectNominalCon
 // paper's (different contact speed of the plan, 0.613 here against the paper's 0.659).
 TEST(TrackingTest, CaseOneLandsSlowerByPositionThanByTime) {
   Study study;
-  std::string error;
-  ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_cases.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_cases.yaml", &study)));
   Perturbation faster{};
   faster[static_cast<std::size_t>(PerturbationTarget::kU0)] = 0.2;
   Simulator simulator(study.simulation.solver);

@@ -14,7 +14,7 @@
 #include "tests/status_testing.h"
 
 #include "engine/simulator.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
 
 namespace perch {
 namespace {
@@ -26,7 +26,7 @@ std::string PaperCasesPath() { return std::string(PERCH_SOURCE_DIR) + "/configs/
 Study LoadPaperCases() {
   Study study;
   std::string error;
-  EXPECT_TRUE(LoadStudyFromFile(PaperCasesPath(), &study, &error)) << error;
+  EXPECT_TRUE(IsOk(LoadStudyFromFile(PaperCasesPath(), &study)));
   std::erase_if(study.controllers, [](const ControllerSpec& c) { return c.type == "tvlqr"; });
   EXPECT_EQ(study.controllers.size(), 2u);
   return study;

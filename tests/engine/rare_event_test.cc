@@ -11,7 +11,7 @@
 #include "tests/status_testing.h"
 
 #include "engine/core/text_file.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
 
 namespace perch {
 namespace {
@@ -20,7 +20,7 @@ TEST(RareEventTest, ImportanceEstimateAgreesWithPlainMonteCarlo) {
   Study study;
   std::string error;
   Status status;
-  ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/rare_mod.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/rare_mod.yaml", &study)));
   RareOptions options;
   options.samples = 1500;
   options.check_samples = 8000;
@@ -54,7 +54,7 @@ TEST(RareEventTest, NoFailingDrawGivesTheZeroFailureBoundOfTheNominalDraws) {
   Study study;
   std::string error;
   Status status;
-  ASSERT_TRUE(LoadStudyFromText(text, "rare_narrow.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromText(text, "rare_narrow.yaml", &study)));
   RareOptions options;
   options.samples = 300;
   options.criterion = "height";
@@ -78,7 +78,7 @@ TEST(RareEventTest, CountsTheNominalComponentsDraws) {
   Study study;
   std::string error;
   Status status;
-  ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/rare_mod.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/rare_mod.yaml", &study)));
   RareOptions options;
   options.samples = 400;
   RareResult r;
@@ -97,12 +97,12 @@ TEST(RareEventTest, RejectsAStudyWithoutPerturbationsAndAnUnknownCriterion) {
   Study study;
   std::string error;
   Status status;
-  ASSERT_TRUE(LoadStudyFromText("cases: [{name: A}]", "x.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromText("cases: [{name: A}]", "x.yaml", &study)));
   RareResult r;
   EXPECT_FALSE(IsOk(status = EstimateRareFailure(study, 0, {}, &r)));
   EXPECT_NE(status.message.find("monte_carlo.perturbations"), std::string::npos) << status.message;
   EXPECT_NE(status.message.find("x.yaml has none"), std::string::npos) << status.message;
-  ASSERT_TRUE(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/rare_mod.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/rare_mod.yaml", &study)));
   RareOptions options;
   options.criterion = "speed";
   EXPECT_FALSE(IsOk(status = EstimateRareFailure(study, 0, options, &r)));
@@ -115,9 +115,8 @@ TEST(RareEventTest, RejectsAStudyWhosePerturbationsAreAllFixed) {
   Study study;
   std::string error;
   Status status;
-  ASSERT_TRUE(LoadStudyFromText("monte_carlo:\n  perturbations:\n    u0_mps: 0.1\n    z0_m: !Fixed {value: 0.01}\n",
-                                "fixed.yaml", &study, &error))
-      << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromText("monte_carlo:\n  perturbations:\n    u0_mps: 0.1\n    z0_m: !Fixed {value: 0.01}\n",
+                                     "fixed.yaml", &study)));
   RareResult r;
   EXPECT_FALSE(IsOk(status = EstimateRareFailure(study, 0, {}, &r)));
   EXPECT_EQ(status.message.find("CVODES"), std::string::npos) << status.message;

@@ -15,15 +15,14 @@
 
 #include "engine/run.h"
 #include "engine/simulator.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
 
 namespace perch {
 namespace {
 
 Study LoadOrDie(const std::string& yaml) {
   Study study;
-  std::string error;
-  EXPECT_TRUE(LoadStudyFromText(yaml, "sens.yaml", &study, &error)) << error;
+  EXPECT_TRUE(IsOk(LoadStudyFromText(yaml, "sens.yaml", &study)));
   return study;
 }
 

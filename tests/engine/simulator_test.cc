@@ -17,7 +17,7 @@
 #include "tests/status_testing.h"
 
 #include "controllers/controller.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
 #include "tests/engine/tight_solver.h"
 
 namespace perch {
@@ -34,8 +34,7 @@ std::string PaperCasesPath() { return std::string(PERCH_SOURCE_DIR) + "/configs/
 // "TVLQR"); they are checked in tests/controllers/tvlqr_test.cc.
 Study LoadPaperCases() {
   Study study;
-  std::string error;
-  EXPECT_TRUE(LoadStudyFromFile(PaperCasesPath(), &study, &error)) << error;
+  EXPECT_TRUE(IsOk(LoadStudyFromFile(PaperCasesPath(), &study)));
   std::erase_if(study.controllers, [](const ControllerSpec& c) { return c.type == "tvlqr"; });
   EXPECT_EQ(study.controllers.size(), 2u);
   return study;

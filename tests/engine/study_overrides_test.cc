@@ -11,15 +11,15 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
 
 namespace perch {
 namespace {
 
 Study LoadOrDie(const std::string& path, const StudyOverrides& overrides = {}) {
   Study study;
-  std::string error;
-  EXPECT_TRUE(LoadStudyFromFile(path, &study, &error, overrides)) << error;
+  const Status loaded = LoadStudyFromFile(path, &study, overrides);
+  EXPECT_TRUE(loaded.ok()) << loaded.message;
   return study;
 }
 

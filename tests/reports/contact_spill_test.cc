@@ -14,7 +14,7 @@
 #include "tests/status_testing.h"
 
 #include "engine/mc_summary.h"
-#include "engine/study_reader.h"
+#include "engine/study/study_reader.h"
 
 namespace perch {
 namespace {
@@ -74,7 +74,7 @@ TEST(ContactSpillTest, RecordsScanAsTheEnvelopeAndListTheFailures) {
   EXPECT_EQ(std::filesystem::file_size(path), kContactHeaderBytes + 12 * kContactRecordBytes);
 
   Study study;
-  ASSERT_TRUE(LoadStudyFromText(kTwoControllers, "spill.yaml", &study, &error)) << error;
+  ASSERT_TRUE(IsOk(LoadStudyFromText(kTwoControllers, "spill.yaml", &study)));
   McSummary summary(study);
   summary.Add(Block(0, 6));
   ASSERT_TRUE(IsOk(summary.SetContactEnvelopes(ContactScan(path, 2))));

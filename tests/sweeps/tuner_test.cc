@@ -10,7 +10,9 @@
 #include <gtest/gtest.h>
 
 #include "engine/monte_carlo.h"
-#include "engine/study_reader.h"
+#include "engine/study/derived_study.h"
+#include "engine/study/study_reader.h"
+#include "tests/status_testing.h"
 
 namespace perch {
 namespace {
@@ -34,8 +36,7 @@ std::string TuneTestYaml(const std::string& tune) {
 
 Study Load(const std::string& tune) {
   Study study;
-  std::string error;
-  EXPECT_TRUE(LoadStudyFromText(TuneTestYaml(tune), "tune_test.yaml", &study, &error)) << error;
+  EXPECT_TRUE(IsOk(LoadStudyFromText(TuneTestYaml(tune), "tune_test.yaml", &study)));
   return study;
 }
 
@@ -92,10 +93,9 @@ TEST(TunerTest, FindsTheOptimumOfABruteForceGridOverOneGain) {
   for (int i = 0; i < 49; ++i) {
     const double value = std::exp(std::log(p.min) + i / 48.0 * (std::log(p.max) - std::log(p.min)));
     Study point;
-    std::string error;
     StudyDerivation at;
     at.options.push_back({"GTC", "position_gain_Npm", value});
-    ASSERT_TRUE(LoadDerivedStudy(study, at, &point, &error)) << error;
+    ASSERT_TRUE(IsOk(LoadDerivedStudy(study, at, &point)));
     point.tune.max_evaluations = 2;
     point.tune.parameters = {{"position_gain_Npm", value * 0.999999, value * 1.000001, TuneScale::kLog}};
     const TuneResult r = TuneOrFail(point, 0, 0);

@@ -1,90 +1,18 @@
-// Reading a study from YAML: the strict loader behind every subcommand (unknown keys, bad types and
-// out-of-range values are errors naming file, line, key and value), the command-line overrides, and
-// the tables the loader reads each section from (key, type, unit, default, range, description), for
-// tools that describe the format (a schema, a reference page) without reading YAML.
+// The study format as the loader reads it, described as plain structs for tools that describe it
+// without reading YAML (the JSON Schema and the reference page, reports/study_schema.h): the
+// section tables (key, type, unit, default, range, description), the parts read in code described
+// from the lists that code uses, and the rules only the loader checks.
 #pragma once
 
-#include <cstdint>
-#include <optional>
+#include <span>
 #include <string>
 #include <string_view>
-#include <utility>
 #include <vector>
 
 #include "engine/core/enum_names.h"
 #include "engine/sampling/distribution.h"
-#include "engine/study.h"
 
 namespace perch {
-
-// Command-line values that replace the study file's (and appear in its resolved form).
-struct StudyOverrides {
-  std::int64_t samples = -1;  // monte_carlo.samples; -1: keep
-  std::optional<std::uint64_t> seed;  // monte_carlo.seed, 0 ... 2^64 - 1; none: keep
-};
-
-// Load and validate. On failure returns false with *error = "FILE:LINE: message" and leaves
-// *study untouched.
-bool LoadStudyFromFile(const std::string& path, Study* study, std::string* error,
-                       const StudyOverrides& overrides = {});
-bool LoadStudyFromText(const std::string& yaml_text, const std::string& source_name, Study* study,
-                       std::string* error, const StudyOverrides& overrides = {});
-
-// A study derived from a loaded one (the report's paper figures): its resolved form with some
-// top-level sections dropped, controller entries appended and, when given, its cases replaced,
-// loaded as any study is.
-struct StudyDerivation {
-  struct Controller {
-    std::string name;
-    std::string type;
-    std::vector<std::pair<std::string, double>> options;  // key, value
-  };
-  struct CaseEntry {
-    std::string name;
-    std::vector<std::pair<std::string, double>> perturbation;  // target key, value; zeros left out
-  };
-  // Replaces the study's controllers when not empty: copies of the entry named `from`, renamed, with
-  // `options` (key, value as YAML text) set (perch ablate's variants).
-  struct ControllerCopy {
-    std::string from;
-    std::string name;
-    std::vector<std::pair<std::string, std::string>> options;
-  };
-  std::vector<std::string> drop_sections;
-  std::vector<ControllerCopy> controller_copies;
-  std::vector<Controller> extra_controllers;
-  std::vector<CaseEntry> cases;  // empty: no cases
-  std::string source_suffix;     // appended to the base study's source in messages
-  // Options of existing controller entries set to new values (perch tune's candidates), and the
-  // entries kept (empty: all), in the study's order.
-  struct Option {
-    std::string controller;  // the entry's name
-    std::string key;
-    double value = 0.0;
-  };
-  std::vector<Option> options;
-  std::vector<std::string> keep_controllers;
-  std::string name;            // the study's new name; empty: the base's
-  bool record_tune = false;    // give the study a `tune:` section (its defaults) if it has none
-};
-bool LoadDerivedStudy(const Study& base, const StudyDerivation& derivation, Study* study, std::string* error);
-
-// The scalar keys of controller entry `index` as the study resolved them (name, type, mixer, every
-// option read, defaults included), in order, each with its value as text.
-std::vector<std::pair<std::string, std::string>> ResolvedControllerOptions(const Study& study, std::size_t index);
-
-// Controller `index` of `study` built again once per entry of `option_sets`, each a list of options
-// (key, value as YAML text) replacing the entry's own, as the loader builds a controller entry
-// (initial rotor speeds included): the grid points of a sweep over controller options
-// (sweeps/grid.h). False with *error (the option's message) when an option is refused.
-bool RebuildController(const Study& study, std::size_t index,
-                       const std::vector<std::vector<std::pair<std::string, std::string>>>& option_sets,
-                       std::vector<ControllerSpec>* specs, std::string* error);
-// The numeric options controller entry `controller_index` ran with (defaults included, as
-// study.resolved.yaml records them: every scalar that reads as a number), in the entry's order.
-std::vector<std::pair<std::string, double>> ControllerNumericOptions(const Study& study, std::size_t controller_index);
-
-// ---- The format, as the loader reads it ----
 
 enum class FieldType {
   kNumber,   // a finite double

@@ -1,0 +1,177 @@
+#include "engine/study/study_reader.h"
+
+#include <filesystem>
+#include <memory>
+#include <set>
+#include <system_error>
+#include <utility>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "engine/core/config_reader.h"
+#include "engine/core/format.h"
+#include "engine/core/text_file.h"
+#include "engine/sampling/plant_validity.h"
+#include "engine/sampling/sampler.h"
+#include "engine/study/cases_file.h"
+#include "engine/study/section_readers.h"
+#include "engine/study/study_names.h"
+
+namespace perch {
+namespace {
+
+// The name is a folder name under perch-out/: one plain path component, of the plainest characters.
+void ReadStudyName(ConfigMap& root, Study* study) {
+  root.Read("name", &study->name);
+  RequireName(root, "name", "name", study->name);
+  if (study->name.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_.-") !=
+      std::string::npos) {
+    root.Fail("name", "name = " + ShowName(study->name) + ". Violated constraint: letters, digits, '_', '.', '-' only "
+                                                        "(it names the output folder), not . or ..");
+  }
+}
+
+// `cases_file:`: its rows join the study's cases (names unique across both, each plant physical),
+// the file is recorded with its hash, and the resolved study holds its cases inline: it must load
+// beside a run's results, where the file is not (perch replay RUN_DIR, perch merge, the report).
+void ReadCasesFileInto(ConfigMap& root, YAML::Node resolved, std::set<std::string>* case_names, Study* study) {
+  std::string cases_file;
+  root.Read("cases_file", &cases_file);
+  if (cases_file.empty()) return;
+  // Relative to the study file, so a study and its cases travel together.
+  std::filesystem::path path(cases_file);
+  if (path.is_relative()) path = std::filesystem::path(study->source).parent_path() / path;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    root.Fail("cases_file", "cases_file = " + cases_file + ": " +
+                                (std::filesystem::exists(path, ec) ? "is not a regular file" : "no such file") +
+                                " (" + path.string() + "; a relative path is relative to the study file's folder)");
+  }
+  std::string content_hash;
+  std::vector<Case> file_cases;
+  if (const Status read = ReadCasesFile(path.string(), cases_file, &file_cases, &content_hash); !read.ok()) {
+    root.Fail("cases_file", read.message);  // the study's line, then the file's
+  }
+  study->input_files.push_back({"cases_file", cases_file, path.string(), content_hash});
+  for (Case& c : file_cases) {
+    if (!case_names->insert(c.name).second) {
+      root.Fail("cases_file", "case name " + c.name + " in " + cases_file + " is used twice");
+    }
+    if (Status physical = CheckPerturbationIsPhysical(study->vehicle, c.perturbation); !physical.ok()) {
+      root.Fail("cases_file", "case " + c.name + " in " + cases_file + ": " + physical.message);
+    }
+    study->cases.push_back(c);
+    YAML::Node entry(YAML::NodeType::Map);
+    entry["name"] = c.name;
+    for (std::size_t t = 0; t < kPerturbationCount; ++t) {
+      entry[ToString(static_cast<PerturbationTarget>(t))] = FormatDouble(c.perturbation[t]);
+    }
+    resolved["cases"].push_back(entry);
+  }
+  resolved["cases_file"] = "";
+}
+
+// The command line's --samples and --seed, recorded in the resolved form; then the sampler's limits,
+// which depend on the final sample count, so a run fails at load time, not mid-run.
+void ApplyOverrides(const ConfigMap& root, const StudyOverrides& overrides, YAML::Node resolved, Study* study) {
+  if (overrides.samples >= 0) {
+    if (overrides.samples < 1) throw ConfigError("--samples = 0. Violated constraint: samples >= 1");
+    study->monte_carlo.samples = overrides.samples;
+    resolved["monte_carlo"]["samples"] = overrides.samples;
+  }
+  if (overrides.seed) {
+    study->monte_carlo.seed = *overrides.seed;
+    resolved["monte_carlo"]["seed"] = *overrides.seed;
+  }
+  // Latin hypercube keeps one permutation of all samples per dimension, indexed in 32 bits
+  // (engine/sampling/sampler.h).
+  if (study->monte_carlo.sampler == SamplerKind::kLatinHypercube && study->has_monte_carlo_perturbations() &&
+      study->monte_carlo.samples >= (std::int64_t{1} << 32)) {
+    root.Fail("monte_carlo", "monte_carlo.samples = " + std::to_string(study->monte_carlo.samples) +
+                                 ". Violated constraint: samples < 2^32 with sampler latin_hypercube");
+  }
+  RequireLatinHypercubeMemory(root, study->monte_carlo);
+}
+
+// The sections after the cases, each checked against those read before it.
+void ReadRunSections(ConfigMap& root, Study* study) {
+  study->monte_carlo = ReadMonteCarlo(root.Child("monte_carlo"), study->vehicle);
+  if (root.Has("sweep")) study->sweep = ReadSweep(root.Child("sweep"), study->monte_carlo, study->vehicle, *study);
+  RequireDragForWind(root, *study);
+  if (root.Has("gate")) {
+    std::vector<std::string> controller_names;
+    for (const ControllerSpec& c : study->controllers) controller_names.push_back(c.name);
+    ReadGate(root.Child("gate"), controller_names, &study->gate);
+  }
+  if (root.Has("ablation")) ReadAblation(root.Child("ablation"), *study, &study->ablation);
+  if (root.Has("tune")) study->tune = ReadTune(root.Child("tune"));
+  study->gate.bounds = {study->success.min_normal_speed_mps, study->success.max_normal_speed_mps,
+                        study->plan_options.target_z_m};
+}
+
+Study ReadStudy(const YAML::Node& document, const std::string& source, const StudyOverrides& overrides) {
+  // An empty file, one of comments only, or `~`: nothing that says it is a study.
+  if (!document || document.IsNull()) {
+    throw ConfigError(source + ":1: the study is empty (no YAML map, or a null document). Expected a map of keys "
+                               "such as name, vehicle, plan, monte_carlo");
+  }
+  auto file = std::make_shared<const std::string>(source);
+  YAML::Node resolved(YAML::NodeType::Map);
+  ConfigMap root(document, "", file, resolved);
+  Study study;
+  study.source = source;
+  ReadStudyName(root, &study);
+  ReadVehicle(root.Child("vehicle"), &study.vehicle);
+  ReadPlan(root.Child("plan"), &study.plan_options);
+  ReadSimulation(root.Child("simulation"), &study.simulation);
+  ReadSuccess(root.Child("success"), &study.success);
+  if (Status built = Plan::Build(study.vehicle, study.plan_options, &study.plan); !built.ok()) {
+    root.Fail("plan", built.message);
+  }
+  RequireStartAboveFloor(root, study);
+  ReadFlightComputer(root.Child("flight_computer"), &study.flight_computer);
+  study.controllers = ReadControllers(root, study.vehicle, study.plan, study.flight_computer);
+  std::set<std::string> case_names;
+  study.cases = ReadCases(root, study.vehicle, &case_names);
+  ReadCasesFileInto(root, resolved, &case_names, &study);
+  ReadRunSections(root, &study);
+  root.RejectUnknownKeys();
+  ApplyOverrides(root, overrides, resolved, &study);
+
+  for (ControllerSpec& spec : study.controllers) SetInitialRotors(study, &spec);
+  YAML::Emitter out;
+  out << resolved;
+  study.resolved_yaml = std::string(out.c_str()) + "\n";
+  return study;
+}
+
+}  // namespace
+
+Status LoadStudyFromText(const std::string& yaml_text, const std::string& source_name, Study* study,
+                         const StudyOverrides& overrides) {
+  try {
+    *study = ReadStudy(ParseYaml(yaml_text, source_name), source_name, overrides);
+    return Status::Ok();
+  } catch (const ConfigError& e) {
+    return Status::BadInput(e.what());
+  }
+}
+
+Status LoadStudyFromFile(const std::string& path, Study* study, const StudyOverrides& overrides) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {  // it opens, and reads as an empty study
+    return Status::BadInput(path + ": is a directory. Expected a study YAML file");
+  }
+  std::string text;
+  const FileRead read = ReadFile(path, kStudyFileLimitBytes, &text);
+  if (read != FileRead::kOk) {
+    std::string message = read == FileRead::kCannotOpen ? path + ": cannot open the study file for reading"
+                                                        : FileReadMessage(read, path, kStudyFileLimitBytes);
+    // A path that names no readable study is the user's input; an error mid-read is the system's.
+    return read == FileRead::kReadError ? Status::Failure(std::move(message)) : Status::BadInput(std::move(message));
+  }
+  return LoadStudyFromText(text, path, study, overrides);
+}
+
+}  // namespace perch
