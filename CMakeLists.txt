@@ -90,7 +90,7 @@ if(PERCH_BUILD_PYTHON)
     # The static libraries go into a shared module, so they are position-independent code. Debian's
     # GCC builds position-independent executables by default (-fPIE): -fPIC adds symbol
     # interposition, which -fno-semantic-interposition turns off again (docs/python.md, "Build").
-    foreach(library perch_core perch_ode perch_sampling perch_controllers perch_engine perch_reports perch_sweeps)
+    foreach(library perch_core perch_ode perch_sampling perch_controllers perch_engine perch_report_forms perch_report_files perch_report_gate perch_report_pages perch_reports perch_sweeps)
       set_target_properties(${library} PROPERTIES POSITION_INDEPENDENT_CODE ON)
       if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
         target_compile_options(${library} PRIVATE -fno-semantic-interposition)

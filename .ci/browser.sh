@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # CI stage: install headless Chromium (Debian's `chromium`) so that the browser test of the HTML
-# report (tests/reports/html_report_test.cc) runs instead of skipping. Runs before the test suite.
+# report (tests/reports/pages/html_report_test.cc) runs instead of skipping. Runs before the test suite.
 set -euo pipefail
 if command -v chromium > /dev/null 2>&1; then
   echo "browser: $(chromium --version 2>/dev/null || echo chromium) already installed"

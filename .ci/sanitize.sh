@@ -7,7 +7,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 bash setup.sh build  # packages and the optimised SUNDIALS
 build=build-sanitize
 jobs=$(nproc 2>/dev/null || echo 2)
-# MPI off: OpenMPI's own allocations at MPI_Finalize would read as leaks; tests/reports/mpi_test.sh
+# MPI off: OpenMPI's own allocations at MPI_Finalize would read as leaks; tests/reports/files/mpi_test.sh
 # runs in the normal suite. The Python module off, and its test (python_module_test) not registered:
 # ASan does not load into an unsanitized interpreter (/usr/bin/python3); it runs in the normal suite.
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPERCH_SANITIZE=ON -DPERCH_MPI=OFF -DPERCH_BUILD_PYTHON=OFF \

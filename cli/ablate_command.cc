@@ -12,7 +12,7 @@
 #include "cli/cli_command.h"
 #include "cli/cli_support.h"
 #include "cli/progress.h"
-#include "reports/ablation_report.h"
+#include "reports/pages/ablation_report.h"
 #include "sweeps/ablation.h"
 
 namespace perch {

@@ -4,7 +4,7 @@
 
 #include "cli/cli_support.h"
 #include "cli/commands.h"
-#include "reports/case_report.h"
+#include "reports/forms/case_report.h"
 
 namespace perch {
 namespace {

@@ -6,7 +6,7 @@
 #include <iostream>
 
 #include "cli/embedded_config.h"
-#include "reports/output_files.h"
+#include "reports/files/output_files.h"
 
 namespace perch {
 namespace {

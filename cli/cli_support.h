@@ -18,8 +18,8 @@
 #include "engine/core/format.h"
 #include "engine/core/status.h"
 #include "engine/study_reader.h"
-#include "reports/output_folder.h"
-#include "reports/report_assets.h"
+#include "reports/files/output_folder.h"
+#include "reports/pages/report_assets.h"
 
 namespace perch {
 
@@ -43,7 +43,7 @@ bool WriteOrComplain(const std::string& path, const std::string& content);
 // OutputFolder::WriteFile of `name` (relative to the folder), printing the error.
 bool WriteOrComplain(OutputFolder& folder, const std::string& name, const std::string& content);
 
-// A CSV and its Table Schema sidecar (reports/table_schema.h), the sidecar first; printing the error.
+// A CSV and its Table Schema sidecar (reports/forms/table_schema.h), the sidecar first; printing the error.
 bool WriteTableOrComplain(const std::string& path, const std::string& csv, const TableSchema& schema);
 bool WriteTableOrComplain(OutputFolder& folder, const std::string& name, const std::string& csv,
                           const TableSchema& schema);
@@ -134,7 +134,7 @@ int OpenOutputFolderOrComplain(OutputFolder& folder, const OutputFolderOptions& 
 int OpenOutputFolderOrComplain(OutputFolder& folder, const std::string& dir, const std::string& command, bool force,
                                const std::vector<std::string>& inputs, const std::vector<std::string>& writes);
 
-// CheckOutputFile (reports/output_folder.h) for a single output file; prints why not.
+// CheckOutputFile (reports/files/output_folder.h) for a single output file; prints why not.
 int CheckOutputFileOrComplain(const std::string& path, const std::string& option,
                               const std::vector<std::string>& inputs, bool force, const std::string& content);
 

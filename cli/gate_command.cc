@@ -7,11 +7,11 @@
 
 #include "cli/cli_support.h"
 #include "cli/exit_codes.h"
-#include "reports/gate.h"
-#include "reports/gate_record.h"
-#include "reports/baseline.h"
-#include "reports/output_files.h"
-#include "reports/output_folder.h"
+#include "reports/gate/gate.h"
+#include "reports/gate/gate_record.h"
+#include "reports/gate/baseline.h"
+#include "reports/files/output_files.h"
+#include "reports/files/output_folder.h"
 
 namespace perch {
 namespace {

@@ -11,10 +11,10 @@
 #include "engine/core/hash.h"
 #include "engine/monte_carlo.h"
 #include "engine/mpi_ranks.h"
-#include "reports/report_assets.h"
-#include "reports/run_folder.h"
-#include "reports/shard_info.h"
-#include "reports/summary_report.h"
+#include "reports/pages/report_assets.h"
+#include "reports/files/run_folder.h"
+#include "reports/files/shard_info.h"
+#include "reports/forms/summary_report.h"
 
 namespace perch {
 namespace {

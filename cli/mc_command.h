@@ -1,4 +1,4 @@
-// `perch mc CONFIG`: a study's Monte Carlo batch into a run folder (reports/run_folder.h) through the
+// `perch mc CONFIG`: a study's Monte Carlo batch into a run folder (reports/files/run_folder.h) through the
 // library run of engine/monte_carlo.h, then the printed summary and, unless --no-report, the report.
 // Bare `perch` is this command on the embedded default study.
 #pragma once
@@ -9,7 +9,7 @@
 
 #include "cli/cli_command.h"
 #include "engine/monte_carlo.h"
-#include "reports/run_folder.h"
+#include "reports/files/run_folder.h"
 
 namespace perch {
 
@@ -25,12 +25,12 @@ struct McArguments {
   bool resume = false;
   bool force = false;
   std::string shard;  // "K/N"
-  bool no_report = false;  // --no-report: skip index.html and figures (reports/report_assets.h)
+  bool no_report = false;  // --no-report: skip index.html and figures (reports/pages/report_assets.h)
   RecordsFormat records = RecordsFormat::kCsv;  // --records
 };
 
 // The glue of `perch mc`: a Monte Carlo run (engine/monte_carlo.h) into a run folder
-// (reports/run_folder.h), the folder opened on rank 0, progress on stderr; errors printed by rank 0.
+// (reports/files/run_folder.h), the folder opened on rank 0, progress on stderr; errors printed by rank 0.
 struct McFolderOptions {
   McOptions run;
   RunFolderOptions folder;

@@ -4,7 +4,7 @@
 #include <memory>
 
 #include "cli/cli_support.h"
-#include "reports/mc_merge.h"
+#include "reports/files/mc_merge.h"
 
 namespace perch {
 

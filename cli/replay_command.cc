@@ -12,9 +12,9 @@
 #include "cli/commands.h"
 #include "engine/core/format.h"
 #include "engine/run.h"
-#include "reports/case_report.h"
-#include "reports/records_csv.h"
-#include "reports/trace_csv.h"
+#include "reports/forms/case_report.h"
+#include "reports/files/records_csv.h"
+#include "reports/files/trace_csv.h"
 #include "sweeps/replay_source.h"
 
 namespace perch {

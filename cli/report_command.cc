@@ -7,7 +7,7 @@
 
 #include "cli/cli_command.h"
 #include "cli/cli_support.h"
-#include "reports/report_assets.h"
+#include "reports/pages/report_assets.h"
 
 namespace perch {
 

@@ -10,7 +10,7 @@
 #include "cli/cli_support.h"
 #include "engine/sensitivity_analysis.h"
 #include "engine/study.h"
-#include "reports/sensitivity_report.h"
+#include "reports/forms/sensitivity_report.h"
 
 namespace perch {
 namespace {

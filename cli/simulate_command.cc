@@ -6,8 +6,8 @@
 #include "cli/cli_support.h"
 #include "cli/commands.h"
 #include "engine/run.h"
-#include "reports/case_report.h"
-#include "reports/trace_csv.h"
+#include "reports/forms/case_report.h"
+#include "reports/files/trace_csv.h"
 
 namespace perch {
 namespace {

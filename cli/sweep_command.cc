@@ -10,8 +10,8 @@
 #include "cli/cli_support.h"
 #include "cli/progress.h"
 #include "engine/study.h"
-#include "reports/records_csv.h"
-#include "reports/report_assets.h"
+#include "reports/files/records_csv.h"
+#include "reports/pages/report_assets.h"
 #include "sweeps/sweep.h"
 
 namespace perch {

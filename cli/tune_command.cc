@@ -11,7 +11,7 @@
 #include "cli/cli_support.h"
 #include "cli/progress.h"
 #include "engine/study.h"
-#include "reports/report_assets.h"
+#include "reports/pages/report_assets.h"
 #include "sweeps/tuner.h"
 
 namespace perch {

@@ -1,7 +1,7 @@
 // The `gate:` section of a study: how `perch gate` judges a controller change (the significance of
 // the success-rate tests, a practical margin, the contact-envelope quantiles and their tolerances,
 // the allowed rise in solver failures, and an optional reference/candidate pair for A/B gating in
-// one run). Only the judging lives here; reports/gate.h does the comparison and
+// one run). Only the judging lives here; reports/gate/gate.h does the comparison and
 // engine/study_reader.cc reads the section.
 #pragma once
 

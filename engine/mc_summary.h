@@ -4,7 +4,7 @@
 // variants the paired table and McNemar's exact test. Its memory does not grow with the sample
 // count: it keeps counts only. The envelope's exact order statistics come from a repeatable scan of
 // the contact values (SetContactEnvelopes), which the caller keeps where it likes (perch mc: in the
-// run folder's contacts.bin, reports/contact_spill.h), and so do the failing samples' indices.
+// run folder's contacts.bin, reports/files/contact_spill.h), and so do the failing samples' indices.
 // A sample whose dispersed plant or wind is not physical (outcome invalid_sample) is the sample's,
 // not a controller's: it is counted apart, with the constraint it violates, and every rate, interval
 // and paired count is over the valid samples only.

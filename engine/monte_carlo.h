@@ -4,7 +4,7 @@
 // McSummary block by block, so what is stored and summarised never depends on threads, ranks or
 // completion order. Under mpirun rank r runs blocks r, r + N, r + 2N, ...; each rank encodes its
 // blocks with the sink, and rank 0 decodes the others' and stores every block in order. It knows no
-// files and prints nothing: reports/run_folder.h is the sink of `perch mc`, cli/ the caller.
+// files and prints nothing: reports/files/run_folder.h is the sink of `perch mc`, cli/ the caller.
 #pragma once
 
 #include <atomic>

@@ -1,7 +1,7 @@
 // What `perch sensitivity` reports for one controller, computed: the contact Jacobian at the nominal
 // point (engine/sensitivity.h), the linearised contact envelope (normal approximation) beside a Monte
 // Carlo one over the study's own perturbations, and the worst-case direction of error per criterion.
-// reports/sensitivity_report.h gives its text and JSON forms.
+// reports/forms/sensitivity_report.h gives its text and JSON forms.
 #pragma once
 
 #include <array>

@@ -44,7 +44,7 @@ struct Case {
 };
 
 // A file the study read besides itself, with its content hash (engine/core/hash.h, ConfigHash): a
-// resume compares these (reports/run_folder.h, RunIdentity), since the resolved study names the file
+// resume compares these (reports/files/run_folder.h, RunIdentity), since the resolved study names the file
 // but a run must not mix two versions of it.
 struct InputFile {
   std::string key;   // the study key that named it ("cases_file")

@@ -1001,7 +1001,7 @@ SweepSpec ReadSweep(ConfigMap map, const MonteCarloSpec& mc, const VehicleParams
 
 // Case rows from CSV: a header `name,<target>,<target>...` (targets as in perturbation.h), then one
 // case per line. Lines starting with # are comments. *content_hash: the file's ConfigHash, which
-// a resume compares (reports/run_folder.h, RunIdentity).
+// a resume compares (reports/files/run_folder.h, RunIdentity).
 std::vector<Case> ReadCasesCsv(const std::string& path, const std::string& shown_path, std::string* content_hash) {
   std::string bytes;
   if (const FileRead read = ReadFile(path, kDataFileLimitBytes, &bytes); read != FileRead::kOk) {

@@ -23,10 +23,10 @@
 #include "engine/monte_carlo.h"
 #include "engine/run.h"
 #include "engine/study_reader.h"
-#include "reports/case_report.h"
-#include "reports/records_csv.h"
-#include "reports/summary_report.h"
-#include "reports/trace_csv.h"
+#include "reports/forms/case_report.h"
+#include "reports/files/records_csv.h"
+#include "reports/forms/summary_report.h"
+#include "reports/files/trace_csv.h"
 #include "sweeps/replay_source.h"
 
 namespace py = pybind11;

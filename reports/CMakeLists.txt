@@ -1,32 +1,17 @@
-# reports/: what perch writes and reads back: record and trace CSV, summary.json, the mc run folder
-# (records checkpoint, resume, shard description and merge), case tables, baselines and the gate,
-# and the HTML report with reports/figures.py.
+# reports/: what perch makes of a run, in four rooms, lowest first (tests/architecture/include_rules.py):
+#   forms/  the text and JSON forms of results (summary.json, case tables, rare.json, sensitivity.json,
+#           the Table Schema of every CSV): values in, text out, no files;
+#   files/  the on-disk run format: the output folder, record and trace CSV, the records checkpoint,
+#           contacts.bin, shard.json, merge, checked reads of user-editable JSON;
+#   gate/   baselines, the gate and its record (a driver that runs samples and compares);
+#   pages/  the HTML report, its assets and figures.py (run as a child process).
+add_subdirectory(forms)
+add_subdirectory(files)
+add_subdirectory(gate)
+add_subdirectory(pages)
+
+# The study format's schema (reports/study_schema.h) and the one target the layers above link.
 add_library(perch_reports STATIC
-  output_files.cc
-  output_folder.cc
-  case_report.cc
-  child_process.cc
-  trace_csv.cc
-  records_csv.cc
-  records_checkpoint.cc
-  summary_report.cc
-  run_folder.cc
-  contact_spill.cc
-  shard_info.cc
-  json_fields.cc
-  mc_merge.cc
-  baseline.cc
-  gate.cc
-  gate_record.cc
-  html_report.cc
-  ablation_report.cc
-  report_assets.cc
-  sensitivity_report.cc
-  rare_report.cc
-  table_schema.cc
   study_schema.cc
-  zstd_frames.cc
 )
-target_link_libraries(perch_reports PUBLIC perch_engine nlohmann_json::nlohmann_json Boost::boost PRIVATE PkgConfig::ZSTD)
-# The report runs reports/figures.py from the source tree.
-set_source_files_properties(report_assets.cc PROPERTIES COMPILE_DEFINITIONS PERCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(perch_reports PUBLIC perch_report_pages perch_report_gate perch_report_files perch_report_forms)

@@ -11,7 +11,7 @@
 
 #include "engine/core/format.h"
 #include "engine/study_reader.h"
-#include "reports/table_schema.h"
+#include "reports/forms/table_schema.h"
 
 namespace perch {
 namespace {

@@ -7,7 +7,7 @@
 #include "engine/core/format.h"
 #include "engine/core/text_file.h"
 #include "engine/study_reader.h"
-#include "reports/rare_report.h"
+#include "reports/forms/rare_report.h"
 
 namespace perch {
 namespace {

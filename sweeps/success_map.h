@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "reports/table_schema.h"
+#include "reports/forms/table_schema.h"
 #include "sweeps/grid.h"
 
 namespace perch {

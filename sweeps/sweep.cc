@@ -7,8 +7,8 @@
 #include <cstring>
 #include <sstream>
 
-#include "reports/records_csv.h"
-#include "reports/sensitivity_report.h"
+#include "reports/files/records_csv.h"
+#include "reports/forms/sensitivity_report.h"
 
 namespace perch {
 namespace {

@@ -24,7 +24,7 @@ struct SweepOptions {
   bool adaptive = false;
   int threads = 0;
   ProgressReporter* progress = nullptr;  // null: none
-  std::string records_path;  // when set, every run is streamed there (reports/records_csv.h)
+  std::string records_path;  // when set, every run is streamed there (reports/files/records_csv.h)
   const std::atomic<bool>* stop = nullptr;
 };
 

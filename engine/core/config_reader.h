@@ -131,7 +131,7 @@ YAML::Node ParseYaml(const std::string& text, const std::string& file);
 // they are the same tree (they may still differ in formatting).
 std::string DescribeYamlDifference(const std::string& before_yaml, const std::string& now_yaml);
 
-// Text in, text out, for callers that hash parts of a resolved study (reports/baseline.cc) without
+// Text in, text out, for callers that hash parts of a resolved study (reports/gate/baseline.cc) without
 // handling YAML nodes. Each result is yaml-cpp's emitted form of the parsed part (no final newline),
 // so it is stable for a given resolved text. `yaml_text` must be a map document.
 struct YamlSection {

@@ -10,7 +10,7 @@ on every #include and CMakeLists.txt of the production tree:
    path outside it) and link only perch targets below them.
 4. SUNDIALS headers only in the simulator, the fixed vector and the ODE helpers; TBB only in the
    batch runner; MPI only in the rank code; yaml-cpp only in the config reader and the study reader;
-   zstd only in reports/zstd_frames.cc; pybind11 and Python's C API only in python/perch_module.cc;
+   zstd only in reports/files/zstd_frames.cc; pybind11 and Python's C API only in python/perch_module.cc;
    NLopt only in the tuner (sweeps/tuner.cc).
    No other header reaches one of them through its includes.
 
@@ -42,7 +42,7 @@ RESTRICTED = {
                   "engine/core/ode_integration.cc"}),
     "TBB": (re.compile(r"^(tbb|oneapi)/"), {"engine/batch.cc"}),
     "MPI": (re.compile(r"^mpi\.h$"), {"engine/mpi_ranks.cc"}),
-    "zstd": (re.compile(r"^zstd\.h$"), {"reports/zstd_frames.cc"}),
+    "zstd": (re.compile(r"^zstd\.h$"), {"reports/files/zstd_frames.cc"}),
     "pybind11": (re.compile(r"^(pybind11/|Python\.h$)"), {"python/perch_module.cc"}),
     "NLopt": (re.compile(r"^nlopt\.h(pp)?$"), {"sweeps/tuner.cc"}),
     "yaml-cpp": (re.compile(r"^yaml-cpp/"),
@@ -174,9 +174,9 @@ def self_test(root):
         with open(planted, encoding="utf-8") as f:
             text = f.read()
         with open(planted, "w", encoding="utf-8") as f:
-            f.write('#include "reports/records_csv.h"\n' + text)
+            f.write('#include "reports/files/records_csv.h"\n' + text)
         errors = check(work)
-        wanted = "rule 1: engine/batch.cc (engine) includes reports/records_csv.h (reports)"
+        wanted = "rule 1: engine/batch.cc (engine) includes reports/files/records_csv.h (reports)"
         if not any(e.startswith(wanted) for e in errors):
             print("FAIL: a planted engine -> reports include was not caught; got:", *errors, sep="\n  ")
             return False

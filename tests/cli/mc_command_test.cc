@@ -26,9 +26,9 @@
 #include "engine/study_reader.h"
 #include "cli/cli_support.h"
 #include "cli/exit_codes.h"
-#include "reports/mc_merge.h"
-#include "reports/records_csv.h"
-#include "reports/zstd_frames.h"
+#include "reports/files/mc_merge.h"
+#include "reports/files/records_csv.h"
+#include "reports/files/zstd_frames.h"
 
 namespace perch {
 namespace {

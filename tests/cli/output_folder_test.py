@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The output-folder rules of every writing command (reports/output_folder.h, issue 14 items 1-4, 6-8).
+"""The output-folder rules of every writing command (reports/files/output_folder.h, issue 14 items 1-4, 6-8).
 
 One case per class of defect; each checks the exit code, the message and that no pre-existing file
 changed (a checksum of the folder before and after):

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Golden outputs: every shipped config through every subcommand that applies to it, at a small size,
 # and the SHA-256 of every file written (run_info.json aside: it holds timing and the machine; so are
-# the bookkeeping files .perch-lock and .perch-files of reports/output_folder.h) and of
+# the bookkeeping files .perch-lock and .perch-files of reports/files/output_folder.h) and of
 # what each command prints on stdout, compared with tests/golden/hashes.sha256. It guards byte identity
 # through refactoring. A change that alters outputs on purpose regenerates the hashes in the same
 # commit (`golden_test.sh PERCH SOURCE_DIR --update`) and says why in its message.

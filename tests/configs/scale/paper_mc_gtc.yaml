@@ -1,5 +1,5 @@
 # configs/paper_mc.yaml with GTC alone: the cheapest run of the memory test
-# (tests/reports/mc_memory_test.sh, RSS at 200k samples against 20k).
+# (tests/reports/files/mc_memory_test.sh, RSS at 200k samples against 20k).
 name: paper_mc_gtc
 
 vehicle:                       # Table 1, with section 3.3's rotor limit

@@ -1,0 +1,266 @@
+#include "reports/files/records_csv.h"
+
+#include <algorithm>
+#include <charconv>
+#include <limits>
+
+#include "engine/core/format.h"
+
+namespace perch {
+namespace {
+
+// The fields of a row before the margins: sample, controller, the perturbation columns, outcome,
+// success, time and the six contact-state values (time and state empty for an invalid_sample).
+constexpr std::size_t kStateColumns = 6;
+constexpr std::size_t kStateIndices[kStateColumns] = {kX, kZ, kPitch, kU, kW, kQ};
+
+bool ParseDouble(std::string_view text, double* value) {
+  if (text.empty()) return false;
+  const auto result = std::from_chars(text.data(), text.data() + text.size(), *value);
+  return result.ec == std::errc() && result.ptr == text.data() + text.size();
+}
+
+template <typename Int>
+bool ParseInt(std::string_view text, Int* value) {
+  if (text.empty()) return false;
+  const auto result = std::from_chars(text.data(), text.data() + text.size(), *value);
+  return result.ec == std::errc() && result.ptr == text.data() + text.size();
+}
+
+}  // namespace
+
+RecordsLayout MakeRecordsLayout(const Study& study, std::vector<PerturbationTarget> columns) {
+  RecordsLayout layout;
+  for (const ControllerSpec& c : study.controllers) layout.controller_names.push_back(c.name);
+  layout.columns = std::move(columns);
+  return layout;
+}
+
+std::vector<TableField> RunResultFields() {
+  std::vector<TableField> fields;
+  fields.push_back({"outcome", "string", "how the run ended", "", EnumNames<OutcomeKind>()});
+  fields.push_back({"success", "integer", "1 when every success criterion holds at contact, else 0", "", {"0", "1"}});
+  fields.push_back(NumberField("time_s", "time of contact (or of the end of the run)"));
+  for (const char* name : {"x_m", "z_m", "pitch_rad", "u_mps", "w_mps", "q_radps"}) {
+    fields.push_back(NumberField(name, std::string("state at that time: ") + name +
+                                           " (ground frame, x towards the wall, z up, pitch positive nose-up)"));
+  }
+  for (std::size_t c = 0; c < kCriterionCount; ++c) {
+    std::string unit = UnitOf(Criterion(c));
+    for (char& ch : unit) ch = ch == '/' ? 'p' : ch;  // "m/s" -> "mps" in the name
+    fields.push_back(NumberField("margin_" + ToString(Criterion(c)) + "_" + unit,
+                                 "signed margin of criterion " + ToString(Criterion(c)) +
+                                     ": positive inside the success envelope"));
+  }
+  fields.push_back({"steps", "integer", "integrator steps taken", "", {}});
+  fields.push_back({"rhs_evaluations", "integer", "right-hand-side evaluations", "", {}});
+  fields.push_back({"message", "string", "the outcome's message (commas, quotes and newlines replaced by ';')", "", {}});
+  return fields;
+}
+
+TableSchema RecordsSchema(const std::vector<PerturbationTarget>& columns) {
+  TableSchema schema;
+  schema.name = "perch records";
+  schema.version = kRecordsSchemaVersion;
+  schema.description =
+      "One row per sample and controller variant, in sample order. The state is the contact state (or the "
+      "state where the run ended); empty time and state columns mark an invalid_sample (never simulated); "
+      "empty margins mark a run without contact.";
+  schema.primary_key = {"sample", "controller"};
+  schema.fields.push_back({"sample", "integer", "sample index of the study's design (the --sample of perch replay)", "", {}});
+  schema.fields.push_back({"controller", "string", "controller variant name (the study's controllers)", "", {}});
+  for (PerturbationTarget t : columns) {
+    schema.fields.push_back(NumberField("d_" + ToString(t), "perturbation of " + ToString(t) + " (additive)"));
+  }
+  for (TableField& f : RunResultFields()) schema.fields.push_back(std::move(f));
+  return schema;
+}
+
+std::string RecordsCsvHeader(const std::vector<PerturbationTarget>& columns) {
+  return CsvHeader(RecordsSchema(columns));
+}
+
+std::string RecordsCsvPreamble(const std::vector<PerturbationTarget>& columns) {
+  return RecordsCsvHeader(columns) + "\n";
+}
+
+void FormatRecordRows(const RecordsLayout& layout, std::uint64_t first_index,
+                      std::span<const Perturbation> perturbations, std::span<const RunResult> results,
+                      std::string* out) {
+  std::string& buffer = *out;
+  const std::size_t variants = layout.controller_names.size();
+  for (std::size_t j = 0; j < perturbations.size(); ++j) {
+    for (std::size_t k = 0; k < variants; ++k) {
+      const RunResult& r = results[j * variants + k];
+      buffer += std::to_string(first_index + j);
+      buffer += ',';
+      buffer += layout.controller_names[k];
+      for (PerturbationTarget t : layout.columns) {
+        buffer += ',';
+        buffer += FormatDouble(perturbations[j][static_cast<std::size_t>(t)]);
+      }
+      buffer += ',';
+      buffer += ToString(r.outcome.kind);
+      buffer += r.verdict.success ? ",1" : ",0";
+      // An invalid sample was never simulated: no time, no state (zeros would read as a real state).
+      const bool simulated = r.outcome.kind != OutcomeKind::kInvalidSample;
+      buffer += ',';
+      if (simulated) buffer += FormatDouble(r.outcome.time_s);
+      for (std::size_t i : kStateIndices) {
+        buffer += ',';
+        if (simulated) buffer += FormatDouble(r.outcome.state[i]);
+      }
+      for (double m : r.verdict.margins) {
+        buffer += ',';
+        if (r.verdict.contact) buffer += FormatDouble(m);
+      }
+      buffer += ',';
+      buffer += std::to_string(r.outcome.steps);
+      buffer += ',';
+      buffer += std::to_string(r.outcome.rhs_evaluations);
+      buffer += ',';
+      for (char ch : r.outcome.message) buffer += (ch == ',' || ch == '\n' || ch == '"') ? ';' : ch;
+      buffer += '\n';
+    }
+  }
+}
+
+void FailingRecordRows(const RecordsLayout& layout, std::string_view rows, std::string* out) {
+  // success is the field after sample, controller, the perturbation columns and outcome.
+  const std::size_t success_field = 2 + layout.columns.size() + 1;
+  std::size_t pos = 0;
+  while (pos < rows.size()) {
+    const std::size_t end = std::min(rows.find('\n', pos), rows.size() - 1) + 1;
+    const std::string_view line = rows.substr(pos, end - pos);
+    std::size_t field_start = 0;
+    for (std::size_t f = 0; f < success_field && field_start != std::string_view::npos; ++f) {
+      field_start = line.find(',', field_start);
+      if (field_start != std::string_view::npos) ++field_start;
+    }
+    if (field_start != std::string_view::npos && line.substr(field_start, 2) == "0,") out->append(line);
+    pos = end;
+  }
+}
+
+bool ParseRecordRows(const RecordsLayout& layout, std::string_view text, std::uint64_t first_index,
+                     std::vector<RunResult>* results, std::uint64_t* samples, std::string* error,
+                     std::vector<Perturbation>* perturbations) {
+  const std::size_t variants = layout.controller_names.size();
+  const std::size_t fixed_fields = 2 + layout.columns.size() + 3 + kStateColumns + kCriterionCount + 2;
+  std::vector<std::string_view> fields;
+  std::size_t row = 0;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    const std::size_t newline = text.find('\n', pos);
+    const auto fail = [&](const std::string& what) {
+      *error = "record row " + std::to_string(row + 1) + ": " + what;
+      return false;
+    };
+    if (newline == std::string_view::npos) return fail("no newline at the end of the row (torn write)");
+    const std::string_view line = text.substr(pos, newline - pos);
+    pos = newline + 1;
+    // The message (last field) never contains a comma: split the fixed fields off the front.
+    fields.clear();
+    std::size_t start = 0;
+    while (fields.size() < fixed_fields) {
+      const std::size_t comma = line.find(',', start);
+      if (comma == std::string_view::npos) return fail("expected " + std::to_string(fixed_fields + 1) + " fields");
+      fields.push_back(line.substr(start, comma - start));
+      start = comma + 1;
+    }
+    const std::string_view message = line.substr(start);
+    const std::uint64_t expected_sample = first_index + row / variants;
+    const std::size_t variant = row % variants;
+    std::uint64_t sample = 0;
+    if (!ParseInt(fields[0], &sample) || sample != expected_sample) {
+      return fail("sample = " + std::string(fields[0]) + ", expected " + std::to_string(expected_sample));
+    }
+    if (fields[1] != layout.controller_names[variant]) {
+      return fail("controller = " + std::string(fields[1]) + ", expected " + layout.controller_names[variant]);
+    }
+    if (perturbations != nullptr && variant == 0) {
+      Perturbation p{};
+      for (std::size_t c = 0; c < layout.columns.size(); ++c) {
+        if (!ParseDouble(fields[2 + c], &p[static_cast<std::size_t>(layout.columns[c])])) {
+          return fail("a perturbation value is not a number");
+        }
+      }
+      perturbations->push_back(p);
+    }
+    std::size_t f = 2 + layout.columns.size();
+    RunResult r;
+    if (!FromString(std::string(fields[f]), &r.outcome.kind)) return fail("unknown outcome " + std::string(fields[f]));
+    ++f;
+    if (fields[f] != "0" && fields[f] != "1") return fail("success = " + std::string(fields[f]) + ", expected 0 or 1");
+    r.verdict.success = fields[f] == "1";
+    ++f;
+    if (r.outcome.kind == OutcomeKind::kInvalidSample) {
+      for (std::size_t i = 0; i <= kStateColumns; ++i) {
+        if (!fields[f++].empty()) return fail("an invalid_sample must have empty time_s and state columns");
+      }
+    } else {
+      if (!ParseDouble(fields[f++], &r.outcome.time_s)) return fail("time_s is not a number");
+      for (std::size_t i : kStateIndices) {
+        if (!ParseDouble(fields[f++], &r.outcome.state[i])) return fail("a state value is not a number");
+      }
+    }
+    r.verdict.contact = !fields[f].empty();
+    for (double& m : r.verdict.margins) {
+      if (r.verdict.contact ? !ParseDouble(fields[f], &m) : !fields[f].empty()) {
+        return fail("margins must be all numbers (contact) or all empty");
+      }
+      if (!r.verdict.contact) m = std::numeric_limits<double>::quiet_NaN();
+      ++f;
+    }
+    if (!ParseInt(fields[f++], &r.outcome.steps) || !ParseInt(fields[f++], &r.outcome.rhs_evaluations)) {
+      return fail("steps or rhs_evaluations is not an integer");
+    }
+    r.outcome.message = std::string(message);
+    results->push_back(std::move(r));
+    ++row;
+  }
+  if (row % variants != 0) {
+    *error = "record rows end inside sample " + std::to_string(first_index + row / variants);
+    return false;
+  }
+  *samples = row / variants;
+  return true;
+}
+
+bool IsPreInvalidSampleRecord(const RunResult& result) {
+  return result.outcome.kind == OutcomeKind::kSolverFailure &&
+         (result.outcome.message.starts_with("dispersed plant is invalid: ") ||
+          result.outcome.message.starts_with("sampled wind is invalid: "));
+}
+
+bool ParseRecordsHeader(std::string_view line, std::vector<PerturbationTarget>* columns, std::string* error) {
+  columns->clear();
+  constexpr std::string_view kStart = "sample,controller";
+  std::size_t pos = kStart.size();
+  if (line.substr(0, pos) != kStart) {
+    *error = "not a records header: it does not start with " + std::string(kStart);
+    return false;
+  }
+  // The perturbation columns ",d_<target>" stand between the controller and the outcome.
+  while (line.substr(pos, 3) == ",d_") {
+    const std::size_t end = std::min(line.find(',', pos + 1), line.size());
+    PerturbationTarget target;
+    if (!FromString(std::string(line.substr(pos + 3, end - pos - 3)), &target)) {
+      *error = "unknown perturbation column " + std::string(line.substr(pos + 1, end - pos - 1));
+      return false;
+    }
+    columns->push_back(target);
+    pos = end;
+  }
+  if (line != RecordsCsvHeader(*columns)) {
+    *error = "not a records header of schema " + std::to_string(kRecordsSchemaVersion);
+    return false;
+  }
+  return true;
+}
+
+bool ParseRecordSample(std::string_view row, std::uint64_t* sample) {
+  return ParseInt(row.substr(0, row.find(',')), sample);
+}
+
+}  // namespace perch

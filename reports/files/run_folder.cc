@@ -1,0 +1,241 @@
+#include "reports/files/run_folder.h"
+
+#include <algorithm>
+#include <filesystem>
+
+#include <sys/resource.h>
+
+#include "engine/core/config_reader.h"
+#include "engine/core/format.h"
+#include "engine/core/text_file.h"
+#include "reports/forms/summary_report.h"
+
+namespace perch {
+
+std::string RunIdentity(const std::string& config_hash, const std::vector<InputFile>& inputs, const McRange& range,
+                        const McOptions& options, RecordsFormat records) {
+  const bool sharded = options.shard_count > 0;
+  const std::uint64_t block = std::max<std::uint64_t>(1, options.block_size);
+  std::string files;  // none for every shipped study: their identity lines stay as they were
+  for (const InputFile& input : inputs) files += " " + input.key + "=" + input.hash;
+  return "config=" + config_hash + files + " first=" + std::to_string(range.first) + " end=" + std::to_string(range.end) +
+         " block=" + std::to_string(block) + " until_halfwidth=" + FormatDouble(options.until_halfwidth) +
+         (options.until_halfwidth > 0.0 ? " max_samples=" + std::to_string(options.max_samples) : "") +
+         (sharded ? " shard=" + std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count) : "") +
+         (records != RecordsFormat::kCsv ? " records=" + ToString(records) : "");
+}
+
+std::string DescribeStudyDifference(const std::string& before_yaml, const std::string& now_yaml) {
+  if (before_yaml == now_yaml) return "";
+  const std::string d = DescribeYamlDifference(before_yaml, now_yaml);
+  return d.empty() ? "the resolved studies differ in formatting only" : d;
+}
+
+RunFolder::RunFolder(const Study& study, const std::vector<PerturbationTarget>& columns)
+    : study_(study), columns_(columns), layout_(MakeRecordsLayout(study, columns)) {}
+
+Status RunFolder::Open(const RunFolderOptions& options, const std::string& identity, std::uint64_t first,
+                       McSummary* summary, OutputFolder* output) {
+  dir_ = options.dir;
+  output_ = output;
+  start_ = first;
+  format_ = options.records;
+  if (options.resume && !KeepsEveryRow(format_)) {
+    return Status::BadInput("--resume with --records " + ToString(format_) +
+                            ": the folder keeps no rows of the passing samples, so the statistics cannot be rebuilt "
+                            "from it. Rerun without --resume (--force to replace the folder), or run with --records "
+                            "csv.zst to keep every row compressed and resumable");
+  }
+  OutputFolderOptions folder;
+  folder.dir = dir_;
+  folder.command = "perch mc";
+  folder.force = options.force;
+  folder.resume = options.resume;
+  folder.resumable = true;
+  folder.inputs = options.inputs;
+  folder.writes = options.writes;
+  for (const char* name : {"records.csv", "records.csv.zst", "failing_records.csv", "records.schema.json",
+                           "failing_records.schema.json", kChunksFileName, kContactsFileName, kFailuresFileName,
+                           "failures.schema.json",
+                           "study.resolved.yaml", "run_info.json"}) {
+    folder.writes.push_back(name);
+  }
+  if (Status s = output->Open(folder); !s.ok()) return s;
+  std::error_code ec;
+  if (options.resume) {
+    // What a resume reads must be a regular file: a FIFO would hang it, a symlink lead elsewhere.
+    for (const std::string& name : {std::string(kChunksFileName), RecordsFileName(format_), std::string(kContactsFileName),
+                                    std::string("study.resolved.yaml")}) {
+      const auto status = std::filesystem::symlink_status(dir_ + "/" + name, ec);
+      if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+        return Status::BadInput(dir_ + "/" + name + ": exists and is not a regular file, so the run there cannot "
+                                                    "be resumed; use --force to start over");
+      }
+    }
+  }
+  if (options.resume && std::filesystem::exists(dir_ + "/" + kChunksFileName, ec)) {
+    return Resume(identity, first, summary);
+  }
+  // A resume of a run killed before its first chunk simply starts it again.
+  if (options.resume) {
+    if (!output->HoldsOnlyPerchFiles()) {
+      return Status::BadInput(dir_ + " is not empty but holds no records.chunks, so there is nothing to resume: "
+                                     "pass --force to replace perch's files in it, or choose another --out");
+    }
+    if (Status s = output->RemovePerchFiles(); !s.ok()) return s;
+  }
+  return Start(identity, first);
+}
+
+// An input file whose content changed since the run started (its KEY=HASH word differs): named
+// before anything else is compared, since the resolved study names the file but may not show the change.
+namespace {
+Status CheckInputFilesUnchanged(const std::string& dir, const std::vector<InputFile>& inputs) {
+  if (inputs.empty()) return Status::Ok();
+  std::string theirs, error;
+  if (!ReadRunIdentity(dir, &theirs, &error)) return Status::BadInput("--resume refused: " + error);
+  for (const InputFile& input : inputs) {
+    const std::string then = IdentityValue(theirs, input.key);
+    if (then == input.hash) continue;
+    return Status::BadInput(
+        "--resume refused: " + input.key + " " + input.path + " " +
+        (then.empty() ? std::string("was not part of the run in ") + dir + " (or was not hashed by the perch that started it)"
+                      : "has changed since the run in " + dir + " was started (content hash " + then + " then, " +
+                            input.hash + " now)") +
+        "; resuming would mix rows of two versions. Resume with the file as it was, or use --force to start over");
+  }
+  return Status::Ok();
+}
+}  // namespace
+
+Status RunFolder::Resume(const std::string& identity, std::uint64_t first, McSummary* summary) {
+  std::string version_error;
+  if (!CheckRecordsVersion(dir_, &version_error)) return Status::BadInput("--resume refused: " + version_error);
+  if (Status s = CheckInputFilesUnchanged(dir_, study_.input_files); !s.ok()) return s;
+  std::string before;
+  const std::string resolved = dir_ + "/study.resolved.yaml";
+  if (const FileRead read = ReadFile(resolved, kStudyFileLimitBytes, &before); read != FileRead::kOk) {
+    return Status::BadInput(FileReadMessage(read, resolved, kStudyFileLimitBytes) +
+                            ", so the run there cannot be checked; use --force to start over");
+  }
+  const std::string difference = DescribeStudyDifference(before, study_.resolved_yaml);
+  if (!difference.empty()) {
+    return Status::BadInput("--resume refused: the study differs from the one the run in " + dir_ +
+                            " was started with: " + difference +
+                            ". Resume with the same study and options, or use --force to start over");
+  }
+  // contacts.bin must hold every intact chunk's contact records: a chunk whose records it lacks
+  // (a kill between the two files) or that differ is redone.
+  const std::string contacts_path = dir_ + "/" + kContactsFileName;
+  ContactSpillReader contacts;
+  std::uint64_t contacts_first = 0, contact_records = 0;
+  std::string error;
+  if (!contacts.Open(contacts_path, study_.controllers.size(), &contacts_first, &contact_records, &error) ||
+      contacts_first != first) {
+    return Status::BadInput("--resume refused: " + (error.empty() ? contacts_path + ": starts at another sample" : error) +
+                            "; a run of an older perch (without contacts.bin) cannot be resumed: use --force to start over");
+  }
+  const ChunkVisitor visit = [&](std::uint64_t chunk_first, std::uint64_t chunk_samples, std::string_view rows) {
+    std::vector<RunResult> parsed;
+    std::uint64_t n = 0;
+    std::string parse_error;
+    if (!ParseRecordRows(layout_, rows, chunk_first, &parsed, &n, &parse_error) || n != chunk_samples) return false;
+    if (std::any_of(parsed.begin(), parsed.end(), IsPreInvalidSampleRecord)) {
+      redid_older_records_ = true;
+      return false;  // ends the intact part here: redone as today's perch records it
+    }
+    contact_bytes_.clear();
+    EncodeContactRecords(parsed, &contact_bytes_);
+    if (!contacts.Matches(contact_bytes_)) return false;
+    summary->Add(parsed);
+    return true;
+  };
+  bool incompatible = false;
+  if (!records_.Resume(dir_, RecordsCsvPreamble(columns_), identity, first, visit, &start_, &dropped_bytes_,
+                       &incompatible, &error)) {
+    return incompatible ? Status::BadInput("--resume refused: " + error) : Status::Failure(error);
+  }
+  if (!contacts_.Reopen(contacts_path, first, study_.controllers.size(), start_, &error)) return Status::Failure(error);
+  resumed_ = true;
+  return Status::Ok();
+}
+
+Status RunFolder::Start(const std::string& identity, std::uint64_t first) {
+  std::string error;
+  // contacts.bin whatever --records says: the summary's envelopes and failures.csv come from it.
+  if (!output_->WriteFile("study.resolved.yaml", study_.resolved_yaml, &error) ||
+      !output_->Claim(kContactsFileName, &error) ||
+      !contacts_.Create(dir_ + "/" + kContactsFileName, first, study_.controllers.size(), &error)) {
+    return Status::Failure(error);
+  }
+  if (format_ == RecordsFormat::kNone) return Status::Ok();
+  const std::string file = RecordsFileName(format_);
+  TableSchema schema = RecordsSchema(columns_);
+  if (format_ == RecordsFormat::kFailures) schema.description += " --records failures: the rows with success = 0 only.";
+  if (!output_->WriteFile(SchemaSidecarPath(file), TableSchemaJson(schema), &error) ||
+      !output_->ClaimAll({file, kChunksFileName}, &error) ||
+      !records_.Create(dir_, RecordsCsvPreamble(columns_), identity, first, &error)) {
+    return Status::Failure(error);
+  }
+  return Status::Ok();
+}
+
+void RunFolder::Encode(std::uint64_t first, std::span<const Perturbation> perturbations,
+                       std::span<const RunResult> results, std::string* bytes) {
+  FormatRecordRows(layout_, first, perturbations, results, bytes);
+}
+
+bool RunFolder::Decode(std::uint64_t first, const std::string& bytes, std::vector<RunResult>* results,
+                       std::uint64_t* samples, std::string* error) {
+  return ParseRecordRows(layout_, bytes, first, results, samples, error);
+}
+
+bool RunFolder::Store(std::uint64_t first, std::uint64_t samples, const std::string& bytes,
+                      std::span<const RunResult> results, std::string* error) {
+  // The contact records first: the records chunk's manifest line is what makes a block done.
+  contact_bytes_.clear();
+  EncodeContactRecords(results, &contact_bytes_);
+  if (!contacts_.Append(contact_bytes_, error)) return false;
+  if (format_ == RecordsFormat::kNone) return true;
+  if (format_ != RecordsFormat::kFailures) return records_.Append(first, samples, bytes, error);
+  failing_rows_.clear();
+  FailingRecordRows(layout_, bytes, &failing_rows_);
+  return records_.Append(first, samples, failing_rows_, error);
+}
+
+Status FinishSummary(OutputFolder* output, const Study& study, bool write_failures, McSummary* summary) {
+  const std::string contacts = output->Path(kContactsFileName);
+  std::string error;
+  if (!summary->SetContactEnvelopes(ContactScan(contacts, study.controllers.size()), &error)) {
+    return Status::Failure("the contact envelope: " + error);
+  }
+  if (!write_failures) return Status::Ok();
+  std::uint64_t rows = 0;
+  if (!output->WriteFile(SchemaSidecarPath(kFailuresFileName), TableSchemaJson(FailuresSchema()), &error) ||
+      !output->Claim(kFailuresFileName, &error) ||
+      !WriteFailuresCsv(contacts, study, output->Path(kFailuresFileName), &rows, &error)) {
+    return Status::Failure(error);
+  }
+  if (rows != FailureCount(*summary)) {
+    return Status::Failure(output->Path(kFailuresFileName) + ": internal error: " + std::to_string(rows) +
+                           " rows, the summary counts " + std::to_string(FailureCount(*summary)) + " failed runs");
+  }
+  return Status::Ok();
+}
+
+std::uint64_t MaxResidentBytes() {
+  struct rusage usage {};
+  if (::getrusage(RUSAGE_SELF, &usage) != 0) return 0;
+  return static_cast<std::uint64_t>(usage.ru_maxrss) * 1024;  // Linux: KiB
+}
+
+Status RunFolder::WriteResults(const std::string& name, const nlohmann::json& results, const nlohmann::json& run_info) {
+  std::string error;
+  if (!output_->WriteFile(name, results.dump(2) + "\n", &error) ||
+      !output_->WriteFile("run_info.json", run_info.dump(2) + "\n", &error)) {
+    return Status::Failure(error);
+  }
+  return Status::Ok();
+}
+
+}  // namespace perch

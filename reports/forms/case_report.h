@@ -1,0 +1,38 @@
+// Results of a study's explicit cases (one run per case and controller) as the paper's Table 3:
+// a terminal table, a CSV file and a JSON document.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/run.h"
+#include "engine/study.h"
+#include "reports/forms/table_schema.h"
+
+namespace perch {
+
+// 2: cases.csv has its header on the first line (1 had a "#" comment line above it).
+inline constexpr int kCasesSchemaVersion = 2;
+
+struct CaseResult {
+  std::string case_name;
+  std::string controller_name;
+  RunResult run;
+};
+
+// Runs every case through every controller (in that order: case-major).
+std::vector<CaseResult> RunCases(const Study& study);
+
+// "pass", "FAIL (tangential_speed, pitch)" naming every failed criterion, or without contact
+// "FAIL (<the outcome's message>)": the verdict as cases, replay and simulate print it.
+std::string VerdictText(const RunResult& run);
+
+std::string CaseTableText(const Study& study, const std::vector<CaseResult>& results);
+// The columns of cases.csv: the header and the sidecar cases.schema.json.
+TableSchema CasesSchema();
+std::string CaseCsv(const Study& study, const std::vector<CaseResult>& results);
+nlohmann::json CaseJson(const Study& study, const std::vector<CaseResult>& results);
+
+}  // namespace perch

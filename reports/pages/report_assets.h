@@ -1,0 +1,44 @@
+// Everything a report needs beyond the run's own files, and the report itself: representative
+// trajectories (the first success and the first failure of each controller in records.csv, rerun
+// bit for bit with their time series), the runs behind the paper's figures (nominal plan, open
+// loop, GTC and Mod on Cases 1 and 2), the figures (reports/pages/figures.py, matplotlib), then
+// index.html (reports/pages/html_report.h).
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "reports/files/output_folder.h"
+
+namespace perch {
+
+struct ReportOptions {
+  // Told what the report is doing that takes a while (drawing the figures); empty: nobody is told.
+  std::function<void(const std::string& line)> notice;
+};
+
+// The top-level names a report writes into its run folder (OutputFolderOptions::writes).
+inline const std::vector<std::string> kReportNames = {"index.html", "figures/", "traces/", "paper/"};
+
+// True when DIR holds results a report is made of (summary.json or sweep.json); else *error says so.
+bool HasReportableResults(const std::string& dir, std::string* error);
+
+// True when DIR's result files can be read for a report: records.csv (if any) a regular file (a
+// FIFO would hang the traces and the figure script) and no JSON value of the wrong type
+// (CheckHtmlReportInputs); else *error names the file and key. Nothing is written.
+bool CheckReportInputs(const std::string& dir, std::string* error);
+
+// Builds DIR/{traces,paper,figures}/ and DIR/index.html from the results in `folder` (opened by
+// the caller; every file is recorded in its manifest, so a later --force removes the report too).
+// Missing Python or matplotlib is not an error: the page then says that figures are unavailable.
+// False with *error when DIR holds no results or a file cannot be written.
+bool MakeReport(OutputFolder& folder, const ReportOptions& options, std::string* error);
+
+// The figure script and interpreter perch uses: $PERCH_FIGURES_SCRIPT or the source tree's
+// reports/pages/figures.py; $PERCH_PYTHON, else /usr/bin/python3 (Debian's, where python3-matplotlib
+// lives), else python3 on PATH.
+std::string FiguresScriptPath();
+std::string PythonInterpreter();
+
+}  // namespace perch

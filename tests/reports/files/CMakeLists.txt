@@ -1,0 +1,31 @@
+# Tests for reports/files/ (perch_report_files): the on-disk run format.
+perch_test(json_fields_test SOURCES json_fields_test.cc LIBS perch_reports GTest::gmock)
+perch_test(output_folder_test SOURCES output_folder_test.cc LIBS perch_reports)
+perch_test(contact_spill_test SOURCES contact_spill_test.cc LIBS perch_reports GTest::gmock)
+perch_test(records_checkpoint_test SOURCES records_checkpoint_test.cc LIBS perch_reports GTest::gmock)
+# perch mc through the CLI: kill -9 and --resume, a changed study, a non-empty folder, a full disk
+# (tests/reports/files/mc_interrupt_test.sh); mpirun -np 2 and --shard + merge against the threaded run.
+add_test(NAME mc_interrupt_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mc_interrupt_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
+set_tests_properties(mc_interrupt_test PROPERTIES TIMEOUT 120)
+# The same with --records csv.zst: a kill leaves a torn zstd frame, cut off like a torn CSV line.
+add_test(NAME mc_interrupt_zst_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mc_interrupt_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR} csv.zst)
+set_tests_properties(mc_interrupt_zst_test PROPERTIES TIMEOUT 120)
+if(PERCH_HAVE_MPI)
+  add_test(NAME mpi_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(mpi_test PROPERTIES TIMEOUT 120)
+endif()
+# perch merge on every shipped Monte Carlo study against the single run, byte for byte
+# (tests/reports/files/mc_merge_test.sh).
+add_test(NAME mc_merge_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mc_merge_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
+set_tests_properties(mc_merge_test PROPERTIES TIMEOUT 120)
+# Memory independent of N: max RSS (run_info.json) at 200k samples within 8 MiB of 20k, summary.json
+# without per-sample content (tests/reports/files/mc_memory_test.sh; about 30 s on 2 cores).
+# Not under the sanitizers: ASan's shadow memory and quarantine are resident memory of their own.
+if(NOT PERCH_SANITIZE)
+  add_test(NAME mc_memory_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mc_memory_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(mc_memory_test PROPERTIES TIMEOUT 180)
+endif()
+# Every CSV perch writes through pandas, csv.DictReader and numpy.genfromtxt with no other arguments,
+# against its Table Schema sidecar; --records csv.zst, failures and none (tests/reports/files/csv_readers_test.py).
+add_test(NAME csv_readers_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/csv_readers_test.py $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
+set_tests_properties(csv_readers_test PROPERTIES TIMEOUT 300)

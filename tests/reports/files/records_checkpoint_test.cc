@@ -1,0 +1,136 @@
+// reports/files/records_checkpoint.h with both encodings: the chunks read back as written, a torn last
+// chunk (half a CSV row, or half a zstd frame) is cut on resume, a records.csv.zst is one zstd
+// stream of the CSV, and a folder of records schema 1 (an older perch) is refused with what to do.
+#include "reports/files/records_checkpoint.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include "reports/files/zstd_frames.h"
+
+namespace perch {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string FreshDir(const std::string& name) {
+  char pattern[] = "/tmp/perch_checkpoint_test.XXXXXX";
+  const std::string dir = std::string(::mkdtemp(pattern)) + "/" + name;
+  fs::create_directories(dir);
+  return dir;
+}
+
+constexpr const char* kHeader = "sample,value\n";
+
+std::string Rows(std::uint64_t first, std::uint64_t n) {
+  std::string rows;
+  for (std::uint64_t s = first; s < first + n; ++s) rows += std::to_string(s) + "," + std::to_string(s * s) + "\n";
+  return rows;
+}
+
+// Three chunks of 10 samples.
+void WriteThreeChunks(const std::string& dir, const std::string& identity) {
+  RecordsCheckpoint checkpoint;
+  std::string error;
+  ASSERT_TRUE(checkpoint.Create(dir, kHeader, identity, 0, &error)) << error;
+  for (std::uint64_t first : {0, 10, 20}) ASSERT_TRUE(checkpoint.Append(first, 10, Rows(first, 10), &error)) << error;
+  ASSERT_TRUE(checkpoint.Close(&error)) << error;
+}
+
+class CheckpointEncodingTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(CheckpointEncodingTest, ATornLastChunkIsCutAndTheRestVisited) {
+  const std::string identity = "config=x first=0 end=40" + GetParam();
+  const bool compressed = RecordsFormatOf(identity) == RecordsFormat::kCsvZst;
+  const std::string dir = FreshDir(compressed ? "zst" : "csv");
+  WriteThreeChunks(dir, identity);
+  const std::string file = dir + "/" + RecordsFileName(RecordsFormatOf(identity));
+  const std::string whole = Slurp(file);
+  std::string text, error;
+  if (compressed) {
+    ASSERT_TRUE(DecompressFrames(whole, &text, &error)) << error;
+  } else {
+    text = whole;
+  }
+  EXPECT_EQ(text, kHeader + Rows(0, 30));  // one stream: the header, then the rows in order
+  // A kill inside the third chunk: its manifest line is gone and half its bytes are on disk.
+  std::string manifest = Slurp(dir + "/records.chunks");
+  manifest = manifest.substr(0, manifest.rfind("chunk "));
+  std::ofstream(dir + "/records.chunks", std::ios::binary | std::ios::trunc) << manifest;
+  const std::uint64_t size = fs::file_size(file);
+  ASSERT_EQ(::truncate(file.c_str(), static_cast<off_t>(size - 7)), 0);
+  RecordsCheckpoint checkpoint;
+  std::string visited;
+  std::uint64_t next = 0, dropped = 0;
+  bool incompatible = false;
+  ASSERT_TRUE(checkpoint.Resume(
+      dir, kHeader, identity, 0,
+      [&](std::uint64_t, std::uint64_t, std::string_view rows) {
+        visited += rows;
+        return true;
+      },
+      &next, &dropped, &incompatible, &error))
+      << error;
+  EXPECT_EQ(next, 20u);
+  EXPECT_GT(dropped, 0u);
+  EXPECT_EQ(visited, Rows(0, 20));
+  ASSERT_TRUE(checkpoint.Append(20, 10, Rows(20, 10), &error)) << error;
+  ASSERT_TRUE(checkpoint.Close(&error)) << error;
+  EXPECT_EQ(Slurp(file), whole);  // byte for byte what the uninterrupted run wrote
+  fs::remove_all(fs::path(dir).parent_path());
+}
+
+INSTANTIATE_TEST_SUITE_P(Encodings, CheckpointEncodingTest, ::testing::Values("", " records=csv.zst"));
+
+TEST(CheckpointVersionTest, AFolderOfAnOlderPerchIsRefusedWithWhatToDo) {
+  const std::string dir = FreshDir("old");
+  std::ofstream(dir + "/records.chunks") << "# perch records.chunks 1: the chunks of records.csv ...\nrun config=x\n";
+  std::ofstream(dir + "/records.csv") << "# perch records, schema 1; ...\n" << kHeader;
+  std::string error;
+  EXPECT_FALSE(CheckRecordsVersion(dir, &error));
+  EXPECT_NE(error.find("older perch"), std::string::npos) << error;
+  EXPECT_NE(error.find("--force"), std::string::npos) << error;
+  RecordsCheckpoint checkpoint;
+  std::uint64_t next = 0, dropped = 0;
+  bool incompatible = false;
+  EXPECT_FALSE(checkpoint.Resume(
+      dir, kHeader, "config=x", 0, [](std::uint64_t, std::uint64_t, std::string_view) { return true; }, &next,
+      &dropped, &incompatible, &error));
+  EXPECT_TRUE(incompatible);
+  EXPECT_NE(error.find("older perch"), std::string::npos) << error;
+  std::string identity;
+  std::uint64_t end = 0;
+  EXPECT_FALSE(ReadCheckpointedRecords(
+      dir, kHeader, [](std::uint64_t, std::uint64_t, std::string_view) { return true; }, &identity, &end, &error));
+  EXPECT_NE(error.find("older perch"), std::string::npos) << error;
+  fs::remove_all(fs::path(dir).parent_path());
+}
+
+TEST(ZstdFramesTest, LinesReadAcrossFramesAndATornFrameIsNotAWholeFrame) {
+  const std::string frames = CompressFrame("a,b\n1,") + CompressFrame("2\n3,4\n");
+  const std::string dir = FreshDir("lines");
+  std::ofstream(dir + "/t.csv.zst", std::ios::binary) << frames;
+  CsvLineReader reader;
+  ASSERT_TRUE(reader.Open(dir + "/t.csv.zst"));
+  std::string line, all;
+  while (reader.ReadLine(&line)) all += line + "|";
+  EXPECT_EQ(all, "a,b|1,2|3,4|");
+  std::string out, error;
+  EXPECT_FALSE(DecompressFrames(std::string_view(frames).substr(0, frames.size() - 3), &out, &error));
+  EXPECT_EQ(FirstFrameSize(std::string_view(frames).substr(0, 5)), 0u);
+  fs::remove_all(fs::path(dir).parent_path());
+}
+
+}  // namespace
+}  // namespace perch

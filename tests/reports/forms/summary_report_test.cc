@@ -1,0 +1,102 @@
+// summary.json and the printed summary on a synthetic tally: a paired McNemar p-value that
+// underflows double is stored with its log10 and printed as "p < 1e-300 (log10 p = ...)", not "0".
+#include "reports/forms/summary_report.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "engine/study_reader.h"
+
+namespace perch {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+constexpr const char* kTwoControllers = R"(
+name: paired
+controllers:
+  - {name: A, type: gtc}
+  - {name: B, type: mod}
+cases:
+  - {name: only}
+)";
+
+// `samples` samples where A succeeds and B fails (no contact), added to a summary of the study.
+void AddDiscordant(std::int64_t samples, McSummary* summary) {
+  std::vector<RunResult> block(2 * static_cast<std::size_t>(samples));
+  for (std::size_t j = 0; j < static_cast<std::size_t>(samples); ++j) {
+    RunResult& a = block[2 * j];
+    a.outcome.kind = OutcomeKind::kContact;
+    a.verdict.contact = true;
+    a.verdict.success = true;
+    block[2 * j + 1].outcome.kind = OutcomeKind::kTimeout;
+  }
+  summary->Add(block);
+  // A's contacts all at the zero state: the envelope from a scan of them (contacts.bin's role).
+  const RepeatableScan scan = [samples](const StreamChunkVisitor& visit, std::string*) {
+    const std::vector<double> zeros(static_cast<std::size_t>(samples), 0.0);
+    for (std::size_t q = 0; q < kContactQuantityCount; ++q) visit(ContactStream(0, q), zeros);
+    return true;
+  };
+  std::string error;
+  ASSERT_TRUE(summary->SetContactEnvelopes(scan, &error)) << error;
+}
+
+TEST(SummaryReportTest, UnderflowingMcNemarPKeepsItsLog10) {
+  Study study;
+  std::string error;
+  ASSERT_TRUE(LoadStudyFromText(kTwoControllers, "paired.yaml", &study, &error)) << error;
+  McSummary summary(study);
+  AddDiscordant(1100, &summary);  // P(X >= 1100 | n = 1100) = 2^-1100 ~ 7e-332: 0 in double
+  const nlohmann::json doc = SummaryJson(summary, SummaryProvenance{});
+  const nlohmann::json& pair = doc["paired"][0];
+  EXPECT_EQ(pair["mcnemar_p_a_better"].get<double>(), 0.0);
+  EXPECT_NEAR(pair["mcnemar_log10_p_a_better"].get<double>(), -1100.0 * std::log10(2.0), 1e-9);
+  EXPECT_NEAR(pair["mcnemar_log10_p_two_sided"].get<double>(), -1099.0 * std::log10(2.0), 1e-9);
+  EXPECT_EQ(pair["mcnemar_log10_p_b_better"].get<double>(), 0.0);
+
+  const std::string text = SummaryText(summary);
+  EXPECT_THAT(text, HasSubstr("McNemar exact p < 1e-300 (log10 p = -330.8) (two-sided)"));
+  EXPECT_THAT(text, Not(HasSubstr("p = 0 ")));
+  // Counts only: the 1100 runs of B that failed are failures.csv's rows, not listed here.
+  EXPECT_EQ(doc["failures"]["rows"], 1100);
+  EXPECT_EQ(doc["variants"][1]["no_contact"], 1100);
+  EXPECT_FALSE(doc["variants"][1].contains("failing_samples"));
+  EXPECT_EQ(doc["variants"][0]["contact_envelope"]["u_mps"]["count"], 1100);
+}
+
+TEST(SummaryReportTest, TheEnvelopeNeedsItsScan) {
+  Study study;
+  std::string error;
+  ASSERT_TRUE(LoadStudyFromText(kTwoControllers, "paired.yaml", &study, &error)) << error;
+  McSummary summary(study);
+  std::vector<RunResult> block(2);
+  block[0].outcome.kind = OutcomeKind::kContact;
+  block[0].verdict.contact = true;
+  summary.Add(block);
+  EXPECT_THROW(SummaryJson(summary, SummaryProvenance{}), std::logic_error);
+  // A scan that misses A's contact is refused by name.
+  const RepeatableScan empty = [](const StreamChunkVisitor&, std::string*) { return true; };
+  EXPECT_FALSE(summary.SetContactEnvelopes(empty, &error));
+  EXPECT_THAT(error, HasSubstr("A u_mps: the contact values hold 0 contacts, the tally 1"));
+}
+
+TEST(SummaryReportTest, OrdinaryMcNemarPPrintsAsBefore) {
+  Study study;
+  std::string error;
+  ASSERT_TRUE(LoadStudyFromText(kTwoControllers, "paired.yaml", &study, &error)) << error;
+  McSummary summary(study);
+  AddDiscordant(10, &summary);  // two-sided 2 * 2^-10
+  EXPECT_THAT(SummaryText(summary), HasSubstr("McNemar exact p = 0.001953 (two-sided)"));
+  const nlohmann::json pair = SummaryJson(summary, SummaryProvenance{})["paired"][0];
+  EXPECT_NEAR(pair["mcnemar_log10_p_two_sided"].get<double>(), std::log10(2.0 / 1024.0), 1e-14);
+}
+
+}  // namespace
+}  // namespace perch
