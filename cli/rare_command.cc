@@ -1,6 +1,6 @@
 // `perch rare CONFIG --controller NAME`: a rare failure probability of one controller by importance
 // sampling (engine/rare_event.h), printed with its design points and an optional plain check; with
-// --out, the folder of reports/forms/rare_report.h (rare.json, records.csv of every importance draw, the
+// --out, the folder of reports/files/rare_folder.h (rare.json, records.csv of every importance draw, the
 // resolved study), which `perch replay DIR --sample I` replays draw by draw.
 #include "cli/commands.h"
 
@@ -12,7 +12,7 @@
 #include "cli/exit_codes.h"
 #include "engine/study_reader.h"
 #include "engine/rare_event.h"
-#include "reports/forms/rare_report.h"
+#include "reports/files/rare_folder.h"
 #include "reports/files/records_checkpoint.h"
 #include "reports/files/records_csv.h"
 

@@ -7,7 +7,7 @@
 #include "engine/core/format.h"
 #include "engine/core/text_file.h"
 #include "engine/study_reader.h"
-#include "reports/forms/rare_report.h"
+#include "reports/files/rare_folder.h"
 
 namespace perch {
 namespace {
@@ -94,13 +94,13 @@ Status ReplaySource::OpenFolder(const std::string& dir) {
 
 Status ReplaySource::OpenRare(const std::string& dir) {
   const std::string file = dir + "/" + kRareFileName;
-  std::string text, error;
+  std::string text;
   if (const FileRead read = ReadFile(file, kDataFileLimitBytes, &text); read != FileRead::kOk) {
     return Status::BadInput(FileReadMessage(read, file, kDataFileLimitBytes));
   }
   RareProposal proposal;
-  if (!ReadRareProposal(nlohmann::json::parse(text, nullptr, false), &proposal, &error)) {
-    return Status::BadInput(dir + "/" + error);
+  if (Status s = ReadRareProposal(nlohmann::json::parse(text, nullptr, false), &proposal); !s.ok()) {
+    return Status::BadInput(dir + "/" + s.message);
   }
   const int k = study_.FindController(proposal.controller);
   if (k < 0) return Status::BadInput(file + ": controller " + proposal.controller + " is not in the run's study");

@@ -12,6 +12,7 @@ add_library(perch_report_files STATIC
   shard_info.cc
   json_fields.cc
   mc_merge.cc
+  rare_folder.cc
   zstd_frames.cc
 )
 target_link_libraries(perch_report_files PUBLIC perch_report_forms PRIVATE PkgConfig::ZSTD)

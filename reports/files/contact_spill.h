@@ -21,12 +21,12 @@
 #include "engine/core/statistics.h"
 #include "engine/run.h"
 #include "engine/study.h"
+#include "reports/forms/summary_report.h"  // kFailuresFileName
 #include "reports/forms/table_schema.h"
 
 namespace perch {
 
 inline constexpr const char* kContactsFileName = "contacts.bin";
-inline constexpr const char* kFailuresFileName = "failures.csv";
 inline constexpr std::size_t kContactRecordBytes = 56;
 inline constexpr std::size_t kContactHeaderBytes = 64;
 

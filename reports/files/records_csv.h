@@ -16,6 +16,7 @@
 #include "engine/core/perturbation.h"
 #include "engine/run.h"
 #include "engine/study.h"
+#include "reports/forms/run_result_fields.h"
 #include "reports/forms/table_schema.h"
 
 namespace perch {
@@ -31,8 +32,6 @@ struct RecordsLayout {
 };
 RecordsLayout MakeRecordsLayout(const Study& study, std::vector<PerturbationTarget> columns);
 
-// The columns of one run's result, from outcome to message (records.csv and cases.csv).
-std::vector<TableField> RunResultFields();
 // The columns of records.csv with their types, units and descriptions: the header and the sidecar.
 TableSchema RecordsSchema(const std::vector<PerturbationTarget>& columns);
 // The CSV header line (without newline), for tests and readers.

@@ -6,5 +6,6 @@ add_library(perch_report_forms STATIC
   rare_report.cc
   sensitivity_report.cc
   table_schema.cc
+  run_result_fields.cc
 )
 target_link_libraries(perch_report_forms PUBLIC perch_engine nlohmann_json::nlohmann_json Boost::boost)

@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "engine/core/format.h"
-#include "reports/files/records_csv.h"
+#include "reports/forms/run_result_fields.h"
 
 namespace perch {
 

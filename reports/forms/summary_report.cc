@@ -5,7 +5,6 @@
 #include <sstream>
 
 #include "engine/core/format.h"
-#include "reports/files/contact_spill.h"
 
 namespace perch {
 namespace {

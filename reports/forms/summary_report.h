@@ -18,6 +18,11 @@ namespace perch {
 // count of wall-clock runs ("not_reproducible"."runs").
 inline constexpr int kSummarySchemaVersion = 3;
 
+// The run folder's table of the runs that did not succeed, which summary.json points to; written by
+// reports/files/contact_spill.h (WriteFailuresCsv). Named here, in the lower room, so that the
+// summary's form needs nothing of the run format.
+inline constexpr const char* kFailuresFileName = "failures.csv";
+
 struct SummaryProvenance {
   std::string config_hash;
   std::string engine_version;

@@ -2,9 +2,10 @@
 """The architecture rules of perch (issue "Architecture: dependencies in one direction"), checked
 on every #include and CMakeLists.txt of the production tree:
 
-1. Folders depend in one order: engine/core < {controllers, engine/sampling} < engine < reports
-   < sweeps < {cli, python}. No include goes against it, and folders of one rank (the two middle
-   ones, cli/ and the Python module's python/) do not include each other.
+1. Folders depend in one order: engine/core < {controllers, engine/sampling} < engine
+   < reports/forms < reports/files < {reports/gate, reports/pages} < reports < sweeps
+   < {cli, python}. No include goes against it, and folders of one rank (the two middle ones, the
+   gate and the pages, cli/ and the Python module's python/) do not include each other.
 2. Only cli/ includes CLI11, writes to stdout or stderr, or knows exit codes (cli/exit_codes.h).
 3. Each folder's CMake targets compile only that folder's files (no target_sources, no source
    path outside it) and link only perch targets below them.
@@ -28,10 +29,17 @@ LAYERS = [  # (folder, rank); a file belongs to the longest folder that contains
     ("controllers", 1),
     ("engine/sampling", 1),
     ("engine", 2),
-    ("reports", 3),
-    ("sweeps", 4),
-    ("cli", 5),
-    ("python", 5),  # the Python module's binding code: beside cli/, never included by a library
+    # reports/ in rooms, lowest first: the forms of results (values in, text out), the on-disk run
+    # format that writes them, then the gate and the pages beside each other; reports/ itself (the
+    # study schema, and perch_reports, the one target the layers above link) above its rooms.
+    ("reports/forms", 3),
+    ("reports/files", 4),
+    ("reports/gate", 5),
+    ("reports/pages", 5),
+    ("reports", 6),
+    ("sweeps", 7),
+    ("cli", 8),
+    ("python", 8),  # the Python module's binding code: beside cli/, never included by a library
 ]
 SOURCE_ENDINGS = (".h", ".cc", ".cc.in")
 
@@ -176,7 +184,7 @@ def self_test(root):
         with open(planted, "w", encoding="utf-8") as f:
             f.write('#include "reports/files/records_csv.h"\n' + text)
         errors = check(work)
-        wanted = "rule 1: engine/batch.cc (engine) includes reports/files/records_csv.h (reports)"
+        wanted = "rule 1: engine/batch.cc (engine) includes reports/files/records_csv.h (reports/files)"
         if not any(e.startswith(wanted) for e in errors):
             print("FAIL: a planted engine -> reports include was not caught; got:", *errors, sep="\n  ")
             return False
