@@ -22,6 +22,7 @@ add_library(perch_engine STATIC
   mc_summary.cc
   mpi_ranks.cc
   monte_carlo.cc
+  case_runs.cc
   contact_quantities.cc
   sensitivity_analysis.cc
 )

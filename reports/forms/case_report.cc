@@ -9,18 +9,6 @@
 
 namespace perch {
 
-std::vector<CaseResult> RunCases(const Study& study) {
-  std::vector<CaseResult> results;
-  Simulator simulator(study.simulation.solver);
-  for (std::size_t i = 0; i < study.cases.size(); ++i) {
-    const Case& c = study.cases[i];
-    for (std::size_t k = 0; k < study.controllers.size(); ++k) {
-      results.push_back({c.name, study.controllers[k].name, RunOne(study, k, c.perturbation, i, &simulator)});
-    }
-  }
-  return results;
-}
-
 std::string VerdictText(const RunResult& run) {
   if (run.verdict.success) return "pass";
   if (!run.verdict.contact) return "FAIL (" + run.outcome.message + ")";

@@ -1,5 +1,5 @@
-// Results of a study's explicit cases (one run per case and controller) as the paper's Table 3:
-// a terminal table, a CSV file and a JSON document.
+// Results of a study's explicit cases (one run per case and controller, engine/case_runs.h) as the
+// paper's Table 3: a terminal table, a CSV file and a JSON document.
 #pragma once
 
 #include <string>
@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/case_runs.h"
 #include "engine/run.h"
 #include "engine/study.h"
 #include "reports/forms/table_schema.h"
@@ -15,15 +16,6 @@ namespace perch {
 
 // 2: cases.csv has its header on the first line (1 had a "#" comment line above it).
 inline constexpr int kCasesSchemaVersion = 2;
-
-struct CaseResult {
-  std::string case_name;
-  std::string controller_name;
-  RunResult run;
-};
-
-// Runs every case through every controller (in that order: case-major).
-std::vector<CaseResult> RunCases(const Study& study);
 
 // "pass", "FAIL (tangential_speed, pitch)" naming every failed criterion, or without contact
 // "FAIL (<the outcome's message>)": the verdict as cases, replay and simulate print it.

@@ -1,0 +1,24 @@
+// A study's explicit cases run through every controller: the cases as the samples of the batch
+// runner (MakeCaseSource: a case's index is its sample and run index, as perch mc runs a study
+// without perturbations), collected in case-major order for the case table (reports/forms/case_report.h).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/run.h"
+#include "engine/study.h"
+
+namespace perch {
+
+struct CaseResult {
+  std::string case_name;
+  std::string controller_name;
+  RunResult run;
+};
+
+// Every case through every controller, in that order (case-major); empty when the study has no
+// cases. `threads`: 0 for all cores; the results do not depend on it.
+std::vector<CaseResult> RunCases(const Study& study, int threads = 0);
+
+}  // namespace perch
