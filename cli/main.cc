@@ -14,9 +14,16 @@
 #include "cli/mc_command.h"
 #include "engine/core/ode_integration.h"
 #include "engine/mpi_ranks.h"
+#include "reports/pages/report_assets.h"
 
 namespace perch {
 namespace {
+
+// Where perch report finds its figure script (reports/pages/report_assets.h), as a second line.
+std::string FiguresLine() {
+  const FiguresScript script = LocateFiguresScript();
+  return "figures: " + script.path + " (" + script.origin + ")";
+}
 
 // Which SUNDIALS runs is read from the loaded library, not from the build's intent: a binary linked
 // against Debian's copy (or given it by LD_LIBRARY_PATH) says so.
@@ -29,7 +36,7 @@ std::string VersionText() {
   return std::string("perch ") + PERCH_VERSION + " (SUNDIALS: " +
          (optimised ? "optimised build" : "Debian binary, unoptimised") + ", " +
          (cvodes.empty() ? "library not found" : cvodes) + "; MPI: " +
-         (McRanks::Available() ? "yes)" : "no, build with OpenMPI for mpirun)");
+         (McRanks::Available() ? "yes)" : "no, build with OpenMPI for mpirun)") + "\n" + FiguresLine();
 }
 
 int Main(int argc, char** argv) {

@@ -7,5 +7,10 @@ add_library(perch_report_pages STATIC
   child_process.cc
 )
 target_link_libraries(perch_report_pages PUBLIC perch_report_files)
-# The report runs reports/pages/figures.py from the source tree.
-set_source_files_properties(report_assets.cc PROPERTIES COMPILE_DEFINITIONS PERCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# The report runs figures.py from an installed perch's share/perch, else from the build tree's copy
+# (made here, at configure time: an installed perch has no source tree; LocateFiguresScript).
+set(PERCH_BUILD_FIGURES_SCRIPT "${CMAKE_BINARY_DIR}/share/perch/figures.py")
+configure_file(figures.py "${PERCH_BUILD_FIGURES_SCRIPT}" COPYONLY)
+set_source_files_properties(report_assets.cc PROPERTIES
+                            COMPILE_DEFINITIONS PERCH_BUILD_FIGURES_SCRIPT="${PERCH_BUILD_FIGURES_SCRIPT}")
+install(FILES figures.py DESTINATION share/perch)

@@ -235,17 +235,27 @@ TableSchema PlanSchema() {
   return schema;
 }
 
+// GTC with every feedback gain zero. Its gains are the number options its own factory reads (the
+// study format's table of the type, engine/study_reader.h), so a gain added to the law is zeroed
+// too; its switches (feedforwards, pitch command) keep their defaults.
+StudyDerivation::Controller OpenLoopController() {
+  StudyDerivation::Controller open_loop{"OpenLoop", "gtc", {}};
+  for (const ControllerTypeSpec& type : StudyFormat().controller_types) {
+    if (type.type != open_loop.type) continue;
+    for (const FieldSpec& option : type.options) {
+      if (option.type == FieldType::kNumber) open_loop.options.emplace_back(option.key, 0.0);
+    }
+  }
+  return open_loop;
+}
+
 // The paper's figures from perch's own runs: the study's vehicle and plan with its controllers plus
 // an open loop (GTC with every feedback gain zero: the plan's feedforward alone), on the nominal
 // start and on kPaperFigureCases.
 bool WritePaperRuns(OutputFolder& folder, const Study& study, std::string* error) {
   StudyDerivation derivation;
   derivation.drop_sections = {"cases", "cases_file", "monte_carlo", "sweep"};
-  StudyDerivation::Controller open_loop{"OpenLoop", "gtc", {}};
-  for (const char* gain : {"position_gain_Npm", "velocity_gain_Nspm", "pitch_gain_Nmprad", "pitch_rate_gain_Nmsprad"}) {
-    open_loop.options.emplace_back(gain, 0.0);
-  }
-  derivation.extra_controllers.push_back(open_loop);
+  derivation.extra_controllers.push_back(OpenLoopController());
   for (const PaperCase& paper_case : kPaperFigureCases) {
     derivation.cases.push_back({paper_case.name, {{"u0_mps", paper_case.u0_mps}}});
   }
@@ -284,10 +294,25 @@ bool WritePaperRuns(OutputFolder& folder, const Study& study, std::string* error
 
 }  // namespace
 
-std::string FiguresScriptPath() {
-  if (const char* env = std::getenv("PERCH_FIGURES_SCRIPT"); env != nullptr && *env != '\0') return env;
-  return std::string(PERCH_SOURCE_DIR) + "/reports/pages/figures.py";
+FiguresScript LocateFiguresScript() {
+  if (const char* env = std::getenv("PERCH_FIGURES_SCRIPT"); env != nullptr && *env != '\0') {
+    return {env, "PERCH_FIGURES_SCRIPT"};
+  }
+  // An installed perch has no source or build tree: its script is at <prefix>/share/perch, beside
+  // <prefix>/bin (the install rule of reports/pages/CMakeLists.txt).
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed = exe.parent_path().parent_path() / "share" / "perch" / "figures.py";
+    if (fs::is_regular_file(installed, ec)) return {installed.lexically_normal().string(), "installed"};
+  }
+  // The copy the build puts into its own tree (configure_file), for perch run where it was built.
+  const std::string built = PERCH_BUILD_FIGURES_SCRIPT;
+  if (fs::is_regular_file(built, ec)) return {built, "build tree"};
+  return {built, "missing"};
 }
+
+std::string FiguresScriptPath() { return LocateFiguresScript().path; }
 
 std::string PythonInterpreter() {
   if (const char* env = std::getenv("PERCH_PYTHON"); env != nullptr && *env != '\0') return env;

@@ -35,10 +35,18 @@ bool CheckReportInputs(const std::string& dir, std::string* error);
 // False with *error when DIR holds no results or a file cannot be written.
 bool MakeReport(OutputFolder& folder, const ReportOptions& options, std::string* error);
 
-// The figure script and interpreter perch uses: $PERCH_FIGURES_SCRIPT or the source tree's
-// reports/pages/figures.py; $PERCH_PYTHON, else /usr/bin/python3 (Debian's, where python3-matplotlib
-// lives), else python3 on PATH.
+// The figure script perch runs, first found of: $PERCH_FIGURES_SCRIPT (overrides all), an installed
+// perch's <exe dir>/../share/perch/figures.py, the build tree's copy. `origin` says which
+// ("PERCH_FIGURES_SCRIPT", "installed", "build tree"; "missing": none is there, `path` is the build
+// tree's), for `perch --version`.
+struct FiguresScript {
+  std::string path;
+  std::string origin;
+};
+FiguresScript LocateFiguresScript();
 std::string FiguresScriptPath();
+// The interpreter: $PERCH_PYTHON, else /usr/bin/python3 (Debian's, where python3-matplotlib lives),
+// else python3 on PATH.
 std::string PythonInterpreter();
 
 }  // namespace perch
