@@ -51,9 +51,9 @@ bool WriteResults(OutputFolder& folder, const AblationPlan& plan, const Ablation
     return false;
   }
   if (!report) return true;
-  std::string html, error;
-  if (!AblationHtml(ablation, plan.study.resolved_yaml, &html, &error)) {
-    std::cerr << "perch: " << error << "\n";
+  std::string html;
+  if (Status s = AblationHtml(ablation, plan.study.resolved_yaml, &html); !s.ok()) {
+    std::cerr << "perch: " << s.message << "\n";
     return false;
   }
   return WriteOrComplain(folder, "index.html", html);

@@ -279,10 +279,9 @@ int RunMcCommand(const McArguments& args, const CliContext& context) {
   }
   // The report of a whole, finished run (a shard has no summary.json until perch merge).
   if (reporting && result.writer && !result.interrupted) {
-    std::string error;
-    if (!MakeReport(output, ReportOptionsFor(args.quiet), &error)) {
-      std::cerr << "perch: " << error << "\n";
-      return kExitRuntimeFailure;
+    if (Status s = MakeReport(output, ReportOptionsFor(args.quiet)); !s.ok()) {
+      std::cerr << "perch: " << s.message << "\n";
+      return kExitRuntimeFailure;  // from the files this run just wrote: never the user's input
     }
     if (!args.quiet) std::cout << "wrote " << out_dir << "/index.html\n";
   }

@@ -23,11 +23,10 @@ void AddReportCommand(CLI::App& app, const CliContext& /*context*/, CommandList*
   report->add_flag("--quiet", *quiet, "Print nothing on success");
   commands->Add(report, [dir, quiet]() -> int {
     // The report goes into the run folder it reads, by design: through its manifest and its lock.
-    std::string error;
-    if (std::error_code ec; std::filesystem::is_directory(*dir, ec) &&
-                            (!HasReportableResults(*dir, &error) || !CheckReportInputs(*dir, &error))) {
-      std::cerr << "perch: " << error << "\n";
-      return kExitBadInput;  // checked before the lock file is made
+    if (std::error_code ec; std::filesystem::is_directory(*dir, ec)) {
+      Status inputs = HasReportableResults(*dir);
+      if (inputs.ok()) inputs = CheckReportInputs(*dir);
+      if (!inputs.ok()) return ReportStatus(inputs);  // bad input, checked before the lock file is made
     }
     OutputFolder folder;
     OutputFolderOptions options;
@@ -37,10 +36,7 @@ void AddReportCommand(CLI::App& app, const CliContext& /*context*/, CommandList*
     options.in_place = true;
     options.writes = kReportNames;
     if (const int code = OpenOutputFolderOrComplain(folder, options); code != kExitSuccess) return code;
-    if (!MakeReport(folder, ReportOptionsFor(*quiet), &error)) {
-      std::cerr << "perch: " << error << "\n";
-      return error.find("no summary.json") != std::string::npos ? kExitBadInput : kExitRuntimeFailure;
-    }
+    if (Status s = MakeReport(folder, ReportOptionsFor(*quiet)); !s.ok()) return ReportStatus(s);
     if (!*quiet) std::cout << "wrote " << *dir << "/index.html\n";
     return kExitSuccess;
   });

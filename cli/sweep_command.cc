@@ -93,9 +93,9 @@ int RunSweepCommand(const SweepArguments& args, const CliContext& context) {
   }
   if (!args.no_report) {
     const ReportOptions report = ReportOptionsFor(args.quiet);
-    if (!MakeReport(folder, report, &error)) {
-      std::cerr << "perch: " << error << "\n";
-      return kExitRuntimeFailure;
+    if (Status s = MakeReport(folder, report); !s.ok()) {
+      std::cerr << "perch: " << s.message << "\n";
+      return kExitRuntimeFailure;  // from the files this run just wrote: never the user's input
     }
   }
   if (!args.quiet) {

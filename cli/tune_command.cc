@@ -155,10 +155,9 @@ int RunTuneCommand(const TuneArguments& args) {
     return StopOnSignals::ExitCode();
   }
   if (!args.no_report) {
-    std::string error;
-    if (!MakeReport(folder, ReportOptionsFor(args.quiet), &error)) {
-      std::cerr << "perch: " << error << "\n";
-      return kExitRuntimeFailure;
+    if (Status s = MakeReport(folder, ReportOptionsFor(args.quiet)); !s.ok()) {
+      std::cerr << "perch: " << s.message << "\n";
+      return kExitRuntimeFailure;  // from the files this run just wrote: never the user's input
     }
   }
   if (!args.quiet) {

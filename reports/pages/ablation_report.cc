@@ -73,7 +73,7 @@ void MainEffectTable(const nlohmann::json& a, std::ostringstream& out) {
 
 }  // namespace
 
-bool AblationHtml(const nlohmann::json& a, const std::string& resolved_yaml, std::string* html, std::string* error) {
+Status AblationHtml(const nlohmann::json& a, const std::string& resolved_yaml, std::string* html) {
   try {
     std::ostringstream out;
     const std::string title = a.at("study").get<std::string>() + ": ablation of " + a.at("controller").get<std::string>();
@@ -92,10 +92,9 @@ bool AblationHtml(const nlohmann::json& a, const std::string& resolved_yaml, std
            "(<a href=\"study.resolved.yaml\">study.resolved.yaml</a>, runnable by perch mc):</p>\n<pre>"
         << HtmlEscape(resolved_yaml) << "</pre>\n</body></html>\n";
     *html = out.str();
-    return true;
+    return Status::Ok();
   } catch (const nlohmann::json::exception& e) {
-    *error = std::string("ablation.json: ") + e.what() + ". Expected the file as perch ablate writes it";
-    return false;
+    return Status::BadInput(std::string("ablation.json: ") + e.what() + ". Expected the file as perch ablate writes it");
   }
 }
 

@@ -9,10 +9,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/core/status.h"
+
 namespace perch {
 
-// False with *error naming the field when `ablation` is not ablation.json as perch writes it.
-bool AblationHtml(const nlohmann::json& ablation, const std::string& resolved_yaml, std::string* html,
-                  std::string* error);
+// Bad input naming the field when `ablation` is not ablation.json as perch writes it.
+Status AblationHtml(const nlohmann::json& ablation, const std::string& resolved_yaml, std::string* html);
 
 }  // namespace perch

@@ -395,15 +395,14 @@ std::string HtmlEscape(const std::string& text) {
 
 namespace {
 
-bool HtmlReportOrThrow(const std::string& dir, const HtmlReportStatus& status, const char** reading,
-                       std::string* html, std::string* error) {
+Status HtmlReportOrThrow(const std::string& dir, const HtmlReportStatus& status, const char** reading,
+                         std::string* html) {
   nlohmann::json summary, sweep, tune, info, figures, traces;
   const bool has_mc = ReadJson(dir + "/summary.json", &summary);
   const bool has_sweep = ReadJson(dir + "/sweep.json", &sweep);
   const bool has_tune = !has_mc && !has_sweep && ReadJson(dir + "/tune.json", &tune);
   if (!has_mc && !has_sweep && !has_tune) {
-    *error = dir + ": neither summary.json, sweep.json nor tune.json can be read";
-    return false;
+    return Status::BadInput(dir + ": neither summary.json, sweep.json nor tune.json can be read");
   }
   ReadJson(dir + "/run_info.json", &info);
   const bool has_figures = status.figures_available && ReadJson(dir + "/figures/figures.json", &figures);
@@ -456,7 +455,7 @@ bool HtmlReportOrThrow(const std::string& dir, const HtmlReportStatus& status, c
          "href=\"study.resolved.yaml\">study.resolved.yaml</a>):</p>\n<pre>"
       << HtmlEscape(has_config ? config : "(study.resolved.yaml is missing)") << "</pre>\n</body></html>\n";
   *html = out.str();
-  return true;
+  return Status::Ok();
 }
 
 }  // namespace
@@ -464,22 +463,22 @@ bool HtmlReportOrThrow(const std::string& dir, const HtmlReportStatus& status, c
 // A value of the wrong type in one of the files (a hand-edited summary.json) is bad input naming the
 // file and the value's JSON pointer (JSON_DIAGNOSTICS is on for every target, CMakeLists.txt), never
 // an exception that ends as "internal error".
-bool HtmlReport(const std::string& dir, const HtmlReportStatus& status, std::string* html, std::string* error) {
+Status HtmlReport(const std::string& dir, const HtmlReportStatus& status, std::string* html) {
   const char* reading = "summary.json";
   try {
-    return HtmlReportOrThrow(dir, status, &reading, html, error);
+    return HtmlReportOrThrow(dir, status, &reading, html);
   } catch (const nlohmann::json::exception& e) {
     std::string what = e.what();
     if (what.starts_with("[json.exception.")) what = what.substr(what.find(']') + 1);
     if (what.starts_with(" (")) what = "field " + what.substr(2, what.find(')') - 2) + ":" + what.substr(what.find(')') + 1);
-    *error = dir + "/" + reading + ": " + what + ". Expected the file as perch wrote it; rerun the command to regenerate it";
-    return false;
+    return Status::BadInput(dir + "/" + reading + ": " + what +
+                            ". Expected the file as perch wrote it; rerun the command to regenerate it");
   }
 }
 
-bool CheckHtmlReportInputs(const std::string& dir, std::string* error) {
+Status CheckHtmlReportInputs(const std::string& dir) {
   std::string html;
-  return HtmlReport(dir, HtmlReportStatus{}, &html, error);
+  return HtmlReport(dir, HtmlReportStatus{}, &html);
 }
 
 }  // namespace perch

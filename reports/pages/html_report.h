@@ -6,6 +6,8 @@
 
 #include <string>
 
+#include "engine/core/status.h"
+
 namespace perch {
 
 struct HtmlReportStatus {
@@ -14,13 +16,13 @@ struct HtmlReportStatus {
   std::string traces_note;   // why representative/paper traces are missing
 };
 
-// The text of DIR/index.html from DIR's results (MakeReport writes it). False with *error when DIR
-// holds no result files.
-bool HtmlReport(const std::string& dir, const HtmlReportStatus& status, std::string* html, std::string* error);
+// The text of DIR/index.html from DIR's results (MakeReport writes it). Bad input when DIR holds no
+// readable result file, or one holds a value of the wrong type (naming the file and the key).
+Status HtmlReport(const std::string& dir, const HtmlReportStatus& status, std::string* html);
 
-// Reads and renders DIR's files without writing anything: false with *error naming the file and the
-// key when one holds a value of the wrong type (bad input). perch report checks this first.
-bool CheckHtmlReportInputs(const std::string& dir, std::string* error);
+// Reads and renders DIR's files without writing anything: HtmlReport's bad input, if any. perch
+// report checks this first.
+Status CheckHtmlReportInputs(const std::string& dir);
 
 // `text` with &, <, >, " escaped.
 std::string HtmlEscape(const std::string& text);

@@ -324,15 +324,16 @@ namespace {
 
 // Runs the figure script with its figures written into a staging folder (listed in the manifest
 // while it exists), then records each figure in the manifest and moves it into figures/: every
-// figure file perch leaves is listed before it is there. False only on an I/O error.
-bool DrawFigures(OutputFolder& folder, const ReportOptions& options, HtmlReportStatus* status, std::string* error) {
+// figure file perch leaves is listed before it is there. A failure only on an I/O error.
+Status DrawFigures(OutputFolder& folder, const ReportOptions& options, HtmlReportStatus* status) {
   const std::string script = FiguresScriptPath();
   if (!fs::exists(script)) {
     status->figures_note = "figures are unavailable: the figure script " + script + " is missing";
-    return true;
+    return Status::Ok();
   }
+  std::string error;  // the folder's writer fails on I/O only: a run-time failure
   const std::string staging = ".perch-figures.tmp." + std::to_string(::getpid());
-  if (!folder.MakeFolder(staging, error)) return false;
+  if (!folder.MakeFolder(staging, &error)) return Status::Failure(error);
   if (options.notice) options.notice("drawing figures (" + script + ")");
   ChildResult run;
   if (Status s = RunChild({PythonInterpreter(), script, folder.dir(), folder.Path(staging)}, &run); !s.ok()) {
@@ -346,18 +347,17 @@ bool DrawFigures(OutputFolder& folder, const ReportOptions& options, HtmlReportS
     if (entry.is_regular_file(ec)) drawn.push_back("figures/" + entry.path().filename().string());
   }
   std::sort(drawn.begin(), drawn.end());
-  if (!folder.ClaimAll(drawn, error)) return false;
+  if (!folder.ClaimAll(drawn, &error)) return Status::Failure(error);
   for (const std::string& file : drawn) {
     fs::rename(folder.Path(staging + "/" + fs::path(file).filename().string()), folder.Path(file), ec);
     if (ec) {
-      *error = folder.Path(file) + ": cannot move the figure into place: " + ec.message();
-      return false;
+      return Status::Failure(folder.Path(file) + ": cannot move the figure into place: " + ec.message());
     }
   }
   fs::remove_all(folder.Path(staging), ec);
-  if (!folder.Release(staging + "/", error)) return false;
+  if (!folder.Release(staging + "/", &error)) return Status::Failure(error);
   // The script's output goes through the folder's checked writer: never through a planted symlink.
-  if (!folder.WriteFile("figures/figures.log", run.output, error)) return false;
+  if (!folder.WriteFile("figures/figures.log", run.output, &error)) return Status::Failure(error);
   std::istringstream in(run.output);
   std::string line, last;
   while (std::getline(in, line)) {
@@ -369,33 +369,31 @@ bool DrawFigures(OutputFolder& folder, const ReportOptions& options, HtmlReportS
     status->figures_note = "figures are unavailable: " + PythonInterpreter() + " " + script + " failed (" +
                            (last.empty() ? "exit status " + std::to_string(rc) : last) + ")";
   }
-  return true;
+  return Status::Ok();
 }
 
 }  // namespace
 
-bool CheckReportInputs(const std::string& dir, std::string* error) {
+Status CheckReportInputs(const std::string& dir) {
   for (const char* name : {"records.csv", "records.csv.zst"}) {
     const FileRead records = CheckRegularFile(dir + "/" + name);
     if (records == FileRead::kNotRegular) {
-      *error = FileReadMessage(records, dir + "/" + name, kDataFileLimitBytes);
-      return false;
+      return Status::BadInput(FileReadMessage(records, dir + "/" + name, kDataFileLimitBytes));
     }
   }
-  return CheckHtmlReportInputs(dir, error);
+  return CheckHtmlReportInputs(dir);
 }
 
-bool HasReportableResults(const std::string& dir, std::string* error) {
+Status HasReportableResults(const std::string& dir) {
   if (fs::exists(dir + "/summary.json") || fs::exists(dir + "/sweep.json") || fs::exists(dir + "/tune.json")) {
-    return true;
+    return Status::Ok();
   }
-  *error = dir + ": no summary.json, sweep.json or tune.json: not the output folder of perch mc, sweep or tune";
-  return false;
+  return Status::BadInput(dir + ": no summary.json, sweep.json or tune.json: not the output folder of perch mc, sweep or tune");
 }
 
-bool MakeReport(OutputFolder& folder, const ReportOptions& options, std::string* error) {
+Status MakeReport(OutputFolder& folder, const ReportOptions& options) {
   const std::string& dir = folder.dir();
-  if (!HasReportableResults(dir, error)) return false;
+  if (Status s = HasReportableResults(dir); !s.ok()) return s;
   HtmlReportStatus status;
   Study study;
   std::string load_error;
@@ -407,19 +405,21 @@ bool MakeReport(OutputFolder& folder, const ReportOptions& options, std::string*
   } else {
     status.traces_note = "trajectories unavailable: the resolved study does not load: " + load_error;
   }
-  if (!folder.MakeFolder("figures", error)) return false;
+  std::string error;
+  if (!folder.MakeFolder("figures", &error)) return Status::Failure(error);
   if (status.traces_note.find("does not load") == std::string::npos) {
     // The success limits, for the U_min / U_max lines of the figures.
     const nlohmann::json criteria = {{"min_normal_speed_mps", study.success.min_normal_speed_mps},
                                      {"max_normal_speed_mps", study.success.max_normal_speed_mps},
                                      {"max_tangential_speed_mps", study.success.max_tangential_speed_mps},
                                      {"pitch_tolerance_rad", study.success.pitch_tolerance_rad}};
-    if (!folder.WriteFile("figures/criteria.json", criteria.dump(2) + "\n", error)) return false;
+    if (!folder.WriteFile("figures/criteria.json", criteria.dump(2) + "\n", &error)) return Status::Failure(error);
   }
-  if (!DrawFigures(folder, options, &status, error)) return false;
+  if (Status s = DrawFigures(folder, options, &status); !s.ok()) return s;
   std::string html;
-  if (!HtmlReport(dir, status, &html, error)) return false;
-  return folder.WriteFile("index.html", html, error);
+  if (Status s = HtmlReport(dir, status, &html); !s.ok()) return s;
+  if (!folder.WriteFile("index.html", html, &error)) return Status::Failure(error);
+  return Status::Ok();
 }
 
 }  // namespace perch

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/status.h"
 #include "reports/files/output_folder.h"
 
 namespace perch {
@@ -21,19 +22,21 @@ struct ReportOptions {
 // The top-level names a report writes into its run folder (OutputFolderOptions::writes).
 inline const std::vector<std::string> kReportNames = {"index.html", "figures/", "traces/", "paper/"};
 
-// True when DIR holds results a report is made of (summary.json or sweep.json); else *error says so.
-bool HasReportableResults(const std::string& dir, std::string* error);
+// Ok when DIR holds results a report is made of (summary.json, sweep.json or tune.json); else bad
+// input saying so.
+Status HasReportableResults(const std::string& dir);
 
-// True when DIR's result files can be read for a report: records.csv (if any) a regular file (a
-// FIFO would hang the traces and the figure script) and no JSON value of the wrong type
-// (CheckHtmlReportInputs); else *error names the file and key. Nothing is written.
-bool CheckReportInputs(const std::string& dir, std::string* error);
+// Ok when DIR's result files can be read for a report: records.csv (if any) a regular file (a FIFO
+// would hang the traces and the figure script) and no JSON value of the wrong type
+// (CheckHtmlReportInputs); else bad input naming the file and key. Nothing is written.
+Status CheckReportInputs(const std::string& dir);
 
 // Builds DIR/{traces,paper,figures}/ and DIR/index.html from the results in `folder` (opened by
 // the caller; every file is recorded in its manifest, so a later --force removes the report too).
 // Missing Python or matplotlib is not an error: the page then says that figures are unavailable.
-// False with *error when DIR holds no results or a file cannot be written.
-bool MakeReport(OutputFolder& folder, const ReportOptions& options, std::string* error);
+// Bad input when DIR holds no results (or one of them is not as perch wrote it); a failure when a
+// file cannot be written.
+Status MakeReport(OutputFolder& folder, const ReportOptions& options);
 
 // The figure script perch runs, first found of: $PERCH_FIGURES_SCRIPT (overrides all), an installed
 // perch's <exe dir>/../share/perch/figures.py, the build tree's copy. `origin` says which

@@ -85,23 +85,20 @@ void CheckInChromium(const std::string& dir);
 void CheckHeadlineInFirstScreen(const std::string& dir);
 
 // MakeReport into `dir`, through its output folder as `perch report DIR` opens it.
-bool MakeReportIn(const std::string& dir, std::string* error) {
+Status MakeReportIn(const std::string& dir) {
   OutputFolder folder;
   OutputFolderOptions options;
   options.dir = dir;
   options.in_place = true;
-  if (Status s = folder.Open(options); !s.ok()) {
-    *error = s.message;
-    return false;
-  }
-  return MakeReport(folder, ReportOptions{}, error);
+  if (Status s = folder.Open(options); !s.ok()) return s;
+  return MakeReport(folder, ReportOptions{});
 }
 
 TEST(HtmlReportTest, ReportOfASweepHasTablesFiguresConfigAndLoadsInChromium) {
   const std::string dir = ReportDir();
   WriteSweep(dir);
-  std::string error;
-  ASSERT_TRUE(MakeReportIn(dir, &error)) << error;
+  const Status made = MakeReportIn(dir);
+  ASSERT_TRUE(made.ok()) << made.message;
   const std::string html = Read(dir + "/index.html");
   EXPECT_NE(html.find("<h2>Sweep summary</h2>"), std::string::npos);
   EXPECT_NE(html.find("<td>GTC</td>"), std::string::npos);
@@ -279,10 +276,10 @@ TEST(HtmlReportTest, WithoutMatplotlibThePageSaysSoAndKeepsItsTables) {
   const std::string dir = ReportDir() + "_nofigures";
   WriteSweep(dir);
   setenv("PERCH_PYTHON", "/nonexistent/python3", 1);
-  std::string error;
-  const bool ok = MakeReportIn(dir, &error);
+  const Status made = MakeReportIn(dir);
+  const bool ok = made.ok();
   unsetenv("PERCH_PYTHON");
-  ASSERT_TRUE(ok) << error;
+  ASSERT_TRUE(ok) << made.message;
   const std::string html = Read(dir + "/index.html");
   EXPECT_NE(html.find("figures are unavailable"), std::string::npos);
   EXPECT_NE(html.find("<h2>Sweep summary</h2>"), std::string::npos);
@@ -293,9 +290,9 @@ TEST(HtmlReportTest, WithoutMatplotlibThePageSaysSoAndKeepsItsTables) {
 TEST(HtmlReportErrorsTest, FolderWithoutResultsIsAnError) {
   const std::string dir = (fs::temp_directory_path() / ("perch_report_empty_" + std::to_string(getpid()))).string();
   fs::create_directories(dir);
-  std::string error;
-  EXPECT_FALSE(MakeReportIn(dir, &error));
-  EXPECT_NE(error.find("no summary.json, sweep.json or tune.json"), std::string::npos) << error;
+  const Status made = MakeReportIn(dir);
+  EXPECT_EQ(made.code, StatusCode::kBadInput);
+  EXPECT_NE(made.message.find("no summary.json, sweep.json or tune.json"), std::string::npos) << made.message;
   EXPECT_FALSE(fs::exists(dir + "/index.html"));
   fs::remove_all(dir);
 }
