@@ -101,14 +101,11 @@ int RunGate(const GateArguments& args, const std::string& engine_version, const 
     if (code != kExitSuccess) return code;
   }
   GateRecord baseline;
-  std::string error;
   if (!args.baseline.empty()) {
-    if (!ReadBaselineFile(args.baseline, &baseline, &error) ||
-        !CheckSameSampleSet(baseline, current.identity, args.baseline, args.config, &error) ||
-        !CheckComparable(study.gate, baseline, current, args.baseline, &error)) {
-      err << "perch gate: bad baseline: " << error << "\n";
-      return kExitBadInput;
-    }
+    Status checked = ReadBaselineFile(args.baseline, &baseline);
+    if (checked.ok()) checked = CheckSameSampleSet(baseline, current.identity, args.baseline, args.config);
+    if (checked.ok()) checked = CheckComparable(study.gate, baseline, current, args.baseline);
+    if (!checked.ok()) return ReportStatus(checked.Prefixed("bad baseline"), "perch gate", err);  // bad input: 2
   }
   bool interrupted = false;
   const Status recorded = RecordGateStudy(study, {args.threads, stop}, engine_version, &current, &interrupted);
@@ -121,6 +118,7 @@ int RunGate(const GateArguments& args, const std::string& engine_version, const 
 
   const GateReport report = JudgeRecords(args, study, baseline, current, engine_version);
   out << report.ToText();
+  std::string error;
   if (!args.report.empty() && !WriteFileAtomically(args.report, report.ToJson().dump(2) + "\n", &error)) {
     err << "perch gate: " << error << "\n";
     return kExitRuntimeFailure;

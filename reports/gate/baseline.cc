@@ -113,7 +113,7 @@ const VariantRecord* GateRecord::Find(const std::string& name) const {
   return nullptr;
 }
 
-bool IdentifySampleSet(const Study& study, SampleSetIdentity* identity, std::string* error) {
+Status IdentifySampleSet(const Study& study, SampleSetIdentity* identity) {
   const bool cases_only = !study.has_monte_carlo_perturbations();
   SampleSetIdentity id;
   id.samples = cases_only ? static_cast<std::int64_t>(study.cases.size()) : study.monte_carlo.samples;
@@ -121,7 +121,10 @@ bool IdentifySampleSet(const Study& study, SampleSetIdentity* identity, std::str
   id.sampler = cases_only ? "cases" : ToString(study.monte_carlo.sampler);
   std::function<Perturbation(std::uint64_t)> draw;
   std::vector<PerturbationTarget> columns;
-  if (!MakeSampleSource(study, static_cast<std::uint64_t>(id.samples), &draw, &columns, error)) return false;
+  std::string error;
+  if (!MakeSampleSource(study, static_cast<std::uint64_t>(id.samples), &draw, &columns, &error)) {
+    return Status::BadInput(error);
+  }
   DoubleHash samples_hash;
   for (std::int64_t i = 0; i < id.samples; ++i) {
     for (double value : draw(static_cast<std::uint64_t>(i))) samples_hash.AddDouble(value);
@@ -136,7 +139,7 @@ bool IdentifySampleSet(const Study& study, SampleSetIdentity* identity, std::str
   }
   id.study_hash = ConfigHash(EmitWithoutKeys(study.resolved_yaml, kNotInSampleSet));
   *identity = id;
-  return true;
+  return Status::Ok();
 }
 
 std::string VariantOptionsHash(const Study& study, std::size_t k) {
@@ -213,13 +216,12 @@ std::string BaselineToJson(const GateRecord& record, bool per_sample_outcomes) {
   return doc.dump(2) + "\n";
 }
 
-bool ParseBaseline(const std::string& text, const std::string& file, GateRecord* record, std::string* error) {
+Status ParseBaseline(const std::string& text, const std::string& file, GateRecord* record) {
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
-    *error = file + ": not a valid baseline: not JSON (" + e.what() + ")";
-    return false;
+    return Status::BadInput(file + ": not a valid baseline: not JSON (" + e.what() + ")");
   }
   const Fields f(file);
   try {
@@ -262,36 +264,29 @@ bool ParseBaseline(const std::string& text, const std::string& file, GateRecord*
       r.variants.push_back(std::move(v));
     }
     *record = std::move(r);
-    return true;
+    return Status::Ok();
   } catch (const JsonFieldError& e) {
-    *error = e.what();
-    return false;
+    return Status::BadInput(e.what());
   } catch (const nlohmann::json::exception& e) {  // a value the readers above do not check (JSON_DIAGNOSTICS names it)
-    *error = file + ": not a valid baseline: " + e.what();
-    return false;
+    return Status::BadInput(file + ": not a valid baseline: " + e.what());
   } catch (const std::exception& e) {
-    *error = e.what();
-    return false;
+    return Status::BadInput(e.what());
   }
 }
 
-bool ReadBaselineFile(const std::string& path, GateRecord* record, std::string* error) {
+Status ReadBaselineFile(const std::string& path, GateRecord* record) {
   std::string text;
   const FileRead read = ReadFile(path, kDataFileLimitBytes, &text);
   if (read == FileRead::kCannotOpen) {
-    *error = path + ": cannot open the baseline for reading (create one with `perch gate STUDY --update-baseline " +
-             path + "`)";
-    return false;
+    return Status::BadInput(path + ": cannot open the baseline for reading (create one with `perch gate STUDY "
+                            "--update-baseline " + path + "`)");
   }
-  if (read != FileRead::kOk) {
-    *error = FileReadMessage(read, path, kDataFileLimitBytes);
-    return false;
-  }
-  return ParseBaseline(text, path, record, error);
+  if (read != FileRead::kOk) return Status::BadInput(FileReadMessage(read, path, kDataFileLimitBytes));
+  return ParseBaseline(text, path, record);
 }
 
-bool CheckSameSampleSet(const GateRecord& baseline, const SampleSetIdentity& current, const std::string& baseline_file,
-                        const std::string& study_file, std::string* error) {
+Status CheckSameSampleSet(const GateRecord& baseline, const SampleSetIdentity& current,
+                          const std::string& baseline_file, const std::string& study_file) {
   const SampleSetIdentity& b = baseline.identity;
   std::vector<std::string> differences;
   if (b.seed != current.seed) {
@@ -321,15 +316,14 @@ bool CheckSameSampleSet(const GateRecord& baseline, const SampleSetIdentity& cur
                           " in the baseline, " + current.samples_hash + " now; baseline engine " +
                           baseline.engine_version + ")");
   }
-  if (differences.empty()) return true;
+  if (differences.empty()) return Status::Ok();
   std::string message = baseline_file + ": the baseline was made for a different sample set than " + study_file + ": ";
   for (std::size_t i = 0; i < differences.size(); ++i) message += (i ? "; " : "") + differences[i];
   message += ". The gate compares controllers on the same samples (vehicle, plan, simulation, success envelope, "
              "perturbations, sampler, seed and N must match; controllers may differ). If the new sample set is "
              "intended, regenerate the baseline with `perch gate " + study_file + " --update-baseline " +
              baseline_file + "`";
-  *error = message;
-  return false;
+  return Status::BadInput(message);
 }
 
 }  // namespace perch

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/status.h"
 #include "engine/study.h"
 
 namespace perch {
@@ -64,9 +65,9 @@ struct GateRecord {
   const VariantRecord* Find(const std::string& name) const;
 };
 
-// The sample set of a study (its Monte Carlo design, or its cases). False with *error when the
-// study defines no samples.
-bool IdentifySampleSet(const Study& study, SampleSetIdentity* identity, std::string* error);
+// The sample set of a study (its Monte Carlo design, or its cases). Bad input when the study
+// defines no samples.
+Status IdentifySampleSet(const Study& study, SampleSetIdentity* identity);
 
 // ConfigHash of controller variant k's resolved entry (its options, defaults included).
 std::string VariantOptionsHash(const Study& study, std::size_t k);
@@ -75,15 +76,17 @@ std::string VariantOptionsHash(const Study& study, std::size_t k);
 // per_sample_outcomes only the counts are kept and the gate falls back to the two-proportion bound.
 std::string BaselineToJson(const GateRecord& record, bool per_sample_outcomes);
 
-// Parses a baseline. False with *error ("FILE: ...") when the text is not JSON, the checksum does
-// not match (corrupted or edited), the format is unknown, or a field is missing or inconsistent.
-bool ParseBaseline(const std::string& text, const std::string& file, GateRecord* record, std::string* error);
-bool ReadBaselineFile(const std::string& path, GateRecord* record, std::string* error);
+// Parses a baseline. Bad input ("FILE: ...") when the text is not JSON, the checksum does not
+// match (corrupted or edited), the format is unknown, or a field is missing or inconsistent.
+Status ParseBaseline(const std::string& text, const std::string& file, GateRecord* record);
+// The same for a file; one that cannot be opened or read is bad input too (the baseline is the
+// user's input, named by --baseline).
+Status ReadBaselineFile(const std::string& path, GateRecord* record);
 
-// False with *error saying what differs (seed, N, sampler, sections, or the drawn samples) when
-// the baseline was made for another sample set than `current`.
-bool CheckSameSampleSet(const GateRecord& baseline, const SampleSetIdentity& current, const std::string& baseline_file,
-                        const std::string& study_file, std::string* error);
+// Bad input saying what differs (seed, N, sampler, sections, or the drawn samples) when the
+// baseline was made for another sample set than `current`.
+Status CheckSameSampleSet(const GateRecord& baseline, const SampleSetIdentity& current,
+                          const std::string& baseline_file, const std::string& study_file);
 
 // Per-sample 0/1 outcomes as hex text: each digit holds 4 consecutive samples, the first one in
 // the digit's highest bit ("8" = only the first succeeded), 64 digits (256 samples) per line, the

@@ -255,34 +255,32 @@ nlohmann::json GateReport::ToJson() const {
   return doc;
 }
 
-bool CheckComparable(const GateSpec& spec, const GateRecord& baseline, const GateRecord& current,
-                     const std::string& baseline_file, std::string* error) {
+Status CheckComparable(const GateSpec& spec, const GateRecord& baseline, const GateRecord& current,
+                       const std::string& baseline_file) {
   std::string names;
   for (const VariantRecord& v : baseline.variants) names += (names.empty() ? "" : ", ") + v.name;
   for (const VariantRecord& v : current.variants) {
     if (baseline.Find(v.name) == nullptr) {
-      *error = baseline_file + ": the baseline has no variant " + v.name + " (it holds " + names +
-               "). Rename the variant back, or regenerate the baseline with --update-baseline to gate a new one";
-      return false;
+      return Status::BadInput(baseline_file + ": the baseline has no variant " + v.name + " (it holds " + names +
+                              "). Rename the variant back, or regenerate the baseline with --update-baseline to gate a new one");
     }
   }
   for (const VariantRecord& v : baseline.variants) {
     if (current.Find(v.name) == nullptr) {
-      *error = baseline_file + ": the baseline holds variant " + v.name +
-               ", which the study no longer has. Regenerate the baseline with --update-baseline if it was removed "
-               "on purpose";
-      return false;
+      return Status::BadInput(baseline_file + ": the baseline holds variant " + v.name +
+                              ", which the study no longer has. Regenerate the baseline with --update-baseline if it "
+                              "was removed on purpose");
     }
     for (const EnvelopeTolerance& t : spec.envelope) {
       // A variant without contacts has no quantiles at all; that is a result, not a format problem.
       if (v.contacts > 0 && Quantile(v, t.quantity, t.quantile) == nullptr) {
-        *error = baseline_file + ": the baseline holds no " + t.quantity + " " + t.quantile + " for variant " +
-                 v.name + " (gate.envelope_tolerances asks for it). Regenerate the baseline with --update-baseline";
-        return false;
+        return Status::BadInput(baseline_file + ": the baseline holds no " + t.quantity + " " + t.quantile +
+                                " for variant " + v.name +
+                                " (gate.envelope_tolerances asks for it). Regenerate the baseline with --update-baseline");
       }
     }
   }
-  return true;
+  return Status::Ok();
 }
 
 void CompareWithBaseline(const GateSpec& spec, const GateRecord& baseline, const GateRecord& current,

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/core/status.h"
 #include "engine/gate_spec.h"
 #include "reports/gate/baseline.h"
 
@@ -50,11 +51,11 @@ struct GateReport {
   nlohmann::json ToJson() const;
 };
 
-// False with *error ("FILE: ...") when the baseline cannot judge `current` under `spec`: a variant
-// of the study is missing from the baseline (or the other way round), or an envelope tolerance
-// names a quantile the baseline does not hold.
-bool CheckComparable(const GateSpec& spec, const GateRecord& baseline, const GateRecord& current,
-                     const std::string& baseline_file, std::string* error);
+// Bad input ("FILE: ...") when the baseline cannot judge `current` under `spec`: a variant of the
+// study is missing from the baseline (or the other way round), or an envelope tolerance names a
+// quantile the baseline does not hold.
+Status CheckComparable(const GateSpec& spec, const GateRecord& baseline, const GateRecord& current,
+                       const std::string& baseline_file);
 
 // Every variant of `current` against the baseline's variant of the same name. Call
 // CheckSameSampleSet and CheckComparable first.

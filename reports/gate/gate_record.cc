@@ -94,8 +94,7 @@ Status GateRecordSkeleton(const Study& study, const std::string& engine_version,
   GateRecord r;
   r.study = study.name;
   r.engine_version = engine_version;
-  std::string error;
-  if (!IdentifySampleSet(study, &r.identity, &error)) return Status::BadInput(error);
+  if (Status s = IdentifySampleSet(study, &r.identity); !s.ok()) return s;
   for (std::size_t k = 0; k < study.controllers.size(); ++k) {
     VariantRecord v;
     v.name = study.controllers[k].name;

@@ -14,6 +14,12 @@
 namespace perch {
 namespace {
 
+// A Status's message kept in *message (for the assertions' output and the message checks below) and its kind.
+StatusCode Keep(const Status& status, std::string* message) {
+  *message = status.message;
+  return status.code;
+}
+
 using ::testing::HasSubstr;
 using ::testing::Not;
 
@@ -69,7 +75,7 @@ TEST(BaselineJsonTest, RoundTripKeepsEveryValueExactly) {
   const GateRecord r = SyntheticRecord();
   GateRecord back;
   std::string error;
-  ASSERT_TRUE(ParseBaseline(BaselineToJson(r, true), "b.json", &back, &error)) << error;
+  ASSERT_EQ(Keep(ParseBaseline(BaselineToJson(r, true), "b.json", &back), &error), StatusCode::kOk) << error;
   EXPECT_EQ(back.study, r.study);
   EXPECT_EQ(back.engine_version, r.engine_version);
   EXPECT_EQ(back.identity.study_hash, r.identity.study_hash);
@@ -90,7 +96,7 @@ TEST(BaselineJsonTest, CountsOnlyDropsThePerSampleOutcomes) {
   std::string error;
   const std::string text = BaselineToJson(SyntheticRecord(), false);
   EXPECT_EQ(text.find("success_bits"), std::string::npos);
-  ASSERT_TRUE(ParseBaseline(text, "b.json", &back, &error)) << error;
+  ASSERT_EQ(Keep(ParseBaseline(text, "b.json", &back), &error), StatusCode::kOk) << error;
   EXPECT_FALSE(back.variants[0].has_per_sample_outcomes());
   EXPECT_EQ(back.variants[0].successes, 3);
 }
@@ -99,10 +105,10 @@ TEST(BaselineJsonTest, ChecksumIgnoresLayoutButCatchesAnyChangedValue) {
   const std::string text = BaselineToJson(SyntheticRecord(), true);
   GateRecord back;
   std::string error;
-  ASSERT_TRUE(ParseBaseline(nlohmann::json::parse(text).dump(7), "b.json", &back, &error)) << error;
+  ASSERT_EQ(Keep(ParseBaseline(nlohmann::json::parse(text).dump(7), "b.json", &back), &error), StatusCode::kOk) << error;
   std::string edited = text;
   edited.replace(edited.find("\"successes\": 3"), 14, "\"successes\": 4");
-  EXPECT_FALSE(ParseBaseline(edited, "b.json", &back, &error));
+  EXPECT_EQ(Keep(ParseBaseline(edited, "b.json", &back), &error), StatusCode::kBadInput);
   EXPECT_THAT(error, HasSubstr("b.json: checksum mismatch"));
   EXPECT_THAT(error, HasSubstr("corrupted or was edited by hand"));
   // Neither checksum is printed: the computed one would let anyone make the edit pass.
@@ -121,36 +127,36 @@ TEST(BaselineJsonTest, AValueOfTheWrongTypeNamesItsFieldEvenWithAValidChecksum) 
   GateRecord back;
   std::string error;
   doc["sample_set"]["seed"] = std::uint64_t{1} << 63;
-  ASSERT_TRUE(ParseBaseline(with_checksum(doc), "b.json", &back, &error)) << error;
+  ASSERT_EQ(Keep(ParseBaseline(with_checksum(doc), "b.json", &back), &error), StatusCode::kOk) << error;
   EXPECT_EQ(back.identity.seed, std::uint64_t{1} << 63);
   doc["sample_set"]["seed"] = "seven";
-  EXPECT_FALSE(ParseBaseline(with_checksum(doc), "b.json", &back, &error));
+  EXPECT_EQ(Keep(ParseBaseline(with_checksum(doc), "b.json", &back), &error), StatusCode::kBadInput);
   EXPECT_THAT(error, HasSubstr("b.json: field sample_set.seed = \"seven\". Expected an integer"));
   doc["sample_set"]["seed"] = 3;
   doc["variants"][0]["envelope"]["u_mps"]["q05"] = "fast";
-  EXPECT_FALSE(ParseBaseline(with_checksum(doc), "b.json", &back, &error));
+  EXPECT_EQ(Keep(ParseBaseline(with_checksum(doc), "b.json", &back), &error), StatusCode::kBadInput);
   EXPECT_THAT(error, HasSubstr("field variants[0].envelope.u_mps.q05 = \"fast\". Expected a number"));
 }
 
 TEST(BaselineJsonTest, RejectsNonJsonOtherFormatsAndInconsistentRecords) {
   GateRecord back;
   std::string error;
-  EXPECT_FALSE(ParseBaseline("{\"format\": \"perch-gate-baseline\", ", "b.json", &back, &error));
+  EXPECT_EQ(Keep(ParseBaseline("{\"format\": \"perch-gate-baseline\", ", "b.json", &back), &error), StatusCode::kBadInput);
   EXPECT_THAT(error, HasSubstr("b.json: not a valid baseline: not JSON"));
-  EXPECT_FALSE(ParseBaseline("{\"format\": \"something\"}", "b.json", &back, &error));
+  EXPECT_EQ(Keep(ParseBaseline("{\"format\": \"something\"}", "b.json", &back), &error), StatusCode::kBadInput);
   EXPECT_THAT(error, HasSubstr("not a perch gate baseline"));
-  EXPECT_FALSE(ParseBaseline("{\"format\": \"perch-gate-baseline\", \"format_version\": 99}", "b.json", &back, &error));
+  EXPECT_EQ(Keep(ParseBaseline("{\"format\": \"perch-gate-baseline\", \"format_version\": 99}", "b.json", &back), &error), StatusCode::kBadInput);
   EXPECT_THAT(error, HasSubstr("format_version = 99. This perch reads version 1"));
   GateRecord inconsistent = SyntheticRecord();
   inconsistent.variants[0].successes = 2;  // the bits hold 3
-  EXPECT_FALSE(ParseBaseline(BaselineToJson(inconsistent, true), "b.json", &back, &error));
+  EXPECT_EQ(Keep(ParseBaseline(BaselineToJson(inconsistent, true), "b.json", &back), &error), StatusCode::kBadInput);
   EXPECT_THAT(error, HasSubstr("success_bits holds 3 successes but successes = 2"));
 }
 
 TEST(BaselineFileTest, MissingFileSaysHowToCreateOne) {
   GateRecord back;
   std::string error;
-  EXPECT_FALSE(ReadBaselineFile("/nonexistent/b.json", &back, &error));
+  EXPECT_EQ(Keep(ReadBaselineFile("/nonexistent/b.json", &back), &error), StatusCode::kBadInput);
   EXPECT_THAT(error, HasSubstr("/nonexistent/b.json: cannot open the baseline for reading"));
   EXPECT_THAT(error, HasSubstr("--update-baseline"));
 }
@@ -185,7 +191,7 @@ SampleSetIdentity Identify(const std::string& name = "a", const std::string& kp 
   std::string error;
   EXPECT_TRUE(LoadStudyFromText(text, "s.yaml", &study, &error)) << error;
   SampleSetIdentity id;
-  EXPECT_TRUE(IdentifySampleSet(study, &id, &error)) << error;
+  EXPECT_EQ(Keep(IdentifySampleSet(study, &id), &error), StatusCode::kOk) << error;
   return id;
 }
 
@@ -205,7 +211,7 @@ std::string MismatchMessage(const SampleSetIdentity& baseline_id, const SampleSe
   baseline.identity = baseline_id;
   baseline.engine_version = "test";
   std::string error;
-  EXPECT_FALSE(CheckSameSampleSet(baseline, current, "b.json", "s.yaml", &error));
+  EXPECT_EQ(Keep(CheckSameSampleSet(baseline, current, "b.json", "s.yaml"), &error), StatusCode::kBadInput);
   return error;
 }
 
@@ -214,7 +220,7 @@ TEST(SampleSetIdentityTest, SeedNPerturbationsAndEnvelopeAreEachAMismatchThatSay
   std::string error;
   GateRecord same;
   same.identity = a;
-  EXPECT_TRUE(CheckSameSampleSet(same, a, "b.json", "s.yaml", &error)) << error;
+  EXPECT_EQ(Keep(CheckSameSampleSet(same, a, "b.json", "s.yaml"), &error), StatusCode::kOk) << error;
 
   std::string seed = MismatchMessage(a, Identify("a", "5.875", "1.2", "", "seed: 3", "seed: 4"));
   EXPECT_THAT(seed, HasSubstr("b.json: the baseline was made for a different sample set than s.yaml"));

@@ -28,6 +28,12 @@
 namespace perch {
 namespace {
 
+// A Status's message kept in *message (for the assertions' output and the message checks below) and its kind.
+StatusCode Keep(const Status& status, std::string* message) {
+  *message = status.message;
+  return status.code;
+}
+
 using ::testing::HasSubstr;
 
 std::string ShippedGateStudy() {
@@ -138,7 +144,7 @@ TEST(GateRecordTest, InvalidSamplesAreCountedApartAndTheGateComparesThemSeparate
   EXPECT_EQ(v.solver_failures, 0);  // an invalid plant is not a solver failure
   // The record survives the baseline file.
   GateRecord parsed;
-  ASSERT_TRUE(ParseBaseline(BaselineToJson(record, true), "b.json", &parsed, &error)) << error;
+  ASSERT_EQ(Keep(ParseBaseline(BaselineToJson(record, true), "b.json", &parsed), &error), StatusCode::kOk) << error;
   GateReport report;
   CompareWithBaseline(study.gate, parsed, record, &report);
   EXPECT_TRUE(report.passed()) << report.ToText();
@@ -163,7 +169,7 @@ TEST(GateRecordTest, InvalidSamplesAreCountedApartAndTheGateComparesThemSeparate
     r.outcomes["cannot_hover"] += 1;
   }
   GateRecord changed;
-  ASSERT_TRUE(ParseBaseline(BaselineToJson(edited, true), "b.json", &changed, &error)) << error;
+  ASSERT_EQ(Keep(ParseBaseline(BaselineToJson(edited, true), "b.json", &changed), &error), StatusCode::kOk) << error;
   GateReport second;
   CompareWithBaseline(study.gate, changed, record, &second);
   EXPECT_FALSE(second.passed());

@@ -12,6 +12,12 @@
 namespace perch {
 namespace {
 
+// A Status's message kept in *message (for the assertions' output and the message checks below) and its kind.
+StatusCode Keep(const Status& status, std::string* message) {
+  *message = status.message;
+  return status.code;
+}
+
 using ::testing::HasSubstr;
 using ::testing::Not;
 
@@ -231,21 +237,21 @@ TEST(GateDecisionTest, BaselineMustHoldTheStudysVariantsAndQuantiles) {
   current.variants.push_back(Variant(10, 3));
   GateSpec spec;
   std::string error;
-  EXPECT_TRUE(CheckComparable(spec, baseline, current, "b.json", &error)) << error;
+  EXPECT_EQ(Keep(CheckComparable(spec, baseline, current, "b.json"), &error), StatusCode::kOk) << error;
   current.variants[0].name = "W";
-  EXPECT_FALSE(CheckComparable(spec, baseline, current, "b.json", &error));
+  EXPECT_EQ(Keep(CheckComparable(spec, baseline, current, "b.json"), &error), StatusCode::kBadInput);
   EXPECT_THAT(error, HasSubstr("b.json: the baseline has no variant W (it holds V)"));
   current.variants.push_back(Variant(10, 3));  // W and V
-  EXPECT_FALSE(CheckComparable(spec, baseline, current, "b.json", &error));
+  EXPECT_EQ(Keep(CheckComparable(spec, baseline, current, "b.json"), &error), StatusCode::kBadInput);
   baseline.variants.push_back(Variant(10, 3));
   baseline.variants[1].name = "Gone";
   current.variants[0].name = "V";
   current.variants.pop_back();
-  EXPECT_FALSE(CheckComparable(spec, baseline, current, "b.json", &error));
+  EXPECT_EQ(Keep(CheckComparable(spec, baseline, current, "b.json"), &error), StatusCode::kBadInput);
   EXPECT_THAT(error, HasSubstr("holds variant Gone, which the study no longer has"));
   baseline.variants.pop_back();
   spec.envelope.push_back({"w_mps", "q50", 0.5, 0.1});
-  EXPECT_FALSE(CheckComparable(spec, baseline, current, "b.json", &error));
+  EXPECT_EQ(Keep(CheckComparable(spec, baseline, current, "b.json"), &error), StatusCode::kBadInput);
   EXPECT_THAT(error, HasSubstr("the baseline holds no w_mps q50 for variant V"));
 }
 
