@@ -67,11 +67,10 @@ bool TuneAll(const Study& study, const std::vector<std::size_t>& indices, const 
   StopOnSignals signals;  // SIGINT and SIGTERM: keep the best point so far, complete: false
   for (const std::size_t index : indices) {
     TuneResult result;
-    std::string error;
     progress.SetUnit("evaluations");
     progress.Start("tune " + study.controllers[index].name, static_cast<std::uint64_t>(study.tune.max_evaluations));
-    if (!TuneController(study, index, options, &result, &error)) {
-      std::cerr << "perch: invalid study: " << error << "\n";
+    if (Status s = TuneController(study, index, options, &result); !s.ok()) {
+      std::cerr << "perch: invalid study: " << s.message << "\n";
       return false;
     }
     progress.Finish(result.evaluations.size());
@@ -88,12 +87,12 @@ bool TuneAll(const Study& study, const std::vector<std::size_t>& indices, const 
     progress.SetUnit("samples");
     progress.Start("held-out " + study.controllers[index].name,
                    2 * static_cast<std::uint64_t>(study.tune.validation_samples));
-    if (!ValidateTuned(study, options, &results->back(), &error)) {
+    if (Status s = ValidateTuned(study, options, &results->back()); !s.ok()) {
       if (options.stop->load()) {
         *interrupted = true;
         return true;
       }
-      std::cerr << "perch: " << error << "\n";
+      std::cerr << "perch: " << s.message << "\n";
       return false;
     }
     progress.Finish(2 * static_cast<std::uint64_t>(study.tune.validation_samples));
@@ -104,11 +103,7 @@ bool TuneAll(const Study& study, const std::vector<std::size_t>& indices, const 
 int WriteTuneOutputs(const Study& study, const std::vector<TuneResult>& results, const TuneArguments& args,
                      OutputFolder& folder) {
   Study tuned;
-  std::string error;
-  if (!MakeTunedStudy(study, results, &tuned, &error)) {
-    std::cerr << "perch: internal error: the tuned study does not load: " << error << "\n";
-    return kExitRuntimeFailure;
-  }
+  if (Status s = MakeTunedStudy(study, results, &tuned); !s.ok()) return ReportStatus(s);  // internal: exit 3
   const std::string header = "# " + study.name + " with the values perch tune found (tune.json) for:";
   std::string names;
   for (const TuneResult& r : results) names += " " + r.controller;
@@ -128,9 +123,8 @@ int RunTuneCommand(const TuneArguments& args) {
   if (indices.empty()) return kExitBadInput;
   for (const std::size_t index : indices) {  // bad parameters are bad input, before any folder is touched
     std::vector<TunedParameter> parameters;
-    std::string error;
-    if (!ResolveTuneParameters(study, index, &parameters, &error)) {
-      std::cerr << "perch: invalid study: " << error << "\n";
+    if (Status s = ResolveTuneParameters(study, index, &parameters); !s.ok()) {
+      std::cerr << "perch: invalid study: " << s.message << "\n";
       return kExitBadInput;
     }
   }

@@ -37,13 +37,17 @@ Pipeline PipelineOf(TuneAlgorithm algorithm) {
 
 // The study's monte_carlo design with another seed and sample count: the draws `perch mc --seed S
 // --samples N` makes. The copy must outlive the source it gives.
-bool SamplesOf(const Study& study, std::uint64_t seed, std::int64_t samples, Study* copy, SampleSource* draw,
-               std::string* error) {
+// Bad input when the study has nothing to sample.
+Status SamplesOf(const Study& study, std::uint64_t seed, std::int64_t samples, Study* copy, SampleSource* draw) {
   *copy = study;
   copy->monte_carlo.seed = seed;
   copy->monte_carlo.samples = samples;
   std::vector<PerturbationTarget> columns;
-  return MakeSampleSource(*copy, static_cast<std::uint64_t>(samples), draw, &columns, error);
+  std::string error;
+  if (!MakeSampleSource(*copy, static_cast<std::uint64_t>(samples), draw, &columns, &error)) {
+    return Status::BadInput(error);
+  }
+  return Status::Ok();
 }
 
 // Collects each sample's success and surrogate term by sample index; sums run in index order.
@@ -119,7 +123,7 @@ class Tuning {
       : study_(study), options_(options), result_(result), samples_(samples),
         scales_(MarginScales(study.success, study.tune.margin_scale)) {}
 
-  bool Prepare(std::string* error) { return SamplesOf(study_, study_.tune.seed, samples_, &training_, &draw_, error); }
+  Status Prepare() { return SamplesOf(study_, study_.tune.seed, samples_, &training_, &draw_); }
 
   // The surrogate at unit point u (recorded as an evaluation); throws nlopt::forced_stop when stopped.
   double Evaluate(const std::vector<double>& u, const std::string& stage) {
@@ -244,14 +248,15 @@ double TuneResult::TrainingRate(std::size_t evaluation) const {
   return static_cast<double>(evaluations[evaluation].successes) / static_cast<double>(std::max<std::int64_t>(1, training_valid));
 }
 
-bool ResolveTuneParameters(const Study& study, std::size_t controller_index, std::vector<TunedParameter>* parameters,
-                           std::string* error) {
+Status ResolveTuneParameters(const Study& study, std::size_t controller_index,
+                             std::vector<TunedParameter>* parameters) {
   const ControllerSpec& spec = study.controllers[controller_index];
   const std::string where = study.source + ": ";
   if (!study.has_monte_carlo_perturbations()) {
-    *error = where + "the study has no monte_carlo.perturbations. Expected perturbations to draw the training and "
-                     "validation samples from";
-    return false;
+    return Status::BadInput(
+        where +
+        "the study has no monte_carlo.perturbations. Expected perturbations to draw the training and "
+        "validation samples from");
   }
   const auto options = ControllerNumericOptions(study, controller_index);
   std::vector<TuneParameter> wanted = study.tune.parameters;
@@ -259,9 +264,8 @@ bool ResolveTuneParameters(const Study& study, std::size_t controller_index, std
     for (const std::string& key : DefaultTuneKeys(spec.type)) wanted.push_back({key, 0.0, 0.0, TuneScale::kLog});
   }
   if (wanted.empty()) {
-    *error = where + "tune.parameters is empty and controller " + spec.name + " (type " + spec.type +
-             ") has no default parameters. Expected tune.parameters naming its numeric options";
-    return false;
+    return Status::BadInput(where + "tune.parameters is empty and controller " + spec.name + " (type " + spec.type +
+                            ") has no default parameters. Expected tune.parameters naming its numeric options");
   }
   parameters->clear();
   for (const TuneParameter& w : wanted) {
@@ -269,18 +273,17 @@ bool ResolveTuneParameters(const Study& study, std::size_t controller_index, std
     if (found == options.end()) {
       std::string known;
       for (const auto& o : options) known += (known.empty() ? "" : ", ") + o.first;
-      *error = where + ParameterPath(w.key) + ": controller " + spec.name + " (type " + spec.type +
-               ") has no numeric option " + w.key + ". Expected one of: " + known;
-      return false;
+      return Status::BadInput(where + ParameterPath(w.key) + ": controller " + spec.name + " (type " + spec.type +
+                              ") has no numeric option " + w.key + ". Expected one of: " + known);
     }
     TunedParameter p{w.key, found->second, w.min, w.max, w.scale};
     if (p.min == 0.0) p.min = study.tune.relative_min * p.initial;
     if (p.max == 0.0) p.max = study.tune.relative_max * p.initial;
     if (!(p.max > p.min) || (p.scale == TuneScale::kLog && !(p.min > 0.0))) {
-      *error = where + ParameterPath(w.key) + ": bounds [" + FormatDouble(p.min) + ", " + FormatDouble(p.max) +
-               "] (the variant's value is " + FormatDouble(p.initial) + "). Violated constraint: min < max" +
-               (p.scale == TuneScale::kLog ? ", min > 0 (scale log)" : "");
-      return false;
+      return Status::BadInput(where + ParameterPath(w.key) + ": bounds [" + FormatDouble(p.min) + ", " +
+                              FormatDouble(p.max) + "] (the variant's value is " + FormatDouble(p.initial) +
+                              "). Violated constraint: min < max" +
+                              (p.scale == TuneScale::kLog ? ", min > 0 (scale log)" : ""));
     }
     parameters->push_back(p);
   }
@@ -291,35 +294,34 @@ bool ResolveTuneParameters(const Study& study, std::size_t controller_index, std
     Study single;
     std::string why;
     if (!SingleVariant(study, spec.name, *parameters, corner, &single, &why)) {
-      *error = where + "tune.parameters: controller " + spec.name + " cannot be built at the " +
-               (upper ? "upper" : "lower") + " bounds: " + why;
-      return false;
+      return Status::BadInput(where + "tune.parameters: controller " + spec.name + " cannot be built at the " +
+                              (upper ? "upper" : "lower") + " bounds: " + why);
     }
   }
-  return true;
+  return Status::Ok();
 }
 
-bool TuneController(const Study& study, std::size_t controller_index, const TunerOptions& options, TuneResult* result,
-                    std::string* error) {
+Status TuneController(const Study& study, std::size_t controller_index, const TunerOptions& options,
+                      TuneResult* result) {
   const auto started = std::chrono::steady_clock::now();
   *result = TuneResult{};
   result->controller = study.controllers[controller_index].name;
   result->type = study.controllers[controller_index].type;
   result->training_samples = study.tune.training_samples;
-  if (!ResolveTuneParameters(study, controller_index, &result->parameters, error)) return false;
+  if (Status s = ResolveTuneParameters(study, controller_index, &result->parameters); !s.ok()) return s;
   Tuning tuning(study, options, result, static_cast<std::uint64_t>(study.tune.training_samples));
-  if (!tuning.Prepare(error)) return false;
+  if (Status s = tuning.Prepare(); !s.ok()) return s;
   tuning.Run();
   if (result->evaluations.empty()) result->complete = false;
   result->wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  return true;
+  return Status::Ok();
 }
 
-bool ValidateTuned(const Study& study, const TunerOptions& options, TuneResult* result, std::string* error) {
+Status ValidateTuned(const Study& study, const TunerOptions& options, TuneResult* result) {
   const TuneSpec& tune = study.tune;
   Study design;
   SampleSource draw;
-  if (!SamplesOf(study, tune.validation_seed, tune.validation_samples, &design, &draw, error)) return false;
+  if (Status s = SamplesOf(study, tune.validation_seed, tune.validation_samples, &design, &draw); !s.ok()) return s;
   const auto n = static_cast<std::uint64_t>(tune.validation_samples);
   std::vector<double> initial;
   for (const TunedParameter& p : result->parameters) initial.push_back(p.initial);
@@ -328,14 +330,17 @@ bool ValidateTuned(const Study& study, const TunerOptions& options, TuneResult* 
   std::vector<char> valid;
   for (int arm = 0; arm < 2; ++arm) {
     Study single;
-    if (!SingleVariant(study, result->controller, result->parameters, *values[arm], &single, error)) return false;
+    // The bounds were checked to build (ResolveTuneParameters): a value inside them that does not is the study's.
+    if (std::string error;
+        !SingleVariant(study, result->controller, result->parameters, *values[arm], &single, &error)) {
+      return Status::BadInput(error);
+    }
     TermSink sink(n, MarginScales(study.success, tune.margin_scale), tune, [&](std::uint64_t done) {
       if (options.on_validation) options.on_validation(arm * n + done, 2 * n);
     });
     int threads = 0;
     if (!RunSamples(single, draw, n, options, &sink, &threads)) {
-      *error = "interrupted during the held-out runs";
-      return false;
+      return Status::Stopped("interrupted during the held-out runs");
     }
     success[arm] = std::move(sink.success_);
     valid = std::move(sink.valid_);
@@ -354,10 +359,10 @@ bool ValidateTuned(const Study& study, const TunerOptions& options, TuneResult* 
   }
   check.mcnemar = McNemarExact(only_tuned, only_untuned);
   result->validated = true;
-  return true;
+  return Status::Ok();
 }
 
-bool MakeTunedStudy(const Study& study, const std::vector<TuneResult>& results, Study* tuned, std::string* error) {
+Status MakeTunedStudy(const Study& study, const std::vector<TuneResult>& results, Study* tuned) {
   StudyDerivation derivation;
   for (const TuneResult& r : results) {
     for (std::size_t i = 0; i < r.parameters.size(); ++i) {
@@ -369,7 +374,12 @@ bool MakeTunedStudy(const Study& study, const std::vector<TuneResult>& results, 
   // its tune section, so that the settings the values came from travel with them.
   derivation.name = study.name.size() + 6 <= 100 ? study.name + "_tuned" : study.name;
   derivation.record_tune = true;
-  return LoadDerivedStudy(study, derivation, tuned, error);
+  // The values are inside bounds the study was checked to build at: a tuned study that does not
+  // load is a defect.
+  if (std::string error; !LoadDerivedStudy(study, derivation, tuned, &error)) {
+    return Status::Internal("the tuned study does not load: " + error);
+  }
+  return Status::Ok();
 }
 
 namespace {

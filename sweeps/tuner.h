@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/statistics.h"
+#include "engine/core/status.h"
 #include "engine/study.h"
 
 namespace perch {
@@ -80,26 +81,26 @@ struct TunerOptions {
 };
 
 // The tuned options of controller `controller_index`: the study's tune.parameters, or the type's
-// defaults, with bounds resolved against the variant's values. False with *error (Ceres style,
-// naming tune.parameters.KEY) when an option is not a numeric option of the entry, a bound is bad,
-// or the study has no perturbations to train on.
-bool ResolveTuneParameters(const Study& study, std::size_t controller_index, std::vector<TunedParameter>* parameters,
-                           std::string* error);
+// defaults, with bounds resolved against the variant's values. Bad input (Ceres style, naming
+// tune.parameters.KEY) when an option is not a numeric option of the entry, a bound is bad, or the
+// study has no perturbations to train on.
+Status ResolveTuneParameters(const Study& study, std::size_t controller_index,
+                             std::vector<TunedParameter>* parameters);
 
 // Tunes controller `controller_index` of `study`; *result holds every evaluation and the best one,
-// also when interrupted (complete false). False with *error for bad parameters.
-bool TuneController(const Study& study, std::size_t controller_index, const TunerOptions& options, TuneResult* result,
-                    std::string* error);
+// also when interrupted (complete false). Bad input for bad parameters.
+Status TuneController(const Study& study, std::size_t controller_index, const TunerOptions& options,
+                      TuneResult* result);
 
 // Runs the tuned and untuned variant on tune.validation_samples drawn with tune.validation_seed (the
 // samples `perch mc --seed V --samples N` of the tuned study runs) and fills result->validation.
-// False when interrupted (options.stop) or on error.
-bool ValidateTuned(const Study& study, const TunerOptions& options, TuneResult* result, std::string* error);
+// Stopped when interrupted (options.stop); bad input when the study cannot be sampled or built.
+Status ValidateTuned(const Study& study, const TunerOptions& options, TuneResult* result);
 
 // The study with each result's best values written into its controller entry: every controller
 // kept, named <name>_tuned, with its tune section, loaded as any study is (its resolved_yaml is
-// tuned.yaml).
-bool MakeTunedStudy(const Study& study, const std::vector<TuneResult>& results, Study* tuned, std::string* error);
+// tuned.yaml). Internal when it does not load (the values lie inside bounds checked to build).
+Status MakeTunedStudy(const Study& study, const std::vector<TuneResult>& results, Study* tuned);
 
 // tune.json: the settings, and per controller every evaluation, the stages, the best point and the
 // held-out check.

@@ -55,8 +55,8 @@ TuneResult TuneOrFail(const Study& study, std::size_t controller, int threads) {
   TunerOptions options;
   options.threads = threads;
   TuneResult result;
-  std::string error;
-  EXPECT_TRUE(TuneController(study, controller, options, &result, &error)) << error;
+  Status status;
+  EXPECT_TRUE((status = TuneController(study, controller, options, &result)).ok()) << status.message;
   return result;
 }
 
@@ -117,11 +117,11 @@ TEST(TunerTest, HeldOutRatesAreThoseOfAPlainMonteCarloWithTheValidationSeed) {
   const Study study = Load("  training_samples: 48\n  validation_samples: 150\n  max_evaluations: 8\n"
                            "  seed: 3\n  validation_seed: 11\n");
   TuneResult result = TuneOrFail(study, 0, 0);
-  std::string error;
-  ASSERT_TRUE(ValidateTuned(study, TunerOptions{}, &result, &error)) << error;
+  Status status;
+  ASSERT_TRUE((status = ValidateTuned(study, TunerOptions{}, &result)).ok()) << status.message;
   EXPECT_EQ(result.validation.seed, 11u);
   Study tuned;
-  ASSERT_TRUE(MakeTunedStudy(study, {result}, &tuned, &error)) << error;
+  ASSERT_TRUE((status = MakeTunedStudy(study, {result}, &tuned)).ok()) << status.message;
   auto plain_successes = [](const Study& s, std::uint64_t seed, std::int64_t samples) {
     Study copy = s;
     copy.monte_carlo.seed = seed;
@@ -146,8 +146,8 @@ TEST(TunerTest, HeldOutRatesAreThoseOfAPlainMonteCarloWithTheValidationSeed) {
 TEST(TunerTest, TunesTvlqrsBrysonTolerancesByDefault) {
   const Study study = Load("  max_evaluations: 2\n");
   std::vector<TunedParameter> parameters;
-  std::string error;
-  ASSERT_TRUE(ResolveTuneParameters(study, 1, &parameters, &error)) << error;
+  Status status;
+  ASSERT_TRUE((status = ResolveTuneParameters(study, 1, &parameters)).ok()) << status.message;
   ASSERT_EQ(parameters.size(), 7u);
   EXPECT_EQ(parameters[0].key, "x_error_m");
   EXPECT_EQ(parameters[6].key, "thrust_deviation_N");
@@ -158,18 +158,18 @@ TEST(TunerTest, TunesTvlqrsBrysonTolerancesByDefault) {
 TEST(TunerTest, RefusesAnOptionTheControllerDoesNotHave) {
   const Study study = Load("  parameters: {x_error_m: {}}\n");
   std::vector<TunedParameter> parameters;
-  std::string error;
-  EXPECT_FALSE(ResolveTuneParameters(study, 0, &parameters, &error));
-  EXPECT_THAT(error, HasSubstr("tune.parameters.x_error_m: controller GTC (type gtc) has no numeric option x_error_m. "
-                               "Expected one of: position_gain_Npm"));
+  const Status status = ResolveTuneParameters(study, 0, &parameters);
+  EXPECT_EQ(status.code, StatusCode::kBadInput);
+  EXPECT_THAT(status.message, HasSubstr("tune.parameters.x_error_m: controller GTC (type gtc) has no numeric option "
+                                        "x_error_m. Expected one of: position_gain_Npm"));
 }
 
 TEST(TunerTest, RefusesAnIntegerOptionItCannotSetToAFraction) {
   const Study study = Load("  parameters: {gain_intervals: {min: 50.5, max: 400.5}}\n");
   std::vector<TunedParameter> parameters;
-  std::string error;
-  EXPECT_FALSE(ResolveTuneParameters(study, 1, &parameters, &error));
-  EXPECT_THAT(error, HasSubstr("controller LQR cannot be built at the lower bounds"));
+  const Status status = ResolveTuneParameters(study, 1, &parameters);
+  EXPECT_EQ(status.code, StatusCode::kBadInput);
+  EXPECT_THAT(status.message, HasSubstr("controller LQR cannot be built at the lower bounds"));
 }
 
 TEST(TunerTest, KeepsTheBestPointWhenStoppedAndSaysItIsIncomplete) {
@@ -181,8 +181,8 @@ TEST(TunerTest, KeepsTheBestPointWhenStoppedAndSaysItIsIncomplete) {
     if (r.evaluations.size() == 5) stop = true;
   };
   TuneResult result;
-  std::string error;
-  ASSERT_TRUE(TuneController(study, 0, options, &result, &error)) << error;
+  Status status;
+  ASSERT_TRUE((status = TuneController(study, 0, options, &result)).ok()) << status.message;
   EXPECT_FALSE(result.complete);
   EXPECT_EQ(result.evaluations.size(), 5u);
   for (const TuneEvaluation& e : result.evaluations) {
