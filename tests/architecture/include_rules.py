@@ -14,9 +14,15 @@ on every #include and CMakeLists.txt of the production tree:
    zstd only in reports/files/zstd_frames.cc; pybind11 and Python's C API only in python/perch_module.cc;
    NLopt only in the tuner (sweeps/tuner.cc).
    No other header reaches one of them through its includes.
+5. No library header (anything outside cli/ and python/) declares a function taking
+   `std::string* error`: a library reports failure as a Status (engine/core/status.h), whose kind
+   says whose fault it was. The headers not yet converted are listed in STRING_ERROR_TO_CONVERT;
+   the list may only shrink (a listed header that no longer needs its entry, or no longer exists,
+   fails too).
 
 Usage: include_rules.py ROOT        check the tree at ROOT (exit 1 listing every violation)
-       include_rules.py --self-test ROOT   also check that a planted engine -> reports include fails
+       include_rules.py --self-test ROOT   also check that a planted engine -> reports include and a
+                                           planted `std::string* error` declaration fail
 """
 import os
 import re
@@ -56,6 +62,37 @@ RESTRICTED = {
     "yaml-cpp": (re.compile(r"^yaml-cpp/"),
                  {"engine/core/config_reader.cc", "engine/study_reader.cc"}),
 }
+
+# Rule 5: the library headers that still declare a function taking `std::string* error`, to be
+# converted to Status (issue 24 §3). Only ever remove entries: a new header may not join.
+STRING_ERROR_TO_CONVERT = {
+    "engine/core/flight_computer.h",
+    "engine/core/ode_integration.h",
+    "engine/core/plan.h",
+    "engine/core/statistics.h",
+    "engine/core/vehicle.h",
+    "engine/core/wind.h",
+    "engine/mc_summary.h",
+    "engine/monte_carlo.h",
+    "engine/rare_event.h",
+    "engine/sampling/distribution.h",
+    "engine/sampling/plant_validity.h",
+    "engine/sensitivity.h",
+    "engine/simulator.h",
+    "engine/study_reader.h",
+    "engine/success.h",
+    "reports/files/contact_spill.h",
+    "reports/files/output_files.h",
+    "reports/files/output_folder.h",
+    "reports/files/records_checkpoint.h",
+    "reports/files/records_csv.h",
+    "reports/files/run_folder.h",
+    "reports/files/shard_info.h",
+    "reports/files/zstd_frames.h",
+    "sweeps/ablation.h",
+    "sweeps/sweep.h",
+}
+STRING_ERROR = re.compile(r"std::string\s*\*\s*error\b")
 
 PRINTING = re.compile(r"std::(cout|cerr|clog)\b|\b(std::)?(printf|fprintf|puts|fputs|perror)\s*\(|\bstd(out|err)\b")
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]', re.M)
@@ -122,6 +159,22 @@ def check(root):
             for line_number, line in enumerate(code.split("\n"), 1):
                 if PRINTING.search(line):
                     errors.append(f"rule 2: {path}:{line_number}: prints ({line.strip()}); only cli/ prints")
+    # Rule 5: no `std::string* error` in a library header but those still to convert.
+    for path in sources:
+        if not path.endswith(".h") or folder_of(path)[0] in ("cli", "python"):
+            continue
+        with open(os.path.join(root, path), encoding="utf-8") as f:
+            code = strip_comments(f.read())
+        lines = [n for n, line in enumerate(code.split("\n"), 1) if STRING_ERROR.search(line)]
+        if lines and path not in STRING_ERROR_TO_CONVERT:
+            errors.append(f"rule 5: {path}:{lines[0]}: a function takes std::string* error; return a Status "
+                          "(engine/core/status.h) instead")
+        elif not lines and path in STRING_ERROR_TO_CONVERT:
+            errors.append(f"rule 5: {path} takes no std::string* error any more: remove it from "
+                          "STRING_ERROR_TO_CONVERT")
+    for path in sorted(STRING_ERROR_TO_CONVERT - set(sources)):
+        errors.append(f"rule 5: {path} is in STRING_ERROR_TO_CONVERT but does not exist: remove it (a header "
+                      "it moved to may not take std::string* error either)")
     # Rule 4, through headers: a header may not reach a restricted library by its includes.
     direct = {p: {n for k, n in includes(root, p) if k == "<"} for p in sources}
     for header in (p for p in sources if p.endswith(".h")):
@@ -173,7 +226,8 @@ def check(root):
 
 
 def self_test(root):
-    """A copy of the tree with one engine -> reports include planted must fail rule 1."""
+    """A copy of the tree with one engine -> reports include planted must fail rule 1, and one with a
+    `std::string* error` declaration planted in a converted header must fail rule 5."""
     work = tempfile.mkdtemp(prefix="perch_include_rules.")
     try:
         for top in ("engine", "controllers", "sweeps", "reports", "cli", "python"):
@@ -189,6 +243,17 @@ def self_test(root):
             print("FAIL: a planted engine -> reports include was not caught; got:", *errors, sep="\n  ")
             return False
         print("self-test: a planted engine -> reports include is caught")
+        planted = os.path.join(work, "reports", "forms", "summary_report.h")
+        with open(planted, encoding="utf-8") as f:
+            text = f.read()
+        with open(planted, "w", encoding="utf-8") as f:
+            f.write(text.replace("}  // namespace perch", "bool Planted(int value, std::string* error);\n}  // namespace perch"))
+        errors = check(work)
+        wanted = "rule 5: reports/forms/summary_report.h:"
+        if not any(e.startswith(wanted) and "std::string* error" in e for e in errors):
+            print("FAIL: a planted std::string* error declaration was not caught; got:", *errors, sep="\n  ")
+            return False
+        print("self-test: a planted std::string* error declaration is caught")
         return True
     finally:
         shutil.rmtree(work)
