@@ -33,9 +33,10 @@ Status ReadShard(const std::string& dir, Shard* shard) {
                             " a finished `perch mc --shard K/N` folder?");
   }
   const nlohmann::json json = nlohmann::json::parse(text, nullptr, false);
-  if (json.is_discarded() || !json.is_object() || !FromJson(json, &shard->info, &error)) {
-    return Status::BadInput(dir + "/shard.json: " + (error.empty() ? "not a perch shard description" : error));
+  if (json.is_discarded() || !json.is_object()) {
+    return Status::BadInput(dir + "/shard.json: not a perch shard description");
   }
+  if (Status s = FromJson(json, &shard->info); !s.ok()) return s.Prefixed(dir + "/shard.json");
   if (!shard->info.complete) {
     return Status::BadInput(dir + ": shard " + std::to_string(shard->info.shard) +
                             " is not complete; rerun it with --resume, then merge");

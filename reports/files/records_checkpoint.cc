@@ -136,8 +136,8 @@ bool HeaderMatches(std::FILE* records, const std::string& preamble, bool compres
   std::string bytes(std::min<std::uint64_t>(size, CompressFrame(preamble).size() + 64), '\0');
   bytes.resize(std::fread(bytes.data(), 1, bytes.size(), records));
   const std::size_t frame = FirstFrameSize(bytes);
-  std::string text, why;
-  if (frame == 0 || !DecompressFrames(std::string_view(bytes).substr(0, frame), &text, &why) || text != preamble) {
+  std::string text;
+  if (frame == 0 || !DecompressFrames(std::string_view(bytes).substr(0, frame), &text).ok() || text != preamble) {
     return false;
   }
   *end = frame;
@@ -178,7 +178,7 @@ ScanStatus ScanChunks(const std::string& dir, const std::string& preamble, std::
   }
   scan->good_manifest = std::string(kChunksComment) + "run " + scan->identity + "\n";
   scan->next_sample = first_sample;
-  std::string chunk, rows, why;
+  std::string chunk, rows;
   for (std::size_t i = 2; i < lines.size(); ++i) {
     std::uint64_t first = 0, samples = 0, end = 0, hash = 0;
     char tail = 0;
@@ -192,7 +192,7 @@ ScanStatus ScanChunks(const std::string& dir, const std::string& preamble, std::
     chunk.resize(end - scan->good_end);
     rows.clear();
     if (std::fread(chunk.data(), 1, chunk.size(), records) != chunk.size() || Fnv1a64(chunk) != hash ||
-        (compressed && !DecompressFrames(chunk, &rows, &why)) || !visit(first, samples, compressed ? rows : chunk)) {
+        (compressed && !DecompressFrames(chunk, &rows).ok()) || !visit(first, samples, compressed ? rows : chunk)) {
       scan->all_intact = false;
       break;
     }

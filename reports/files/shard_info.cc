@@ -27,7 +27,7 @@ nlohmann::json ToJson(const ShardInfo& shard) {
           {"samples_requested", shard.provenance.samples_requested}};
 }
 
-bool FromJson(const nlohmann::json& json, ShardInfo* shard, std::string* error) {
+Status FromJson(const nlohmann::json& json, ShardInfo* shard) {
   const JsonFields f("");  // the caller names the file
   try {
     if (!json.is_object()) f.Fail("not a perch shard description (expected a JSON object)");
@@ -60,10 +60,9 @@ bool FromJson(const nlohmann::json& json, ShardInfo* shard, std::string* error) 
     s.provenance.samples_requested = f.Unsigned(json, "samples_requested", "");
     s.provenance.complete = s.complete;
     *shard = std::move(s);
-    return true;
+    return Status::Ok();
   } catch (const JsonFieldError& e) {
-    *error = e.what();
-    return false;
+    return Status::BadInput(e.what());
   }
 }
 

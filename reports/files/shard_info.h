@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/perturbation.h"
+#include "engine/core/status.h"
 #include "reports/forms/summary_report.h"
 
 namespace perch {
@@ -30,8 +31,9 @@ struct ShardInfo {
 };
 
 nlohmann::json ToJson(const ShardInfo& shard);
-// False with *error ("not a perch shard description", an unknown column) when `json` is not one.
-bool FromJson(const nlohmann::json& json, ShardInfo* shard, std::string* error);
+// Bad input ("not a perch shard description", an unknown column) when `json` is not one; the
+// caller names the file.
+Status FromJson(const nlohmann::json& json, ShardInfo* shard);
 
 // The keys two shards of one run must agree on, with each one's value as JSON text (for messages).
 std::vector<std::pair<std::string, std::string>> RunIdentityFields(const ShardInfo& shard);

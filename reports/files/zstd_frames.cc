@@ -26,25 +26,24 @@ std::size_t FirstFrameSize(std::string_view bytes) {
   return ZSTD_isError(size) ? 0 : size;
 }
 
-bool DecompressFrames(std::string_view frames, std::string* out, std::string* error) {
+Status DecompressFrames(std::string_view frames, std::string* out) {
   while (!frames.empty()) {
     const std::size_t size = FirstFrameSize(frames);
     const unsigned long long content = size == 0 ? ZSTD_CONTENTSIZE_ERROR : ZSTD_getFrameContentSize(frames.data(), size);
     if (content == ZSTD_CONTENTSIZE_ERROR || content == ZSTD_CONTENTSIZE_UNKNOWN) {
-      *error = "not a whole zstd frame (torn or damaged)";
-      return false;
+      return Status::BadInput("not a whole zstd frame (torn or damaged)");
     }
     const std::size_t start = out->size();
     out->resize(start + content);
     const std::size_t got = ZSTD_decompress(out->data() + start, content, frames.data(), size);
     if (ZSTD_isError(got) || got != content) {
-      *error = std::string("zstd frame does not decompress: ") + (ZSTD_isError(got) ? ZSTD_getErrorName(got) : "short");
       out->resize(start);
-      return false;
+      return Status::BadInput(std::string("zstd frame does not decompress: ") +
+                              (ZSTD_isError(got) ? ZSTD_getErrorName(got) : "short"));
     }
     frames.remove_prefix(size);
   }
-  return true;
+  return Status::Ok();
 }
 
 CsvLineReader::~CsvLineReader() {

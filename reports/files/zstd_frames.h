@@ -7,15 +7,17 @@
 #include <string>
 #include <string_view>
 
+#include "engine/core/status.h"
+
 namespace perch {
 
 // One zstd frame of `bytes` (level 3, content size and checksum in the frame). Deterministic: the
 // same bytes give the same frame with the same libzstd.
 std::string CompressFrame(std::string_view bytes);
 
-// Decompresses `frames` (one or more whole frames) into *out; false with *error for a torn or
-// damaged frame.
-bool DecompressFrames(std::string_view frames, std::string* out, std::string* error);
+// Decompresses `frames` (one or more whole frames) into *out; bad input (a file read back) for a
+// torn or damaged frame.
+Status DecompressFrames(std::string_view frames, std::string* out);
 
 // The size of the first whole frame at the start of `bytes`; 0 when `bytes` does not start with one.
 std::size_t FirstFrameSize(std::string_view bytes);

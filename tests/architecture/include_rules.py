@@ -87,8 +87,6 @@ STRING_ERROR_TO_CONVERT = {
     "reports/files/records_checkpoint.h",
     "reports/files/records_csv.h",
     "reports/files/run_folder.h",
-    "reports/files/shard_info.h",
-    "reports/files/zstd_frames.h",
     "sweeps/ablation.h",
     "sweeps/sweep.h",
 }

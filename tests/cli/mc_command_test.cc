@@ -115,8 +115,9 @@ TEST(McRecordsFormatTest, CompressedRecordsAreDeterministicAndTheSummaryIndepend
   ASSERT_EQ(RunInto(study, b, 2, 1024, RecordsFormat::kCsvZst).exit_code, 0);
   const std::string compressed = ReadFile(a + "/records.csv.zst");
   EXPECT_EQ(compressed, ReadFile(b + "/records.csv.zst"));
-  std::string text, error;
-  ASSERT_TRUE(DecompressFrames(compressed, &text, &error)) << error;
+  std::string text;
+  const Status decompressed = DecompressFrames(compressed, &text);
+  ASSERT_TRUE(decompressed.ok()) << decompressed.message;
   EXPECT_EQ(text, ReadFile(plain + "/records.csv"));
   EXPECT_FALSE(std::filesystem::exists(a + "/records.csv"));
   EXPECT_EQ(ReadFile(plain + "/records.schema.json"), ReadFile(a + "/records.schema.json"));

@@ -48,21 +48,24 @@ TEST(JsonFieldsTest, ShardJsonIsReadFieldByField) {
   shard.complete = true;
   const nlohmann::json good = ToJson(shard);
   ShardInfo back;
-  std::string error;
-  ASSERT_TRUE(FromJson(good, &back, &error)) << error;
+  Status read = FromJson(good, &back);
+  ASSERT_TRUE(read.ok()) << read.message;
   EXPECT_EQ(back.shards, 2);
   nlohmann::json edited = good;
   edited["shards"] = std::int64_t{1} << 40;
-  EXPECT_FALSE(FromJson(edited, &back, &error));
-  EXPECT_THAT(error, HasSubstr("field shards = 1099511627776. Expected an integer, 1 <= shards <= 2147483647"));
+  read = FromJson(edited, &back);
+  EXPECT_EQ(read.code, StatusCode::kBadInput);
+  EXPECT_THAT(read.message, HasSubstr("field shards = 1099511627776. Expected an integer, 1 <= shards <= 2147483647"));
   edited = good;
   edited["first_sample"] = "zero";
-  EXPECT_FALSE(FromJson(edited, &back, &error));
-  EXPECT_THAT(error, HasSubstr("field first_sample = \"zero\""));
+  read = FromJson(edited, &back);
+  EXPECT_EQ(read.code, StatusCode::kBadInput);
+  EXPECT_THAT(read.message, HasSubstr("field first_sample = \"zero\""));
   edited = good;
   edited["shard"] = 3;
-  EXPECT_FALSE(FromJson(edited, &back, &error));
-  EXPECT_THAT(error, HasSubstr("1 <= shard <= 2"));
+  read = FromJson(edited, &back);
+  EXPECT_EQ(read.code, StatusCode::kBadInput);
+  EXPECT_THAT(read.message, HasSubstr("1 <= shard <= 2"));
 }
 
 }  // namespace

@@ -59,7 +59,8 @@ TEST_P(CheckpointEncodingTest, ATornLastChunkIsCutAndTheRestVisited) {
   const std::string whole = Slurp(file);
   std::string text, error;
   if (compressed) {
-    ASSERT_TRUE(DecompressFrames(whole, &text, &error)) << error;
+    const Status decompressed = DecompressFrames(whole, &text);
+    ASSERT_TRUE(decompressed.ok()) << decompressed.message;
   } else {
     text = whole;
   }
@@ -126,8 +127,8 @@ TEST(ZstdFramesTest, LinesReadAcrossFramesAndATornFrameIsNotAWholeFrame) {
   std::string line, all;
   while (reader.ReadLine(&line)) all += line + "|";
   EXPECT_EQ(all, "a,b|1,2|3,4|");
-  std::string out, error;
-  EXPECT_FALSE(DecompressFrames(std::string_view(frames).substr(0, frames.size() - 3), &out, &error));
+  std::string out;
+  EXPECT_EQ(DecompressFrames(std::string_view(frames).substr(0, frames.size() - 3), &out).code, StatusCode::kBadInput);
   EXPECT_EQ(FirstFrameSize(std::string_view(frames).substr(0, 5)), 0u);
   fs::remove_all(fs::path(dir).parent_path());
 }
