@@ -211,30 +211,27 @@ bool IsPreInvalidSampleRecord(const RunResult& result) {
           result.outcome.message.starts_with("sampled wind is invalid: "));
 }
 
-bool ParseRecordsHeader(std::string_view line, std::vector<PerturbationTarget>* columns, std::string* error) {
+Status ParseRecordsHeader(std::string_view line, std::vector<PerturbationTarget>* columns) {
   columns->clear();
   constexpr std::string_view kStart = "sample,controller";
   std::size_t pos = kStart.size();
   if (line.substr(0, pos) != kStart) {
-    *error = "not a records header: it does not start with " + std::string(kStart);
-    return false;
+    return Status::BadInput("not a records header: it does not start with " + std::string(kStart));
   }
   // The perturbation columns ",d_<target>" stand between the controller and the outcome.
   while (line.substr(pos, 3) == ",d_") {
     const std::size_t end = std::min(line.find(',', pos + 1), line.size());
     PerturbationTarget target;
     if (!FromString(std::string(line.substr(pos + 3, end - pos - 3)), &target)) {
-      *error = "unknown perturbation column " + std::string(line.substr(pos + 1, end - pos - 1));
-      return false;
+      return Status::BadInput("unknown perturbation column " + std::string(line.substr(pos + 1, end - pos - 1)));
     }
     columns->push_back(target);
     pos = end;
   }
   if (line != RecordsCsvHeader(*columns)) {
-    *error = "not a records header of schema " + std::to_string(kRecordsSchemaVersion);
-    return false;
+    return Status::BadInput("not a records header of schema " + std::to_string(kRecordsSchemaVersion));
   }
-  return true;
+  return Status::Ok();
 }
 
 bool ParseRecordSample(std::string_view row, std::uint64_t* sample) {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "engine/core/perturbation.h"
+#include "engine/core/status.h"
 #include "engine/run.h"
 #include "engine/study.h"
 #include "reports/forms/run_result_fields.h"
@@ -63,9 +64,9 @@ bool ParseRecordRows(const RecordsLayout& layout, std::string_view text, std::ui
 // that the run ends as a fresh one would).
 bool IsPreInvalidSampleRecord(const RunResult& result);
 
-// The perturbation columns of a header line written by RecordsCsvHeader (without newline); false
-// with *error when the line is not such a header.
-bool ParseRecordsHeader(std::string_view line, std::vector<PerturbationTarget>* columns, std::string* error);
+// The perturbation columns of a header line written by RecordsCsvHeader (without newline); bad
+// input when the line is not such a header.
+Status ParseRecordsHeader(std::string_view line, std::vector<PerturbationTarget>* columns);
 
 // The sample index at the start of a record row; false when the row does not start with one.
 bool ParseRecordSample(std::string_view row, std::uint64_t* sample);

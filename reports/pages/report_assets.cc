@@ -62,8 +62,8 @@ void ForEachRecordedSample(const std::string& records_path, const Study& study, 
   std::string line;
   if (!in.Open(records_path) || !in.ReadLine(&line)) return;
   std::vector<PerturbationTarget> columns;
-  std::string error;
-  if (!ParseRecordsHeader(line, &columns, &error)) return;
+  if (!ParseRecordsHeader(line, &columns).ok()) return;
+  std::string error;  // ParseRecordRows still reports by text; a row that does not parse ends the scan
   const RecordsLayout layout = MakeRecordsLayout(study, columns);
   *names = layout.controller_names;
   const std::size_t variants = layout.controller_names.size();

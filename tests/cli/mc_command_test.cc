@@ -448,10 +448,11 @@ TEST(McRecordsTest, RowsParseBackToTheValuesTheSummaryUses) {
   ASSERT_TRUE(ParseRecordRows(layout, rows, 40, &parsed, &samples, &error, &parsed_perturbations)) << error;
   EXPECT_EQ(parsed_perturbations, perturbations);
   std::vector<PerturbationTarget> header_columns;
-  ASSERT_TRUE(ParseRecordsHeader(RecordsCsvHeader(columns), &header_columns, &error)) << error;
+  const Status header = ParseRecordsHeader(RecordsCsvHeader(columns), &header_columns);
+  ASSERT_TRUE(header.ok()) << header.message;
   EXPECT_EQ(header_columns, columns);
-  EXPECT_FALSE(ParseRecordsHeader("sample,controller,d_nonsense,outcome", &header_columns, &error));
-  EXPECT_FALSE(ParseRecordsHeader(RecordsCsvHeader(columns) + ",extra", &header_columns, &error));
+  EXPECT_EQ(ParseRecordsHeader("sample,controller,d_nonsense,outcome", &header_columns).code, StatusCode::kBadInput);
+  EXPECT_EQ(ParseRecordsHeader(RecordsCsvHeader(columns) + ",extra", &header_columns).code, StatusCode::kBadInput);
   std::uint64_t first_sample = 0;
   ASSERT_TRUE(ParseRecordSample(rows, &first_sample));
   EXPECT_EQ(first_sample, 40u);
@@ -690,7 +691,7 @@ TEST(McInvalidSampleTest, OlderRecordsStillLoadAndAResumeRedoesTheirInvalidPlant
   std::uint64_t parsed_samples = 0;
   std::string error;
   std::vector<PerturbationTarget> columns;
-  ASSERT_TRUE(ParseRecordsHeader(Lines(records)[0], &columns, &error)) << error;
+  ASSERT_TRUE(ParseRecordsHeader(Lines(records)[0], &columns).ok());
   ASSERT_TRUE(ParseRecordRows(MakeRecordsLayout(study, columns), old_rows, 40, &parsed, &parsed_samples, &error))
       << error;
   EXPECT_EQ(parsed_samples, 40u);

@@ -52,8 +52,8 @@ TEST(TableSchemaTest, WritersStartWithTheHeaderOfTheirSchema) {
   EXPECT_EQ(TraceSchema().version, 2);
   EXPECT_EQ(CasesSchema().version, 2);
   std::vector<PerturbationTarget> parsed;
-  std::string error;
-  EXPECT_TRUE(ParseRecordsHeader(RecordsCsvHeader(columns), &parsed, &error)) << error;
+  const Status header = ParseRecordsHeader(RecordsCsvHeader(columns), &parsed);
+  EXPECT_TRUE(header.ok()) << header.message;
   EXPECT_EQ(parsed, columns);
 }
 
