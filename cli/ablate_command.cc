@@ -11,8 +11,8 @@
 #include "cli/cli_command.h"
 #include "cli/cli_support.h"
 #include "cli/progress.h"
-#include "reports/ablation_report.h"
-#include "reports/run_info.h"
+#include "reports/files/run_info.h"
+#include "reports/pages/ablation_report.h"
 #include "sweeps/ablation.h"
 
 namespace perch {
@@ -62,9 +62,9 @@ int WriteResults(OutputFolder& folder, const AblationPlan& plan, const AblationR
     return code;
   }
   if (!report) return kExitSuccess;
-  std::string html, error;
-  if (!AblationHtml(ablation, plan.study.resolved_yaml, &html, &error)) {
-    std::cerr << "perch: " << error << "\n";
+  std::string html;
+  if (Status s = AblationHtml(ablation, plan.study.resolved_yaml, &html); !s.ok()) {
+    std::cerr << "perch: " << s.message << "\n";
     return kExitRuntimeFailure;
   }
   return WriteOrComplain(folder, "index.html", html) ? kExitSuccess : kExitRuntimeFailure;

@@ -6,7 +6,7 @@
 #include <iostream>
 
 #include "cli/embedded_config.h"
-#include "reports/output_files.h"
+#include "reports/files/output_files.h"
 
 namespace perch {
 namespace {
@@ -152,10 +152,10 @@ void SetRunControl(RunControl* control, int threads, ProgressReporter* progress)
 }
 
 int MakeReportOrComplain(OutputFolder& folder, bool quiet) {
-  std::string error;
-  if (MakeReport(folder, ReportOptionsFor(quiet), &error)) return kExitSuccess;
-  std::cerr << "perch: " << error << "\n";
-  return kExitRuntimeFailure;
+  const Status made = MakeReport(folder, ReportOptionsFor(quiet));
+  if (made.ok()) return kExitSuccess;
+  std::cerr << "perch: " << made.message << "\n";
+  return kExitRuntimeFailure;  // from the files this run just wrote: never the user's input
 }
 
 int FinishResults(OutputFolder& folder, const ResultsEnd& end) {

@@ -7,11 +7,11 @@
 
 #include "cli/cli_support.h"
 #include "cli/exit_codes.h"
-#include "reports/gate.h"
-#include "reports/gate_record.h"
-#include "reports/baseline.h"
-#include "reports/output_files.h"
-#include "reports/output_folder.h"
+#include "reports/gate/gate.h"
+#include "reports/gate/gate_record.h"
+#include "reports/gate/baseline.h"
+#include "reports/files/output_files.h"
+#include "reports/files/output_folder.h"
 
 namespace perch {
 namespace {
@@ -101,14 +101,11 @@ int RunGate(const GateArguments& args, const std::string& engine_version, const 
     if (code != kExitSuccess) return code;
   }
   GateRecord baseline;
-  std::string error;
   if (!args.baseline.empty()) {
-    if (!ReadBaselineFile(args.baseline, &baseline, &error) ||
-        !CheckSameSampleSet(baseline, current.identity, args.baseline, args.config, &error) ||
-        !CheckComparable(study.gate, baseline, current, args.baseline, &error)) {
-      err << "perch gate: bad baseline: " << error << "\n";
-      return kExitBadInput;
-    }
+    Status checked = ReadBaselineFile(args.baseline, &baseline);
+    if (checked.ok()) checked = CheckSameSampleSet(baseline, current.identity, args.baseline, args.config);
+    if (checked.ok()) checked = CheckComparable(study.gate, baseline, current, args.baseline);
+    if (!checked.ok()) return ReportStatus(checked.Prefixed("bad baseline"), "perch gate", err);  // bad input: 2
   }
   bool interrupted = false;
   const GateRunOptions options{{.threads = args.threads, .stop = stop}};
@@ -122,6 +119,7 @@ int RunGate(const GateArguments& args, const std::string& engine_version, const 
 
   const GateReport report = JudgeRecords(args, study, baseline, current, engine_version);
   out << report.ToText();
+  std::string error;
   if (!args.report.empty() && !WriteFileAtomically(args.report, report.ToJson().dump(2) + "\n", &error)) {
     err << "perch gate: " << error << "\n";
     return kExitRuntimeFailure;

@@ -11,8 +11,11 @@
 #include "engine/monte_carlo.h"
 #include "engine/mpi_ranks.h"
 #include "engine/study_overrides.h"
-#include "reports/report_assets.h"
-#include "reports/run_folder.h"
+#include "reports/files/run_folder.h"
+#include "reports/files/shard_info.h"
+#include "reports/forms/summary_report.h"
+#include "reports/pages/report_assets.h"
+#include "reports/pages/report_assets.h"
 
 namespace perch {
 namespace {

@@ -1,5 +1,5 @@
 // `perch mc CONFIG`: a study's Monte Carlo batch into a run folder through the library entry point
-// RunMonteCarloIntoFolder (reports/run_folder.h), then the printed summary and, unless --no-report,
+// RunMonteCarloIntoFolder (reports/files/run_folder.h), then the printed summary and, unless --no-report,
 // the report.
 // Bare `perch` is this command on the embedded default study.
 #pragma once
@@ -8,8 +8,9 @@
 #include <string>
 
 #include "cli/cli_command.h"
+#include "engine/monte_carlo.h"
 #include "engine/study/study_reader.h"
-#include "reports/run_folder.h"
+#include "reports/files/run_folder.h"
 
 namespace perch {
 
@@ -24,7 +25,7 @@ struct McArguments {
   bool resume = false;
   bool force = false;
   std::string shard;  // "K/N"
-  bool no_report = false;  // --no-report: skip index.html and figures (reports/report_assets.h)
+  bool no_report = false;  // --no-report: skip index.html and figures (reports/pages/report_assets.h)
   RecordsFormat records = RecordsFormat::kCsv;  // --records
 };
 

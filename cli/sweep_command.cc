@@ -10,9 +10,10 @@
 #include "cli/cli_support.h"
 #include "cli/progress.h"
 #include "engine/study/study.h"
-#include "reports/records_csv.h"
-#include "reports/report_assets.h"
-#include "reports/run_info.h"
+#include "reports/files/records_csv.h"
+#include "reports/files/run_info.h"
+#include "reports/pages/report_assets.h"
+#include "reports/pages/report_assets.h"
 #include "sweeps/sweep.h"
 
 namespace perch {

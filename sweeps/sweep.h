@@ -24,7 +24,7 @@ namespace perch {
 struct SweepOptions {
   bool adaptive = false;
   RunControl control{.block_size = 256};  // the grid's (sweeps/grid.h)
-  std::string records_path;  // when set, every run is streamed there (reports/records_csv.h)
+  std::string records_path;  // when set, every run is streamed there (reports/files/records_csv.h)
 };
 
 struct SweepResult {

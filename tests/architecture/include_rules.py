@@ -3,8 +3,10 @@
 on every #include and CMakeLists.txt of the production tree:
 
 1. Folders depend in one order: engine/core < {controllers, engine/sampling} < engine's simulation
-   < engine/study < engine < reports < sweeps < {cli, python}. No include goes against it, and
-   folders of one rank (the two middle ones, cli/ and the Python module's python/) do not include
+   < engine/study < engine < reports/forms < reports/files < {reports/gate, reports/pages} < reports
+   < sweeps < {cli, python}. No include goes against it, and
+   folders of one rank (the two middle ones, the gate and
+   the pages, cli/ and the Python module's python/) do not include
    each other. engine/ holds two rooms for now: the simulation of one run (SIMULATION_ROOM: the
    simulator, its options and closed loop, the success criteria, the contact quantities), which
    the study holds options of and builds closed loops for, below engine/study; and the runners
@@ -16,15 +18,21 @@ on every #include and CMakeLists.txt of the production tree:
    batch runner; MPI only in the rank code; yaml-cpp only in the config reader and the study
    reader's .cc files (engine/study/: the section readers, ReadStudy, the format description and
    the derived studies);
-   zstd only in reports/zstd_frames.cc; pybind11 and Python's C API only in python/perch_module.cc;
+   zstd only in reports/files/zstd_frames.cc; pybind11 and Python's C API only in python/perch_module.cc;
    NLopt only in the tuner (sweeps/tuner.cc).
    No other header reaches one of them through its includes.
 5. The closed loop (engine/closed_loop.h), the simulation options and the outcome are the
    integrator-free pieces that the study, the sensitivities and the success criteria use: none of
    them reaches the simulator (engine/simulator.h) through its includes.
+6. No library header (anything outside cli/ and python/) declares a function taking
+   `std::string* error`: a library reports failure as a Status (engine/core/status.h), whose kind
+   says whose fault it was. The headers not yet converted are listed in STRING_ERROR_TO_CONVERT;
+   the list may only shrink (a listed header that no longer needs its entry, or no longer exists,
+   fails too).
 
 Usage: include_rules.py ROOT        check the tree at ROOT (exit 1 listing every violation)
-       include_rules.py --self-test ROOT   also check that a planted engine -> reports include fails
+       include_rules.py --self-test ROOT   also check that a planted engine -> reports include and a
+                                           planted `std::string* error` declaration fail
 """
 import os
 import re
@@ -38,10 +46,17 @@ LAYERS = [  # (folder, rank); a file belongs to the longest folder that contains
     ("engine/sampling", 1),
     ("engine/study", 3),  # the study format and its reader: above the simulation, below the runners
     ("engine", 4),
-    ("reports", 5),
-    ("sweeps", 6),
-    ("cli", 7),
-    ("python", 7),  # the Python module's binding code: beside cli/, never included by a library
+    # reports/ in rooms, lowest first: the forms of results (values in, text out), the on-disk run
+    # format that writes them, then the gate and the pages beside each other; reports/ itself (the
+    # study schema, and perch_reports, the one target the layers above link) above its rooms.
+    ("reports/forms", 5),
+    ("reports/files", 6),
+    ("reports/gate", 7),
+    ("reports/pages", 7),
+    ("reports", 8),
+    ("sweeps", 9),
+    ("cli", 10),
+    ("python", 10),  # the Python module's binding code: beside cli/, never included by a library
 ]
 # The simulation of one run, a room of engine/ below engine/study (rule 1): its files by name, as
 # engine/ does not yet give it a folder of its own. The closed loop and the simulation options are
@@ -60,7 +75,7 @@ RESTRICTED = {
                   "engine/core/ode_integration.cc"}),
     "TBB": (re.compile(r"^(tbb|oneapi)/"), {"engine/batch.cc"}),
     "MPI": (re.compile(r"^mpi\.h$"), {"engine/mpi_ranks.cc"}),
-    "zstd": (re.compile(r"^zstd\.h$"), {"reports/zstd_frames.cc"}),
+    "zstd": (re.compile(r"^zstd\.h$"), {"reports/files/zstd_frames.cc"}),
     "pybind11": (re.compile(r"^(pybind11/|Python\.h$)"), {"python/perch_module.cc"}),
     "NLopt": (re.compile(r"^nlopt\.h(pp)?$"), {"sweeps/tuner.cc"}),
     "yaml-cpp": (re.compile(r"^yaml-cpp/"),
@@ -70,6 +85,19 @@ RESTRICTED = {
 
 # Rule 5: headers that must never reach engine/simulator.h.
 INTEGRATOR_FREE = ("engine/closed_loop.h", "engine/simulation_options.h", "engine/outcome.h")
+
+# Rule 6: the library headers that still declare a function taking `std::string* error`, to be
+# converted to Status (issue 24 §3). Only ever remove entries: a new header may not join.
+STRING_ERROR_TO_CONVERT = {
+    "engine/monte_carlo.h",
+    "reports/files/contact_spill.h",
+    "reports/files/output_files.h",
+    "reports/files/output_folder.h",
+    "reports/files/records_checkpoint.h",
+    "reports/files/records_csv.h",
+    "reports/files/run_folder.h",
+}
+STRING_ERROR = re.compile(r"std::string\s*\*\s*error\b")
 
 PRINTING = re.compile(r"std::(cout|cerr|clog)\b|\b(std::)?(printf|fprintf|puts|fputs|perror)\s*\(|\bstd(out|err)\b")
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]', re.M)
@@ -139,6 +167,22 @@ def check(root):
             for line_number, line in enumerate(code.split("\n"), 1):
                 if PRINTING.search(line):
                     errors.append(f"rule 2: {path}:{line_number}: prints ({line.strip()}); only cli/ prints")
+    # Rule 6: no `std::string* error` in a library header but those still to convert.
+    for path in sources:
+        if not path.endswith(".h") or folder_of(path)[0] in ("cli", "python"):
+            continue
+        with open(os.path.join(root, path), encoding="utf-8") as f:
+            code = strip_comments(f.read())
+        lines = [n for n, line in enumerate(code.split("\n"), 1) if STRING_ERROR.search(line)]
+        if lines and path not in STRING_ERROR_TO_CONVERT:
+            errors.append(f"rule 6: {path}:{lines[0]}: a function takes std::string* error; return a Status "
+                          "(engine/core/status.h) instead")
+        elif not lines and path in STRING_ERROR_TO_CONVERT:
+            errors.append(f"rule 6: {path} takes no std::string* error any more: remove it from "
+                          "STRING_ERROR_TO_CONVERT")
+    for path in sorted(STRING_ERROR_TO_CONVERT - set(sources)):
+        errors.append(f"rule 6: {path} is in STRING_ERROR_TO_CONVERT but does not exist: remove it (a header "
+                      "it moved to may not take std::string* error either)")
     # Rule 4, through headers: a header may not reach a restricted library by its includes.
     direct = {p: {n for k, n in includes(root, p) if k == "<"} for p in sources}
     for header in (p for p in sources if p.endswith(".h")):
@@ -201,7 +245,8 @@ def check(root):
 
 
 def self_test(root):
-    """A copy of the tree with one engine -> reports include planted must fail rule 1."""
+    """A copy of the tree with one engine -> reports include planted must fail rule 1, and one with a
+    `std::string* error` declaration planted in a converted header must fail rule 6."""
     work = tempfile.mkdtemp(prefix="perch_include_rules.")
     try:
         for top in ("engine", "controllers", "sweeps", "reports", "cli", "python"):
@@ -210,13 +255,24 @@ def self_test(root):
         with open(planted, encoding="utf-8") as f:
             text = f.read()
         with open(planted, "w", encoding="utf-8") as f:
-            f.write('#include "reports/records_csv.h"\n' + text)
+            f.write('#include "reports/files/records_csv.h"\n' + text)
         errors = check(work)
-        wanted = "rule 1: engine/batch.cc (engine) includes reports/records_csv.h (reports)"
+        wanted = "rule 1: engine/batch.cc (engine) includes reports/files/records_csv.h (reports/files)"
         if not any(e.startswith(wanted) for e in errors):
             print("FAIL: a planted engine -> reports include was not caught; got:", *errors, sep="\n  ")
             return False
         print("self-test: a planted engine -> reports include is caught")
+        planted = os.path.join(work, "reports", "forms", "summary_report.h")
+        with open(planted, encoding="utf-8") as f:
+            text = f.read()
+        with open(planted, "w", encoding="utf-8") as f:
+            f.write(text.replace("}  // namespace perch", "bool Planted(int value, std::string* error);\n}  // namespace perch"))
+        errors = check(work)
+        wanted = "rule 6: reports/forms/summary_report.h:"
+        if not any(e.startswith(wanted) and "std::string* error" in e for e in errors):
+            print("FAIL: a planted std::string* error declaration was not caught; got:", *errors, sep="\n  ")
+            return False
+        print("self-test: a planted std::string* error declaration is caught")
         return True
     finally:
         shutil.rmtree(work)
