@@ -11,8 +11,11 @@ if ! command -v clang++ >/dev/null || ! dpkg-query -W -f='${Status}' libclang-rt
   if [ "$(id -u)" -eq 0 ]; then apt-get update -qq && apt-get install -y -qq --no-install-recommends clang libclang-rt-14-dev >/dev/null
   else sudo apt-get update -qq && sudo apt-get install -y -qq --no-install-recommends clang libclang-rt-14-dev >/dev/null; fi
 fi
+# A developer's ccache, where there is one (CI has none).
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 build=build-fuzz
-CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPERCH_FUZZ=ON -DPERCH_BUILD_TESTS=OFF \
+CC=clang CXX=clang++ cmake -S . -B "$build" "${launcher[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPERCH_FUZZ=ON -DPERCH_BUILD_TESTS=OFF \
   -DPERCH_MPI=OFF -DPERCH_SUNDIALS_PREFIX="$PWD/.deps/sundials" >/dev/null
 cmake --build "$build" -j "$(nproc 2>/dev/null || echo 2)" --target config_fuzz
 mkdir -p "$build/corpus" "$build/seeds" "$build/artifacts"

@@ -5,12 +5,15 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 bash setup.sh build  # packages and the optimised SUNDIALS
+# A developer's ccache, where there is one (CI has none).
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 build=build-sanitize
 jobs=$(nproc 2>/dev/null || echo 2)
 # MPI off: OpenMPI's own allocations at MPI_Finalize would read as leaks; tests/reports/files/mpi_test.sh
 # runs in the normal suite. The Python module off, and its test (python_module_test) not registered:
 # ASan does not load into an unsanitized interpreter (/usr/bin/python3); it runs in the normal suite.
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPERCH_SANITIZE=ON -DPERCH_MPI=OFF -DPERCH_BUILD_PYTHON=OFF \
+cmake -S . -B "$build" "${launcher[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPERCH_SANITIZE=ON -DPERCH_MPI=OFF -DPERCH_BUILD_PYTHON=OFF \
   -DPERCH_SUNDIALS_PREFIX="$PWD/.deps/sundials" >/dev/null
 cmake --build "$build" -j "$jobs"
 # Leak checking stays on; a UBSan report aborts (-fno-sanitize-recover), so it fails its test.
