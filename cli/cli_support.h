@@ -120,7 +120,7 @@ CLI::Option* AddIntegerOption(CLI::App* app, const std::string& name, Integer* v
 CLI::Option* AddNumberOption(CLI::App* app, const std::string& name, double* value, double min, double max,
                              const std::string& help);
 
-// --threads N, 1 <= N <= 1024 (0, the default, is every core).
+// --threads N, 1 <= N <= kMaxThreads (engine/run_control.h; 0, the default, is every core).
 CLI::Option* AddThreadsOption(CLI::App* app, int* threads);
 // --samples N, 1 <= N <= max (perch mc and ablate: the study's monte_carlo.samples; perch rare: its
 // importance samples).

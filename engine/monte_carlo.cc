@@ -264,6 +264,7 @@ McRunReport RunMonteCarlo(const Study& study, const McOptions& options, const Mc
 
 Status RunMonteCarloStudy(const Study& study, const McOptions& options, McStore* store, McSummary* summary,
                           McStudyRun* run) {
+  if (Status s = CheckRunControl(options.control); !s.ok()) return s;
   McRanks single(false);
   McRanks& ranks = options.ranks != nullptr ? *options.ranks : single;
   McOptions ranked = options;

@@ -8,7 +8,14 @@
 #include <cstdint>
 #include <string>
 
+#include "engine/core/status.h"
+
 namespace perch {
+
+// The most worker threads a run accepts: the CLI's --threads and the Python module's threads= are
+// both checked against it (CheckRunControl), so that an absurd count is refused with a message
+// instead of exhausting the machine inside TBB (issue 25 item 6: threads=100000 crashed).
+inline constexpr int kMaxThreads = 1024;
 
 // Where a long run says how far it is, always on the calling thread (cli/progress.h draws it on
 // stderr; the Python module calls back into Python). A run calls Start once per stretch it counts,
@@ -33,5 +40,15 @@ struct RunControl {
 
   bool stopped() const { return stop != nullptr && stop->load(); }
 };
+
+// Bad input unless 0 <= control.threads <= kMaxThreads; the entry points that take a RunControl
+// from outside (RunMonteCarloStudy, the Python module) call it before anything runs.
+inline Status CheckRunControl(const RunControl& control) {
+  if (control.threads < 0 || control.threads > kMaxThreads) {
+    return Status::BadInput("threads = " + std::to_string(control.threads) + ". Violated constraint: 0 <= threads <= " +
+                            std::to_string(kMaxThreads) + " (0: all cores)");
+  }
+  return Status::Ok();
+}
 
 }  // namespace perch

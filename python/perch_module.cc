@@ -463,11 +463,24 @@ py::list Replay(const std::string& path, std::int64_t sample, const std::optiona
   return out;
 }
 
+// pybind11 imports numpy and looks up its dtypes inside function-local statics on first use. Two
+// threads reaching that first use at once deadlock (one holds the static's guard while the import
+// lets the GIL go, the other waits on the guard holding the GIL), and a Ctrl-C during the import
+// escapes a run as a bare KeyboardInterrupt. So every numpy object this module builds (float64 and
+// int64 arrays, object dtype) is made once here, while the module loads (issue 25 item 5).
+void InitialiseNumpy() {
+  py::module_::import("numpy");
+  py::array_t<double> numbers(0);
+  py::array_t<std::int64_t> integers(0);
+  py::dtype text("O");
+}
+
 }  // namespace
 }  // namespace perch
 
 PYBIND11_MODULE(_perch, m) {
   using namespace perch;
+  InitialiseNumpy();
   m.doc() = "perch's binding code; use the package perch (perch/__init__.py)";
   py::class_<PyStudy, std::shared_ptr<PyStudy>>(m, "Study", "A validated study (perch.load_study)")
       .def_property_readonly("name", [](const PyStudy& s) { return s.study.name; })
