@@ -3,9 +3,11 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include "cli/embedded_config.h"
+#include "engine/study/output_names.h"
 #include "reports/files/output_files.h"
 
 namespace perch {
@@ -31,9 +33,12 @@ std::string DefaultOutputDir(const Study& study, const std::string& leaf) {
 
 bool LoadStudyOrComplain(const std::string& config, Study* study, const StudyOverrides& overrides,
                          const std::string& prefix, std::ostream& err) {
-  const Status loaded = config.empty()
-                            ? LoadStudyFromText(kEmbeddedDefaultStudy, kEmbeddedDefaultStudyName, study, overrides)
-                            : LoadStudyFromFile(config, study, overrides);
+  Status loaded = config.empty()
+                      ? LoadStudyFromText(kEmbeddedDefaultStudy, kEmbeddedDefaultStudyName, study, overrides)
+                      : LoadStudyFromFile(config, study, overrides);
+  // Checked here, on the study the user gave, and not in the reader: the studies perch derives for
+  // its own figures add the reserved OpenLoop controller on purpose.
+  if (loaded.ok()) loaded = CheckOutputNames(*study).Prefixed(study->source);
   if (!loaded.ok()) err << prefix << ": invalid study: " << loaded.message << "\n";
   return loaded.ok();
 }
@@ -127,7 +132,7 @@ CLI::Option* AddNumberOption(CLI::App* app, const std::string& name, double* val
 }
 
 CLI::Option* AddThreadsOption(CLI::App* app, int* threads) {
-  return AddIntegerOption(app, "--threads", threads, 1, 1024, "Worker threads (default: all cores)");
+  return AddIntegerOption(app, "--threads", threads, 1, kMaxThreads, "Worker threads (default: all cores)");
 }
 
 CLI::Option* AddSamplesOption(CLI::App* app, std::int64_t* samples, std::int64_t max, const std::string& help) {
@@ -220,14 +225,39 @@ int CheckOutputFileOrComplain(const std::string& path, const std::string& option
   return ReportStatus(CheckOutputFile(path, option, inputs, force, FileSignature(content)));
 }
 
+namespace {
+
+// The title ("perch trace", "perch records") of the schema sidecar at `path`, or "" when it is not a
+// sidecar perch writes. Every sidecar opens with the same "$schema" key, so its first key alone
+// would let a trace's sidecar vouch for replacing that trace with records (issue 25 item 9): the
+// kind is the title, the line after it. `ours` is a sidecar perch writes, whose opening it shares.
+std::string SidecarTitle(const std::string& path, const std::string& ours) {
+  const std::string key = "\"title\": \"";
+  const std::string opening = ours.substr(0, ours.find(key) + key.size());
+  std::ifstream in(path, std::ios::binary);
+  std::string head(opening.size() + 256, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  if (!head.starts_with(opening)) return "";
+  const std::size_t end = head.find("\",\n", opening.size());
+  return end == std::string::npos ? "" : head.substr(opening.size(), end - opening.size());
+}
+
+}  // namespace
+
 int CheckTableFileOrComplain(const std::string& path, const std::string& option, const std::vector<std::string>& inputs,
                              bool force, const std::string& csv, const TableSchema& schema) {
   // A CSV perch wrote with other columns (the records of another study) has another header line:
-  // its sidecar, perch's, marks it as perch's.
+  // its sidecar, perch's and of the same kind, marks it as perch's. One of another kind is not.
   const std::string sidecar = SchemaSidecarPath(path);
   const std::string sidecar_text = TableSchemaJson(schema);
-  const bool ours = IsPerchFile(sidecar, FileSignature(sidecar_text));
-  const int code = CheckOutputFileOrComplain(path, option, inputs, force || ours, csv);
+  const std::string title = SidecarTitle(sidecar, sidecar_text);
+  if (!force && !title.empty() && title != schema.name) {
+    return ReportStatus(Status::BadInput(option + " " + path + ": is a " + title + " table (its sidecar " + sidecar +
+                                         " says so), not a " + schema.name + " one: perch replaces only a file of "
+                                         "the same kind; pass --force to replace it, or choose another path"));
+  }
+  const int code = CheckOutputFileOrComplain(path, option, inputs, force || title == schema.name, csv);
   if (code != kExitSuccess) return code;
   return CheckOutputFileOrComplain(sidecar, option + " (its schema sidecar)", inputs, force, sidecar_text);
 }

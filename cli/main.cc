@@ -1,5 +1,8 @@
 // perch: the command-line tool. Registers one subcommand per file (cli/commands.h); with none, runs
 // the embedded default study. Exit codes follow cli/exit_codes.h.
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -93,9 +96,27 @@ int Main(int argc, char** argv) {
 }  // namespace
 }  // namespace perch
 
+namespace perch {
+namespace {
+
+// Standard output is an output like any file: what a command printed (validate's verdict, mc's
+// summary) must have reached it. std::cout shares stdio's buffer, so one flush finds a full disk or
+// a closed pipe whichever wrote last; a failing command keeps its own exit code.
+int CheckStandardOutput(int code) {
+  std::cout.flush();
+  errno = 0;
+  const bool failed = std::fflush(stdout) != 0 || std::ferror(stdout) != 0 || !std::cout;
+  if (!failed || code != kExitSuccess) return code;
+  const std::string reason = errno != 0 ? std::strerror(errno) : "write error (a full disk, or a closed pipe or file)";
+  return ReportStatus(Status::Failure("cannot write to standard output: " + reason));
+}
+
+}  // namespace
+}  // namespace perch
+
 int main(int argc, char** argv) {
   try {
-    return perch::Main(argc, argv);
+    return perch::CheckStandardOutput(perch::Main(argc, argv));
   } catch (const std::exception& e) {
     std::cerr << "perch: internal error: " << e.what() << "\n";
     return perch::kExitRuntimeFailure;

@@ -11,6 +11,7 @@ add_library(perch_study OBJECT
   gate_spec.cc
   tune_spec.cc
   study_names.cc
+  output_names.cc
   field_binding.cc
   section_tables.cc
   section_readers.cc

@@ -162,6 +162,7 @@ OutputFolder::~OutputFolder() {
     if (::ftruncate(lock_fd_, 0) != 0) {}  // no holder named any more; the lock itself ends with close
     ::close(lock_fd_);
   }
+  if (folder_fd_ >= 0) ::close(folder_fd_);
 }
 
 Status OutputFolder::Open(const OutputFolderOptions& options) {
@@ -224,6 +225,18 @@ Status OutputFolder::Lock(const OutputFolderOptions& options) {
     return Status::Failure(dir_ + " is being written by another perch (" +
                            (holder.empty() ? std::string("holder unknown") : "pid host command: " + holder) +
                            ", lock " + lock + "): wait for it to end, or choose another " + options.option);
+  }
+  // The folder is locked too: the lock file can be unlinked under its holder (rm .perch-lock), and a
+  // second writer would then create and lock a new one; the folder's own lock holds regardless.
+  folder_fd_ = ::open(dir_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (folder_fd_ < 0) return Status::Failure(dir_ + ": cannot open the folder to lock it: " + std::strerror(errno));
+  if (::flock(folder_fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int why = errno;
+    ::close(folder_fd_);
+    folder_fd_ = -1;
+    if (why != EWOULDBLOCK) return Status::Failure(dir_ + ": cannot lock: " + std::strerror(why));
+    return Status::Failure(dir_ + " is being written by another perch (holder unknown: its lock file " + lock +
+                           " was removed): wait for it to end, or choose another " + options.option);
   }
   const std::string me = std::to_string(::getpid()) + " " + Hostname() + " " + options.command + "\n";
   if (::ftruncate(lock_fd_, 0) != 0 || ::pwrite(lock_fd_, me.data(), me.size(), 0) != static_cast<ssize_t>(me.size())) {

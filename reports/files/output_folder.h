@@ -5,7 +5,8 @@
 //    FIFO, a device or a dangling symlink; it may not be, contain or lie inside an input folder.
 //  - A lock: flock(2) on DIR/.perch-lock, which holds "pid host command" of the writer. A second
 //    writer is refused at once (exit 3, naming them); the kernel releases the lock when the process
-//    ends, however it ends. Under mpirun only rank 0 opens the folder.
+//    ends, however it ends. The folder itself is flock(2)ed as well, so that deleting the lock file
+//    during a run lets no second writer in. Under mpirun only rank 0 opens the folder.
 //  - A manifest, DIR/.perch-files: every file and folder perch writes into DIR is recorded there
 //    (rewritten atomically) before it is created, the Table Schema sidecar of each CSV
 //    (records.schema.json beside records.csv) included, so a kill never leaves an unrecorded perch file.
@@ -92,6 +93,7 @@ class OutputFolder {
 
   std::string dir_;
   int lock_fd_ = -1;
+  int folder_fd_ = -1;  // flock(2) on the folder itself, which survives an unlinked lock file
   std::vector<std::string> entries_;  // the manifest, in the order written
 };
 

@@ -18,6 +18,7 @@
 #include "engine/run.h"
 #include "engine/success.h"
 #include "engine/study/derived_study.h"
+#include "engine/study/output_names.h"
 #include "engine/study/study_format.h"
 #include "engine/study/study_reader.h"
 #include "engine/core/text_file.h"
@@ -241,7 +242,7 @@ TableSchema PlanSchema() {
 // study format's table of the type, engine/study_reader.h), so a gain added to the law is zeroed
 // too; its switches (feedforwards, pitch command) keep their defaults.
 StudyDerivation::Controller OpenLoopController() {
-  StudyDerivation::Controller open_loop{"OpenLoop", "gtc", {}};
+  StudyDerivation::Controller open_loop{kOpenLoopControllerName, "gtc", {}};
   for (const ControllerTypeSpec& type : StudyFormat().controller_types) {
     if (type.type != open_loop.type) continue;
     for (const FieldSpec& option : type.options) {

@@ -26,6 +26,10 @@ set_tests_properties(output_folder_rules_test PROPERTIES TIMEOUT 600)
 add_test(NAME hostile_paths_test
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/hostile_paths_test.py $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
 set_tests_properties(hostile_paths_test PROPERTIES TIMEOUT 900)
+# Outputs of one kind never replace another kind's, and no two outputs share a name (issue 25, 9-10).
+add_test(NAME output_kinds_test
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/output_kinds_test.py $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
+set_tests_properties(output_kinds_test PROPERTIES TIMEOUT 300)
 
 # A build configured with setup.sh's optimised SUNDIALS must also run it: once, a SUNDIALS_DIR
 # cached from before that copy existed linked Debian's -O0 library while --version said optimised.
