@@ -220,7 +220,7 @@ Status ParseBaseline(const std::string& text, const std::string& file, GateRecor
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for 1e999 (number overflow)
     return Status::BadInput(file + ": not a valid baseline: not JSON (" + e.what() + ")");
   }
   const Fields f(file);

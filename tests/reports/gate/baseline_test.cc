@@ -242,5 +242,17 @@ TEST(SampleSetIdentityTest, SameTextOtherSamplesIsStillAMismatch) {
   EXPECT_THAT(MismatchMessage(a, drawn_differently), HasSubstr("the same study text draws other samples"));
 }
 
+// A number JSON can write but a double cannot hold (1e999) is bad input naming the file, not an
+// "internal error" from the parser's overflow exception (issue 25 item 7).
+TEST(BaselineJsonTest, ANumberThatOverflowsADoubleIsBadInput) {
+  std::string text = BaselineToJson(SyntheticRecord(), true);
+  text.replace(text.find("\"successes\": 3"), 14, "\"successes\": 1e999");
+  GateRecord back;
+  std::string error;
+  EXPECT_EQ(Keep(ParseBaseline(text, "b.json", &back), &error), StatusCode::kBadInput);
+  EXPECT_THAT(error, HasSubstr("b.json: not a valid baseline: not JSON"));
+  EXPECT_THAT(error, HasSubstr("number overflow"));
+}
+
 }  // namespace
 }  // namespace perch
