@@ -2,6 +2,7 @@
 # files and figures.py, run as a child process).
 add_library(perch_report_pages STATIC
   html_report.cc
+  report_inputs.cc
   ablation_report.cc
   report_assets.cc
   child_process.cc

@@ -1,4 +1,5 @@
 #include "reports/pages/html_report.h"
+#include "reports/pages/report_inputs.h"
 
 #include <cmath>
 #include <cstdio>
@@ -403,6 +404,13 @@ Status HtmlReportOrThrow(const std::string& dir, const HtmlReportStatus& status,
   const bool has_tune = !has_mc && !has_sweep && ReadJson(dir + "/tune.json", &tune);
   if (!has_mc && !has_sweep && !has_tune) {
     return Status::BadInput(dir + ": neither summary.json, sweep.json nor tune.json can be read");
+  }
+  // Checked before anything is rendered or figures.py reads them (reports/pages/report_inputs.h).
+  if (has_mc) {
+    if (Status s = CheckSummaryJson(summary, dir + "/summary.json"); !s.ok()) return s;
+  }
+  if (has_sweep) {
+    if (Status s = CheckSweepJson(sweep, dir + "/sweep.json"); !s.ok()) return s;
   }
   ReadJson(dir + "/run_info.json", &info);
   const bool has_figures = status.figures_available && ReadJson(dir + "/figures/figures.json", &figures);
