@@ -146,6 +146,24 @@ Status CheckDispersionIsPhysicalSomewhere(const VehicleParams& nominal, Perturba
                           " (" + regions + "). Violated constraint: some value of the dispersion keeps " + constraints);
 }
 
+Status CheckDispersionIsMostlyPhysical(const VehicleParams& nominal, PerturbationTarget target,
+                                       const Distribution& distribution, const std::string& path) {
+  double invalid = 0.0;
+  std::string regions;
+  for (const DispersionRegion& r : PlantRegions(nominal, target)) {
+    if (r.effect != PlantEffect::kNotPhysical) continue;
+    const double probability = RegionProbability(distribution, r);
+    if (!(probability > 0.0)) continue;
+    invalid += probability;
+    regions += (regions.empty() ? "" : "; ") + DescribeRegion(r) + " breaks " + r.constraint;
+  }
+  if (invalid < kMaxInvalidProbability) return Status::Ok();
+  return Status::BadInput(path + " = " + distribution.ToString() + ": P(an invalid plant) = " +
+                          Probability(std::min(1.0, invalid)) + " (" + regions +
+                          "), so most samples would be left out of every rate. Violated constraint: P(an invalid "
+                          "plant) < " + Probability(kMaxInvalidProbability));
+}
+
 Status CheckPerturbationIsPhysical(const VehicleParams& nominal, const Perturbation& perturbation) {
   if (Status physical = PerturbedPlant(nominal, perturbation).IsPhysical("plant"); !physical.ok()) {
     return Status::BadInput("its plant is not physical: " + physical.message);

@@ -48,6 +48,13 @@ std::string DescribeRegion(const DispersionRegion& region);
 Status CheckDispersionIsPhysicalSomewhere(const VehicleParams& nominal, PerturbationTarget target,
                                           const Distribution& distribution, const std::string& path);
 
+// Refused too: a dispersion that makes a sample invalid (no physical plant, the other targets nominal)
+// with probability >= kMaxInvalidProbability. Most of its samples would be left out of every rate, so
+// the rates rest on a minority of the samples asked for (at 1 - 1e-9: on none, "0/0 valid").
+constexpr double kMaxInvalidProbability = 0.5;
+Status CheckDispersionIsMostlyPhysical(const VehicleParams& nominal, PerturbationTarget target,
+                                       const Distribution& distribution, const std::string& path);
+
 // The load-time check of one fixed perturbation (a case): kBadInput ("plant.mass_kg = -0.065.
 // Violated constraint: mass_kg > 0") when its plant or its wind is not physical, or its plant cannot hover.
 Status CheckPerturbationIsPhysical(const VehicleParams& nominal, const Perturbation& perturbation);

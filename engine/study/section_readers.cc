@@ -294,6 +294,9 @@ void ReadPerturbations(ConfigMap perturbations, const VehicleParams& vehicle, Mo
         !somewhere.ok()) {
       perturbations.Fail(key, somewhere.message);
     }
+    if (Status mostly = CheckDispersionIsMostlyPhysical(vehicle, target, spec.distribution, shown); !mostly.ok()) {
+      perturbations.Fail(key, mostly.message);
+    }
     mc->perturbations.push_back(spec);
   }
   perturbations.RejectUnknownKeys();

@@ -29,8 +29,17 @@ nlohmann::json EnvelopeJson(const ContactEnvelope& envelopes) {
   return envelope;
 }
 
-double SuccessRate(const VariantTally& t) {
-  return t.valid() > 0 ? static_cast<double>(t.successes) / static_cast<double>(t.valid()) : 0.0;
+// Over no valid sample there is no rate: null, never 0 (which reads as "every run failed").
+nlohmann::json SuccessRateJson(const VariantTally& t) {
+  if (t.valid() == 0) return nullptr;
+  return static_cast<double>(t.successes) / static_cast<double>(t.valid());
+}
+
+std::string SuccessRateText(const VariantTally& t) {
+  if (t.valid() == 0) return "no valid sample";
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.4f", static_cast<double>(t.successes) / static_cast<double>(t.valid()));
+  return text;
 }
 
 nlohmann::json VariantJson(const McSummary& summary, std::size_t k) {
@@ -45,7 +54,7 @@ nlohmann::json VariantJson(const McSummary& summary, std::size_t k) {
   v["valid_samples"] = t.valid();
   v["invalid_samples"] = t.invalid;
   v["successes"] = t.successes;
-  v["success_rate"] = SuccessRate(t);  // over the valid samples, as are both intervals
+  v["success_rate"] = SuccessRateJson(t);  // over the valid samples, as are both intervals
   v["wilson_95"] = {wilson.lower, wilson.upper};
   v["clopper_pearson_95"] = {cp.lower, cp.upper};
   v["outcomes"] = t.outcomes;
@@ -210,10 +219,10 @@ std::string SummaryText(const McSummary& summary) {
     const Interval wilson = WilsonInterval(t.successes, t.valid());
     const Interval cp = ClopperPearsonInterval(t.successes, t.valid());
     std::snprintf(line, sizeof(line),
-                  "%s (%s): success %lld/%lld valid = %.4f (%lld invalid)  Wilson 95%% [%.4f, %.4f]  "
+                  "%s (%s): success %lld/%lld valid = %s (%lld invalid)  Wilson 95%% [%.4f, %.4f]  "
                   "Clopper-Pearson 95%% [%.4f, %.4f]\n",
                   study.controllers[k].name.c_str(), study.controllers[k].type.c_str(),
-                  static_cast<long long>(t.successes), static_cast<long long>(t.valid()), SuccessRate(t),
+                  static_cast<long long>(t.successes), static_cast<long long>(t.valid()), SuccessRateText(t).c_str(),
                   static_cast<long long>(t.invalid), wilson.lower, wilson.upper, cp.lower, cp.upper);
     out << line;
     out << "  outcomes:";

@@ -25,7 +25,8 @@ std::string Signed(double value, const char* format = "%+.4f") { return Printf(f
 
 std::string Rate(std::int64_t successes, std::int64_t samples) {
   char text[96];
-  std::snprintf(text, sizeof(text), "%.4f (%lld/%lld)", samples > 0 ? static_cast<double>(successes) / samples : 0.0,
+  if (samples == 0) return "no valid sample (0/0)";  // no rate: 0.0000 would read as every run failing
+  std::snprintf(text, sizeof(text), "%.4f (%lld/%lld)", static_cast<double>(successes) / samples,
                 static_cast<long long>(successes), static_cast<long long>(samples));
   return text;
 }
@@ -41,11 +42,15 @@ GateCheck SuccessRateCheck(const GateSpec& spec, const std::string& label, const
   c.check = "success rate";
   // Over the valid samples (an invalid one is a failure bit in both arms: no paired information).
   const std::int64_t base_n = base.valid_samples(), cur_n = cur.valid_samples();
-  c.baseline_value = base_n > 0 ? static_cast<double>(base.successes) / base_n : 0.0;
-  c.current_value = cur_n > 0 ? static_cast<double>(cur.successes) / cur_n : 0.0;
+  // The decision takes no valid sample as a rate of 0, so a run that lost every sample cannot pass;
+  // the values recorded (gate.json) are NaN, written null: there is no rate to show.
+  const double base_rate = base_n > 0 ? static_cast<double>(base.successes) / base_n : 0.0;
+  const double cur_rate = cur_n > 0 ? static_cast<double>(cur.successes) / cur_n : 0.0;
+  c.baseline_value = base_n > 0 ? base_rate : kNaN;
+  c.current_value = cur_n > 0 ? cur_rate : kNaN;
   c.baseline_text = Rate(base.successes, base_n);
   c.current_text = Rate(cur.successes, cur_n);
-  const double drop = c.baseline_value - c.current_value;
+  const double drop = base_rate - cur_rate;
   c.change_text = Signed(-drop);
   const std::string margin = spec.max_success_rate_drop > 0.0 ? Printf("%.4f", spec.max_success_rate_drop) : "0";
   const double confidence = 1.0 - spec.significance;

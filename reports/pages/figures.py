@@ -396,6 +396,9 @@ def forest_figure(figs, summary):
     fig, ax = plt.subplots(figsize=(4.2, 0.45 * len(variants) + 0.9))
     for i, v in enumerate(variants):
         low, high = v["wilson_95"]
+        if v["success_rate"] is None:  # no valid sample: no rate to draw (summary.json writes null)
+            ax.text(0.02, i, "no valid sample", va="center", fontsize=8)
+            continue
         ax.errorbar([v["success_rate"]], [i], xerr=[[v["success_rate"] - low], [high - v["success_rate"]]],
                     fmt="o", color="C0", capsize=3)
         ax.text(min(high + 0.03, 0.80), i, f"{v['success_rate']:.3f}", va="center", fontsize=8)

@@ -97,5 +97,26 @@ TEST(SummaryReportTest, OrdinaryMcNemarPPrintsAsBefore) {
   EXPECT_NEAR(pair["mcnemar_log10_p_two_sided"].get<double>(), std::log10(2.0 / 1024.0), 1e-14);
 }
 
+// Every sample invalid (a dispersion below the load-time rule can still draw only invalid plants in a
+// small run): there is no rate, and it is written as null and printed as "no valid sample", never as
+// a rate of 0 (issue 25 item 8).
+TEST(SummaryReportTest, ARateOverNoValidSampleIsNullAndSaysSo) {
+  Study study;
+  ASSERT_TRUE(IsOk(LoadStudyFromText(kTwoControllers, "paired.yaml", &study)));
+  McSummary summary(study);
+  std::vector<RunResult> block(2 * 3);
+  for (RunResult& r : block) r.outcome.kind = OutcomeKind::kInvalidSample;
+  summary.Add(block);
+  const RepeatableScan scan = [](const StreamChunkVisitor&) { return Status::Ok(); };
+  ASSERT_TRUE(IsOk(summary.SetContactEnvelopes(scan)));
+  const nlohmann::json doc = SummaryJson(summary, SummaryProvenance{});
+  EXPECT_EQ(doc["variants"][0]["valid_samples"], 0);
+  EXPECT_TRUE(doc["variants"][0]["success_rate"].is_null()) << doc["variants"][0]["success_rate"];
+  EXPECT_TRUE(doc["variants"][1]["success_rate"].is_null());
+  const std::string text = SummaryText(summary);
+  EXPECT_THAT(text, HasSubstr("A (gtc): success 0/0 valid = no valid sample (3 invalid)"));
+  EXPECT_THAT(text, Not(HasSubstr("valid = 0.0000")));
+}
+
 }  // namespace
 }  // namespace perch

@@ -91,6 +91,21 @@ TEST(GateDecisionTest, PracticalMarginForgivesSmallSignificantDrops) {
   EXPECT_TRUE(Find(Compare(spec, base, Changed(base, 21, 0)), "success rate").regressed);   // drop 0.021
 }
 
+// A current run with no valid sample has no rate: its value is NaN (null in gate.json), its text
+// says "no valid sample", and it still counts as a drop to 0 for the decision (issue 25 item 8).
+TEST(GateDecisionTest, ARunWithNoValidSampleHasNoRateButStillRegresses) {
+  const GateSpec spec;
+  const VariantRecord base = Variant(200, 150);
+  VariantRecord none = Changed(base, 150, 0);
+  none.outcomes = {{"invalid_sample", 200}};
+  none.contacts = 0;
+  const GateCheck c = Find(Compare(spec, base, none), "success rate");
+  EXPECT_THAT(c.current_text, HasSubstr("no valid sample"));
+  EXPECT_THAT(c.current_text, Not(HasSubstr("0.0000")));
+  EXPECT_TRUE(std::isnan(c.current_value));
+  EXPECT_TRUE(c.regressed);
+}
+
 TEST(GateDecisionTest, CountsOnlyUsesTheTwoProportionLowerBound) {
   const GateSpec spec;
   VariantRecord base = Variant(2000, 600), same = base, big_drop = Changed(base, 100, 0);

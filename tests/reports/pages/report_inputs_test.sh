@@ -62,6 +62,19 @@ tamper sweep $w 'd["nodes_evaluated"] = 1000' 'field nodes_evaluated = 1000 exce
 tamper sweep $w 'd["run_fraction_of_uniform"] = 1e308' 'field run_fraction_of_uniform = 1e+308. Expected a share in [0, 1]'
 tamper sweep $w 'd["axes"][0]["points"] = "nine"' 'field axes[0].points = "nine". Expected an integer'
 
+# Every sample invalid (issue 25 item 8): a dispersion just below the load-time rule (P(invalid plant)
+# = 0.489) with 2 samples, both invalid at seed 1. The rate is null in summary.json and "no valid
+# sample" in the text, and the page and the figures accept it.
+printf 'controllers: [{name: GTC, type: gtc}]\nmonte_carlo:\n  samples: 2\n  seed: 1\n  perturbations:\n    mass_kg: !Uniform {min: -0.46, max: 0.0}\n' >"$work/none_valid.yaml"
+text=$("$perch" mc "$work/none_valid.yaml" --no-report --out "$work/none_valid" 2>&1)
+[[ "$text" == *"success 0/0 valid = no valid sample (2 invalid)"* ]] || fail "0 valid samples printed as: $text"
+/usr/bin/python3 -c "import json,sys; v=json.load(open(sys.argv[1]))['variants'][0]; sys.exit(0 if v['valid_samples'] == 0 and v['success_rate'] is None else 1)" \
+  "$work/none_valid/summary.json" || fail "summary.json of 0 valid samples: success_rate is not null"
+timeout 300 "$perch" report "$work/none_valid" >/dev/null 2>&1 || fail "report of 0 valid samples failed"
+if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
+  grep -q "^wrote .* figures" "$work/none_valid/figures/figures.log" || fail "figures of 0 valid samples failed"
+fi
+
 # The untouched folders still make their pages.
 for folder in mc sweep; do
   timeout 300 "$perch" report "$work/$folder" >/dev/null 2>&1 || fail "report of the untouched $folder folder failed"
