@@ -130,7 +130,7 @@ import json, sys
 d = json.load(open(sys.argv[1])); d["samples"] = "many"; d["variants"][0]["successes"] = "many"
 json.dump(d, open(sys.argv[1], "w"))
 PY
-expect 2 "summary.json: field /samples" -- report "$work/whole" --quiet
+expect 2 "summary.json: field samples = \"many\" is not a count" -- report "$work/whole" --quiet
 "$perch" mc "$mc_study" --samples 40 --quiet --out "$work/fifo_records" --no-report || fail "fifo_records run"
 rm "$work/fifo_records/records.csv" && mkfifo "$work/fifo_records/records.csv"
 expect 2 "records.csv: is a FIFO" -- report "$work/fifo_records" --quiet

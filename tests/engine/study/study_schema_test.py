@@ -27,6 +27,9 @@ import yaml
 # Hostile configs the schema accepts, with the loader-only rule each breaks (its id in the schema).
 LOADER_ONLY = {
     "case_cannot_hover.yaml": "plant",
+    "case_name_c1_control.yaml": "names",
+    "cases_file_invalid_utf8.yaml": "files",
+    "mass_mostly_nonphysical.yaml": "plant",
     "case_name_with_comma.yaml": "names",
     "case_name_with_nul_escape.yaml": "names",
     "case_name_with_path.yaml": "names",
