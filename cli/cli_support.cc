@@ -56,17 +56,11 @@ std::vector<std::size_t> ChosenControllersOrComplain(const Study& study, const s
 }
 
 bool WriteOrComplain(const std::string& path, const std::string& content) {
-  std::string error;
-  if (WriteFileAtomically(path, content, &error)) return true;
-  std::cerr << "perch: " << error << "\n";
-  return false;
+  return ReportStatus(WriteFileAtomically(path, content)) == kExitSuccess;
 }
 
 bool WriteOrComplain(OutputFolder& folder, const std::string& name, const std::string& content) {
-  std::string error;
-  if (folder.WriteFile(name, content, &error)) return true;
-  std::cerr << "perch: " << error << "\n";
-  return false;
+  return ReportStatus(folder.WriteFile(name, content)) == kExitSuccess;
 }
 
 bool WriteTableOrComplain(const std::string& path, const std::string& csv, const TableSchema& schema) {
@@ -75,18 +69,12 @@ bool WriteTableOrComplain(const std::string& path, const std::string& csv, const
 
 bool WriteTableOrComplain(OutputFolder& folder, const std::string& name, const std::string& csv,
                           const TableSchema& schema) {
-  std::string error;
-  if (folder.WriteTable(name, csv, schema, &error)) return true;
-  std::cerr << "perch: " << error << "\n";
-  return false;
+  return ReportStatus(folder.WriteTable(name, csv, schema)) == kExitSuccess;
 }
 
 bool EnsureParentOrComplain(const std::string& file) {
   const std::filesystem::path parent = std::filesystem::path(file).parent_path();
-  std::string error;
-  if (parent.empty() || EnsureDirectory(parent.string(), &error)) return true;
-  std::cerr << "perch: " << error << "\n";
-  return false;
+  return parent.empty() || ReportStatus(EnsureDirectory(parent.string())) == kExitSuccess;
 }
 
 std::string PlanSummary(const Study& study) {

@@ -23,11 +23,10 @@ std::string Describe(const SampleSetIdentity& id) {
 
 // --update-baseline: the record written as a baseline file, and what it holds.
 int WriteBaseline(const GateArguments& args, const GateRecord& current, std::ostream& out, std::ostream& err) {
-  std::string error;
   const std::string text = BaselineToJson(current, !args.counts_only);
-  if (!WriteFileAtomically(args.update_baseline, text, &error)) {
-    err << "perch gate: " << error << "\n";
-    return kExitRuntimeFailure;
+  if (const int code = ReportStatus(WriteFileAtomically(args.update_baseline, text), "perch gate", err);
+      code != kExitSuccess) {
+    return code;
   }
   out << "perch gate: wrote baseline " << args.update_baseline << " (" << Describe(current.identity) << "; "
       << (args.counts_only ? "counts only" : "per-sample outcomes") << ", " << text.size() << " bytes)\n";
@@ -119,10 +118,9 @@ int RunGate(const GateArguments& args, const std::string& engine_version, const 
 
   const GateReport report = JudgeRecords(args, study, baseline, current, engine_version);
   out << report.ToText();
-  std::string error;
-  if (!args.report.empty() && !WriteFileAtomically(args.report, report.ToJson().dump(2) + "\n", &error)) {
-    err << "perch gate: " << error << "\n";
-    return kExitRuntimeFailure;
+  if (!args.report.empty()) {
+    const Status written = WriteFileAtomically(args.report, report.ToJson().dump(2) + "\n");
+    if (const int code = ReportStatus(written, "perch gate", err); code != kExitSuccess) return code;
   }
   return report.passed() ? kExitSuccess : kExitCheckFailed;
 }

@@ -58,13 +58,12 @@ int RunSweepCommand(const SweepArguments& args) {
   const std::string dir = args.out.empty() ? DefaultOutputDir(study, "sweep") : args.out;
   OutputFolder folder;
   if (const int code = OpenSweepFolder(args, study, dir, &folder); code != kExitSuccess) return code;
-  std::string error;
   const Grid grid(study, study.sweep);
   if (!WriteOrComplain(folder, "study.resolved.yaml", study.resolved_yaml) ||
       !WriteOrComplain(folder, "records.schema.json", TableSchemaJson(RecordsSchema(grid.RecordColumns())))) {
     return kExitRuntimeFailure;
   }
-  if (!folder.Claim("records.csv", &error)) return ReportStatus(Status::Failure(error));
+  if (const int code = ReportStatus(folder.Claim("records.csv")); code != kExitSuccess) return code;
   SweepOptions options;
   options.adaptive = args.adaptive;
   Progress progress(args.quiet);

@@ -37,8 +37,7 @@ class CaseCollector : public BatchSink {
 std::vector<CaseResult> RunCases(const Study& study, int threads) {
   SampleSource draw;
   std::vector<PerturbationTarget> columns;
-  std::string error;
-  if (!MakeCaseSource(study, &draw, &columns, &error)) return {};  // no cases: nothing to run
+  if (!MakeCaseSource(study, &draw, &columns).ok()) return {};  // no cases: nothing to run
   BatchOptions options;
   options.sample_count = study.cases.size();
   options.control.threads = threads;

@@ -19,7 +19,8 @@ class BlockWriter {
 
   SinkVerdict Write(std::uint64_t first, std::uint64_t samples, const std::string& bytes,
                     std::span<const RunResult> results) {
-    if (!sink_->Store(first, samples, bytes, results, &error_)) return SinkVerdict::kFailed;
+    status_ = sink_->Store(first, samples, bytes, results);
+    if (!status_.ok()) return SinkVerdict::kFailed;
     summary_->Add(results);
     next_ = first + samples;
     if (progress_ != nullptr) progress_->Update(next_);
@@ -33,8 +34,8 @@ class BlockWriter {
   }
   McRecordSink* sink() const { return sink_; }
   std::uint64_t next() const { return next_; }
-  const std::string& error() const { return error_; }
-  void set_error(std::string error) { error_ = std::move(error); }
+  const Status& status() const { return status_; }
+  void set_status(Status status) { status_ = std::move(status); }
 
  private:
   const Study& study_;
@@ -43,7 +44,7 @@ class BlockWriter {
   ProgressReporter* progress_;
   double halfwidth_;
   std::uint64_t next_;
-  std::string error_;
+  Status status_;  // why the sink refused a block
 };
 
 // The whole run in this process: local indices are global ones.
@@ -103,10 +104,12 @@ class MpiRootSink : public BatchSink {
       ranks_->ReceiveBlock(from, &first, &samples, &bytes_);
       results_.clear();
       std::uint64_t decoded = 0;
-      std::string error;
+      Status decoding;
       if (first != plan_.start + next_block_ * plan_.block ||
-          !writer_->sink()->Decode(first, bytes_, &results_, &decoded, &error) || decoded != samples) {
-        writer_->set_error("internal error: block from rank " + std::to_string(from) + " is malformed: " + error);
+          !(decoding = writer_->sink()->Decode(first, bytes_, &results_, &decoded)).ok() || decoded != samples) {
+        // Ranks of one run send what rank 0 decodes: a malformed block is perch's defect.
+        writer_->set_status(Status::Internal("block from rank " + std::to_string(from) +
+                                             " is malformed: " + decoding.message));
         return SinkVerdict::kFailed;
       }
       ++next_block_;
@@ -168,22 +171,21 @@ void ShardRange(std::uint64_t samples, int index, int count, std::uint64_t* firs
   *end = samples * static_cast<std::uint64_t>(index) / static_cast<std::uint64_t>(count);
 }
 
-bool MakeSampleSource(const Study& study, std::uint64_t sample_count, SampleSource* draw,
-                      std::vector<PerturbationTarget>* columns, std::string* error) {
+Status MakeSampleSource(const Study& study, std::uint64_t sample_count, SampleSource* draw,
+                        std::vector<PerturbationTarget>* columns) {
   columns->clear();
   if (study.has_monte_carlo_perturbations()) {
     auto design = std::make_shared<const PerturbationDesign>(study.monte_carlo, sample_count, study.monte_carlo.seed);
     for (const PerturbationSpec& s : design->specs()) columns->push_back(s.target);
     *draw = [design](std::uint64_t i) { return design->Draw(i); };
-    return true;
+    return Status::Ok();
   }
-  if (!study.cases.empty()) return MakeCaseSource(study, draw, columns, error);
-  *error = study.source + ": the study has neither monte_carlo.perturbations nor cases: nothing to sample";
-  return false;
+  if (!study.cases.empty()) return MakeCaseSource(study, draw, columns);
+  return Status::BadInput(study.source +
+                          ": the study has neither monte_carlo.perturbations nor cases: nothing to sample");
 }
 
-bool MakeCaseSource(const Study& study, SampleSource* draw, std::vector<PerturbationTarget>* columns,
-                    std::string* error) {
+Status MakeCaseSource(const Study& study, SampleSource* draw, std::vector<PerturbationTarget>* columns) {
   columns->clear();
   if (!study.cases.empty()) {
     for (std::size_t t = 0; t < kPerturbationCount; ++t) {
@@ -196,10 +198,9 @@ bool MakeCaseSource(const Study& study, SampleSource* draw, std::vector<Perturba
     }
     const std::vector<Case>* cases = &study.cases;
     *draw = [cases](std::uint64_t i) { return (*cases)[i].perturbation; };
-    return true;
+    return Status::Ok();
   }
-  *error = study.source + ": the study has no cases";
-  return false;
+  return Status::BadInput(study.source + ": the study has no cases");
 }
 
 Status ResolveMcRange(const Study& study, const McOptions& options, McRange* range) {
@@ -256,7 +257,7 @@ McRunReport RunMonteCarlo(const Study& study, const McOptions& options, const Mc
   result.interrupted = report.interrupted;
   result.stopped_by_halfwidth = report.stopped_by_sink;
   result.failed = report.sink_failed;
-  result.error = writer.error();
+  result.sink_status = writer.status();
   result.wall_seconds = report.wall_seconds;
   result.threads = report.threads;
   return result;
@@ -272,9 +273,8 @@ Status RunMonteCarloStudy(const Study& study, const McOptions& options, McStore*
   if (Status s = ResolveMcRange(study, ranked, &run->range); !s.ok()) return s;
   SampleSource draw;
   std::vector<PerturbationTarget> columns;
-  std::string error;
-  if (!MakeSampleSource(study, run->range.samples, &draw, &columns, &error)) {
-    return Status::BadInput("invalid study: " + error);
+  if (Status s = MakeSampleSource(study, run->range.samples, &draw, &columns); !s.ok()) {
+    return s.Prefixed("invalid study");
   }
   store->Prepare(columns);
   // Rank 0 opens the store (fresh, forced or resumed) and tells the others where to start.
@@ -294,7 +294,7 @@ Status RunMonteCarloStudy(const Study& study, const McOptions& options, McStore*
   run->report = RunMonteCarlo(study, ranked, run->range, run->start, draw, store, summary);
   if (!run->root) return Status::Ok();  // rank 0 stores and closes
   if (progress != nullptr) progress->Finish(run->report.done);
-  if (run->report.failed) return Status::Failure(run->report.error);
+  if (run->report.failed) return run->report.sink_status;
   return store->Close(summary);
 }
 

@@ -48,14 +48,13 @@ struct McRange {
 Status ResolveMcRange(const Study& study, const McOptions& options, McRange* range);
 
 // The map from sample index to perturbation of the study (sampled design, or its cases in order)
-// and the perturbation targets that vary; false with *error when the study defines neither.
-bool MakeSampleSource(const Study& study, std::uint64_t sample_count, SampleSource* draw,
-                      std::vector<PerturbationTarget>* columns, std::string* error);
+// and the perturbation targets that vary; bad input when the study defines neither.
+Status MakeSampleSource(const Study& study, std::uint64_t sample_count, SampleSource* draw,
+                        std::vector<PerturbationTarget>* columns);
 
 // The study's explicit cases, in order, as the samples (a case's index is its sample index) and the
-// targets any case sets; false with *error when the study has no cases.
-bool MakeCaseSource(const Study& study, SampleSource* draw, std::vector<PerturbationTarget>* columns,
-                    std::string* error);
+// targets any case sets; bad input when the study has no cases.
+Status MakeCaseSource(const Study& study, SampleSource* draw, std::vector<PerturbationTarget>* columns);
 
 // Samples [first, end) of shard `index` (1-based) of `count` over `samples` samples.
 void ShardRange(std::uint64_t samples, int index, int count, std::uint64_t* first, std::uint64_t* end);
@@ -68,21 +67,21 @@ class McRecordSink {
   // sample first + j and variant k), as a rank sends it to rank 0.
   virtual void Encode(std::uint64_t first, std::span<const Perturbation> perturbations,
                       std::span<const RunResult> results, std::string* bytes) = 0;
-  // The results back from those bytes; false with *error when they are malformed.
-  virtual bool Decode(std::uint64_t first, const std::string& bytes, std::vector<RunResult>* results,
-                      std::uint64_t* samples, std::string* error) = 0;
-  // Keeps a block (its bytes and its results, as above); blocks come in sample order. False with
-  // *error (e.g. disk full) stops the run.
-  virtual bool Store(std::uint64_t first, std::uint64_t samples, const std::string& bytes,
-                     std::span<const RunResult> results, std::string* error) = 0;
+  // The results back from those bytes; not ok when they are malformed.
+  virtual Status Decode(std::uint64_t first, const std::string& bytes, std::vector<RunResult>* results,
+                        std::uint64_t* samples) = 0;
+  // Keeps a block (its bytes and its results, as above); blocks come in sample order. Not ok (e.g.
+  // a failure: disk full) stops the run.
+  virtual Status Store(std::uint64_t first, std::uint64_t samples, const std::string& bytes,
+                       std::span<const RunResult> results) = 0;
 };
 
 struct McRunReport {
   std::uint64_t done = 0;           // one past the last sample stored (absolute index)
   bool interrupted = false;         // stopped by options.control.stop
   bool stopped_by_halfwidth = false;
-  bool failed = false;              // the sink refused a block (error says why); rank 0 only
-  std::string error;
+  bool failed = false;              // the sink refused a block (sink_status says why); rank 0 only
+  Status sink_status;
   double wall_seconds = 0.0;
   int threads = 0;
 };

@@ -76,8 +76,7 @@ Status MonteCarloEnvelope(const Study& study, std::size_t controller_index, cons
   const std::uint64_t n = std::min<std::uint64_t>(options.mc_samples, study.monte_carlo.samples);
   SampleSource draw;
   std::vector<PerturbationTarget> columns;
-  std::string error;
-  if (!MakeSampleSource(single, n, &draw, &columns, &error)) return Status::BadInput(error);
+  if (Status s = MakeSampleSource(single, n, &draw, &columns); !s.ok()) return s;
   ContactCollector collector;
   BatchOptions batch;
   batch.sample_count = n;

@@ -236,19 +236,20 @@ class MemoryStore : public McStore {
               std::string* bytes) override {
     FormatRecordRows(layout_, first, perturbations, results, bytes);
   }
-  bool Decode(std::uint64_t, const std::string&, std::vector<RunResult>*, std::uint64_t*, std::string* error) override {
-    *error = "the Python module runs in one process (no MPI ranks)";
-    return false;
+  Status Decode(std::uint64_t, const std::string&, std::vector<RunResult>*, std::uint64_t*) override {
+    return Status::Internal("the Python module runs in one process (no MPI ranks)");
   }
-  bool Store(std::uint64_t, std::uint64_t, const std::string& bytes, std::span<const RunResult> results,
-             std::string* error) override {
+  Status Store(std::uint64_t, std::uint64_t, const std::string& bytes, std::span<const RunResult> results) override {
     const std::size_t variants = layout_.controller_names.size();
     for (std::size_t i = 0; i < results.size(); ++i) {
       if (!results[i].verdict.contact) continue;
       const ContactValues values = ContactQuantities(results[i].outcome);
       for (std::size_t q = 0; q < kContactQuantityCount; ++q) streams_[ContactStream(i % variants, q)].push_back(values[q]);
     }
-    return table_->AppendRows(bytes, error);
+    // Python raises the message as it is, so it keeps its "internal error: " (the CLI's ReportStatus adds it).
+    std::string error;
+    if (!table_->AppendRows(bytes, &error)) return Status::Internal(error);
+    return Status::Ok();
   }
 
   // The scan McSummary::SetContactEnvelopes reads: every stream once, from memory.

@@ -162,8 +162,7 @@ Status RunAblation(const AblationPlan& plan, const AblationOptions& options, Abl
                                                           : study.cases.size();
   SampleSource draw;
   std::vector<PerturbationTarget> columns;
-  std::string error;
-  if (!MakeSampleSource(study, result->planned, &draw, &columns, &error)) return Status::BadInput(error);
+  if (Status s = MakeSampleSource(study, result->planned, &draw, &columns); !s.ok()) return s;
   McSummary summary(study);
   AblationSink sink(&summary);
   BatchOptions batch;

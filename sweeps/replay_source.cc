@@ -38,7 +38,6 @@ Status ReplaySource::Open(const std::string& path) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) return OpenFolder(path);
   if (const Status loaded = LoadStudyFromFile(path, &study_); !loaded.ok()) return loaded.Prefixed("invalid study");
-  std::string error;
   if (study_.sweep.enabled()) {
     return Status::BadInput(path + " has a sweep: section, and a sweep numbers its records by grid point and inner "
                                    "sample, not by this study's Monte Carlo design. Replay the sweep's run folder "
@@ -49,7 +48,7 @@ Status ReplaySource::Open(const std::string& path) {
   controllers_ = AllControllers(study_);
   const bool sampled = study_.has_monte_carlo_perturbations();
   count_ = sampled ? static_cast<std::uint64_t>(study_.monte_carlo.samples) : study_.cases.size();
-  if (!MakeSampleSource(study_, count_, &draw_, &columns_, &error)) return Status::BadInput("invalid study: " + error);
+  if (Status s = MakeSampleSource(study_, count_, &draw_, &columns_); !s.ok()) return s.Prefixed("invalid study");
   return Status::Ok();
 }
 
@@ -64,7 +63,6 @@ Status ReplaySource::OpenFolder(const std::string& dir) {
                                   "shard.json or summary.json beside study.resolved.yaml");
   }
   kind_ = mark->kind;
-  std::string error;
   const std::string resolved = dir + "/study.resolved.yaml";
   if (const Status loaded = LoadStudyFromFile(resolved, &study_); !loaded.ok()) {
     return loaded.Prefixed(resolved + ": the run's study does not load");
@@ -81,13 +79,13 @@ Status ReplaySource::OpenFolder(const std::string& dir) {
     case ReplayKind::kRare: return OpenRare(dir);
     case ReplayKind::kCases:
       count_ = study_.cases.size();
-      if (!MakeCaseSource(study_, &draw_, &columns_, &error)) return Status::BadInput(resolved + ": " + error);
+      if (Status s = MakeCaseSource(study_, &draw_, &columns_); !s.ok()) return s.Prefixed(resolved);
       return Status::Ok();
     default: {
       // perch mc (a shard, a merge): the design of monte_carlo.samples samples, or the cases.
       const bool sampled = study_.has_monte_carlo_perturbations();
       count_ = sampled ? static_cast<std::uint64_t>(study_.monte_carlo.samples) : study_.cases.size();
-      if (!MakeSampleSource(study_, count_, &draw_, &columns_, &error)) return Status::BadInput(resolved + ": " + error);
+      if (Status s = MakeSampleSource(study_, count_, &draw_, &columns_); !s.ok()) return s.Prefixed(resolved);
       return Status::Ok();
     }
   }

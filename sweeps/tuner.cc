@@ -43,11 +43,7 @@ Status SamplesOf(const Study& study, std::uint64_t seed, std::int64_t samples, S
   copy->monte_carlo.seed = seed;
   copy->monte_carlo.samples = samples;
   std::vector<PerturbationTarget> columns;
-  std::string error;
-  if (!MakeSampleSource(*copy, static_cast<std::uint64_t>(samples), draw, &columns, &error)) {
-    return Status::BadInput(error);
-  }
-  return Status::Ok();
+  return MakeSampleSource(*copy, static_cast<std::uint64_t>(samples), draw, &columns);
 }
 
 // Collects each sample's success and surrogate term by sample index; sums run in index order.

@@ -81,129 +81,110 @@ ContactSpill::~ContactSpill() {
   if (file_ != nullptr) std::fclose(file_);
 }
 
-bool ContactSpill::Create(const std::string& path, std::uint64_t first_sample, std::uint64_t controllers,
-                          std::string* error) {
+Status ContactSpill::Create(const std::string& path, std::uint64_t first_sample, std::uint64_t controllers) {
   path_ = path;
-  if (!WriteFileAtomically(path, Header(first_sample, controllers), error)) return false;
+  if (Status s = WriteFileAtomically(path, Header(first_sample, controllers)); !s.ok()) return s;
   file_ = std::fopen(path.c_str(), "ab");
-  if (file_ == nullptr) {
-    *error = IoError(path, "cannot open for appending");
-    return false;
-  }
-  return true;
+  if (file_ == nullptr) return Status::Failure(IoError(path, "cannot open for appending"));
+  return Status::Ok();
 }
 
-bool ContactSpill::Reopen(const std::string& path, std::uint64_t first_sample, std::uint64_t controllers,
-                          std::uint64_t next_sample, std::string* error) {
+Status ContactSpill::Reopen(const std::string& path, std::uint64_t first_sample, std::uint64_t controllers,
+                            std::uint64_t next_sample) {
   path_ = path;
   {
     ContactSpillReader reader;
     std::uint64_t first = 0, records = 0;
-    if (!reader.Open(path, controllers, &first, &records, error)) return false;
+    if (Status s = reader.Open(path, controllers, &first, &records); !s.ok()) return s;
     const std::uint64_t wanted = (next_sample - first_sample) * controllers;
     if (first != first_sample || records < wanted) {
-      *error = path + ": holds records of samples from " + std::to_string(first) + " for " +
-               std::to_string(records / controllers) + " samples, expected from " + std::to_string(first_sample) +
-               " for at least " + std::to_string(next_sample - first_sample);
-      return false;
+      return Status::BadInput(path + ": holds records of samples from " + std::to_string(first) + " for " +
+                              std::to_string(records / controllers) + " samples, expected from " +
+                              std::to_string(first_sample) + " for at least " +
+                              std::to_string(next_sample - first_sample));
     }
     const auto size = static_cast<off_t>(kContactHeaderBytes + wanted * kContactRecordBytes);
     if (::truncate(path.c_str(), size) != 0) {
-      *error = IoError(path, "cannot cut off the records after the last intact chunk");
-      return false;
+      return Status::Failure(IoError(path, "cannot cut off the records after the last intact chunk"));
     }
   }
   file_ = std::fopen(path.c_str(), "ab");
-  if (file_ == nullptr) {
-    *error = IoError(path, "cannot open for appending");
-    return false;
-  }
-  return true;
+  if (file_ == nullptr) return Status::Failure(IoError(path, "cannot open for appending"));
+  return Status::Ok();
 }
 
-bool ContactSpill::Append(std::string_view records, std::string* error) {
+Status ContactSpill::Append(std::string_view records) {
   if (std::fwrite(records.data(), 1, records.size(), file_) != records.size() || std::fflush(file_) != 0) {
-    *error = IoError(path_, "write failed");
-    return false;
+    return Status::Failure(IoError(path_, "write failed"));
   }
   if (::fdatasync(::fileno(file_)) != 0 && errno != EINVAL && errno != EROFS) {
-    *error = IoError(path_, "flush to disk failed");
-    return false;
+    return Status::Failure(IoError(path_, "flush to disk failed"));
   }
-  return true;
+  return Status::Ok();
 }
 
-bool ContactSpill::Close(std::string* error) {
-  if (file_ == nullptr) return true;
+Status ContactSpill::Close() {
+  if (file_ == nullptr) return Status::Ok();
   const bool ok = std::fclose(file_) == 0;
   file_ = nullptr;
-  if (!ok) *error = IoError(path_, "close failed");
-  return ok;
+  return ok ? Status::Ok() : Status::Failure(IoError(path_, "close failed"));
 }
 
 ContactSpillReader::~ContactSpillReader() {
   if (file_ != nullptr) std::fclose(file_);
 }
 
-bool ContactSpillReader::Open(const std::string& path, std::uint64_t controllers, std::uint64_t* first_sample,
-                              std::uint64_t* records, std::string* error) {
+Status ContactSpillReader::Open(const std::string& path, std::uint64_t controllers, std::uint64_t* first_sample,
+                                std::uint64_t* records) {
   path_ = path;
   std::error_code ec;
   const auto status = std::filesystem::symlink_status(path, ec);
   if (!std::filesystem::is_regular_file(status)) {
-    *error = path + ": " + (std::filesystem::exists(status) ? "not a regular file" : "missing") +
-             " (expected the contact quantities of the run, written by perch mc beside records.csv)";
-    return false;
+    return Status::BadInput(path + ": " + (std::filesystem::exists(status) ? "not a regular file" : "missing") +
+                            " (expected the contact quantities of the run, written by perch mc beside records.csv)");
   }
   const std::uint64_t size = std::filesystem::file_size(path, ec);
   file_ = std::fopen(path.c_str(), "rb");
-  if (file_ == nullptr || ec) {
-    *error = IoError(path, "cannot open for reading");
-    return false;
-  }
+  if (file_ == nullptr || ec) return Status::Failure(IoError(path, "cannot open for reading"));
   std::string header(kContactHeaderBytes, '\0');
   if (size < kContactHeaderBytes || std::fread(header.data(), 1, header.size(), file_) != header.size() ||
       header.compare(0, sizeof(kMagic) - 1, kMagic) != 0) {
-    *error = path + ": not a perch contacts file (expected the header \"perch contacts 1\")";
-    return false;
+    return Status::BadInput(path + ": not a perch contacts file (expected the header \"perch contacts 1\")");
   }
   std::uint64_t fields[4];
   std::memcpy(fields, header.data() + 32, sizeof(fields));
   if (fields[1] != controllers || fields[2] != kContactRecordBytes) {
-    *error = path + ": records of " + std::to_string(fields[1]) + " controllers of " + std::to_string(fields[2]) +
-             " bytes, expected " + std::to_string(controllers) + " of " + std::to_string(kContactRecordBytes);
-    return false;
+    return Status::BadInput(path + ": records of " + std::to_string(fields[1]) + " controllers of " +
+                            std::to_string(fields[2]) + " bytes, expected " + std::to_string(controllers) + " of " +
+                            std::to_string(kContactRecordBytes));
   }
   *first_sample = fields[0];
   *records = (size - kContactHeaderBytes) / kContactRecordBytes;
-  return true;
+  return Status::Ok();
 }
 
-bool ContactSpillReader::Read(std::size_t bytes, std::string* out, std::string* error) {
+Status ContactSpillReader::Read(std::size_t bytes, std::string* out) {
   out->resize(bytes);
   const std::size_t got = std::fread(out->data(), 1, bytes, file_);
-  if (got == bytes) return true;
-  *error = path_ + (std::ferror(file_) ? ": read failed: " + std::string(std::strerror(errno))
-                                       : ": ends early (expected " + std::to_string(bytes - got) + " more bytes)");
-  return false;
+  if (got == bytes) return Status::Ok();
+  if (std::ferror(file_)) return Status::Failure(path_ + ": read failed: " + std::string(std::strerror(errno)));
+  return Status::BadInput(path_ + ": ends early (expected " + std::to_string(bytes - got) + " more bytes)");
 }
 
 bool ContactSpillReader::Matches(std::string_view expected) {
-  std::string ignored;
-  return Read(expected.size(), &buffer_, &ignored) && buffer_ == expected;
+  return Read(expected.size(), &buffer_).ok() && buffer_ == expected;
 }
 
 RepeatableScan ContactScan(const std::string& path, std::uint64_t controllers) {
   return [path, controllers](const StreamChunkVisitor& visit) {
     ContactSpillReader reader;
     std::uint64_t first = 0, records = 0;
-    std::string error;
-    if (!reader.Open(path, controllers, &first, &records, &error)) return Status::Failure(error);
+    if (Status s = reader.Open(path, controllers, &first, &records); !s.ok()) return s;
     std::vector<std::vector<double>> streams(controllers * kContactQuantityCount);
     std::string bytes;
     for (std::uint64_t done = 0; done < records;) {
       const std::uint64_t n = std::min<std::uint64_t>(kRecordsPerRead, records - done);
-      if (!reader.Read(n * kContactRecordBytes, &bytes, &error)) return Status::Failure(error);
+      if (Status s = reader.Read(n * kContactRecordBytes, &bytes); !s.ok()) return s;
       for (auto& s : streams) s.clear();
       for (std::uint64_t i = 0; i < n; ++i) {
         const ContactRecord r = DecodeRecord(bytes.data() + i * kContactRecordBytes);
@@ -232,20 +213,20 @@ TableSchema FailuresSchema() {
   return schema;
 }
 
-bool WriteFailuresCsv(const std::string& path, const Study& study, const std::string& out_path, std::uint64_t* rows,
-                      std::string* error) {
+Status WriteFailuresCsv(const std::string& path, const Study& study, const std::string& out_path,
+                        std::uint64_t* rows) {
   const std::uint64_t controllers = study.controllers.size();
   ContactSpillReader reader;
   std::uint64_t first = 0, records = 0;
-  if (!reader.Open(path, controllers, &first, &records, error)) return false;
+  if (Status s = reader.Open(path, controllers, &first, &records); !s.ok()) return s;
   AtomicFileWriter out;
-  if (!out.Open(out_path, error)) return false;
+  if (Status s = out.Open(out_path); !s.ok()) return s;
   std::string text = CsvHeader(FailuresSchema()) + "\n";
   std::string bytes;
   *rows = 0;
   for (std::uint64_t done = 0; done < records;) {
     const std::uint64_t n = std::min<std::uint64_t>(kRecordsPerRead, records - done);
-    if (!reader.Read(n * kContactRecordBytes, &bytes, error)) return false;
+    if (Status s = reader.Read(n * kContactRecordBytes, &bytes); !s.ok()) return s;
     for (std::uint64_t i = 0; i < n; ++i) {
       const ContactRecord r = DecodeRecord(bytes.data() + i * kContactRecordBytes);
       if (r.success) continue;
@@ -256,11 +237,12 @@ bool WriteFailuresCsv(const std::string& path, const Study& study, const std::st
       text += '\n';
       ++*rows;
     }
-    if (!out.Append(text, error)) return false;
+    if (Status s = out.Append(text); !s.ok()) return s;
     text.clear();
     done += n;
   }
-  return out.Append(text, error) && out.Commit(error);
+  if (Status s = out.Append(text); !s.ok()) return s;
+  return out.Commit();
 }
 
 }  // namespace perch

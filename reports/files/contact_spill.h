@@ -19,6 +19,7 @@
 #include <string_view>
 
 #include "engine/core/statistics.h"
+#include "engine/core/status.h"
 #include "engine/run.h"
 #include "engine/study/study.h"
 #include "reports/forms/summary_report.h"  // kFailuresFileName
@@ -43,13 +44,13 @@ class ContactSpill {
   ContactSpill& operator=(const ContactSpill&) = delete;
 
   // A new file with its header (replacing one).
-  bool Create(const std::string& path, std::uint64_t first_sample, std::uint64_t controllers, std::string* error);
+  Status Create(const std::string& path, std::uint64_t first_sample, std::uint64_t controllers);
   // An existing file, cut to the records of samples [first_sample, next_sample) and opened for
-  // appending; false when its header is not this run's or it is shorter than that.
-  bool Reopen(const std::string& path, std::uint64_t first_sample, std::uint64_t controllers,
-              std::uint64_t next_sample, std::string* error);
-  bool Append(std::string_view records, std::string* error);
-  bool Close(std::string* error);
+  // appending; bad input when its header is not this run's or it is shorter than that.
+  Status Reopen(const std::string& path, std::uint64_t first_sample, std::uint64_t controllers,
+                std::uint64_t next_sample);
+  Status Append(std::string_view records);
+  Status Close();
 
  private:
   std::string path_;
@@ -65,10 +66,11 @@ class ContactSpillReader {
   ContactSpillReader& operator=(const ContactSpillReader&) = delete;
 
   // Opens and checks the header: `controllers` controllers; *first_sample and *records from it.
-  bool Open(const std::string& path, std::uint64_t controllers, std::uint64_t* first_sample, std::uint64_t* records,
-            std::string* error);
-  // The next `bytes` bytes (a whole number of records); false when the file ends before.
-  bool Read(std::size_t bytes, std::string* out, std::string* error);
+  // Bad input when the file is missing or not such a file, a failure on I/O.
+  Status Open(const std::string& path, std::uint64_t controllers, std::uint64_t* first_sample,
+              std::uint64_t* records);
+  // The next `bytes` bytes (a whole number of records); bad input when the file ends before.
+  Status Read(std::size_t bytes, std::string* out);
   // True when the next bytes are `expected` (the records of rows read back from records.csv).
   bool Matches(std::string_view expected);
 
@@ -89,7 +91,7 @@ TableSchema FailuresSchema();
 // failures.csv at `out_path` from `path`: one row per run that did not succeed, in sample order,
 // "sample,controller,outcome,criteria" (criteria: the failing criteria joined by ';', no_contact, or
 // invalid_sample), the header on the first line. Written whole or not at all. *rows: the row count.
-bool WriteFailuresCsv(const std::string& path, const Study& study, const std::string& out_path, std::uint64_t* rows,
-                      std::string* error);
+Status WriteFailuresCsv(const std::string& path, const Study& study, const std::string& out_path,
+                        std::uint64_t* rows);
 
 }  // namespace perch

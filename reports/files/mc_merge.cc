@@ -28,8 +28,8 @@ struct Shard {
 
 Status ReadShard(const std::string& dir, Shard* shard) {
   shard->dir = dir;
-  std::string text, error;
-  if (!CheckRecordsVersion(dir, &error)) return Status::BadInput("merge refused: " + error);
+  std::string text;
+  if (Status s = CheckRecordsVersion(dir); !s.ok()) return s.Prefixed("merge refused");
   if (const FileRead read = ReadFile(dir + "/shard.json", kDataFileLimitBytes, &text); read != FileRead::kOk) {
     return Status::BadInput(FileReadMessage(read, dir + "/shard.json", kDataFileLimitBytes) + ". Is " + dir +
                             " a finished `perch mc --shard K/N` folder?");
@@ -117,8 +117,6 @@ Status LoadShardStudy(const Shard& head, Study* study) {
 Status CopyRecords(const std::vector<Shard>& shards, const RecordsLayout& layout, const std::string& preamble,
                    RecordsCheckpoint* records, ContactSpill* contacts, McSummary* summary) {
   std::uint64_t next = 0;
-  std::string error;
-  bool write_failed = false;
   for (const Shard& s : shards) {
     if (s.info.first_sample != next) {
       return Status::BadInput(s.dir + ": shard " + std::to_string(s.info.shard) + " starts at sample " +
@@ -129,8 +127,11 @@ Status CopyRecords(const std::vector<Shard>& shards, const RecordsLayout& layout
     ContactSpillReader shard_contacts;
     std::uint64_t contacts_first = 0, contact_records = 0;
     const std::string contacts_path = s.dir + "/" + kContactsFileName;
-    if (!shard_contacts.Open(contacts_path, layout.controller_names.size(), &contacts_first, &contact_records, &error)) {
-      return Status::BadInput(error);
+    // A shard that cannot be read, whatever the reason, is the merge's bad input (exit 2).
+    if (Status opened = shard_contacts.Open(contacts_path, layout.controller_names.size(), &contacts_first,
+                                            &contact_records);
+        !opened.ok()) {
+      return Status::BadInput(opened.message);
     }
     if (contacts_first != s.info.first_sample ||
         contact_records != (s.info.end_sample - s.info.first_sample) * layout.controller_names.size()) {
@@ -138,10 +139,14 @@ Status CopyRecords(const std::vector<Shard>& shards, const RecordsLayout& layout
                               std::to_string(contacts_first) + ", expected those of samples [" +
                               std::to_string(s.info.first_sample) + ", " + std::to_string(s.info.end_sample) + ")");
     }
+    Status written;  // a write into the output that failed (the visit's false is then not the shard's fault)
     const ChunkVisitor visit = [&](std::uint64_t chunk_first, std::uint64_t chunk_samples, std::string_view rows) {
       std::vector<RunResult> parsed;
       std::uint64_t n = 0;
-      if (!ParseRecordRows(layout, rows, chunk_first, &parsed, &n, &parse_error) || n != chunk_samples) return false;
+      if (Status p = ParseRecordRows(layout, rows, chunk_first, &parsed, &n); !p.ok() || n != chunk_samples) {
+        if (!p.ok()) parse_error = p.message;
+        return false;
+      }
       contact_bytes.clear();
       EncodeContactRecords(parsed, &contact_bytes);
       if (!shard_contacts.Matches(contact_bytes)) {
@@ -149,20 +154,14 @@ Status CopyRecords(const std::vector<Shard>& shards, const RecordsLayout& layout
                       " differ from records.csv's";
         return false;
       }
-      if (contacts != nullptr && !contacts->Append(contact_bytes, &error)) {
-        write_failed = true;
-        return false;
-      }
+      if (contacts != nullptr && !(written = contacts->Append(contact_bytes)).ok()) return false;
       if (summary != nullptr) summary->Add(parsed);
-      if (records != nullptr && !records->Append(chunk_first, chunk_samples, rows, &error)) {
-        write_failed = true;
-        return false;
-      }
+      if (records != nullptr && !(written = records->Append(chunk_first, chunk_samples, rows)).ok()) return false;
       return true;
     };
-    if (!ReadCheckpointedRecords(s.dir, preamble, visit, &shard_identity, &shard_end, &error)) {
-      if (write_failed) return Status::Failure(error);
-      return Status::BadInput(error + (parse_error.empty() ? "" : " (" + parse_error + ")"));
+    if (Status read = ReadCheckpointedRecords(s.dir, preamble, visit, &shard_identity, &shard_end); !read.ok()) {
+      if (!written.ok()) return written;
+      return Status::BadInput(read.message + (parse_error.empty() ? "" : " (" + parse_error + ")"));
     }
     if (shard_end != s.info.end_sample) {
       return Status::BadInput(s.dir + ": records end at sample " + std::to_string(shard_end) + ", shard.json says " +
@@ -208,11 +207,8 @@ MergeResult MergeShards(const MergeOptions& options) {
   out_options.force = options.force;
   out_options.inputs = options.shard_dirs;
   // The merged records in the first shard's format (csv or csv.zst: a shard keeps every row).
-  std::string head_identity, error;
-  if (!ReadRunIdentity(head.dir, &head_identity, &error)) {
-    result.status = Status::BadInput(error);
-    return result;
-  }
+  std::string head_identity;
+  if (result.status = ReadRunIdentity(head.dir, &head_identity); !result.status.ok()) return result;
   const RecordsFormat format = RecordsFormatOf(head_identity);
   const std::string records_file = RecordsFileName(format);
   const std::string schema_file = SchemaSidecarPath(kRecordsFileName);
@@ -221,27 +217,27 @@ MergeResult MergeShards(const MergeOptions& options) {
   if (result.status = out.Open(out_options); !result.status.ok()) return result;
   RecordsCheckpoint records;
   ContactSpill contacts;
-  if (!out.WriteFile(schema_file, TableSchemaJson(RecordsSchema(head.info.columns)), &error) ||
-      !out.ClaimAll({records_file, kChunksFileName, kContactsFileName}, &error) ||
-      !contacts.Create(out.Path(kContactsFileName), 0, study.controllers.size(), &error)) {
-    result.status = Status::Failure(error);
+  if (result.status = out.WriteFile(schema_file, TableSchemaJson(RecordsSchema(head.info.columns)));
+      !result.status.ok()) {
+    return result;
+  }
+  if (result.status = out.ClaimAll({records_file, kChunksFileName, kContactsFileName}); !result.status.ok()) {
+    return result;
+  }
+  if (result.status = contacts.Create(out.Path(kContactsFileName), 0, study.controllers.size());
+      !result.status.ok()) {
     return result;
   }
   const std::string identity = "config=" + head.info.provenance.config_hash + " first=0 end=" +
                                std::to_string(samples) + " merged=" + std::to_string(head.info.shards) +
                                (format != RecordsFormat::kCsv ? " records=" + ToString(format) : "");
-  if (!records.Create(options.out_dir, preamble, identity, 0, &error)) {
-    result.status = Status::Failure(error);
-    return result;
-  }
+  if (result.status = records.Create(options.out_dir, preamble, identity, 0); !result.status.ok()) return result;
   McSummary summary(study);
   if (result.status = CopyRecords(shards, layout, preamble, &records, &contacts, &summary); !result.status.ok()) {
     return result;
   }
-  if (!records.Close(&error) || !contacts.Close(&error)) {
-    result.status = Status::Failure(error);
-    return result;
-  }
+  if (result.status = records.Close(); !result.status.ok()) return result;
+  if (result.status = contacts.Close(); !result.status.ok()) return result;
   if (result.status = FinishSummary(&out, study, true, &summary); !result.status.ok()) return result;
   SummaryProvenance provenance = head.info.provenance;
   provenance.complete = true;
@@ -254,11 +250,10 @@ MergeResult MergeShards(const MergeOptions& options) {
   info.merged_from = options.shard_dirs;
   info.max_rss_bytes = MaxResidentBytes();
   info.max_rss_of = "this perch merge process";
-  if (!out.WriteFile("study.resolved.yaml", head.resolved_yaml, &error) ||
-      !out.WriteFile("summary.json", SummaryJson(summary, provenance).dump(2) + "\n", &error) ||
-      !out.WriteFile("run_info.json", info.ToJson().dump(2) + "\n", &error)) {
-    result.status = Status::Failure(error);
-    return result;
+  for (const auto& [name, content] : {std::pair<std::string, std::string>{"study.resolved.yaml", head.resolved_yaml},
+                                      {"summary.json", SummaryJson(summary, provenance).dump(2) + "\n"},
+                                      {"run_info.json", info.ToJson().dump(2) + "\n"}}) {
+    if (result.status = out.WriteFile(name, content); !result.status.ok()) return result;
   }
   result.summary_text = SummaryText(summary);
   return result;

@@ -11,23 +11,19 @@
 
 namespace perch {
 
-bool EnsureDirectory(const std::string& dir, std::string* error) {
+Status EnsureDirectory(const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) {
-    *error = dir + ": cannot create the output folder: " + ec.message();
-    return false;
-  }
-  if (!std::filesystem::is_directory(dir, ec)) {
-    *error = dir + ": exists and is not a folder";
-    return false;
-  }
-  return true;
+  if (ec) return Status::Failure(dir + ": cannot create the output folder: " + ec.message());
+  if (!std::filesystem::is_directory(dir, ec)) return Status::BadInput(dir + ": exists and is not a folder");
+  return Status::Ok();
 }
 
-bool WriteFileAtomically(const std::string& path, const std::string& content, std::string* error) {
+Status WriteFileAtomically(const std::string& path, const std::string& content) {
   AtomicFileWriter writer;
-  return writer.Open(path, error) && writer.Append(content, error) && writer.Commit(error);
+  if (Status s = writer.Open(path); !s.ok()) return s;
+  if (Status s = writer.Append(content); !s.ok()) return s;
+  return writer.Commit();
 }
 
 AtomicFileWriter::~AtomicFileWriter() { Discard(); }
@@ -39,59 +35,55 @@ void AtomicFileWriter::Discard() {
   fd_ = -1;
 }
 
-bool AtomicFileWriter::Open(const std::string& path, std::string* error) {
+Status AtomicFileWriter::Open(const std::string& path) {
   Discard();
   // The rename in Commit would replace a FIFO, a device or a symlink (or an empty folder) with a
   // regular file: refuse anything at `path` that is not one.
   struct stat st {};
   if (::lstat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
-    *error = path + ": exists and is not a regular file (" +
+    return Status::BadInput(path + ": exists and is not a regular file (" +
              (S_ISDIR(st.st_mode)    ? "a folder"
               : S_ISLNK(st.st_mode)  ? "a symlink"
               : S_ISFIFO(st.st_mode) ? "a FIFO"
                                      : "a device or socket") +
-             "): perch does not write through it or replace it";
-    return false;
+             "): perch does not write through it or replace it");
   }
   path_ = path;
   temporary_ = path + ".tmp." + std::to_string(::getpid());
   fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd_ < 0) {
-    *error = path + ": cannot write: " + std::strerror(errno);
-    return false;
-  }
-  return true;
+  if (fd_ < 0) return Status::Failure(path + ": cannot write: " + std::strerror(errno));
+  return Status::Ok();
 }
 
-bool AtomicFileWriter::Append(std::string_view bytes, std::string* error) {
+Status AtomicFileWriter::Append(std::string_view bytes) {
   std::size_t written = 0;
   while (written < bytes.size()) {
     const ssize_t n = ::write(fd_, bytes.data() + written, bytes.size() - written);
     if (n < 0) {
       if (errno == EINTR) continue;
-      *error = path_ + ": write failed: " + std::strerror(errno);
+      const Status failed = Status::Failure(path_ + ": write failed: " + std::strerror(errno));
       Discard();
-      return false;
+      return failed;
     }
     written += static_cast<std::size_t>(n);
   }
-  return true;
+  return Status::Ok();
 }
 
-bool AtomicFileWriter::Commit(std::string* error) {
+Status AtomicFileWriter::Commit() {
   const int fd = fd_;
   fd_ = -1;
   if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    *error = path_ + ": write failed: " + std::strerror(errno);
+    const Status failed = Status::Failure(path_ + ": write failed: " + std::strerror(errno));
     ::unlink(temporary_.c_str());
-    return false;
+    return failed;
   }
   if (std::rename(temporary_.c_str(), path_.c_str()) != 0) {
-    *error = path_ + ": cannot rename into place: " + std::strerror(errno);
+    const Status failed = Status::Failure(path_ + ": cannot rename into place: " + std::strerror(errno));
     ::unlink(temporary_.c_str());
-    return false;
+    return failed;
   }
-  return true;
+  return Status::Ok();
 }
 
 }  // namespace perch

@@ -5,15 +5,18 @@
 #include <string>
 #include <string_view>
 
+#include "engine/core/status.h"
+
 namespace perch {
 
-// Creates `dir` (and parents) when missing. False with *error naming the path and the reason.
-bool EnsureDirectory(const std::string& dir, std::string* error);
+// Creates `dir` (and parents) when missing. A failure naming the path and the reason; bad input when
+// `dir` exists and is not a folder.
+Status EnsureDirectory(const std::string& dir);
 
-// Writes `content` to `path` atomically (temporary file + rename). False with *error on failure
-// (disk full, permissions), in which case `path` is left as it was. An existing `path` that is not
-// a regular file (a FIFO, device, symlink or folder) is refused and left alone.
-bool WriteFileAtomically(const std::string& path, const std::string& content, std::string* error);
+// Writes `content` to `path` atomically (temporary file + rename). A failure (disk full,
+// permissions) leaves `path` as it was. An existing `path` that is not a regular file (a FIFO,
+// device, symlink or folder) is refused as bad input and left alone.
+Status WriteFileAtomically(const std::string& path, const std::string& content);
 
 // The same for a file written piece by piece (failures.csv of 10^7 samples): Open, Append as often
 // as needed, then Commit, which renames it into place. Destroyed before Commit, it removes the
@@ -24,9 +27,9 @@ class AtomicFileWriter {
   ~AtomicFileWriter();
   AtomicFileWriter(const AtomicFileWriter&) = delete;
   AtomicFileWriter& operator=(const AtomicFileWriter&) = delete;
-  bool Open(const std::string& path, std::string* error);
-  bool Append(std::string_view bytes, std::string* error);
-  bool Commit(std::string* error);
+  Status Open(const std::string& path);
+  Status Append(std::string_view bytes);
+  Status Commit();
 
  private:
   void Discard();

@@ -172,8 +172,7 @@ Status OutputFolder::Open(const OutputFolderOptions& options) {
   if (exists) {
     if (Status s = CheckContents(options); !s.ok()) return s;
   }
-  std::string error;
-  if (!EnsureDirectory(dir_, &error)) return Status::Failure(error);
+  if (Status s = EnsureDirectory(dir_); !s.ok()) return s;
   if (Status s = Lock(options); !s.ok()) return s;
   if (Status s = LoadManifest(); !s.ok()) return s;
   if (Status s = CheckContents(options); !s.ok()) return s;  // again, now that no one else can write
@@ -369,58 +368,58 @@ Status OutputFolder::RemovePerchFiles() {
     }
   }
   entries_ = kept;
-  std::string error;
-  if (!SaveManifest(&error)) return Status::Failure(error);
-  return Status::Ok();
+  return SaveManifest();
 }
 
-bool OutputFolder::SaveManifest(std::string* error) const {
+Status OutputFolder::SaveManifest() const {
   std::string text = kManifestComment;
   for (const std::string& entry : entries_) text += entry + "\n";
-  return WriteFileAtomically(Path(kManifestFileName), text, error);
+  return WriteFileAtomically(Path(kManifestFileName), text);
 }
 
-bool OutputFolder::ClaimAll(const std::vector<std::string>& relatives, std::string* error) {
+Status OutputFolder::ClaimAll(const std::vector<std::string>& relatives) {
   bool changed = false;
   for (const std::string& relative : relatives) {
     if (!IsSafeEntry(relative)) {
-      *error = Path(relative) + ": internal error: not a path inside the output folder";
-      return false;
+      return Status::Internal(Path(relative) + ": not a path inside the output folder");
     }
     if (Listed(relative)) continue;
     struct stat st {};
     if (::lstat(Path(WithoutSlash(relative)).c_str(), &st) == 0 &&
         !(IsFolderEntry(relative) && S_ISDIR(st.st_mode))) {
-      *error = Path(relative) + ": exists and perch did not write it (" + std::string(kManifestFileName) +
-               " does not list it), so perch will not replace it; move it away";
-      return false;
+      // The user's file in the folder: theirs to move, so bad input (exit 2), as CheckWrites says up front.
+      return Status::BadInput(Path(relative) + ": exists and perch did not write it (" +
+                              std::string(kManifestFileName) + " does not list it), so perch will not replace it; "
+                              "move it away");
     }
     entries_.push_back(relative);
     changed = true;
   }
-  return !changed || SaveManifest(error);
+  return changed ? SaveManifest() : Status::Ok();
 }
 
-bool OutputFolder::Release(const std::string& relative, std::string* error) {
+Status OutputFolder::Release(const std::string& relative) {
   const auto it = std::find(entries_.begin(), entries_.end(), relative);
-  if (it == entries_.end()) return true;
+  if (it == entries_.end()) return Status::Ok();
   entries_.erase(it);
-  return SaveManifest(error);
+  return SaveManifest();
 }
 
-bool OutputFolder::WriteFile(const std::string& relative, const std::string& content, std::string* error) {
-  return Claim(relative, error) && WriteFileAtomically(Path(relative), content, error);
+Status OutputFolder::WriteFile(const std::string& relative, const std::string& content) {
+  if (Status s = Claim(relative); !s.ok()) return s;
+  return WriteFileAtomically(Path(relative), content);
 }
 
-bool OutputFolder::WriteTable(const std::string& relative, const std::string& csv, const TableSchema& schema,
-                              std::string* error) {
+Status OutputFolder::WriteTable(const std::string& relative, const std::string& csv, const TableSchema& schema) {
   const std::string sidecar = SchemaSidecarPath(relative);
-  return ClaimAll({sidecar, relative}, error) && WriteFileAtomically(Path(sidecar), TableSchemaJson(schema), error) &&
-         WriteFileAtomically(Path(relative), csv, error);
+  if (Status s = ClaimAll({sidecar, relative}); !s.ok()) return s;
+  if (Status s = WriteFileAtomically(Path(sidecar), TableSchemaJson(schema)); !s.ok()) return s;
+  return WriteFileAtomically(Path(relative), csv);
 }
 
-bool OutputFolder::MakeFolder(const std::string& relative, std::string* error) {
-  return Claim(relative + "/", error) && EnsureDirectory(Path(relative), error);
+Status OutputFolder::MakeFolder(const std::string& relative) {
+  if (Status s = Claim(relative + "/"); !s.ok()) return s;
+  return EnsureDirectory(Path(relative));
 }
 
 }  // namespace perch

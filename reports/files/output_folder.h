@@ -66,17 +66,17 @@ class OutputFolder {
   Status RemovePerchFiles();
 
   // Records paths relative to dir ("records.csv", a folder as "figures/") in the manifest before
-  // the caller creates them. False with *error when one exists and is not perch's, or on I/O.
-  bool ClaimAll(const std::vector<std::string>& relatives, std::string* error);
-  bool Claim(const std::string& relative, std::string* error) { return ClaimAll(std::vector{relative}, error); }
+  // the caller creates them. Bad input when one exists and is not perch's, a failure on I/O.
+  Status ClaimAll(const std::vector<std::string>& relatives);
+  Status Claim(const std::string& relative) { return ClaimAll(std::vector{relative}); }
   // Takes an entry out of the manifest (a temporary folder that is gone).
-  bool Release(const std::string& relative, std::string* error);
+  Status Release(const std::string& relative);
   // Claim, then WriteFileAtomically / EnsureDirectory.
-  bool WriteFile(const std::string& relative, const std::string& content, std::string* error);
-  bool MakeFolder(const std::string& relative, std::string* error);
+  Status WriteFile(const std::string& relative, const std::string& content);
+  Status MakeFolder(const std::string& relative);
   // A CSV and its Table Schema sidecar (reports/forms/table_schema.h: "a/b.csv" beside "a/b.schema.json"),
   // both claimed first.
-  bool WriteTable(const std::string& relative, const std::string& csv, const TableSchema& schema, std::string* error);
+  Status WriteTable(const std::string& relative, const std::string& csv, const TableSchema& schema);
 
  private:
   Status CheckPath(const OutputFolderOptions& options, bool* exists) const;
@@ -88,7 +88,7 @@ class OutputFolder {
   // False when a folder on the way to `relative` is a symlink (which could lead out of dir).
   bool WithoutSymlinkedFolders(const std::string& relative) const;
   bool Listed(const std::string& relative) const;
-  bool SaveManifest(std::string* error) const;
+  Status SaveManifest() const;
 
   std::string dir_;
   int lock_fd_ = -1;

@@ -32,13 +32,9 @@ Status ReadRareProposal(const nlohmann::json& json, RareProposal* proposal) {
 
 Status WriteRareFolder(OutputFolder& folder, const Study& study, const nlohmann::json& rare,
                        const std::string& records, const TableSchema& records_schema) {
-  std::string error;
-  if (!folder.WriteFile("study.resolved.yaml", study.resolved_yaml, &error) ||
-      !folder.WriteTable(kRecordsFileName, records, records_schema, &error) ||
-      !folder.WriteFile(kRareFileName, rare.dump(2) + "\n", &error)) {
-    return Status::Failure(error);
-  }
-  return Status::Ok();
+  if (Status s = folder.WriteFile("study.resolved.yaml", study.resolved_yaml); !s.ok()) return s;
+  if (Status s = folder.WriteTable(kRecordsFileName, records, records_schema); !s.ok()) return s;
+  return folder.WriteFile(kRareFileName, rare.dump(2) + "\n");
 }
 
 }  // namespace perch

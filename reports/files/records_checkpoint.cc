@@ -54,17 +54,14 @@ std::string IoError(const std::string& path, const char* what) {
   return text;
 }
 
-enum class ScanStatus { kOk, kIncompatible, kIoError };
-
-// records.chunks of `dir`, whole (a regular file of at most kDataFileLimitBytes).
-bool ReadManifest(const std::string& dir, std::string* text, std::string* error) {
+// records.chunks of `dir`, whole (a regular file of at most kDataFileLimitBytes); bad input otherwise.
+Status ReadManifest(const std::string& dir, std::string* text) {
   const std::string path = dir + "/" + kChunksFileName;
   const FileRead read = ReadFile(path, kDataFileLimitBytes, text);
-  if (read == FileRead::kOk) return true;
-  *error = (read == FileRead::kCannotOpen ? path + ": missing or unreadable"
-                                          : FileReadMessage(read, path, kDataFileLimitBytes)) +
-           ", so " + dir + " holds no resumable perch run";
-  return false;
+  if (read == FileRead::kOk) return Status::Ok();
+  return Status::BadInput((read == FileRead::kCannotOpen ? path + ": missing or unreadable"
+                                                         : FileReadMessage(read, path, kDataFileLimitBytes)) +
+                          ", so " + dir + " holds no resumable perch run");
 }
 
 // The identity of a manifest's "run ..." line (its second line); empty when there is none.
@@ -78,25 +75,21 @@ std::string ManifestIdentity(const std::string& manifest) {
 }
 
 // The records file must be a regular file that holds at least the header the manifest's run wrote.
-bool CheckRecordsFile(const std::string& path, std::size_t header_bytes, std::string* error) {
+Status CheckRecordsFile(const std::string& path, std::size_t header_bytes) {
   const FileRead kind = CheckRegularFile(path);
   if (kind == FileRead::kCannotOpen) {
-    *error = path + ": missing beside its " + kChunksFileName + ", so the run's records are gone; use --force to "
-                    "start over";
-    return false;
+    return Status::BadInput(path + ": missing beside its " + kChunksFileName +
+                            ", so the run's records are gone; use --force to start over");
   }
-  if (kind != FileRead::kOk) {
-    *error = FileReadMessage(kind, path, kDataFileLimitBytes);
-    return false;
-  }
+  if (kind != FileRead::kOk) return Status::BadInput(FileReadMessage(kind, path, kDataFileLimitBytes));
   std::error_code ec;
   const std::uint64_t size = std::filesystem::file_size(path, ec);
   if (!ec && size < header_bytes) {
-    *error = path + ": " + (size == 0 ? std::string("empty (0 bytes)") : "only " + std::to_string(size) + " bytes") +
-             ", shorter than its header: the file was truncated or replaced; use --force to start over";
-    return false;
+    return Status::BadInput(path + ": " +
+                            (size == 0 ? std::string("empty (0 bytes)") : "only " + std::to_string(size) + " bytes") +
+                            ", shorter than its header: the file was truncated or replaced; use --force to start over");
   }
-  return true;
+  return Status::Ok();
 }
 
 struct ScanResult {
@@ -144,37 +137,33 @@ bool HeaderMatches(std::FILE* records, const std::string& preamble, bool compres
   return std::fseek(records, static_cast<long>(frame), SEEK_SET) == 0;
 }
 
-ScanStatus ScanChunks(const std::string& dir, const std::string& preamble, std::uint64_t first_sample,
-                      const ChunkVisitor& visit, ScanResult* scan, std::string* error) {
+// Every failure here is the folder's contents (bad input): a torn tail is no failure but !all_intact.
+Status ScanChunks(const std::string& dir, const std::string& preamble, std::uint64_t first_sample,
+                  const ChunkVisitor& visit, ScanResult* scan) {
   const std::string chunks_path = dir + "/" + kChunksFileName;
   std::string text;
-  if (!ReadManifest(dir, &text, error)) return ScanStatus::kIncompatible;
+  if (Status s = ReadManifest(dir, &text); !s.ok()) return s;
   const std::vector<std::string_view> lines = ManifestLines(text, &scan->all_intact);
   const std::string version_start = std::string(kChunksStart) + std::to_string(kChunksVersion);
   if (!lines.empty() && lines[0].starts_with(kChunksStart) && !lines[0].starts_with(version_start)) {
-    *error = OlderFormatMessage(chunks_path, lines[0]);
-    return ScanStatus::kIncompatible;
+    return Status::BadInput(OlderFormatMessage(chunks_path, lines[0]));
   }
   if (lines.size() < 2 || !lines[0].starts_with(version_start) || !lines[1].starts_with("run ")) {
-    *error = chunks_path + ": not a perch records.chunks file (version " + std::to_string(kChunksVersion) + ")";
-    return ScanStatus::kIncompatible;
+    return Status::BadInput(chunks_path + ": not a perch records.chunks file (version " +
+                            std::to_string(kChunksVersion) + ")");
   }
   scan->identity = std::string(lines[1].substr(4));
   const RecordsFormat format = RecordsFormatOf(scan->identity);
   const bool compressed = format == RecordsFormat::kCsvZst;
   const std::string records_path = dir + "/" + RecordsFileName(format);
-  if (!CheckRecordsFile(records_path, compressed ? 1 : preamble.size(), error)) return ScanStatus::kIncompatible;
+  if (Status s = CheckRecordsFile(records_path, compressed ? 1 : preamble.size()); !s.ok()) return s;
   std::FILE* records = std::fopen(records_path.c_str(), "rb");
-  if (records == nullptr) {
-    *error = records_path + ": cannot open for reading: " + std::strerror(errno);
-    return ScanStatus::kIncompatible;
-  }
+  if (records == nullptr) return Status::BadInput(records_path + ": cannot open for reading: " + std::strerror(errno));
   std::error_code ec;
   scan->records_size = std::filesystem::file_size(records_path, ec);
   if (!HeaderMatches(records, preamble, compressed, scan->records_size, &scan->good_end)) {
     std::fclose(records);
-    *error = records_path + ": its header differs from this study's (other perturbation columns?)";
-    return ScanStatus::kIncompatible;
+    return Status::BadInput(records_path + ": its header differs from this study's (other perturbation columns?)");
   }
   scan->good_manifest = std::string(kChunksComment) + "run " + scan->identity + "\n";
   scan->next_sample = first_sample;
@@ -202,33 +191,31 @@ ScanStatus ScanChunks(const std::string& dir, const std::string& preamble, std::
   }
   if (scan->records_size != scan->good_end) scan->all_intact = false;
   std::fclose(records);
-  return ScanStatus::kOk;
+  return Status::Ok();
 }
 
 }  // namespace
 
-bool CheckRecordsVersion(const std::string& dir, std::string* error) {
+Status CheckRecordsVersion(const std::string& dir) {
   std::string manifest;
-  if (ReadFile(dir + "/" + kChunksFileName, kDataFileLimitBytes, &manifest) != FileRead::kOk) return true;
+  if (ReadFile(dir + "/" + kChunksFileName, kDataFileLimitBytes, &manifest) != FileRead::kOk) return Status::Ok();
   const std::string_view first = std::string_view(manifest).substr(0, manifest.find('\n'));
   if (!first.starts_with(kChunksStart) ||
       first.starts_with(std::string(kChunksStart) + std::to_string(kChunksVersion))) {
-    return true;
+    return Status::Ok();
   }
-  *error = OlderFormatMessage(dir + "/" + kChunksFileName, first);
-  return false;
+  return Status::BadInput(OlderFormatMessage(dir + "/" + kChunksFileName, first));
 }
 
-bool ReadRunIdentity(const std::string& dir, std::string* identity, std::string* error) {
+Status ReadRunIdentity(const std::string& dir, std::string* identity) {
   std::string manifest;
-  if (!ReadManifest(dir, &manifest, error)) return false;
+  if (Status s = ReadManifest(dir, &manifest); !s.ok()) return s;
   *identity = ManifestIdentity(manifest);
   if (identity->empty()) {
-    *error = dir + "/" + kChunksFileName + ": not a perch records.chunks file (version " +
-             std::to_string(kChunksVersion) + ")";
-    return false;
+    return Status::BadInput(dir + "/" + kChunksFileName + ": not a perch records.chunks file (version " +
+                            std::to_string(kChunksVersion) + ")");
   }
-  return true;
+  return Status::Ok();
 }
 
 std::string RecordsFileName(RecordsFormat format) {
@@ -260,18 +247,12 @@ RecordsCheckpoint::~RecordsCheckpoint() {
   if (chunks_ != nullptr) std::fclose(chunks_);
 }
 
-bool RecordsCheckpoint::OpenForAppend(std::string* error) {
+Status RecordsCheckpoint::OpenForAppend() {
   records_ = std::fopen(records_path_.c_str(), "ab");
-  if (records_ == nullptr) {
-    *error = IoError(records_path_, "cannot open for appending");
-    return false;
-  }
+  if (records_ == nullptr) return Status::Failure(IoError(records_path_, "cannot open for appending"));
   chunks_ = std::fopen(chunks_path_.c_str(), "ab");
-  if (chunks_ == nullptr) {
-    *error = IoError(chunks_path_, "cannot open for appending");
-    return false;
-  }
-  return true;
+  if (chunks_ == nullptr) return Status::Failure(IoError(chunks_path_, "cannot open for appending"));
+  return Status::Ok();
 }
 
 void RecordsCheckpoint::SetPaths(const std::string& dir, const std::string& identity) {
@@ -281,33 +262,29 @@ void RecordsCheckpoint::SetPaths(const std::string& dir, const std::string& iden
   compressed_ = format == RecordsFormat::kCsvZst;
 }
 
-bool RecordsCheckpoint::Create(const std::string& dir, const std::string& preamble, const std::string& identity,
-                               std::uint64_t first_sample, std::string* error) {
+Status RecordsCheckpoint::Create(const std::string& dir, const std::string& preamble, const std::string& identity,
+                                 std::uint64_t first_sample) {
   SetPaths(dir, identity);
   // The manifest first: a records file without one is never taken for a resumable run.
   const std::string header = Stored(preamble, compressed_);
-  if (!WriteFileAtomically(chunks_path_, std::string(kChunksComment) + "run " + identity + "\n", error) ||
-      !WriteFileAtomically(records_path_, header, error)) {
-    return false;
+  if (Status s = WriteFileAtomically(chunks_path_, std::string(kChunksComment) + "run " + identity + "\n"); !s.ok()) {
+    return s;
   }
+  if (Status s = WriteFileAtomically(records_path_, header); !s.ok()) return s;
   end_offset_ = header.size();
   next_sample_ = first_sample;
-  return OpenForAppend(error);
+  return OpenForAppend();
 }
 
-bool RecordsCheckpoint::Resume(const std::string& dir, const std::string& preamble, const std::string& identity,
-                               std::uint64_t first_sample, const ChunkVisitor& visit, std::uint64_t* next_sample,
-                               std::uint64_t* dropped_bytes, bool* incompatible, std::string* error) {
+Status RecordsCheckpoint::Resume(const std::string& dir, const std::string& preamble, const std::string& identity,
+                                 std::uint64_t first_sample, const ChunkVisitor& visit, std::uint64_t* next_sample,
+                                 std::uint64_t* dropped_bytes) {
   SetPaths(dir, identity);
-  *incompatible = false;
   ScanResult scan;
   // The identity is compared before any chunk is visited, so a different run is refused cheaply.
   {
     std::string manifest;
-    if (!ReadManifest(dir, &manifest, error)) {
-      *incompatible = true;
-      return false;
-    }
+    if (Status s = ReadManifest(dir, &manifest); !s.ok()) return s;
     const std::string theirs = ManifestIdentity(manifest);
     if (!theirs.empty() && theirs != identity) {
       std::istringstream words(identity);
@@ -315,97 +292,82 @@ bool RecordsCheckpoint::Resume(const std::string& dir, const std::string& preamb
         const std::string key = word.substr(0, word.find('='));
         const std::string value = IdentityValue(theirs, key);
         if (key + "=" + value != word) {
-          *error = dir + " was started with " + key + " = " + (value.empty() ? "(none)" : value) +
-                   ", this run has " + key + " = " + word.substr(key.size() + 1) +
-                   ". A resume must repeat the run's options; use --force to start over";
-          *incompatible = true;
-          return false;
+          return Status::BadInput(dir + " was started with " + key + " = " + (value.empty() ? "(none)" : value) +
+                                  ", this run has " + key + " = " + word.substr(key.size() + 1) +
+                                  ". A resume must repeat the run's options; use --force to start over");
         }
       }
-      *error = dir + ": " + kChunksFileName + " names a different run (" + theirs + "); use --force to start over";
-      *incompatible = true;
-      return false;
+      return Status::BadInput(dir + ": " + kChunksFileName + " names a different run (" + theirs +
+                              "); use --force to start over");
     }
   }
-  const ScanStatus status = ScanChunks(dir, preamble, first_sample, visit, &scan, error);
-  if (status != ScanStatus::kOk) {
-    *incompatible = status == ScanStatus::kIncompatible;
-    return false;
-  }
+  if (Status s = ScanChunks(dir, preamble, first_sample, visit, &scan); !s.ok()) return s;
   *dropped_bytes = scan.records_size - scan.good_end;
   if (!scan.all_intact) {
     // Cut the torn tail off both files before appending.
     if (::truncate(records_path_.c_str(), static_cast<off_t>(scan.good_end)) != 0) {
-      *error = IoError(records_path_, "cannot cut off the torn chunk");
-      return false;
+      return Status::Failure(IoError(records_path_, "cannot cut off the torn chunk"));
     }
-    if (!WriteFileAtomically(chunks_path_, scan.good_manifest, error)) return false;
+    if (Status s = WriteFileAtomically(chunks_path_, scan.good_manifest); !s.ok()) return s;
   }
   end_offset_ = scan.good_end;
   next_sample_ = scan.next_sample;
   *next_sample = scan.next_sample;
-  return OpenForAppend(error);
+  return OpenForAppend();
 }
 
-bool RecordsCheckpoint::Append(std::uint64_t first_sample, std::uint64_t samples, std::string_view rows,
-                               std::string* error) {
+Status RecordsCheckpoint::Append(std::uint64_t first_sample, std::uint64_t samples, std::string_view rows) {
   if (first_sample != next_sample_) {
-    *error = records_path_ + ": internal error: chunk starts at sample " + std::to_string(first_sample) +
-             ", expected " + std::to_string(next_sample_);
-    return false;
+    return Status::Internal(records_path_ + ": chunk starts at sample " +
+                            std::to_string(first_sample) + ", expected " + std::to_string(next_sample_));
   }
   const std::string stored = Stored(rows, compressed_);
   if (std::fwrite(stored.data(), 1, stored.size(), records_) != stored.size() || std::fflush(records_) != 0) {
-    *error = IoError(records_path_, "write failed");
-    return false;
+    return Status::Failure(IoError(records_path_, "write failed"));
   }
   // On disk before the manifest names it, so a named chunk survives a power cut too.
   if (::fdatasync(::fileno(records_)) != 0 && errno != EINVAL && errno != EROFS) {
-    *error = IoError(records_path_, "flush to disk failed");
-    return false;
+    return Status::Failure(IoError(records_path_, "flush to disk failed"));
   }
   end_offset_ += stored.size();
   const std::string line = ChunkLine(first_sample, samples, end_offset_, Fnv1a64(stored));
   if (std::fwrite(line.data(), 1, line.size(), chunks_) != line.size() || std::fflush(chunks_) != 0) {
-    *error = IoError(chunks_path_, "write failed");
-    return false;
+    return Status::Failure(IoError(chunks_path_, "write failed"));
   }
   next_sample_ = first_sample + samples;
-  return true;
+  return Status::Ok();
 }
 
-bool RecordsCheckpoint::Close(std::string* error) {
-  bool ok = true;
+Status RecordsCheckpoint::Close() {
+  Status closed = Status::Ok();
   for (std::FILE** file : {&records_, &chunks_}) {
     if (*file == nullptr) continue;
-    if (std::fclose(*file) != 0 && ok) {
-      *error = IoError(file == &records_ ? records_path_ : chunks_path_, "close failed");
-      ok = false;
+    if (std::fclose(*file) != 0 && closed.ok()) {
+      closed = Status::Failure(IoError(file == &records_ ? records_path_ : chunks_path_, "close failed"));
     }
     *file = nullptr;
   }
-  return ok;
+  return closed;
 }
 
-bool ReadCheckpointedRecords(const std::string& dir, const std::string& preamble, const ChunkVisitor& visit,
-                             std::string* identity, std::uint64_t* end_sample, std::string* error) {
+Status ReadCheckpointedRecords(const std::string& dir, const std::string& preamble, const ChunkVisitor& visit,
+                               std::string* identity, std::uint64_t* end_sample) {
   ScanResult scan;
   // The identity names the first sample; read it before scanning so chunk order can be checked.
   std::string manifest;
-  if (!ReadManifest(dir, &manifest, error)) return false;
+  if (Status s = ReadManifest(dir, &manifest); !s.ok()) return s;
   std::uint64_t first_sample = 0;
   const std::string first = IdentityValue(ManifestIdentity(manifest), "first");
   if (!first.empty()) std::from_chars(first.data(), first.data() + first.size(), first_sample);
-  if (ScanChunks(dir, preamble, first_sample, visit, &scan, error) != ScanStatus::kOk) return false;
+  if (Status s = ScanChunks(dir, preamble, first_sample, visit, &scan); !s.ok()) return s;
   if (!scan.all_intact) {
-    *error = dir + "/" + RecordsFileName(RecordsFormatOf(scan.identity)) + ": damaged or unfinished after byte " +
-             std::to_string(scan.good_end) +
-             " (sample " + std::to_string(scan.next_sample) + "); rerun that shard with --resume";
-    return false;
+    return Status::BadInput(dir + "/" + RecordsFileName(RecordsFormatOf(scan.identity)) +
+                            ": damaged or unfinished after byte " + std::to_string(scan.good_end) + " (sample " +
+                            std::to_string(scan.next_sample) + "); rerun that shard with --resume");
   }
   *identity = scan.identity;
   *end_sample = scan.next_sample;
-  return true;
+  return Status::Ok();
 }
 
 }  // namespace perch

@@ -15,6 +15,7 @@
 #include <string_view>
 
 #include "engine/core/enum_names.h"
+#include "engine/core/status.h"
 
 namespace perch {
 
@@ -52,23 +53,23 @@ class RecordsCheckpoint {
 
   // Starts the records file with `preamble` (the header line) and records.chunks with the run's
   // `identity` (one line of "key=value" words; a resume must present the same), replacing both.
-  bool Create(const std::string& dir, const std::string& preamble, const std::string& identity,
-              std::uint64_t first_sample, std::string* error);
+  Status Create(const std::string& dir, const std::string& preamble, const std::string& identity,
+                std::uint64_t first_sample);
 
   // Re-opens both files of `dir` for appending after their last intact chunk, visiting every intact
-  // chunk. *next_sample is the first sample still to run. False with *error when the folder holds no
-  // resumable records or was started by a different run (*incompatible set: bad input, exit 2), or
-  // on I/O failure (*incompatible false).
-  bool Resume(const std::string& dir, const std::string& preamble, const std::string& identity,
-              std::uint64_t first_sample, const ChunkVisitor& visit, std::uint64_t* next_sample,
-              std::uint64_t* dropped_bytes, bool* incompatible, std::string* error);
+  // chunk. *next_sample is the first sample still to run. Bad input when the folder holds no
+  // resumable records or was started by a different run, a failure on I/O.
+  Status Resume(const std::string& dir, const std::string& preamble, const std::string& identity,
+                std::uint64_t first_sample, const ChunkVisitor& visit, std::uint64_t* next_sample,
+                std::uint64_t* dropped_bytes);
 
-  // Appends the rows of samples [first_sample, first_sample + samples); they must follow the last chunk.
-  bool Append(std::uint64_t first_sample, std::uint64_t samples, std::string_view rows, std::string* error);
-  bool Close(std::string* error);
+  // Appends the rows of samples [first_sample, first_sample + samples); they must follow the last
+  // chunk (internal otherwise).
+  Status Append(std::uint64_t first_sample, std::uint64_t samples, std::string_view rows);
+  Status Close();
 
  private:
-  bool OpenForAppend(std::string* error);
+  Status OpenForAppend();
   void SetPaths(const std::string& dir, const std::string& identity);
 
   std::string records_path_;
@@ -81,16 +82,16 @@ class RecordsCheckpoint {
 };
 
 // Reads a finished folder (a shard, for merging): every chunk must be intact, with no bytes after
-// the last one. Sets *identity and *end_sample (one past the last sample). False with *error otherwise.
-bool ReadCheckpointedRecords(const std::string& dir, const std::string& preamble, const ChunkVisitor& visit,
-                             std::string* identity, std::uint64_t* end_sample, std::string* error);
+// the last one. Sets *identity and *end_sample (one past the last sample). Bad input otherwise.
+Status ReadCheckpointedRecords(const std::string& dir, const std::string& preamble, const ChunkVisitor& visit,
+                               std::string* identity, std::uint64_t* end_sample);
 
-// False with *error (what is wrong, what to do) when `dir` holds records an older perch wrote
-// (records.chunks version 1, records schema 1); true otherwise, a folder without records.chunks included.
-bool CheckRecordsVersion(const std::string& dir, std::string* error);
+// Bad input (what is wrong, what to do) when `dir` holds records an older perch wrote (records.chunks
+// version 1, records schema 1); ok otherwise, a folder without records.chunks included.
+Status CheckRecordsVersion(const std::string& dir);
 
-// The identity of the run in `dir` (its records.chunks' run line). False with *error when there is none.
-bool ReadRunIdentity(const std::string& dir, std::string* identity, std::string* error);
+// The identity of the run in `dir` (its records.chunks' run line). Bad input when there is none.
+Status ReadRunIdentity(const std::string& dir, std::string* identity);
 
 // The value of `key` in an identity line ("config=... first=0 ..."), empty when absent.
 std::string IdentityValue(const std::string& identity, const std::string& key);

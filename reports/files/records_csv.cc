@@ -120,9 +120,9 @@ void FailingRecordRows(const RecordsLayout& layout, std::string_view rows, std::
   }
 }
 
-bool ParseRecordRows(const RecordsLayout& layout, std::string_view text, std::uint64_t first_index,
-                     std::vector<RunResult>* results, std::uint64_t* samples, std::string* error,
-                     std::vector<Perturbation>* perturbations) {
+Status ParseRecordRows(const RecordsLayout& layout, std::string_view text, std::uint64_t first_index,
+                       std::vector<RunResult>* results, std::uint64_t* samples,
+                       std::vector<Perturbation>* perturbations) {
   const std::size_t variants = layout.controller_names.size();
   const std::size_t fixed_fields = 2 + layout.columns.size() + 3 + kStateColumns + kCriterionCount + 2;
   std::vector<std::string_view> fields;
@@ -131,8 +131,7 @@ bool ParseRecordRows(const RecordsLayout& layout, std::string_view text, std::ui
   while (pos < text.size()) {
     const std::size_t newline = text.find('\n', pos);
     const auto fail = [&](const std::string& what) {
-      *error = "record row " + std::to_string(row + 1) + ": " + what;
-      return false;
+      return Status::BadInput("record row " + std::to_string(row + 1) + ": " + what);
     };
     if (newline == std::string_view::npos) return fail("no newline at the end of the row (torn write)");
     const std::string_view line = text.substr(pos, newline - pos);
@@ -198,11 +197,10 @@ bool ParseRecordRows(const RecordsLayout& layout, std::string_view text, std::ui
     ++row;
   }
   if (row % variants != 0) {
-    *error = "record rows end inside sample " + std::to_string(first_index + row / variants);
-    return false;
+    return Status::BadInput("record rows end inside sample " + std::to_string(first_index + row / variants));
   }
   *samples = row / variants;
-  return true;
+  return Status::Ok();
 }
 
 bool IsPreInvalidSampleRecord(const RunResult& result) {

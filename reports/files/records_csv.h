@@ -54,10 +54,10 @@ void FailingRecordRows(const RecordsLayout& layout, std::string_view rows, std::
 // The rows must be whole lines for samples first_index, first_index + 1, ... with every variant in
 // layout order. On success appends one RunResult per row to *results and sets *samples; with
 // `perturbations`, also appends each sample's perturbation (the layout's columns; zero elsewhere).
-// False with *error naming the line (counted from the first row given) otherwise.
-bool ParseRecordRows(const RecordsLayout& layout, std::string_view text, std::uint64_t first_index,
-                     std::vector<RunResult>* results, std::uint64_t* samples, std::string* error,
-                     std::vector<Perturbation>* perturbations = nullptr);
+// Bad input naming the line (counted from the first row given) otherwise.
+Status ParseRecordRows(const RecordsLayout& layout, std::string_view text, std::uint64_t first_index,
+                       std::vector<RunResult>* results, std::uint64_t* samples,
+                       std::vector<Perturbation>* perturbations = nullptr);
 
 // True for a row written before invalid_sample existed that would read differently today: a
 // solver_failure for a dispersed plant or wind that was not valid (a resume redoes such chunks so

@@ -94,8 +94,8 @@ Status RunFolder::Open(const RunFolderOptions& options, const std::string& ident
 namespace {
 Status CheckInputFilesUnchanged(const std::string& dir, const std::vector<InputFile>& inputs) {
   if (inputs.empty()) return Status::Ok();
-  std::string theirs, error;
-  if (!ReadRunIdentity(dir, &theirs, &error)) return Status::BadInput("--resume refused: " + error);
+  std::string theirs;
+  if (Status s = ReadRunIdentity(dir, &theirs); !s.ok()) return s.Prefixed("--resume refused");
   for (const InputFile& input : inputs) {
     const std::string then = IdentityValue(theirs, input.key);
     if (then == input.hash) continue;
@@ -111,8 +111,7 @@ Status CheckInputFilesUnchanged(const std::string& dir, const std::vector<InputF
 }  // namespace
 
 Status RunFolder::Resume(const std::string& identity, std::uint64_t first, McSummary* summary) {
-  std::string version_error;
-  if (!CheckRecordsVersion(dir_, &version_error)) return Status::BadInput("--resume refused: " + version_error);
+  if (Status s = CheckRecordsVersion(dir_); !s.ok()) return s.Prefixed("--resume refused");
   if (Status s = CheckInputFilesUnchanged(dir_, study_.input_files); !s.ok()) return s;
   std::string before;
   const std::string resolved = dir_ + "/study.resolved.yaml";
@@ -131,17 +130,17 @@ Status RunFolder::Resume(const std::string& identity, std::uint64_t first, McSum
   const std::string contacts_path = dir_ + "/" + kContactsFileName;
   ContactSpillReader contacts;
   std::uint64_t contacts_first = 0, contact_records = 0;
-  std::string error;
-  if (!contacts.Open(contacts_path, study_.controllers.size(), &contacts_first, &contact_records, &error) ||
-      contacts_first != first) {
-    return Status::BadInput("--resume refused: " + (error.empty() ? contacts_path + ": starts at another sample" : error) +
+  // Whatever keeps contacts.bin from matching (an I/O error included) refuses the resume as bad input.
+  const Status opened = contacts.Open(contacts_path, study_.controllers.size(), &contacts_first, &contact_records);
+  if (!opened.ok() || contacts_first != first) {
+    return Status::BadInput("--resume refused: " +
+                            (opened.ok() ? contacts_path + ": starts at another sample" : opened.message) +
                             "; a run of an older perch (without contacts.bin) cannot be resumed: use --force to start over");
   }
   const ChunkVisitor visit = [&](std::uint64_t chunk_first, std::uint64_t chunk_samples, std::string_view rows) {
     std::vector<RunResult> parsed;
     std::uint64_t n = 0;
-    std::string parse_error;
-    if (!ParseRecordRows(layout_, rows, chunk_first, &parsed, &n, &parse_error) || n != chunk_samples) return false;
+    if (!ParseRecordRows(layout_, rows, chunk_first, &parsed, &n).ok() || n != chunk_samples) return false;
     if (std::any_of(parsed.begin(), parsed.end(), IsPreInvalidSampleRecord)) {
       redid_older_records_ = true;
       return false;  // ends the intact part here: redone as today's perch records it
@@ -152,34 +151,27 @@ Status RunFolder::Resume(const std::string& identity, std::uint64_t first, McSum
     summary->Add(parsed);
     return true;
   };
-  bool incompatible = false;
-  if (!records_.Resume(dir_, RecordsCsvPreamble(columns_), identity, first, visit, &start_, &dropped_bytes_,
-                       &incompatible, &error)) {
-    return incompatible ? Status::BadInput("--resume refused: " + error) : Status::Failure(error);
+  if (Status s = records_.Resume(dir_, RecordsCsvPreamble(columns_), identity, first, visit, &start_, &dropped_bytes_);
+      !s.ok()) {
+    return s.code == StatusCode::kBadInput ? s.Prefixed("--resume refused") : s;
   }
-  if (!contacts_.Reopen(contacts_path, first, study_.controllers.size(), start_, &error)) return Status::Failure(error);
+  if (Status s = contacts_.Reopen(contacts_path, first, study_.controllers.size(), start_); !s.ok()) return s;
   resumed_ = true;
   return Status::Ok();
 }
 
 Status RunFolder::Start(const std::string& identity, std::uint64_t first) {
-  std::string error;
   // contacts.bin whatever --records says: the summary's envelopes and failures.csv come from it.
-  if (!output_->WriteFile("study.resolved.yaml", study_.resolved_yaml, &error) ||
-      !output_->Claim(kContactsFileName, &error) ||
-      !contacts_.Create(dir_ + "/" + kContactsFileName, first, study_.controllers.size(), &error)) {
-    return Status::Failure(error);
-  }
+  if (Status s = output_->WriteFile("study.resolved.yaml", study_.resolved_yaml); !s.ok()) return s;
+  if (Status s = output_->Claim(kContactsFileName); !s.ok()) return s;
+  if (Status s = contacts_.Create(dir_ + "/" + kContactsFileName, first, study_.controllers.size()); !s.ok()) return s;
   if (format_ == RecordsFormat::kNone) return Status::Ok();
   const std::string file = RecordsFileName(format_);
   TableSchema schema = RecordsSchema(columns_);
   if (format_ == RecordsFormat::kFailures) schema.description += " --records failures: the rows with success = 0 only.";
-  if (!output_->WriteFile(SchemaSidecarPath(file), TableSchemaJson(schema), &error) ||
-      !output_->ClaimAll({file, kChunksFileName}, &error) ||
-      !records_.Create(dir_, RecordsCsvPreamble(columns_), identity, first, &error)) {
-    return Status::Failure(error);
-  }
-  return Status::Ok();
+  if (Status s = output_->WriteFile(SchemaSidecarPath(file), TableSchemaJson(schema)); !s.ok()) return s;
+  if (Status s = output_->ClaimAll({file, kChunksFileName}); !s.ok()) return s;
+  return records_.Create(dir_, RecordsCsvPreamble(columns_), identity, first);
 }
 
 void RunFolder::Encode(std::uint64_t first, std::span<const Perturbation> perturbations,
@@ -187,22 +179,22 @@ void RunFolder::Encode(std::uint64_t first, std::span<const Perturbation> pertur
   FormatRecordRows(layout_, first, perturbations, results, bytes);
 }
 
-bool RunFolder::Decode(std::uint64_t first, const std::string& bytes, std::vector<RunResult>* results,
-                       std::uint64_t* samples, std::string* error) {
-  return ParseRecordRows(layout_, bytes, first, results, samples, error);
+Status RunFolder::Decode(std::uint64_t first, const std::string& bytes, std::vector<RunResult>* results,
+                         std::uint64_t* samples) {
+  return ParseRecordRows(layout_, bytes, first, results, samples);
 }
 
-bool RunFolder::Store(std::uint64_t first, std::uint64_t samples, const std::string& bytes,
-                      std::span<const RunResult> results, std::string* error) {
+Status RunFolder::Store(std::uint64_t first, std::uint64_t samples, const std::string& bytes,
+                        std::span<const RunResult> results) {
   // The contact records first: the records chunk's manifest line is what makes a block done.
   contact_bytes_.clear();
   EncodeContactRecords(results, &contact_bytes_);
-  if (!contacts_.Append(contact_bytes_, error)) return false;
-  if (format_ == RecordsFormat::kNone) return true;
-  if (format_ != RecordsFormat::kFailures) return records_.Append(first, samples, bytes, error);
+  if (Status s = contacts_.Append(contact_bytes_); !s.ok()) return s;
+  if (format_ == RecordsFormat::kNone) return Status::Ok();
+  if (format_ != RecordsFormat::kFailures) return records_.Append(first, samples, bytes);
   failing_rows_.clear();
   FailingRecordRows(layout_, bytes, &failing_rows_);
-  return records_.Append(first, samples, failing_rows_, error);
+  return records_.Append(first, samples, failing_rows_);
 }
 
 Status FinishSummary(OutputFolder* output, const Study& study, bool write_failures, McSummary* summary) {
@@ -211,24 +203,22 @@ Status FinishSummary(OutputFolder* output, const Study& study, bool write_failur
       !envelopes.ok()) {
     return Status::Failure("the contact envelope: " + envelopes.message);
   }
-  std::string error;
   if (!write_failures) return Status::Ok();
   std::uint64_t rows = 0;
-  if (!output->WriteFile(SchemaSidecarPath(kFailuresFileName), TableSchemaJson(FailuresSchema()), &error) ||
-      !output->Claim(kFailuresFileName, &error) ||
-      !WriteFailuresCsv(contacts, study, output->Path(kFailuresFileName), &rows, &error)) {
-    return Status::Failure(error);
+  if (Status s = output->WriteFile(SchemaSidecarPath(kFailuresFileName), TableSchemaJson(FailuresSchema())); !s.ok()) {
+    return s;
   }
+  if (Status s = output->Claim(kFailuresFileName); !s.ok()) return s;
+  if (Status s = WriteFailuresCsv(contacts, study, output->Path(kFailuresFileName), &rows); !s.ok()) return s;
   if (rows != FailureCount(*summary)) {
-    return Status::Failure(output->Path(kFailuresFileName) + ": internal error: " + std::to_string(rows) +
-                           " rows, the summary counts " + std::to_string(FailureCount(*summary)) + " failed runs");
+    return Status::Internal(output->Path(kFailuresFileName) + ": " + std::to_string(rows) +
+                            " rows, the summary counts " + std::to_string(FailureCount(*summary)) + " failed runs");
   }
   return Status::Ok();
 }
 
 Status RunFolder::WriteResults(const std::string& name, const nlohmann::json& results, const RunInfo& run_info) {
-  std::string error;
-  if (!output_->WriteFile(name, results.dump(2) + "\n", &error)) return Status::Failure(error);
+  if (Status s = output_->WriteFile(name, results.dump(2) + "\n"); !s.ok()) return s;
   return WriteRunInfo(*output_, run_info);
 }
 
@@ -272,8 +262,7 @@ class FolderStore : public McStore {
     return status;
   }
   Status Close(McSummary* summary) override {
-    std::string error;
-    if (!folder_->Close(&error)) return Status::Failure(error);
+    if (Status s = folder_->Close(); !s.ok()) return s;
     // The envelope from contacts.bin; a shard's failures.csv is perch merge's to write.
     return FinishSummary(output_, study_, options_.run.shard_count == 0, summary);
   }
@@ -281,13 +270,13 @@ class FolderStore : public McStore {
               std::string* bytes) override {
     folder_->Encode(first, perturbations, results, bytes);
   }
-  bool Decode(std::uint64_t first, const std::string& bytes, std::vector<RunResult>* results, std::uint64_t* samples,
-              std::string* error) override {
-    return folder_->Decode(first, bytes, results, samples, error);
+  Status Decode(std::uint64_t first, const std::string& bytes, std::vector<RunResult>* results,
+                std::uint64_t* samples) override {
+    return folder_->Decode(first, bytes, results, samples);
   }
-  bool Store(std::uint64_t first, std::uint64_t samples, const std::string& bytes, std::span<const RunResult> results,
-             std::string* error) override {
-    return folder_->Store(first, samples, bytes, results, error);
+  Status Store(std::uint64_t first, std::uint64_t samples, const std::string& bytes,
+               std::span<const RunResult> results) override {
+    return folder_->Store(first, samples, bytes, results);
   }
 
   RunFolder* folder() const { return folder_.get(); }

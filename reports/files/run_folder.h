@@ -73,12 +73,15 @@ class RunFolder : public McRecordSink {
 
   void Encode(std::uint64_t first, std::span<const Perturbation> perturbations, std::span<const RunResult> results,
               std::string* bytes) override;
-  bool Decode(std::uint64_t first, const std::string& bytes, std::vector<RunResult>* results, std::uint64_t* samples,
-              std::string* error) override;
-  bool Store(std::uint64_t first, std::uint64_t samples, const std::string& bytes, std::span<const RunResult> results,
-             std::string* error) override;
+  Status Decode(std::uint64_t first, const std::string& bytes, std::vector<RunResult>* results,
+                std::uint64_t* samples) override;
+  Status Store(std::uint64_t first, std::uint64_t samples, const std::string& bytes,
+               std::span<const RunResult> results) override;
 
-  bool Close(std::string* error) { return records_.Close(error) && contacts_.Close(error); }
+  Status Close() {
+    if (Status s = records_.Close(); !s.ok()) return s;
+    return contacts_.Close();
+  }
   // Writes `name` (summary.json or shard.json) and run_info.json.
   Status WriteResults(const std::string& name, const nlohmann::json& results, const RunInfo& run_info);
 

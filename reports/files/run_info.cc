@@ -35,9 +35,7 @@ std::uint64_t MaxResidentBytes() {
 }
 
 Status WriteRunInfo(OutputFolder& folder, const RunInfo& info) {
-  std::string error;
-  if (!folder.WriteFile("run_info.json", info.ToJson().dump(2) + "\n", &error)) return Status::Failure(error);
-  return Status::Ok();
+  return folder.WriteFile("run_info.json", info.ToJson().dump(2) + "\n");
 }
 
 }  // namespace perch

@@ -121,10 +121,7 @@ Status IdentifySampleSet(const Study& study, SampleSetIdentity* identity) {
   id.sampler = cases_only ? "cases" : ToString(study.monte_carlo.sampler);
   std::function<Perturbation(std::uint64_t)> draw;
   std::vector<PerturbationTarget> columns;
-  std::string error;
-  if (!MakeSampleSource(study, static_cast<std::uint64_t>(id.samples), &draw, &columns, &error)) {
-    return Status::BadInput(error);
-  }
+  if (Status s = MakeSampleSource(study, static_cast<std::uint64_t>(id.samples), &draw, &columns); !s.ok()) return s;
   DoubleHash samples_hash;
   for (std::int64_t i = 0; i < id.samples; ++i) {
     for (double value : draw(static_cast<std::uint64_t>(i))) samples_hash.AddDouble(value);

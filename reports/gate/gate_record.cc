@@ -113,8 +113,7 @@ Status RecordGateStudy(const Study& study, const GateRunOptions& options, const 
   SampleSource draw;
   std::vector<PerturbationTarget> columns;
   const auto samples = static_cast<std::uint64_t>(record->identity.samples);
-  std::string error;
-  if (!MakeSampleSource(study, samples, &draw, &columns, &error)) return Status::BadInput(error);
+  if (Status s = MakeSampleSource(study, samples, &draw, &columns); !s.ok()) return s;
   GateSink sink(study.controllers.size(), samples);
   BatchOptions batch;
   batch.sample_count = samples;

@@ -65,7 +65,6 @@ void ForEachRecordedSample(const std::string& records_path, const Study& study, 
   if (!in.Open(records_path) || !in.ReadLine(&line)) return;
   std::vector<PerturbationTarget> columns;
   if (!ParseRecordsHeader(line, &columns).ok()) return;
-  std::string error;  // ParseRecordRows still reports by text; a row that does not parse ends the scan
   const RecordsLayout layout = MakeRecordsLayout(study, columns);
   *names = layout.controller_names;
   const std::size_t variants = layout.controller_names.size();
@@ -79,7 +78,8 @@ void ForEachRecordedSample(const std::string& records_path, const Study& study, 
     std::vector<RunResult> results;
     std::vector<Perturbation> perturbations;
     std::uint64_t samples = 0;
-    if (rows.empty() || !ParseRecordRows(layout, rows, sample, &results, &samples, &error, &perturbations)) return;
+    // A row that does not parse ends the scan.
+    if (rows.empty() || !ParseRecordRows(layout, rows, sample, &results, &samples, &perturbations).ok()) return;
     if (!visit(sample, results, perturbations[0])) return;
   }
 }
@@ -190,11 +190,11 @@ nlohmann::json OutcomeJson(const RunResult& r) {
           {"failed_on", FailureText(r.outcome.kind, r.verdict.contact, FailingCriteria(r.verdict))}};
 }
 
-bool WriteRepresentativeTraces(OutputFolder& folder, const Study& study, std::string* error) {
+Status WriteRepresentativeTraces(OutputFolder& folder, const Study& study) {
   const std::string name = ReportRecordsFile(folder.dir());
-  if (name.empty()) return true;
+  if (name.empty()) return Status::Ok();
   const std::string records = folder.Path(name);
-  if (!folder.MakeFolder("traces", error)) return false;
+  if (Status s = folder.MakeFolder("traces"); !s.ok()) return s;
   Simulator simulator(study.simulation.solver);
   nlohmann::json index = nlohmann::json::array();
   for (const Pick& pick : PickRepresentatives(records, study)) {
@@ -203,7 +203,7 @@ bool WriteRepresentativeTraces(OutputFolder& folder, const Study& study, std::st
     std::vector<TraceRow> trace;
     const RunResult r = RunOne(study, static_cast<std::size_t>(k), pick.perturbation, pick.sample, &simulator, &trace);
     const std::string file = "traces/" + pick.controller + "_" + pick.kind + ".csv";
-    if (!folder.WriteTable(file, TraceCsv(trace), TraceSchema(), error)) return false;
+    if (Status s = folder.WriteTable(file, TraceCsv(trace), TraceSchema()); !s.ok()) return s;
     nlohmann::json perturbation = nlohmann::json::object();
     for (std::size_t t = 0; t < kPerturbationCount; ++t) {
       if (pick.perturbation[t] != 0.0) perturbation[ToString(PerturbationTarget(t))] = pick.perturbation[t];
@@ -212,7 +212,7 @@ bool WriteRepresentativeTraces(OutputFolder& folder, const Study& study, std::st
                      {"chosen_as", pick.why}, {"perturbation", perturbation}, {"result", OutcomeJson(r)},
                      {"file", file}});
   }
-  return folder.WriteFile("traces/traces.json", index.dump(2) + "\n", error);
+  return folder.WriteFile("traces/traces.json", index.dump(2) + "\n");
 }
 
 // The paper's cases behind its trajectory figures, as configs/paper_cases.yaml (Table 2) lists them:
@@ -254,7 +254,7 @@ StudyDerivation::Controller OpenLoopController() {
 // The paper's figures from perch's own runs: the study's vehicle and plan with its controllers plus
 // an open loop (GTC with every feedback gain zero: the plan's feedforward alone), on the nominal
 // start and on kPaperFigureCases.
-bool WritePaperRuns(OutputFolder& folder, const Study& study, std::string* error) {
+Status WritePaperRuns(OutputFolder& folder, const Study& study) {
   StudyDerivation derivation;
   derivation.drop_sections = {"cases", "cases_file", "monte_carlo", "sweep"};
   derivation.extra_controllers.push_back(OpenLoopController());
@@ -263,11 +263,8 @@ bool WritePaperRuns(OutputFolder& folder, const Study& study, std::string* error
   }
   derivation.source_suffix = " (paper figures)";
   Study paper;
-  if (const Status loaded = LoadDerivedStudy(study, derivation, &paper); !loaded.ok()) {
-    *error = loaded.message;
-    return false;
-  }
-  if (!folder.MakeFolder("paper", error)) return false;
+  if (Status loaded = LoadDerivedStudy(study, derivation, &paper); !loaded.ok()) return loaded;
+  if (Status s = folder.MakeFolder("paper"); !s.ok()) return s;
   Simulator simulator(paper.simulation.solver);
   nlohmann::json index = nlohmann::json::array();
   for (std::size_t i = 0; i < paper.cases.size(); ++i) {
@@ -276,7 +273,7 @@ bool WritePaperRuns(OutputFolder& folder, const Study& study, std::string* error
       std::vector<TraceRow> trace;
       const RunResult r = RunOne(paper, k, c.perturbation, i, &simulator, &trace);
       const std::string file = "paper/" + c.name + "_" + paper.controllers[k].name + ".csv";
-      if (!folder.WriteTable(file, TraceCsv(trace), TraceSchema(), error)) return false;
+      if (Status s = folder.WriteTable(file, TraceCsv(trace), TraceSchema()); !s.ok()) return s;
       index.push_back({{"case", c.name}, {"controller", paper.controllers[k].name}, {"file", file},
                        {"result", OutcomeJson(r)}});
     }
@@ -293,8 +290,8 @@ bool WritePaperRuns(OutputFolder& folder, const Study& study, std::string* error
          << FormatDouble(r.pitch_rate_radps) << ',' << FormatDouble(r.pitch_accel_radps2) << ','
          << FormatDouble(r.thrust_N) << '\n';
   }
-  return folder.WriteTable("paper/plan.csv", plan.str(), schema, error) &&
-         folder.WriteFile("paper/runs.json", index.dump(2) + "\n", error);
+  if (Status s = folder.WriteTable("paper/plan.csv", plan.str(), schema); !s.ok()) return s;
+  return folder.WriteFile("paper/runs.json", index.dump(2) + "\n");
 }
 
 }  // namespace
@@ -329,16 +326,16 @@ namespace {
 
 // Runs the figure script with its figures written into a staging folder (listed in the manifest
 // while it exists), then records each figure in the manifest and moves it into figures/: every
-// figure file perch leaves is listed before it is there. A failure only on an I/O error.
+// figure file perch leaves is listed before it is there. Not ok only when a write fails
+// (or a figure's name is taken by a file that is not perch's).
 Status DrawFigures(OutputFolder& folder, const ReportOptions& options, HtmlReportStatus* status) {
   const std::string script = FiguresScriptPath();
   if (!fs::exists(script)) {
     status->figures_note = "figures are unavailable: the figure script " + script + " is missing";
     return Status::Ok();
   }
-  std::string error;  // the folder's writer fails on I/O only: a run-time failure
   const std::string staging = ".perch-figures.tmp." + std::to_string(::getpid());
-  if (!folder.MakeFolder(staging, &error)) return Status::Failure(error);
+  if (Status s = folder.MakeFolder(staging); !s.ok()) return s;
   if (options.notice) options.notice("drawing figures (" + script + ")");
   ChildResult run;
   if (Status s = RunChild({PythonInterpreter(), script, folder.dir(), folder.Path(staging)}, &run); !s.ok()) {
@@ -352,7 +349,7 @@ Status DrawFigures(OutputFolder& folder, const ReportOptions& options, HtmlRepor
     if (entry.is_regular_file(ec)) drawn.push_back("figures/" + entry.path().filename().string());
   }
   std::sort(drawn.begin(), drawn.end());
-  if (!folder.ClaimAll(drawn, &error)) return Status::Failure(error);
+  if (Status s = folder.ClaimAll(drawn); !s.ok()) return s;
   for (const std::string& file : drawn) {
     fs::rename(folder.Path(staging + "/" + fs::path(file).filename().string()), folder.Path(file), ec);
     if (ec) {
@@ -360,9 +357,9 @@ Status DrawFigures(OutputFolder& folder, const ReportOptions& options, HtmlRepor
     }
   }
   fs::remove_all(folder.Path(staging), ec);
-  if (!folder.Release(staging + "/", &error)) return Status::Failure(error);
+  if (Status s = folder.Release(staging + "/"); !s.ok()) return s;
   // The script's output goes through the folder's checked writer: never through a planted symlink.
-  if (!folder.WriteFile("figures/figures.log", run.output, &error)) return Status::Failure(error);
+  if (Status s = folder.WriteFile("figures/figures.log", run.output); !s.ok()) return s;
   std::istringstream in(run.output);
   std::string line, last;
   while (std::getline(in, line)) {
@@ -403,28 +400,25 @@ Status MakeReport(OutputFolder& folder, const ReportOptions& options) {
   Study study;
   const Status loaded = LoadStudyFromFile(dir + "/study.resolved.yaml", &study);
   if (loaded.ok()) {
-    std::string run_error;
-    if (!WriteRepresentativeTraces(folder, study, &run_error) || !WritePaperRuns(folder, study, &run_error)) {
-      status.traces_note = "trajectories unavailable: " + run_error;
-    }
+    Status traced = WriteRepresentativeTraces(folder, study);
+    if (traced.ok()) traced = WritePaperRuns(folder, study);
+    if (!traced.ok()) status.traces_note = "trajectories unavailable: " + traced.message;
   } else {
     status.traces_note = "trajectories unavailable: the resolved study does not load: " + loaded.message;
   }
-  std::string error;
-  if (!folder.MakeFolder("figures", &error)) return Status::Failure(error);
+  if (Status s = folder.MakeFolder("figures"); !s.ok()) return s;
   if (status.traces_note.find("does not load") == std::string::npos) {
     // The success limits, for the U_min / U_max lines of the figures.
     const nlohmann::json criteria = {{"min_normal_speed_mps", study.success.min_normal_speed_mps},
                                      {"max_normal_speed_mps", study.success.max_normal_speed_mps},
                                      {"max_tangential_speed_mps", study.success.max_tangential_speed_mps},
                                      {"pitch_tolerance_rad", study.success.pitch_tolerance_rad}};
-    if (!folder.WriteFile("figures/criteria.json", criteria.dump(2) + "\n", &error)) return Status::Failure(error);
+    if (Status s = folder.WriteFile("figures/criteria.json", criteria.dump(2) + "\n"); !s.ok()) return s;
   }
   if (Status s = DrawFigures(folder, options, &status); !s.ok()) return s;
   std::string html;
   if (Status s = HtmlReport(dir, status, &html); !s.ok()) return s;
-  if (!folder.WriteFile("index.html", html, &error)) return Status::Failure(error);
-  return Status::Ok();
+  return folder.WriteFile("index.html", html);
 }
 
 }  // namespace perch

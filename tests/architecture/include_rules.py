@@ -26,9 +26,7 @@ on every #include and CMakeLists.txt of the production tree:
    them reaches the simulator (engine/simulator.h) through its includes.
 6. No library header (anything outside cli/ and python/) declares a function taking
    `std::string* error`: a library reports failure as a Status (engine/core/status.h), whose kind
-   says whose fault it was. The headers not yet converted are listed in STRING_ERROR_TO_CONVERT;
-   the list may only shrink (a listed header that no longer needs its entry, or no longer exists,
-   fails too).
+   says whose fault it was (issue 24 §3 converted the last of them; no header is excepted).
 
 Usage: include_rules.py ROOT        check the tree at ROOT (exit 1 listing every violation)
        include_rules.py --self-test ROOT   also check that a planted engine -> reports include and a
@@ -86,17 +84,7 @@ RESTRICTED = {
 # Rule 5: headers that must never reach engine/simulator.h.
 INTEGRATOR_FREE = ("engine/closed_loop.h", "engine/simulation_options.h", "engine/outcome.h")
 
-# Rule 6: the library headers that still declare a function taking `std::string* error`, to be
-# converted to Status (issue 24 §3). Only ever remove entries: a new header may not join.
-STRING_ERROR_TO_CONVERT = {
-    "engine/monte_carlo.h",
-    "reports/files/contact_spill.h",
-    "reports/files/output_files.h",
-    "reports/files/output_folder.h",
-    "reports/files/records_checkpoint.h",
-    "reports/files/records_csv.h",
-    "reports/files/run_folder.h",
-}
+# Rule 6: a declaration taking `std::string* error`, which no library header may hold.
 STRING_ERROR = re.compile(r"std::string\s*\*\s*error\b")
 
 PRINTING = re.compile(r"std::(cout|cerr|clog)\b|\b(std::)?(printf|fprintf|puts|fputs|perror)\s*\(|\bstd(out|err)\b")
@@ -167,22 +155,16 @@ def check(root):
             for line_number, line in enumerate(code.split("\n"), 1):
                 if PRINTING.search(line):
                     errors.append(f"rule 2: {path}:{line_number}: prints ({line.strip()}); only cli/ prints")
-    # Rule 6: no `std::string* error` in a library header but those still to convert.
+    # Rule 6: no `std::string* error` in a library header.
     for path in sources:
         if not path.endswith(".h") or folder_of(path)[0] in ("cli", "python"):
             continue
         with open(os.path.join(root, path), encoding="utf-8") as f:
             code = strip_comments(f.read())
         lines = [n for n, line in enumerate(code.split("\n"), 1) if STRING_ERROR.search(line)]
-        if lines and path not in STRING_ERROR_TO_CONVERT:
+        if lines:
             errors.append(f"rule 6: {path}:{lines[0]}: a function takes std::string* error; return a Status "
                           "(engine/core/status.h) instead")
-        elif not lines and path in STRING_ERROR_TO_CONVERT:
-            errors.append(f"rule 6: {path} takes no std::string* error any more: remove it from "
-                          "STRING_ERROR_TO_CONVERT")
-    for path in sorted(STRING_ERROR_TO_CONVERT - set(sources)):
-        errors.append(f"rule 6: {path} is in STRING_ERROR_TO_CONVERT but does not exist: remove it (a header "
-                      "it moved to may not take std::string* error either)")
     # Rule 4, through headers: a header may not reach a restricted library by its includes.
     direct = {p: {n for k, n in includes(root, p) if k == "<"} for p in sources}
     for header in (p for p in sources if p.endswith(".h")):
@@ -246,7 +228,7 @@ def check(root):
 
 def self_test(root):
     """A copy of the tree with one engine -> reports include planted must fail rule 1, and one with a
-    `std::string* error` declaration planted in a converted header must fail rule 6."""
+    `std::string* error` declaration planted in a library header must fail rule 6."""
     work = tempfile.mkdtemp(prefix="perch_include_rules.")
     try:
         for top in ("engine", "controllers", "sweeps", "reports", "cli", "python"):

@@ -269,8 +269,7 @@ class NullSink : public BatchSink {
 double BatchSeconds(const Study& study, std::uint64_t samples, int threads, int repetitions) {
   std::function<Perturbation(std::uint64_t)> draw;
   std::vector<PerturbationTarget> columns;
-  std::string error;
-  MakeSampleSource(study, samples, &draw, &columns, &error);
+  (void)MakeSampleSource(study, samples, &draw, &columns);  // the benchmark studies all sample
   double best = 1e300;
   for (int rep = 0; rep < repetitions; ++rep) {
     BatchOptions options;
@@ -340,11 +339,10 @@ bool Load(const std::string& path, std::uint64_t samples, Bench* b) {
     std::fprintf(stderr, "perch_benchmark: %s\n", loaded.message.c_str());
     return false;
   }
-  std::string error;
   std::function<Perturbation(std::uint64_t)> draw;
   std::vector<PerturbationTarget> columns;
-  if (!MakeSampleSource(b->study, samples, &draw, &columns, &error)) {
-    std::fprintf(stderr, "perch_benchmark: %s\n", error.c_str());
+  if (const Status s = MakeSampleSource(b->study, samples, &draw, &columns); !s.ok()) {
+    std::fprintf(stderr, "perch_benchmark: %s\n", s.message.c_str());
     return false;
   }
   for (std::uint64_t i = 0; i < samples; ++i) b->perturbations.push_back(draw(i));

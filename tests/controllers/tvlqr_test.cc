@@ -169,7 +169,7 @@ TEST(TvlqrTest, InfiniteHorizonCostMeetsTheAccuracyTargetAtTheDefaultTolerance) 
   const std::uint64_t samples = 24;
   SampleSource draw;
   std::vector<PerturbationTarget> columns;
-  ASSERT_TRUE(MakeSampleSource(study, samples, &draw, &columns, &error)) << error;
+  ASSERT_TRUE(IsOk(MakeSampleSource(study, samples, &draw, &columns)));
   Study tight = study;
   tight.simulation.solver.relative_tolerance = 1e-10;
   tight.simulation.solver.absolute_tolerance = 1e-12;

@@ -188,7 +188,7 @@ TEST(AblationTest, RunsEveryVariantOnTheSameSamplesIndependentlyOfThreads) {
   }
   SampleSource draw;
   std::vector<PerturbationTarget> columns;
-  ASSERT_TRUE(MakeSampleSource(study, 24, &draw, &columns, &error)) << error;
+  ASSERT_TRUE(IsOk(MakeSampleSource(study, 24, &draw, &columns)));
   Simulator simulator(study.simulation.solver);
   std::int64_t successes = 0;
   for (std::uint64_t i = 0; i < 24; ++i) successes += RunOne(study, 1, draw(i), i, &simulator).verdict.success;

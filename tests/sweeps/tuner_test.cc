@@ -44,11 +44,11 @@ Study Load(const std::string& tune) {
 class NoRecords : public McRecordSink {
  public:
   void Encode(std::uint64_t, std::span<const Perturbation>, std::span<const RunResult>, std::string*) override {}
-  bool Decode(std::uint64_t, const std::string&, std::vector<RunResult>*, std::uint64_t*, std::string*) override {
-    return false;
+  Status Decode(std::uint64_t, const std::string&, std::vector<RunResult>*, std::uint64_t*) override {
+    return Status::Internal("one process: nothing to decode");
   }
-  bool Store(std::uint64_t, std::uint64_t, const std::string&, std::span<const RunResult>, std::string*) override {
-    return true;
+  Status Store(std::uint64_t, std::uint64_t, const std::string&, std::span<const RunResult>) override {
+    return Status::Ok();
   }
 };
 
@@ -129,7 +129,7 @@ TEST(TunerTest, HeldOutRatesAreThoseOfAPlainMonteCarloWithTheValidationSeed) {
     SampleSource draw;
     std::vector<PerturbationTarget> columns;
     std::string why;
-    EXPECT_TRUE(MakeSampleSource(copy, samples, &draw, &columns, &why)) << why;
+    EXPECT_TRUE(IsOk(MakeSampleSource(copy, samples, &draw, &columns)));
     McRange range;
     EXPECT_TRUE(ResolveMcRange(copy, McOptions{}, &range).ok());
     McSummary summary(copy);

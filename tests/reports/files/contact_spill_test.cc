@@ -63,14 +63,14 @@ TEST(ContactSpillTest, RecordsScanAsTheEnvelopeAndListTheFailures) {
   const std::string dir = TempDir(), path = dir + "/" + kContactsFileName;
   ContactSpill spill;
   std::string error, bytes;
-  ASSERT_TRUE(spill.Create(path, 0, 2, &error)) << error;
+  ASSERT_TRUE(IsOk(spill.Create(path, 0, 2)));
   for (std::uint64_t first : {0u, 3u}) {
     bytes.clear();
     EncodeContactRecords(Block(first, 3), &bytes);
     EXPECT_EQ(bytes.size(), 6 * kContactRecordBytes);
-    ASSERT_TRUE(spill.Append(bytes, &error)) << error;
+    ASSERT_TRUE(IsOk(spill.Append(bytes)));
   }
-  ASSERT_TRUE(spill.Close(&error)) << error;
+  ASSERT_TRUE(IsOk(spill.Close()));
   EXPECT_EQ(std::filesystem::file_size(path), kContactHeaderBytes + 12 * kContactRecordBytes);
 
   Study study;
@@ -86,7 +86,7 @@ TEST(ContactSpillTest, RecordsScanAsTheEnvelopeAndListTheFailures) {
   EXPECT_EQ(summary.envelope(1)[0].count, 0);
 
   std::uint64_t rows = 0;
-  ASSERT_TRUE(WriteFailuresCsv(path, study, dir + "/" + kFailuresFileName, &rows, &error)) << error;
+  ASSERT_TRUE(IsOk(WriteFailuresCsv(path, study, dir + "/" + kFailuresFileName, &rows)));
   EXPECT_EQ(rows, 9u);  // A's three odd samples, B's six
   const std::string csv = ReadAll(dir + "/" + kFailuresFileName);
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "sample,controller,outcome,criteria");
@@ -99,27 +99,27 @@ TEST(ContactSpillTest, ReopenCutsBackToTheIntactSamplesAndRefusesAnotherRun) {
   std::string error, bytes;
   {
     ContactSpill spill;
-    ASSERT_TRUE(spill.Create(path, 10, 2, &error)) << error;
+    ASSERT_TRUE(IsOk(spill.Create(path, 10, 2)));
     EncodeContactRecords(Block(10, 4), &bytes);
-    ASSERT_TRUE(spill.Append(bytes, &error)) << error;
-    ASSERT_TRUE(spill.Close(&error)) << error;
+    ASSERT_TRUE(IsOk(spill.Append(bytes)));
+    ASSERT_TRUE(IsOk(spill.Close()));
   }
   {
     ContactSpill spill;
-    ASSERT_TRUE(spill.Reopen(path, 10, 2, 12, &error)) << error;  // samples 10, 11 kept
-    ASSERT_TRUE(spill.Close(&error)) << error;
+    ASSERT_TRUE(IsOk(spill.Reopen(path, 10, 2, 12)));  // samples 10, 11 kept
+    ASSERT_TRUE(IsOk(spill.Close()));
   }
   EXPECT_EQ(std::filesystem::file_size(path), kContactHeaderBytes + 4 * kContactRecordBytes);
   ContactSpill spill;
-  EXPECT_FALSE(spill.Reopen(path, 10, 2, 20, &error));
+  EXPECT_TRUE(IsBadInput(spill.Reopen(path, 10, 2, 20), &error));
   EXPECT_EQ(error, path + ": holds records of samples from 10 for 2 samples, expected from 10 for at least 10");
   ContactSpillReader reader;
   std::uint64_t first = 0, records = 0;
-  EXPECT_FALSE(reader.Open(path, 3, &first, &records, &error));
+  EXPECT_TRUE(IsBadInput(reader.Open(path, 3, &first, &records), &error));
   EXPECT_EQ(error, path + ": records of 2 controllers of 56 bytes, expected 3 of 56");
   std::ofstream(dir + "/other.bin") << "not perch's";
   ContactSpillReader other;
-  EXPECT_FALSE(other.Open(dir + "/other.bin", 2, &first, &records, &error));
+  EXPECT_TRUE(IsBadInput(other.Open(dir + "/other.bin", 2, &first, &records), &error));
   EXPECT_THAT(error, HasSubstr("not a perch contacts file"));
   std::filesystem::remove_all(dir);
 }

@@ -10,6 +10,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "tests/status_testing.h"
+
 namespace perch {
 namespace {
 
@@ -45,9 +47,9 @@ TEST(OutputFolderTest, ForceRemovesTheManifestsEntriesAndNothingElse) {
     OutputFolder folder;
     ASSERT_TRUE(folder.Open(At(dir)).ok());
     std::string error;
-    ASSERT_TRUE(folder.WriteFile("summary.json", "{}\n", &error)) << error;
-    ASSERT_TRUE(folder.MakeFolder("figures", &error)) << error;
-    ASSERT_TRUE(folder.WriteFile("figures/a.png", "png", &error)) << error;
+    ASSERT_TRUE(IsOk(folder.WriteFile("summary.json", "{}\n")));
+    ASSERT_TRUE(IsOk(folder.MakeFolder("figures")));
+    ASSERT_TRUE(IsOk(folder.WriteFile("figures/a.png", "png")));
   }
   Write(dir + "/figures/mine.png", "the user's");
   Write(dir + "/notes.txt", "the user's");
@@ -66,7 +68,7 @@ TEST(OutputFolderTest, ForceRemovesTheManifestsEntriesAndNothingElse) {
   EXPECT_FALSE(forced.HoldsOnlyPerchFiles());
   // perch never replaces a file the manifest does not list.
   std::string error;
-  EXPECT_FALSE(forced.WriteFile("notes.txt", "perch's", &error));
+  EXPECT_TRUE(IsBadInput(forced.WriteFile("notes.txt", "perch's"), &error));  // the user's file: exit 2
   EXPECT_NE(error.find("perch did not write it"), std::string::npos) << error;
   EXPECT_EQ(Read(dir + "/notes.txt"), "the user's");
   fs::remove_all(dir);
@@ -78,8 +80,8 @@ TEST(OutputFolderTest, ForceNeverFollowsASymlinkOutOfTheFolder) {
     OutputFolder folder;
     ASSERT_TRUE(folder.Open(At(dir)).ok());
     std::string error;
-    ASSERT_TRUE(folder.MakeFolder("figures", &error)) << error;
-    ASSERT_TRUE(folder.WriteFile("figures/a.png", "png", &error)) << error;
+    ASSERT_TRUE(IsOk(folder.MakeFolder("figures")));
+    ASSERT_TRUE(IsOk(folder.WriteFile("figures/a.png", "png")));
   }
   fs::remove_all(dir + "/figures");
   Write(dir + "_elsewhere/a.png", "not in the folder");

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "reports/files/zstd_frames.h"
+#include "tests/status_testing.h"
 
 namespace perch {
 namespace {
@@ -43,9 +44,9 @@ std::string Rows(std::uint64_t first, std::uint64_t n) {
 void WriteThreeChunks(const std::string& dir, const std::string& identity) {
   RecordsCheckpoint checkpoint;
   std::string error;
-  ASSERT_TRUE(checkpoint.Create(dir, kHeader, identity, 0, &error)) << error;
-  for (std::uint64_t first : {0, 10, 20}) ASSERT_TRUE(checkpoint.Append(first, 10, Rows(first, 10), &error)) << error;
-  ASSERT_TRUE(checkpoint.Close(&error)) << error;
+  ASSERT_TRUE(IsOk(checkpoint.Create(dir, kHeader, identity, 0)));
+  for (std::uint64_t first : {0, 10, 20}) ASSERT_TRUE(IsOk(checkpoint.Append(first, 10, Rows(first, 10))));
+  ASSERT_TRUE(IsOk(checkpoint.Close()));
 }
 
 class CheckpointEncodingTest : public ::testing::TestWithParam<std::string> {};
@@ -74,20 +75,18 @@ TEST_P(CheckpointEncodingTest, ATornLastChunkIsCutAndTheRestVisited) {
   RecordsCheckpoint checkpoint;
   std::string visited;
   std::uint64_t next = 0, dropped = 0;
-  bool incompatible = false;
-  ASSERT_TRUE(checkpoint.Resume(
+  ASSERT_TRUE(IsOk(checkpoint.Resume(
       dir, kHeader, identity, 0,
       [&](std::uint64_t, std::uint64_t, std::string_view rows) {
         visited += rows;
         return true;
       },
-      &next, &dropped, &incompatible, &error))
-      << error;
+      &next, &dropped)));
   EXPECT_EQ(next, 20u);
   EXPECT_GT(dropped, 0u);
   EXPECT_EQ(visited, Rows(0, 20));
-  ASSERT_TRUE(checkpoint.Append(20, 10, Rows(20, 10), &error)) << error;
-  ASSERT_TRUE(checkpoint.Close(&error)) << error;
+  ASSERT_TRUE(IsOk(checkpoint.Append(20, 10, Rows(20, 10))));
+  ASSERT_TRUE(IsOk(checkpoint.Close()));
   EXPECT_EQ(Slurp(file), whole);  // byte for byte what the uninterrupted run wrote
   fs::remove_all(fs::path(dir).parent_path());
 }
@@ -99,21 +98,22 @@ TEST(CheckpointVersionTest, AFolderOfAnOlderPerchIsRefusedWithWhatToDo) {
   std::ofstream(dir + "/records.chunks") << "# perch records.chunks 1: the chunks of records.csv ...\nrun config=x\n";
   std::ofstream(dir + "/records.csv") << "# perch records, schema 1; ...\n" << kHeader;
   std::string error;
-  EXPECT_FALSE(CheckRecordsVersion(dir, &error));
+  EXPECT_TRUE(IsBadInput(CheckRecordsVersion(dir), &error));
   EXPECT_NE(error.find("older perch"), std::string::npos) << error;
   EXPECT_NE(error.find("--force"), std::string::npos) << error;
   RecordsCheckpoint checkpoint;
   std::uint64_t next = 0, dropped = 0;
-  bool incompatible = false;
-  EXPECT_FALSE(checkpoint.Resume(
-      dir, kHeader, "config=x", 0, [](std::uint64_t, std::uint64_t, std::string_view) { return true; }, &next,
-      &dropped, &incompatible, &error));
-  EXPECT_TRUE(incompatible);
+  EXPECT_TRUE(IsBadInput(checkpoint.Resume(
+                             dir, kHeader, "config=x", 0,
+                             [](std::uint64_t, std::uint64_t, std::string_view) { return true; }, &next, &dropped),
+                         &error));
   EXPECT_NE(error.find("older perch"), std::string::npos) << error;
   std::string identity;
   std::uint64_t end = 0;
-  EXPECT_FALSE(ReadCheckpointedRecords(
-      dir, kHeader, [](std::uint64_t, std::uint64_t, std::string_view) { return true; }, &identity, &end, &error));
+  EXPECT_TRUE(IsBadInput(
+      ReadCheckpointedRecords(
+          dir, kHeader, [](std::uint64_t, std::uint64_t, std::string_view) { return true; }, &identity, &end),
+      &error));
   EXPECT_NE(error.find("older perch"), std::string::npos) << error;
   fs::remove_all(fs::path(dir).parent_path());
 }

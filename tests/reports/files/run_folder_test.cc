@@ -193,7 +193,7 @@ TEST(McRunTest, ReplayOfOneSampleReproducesItsRecordBitForBit) {
   std::function<Perturbation(std::uint64_t)> draw;
   std::vector<PerturbationTarget> columns;
   std::string error;
-  ASSERT_TRUE(MakeSampleSource(study, 300, &draw, &columns, &error)) << error;
+  ASSERT_TRUE(IsOk(MakeSampleSource(study, 300, &draw, &columns)));
   Simulator simulator(study.simulation.solver);
   for (std::uint64_t sample : {0u, 17u, 299u}) {
     for (std::size_t k = 0; k < study.controllers.size(); ++k) {
@@ -416,7 +416,7 @@ TEST(McRecordsTest, RowsParseBackToTheValuesTheSummaryUses) {
   std::function<Perturbation(std::uint64_t)> draw;
   std::vector<PerturbationTarget> columns;
   std::string error;
-  ASSERT_TRUE(MakeSampleSource(study, 300, &draw, &columns, &error));
+  ASSERT_TRUE(IsOk(MakeSampleSource(study, 300, &draw, &columns)));
   const RecordsLayout layout = MakeRecordsLayout(study, columns);
   Simulator simulator(study.simulation.solver);
   std::vector<Perturbation> perturbations;
@@ -429,7 +429,7 @@ TEST(McRecordsTest, RowsParseBackToTheValuesTheSummaryUses) {
   FormatRecordRows(layout, 40, perturbations, results, &rows);
   std::vector<RunResult> parsed;
   std::uint64_t samples = 0;
-  ASSERT_TRUE(ParseRecordRows(layout, rows, 40, &parsed, &samples, &error)) << error;
+  ASSERT_TRUE(IsOk(ParseRecordRows(layout, rows, 40, &parsed, &samples)));
   ASSERT_EQ(samples, 20u);
   ASSERT_EQ(parsed.size(), results.size());
   for (std::size_t i = 0; i < results.size(); ++i) {
@@ -446,7 +446,7 @@ TEST(McRecordsTest, RowsParseBackToTheValuesTheSummaryUses) {
   // The perturbations come back too, one per sample, and the header gives back the columns.
   std::vector<Perturbation> parsed_perturbations;
   parsed.clear();
-  ASSERT_TRUE(ParseRecordRows(layout, rows, 40, &parsed, &samples, &error, &parsed_perturbations)) << error;
+  ASSERT_TRUE(IsOk(ParseRecordRows(layout, rows, 40, &parsed, &samples, &parsed_perturbations)));
   EXPECT_EQ(parsed_perturbations, perturbations);
   std::vector<PerturbationTarget> header_columns;
   const Status header = ParseRecordsHeader(RecordsCsvHeader(columns), &header_columns);
@@ -458,8 +458,8 @@ TEST(McRecordsTest, RowsParseBackToTheValuesTheSummaryUses) {
   ASSERT_TRUE(ParseRecordSample(rows, &first_sample));
   EXPECT_EQ(first_sample, 40u);
   // Rows of the wrong sample, or a torn last row, are refused.
-  EXPECT_FALSE(ParseRecordRows(layout, rows, 41, &parsed, &samples, &error));
-  EXPECT_FALSE(ParseRecordRows(layout, rows.substr(0, rows.size() - 3), 40, &parsed, &samples, &error));
+  EXPECT_TRUE(IsBadInput(ParseRecordRows(layout, rows, 41, &parsed, &samples)));
+  EXPECT_TRUE(IsBadInput(ParseRecordRows(layout, rows.substr(0, rows.size() - 3), 40, &parsed, &samples)));
 }
 
 TEST(McWallClockTest, ARunStoppedByTheWallClockIsItsOwnOutcomeMarkedNotReproducible) {
@@ -692,8 +692,7 @@ TEST(McInvalidSampleTest, OlderRecordsStillLoadAndAResumeRedoesTheirInvalidPlant
   std::string error;
   std::vector<PerturbationTarget> columns;
   ASSERT_TRUE(ParseRecordsHeader(Lines(records)[0], &columns).ok());
-  ASSERT_TRUE(ParseRecordRows(MakeRecordsLayout(study, columns), old_rows, 40, &parsed, &parsed_samples, &error))
-      << error;
+  ASSERT_TRUE(IsOk(ParseRecordRows(MakeRecordsLayout(study, columns), old_rows, 40, &parsed, &parsed_samples)));
   EXPECT_EQ(parsed_samples, 40u);
   EXPECT_TRUE(std::any_of(parsed.begin(), parsed.end(), IsPreInvalidSampleRecord));
   // A folder whose chunk 2 is old, cut after it: the resume redoes chunk 2 on.

@@ -53,15 +53,15 @@ void WriteSweep(const std::string& dir) {
   Study study;
   std::string error;
   ASSERT_TRUE(IsOk(LoadStudyFromText(kStudy, "report_test.yaml", &study)));
-  ASSERT_TRUE(EnsureDirectory(dir, &error)) << error;
+  ASSERT_TRUE(IsOk(EnsureDirectory(dir)));
   SweepOptions options;
   options.records_path = dir + "/records.csv";
   SweepResult result;
   ASSERT_TRUE(RunSweep(study, options, &result).ok());
   const Grid grid(study, study.sweep);
-  ASSERT_TRUE(WriteFileAtomically(dir + "/study.resolved.yaml", study.resolved_yaml, &error));
-  ASSERT_TRUE(WriteFileAtomically(dir + "/sweep.json", SweepJson(study, grid, options, result).dump() + "\n", &error));
-  ASSERT_TRUE(WriteFileAtomically(dir + "/sweep_cells.csv", SuccessMapsCsv(grid, result.maps), &error));
+  ASSERT_TRUE(IsOk(WriteFileAtomically(dir + "/study.resolved.yaml", study.resolved_yaml)));
+  ASSERT_TRUE(IsOk(WriteFileAtomically(dir + "/sweep.json", SweepJson(study, grid, options, result).dump() + "\n")));
+  ASSERT_TRUE(IsOk(WriteFileAtomically(dir + "/sweep_cells.csv", SuccessMapsCsv(grid, result.maps))));
 }
 
 std::vector<std::string> ImageSources(const std::string& html) {
@@ -340,7 +340,7 @@ void CheckInChromium(const std::string& dir) {
                "<script>window.addEventListener('load', () => { const all = Array.from(document.images); "
                "const ok = all.filter(i => i.complete && i.naturalWidth > 0).length; "
                "document.body.setAttribute('data-images', ok + '/' + all.length); });</script>");
-  ASSERT_TRUE(WriteFileAtomically(dir + "/probe.html", probe, &error)) << error;
+  ASSERT_TRUE(IsOk(WriteFileAtomically(dir + "/probe.html", probe)));
   const std::string dom_file = dir + "/probe.dom";
   ASSERT_EQ(RunChromium(chromium, "--dump-dom", "file://" + dir + "/probe.html", dom_file), 0);
   const std::string dom = Read(dom_file);
@@ -351,7 +351,7 @@ void CheckInChromium(const std::string& dir) {
 
   // Not blank: a screenshot of the report against one of an empty white page, same size. PNG
   // compresses a uniform image to almost nothing, so text and figures make the file far larger.
-  ASSERT_TRUE(WriteFileAtomically(dir + "/blank.html", "<!DOCTYPE html><html><body></body></html>", &error));
+  ASSERT_TRUE(IsOk(WriteFileAtomically(dir + "/blank.html", "<!DOCTYPE html><html><body></body></html>")));
   const std::string shot = dir + "/shot.png", blank = dir + "/blank.png";
   RunChromium(chromium, "--screenshot=" + shot, "file://" + dir + "/index.html", dir + "/shot.log");
   RunChromium(chromium, "--screenshot=" + blank, "file://" + dir + "/blank.html", dir + "/blank.log");
@@ -378,7 +378,7 @@ void CheckHeadlineInFirstScreen(const std::string& dir) {
                "document.body.setAttribute('data-headline', ok + ' loaded, ' + seen + ' in the first 1280x800 of ' + "
                "all.length); });</script>");
   std::string error;
-  ASSERT_TRUE(WriteFileAtomically(dir + "/probe.html", probe, &error)) << error;
+  ASSERT_TRUE(IsOk(WriteFileAtomically(dir + "/probe.html", probe)));
   ASSERT_EQ(RunChromium(chromium, "--dump-dom", "file://" + dir + "/probe.html", dir + "/probe.dom", "1280,800"), 0);
   const std::string dom = Read(dir + "/probe.dom");
   // (Headless Chromium's --dump-dom reports a viewport shorter than the window; the screen of a
