@@ -28,3 +28,7 @@ add_subdirectory(benchmarks)  # perch_benchmark: built, not registered with CTes
 # the self-test plants an engine -> reports include in a copy of the tree and must see it refused.
 add_test(NAME include_rules_test
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/architecture/include_rules.py --self-test ${CMAKE_SOURCE_DIR})
+# The size rules (tests/architecture/size_rules.py): no production file over 800 lines, no function
+# body over 100 (issue 24); the self-test plants a long function and checks it is caught.
+add_test(NAME size_rules_test
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/architecture/size_rules.py --self-test ${CMAKE_SOURCE_DIR})
