@@ -75,4 +75,13 @@ release
 hold "$work/done/.perch-lock"
 expect 3 "report, locked" report "$work/done" --quiet
 release
+
+# ---- Bad input met while writing: exit 2, a file perch did not write where it writes one ----
+# figures/ is perch's folder, but figures/criteria.json in it is the user's: perch report refuses to
+# replace it. The refusal comes from the output folder's Claim, whose kind once was guessed (exit 3).
+mkdir -p "$work/done/figures"
+echo "mine" >"$work/done/figures/criteria.json"
+expect 2 "report, a user's file where it writes one" report "$work/done" --quiet
+grep -q "perch did not write it" "$work/err" || fail "report, a user's file: $(cat "$work/err")"
+[ "$(cat "$work/done/figures/criteria.json")" = "mine" ] || fail "report replaced the user's figures/criteria.json"
 echo "exit codes: every subcommand as documented"
