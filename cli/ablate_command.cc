@@ -57,7 +57,9 @@ RunInfo AblationRunInfo(const AblationPlan& plan, const AblationResult& result) 
 // ablation.json, run_info.json and (report) index.html; kExitSuccess or the exit code printed why.
 int WriteResults(OutputFolder& folder, const AblationPlan& plan, const AblationResult& result,
                  const nlohmann::json& ablation, bool report) {
-  if (!WriteOrComplain(folder, "ablation.json", ablation.dump(1) + "\n")) return kExitRuntimeFailure;
+  if (const int code = WriteOrComplain(folder, "ablation.json", ablation.dump(1) + "\n"); code != kExitSuccess) {
+    return code;
+  }
   if (const int code = ReportStatus(WriteRunInfo(folder, AblationRunInfo(plan, result))); code != kExitSuccess) {
     return code;
   }
@@ -67,7 +69,7 @@ int WriteResults(OutputFolder& folder, const AblationPlan& plan, const AblationR
     std::cerr << "perch: " << s.message << "\n";
     return kExitRuntimeFailure;
   }
-  return WriteOrComplain(folder, "index.html", html) ? kExitSuccess : kExitRuntimeFailure;
+  return WriteOrComplain(folder, "index.html", html);
 }
 
 int RunAblateCommand(const AblateArguments& args) {
@@ -89,7 +91,9 @@ int RunAblateCommand(const AblateArguments& args) {
       code != kExitSuccess) {
     return code;
   }
-  if (!WriteOrComplain(folder, "study.resolved.yaml", plan.study.resolved_yaml)) return kExitRuntimeFailure;
+  if (const int code = WriteOrComplain(folder, "study.resolved.yaml", plan.study.resolved_yaml); code != kExitSuccess) {
+    return code;
+  }
   AblationOptions options;
   Progress progress(args.quiet);
   SetRunControl(&options.control, args.threads, &progress);

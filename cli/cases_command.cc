@@ -32,10 +32,10 @@ int RunCasesCommand(const CasesArguments& args) {
   }
   const std::vector<CaseResult> results = RunCases(study);
   if (!args.quiet) std::cout << PlanSummary(study) << CaseTableText(study, results);
-  const bool written = WriteOrComplain(folder, "study.resolved.yaml", study.resolved_yaml) &&
-                       WriteTableOrComplain(folder, "cases.csv", CaseCsv(study, results), CasesSchema()) &&
-                       WriteOrComplain(folder, "cases.json", CaseJson(study, results).dump(2) + "\n");
-  if (!written) return kExitRuntimeFailure;
+  int code = WriteOrComplain(folder, "study.resolved.yaml", study.resolved_yaml);
+  if (code == kExitSuccess) code = WriteTableOrComplain(folder, "cases.csv", CaseCsv(study, results), CasesSchema());
+  if (code == kExitSuccess) code = WriteOrComplain(folder, "cases.json", CaseJson(study, results).dump(2) + "\n");
+  if (code != kExitSuccess) return code;
   if (!args.quiet) std::cout << "wrote " << out_dir << "/{cases.csv,cases.schema.json,cases.json,study.resolved.yaml}\n";
   return kExitSuccess;
 }

@@ -55,26 +55,29 @@ std::vector<std::size_t> ChosenControllersOrComplain(const Study& study, const s
   return all;
 }
 
-bool WriteOrComplain(const std::string& path, const std::string& content) {
-  return ReportStatus(WriteFileAtomically(path, content)) == kExitSuccess;
+int WriteOrComplain(const std::string& path, const std::string& content) {
+  return ReportStatus(WriteFileAtomically(path, content));
 }
 
-bool WriteOrComplain(OutputFolder& folder, const std::string& name, const std::string& content) {
-  return ReportStatus(folder.WriteFile(name, content)) == kExitSuccess;
+int WriteOrComplain(OutputFolder& folder, const std::string& name, const std::string& content) {
+  return ReportStatus(folder.WriteFile(name, content));
 }
 
-bool WriteTableOrComplain(const std::string& path, const std::string& csv, const TableSchema& schema) {
-  return WriteOrComplain(SchemaSidecarPath(path), TableSchemaJson(schema)) && WriteOrComplain(path, csv);
+int WriteTableOrComplain(const std::string& path, const std::string& csv, const TableSchema& schema) {
+  if (const int code = WriteOrComplain(SchemaSidecarPath(path), TableSchemaJson(schema)); code != kExitSuccess) {
+    return code;
+  }
+  return WriteOrComplain(path, csv);
 }
 
-bool WriteTableOrComplain(OutputFolder& folder, const std::string& name, const std::string& csv,
-                          const TableSchema& schema) {
-  return ReportStatus(folder.WriteTable(name, csv, schema)) == kExitSuccess;
+int WriteTableOrComplain(OutputFolder& folder, const std::string& name, const std::string& csv,
+                       const TableSchema& schema) {
+  return ReportStatus(folder.WriteTable(name, csv, schema));
 }
 
-bool EnsureParentOrComplain(const std::string& file) {
+int EnsureParentOrComplain(const std::string& file) {
   const std::filesystem::path parent = std::filesystem::path(file).parent_path();
-  return parent.empty() || ReportStatus(EnsureDirectory(parent.string())) == kExitSuccess;
+  return parent.empty() ? kExitSuccess : ReportStatus(EnsureDirectory(parent.string()));
 }
 
 std::string PlanSummary(const Study& study) {

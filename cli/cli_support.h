@@ -40,16 +40,19 @@ int FindControllerOrComplain(const Study& study, const std::string& name, int fa
 // Every controller's index (empty `name`), or the one `name` names; empty after printing why not.
 std::vector<std::size_t> ChosenControllersOrComplain(const Study& study, const std::string& name);
 
-// WriteFileAtomically, printing the error.
-bool WriteOrComplain(const std::string& path, const std::string& content);
+// The writers below print the error (ReportStatus) and return its exit code, kExitSuccess when
+// written: the code comes from the Status's kind (a file perch may not replace is bad input, I/O a
+// run-time failure), never from the caller.
+// WriteFileAtomically.
+int WriteOrComplain(const std::string& path, const std::string& content);
 
-// OutputFolder::WriteFile of `name` (relative to the folder), printing the error.
-bool WriteOrComplain(OutputFolder& folder, const std::string& name, const std::string& content);
+// OutputFolder::WriteFile of `name` (relative to the folder).
+int WriteOrComplain(OutputFolder& folder, const std::string& name, const std::string& content);
 
-// A CSV and its Table Schema sidecar (reports/forms/table_schema.h), the sidecar first; printing the error.
-bool WriteTableOrComplain(const std::string& path, const std::string& csv, const TableSchema& schema);
-bool WriteTableOrComplain(OutputFolder& folder, const std::string& name, const std::string& csv,
-                          const TableSchema& schema);
+// A CSV and its Table Schema sidecar (reports/forms/table_schema.h), the sidecar first.
+int WriteTableOrComplain(const std::string& path, const std::string& csv, const TableSchema& schema);
+int WriteTableOrComplain(OutputFolder& folder, const std::string& name, const std::string& csv,
+                       const TableSchema& schema);
 
 // CheckOutputFileOrComplain of a CSV file and of its sidecar (SchemaSidecarPath). The CSV is perch's
 // when its first line is the header perch writes, or when its sidecar is perch's (a records file
@@ -57,8 +60,8 @@ bool WriteTableOrComplain(OutputFolder& folder, const std::string& name, const s
 int CheckTableFileOrComplain(const std::string& path, const std::string& option, const std::vector<std::string>& inputs,
                              bool force, const std::string& csv, const TableSchema& schema);
 
-// Creates the parent folder of `file` when it has one, printing the error.
-bool EnsureParentOrComplain(const std::string& file);
+// Creates the parent folder of `file` when it has one; as the writers above.
+int EnsureParentOrComplain(const std::string& file);
 
 // The plan's one line of numbers, as printed before results.
 std::string PlanSummary(const Study& study);

@@ -114,9 +114,9 @@ int RunReplayCommand(const ReplayArguments& args) {
     const ControllerSpec& controller = sample.controllers ? sample.controllers->at(k) : study.controllers[k];
     const RunResult result = RunOne(study, controller, sample.perturbation, sample.run_index, &simulator, &trace);
     const std::string file = ReplayFile(study, args, k, controllers.size());
-    if (!EnsureParentOrComplain(file) || !WriteTableOrComplain(file, TraceCsv(trace), TraceSchema())) {
-      return kExitRuntimeFailure;
-    }
+    int code = EnsureParentOrComplain(file);
+    if (code == kExitSuccess) code = WriteTableOrComplain(file, TraceCsv(trace), TraceSchema());
+    if (code != kExitSuccess) return code;
     PrintOutcome(study, k, result, file);
     results.push_back(result);
     layout.controller_names.push_back(study.controllers[k].name);
@@ -124,10 +124,9 @@ int RunReplayCommand(const ReplayArguments& args) {
   if (!args.records.empty()) {
     std::string rows = RecordsCsvPreamble(source.columns());
     FormatRecordRows(layout, static_cast<std::uint64_t>(args.sample), {&sample.perturbation, 1}, results, &rows);
-    if (!EnsureParentOrComplain(args.records) ||
-        !WriteTableOrComplain(args.records, rows, RecordsSchema(source.columns()))) {
-      return kExitRuntimeFailure;
-    }
+    int code = EnsureParentOrComplain(args.records);
+    if (code == kExitSuccess) code = WriteTableOrComplain(args.records, rows, RecordsSchema(source.columns()));
+    if (code != kExitSuccess) return code;
   }
   return kExitSuccess;
 }

@@ -46,8 +46,9 @@ int RunSensitivity(const SensitivityArguments& args) {
     std::fputs(SensitivityText(analysis).c_str(), stdout);
     analyses.push_back(std::move(analysis));
   }
-  if (!WriteOrComplain(folder, "sensitivity.json", SensitivityJson(study.name, analyses).dump(2) + "\n")) {
-    return kExitRuntimeFailure;
+  if (const int code = WriteOrComplain(folder, "sensitivity.json", SensitivityJson(study.name, analyses).dump(2) + "\n");
+      code != kExitSuccess) {
+    return code;
   }
   std::printf("wrote %s\n", folder.Path("sensitivity.json").c_str());
   return kExitSuccess;

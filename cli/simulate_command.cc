@@ -44,12 +44,12 @@ int RunSimulateCommand(const SimulateArguments& args) {
       code != kExitSuccess) {
     return code;
   }
-  if (!EnsureParentOrComplain(out_file)) return kExitRuntimeFailure;
+  if (const int code = EnsureParentOrComplain(out_file); code != kExitSuccess) return code;
   Simulator simulator(study.simulation.solver);
   std::vector<TraceRow> trace;
   const RunResult result =
       RunOne(study, static_cast<std::size_t>(controller), chosen.perturbation, case_index, &simulator, &trace);
-  if (!WriteTableOrComplain(out_file, TraceCsv(trace), TraceSchema())) return kExitRuntimeFailure;
+  if (const int code = WriteTableOrComplain(out_file, TraceCsv(trace), TraceSchema()); code != kExitSuccess) return code;
   const Outcome& o = result.outcome;
   std::printf("%s-%s: %s at t = %.4f s, z = %.4f m, U = %.4f m/s, W = %.4f m/s, theta = %.4f rad, q = %.4f rad/s: %s\n",
               chosen.name.c_str(), study.controllers[controller].name.c_str(), ToString(o.kind).c_str(), o.time_s,

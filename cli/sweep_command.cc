@@ -59,10 +59,11 @@ int RunSweepCommand(const SweepArguments& args) {
   OutputFolder folder;
   if (const int code = OpenSweepFolder(args, study, dir, &folder); code != kExitSuccess) return code;
   const Grid grid(study, study.sweep);
-  if (!WriteOrComplain(folder, "study.resolved.yaml", study.resolved_yaml) ||
-      !WriteOrComplain(folder, "records.schema.json", TableSchemaJson(RecordsSchema(grid.RecordColumns())))) {
-    return kExitRuntimeFailure;
+  int code = WriteOrComplain(folder, "study.resolved.yaml", study.resolved_yaml);
+  if (code == kExitSuccess) {
+    code = WriteOrComplain(folder, "records.schema.json", TableSchemaJson(RecordsSchema(grid.RecordColumns())));
   }
+  if (code != kExitSuccess) return code;
   if (const int code = ReportStatus(folder.Claim("records.csv")); code != kExitSuccess) return code;
   SweepOptions options;
   options.adaptive = args.adaptive;
@@ -82,10 +83,11 @@ int RunSweepCommand(const SweepArguments& args) {
     std::cerr << "perch sweep: " << study.controllers[k].name << ": no sensitivity seed (" << result.seed.notes[k]
               << "); it refined by the plain rule\n";
   }
-  if (!WriteOrComplain(folder, "sweep.json", SweepJson(study, grid, options, result).dump(1) + "\n") ||
-      !WriteTableOrComplain(folder, "sweep_cells.csv", SuccessMapsCsv(grid, result.maps), SweepCellsSchema(grid))) {
-    return kExitRuntimeFailure;
+  code = WriteOrComplain(folder, "sweep.json", SweepJson(study, grid, options, result).dump(1) + "\n");
+  if (code == kExitSuccess) {
+    code = WriteTableOrComplain(folder, "sweep_cells.csv", SuccessMapsCsv(grid, result.maps), SweepCellsSchema(grid));
   }
+  if (code != kExitSuccess) return code;
   if (const int code = ReportStatus(WriteRunInfo(folder, SweepRunInfo(study, result))); code != kExitSuccess) {
     return code;
   }

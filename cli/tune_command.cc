@@ -94,11 +94,10 @@ int WriteTuneOutputs(const Study& study, const std::vector<TuneResult>& results,
   const std::string header = "# " + study.name + " with the values perch tune found (tune.json) for:";
   std::string names;
   for (const TuneResult& r : results) names += " " + r.controller;
-  if (!WriteOrComplain(folder, "tuned.yaml", header + names + ". Run it with: perch mc tuned.yaml\n" +
-                                                 tuned.resolved_yaml) ||
-      !WriteOrComplain(folder, "tune.json", TuneJson(study, results).dump(1) + "\n")) {
-    return kExitRuntimeFailure;
-  }
+  int code = WriteOrComplain(folder, "tuned.yaml", header + names + ". Run it with: perch mc tuned.yaml\n" +
+                                                   tuned.resolved_yaml);
+  if (code == kExitSuccess) code = WriteOrComplain(folder, "tune.json", TuneJson(study, results).dump(1) + "\n");
+  if (code != kExitSuccess) return code;
   (void)args;
   return kExitSuccess;
 }
@@ -123,7 +122,9 @@ int RunTuneCommand(const TuneArguments& args) {
       code != kExitSuccess) {
     return code;
   }
-  if (!WriteOrComplain(folder, "study.resolved.yaml", study.resolved_yaml)) return kExitRuntimeFailure;
+  if (const int code = WriteOrComplain(folder, "study.resolved.yaml", study.resolved_yaml); code != kExitSuccess) {
+    return code;
+  }
   std::vector<TuneResult> results;
   bool interrupted = false;
   if (!TuneAll(study, indices, args, &results, &interrupted)) return kExitBadInput;
