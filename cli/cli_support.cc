@@ -60,38 +60,29 @@ std::vector<std::size_t> ChosenControllersOrComplain(const Study& study, const s
   return all;
 }
 
-bool WriteOrComplain(const std::string& path, const std::string& content) {
-  std::string error;
-  if (WriteFileAtomically(path, content, &error)) return true;
-  std::cerr << "perch: " << error << "\n";
-  return false;
+int WriteOrComplain(const std::string& path, const std::string& content) {
+  return ReportStatus(WriteFileAtomically(path, content));
 }
 
-bool WriteOrComplain(OutputFolder& folder, const std::string& name, const std::string& content) {
-  std::string error;
-  if (folder.WriteFile(name, content, &error)) return true;
-  std::cerr << "perch: " << error << "\n";
-  return false;
+int WriteOrComplain(OutputFolder& folder, const std::string& name, const std::string& content) {
+  return ReportStatus(folder.WriteFile(name, content));
 }
 
-bool WriteTableOrComplain(const std::string& path, const std::string& csv, const TableSchema& schema) {
-  return WriteOrComplain(SchemaSidecarPath(path), TableSchemaJson(schema)) && WriteOrComplain(path, csv);
+int WriteTableOrComplain(const std::string& path, const std::string& csv, const TableSchema& schema) {
+  if (const int code = WriteOrComplain(SchemaSidecarPath(path), TableSchemaJson(schema)); code != kExitSuccess) {
+    return code;
+  }
+  return WriteOrComplain(path, csv);
 }
 
-bool WriteTableOrComplain(OutputFolder& folder, const std::string& name, const std::string& csv,
-                          const TableSchema& schema) {
-  std::string error;
-  if (folder.WriteTable(name, csv, schema, &error)) return true;
-  std::cerr << "perch: " << error << "\n";
-  return false;
+int WriteTableOrComplain(OutputFolder& folder, const std::string& name, const std::string& csv,
+                       const TableSchema& schema) {
+  return ReportStatus(folder.WriteTable(name, csv, schema));
 }
 
-bool EnsureParentOrComplain(const std::string& file) {
+int EnsureParentOrComplain(const std::string& file) {
   const std::filesystem::path parent = std::filesystem::path(file).parent_path();
-  std::string error;
-  if (parent.empty() || EnsureDirectory(parent.string(), &error)) return true;
-  std::cerr << "perch: " << error << "\n";
-  return false;
+  return parent.empty() ? kExitSuccess : ReportStatus(EnsureDirectory(parent.string()));
 }
 
 std::string PlanSummary(const Study& study) {
