@@ -22,7 +22,6 @@
 #include "engine/study/study_reader.h"
 #include "reports/files/output_folder.h"
 #include "reports/pages/report_assets.h"
-#include "reports/pages/report_assets.h"
 
 namespace perch {
 
