@@ -87,7 +87,7 @@ struct McRunReport {
 };
 
 // A record sink that also knows what a run already holds and how it ends: the run folder of
-// `perch mc` (reports/run_folder.h) or the Python module's memory. Prepare runs on every rank (each
+// `perch mc` (reports/files/run_folder.h) or the Python module's memory. Prepare runs on every rank (each
 // encodes its blocks), Open and Close on rank 0 only.
 class McStore : public McRecordSink {
  public:

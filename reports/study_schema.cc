@@ -448,7 +448,7 @@ std::string StudyFormatPage(const Json& schema) {
   const Json& defs = schema["$defs"];
   std::string out =
       "# The study format\n\n"
-      "<!-- Generated from the loader's own tables (engine/study_reader.cc) by `perch schema --markdown`; do not "
+      "<!-- Generated from the loader's own tables (engine/study/section_tables.cc) by `perch schema --markdown`; do not "
       "edit. Regenerate with: " + std::string(kRegenerateStudyFormatDocs) + " -->\n\n"
       "A study is one YAML file: a map of the sections below. Every key is optional and takes the default shown; "
       "an unknown key, a repeated key, a value of the wrong type or out of its range is an error naming the file, "

@@ -12,7 +12,7 @@
 namespace perch {
 
 // Reads the file at `path` (`shown_path` is how messages name it: as the study wrote it). Fills
-// *cases and *content_hash (the bytes' ConfigHash, which a resume compares: reports/run_folder.h,
+// *cases and *content_hash (the bytes' ConfigHash, which a resume compares: reports/files/run_folder.h,
 // RunIdentity). A file that cannot be read or does not follow the format is kBadInput (the study
 // named it), an I/O error while reading kFailure; the message names the file and line.
 Status ReadCasesFile(const std::string& path, const std::string& shown_path, std::vector<Case>* cases,

@@ -336,11 +336,11 @@ const std::vector<SectionSpec>& StudySections() {
                FlightComputerFields()),
       Describe("flight_computer.noise", "measurement noise", NoiseFields()),
       Describe("monte_carlo", "the sample design", MonteCarloFields()),
-      Describe("sweep", "a grid over one or two perturbation targets (engine/sweep_spec.h)", SweepFields()),
+      Describe("sweep", "a grid over one or two perturbation targets (engine/study/sweep_spec.h)", SweepFields()),
       Describe("sweep.axes[]", "one swept target", SweepAxisFields()),
-      Describe("gate", "how perch gate judges a controller change (engine/gate_spec.h)", GateFields()),
-      Describe("ablation", "which modelling choices perch ablate changes (engine/ablation_spec.h)", AblationFields()),
-      Describe("tune", "what perch tune tunes, on which samples, how (engine/tune_spec.h)", TuneFields()),
+      Describe("gate", "how perch gate judges a controller change (engine/study/gate_spec.h)", GateFields()),
+      Describe("ablation", "which modelling choices perch ablate changes (engine/study/ablation_spec.h)", AblationFields()),
+      Describe("tune", "what perch tune tunes, on which samples, how (engine/study/tune_spec.h)", TuneFields()),
       Describe("tune.parameters.*", "one tuned option of the controller entry", TuneParameterFields()),
   };
   return sections;

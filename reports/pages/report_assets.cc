@@ -239,7 +239,7 @@ TableSchema PlanSchema() {
 }
 
 // GTC with every feedback gain zero. Its gains are the number options its own factory reads (the
-// study format's table of the type, engine/study_reader.h), so a gain added to the law is zeroed
+// study format's table of the type, engine/study/study_format.h), so a gain added to the law is zeroed
 // too; its switches (feedforwards, pitch command) keep their defaults.
 StudyDerivation::Controller OpenLoopController() {
   StudyDerivation::Controller open_loop{kOpenLoopControllerName, "gtc", {}};

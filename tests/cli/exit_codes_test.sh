@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The exit code of every subcommand on bad input (2) and, for every command that writes a folder, on
-# a run-time failure (3): its output folder held by another perch (the lock, reports/output_folder.h),
+# a run-time failure (3): its output folder held by another perch (the lock, reports/files/output_folder.h),
 # which README's "Exit codes" counts as a run-time failure. The codes come from the library's Status
 # through the one table (cli/cli_support.cc, ExitCodeOf): perch sweep and ablate once exited 3 and 2
 # on every failure, whatever it was. validate, schema, simulate, replay and gate write no folder: their

@@ -1,4 +1,4 @@
-// Tests for engine/study_reader.h's section tables: each table lists every key of its section in
+// Tests for engine/study/section_tables.h: each table lists every key of its section in
 // the order study.resolved.yaml writes them, with the default the loader writes for an empty
 // study; each range in a table is enforced by the loader with the table's own constraint text;
 // each enum's allowed names are the ones the loader's message lists.

@@ -1,4 +1,4 @@
-// Tests for engine/study.h and its reader engine/study_reader.h: the paper's study file loads as
+// Tests for engine/study/study.h and its reader engine/study/study_reader.h: the paper's study file loads as
 // documented; each rejected input is reported with the file, the 1-based line, the key path and
 // the violated constraint; defaults appear in the resolved YAML; a study's closed loop and initial
 // state carry its perturbation.

@@ -1,4 +1,4 @@
-// The `sweep:` section of a study (engine/study_reader.cc ReadSweep, engine/sweep_spec.h): what it
+// The `sweep:` section of a study (engine/study/section_readers.cc ReadSweep, engine/study/sweep_spec.h): what it
 // accepts and one test per rejected input, asserting the message.
 #include "engine/study/sweep_spec.h"
 

@@ -1,4 +1,4 @@
-// The `tune:` section (engine/tune_spec.h): the surrogate's closed form, the margin scales, and the
+// The `tune:` section (engine/study/tune_spec.h): the surrogate's closed form, the margin scales, and the
 // section as the study reader reads, records and refuses it.
 #include "engine/study/tune_spec.h"
 
