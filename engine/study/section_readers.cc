@@ -315,12 +315,14 @@ MonteCarloSpec ReadMonteCarlo(ConfigMap map, const VehicleParams& vehicle) {
 ControllerSpec RebuildEntry(const Study& study, const ControllerSpec& base,
                             const std::vector<ControllerOption>& options, const std::string& path) {
   std::vector<ControllerOption> entry = base.resolved_options;
-  for (const auto& [key, value] : options) {
-    auto same = std::find_if(entry.begin(), entry.end(), [&](const ControllerOption& o) { return o.first == key; });
+  for (const ControllerOption& option : options) {
+    // A named option, not a structured binding: clang 14 (the fuzz build) cannot capture those.
+    auto same = std::find_if(entry.begin(), entry.end(),
+                             [&option](const ControllerOption& o) { return o.first == option.first; });
     if (same != entry.end()) {
-      same->second = value;
+      same->second = option.second;
     } else {
-      entry.emplace_back(key, value);
+      entry.push_back(option);
     }
   }
   YAML::Node node(YAML::NodeType::Map);
