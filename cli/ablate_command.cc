@@ -11,6 +11,7 @@
 #include "cli/cli_command.h"
 #include "cli/cli_support.h"
 #include "cli/progress.h"
+#include "reports/files/folder_identity.h"
 #include "reports/files/run_info.h"
 #include "reports/pages/ablation_report.h"
 #include "sweeps/ablation.h"
@@ -85,13 +86,13 @@ int RunAblateCommand(const AblateArguments& args) {
   }
   const std::string dir = args.out.empty() ? DefaultOutputDir(study, "ablate_" + controller) : args.out;
   OutputFolder folder;
-  std::vector<std::string> writes = {"study.resolved.yaml", "ablation.json", "run_info.json"};
+  std::vector<std::string> writes = {kResolvedStudyFileName, kIdentityFileName, "ablation.json", "run_info.json"};
   if (!args.no_report) writes.push_back("index.html");
   if (const int code = OpenOutputFolderOrComplain(folder, dir, "perch ablate", args.force, CommandInputs(args.config, study), writes);
       code != kExitSuccess) {
     return code;
   }
-  if (const int code = WriteOrComplain(folder, "study.resolved.yaml", plan.study.resolved_yaml); code != kExitSuccess) {
+  if (const int code = ReportStatus(WriteStudyAndIdentity(folder, plan.study)); code != kExitSuccess) {
     return code;
   }
   AblationOptions options;
@@ -109,7 +110,7 @@ int RunAblateCommand(const AblateArguments& args) {
   if (!args.quiet) std::cout << AblationSummaryText(ablation);
   // index.html is the ablation's own page, written above: no MakeReport.
   return FinishResults(folder, {result.interrupted, "partial ablation", "ablation.json", false, args.quiet,
-                                std::string("ablation.json,study.resolved.yaml,run_info.json") +
+                                std::string("ablation.json,study.resolved.yaml,identity.json,run_info.json") +
                                     (args.no_report ? "" : ",index.html")});
 }
 

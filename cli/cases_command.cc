@@ -4,6 +4,7 @@
 
 #include "cli/cli_support.h"
 #include "cli/commands.h"
+#include "reports/files/folder_identity.h"
 #include "reports/forms/case_report.h"
 
 namespace perch {
@@ -25,18 +26,22 @@ int RunCasesCommand(const CasesArguments& args) {
   }
   const std::string out_dir = args.out.empty() ? DefaultOutputDir(study) : args.out;
   OutputFolder folder;
-  if (const int code = OpenOutputFolderOrComplain(folder, out_dir, "perch cases", args.force, CommandInputs(args.config, study),
-                                                  {"study.resolved.yaml", "cases.csv", "cases.schema.json", "cases.json"});
+  const std::vector<std::string> writes = {kResolvedStudyFileName, kIdentityFileName, "cases.csv", "cases.schema.json",
+                                           "cases.json"};
+  if (const int code =
+          OpenOutputFolderOrComplain(folder, out_dir, "perch cases", args.force, CommandInputs(args.config, study), writes);
       code != kExitSuccess) {
     return code;
   }
   const std::vector<CaseResult> results = RunCases(study);
   if (!args.quiet) std::cout << PlanSummary(study) << CaseTableText(study, results);
-  int code = WriteOrComplain(folder, "study.resolved.yaml", study.resolved_yaml);
+  int code = ReportStatus(WriteStudyAndIdentity(folder, study));
   if (code == kExitSuccess) code = WriteTableOrComplain(folder, "cases.csv", CaseCsv(study, results), CasesSchema());
   if (code == kExitSuccess) code = WriteOrComplain(folder, "cases.json", CaseJson(study, results).dump(2) + "\n");
   if (code != kExitSuccess) return code;
-  if (!args.quiet) std::cout << "wrote " << out_dir << "/{cases.csv,cases.schema.json,cases.json,study.resolved.yaml}\n";
+  if (!args.quiet) {
+    std::cout << "wrote " << out_dir << "/{cases.csv,cases.schema.json,cases.json,study.resolved.yaml,identity.json}\n";
+  }
   return kExitSuccess;
 }
 

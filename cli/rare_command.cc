@@ -12,6 +12,7 @@
 #include "cli/exit_codes.h"
 #include "engine/study/study_reader.h"
 #include "engine/rare_event.h"
+#include "reports/files/folder_identity.h"
 #include "reports/files/rare_folder.h"
 #include "reports/files/records_checkpoint.h"
 #include "reports/files/records_csv.h"
@@ -51,7 +52,8 @@ int RunRare(RareArguments args) {
     options.force = args.force;
     options.remove_on_open = false;  // only once the estimate has accepted the study
     options.inputs = CommandInputs(args.config, study);
-    options.writes = {"study.resolved.yaml", kRecordsFileName, "records.schema.json", kRareFileName};
+    options.writes = {kResolvedStudyFileName, kRecordsFileName, "records.schema.json", kRareFileName,
+                      kIdentityFileName};
     if (const int code = OpenOutputFolderOrComplain(folder, options); code != kExitSuccess) return code;
   }
   args.options.samples = static_cast<std::uint64_t>(args.samples);
@@ -95,7 +97,7 @@ int RunRare(RareArguments args) {
   if (Status s = WriteRareFolder(folder, study, RareJson(study, args.options, r), records, RecordsSchema(columns)); !s.ok()) {
     return ReportStatus(s);
   }
-  std::printf("wrote %s/{rare.json,records.csv,records.schema.json,study.resolved.yaml}\n", args.out.c_str());
+  std::printf("wrote %s/{rare.json,records.csv,records.schema.json,study.resolved.yaml,identity.json}\n", args.out.c_str());
   return kExitSuccess;
 }
 

@@ -82,6 +82,7 @@ std::vector<std::size_t> ReplayedControllers(const ReplaySource& source, const s
 int RunReplayCommand(const ReplayArguments& args) {
   ReplaySource source;
   if (Status s = source.Open(args.path); !s.ok()) return ReportStatus(s);
+  if (!source.note().empty()) std::cerr << "perch: note: " << source.note() << "\n";
   ReplaySample sample;
   if (args.sample < 0) return ReportStatus(Status::BadInput("--sample " + std::to_string(args.sample) +
                                                             ". Violated constraint: sample >= 0"));

@@ -10,6 +10,7 @@
 #include "cli/cli_support.h"
 #include "cli/progress.h"
 #include "engine/study/study.h"
+#include "reports/files/folder_identity.h"
 #include "reports/files/records_csv.h"
 #include "reports/files/run_info.h"
 #include "reports/pages/report_assets.h"
@@ -45,7 +46,7 @@ RunInfo SweepRunInfo(const Study& study, const SweepResult& result) {
 
 // The sweep's folder, checked, locked and (--force) cleared before anything runs.
 int OpenSweepFolder(const SweepArguments& args, const Study& study, const std::string& dir, OutputFolder* folder) {
-  std::vector<std::string> writes = {"study.resolved.yaml", "records.csv", "records.schema.json", "sweep.json",
+  std::vector<std::string> writes = {kResolvedStudyFileName, kIdentityFileName, "records.csv", "records.schema.json", "sweep.json",
                                      "sweep_cells.csv", "sweep_cells.schema.json", "run_info.json"};
   if (!args.no_report) writes.insert(writes.end(), kReportNames.begin(), kReportNames.end());
   return OpenOutputFolderOrComplain(*folder, dir, "perch sweep", args.force, CommandInputs(args.config, study), writes);
@@ -59,7 +60,7 @@ int RunSweepCommand(const SweepArguments& args) {
   OutputFolder folder;
   if (const int code = OpenSweepFolder(args, study, dir, &folder); code != kExitSuccess) return code;
   const Grid grid(study, study.sweep);
-  int code = WriteOrComplain(folder, "study.resolved.yaml", study.resolved_yaml);
+  int code = ReportStatus(WriteStudyAndIdentity(folder, study));
   if (code == kExitSuccess) {
     code = WriteOrComplain(folder, "records.schema.json", TableSchemaJson(RecordsSchema(grid.RecordColumns())));
   }
@@ -93,7 +94,7 @@ int RunSweepCommand(const SweepArguments& args) {
   }
   if (!args.quiet) std::cout << SweepSummaryText(study, grid, options, result);
   return FinishResults(folder, {result.interrupted, "partial maps", "sweep.json", !args.no_report, args.quiet,
-                                std::string("sweep.json,sweep_cells.csv,records.csv,*.schema.json,study.resolved.yaml") +
+                                std::string("sweep.json,sweep_cells.csv,records.csv,*.schema.json,study.resolved.yaml,identity.json") +
                                     (args.no_report ? "" : ",index.html,figures/")});
 }
 

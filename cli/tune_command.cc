@@ -11,6 +11,7 @@
 #include "cli/cli_support.h"
 #include "cli/progress.h"
 #include "engine/study/study.h"
+#include "reports/files/folder_identity.h"
 #include "reports/pages/report_assets.h"
 #include "reports/pages/report_assets.h"
 #include "sweeps/tuner.h"
@@ -116,13 +117,13 @@ int RunTuneCommand(const TuneArguments& args) {
   }
   const std::string dir = args.out.empty() ? DefaultOutputDir(study, "tune") : args.out;
   OutputFolder folder;
-  std::vector<std::string> writes = {"study.resolved.yaml", "tuned.yaml", "tune.json"};
+  std::vector<std::string> writes = {kResolvedStudyFileName, kIdentityFileName, "tuned.yaml", "tune.json"};
   if (!args.no_report) writes.insert(writes.end(), kReportNames.begin(), kReportNames.end());
   if (const int code = OpenOutputFolderOrComplain(folder, dir, "perch tune", args.force, CommandInputs(args.config, study), writes);
       code != kExitSuccess) {
     return code;
   }
-  if (const int code = WriteOrComplain(folder, "study.resolved.yaml", study.resolved_yaml); code != kExitSuccess) {
+  if (const int code = ReportStatus(WriteStudyAndIdentity(folder, study)); code != kExitSuccess) {
     return code;
   }
   std::vector<TuneResult> results;
@@ -133,7 +134,7 @@ int RunTuneCommand(const TuneArguments& args) {
   }
   if (!args.quiet) std::cout << TuneSummaryText(study, results);
   return FinishResults(folder, {interrupted, "the best point so far", "tune.json", !args.no_report, args.quiet,
-                                std::string("tuned.yaml,tune.json,study.resolved.yaml") +
+                                std::string("tuned.yaml,tune.json,study.resolved.yaml,identity.json") +
                                     (args.no_report ? "" : ",index.html,figures/")});
 }
 

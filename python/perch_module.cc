@@ -436,6 +436,10 @@ py::tuple Simulate(const PyStudy& given, const std::optional<std::string>& case_
 py::list Replay(const std::string& path, std::int64_t sample, const std::optional<std::string>& controller) {
   ReplaySource source;
   if (Status s = source.Open(path); !s.ok()) RaiseStatus(s);
+  // An older perch's folder, not checked: a warning (an exception under -W error).
+  if (!source.note().empty() && PyErr_WarnEx(PyExc_UserWarning, source.note().c_str(), 1) < 0) {
+    throw py::error_already_set();
+  }
   if (sample < 0) Raise(g_study_error, "sample = " + std::to_string(sample) + ". Violated constraint: sample >= 0");
   ReplaySample chosen;
   if (Status s = source.Sample(static_cast<std::uint64_t>(sample), &chosen); !s.ok()) RaiseStatus(s);

@@ -7,6 +7,7 @@
 #include "engine/core/format.h"
 #include "engine/core/text_file.h"
 #include "engine/study/study_reader.h"
+#include "reports/files/folder_identity.h"
 #include "reports/files/rare_folder.h"
 #include "reports/forms/rare_report.h"
 
@@ -63,7 +64,9 @@ Status ReplaySource::OpenFolder(const std::string& dir) {
                                   "shard.json or summary.json beside study.resolved.yaml");
   }
   kind_ = mark->kind;
-  const std::string resolved = dir + "/study.resolved.yaml";
+  // First: a changed study.resolved.yaml (or rare.json) would rerun something else with no warning.
+  if (Status s = CheckFolderIdentity(dir, &note_); !s.ok()) return s.Prefixed("replay refused");
+  const std::string resolved = dir + "/" + kResolvedStudyFileName;
   if (const Status loaded = LoadStudyFromFile(resolved, &study_); !loaded.ok()) {
     return loaded.Prefixed(resolved + ": the run's study does not load");
   }

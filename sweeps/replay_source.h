@@ -41,7 +41,9 @@ class ReplaySource {
   ReplaySource& operator=(const ReplaySource&) = delete;
 
   // `path`: a folder perch wrote (it holds study.resolved.yaml, and summary.json, shard.json,
-  // cases.json, sweep.json or rare.json says which kind), or a study file. Bad input: neither, a
+  // cases.json, sweep.json or rare.json says which kind), checked against its identity.json first
+  // (reports/files/folder_identity.h: a changed study.resolved.yaml or rare.json, or a symlink in
+  // their place, is refused with what differs), or a study file. Bad input: neither, a
   // study file with a sweep: section (its runs are numbered by grid point: replay the sweep's
   // folder), or a folder whose files do not load.
   Status Open(const std::string& path);
@@ -52,6 +54,10 @@ class ReplaySource {
   const std::vector<PerturbationTarget>& columns() const { return columns_; }
   // The controllers the records hold, in study order: every variant, or the one of rare --out.
   const std::vector<std::size_t>& controllers() const { return controllers_; }
+
+  // Not empty when the folder could not be checked against its identity.json (an older perch's
+  // folder has none: reports/files/folder_identity.h); the caller shows it as a note.
+  const std::string& note() const { return note_; }
 
   // Bad input when `sample` >= sample_count().
   Status Sample(std::uint64_t sample, ReplaySample* out) const;
@@ -65,6 +71,7 @@ class ReplaySource {
   std::uint64_t count_ = 0;
   std::vector<PerturbationTarget> columns_;
   std::vector<std::size_t> controllers_;
+  std::string note_;
   SampleSource draw_;                       // study, mc, shard, cases
   std::unique_ptr<const Grid> grid_;        // sweep
   std::unique_ptr<const ImportanceDesign> rare_;  // rare

@@ -463,6 +463,34 @@ std::string EmitWithoutKeys(const std::string& yaml_text, const std::vector<std:
   return Emit(kept);
 }
 
+namespace {
+
+void FlattenInto(const YAML::Node& node, const std::string& path, std::vector<YamlLeaf>* leaves) {
+  if (node.IsMap() && node.size() > 0) {
+    for (const auto& entry : node) {
+      const std::string key = entry.first.Scalar();
+      FlattenInto(entry.second, path.empty() ? key : path + "." + key, leaves);
+    }
+  } else if (node.IsSequence() && node.size() > 0) {
+    for (std::size_t i = 0; i < node.size(); ++i) FlattenInto(node[i], path + "[" + std::to_string(i) + "]", leaves);
+  } else {
+    leaves->push_back({path, node.IsMap() ? "{}" : node.IsSequence() ? "[]" : node.IsScalar() ? node.Scalar() : "~"});
+  }
+}
+
+}  // namespace
+
+bool FlattenYamlLeaves(const std::string& yaml_text, std::vector<YamlLeaf>* leaves) {
+  leaves->clear();
+  try {
+    FlattenInto(YAML::Load(yaml_text), "", leaves);
+    return true;
+  } catch (const YAML::Exception&) {
+    leaves->clear();
+    return false;
+  }
+}
+
 std::string EmitSequenceEntry(const std::string& yaml_text, const std::string& key, std::size_t index) {
   const YAML::Node document = YAML::Load(yaml_text);
   return Emit(document[key][index]);

@@ -145,4 +145,13 @@ std::string EmitWithoutKeys(const std::string& yaml_text, const std::vector<std:
 // Entry `index` of the top-level sequence `key` ("~" when there is none).
 std::string EmitSequenceEntry(const std::string& yaml_text, const std::string& key, std::size_t index);
 
+// Every scalar of the document with its key path ("monte_carlo.seed", "controllers[1].gains.k_x"), in
+// document order; an empty map or sequence is one entry whose value is "{}" or "[]", a null "~".
+// False (and no leaves) for text that does not parse.
+struct YamlLeaf {
+  std::string path;
+  std::string value;
+};
+bool FlattenYamlLeaves(const std::string& yaml_text, std::vector<YamlLeaf>* leaves);
+
 }  // namespace perch

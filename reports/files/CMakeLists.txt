@@ -14,6 +14,7 @@ add_library(perch_report_files STATIC
   json_fields.cc
   mc_merge.cc
   rare_folder.cc
+  folder_identity.cc
   zstd_frames.cc
 )
 target_link_libraries(perch_report_files PUBLIC perch_report_forms PRIVATE PkgConfig::ZSTD)

@@ -9,6 +9,7 @@
 #include "engine/mc_summary.h"
 #include "engine/study/study_reader.h"
 #include "reports/files/contact_spill.h"
+#include "reports/files/folder_identity.h"
 #include "reports/files/output_folder.h"
 #include "reports/files/records_checkpoint.h"
 #include "reports/files/records_csv.h"
@@ -24,6 +25,7 @@ struct Shard {
   std::string dir;
   ShardInfo info;
   std::string resolved_yaml;
+  std::vector<InputFile> inputs;  // as its identity.json records them
 };
 
 Status ReadShard(const std::string& dir, Shard* shard) {
@@ -43,6 +45,9 @@ Status ReadShard(const std::string& dir, Shard* shard) {
     return Status::BadInput(dir + ": shard " + std::to_string(shard->info.shard) +
                             " is not complete; rerun it with --resume, then merge");
   }
+  std::string unchecked;  // a shard of an older perch has no identity.json: the shards are still compared
+  if (Status s = CheckFolderIdentity(dir, &unchecked); !s.ok()) return s.Prefixed("merge refused");
+  if (Status s = ReadIdentityInputs(dir, &shard->inputs); !s.ok()) return s.Prefixed("merge refused");
   const std::string resolved = dir + "/study.resolved.yaml";
   if (const FileRead read = ReadFile(resolved, kStudyFileLimitBytes, &shard->resolved_yaml); read != FileRead::kOk) {
     return Status::BadInput(FileReadMessage(read, resolved, kStudyFileLimitBytes));
@@ -213,7 +218,8 @@ MergeResult MergeShards(const MergeOptions& options) {
   const std::string records_file = RecordsFileName(format);
   const std::string schema_file = SchemaSidecarPath(kRecordsFileName);
   out_options.writes = {records_file,      schema_file,    kChunksFileName, kContactsFileName, kFailuresFileName,
-                        SchemaSidecarPath(kFailuresFileName), "study.resolved.yaml", "summary.json", "run_info.json"};
+                        SchemaSidecarPath(kFailuresFileName), kResolvedStudyFileName, kIdentityFileName,
+                        "summary.json",    "run_info.json"};
   if (result.status = out.Open(out_options); !result.status.ok()) return result;
   RecordsCheckpoint records;
   ContactSpill contacts;
@@ -250,9 +256,10 @@ MergeResult MergeShards(const MergeOptions& options) {
   info.merged_from = options.shard_dirs;
   info.max_rss_bytes = MaxResidentBytes();
   info.max_rss_of = "this perch merge process";
-  for (const auto& [name, content] : {std::pair<std::string, std::string>{"study.resolved.yaml", head.resolved_yaml},
-                                      {"summary.json", SummaryJson(summary, provenance).dump(2) + "\n"},
-                                      {"run_info.json", info.ToJson().dump(2) + "\n"}}) {
+  if (result.status = WriteStudyAndIdentity(out, study, head.inputs); !result.status.ok()) return result;
+  for (const auto& [name, content] :
+       {std::pair<std::string, std::string>{"summary.json", SummaryJson(summary, provenance).dump(2) + "\n"},
+        {"run_info.json", info.ToJson().dump(2) + "\n"}}) {
     if (result.status = out.WriteFile(name, content); !result.status.ok()) return result;
   }
   result.summary_text = SummaryText(summary);

@@ -1,5 +1,6 @@
 #include "reports/files/rare_folder.h"
 
+#include "reports/files/folder_identity.h"
 #include "reports/files/json_fields.h"
 #include "reports/files/records_checkpoint.h"
 
@@ -32,9 +33,11 @@ Status ReadRareProposal(const nlohmann::json& json, RareProposal* proposal) {
 
 Status WriteRareFolder(OutputFolder& folder, const Study& study, const nlohmann::json& rare,
                        const std::string& records, const TableSchema& records_schema) {
-  if (Status s = folder.WriteFile("study.resolved.yaml", study.resolved_yaml); !s.ok()) return s;
+  const DefiningFile proposal{kRareFileName, rare.dump(2) + "\n"};
+  if (Status s = folder.WriteFile(kResolvedStudyFileName, study.resolved_yaml); !s.ok()) return s;
   if (Status s = folder.WriteTable(kRecordsFileName, records, records_schema); !s.ok()) return s;
-  return folder.WriteFile(kRareFileName, rare.dump(2) + "\n");
+  if (Status s = folder.WriteFile(proposal.name, proposal.content); !s.ok()) return s;
+  return WriteFolderIdentity(folder, study, study.input_files, {&proposal, 1});
 }
 
 }  // namespace perch

@@ -28,8 +28,9 @@ struct RareProposal {
 // Bad input naming the key ("rare.json: ...") when `json` is not a rare.json of this schema.
 Status ReadRareProposal(const nlohmann::json& json, RareProposal* proposal);
 
-// Writes rare.json, records.csv (`records`: its whole text) with its sidecar records.schema.json and
-// study.resolved.yaml into `folder`, opened (checked and locked) by the caller before the estimate ran.
+// Writes rare.json, records.csv (`records`: its whole text) with its sidecar records.schema.json,
+// study.resolved.yaml and identity.json (reports/files/folder_identity.h: rare.json is one of its
+// defining files) into `folder`, opened (checked and locked) by the caller before the estimate ran.
 Status WriteRareFolder(OutputFolder& folder, const Study& study, const nlohmann::json& rare,
                        const std::string& records, const TableSchema& records_schema);
 

@@ -9,6 +9,7 @@
 #include "engine/core/format.h"
 #include "engine/core/text_file.h"
 #include "engine/mpi_ranks.h"
+#include "reports/files/folder_identity.h"
 #include "reports/files/shard_info.h"
 #include "reports/forms/summary_report.h"
 
@@ -59,7 +60,7 @@ Status RunFolder::Open(const RunFolderOptions& options, const std::string& ident
   for (const char* name : {"records.csv", "records.csv.zst", "failing_records.csv", "records.schema.json",
                            "failing_records.schema.json", kChunksFileName, kContactsFileName, kFailuresFileName,
                            "failures.schema.json",
-                           "study.resolved.yaml", "run_info.json"}) {
+                           kResolvedStudyFileName, kIdentityFileName, "run_info.json"}) {
     folder.writes.push_back(name);
   }
   if (Status s = output->Open(folder); !s.ok()) return s;
@@ -113,6 +114,8 @@ Status CheckInputFilesUnchanged(const std::string& dir, const std::vector<InputF
 Status RunFolder::Resume(const std::string& identity, std::uint64_t first, McSummary* summary) {
   if (Status s = CheckRecordsVersion(dir_); !s.ok()) return s.Prefixed("--resume refused");
   if (Status s = CheckInputFilesUnchanged(dir_, study_.input_files); !s.ok()) return s;
+  std::string unchecked;  // an older perch's folder: the comparison below is all there is
+  if (Status s = CheckFolderIdentity(dir_, &unchecked); !s.ok()) return s.Prefixed("--resume refused");
   std::string before;
   const std::string resolved = dir_ + "/study.resolved.yaml";
   if (const FileRead read = ReadFile(resolved, kStudyFileLimitBytes, &before); read != FileRead::kOk) {
@@ -156,13 +159,18 @@ Status RunFolder::Resume(const std::string& identity, std::uint64_t first, McSum
     return s.code == StatusCode::kBadInput ? s.Prefixed("--resume refused") : s;
   }
   if (Status s = contacts_.Reopen(contacts_path, first, study_.controllers.size(), start_); !s.ok()) return s;
+  // A folder of a perch before identity.json gains one: its study was just found to be this one.
+  std::error_code ec;
+  if (!std::filesystem::exists(std::filesystem::symlink_status(output_->Path(kIdentityFileName), ec))) {
+    if (Status s = WriteFolderIdentity(*output_, study_, study_.input_files, {}); !s.ok()) return s;
+  }
   resumed_ = true;
   return Status::Ok();
 }
 
 Status RunFolder::Start(const std::string& identity, std::uint64_t first) {
   // contacts.bin whatever --records says: the summary's envelopes and failures.csv come from it.
-  if (Status s = output_->WriteFile("study.resolved.yaml", study_.resolved_yaml); !s.ok()) return s;
+  if (Status s = WriteStudyAndIdentity(*output_, study_); !s.ok()) return s;
   if (Status s = output_->Claim(kContactsFileName); !s.ok()) return s;
   if (Status s = contacts_.Create(dir_ + "/" + kContactsFileName, first, study_.controllers.size()); !s.ok()) return s;
   if (format_ == RecordsFormat::kNone) return Status::Ok();

@@ -6,7 +6,10 @@ a study's cases, cases, a uniform and an adaptive sweep, rare --out), replaying 
 records with `perch replay DIR --sample I --records FILE` must give rows equal, byte for byte in
 every column the two files share, to the folder's own records. Also: a study with a sweep: section
 is refused in the STUDY form, an unknown --controller lists the valid names in every subcommand
-that takes one, and replay and simulate name the failed criteria.
+that takes one, and replay and simulate name the failed criteria. And every such folder records its
+identity.json: a copy with an edited seed or gain in study.resolved.yaml, an edited rare.json, or a
+symlink in place of study.resolved.yaml is refused by replay (exit 2, naming the file and the field)
+and by merge and resume where they apply; without identity.json (an older perch) replay runs with a note.
 
 Usage: replay_test.py PERCH_BINARY SOURCE_DIR
 """
@@ -93,6 +96,55 @@ def check_folder(folder, work, samples=None, reference=None, key=None, extra=())
     if replayed:
         compare(replayed, reference, key, f"replay {os.path.basename(folder)}")
     return replayed
+
+
+def tampered(folder, name):
+    """A fresh copy of folder (the original stays intact for the other checks)."""
+    copy = folder + "." + name
+    shutil.rmtree(copy, ignore_errors=True)
+    shutil.copytree(folder, copy, symlinks=True)
+    return copy
+
+
+def edit(path, pattern, replacement):
+    text = open(path).read()
+    changed = re.sub(pattern, replacement, text, count=1, flags=re.M)
+    if changed == text:
+        fail(f"{path}: {pattern} not found to edit")
+    open(path, "w").write(changed)
+
+
+def expect_refused(args, texts, label):
+    run = perch(*args, expect=2)
+    for text in texts:
+        if text not in run.stderr:
+            fail(f"{label}: expected {text!r} in the refusal, got: {run.stderr.strip()[-600:]}")
+
+
+def check_identity(folder, seeded=True):
+    """identity.json guards the folder's study.resolved.yaml against edits and symlinks."""
+    if not os.path.isfile(os.path.join(folder, "identity.json")):
+        fail(f"{folder}: no identity.json")
+        return
+    replay = ["replay", None, "--sample", "0", "--out", os.path.join(folder + ".t", "t.csv")]
+    if seeded:
+        copy = tampered(folder, "seed")
+        edit(os.path.join(copy, "study.resolved.yaml"), r"^(  seed: )([0-9]+)$", r"\g<1>12345")
+        expect_refused([replay[0], copy] + replay[2:], [copy + "/study.resolved.yaml has changed since perch wrote it",
+                                                        "monte_carlo.seed (now 12345)"], f"{folder} with its seed edited")
+    copy = tampered(folder, "gain")
+    edit(os.path.join(copy, "study.resolved.yaml"), r"^(    position_gain_Npm: )(\S+)$", r"\g<1>0.123")
+    expect_refused([replay[0], copy] + replay[2:], ["position_gain_Npm (now 0.123)"], f"{folder} with a gain edited")
+    copy = tampered(folder, "symlink")
+    os.rename(os.path.join(copy, "study.resolved.yaml"), os.path.join(copy, "same.yaml"))
+    os.symlink("same.yaml", os.path.join(copy, "study.resolved.yaml"))
+    expect_refused([replay[0], copy] + replay[2:], [copy + "/study.resolved.yaml is a symlink"],
+                   f"{folder} with a symlinked study")
+    copy = tampered(folder, "older")
+    os.remove(os.path.join(copy, "identity.json"))
+    run = perch(replay[0], copy, *replay[2:])
+    if "note: " + copy + " has no identity.json" not in run.stderr:
+        fail(f"{folder} without identity.json: no note that it was not checked: {run.stderr}")
 
 
 def small_sweep(config, out):
@@ -189,6 +241,26 @@ def main():
         verdict = re.search(rf"^{names[0]}-GTC .*  (pass|FAIL.*)$", table, re.M)
         if verdict is None or not run.stdout.rstrip().splitlines()[0].endswith(verdict.group(1)):
             fail(f"simulate does not name the verdict as cases does ({verdict and verdict.group(1)}): {run.stdout}")
+
+        # identity.json in every kind of folder; merge and resume check it too.
+        for folder in ("mc99", "shard2", "merged", "mc_cases", "cases", "sweep", "gains", "rare"):
+            check_identity(folder, seeded=folder not in ("mc_cases", "cases"))
+        copy = tampered("rare", "proposal")
+        edit(os.path.join(copy, "rare.json"), r'"nominal_fraction": [0-9.e+-]+', '"nominal_fraction": 0.5')
+        expect_refused(["replay", copy, "--sample", "0", "--out", "t.csv"],
+                       [copy + "/rare.json has changed since perch wrote it"], "rare with rare.json edited")
+        copy = tampered("shard1", "seed")
+        edit(os.path.join(copy, "study.resolved.yaml"), r"^(  seed: )([0-9]+)$", r"\g<1>12345")
+        expect_refused(["merge", "shard2", copy, "--out", "merged_tampered"],
+                       ["merge refused: " + copy + "/study.resolved.yaml has changed", "monte_carlo.seed"],
+                       "merge of a tampered shard")
+        perch("mc", "configs/paper_mc.yaml", "--samples", "40", "--seed", "99", "--threads", "2", "--no-report",
+              "--quiet", "--out", "resumable")
+        copy = tampered("resumable", "gain")
+        edit(os.path.join(copy, "study.resolved.yaml"), r"^(    position_gain_Npm: )(\S+)$", r"\g<1>0.123")
+        expect_refused(["mc", "configs/paper_mc.yaml", "--samples", "40", "--seed", "99", "--resume", "--quiet",
+                        "--no-report", "--out", copy], ["--resume refused: " + copy + "/study.resolved.yaml has changed"],
+                       "resume of a folder whose study.resolved.yaml was edited")
     finally:
         shutil.rmtree(work, ignore_errors=True)
     if failures:
