@@ -10,6 +10,7 @@ configure_file(embedded_config.cc.in "${CMAKE_CURRENT_BINARY_DIR}/embedded_confi
 add_library(perch_cli STATIC
   cli_support.cc
   progress.cc
+  unknown_options.cc
   cases_command.cc
   simulate_command.cc
   validate_command.cc

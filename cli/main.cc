@@ -14,6 +14,7 @@
 #include "cli/embedded_config.h"
 #include "cli/exit_codes.h"
 #include "cli/mc_command.h"
+#include "cli/unknown_options.h"
 #include "engine/core/ode_integration.h"
 #include "engine/mpi_ranks.h"
 #include "reports/pages/report_assets.h"
@@ -77,6 +78,11 @@ int Main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
+    const std::string hint = e.get_exit_code() == 0 ? "" : UnknownOptionHint(app, {argv + 1, argv + argc});
+    if (!hint.empty()) {
+      std::cerr << "perch: " << hint << "\n";
+      return kExitBadInput;
+    }
     const int code = app.exit(e);
     return code == 0 ? kExitSuccess : kExitBadInput;
   }

@@ -38,6 +38,10 @@ std::vector<std::size_t> AllControllers(const Study& study) {
 Status ReplaySource::Open(const std::string& path) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) return OpenFolder(path);
+  if (!fs::exists(fs::symlink_status(path, ec))) {
+    return Status::BadInput(path + ": no such file or folder. Expected a run folder perch wrote (mc, a shard, "
+                                   "merge, cases, sweep, rare --out) or a study YAML file");
+  }
   if (const Status loaded = LoadStudyFromFile(path, &study_); !loaded.ok()) return loaded.Prefixed("invalid study");
   if (study_.sweep.enabled()) {
     return Status::BadInput(path + " has a sweep: section, and a sweep numbers its records by grid point and inner "

@@ -1,6 +1,7 @@
 #include "engine/core/text_file.h"
 
 #include <cerrno>
+#include <cstring>
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -93,14 +94,23 @@ FileRead CheckRegularFile(const std::string& path) {
   return result;
 }
 
+std::string OpenFailureReason(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  if (fd >= 0) {
+    ::close(fd);
+    return "";
+  }
+  return std::strerror(errno);
+}
+
 std::string FileReadMessage(FileRead result, const std::string& path, std::uint64_t limit_bytes) {
   switch (result) {
     case FileRead::kOk:
       return path + ": read";
     case FileRead::kCannotOpen: {
       struct stat info {};
-      return path + (::stat(path.c_str(), &info) == 0 ? ": cannot open for reading (permission denied?)"
-                                                      : ": no such file");
+      return path + (::stat(path.c_str(), &info) == 0 ? ": cannot open for reading (" + OpenFailureReason(path) + ")"
+                                                      : std::string(": no such file"));
     }
     case FileRead::kNotRegular: {
       struct stat info {};

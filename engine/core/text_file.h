@@ -23,6 +23,10 @@ FileRead ReadFile(const std::string& path, std::uint64_t limit_bytes, std::strin
 // "PATH: MESSAGE" for a result other than kOk: what `path` is and what was expected.
 std::string FileReadMessage(FileRead result, const std::string& path, std::uint64_t limit_bytes);
 
+// Why `path` does not open for reading now, in the system's words ("No such file or directory",
+// "Permission denied"); empty when it opens.
+std::string OpenFailureReason(const std::string& path);
+
 // Checks that `path` is a regular file without reading it (files read piecewise, like records.csv):
 // kOk, kCannotOpen or kNotRegular.
 FileRead CheckRegularFile(const std::string& path);

@@ -166,8 +166,9 @@ Status LoadStudyFromFile(const std::string& path, Study* study, const StudyOverr
   std::string text;
   const FileRead read = ReadFile(path, kStudyFileLimitBytes, &text);
   if (read != FileRead::kOk) {
-    std::string message = read == FileRead::kCannotOpen ? path + ": cannot open the study file for reading"
-                                                        : FileReadMessage(read, path, kStudyFileLimitBytes);
+    std::string message = read == FileRead::kCannotOpen
+                              ? path + ": cannot open the study file for reading (" + OpenFailureReason(path) + ")"
+                              : FileReadMessage(read, path, kStudyFileLimitBytes);
     // A path that names no readable study is the user's input; an error mid-read is the system's.
     return read == FileRead::kReadError ? Status::Failure(std::move(message)) : Status::BadInput(std::move(message));
   }

@@ -16,6 +16,8 @@ run_mc raises perch.Interrupted (a KeyboardInterrupt) whose .partial holds the f
 import sys as _sys
 import time as _time
 
+import numpy as _numpy
+
 from . import _perch
 
 __all__ = ["load_study", "run_mc", "run_cases", "simulate", "replay", "Study", "Records", "Trace",
@@ -49,12 +51,23 @@ class _Columns(dict):
     """A dict of numpy arrays, one per column, all of one length."""
 
     def to_pandas(self):
-        """The columns as a pandas DataFrame (pandas must be installed)."""
+        """The columns as a pandas DataFrame (pandas must be installed), equal to what
+        pandas.read_csv(FILE, float_precision="round_trip") reads from the CLI's CSV: an empty text
+        cell is NaN there (a column of empty cells float64), so it is here too."""
         try:
             import pandas
         except ImportError as e:  # pragma: no cover - depends on the machine
             raise ImportError("to_pandas() needs pandas (Debian: python3-pandas; pip: pandas)") from e
-        return pandas.DataFrame(dict(self), copy=False)
+        columns = {}
+        for name, values in self.items():
+            if values.dtype == object:
+                empty = values == ""
+                if empty.all():  # read_csv types a column of empty cells as float64 NaN
+                    values = _numpy.full(len(values), _numpy.nan)
+                elif empty.any():
+                    values = _numpy.where(empty, _numpy.nan, values).astype(object)
+            columns[name] = values
+        return pandas.DataFrame(columns, copy=False)
 
     @property
     def rows(self):

@@ -21,7 +21,10 @@ namespace {
 
 // Top-level keys of a resolved study that do not generate or judge the samples.
 // flight_computer is how the controllers run: each controller entry's resolved form (its options hash) carries its own.
-const std::vector<std::string> kNotInSampleSet = {"name", "controllers", "flight_computer", "gate"};
+// tune, sweep and ablation are read by other commands only (perch tune's tuned.yaml keeps its tune:
+// section); a study without them resolves without them, so leaving them out keeps every baseline's hash.
+const std::vector<std::string> kNotInSampleSet = {"name", "controllers", "flight_computer", "gate",
+                                                  "tune", "sweep",  "ablation"};
 
 // FNV-1a over doubles, each as its 8 bytes in little-endian order whatever the machine's.
 class DoubleHash {

@@ -185,21 +185,26 @@ bool GateReport::passed() const {
   return std::none_of(checks.begin(), checks.end(), [](const GateCheck& c) { return c.regressed; });
 }
 
-std::string GateReport::ToText() const {
-  const std::vector<std::string> header = {"variant", "check", "baseline", "current", "change", "allowed",
+namespace {
+
+// The checks against the baseline (ab false) or of the A/B comparison (ab true) as one aligned table;
+// nothing when there are none.
+void PrintCheckTable(const std::vector<GateCheck>& checks, bool ab, std::ostringstream& out) {
+  const std::vector<std::string> header = {"variant",  "check",   ab ? "reference" : "baseline",
+                                           ab ? "candidate" : "current", "change", "allowed",
                                            "evidence", "verdict"};
   std::vector<std::vector<std::string>> rows;
   for (const GateCheck& c : checks) {
+    if (c.ab != ab) continue;
     rows.push_back({VariantLabel(c), c.check, c.baseline_text, c.current_text, c.change_text, c.allowed_text,
                     c.evidence_text, c.regressed ? "REGRESSED" : "ok"});
   }
+  if (rows.empty()) return;
   std::vector<std::size_t> width(header.size());
   for (std::size_t i = 0; i < header.size(); ++i) width[i] = header[i].size();
   for (const auto& row : rows) {
     for (std::size_t i = 0; i < row.size(); ++i) width[i] = std::max(width[i], row[i].size());
   }
-  std::ostringstream out;
-  if (!title.empty()) out << title << "\n";
   auto print = [&](const std::vector<std::string>& row) {
     std::string line;
     for (std::size_t i = 0; i < row.size(); ++i) {
@@ -210,6 +215,15 @@ std::string GateReport::ToText() const {
   };
   print(header);
   for (const auto& row : rows) print(row);
+}
+
+}  // namespace
+
+std::string GateReport::ToText() const {
+  std::ostringstream out;
+  if (!title.empty()) out << title << "\n";
+  PrintCheckTable(checks, false, out);
+  PrintCheckTable(checks, true, out);
   std::size_t regressions = 0;
   for (const GateCheck& c : checks) {
     if (!c.regressed) continue;
@@ -300,8 +314,10 @@ void CompareWithBaseline(const GateSpec& spec, const GateRecord& baseline, const
 
 void CompareCandidate(const GateSpec& spec, const VariantRecord& reference, const VariantRecord& candidate,
                       GateReport* report) {
+  const std::size_t first = report->checks.size();
   CompareVariant(spec, candidate.name + " vs " + reference.name, reference, candidate,
                  reference.has_per_sample_outcomes() && candidate.has_per_sample_outcomes(), false, report);
+  for (std::size_t i = first; i < report->checks.size(); ++i) report->checks[i].ab = true;
 }
 
 }  // namespace perch

@@ -27,6 +27,9 @@ struct GateCheck {
   // Against a baseline: the variant's resolved options differ from the baseline's (the text table
   // shows "GTC (changed)"; the JSON keeps the name and says "changed": true).
   bool variant_changed = false;
+  // A/B: the row compares the candidate (current_*) with the reference (baseline_*) on the same samples;
+  // the text table heads those columns "reference" and "candidate".
+  bool ab = false;
   std::string check;    // "success rate", "solver failures", "invalid samples", "u_mps q95"
   std::string baseline_text, current_text, change_text, allowed_text, evidence_text;
   double baseline_value = 0.0;  // rate, count or quantile value; NaN when there is none

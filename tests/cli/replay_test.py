@@ -208,6 +208,11 @@ def main():
         gains = read_rows("gains/records.csv")
         check_folder("gains", work, samples=sorted(set(pick_samples(gains) + ["0"]), key=int))
 
+        # A path that is neither: said so, with what was expected (issue 26 item 10).
+        run = perch("replay", "nosuchdir", "--sample", "0", expect=2)
+        if "nosuchdir: no such file or folder. Expected a run folder perch wrote" not in run.stderr:
+            fail(f"replay of a missing path: {run.stderr}")
+
         # The STUDY form refuses a study with a sweep, pointing to the run-folder form.
         run = perch("replay", "sweep_small.yaml", "--sample", "5", expect=2)
         if "sweep" not in run.stderr or "RUN_DIR" not in run.stderr:

@@ -120,6 +120,16 @@ class McParity(unittest.TestCase, ColumnsEqual):
         self.assertEqual(frame["d_u0_mps"].to_numpy().tobytes(), u.tobytes())
         self.assertEqual(self.result.rows, SAMPLES * len(self.study.controllers))
 
+    def test_to_pandas_equals_pandas_read_csv_of_the_cli_records(self):
+        """Issue 26 item 11: an empty text cell is NaN in both; with float_precision="round_trip"
+        read_csv gives the same bits (its default parser does not, for some values)."""
+        import pandas
+        frame = self.result.to_pandas()
+        read = pandas.read_csv(os.path.join(self.out, "records.csv"), float_precision="round_trip")
+        self.assertTrue(frame["message"].isna().any(), "the records should hold an empty message")
+        self.assertEqual(list(frame.dtypes), list(read.dtypes))
+        self.assertTrue(frame.equals(read), "to_pandas() differs from pandas.read_csv(records.csv)")
+
     def test_replay_equals_the_folder_row_and_perch_replay(self):
         rows = read_csv(os.path.join(self.out, "records.csv"))
         failing = next(r for r in rows if r["success"] == "0")

@@ -314,7 +314,7 @@ TEST(StudyTest, ReportsMissingFile) {
   std::string error;
   const std::string path = std::string(PERCH_SOURCE_DIR) + "/configs/no_such_study.yaml";
   EXPECT_TRUE(IsBadInput(LoadStudyFromFile(path, &study), &error));
-  EXPECT_THAT(error, HasSubstr(path + ": cannot open the study file for reading"));
+  EXPECT_THAT(error, HasSubstr(path + ": cannot open the study file for reading (No such file or directory)"));
 }
 
 TEST(StudyTest, FailedLoadLeavesTheStudyUntouched) {

@@ -207,6 +207,21 @@ TEST(SampleSetIdentityTest, LeavesOutNameControllersAndGate) {
   EXPECT_EQ(a.sampler, "pseudo_random");
 }
 
+// The sections only other commands read: perch tune's output (tuned.yaml keeps its tune: section) and a
+// sweep study are judged against a baseline of the same samples (issue 26 item 4).
+TEST(SampleSetIdentityTest, LeavesOutTheSectionsOnlyOtherCommandsRead) {
+  const SampleSetIdentity a = Identify();
+  for (const std::string section :
+       {"tune: {parameters: {}, training_samples: 10}",
+        "sweep: {axes: [{target: u0_mps, min: -0.1, max: 0.1, points: 5}], inner_samples: 0}",
+        "ablation: {controller: GTC, factorial: true}"}) {
+    const SampleSetIdentity b = Identify("a", "5.875", "1.2", section);
+    EXPECT_EQ(a.study_hash, b.study_hash) << section;
+    EXPECT_EQ(a.section_hashes, b.section_hashes) << section;
+    EXPECT_EQ(a.samples_hash, b.samples_hash) << section;
+  }
+}
+
 std::string MismatchMessage(const SampleSetIdentity& baseline_id, const SampleSetIdentity& current) {
   GateRecord baseline;
   baseline.identity = baseline_id;

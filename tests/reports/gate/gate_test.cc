@@ -246,6 +246,28 @@ TEST(GateDecisionTest, TableNamesWhatRegressedByHowMuchWithTheEvidence) {
   EXPECT_EQ(report.ToJson()["checks"][0]["regressed"], true);
 }
 
+// Against a baseline the columns are baseline/current; an A/B comparison heads them reference/candidate
+// (issue 26 item 10), each in a table of its own.
+TEST(GateDecisionTest, TheAbTableHeadsItsColumnsReferenceAndCandidate) {
+  GateSpec spec;
+  GateRecord baseline, current;
+  baseline.variants.push_back(Variant(100, 30));
+  current.variants.push_back(Variant(100, 30));
+  GateReport report;
+  CompareWithBaseline(spec, baseline, current, &report);
+  EXPECT_THAT(report.ToText(), HasSubstr("baseline"));
+  EXPECT_THAT(report.ToText(), Not(HasSubstr("reference")));
+  CompareCandidate(spec, baseline.variants[0], current.variants[0], &report);
+  const std::string text = report.ToText();
+  const std::size_t baseline_header = text.find("variant");
+  const std::size_t ab_header = text.find("variant", baseline_header + 1);
+  ASSERT_NE(ab_header, std::string::npos) << text;
+  EXPECT_LT(text.find("baseline"), ab_header) << text;
+  EXPECT_GT(text.find("reference"), ab_header) << text;
+  EXPECT_GT(text.find("candidate"), ab_header) << text;
+  EXPECT_GT(text.find("V vs V"), ab_header) << text;
+}
+
 TEST(GateDecisionTest, BaselineMustHoldTheStudysVariantsAndQuantiles) {
   GateRecord baseline, current;
   baseline.variants.push_back(Variant(10, 3));
