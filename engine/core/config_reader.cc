@@ -397,42 +397,57 @@ std::string ShowNode(const YAML::Node& node) {
   return out.c_str();
 }
 
-std::string FirstDifference(const YAML::Node& a, const YAML::Node& b, const std::string& path) {
+// Which side is which in a difference: "(before)" and "(now)" for a resume, folder names for a merge.
+struct Sides {
+  std::string a;
+  std::string b;
+};
+
+std::string FirstDifference(const YAML::Node& a, const YAML::Node& b, const std::string& path, const Sides& sides) {
   const std::string here = path.empty() ? "(the document)" : path;
-  if (a.Type() != b.Type()) return here + ": " + ShowNode(a) + " (before) vs " + ShowNode(b) + " (now)";
+  if (a.Type() != b.Type()) {
+    return here + ": " + ShowNode(a) + " (" + sides.a + ") vs " + ShowNode(b) + " (" + sides.b + ")";
+  }
   if (a.IsMap()) {
     for (const auto& entry : a) {
       const std::string key = entry.first.Scalar();
       const std::string sub = path.empty() ? key : path + "." + key;
-      if (!b[key]) return sub + ": " + ShowNode(entry.second) + " (before) vs (absent) (now)";
-      const std::string d = FirstDifference(entry.second, b[key], sub);
+      if (!b[key]) return sub + ": " + ShowNode(entry.second) + " (" + sides.a + ") vs (absent) (" + sides.b + ")";
+      const std::string d = FirstDifference(entry.second, b[key], sub, sides);
       if (!d.empty()) return d;
     }
     for (const auto& entry : b) {
       const std::string key = entry.first.Scalar();
-      if (!a[key]) return (path.empty() ? key : path + "." + key) + ": (absent) (before) vs " + ShowNode(entry.second) + " (now)";
+      if (!a[key]) {
+        return (path.empty() ? key : path + "." + key) + ": (absent) (" + sides.a + ") vs " +
+               ShowNode(entry.second) + " (" + sides.b + ")";
+      }
     }
     return "";
   }
   if (a.IsSequence()) {
     for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
-      const std::string d = FirstDifference(a[i], b[i], path + "[" + std::to_string(i) + "]");
+      const std::string d = FirstDifference(a[i], b[i], path + "[" + std::to_string(i) + "]", sides);
       if (!d.empty()) return d;
     }
     if (a.size() != b.size()) {
-      return here + ": " + std::to_string(a.size()) + " entries (before) vs " + std::to_string(b.size()) + " (now)";
+      return here + ": " + std::to_string(a.size()) + " entries (" + sides.a + ") vs " + std::to_string(b.size()) +
+             " (" + sides.b + ")";
     }
     return "";
   }
-  if (a.IsScalar() && a.Scalar() != b.Scalar()) return here + ": " + a.Scalar() + " (before) vs " + b.Scalar() + " (now)";
+  if (a.IsScalar() && a.Scalar() != b.Scalar()) {
+    return here + ": " + a.Scalar() + " (" + sides.a + ") vs " + b.Scalar() + " (" + sides.b + ")";
+  }
   return "";
 }
 
 }  // namespace
 
-std::string DescribeYamlDifference(const std::string& before_yaml, const std::string& now_yaml) {
+std::string DescribeYamlDifference(const std::string& before_yaml, const std::string& now_yaml,
+                                   const std::string& before_name, const std::string& now_name) {
   try {
-    return FirstDifference(YAML::Load(before_yaml), YAML::Load(now_yaml), "");
+    return FirstDifference(YAML::Load(before_yaml), YAML::Load(now_yaml), "", Sides{before_name, now_name});
   } catch (const YAML::Exception&) {
     return "the folder's study.resolved.yaml is not readable YAML";
   }

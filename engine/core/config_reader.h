@@ -127,9 +127,11 @@ void RequireUntagged(const ConfigMap& map, const std::string& key, const YAML::N
 // Empty text is a null node. Duplicate keys are caught later by ConfigMap, at every level.
 YAML::Node ParseYaml(const std::string& text, const std::string& file);
 
-// The first difference between two YAML documents, as "KEY: A (before) vs B (now)"; empty when
-// they are the same tree (they may still differ in formatting).
-std::string DescribeYamlDifference(const std::string& before_yaml, const std::string& now_yaml);
+// The first difference between two YAML documents, as "KEY: A (before) vs B (now)" (the words in
+// parentheses are before_name and now_name: a merge names its two shard folders); empty when they
+// are the same tree (they may still differ in formatting).
+std::string DescribeYamlDifference(const std::string& before_yaml, const std::string& now_yaml,
+                                   const std::string& before_name = "before", const std::string& now_name = "now");
 
 // Text in, text out, for callers that hash parts of a resolved study (reports/gate/baseline.cc) without
 // handling YAML nodes. Each result is yaml-cpp's emitted form of the parsed part (no final newline),

@@ -50,22 +50,36 @@ Status ReadShard(const std::string& dir, Shard* shard) {
   return Status::Ok();
 }
 
+// The first field of shard.json's run identity (RunIdentityFields) in which `s` differs from `head`,
+// among the perch fields (the shard count and engine version) or the others, as "KEY = A (DIR) vs
+// B (DIR)"; empty when none differs.
+std::string FieldDifference(const Shard& s, const Shard& head, bool perch_fields) {
+  const auto fields = RunIdentityFields(s.info);
+  const auto head_fields = RunIdentityFields(head.info);
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    const bool of_perch = fields[i].first == "shards" || fields[i].first == "engine_version";
+    if (of_perch != perch_fields || fields[i].second == head_fields[i].second) continue;
+    return fields[i].first + " = " + head_fields[i].second + " (" + head.dir + ") vs " + fields[i].second + " (" +
+           s.dir + ")";
+  }
+  return "";
+}
+
 // Every shard of one run, each once, sorted by index.
 Status CheckShardSet(const std::vector<Shard>& shards) {
   if (shards.empty()) return Status::BadInput("no shard folders given");
   const Shard& head = shards.front();
-  const auto head_fields = RunIdentityFields(head.info);
   for (const Shard& s : shards) {
-    const auto fields = RunIdentityFields(s.info);
-    for (std::size_t i = 0; i < fields.size(); ++i) {
-      if (fields[i].second != head_fields[i].second) {
-        return Status::BadInput(s.dir + " and " + head.dir + " are shards of different runs: " + fields[i].first +
-                                " = " + fields[i].second + " vs " + head_fields[i].second);
-      }
+    // The studies are compared before the config hash: their difference names the key
+    // (monte_carlo.seed: 1 (DIR) vs 5 (DIR)) where the hashes would only say that they differ.
+    std::string difference = FieldDifference(s, head, true);
+    if (difference.empty()) {
+      difference = DescribeStudyDifference(head.resolved_yaml, s.resolved_yaml, head.dir, s.dir);
+      if (!difference.empty()) difference = "their study.resolved.yaml differ: " + difference;
     }
-    if (s.resolved_yaml != head.resolved_yaml) {
-      return Status::BadInput(s.dir + "/study.resolved.yaml differs from " + head.dir +
-                              "'s: " + DescribeStudyDifference(head.resolved_yaml, s.resolved_yaml));
+    if (difference.empty()) difference = FieldDifference(s, head, false);
+    if (!difference.empty()) {
+      return Status::BadInput(s.dir + " and " + head.dir + " are shards of different runs: " + difference);
     }
   }
   for (std::size_t i = 1; i < shards.size(); ++i) {
@@ -176,9 +190,8 @@ Status CopyRecords(const std::vector<Shard>& shards, const RecordsLayout& layout
   return Status::Ok();
 }
 
-}  // namespace
-
-MergeResult MergeShards(const MergeOptions& options) {
+// The merge; *writing is set once the output folder is open, after which a failure is the output's.
+MergeResult Merge(const MergeOptions& options, bool* writing) {
   const auto started = std::chrono::steady_clock::now();
   MergeResult result;
   std::vector<Shard> shards;
@@ -215,7 +228,9 @@ MergeResult MergeShards(const MergeOptions& options) {
   out_options.writes = {records_file,      schema_file,    kChunksFileName, kContactsFileName, kFailuresFileName,
                         SchemaSidecarPath(kFailuresFileName), "study.resolved.yaml", "summary.json", "run_info.json"};
   if (result.status = out.Open(out_options); !result.status.ok()) return result;
+  *writing = true;
   RecordsCheckpoint records;
+  records.SetFullDiskAdvice("");  // MergeShards says what to do: --resume is perch mc's
   ContactSpill contacts;
   if (result.status = out.WriteFile(schema_file, TableSchemaJson(RecordsSchema(head.info.columns)));
       !result.status.ok()) {
@@ -256,6 +271,21 @@ MergeResult MergeShards(const MergeOptions& options) {
     if (result.status = out.WriteFile(name, content); !result.status.ok()) return result;
   }
   result.summary_text = SummaryText(summary);
+  return result;
+}
+
+}  // namespace
+
+MergeResult MergeShards(const MergeOptions& options) {
+  bool writing = false;
+  MergeResult result = Merge(options, &writing);
+  // A write into the output that failed (a full disk, say) is the output's, never a shard's: every
+  // shard was read intact before the folder was opened, and none is written.
+  if (writing && result.status.code == StatusCode::kFailure) {
+    result.status.message = "writing the merged folder " + options.out_dir + " failed: " + result.status.message +
+                            ". The shards are intact; mend the cause (free space) and run perch merge again, with "
+                            "--force to replace what was written";
+  }
   return result;
 }
 

@@ -24,14 +24,38 @@ constexpr const char* kChunksComment =
     "disk; a resume keeps the chunks whose line is complete and whose bytes match\n";
 constexpr std::string_view kChunksStart = "# perch records.chunks ";
 
-// The refusal of a folder an older perch wrote (records.chunks version 1: its records have a "#"
-// comment line above the header).
-std::string OlderFormatMessage(const std::string& chunks_path, std::string_view first_line) {
+// The refusal of a folder another perch wrote: an older one (records.chunks version 1: its records
+// have a "#" comment line above the header) or a newer one (a version this perch does not know).
+std::string OtherVersionMessage(const std::string& chunks_path, std::string_view first_line, int version) {
+  if (version > kChunksVersion) {
+    return chunks_path + ": written by a newer perch (version " + std::to_string(version) +
+           "; this perch reads up to " + std::to_string(kChunksVersion) +
+           ") and cannot continue or merge it. Use that perch, or start the run over with --force";
+  }
   return chunks_path + ": \"" + std::string(first_line.substr(0, kChunksStart.size() + 1)) +
          "\": written by an older perch (records schema 1, a \"#\" comment line above the header); this perch "
          "writes records schema " + std::to_string(kChunksVersion) +
          " (the header on the first line, units in records.schema.json) and cannot continue or merge it. Finish "
          "the run with the perch that started it, or start it over with --force";
+}
+
+// The version a records.chunks' first line names ("# perch records.chunks N: ..."); -1 when the
+// line is not one perch writes.
+int ManifestVersion(std::string_view first_line) {
+  if (!first_line.starts_with(kChunksStart)) return -1;
+  const std::string_view rest = first_line.substr(kChunksStart.size());
+  int version = -1;
+  const auto [end, ec] = std::from_chars(rest.data(), rest.data() + rest.size(), version);
+  if (ec != std::errc() || version < 1 || (end != rest.data() + rest.size() && *end != ':')) return -1;
+  return version;
+}
+
+// Bad input when `first_line` names a version other than this perch's (an unknown first line is
+// left to the caller: "not a perch records.chunks file").
+Status CheckManifestVersion(const std::string& chunks_path, std::string_view first_line) {
+  const int version = ManifestVersion(first_line);
+  if (version < 0 || version == kChunksVersion) return Status::Ok();
+  return Status::BadInput(OtherVersionMessage(chunks_path, first_line, version));
 }
 
 // The bytes a records file stores for `text`: itself, or one zstd frame of it.
@@ -46,11 +70,10 @@ std::string ChunkLine(std::uint64_t first, std::uint64_t samples, std::uint64_t 
   return line;
 }
 
-std::string IoError(const std::string& path, const char* what) {
+// `advice` follows a full disk's message (RecordsCheckpoint::SetFullDiskAdvice).
+std::string IoError(const std::string& path, const char* what, const std::string& advice) {
   std::string text = path + ": " + what + ": " + std::strerror(errno);
-  if (errno == ENOSPC || errno == EDQUOT || errno == EFBIG) {
-    text += ". The records written so far are intact; free space and rerun with --resume to continue";
-  }
+  if (!advice.empty() && (errno == ENOSPC || errno == EDQUOT || errno == EFBIG)) text += ". " + advice;
   return text;
 }
 
@@ -117,24 +140,28 @@ std::vector<std::string_view> ManifestLines(std::string_view text, bool* intact)
   return lines;
 }
 
+enum class Header { kMatches, kDiffers, kDamaged };
+
 // Reads the stored header at the start of `records` and checks it is `preamble`; sets *end after it.
-bool HeaderMatches(std::FILE* records, const std::string& preamble, bool compressed, std::uint64_t size,
-                   std::uint64_t* end) {
+// kDamaged: a records.csv.zst whose first bytes are no whole zstd frame (cut short or not zstd),
+// which says nothing about the study's columns.
+Header ReadHeader(std::FILE* records, const std::string& preamble, bool compressed, std::uint64_t size,
+                  std::uint64_t* end) {
   if (!compressed) {
     std::string bytes(preamble.size(), '\0');
     *end = preamble.size();
-    return std::fread(bytes.data(), 1, bytes.size(), records) == bytes.size() && bytes == preamble;
+    return std::fread(bytes.data(), 1, bytes.size(), records) == bytes.size() && bytes == preamble ? Header::kMatches
+                                                                                                  : Header::kDiffers;
   }
   // The header frame: at most its bound, then exactly its size (the file position must end there).
   std::string bytes(std::min<std::uint64_t>(size, CompressFrame(preamble).size() + 64), '\0');
   bytes.resize(std::fread(bytes.data(), 1, bytes.size(), records));
   const std::size_t frame = FirstFrameSize(bytes);
   std::string text;
-  if (frame == 0 || !DecompressFrames(std::string_view(bytes).substr(0, frame), &text).ok() || text != preamble) {
-    return false;
-  }
+  if (frame == 0 || !DecompressFrames(std::string_view(bytes).substr(0, frame), &text).ok()) return Header::kDamaged;
+  if (text != preamble) return Header::kDiffers;
   *end = frame;
-  return std::fseek(records, static_cast<long>(frame), SEEK_SET) == 0;
+  return std::fseek(records, static_cast<long>(frame), SEEK_SET) == 0 ? Header::kMatches : Header::kDamaged;
 }
 
 // Every failure here is the folder's contents (bad input): a torn tail is no failure but !all_intact.
@@ -144,11 +171,10 @@ Status ScanChunks(const std::string& dir, const std::string& preamble, std::uint
   std::string text;
   if (Status s = ReadManifest(dir, &text); !s.ok()) return s;
   const std::vector<std::string_view> lines = ManifestLines(text, &scan->all_intact);
-  const std::string version_start = std::string(kChunksStart) + std::to_string(kChunksVersion);
-  if (!lines.empty() && lines[0].starts_with(kChunksStart) && !lines[0].starts_with(version_start)) {
-    return Status::BadInput(OlderFormatMessage(chunks_path, lines[0]));
+  if (!lines.empty()) {
+    if (Status s = CheckManifestVersion(chunks_path, lines[0]); !s.ok()) return s;
   }
-  if (lines.size() < 2 || !lines[0].starts_with(version_start) || !lines[1].starts_with("run ")) {
+  if (lines.size() < 2 || ManifestVersion(lines[0]) != kChunksVersion || !lines[1].starts_with("run ")) {
     return Status::BadInput(chunks_path + ": not a perch records.chunks file (version " +
                             std::to_string(kChunksVersion) + ")");
   }
@@ -161,8 +187,15 @@ Status ScanChunks(const std::string& dir, const std::string& preamble, std::uint
   if (records == nullptr) return Status::BadInput(records_path + ": cannot open for reading: " + std::strerror(errno));
   std::error_code ec;
   scan->records_size = std::filesystem::file_size(records_path, ec);
-  if (!HeaderMatches(records, preamble, compressed, scan->records_size, &scan->good_end)) {
+  if (const Header header = ReadHeader(records, preamble, compressed, scan->records_size, &scan->good_end);
+      header != Header::kMatches) {
     std::fclose(records);
+    if (header == Header::kDamaged) {
+      return Status::BadInput(records_path +
+                              ": truncated or damaged: it does not start with a whole zstd frame of the records' "
+                              "header (" + std::to_string(scan->records_size) +
+                              " bytes in all; the file was cut short or replaced); use --force to start over");
+    }
     return Status::BadInput(records_path + ": its header differs from this study's (other perturbation columns?)");
   }
   scan->good_manifest = std::string(kChunksComment) + "run " + scan->identity + "\n";
@@ -200,11 +233,7 @@ Status CheckRecordsVersion(const std::string& dir) {
   std::string manifest;
   if (ReadFile(dir + "/" + kChunksFileName, kDataFileLimitBytes, &manifest) != FileRead::kOk) return Status::Ok();
   const std::string_view first = std::string_view(manifest).substr(0, manifest.find('\n'));
-  if (!first.starts_with(kChunksStart) ||
-      first.starts_with(std::string(kChunksStart) + std::to_string(kChunksVersion))) {
-    return Status::Ok();
-  }
-  return Status::BadInput(OlderFormatMessage(dir + "/" + kChunksFileName, first));
+  return CheckManifestVersion(dir + "/" + kChunksFileName, first);
 }
 
 Status ReadRunIdentity(const std::string& dir, std::string* identity) {
@@ -234,6 +263,19 @@ RecordsFormat RecordsFormatOf(const std::string& identity) {
   return format;
 }
 
+IdentityChange FirstIdentityChange(const std::string& before, const std::string& now) {
+  // now's words in order, then the words only `before` has (a run line of an older option set).
+  for (const std::string* line : {&now, &before}) {
+    std::istringstream words(*line);
+    for (std::string word; words >> word;) {
+      const std::string key = word.substr(0, word.find('='));
+      IdentityChange change{key, IdentityValue(before, key), IdentityValue(now, key)};
+      if (change.before != change.now) return change;
+    }
+  }
+  return {};
+}
+
 std::string IdentityValue(const std::string& identity, const std::string& key) {
   std::istringstream words(identity);
   for (std::string word; words >> word;) {
@@ -249,9 +291,13 @@ RecordsCheckpoint::~RecordsCheckpoint() {
 
 Status RecordsCheckpoint::OpenForAppend() {
   records_ = std::fopen(records_path_.c_str(), "ab");
-  if (records_ == nullptr) return Status::Failure(IoError(records_path_, "cannot open for appending"));
+  if (records_ == nullptr) {
+    return Status::Failure(IoError(records_path_, "cannot open for appending", full_disk_advice_));
+  }
   chunks_ = std::fopen(chunks_path_.c_str(), "ab");
-  if (chunks_ == nullptr) return Status::Failure(IoError(chunks_path_, "cannot open for appending"));
+  if (chunks_ == nullptr) {
+    return Status::Failure(IoError(chunks_path_, "cannot open for appending", full_disk_advice_));
+  }
   return Status::Ok();
 }
 
@@ -287,15 +333,12 @@ Status RecordsCheckpoint::Resume(const std::string& dir, const std::string& prea
     if (Status s = ReadManifest(dir, &manifest); !s.ok()) return s;
     const std::string theirs = ManifestIdentity(manifest);
     if (!theirs.empty() && theirs != identity) {
-      std::istringstream words(identity);
-      for (std::string word; words >> word;) {
-        const std::string key = word.substr(0, word.find('='));
-        const std::string value = IdentityValue(theirs, key);
-        if (key + "=" + value != word) {
-          return Status::BadInput(dir + " was started with " + key + " = " + (value.empty() ? "(none)" : value) +
-                                  ", this run has " + key + " = " + word.substr(key.size() + 1) +
-                                  ". A resume must repeat the run's options; use --force to start over");
-        }
+      const IdentityChange change = FirstIdentityChange(theirs, identity);
+      if (!change.key.empty()) {
+        return Status::BadInput(dir + " was started with " + change.key + " = " +
+                                (change.before.empty() ? "(none)" : change.before) + ", this run has " + change.key +
+                                " = " + (change.now.empty() ? "(none)" : change.now) +
+                                ". A resume must repeat the run's options; use --force to start over");
       }
       return Status::BadInput(dir + ": " + kChunksFileName + " names a different run (" + theirs +
                               "); use --force to start over");
@@ -306,7 +349,7 @@ Status RecordsCheckpoint::Resume(const std::string& dir, const std::string& prea
   if (!scan.all_intact) {
     // Cut the torn tail off both files before appending.
     if (::truncate(records_path_.c_str(), static_cast<off_t>(scan.good_end)) != 0) {
-      return Status::Failure(IoError(records_path_, "cannot cut off the torn chunk"));
+      return Status::Failure(IoError(records_path_, "cannot cut off the torn chunk", full_disk_advice_));
     }
     if (Status s = WriteFileAtomically(chunks_path_, scan.good_manifest); !s.ok()) return s;
   }
@@ -323,16 +366,16 @@ Status RecordsCheckpoint::Append(std::uint64_t first_sample, std::uint64_t sampl
   }
   const std::string stored = Stored(rows, compressed_);
   if (std::fwrite(stored.data(), 1, stored.size(), records_) != stored.size() || std::fflush(records_) != 0) {
-    return Status::Failure(IoError(records_path_, "write failed"));
+    return Status::Failure(IoError(records_path_, "write failed", full_disk_advice_));
   }
   // On disk before the manifest names it, so a named chunk survives a power cut too.
   if (::fdatasync(::fileno(records_)) != 0 && errno != EINVAL && errno != EROFS) {
-    return Status::Failure(IoError(records_path_, "flush to disk failed"));
+    return Status::Failure(IoError(records_path_, "flush to disk failed", full_disk_advice_));
   }
   end_offset_ += stored.size();
   const std::string line = ChunkLine(first_sample, samples, end_offset_, Fnv1a64(stored));
   if (std::fwrite(line.data(), 1, line.size(), chunks_) != line.size() || std::fflush(chunks_) != 0) {
-    return Status::Failure(IoError(chunks_path_, "write failed"));
+    return Status::Failure(IoError(chunks_path_, "write failed", full_disk_advice_));
   }
   next_sample_ = first_sample + samples;
   return Status::Ok();
@@ -343,7 +386,8 @@ Status RecordsCheckpoint::Close() {
   for (std::FILE** file : {&records_, &chunks_}) {
     if (*file == nullptr) continue;
     if (std::fclose(*file) != 0 && closed.ok()) {
-      closed = Status::Failure(IoError(file == &records_ ? records_path_ : chunks_path_, "close failed"));
+      closed = Status::Failure(
+          IoError(file == &records_ ? records_path_ : chunks_path_, "close failed", full_disk_advice_));
     }
     *file = nullptr;
   }

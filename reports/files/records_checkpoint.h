@@ -68,6 +68,10 @@ class RecordsCheckpoint {
   Status Append(std::uint64_t first_sample, std::uint64_t samples, std::string_view rows);
   Status Close();
 
+  // What a full disk's message (ENOSPC, EDQUOT, EFBIG) adds; by default that the chunks written so
+  // far are intact and --resume continues (perch mc), "" for none (perch merge says its own).
+  void SetFullDiskAdvice(std::string advice) { full_disk_advice_ = std::move(advice); }
+
  private:
   Status OpenForAppend();
   void SetPaths(const std::string& dir, const std::string& identity);
@@ -79,6 +83,8 @@ class RecordsCheckpoint {
   std::uint64_t end_offset_ = 0;
   std::uint64_t next_sample_ = 0;
   bool compressed_ = false;  // one zstd frame per chunk
+  std::string full_disk_advice_ =
+      "The records written so far are intact; free space and rerun with --resume to continue";
 };
 
 // Reads a finished folder (a shard, for merging): every chunk must be intact, with no bytes after
@@ -86,8 +92,9 @@ class RecordsCheckpoint {
 Status ReadCheckpointedRecords(const std::string& dir, const std::string& preamble, const ChunkVisitor& visit,
                                std::string* identity, std::uint64_t* end_sample);
 
-// Bad input (what is wrong, what to do) when `dir` holds records an older perch wrote (records.chunks
-// version 1, records schema 1); ok otherwise, a folder without records.chunks included.
+// Bad input (what is wrong, what to do) when `dir` holds records another perch wrote: an older one
+// (records.chunks version 1, records schema 1) or a newer one (a version above kChunksVersion); ok
+// otherwise, a folder without records.chunks included.
 Status CheckRecordsVersion(const std::string& dir);
 
 // The identity of the run in `dir` (its records.chunks' run line). Bad input when there is none.
@@ -95,5 +102,14 @@ Status ReadRunIdentity(const std::string& dir, std::string* identity);
 
 // The value of `key` in an identity line ("config=... first=0 ..."), empty when absent.
 std::string IdentityValue(const std::string& identity, const std::string& key);
+
+// The first word in which two identity lines differ: its key and both values ("" where the line has
+// no such word); every field empty when the lines hold the same words.
+struct IdentityChange {
+  std::string key;
+  std::string before;
+  std::string now;
+};
+IdentityChange FirstIdentityChange(const std::string& before, const std::string& now);
 
 }  // namespace perch

@@ -27,9 +27,10 @@ std::string RunIdentity(const std::string& config_hash, const std::vector<InputF
          (records != RecordsFormat::kCsv ? " records=" + ToString(records) : "");
 }
 
-std::string DescribeStudyDifference(const std::string& before_yaml, const std::string& now_yaml) {
+std::string DescribeStudyDifference(const std::string& before_yaml, const std::string& now_yaml,
+                                    const std::string& before_name, const std::string& now_name) {
   if (before_yaml == now_yaml) return "";
-  const std::string d = DescribeYamlDifference(before_yaml, now_yaml);
+  const std::string d = DescribeYamlDifference(before_yaml, now_yaml, before_name, now_name);
   return d.empty() ? "the resolved studies differ in formatting only" : d;
 }
 
@@ -108,10 +109,48 @@ Status CheckInputFilesUnchanged(const std::string& dir, const std::vector<InputF
   }
   return Status::Ok();
 }
+
+// A merged folder, or options of the run's identity (reports/files/run_folder.h's RunIdentity) that
+// differ, named as the options a user types: checked before the study, since --until-halfwidth and
+// --max-samples also change the resolved study's monte_carlo.samples (the design's size).
+Status CheckRunOptionsUnchanged(const std::string& dir, const std::string& now) {
+  std::string then;
+  if (!ReadRunIdentity(dir, &then).ok()) return Status::Ok();  // no run line: the records scan names it
+  if (const std::string merged = IdentityValue(then, "merged"); !merged.empty()) {
+    return Status::BadInput("--resume refused: " + dir + " is the merge of " + merged +
+                            " shards (perch merge), not a run that can continue. Resume the shards (perch mc "
+                            "--shard K/N --resume, each into its own folder) and merge them again, or rerun the "
+                            "study into " + dir + " with --force");
+  }
+  struct Option {
+    const char* key;
+    const char* option;
+    const char* absent;  // what a missing word means: csv for records, none for the rest
+  };
+  static constexpr Option kOptions[] = {{"records", "--records", "csv"},
+                                        {"until_halfwidth", "--until-halfwidth", ""},
+                                        {"max_samples", "--max-samples", ""},
+                                        {"shard", "--shard", ""}};
+  for (const Option& o : kOptions) {
+    // until_halfwidth=0 is the word of a run without the option.
+    auto shown = [&o](std::string value) {
+      if (value.empty() || (value == "0" && std::string_view(o.key) == "until_halfwidth")) value = o.absent;
+      return value.empty() ? std::string("no ") + o.option : std::string(o.option) + " " + value;
+    };
+    const std::string before = shown(IdentityValue(then, o.key));
+    const std::string after = shown(IdentityValue(now, o.key));
+    if (before == after) continue;
+    return Status::BadInput("--resume refused: " + dir + " was started with " + before + ", this run has " + after +
+                            ". A resume must repeat the run's options; use --force to start over");
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 Status RunFolder::Resume(const std::string& identity, std::uint64_t first, McSummary* summary) {
   if (Status s = CheckRecordsVersion(dir_); !s.ok()) return s.Prefixed("--resume refused");
+  if (Status s = CheckRunOptionsUnchanged(dir_, identity); !s.ok()) return s;
   if (Status s = CheckInputFilesUnchanged(dir_, study_.input_files); !s.ok()) return s;
   std::string before;
   const std::string resolved = dir_ + "/study.resolved.yaml";

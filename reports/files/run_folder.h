@@ -42,8 +42,10 @@ struct RunFolderOptions {
 std::string RunIdentity(const std::string& config_hash, const std::vector<InputFile>& inputs, const McRange& range,
                         const McOptions& options, RecordsFormat records = RecordsFormat::kCsv);
 
-// The first difference between two resolved studies, as "KEY: A (before) vs B (now)"; empty when equal.
-std::string DescribeStudyDifference(const std::string& before_yaml, const std::string& now_yaml);
+// The first difference between two resolved studies, as "KEY: A (before) vs B (now)" (or the names
+// given instead of before and now); empty when equal.
+std::string DescribeStudyDifference(const std::string& before_yaml, const std::string& now_yaml,
+                                    const std::string& before_name = "before", const std::string& now_name = "now");
 
 // The end of a run, a resume or a merge: the contact envelopes of *summary from `output`'s
 // contacts.bin and, with write_failures, failures.csv from it (one row per run that did not succeed).

@@ -31,3 +31,8 @@ add_test(NAME csv_readers_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_D
 set_tests_properties(csv_readers_test PROPERTIES TIMEOUT 300)
 # The Monte Carlo run into a folder (reports/files/run_folder.h), the library entry point of perch mc.
 perch_test(run_folder_test SOURCES run_folder_test.cc LIBS perch_reports)
+# The messages of perch merge and mc --resume (issue 25 item 12): shards of another seed or sample
+# count, a full disk while merging, --resume on a merged folder, --until-halfwidth, --max-samples and
+# --records changed on --resume (tests/reports/files/run_messages_test.sh).
+add_test(NAME run_messages_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_messages_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
+set_tests_properties(run_messages_test PROPERTIES TIMEOUT 120)

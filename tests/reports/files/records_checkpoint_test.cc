@@ -118,6 +118,77 @@ TEST(CheckpointVersionTest, AFolderOfAnOlderPerchIsRefusedWithWhatToDo) {
   fs::remove_all(fs::path(dir).parent_path());
 }
 
+// A version this perch does not know is a newer perch's, never "an older perch" (issue 25 item 12).
+TEST(CheckpointVersionTest, AFolderOfANewerPerchIsCalledNewerWithBothVersions) {
+  const std::string dir = FreshDir("newer");
+  std::ofstream(dir + "/records.chunks") << "# perch records.chunks 3: the chunks of records.csv ...\nrun config=x\n";
+  std::ofstream(dir + "/records.csv") << kHeader;
+  std::string error;
+  EXPECT_TRUE(IsBadInput(CheckRecordsVersion(dir), &error));
+  EXPECT_NE(error.find("written by a newer perch (version 3; this perch reads up to " +
+                       std::to_string(kChunksVersion) + ")"),
+            std::string::npos)
+      << error;
+  EXPECT_EQ(error.find("older"), std::string::npos) << error;
+  std::string identity;
+  std::uint64_t end = 0;
+  EXPECT_TRUE(IsBadInput(
+      ReadCheckpointedRecords(
+          dir, kHeader, [](std::uint64_t, std::uint64_t, std::string_view) { return true; }, &identity, &end),
+      &error));
+  EXPECT_NE(error.find("newer perch (version 3"), std::string::npos) << error;
+  // Version 20 starts with "2" but is not version 2.
+  std::ofstream(dir + "/records.chunks", std::ios::trunc) << "# perch records.chunks 20: ...\nrun config=x\n";
+  EXPECT_TRUE(IsBadInput(CheckRecordsVersion(dir), &error));
+  EXPECT_NE(error.find("newer perch (version 20;"), std::string::npos) << error;
+  fs::remove_all(fs::path(dir).parent_path());
+}
+
+// A records.csv.zst cut inside its header frame is truncated, not a study with other columns.
+TEST(CheckpointHeaderTest, ATruncatedZstdHeaderFrameIsCalledTruncated) {
+  const std::string identity = "config=x first=0 end=40 records=csv.zst";
+  const std::string dir = FreshDir("zst_header");
+  WriteThreeChunks(dir, identity);
+  const std::string file = dir + "/records.csv.zst";
+  ASSERT_EQ(::truncate(file.c_str(), static_cast<off_t>(CompressFrame(kHeader).size() - 3)), 0);
+  std::string identity_read, error;
+  std::uint64_t end = 0;
+  EXPECT_TRUE(IsBadInput(
+      ReadCheckpointedRecords(
+          dir, kHeader, [](std::uint64_t, std::uint64_t, std::string_view) { return true; }, &identity_read, &end),
+      &error));
+  EXPECT_NE(error.find(file + ": truncated or damaged"), std::string::npos) << error;
+  EXPECT_EQ(error.find("perturbation columns"), std::string::npos) << error;
+  // A whole header frame of other columns is still called that.
+  std::ofstream(file, std::ios::binary | std::ios::trunc) << CompressFrame("sample,other\n");
+  EXPECT_TRUE(IsBadInput(
+      ReadCheckpointedRecords(
+          dir, kHeader, [](std::uint64_t, std::uint64_t, std::string_view) { return true; }, &identity_read, &end),
+      &error));
+  EXPECT_NE(error.find("header differs"), std::string::npos) << error;
+  fs::remove_all(fs::path(dir).parent_path());
+}
+
+// A word that only the folder's run line has (records=csv.zst, resumed as csv) is named with both values.
+TEST(CheckpointIdentityTest, AWordPresentOnOneSideOnlyIsNamedWithBothValues) {
+  const IdentityChange change = FirstIdentityChange("config=x end=40 records=csv.zst", "config=x end=40");
+  EXPECT_EQ(change.key, "records");
+  EXPECT_EQ(change.before, "csv.zst");
+  EXPECT_EQ(change.now, "");
+  EXPECT_EQ(FirstIdentityChange("config=x end=40", "config=x end=40").key, "");
+  const std::string dir = FreshDir("identity");
+  WriteThreeChunks(dir, "config=x first=0 end=40 records=csv.zst");
+  RecordsCheckpoint checkpoint;
+  std::uint64_t next = 0, dropped = 0;
+  std::string error;
+  EXPECT_TRUE(IsBadInput(checkpoint.Resume(
+                             dir, kHeader, "config=x first=0 end=40", 0,
+                             [](std::uint64_t, std::uint64_t, std::string_view) { return true; }, &next, &dropped),
+                         &error));
+  EXPECT_NE(error.find("started with records = csv.zst, this run has records = (none)"), std::string::npos) << error;
+  fs::remove_all(fs::path(dir).parent_path());
+}
+
 TEST(ZstdFramesTest, LinesReadAcrossFramesAndATornFrameIsNotAWholeFrame) {
   const std::string frames = CompressFrame("a,b\n1,") + CompressFrame("2\n3,4\n");
   const std::string dir = FreshDir("lines");
