@@ -29,6 +29,17 @@ std::string Describe(const YAML::Node& node) {
 // yaml-cpp's tag of an untagged node: "?" (plain), "!" (quoted), "" (built in code).
 bool Untagged(const YAML::Node& node) { return node.Tag().empty() || node.Tag() == "?" || node.Tag() == "!"; }
 
+// A quoted scalar ('0.235', "true") is text in YAML, as the schema (docs/study.schema.json, type
+// number, integer or boolean) says: where one of those is expected and the text would be one
+// unquoted, it is refused naming the key and the value, rather than read as one (one rule for the
+// loader and the schema). Quoted text that is no number either gets the usual "Expected ...".
+// `kind` is "a number", "an integer" or "true or false".
+void RejectQuoted(const ConfigMap& map, const std::string& key, const YAML::Node& node, const char* kind) {
+  if (!node.IsScalar() || node.Tag() != "!") return;
+  map.Fail(key, map.KeyPath(key) + " = \"" + node.Scalar() + "\" (quoted, so text). Expected " + kind +
+                    ": write it unquoted (" + key + ": " + node.Scalar() + ")");
+}
+
 // "!!str" for the YAML core schema's tags, the local tag as written otherwise.
 std::string ShownTag(const std::string& tag) {
   const std::string core = "tag:yaml.org,2002:";
@@ -249,7 +260,9 @@ void ConfigMap::Read(const std::string& key, double* value) {
     const std::string text = node->IsScalar() ? node->Scalar() : Describe(*node);
     double parsed = 0.0;
     std::string why = "Expected a number";
-    if (!node->IsScalar() || !ParseNumber(text, &parsed, &why)) Fail(key, KeyPath(key) + " = " + text + ". " + why);
+    const bool parses = node->IsScalar() && ParseNumber(text, &parsed, &why);
+    if (parses) RejectQuoted(*this, key, *node, "a number");
+    if (!parses) Fail(key, KeyPath(key) + " = " + text + ". " + why);
     *value = parsed;
   }
   yaml_->resolved[key] = FormatDouble(*value);
@@ -261,6 +274,9 @@ void ConfigMap::Read(const std::string& key, bool* value) {
   if (const YAML::Node* node = Find(key)) {
     RequireUntagged(*this, key, *node);
     const std::string text = node->IsScalar() ? node->Scalar() : Describe(*node);
+    if (text == "true" || text == "True" || text == "false" || text == "False") {
+      RejectQuoted(*this, key, *node, "true or false");
+    }
     if (text == "true" || text == "True") {
       *value = true;
     } else if (text == "false" || text == "False") {
@@ -280,7 +296,9 @@ void ConfigMap::Read(const std::string& key, std::int64_t* value) {
     const std::string text = node->IsScalar() ? node->Scalar() : Describe(*node);
     std::int64_t parsed = 0;
     std::string why = "Expected an integer";
-    if (!node->IsScalar() || !ParseInteger(text, &parsed, &why)) Fail(key, KeyPath(key) + " = " + text + ". " + why);
+    const bool parses = node->IsScalar() && ParseInteger(text, &parsed, &why);
+    if (parses) RejectQuoted(*this, key, *node, "an integer");
+    if (!parses) Fail(key, KeyPath(key) + " = " + text + ". " + why);
     *value = parsed;
   }
   yaml_->resolved[key] = *value;
@@ -294,7 +312,9 @@ void ConfigMap::Read(const std::string& key, std::uint64_t* value) {
     const std::string text = node->IsScalar() ? node->Scalar() : Describe(*node);
     std::uint64_t parsed = 0;
     std::string why = "Expected an integer";
-    if (!node->IsScalar() || !ParseUnsigned(text, &parsed, &why)) {
+    const bool parses = node->IsScalar() && ParseUnsigned(text, &parsed, &why);
+    if (parses) RejectQuoted(*this, key, *node, "an integer");
+    if (!parses) {
       if (why.starts_with("Violated constraint: 0 <= value")) {
         why = "Violated constraint: " + key + (text.starts_with('-') ? " >= 0" : " <= 2^64 - 1");
       }

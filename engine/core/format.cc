@@ -12,6 +12,7 @@ namespace perch {
 std::string FormatDouble(double value) {
   if (std::isnan(value)) return "nan";
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  if (value == 0.0) return "0";  // -0 too: one echo of zero (ParseNumber reads -0 as 0)
   char buffer[64];
   const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
   return std::string(buffer, result.ptr);
@@ -62,7 +63,9 @@ bool ParseNumber(std::string_view text, double* value, std::string* why) {
     *why = "Violated constraint: a finite number";
     return false;
   }
-  *value = parsed;
+  // -0 (-0.0, -0e5) is zero: read as +0, so that every echo of it (validate, the resolved study, a
+  // message, a report) prints 0 by the one rule of FormatDouble, never -0 for one and 0 for another.
+  *value = parsed == 0.0 ? 0.0 : parsed;
   return true;
 }
 

@@ -10,7 +10,8 @@
 
 namespace perch {
 
-// Shortest decimal text that parses back to exactly `value` ("0.1", "1e-08", "nan", "inf").
+// Shortest decimal text that parses back to exactly `value` ("0.1", "1e-08", "nan", "inf"); zero of
+// either sign is "0" (the sign of a zero is no information a study, a message or a report carries).
 std::string FormatDouble(double value);
 
 // A p-value as "p = 0.0123" (printf `format`, e.g. "%.4g"), or, when it is below 1e-300 (where a
@@ -21,6 +22,8 @@ std::string PValueText(double p, double log10_p, const char* format = "%.4g");
 // A finite decimal number, the whole of `text` (an optional sign, digits, point, exponent). False with
 // *why saying what is wrong, as a sentence to follow "KEY = TEXT. ": "Expected a number", "Violated
 // constraint: a finite number" (nan, inf and YAML's .nan, .inf), "... underflows ...", "... overflows ...".
+// A negative zero (-0, -0.0) is read as 0: a number a user writes is echoed as FormatDouble of
+// what perch uses, and that is 0.
 bool ParseNumber(std::string_view text, double* value, std::string* why);
 
 // A decimal integer, the whole of `text`: `010` is ten (as in YAML 1.2), `0x10`, `1e4` and `1.0`

@@ -156,7 +156,9 @@ std::vector<FieldSpec> RootFields() {
 std::vector<LoaderOnlyRule> LoaderOnlyRules() {
   return {
       {"yaml", "One YAML document per file; no repeated key; a YAML tag only on a distribution; no NUL or other "
-               "control character; integers within 64 bits; numbers finite and not underflowing (1e-400)."},
+               "control character; integers within 64 bits; numbers finite and not underflowing (1e-400); -0 is read "
+               "and echoed as 0. A quoted value ('0.235', \"true\") is text, as the schema's types say: it is "
+               "refused where a number, an integer or a boolean is expected (write it unquoted)."},
       {"names", "Study, controller and case names are plain file names (at most 100 bytes; no slash, backslash, "
                 "comma, quote or control character; not . or ..), a study name of letters, digits, _ . - only; "
                 "controller names and case names unique."},

@@ -3,6 +3,7 @@
 // violated constraint; accepted values and defaults are recorded in the resolved node.
 #include "engine/core/config_reader.h"
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -126,6 +127,53 @@ TEST(ConfigReaderTest, RejectsTextForANumber) {
     m.Read("mass_kg", &mass);
   });
   EXPECT_THAT(error, HasSubstr("f.yaml:2: mass_kg = heavy. Expected a number"));
+}
+
+// One rule for quoted numbers in loader and schema (issue 25 item 13): a quoted scalar is text, which
+// the schema's type number / integer / boolean refuses, so the loader refuses it too, naming key and value.
+TEST(ConfigReaderTest, RejectsAQuotedNumberIntegerOrBooleanSayingWriteItUnquoted) {
+  const std::string number = ErrorOf("\nmass_kg: '0.235'\n", [](ConfigMap& m) {
+    double mass = 0;
+    m.Read("mass_kg", &mass);
+  });
+  EXPECT_THAT(number, HasSubstr("f.yaml:2: mass_kg = \"0.235\" (quoted, so text). Expected a number: write it "
+                                "unquoted (mass_kg: 0.235)"));
+  const std::string integer = ErrorOf("samples: \"100\"\n", [](ConfigMap& m) {
+    std::int64_t samples = 0;
+    m.Read("samples", &samples);
+  });
+  EXPECT_THAT(integer, HasSubstr("f.yaml:1: samples = \"100\" (quoted, so text). Expected an integer: write it unquoted"));
+  const std::string seed = ErrorOf("seed: '7'\n", [](ConfigMap& m) {
+    std::uint64_t seed = 0;
+    m.Read("seed", &seed);
+  });
+  EXPECT_THAT(seed, HasSubstr("seed = \"7\" (quoted, so text). Expected an integer"));
+  const std::string flag = ErrorOf("flag: 'true'\n", [](ConfigMap& m) {
+    bool flag = false;
+    m.Read("flag", &flag);
+  });
+  EXPECT_THAT(flag, HasSubstr("flag = \"true\" (quoted, so text). Expected true or false: write it unquoted"));
+  // Quoted text that is no number either keeps the usual message; quoted text where text belongs is fine.
+  EXPECT_THAT(ErrorOf("mass_kg: 'heavy'\n", [](ConfigMap& m) {
+                double mass = 0;
+                m.Read("mass_kg", &mass);
+              }),
+              HasSubstr("mass_kg = heavy. Expected a number"));
+  EXPECT_EQ(ErrorOf("label: '0.235'\n", [](ConfigMap& m) {
+              std::string label;
+              m.Read("label", &label);
+            }),
+            "");
+}
+
+// -0.0 is read as 0 and echoed (resolved) as 0 (engine/core/format.h).
+TEST(ConfigReaderTest, NegativeZeroResolvesAsZero) {
+  Reader r("x: -0.0\n");
+  double x = 1;
+  r.root.Read("x", &x);
+  EXPECT_EQ(x, 0.0);
+  EXPECT_FALSE(std::signbit(x));
+  EXPECT_EQ(r.resolved["x"].as<std::string>(), "0");
 }
 
 TEST(ConfigReaderTest, RejectsAListForANumber) {
@@ -275,7 +323,9 @@ TEST(ConfigReaderTest, RejectsATagOnAnOrdinaryValueNamingKeyAndTag) {
               HasSubstr("f.yaml:1: l[0] has the YAML tag !M. Expected an untagged map"));
   EXPECT_THAT(ErrorOf("!K a: 1\n", [&](ConfigMap&) {}), HasSubstr("f.yaml:1: the key a has the YAML tag !K"));
   EXPECT_THAT(ErrorOf("--- !S\na: 1\n", [&](ConfigMap&) {}), HasSubstr("the document has the YAML tag !S"));
-  EXPECT_EQ(ErrorOf("a: '0.3'\nb: \"x\"\n", [&](ConfigMap& m) { m.Read("a", &number); m.Read("b", &text); }), "");
+  // Quoted text where text belongs is untagged (a quoted number where a number belongs is refused:
+  // RejectsAQuotedNumberIntegerOrBooleanSayingWriteItUnquoted).
+  EXPECT_EQ(ErrorOf("a: '0.3'\nb: \"x\"\n", [&](ConfigMap& m) { m.Read("a", &text); m.Read("b", &text); }), "");
 }
 
 // Issue 14: yaml-cpp called a NUL "unknown escape character"; a second document was dropped.

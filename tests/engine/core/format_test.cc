@@ -27,6 +27,20 @@ TEST(FormatTest, ShortestDecimalThatRoundTrips) {
   }
 }
 
+// One rule for zero (issue 25 item 13): -0 is read as 0 and a zero of either sign prints "0", so a
+// study's -0.0 is echoed as 0 by validate, the resolved study and every message alike.
+TEST(FormatTest, NegativeZeroIsReadAndPrintedAsZero) {
+  EXPECT_EQ(FormatDouble(-0.0), "0");
+  EXPECT_EQ(FormatDouble(0.0), "0");
+  for (const char* text : {"-0", "-0.0", "-0e5", "-0.000"}) {
+    double value = 1.0;
+    std::string why;
+    ASSERT_TRUE(ParseNumber(text, &value, &why)) << text;
+    EXPECT_EQ(value, 0.0) << text;
+    EXPECT_FALSE(std::signbit(value)) << text;
+  }
+}
+
 // A p-value that underflowed (or lost its digits) prints its log10, never "0".
 TEST(FormatTest, PValueTextShowsLog10BelowTheDoubleRange) {
   EXPECT_EQ(PValueText(0.0, -412.34), "p < 1e-300 (log10 p = -412.3)");
