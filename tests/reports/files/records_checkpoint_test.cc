@@ -49,6 +49,17 @@ void WriteThreeChunks(const std::string& dir, const std::string& identity) {
   ASSERT_TRUE(IsOk(checkpoint.Close()));
 }
 
+// The message of ReadCheckpointedRecords on `dir`, which must refuse it as bad input.
+std::string MergeRefusal(const std::string& dir) {
+  std::string identity, error;
+  std::uint64_t end = 0;
+  EXPECT_TRUE(IsBadInput(
+      ReadCheckpointedRecords(
+          dir, kHeader, [](std::uint64_t, std::uint64_t, std::string_view) { return true; }, &identity, &end),
+      &error));
+  return error;
+}
+
 class CheckpointEncodingTest : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(CheckpointEncodingTest, ATornLastChunkIsCutAndTheRestVisited) {
@@ -108,12 +119,7 @@ TEST(CheckpointVersionTest, AFolderOfAnOlderPerchIsRefusedWithWhatToDo) {
                              [](std::uint64_t, std::uint64_t, std::string_view) { return true; }, &next, &dropped),
                          &error));
   EXPECT_NE(error.find("older perch"), std::string::npos) << error;
-  std::string identity;
-  std::uint64_t end = 0;
-  EXPECT_TRUE(IsBadInput(
-      ReadCheckpointedRecords(
-          dir, kHeader, [](std::uint64_t, std::uint64_t, std::string_view) { return true; }, &identity, &end),
-      &error));
+  error = MergeRefusal(dir);
   EXPECT_NE(error.find("older perch"), std::string::npos) << error;
   fs::remove_all(fs::path(dir).parent_path());
 }
@@ -130,12 +136,7 @@ TEST(CheckpointVersionTest, AFolderOfANewerPerchIsCalledNewerWithBothVersions) {
             std::string::npos)
       << error;
   EXPECT_EQ(error.find("older"), std::string::npos) << error;
-  std::string identity;
-  std::uint64_t end = 0;
-  EXPECT_TRUE(IsBadInput(
-      ReadCheckpointedRecords(
-          dir, kHeader, [](std::uint64_t, std::uint64_t, std::string_view) { return true; }, &identity, &end),
-      &error));
+  error = MergeRefusal(dir);
   EXPECT_NE(error.find("newer perch (version 3"), std::string::npos) << error;
   // Version 20 starts with "2" but is not version 2.
   std::ofstream(dir + "/records.chunks", std::ios::trunc) << "# perch records.chunks 20: ...\nrun config=x\n";
@@ -151,20 +152,12 @@ TEST(CheckpointHeaderTest, ATruncatedZstdHeaderFrameIsCalledTruncated) {
   WriteThreeChunks(dir, identity);
   const std::string file = dir + "/records.csv.zst";
   ASSERT_EQ(::truncate(file.c_str(), static_cast<off_t>(CompressFrame(kHeader).size() - 3)), 0);
-  std::string identity_read, error;
-  std::uint64_t end = 0;
-  EXPECT_TRUE(IsBadInput(
-      ReadCheckpointedRecords(
-          dir, kHeader, [](std::uint64_t, std::uint64_t, std::string_view) { return true; }, &identity_read, &end),
-      &error));
+  std::string error = MergeRefusal(dir);
   EXPECT_NE(error.find(file + ": truncated or damaged"), std::string::npos) << error;
   EXPECT_EQ(error.find("perturbation columns"), std::string::npos) << error;
   // A whole header frame of other columns is still called that.
   std::ofstream(file, std::ios::binary | std::ios::trunc) << CompressFrame("sample,other\n");
-  EXPECT_TRUE(IsBadInput(
-      ReadCheckpointedRecords(
-          dir, kHeader, [](std::uint64_t, std::uint64_t, std::string_view) { return true; }, &identity_read, &end),
-      &error));
+  error = MergeRefusal(dir);
   EXPECT_NE(error.find("header differs"), std::string::npos) << error;
   fs::remove_all(fs::path(dir).parent_path());
 }
