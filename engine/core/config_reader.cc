@@ -29,6 +29,17 @@ std::string Describe(const YAML::Node& node) {
 // yaml-cpp's tag of an untagged node: "?" (plain), "!" (quoted), "" (built in code).
 bool Untagged(const YAML::Node& node) { return node.Tag().empty() || node.Tag() == "?" || node.Tag() == "!"; }
 
+// A quoted scalar ('0.235', "true") is text in YAML, as the schema (docs/study.schema.json, type
+// number, integer or boolean) says: where one of those is expected and the text would be one
+// unquoted, it is refused naming the key and the value, rather than read as one (one rule for the
+// loader and the schema). Quoted text that is no number either gets the usual "Expected ...".
+// `kind` is "a number", "an integer" or "true or false".
+void RejectQuoted(const ConfigMap& map, const std::string& key, const YAML::Node& node, const char* kind) {
+  if (!node.IsScalar() || node.Tag() != "!") return;
+  map.Fail(key, map.KeyPath(key) + " = \"" + node.Scalar() + "\" (quoted, so text). Expected " + kind +
+                    ": write it unquoted (" + key + ": " + node.Scalar() + ")");
+}
+
 // "!!str" for the YAML core schema's tags, the local tag as written otherwise.
 std::string ShownTag(const std::string& tag) {
   const std::string core = "tag:yaml.org,2002:";
@@ -249,7 +260,9 @@ void ConfigMap::Read(const std::string& key, double* value) {
     const std::string text = node->IsScalar() ? node->Scalar() : Describe(*node);
     double parsed = 0.0;
     std::string why = "Expected a number";
-    if (!node->IsScalar() || !ParseNumber(text, &parsed, &why)) Fail(key, KeyPath(key) + " = " + text + ". " + why);
+    const bool parses = node->IsScalar() && ParseNumber(text, &parsed, &why);
+    if (parses) RejectQuoted(*this, key, *node, "a number");
+    if (!parses) Fail(key, KeyPath(key) + " = " + text + ". " + why);
     *value = parsed;
   }
   yaml_->resolved[key] = FormatDouble(*value);
@@ -261,6 +274,9 @@ void ConfigMap::Read(const std::string& key, bool* value) {
   if (const YAML::Node* node = Find(key)) {
     RequireUntagged(*this, key, *node);
     const std::string text = node->IsScalar() ? node->Scalar() : Describe(*node);
+    if (text == "true" || text == "True" || text == "false" || text == "False") {
+      RejectQuoted(*this, key, *node, "true or false");
+    }
     if (text == "true" || text == "True") {
       *value = true;
     } else if (text == "false" || text == "False") {
@@ -280,7 +296,9 @@ void ConfigMap::Read(const std::string& key, std::int64_t* value) {
     const std::string text = node->IsScalar() ? node->Scalar() : Describe(*node);
     std::int64_t parsed = 0;
     std::string why = "Expected an integer";
-    if (!node->IsScalar() || !ParseInteger(text, &parsed, &why)) Fail(key, KeyPath(key) + " = " + text + ". " + why);
+    const bool parses = node->IsScalar() && ParseInteger(text, &parsed, &why);
+    if (parses) RejectQuoted(*this, key, *node, "an integer");
+    if (!parses) Fail(key, KeyPath(key) + " = " + text + ". " + why);
     *value = parsed;
   }
   yaml_->resolved[key] = *value;
@@ -294,7 +312,9 @@ void ConfigMap::Read(const std::string& key, std::uint64_t* value) {
     const std::string text = node->IsScalar() ? node->Scalar() : Describe(*node);
     std::uint64_t parsed = 0;
     std::string why = "Expected an integer";
-    if (!node->IsScalar() || !ParseUnsigned(text, &parsed, &why)) {
+    const bool parses = node->IsScalar() && ParseUnsigned(text, &parsed, &why);
+    if (parses) RejectQuoted(*this, key, *node, "an integer");
+    if (!parses) {
       if (why.starts_with("Violated constraint: 0 <= value")) {
         why = "Violated constraint: " + key + (text.starts_with('-') ? " >= 0" : " <= 2^64 - 1");
       }
@@ -397,42 +417,57 @@ std::string ShowNode(const YAML::Node& node) {
   return out.c_str();
 }
 
-std::string FirstDifference(const YAML::Node& a, const YAML::Node& b, const std::string& path) {
+// Which side is which in a difference: "(before)" and "(now)" for a resume, folder names for a merge.
+struct Sides {
+  std::string a;
+  std::string b;
+};
+
+std::string FirstDifference(const YAML::Node& a, const YAML::Node& b, const std::string& path, const Sides& sides) {
   const std::string here = path.empty() ? "(the document)" : path;
-  if (a.Type() != b.Type()) return here + ": " + ShowNode(a) + " (before) vs " + ShowNode(b) + " (now)";
+  if (a.Type() != b.Type()) {
+    return here + ": " + ShowNode(a) + " (" + sides.a + ") vs " + ShowNode(b) + " (" + sides.b + ")";
+  }
   if (a.IsMap()) {
     for (const auto& entry : a) {
       const std::string key = entry.first.Scalar();
       const std::string sub = path.empty() ? key : path + "." + key;
-      if (!b[key]) return sub + ": " + ShowNode(entry.second) + " (before) vs (absent) (now)";
-      const std::string d = FirstDifference(entry.second, b[key], sub);
+      if (!b[key]) return sub + ": " + ShowNode(entry.second) + " (" + sides.a + ") vs (absent) (" + sides.b + ")";
+      const std::string d = FirstDifference(entry.second, b[key], sub, sides);
       if (!d.empty()) return d;
     }
     for (const auto& entry : b) {
       const std::string key = entry.first.Scalar();
-      if (!a[key]) return (path.empty() ? key : path + "." + key) + ": (absent) (before) vs " + ShowNode(entry.second) + " (now)";
+      if (!a[key]) {
+        return (path.empty() ? key : path + "." + key) + ": (absent) (" + sides.a + ") vs " +
+               ShowNode(entry.second) + " (" + sides.b + ")";
+      }
     }
     return "";
   }
   if (a.IsSequence()) {
     for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
-      const std::string d = FirstDifference(a[i], b[i], path + "[" + std::to_string(i) + "]");
+      const std::string d = FirstDifference(a[i], b[i], path + "[" + std::to_string(i) + "]", sides);
       if (!d.empty()) return d;
     }
     if (a.size() != b.size()) {
-      return here + ": " + std::to_string(a.size()) + " entries (before) vs " + std::to_string(b.size()) + " (now)";
+      return here + ": " + std::to_string(a.size()) + " entries (" + sides.a + ") vs " + std::to_string(b.size()) +
+             " (" + sides.b + ")";
     }
     return "";
   }
-  if (a.IsScalar() && a.Scalar() != b.Scalar()) return here + ": " + a.Scalar() + " (before) vs " + b.Scalar() + " (now)";
+  if (a.IsScalar() && a.Scalar() != b.Scalar()) {
+    return here + ": " + a.Scalar() + " (" + sides.a + ") vs " + b.Scalar() + " (" + sides.b + ")";
+  }
   return "";
 }
 
 }  // namespace
 
-std::string DescribeYamlDifference(const std::string& before_yaml, const std::string& now_yaml) {
+std::string DescribeYamlDifference(const std::string& before_yaml, const std::string& now_yaml,
+                                   const std::string& before_name, const std::string& now_name) {
   try {
-    return FirstDifference(YAML::Load(before_yaml), YAML::Load(now_yaml), "");
+    return FirstDifference(YAML::Load(before_yaml), YAML::Load(now_yaml), "", Sides{before_name, now_name});
   } catch (const YAML::Exception&) {
     return "the folder's study.resolved.yaml is not readable YAML";
   }
