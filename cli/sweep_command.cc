@@ -3,6 +3,7 @@
 #include "cli/commands.h"
 
 #include <iostream>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -15,6 +16,8 @@
 #include "reports/pages/report_assets.h"
 #include "reports/pages/report_assets.h"
 #include "sweeps/sweep.h"
+#include "sweeps/sweep_files.h"
+#include "sweeps/sweep_memory.h"
 
 namespace perch {
 namespace {
@@ -51,13 +54,30 @@ int OpenSweepFolder(const SweepArguments& args, const Study& study, const std::s
   return OpenOutputFolderOrComplain(*folder, dir, "perch sweep", args.force, CommandInputs(args.config, study), writes);
 }
 
+// sweep.json and sweep_cells.csv (with its schema), row by row: a grid row's memory, not a grid's.
+int WriteSweepFiles(OutputFolder& folder, const Study& study, const Grid& grid, const SweepOptions& options,
+                    const SweepResult& result) {
+  Status status = folder.Claim("sweep.json");
+  if (status.ok()) status = WriteSweepJson(folder.Path("sweep.json"), study, grid, options, result);
+  if (status.ok()) status = folder.WriteFile(SchemaSidecarPath("sweep_cells.csv"), TableSchemaJson(SweepCellsSchema(grid)));
+  if (status.ok()) status = folder.Claim("sweep_cells.csv");
+  if (status.ok()) status = WriteSweepCellsCsv(folder.Path("sweep_cells.csv"), grid, result.maps, MapsLeftOut(grid, result));
+  return ReportStatus(status);
+}
+
 int RunSweepCommand(const SweepArguments& args) {
   Study study;
   if (!LoadStudyOrComplain(args.config, &study)) return kExitBadInput;
   if (const int code = ReportStatus(RequireSweep(study)); code != kExitSuccess) return code;
+  // Before the folder is touched: a grid that cannot fit is refused with its estimate.
+  if (const int code = ReportStatus(CheckSweepMemory(study, 0)); code != kExitSuccess) return code;
   const std::string dir = args.out.empty() ? DefaultOutputDir(study, "sweep") : args.out;
   OutputFolder folder;
   if (const int code = OpenSweepFolder(args, study, dir, &folder); code != kExitSuccess) return code;
+  // SIGINT and SIGTERM from here to the end of the runs: the sweep ends after its current block (a
+  // signal while the grid is built stops it before its first).
+  std::optional<StopOnSignals> signals;
+  signals.emplace();
   const Grid grid(study, study.sweep);
   int code = WriteOrComplain(folder, "study.resolved.yaml", study.resolved_yaml);
   if (code == kExitSuccess) {
@@ -71,11 +91,8 @@ int RunSweepCommand(const SweepArguments& args) {
   SetRunControl(&options.control, args.threads, &progress);
   options.records_path = folder.Path("records.csv");
   SweepResult result;
-  Status status;
-  {
-    StopOnSignals signals;  // SIGINT and SIGTERM: the sweep ends after its current block
-    status = RunSweep(study, options, &result);
-  }
+  const Status status = RunSweep(study, options, &result);
+  signals.reset();
   if (!status.ok()) return ReportStatus(status);
   if (!result.seed_notice.empty()) std::cerr << "perch sweep: notice: " << result.seed_notice << "\n";
   for (std::size_t k = 0; result.seeded && k < study.controllers.size(); ++k) {
@@ -83,11 +100,7 @@ int RunSweepCommand(const SweepArguments& args) {
     std::cerr << "perch sweep: " << study.controllers[k].name << ": no sensitivity seed (" << result.seed.notes[k]
               << "); it refined by the plain rule\n";
   }
-  code = WriteOrComplain(folder, "sweep.json", SweepJson(study, grid, options, result).dump(1) + "\n");
-  if (code == kExitSuccess) {
-    code = WriteTableOrComplain(folder, "sweep_cells.csv", SuccessMapsCsv(grid, result.maps), SweepCellsSchema(grid));
-  }
-  if (code != kExitSuccess) return code;
+  if (const int code = WriteSweepFiles(folder, study, grid, options, result); code != kExitSuccess) return code;
   if (const int code = ReportStatus(WriteRunInfo(folder, SweepRunInfo(study, result))); code != kExitSuccess) {
     return code;
   }

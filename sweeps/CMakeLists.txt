@@ -5,7 +5,9 @@ add_library(perch_sweeps STATIC
   grid.cc
   success_map.cc
   sensitivity_seed.cc
+  sweep_memory.cc
   sweep.cc
+  sweep_files.cc
   replay_source.cc
   ablation.cc
   tuner.cc

@@ -106,7 +106,8 @@ class CellSink : public BatchSink {
  public:
   CellSink(const Study& study, const Grid& grid, const std::vector<std::size_t>& nodes,
            const GridEvaluationOptions& options, std::vector<CellStats>* cells)
-      : variants_(study.controllers.size()), grid_(grid), nodes_(nodes), options_(options), cells_(cells) {}
+      : variants_(study.controllers.size()), grid_(grid), nodes_(nodes), options_(options), cells_(cells),
+        current_(options.on_node ? variants_ : 0) {}
 
   SinkVerdict ConsumeBlock(std::uint64_t first_index, std::span<const Perturbation> perturbations,
                            std::span<const RunResult> results) override {
@@ -116,7 +117,7 @@ class CellSink : public BatchSink {
       const std::size_t node = nodes_[(first_index + j) / per_node];
       for (std::size_t k = 0; k < variants_; ++k) {
         const RunResult& r = results[j * variants_ + k];
-        CellStats& c = (*cells_)[node * variants_ + k];
+        CellStats& c = options_.on_node ? current_[k] : (*cells_)[node * variants_ + k];
         ++c.samples;
         if (r.verdict.success) ++c.successes;
         if (!r.verdict.contact) {
@@ -128,6 +129,10 @@ class CellSink : public BatchSink {
         }
         c.contact_u_mps.push_back(r.outcome.state[kU]);
         c.contact_abs_w_mps.push_back(std::fabs(r.outcome.state[kW]));
+      }
+      if (options_.on_node && (first_index + j) % per_node == per_node - 1) {
+        options_.on_node(node, current_);
+        for (CellStats& c : current_) c = CellStats{};
       }
     }
     return SinkVerdict::kContinue;  // the batch runner updates the progress
@@ -158,6 +163,7 @@ class CellSink : public BatchSink {
   const std::vector<std::size_t>& nodes_;
   const GridEvaluationOptions& options_;
   std::vector<CellStats>* cells_;
+  std::vector<CellStats> current_;  // with on_node: the node in flight, per variant
 };
 
 }  // namespace
@@ -165,9 +171,11 @@ class CellSink : public BatchSink {
 GridEvaluationReport EvaluateNodes(const Study& study, const Grid& grid, const std::vector<std::size_t>& nodes,
                                    const GridEvaluationOptions& options, std::vector<CellStats>* cells) {
   const std::size_t variants = study.controllers.size();
-  if (cells->size() != grid.node_count() * variants) cells->assign(grid.node_count() * variants, CellStats{});
-  for (std::size_t node : nodes) {
-    for (std::size_t k = 0; k < variants; ++k) (*cells)[node * variants + k] = CellStats{};
+  if (!options.on_node) {
+    if (cells->size() != grid.node_count() * variants) cells->assign(grid.node_count() * variants, CellStats{});
+    for (std::size_t node : nodes) {
+      for (std::size_t k = 0; k < variants; ++k) (*cells)[node * variants + k] = CellStats{};
+    }
   }
   GridEvaluationReport report;
   if (nodes.empty()) return report;

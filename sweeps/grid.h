@@ -91,6 +91,11 @@ struct GridEvaluationOptions {
   // one call per stretch of consecutive run numbers (Grid::RunIndex): the first run's number, and
   // the perturbations and results of that stretch.
   std::function<bool(std::uint64_t first_run, std::span<const Perturbation>, std::span<const RunResult>)> on_block;
+  // When set, called on the calling thread as each node's last sample is in, with its statistics
+  // per variant; then EvaluateNodes keeps only the node in flight and `cells` may be null (a sweep
+  // summarises each point at once: sweeps/sweep_memory.h). A node an interruption cut short is not
+  // passed.
+  std::function<void(std::size_t node, std::span<const CellStats> per_variant)> on_node;
 };
 
 struct GridEvaluationReport {
@@ -102,7 +107,7 @@ struct GridEvaluationReport {
 };
 
 // Evaluates `nodes` (each samples_per_node() samples through every variant) in one RunBatch and
-// writes (*cells)[node * variants + k]. Deterministic:
+// writes (*cells)[node * variants + k], or hands each finished node to options.on_node. Deterministic:
 // cells depend only on the study and the node, never on threads or on which other nodes ran.
 GridEvaluationReport EvaluateNodes(const Study& study, const Grid& grid, const std::vector<std::size_t>& nodes,
                                    const GridEvaluationOptions& options, std::vector<CellStats>* cells);

@@ -149,42 +149,60 @@ void ComputeBoundary(const Grid& grid, SuccessMap* map) {
   map->contour = MarchingSquares(xs, ys, rates, 0.5);
 }
 
+const std::vector<std::string>& SuccessMapFieldNames() {
+  static const std::vector<std::string> names = {"success_rate",     "wilson_lower",  "wilson_upper",
+                                                 "median_u_mps",     "p95_u_mps",     "median_abs_w_mps",
+                                                 "p95_abs_w_mps",    "evaluated",     "samples",
+                                                 "most_failing"};
+  return names;
+}
+
+nlohmann::json SuccessMapRow(const Grid& grid, const SuccessMap& map, std::size_t field, int i) {
+  auto value = [&](const MapCell& c) -> nlohmann::json {
+    switch (field) {
+      case 0: return NumberOrNull(c.success_rate);
+      case 1: return NumberOrNull(c.wilson_lower);
+      case 2: return NumberOrNull(c.wilson_upper);
+      case 3: return NumberOrNull(c.median_u_mps);
+      case 4: return NumberOrNull(c.p95_u_mps);
+      case 5: return NumberOrNull(c.median_abs_w_mps);
+      case 6: return NumberOrNull(c.p95_abs_w_mps);
+      case 7: return c.evaluated;
+      case 8: return c.samples;
+      default: return c.most_failing.empty() ? nlohmann::json(nullptr) : nlohmann::json(c.most_failing);
+    }
+  };
+  if (grid.dimensions() == 1) return value(map.cells[grid.Node(i, 0)]);
+  nlohmann::json row = nlohmann::json::array();
+  for (int jj = 0; jj < grid.points(1); ++jj) row.push_back(value(map.cells[grid.Node(i, jj)]));
+  return row;
+}
+
+nlohmann::json SuccessMapBoundaryJson(const Grid& grid, const SuccessMap& map) {
+  if (grid.dimensions() == 1) return map.crossings;
+  nlohmann::json segments = nlohmann::json::array();
+  for (const ContourSegment& s : map.contour) segments.push_back({{s.a[0], s.a[1]}, {s.b[0], s.b[1]}});
+  return segments;
+}
+
+nlohmann::json SuccessMapBoundaryOnlyJson(const Grid& grid, const SuccessMap& map) {
+  nlohmann::json j;
+  j["name"] = map.variant;
+  j[grid.dimensions() == 2 ? "contour_50" : "crossings_50"] = SuccessMapBoundaryJson(grid, map);
+  return j;
+}
+
 nlohmann::json SuccessMapJson(const Grid& grid, const SuccessMap& map) {
   nlohmann::json j;
   j["name"] = map.variant;
-  const char* fields[] = {"success_rate", "wilson_lower", "wilson_upper", "median_u_mps",
-                          "p95_u_mps",    "median_abs_w_mps", "p95_abs_w_mps"};
-  for (const char* f : fields) j[f] = nlohmann::json::array();
-  j["evaluated"] = nlohmann::json::array();
-  j["samples"] = nlohmann::json::array();
-  j["most_failing"] = nlohmann::json::array();
   // Nested [i][j] for 2-D, flat [i] for 1-D, as a plotting library expects.
-  const int nx = grid.points(0), ny = grid.points(1);
-  for (int i = 0; i < nx; ++i) {
-    nlohmann::json row[10];
-    for (int jj = 0; jj < ny; ++jj) {
-      const MapCell& c = map.cells[grid.Node(i, jj)];
-      const double values[] = {c.success_rate, c.wilson_lower, c.wilson_upper, c.median_u_mps,
-                               c.p95_u_mps,    c.median_abs_w_mps, c.p95_abs_w_mps};
-      for (int f = 0; f < 7; ++f) row[f].push_back(NumberOrNull(values[f]));
-      row[7].push_back(c.evaluated);
-      row[8].push_back(c.samples);
-      row[9].push_back(c.most_failing.empty() ? nlohmann::json(nullptr) : nlohmann::json(c.most_failing));
-    }
-    const char* names[] = {"success_rate", "wilson_lower", "wilson_upper", "median_u_mps", "p95_u_mps",
-                           "median_abs_w_mps", "p95_abs_w_mps", "evaluated", "samples", "most_failing"};
-    for (int f = 0; f < 10; ++f) {
-      if (grid.dimensions() == 1) j[names[f]].push_back(row[f][0]);
-      else j[names[f]].push_back(row[f]);
-    }
+  const std::vector<std::string>& names = SuccessMapFieldNames();
+  for (std::size_t f = 0; f < names.size(); ++f) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (int i = 0; i < grid.points(0); ++i) rows.push_back(SuccessMapRow(grid, map, f, i));
+    j[names[f]] = rows;
   }
-  if (grid.dimensions() == 2) {
-    nlohmann::json segments = nlohmann::json::array();
-    for (const ContourSegment& s : map.contour) segments.push_back({{s.a[0], s.a[1]}, {s.b[0], s.b[1]}});
-    j["contour_50"] = segments;
-  } else {
-    j["crossings_50"] = map.crossings;
-  }
+  j[grid.dimensions() == 2 ? "contour_50" : "crossings_50"] = SuccessMapBoundaryJson(grid, map);
   return j;
 }
 
@@ -220,22 +238,25 @@ TableSchema SweepCellsSchema(const Grid& grid) {
   return schema;
 }
 
+void AppendSweepCellRow(const Grid& grid, const SuccessMap& m, std::size_t node, std::string* out) {
+  const MapCell& c = m.cells[node];
+  const int i = grid.I(node), j = grid.J(node);
+  std::ostringstream row;
+  row << m.variant << ',' << i << ',' << j << ',' << FormatDouble(grid.axes()[0].Value(i)) << ','
+      << (grid.dimensions() == 2 ? FormatDouble(grid.axes()[1].Value(j)) : std::string()) << ','
+      << (c.evaluated ? 1 : 0) << ',' << c.samples << ',' << c.successes << ',' << CsvNumber(c.success_rate) << ','
+      << CsvNumber(c.wilson_lower) << ',' << CsvNumber(c.wilson_upper) << ',' << CsvNumber(c.median_u_mps) << ','
+      << CsvNumber(c.p95_u_mps) << ',' << CsvNumber(c.median_abs_w_mps) << ',' << CsvNumber(c.p95_abs_w_mps) << ','
+      << c.most_failing << '\n';
+  *out += row.str();
+}
+
 std::string SuccessMapsCsv(const Grid& grid, const std::vector<SuccessMap>& maps) {
-  std::ostringstream out;
-  out << CsvHeader(SweepCellsSchema(grid)) << '\n';
+  std::string out = CsvHeader(SweepCellsSchema(grid)) + '\n';
   for (const SuccessMap& m : maps) {
-    for (std::size_t node = 0; node < grid.node_count(); ++node) {
-      const MapCell& c = m.cells[node];
-      const int i = grid.I(node), j = grid.J(node);
-      out << m.variant << ',' << i << ',' << j << ',' << FormatDouble(grid.axes()[0].Value(i)) << ','
-          << (grid.dimensions() == 2 ? FormatDouble(grid.axes()[1].Value(j)) : std::string()) << ','
-          << (c.evaluated ? 1 : 0) << ',' << c.samples << ',' << c.successes << ',' << CsvNumber(c.success_rate)
-          << ',' << CsvNumber(c.wilson_lower) << ',' << CsvNumber(c.wilson_upper) << ','
-          << CsvNumber(c.median_u_mps) << ',' << CsvNumber(c.p95_u_mps) << ',' << CsvNumber(c.median_abs_w_mps)
-          << ',' << CsvNumber(c.p95_abs_w_mps) << ',' << c.most_failing << '\n';
-    }
+    for (std::size_t node = 0; node < grid.node_count(); ++node) AppendSweepCellRow(grid, m, node, &out);
   }
-  return out.str();
+  return out;
 }
 
 }  // namespace perch

@@ -65,10 +65,20 @@ std::vector<double> LevelCrossings(const std::vector<double>& xs, const std::vec
 void ComputeBoundary(const Grid& grid, SuccessMap* map);
 
 nlohmann::json SuccessMapJson(const Grid& grid, const SuccessMap& map);
+// The pieces of SuccessMapJson, for writing it row by row (sweeps/sweep_files.h): the names of the
+// per-point fields, field `field`'s entry for row i (2-D: an array over j; 1-D: the value), and
+// the boundary (contour_50 in 2-D, crossings_50 in 1-D).
+const std::vector<std::string>& SuccessMapFieldNames();
+nlohmann::json SuccessMapRow(const Grid& grid, const SuccessMap& map, std::size_t field, int i);
+nlohmann::json SuccessMapBoundaryJson(const Grid& grid, const SuccessMap& map);
+// The name and the boundary only (an interrupted large sweep: sweeps/sweep.h, MapsLeftOut).
+nlohmann::json SuccessMapBoundaryOnlyJson(const Grid& grid, const SuccessMap& map);
 // The columns of sweep_cells.csv (the header and the sidecar sweep_cells.schema.json); version 2
 // has the header on the first line (1 had a "#" comment line above it).
 inline constexpr int kSweepCellsSchemaVersion = 2;
 TableSchema SweepCellsSchema(const Grid& grid);
+// The sweep_cells.csv row of `node` in map `m`, appended to *out.
+void AppendSweepCellRow(const Grid& grid, const SuccessMap& m, std::size_t node, std::string* out);
 // One row per node and variant, with the axis values.
 std::string SuccessMapsCsv(const Grid& grid, const std::vector<SuccessMap>& maps);
 

@@ -9,6 +9,7 @@
 
 #include "reports/files/records_csv.h"
 #include "reports/forms/sensitivity_report.h"
+#include "sweeps/sweep_memory.h"
 
 namespace perch {
 namespace {
@@ -102,14 +103,12 @@ struct SweepRun {
   GridEvaluationOptions eval;
   SweepResult* result;
   std::size_t variants;
-  std::vector<CellStats> stats;
   std::vector<std::vector<MapCell>> cells;  // [variant][node]; MapCell{} until evaluated: not run
   std::vector<bool> scheduled;              // per node: handed to an evaluation (run or cut short)
 
   SweepRun(const Study& s, const Grid& g, SweepResult* r)
       : study(s), grid(g), result(r), variants(s.controllers.size()),
-        stats(g.node_count() * variants), cells(variants, std::vector<MapCell>(g.node_count())),
-        scheduled(g.node_count(), false) {}
+        cells(variants, std::vector<MapCell>(g.node_count())), scheduled(g.node_count(), false) {}
 
   // Evaluates the nodes not yet scheduled; false when stopped or when a block could not be stored.
   // A node counts as evaluated only when all its samples ran: one an interruption cut short (or
@@ -125,17 +124,18 @@ struct SweepRun {
     std::sort(todo.begin(), todo.end());
     todo.erase(std::unique(todo.begin(), todo.end()), todo.end());
     eval.progress_label = "perch sweep " + study.name + " " + label;
-    const GridEvaluationReport report = EvaluateNodes(study, grid, todo, eval, &stats);
+    // Each point is summarised as its last sample comes in: no run's statistics outlive its point.
+    std::uint64_t completed = 0;
+    eval.on_node = [&](std::size_t n, std::span<const CellStats> per_variant) {
+      result->evaluated[n] = true;
+      ++completed;
+      for (std::size_t k = 0; k < variants; ++k) cells[k][n] = SummarizeCell(per_variant[k]);
+    };
+    const GridEvaluationReport report = EvaluateNodes(study, grid, todo, eval, nullptr);
+    eval.on_node = nullptr;
     result->samples += report.runs;
     result->wall_seconds += report.wall_seconds;
     result->threads = std::max(result->threads, report.threads);
-    std::uint64_t completed = 0;
-    for (std::size_t n : todo) {
-      if (stats[n * variants].samples != static_cast<std::int64_t>(grid.samples_per_node())) continue;
-      result->evaluated[n] = true;
-      ++completed;
-      for (std::size_t k = 0; k < variants; ++k) cells[k][n] = SummarizeCell(stats[n * variants + k]);
-    }
     result->nodes_evaluated += completed;
     result->nodes_per_level.push_back(completed);
     if (report.interrupted) result->interrupted = true;
@@ -267,6 +267,7 @@ Status RequireSweep(const Study& study) {
 
 Status RunSweep(const Study& study, const SweepOptions& options, SweepResult* result) {
   if (Status s = RequireSweep(study); !s.ok()) return s;
+  if (Status s = CheckSweepMemory(study, options.memory_budget_bytes); !s.ok()) return s;
   const Grid grid(study, study.sweep);
   *result = SweepResult{};
   result->evaluated.assign(grid.node_count(), false);
@@ -317,9 +318,17 @@ std::uint64_t NodesNotRun(const SweepResult& result) {
 
 }  // namespace
 
-nlohmann::json SweepJson(const Study& study, const Grid& grid, const SweepOptions& options,
-                         const SweepResult& result) {
+bool MapsLeftOut(const Grid& grid, const SweepResult& result) {
+  return result.interrupted && grid.node_count() > kInterruptedMapPointLimit;
+}
+
+nlohmann::json SweepJsonHead(const Study& study, const Grid& grid, const SweepOptions& options,
+                             const SweepResult& result) {
   nlohmann::json j;
+  if (MapsLeftOut(grid, result)) {
+    j["maps_left_out"] = "interrupted on a grid of more than " + std::to_string(kInterruptedMapPointLimit) +
+                         " points: no per-point maps here; sweep_cells.csv holds the points that ran";
+  }
   j["schema_version"] = 1;
   j["study"] = study.name;
   j["mode"] = options.adaptive ? "adaptive" : "uniform";
@@ -383,8 +392,16 @@ nlohmann::json SweepJson(const Study& study, const Grid& grid, const SweepOption
                              {"max_normal_speed_mps", study.success.max_normal_speed_mps},
                              {"max_tangential_speed_mps", study.success.max_tangential_speed_mps}};
   j["success"] = criteria;
+  return j;
+}
+
+nlohmann::json SweepJson(const Study& study, const Grid& grid, const SweepOptions& options,
+                         const SweepResult& result) {
+  nlohmann::json j = SweepJsonHead(study, grid, options, result);
   nlohmann::json variants = nlohmann::json::array();
-  for (const SuccessMap& m : result.maps) variants.push_back(SuccessMapJson(grid, m));
+  for (const SuccessMap& m : result.maps) {
+    variants.push_back(MapsLeftOut(grid, result) ? SuccessMapBoundaryOnlyJson(grid, m) : SuccessMapJson(grid, m));
+  }
   j["variants"] = variants;
   return j;
 }

@@ -25,6 +25,8 @@ struct SweepOptions {
   bool adaptive = false;
   RunControl control{.block_size = 256};  // the grid's (sweeps/grid.h)
   std::string records_path;  // when set, every run is streamed there (reports/files/records_csv.h)
+  // The memory the sweep may plan on (sweeps/sweep_memory.h); 0: the machine's available memory.
+  std::uint64_t memory_budget_bytes = 0;
 };
 
 struct SweepResult {
@@ -52,14 +54,26 @@ struct SweepResult {
 // Bad input when the study has no sweep (study.sweep.enabled() false), naming what it needs.
 Status RequireSweep(const Study& study);
 
-// The study must have a sweep (RequireSweep). A failure
+// The study must have a sweep (RequireSweep) whose memory estimate fits options.memory_budget_bytes
+// (CheckSweepMemory: bad input before anything runs otherwise). A failure
 // when the records file cannot be written; an interrupted sweep is ok with result->interrupted set
 // (maps partial).
 Status RunSweep(const Study& study, const SweepOptions& options, SweepResult* result);
 
-// sweep.json: axes, mode, run counts, and every variant's maps and boundary.
+// An interrupted sweep on a grid of more than this many points writes no per-point maps into
+// sweep.json (each variant keeps its name and boundary, and "maps_left_out" says why) and only the
+// points that ran (or were filled) into sweep_cells.csv: writing every empty point of a large grid
+// would take far longer than the second a SIGINT or SIGTERM is answered in (issue 25 item 4).
+inline constexpr std::size_t kInterruptedMapPointLimit = 65536;
+bool MapsLeftOut(const Grid& grid, const SweepResult& result);
+
+// sweep.json: axes, mode, run counts, and every variant's maps and boundary (a whole grid's worth
+// of JSON values: perch sweep writes it row by row instead, sweeps/sweep_files.h).
 nlohmann::json SweepJson(const Study& study, const Grid& grid, const SweepOptions& options,
                          const SweepResult& result);
+// The same without "variants".
+nlohmann::json SweepJsonHead(const Study& study, const Grid& grid, const SweepOptions& options,
+                             const SweepResult& result);
 // A few lines for the terminal: per variant the share of the grid that succeeds, and the run counts.
 std::string SweepSummaryText(const Study& study, const Grid& grid, const SweepOptions& options,
                              const SweepResult& result);

@@ -14,6 +14,7 @@ add_library(perch_core STATIC
   perturbation.cc
   statistics.cc
   philox_streams.cc
+  memory_budget.cc
 )
 target_link_libraries(perch_core PUBLIC yaml-cpp Eigen3::Eigen Boost::boost)
 

@@ -46,3 +46,8 @@ set_tests_properties(tune_test PROPERTIES TIMEOUT 300)
 # cli/cli_support.cc (ExitCodeOf) over the libraries' Status (tests/cli/exit_codes_test.sh, issue 24).
 add_test(NAME exit_codes_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exit_codes_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
 set_tests_properties(exit_codes_test PROPERTIES TIMEOUT 300)
+# perch sweep refuses a grid that cannot fit the machine's memory up front, and answers SIGTERM on
+# a 2049 x 2049 grid within 2 s (issue 25 item 4).
+add_test(NAME sweep_memory_test
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sweep_memory_test.py $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
+set_tests_properties(sweep_memory_test PROPERTIES TIMEOUT 120)

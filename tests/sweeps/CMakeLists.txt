@@ -1,6 +1,8 @@
 perch_test(success_map_test SOURCES success_map_test.cc LIBS perch_sweeps)
 perch_test(grid_test SOURCES grid_test.cc LIBS perch_sweeps)
 perch_test(sweep_test SOURCES sweep_test.cc LIBS perch_sweeps)
+perch_test(sweep_memory_test SOURCES sweep_memory_test.cc LIBS perch_sweeps GTest::gmock)
+perch_test(sweep_files_test SOURCES sweep_files_test.cc LIBS perch_sweeps)
 perch_test(sensitivity_seed_test SOURCES sensitivity_seed_test.cc LIBS perch_sweeps)
 perch_test(ablation_test SOURCES ablation_test.cc LIBS perch_sweeps)
 # Opt-in: the adaptive sweep against the uniform grid on the full-size shipped configs.
