@@ -4,6 +4,8 @@
 
 #include "cli/cli_support.h"
 #include "cli/commands.h"
+#include "engine/core/memory_budget.h"
+#include "reports/files/streamed_file.h"
 #include "reports/forms/case_report.h"
 
 namespace perch {
@@ -15,6 +17,33 @@ struct CasesArguments {
   bool quiet = false;
   bool force = false;
 };
+
+// cases.csv (with its schema) and cases.json, a row at a time: a row's memory, not the table's.
+Status WriteCaseFiles(OutputFolder& folder, const Study& study, const std::vector<CaseResult>& results) {
+  if (Status s = folder.WriteFile(SchemaSidecarPath("cases.csv"), TableSchemaJson(CasesSchema())); !s.ok()) return s;
+  if (Status s = folder.ClaimAll({"cases.csv", "cases.json"}); !s.ok()) return s;
+  StreamedFile csv;
+  if (Status s = csv.Open(folder.Path("cases.csv")); !s.ok()) return s;
+  std::string rows = CsvHeader(CasesSchema()) + '\n';
+  for (const CaseResult& r : results) {
+    AppendCaseCsvRow(r, &rows);
+    if (rows.size() < (std::size_t{1} << 16)) continue;
+    if (Status s = csv.Append(rows); !s.ok()) return s;
+    rows.clear();
+  }
+  if (Status s = csv.Append(rows); !s.ok()) return s;
+  if (Status s = csv.Commit(); !s.ok()) return s;
+  StreamedFile json;
+  std::string before, after;
+  SplitAtEmptyArray(CaseJsonHead(study), "results", 2, &before, &after);
+  if (Status s = json.Open(folder.Path("cases.json")); !s.ok()) return s;
+  if (Status s = json.Append(before + (results.empty() ? "[]" : "")); !s.ok()) return s;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    if (Status s = json.Append(TopLevelArrayElement(CaseJsonRow(results[i]), 2, i, results.size())); !s.ok()) return s;
+  }
+  if (Status s = json.Append(after + "\n"); !s.ok()) return s;
+  return json.Commit();
+}
 
 int RunCasesCommand(const CasesArguments& args) {
   Study study;
@@ -30,11 +59,22 @@ int RunCasesCommand(const CasesArguments& args) {
       code != kExitSuccess) {
     return code;
   }
+  // What the runs keep (the files are written a row at a time), refused up front when it cannot fit.
+  const std::uint64_t runs = study.cases.size() * study.controllers.size();
+  if (const int code = ReportStatus(CheckMemoryBudget(
+          "perch cases: " + std::to_string(study.cases.size()) + " cases x " +
+              std::to_string(study.controllers.size()) + " controllers",
+          runs * kCaseResultBytes, 0, std::to_string(kCaseResultBytes) + " bytes per case and controller"));
+      code != kExitSuccess) {
+    return code;
+  }
   const std::vector<CaseResult> results = RunCases(study);
-  if (!args.quiet) std::cout << PlanSummary(study) << CaseTableText(study, results);
+  if (!args.quiet) {
+    std::cout << PlanSummary(study) << CaseTableHead(study);
+    for (const CaseResult& r : results) std::cout << CaseTableRow(r);
+  }
   int code = WriteOrComplain(folder, "study.resolved.yaml", study.resolved_yaml);
-  if (code == kExitSuccess) code = WriteTableOrComplain(folder, "cases.csv", CaseCsv(study, results), CasesSchema());
-  if (code == kExitSuccess) code = WriteOrComplain(folder, "cases.json", CaseJson(study, results).dump(2) + "\n");
+  if (code == kExitSuccess) code = ReportStatus(WriteCaseFiles(folder, study, results));
   if (code != kExitSuccess) return code;
   if (!args.quiet) std::cout << "wrote " << out_dir << "/{cases.csv,cases.schema.json,cases.json,study.resolved.yaml}\n";
   return kExitSuccess;

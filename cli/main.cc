@@ -5,6 +5,7 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <new>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -117,6 +118,12 @@ int CheckStandardOutput(int code) {
 int main(int argc, char** argv) {
   try {
     return perch::CheckStandardOutput(perch::Main(argc, argv));
+  } catch (const std::bad_alloc&) {
+    // Inputs whose memory can be known are refused up front (sweeps/sweep_memory.h, cases files);
+    // anything else that runs out says so, not "internal error: std::bad_alloc".
+    std::cerr << "perch: out of memory: the machine could not give perch the memory it asked for (a smaller "
+                 "input, or more memory, is needed)\n";
+    return perch::kExitRuntimeFailure;
   } catch (const std::exception& e) {
     std::cerr << "perch: internal error: " << e.what() << "\n";
     return perch::kExitRuntimeFailure;

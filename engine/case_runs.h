@@ -3,6 +3,7 @@
 // without perturbations), collected in case-major order for the case table (reports/forms/case_report.h).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,10 @@ struct CaseResult {
   std::string controller_name;
   RunResult run;
 };
+
+// What RunCases keeps per case and controller at most (the CaseResult with its names and the run's
+// message), which perch cases checks against the machine's memory before it runs (issue 25 item 4).
+inline constexpr std::uint64_t kCaseResultBytes = 512;
 
 // Every case through every controller, in that order (case-major); empty when the study has no
 // cases. `threads`: 0 for all cores; the results do not depend on it.

@@ -2,52 +2,18 @@
 
 #include <algorithm>
 
-#include "reports/files/output_files.h"
+#include "reports/files/streamed_file.h"
 
 namespace perch {
 namespace {
 
 constexpr std::size_t kFlushBytes = std::size_t{1} << 20;
 
-// An AtomicFileWriter with a buffer: one write(2) per MiB, not per row.
-class BufferedFile {
- public:
-  Status Open(const std::string& path) { return writer_.Open(path); }
-  Status Append(const std::string& bytes) {
-    buffer_ += bytes;
-    return buffer_.size() >= kFlushBytes ? Flush() : Status::Ok();
-  }
-  Status Commit() {
-    if (Status s = Flush(); !s.ok()) return s;
-    return writer_.Commit();
-  }
-
- private:
-  Status Flush() {
-    Status s = writer_.Append(buffer_);
-    buffer_.clear();
-    return s;
-  }
-  AtomicFileWriter writer_;
-  std::string buffer_;
-};
-
-// `value` as nlohmann's dump(1) prints it nested `depth` levels deep: every line after the first
-// indented by `depth` more spaces.
-std::string DumpAt(const nlohmann::json& value, int depth) {
-  const std::string flat = value.dump(1);
-  std::string out;
-  out.reserve(flat.size());
-  for (char c : flat) {
-    out += c;
-    if (c == '\n') out.append(static_cast<std::size_t>(depth), ' ');
-  }
-  return out;
-}
+std::string DumpAt(const nlohmann::json& value, int spaces) { return DumpNested(value, 1, spaces); }
 
 // One variant's object at depth 2 (an element of the top-level "variants"), its keys in
 // nlohmann's (sorted) order, the per-point fields a row at a time.
-Status WriteVariant(const Grid& grid, const SuccessMap& map, BufferedFile* file) {
+Status WriteVariant(const Grid& grid, const SuccessMap& map, StreamedFile* file) {
   const std::vector<std::string>& fields = SuccessMapFieldNames();
   std::vector<std::string> keys = fields;
   const std::string boundary = grid.dimensions() == 2 ? "contour_50" : "crossings_50";
@@ -83,30 +49,25 @@ Status WriteSweepJson(const std::string& path, const Study& study, const Grid& g
                       const SweepResult& result) {
   nlohmann::json head = SweepJsonHead(study, grid, options, result);
   head["variants"] = nlohmann::json::array();
-  std::string text = head.dump(1);
-  BufferedFile file;
+  std::string before, after;
+  SplitAtEmptyArray(head, "variants", 1, &before, &after);
+  StreamedFile file;
   if (Status s = file.Open(path); !s.ok()) return s;
-  // "variants" is the last key: its "[]\n}" is where the variants go.
-  const std::string empty_end = "[]\n}";
-  if (!result.maps.empty() && text.ends_with(empty_end)) {
-    text.resize(text.size() - empty_end.size());
-    if (Status s = file.Append(text + "[\n"); !s.ok()) return s;
-    for (std::size_t k = 0; k < result.maps.size(); ++k) {
-      if (Status s = file.Append(std::string(2, ' ')); !s.ok()) return s;
-      Status s = MapsLeftOut(grid, result) ? file.Append(DumpAt(SuccessMapBoundaryOnlyJson(grid, result.maps[k]), 2))
-                                           : WriteVariant(grid, result.maps[k], &file);
-      if (!s.ok()) return s;
-      if (Status s = file.Append(k + 1 < result.maps.size() ? ",\n" : "\n"); !s.ok()) return s;
-    }
-    text = " ]\n}";
+  if (Status s = file.Append(before + (result.maps.empty() ? "[]" : "[\n")); !s.ok()) return s;
+  for (std::size_t k = 0; k < result.maps.size(); ++k) {
+    if (Status s = file.Append(std::string(2, ' ')); !s.ok()) return s;
+    Status s = MapsLeftOut(grid, result) ? file.Append(DumpAt(SuccessMapBoundaryOnlyJson(grid, result.maps[k]), 2))
+                                         : WriteVariant(grid, result.maps[k], &file);
+    if (!s.ok()) return s;
+    if (Status s = file.Append(k + 1 < result.maps.size() ? ",\n" : "\n ]"); !s.ok()) return s;
   }
-  if (Status s = file.Append(text + "\n"); !s.ok()) return s;
+  if (Status s = file.Append(after + "\n"); !s.ok()) return s;
   return file.Commit();
 }
 
 Status WriteSweepCellsCsv(const std::string& path, const Grid& grid, const std::vector<SuccessMap>& maps,
                           bool only_points_that_ran) {
-  BufferedFile file;
+  StreamedFile file;
   if (Status s = file.Open(path); !s.ok()) return s;
   std::string rows = CsvHeader(SweepCellsSchema(grid)) + '\n';
   for (const SuccessMap& m : maps) {

@@ -6,6 +6,7 @@
 
 #include "engine/core/format.h"
 #include "engine/core/hash.h"
+#include "engine/core/memory_budget.h"
 #include "engine/core/text_file.h"
 #include "engine/study/study_names.h"
 
@@ -64,14 +65,23 @@ Status ReadRow(const std::vector<std::string>& fields, const std::string& where,
 
 }  // namespace
 
+Status CheckCasesFileMemory(const std::string& shown_path, std::uint64_t rows, std::uint64_t file_bytes,
+                            std::uint64_t budget_bytes) {
+  return CheckMemoryBudget(shown_path + ": the cases file's " + std::to_string(rows) + " lines",
+                           file_bytes + rows * kCasesFileBytesPerRow, budget_bytes,
+                           "its bytes + " + std::to_string(kCasesFileBytesPerRow) + " bytes per line");
+}
+
 Status ReadCasesFile(const std::string& path, const std::string& shown_path, std::vector<Case>* cases,
-                     std::string* content_hash) {
+                     std::string* content_hash, std::uint64_t memory_budget_bytes) {
   std::string bytes;
   if (const FileRead read = ReadFile(path, kDataFileLimitBytes, &bytes); read != FileRead::kOk) {
     std::string message = read == FileRead::kCannotOpen ? shown_path + ": cannot open the cases file for reading"
                                                         : FileReadMessage(read, shown_path, kDataFileLimitBytes);
     return read == FileRead::kReadError ? Status::Failure(std::move(message)) : Status::BadInput(std::move(message));
   }
+  const std::uint64_t lines = static_cast<std::uint64_t>(std::count(bytes.begin(), bytes.end(), '\n')) + 1;
+  if (Status fits = CheckCasesFileMemory(shown_path, lines, bytes.size(), memory_budget_bytes); !fits.ok()) return fits;
   *content_hash = ConfigHash(bytes);
   std::istringstream in(std::move(bytes));
   std::vector<PerturbationTarget> columns;

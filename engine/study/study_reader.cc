@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <memory>
 #include <set>
+#include <stdexcept>
 #include <system_error>
 #include <utility>
 #include <vector>
@@ -32,10 +33,30 @@ void ReadStudyName(ConfigMap& root, Study* study) {
   }
 }
 
+// The placeholder a cases file's rows take in the resolved form until it is emitted: a row as a
+// YAML map costs some 25 KB of yaml-cpp nodes (21 keys), so 200k rows took 5 GB (issue 25 item 4);
+// the rows are written as text instead, in the emitter's own form (ResolvedCaseText).
+constexpr const char* kCasesFilePlaceholder = "perch-cases-file-rows-placeholder";
+
+// One case as yaml-cpp emits it as an entry of the top-level `cases:` list: the name as the
+// emitter would quote it, every target with FormatDouble's plain number.
+void AppendResolvedCase(const Case& c, std::string* text) {
+  YAML::Emitter name;
+  name << YAML::BeginMap << YAML::Key << "name" << YAML::Value << c.name << YAML::EndMap;
+  *text += "  - ";
+  *text += name.c_str();
+  *text += '\n';
+  for (std::size_t t = 0; t < kPerturbationCount; ++t) {
+    *text += "    " + ToString(static_cast<PerturbationTarget>(t)) + ": " + FormatDouble(c.perturbation[t]) + '\n';
+  }
+}
+
 // `cases_file:`: its rows join the study's cases (names unique across both, each plant physical),
 // the file is recorded with its hash, and the resolved study holds its cases inline: it must load
 // beside a run's results, where the file is not (perch replay RUN_DIR, perch merge, the report).
-void ReadCasesFileInto(ConfigMap& root, YAML::Node resolved, std::set<std::string>* case_names, Study* study) {
+// Their text goes to *resolved_cases (a placeholder entry holds its place: ReadStudy splices it).
+void ReadCasesFileInto(ConfigMap& root, YAML::Node resolved, std::set<std::string>* case_names, Study* study,
+                       std::string* resolved_cases) {
   std::string cases_file;
   root.Read("cases_file", &cases_file);
   if (cases_file.empty()) return;
@@ -54,6 +75,7 @@ void ReadCasesFileInto(ConfigMap& root, YAML::Node resolved, std::set<std::strin
     root.Fail("cases_file", read.message);  // the study's line, then the file's
   }
   study->input_files.push_back({"cases_file", cases_file, path.string(), content_hash});
+  study->cases.reserve(study->cases.size() + file_cases.size());
   for (Case& c : file_cases) {
     if (!case_names->insert(c.name).second) {
       root.Fail("cases_file", "case name " + c.name + " in " + cases_file + " is used twice");
@@ -61,15 +83,20 @@ void ReadCasesFileInto(ConfigMap& root, YAML::Node resolved, std::set<std::strin
     if (Status physical = CheckPerturbationIsPhysical(study->vehicle, c.perturbation); !physical.ok()) {
       root.Fail("cases_file", "case " + c.name + " in " + cases_file + ": " + physical.message);
     }
-    study->cases.push_back(c);
-    YAML::Node entry(YAML::NodeType::Map);
-    entry["name"] = c.name;
-    for (std::size_t t = 0; t < kPerturbationCount; ++t) {
-      entry[ToString(static_cast<PerturbationTarget>(t))] = FormatDouble(c.perturbation[t]);
-    }
-    resolved["cases"].push_back(entry);
+    AppendResolvedCase(c, resolved_cases);
+    study->cases.push_back(std::move(c));
   }
+  if (!file_cases.empty()) resolved["cases"].push_back(kCasesFilePlaceholder);
   resolved["cases_file"] = "";
+}
+
+// The emitted resolved form with the cases file's rows in place of their placeholder entry.
+std::string SpliceResolvedCases(std::string emitted, const std::string& resolved_cases) {
+  if (resolved_cases.empty()) return emitted;
+  const std::string line = std::string("  - ") + kCasesFilePlaceholder + "\n";
+  const std::size_t at = emitted.find(line);
+  if (at == std::string::npos) throw std::logic_error("the resolved study lost its cases file placeholder");
+  return emitted.replace(at, line.size(), resolved_cases);
 }
 
 // The command line's --samples and --seed, recorded in the resolved form; then the sampler's limits,
@@ -134,7 +161,8 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
   study.controllers = ReadControllers(root, study.vehicle, study.plan, study.flight_computer);
   std::set<std::string> case_names;
   study.cases = ReadCases(root, study.vehicle, &case_names);
-  ReadCasesFileInto(root, resolved, &case_names, &study);
+  std::string resolved_cases;
+  ReadCasesFileInto(root, resolved, &case_names, &study, &resolved_cases);
   ReadRunSections(root, &study);
   root.RejectUnknownKeys();
   ApplyOverrides(root, overrides, resolved, &study);
@@ -142,7 +170,7 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
   for (ControllerSpec& spec : study.controllers) SetInitialRotors(study, &spec);
   YAML::Emitter out;
   out << resolved;
-  study.resolved_yaml = std::string(out.c_str()) + "\n";
+  study.resolved_yaml = SpliceResolvedCases(std::string(out.c_str()) + "\n", resolved_cases);
   return study;
 }
 

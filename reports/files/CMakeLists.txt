@@ -3,6 +3,7 @@
 # run folder (resume), shard.json and merge, and checked reads of user-editable JSON.
 add_library(perch_report_files STATIC
   output_files.cc
+  streamed_file.cc
   output_folder.cc
   trace_csv.cc
   records_csv.cc

@@ -27,4 +27,13 @@ TableSchema CasesSchema();
 std::string CaseCsv(const Study& study, const std::vector<CaseResult>& results);
 nlohmann::json CaseJson(const Study& study, const std::vector<CaseResult>& results);
 
+// The pieces of the three, for writing them a row at a time (cli/cases_command.cc, issue 25 item 4):
+// the table's header and plan lines and one result's line; one result's cases.csv row; cases.json
+// with an empty "results" and one result's entry of it.
+std::string CaseTableHead(const Study& study);
+std::string CaseTableRow(const CaseResult& result);
+void AppendCaseCsvRow(const CaseResult& result, std::string* text);
+nlohmann::json CaseJsonHead(const Study& study);
+nlohmann::json CaseJsonRow(const CaseResult& result);
+
 }  // namespace perch

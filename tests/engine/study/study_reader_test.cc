@@ -186,6 +186,26 @@ TEST(StudyReaderTest, ResolvedStudyHoldsTheCasesOfItsCasesFile) {
   std::filesystem::remove_all(dir);
 }
 
+// Issue 25 item 4: a cases file's rows are written into the resolved form as text, not as yaml-cpp
+// nodes (25 KB a row); the text is the emitter's own, names it must quote included: loaded back as
+// inline cases (emitted from nodes), the resolved form is the same bytes.
+TEST(StudyReaderTest, TheCasesFilesRowsInTheResolvedStudyAreTheEmittersText) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("perch_study_reader_case_text_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "cases.csv") << "name,u0_mps,mass_kg\ntrue,0.1,0\nnull,-0.2,0.001\na: b,1e-3,0\nx #y,0,0\n"
+                                      "-x,0,0\n\xc3\xa9t\xc3\xa9,0,0\n1e3,0,0\n~,0,0\n[y],0,0\n";
+  std::ofstream(dir / "s.yaml") << "name: cf\ncontrollers: [{name: GTC, type: gtc}]\ncases_file: cases.csv\n";
+  Study study, again;
+  ASSERT_TRUE(IsOk(LoadStudyFromFile((dir / "s.yaml").string(), &study)));
+  ASSERT_EQ(study.cases.size(), 9u);
+  ASSERT_TRUE(IsOk(LoadStudyFromText(study.resolved_yaml, "/elsewhere/study.resolved.yaml", &again)));
+  ASSERT_EQ(again.cases.size(), 9u);
+  for (std::size_t i = 0; i < again.cases.size(); ++i) EXPECT_EQ(again.cases[i].name, study.cases[i].name);
+  EXPECT_EQ(again.resolved_yaml, study.resolved_yaml);
+  std::filesystem::remove_all(dir);
+}
+
 // The cases file's content hash travels with the study (Study::input_files), for the run identity:
 // a resume must not mix rows of two versions of the file (issue 14, item 5). Its numbers are parsed
 // as the YAML's are.

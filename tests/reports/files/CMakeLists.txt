@@ -1,6 +1,7 @@
 # Tests for reports/files/ (perch_report_files): the on-disk run format.
 perch_test(json_fields_test SOURCES json_fields_test.cc LIBS perch_reports GTest::gmock)
 perch_test(output_folder_test SOURCES output_folder_test.cc LIBS perch_reports)
+perch_test(streamed_file_test SOURCES streamed_file_test.cc LIBS perch_reports)
 perch_test(contact_spill_test SOURCES contact_spill_test.cc LIBS perch_reports GTest::gmock)
 perch_test(records_checkpoint_test SOURCES records_checkpoint_test.cc LIBS perch_reports GTest::gmock)
 # perch mc through the CLI: kill -9 and --resume, a changed study, a non-empty folder, a full disk
