@@ -83,9 +83,9 @@ std::vector<ContourSegment> MarchingSquares(const std::vector<double>& xs, const
     for (std::size_t j = 0; j + 1 < ny; ++j) {
       // Corners counter-clockwise: 0 (i, j), 1 (i+1, j), 2 (i+1, j+1), 3 (i, j+1).
       const std::array<double, 4> cv = {v(i, j), v(i + 1, j), v(i + 1, j + 1), v(i, j + 1)};
+      if (std::any_of(cv.begin(), cv.end(), [](double value) { return std::isnan(value); })) continue;
       const std::array<std::array<double, 2>, 4> cp = {{{xs[i], ys[j]}, {xs[i + 1], ys[j]},
                                                         {xs[i + 1], ys[j + 1]}, {xs[i], ys[j + 1]}}};
-      if (std::any_of(cv.begin(), cv.end(), [](double value) { return std::isnan(value); })) continue;
       int mask = 0;
       for (int c = 0; c < 4; ++c) mask |= (cv[c] >= level ? 1 : 0) << c;
       if (mask == 0 || mask == 15) continue;

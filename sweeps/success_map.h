@@ -41,7 +41,9 @@ struct ContourSegment {
 
 struct SuccessMap {
   std::string variant;
-  std::vector<MapCell> cells;             // one per grid node (Grid::Node order)
+  // One per grid node (Grid::Node order); empty when the sweep was stopped before its cells were laid
+  // out (only on a grid above kInterruptedMapPointLimit points: sweeps/sweep.h), where no point ran.
+  std::vector<MapCell> cells;
   std::vector<ContourSegment> contour;    // 2-D: the 50 % level
   std::vector<double> crossings;          // 1-D: axis values where the rate crosses 50 %
 };

@@ -107,8 +107,26 @@ struct SweepRun {
   std::vector<bool> scheduled;              // per node: handed to an evaluation (run or cut short)
 
   SweepRun(const Study& s, const Grid& g, SweepResult* r)
-      : study(s), grid(g), result(r), variants(s.controllers.size()),
-        cells(variants, std::vector<MapCell>(g.node_count())), scheduled(g.node_count(), false) {}
+      : study(s), grid(g), result(r), variants(s.controllers.size()), cells(variants),
+        scheduled(g.node_count(), false) {}
+
+  // Every variant's not-run cells, a million points at a time: a 4097 x 4097 grid's 7.5 GB take
+  // seconds to touch, and a stop between two stretches leaves the cells empty (no point ran; the
+  // grid is then above kInterruptedMapPointLimit, so no map needs them) and returns false.
+  bool LayOutCells(const RunControl& control) {
+    constexpr std::size_t kStretch = std::size_t{1} << 20;
+    for (std::vector<MapCell>& c : cells) c.reserve(grid.node_count());
+    for (std::size_t done = 0; done < grid.node_count(); done += kStretch) {
+      if (done > 0 && control.stopped()) {
+        for (std::vector<MapCell>& c : cells) std::vector<MapCell>().swap(c);
+        result->interrupted = true;
+        return false;
+      }
+      const std::size_t end = std::min(grid.node_count(), done + kStretch);
+      for (std::vector<MapCell>& c : cells) c.resize(end);
+    }
+    return true;
+  }
 
   // Evaluates the nodes not yet scheduled; false when stopped or when a block could not be stored.
   // A node counts as evaluated only when all its samples ran: one an interruption cut short (or
@@ -287,7 +305,9 @@ Status RunSweep(const Study& study, const SweepOptions& options, SweepResult* re
       return false;
     };
   }
-  if (options.adaptive) {
+  if (!run.LayOutCells(options.control)) {
+    // Stopped before a point ran.
+  } else if (options.adaptive) {
     RunAdaptive(&run);
   } else {
     RunUniform(&run);
@@ -313,6 +333,7 @@ namespace {
 std::uint64_t NodesNotRun(const SweepResult& result) {
   if (result.maps.empty()) return 0;
   const std::vector<MapCell>& cells = result.maps.front().cells;
+  if (cells.empty()) return result.evaluated.size();  // stopped before the cells were laid out
   return static_cast<std::uint64_t>(std::count_if(cells.begin(), cells.end(), [](const MapCell& c) { return c.not_run(); }));
 }
 

@@ -71,7 +71,8 @@ Status WriteSweepCellsCsv(const std::string& path, const Grid& grid, const std::
   if (Status s = file.Open(path); !s.ok()) return s;
   std::string rows = CsvHeader(SweepCellsSchema(grid)) + '\n';
   for (const SuccessMap& m : maps) {
-    for (std::size_t node = 0; node < grid.node_count(); ++node) {
+    // No cells: stopped before they were laid out (SuccessMap::cells), so no point to write.
+    for (std::size_t node = 0; node < std::min(grid.node_count(), m.cells.size()); ++node) {
       if (only_points_that_ran && m.cells[node].not_run()) continue;
       AppendSweepCellRow(grid, m, node, &rows);
       if (rows.size() < kFlushBytes) continue;

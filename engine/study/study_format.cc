@@ -178,14 +178,17 @@ std::vector<LoaderOnlyRule> LoaderOnlyRules() {
       {"sweep", "sweep.axes: 1 or 2, each target once, max > min, (points - 1) divisible by 2^refinement_levels; "
                 "inner_samples > 0 needs a random perturbation besides the swept targets. A target "
                 "controllers.NAME.OPTION names one of the study's controllers and a numeric option of it, and "
-                "every grid value must be one that controller accepts."},
+                "every grid value must be one that controller accepts. perch sweep refuses (exit 2) a grid whose "
+                "memory estimate, 64 bytes per point + 192 per point and controller + 48 per inner sample and "
+                "controller + 64 MiB, exceeds the machine's available memory."},
       {"ablation", "ablation.controller names one of the study's controllers."},
       {"tune", "tune.validation_seed != tune.seed; relative_max > relative_min; a parameter's max > min; "
                "which parameters the variant has is checked by perch tune."},
       {"gate", "gate.reference and gate.candidate: both or neither, two different controllers of the study; an "
                "envelope tolerance names at least one quantile."},
       {"samples", "With sampler latin_hypercube: samples < 2^32 and at most 4 GiB of permutations."},
-      {"files", "cases_file names a readable CSV whose header and rows follow the case rules."},
+      {"files", "cases_file names a readable CSV whose header and rows follow the case rules, and whose bytes "
+                "+ 2048 bytes per line fit the machine's available memory."},
   };
 }
 

@@ -3,6 +3,7 @@
 // what a finished sweep keeps per grid point stays within the documented bytes.
 #include "sweeps/sweep_memory.h"
 
+#include <atomic>
 #include <string>
 
 #include <gmock/gmock.h>
@@ -43,6 +44,32 @@ TEST(SweepMemoryTest, InnerSamplesCountForThePointInFlight) {
                                          "  inner_samples: 16777216\n");
   EXPECT_GE(EstimateSweepBytes(study), std::uint64_t{16777216} * 2 * kSweepBytesPerInnerSample);
   EXPECT_EQ(CheckSweepMemory(study, std::uint64_t{256} << 20).code, StatusCode::kBadInput);
+}
+
+// A stop raised before the grid's cells are laid out (a million points at a time) ends the sweep
+// with no cell touched beyond the first stretch: nothing ran, every point is not run, and the files
+// of a grid that large leave the maps out (MapsLeftOut).
+TEST(SweepMemoryTest, AStopWhileTheCellsAreLaidOutLeavesThemEmpty) {
+  const Study study = LoadSweepTestStudy("  axes: [{target: u0_mps, min: -0.3, max: 0.3, points: 1025},\n"
+                                         "         {target: z0_m, min: -0.03, max: 0.03, points: 1025}]\n");
+  std::atomic<bool> stop{true};
+  SweepOptions options;
+  options.control.stop = &stop;
+  SweepResult result;
+  ASSERT_TRUE(RunSweep(study, options, &result).ok());
+  EXPECT_TRUE(result.interrupted);
+  EXPECT_EQ(result.samples, 0u);
+  ASSERT_EQ(result.maps.size(), 2u);
+  EXPECT_TRUE(result.maps[0].cells.empty());
+  EXPECT_TRUE(result.maps[0].contour.empty());
+  const Grid grid(study, study.sweep);
+  EXPECT_TRUE(MapsLeftOut(grid, result));
+  const nlohmann::json j = SweepJson(study, grid, options, result);
+  EXPECT_EQ(j["nodes_not_run"].get<std::uint64_t>(), 1025u * 1025u);
+  EXPECT_TRUE(j.contains("maps_left_out"));
+  EXPECT_FALSE(j["variants"][0].contains("success_rate"));
+  EXPECT_NE(SweepSummaryText(study, grid, options, result).find("1050625 of 1050625 points not run"),
+            std::string::npos);
 }
 
 // The bytes a finished sweep's maps hold: each cell (its most_failing beyond the string's own
