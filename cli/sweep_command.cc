@@ -59,9 +59,10 @@ int WriteSweepFiles(OutputFolder& folder, const Study& study, const Grid& grid, 
                     const SweepResult& result) {
   Status status = folder.Claim("sweep.json");
   if (status.ok()) status = WriteSweepJson(folder.Path("sweep.json"), study, grid, options, result);
-  if (status.ok()) status = folder.WriteFile(SchemaSidecarPath("sweep_cells.csv"), TableSchemaJson(SweepCellsSchema(grid)));
-  if (status.ok()) status = folder.Claim("sweep_cells.csv");
-  if (status.ok()) status = WriteSweepCellsCsv(folder.Path("sweep_cells.csv"), grid, result.maps, MapsLeftOut(grid, result));
+  const std::string cells = "sweep_cells.csv";
+  if (status.ok()) status = folder.WriteFile(SchemaSidecarPath(cells), TableSchemaJson(SweepCellsSchema(grid)));
+  if (status.ok()) status = folder.Claim(cells);
+  if (status.ok()) status = WriteSweepCellsCsv(folder.Path(cells), grid, result.maps, MapsLeftOut(grid, result));
   return ReportStatus(status);
 }
 

@@ -110,14 +110,15 @@ struct SweepRun {
       : study(s), grid(g), result(r), variants(s.controllers.size()), cells(variants),
         scheduled(g.node_count(), false) {}
 
-  // Every variant's not-run cells, a million points at a time: a 4097 x 4097 grid's 7.5 GB take
-  // seconds to touch, and a stop between two stretches leaves the cells empty (no point ran; the
-  // grid is then above kInterruptedMapPointLimit, so no map needs them) and returns false.
+  // Every variant's not-run cells, 2^18 points at a time: a 4097 x 4097 grid's 7.5 GB take
+  // seconds to touch. On a grid above kInterruptedMapPointLimit points (where no map needs them)
+  // a stop before a stretch leaves the cells empty, as no point ran, and returns false.
   bool LayOutCells(const RunControl& control) {
-    constexpr std::size_t kStretch = std::size_t{1} << 20;
+    constexpr std::size_t kStretch = std::size_t{1} << 18;
+    const bool stoppable = grid.node_count() > kInterruptedMapPointLimit;
     for (std::vector<MapCell>& c : cells) c.reserve(grid.node_count());
     for (std::size_t done = 0; done < grid.node_count(); done += kStretch) {
-      if (done > 0 && control.stopped()) {
+      if (stoppable && control.stopped()) {
         for (std::vector<MapCell>& c : cells) std::vector<MapCell>().swap(c);
         result->interrupted = true;
         return false;
@@ -132,14 +133,21 @@ struct SweepRun {
   // A node counts as evaluated only when all its samples ran: one an interruption cut short (or
   // never reached) keeps the not-run cell, and its partial runs stay in records.csv only.
   bool Evaluate(const std::vector<std::size_t>& nodes, const std::string& label) {
+    if (eval.control.stopped()) {  // before the node lists of a large grid are sorted
+      for (std::size_t n : nodes) scheduled[n] = true;  // cut short: not run, never filled
+      result->nodes_per_level.push_back(0);
+      result->interrupted = true;
+      return false;
+    }
     std::vector<std::size_t> todo;
+    todo.reserve(nodes.size());
     for (std::size_t n : nodes) {
       if (!scheduled[n]) {
         scheduled[n] = true;
         todo.push_back(n);
       }
     }
-    std::sort(todo.begin(), todo.end());
+    if (!std::is_sorted(todo.begin(), todo.end())) std::sort(todo.begin(), todo.end());
     todo.erase(std::unique(todo.begin(), todo.end()), todo.end());
     eval.progress_label = "perch sweep " + study.name + " " + label;
     // Each point is summarised as its last sample comes in: no run's statistics outlive its point.
@@ -162,6 +170,11 @@ struct SweepRun {
 };
 
 void RunUniform(SweepRun* run) {
+  if (run->eval.control.stopped()) {
+    run->result->nodes_per_level.push_back(0);
+    run->result->interrupted = true;
+    return;
+  }
   std::vector<std::size_t> all(run->grid.node_count());
   for (std::size_t n = 0; n < all.size(); ++n) all[n] = n;
   run->Evaluate(all, "uniform");
@@ -321,7 +334,8 @@ Status RunSweep(const Study& study, const SweepOptions& options, SweepResult* re
     SuccessMap map;
     map.variant = study.controllers[k].name;
     map.cells = std::move(run.cells[k]);
-    ComputeBoundary(grid, &map);
+    // Without an evaluated point (stopped before the first) every rate is NaN: no boundary to seek.
+    if (result->nodes_evaluated > 0) ComputeBoundary(grid, &map);
     result->maps.push_back(std::move(map));
   }
   return Status::Ok();

@@ -31,7 +31,8 @@ Status WriteVariant(const Grid& grid, const SuccessMap& map, StreamedFile* file)
       const std::size_t f = static_cast<std::size_t>(std::find(fields.begin(), fields.end(), keys[k]) - fields.begin());
       out += "[\n";
       for (int i = 0; i < grid.points(0); ++i) {
-        out += std::string(4, ' ') + DumpAt(SuccessMapRow(grid, map, f, i), 4) + (i + 1 < grid.points(0) ? ",\n" : "\n");
+        out += std::string(4, ' ') + DumpAt(SuccessMapRow(grid, map, f, i), 4);
+        out += i + 1 < grid.points(0) ? ",\n" : "\n";
         if (Status s = file->Append(out); !s.ok()) return s;
         out.clear();
       }

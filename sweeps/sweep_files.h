@@ -1,6 +1,6 @@
 // sweep.json and sweep_cells.csv written row by row, so that writing a sweep's results needs
 // memory for one grid row, not for the grid (issue 25 item 4); the bytes are those of
-// SweepJson(...).dump(1) + "\n" and SuccessMapsCsv, written atomically (reports/files/output_files.h).
+// SweepJson(...).dump(1) + "\n" and SuccessMapsCsv, written atomically (reports/files/streamed_file.h).
 #pragma once
 
 #include <string>

@@ -34,7 +34,8 @@ std::string DumpNested(const nlohmann::json& value, int indent, int spaces) {
 void SplitAtEmptyArray(const nlohmann::json& document, const std::string& key, int indent, std::string* before,
                        std::string* after) {
   const std::string text = document.dump(indent);
-  const std::string marker = "\n" + std::string(static_cast<std::size_t>(indent), ' ') + nlohmann::json(key).dump() + ": ";
+  const std::string marker =
+      "\n" + std::string(static_cast<std::size_t>(indent), ' ') + nlohmann::json(key).dump() + ": ";
   const std::size_t at = text.find(marker + "[]");
   if (at == std::string::npos) throw std::logic_error("SplitAtEmptyArray: no empty top-level " + key);
   *before = text.substr(0, at + marker.size());

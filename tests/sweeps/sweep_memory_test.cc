@@ -46,8 +46,8 @@ TEST(SweepMemoryTest, InnerSamplesCountForThePointInFlight) {
   EXPECT_EQ(CheckSweepMemory(study, std::uint64_t{256} << 20).code, StatusCode::kBadInput);
 }
 
-// A stop raised before the grid's cells are laid out (a million points at a time) ends the sweep
-// with no cell touched beyond the first stretch: nothing ran, every point is not run, and the files
+// A stop raised before the grid's cells are laid out (2^18 points at a time) on a grid above
+// kInterruptedMapPointLimit points ends the sweep with no cell touched: nothing ran, every point is not run, and the files
 // of a grid that large leave the maps out (MapsLeftOut).
 TEST(SweepMemoryTest, AStopWhileTheCellsAreLaidOutLeavesThemEmpty) {
   const Study study = LoadSweepTestStudy("  axes: [{target: u0_mps, min: -0.3, max: 0.3, points: 1025},\n"
