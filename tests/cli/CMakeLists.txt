@@ -50,4 +50,5 @@ set_tests_properties(exit_codes_test PROPERTIES TIMEOUT 300)
 # a 2049 x 2049 grid within 2 s (issue 25 item 4).
 add_test(NAME sweep_memory_test
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sweep_memory_test.py $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
-set_tests_properties(sweep_memory_test PROPERTIES TIMEOUT 120)
+# Alone: the SIGTERM latency it measures is wall time.
+set_tests_properties(sweep_memory_test PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)

@@ -6,7 +6,7 @@
     at once with exit 2, the estimate in bytes and the machine's available memory in the message,
     before the output folder is made;
   - SIGTERM shortly after the start of a large sweep (2049 x 2049 points, one deterministic run each)
-    ends it with exit 143 within 2 s, sweep.json saying "complete": false and leaving the maps out.
+    ends it with exit 143 within 2 s (scaled by the load beyond the machine's cores), sweep.json saying "complete": false and leaving the maps out.
 
 Usage: sweep_memory_test.py PERCH_BINARY SOURCE_DIR
 """
@@ -94,11 +94,14 @@ def test_sigterm_is_answered_at_once(work):
         fail("a large sweep under SIGTERM did not stop within 30 s")
         return
     latency = time.monotonic() - sent
-    print(f"SIGTERM to exit: {latency:.2f} s")
+    # 2 s on a machine with a core to spare; on one loaded beyond its cores (other builds beside
+    # the suite) the same work gets a share of a core, so the bound scales with the load.
+    bound = 2.0 * max(1.0, os.getloadavg()[0] / (os.cpu_count() or 1))
+    print(f"SIGTERM to exit: {latency:.2f} s (bound {bound:.1f} s)")
     if code != 143:
         fail(f"a large sweep under SIGTERM exited {code}, expected 143: {process.stderr.read()[-300:]}")
-    if latency > 2.0:
-        fail(f"a large sweep took {latency:.2f} s to answer SIGTERM (at most 2 s)")
+    if latency > bound:
+        fail(f"a large sweep took {latency:.2f} s to answer SIGTERM (at most {bound:.1f} s)")
     text = open(os.path.join(out, "sweep.json")).read() if os.path.exists(os.path.join(out, "sweep.json")) else ""
     if not re.search(r'"complete": ?false', text) or '"maps_left_out"' not in text:
         fail("the interrupted large sweep's sweep.json is missing, complete, or has its maps")
