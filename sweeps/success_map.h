@@ -41,7 +41,9 @@ struct ContourSegment {
 
 struct SuccessMap {
   std::string variant;
-  std::vector<MapCell> cells;             // one per grid node (Grid::Node order)
+  // One per grid node (Grid::Node order); empty when the sweep was stopped before its cells were laid
+  // out (only on a grid above kInterruptedMapPointLimit points: sweeps/sweep.h), where no point ran.
+  std::vector<MapCell> cells;
   std::vector<ContourSegment> contour;    // 2-D: the 50 % level
   std::vector<double> crossings;          // 1-D: axis values where the rate crosses 50 %
 };
@@ -65,10 +67,20 @@ std::vector<double> LevelCrossings(const std::vector<double>& xs, const std::vec
 void ComputeBoundary(const Grid& grid, SuccessMap* map);
 
 nlohmann::json SuccessMapJson(const Grid& grid, const SuccessMap& map);
+// The pieces of SuccessMapJson, for writing it row by row (sweeps/sweep_files.h): the names of the
+// per-point fields, field `field`'s entry for row i (2-D: an array over j; 1-D: the value), and
+// the boundary (contour_50 in 2-D, crossings_50 in 1-D).
+const std::vector<std::string>& SuccessMapFieldNames();
+nlohmann::json SuccessMapRow(const Grid& grid, const SuccessMap& map, std::size_t field, int i);
+nlohmann::json SuccessMapBoundaryJson(const Grid& grid, const SuccessMap& map);
+// The name and the boundary only (an interrupted large sweep: sweeps/sweep.h, MapsLeftOut).
+nlohmann::json SuccessMapBoundaryOnlyJson(const Grid& grid, const SuccessMap& map);
 // The columns of sweep_cells.csv (the header and the sidecar sweep_cells.schema.json); version 2
 // has the header on the first line (1 had a "#" comment line above it).
 inline constexpr int kSweepCellsSchemaVersion = 2;
 TableSchema SweepCellsSchema(const Grid& grid);
+// The sweep_cells.csv row of `node` in map `m`, appended to *out.
+void AppendSweepCellRow(const Grid& grid, const SuccessMap& m, std::size_t node, std::string* out);
 // One row per node and variant, with the axis values.
 std::string SuccessMapsCsv(const Grid& grid, const std::vector<SuccessMap>& maps);
 

@@ -9,6 +9,7 @@
 
 #include "reports/files/records_csv.h"
 #include "reports/forms/sensitivity_report.h"
+#include "sweeps/sweep_memory.h"
 
 namespace perch {
 namespace {
@@ -102,40 +103,65 @@ struct SweepRun {
   GridEvaluationOptions eval;
   SweepResult* result;
   std::size_t variants;
-  std::vector<CellStats> stats;
   std::vector<std::vector<MapCell>> cells;  // [variant][node]; MapCell{} until evaluated: not run
   std::vector<bool> scheduled;              // per node: handed to an evaluation (run or cut short)
 
   SweepRun(const Study& s, const Grid& g, SweepResult* r)
-      : study(s), grid(g), result(r), variants(s.controllers.size()),
-        stats(g.node_count() * variants), cells(variants, std::vector<MapCell>(g.node_count())),
+      : study(s), grid(g), result(r), variants(s.controllers.size()), cells(variants),
         scheduled(g.node_count(), false) {}
+
+  // Every variant's not-run cells, 2^18 points at a time: a 4097 x 4097 grid's 7.5 GB take
+  // seconds to touch. On a grid above kInterruptedMapPointLimit points (where no map needs them)
+  // a stop before a stretch leaves the cells empty, as no point ran, and returns false.
+  bool LayOutCells(const RunControl& control) {
+    constexpr std::size_t kStretch = std::size_t{1} << 18;
+    const bool stoppable = grid.node_count() > kInterruptedMapPointLimit;
+    for (std::vector<MapCell>& c : cells) c.reserve(grid.node_count());
+    for (std::size_t done = 0; done < grid.node_count(); done += kStretch) {
+      if (stoppable && control.stopped()) {
+        for (std::vector<MapCell>& c : cells) std::vector<MapCell>().swap(c);
+        result->interrupted = true;
+        return false;
+      }
+      const std::size_t end = std::min(grid.node_count(), done + kStretch);
+      for (std::vector<MapCell>& c : cells) c.resize(end);
+    }
+    return true;
+  }
 
   // Evaluates the nodes not yet scheduled; false when stopped or when a block could not be stored.
   // A node counts as evaluated only when all its samples ran: one an interruption cut short (or
   // never reached) keeps the not-run cell, and its partial runs stay in records.csv only.
   bool Evaluate(const std::vector<std::size_t>& nodes, const std::string& label) {
+    if (eval.control.stopped()) {  // before the node lists of a large grid are sorted
+      for (std::size_t n : nodes) scheduled[n] = true;  // cut short: not run, never filled
+      result->nodes_per_level.push_back(0);
+      result->interrupted = true;
+      return false;
+    }
     std::vector<std::size_t> todo;
+    todo.reserve(nodes.size());
     for (std::size_t n : nodes) {
       if (!scheduled[n]) {
         scheduled[n] = true;
         todo.push_back(n);
       }
     }
-    std::sort(todo.begin(), todo.end());
+    if (!std::is_sorted(todo.begin(), todo.end())) std::sort(todo.begin(), todo.end());
     todo.erase(std::unique(todo.begin(), todo.end()), todo.end());
     eval.progress_label = "perch sweep " + study.name + " " + label;
-    const GridEvaluationReport report = EvaluateNodes(study, grid, todo, eval, &stats);
+    // Each point is summarised as its last sample comes in: no run's statistics outlive its point.
+    std::uint64_t completed = 0;
+    eval.on_node = [&](std::size_t n, std::span<const CellStats> per_variant) {
+      result->evaluated[n] = true;
+      ++completed;
+      for (std::size_t k = 0; k < variants; ++k) cells[k][n] = SummarizeCell(per_variant[k]);
+    };
+    const GridEvaluationReport report = EvaluateNodes(study, grid, todo, eval, nullptr);
+    eval.on_node = nullptr;
     result->samples += report.runs;
     result->wall_seconds += report.wall_seconds;
     result->threads = std::max(result->threads, report.threads);
-    std::uint64_t completed = 0;
-    for (std::size_t n : todo) {
-      if (stats[n * variants].samples != static_cast<std::int64_t>(grid.samples_per_node())) continue;
-      result->evaluated[n] = true;
-      ++completed;
-      for (std::size_t k = 0; k < variants; ++k) cells[k][n] = SummarizeCell(stats[n * variants + k]);
-    }
     result->nodes_evaluated += completed;
     result->nodes_per_level.push_back(completed);
     if (report.interrupted) result->interrupted = true;
@@ -144,6 +170,11 @@ struct SweepRun {
 };
 
 void RunUniform(SweepRun* run) {
+  if (run->eval.control.stopped()) {
+    run->result->nodes_per_level.push_back(0);
+    run->result->interrupted = true;
+    return;
+  }
   std::vector<std::size_t> all(run->grid.node_count());
   for (std::size_t n = 0; n < all.size(); ++n) all[n] = n;
   run->Evaluate(all, "uniform");
@@ -267,6 +298,7 @@ Status RequireSweep(const Study& study) {
 
 Status RunSweep(const Study& study, const SweepOptions& options, SweepResult* result) {
   if (Status s = RequireSweep(study); !s.ok()) return s;
+  if (Status s = CheckSweepMemory(study, options.memory_budget_bytes); !s.ok()) return s;
   const Grid grid(study, study.sweep);
   *result = SweepResult{};
   result->evaluated.assign(grid.node_count(), false);
@@ -286,7 +318,9 @@ Status RunSweep(const Study& study, const SweepOptions& options, SweepResult* re
       return false;
     };
   }
-  if (options.adaptive) {
+  if (!run.LayOutCells(options.control)) {
+    // Stopped before a point ran.
+  } else if (options.adaptive) {
     RunAdaptive(&run);
   } else {
     RunUniform(&run);
@@ -300,7 +334,8 @@ Status RunSweep(const Study& study, const SweepOptions& options, SweepResult* re
     SuccessMap map;
     map.variant = study.controllers[k].name;
     map.cells = std::move(run.cells[k]);
-    ComputeBoundary(grid, &map);
+    // Without an evaluated point (stopped before the first) every rate is NaN: no boundary to seek.
+    if (result->nodes_evaluated > 0) ComputeBoundary(grid, &map);
     result->maps.push_back(std::move(map));
   }
   return Status::Ok();
@@ -312,14 +347,23 @@ namespace {
 std::uint64_t NodesNotRun(const SweepResult& result) {
   if (result.maps.empty()) return 0;
   const std::vector<MapCell>& cells = result.maps.front().cells;
+  if (cells.empty()) return result.evaluated.size();  // stopped before the cells were laid out
   return static_cast<std::uint64_t>(std::count_if(cells.begin(), cells.end(), [](const MapCell& c) { return c.not_run(); }));
 }
 
 }  // namespace
 
-nlohmann::json SweepJson(const Study& study, const Grid& grid, const SweepOptions& options,
-                         const SweepResult& result) {
+bool MapsLeftOut(const Grid& grid, const SweepResult& result) {
+  return result.interrupted && grid.node_count() > kInterruptedMapPointLimit;
+}
+
+nlohmann::json SweepJsonHead(const Study& study, const Grid& grid, const SweepOptions& options,
+                             const SweepResult& result) {
   nlohmann::json j;
+  if (MapsLeftOut(grid, result)) {
+    j["maps_left_out"] = "interrupted on a grid of more than " + std::to_string(kInterruptedMapPointLimit) +
+                         " points: no per-point maps here; sweep_cells.csv holds the points that ran";
+  }
   j["schema_version"] = 1;
   j["study"] = study.name;
   j["mode"] = options.adaptive ? "adaptive" : "uniform";
@@ -383,8 +427,16 @@ nlohmann::json SweepJson(const Study& study, const Grid& grid, const SweepOption
                              {"max_normal_speed_mps", study.success.max_normal_speed_mps},
                              {"max_tangential_speed_mps", study.success.max_tangential_speed_mps}};
   j["success"] = criteria;
+  return j;
+}
+
+nlohmann::json SweepJson(const Study& study, const Grid& grid, const SweepOptions& options,
+                         const SweepResult& result) {
+  nlohmann::json j = SweepJsonHead(study, grid, options, result);
   nlohmann::json variants = nlohmann::json::array();
-  for (const SuccessMap& m : result.maps) variants.push_back(SuccessMapJson(grid, m));
+  for (const SuccessMap& m : result.maps) {
+    variants.push_back(MapsLeftOut(grid, result) ? SuccessMapBoundaryOnlyJson(grid, m) : SuccessMapJson(grid, m));
+  }
   j["variants"] = variants;
   return j;
 }
