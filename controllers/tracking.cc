@@ -2,31 +2,43 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
+#include "controllers/option_table.h"
 #include "controllers/registry.h"
 #include "engine/core/config_reader.h"
 
 namespace perch {
 namespace {
 
-// The law's keys of a controller entry (gains and switches), shared by both types; the registry
-// rejects unknown keys after the factory returns.
+// The law's keys of a controller entry (gains and switches), shared by both types, with their units
+// and meanings (docs/study-format.md; docs/controllers.md gives the why). The registry rejects
+// unknown keys after the factory returns.
+const std::vector<OptionRow<TrackingOptions>>& TrackingOptionTable() {
+  using O = TrackingOptions;
+  static const std::vector<OptionRow<O>> table = {
+      {"position_gain_Npm", "N/m", "k_p: force per metre of position error", AtLeastZero(&O::position_gain_Npm)},
+      {"velocity_gain_Nspm", "N s/m", "k_v: force per m/s of velocity error", AtLeastZero(&O::velocity_gain_Nspm)},
+      {"pitch_gain_Nmprad", "N m/rad", "k_theta: moment per radian of pitch error", AtLeastZero(&O::pitch_gain_Nmprad)},
+      {"pitch_rate_gain_Nmsprad", "N m s/rad", "k_omega: moment per rad/s of pitch-rate error",
+       AtLeastZero(&O::pitch_rate_gain_Nmsprad)},
+      {"pitch_command", "",
+       "the pitch tracked: thrust_direction points the body axis along f_des (Lee et al.), planned tracks the "
+       "plan's pitch whatever the errors",
+       AsIs(&O::pitch_command)},
+      {"acceleration_feedforward", "", "adds m a_d, the plan's acceleration, to the force",
+       AsIs(&O::acceleration_feedforward)},
+      {"pitch_accel_feedforward", "", "adds I thetaddot_d, the plan's pitch acceleration, to the moment",
+       AsIs(&O::pitch_accel_feedforward)},
+      {"lag_compensation", "", "adds I thetadddot_d / k_m to the moment: a lead through the motor lag",
+       AsIs(&O::lag_compensation)},
+  };
+  return table;
+}
+
 TrackingOptions ReadTrackingOptions(ConfigMap& options) {
   TrackingOptions o;
-  const struct { const char* key; double* value; } gains[] = {
-      {"position_gain_Npm", &o.position_gain_Npm},
-      {"velocity_gain_Nspm", &o.velocity_gain_Nspm},
-      {"pitch_gain_Nmprad", &o.pitch_gain_Nmprad},
-      {"pitch_rate_gain_Nmsprad", &o.pitch_rate_gain_Nmsprad},
-  };
-  for (const auto& gain : gains) {
-    options.Read(gain.key, gain.value);
-    options.Require(gain.key, *gain.value >= 0.0, *gain.value, std::string(gain.key) + " >= 0");
-  }
-  options.ReadEnum("pitch_command", &o.pitch_command);
-  options.Read("acceleration_feedforward", &o.acceleration_feedforward);
-  options.Read("pitch_accel_feedforward", &o.pitch_accel_feedforward);
-  options.Read("lag_compensation", &o.lag_compensation);
+  ReadOptions(options, TrackingOptionTable(), &o);
   return o;
 }
 

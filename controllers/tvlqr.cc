@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include <Eigen/Dense>
 
+#include "controllers/option_table.h"
 #include "controllers/registry.h"
 #include "engine/core/ode_integration.h"
 
@@ -160,24 +162,39 @@ ControlOutput TvlqrController::Compute(double t_s, const State& state, const Pla
 
 namespace {
 
+// TVLQR's options with their units and meanings (docs/study-format.md; docs/controllers.md gives
+// the why): Bryson's rule takes Q_ii = 1 / error^2 and R_jj = 1 / deviation^2.
+const std::vector<OptionRow<TvlqrOptions>>& TvlqrOptionTable() {
+  using O = TvlqrOptions;
+  static const std::vector<OptionRow<O>> table = {
+      {"indexing", "", "the reference time: time, or position (the planned point at the vehicle's x, as mod)",
+       AsIs(&O::indexing)},
+      {"terminal_cost", "",
+       "S(T_est): scaled_state_weight (terminal_weight_scale * Q) or infinite_horizon (the algebraic Riccati "
+       "solution at the plan's end)",
+       AsIs(&O::terminal_cost)},
+      {"x_error_m", "m", "acceptable x error (Bryson's rule)", AboveZero(&O::x_error_m)},
+      {"z_error_m", "m", "acceptable z error (Bryson's rule)", AboveZero(&O::z_error_m)},
+      {"pitch_error_rad", "rad", "acceptable pitch error (Bryson's rule)", AboveZero(&O::pitch_error_rad)},
+      {"u_error_mps", "m/s", "acceptable U error (Bryson's rule)", AboveZero(&O::u_error_mps)},
+      {"w_error_mps", "m/s", "acceptable W error (Bryson's rule)", AboveZero(&O::w_error_mps)},
+      {"q_error_radps", "rad/s", "acceptable pitch-rate error (Bryson's rule)", AboveZero(&O::q_error_radps)},
+      {"thrust_deviation_N", "N", "acceptable thrust deviation from the plan's (Bryson's rule)",
+       AboveZero(&O::thrust_deviation_N)},
+      {"moment_deviation_Nm", "N m", "acceptable moment deviation from the plan's (Bryson's rule)",
+       AboveZero(&O::moment_deviation_Nm)},
+      {"terminal_weight_scale", "", "Q_f = terminal_weight_scale * Q (with terminal_cost: scaled_state_weight)",
+       AboveZero(&O::terminal_weight_scale)},
+      {"gain_intervals", "", "intervals of the gain table K(t) over [0, T_est]", Within(&O::gain_intervals, 10, 100000)},
+      {"lag_compensation", "", "adds I thetadddot_d / k_m to the moment: a lead through the motor lag",
+       AsIs(&O::lag_compensation)},
+  };
+  return table;
+}
+
 std::unique_ptr<Controller> MakeTvlqr(const ControllerContext& context, ConfigMap& options) {
   TvlqrOptions o;
-  options.ReadEnum("indexing", &o.indexing);
-  options.ReadEnum("terminal_cost", &o.terminal_cost);
-  const struct { const char* key; double* value; } positive[] = {
-      {"x_error_m", &o.x_error_m},           {"z_error_m", &o.z_error_m},
-      {"pitch_error_rad", &o.pitch_error_rad}, {"u_error_mps", &o.u_error_mps},
-      {"w_error_mps", &o.w_error_mps},       {"q_error_radps", &o.q_error_radps},
-      {"thrust_deviation_N", &o.thrust_deviation_N}, {"moment_deviation_Nm", &o.moment_deviation_Nm},
-      {"terminal_weight_scale", &o.terminal_weight_scale}};
-  for (const auto& p : positive) {
-    options.Read(p.key, p.value);
-    options.Require(p.key, *p.value > 0.0, *p.value, std::string(p.key) + " > 0");
-  }
-  options.Read("gain_intervals", &o.gain_intervals);
-  options.Require("gain_intervals", o.gain_intervals >= 10 && o.gain_intervals <= 100000, o.gain_intervals,
-                  "10 <= gain_intervals <= 100000");
-  options.Read("lag_compensation", &o.lag_compensation);
+  ReadOptions(options, TvlqrOptionTable(), &o);
   if (context.plan == nullptr) options.Fail("type", "tvlqr needs the study's plan");
   try {
     return std::make_unique<TvlqrController>(o, context.nominal, *context.plan);

@@ -159,7 +159,12 @@ struct ConfigMap::Yaml {
 ConfigMap::~ConfigMap() = default;
 const YAML::Node& ConfigMap::resolved() const { return yaml_->resolved; }
 ConfigMap::ConfigMap(const ConfigMap& other)
-    : yaml_(std::make_unique<Yaml>(*other.yaml_)), path_(other.path_), file_(other.file_), used_(other.used_) {}
+    : yaml_(std::make_unique<Yaml>(*other.yaml_)),
+      path_(other.path_),
+      file_(other.file_),
+      used_(other.used_),
+      limited_(other.limited_),
+      limit_(other.limit_) {}
 ConfigMap::ConfigMap(ConfigMap&& other) noexcept = default;
 
 ConfigMap::ConfigMap(const YAML::Node& node, std::string path, std::shared_ptr<const std::string> file,
@@ -191,7 +196,21 @@ ConfigMap::ConfigMap(const YAML::Node& node, std::string path, std::shared_ptr<c
   }
 }
 
+void ConfigMap::LimitKeysTo(std::vector<std::string> keys) {
+  limited_ = true;
+  limit_ = std::move(keys);
+}
+
+void ConfigMap::LiftKeyLimit() {
+  limited_ = false;
+  limit_.clear();
+}
+
 const YAML::Node* ConfigMap::Find(const std::string& key) const {
+  if (limited_ && std::find(limit_.begin(), limit_.end(), key) == limit_.end()) {
+    throw std::logic_error("the reader of " + (path_.empty() ? std::string("the document") : path_) + " reads " + key +
+                           ", which its table does not list: add it to the table (the schema is made from it)");
+  }
   for (const Yaml::Entry& entry : yaml_->entries) {
     if (entry.key == key) return &entry.value;
   }
@@ -224,7 +243,16 @@ void ConfigMap::Fail(const std::string& key, const std::string& message) const {
 void ConfigMap::LogReadsTo(std::vector<ReadRecord>* log) { yaml_->log = log; }
 
 void ConfigMap::Log(const std::string& key, const char* type, const std::string& default_text) const {
-  if (yaml_->log != nullptr) yaml_->log->push_back({key, type, default_text, {}, {}});
+  if (yaml_->log != nullptr) yaml_->log->push_back({key, type, default_text, {}, {}, {}, {}});
+}
+
+void ConfigMap::DescribeKey(const std::string& key, const std::string& unit, const std::string& description) const {
+  if (yaml_->log == nullptr) return;
+  for (ReadRecord& record : *yaml_->log) {
+    if (record.key != key) continue;
+    record.unit = unit;
+    record.description = description;
+  }
 }
 
 void ConfigMap::LogEnum(const std::string& key, std::vector<std::string> allowed) const {

@@ -37,6 +37,8 @@ struct ReadRecord {
   std::string default_text;  // the value it kept when absent, as the resolved study writes it
   std::vector<std::string> allowed;      // "enum": the accepted names
   std::vector<std::string> constraints;  // the constraints of Require on it ("gain >= 0")
+  std::string unit;          // ConfigMap::DescribeKey: "N/m"; empty for a pure number, a switch or a name
+  std::string description;   // ConfigMap::DescribeKey: what the key does
 };
 
 class ConfigMap {
@@ -82,6 +84,16 @@ class ConfigMap {
   // From now on, append a ReadRecord to *log for each key a Read asks for (and note its Require
   // constraints): for describing options read in code. *log must outlive the map and its copies.
   void LogReadsTo(std::vector<ReadRecord>* log);
+  // Notes the unit and meaning of a key already read in its ReadRecord (when logging): a format
+  // read in code (a controller type's option table, controllers/option_table.h) documents itself.
+  void DescribeKey(const std::string& key, const std::string& unit, const std::string& description) const;
+
+  // From now on a Read, Has, Child, ChildList or Raw of a key outside `keys` is a programmer error
+  // (std::logic_error): a section read through its table (ReadFields, engine/study/field_binding.h)
+  // can read no key the table lacks, so none the schema and the reference page lack. LiftKeyLimit
+  // ends it (a controller entry's factory then reads its own table, controllers/option_table.h).
+  void LimitKeysTo(std::vector<std::string> keys);
+  void LiftKeyLimit();
 
   // Throws on the first key that no Read/Child/Raw asked for.
   void RejectUnknownKeys() const;
@@ -106,6 +118,8 @@ class ConfigMap {
   std::shared_ptr<const std::string> file_;
   std::vector<std::string> used_;
   mutable std::vector<std::string> asked_;  // keys Has() was asked about: known, not read
+  bool limited_ = false;                     // LimitKeysTo: only limit_ may be asked for
+  std::vector<std::string> limit_;
 };
 
 template <NamedEnum Enum>

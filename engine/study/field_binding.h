@@ -152,8 +152,13 @@ const FieldSpec& SpecOf(const std::vector<Field<S>>& fields, const std::string& 
   throw std::logic_error("no field " + key + " in the table");
 }
 
+// The map may then read only the table's keys (ConfigMap::LimitKeysTo): a key read in code beside
+// the table would be one the schema, made from the table, refuses.
 template <typename S>
 void ReadFields(ConfigMap& map, const std::vector<Field<S>>& fields, S* s, const AfterKey& after = {}) {
+  std::vector<std::string> keys;
+  for (const Field<S>& field : fields) keys.push_back(field.spec.key);
+  map.LimitKeysTo(std::move(keys));
   for (const Field<S>& field : fields) {
     if (field.read) field.read(map, s);
     bool handled = static_cast<bool>(field.read);

@@ -91,25 +91,23 @@ namespace {
 ControllerSpec ReadControllerEntry(ConfigMap& entry, const ControllerContext& context,
                                    const FlightComputer& default_computer, std::set<std::string>* names) {
   ControllerSpec spec;
-  entry.Read("name", &spec.name);
-  entry.Read("type", &spec.type);
-  if (spec.name.empty()) entry.Fail("name", entry.KeyPath("name") + " is missing or empty. Expected a name");
-  if (spec.type.empty()) entry.Fail("type", entry.KeyPath("type") + " is missing or empty. Expected a controller type");
-  RequireName(entry, "name", entry.KeyPath("name"), spec.name);
-  RequireNewName(entry, "name", "controller", spec.name, names);
-  // An entry's own flight_computer replaces the study's whole; either way the entry's resolved
-  // form records the one it runs on (so the gate's per-controller hash sees it).
-  spec.flight_computer = entry.Has("flight_computer") ? FlightComputer{} : default_computer;
-  ReadFlightComputer(entry.Child("flight_computer"), &spec.flight_computer);
-  // Every type has a mixer (controllers/mixer.h): read here, so no factory can forget it.
-  entry.ReadEnum("mixer", &spec.mixer);
-  // An entry's own initial_rotors (the ablation's variants) replaces simulation.initial_rotors; read
-  // only when given, so an entry without it resolves as before (the study's value is recorded there).
-  if (entry.Has("initial_rotors")) {
-    InitialRotors rotors = InitialRotors::kPlan;
-    entry.ReadEnum("initial_rotors", &rotors);
-    spec.initial_rotors = rotors;
-  }
+  ReadFields(entry, ControllerEntryFields(), &spec,
+             {{"type",
+               [&] {
+                 if (spec.name.empty()) entry.Fail("name", entry.KeyPath("name") + " is missing or empty. Expected a name");
+                 if (spec.type.empty()) {
+                   entry.Fail("type", entry.KeyPath("type") + " is missing or empty. Expected a controller type");
+                 }
+                 RequireName(entry, "name", entry.KeyPath("name"), spec.name);
+                 RequireNewName(entry, "name", "controller", spec.name, names);
+               }},
+              // An entry's own flight_computer replaces the study's whole; either way the entry's
+              // resolved form records the one it runs on (so the gate's per-controller hash sees it).
+              {"flight_computer", [&] {
+                 spec.flight_computer = entry.Has("flight_computer") ? FlightComputer{} : default_computer;
+                 ReadFlightComputer(entry.Child("flight_computer"), &spec.flight_computer);
+               }}});
+  entry.LiftKeyLimit();  // the type's options: its factory reads them from its own table
   spec.controller = MakeController(spec.type, context, entry);
   // What the entry resolved to, kept with it: a rebuild, a sweep's axis and the tuner start from
   // these rather than from the resolved YAML read again.

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 
+#include "controllers/registry.h"
 #include "engine/sampling/sampler.h"
 
 namespace perch {
@@ -322,6 +323,38 @@ const std::vector<Field<TuneParameter>>& TuneParameterFields() {
       Bind<P>(&P::max, Spec("max").About("upper bound; 0: tune.relative_max x the variant's value").AtLeast(0), true),
       Bind<P>(&P::scale, Spec("scale").About("search scale: log (bounds > 0) or linear")),
   };
+  return fields;
+}
+
+const std::vector<Field<ControllerSpec>>& ControllerEntryFields() {
+  using C = ControllerSpec;
+  static const std::vector<Field<C>> fields = [] {
+    Field<C> type = Bind<C>(&C::type, Spec("type").About("the controller type (its options follow from it)"));
+    type.spec.type = FieldType::kEnum;  // read as text: MakeController names the registered types
+    type.spec.allowed = RegisteredControllerTypes();
+    // Read only when given, so an entry without it resolves as before (the study's value is
+    // recorded under simulation:); no default of its own.
+    FieldSpec rotors = Spec("initial_rotors")
+                           .About("this entry's own initial rotor speeds, replacing simulation.initial_rotors "
+                                  "(perch ablate's variants carry one)");
+    rotors.type = FieldType::kEnum;
+    rotors.allowed = EnumNames<InitialRotors>();
+    Field<C> initial_rotors{rotors, [](ConfigMap& map, C* c) {
+                              if (!map.Has("initial_rotors")) return;
+                              InitialRotors value = InitialRotors::kPlan;
+                              map.ReadEnum("initial_rotors", &value);
+                              c->initial_rotors = value;
+                            }};
+    return std::vector<Field<C>>{
+        Bind<C>(&C::name, Spec("name").About("the name reported (GTC); unique, a plain file name")),
+        type,
+        Nested<C>(Spec("flight_computer").About("this entry's own flight computer, replacing the study's whole")),
+        // Every type has a mixer (controllers/mixer.h): read here, so no factory can forget it.
+        Bind<C>(&C::mixer,
+                Spec("mixer").About("how a thrust and moment command becomes four rotor speeds (controllers/mixer.h)")),
+        initial_rotors,
+    };
+  }();
   return fields;
 }
 

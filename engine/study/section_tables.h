@@ -33,5 +33,8 @@ const std::vector<Field<GateSpec>>& GateFields();
 const std::vector<Field<AblationSpec>>& AblationFields();
 const std::vector<Field<TuneSpec>>& TuneFields();
 const std::vector<Field<TuneParameter>>& TuneParameterFields();
+// The keys every controllers[] entry takes besides its type's options (which the type's factory
+// reads from its own table, controllers/option_table.h).
+const std::vector<Field<ControllerSpec>>& ControllerEntryFields();
 
 }  // namespace perch

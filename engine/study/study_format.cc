@@ -11,6 +11,7 @@
 #include "engine/core/format.h"
 #include "engine/core/perturbation.h"
 #include "engine/study/gate_spec.h"
+#include "engine/study/section_tables.h"
 #include "engine/study/study.h"
 
 namespace perch {
@@ -82,6 +83,8 @@ FieldSpec FieldOfRecord(const ReadRecord& record) {
   if (!FromString(record.type, &field.type)) throw std::logic_error("unknown read type " + record.type);
   field.default_value = record.default_text;
   field.allowed = record.allowed;
+  field.unit = record.unit;
+  field.description = record.description;
   for (const std::string& constraint : record.constraints) ParseConstraint(constraint, &field);
   return field;
 }
@@ -110,26 +113,6 @@ std::vector<ControllerTypeSpec> ControllerTypeSpecs() {
     types.push_back(std::move(spec));
   }
   return types;
-}
-
-std::vector<FieldSpec> ControllerEntryFields() {
-  auto text = [](std::string key, std::string about) {
-    FieldSpec f;
-    f.key = std::move(key);
-    f.type = FieldType::kText;
-    f.description = std::move(about);
-    return f;
-  };
-  FieldSpec type = text("type", "the controller type (its options follow from it)");
-  type.type = FieldType::kEnum;
-  type.allowed = RegisteredControllerTypes();
-  FieldSpec mixer = text("mixer", "how a thrust and moment command becomes four rotor speeds (controllers/mixer.h)");
-  mixer.type = FieldType::kEnum;
-  mixer.allowed = EnumNames<MixerKind>();
-  mixer.default_value = ToString(ControllerSpec{}.mixer);
-  FieldSpec computer = text("flight_computer", "this entry's own flight computer, replacing the study's whole");
-  computer.type = FieldType::kSection;
-  return {text("name", "the name reported (GTC); unique, a plain file name"), type, computer, mixer};
 }
 
 std::vector<FieldSpec> RootFields() {
@@ -199,7 +182,7 @@ const StudyFormatSpec& StudyFormat() {
     f.root = RootFields();
     f.sections = StudySections();
     f.perturbation_targets = PerturbationTargetFields();
-    f.controller_entry = ControllerEntryFields();
+    f.controller_entry = Describe("controllers[]", "", ControllerEntryFields()).fields;
     f.controller_types = ControllerTypeSpecs();
     f.envelope_quantities = GateEnvelopeQuantities();
     f.loader_only_rules = LoaderOnlyRules();

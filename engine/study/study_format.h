@@ -77,7 +77,8 @@ inline constexpr DistributionTag kDistributionTags[] = {
     {"!Fixed", DistributionKind::kFixed}};
 
 // A controller type and the options its factory reads (logged from the factory itself, run on an
-// empty entry: key, type, default, enum names, and the constraints it checks as bounds or words).
+// empty entry: key, type, default, enum names, the constraints it checks as bounds or words, and the
+// unit and meaning of its option table's row, controllers/option_table.h).
 // An option a factory reads only under a condition its defaults do not meet would be missed: a
 // factory reads every key unconditionally (the registry's RejectUnknownKeys needs that anyway).
 struct ControllerTypeSpec {
@@ -101,7 +102,7 @@ struct StudyFormatSpec {
   std::vector<SectionSpec> sections;          // StudySections()
   // The keys of monte_carlo.perturbations and of a case (numbers; the unit is the name's suffix).
   std::vector<FieldSpec> perturbation_targets;
-  std::vector<FieldSpec> controller_entry;    // the keys every controllers[] entry takes besides its type's
+  std::vector<FieldSpec> controller_entry;    // ControllerEntryFields(): the keys of every controllers[] entry
   std::vector<ControllerTypeSpec> controller_types;
   std::vector<std::string> envelope_quantities;  // the keys of gate.envelope_tolerances
   std::vector<LoaderOnlyRule> loader_only_rules;

@@ -12,3 +12,4 @@ perch_test(reference_indexing_test SOURCES reference_indexing_test.cc LIBS ${PER
 perch_test(example_controller_test SOURCES example_controller.cc example_controller_test.cc
            LIBS ${PERCH_CONTROLLER_TEST_LIBS})
 perch_test(tvlqr_test SOURCES tvlqr_test.cc LIBS ${PERCH_CONTROLLER_TEST_LIBS})
+perch_test(option_table_test SOURCES option_table_test.cc LIBS ${PERCH_CONTROLLER_TEST_LIBS})

@@ -155,6 +155,28 @@ TEST(StudySchemaTest, ControllerOptionsAreWhatEachFactoryReads) {
   EXPECT_THAT(LoadError(ControllerStudy("gtc", "no_such_option", "1")), HasSubstr("unknown key"));
 }
 
+// A controller entry's keys are its table's (initial_rotors included), and every option of every
+// registered type carries a meaning (its row of controllers/option_table.h) that the page shows.
+TEST(StudySchemaTest, ControllerKeysComeFromTablesWithUnitAndMeaning) {
+  const Json schema = Schema();
+  const std::string page = StudyFormatMarkdown();
+  std::vector<std::string> entry_keys, table_keys;
+  for (const auto& [key, value] : schema["$defs"]["controller"]["properties"].items()) entry_keys.push_back(key);
+  for (const FieldSpec& field : StudyFormat().controller_entry) table_keys.push_back(field.key);
+  EXPECT_EQ(entry_keys, table_keys);
+  EXPECT_THAT(table_keys, ::testing::Contains("initial_rotors"));
+  int with_unit = 0;
+  for (const ControllerTypeSpec& type : StudyFormat().controller_types) {
+    for (const FieldSpec& option : type.options) {
+      EXPECT_FALSE(option.description.empty()) << type.type << "." << option.key;
+      if (!option.unit.empty()) ++with_unit;
+      EXPECT_THAT(page, HasSubstr("| " + option.unit + " | ")) << type.type << "." << option.key;
+      EXPECT_THAT(page, HasSubstr(option.description + " |")) << type.type << "." << option.key;
+    }
+  }
+  EXPECT_GE(with_unit, 2 * 4 + 8);  // the gains of gtc and mod, TVLQR's tolerances and deviations
+}
+
 TEST(StudySchemaTest, TheReferencePageNamesEveryKey) {
   const std::string page = StudyFormatMarkdown();
   EXPECT_THAT(page, HasSubstr(kRegenerateStudyFormatDocs));

@@ -395,5 +395,40 @@ TEST(ConfigReaderTest, LogsEachReadWithTypeDefaultEnumNamesAndConstraints) {
   EXPECT_TRUE(log[3].constraints.empty());
 }
 
+// DescribeKey adds a key's unit and meaning to its record (a controller's option table documents
+// itself so), and is silent when the map is not logging.
+TEST(ConfigReaderTest, DescribeKeyNotesUnitAndMeaningInTheLog) {
+  Reader r("gain: 2\n");
+  double gain = 1.5;
+  r.root.Read("gain", &gain);
+  r.root.DescribeKey("gain", "N/m", "force per metre");  // not logging: nothing to note, no error
+  std::vector<ReadRecord> log;
+  r.root.LogReadsTo(&log);
+  r.root.Read("gain", &gain);
+  r.root.DescribeKey("gain", "N/m", "force per metre");
+  ASSERT_EQ(log.size(), 1u);
+  EXPECT_EQ(log[0].unit, "N/m");
+  EXPECT_EQ(log[0].description, "force per metre");
+}
+
+// A map limited to a table's keys (LimitKeysTo, as ReadFields does) cannot read another: a key read
+// in code beside the table is a programmer error, not a key the schema silently lacks.
+TEST(ConfigReaderTest, AMapLimitedToKeysRefusesToReadAnother) {
+  Reader r("a: 1\nb: 2\n");
+  r.root.LimitKeysTo({"a"});
+  double a = 0.0, b = 0.0;
+  r.root.Read("a", &a);
+  EXPECT_EQ(a, 1.0);
+  EXPECT_THROW(r.root.Read("b", &b), std::logic_error);
+  EXPECT_THROW(r.root.Has("b"), std::logic_error);
+  EXPECT_THROW(r.root.Child("b"), std::logic_error);
+  EXPECT_THROW(r.root.Raw("b"), std::logic_error);
+  ConfigMap copy(r.root);  // a copy keeps the limit
+  EXPECT_THROW(copy.Read("b", &b), std::logic_error);
+  r.root.LiftKeyLimit();
+  r.root.Read("b", &b);
+  EXPECT_EQ(b, 2.0);
+}
+
 }  // namespace
 }  // namespace perch

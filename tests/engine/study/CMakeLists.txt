@@ -8,3 +8,6 @@ perch_test(sweep_spec_test SOURCES sweep_spec_test.cc LIBS perch_sweeps)
 # The JSON Schema of `perch schema` against the loader, with Debian's python3-yaml and python3-jsonschema:
 # every shipped config valid, every hostile one refused (or breaking a rule only perch checks).
 add_test(NAME study_schema_py_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/study_schema_test.py $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
+# Every key, one study each: the keys the schema describes are the loader's at every map, and a study
+# giving one key is accepted by perch validate and by the schema (issue 26, item 6).
+add_test(NAME study_schema_keys_py_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/study_schema_keys_test.py $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
