@@ -110,7 +110,8 @@ void PrintMcResults(const McArguments& args, const Study& study, const McFolderS
             << (records.empty() ? "" : records + "," + SchemaSidecarPath(records) + ",")
             << (sharded ? "contacts.bin,shard.json,"  // perch merge writes the rest
                         : "contacts.bin,summary.json,failures.csv,failures.schema.json,")
-            << "run_info.json,study.resolved.yaml}" << (run.interrupted ? ", marked incomplete)" : "") << "\n";
+            << "run_info.json,study.resolved.yaml,identity.json}" << (run.interrupted ? ", marked incomplete)" : "")
+            << "\n";
 }
 
 }  // namespace

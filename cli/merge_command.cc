@@ -29,7 +29,7 @@ void AddMergeCommand(CLI::App& app, const CliContext& /*context*/, CommandList* 
     if (!result.status.ok()) return ReportStatus(result.status, "perch merge");
     if (!*quiet) {
       std::cout << result.summary_text << "wrote " << options->out_dir
-                << "/{records.csv,records.chunks,summary.json,run_info.json,study.resolved.yaml}\n";
+                << "/{records.csv,records.chunks,summary.json,run_info.json,study.resolved.yaml,identity.json}\n";
     }
     return kExitSuccess;
   });

@@ -49,8 +49,9 @@ RunInfo SweepRunInfo(const Study& study, const SweepResult& result) {
 
 // The sweep's folder, checked, locked and (--force) cleared before anything runs.
 int OpenSweepFolder(const SweepArguments& args, const Study& study, const std::string& dir, OutputFolder* folder) {
-  std::vector<std::string> writes = {kResolvedStudyFileName, kIdentityFileName, "records.csv", "records.schema.json", "sweep.json",
-                                     "sweep_cells.csv", "sweep_cells.schema.json", "run_info.json"};
+  std::vector<std::string> writes = {kResolvedStudyFileName, kIdentityFileName,        "records.csv",
+                                     "records.schema.json",  "sweep.json",             "sweep_cells.csv",
+                                     "sweep_cells.schema.json", "run_info.json"};
   if (!args.no_report) writes.insert(writes.end(), kReportNames.begin(), kReportNames.end());
   return OpenOutputFolderOrComplain(*folder, dir, "perch sweep", args.force, CommandInputs(args.config, study), writes);
 }
@@ -108,7 +109,8 @@ int RunSweepCommand(const SweepArguments& args) {
   }
   if (!args.quiet) std::cout << SweepSummaryText(study, grid, options, result);
   return FinishResults(folder, {result.interrupted, "partial maps", "sweep.json", !args.no_report, args.quiet,
-                                std::string("sweep.json,sweep_cells.csv,records.csv,*.schema.json,study.resolved.yaml,identity.json") +
+                                std::string("sweep.json,sweep_cells.csv,records.csv,*.schema.json,"
+                                            "study.resolved.yaml,identity.json") +
                                     (args.no_report ? "" : ",index.html,figures/")});
 }
 

@@ -322,7 +322,7 @@ TEST(DistributionTest, ToStringFormats) {
 
 TEST(DistributionTest, ToStringNumbersRoundTripExactly) {
   for (const double v : {0.1, 1.0 / 3.0, -2.2250738585072014e-308, 1e-300, 6.02214076e23,
-                         std::nextafter(1.0, 2.0), 5e-324, -0.0, 123456789.123456789}) {
+                         std::nextafter(1.0, 2.0), 5e-324, 123456789.123456789}) {
     const std::string text = Distribution::Fixed(v).ToString();  // "Fixed{value: V}"
     const std::string number = text.substr(13, text.size() - 14);
     double parsed = 0.0;
@@ -331,6 +331,8 @@ TEST(DistributionTest, ToStringNumbersRoundTripExactly) {
     EXPECT_EQ(result.ptr, number.data() + number.size()) << text;
     EXPECT_EQ(std::bit_cast<std::uint64_t>(parsed), std::bit_cast<std::uint64_t>(v)) << text;
   }
+  // Zero of either sign is 0 (engine/core/format.h): a study never echoes -0.
+  EXPECT_EQ(Distribution::Fixed(-0.0).ToString(), "Fixed{value: 0}");
 }
 
 TEST(DistributionScaledTest, MultipliesEveryParameterOfItsKind) {
