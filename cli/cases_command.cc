@@ -23,7 +23,7 @@ int RunCasesCommand(const CasesArguments& args) {
     std::cerr << "perch: invalid study: " << study.source << ": the study has no cases. Expected a `cases:` list\n";
     return kExitBadInput;
   }
-  const std::string out_dir = args.out.empty() ? DefaultOutputDir(study) : args.out;
+  const std::string out_dir = args.out.empty() ? DefaultOutputDir(study, "cases") : args.out;
   OutputFolder folder;
   if (const int code = OpenOutputFolderOrComplain(folder, out_dir, "perch cases", args.force, CommandInputs(args.config, study),
                                                   {"study.resolved.yaml", "cases.csv", "cases.schema.json", "cases.json"});
@@ -50,7 +50,7 @@ void AddCasesCommand(CLI::App& app, const CliContext& /*context*/, CommandList* 
                "resolved study to the output folder.");
   SetExample(cases, "perch cases configs/paper_cases.yaml --out runs/paper_cases");
   cases->add_option("config", args->config, "Study YAML file (e.g. configs/paper_cases.yaml)")->required();
-  cases->add_option("--out", args->out, "Output folder (default perch-out/<study name>)")->check(NonEmptyPath());
+  cases->add_option("--out", args->out, "Output folder (default perch-out/<study name>/cases)")->check(NonEmptyPath());
   cases->add_flag("--force", args->force,
                   "Replace perch's files in a non-empty output folder (those its .perch-files lists; nothing else)");
   cases->add_flag("--quiet", args->quiet, "Print nothing on success");

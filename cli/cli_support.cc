@@ -27,8 +27,7 @@ extern "C" void OnStopSignal(int signal_number) {
 }  // namespace
 
 std::string DefaultOutputDir(const Study& study, const std::string& leaf) {
-  const std::string dir = std::string(kDefaultOutputRoot) + "/" + study.name;
-  return leaf.empty() ? dir : dir + "/" + leaf;
+  return std::string(kDefaultOutputRoot) + "/" + study.name + "/" + leaf;
 }
 
 bool LoadStudyOrComplain(const std::string& config, Study* study, const StudyOverrides& overrides,

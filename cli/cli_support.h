@@ -25,8 +25,10 @@
 
 namespace perch {
 
-// Where results go without --out: perch-out/<study name>/<leaf> (no leaf: perch-out/<study name>).
-std::string DefaultOutputDir(const Study& study, const std::string& leaf = "");
+// Where results go without --out: perch-out/<study name>/<leaf>, the leaf the command's own (mc, cases,
+// sweep, sensitivity, tune, ablate_<controller>, replay, simulate), so no command's default folder
+// holds another's files (issue 26: cases after replay found perch-out/<study> not empty).
+std::string DefaultOutputDir(const Study& study, const std::string& leaf);
 
 // Loads `config` (empty: the embedded default study); on failure prints "PREFIX: invalid study: ..."
 // to `err`.

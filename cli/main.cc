@@ -44,7 +44,9 @@ std::string VersionText() {
 int Main(int argc, char** argv) {
   CLI::App app{"perch: Monte Carlo robustness analysis of quadrotor perching controllers.\n"
                "With no subcommand, runs the embedded default study (" +
-               std::string(kEmbeddedDefaultStudyName) + ") and writes perch-out/<study name>/."};
+               std::string(kEmbeddedDefaultStudyName) + ") and writes perch-out/<study name>/mc/.\n"
+               "Without --out, each command writes its own sub-folder of perch-out/<study name>/: mc, cases, "
+               "sweep, sensitivity, tune, ablate_<controller>, replay, simulate."};
   app.set_version_flag("--version", VersionText());
   app.require_subcommand(0, 1);
   app.footer("Exit codes: 0 success, 1 a check failed, 2 bad input or usage, 3 run-time failure (I/O, or another "

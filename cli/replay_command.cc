@@ -32,7 +32,7 @@ struct ReplayArguments {
 // The CSV of controller k: --out itself for one controller, else BASE_<sample>_<controller>.csv.
 std::string ReplayFile(const Study& study, const ReplayArguments& args, std::size_t k, std::size_t controllers) {
   if (!args.out.empty() && controllers == 1) return args.out;
-  const std::string base = args.out.empty() ? DefaultOutputDir(study) + "/replay"
+  const std::string base = args.out.empty() ? DefaultOutputDir(study, "replay") + "/replay"
                                             : std::filesystem::path(args.out).replace_extension().string();
   return base + "_" + std::to_string(args.sample) + "_" + study.controllers[k].name + ".csv";
 }
@@ -147,7 +147,7 @@ void AddReplayCommand(CLI::App& app, const CliContext& /*context*/, CommandList*
                    "Sample index, as in the `sample` column of records.csv")
       ->required();
   replay->add_option("--controller", args->controller, "Only this controller (default: every recorded one)");
-  replay->add_option("--out", args->out, "Output CSV (default perch-out/<study>/replay_<sample>_<controller>.csv)")
+  replay->add_option("--out", args->out, "Output CSV (default perch-out/<study>/replay/replay_<sample>_<controller>.csv)")
       ->check(NonEmptyPath());
   replay->add_option("--records", args->records,
                      "Also write the replayed runs as records.csv rows (same columns as the folder's) to this file")

@@ -37,7 +37,7 @@ int RunSimulateCommand(const SimulateArguments& args) {
   }
   const int controller = FindControllerOrComplain(study, args.controller);
   if (controller < 0) return kExitBadInput;
-  const std::string out_file = args.out.empty() ? DefaultOutputDir(study) + "/trace_" + chosen.name + "_" +
+  const std::string out_file = args.out.empty() ? DefaultOutputDir(study, "simulate") + "/trace_" + chosen.name + "_" +
                                                       study.controllers[controller].name + ".csv"
                                                 : args.out;
   if (const int code = CheckTableFileOrComplain(out_file, "--out", CommandInputs(args.config, study), args.force, TraceCsv({}), TraceSchema());
@@ -69,7 +69,7 @@ void AddSimulateCommand(CLI::App& app, const CliContext& /*context*/, CommandLis
   simulate->add_option("config", args->config, "Study YAML file")->required();
   simulate->add_option("--case", args->case_name, "Case name from the study's cases (default: the nominal plan)");
   simulate->add_option("--controller", args->controller, "Controller name (default: the study's first)");
-  simulate->add_option("--out", args->out, "Output CSV (default perch-out/<study>/trace_<case>_<controller>.csv)")
+  simulate->add_option("--out", args->out, "Output CSV (default perch-out/<study>/simulate/trace_<case>_<controller>.csv)")
       ->check(NonEmptyPath());
   simulate->add_flag("--force", args->force, "Replace an existing --out file that perch did not write (never an input)");
   commands->Add(simulate, [args] { return RunSimulateCommand(*args); });

@@ -9,6 +9,9 @@ add_test(NAME help_examples_test
 # perch validate's warnings for dispersions that can leave no physical plant (issue 13).
 add_test(NAME validate_warning_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_warning_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
+# Without --out, every command writes its own sub-folder of perch-out/<study> (issue 26, item 8).
+add_test(NAME default_folders_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/default_folders_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
 # perch ablate: files, the study it ran against perch mc, bad controllers, a foreign folder, Ctrl-C.
 add_test(NAME ablate_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ablate_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
 set_tests_properties(ablate_test PROPERTIES TIMEOUT 120)
