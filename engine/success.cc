@@ -33,6 +33,11 @@ Status SuccessCriteria::IsValid() const {
           ViolatedConstraint(std::string("success.") + p.name, p.value, std::string(p.name) + " > 0"));
     }
   }
+  if (!(pitch_tolerance_rad < kMaxPitchToleranceRad)) {
+    return Status::BadInput(ViolatedConstraint("success.pitch_tolerance_rad", pitch_tolerance_rad,
+                                               "0 < pitch_tolerance_rad < pi/2 (from pi/2 on, a level vehicle passes: "
+                                               "no constraint; degrees typed as radians?)"));
+  }
   if (!(min_normal_speed_mps >= 0.0 && min_normal_speed_mps < max_normal_speed_mps)) {
     return Status::BadInput(ViolatedConstraint(
         "success.min_normal_speed_mps", min_normal_speed_mps,

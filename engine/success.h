@@ -37,6 +37,9 @@ constexpr std::span<const EnumName<Criterion>> NamesOf(Criterion) { return kCrit
 // The criterion's unit, for headers ("m/s", "rad", ...).
 std::string UnitOf(Criterion criterion);
 
+// A pitch tolerance of pi/2 or more accepts a level vehicle (pitch 0) at the wall: no constraint.
+inline constexpr double kMaxPitchToleranceRad = 1.5707963267948966;  // pi/2
+
 struct SuccessCriteria {
   double min_normal_speed_mps = 0.3;
   double max_normal_speed_mps = 1.2;

@@ -186,7 +186,7 @@ std::vector<std::string> DispersionWarnings(const VehicleParams& nominal,
     double invalid = 0.0;
     for (const DispersionRegion& r : PlantRegions(nominal, p.target)) {
       const double probability = RegionProbability(p.distribution, r);
-      if (!(probability > 0.0)) continue;
+      if (!(probability >= kNegligibleProbability)) continue;  // noise: no run of any size meets it
       const bool physical = r.effect == PlantEffect::kNotPhysical;
       if (physical) invalid += probability;
       lines.push_back("monte_carlo.perturbations." + ToString(p.target) + " = " + DescribeDispersion(p) +

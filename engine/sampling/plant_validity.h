@@ -59,8 +59,13 @@ Status CheckDispersionIsMostlyPhysical(const VehicleParams& nominal, Perturbatio
 // Violated constraint: mass_kg > 0") when its plant or its wind is not physical, or its plant cannot hover.
 Status CheckPerturbationIsPhysical(const VehicleParams& nominal, const Perturbation& perturbation);
 
-// `perch validate`'s warnings, one line each: every region a dispersion of `perturbations` reaches,
-// with its probability, and the probability that a sample is invalid (the targets drawn
+// A region below this probability is not warned about: even 2^40 samples (the most a study may ask
+// for) would expect fewer than 1e-12 x 2^40 = 1.1 of them in it, and 1e-12 is also the least mass a
+// truncated normal may keep (kMinTruncatedMass). Issue 26 saw three warnings about a 2.75e-89 chance.
+inline constexpr double kNegligibleProbability = 1e-12;
+
+// `perch validate`'s warnings, one line each: every region a dispersion of `perturbations` reaches
+// with probability >= kNegligibleProbability, with its probability, and the probability that a sample is invalid (the targets drawn
 // independently, as every sampler's dimensions are). Empty when no dispersion can reach one.
 std::vector<std::string> DispersionWarnings(const VehicleParams& nominal,
                                             const std::vector<PerturbationSpec>& perturbations);

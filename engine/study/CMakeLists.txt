@@ -15,6 +15,7 @@ add_library(perch_study OBJECT
   field_binding.cc
   section_tables.cc
   section_readers.cc
+  plausibility.cc
   cases_file.cc
   study_reader.cc
   study_format.cc

@@ -14,6 +14,7 @@
 #include "engine/sampling/plant_validity.h"
 #include "engine/sampling/sampler.h"
 #include "engine/study/field_binding.h"
+#include "engine/study/plausibility.h"
 #include "engine/study/section_tables.h"
 #include "engine/study/study_format.h"
 #include "engine/study/study_names.h"
@@ -174,6 +175,7 @@ std::vector<Case> ReadCases(ConfigMap& root, const VehicleParams& vehicle, std::
     if (Status physical = CheckPerturbationIsPhysical(vehicle, c.perturbation); !physical.ok()) {
       entry.Fail("name", "case " + c.name + ": " + physical.message);
     }
+    if (Status pitch = CheckCaseInitialPitch(c); !pitch.ok()) entry.Fail("pitch0_rad", pitch.message);
     entry.RejectUnknownKeys();
     cases.push_back(c);
   }
@@ -296,6 +298,9 @@ void ReadPerturbations(ConfigMap perturbations, const VehicleParams& vehicle, Mo
     }
     if (Status mostly = CheckDispersionIsMostlyPhysical(vehicle, target, spec.distribution, shown); !mostly.ok()) {
       perturbations.Fail(key, mostly.message);
+    }
+    if (target == PerturbationTarget::kPitch0) {
+      if (Status pitch = CheckInitialPitchError(spec.distribution, shown); !pitch.ok()) perturbations.Fail(key, pitch.message);
     }
     mc->perturbations.push_back(spec);
   }
@@ -465,6 +470,13 @@ void RequirePhysicalAxes(ConfigMap& map, const SweepSpec& sweep, const VehiclePa
             map.KeyPath("axes") + "[" + std::to_string(i) + "] (" + ToString(a.target) + " over [min, max])");
         !somewhere.ok()) {
       map.Fail("axes", somewhere.message);
+    }
+    if (a.target == PerturbationTarget::kPitch0) {
+      if (Status pitch = CheckInitialPitchError(Distribution::Uniform(a.min, a.max),
+                                                map.KeyPath("axes") + "[" + std::to_string(i) + "] (pitch0_rad over [min, max])");
+          !pitch.ok()) {
+        map.Fail("axes", pitch.message);
+      }
     }
   }
 }

@@ -9,8 +9,15 @@ namespace perch {
 const std::vector<Field<VehicleParams>>& VehicleFields() {
   using V = VehicleParams;
   static const std::vector<Field<V>> fields = {
-      Bind<V>(&V::mass_kg, Spec("mass_kg").Unit("kg").About("total mass m").Above(0)),
-      Bind<V>(&V::inertia_kgm2, Spec("inertia_kgm2").Unit("kg m^2").About("pitch moment of inertia I").Above(0)),
+      // The plausibility warnings (engine/study/plausibility.h) are named in the descriptions.
+      Bind<V>(&V::mass_kg, Spec("mass_kg").Unit("kg").About("total mass m (validate warns on sqrt(I/m), see "
+                                                             "inertia_kgm2)").Above(0)),
+      Bind<V>(&V::inertia_kgm2, Spec("inertia_kgm2")
+                                    .Unit("kg m^2")
+                                    .About("pitch moment of inertia I; perch validate warns when the radius of "
+                                           "gyration sqrt(I/m) is outside 0.25 to 2.5 arm_length_m (rotors at "
+                                           "the arm's end give 0.71: a unit slip such as grams for kg)")
+                                    .Above(0)),
       Bind<V>(&V::arm_length_m, Spec("arm_length_m").Unit("m").About("rotor arm length L").Above(0)),
       Bind<V>(&V::gravity_mps2, Spec("gravity_mps2").Unit("m/s^2").About("gravity g").Above(0)),
       Bind<V>(&V::thrust_coefficient_Ns2, Spec("thrust_coefficient_Ns2")
@@ -133,8 +140,16 @@ const std::vector<Field<SuccessCriteria>>& SuccessFields() {
               Spec("max_normal_speed_mps").Unit("m/s").About("greatest speed into the wall").Above(0)),
       Bind<C>(&C::max_tangential_speed_mps,
               Spec("max_tangential_speed_mps").Unit("m/s").About("greatest |W| at contact").Above(0)),
+      // Checked on read, so the upper bound's message is the table's: from pi/2 on, a level vehicle
+      // (pitch 0) passes, and the criterion constrains nothing (6: degrees typed as radians).
       Bind<C>(&C::pitch_tolerance_rad,
-              Spec("pitch_tolerance_rad").Unit("rad").About("greatest |pitch - pi/2| at contact").Above(0)),
+              Spec("pitch_tolerance_rad")
+                  .Unit("rad")
+                  .About("greatest |pitch - pi/2| at contact")
+                  .Above(0)
+                  .Below(kMaxPitchToleranceRad, "pi/2")
+                  .Note("(from pi/2 on, a level vehicle passes: no constraint; degrees typed as radians?)"),
+              true),
       Bind<C>(&C::max_pitch_rate_radps,
               Spec("max_pitch_rate_radps").Unit("rad/s").About("greatest |q| at contact").Above(0)),
       Bind<C>(&C::height_tolerance_m,

@@ -137,7 +137,7 @@ std::vector<FieldSpec> RootFields() {
   name.key = "name";
   name.type = FieldType::kText;
   name.default_value = Study{}.name;
-  name.description = "the study's name, which names its output folder perch-out/<name>";
+  name.description = "the study's name, which names its output folder perch-out/<name> (a sub-folder per command)";
   FieldSpec controllers;
   controllers.key = "controllers";
   controllers.type = FieldType::kSection;
@@ -186,6 +186,14 @@ std::vector<LoaderOnlyRule> LoaderOnlyRules() {
                "which parameters the variant has is checked by perch tune."},
       {"gate", "gate.reference and gate.candidate: both or neither, two different controllers of the study; an "
                "envelope tolerance names at least one quantile."},
+      {"plausible", "A perching quadrotor (engine/study/plausibility.h). Refused: success.pitch_tolerance_rad >= pi/2 "
+                    "(a level vehicle would pass); an initial pitch error pitch0_rad reaching +-pi/2 (a dispersion's "
+                    "support, a normal's mean +- 3 stddev, a sweep axis's range, a case's value: the vehicle would "
+                    "start on its side). perch validate warns, naming the quantity and its value: sqrt(inertia_kgm2 "
+                    "/ mass_kg) outside 0.25 to 2.5 arm_length_m (rotors at the arm's end give 0.71); the plan's "
+                    "T_est < 50 ms (a pitch-up takes tenths of a second; the motors' lag is tens of ms); an x0_m or "
+                    "z0_m error reaching the approach distance, a u0_mps error reaching the planned U0; a "
+                    "probability below 1e-12 is not warned about."},
       {"samples", "With sampler latin_hypercube: samples < 2^32 and at most 4 GiB of permutations."},
       {"files", "cases_file names a readable CSV whose header and rows follow the case rules."},
   };

@@ -15,6 +15,7 @@
 #include "engine/sampling/plant_validity.h"
 #include "engine/sampling/sampler.h"
 #include "engine/study/cases_file.h"
+#include "engine/study/plausibility.h"
 #include "engine/study/section_readers.h"
 #include "engine/study/study_names.h"
 
@@ -60,6 +61,9 @@ void ReadCasesFileInto(ConfigMap& root, YAML::Node resolved, std::set<std::strin
     }
     if (Status physical = CheckPerturbationIsPhysical(study->vehicle, c.perturbation); !physical.ok()) {
       root.Fail("cases_file", "case " + c.name + " in " + cases_file + ": " + physical.message);
+    }
+    if (Status pitch = CheckCaseInitialPitch(c); !pitch.ok()) {
+      root.Fail("cases_file", "in " + cases_file + ": " + pitch.message);
     }
     study->cases.push_back(c);
     YAML::Node entry(YAML::NodeType::Map);

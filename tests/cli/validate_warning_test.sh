@@ -31,4 +31,18 @@ sed 's/!Gaussian {mean: 0, stddev: 0.2}/!Uniform {min: -0.5, max: -0.3}/' "$work
 rc=$?
 [ $rc -eq 2 ] || fail "a dispersion non-physical everywhere: exit $rc, expected 2"
 grep -q "every value leaves no physical plant" "$work/err" || fail "refusal does not say why: $(cat "$work/err")"
+# Unit slips (issue 26, item 5): grams typed as kg loads, with the implausible quantities named
+# (exit 0); degrees typed as radians in the pitch tolerance is refused (exit 2).
+printf 'name: grams\nvehicle:\n  mass_kg: 235\n' >"$work/grams.yaml"
+"$perch" validate "$work/grams.yaml" >/dev/null 2>"$work/err" || fail "mass_kg: 235 exited $?: $(cat "$work/err")"
+grep -qF "perch: warning: $work/grams.yaml: radius of gyration sqrt(inertia_kgm2 / mass_kg) = " "$work/err" \
+  || fail "no radius-of-gyration warning: $(cat "$work/err")"
+grep -qF "the plan's manoeuvre time T_est = 12.7 ms (beta_max = 2 F_max L / I = 77885 rad/s^2)" "$work/err" \
+  || fail "no manoeuvre-time warning: $(cat "$work/err")"
+printf 'name: degrees\nsuccess:\n  pitch_tolerance_rad: 6\n' >"$work/degrees.yaml"
+"$perch" validate "$work/degrees.yaml" >/dev/null 2>"$work/err"
+rc=$?
+[ $rc -eq 2 ] || fail "pitch_tolerance_rad: 6: exit $rc, expected 2"
+grep -qF "success.pitch_tolerance_rad = 6. Violated constraint: 0 < pitch_tolerance_rad < pi/2" "$work/err" \
+  || fail "the refusal does not say why: $(cat "$work/err")"
 echo "validate warnings: ok"

@@ -150,5 +150,20 @@ TEST(PlantValidityTest, WarningsStateEachProbabilityAndTheTotal) {
   EXPECT_TRUE(DispersionWarnings(nominal, {{PerturbationTarget::kU0, Distribution::Normal(0.0, 1.0)}}).empty());
 }
 
+// Issue 26: validate printed three warnings about a 2.75e-89 chance of an invalid plant. A region
+// below kNegligibleProbability (1e-12) is noise, and so is the total it would make.
+TEST(PlantValidityTest, NegligibleProbabilitiesAreNotWarnedAbout) {
+  const VehicleParams nominal;
+  // P(d <= -0.235) for a normal of stddev 0.01: Phi(-23.5), about 1e-122.
+  EXPECT_TRUE(DispersionWarnings(nominal, {{PerturbationTarget::kMass, Distribution::Normal(0.0, 0.01)}}).empty());
+  // Stddev 0.0335: P(d <= -0.235) = Phi(-7.01) = 1.2e-12, just above the threshold: warned (and the
+  // cannot-hover region d >= 0.188, Phi(-5.61) = 1e-8), with the total.
+  const std::vector<std::string> lines =
+      DispersionWarnings(nominal, {{PerturbationTarget::kMass, Distribution::Normal(0.0, 0.0335)}});
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_THAT(lines[0], HasSubstr("can leave no physical plant: P(d <= -0.235, which breaks mass_kg > 0) = 1.1"));
+  EXPECT_THAT(lines[2], HasSubstr("P(a sample is invalid) = 1.1"));
+}
+
 }  // namespace
 }  // namespace perch

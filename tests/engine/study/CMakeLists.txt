@@ -5,6 +5,8 @@ perch_test(study_reader_test SOURCES study_reader_test.cc LIBS ${PERCH_ENGINE_TE
 perch_test(gate_spec_test SOURCES gate_spec_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
 perch_test(tune_spec_test SOURCES tune_spec_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
 perch_test(sweep_spec_test SOURCES sweep_spec_test.cc LIBS perch_sweeps)
+# The plausibility refusals and warnings of a perching quadrotor (issue 26, item 5).
+perch_test(plausibility_test SOURCES plausibility_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
 # The JSON Schema of `perch schema` against the loader, with Debian's python3-yaml and python3-jsonschema:
 # every shipped config valid, every hostile one refused (or breaking a rule only perch checks).
 add_test(NAME study_schema_py_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/study_schema_test.py $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})

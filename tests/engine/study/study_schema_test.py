@@ -26,6 +26,10 @@ import yaml
 
 # Hostile configs the schema accepts, with the loader-only rule each breaks (its id in the schema).
 LOADER_ONLY = {
+    "pitch0_in_degrees.yaml": "plausible",
+    "pitch0_gaussian_too_wide.yaml": "plausible",
+    "case_pitch0_in_degrees.yaml": "plausible",
+    "sweep_axis_pitch0_in_degrees.yaml": "plausible",
     "case_cannot_hover.yaml": "plant",
     "case_name_c1_control.yaml": "names",
     "cases_file_invalid_utf8.yaml": "files",
