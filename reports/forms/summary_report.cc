@@ -161,7 +161,54 @@ std::string InvalidText(const McSummary& summary) {
   return text;
 }
 
+// The verdict's inputs from the tallies and the paired tables.
+std::string VerdictOf(const McSummary& summary) {
+  const Study& study = summary.study();
+  std::vector<RankedVariant> variants;
+  std::vector<PairedVerdict> pairs;
+  for (std::size_t a = 0; a < summary.variants(); ++a) {
+    variants.push_back({study.controllers[a].name, summary.tally(a).successes, summary.tally(a).valid()});
+    for (std::size_t b = a + 1; b < summary.variants(); ++b) {
+      const PairedTable p = summary.Paired(a, b);
+      const McNemarResult m = McNemarExact(p.only_a, p.only_b);
+      pairs.push_back({study.controllers[a].name, study.controllers[b].name, m.p_two_sided, m.log10_p_two_sided});
+    }
+  }
+  return VerdictText(variants, pairs);
+}
+
 }  // namespace
+
+std::string VerdictText(const std::vector<RankedVariant>& variants, const std::vector<PairedVerdict>& pairs) {
+  const RankedVariant* best = nullptr;
+  for (const RankedVariant& v : variants) {
+    // successes / valid above best's, compared without division; a variant with no valid sample has no rate.
+    if (v.valid > 0 && (best == nullptr || v.successes * best->valid > best->successes * v.valid)) best = &v;
+  }
+  if (best == nullptr) return "no valid sample: no controller to rank";
+  const Interval wilson = WilsonInterval(best->successes, best->valid);
+  char head[256];
+  std::snprintf(head, sizeof(head), "%s: %s, %.4f [%.4f, %.4f] (Wilson 95 %%)",
+                variants.size() == 1 ? "one controller" : "most robust here", best->name.c_str(),
+                static_cast<double>(best->successes) / static_cast<double>(best->valid), wilson.lower, wilson.upper);
+  if (pairs.empty()) return head;
+  const double level = 0.05 / static_cast<double>(pairs.size());
+  std::string apart;
+  std::size_t differ = 0;
+  for (const PairedVerdict& p : pairs) {
+    if (p.p_two_sided < level) {
+      ++differ;
+    } else {
+      apart += (apart.empty() ? "" : ", ") + p.a + " vs " + p.b + " (" + PValueText(p.p_two_sided, p.log10_p_two_sided, "%.2g") + ")";
+    }
+  }
+  const std::string test = pairs.size() == 1 ? "McNemar exact, two-sided p < 0.05"
+                                             : "McNemar exact, two-sided p < 0.05 / " + std::to_string(pairs.size()) +
+                                                   " pairs, Bonferroni";
+  if (differ == pairs.size()) return std::string(head) + "; every pair differs (" + test + ")";
+  return std::string(head) + "; " + std::to_string(differ) + " of " + std::to_string(pairs.size()) +
+         " pairs differ (" + test + "); not told apart: " + apart;
+}
 
 std::uint64_t FailureCount(const McSummary& summary) {
   std::uint64_t failed = 0;
@@ -213,7 +260,8 @@ std::string SummaryText(const McSummary& summary) {
   const Study& study = summary.study();
   std::ostringstream out;
   char line[512];
-  if (summary.variants() > 0) out << InvalidText(summary);
+  // The answer first: the verdict and whose gains it is about, then the detail.
+  if (summary.variants() > 0) out << VerdictOf(summary) << "\n" << kGainsNote << "\n" << InvalidText(summary);
   for (std::size_t k = 0; k < summary.variants(); ++k) {
     const VariantTally& t = summary.tally(k);
     const Interval wilson = WilsonInterval(t.successes, t.valid());

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -34,6 +35,31 @@ struct SummaryProvenance {
 
 // The runs (sample, controller) that did not succeed: the rows of failures.csv.
 std::uint64_t FailureCount(const McSummary& summary);
+
+// The line beside every ranking of a Monte Carlo batch (the printed summary, index.html): perch mc
+// runs the gains the study names and tunes nothing, so a low rate may be the gains, not the law.
+// Nothing in a study says whether its gains were tuned, so the note says whose gains they are.
+inline constexpr const char* kGainsNote =
+    "ranking at the gains the study names (perch mc tunes none); the tuned comparison: "
+    "configs/paper_mc_tuned.yaml, docs/tuning.md";
+
+// The verdict's inputs, from an McSummary (SummaryText) or from summary.json (the report).
+struct RankedVariant {
+  std::string name;
+  std::int64_t successes = 0;
+  std::int64_t valid = 0;
+};
+struct PairedVerdict {
+  std::string a, b;
+  double p_two_sided = 1.0;
+  double log10_p_two_sided = 0.0;
+};
+
+// The one sentence a summary opens with: the controller with the highest success rate and its 95 %
+// Wilson interval, and which pairs the paired exact McNemar test tells apart (two-sided, at 0.05,
+// Bonferroni over the pairs): "most robust here: Mod, 0.9354 [0.9304, 0.9401] (Wilson 95 %); every
+// pair differs (...)". A tie in rate goes to the first in the study's order.
+std::string VerdictText(const std::vector<RankedVariant>& variants, const std::vector<PairedVerdict>& pairs);
 
 // Both need the summary's contact envelopes (McSummary::SetContactEnvelopes).
 nlohmann::json SummaryJson(const McSummary& summary, const SummaryProvenance& provenance);

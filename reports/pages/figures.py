@@ -38,6 +38,11 @@ LABELS = {
     "u0_mps": r"$\Delta U_0$ (m/s)", "w0_mps": r"$\Delta W_0$ (m/s)", "z0_m": r"$\Delta z_0$ (m)",
     "x0_m": r"$\Delta x_0$ (m)", "pitch0_rad": r"$\Delta\theta_0$ (rad)", "q0_radps": r"$\Delta q_0$ (rad/s)",
 }
+# The same in plain text, for captions (HTML, where mathtext is not rendered).
+TEXT_LABELS = {
+    "u0_mps": "\u0394U0 (m/s)", "w0_mps": "\u0394W0 (m/s)", "z0_m": "\u0394z0 (m)", "x0_m": "\u0394x0 (m)",
+    "pitch0_rad": "\u0394\u03b80 (rad)", "q0_radps": "\u0394q0 (rad/s)",
+}
 
 
 class Figures:
@@ -79,6 +84,13 @@ CRITERIA = {
 }
 NOT_RUN_COLOR = "#ffffff"
 Z95 = 1.959964
+# The effect of a target on success: its runs in DECILES equal-count bins per controller; the binned
+# likelihood-ratio (G) test of "the success rate is the same in every bin" screens out noise
+# (Bonferroni over every target and controller tested, at SCREEN_ALPHA), and the spread between the
+# best and the worst bin's success rate measures it. Both see a U-shaped effect (a mass dispersion
+# that fails light and heavy plants alike), which lowest-against-highest decile scores near 0.
+DECILES = 10
+SCREEN_ALPHA = 0.01
 
 
 def label(target):
@@ -90,6 +102,11 @@ def label(target):
     if target.startswith("controllers."):  # controllers.Mod.position_gain_Npm: the variant's option
         return target[len("controllers."):]
     return "delta " + target + " (from nominal)"
+
+
+def text_label(target):
+    """label(target) for a caption: plain text, no mathtext."""
+    return TEXT_LABELS.get(target) or label(target)
 
 
 def wilson(k, m):
@@ -254,7 +271,7 @@ def sweep_figures(figs, sweep):
     panels[0][0].set_ylabel("contact speed U (m/s)")
     panels[0][0].legend(fontsize=6)
     fig.tight_layout()
-    over = f"quantiles over {label(axes[1]['target'])} of the per-point median" if len(axes) == 2 else \
+    over = f"quantiles over {text_label(axes[1]['target'])} of the per-point median" if len(axes) == 2 else \
         "median and 95th percentile of the inner samples"
     figs.save(fig, "contact_speed_vs_error", "Contact speed against the swept error",
               f"One panel per controller: {over} contact speed; dashed red: the success limits U_min and U_max.",
@@ -418,61 +435,150 @@ def forest_figure(figs, summary):
               HEADLINE)
 
 
-def success_vs_error_figure(figs, summary, columns, bins=8):
-    """Small multiples: a row per controller, a column per sampled initial error."""
-    targets = varying_targets(columns, [e["target"] for e in summary.get("initial_errors", [])], bins)
+FIRST_SCREEN_TARGETS = 6  # the columns of the headline's small multiples; the rest go below the first screen
+
+
+def success_vs_target_figure(figs, columns, effects, name, title, caption, bins=DECILES):
+    """Small multiples: a row per controller, a column per target of `effects` (strongest first)."""
     controllers = controllers_of(columns)
-    if not targets:
-        return
-    fig, axes = plt.subplots(len(controllers), len(targets), figsize=(2.3 * len(targets) + 0.7,
-                                                                      1.25 * len(controllers) + 0.7),
+    fig, axes = plt.subplots(len(controllers), len(effects), figsize=(2.1 * len(effects) + 0.7,
+                                                                      1.25 * len(controllers) + 0.9),
                              sharex="col", sharey=True, squeeze=False)
     for r, controller in enumerate(controllers):
-        for c, target in enumerate(targets):
+        for c, effect in enumerate(effects):
             ax = axes[r][c]
-            success_panel(ax, columns, target, controller, bins, band=True)
+            success_panel(ax, columns, effect["target"], controller, bins, band=True)
             ax.set_ylim(-0.02, 1.02)
             ax.set_yticks([0, 0.5, 1])
             ax.grid(color="0.92")
+            if r == 0:
+                ax.set_title(f"spread {effect['spread']:.2f}" + ("" if effect["significant"] else " (n.s.)"),
+                             fontsize=7)
             if c == 0:
                 ax.set_ylabel(controller, fontsize=8)
             if r == len(controllers) - 1:
-                ax.set_xlabel(label(target), fontsize=8)
-    fig.suptitle("success rate against each initial error", fontsize=9)
+                ax.set_xlabel(label(effect["target"]), fontsize=8)
+    fig.suptitle(title.lower().replace("success", "success rate", 1), fontsize=9)
     fig.tight_layout()
-    figs.save(fig, "headline_success_vs_initial_error", "Success against each initial error",
-              f"A row per controller: the success rate in {bins} equal-count bins of each sampled initial error, "
-              "with its 95 % Wilson band; the other errors vary within each bin.", HEADLINE)
+    figs.save(fig, name, title, caption, HEADLINE)
 
 
-def largest_effects(columns, targets, controllers):
-    """Targets by effect, largest first: the largest spread, over the controllers, between the
-    success rates of the target's lowest and highest decile bins."""
+def success_vs_perturbation_figures(figs, columns, effects, tests, bins=DECILES):
+    """The strongest FIRST_SCREEN_TARGETS targets in the headline; the others in a second figure
+    below the first screen."""
+    first, rest = effects[:FIRST_SCREEN_TARGETS], effects[FIRST_SCREEN_TARGETS:]
+    how = (f"A row per controller: the success rate in {bins} equal-count bins of each sampled target (initial "
+           "errors, plant dispersions, wind), with its 95 % Wilson band; the other targets vary within each bin. "
+           "Above each column: the spread between its best and worst bin; " + effect_measure(bins, tests) + ".")
+    success_vs_target_figure(figs, columns, first, "headline_success_vs_perturbation",
+                             "Success against the strongest perturbation targets",
+                             how + " Strongest first: " + ", ".join(effect_text(e) for e in first)
+                             + (f"; {len(rest)} more below." if rest else "."), bins)
+    if rest:
+        success_vs_target_figure(figs, columns, rest, "headline_success_vs_perturbation_more",
+                                 "Success against the other perturbation targets",
+                                 how + " Continued: " + ", ".join(effect_text(e) for e in rest) + ".", bins)
+
+
+def chi2_sf(x, dof):
+    """P(chi-square with `dof` degrees of freedom > x): the regularised upper incomplete gamma
+    Q(dof/2, x/2), by its series below a + 1 and its continued fraction above (Numerical Recipes
+    6.2), so that the figures need numpy alone."""
+    a, z = 0.5 * dof, 0.5 * x
+    if z <= 0.0:
+        return 1.0
+    log_front = a * math.log(z) - z - math.lgamma(a)
+    if z < a + 1.0:
+        term = total = 1.0 / a
+        n = a
+        while abs(term) > abs(total) * 1e-15:
+            n += 1.0
+            term *= z / n
+            total += term
+        return max(0.0, 1.0 - math.exp(log_front) * total)
+    b, c, d = z + 1.0 - a, 1.0 / 1e-300, 1.0 / (z + 1.0 - a)
+    h = d
+    for i in range(1, 10000):
+        an = -i * (i - a)
+        b += 2.0
+        d = an * d + b
+        d = 1e-300 if abs(d) < 1e-300 else d
+        c = b + an / c
+        c = 1e-300 if abs(c) < 1e-300 else c
+        d = 1.0 / d
+        h *= d * c
+        if abs(d * c - 1.0) < 1e-15:
+            break
+    return math.exp(log_front) * h
+
+
+def binned_effect(x, ok, bins=DECILES):
+    """(G, degrees of freedom, p, spread) of success `ok` over `bins` equal-count bins of `x`: the
+    likelihood-ratio statistic of one rate in every bin against a rate per bin, its chi-square p, and
+    the best bin's success rate minus the worst's. Tied values share a bin (a target of few values
+    has fewer bins)."""
+    edges = np.unique(np.quantile(x, np.linspace(0.0, 1.0, bins + 1)))
+    if len(x) == 0 or len(edges) < 3:
+        return 0.0, 0, 1.0, 0.0
+    which = np.clip(np.searchsorted(edges, x, side="right") - 1, 0, len(edges) - 2)
+    n = np.bincount(which, minlength=len(edges) - 1).astype(float)
+    k = np.bincount(which, weights=ok.astype(float), minlength=len(edges) - 1)
+    k, n = k[n > 0], n[n > 0]
+    overall = k.sum() / n.sum()
+    g = 0.0
+    for observed, expected in ((k, n * overall), (n - k, n * (1.0 - overall))):
+        seen = observed > 0
+        g += 2.0 * float((observed[seen] * np.log(observed[seen] / expected[seen])).sum())
+    rates = k / n
+    return g, len(n) - 1, chi2_sf(g, len(n) - 1), float(rates.max() - rates.min())
+
+
+def ranked_effects(columns, targets, controllers, bins=DECILES):
+    """Every target with its effect, strongest first: the targets that pass the screen (a G-test p
+    below SCREEN_ALPHA over the number of tests, for some controller) by their largest best-minus-
+    worst bin spread over those controllers, then the rest by spread. Each entry: target, spread,
+    p (the smallest over the controllers), controller (whose spread it is), significant."""
+    tests = max(1, len(targets) * len(controllers))
     effects = []
     for target in targets:
-        effect = 0.0
+        best = {"target": target, "spread": 0.0, "p": 1.0, "controller": None, "significant": False}
         for controller in controllers:
             mine = (columns["controller"] == controller) & (columns["outcome"] != "invalid_sample")
-            x = columns["d_" + target][mine]
-            ok = columns["success"][mine] == 1
-            low, high = np.quantile(x, [0.1, 0.9])
-            if (x <= low).any() and (x >= high).any():
-                effect = max(effect, abs(ok[x <= low].mean() - ok[x >= high].mean()))
-        effects.append((effect, target))
-    effects.sort(key=lambda e: -e[0])
-    return effects
+            _, _, p, spread = binned_effect(columns["d_" + target][mine], columns["success"][mine] == 1, bins)
+            significant = p < SCREEN_ALPHA / tests
+            best["p"] = min(best["p"], p)
+            if (significant, spread) > (best["significant"], best["spread"]):
+                best.update(spread=spread, controller=controller, significant=significant)
+        effects.append(best)
+    effects.sort(key=lambda e: (not e["significant"], -e["spread"], e["p"]))
+    return effects, tests
 
 
-def failure_scatter_figure(figs, summary, columns, bins=8):
-    """Failures over the two targets with the largest effect, coloured by what each run failed on."""
-    targets = varying_targets(columns, [e["target"] for e in summary.get("initial_errors", [])]
-                              + [d["target"] for d in summary.get("disturbances", [])], bins)
-    if len(targets) < 2:
+def effect_measure(bins, tests):
+    """The caption's sentence on how the targets are ranked."""
+    return (f"targets ranked by the spread between the success rates of the best and the worst of {bins} "
+            f"equal-count bins of the target (the largest over the controllers), among those whose binned "
+            f"likelihood-ratio G-test says success depends on them (p < {SCREEN_ALPHA:g} / {tests} tests, "
+            "Bonferroni), then the others (n.s.)")
+
+
+def effect_text(effect):
+    return f"{effect['target']}: {effect['spread']:.2f}" + ("" if effect["significant"] else " (n.s.)")
+
+
+def perturbation_targets(summary, columns, bins):
+    """Every sampled target that varies: the initial errors, the plant dispersions and the wind."""
+    return varying_targets(columns, [e["target"] for e in summary.get("initial_errors", [])]
+                           + [d["target"] for d in summary.get("disturbances", [])], bins)
+
+
+def failure_scatter_figure(figs, columns, effects, tests):
+    """Failures over the two targets with the strongest effect, coloured by what each run failed on."""
+    if len(effects) < 2:
         return
     controllers = controllers_of(columns)
-    effects = largest_effects(columns, targets, controllers)
-    (ex, tx), (ey, ty) = effects[0], effects[1]
-    fig, axes = plt.subplots(1, len(controllers), figsize=(2.9 * len(controllers) + 1.6, 3.1), sharex=True,
+    tx, ty = effects[0]["target"], effects[1]["target"]
+    fig, axes = plt.subplots(1, len(controllers), figsize=(2.9 * len(controllers) + 0.4, 3.1), sharex=True,
                              sharey=True, squeeze=False)
     seen = {}
     for ax, controller in zip(axes[0], controllers):
@@ -489,16 +595,19 @@ def failure_scatter_figure(figs, summary, columns, bins=8):
         ax.set_title(f"{controller}: {int((~ok).sum())} failures", fontsize=8)
         ax.set_xlabel(label(tx), fontsize=8)
     axes[0][0].set_ylabel(label(ty), fontsize=8)
+    fig.tight_layout()
     order = [k for k in FAILURE_COLORS if k in seen]
     if order:
-        fig.legend([seen[k] for k in order], [k.replace("_", " ") for k in order], loc="center right", fontsize=7,
-                   markerscale=3, title="failed on", title_fontsize=7)
-    fig.tight_layout(rect=(0, 0, 0.88 if order else 1, 1))
+        # Outside the panels, to the right of the last (the saved figure's tight box takes it in):
+        # a legend in a fixed share of the figure overlaps the data when there is one panel.
+        fig.legend([seen[k] for k in order], [k.replace("_", " ") for k in order], loc="center left",
+                   bbox_to_anchor=(1.0, 0.5), bbox_transform=axes[0][-1].transAxes, fontsize=7, markerscale=3,
+                   title="failed on", title_fontsize=7)
     figs.save(fig, "headline_failure_map", "Where each controller fails",
-              f"Failures over the two perturbation targets with the largest effect ({tx}: {ex:.2f}, {ty}: "
-              f"{ey:.2f}, the largest spread between the success rates of a target's lowest and highest decile "
-              "bins over all controllers), coloured by the one criterion a run failed (or several criteria, or no "
-              "contact); pale green: successes.", HEADLINE)
+              f"Failures over the two perturbation targets with the strongest effect on success ("
+              f"{effect_text(effects[0])}, {effect_text(effects[1])}; {effect_measure(DECILES, tests)}), coloured "
+              "by the one criterion a run failed (or several criteria, or no contact); pale green: successes.",
+              HEADLINE)
 
 
 def headline_figures(figs, summary, columns):
@@ -507,8 +616,12 @@ def headline_figures(figs, summary, columns):
     forest_figure(figs, summary)
     if columns is None:
         return
-    success_vs_error_figure(figs, summary, columns)
-    failure_scatter_figure(figs, summary, columns)
+    targets = perturbation_targets(summary, columns, DECILES)
+    if not targets:
+        return
+    effects, tests = ranked_effects(columns, targets, controllers_of(columns))
+    success_vs_perturbation_figures(figs, columns, effects, tests)
+    failure_scatter_figure(figs, columns, effects, tests)
 
 
 def read_trace(path):

@@ -7,11 +7,13 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "engine/core/format.h"
 #include "engine/core/text_file.h"
+#include "reports/forms/summary_report.h"
 
 namespace perch {
 namespace {
@@ -143,6 +145,24 @@ void HeadlineSentences(const nlohmann::json& s, std::ostringstream& out) {
       << Num(c["height_tolerance_m"]) << " m.</p>\n";
 }
 
+// The printed summary's opening (reports/forms/summary_report.h) from summary.json: the verdict and
+// whose gains it ranks.
+void Verdict(const nlohmann::json& s, std::ostringstream& out) {
+  std::vector<RankedVariant> variants;
+  for (const auto& v : s["variants"]) {
+    variants.push_back({v.value("name", ""), v.value("successes", 0LL), v.value("valid_samples", 0LL)});
+  }
+  std::vector<PairedVerdict> pairs;
+  for (const auto& p : s.value("paired", nlohmann::json::array())) {
+    const nlohmann::json& log10_p = p.value("mcnemar_log10_p_two_sided", nlohmann::json());
+    const nlohmann::json& two_sided = p["mcnemar_p_two_sided"];
+    pairs.push_back({p.value("a", ""), p.value("b", ""), two_sided.is_number() ? two_sided.get<double>() : 1.0,
+                     log10_p.is_number() ? log10_p.get<double>() : 0.0});
+  }
+  out << "<p><b>Verdict.</b> " << HtmlEscape(VerdictText(variants, pairs)) << ". <i>" << HtmlEscape(kGainsNote)
+      << ".</i></p>\n";
+}
+
 void FigureTag(const std::string& dir, const nlohmann::json& f, const char* css_class, std::ostringstream& out) {
   const std::string png = f.value("png", ""), svg = f.value("svg", "");
   std::error_code ec;  // a name too long or unreadable is a missing figure, never an exception
@@ -156,8 +176,9 @@ void FigureTag(const std::string& dir, const nlohmann::json& f, const char* css_
 
 constexpr const char* kHeadlineSection = "Headline";  // figures.py's section of the headline figures
 
-// The answer first: the two sentences beside the success-rate forest plot, the success against each
-// initial error, where each controller fails and on what.
+// The answer first: the two sentences and the verdict beside the success-rate forest plot, the success
+// against the strongest perturbation targets, where each controller fails and on what, then the other
+// targets.
 void Headline(const std::string& dir, const nlohmann::json& s, const nlohmann::json& figures,
               std::ostringstream& out) {
   std::map<std::string, const nlohmann::json*> headline;
@@ -170,11 +191,13 @@ void Headline(const std::string& dir, const nlohmann::json& s, const nlohmann::j
   };
   out << "<div class=\"headline\"><div class=\"lead\">\n";
   HeadlineSentences(s, out);
+  Verdict(s, out);
   figure("headline_success_rates", "");
   out << "</div>\n";
-  figure("headline_success_vs_initial_error", "wide");
+  figure("headline_success_vs_perturbation", "wide");
   out << "</div>\n";
   figure("headline_failure_map", "wide");
+  figure("headline_success_vs_perturbation_more", "wide");
   out << "<h3>What each controller fails on</h3>\n<p>Among the runs that reach the wall: the runs that fail "
          "that criterion alone (what relaxing that one limit would recover), and in brackets every run that "
          "fails it, with others (the counts overlap).</p>\n<table><tr><th>controller</th>";

@@ -118,5 +118,35 @@ TEST(SummaryReportTest, ARateOverNoValidSampleIsNullAndSaysSo) {
   EXPECT_THAT(text, Not(HasSubstr("valid = 0.0000")));
 }
 
+// The printed summary opens with its verdict and the note that the gains are the study's, with where
+// the tuned comparison is (issue 26 item 2).
+TEST(SummaryReportTest, OpensWithTheVerdictAndTheGainsNote) {
+  Study study;
+  ASSERT_TRUE(IsOk(LoadStudyFromText(kTwoControllers, "paired.yaml", &study)));
+  McSummary summary(study);
+  AddDiscordant(10, &summary);  // A 10/10, B 0/10: McNemar two-sided p = 0.001953 < 0.05
+  const std::string text = SummaryText(summary);
+  EXPECT_EQ(text.find("most robust here: A, 1.0000 [0.7225, 1.0000] (Wilson 95 %); every pair differs (McNemar "
+                      "exact, two-sided p < 0.05)\n"),
+            0u)
+      << text;
+  EXPECT_THAT(text, HasSubstr("\n" + std::string(kGainsNote) + "\n"));
+  EXPECT_THAT(kGainsNote, HasSubstr("the gains the study names"));
+  EXPECT_THAT(kGainsNote, HasSubstr("configs/paper_mc_tuned.yaml, docs/tuning.md"));
+}
+
+TEST(SummaryReportTest, TheVerdictNamesThePairsItCannotTellApart) {
+  // A 3 of 4, B 2 of 4, C 0 of 4: only A vs C has enough discordant samples, and not even it passes.
+  std::vector<RankedVariant> variants = {{"A", 3, 4}, {"B", 2, 4}, {"C", 0, 4}};
+  std::vector<PairedVerdict> pairs = {{"A", "B", 1.0, 0.0}, {"A", "C", 0.25, std::log10(0.25)},
+                                      {"B", "C", 0.5, std::log10(0.5)}};
+  EXPECT_EQ(VerdictText(variants, pairs),
+            "most robust here: A, 0.7500 [0.3006, 0.9544] (Wilson 95 %); 0 of 3 pairs differ (McNemar exact, "
+            "two-sided p < 0.05 / 3 pairs, Bonferroni); not told apart: A vs B (p = 1), A vs C (p = 0.25), B vs C "
+            "(p = 0.5)");
+  EXPECT_EQ(VerdictText({{"A", 3, 4}}, {}), "one controller: A, 0.7500 [0.3006, 0.9544] (Wilson 95 %)");
+  EXPECT_EQ(VerdictText({{"A", 0, 0}, {"B", 0, 0}}, {}), "no valid sample: no controller to rank");
+}
+
 }  // namespace
 }  // namespace perch

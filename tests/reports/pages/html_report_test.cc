@@ -17,6 +17,7 @@
 
 #include "engine/study/study_reader.h"
 #include "reports/files/output_files.h"
+#include "reports/forms/summary_report.h"
 #include "reports/pages/report_assets.h"
 #include "reports/pages/report_assets.h"
 #include "sweeps/sweep.h"
@@ -189,6 +190,11 @@ TEST(HtmlReportTest, MonteCarloReportLeadsWithTheAnswer) {
   EXPECT_LT(envelope, tables);
   EXPECT_NE(html.find("u0_mps ~ Uniform"), std::string::npos);
   EXPECT_LT(html.find("<h3>What each controller fails on</h3>"), tables);
+  // The verdict and whose gains it ranks, beside the forest plot (issue 26 item 2).
+  const std::size_t verdict = html.find("<p><b>Verdict.</b> most robust here: ");
+  ASSERT_NE(verdict, std::string::npos);
+  EXPECT_LT(verdict, html.find("<img src=\"figures/headline_success_rates.png"));
+  EXPECT_NE(html.find(HtmlEscape(kGainsNote), verdict), std::string::npos);
 
   // The sole-criterion counts of summary.json against records.csv's margins.
   const nlohmann::json summary = nlohmann::json::parse(Read(dir + "/summary.json"));
@@ -244,7 +250,7 @@ TEST(HtmlReportTest, MonteCarloReportLeadsWithTheAnswer) {
 
   if (!MatplotlibAvailable()) GTEST_SKIP() << "python3 matplotlib is missing: figure and browser checks skipped";
   const std::vector<std::string> images = ImageSources(html);
-  for (const std::string name : {"figures/headline_success_rates.png", "figures/headline_success_vs_initial_error.png",
+  for (const std::string name : {"figures/headline_success_rates.png", "figures/headline_success_vs_perturbation.png",
                                   "figures/headline_failure_map.png"}) {
     const auto at = std::find(images.begin(), images.end(), name);
     ASSERT_NE(at, images.end()) << name;
