@@ -156,7 +156,8 @@ def mark_configured(ax, axes, variant):
     else:
         ax.axhline(axes[1]["configured_value"], color="r", ls="--", lw=1.2,
                    label=f"configured {axes[1]['option']} {axes[1]['configured_value']:g}")
-    ax.legend(fontsize=7, loc="lower right")
+    # Below the panel, under its axis label: inside, a map has no empty corner to hold it.
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16))
 
 
 def grid_array(values):
@@ -269,8 +270,8 @@ def sweep_figures(figs, sweep):
         ax.set_title(v["name"])
         ax.set_xlabel(label(axes[0]["target"]))
     panels[0][0].set_ylabel("contact speed U (m/s)")
-    panels[0][0].legend(fontsize=6)
     fig.tight_layout()
+    panels[0][-1].legend(fontsize=6, loc="center left", bbox_to_anchor=(1.02, 0.5))  # off the data
     over = f"quantiles over {text_label(axes[1]['target'])} of the per-point median" if len(axes) == 2 else \
         "median and 95th percentile of the inner samples"
     figs.save(fig, "contact_speed_vs_error", "Contact speed against the swept error",

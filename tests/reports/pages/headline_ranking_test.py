@@ -8,10 +8,12 @@ The issue's study (Mod; z0, pitch0, U0, W0 uniform; a relative mass dispersion w
 by decile is U-shaped) at 1000 samples, seed 42: mass_kg ranks first in the failure map and in the
 small multiples, whose captions name the measure. Independent noise passes no screen. With more than
 six targets the first figure holds the six strongest and a second the rest. The single-controller
-failure map's legend lies off the panel. A sweep's captions carry no raw mathtext."""
+failure map's legend lies off the panel, and so do a
+single-controller sweep's legends. A sweep's captions carry no raw mathtext."""
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -114,11 +116,7 @@ def issue_study(work):
     with open(os.path.join(out, "summary.json")) as f:
         summary = json.load(f)
     figures.headline_figures(figs, summary, columns)
-    panels, legends, _ = figs.drawn["headline_failure_map"]
-    check(len(legends) == 1, f"{len(legends)} legends in the failure map")
-    for legend in legends:
-        for panel in panels:
-            check(not legend.overlaps(panel), f"the legend {legend} overlaps the panel {panel}")
+    legends_off_the_data(figs, "headline_failure_map")
     return summary, columns
 
 
@@ -156,6 +154,33 @@ def sweep_caption(work):
     check(speed and "quantiles over \u0394W0 (m/s)" in speed[0], f"contact speed caption: {speed}")
 
 
+def legends_off_the_data(figs, name):
+    panels, legends, _ = figs.drawn[name]
+    check(legends, f"{name} has no legend")
+    for legend in legends:
+        for panel in panels:
+            check(not legend.overlaps(panel), f"{name}: the legend {legend} overlaps the panel {panel}")
+
+
+def single_controller_sweep(work):
+    """A gain-axis sweep of Mod alone: the configured-point legend and the contact speed legend lie
+    off every panel."""
+    study = os.path.join(work, "gains.yaml")
+    with open(os.path.join(source_dir, "configs", "sweep_gains_mod.yaml")) as f:
+        text = f.read().replace("points: 33", "points: 9")
+    with open(study, "w") as f:
+        f.write(re.sub(r"inner_samples: [0-9]+", "inner_samples: 2", text))
+    out = os.path.join(work, "gains")
+    subprocess.run([perch, "sweep", study, "--quiet", "--no-report", "--out", out], check=True)
+    with open(os.path.join(out, "sweep.json")) as f:
+        sweep = json.load(f)
+    check(len(sweep["variants"]) == 1, "the gain sweep has one controller")
+    figs = Capture(out, os.path.join(work, "capture_gains"))
+    figures.sweep_figures(figs, sweep)
+    legends_off_the_data(figs, "map_Mod")
+    legends_off_the_data(figs, "contact_speed_vs_error")
+
+
 def main():
     chi_square_tail()
     noise_passes_no_screen()
@@ -163,6 +188,7 @@ def main():
         summary, columns = issue_study(work)
         more_than_six_targets(work, summary, columns)
         sweep_caption(work)
+        single_controller_sweep(work)
     if failures:
         print(f"{len(failures)} checks failed", file=sys.stderr)
         return 1
