@@ -199,7 +199,8 @@ std::string VerdictText(const std::vector<RankedVariant>& variants, const std::v
     if (p.p_two_sided < level) {
       ++differ;
     } else {
-      apart += (apart.empty() ? "" : ", ") + p.a + " vs " + p.b + " (" + PValueText(p.p_two_sided, p.log10_p_two_sided, "%.2g") + ")";
+      apart += (apart.empty() ? "" : ", ") + p.a + " vs " + p.b + " (" +
+               PValueText(p.p_two_sided, p.log10_p_two_sided, "%.2g") + ")";
     }
   }
   const std::string test = pairs.size() == 1 ? "McNemar exact, two-sided p < 0.05"

@@ -152,12 +152,17 @@ void Verdict(const nlohmann::json& s, std::ostringstream& out) {
   for (const auto& v : s["variants"]) {
     variants.push_back({v.value("name", ""), v.value("successes", 0LL), v.value("valid_samples", 0LL)});
   }
+  // A number or nothing: a summary written before the log10 field, or a hand-edited one, still renders
+  // (a pair without its p counts as not told apart).
+  auto number = [](const nlohmann::json& pair, const char* key, double otherwise) {
+    const auto it = pair.find(key);
+    return it != pair.end() && it->is_number() ? it->get<double>() : otherwise;
+  };
   std::vector<PairedVerdict> pairs;
   for (const auto& p : s.value("paired", nlohmann::json::array())) {
-    const nlohmann::json& log10_p = p.value("mcnemar_log10_p_two_sided", nlohmann::json());
-    const nlohmann::json& two_sided = p["mcnemar_p_two_sided"];
-    pairs.push_back({p.value("a", ""), p.value("b", ""), two_sided.is_number() ? two_sided.get<double>() : 1.0,
-                     log10_p.is_number() ? log10_p.get<double>() : 0.0});
+    const double two_sided = number(p, "mcnemar_p_two_sided", 1.0);
+    pairs.push_back({p.value("a", ""), p.value("b", ""), two_sided,
+                     number(p, "mcnemar_log10_p_two_sided", two_sided > 0.0 ? std::log10(two_sided) : -300.0)});
   }
   out << "<p><b>Verdict.</b> " << HtmlEscape(VerdictText(variants, pairs)) << ". <i>" << HtmlEscape(kGainsNote)
       << ".</i></p>\n";

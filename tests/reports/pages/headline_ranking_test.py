@@ -90,16 +90,21 @@ class Capture(figures.Figures):
         super().save(fig, name, title, caption, section)
 
 
+def run_and_draw(command, study, out):
+    """perch COMMAND STUDY into OUT, then figures.py on it: figures.json's entries."""
+    subprocess.run([perch, command, study, "--quiet", "--no-report", "--out", out], check=True)
+    subprocess.run(["/usr/bin/python3", os.path.join(source_dir, "reports", "pages", "figures.py"), out],
+                   check=True, stdout=subprocess.DEVNULL)
+    with open(os.path.join(out, "figures", "figures.json")) as f:
+        return json.load(f)
+
+
 def issue_study(work):
     study = os.path.join(work, "mass.yaml")
     with open(study, "w") as f:
         f.write(STUDY)
     out = os.path.join(work, "mc")
-    subprocess.run([perch, "mc", study, "--quiet", "--no-report", "--out", out], check=True)
-    subprocess.run(["/usr/bin/python3", os.path.join(source_dir, "reports", "pages", "figures.py"), out],
-                   check=True, stdout=subprocess.DEVNULL)
-    with open(os.path.join(out, "figures", "figures.json")) as f:
-        entries = {os.path.basename(e["png"])[:-4]: e for e in json.load(f)}
+    entries = {os.path.basename(e["png"])[:-4]: e for e in run_and_draw("mc", study, out)}
     failure_map = entries.get("headline_failure_map", {}).get("caption", "")
     check(failure_map.startswith("Failures over the two perturbation targets with the strongest effect on "
                                  "success (mass_kg: "), "failure map not over mass_kg first: " + failure_map)
@@ -142,12 +147,7 @@ def sweep_caption(work):
         text = f.read().replace("points: 33", "points: 9").replace("inner_samples: 16", "inner_samples: 2")
     with open(study, "w") as f:
         f.write(text)
-    out = os.path.join(work, "sweep")
-    subprocess.run([perch, "sweep", study, "--quiet", "--no-report", "--out", out], check=True)
-    subprocess.run(["/usr/bin/python3", os.path.join(source_dir, "reports", "pages", "figures.py"), out],
-                   check=True, stdout=subprocess.DEVNULL)
-    with open(os.path.join(out, "figures", "figures.json")) as f:
-        entries = json.load(f)
+    entries = run_and_draw("sweep", study, os.path.join(work, "sweep"))
     for e in entries:
         check("$" not in e["caption"] and "\\" not in e["caption"], "raw mathtext in a caption: " + e["caption"])
     speed = [e["caption"] for e in entries if e["png"].endswith("contact_speed_vs_error.png")]
