@@ -161,6 +161,8 @@ std::string InvalidText(const McSummary& summary) {
   return text;
 }
 
+constexpr std::size_t kVerdictPairsListed = 3;  // the pairs not told apart that the verdict names
+
 // The verdict's inputs from the tallies and the paired tables.
 std::string VerdictOf(const McSummary& summary) {
   const Study& study = summary.study();
@@ -194,11 +196,11 @@ std::string VerdictText(const std::vector<RankedVariant>& variants, const std::v
   if (pairs.empty()) return head;
   const double level = 0.05 / static_cast<double>(pairs.size());
   std::string apart;
-  std::size_t differ = 0;
+  std::size_t differ = 0, listed = 0;
   for (const PairedVerdict& p : pairs) {
     if (p.p_two_sided < level) {
       ++differ;
-    } else {
+    } else if (++listed <= kVerdictPairsListed) {  // one sentence: the paired table has them all
       apart += (apart.empty() ? "" : ", ") + p.a + " vs " + p.b + " (" +
                PValueText(p.p_two_sided, p.log10_p_two_sided, "%.2g") + ")";
     }
@@ -207,6 +209,7 @@ std::string VerdictText(const std::vector<RankedVariant>& variants, const std::v
                                              : "McNemar exact, two-sided p < 0.05 / " + std::to_string(pairs.size()) +
                                                    " pairs, Bonferroni";
   if (differ == pairs.size()) return std::string(head) + "; every pair differs (" + test + ")";
+  if (listed > kVerdictPairsListed) apart += " and " + std::to_string(listed - kVerdictPairsListed) + " more";
   return std::string(head) + "; " + std::to_string(differ) + " of " + std::to_string(pairs.size()) +
          " pairs differ (" + test + "); not told apart: " + apart;
 }

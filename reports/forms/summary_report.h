@@ -58,7 +58,8 @@ struct PairedVerdict {
 // The one sentence a summary opens with: the controller with the highest success rate and its 95 %
 // Wilson interval, and which pairs the paired exact McNemar test tells apart (two-sided, at 0.05,
 // Bonferroni over the pairs): "most robust here: Mod, 0.9354 [0.9304, 0.9401] (Wilson 95 %); every
-// pair differs (...)". A tie in rate goes to the first in the study's order.
+// pair differs (...)", or the pairs not told apart (the first three, then how many more). A tie in rate
+// goes to the first in the study's order.
 std::string VerdictText(const std::vector<RankedVariant>& variants, const std::vector<PairedVerdict>& pairs);
 
 // Both need the summary's contact envelopes (McSummary::SetContactEnvelopes).

@@ -372,7 +372,10 @@ def success_panel(ax, columns, target, controller, bins, band):
         ax.fill_between(centres, low, high, color="C0", alpha=0.3, lw=0)
         ax.plot(centres, rates, color="C0", marker="o", ms=2.5, lw=1)
     else:
-        ax.errorbar(centres, rates, yerr=[rates - low, high - rates], marker="o", ms=3, lw=1, capsize=2,
+        # At a rate of 0 or 1 the Wilson bound lies on the rate but for rounding, which matplotlib
+        # refuses as a negative error bar: clipped at 0.
+        ax.errorbar(centres, rates, yerr=[np.maximum(rates - low, 0.0), np.maximum(high - rates, 0.0)], marker="o",
+                    ms=3, lw=1, capsize=2,
                     label=controller)
 
 

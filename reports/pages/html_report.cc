@@ -181,7 +181,7 @@ void FigureTag(const std::string& dir, const nlohmann::json& f, const char* css_
 
 constexpr const char* kHeadlineSection = "Headline";  // figures.py's section of the headline figures
 
-// The answer first: the two sentences and the verdict beside the success-rate forest plot, the success
+// The answer first: the verdict and the two sentences beside the success-rate forest plot, the success
 // against the strongest perturbation targets, where each controller fails and on what, then the other
 // targets.
 void Headline(const std::string& dir, const nlohmann::json& s, const nlohmann::json& figures,
@@ -195,8 +195,8 @@ void Headline(const std::string& dir, const nlohmann::json& s, const nlohmann::j
     if (it != headline.end()) FigureTag(dir, *it->second, css_class, out);
   };
   out << "<div class=\"headline\"><div class=\"lead\">\n";
-  HeadlineSentences(s, out);
   Verdict(s, out);
+  HeadlineSentences(s, out);
   figure("headline_success_rates", "");
   out << "</div>\n";
   figure("headline_success_vs_perturbation", "wide");

@@ -144,6 +144,11 @@ TEST(SummaryReportTest, TheVerdictNamesThePairsItCannotTellApart) {
             "most robust here: A, 0.7500 [0.3006, 0.9544] (Wilson 95 %); 0 of 3 pairs differ (McNemar exact, "
             "two-sided p < 0.05 / 3 pairs, Bonferroni); not told apart: A vs B (p = 1), A vs C (p = 0.25), B vs C "
             "(p = 0.5)");
+  pairs.push_back({"A", "D", 1.0, 0.0});
+  variants.push_back({"D", 0, 0});
+  EXPECT_THAT(VerdictText(variants, pairs), HasSubstr("0 of 4 pairs differ (McNemar exact, two-sided p < 0.05 / 4 "
+                                                      "pairs, Bonferroni); not told apart: A vs B (p = 1), A vs C (p "
+                                                      "= 0.25), B vs C (p = 0.5) and 1 more"));
   EXPECT_EQ(VerdictText({{"A", 3, 4}}, {}), "one controller: A, 0.7500 [0.3006, 0.9544] (Wilson 95 %)");
   EXPECT_EQ(VerdictText({{"A", 0, 0}, {"B", 0, 0}}, {}), "no valid sample: no controller to rank");
 }

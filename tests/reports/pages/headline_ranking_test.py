@@ -181,7 +181,24 @@ def single_controller_sweep(work):
     legends_off_the_data(figs, "contact_speed_vs_error")
 
 
+def every_run_succeeds():
+    """A bin where every run succeeds: its Wilson upper bound rounds below 1, and the error bar must
+    still draw (configs/wind_noise.yaml at 1000 samples drew no figure at all)."""
+    rounded = [m for m in range(1, 2000) if figures.wilson(m, m)[2] < 1.0]
+    check(rounded, "no count whose Wilson upper bound rounds below 1: the check below tests nothing")
+    n = rounded[0] * 10
+    columns = {"controller": np.array(["A"] * n, dtype=object), "outcome": np.array(["contact"] * n, dtype=object),
+               "success": np.ones(n), "d_t": np.linspace(-1, 1, n)}
+    fig, ax = figures.plt.subplots()
+    try:
+        figures.success_panel(ax, columns, "t", "A", 10, band=False)
+    except ValueError as error:
+        check(False, f"success_panel at rate 1 in bins of {rounded[0]}: {error}")
+    figures.plt.close(fig)
+
+
 def main():
+    every_run_succeeds()
     chi_square_tail()
     noise_passes_no_screen()
     with tempfile.TemporaryDirectory() as work:

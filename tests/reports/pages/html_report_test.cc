@@ -194,6 +194,7 @@ TEST(HtmlReportTest, MonteCarloReportLeadsWithTheAnswer) {
   const std::size_t verdict = html.find("<p><b>Verdict.</b> most robust here: ");
   ASSERT_NE(verdict, std::string::npos);
   EXPECT_LT(verdict, html.find("<img src=\"figures/headline_success_rates.png"));
+  EXPECT_LT(verdict, box);  // the answer before the conditions
   EXPECT_NE(html.find(HtmlEscape(kGainsNote), verdict), std::string::npos);
 
   // The sole-criterion counts of summary.json against records.csv's margins.
