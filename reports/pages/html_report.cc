@@ -7,11 +7,13 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "engine/core/format.h"
 #include "engine/core/text_file.h"
+#include "reports/forms/summary_report.h"
 
 namespace perch {
 namespace {
@@ -143,6 +145,29 @@ void HeadlineSentences(const nlohmann::json& s, std::ostringstream& out) {
       << Num(c["height_tolerance_m"]) << " m.</p>\n";
 }
 
+// The printed summary's opening (reports/forms/summary_report.h) from summary.json: the verdict and
+// whose gains it ranks.
+void Verdict(const nlohmann::json& s, std::ostringstream& out) {
+  std::vector<RankedVariant> variants;
+  for (const auto& v : s["variants"]) {
+    variants.push_back({v.value("name", ""), v.value("successes", 0LL), v.value("valid_samples", 0LL)});
+  }
+  // A number or nothing: a summary written before the log10 field, or a hand-edited one, still renders
+  // (a pair without its p counts as not told apart).
+  auto number = [](const nlohmann::json& pair, const char* key, double otherwise) {
+    const auto it = pair.find(key);
+    return it != pair.end() && it->is_number() ? it->get<double>() : otherwise;
+  };
+  std::vector<PairedVerdict> pairs;
+  for (const auto& p : s.value("paired", nlohmann::json::array())) {
+    const double two_sided = number(p, "mcnemar_p_two_sided", 1.0);
+    pairs.push_back({p.value("a", ""), p.value("b", ""), two_sided,
+                     number(p, "mcnemar_log10_p_two_sided", two_sided > 0.0 ? std::log10(two_sided) : -300.0)});
+  }
+  out << "<p><b>Verdict.</b> " << HtmlEscape(VerdictText(variants, pairs)) << ". <i>" << HtmlEscape(kGainsNote)
+      << ".</i></p>\n";
+}
+
 void FigureTag(const std::string& dir, const nlohmann::json& f, const char* css_class, std::ostringstream& out) {
   const std::string png = f.value("png", ""), svg = f.value("svg", "");
   std::error_code ec;  // a name too long or unreadable is a missing figure, never an exception
@@ -156,8 +181,9 @@ void FigureTag(const std::string& dir, const nlohmann::json& f, const char* css_
 
 constexpr const char* kHeadlineSection = "Headline";  // figures.py's section of the headline figures
 
-// The answer first: the two sentences beside the success-rate forest plot, the success against each
-// initial error, where each controller fails and on what.
+// The answer first: the verdict and the two sentences beside the success-rate forest plot, the success
+// against the strongest perturbation targets, where each controller fails and on what, then the other
+// targets.
 void Headline(const std::string& dir, const nlohmann::json& s, const nlohmann::json& figures,
               std::ostringstream& out) {
   std::map<std::string, const nlohmann::json*> headline;
@@ -169,12 +195,14 @@ void Headline(const std::string& dir, const nlohmann::json& s, const nlohmann::j
     if (it != headline.end()) FigureTag(dir, *it->second, css_class, out);
   };
   out << "<div class=\"headline\"><div class=\"lead\">\n";
+  Verdict(s, out);
   HeadlineSentences(s, out);
   figure("headline_success_rates", "");
   out << "</div>\n";
-  figure("headline_success_vs_initial_error", "wide");
+  figure("headline_success_vs_perturbation", "wide");
   out << "</div>\n";
   figure("headline_failure_map", "wide");
+  figure("headline_success_vs_perturbation_more", "wide");
   out << "<h3>What each controller fails on</h3>\n<p>Among the runs that reach the wall: the runs that fail "
          "that criterion alone (what relaxing that one limit would recover), and in brackets every run that "
          "fails it, with others (the counts overlap).</p>\n<table><tr><th>controller</th>";
