@@ -118,6 +118,10 @@ class CellSink : public BatchSink {
       for (std::size_t k = 0; k < variants_; ++k) {
         const RunResult& r = results[j * variants_ + k];
         CellStats& c = options_.on_node ? current_[k] : (*cells_)[node * variants_ + k];
+        if (r.outcome.kind == OutcomeKind::kInvalidSample) {
+          ++c.invalid;
+          continue;
+        }
         ++c.samples;
         if (r.verdict.success) ++c.successes;
         if (!r.verdict.contact) {

@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
@@ -22,14 +23,20 @@
 namespace perch {
 
 // What the runs at one grid point gave for one controller variant.
+// A grid point's runs of one variant. An invalid_sample (a dispersed plant that is not physical) is
+// counted apart and in no other count, so the rate is over the valid samples, as in perch mc.
 struct CellStats {
-  std::int64_t samples = 0;
+  std::int64_t samples = 0;  // valid ones
+  std::int64_t invalid = 0;  // outcome invalid_sample
   std::int64_t successes = 0;
   std::int64_t no_contact = 0;
   std::array<std::int64_t, kCriterionCount> criterion_failures{};  // among contacts
   std::vector<double> contact_u_mps;      // one per contact, in sample order
   std::vector<double> contact_abs_w_mps;  // |W| at contact
-  double SuccessRate() const { return samples > 0 ? static_cast<double>(successes) / samples : 0.0; }
+  // NaN when no sample was valid: there is no rate to give.
+  double SuccessRate() const {
+    return samples > 0 ? static_cast<double>(successes) / samples : std::numeric_limits<double>::quiet_NaN();
+  }
 };
 
 class Grid {

@@ -51,6 +51,7 @@ MapCell SummarizeCell(const CellStats& stats) {
     }
   }
   if (stats.no_contact > worst) cell.most_failing = "no_contact";
+  if (stats.samples == 0 && stats.invalid > 0) cell.most_failing = "invalid_sample";  // no rate: NaN
   return cell;
 }
 

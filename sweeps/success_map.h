@@ -28,7 +28,9 @@ struct MapCell {
   double wilson_lower = kNotRun, wilson_upper = kNotRun;  // NaN when not evaluated
   double median_u_mps = kNotRun, p95_u_mps = kNotRun;     // NaN without any contact
   double median_abs_w_mps = kNotRun, p95_abs_w_mps = kNotRun;
-  std::string most_failing;  // a criterion name, "no_contact", or "none"; empty: not run
+  // A criterion name, "no_contact", "none", or "invalid_sample" (no sample of the point was valid: its
+  // rate and interval are NaN, null in sweep.json); empty: not run.
+  std::string most_failing;
 
   static constexpr double kNotRun = std::numeric_limits<double>::quiet_NaN();
   // Neither evaluated nor filled in: there is nothing at this point.

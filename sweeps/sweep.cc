@@ -461,7 +461,7 @@ std::string SweepSummaryText(const Study& study, const Grid& grid, const SweepOp
     double sum = 0.0;
     std::size_t points = 0;
     for (const MapCell& c : m.cells) {
-      if (c.not_run()) continue;
+      if (c.not_run() || !std::isfinite(c.success_rate)) continue;  // not run, or no valid sample
       sum += c.success_rate;
       ++points;
     }

@@ -2,8 +2,11 @@
 // not depend on the thread count or on which other points ran.
 #include "sweeps/grid.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
+#include "sweeps/success_map.h"
 #include "tests/sweeps/sweep_test_study.h"
 #include "tests/status_testing.h"
 
@@ -72,6 +75,45 @@ TEST(GridTest, EvaluationIsIndependentOfThreadsAndOfOtherNodes) {
     }
   }
   EXPECT_EQ(c[0].samples, 0);  // not asked for
+}
+
+// Regression: an invalid_sample (a dispersed plant that is not physical) counted as a failure in the
+// sweep's rate, where perch mc keeps it out of every rate. Now each cell counts it apart.
+TEST(GridTest, InvalidSamplesAreInNoRate) {
+  constexpr const char* kSweepOf16 =
+      "  axes:\n    - {target: u0_mps, min: -0.1, max: 0.1, points: 5}\n  inner_samples: 16\n  refinement_levels: 1\n";
+  Study study;
+  ASSERT_TRUE(IsOk(LoadStudyFromText(
+      SweepTestYaml(kSweepOf16, "    w0_mps: !Uniform {min: -0.05, max: 0.05}\n    mass_kg: !Normal {mean: 0, stddev: 0.2}\n"),
+      "sweep_test.yaml", &study)));
+  const Grid grid(study, study.sweep);
+  std::vector<std::size_t> all;
+  for (std::size_t n = 0; n < grid.node_count(); ++n) all.push_back(n);
+  GridEvaluationOptions options;
+  options.control.threads = 2;
+  std::vector<CellStats> cells;
+  EvaluateNodes(study, grid, all, options, &cells);
+  std::int64_t invalid = 0;
+  for (const CellStats& c : cells) {
+    EXPECT_EQ(c.samples + c.invalid, 16);  // inner_samples
+    EXPECT_LE(c.successes + c.no_contact, c.samples);
+    invalid += c.invalid;
+    const MapCell cell = SummarizeCell(c);
+    if (c.samples > 0) {
+      EXPECT_EQ(cell.success_rate, static_cast<double>(c.successes) / static_cast<double>(c.samples));
+    } else {
+      EXPECT_TRUE(std::isnan(cell.success_rate));
+      EXPECT_EQ(cell.most_failing, "invalid_sample");
+    }
+  }
+  // P(mass <= 0) = P(Z < -0.235 / 0.2) = 0.12 per draw: of the 16 inner draws (the same at every
+  // point) some are invalid.
+  EXPECT_GT(invalid, 0);
+  CellStats none;
+  none.invalid = 4;
+  const MapCell empty = SummarizeCell(none);
+  EXPECT_TRUE(std::isnan(empty.success_rate));
+  EXPECT_EQ(empty.most_failing, "invalid_sample");
 }
 
 // Regression: a point's runs were numbered by their place in the batch that evaluated them, and that
