@@ -260,24 +260,31 @@ def self_test(root):
         shutil.rmtree(work)
 
 
-def main(argv):
+def run_rules(argv, usage, check_tree, self_test_tree, kind, passed):
+    """The command line of a rules script (this one, size_rules.py): ROOT, or --self-test ROOT (the
+    self-test first); prints every violation, or `passed`."""
     if len(argv) == 3 and argv[1] == "--self-test":
         root = argv[2]
-        if not self_test(root):
+        if not self_test_tree(root):
             return 1
     elif len(argv) == 2:
         root = argv[1]
     else:
-        print(__doc__)
+        print(usage)
         return 2
-    errors = check(root)
+    errors = check_tree(root)
     for e in errors:
         print(e)
     if errors:
-        print(f"{len(errors)} architecture violation(s)")
+        print(f"{len(errors)} {kind} violation(s)")
         return 1
-    print("architecture: every include and target follows the layer rules")
+    print(passed)
     return 0
+
+
+def main(argv):
+    return run_rules(argv, __doc__, check, self_test, "architecture",
+                     "architecture: every include and target follows the layer rules")
 
 
 if __name__ == "__main__":

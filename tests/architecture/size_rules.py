@@ -19,6 +19,8 @@ import shutil
 import sys
 import tempfile
 
+from include_rules import run_rules  # the same command line (this folder is the script's)
+
 MAX_FILE_LINES = 800
 MAX_FUNCTION_LINES = 100
 TOPS = ("engine", "controllers", "sweeps", "reports", "cli", "python")
@@ -143,23 +145,9 @@ def main(argv):
         for key, first, body in long_functions:
             print(f"function {key} (line {first}): {body} lines")
         return 0
-    if len(argv) == 3 and argv[1] == "--self-test":
-        root = argv[2]
-        if not self_test(root):
-            return 1
-    elif len(argv) == 2:
-        root = argv[1]
-    else:
-        print(__doc__)
-        return 2
-    errors = check(root)
-    for e in errors:
-        print(e)
-    if errors:
-        print(f"{len(errors)} size violation(s)")
-        return 1
-    print(f"sizes: every production file within {MAX_FILE_LINES} lines, every function within {MAX_FUNCTION_LINES}")
-    return 0
+    return run_rules(argv, __doc__, check, self_test, "size",
+                     f"sizes: every production file within {MAX_FILE_LINES} lines, every function within "
+                     f"{MAX_FUNCTION_LINES}")
 
 
 if __name__ == "__main__":

@@ -23,12 +23,8 @@ import tempfile
 
 PERCH = os.path.realpath(sys.argv[1])
 SOURCE = os.path.realpath(sys.argv[2])
-failures = []
-
-
-def fail(message):
-    failures.append(message)
-    print("FAIL: " + message, file=sys.stderr)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from script_checks import fail, finish  # noqa: E402
 
 
 def perch(*args, expect=0):
@@ -268,11 +264,7 @@ def main():
                        "resume of a folder whose study.resolved.yaml was edited")
     finally:
         shutil.rmtree(work, ignore_errors=True)
-    if failures:
-        print(f"{len(failures)} check(s) failed", file=sys.stderr)
-        return 1
-    print("replay_test: every replayed record equals its row")
-    return 0
+    return finish("replay_test: every replayed record equals its row")
 
 
 if __name__ == "__main__":

@@ -20,12 +20,8 @@ import time
 
 PERCH = os.path.realpath(sys.argv[1])
 SOURCE = os.path.realpath(sys.argv[2])
-failures = []
-
-
-def fail(message):
-    failures.append(message)
-    print("FAIL: " + message, file=sys.stderr)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from script_checks import fail, finish  # noqa: E402
 
 
 def study(path, points, controllers):
@@ -111,11 +107,7 @@ def main():
     with tempfile.TemporaryDirectory() as work:
         test_refused_up_front(work)
         test_sigterm_is_answered_at_once(work)
-    if failures:
-        print(f"{len(failures)} failure(s)", file=sys.stderr)
-        return 1
-    print("ok")
-    return 0
+    return finish("ok")
 
 
 if __name__ == "__main__":

@@ -24,13 +24,13 @@ perch, source_dir = sys.argv[1], sys.argv[2]
 sys.path.insert(0, os.path.join(source_dir, "reports", "pages"))
 import figures  # noqa: E402  (the figure script, as a module)
 
-failures = []
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "support"))
+from script_checks import fail, finish  # noqa: E402
 
 
 def check(condition, what):
     if not condition:
-        failures.append(what)
-        print("FAIL: " + what, file=sys.stderr)
+        fail(what)
 
 
 STUDY = """name: mass_u
@@ -206,11 +206,7 @@ def main():
         more_than_six_targets(work, summary, columns)
         sweep_caption(work)
         single_controller_sweep(work)
-    if failures:
-        print(f"{len(failures)} checks failed", file=sys.stderr)
-        return 1
-    print("headline ranking: every check passed")
-    return 0
+    return finish("headline ranking: every check passed")
 
 
 if __name__ == "__main__":
