@@ -83,7 +83,7 @@ int Main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const std::string hint = e.get_exit_code() == 0 ? "" : UnknownOptionHint(app, {argv + 1, argv + argc});
     if (!hint.empty()) {
-      std::cerr << "perch: " << hint << "\n";
+      std::cerr << hint << "\n";  // it names the command: "perch mc: ..."
       return kExitBadInput;
     }
     const int code = app.exit(e);

@@ -41,12 +41,11 @@ std::string UnknownOptionHint(CLI::App& app, const std::vector<std::string>& arg
     if (args[i].empty() || args[i][0] == '-') continue;
     const std::string& word = args[i];
     const std::vector<CLI::App*> named = app.get_subcommands([&word](CLI::App* s) { return s->get_name() == word; });
-    if (!named.empty()) {
-      command = named.front();
-      label = "perch " + word;
-      first = i + 1;
-    }
-    break;  // the subcommand is the first word, or there is none
+    if (named.empty()) continue;  // a value of bare perch's own option (--out DIR)
+    command = named.front();
+    label = "perch " + word;
+    first = i + 1;
+    break;
   }
   const std::vector<std::string> known = OptionNames(*command);
   for (std::size_t i = first; i < args.size(); ++i) {

@@ -46,6 +46,7 @@ mkfifo "$work/fifo"
 # A mistyped option names the one most likely meant (issue 26 item 10); one too far from any names none.
 expect 2 "perch mc: no such option --sampels (did you mean --samples?)" -- mc "$source_dir/configs/paper_mc.yaml" --sampels 10
 expect 2 "perch replay: no such option --samples (did you mean --sample?)" -- replay "$work" --samples 3
+expect 2 "perch mc: no such option --sampels (did you mean --samples?)" -- --out "$work/o" mc "$source_dir/configs/paper_mc.yaml" --sampels 10
 expect 2 "perch validate: no such option --frobnicate; \`perch validate --help\` lists its options" -- validate x.yaml --frobnicate
 expect 2 "perch: no such option --oot (did you mean --out?)" -- --oot x
 expect 2 "$work/no_such_study.yaml: cannot open the study file for reading (No such file or directory)" -- validate "$work/no_such_study.yaml"
