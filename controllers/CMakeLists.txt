@@ -2,6 +2,7 @@
 # engine/core only. Every variant registers itself from a static initialiser that no code refers to
 # by symbol, so the library is linked whole (WHOLE_ARCHIVE, engine/CMakeLists.txt) wherever it is used.
 add_library(perch_controllers STATIC
+  controller.cc
   registry.cc
   mixer.cc
   tracking.cc

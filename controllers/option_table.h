@@ -45,6 +45,17 @@ OptionReader<O> AtLeastZero(double O::*member) {
   };
 }
 
+// A number >= 0 whose 0 switches a feature off (an option that adds controller state): written to
+// study.resolved.yaml only when on, so a study that leaves it off keeps the resolved form, and so
+// every hash and baseline identity, it had before the option existed.
+template <typename O>
+OptionReader<O> OffAtZero(double O::*member) {
+  return [member](ConfigMap& map, const std::string& key, O* o) {
+    AtLeastZero(member)(map, key, o);
+    if (o->*member == 0.0) map.ForgetResolved(key);
+  };
+}
+
 // A number > 0 (a tolerance or a scale).
 template <typename O>
 OptionReader<O> AboveZero(double O::*member) {

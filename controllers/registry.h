@@ -9,16 +9,19 @@
 
 #include "controllers/controller.h"
 #include "engine/core/config_reader.h"
+#include "engine/core/flight_computer.h"
 #include "engine/core/vehicle.h"
 
 namespace perch {
 
 // What a factory may use: the nominal vehicle (never a dispersed sample's), the study's nominal
 // plan (built before the controllers, e.g. for gains scheduled along it) and the variant's own
-// options map, which it must read completely (ConfigMap::RejectUnknownKeys).
+// options map, which it must read completely (ConfigMap::RejectUnknownKeys), and the flight
+// computer the entry runs on (a law with memory may discretise it at the computer's ticks).
 struct ControllerContext {
   VehicleParams nominal;
   const Plan* plan = nullptr;
+  FlightComputer flight_computer;  // continuous unless the entry (or the study) names a rate
 };
 using ControllerFactory = std::function<std::unique_ptr<Controller>(const ControllerContext&, ConfigMap& options)>;
 

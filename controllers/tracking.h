@@ -29,10 +29,22 @@
 //     (docs/reproduction.md has the numbers); the paper does not say how it handled the lag.
 //   * Mod: the paper does not say whether the pitch-rate reference is rescaled by the actual
 //     progress rate (U / U_d); here it is not, as the paper's flow chart looks all quantities up.
+//   * disturbance_observer_radps (L > 0; default 0, off): a disturbance observer (Chen et al.,
+//     "A nonlinear disturbance observer for robotic manipulators", 2000) estimates the force d the
+//     nominal model does not explain (drag, wind, a dispersed mass) and the law cancels it:
+//     f_des -= d_hat. With the nominal model m dv/dt = F b3 - m g e_z + d, the rotor speeds the
+//     flight computer passes through (F = C_F sum omega_i^2) and an auxiliary state xi (x and z):
+//       d_hat = xi + L m v,   dxi/dt = -L xi - L (L m v + F b3 - m g e_z),
+//     so that d(d_hat)/dt = L (d - d_hat): d_hat is d through a first-order low-pass of bandwidth L,
+//     with no acceleration measured. xi starts at -L m v(0) (d_hat(0) = 0). On a discrete flight
+//     computer of period T, xi is a discrete state, the exact zero-order-hold discretisation of the
+//     same filter: xi_{k+1} = e^{-LT} xi_k - (1 - e^{-LT}) (L m v_k + F_k b3_k - m g e_z).
+//     docs/controllers.md gives the reason for an observer rather than integral action.
 // The registry types "gtc" and "mod" are this law with indexing time and position; both read the
 // same options (the keys of TrackingOptions), and the indexing is the type's, not a key.
 #pragma once
 
+#include <array>
 #include <span>
 
 #include "controllers/controller.h"
@@ -61,22 +73,50 @@ struct TrackingOptions {
   bool acceleration_feedforward = true;
   bool pitch_accel_feedforward = true;
   bool lag_compensation = true;
+  double disturbance_observer_radps = 0.0;  // L; 0: no observer (and no state)
+};
+
+// The observer's estimate d_hat = xi + L m v (x and z, N) from its state xi at the measured state.
+struct DisturbanceEstimate {
+  double x_N = 0.0;
+  double z_N = 0.0;
 };
 
 class TrackingController : public Controller {
  public:
-  TrackingController(const TrackingOptions& options, ReferenceIndexing indexing, const VehicleParams& nominal)
-      : options_(options), indexing_(indexing), nominal_(nominal) {}
-  // The law on the reference point at ReferenceTime(indexing, t_s, state, plan).
+  // `tick_period_s`: the flight computer's (0: continuous), where the observer's state lives.
+  TrackingController(const TrackingOptions& options, ReferenceIndexing indexing, const VehicleParams& nominal,
+                     double tick_period_s = 0.0);
+  // The law on the reference point at ReferenceTime(indexing, t_s, state, plan), no disturbance estimated.
   ControlOutput Compute(double t_s, const State& state, const Plan& plan) const override;
+
+  // The observer's state (none when it is off).
+  const ControllerStates& States() const override { return states_; }
+  ControlOutput ComputeWithMemory(double t_s, const State& state, const Plan& plan,
+                                  const ControllerMemory& memory) const override;
+  void InitialMemory(const State& measured, const Plan& plan, std::span<double> continuous,
+                     std::span<double> discrete) const override;
+  void MemoryDerivative(double t_s, const State& measured, const Plan& plan, const ControllerMemory& memory,
+                        std::span<double> derivative) const override;
+  void AdvanceDiscrete(double t_s, const State& measured, const Plan& plan, const ControllerMemory& memory,
+                       std::span<double> next) const override;
+
+  DisturbanceEstimate Estimate(const State& measured, std::span<const double> xi) const;
 
  private:
   // The law itself, for a reference point already looked up.
-  ControlOutput Law(const State& state, const ReferencePoint& reference) const;
+  ControlOutput Law(const State& state, const ReferencePoint& reference, const DisturbanceEstimate& estimate) const;
+  // The observer's input L m v + F b3 - m g e_z (x and z).
+  std::array<double, 2> ObserverInput(const State& measured) const;
+  std::span<const double> Xi(const ControllerMemory& memory) const {
+    return tick_period_s_ > 0.0 ? memory.discrete : memory.continuous;
+  }
 
   TrackingOptions options_;
   ReferenceIndexing indexing_;
   VehicleParams nominal_;
+  double tick_period_s_ = 0.0;
+  ControllerStates states_;
 };
 
 }  // namespace perch

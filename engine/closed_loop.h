@@ -2,13 +2,15 @@
 // controller and the mixer, the wind, the wall and the floor (ClosedLoop), with its state layout,
 // the command it applies, its derivative, its Jacobian and that Jacobian's sparsity pattern, and
 // the rotor speeds a run starts from. The simulator (engine/simulator.h) integrates it; the
-// sensitivities (engine/sensitivity.h) differentiate it; the study (engine/study/study.h) builds it. A
-// controller's own state will live here. SUNDIALS-free: the Jacobian is a plain row-major array.
+// sensitivities (engine/sensitivity.h) differentiate it; the study (engine/study/study.h) builds it.
+// A controller's continuous states extend the vector (ClosedLoopStateLayout). SUNDIALS-free: the
+// Jacobian is a plain row-major array.
 #pragma once
 
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <span>
 
 #include "controllers/controller.h"
 #include "controllers/mixer.h"
@@ -22,10 +24,10 @@
 namespace perch {
 
 // Where each part of the closed loop's state sits in the vector the integrators carry: the plant's
-// states (engine/core/model.h, StateIndex) first, then the controller's continuous states, which a
-// stateful controller would declare and the integrator would carry with the plant. No controller
-// declares any yet, so the vector is the plant's alone. (A controller's discrete states, updated
-// at a flight computer's ticks, are not integrated: they belong beside the command a tick holds.)
+// states (engine/core/model.h, StateIndex) first, then the controller's continuous states
+// (controllers/controller.h), which the integrator carries with the plant. A law without memory
+// adds none, so the vector is the plant's alone. (A controller's discrete states, updated at a
+// flight computer's ticks, are not integrated: they live beside the command a tick holds.)
 struct ClosedLoopStateLayout {
   std::size_t plant_size = kStateSize;
   std::size_t controller_size = 0;  // the controller's continuous states
@@ -54,13 +56,27 @@ struct ClosedLoop {
   double floor_z_m = -1.0;
 
   bool IsDiscrete() const { return flight_computer != nullptr && flight_computer->IsDiscrete(); }
-  // Where each part of this loop's state sits (no controller declares states yet).
-  ClosedLoopStateLayout StateLayout() const { return {}; }
+  // Where each part of this loop's state sits.
+  ClosedLoopStateLayout StateLayout() const {
+    return {kStateSize, controller != nullptr ? controller->States().continuous.size() : 0};
+  }
+  // The controller keeps states (continuous, discrete or both).
+  bool HasMemory() const { return controller != nullptr && !controller->States().empty(); }
+};
+
+// The controller's inputs besides the vector y on a discrete loop: the last tick's measurement
+// and discrete states, held until the next tick. Null `measured`: a continuous loop (the controller
+// sees y's plant part).
+struct HeldTick {
+  const State* measured = nullptr;
+  std::span<const double> discrete;
 };
 
 // The command a continuous closed loop applies at (t, state): controller, then mixer (nominal
 // vehicle). A discrete one holds the command of its last tick instead (Simulator::Run).
-RotorSpeeds ClosedLoopCommand(const ClosedLoop& loop, double t_s, const State& state, ControlOutput* control);
+// `memory`: the controller's (none for a law without memory).
+RotorSpeeds ClosedLoopCommand(const ClosedLoop& loop, double t_s, const State& state, ControlOutput* control,
+                              const ControllerMemory& memory = {});
 
 // The rotor speeds at t = 0 for the chosen start (same for every sample of a study's controller):
 // kPlan goes through the controller's own mixer.
@@ -69,6 +85,10 @@ RotorSpeeds InitialRotorSpeeds(MixerKind mixer, const VehicleParams& nominal, co
 // d(state)/dt of the continuous closed loop (ClosedLoopCommand, then StateDerivative on the plant
 // in the loop's wind).
 void ClosedLoopDerivative(const ClosedLoop& loop, double t_s, const State& state, State* derivative);
+// The same for the whole vector y of StateLayout() (plant, then the controller's continuous states,
+// whose derivative is the controller's MemoryDerivative). `hold`: a discrete loop's held tick.
+void ClosedLoopDerivative(const ClosedLoop& loop, double t_s, std::span<const double> y, std::span<double> dy,
+                          const RotorSpeeds* held_command = nullptr, const HeldTick& hold = {});
 
 // The closed loop's Jacobian d(derivative)/d(state), row-major: jacobian[row][column]. Entries
 // outside ClosedLoopJacobianPattern are exactly zero. At the kinks of the motor limits and of the
@@ -78,5 +98,13 @@ using StateMatrix = std::array<std::array<double, kStateSize>, kStateSize>;
 void ClosedLoopJacobian(const ClosedLoop& loop, double t_s, const State& state, StateMatrix* jacobian);
 // The structural non-zeros (the diagonal included, which CVODE's I - gamma J needs).
 bool ClosedLoopJacobianPattern(std::size_t row, std::size_t column);
+// For the whole vector of a loop with controller states, row-major n x n (n = layout.size()): the
+// plant rows as above with the command read at the run's memory, and the controller's block (the
+// rotor rows' columns of the controller's states; the controller's rows) by central differences,
+// which tests/engine/closed_loop_test.cc checks against differences of ClosedLoopDerivative.
+void ClosedLoopJacobian(const ClosedLoop& loop, double t_s, std::span<const double> y, const HeldTick& hold,
+                        std::span<double> jacobian);
+// Its pattern: the controller's rows are full, and the rotor rows gain the controller's columns.
+bool ClosedLoopJacobianPattern(const ClosedLoopStateLayout& layout, std::size_t row, std::size_t column);
 
 }  // namespace perch

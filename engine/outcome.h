@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "engine/core/enum_names.h"
 #include "engine/core/model.h"
@@ -50,6 +51,9 @@ struct Outcome {
   std::int64_t steps = 0;
   std::int64_t rhs_evaluations = 0;
   std::string message;  // empty on contact
+  // A law with memory (controllers/controller.h): its continuous, then its discrete states at that
+  // time, named by Controller::States(); empty for a law without memory.
+  std::vector<double> controller_state;
 };
 
 }  // namespace perch

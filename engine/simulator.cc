@@ -30,20 +30,25 @@
 
 namespace perch {
 
-// The integrators carry the plant's ten states and nothing else until a controller declares states
-// of its own: then the vectors here take ClosedLoop::StateLayout().size() entries.
-static_assert(ClosedLoopStateLayout{}.size() == kStateSize, "the integrators' vectors hold the plant's state only");
+// The integrators carry the plant's ten states, then a controller's continuous states when it
+// declares some (ClosedLoop::StateLayout): a loop without them runs on the fixed ten-entry vector.
+static_assert(ClosedLoopStateLayout{}.size() == kStateSize, "a law without memory adds no state");
 
 namespace {
 
 struct RunData {
   const ClosedLoop* loop = nullptr;
+  std::size_t size = kStateSize;  // of the integrator's vector: the plant's, then the controller's continuous states
   bool non_finite = false;
   std::string solver_message;
   // A discrete flight computer's zero-order hold: the command of the last tick.
   bool held = false;
   RotorSpeeds held_command{};
   ControlOutput held_control;
+  // A law with memory: its discrete states (advanced at ticks), the measurement of the last tick
+  // (what its continuous states' derivative reads between ticks) and scratch for the wide vector.
+  std::vector<double> discrete, next_discrete, initial_continuous, scratch, jacobian;
+  State held_measured{};
   // SolverOptions::exact_rotor_lag on a discrete loop: the rotors follow the closed form from the
   // last tick, and CVODE's four rotor entries are constants it carries but nobody reads.
   bool exact_lag = false;
@@ -78,10 +83,36 @@ bool AllFinite(const double* v, std::size_t n) {
   return true;
 }
 
+HeldTick HoldOf(const RunData& data) {
+  return data.held ? HeldTick{&data.held_measured, data.discrete} : HeldTick{nullptr, data.discrete};
+}
+
+// The right-hand side of a loop whose controller carries continuous states (the wide vector).
+int WideRhs(sunrealtype t, const double* yv, double* dv, RunData* data) {
+  std::vector<double>& y = data->scratch;
+  y.assign(yv, yv + data->size);
+  FillRotors(*data, t, y.data());
+  if (!AllFinite(y.data(), y.size())) {
+    data->non_finite = true;
+    return -1;
+  }
+  const std::span<double> dy(dv, data->size);
+  ClosedLoopDerivative(*data->loop, t, y, dy, data->held ? &data->held_command : nullptr, HoldOf(*data));
+  if (data->exact_lag) {
+    for (std::size_t i = kRotor1; i < kStateSize; ++i) dy[i] = 0.0;  // solved in closed form
+  }
+  if (!AllFinite(dv, data->size)) {
+    data->non_finite = true;
+    return -1;
+  }
+  return 0;
+}
+
 int ClosedLoopRhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user_data) {
   auto* data = static_cast<RunData*>(user_data);
   const double* yv = N_VGetArrayPointer(y);
   double* dv = N_VGetArrayPointer(ydot);
+  if (data->size > kStateSize) return WideRhs(t, yv, dv, data);
   State state;
   for (std::size_t i = 0; i < kStateSize; ++i) state[i] = yv[i];
   FillRotors(*data, t, state.data());
@@ -106,49 +137,70 @@ int ClosedLoopRhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user_data) {
 
 // CVODE's Jacobian callback: ClosedLoopJacobian into the dense or the CSC sparse matrix (CVODE
 // zeroes the matrix, structure included, before each call, so the pattern is written every time).
-int ClosedLoopJacobianFn(sunrealtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix matrix, void* user_data,
-                         N_Vector /*tmp1*/, N_Vector /*tmp2*/, N_Vector /*tmp3*/) {
-  const auto* data = static_cast<const RunData*>(user_data);
-  const double* yv = N_VGetArrayPointer(y);
-  State state;
-  for (std::size_t i = 0; i < kStateSize; ++i) state[i] = yv[i];
-  FillRotors(*data, t, state.data());
-  StateMatrix J;
-  ClosedLoopJacobian(*data->loop, t, state, &J);
+// The closed loop's Jacobian at (t, y) into data->jacobian, row-major n x n.
+void FillJacobian(sunrealtype t, const double* yv, RunData* data) {
+  const std::size_t n = data->size;
+  std::vector<double>& J = data->jacobian;
+  J.resize(n * n);
+  if (n == kStateSize) {
+    State state;
+    for (std::size_t i = 0; i < kStateSize; ++i) state[i] = yv[i];
+    FillRotors(*data, t, state.data());
+    StateMatrix plant;
+    ClosedLoopJacobian(*data->loop, t, state, &plant);
+    for (std::size_t r = 0; r < n; ++r) std::copy(plant[r].begin(), plant[r].end(), J.begin() + r * n);
+  } else {
+    std::vector<double>& y = data->scratch;
+    y.assign(yv, yv + n);
+    FillRotors(*data, t, y.data());
+    ClosedLoopJacobian(*data->loop, t, y, HoldOf(*data), J);
+  }
   if (data->exact_lag) {
     // CVODE's rotor entries are constants nothing reads: their rows and columns are zero.
-    for (std::size_t r = 0; r < kStateSize; ++r) {
-      for (std::size_t c = kRotor1; c < kStateSize; ++c) J[r][c] = J[c][r] = 0.0;
+    for (std::size_t r = 0; r < n; ++r) {
+      for (std::size_t c = kRotor1; c < kStateSize; ++c) J[r * n + c] = J[c * n + r] = 0.0;
     }
   }
+}
+
+// CVODE's Jacobian callback: ClosedLoopJacobian into the dense or the CSC sparse matrix (CVODE
+// zeroes the matrix, structure included, before each call, so the pattern is written every time).
+int ClosedLoopJacobianFn(sunrealtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix matrix, void* user_data,
+                         N_Vector /*tmp1*/, N_Vector /*tmp2*/, N_Vector /*tmp3*/) {
+  auto* data = static_cast<RunData*>(user_data);
+  FillJacobian(t, N_VGetArrayPointer(y), data);
+  const std::size_t n = data->size;
+  const std::vector<double>& J = data->jacobian;
   if (SUNMatGetID(matrix) == SUNMATRIX_DENSE) {
-    for (std::size_t col = 0; col < kStateSize; ++col) {
+    for (std::size_t col = 0; col < n; ++col) {
       double* column = SUNDenseMatrix_Column(matrix, static_cast<sunindextype>(col));
-      for (std::size_t row = 0; row < kStateSize; ++row) column[row] = J[row][col];
+      for (std::size_t row = 0; row < n; ++row) column[row] = J[row * n + col];
     }
     return 0;
   }
+  const ClosedLoopStateLayout layout{kStateSize, n - kStateSize};
   sunindextype* column_starts = SUNSparseMatrix_IndexPointers(matrix);
   sunindextype* rows = SUNSparseMatrix_IndexValues(matrix);
   double* values = SUNSparseMatrix_Data(matrix);
   sunindextype k = 0;
-  for (std::size_t col = 0; col < kStateSize; ++col) {
+  for (std::size_t col = 0; col < n; ++col) {
     column_starts[col] = k;
-    for (std::size_t row = 0; row < kStateSize; ++row) {
-      if (!ClosedLoopJacobianPattern(row, col)) continue;
+    for (std::size_t row = 0; row < n; ++row) {
+      if (!ClosedLoopJacobianPattern(layout, row, col)) continue;
       rows[k] = static_cast<sunindextype>(row);
-      values[k] = J[row][col];
+      values[k] = J[row * n + col];
       ++k;
     }
   }
-  column_starts[kStateSize] = k;
+  column_starts[n] = k;
   return 0;
 }
 
-sunindextype JacobianNonZeros() {
+sunindextype JacobianNonZeros(std::size_t n) {
+  const ClosedLoopStateLayout layout{kStateSize, n - kStateSize};
   sunindextype count = 0;
-  for (std::size_t row = 0; row < kStateSize; ++row) {
-    for (std::size_t col = 0; col < kStateSize; ++col) count += ClosedLoopJacobianPattern(row, col) ? 1 : 0;
+  for (std::size_t row = 0; row < n; ++row) {
+    for (std::size_t col = 0; col < n; ++col) count += ClosedLoopJacobianPattern(layout, row, col) ? 1 : 0;
   }
   return count;
 }
@@ -202,21 +254,22 @@ class TickSchedule {
     return next;
   }
 
-  // At an event time t with the state y(t): stores the pose samples due, then runs the tick due.
-  // Returns true when a tick ran (the held command jumps there).
-  bool Process(double t_s, const double* y, RunData* data) {
+  // At an event time t with the state y(t) (and the controller's continuous states there): stores
+  // the pose samples due, then runs the tick due. Returns true when a tick ran (the held command
+  // jumps there).
+  bool Process(double t_s, const double* y, std::span<const double> continuous, RunData* data) {
     if (Delayed()) {
       for (; PoseTime(next_pose_) <= t_s + tolerance_s_; ++next_pose_) {
         (*poses_)[static_cast<std::size_t>(next_pose_) % capacity_] = {y[kX], y[kZ], y[kPitch]};
       }
     }
     if (computer_.TickTime(next_tick_) > t_s + tolerance_s_) return false;
-    Tick(next_tick_++, y, data);
+    Tick(next_tick_++, y, continuous, data);
     return true;
   }
 
  private:
-  void Tick(long long k, const double* y, RunData* data) const {
+  void Tick(long long k, const double* y, std::span<const double> continuous, RunData* data) const {
     State now;
     for (std::size_t i = 0; i < kStateSize; ++i) now[i] = y[i];
     std::array<double, 3> pose = {now[kX], now[kZ], now[kPitch]};
@@ -234,7 +287,23 @@ class TickSchedule {
       SensorNoiseNormals(loop_.noise_seed, loop_.noise_index, static_cast<std::uint64_t>(k), normals);
     }
     const State measured = MeasuredState(computer_, now, pose, normals);
-    data->held_control = loop_.controller->Compute(computer_.TickTime(k), measured, *loop_.plan);
+    const double t_k = computer_.TickTime(k);
+    if (loop_.HasMemory()) {
+      // controllers/controller.h: the memory starts from tick 0's measurement; at tick k the
+      // command reads x_k, then the discrete states advance to x_{k+1}.
+      const Controller& law = *loop_.controller;
+      if (k == 0) law.InitialMemory(measured, *loop_.plan, data->initial_continuous, data->discrete);
+      const ControllerMemory memory{k == 0 ? std::span<const double>(data->initial_continuous) : continuous,
+                                    data->discrete};
+      data->held_control = law.ComputeWithMemory(t_k, measured, *loop_.plan, memory);
+      if (!data->discrete.empty()) {
+        law.AdvanceDiscrete(t_k, measured, *loop_.plan, memory, data->next_discrete);
+        data->discrete.swap(data->next_discrete);
+      }
+      data->held_measured = measured;
+    } else {
+      data->held_control = loop_.controller->Compute(t_k, measured, *loop_.plan);
+    }
     data->held_command = MixToRotorSpeeds(loop_.mixer, loop_.nominal, data->held_control.command);
     data->held = true;
   }
@@ -281,12 +350,15 @@ struct RunState {
 }  // namespace
 
 struct Simulator::Impl {
-  explicit Impl(const SolverOptions& o) : options(o) {
+  explicit Impl(const SolverOptions& o) : options(o) { AllocateVectors(); }
+  ~Impl() { FreeIntegrators(); }
+
+  void AllocateVectors() {
     y = NewVector();
     dky = NewVector();
     if (y == nullptr || dky == nullptr) throw std::runtime_error("SUNDIALS: could not allocate the state vector");
   }
-  ~Impl() {
+  void FreeIntegrators() {
     if (cvode_mem != nullptr) CVodeFree(&cvode_mem);
     if (erk_mem != nullptr) ERKStepFree(&erk_mem);
     if (linear_solver != nullptr) SUNLinSolFree(linear_solver);
@@ -294,11 +366,27 @@ struct Simulator::Impl {
     if (nonlinear_solver != nullptr) SUNNonlinSolFree(nonlinear_solver);
     if (dky != nullptr) N_VDestroy(dky);
     if (y != nullptr) N_VDestroy(y);
+    cvode_mem = erk_mem = nullptr;
+    linear_solver = nullptr;
+    matrix = nullptr;
+    nonlinear_solver = nullptr;
+    dky = y = nullptr;
+  }
+  // A loop whose vector has another length than the last one's: the integrators start afresh at
+  // that length (their first run is a creation, which CVodeReInit's runs equal bit for bit).
+  void Resize(std::size_t n) {
+    if (n == size) return;
+    FreeIntegrators();
+    size = n;
+    applied_max_order = 0;
+    initial_step_set = false;
+    AllocateVectors();
   }
 
   N_Vector NewVector() {
-    return options.state_vector == StateVectorKind::kFixed ? NewFixedVector(context)
-                                                           : N_VNew_Serial(kStateSize, context);
+    return options.state_vector == StateVectorKind::kFixed && size == kStateSize
+               ? NewFixedVector(context)
+               : N_VNew_Serial(static_cast<sunindextype>(size), context);
   }
 
   void Check(int flag, const char* call) const {
@@ -311,6 +399,7 @@ struct Simulator::Impl {
   void Prepare(const State& initial) {
     double* yv = N_VGetArrayPointer(y);
     for (std::size_t i = 0; i < kStateSize; ++i) yv[i] = initial[i];
+    std::copy(data.initial_continuous.begin(), data.initial_continuous.end(), yv + kStateSize);
     if (erk) {
       PrepareErk();
       return;
@@ -342,13 +431,15 @@ struct Simulator::Impl {
       if (nonlinear_solver == nullptr) throw std::runtime_error("SUNNonlinSol_FixedPoint failed");
       Check(CVodeSetNonlinearSolver(cvode_mem, nonlinear_solver), "CVodeSetNonlinearSolver");
     } else if (options.linear_solver == LinearSolverKind::kDense) {
-      matrix = SUNDenseMatrix(kStateSize, kStateSize, context);
+      const auto n = static_cast<sunindextype>(size);
+      matrix = SUNDenseMatrix(n, n, context);
       linear_solver = matrix != nullptr ? SUNLinSol_Dense(y, matrix, context) : nullptr;
       if (matrix == nullptr || linear_solver == nullptr) throw std::runtime_error("SUNDIALS dense solver failed");
       Check(CVodeSetLinearSolver(cvode_mem, linear_solver, matrix), "CVodeSetLinearSolver");
       if (options.jacobian == JacobianSource::kAnalytic) Check(CVodeSetJacFn(cvode_mem, ClosedLoopJacobianFn), "CVodeSetJacFn");
     } else {
-      matrix = SUNSparseMatrix(kStateSize, kStateSize, JacobianNonZeros(), CSC_MAT, context);
+      const auto n = static_cast<sunindextype>(size);
+      matrix = SUNSparseMatrix(n, n, JacobianNonZeros(size), CSC_MAT, context);
       linear_solver = matrix != nullptr ? SUNLinSol_KLU(y, matrix, context) : nullptr;
       if (matrix == nullptr || linear_solver == nullptr) throw std::runtime_error("SUNDIALS KLU solver failed");
       Check(CVodeSetLinearSolver(cvode_mem, linear_solver, matrix), "CVodeSetLinearSolver");
@@ -408,12 +499,15 @@ struct Simulator::Impl {
     row.time_s = t;
     for (std::size_t i = 0; i < kStateSize; ++i) row.state[i] = yv[i];
     FillRotors(data, t, row.state.data());
+    const std::span<const double> continuous(yv + kStateSize, size - kStateSize);
     if (data.held) {
       row.control = data.held_control;
       row.rotor_command_radps = data.held_command;
     } else {
-      row.rotor_command_radps = ClosedLoopCommand(run.loop, t, row.state, &row.control);
+      row.rotor_command_radps =
+          ClosedLoopCommand(run.loop, t, row.state, &row.control, ControllerMemory{continuous, data.discrete});
     }
+    row.controller_state = MemoryValues(continuous);
     run.trace->push_back(row);
   }
 
@@ -421,6 +515,9 @@ struct Simulator::Impl {
   // the pad already at the wall. CVODE reports neither root at t0, and the floor's only fires on a
   // downward crossing: a start below the floor would otherwise fly on under it.
   bool EndsAtStart(const RunState& run, const State& initial, Outcome* outcome) const {
+    std::vector<double> wide(initial.begin(), initial.end());  // with the controller's memory at t = 0
+    wide.insert(wide.end(), data.initial_continuous.begin(), data.initial_continuous.end());
+    if (run.loop.HasMemory()) outcome->controller_state = MemoryValues(data.initial_continuous);
     if (!AllFinite(initial.data(), kStateSize)) {
       outcome->kind = OutcomeKind::kNonFinite;
       outcome->state = initial;
@@ -432,17 +529,37 @@ struct Simulator::Impl {
       outcome->state = initial;
       outcome->message = "z = " + FormatDouble(initial[kZ]) + " m at t = 0 is below the floor at " +
                          FormatDouble(run.loop.floor_z_m) + " m";
-      if (run.trace != nullptr) Record(run, 0.0, initial.data());
+      if (run.trace != nullptr) Record(run, 0.0, wide.data());
       return true;
     }
     if (initial[kX] + run.loop.mechanism_offset_m >= run.loop.wall_x_m) {
       // Already touching: CVODE does not report a root at t0. A contact at t = 0.
       outcome->kind = OutcomeKind::kContact;
       outcome->state = initial;
-      if (run.trace != nullptr) Record(run, 0.0, initial.data());
+      if (run.trace != nullptr) Record(run, 0.0, wide.data());
       return true;
     }
     return false;
+  }
+
+  // A law with memory: its continuous states, then its discrete ones (what records and traces show).
+  std::vector<double> MemoryValues(std::span<const double> continuous) const {
+    std::vector<double> values(continuous.begin(), continuous.end());
+    values.insert(values.end(), data.discrete.begin(), data.discrete.end());
+    return values;
+  }
+
+  // The controller's memory at t = 0 on a continuous loop (a discrete one starts it at tick 0).
+  void StartMemory(const RunState& run, const State& initial) {
+    const ControllerStates& states = run.loop.controller->States();
+    data.initial_continuous.assign(states.continuous.size(), 0.0);
+    data.discrete.assign(states.discrete.size(), 0.0);
+    data.next_discrete.assign(states.discrete.size(), 0.0);
+    if (run.loop.IsDiscrete()) return;
+    if (!states.discrete.empty()) {
+      throw std::logic_error("a controller with discrete states on the continuous flight computer");  // refused at load
+    }
+    run.loop.controller->InitialMemory(initial, *run.loop.plan, data.initial_continuous, data.discrete);
   }
 
   // Tick 0 of a discrete loop, the integrator (re)initialised at the initial state, the first stop time.
@@ -452,7 +569,7 @@ struct Simulator::Impl {
           (run->loop.IsDiscrete() ? options.discrete_integrator : options.continuous_integrator) == Integrator::kErk;
     if (run->loop.IsDiscrete()) {
       run->ticks.emplace(run->loop, initial, &pose_samples);
-      run->ticks->Process(0.0, initial.data(), &data);  // tick 0: the command held from t = 0
+      run->ticks->Process(0.0, initial.data(), data.initial_continuous, &data);  // tick 0: the command held from t = 0
       data.exact_lag = options.exact_rotor_lag;
       BeginRotorSegment(0.0, initial.data(), &data);
     }
@@ -573,7 +690,7 @@ struct Simulator::Impl {
     const double* yv = N_VGetArrayPointer(y);
     for (std::size_t i = 0; i < kStateSize; ++i) now[i] = yv[i];
     FillRotors(data, run->t, now.data());
-    if (!run->ticks->Process(run->t, now.data(), &data)) return false;
+    if (!run->ticks->Process(run->t, now.data(), {yv + kStateSize, size - kStateSize}, &data)) return false;
     if (data.exact_lag) BeginRotorSegment(run->t, now.data(), &data);
     if (erk) return !data.exact_lag;
     return options.tick_crossing != TickCrossing::kContinue;
@@ -590,6 +707,7 @@ struct Simulator::Impl {
     outcome.time_s = run->t;
     for (std::size_t i = 0; i < kStateSize; ++i) outcome.state[i] = yv[i];
     FillRotors(data, run->t, outcome.state.data());
+    if (run->loop.HasMemory()) outcome.controller_state = MemoryValues({yv + kStateSize, size - kStateSize});
     Classify(*run, &outcome);
     return outcome;
   }
@@ -627,6 +745,7 @@ struct Simulator::Impl {
 
   SolverOptions options;
   sundials::Context context;
+  std::size_t size = kStateSize;  // of y, dky and the integrators (Resize)
   N_Vector y = nullptr;
   N_Vector dky = nullptr;
   void* cvode_mem = nullptr;
@@ -636,8 +755,8 @@ struct Simulator::Impl {
   SUNMatrix matrix = nullptr;
   SUNLinearSolver linear_solver = nullptr;
   RunData data;
-  bool initial_step_set = false;
-  int applied_max_order = 0;      // the order cap CVODE has now (MaxOrder)  // CVodeSetInitStep is in force (TickCrossing::kReinitLastStep)
+  bool initial_step_set = false;  // CVodeSetInitStep is in force (TickCrossing::kReinitLastStep)
+  int applied_max_order = 0;      // the order cap CVODE has now (MaxOrder)
   std::vector<std::array<double, 3>> pose_samples;  // TickSchedule's ring, kept across runs
 };
 
@@ -651,6 +770,9 @@ Outcome Simulator::Run(const ClosedLoop& loop, const State& initial, double max_
   s.data.loop = &loop;
   if (trace != nullptr) trace->clear();
   RunState run(loop, max_time_s, trace, trace_interval_s);
+  s.Resize(loop.StateLayout().size());
+  s.data.size = s.size;
+  if (loop.HasMemory()) s.StartMemory(run, initial);
   Outcome outcome;
   if (s.EndsAtStart(run, initial, &outcome)) return outcome;
   s.Start(&run, initial);

@@ -26,6 +26,7 @@ struct TraceRow {
   State state{};
   ControlOutput control;
   RotorSpeeds rotor_command_radps{};
+  std::vector<double> controller_state;  // a law with memory: continuous, then discrete (Outcome's order)
 };
 
 class Simulator {

@@ -279,6 +279,8 @@ void ConfigMap::Require(const std::string& key, bool ok, const std::string& valu
   if (!ok) Fail(key, KeyPath(key) + " = " + value_text + ". Violated constraint: " + constraint);
 }
 
+void ConfigMap::ForgetResolved(const std::string& key) { yaml_->resolved.remove(key); }
+
 void ConfigMap::Read(const std::string& key, double* value) {
   MarkUsed(key);
   if (const YAML::Node* node = Find(key)) {

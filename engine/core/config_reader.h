@@ -80,6 +80,9 @@ class ConfigMap {
   YAML::Node Raw(const std::string& key);
   // Records a value computed by the reader of a Raw node.
   void RecordResolved(const std::string& key, const YAML::Node& value);
+  // Leaves a key already read out of the resolved node: an option whose value switches a feature
+  // off is then written only when on (controllers/option_table.h, OffAtZero).
+  void ForgetResolved(const std::string& key);
 
   // From now on, append a ReadRecord to *log for each key a Read asks for (and note its Require
   // constraints): for describing options read in code. *log must outlive the map and its copies.

@@ -87,6 +87,18 @@ void ReadFlightComputer(ConfigMap map, FlightComputer* computer) {
 
 namespace {
 
+// A law's discrete states advance at ticks (controllers/controller.h): the continuous flight
+// computer has none.
+void RequireTicksForDiscreteStates(const ConfigMap& entry, const ControllerSpec& spec) {
+  const ControllerStates& states = spec.controller->States();
+  if (states.discrete.empty() || spec.flight_computer.IsDiscrete()) return;
+  entry.Fail("type", entry.KeyPath("type") + " = " + spec.type + " keeps " + std::to_string(states.discrete.size()) +
+                         " discrete state(s) (" + states.discrete.front() +
+                         (states.discrete.size() > 1 ? ", ..." : "") +
+                         "), which advance at a flight computer's ticks. Violated constraint: "
+                         "flight_computer.rate_hz > 0 for this entry");
+}
+
 // One entry of `controllers:` (`names`: the entries' names so far). Its initial rotor speeds are set
 // by the caller (SetInitialRotors), once the simulation section is known.
 ControllerSpec ReadControllerEntry(ConfigMap& entry, const ControllerContext& context,
@@ -109,7 +121,10 @@ ControllerSpec ReadControllerEntry(ConfigMap& entry, const ControllerContext& co
                  ReadFlightComputer(entry.Child("flight_computer"), &spec.flight_computer);
                }}});
   entry.LiftKeyLimit();  // the type's options: its factory reads them from its own table
-  spec.controller = MakeController(spec.type, context, entry);
+  ControllerContext own = context;
+  own.flight_computer = spec.flight_computer;
+  spec.controller = MakeController(spec.type, own, entry);
+  RequireTicksForDiscreteStates(entry, spec);
   // What the entry resolved to, kept with it: a rebuild, a sweep's axis and the tuner start from
   // these rather than from the resolved YAML read again.
   for (const auto& item : entry.resolved()) {
@@ -131,7 +146,7 @@ std::vector<ControllerSpec> ReadControllers(ConfigMap& root, const VehicleParams
   const bool given = root.Has("controllers");
   std::vector<ConfigMap> entries = root.ChildList("controllers");
   if (given && entries.empty()) root.Fail("controllers", "controllers is empty. Expected at least one controller");
-  const ControllerContext context{nominal, &plan};
+  const ControllerContext context{nominal, &plan, {}};
   std::set<std::string> names;
   if (!given) {
     // Default: the paper's two variants with the default gains.
@@ -334,7 +349,7 @@ ControllerSpec RebuildEntry(const Study& study, const ControllerSpec& base,
   ConfigMap map(node, path, std::make_shared<const std::string>(study.source), resolved);
   std::set<std::string> names;
   // The entry's resolved flight computer, whether its own or the study's, is the one it keeps.
-  ControllerSpec spec = ReadControllerEntry(map, ControllerContext{study.vehicle, &study.plan}, base.flight_computer, &names);
+  ControllerSpec spec = ReadControllerEntry(map, ControllerContext{study.vehicle, &study.plan, {}}, base.flight_computer, &names);
   SetInitialRotors(study, &spec);
   return spec;
 }

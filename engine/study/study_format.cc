@@ -104,7 +104,7 @@ std::vector<ControllerTypeSpec> ControllerTypeSpecs() {
                       std::make_shared<const std::string>("<controller " + type + ">"), YAML::Node(YAML::NodeType::Map));
     options.LogReadsTo(&log);
     try {
-      MakeController(type, ControllerContext{vehicle, &plan}, options);
+      MakeController(type, ControllerContext{vehicle, &plan, {}}, options);
     } catch (const ConfigError& e) {
       throw std::logic_error("controller type " + type + " refuses its defaults: " + e.what());
     }

@@ -62,7 +62,7 @@ TEST(RegistryTest, FactoryGetsTheNominalVehicleAndItsOptions) {
   Options options("type: registry_test_echo\nthrust_N: 2.5\n");
   VehicleParams nominal;
   nominal.mass_kg = 0.3;
-  const std::unique_ptr<Controller> c = MakeController("registry_test_echo", ControllerContext{nominal}, options.map);
+  const std::unique_ptr<Controller> c = MakeController("registry_test_echo", ControllerContext{nominal, nullptr, {}}, options.map);
   ASSERT_NE(c, nullptr);
   Plan plan;  // unused by the echo
   const ControlOutput out = c->Compute(0.0, State{}, plan);

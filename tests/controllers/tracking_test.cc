@@ -50,7 +50,7 @@ std::unique_ptr<Controller> Make(const std::string& type, const std::string& opt
                     std::make_shared<const std::string>("options.yaml"), resolved);
   std::string read_type;
   options.Read("type", &read_type);
-  return MakeController(type, ControllerContext{v}, options);
+  return MakeController(type, ControllerContext{v, nullptr, {}}, options);
 }
 
 void ExpectSamePoint(const ReferencePoint& a, const ReferencePoint& b) {
