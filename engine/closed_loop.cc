@@ -19,9 +19,6 @@ ControlOutput ControlAt(const ClosedLoop& loop, double t_s, const State& state, 
   return loop.controller->ComputeWithMemory(t_s, state, *loop.plan, memory);
 }
 
-// cbrt(DBL_EPSILON) scaled: the step of every central difference here.
-double DifferenceStep(double value) { return 6.0554544523933395e-06 * std::max(1.0, std::abs(value)); }
-
 State PlantPart(std::span<const double> y) {
   State state;
   for (std::size_t i = 0; i < kStateSize; ++i) state[i] = y[i];
@@ -29,6 +26,8 @@ State PlantPart(std::span<const double> y) {
 }
 
 }  // namespace
+
+double DifferenceStep(double value) { return 6.0554544523933395e-06 * std::max(1.0, std::abs(value)); }
 
 RotorSpeeds ClosedLoopCommand(const ClosedLoop& loop, double t_s, const State& state, ControlOutput* control,
                               const ControllerMemory& memory) {

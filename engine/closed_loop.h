@@ -104,6 +104,8 @@ bool ClosedLoopJacobianPattern(std::size_t row, std::size_t column);
 // which tests/engine/closed_loop_test.cc checks against differences of ClosedLoopDerivative.
 void ClosedLoopJacobian(const ClosedLoop& loop, double t_s, std::span<const double> y, const HeldTick& hold,
                         std::span<double> jacobian);
+// The step of the closed loop's central differences at `value`: cbrt(DBL_EPSILON) max(1, |value|).
+double DifferenceStep(double value);
 // Its pattern: the controller's rows are full, and the rotor rows gain the controller's columns.
 bool ClosedLoopJacobianPattern(const ClosedLoopStateLayout& layout, std::size_t row, std::size_t column);
 

@@ -1,6 +1,8 @@
 #include "engine/sensitivity.h"
 
+#include <algorithm>
 #include <cmath>
+#include <span>
 #include <numbers>
 
 #include "engine/core/ode_integration.h"
@@ -10,6 +12,27 @@
 namespace perch {
 namespace {
 
+// A continuous loop's controller memory at t = 0 from `initial` into (*y0)[kStateSize..], and its
+// derivative d(memory)/d(initial state) by central differences (row-major, memory x kStateSize).
+std::vector<double> InitialMemoryJacobian(const ClosedLoop& base, const State& initial, std::vector<double>* y0) {
+  const std::size_t size = base.StateLayout().controller_size;
+  if (size == 0) return {};
+  const Controller& law = *base.controller;
+  std::vector<double> memory(size), up(size), down(size), jacobian(size * kStateSize);
+  law.InitialMemory(initial, *base.plan, memory, {});
+  std::copy(memory.begin(), memory.end(), y0->begin() + kStateSize);
+  for (std::size_t j = 0; j < kStateSize; ++j) {
+    const double h = DifferenceStep(initial[j]);
+    State plus = initial, minus = initial;
+    plus[j] += h;
+    minus[j] -= h;
+    law.InitialMemory(plus, *base.plan, up, {});
+    law.InitialMemory(minus, *base.plan, down, {});
+    for (std::size_t i = 0; i < size; ++i) jacobian[i * kStateSize + j] = (up[i] - down[i]) / (plus[j] - minus[j]);
+  }
+  return jacobian;
+}
+
 // The closed loop's forward-sensitivity problem at the nominal point. p holds one entry per
 // perturbation target (the dispersions, zero at the nominal point), so the right-hand side sees
 // plant = PerturbedPlant(nominal, p), exactly as a dispersed sample does. The problem refers to
@@ -17,13 +40,18 @@ namespace {
 SensitivityProblem MakeSensitivityProblem(const Study& study, const ClosedLoop& base, const State& initial,
                                           const std::vector<PerturbationTarget>& parameters) {
   SensitivityProblem problem;
-  problem.n = kStateSize;
-  problem.rhs = [&base](double t, const double* y, const double* p, double* dydt) {
+  const std::size_t n = base.StateLayout().size();
+  problem.n = n;
+  problem.rhs = [&base, n](double t, const double* y, const double* p, double* dydt) {
     Perturbation d;
     for (std::size_t i = 0; i < kPerturbationCount; ++i) d[i] = p[i];
     ClosedLoop loop = base;
     loop.plant = PerturbedPlant(base.nominal, d);
     loop.wind = PerturbedWind(d);
+    if (n > kStateSize) {  // a controller's continuous states ride along (engine/closed_loop.h)
+      ClosedLoopDerivative(loop, t, std::span<const double>(y, n), std::span<double>(dydt, n));
+      return 0;
+    }
     State state, derivative;
     for (std::size_t i = 0; i < kStateSize; ++i) state[i] = y[i];
     ClosedLoopDerivative(loop, t, state, &derivative);
@@ -31,6 +59,8 @@ SensitivityProblem MakeSensitivityProblem(const Study& study, const ClosedLoop& 
     return 0;
   };
   problem.y0.assign(initial.begin(), initial.end());
+  problem.y0.resize(n, 0.0);
+  const std::vector<double> memory_jacobian = InitialMemoryJacobian(base, initial, &problem.y0);
   problem.p.assign(kPerturbationCount, 0.0);
   // Scales for CVODES' difference quotients: a typical size of each parameter.
   problem.pbar.assign(kPerturbationCount, 1.0);
@@ -55,6 +85,14 @@ SensitivityProblem MakeSensitivityProblem(const Study& study, const ClosedLoop& 
         break;
       default: break;
     }
+    // The controller's continuous states start from the initial state (Controller::InitialMemory):
+    // their sensitivity is d(memory)/d(state) s0. Plant parameters do not move them (the law uses
+    // the nominal vehicle).
+    for (std::size_t i = kStateSize; i < n; ++i) {
+      double sum = 0.0;
+      for (std::size_t j = 0; j < kStateSize; ++j) sum += memory_jacobian[(i - kStateSize) * kStateSize + j] * s0[j];
+      s0.push_back(sum);
+    }
     problem.yS0.push_back(s0);
   }
   problem.event = [&base](double, const double* y) { return y[kX] + base.mechanism_offset_m - base.wall_x_m; };
@@ -66,7 +104,7 @@ SensitivityProblem MakeSensitivityProblem(const Study& study, const ClosedLoop& 
 // event moves with each parameter (g = x + offset - wall, dg/dy = e_x).
 std::vector<ContactValues> ContactColumns(const SensitivityProblem& problem, const SensitivityResult& s,
                                           std::size_t parameter_count) {
-  std::vector<double> f(kStateSize);
+  std::vector<double> f(problem.n);
   problem.rhs(s.t_end, s.y.data(), problem.p.data(), f.data());
   std::vector<ContactValues> columns;
   for (std::size_t k = 0; k < parameter_count; ++k) {
@@ -148,6 +186,7 @@ Status ComputeContactSensitivity(const Study& study, std::size_t controller_inde
   nominal.kind = OutcomeKind::kContact;
   nominal.time_s = s.t_end;
   for (std::size_t i = 0; i < kStateSize; ++i) nominal.state[i] = s.y[i];
+  nominal.controller_state.assign(s.y.begin() + kStateSize, s.y.end());
   nominal.steps = s.steps;
   result->columns = ContactColumns(problem, s, parameters.size());
   result->saturated_fraction = SaturatedFraction(study, base, initial);

@@ -8,6 +8,7 @@ add_subdirectory(study)
 
 perch_test(simulator_test SOURCES simulator_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
 perch_test(closed_loop_test SOURCES closed_loop_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
+perch_test(controller_memory_test SOURCES controller_memory_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
 perch_test(simulation_options_test SOURCES simulation_options_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
 # Compares the fixed vector with SUNDIALS' serial one directly, so it sees SUNDIALS itself.
 perch_test(fixed_vector_test SOURCES fixed_vector_test.cc

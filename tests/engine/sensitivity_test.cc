@@ -82,7 +82,10 @@ controllers: [{name: C, type: )") + GetParam() + "}]\n");
 INSTANTIATE_TEST_SUITE_P(Controllers, SensitivityTest,
                          ::testing::Values("gtc", "mod", "gtc, pitch_command: planned",
                                            "mod, pitch_command: planned, mixer: moment_first",
-                                           "tvlqr, gain_intervals: 4000"));
+                                           "tvlqr, gain_intervals: 4000",
+                                           // A law with memory: the observer's states ride in the sensitivities.
+                                           "gtc, disturbance_observer_radps: 10",
+                                           "mod, disturbance_observer_radps: 25"));
 
 TEST(SensitivityStandaloneTest, InitialSpeedRaisesTheContactSpeedUnderTimeIndexedGtc) {
   // The paper's Case1 effect, as a derivative: more initial speed, faster and earlier contact.
