@@ -141,8 +141,19 @@ TvlqrController::Gain TvlqrController::GainAt(double t_s) const {
   return g;
 }
 
-ControlOutput TvlqrController::Compute(double t_s, const State& state, const Plan& plan) const {
+double TvlqrController::ReferenceTimeAt(double t_s, const State& state, const Plan& plan) const {
   const double t_ref = ReferenceTime(options_.indexing, t_s, state, plan);
+  // Position-indexed, once the clock is past T_est: the goal's regulator (the plan's end point with
+  // the gain there) until the vehicle is past the plan's end x. Following t(x) instead lets the
+  // reference walk back along the plan when a late vehicle stalls short of the wall and drifts back
+  // (its pitch reference falls, the vehicle tumbles: sample 181 of paper_mc, contact 4.2e-3 m/s off
+  // at the default tolerance). The jump at T_est falls on the simulator's restart there.
+  if (options_.indexing == ReferenceIndexing::kPosition && t_s >= duration_s_) return std::max(t_ref, duration_s_);
+  return t_ref;
+}
+
+ControlOutput TvlqrController::Compute(double t_s, const State& state, const Plan& plan) const {
+  const double t_ref = ReferenceTimeAt(t_s, state, plan);
   ControlOutput out;
   out.reference = plan.AtTime(t_ref);
   const ReferencePoint& r = out.reference;

@@ -35,8 +35,8 @@ namespace perch {
 
 // What S(T_est) is.
 enum class TerminalCost {
-  kScaledStateWeight,  // Q_f = terminal_weight_scale * Q (the default)
-  kInfiniteHorizon,    // S_inf: A'S + SA - S B R^-1 B' S + Q = 0 with A, B at T_est
+  kScaledStateWeight,  // Q_f = terminal_weight_scale * Q: a gain spike at T_est, contact speeds 2e-3 m/s off
+  kInfiniteHorizon,    // S_inf: A'S + SA - S B R^-1 B' S + Q = 0 with A, B at T_est (the default)
 };
 inline constexpr EnumName<TerminalCost> kTerminalCostNames[] = {
     {TerminalCost::kScaledStateWeight, "scaled_state_weight"},
@@ -49,7 +49,7 @@ struct TvlqrOptions {
   double x_error_m = 0.05, z_error_m = 0.02, pitch_error_rad = 0.05;
   double u_error_mps = 0.2, w_error_mps = 0.1, q_error_radps = 0.5;
   double thrust_deviation_N = 1.0, moment_deviation_Nm = 0.05;
-  TerminalCost terminal_cost = TerminalCost::kScaledStateWeight;
+  TerminalCost terminal_cost = TerminalCost::kInfiniteHorizon;
   double terminal_weight_scale = 10.0;  // Q_f = scale * Q, with terminal_cost: scaled_state_weight
   int gain_intervals = 400;             // tabulation of K(t) over [0, T_est]
   bool lag_compensation = true;
@@ -63,6 +63,9 @@ class TvlqrController : public Controller {
 
   using Gain = std::array<double, 12>;  // row-major 2 x 6: thrust row, moment row
   Gain GainAt(double t_s) const;        // clamped to [0, T_est]
+  // The plan time of the reference and the gain: t or t(x) (indexing), and with position indexing
+  // max(t(x), T_est) once t >= T_est (the goal's regulator after the plan's end).
+  double ReferenceTimeAt(double t_s, const State& state, const Plan& plan) const;
 
  private:
   TvlqrOptions options_;

@@ -9,6 +9,7 @@
 #include <complex>
 #include <memory>
 #include <numbers>
+#include <vector>
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
@@ -149,27 +150,25 @@ TEST(TvlqrTest, InfiniteHorizonTerminalGainSolvesTheAlgebraicRiccatiEquation) {
   }
 }
 
-TEST(TvlqrTest, InfiniteHorizonCostMeetsTheAccuracyTargetAtTheDefaultTolerance) {
-  // docs/performance.md's accuracy target for the time-indexed LQR of configs/paper_mc.yaml with
-  // terminal_cost: infinite_horizon: worst contact-speed error <= 1e-4 m/s against an rtol 1e-10
-  // run, no outcome or success flipped. With the default terminal cost (Q_f = 10 Q) samples 14 and
-  // 21 of these miss it by 5x-9x (8.7e-4 and 5.4e-4 m/s), and no tolerance fixes that: rtol 1e-10
-  // and 1e-12 runs differ by 6.5e-3 m/s.
+// Worst contact-speed difference (m/s) between the default solver and an rtol 1e-10 run (the
+// benchmark's reference, docs/performance.md) of configs/paper_mc.yaml's controller `name` at
+// TvlqrOptions{} but for `indexing`, over `samples`; also checks that no outcome or success flips.
+double WorstDefaultToleranceError(const std::string& name, ReferenceIndexing indexing,
+                                  const std::vector<std::uint64_t>& samples, int* contacts) {
   Study study;
-  std::string error;
-  ASSERT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_mc.yaml", &study)));
+  EXPECT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/paper_mc.yaml", &study)));
   std::size_t k = study.controllers.size();
   for (std::size_t i = 0; i < study.controllers.size(); ++i) {
-    if (study.controllers[i].name == "LQR") k = i;
+    if (study.controllers[i].name == name) k = i;
   }
-  ASSERT_LT(k, study.controllers.size());
-  TvlqrOptions options;
-  options.terminal_cost = TerminalCost::kInfiniteHorizon;
+  EXPECT_LT(k, study.controllers.size());
+  if (k == study.controllers.size()) return 1.0;
+  TvlqrOptions options;  // the shipped defaults
+  options.indexing = indexing;
   study.controllers[k].controller = std::make_shared<TvlqrController>(options, study.vehicle, study.plan);
-  const std::uint64_t samples = 24;
   SampleSource draw;
   std::vector<PerturbationTarget> columns;
-  ASSERT_TRUE(IsOk(MakeSampleSource(study, samples, &draw, &columns)));
+  EXPECT_TRUE(IsOk(MakeSampleSource(study, 256, &draw, &columns)));
   Study tight = study;
   tight.simulation.solver.relative_tolerance = 1e-10;
   tight.simulation.solver.absolute_tolerance = 1e-12;
@@ -178,20 +177,53 @@ TEST(TvlqrTest, InfiniteHorizonCostMeetsTheAccuracyTargetAtTheDefaultTolerance) 
   tight.simulation.solver.max_steps = 10000000;
   Simulator default_sim(study.simulation.solver), tight_sim(tight.simulation.solver);
   double worst_mps = 0.0;
-  int contacts = 0;
-  for (std::uint64_t i = 0; i < samples; ++i) {
+  *contacts = 0;
+  for (const std::uint64_t i : samples) {
     const Perturbation p = draw(i);
     const RunResult run = RunOne(study, k, p, i, &default_sim);
     const RunResult ref = RunOne(tight, k, p, i, &tight_sim);
-    EXPECT_EQ(run.outcome.kind, ref.outcome.kind) << "sample " << i;
-    EXPECT_EQ(run.verdict.success, ref.verdict.success) << "sample " << i;
+    EXPECT_EQ(run.outcome.kind, ref.outcome.kind) << name << " sample " << i;
+    EXPECT_EQ(run.verdict.success, ref.verdict.success) << name << " sample " << i;
     if (run.outcome.kind == OutcomeKind::kContact && ref.outcome.kind == OutcomeKind::kContact) {
-      ++contacts;
+      ++*contacts;
       worst_mps = std::max(worst_mps, std::abs(run.outcome.state[kU] - ref.outcome.state[kU]));
     }
   }
+  return worst_mps;
+}
+
+std::vector<std::uint64_t> FirstSamplesAnd(std::initializer_list<std::uint64_t> more) {
+  std::vector<std::uint64_t> samples;
+  for (std::uint64_t i = 0; i < 24; ++i) samples.push_back(i);
+  samples.insert(samples.end(), more);
+  return samples;
+}
+
+TEST(TvlqrTest, DefaultsMeetTheAccuracyTargetAtTheDefaultTolerance) {
+  // docs/performance.md's accuracy target for both TVLQR variants of configs/paper_mc.yaml at their
+  // defaults: worst contact-speed error <= 1e-4 m/s against an rtol 1e-10 run, no outcome or
+  // success flipped, on the first 24 samples and the ones the old defaults missed most. With the
+  // old terminal cost (Q_f = 10 Q) LQR is 8.7e-4 m/s off on the first 24 and 2.0e-3 on sample 152,
+  // LQR-x 1.2e-4 and 4.8e-3 (sample 123); with S_inf but t(x) followed after T_est, LQR-x's sample
+  // 181 tumbles and lands 4.2e-3 m/s off. Now: 9.2e-5 (LQR, sample 5) and 8.4e-5 (LQR-x).
+  int contacts = 0;
+  EXPECT_LE(WorstDefaultToleranceError("LQR", ReferenceIndexing::kTime, FirstSamplesAnd({152}), &contacts), 1e-4);
   EXPECT_GE(contacts, 20);
-  EXPECT_LE(worst_mps, 1e-4);
+  EXPECT_LE(WorstDefaultToleranceError("LQR-x", ReferenceIndexing::kPosition, FirstSamplesAnd({123, 181}), &contacts),
+            1e-4);
+  EXPECT_GE(contacts, 15);
+}
+
+TEST(TvlqrTest, PositionIndexingHoldsTheGoalAfterThePlansEnd) {
+  const Study study = LoadOrDie("controllers: [{name: L, type: tvlqr, indexing: position}]");
+  const auto& lqr = dynamic_cast<const TvlqrController&>(*study.controllers[0].controller);
+  const double t_end = study.plan.duration_s();
+  State s = MakeInitialState(study, 0, Perturbation{});
+  s[kX] = study.plan.AtTime(0.5 * t_end).x_m;  // a late vehicle: halfway in x
+  EXPECT_NEAR(lqr.ReferenceTimeAt(0.9 * t_end, s, study.plan), 0.5 * t_end, 1e-6);  // before T_est: t(x)
+  EXPECT_DOUBLE_EQ(lqr.ReferenceTimeAt(1.2 * t_end, s, study.plan), t_end);        // after: the goal
+  s[kX] = study.plan.contact().x_m + 0.01;  // past the plan's end x: t(x) again
+  EXPECT_GT(lqr.ReferenceTimeAt(1.2 * t_end, s, study.plan), t_end);
 }
 
 TEST(TvlqrTest, NominalCaseLandsAtThePlannedContactInBothIndexings) {
