@@ -112,14 +112,14 @@ controllers:
         q_radps: 0
     mixer: per_rotor_clip
     indexing: time
-    terminal_cost: scaled_state_weight
-    x_error_m: 0.04852888634461346
-    z_error_m: 0.09875500158297655
-    pitch_error_rad: 0.24999999999999994
-    u_error_mps: 0.22311539427409122
-    w_error_mps: 0.49999999999999994
-    q_error_radps: 0.25180191133700314
-    thrust_deviation_N: 0.32781325377097964
+    terminal_cost: infinite_horizon
+    x_error_m: 0.012910530556280232
+    z_error_m: 0.05679405185139621
+    pitch_error_rad: 0.24293087480855036
+    u_error_mps: 0.23758474913999683
+    w_error_mps: 0.33351041775725315
+    q_error_radps: 0.30201458493722
+    thrust_deviation_N: 0.42742816870409645
     moment_deviation_Nm: 0.05
     terminal_weight_scale: 10
     gain_intervals: 400
@@ -138,14 +138,14 @@ controllers:
         q_radps: 0
     mixer: per_rotor_clip
     indexing: position
-    terminal_cost: scaled_state_weight
-    x_error_m: 0.025528475188170724
-    z_error_m: 0.03671980613703342
+    terminal_cost: infinite_horizon
+    x_error_m: 0.24999999999999994
+    z_error_m: 0.04548715363618209
     pitch_error_rad: 0.24999999999999994
-    u_error_mps: 1
-    w_error_mps: 0.441001634392264
-    q_error_radps: 0.25306008430335425
-    thrust_deviation_N: 0.21689792058074925
+    u_error_mps: 0.07785824018157574
+    w_error_mps: 0.18532647807122593
+    q_error_radps: 0.60264523604675
+    thrust_deviation_N: 0.4338273298712545
     moment_deviation_Nm: 0.05
     terminal_weight_scale: 10
     gain_intervals: 400

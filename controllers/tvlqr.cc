@@ -181,8 +181,9 @@ const std::vector<OptionRow<TvlqrOptions>>& TvlqrOptionTable() {
       {"indexing", "", "the reference time: time, or position (the planned point at the vehicle's x, as mod)",
        AsIs(&O::indexing)},
       {"terminal_cost", "",
-       "S(T_est): scaled_state_weight (terminal_weight_scale * Q) or infinite_horizon (the algebraic Riccati "
-       "solution at the plan's end)",
+       "S(T_est): infinite_horizon (the algebraic Riccati solution at the plan's end; contact speeds to about "
+       "1e-4 m/s at the default solver tolerance) or scaled_state_weight (terminal_weight_scale * Q; with the "
+       "default scale 10 a gain spike at T_est and contact speeds 2e-3 m/s off)",
        AsIs(&O::terminal_cost)},
       {"x_error_m", "m", "acceptable x error (Bryson's rule)", AboveZero(&O::x_error_m)},
       {"z_error_m", "m", "acceptable z error (Bryson's rule)", AboveZero(&O::z_error_m)},

@@ -9,16 +9,21 @@
 // backward with CVODES (BDF) once per study; K(t) = R^-1 B' S(t) is tabulated on the plan's time
 // grid. The command is u = u_d - K(t*) e, with t* = t (indexing: time) or t* = t(x) (indexing:
 // position, the Mod idea: the x error is then zero and the gains follow the vehicle's progress;
-// controllers/reference_indexing.h). The motor lag is not in the LQR model; as in the tracking law
-// (controllers/tracking.h), lag_compensation adds I thetadddot_d / k_m.
+// controllers/reference_indexing.h), and position-indexed once the clock is past T_est,
+// t* = max(t(x), T_est): the goal's regulator, as LQR-trees hold the goal's LQR, instead of a
+// reference that walks back along the plan when a late vehicle stalls short of the wall. The motor
+// lag is not in the LQR model; as in the tracking law (controllers/tracking.h), lag_compensation
+// adds I thetadddot_d / k_m.
 // Weights default to Bryson's rule (Q_ii = 1 / acceptable error^2) with the tolerances below.
-// The terminal cost S(T_est) is Q_f = terminal_weight_scale * Q (the default), or with
-// terminal_cost: infinite_horizon the S_inf of the algebraic Riccati equation at the plan's end (as
-// LQR-trees take S at the goal from the time-invariant LQR there). The gain at T_est is held after
-// it, and Q_f = 10 Q makes it a spike: rotor commands rail to rail, 2.7x the integrator steps of
-// GTC and contact speeds that no tolerance reproduces; S_inf removes that (1.05e-4 m/s at the
-// default tolerance) but halves the success rate on paper_mc (0.47 -> 0.22), so the default stays
-// (docs/performance.md, "TVLQR and the accuracy target").
+// The terminal cost S(T_est) is by default S_inf, the algebraic Riccati equation's stabilising
+// solution at the plan's end (as LQR-trees take S at the goal from the time-invariant LQR there),
+// or with terminal_cost: scaled_state_weight Q_f = terminal_weight_scale * Q. The gain at T_est is
+// held after it, and Q_f = 10 Q makes it a spike (K_thrust,U = -1064 N per m/s): rotor commands
+// rail to rail, 1.7x the integrator steps of S_inf and contact speeds 2.0e-3 (LQR) and 1.6e-3
+// m/s (LQR-x) off at the default tolerance. At the defaults the worst contact-speed error on the
+// benchmark's 256 samples is 1.05e-4 m/s (LQR) and 9.6e-5 (LQR-x), at the target's edge: the
+// saturating loop, not the gains' table, sets it (docs/performance.md, "TVLQR and the accuracy
+// target", which also gives the success rates: S_inf halves the untuned rate on paper_mc).
 #pragma once
 
 #include <array>
