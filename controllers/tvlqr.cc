@@ -141,8 +141,19 @@ TvlqrController::Gain TvlqrController::GainAt(double t_s) const {
   return g;
 }
 
-ControlOutput TvlqrController::Compute(double t_s, const State& state, const Plan& plan) const {
+double TvlqrController::ReferenceTimeAt(double t_s, const State& state, const Plan& plan) const {
   const double t_ref = ReferenceTime(options_.indexing, t_s, state, plan);
+  // Position-indexed, once the clock is past T_est: the goal's regulator (the plan's end point with
+  // the gain there) until the vehicle is past the plan's end x. Following t(x) instead lets the
+  // reference walk back along the plan when a late vehicle stalls short of the wall and drifts back
+  // (its pitch reference falls, the vehicle tumbles: sample 181 of paper_mc, contact 4.2e-3 m/s off
+  // at the default tolerance). The jump at T_est falls on the simulator's restart there.
+  if (options_.indexing == ReferenceIndexing::kPosition && t_s >= duration_s_) return std::max(t_ref, duration_s_);
+  return t_ref;
+}
+
+ControlOutput TvlqrController::Compute(double t_s, const State& state, const Plan& plan) const {
+  const double t_ref = ReferenceTimeAt(t_s, state, plan);
   ControlOutput out;
   out.reference = plan.AtTime(t_ref);
   const ReferencePoint& r = out.reference;
@@ -170,8 +181,9 @@ const std::vector<OptionRow<TvlqrOptions>>& TvlqrOptionTable() {
       {"indexing", "", "the reference time: time, or position (the planned point at the vehicle's x, as mod)",
        AsIs(&O::indexing)},
       {"terminal_cost", "",
-       "S(T_est): scaled_state_weight (terminal_weight_scale * Q) or infinite_horizon (the algebraic Riccati "
-       "solution at the plan's end)",
+       "S(T_est): infinite_horizon (the algebraic Riccati solution at the plan's end; contact speeds to about "
+       "1e-4 m/s at the default solver tolerance) or scaled_state_weight (terminal_weight_scale * Q; with the "
+       "default scale 10 a gain spike at T_est and contact speeds 2e-3 m/s off)",
        AsIs(&O::terminal_cost)},
       {"x_error_m", "m", "acceptable x error (Bryson's rule)", AboveZero(&O::x_error_m)},
       {"z_error_m", "m", "acceptable z error (Bryson's rule)", AboveZero(&O::z_error_m)},
