@@ -61,9 +61,9 @@ int RunRare(RareArguments args) {
   // --out: every importance draw as a records.csv row, in index order (the sample column).
   std::vector<PerturbationTarget> columns;
   for (const PerturbationSpec& s : study.monte_carlo.perturbations) columns.push_back(s.target);
-  RecordsLayout layout = MakeRecordsLayout(study, columns);
-  layout.controller_names = {study.controllers[static_cast<std::size_t>(k)].name};
-  std::string records = RecordsCsvPreamble(columns);
+  const RecordsLayout study_layout = MakeRecordsLayout(study, columns);
+  const RecordsLayout layout = SelectVariants(study_layout, {static_cast<std::size_t>(k)});
+  std::string records = RecordsCsvPreamble(study_layout);
   if (!args.out.empty()) {
     args.options.on_block = [&](std::uint64_t first, std::span<const Perturbation> p, std::span<const RunResult> r) {
       FormatRecordRows(layout, first, p, r, &records);
@@ -94,7 +94,7 @@ int RunRare(RareArguments args) {
   if (args.force) {
     if (Status s = folder.RemovePerchFiles(); !s.ok()) return ReportStatus(s);
   }
-  if (Status s = WriteRareFolder(folder, study, RareJson(study, args.options, r), records, RecordsSchema(columns)); !s.ok()) {
+  if (Status s = WriteRareFolder(folder, study, RareJson(study, args.options, r), records, RecordsSchema(study_layout)); !s.ok()) {
     return ReportStatus(s);
   }
   std::printf("wrote %s/{rare.json,records.csv,records.schema.json,study.resolved.yaml,identity.json}\n", args.out.c_str());

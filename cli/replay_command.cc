@@ -12,6 +12,7 @@
 #include "cli/commands.h"
 #include "engine/core/format.h"
 #include "engine/run.h"
+#include "reports/forms/controller_state_fields.h"
 #include "reports/forms/case_report.h"
 #include "reports/files/records_csv.h"
 #include "reports/files/trace_csv.h"
@@ -67,6 +68,11 @@ void PrintOutcome(const Study& study, std::size_t k, const RunResult& result, co
   std::printf("\n  wrote %s\n", file.c_str());
 }
 
+// Controller k as the sample flew it: a sweep point's own (its gains), else the study's.
+const ControllerSpec& ReplayedController(const ReplaySource& source, const ReplaySample& sample, std::size_t k) {
+  return sample.controllers ? sample.controllers->at(k) : source.study().controllers[k];
+}
+
 // The chosen controllers among those the records hold; empty after printing why not.
 std::vector<std::size_t> ReplayedControllers(const ReplaySource& source, const std::string& name) {
   const std::vector<std::size_t> chosen = ChosenControllersOrComplain(source.study(), name);
@@ -95,38 +101,40 @@ int RunReplayCommand(const ReplayArguments& args) {
   std::vector<std::string> files = inputs;
   for (std::size_t k : controllers) {
     const std::string file = ReplayFile(study, args, k, controllers.size());
-    const int code = CheckTableFileOrComplain(file, "--out", inputs, args.force, TraceCsv({}), TraceSchema());
+    const std::vector<std::string> states = StateNames(ReplayedController(source, sample, k).controller->States());
+    const int code = CheckTableFileOrComplain(file, "--out", inputs, args.force, TraceCsv({}, states), TraceSchema(states));
     files.push_back(file);
     if (code != kExitSuccess) return code;
   }
+  // The whole study's columns (those of its records.csv), the rows of the replayed controllers.
+  const RecordsLayout study_layout = MakeRecordsLayout(study, source.columns());
   if (!args.records.empty()) {
     // --records may be neither an input nor one of the traces
     const int code = CheckTableFileOrComplain(args.records, "--records", files, args.force,
-                                              RecordsCsvPreamble(source.columns()), RecordsSchema(source.columns()));
+                                              RecordsCsvPreamble(study_layout), RecordsSchema(study_layout));
     if (code != kExitSuccess) return code;
   }
   PrintHeading(source, args, sample);
   Simulator simulator(study.simulation.solver);
   std::vector<RunResult> results;
-  RecordsLayout layout = MakeRecordsLayout(study, source.columns());
-  layout.controller_names.clear();
+  const RecordsLayout layout = SelectVariants(study_layout, controllers);
   for (std::size_t k : controllers) {
     std::vector<TraceRow> trace;
-    const ControllerSpec& controller = sample.controllers ? sample.controllers->at(k) : study.controllers[k];
+    const ControllerSpec& controller = ReplayedController(source, sample, k);
+    const std::vector<std::string> states = StateNames(controller.controller->States());
     const RunResult result = RunOne(study, controller, sample.perturbation, sample.run_index, &simulator, &trace);
     const std::string file = ReplayFile(study, args, k, controllers.size());
     int code = EnsureParentOrComplain(file);
-    if (code == kExitSuccess) code = WriteTableOrComplain(file, TraceCsv(trace), TraceSchema());
+    if (code == kExitSuccess) code = WriteTableOrComplain(file, TraceCsv(trace, states), TraceSchema(states));
     if (code != kExitSuccess) return code;
     PrintOutcome(study, k, result, file);
     results.push_back(result);
-    layout.controller_names.push_back(study.controllers[k].name);
   }
   if (!args.records.empty()) {
-    std::string rows = RecordsCsvPreamble(source.columns());
+    std::string rows = RecordsCsvPreamble(study_layout);
     FormatRecordRows(layout, static_cast<std::uint64_t>(args.sample), {&sample.perturbation, 1}, results, &rows);
     int code = EnsureParentOrComplain(args.records);
-    if (code == kExitSuccess) code = WriteTableOrComplain(args.records, rows, RecordsSchema(source.columns()));
+    if (code == kExitSuccess) code = WriteTableOrComplain(args.records, rows, RecordsSchema(study_layout));
     if (code != kExitSuccess) return code;
   }
   return kExitSuccess;

@@ -6,6 +6,7 @@
 #include "cli/cli_support.h"
 #include "cli/commands.h"
 #include "engine/run.h"
+#include "reports/forms/controller_state_fields.h"
 #include "reports/forms/case_report.h"
 #include "reports/files/trace_csv.h"
 
@@ -40,7 +41,9 @@ int RunSimulateCommand(const SimulateArguments& args) {
   const std::string out_file = args.out.empty() ? DefaultOutputDir(study, "simulate") + "/trace_" + chosen.name + "_" +
                                                       study.controllers[controller].name + ".csv"
                                                 : args.out;
-  if (const int code = CheckTableFileOrComplain(out_file, "--out", CommandInputs(args.config, study), args.force, TraceCsv({}), TraceSchema());
+  const std::vector<std::string> states = StateNames(study.controllers[controller].controller->States());
+  if (const int code = CheckTableFileOrComplain(out_file, "--out", CommandInputs(args.config, study), args.force,
+                                                TraceCsv({}, states), TraceSchema(states));
       code != kExitSuccess) {
     return code;
   }
@@ -49,7 +52,7 @@ int RunSimulateCommand(const SimulateArguments& args) {
   std::vector<TraceRow> trace;
   const RunResult result =
       RunOne(study, static_cast<std::size_t>(controller), chosen.perturbation, case_index, &simulator, &trace);
-  if (const int code = WriteTableOrComplain(out_file, TraceCsv(trace), TraceSchema()); code != kExitSuccess) return code;
+  if (const int code = WriteTableOrComplain(out_file, TraceCsv(trace, states), TraceSchema(states)); code != kExitSuccess) return code;
   const Outcome& o = result.outcome;
   std::printf("%s-%s: %s at t = %.4f s, z = %.4f m, U = %.4f m/s, W = %.4f m/s, theta = %.4f rad, q = %.4f rad/s: %s\n",
               chosen.name.c_str(), study.controllers[controller].name.c_str(), ToString(o.kind).c_str(), o.time_s,

@@ -84,7 +84,7 @@ int RunSweepCommand(const SweepArguments& args) {
   const Grid grid(study, study.sweep);
   int code = ReportStatus(WriteStudyAndIdentity(folder, study));
   if (code == kExitSuccess) {
-    code = WriteOrComplain(folder, "records.schema.json", TableSchemaJson(RecordsSchema(grid.RecordColumns())));
+    code = WriteOrComplain(folder, "records.schema.json", TableSchemaJson(RecordsSchema(MakeRecordsLayout(study, grid.RecordColumns()))));
   }
   if (code != kExitSuccess) return code;
   if (const int code = ReportStatus(folder.Claim("records.csv")); code != kExitSuccess) return code;

@@ -153,6 +153,9 @@ BatchReport RunOverRanks(const Study& study, const SampleSource& draw, const Blo
   batch.first_sample = 0;
   batch.sample_count = plan.LocalCount(ranks.rank());
   const auto local_draw = [&](std::uint64_t local) { return draw(plan.GlobalFirst(ranks.rank(), local)); };
+  // The run index too is the global sample's: it selects a discrete flight computer's sensor noise,
+  // which would otherwise follow the rank's local numbering and differ from the threaded run.
+  batch.run_index = [&](std::uint64_t local) { return plan.GlobalFirst(ranks.rank(), local); };
   if (ranks.rank() != 0) {
     MpiWorkerSink worker(plan, &ranks, sink);
     return RunBatch(study, local_draw, batch, &worker);

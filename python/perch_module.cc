@@ -24,6 +24,7 @@
 #include "engine/run.h"
 #include "engine/study/study_reader.h"
 #include "engine/study_overrides.h"
+#include "reports/forms/controller_state_fields.h"
 #include "reports/files/records_csv.h"
 #include "reports/files/run_folder.h"
 #include "reports/files/run_info.h"
@@ -220,7 +221,7 @@ class MemoryStore : public McStore {
 
   void Prepare(const std::vector<PerturbationTarget>& columns) override {
     layout_ = MakeRecordsLayout(study_, columns);
-    table_ = std::make_unique<ColumnTable>(RecordsSchema(columns));
+    table_ = std::make_unique<ColumnTable>(RecordsSchema(layout_));
     streams_.assign(study_.controllers.size() * kContactQuantityCount, {});
   }
   Status Open(const McRange& range, McSummary*, std::uint64_t* start) override {
@@ -373,7 +374,7 @@ py::dict OutcomeDict(const RunResult& result) {
   std::string rows;
   const Perturbation none{};
   FormatRecordRows(layout, 0, {&none, 1}, {&result, 1}, &rows);
-  py::dict record = CsvColumns(RecordsSchema({}), RecordsCsvPreamble({}) + rows);
+  py::dict record = CsvColumns(RecordsSchema(layout), RecordsCsvPreamble(layout) + rows);
   py::dict out;
   for (const TableField& f : RunResultFields()) out[py::str(f.name)] = record[py::str(f.name)].attr("item")(0);
   out["verdict"] = VerdictText(result);
@@ -389,6 +390,7 @@ struct TracedRun {
 
 TracedRun RunTraced(const Study& study, std::size_t controller, const Perturbation& perturbation,
                     std::uint64_t run_index) {
+  const std::vector<std::string> states = StateNames(study.controllers[controller].controller->States());
   std::vector<TraceRow> trace;
   TracedRun run;
   {
@@ -396,7 +398,7 @@ TracedRun RunTraced(const Study& study, std::size_t controller, const Perturbati
     Simulator simulator(study.simulation.solver);
     run.result = RunOne(study, controller, perturbation, run_index, &simulator, &trace);
   }
-  run.trace = CsvColumns(TraceSchema(), TraceCsv(trace));
+  run.trace = CsvColumns(TraceSchema(states), TraceCsv(trace, states));
   run.outcome = OutcomeDict(run.result);
   return run;
 }
@@ -458,12 +460,12 @@ py::list Replay(const std::string& path, std::int64_t sample, const std::optiona
   py::list out;
   for (std::size_t k : controllers) {
     const TracedRun run = RunTraced(study, k, chosen.perturbation, chosen.run_index);
-    RecordsLayout layout = MakeRecordsLayout(study, source.columns());
-    layout.controller_names = {study.controllers[k].name};
-    std::string rows = RecordsCsvPreamble(source.columns());
+    const RecordsLayout study_layout = MakeRecordsLayout(study, source.columns());
+    const RecordsLayout layout = SelectVariants(study_layout, {k});
+    std::string rows = RecordsCsvPreamble(study_layout);
     FormatRecordRows(layout, static_cast<std::uint64_t>(sample), {&chosen.perturbation, 1}, {&run.result, 1}, &rows);
     out.append(py::make_tuple(study.controllers[k].name, run.trace, run.outcome,
-                              CsvColumns(RecordsSchema(source.columns()), rows)));
+                              CsvColumns(RecordsSchema(study_layout), rows)));
   }
   return out;
 }

@@ -66,7 +66,7 @@ class RecordsStream {
     const std::vector<PerturbationTarget> columns = grid.RecordColumns();
     layout_ = MakeRecordsLayout(study, columns);
     file_ = std::fopen(path.c_str(), "wb");
-    const std::string preamble = RecordsCsvPreamble(columns);
+    const std::string preamble = RecordsCsvPreamble(layout_);
     if (file_ == nullptr || std::fwrite(preamble.data(), 1, preamble.size(), file_) != preamble.size()) {
       *error = path + ": cannot write: " + std::strerror(errno);
       return false;

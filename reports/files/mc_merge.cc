@@ -212,7 +212,7 @@ MergeResult Merge(const MergeOptions& options, bool* writing) {
   Study study;
   if (result.status = LoadShardStudy(head, &study); !result.status.ok()) return result;
   const RecordsLayout layout = MakeRecordsLayout(study, head.info.columns);
-  const std::string preamble = RecordsCsvPreamble(head.info.columns);
+  const std::string preamble = RecordsCsvPreamble(layout);
   const std::uint64_t samples = head.info.provenance.samples_requested;
   // Every shard's records checked before the output folder is opened (and, with --force, cleared).
   if (result.status = CopyRecords(shards, layout, preamble, nullptr, nullptr, nullptr); !result.status.ok()) {
@@ -238,7 +238,7 @@ MergeResult Merge(const MergeOptions& options, bool* writing) {
   RecordsCheckpoint records;
   records.SetFullDiskAdvice("");  // MergeShards says what to do: --resume is perch mc's
   ContactSpill contacts;
-  if (result.status = out.WriteFile(schema_file, TableSchemaJson(RecordsSchema(head.info.columns)));
+  if (result.status = out.WriteFile(schema_file, TableSchemaJson(RecordsSchema(layout)));
       !result.status.ok()) {
     return result;
   }

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "engine/core/format.h"
+#include "reports/forms/controller_state_fields.h"
 
 namespace perch {
 namespace {
@@ -27,16 +28,75 @@ bool ParseInt(std::string_view text, Int* value) {
   return result.ec == std::errc() && result.ptr == text.data() + text.size();
 }
 
+// The state columns of one row: the variant's own (`slots`) from controller_state when it holds all
+// of them, every other cell empty.
+void AppendStateCells(std::size_t count, const std::vector<std::size_t>& slots, const RunResult& r,
+                      std::string* buffer) {
+  std::vector<std::string> cells(count);
+  if (!slots.empty() && r.outcome.controller_state.size() == slots.size()) {
+    for (std::size_t i = 0; i < slots.size(); ++i) cells[slots[i]] = FormatDouble(r.outcome.controller_state[i]);
+  }
+  for (const std::string& cell : cells) {
+    *buffer += ',';
+    *buffer += cell;
+  }
+}
+
+// The state columns of one row back into controller_state: the variant's own all numbers or all
+// empty (then none), every other cell empty.
+bool ParseStateCells(std::span<const std::string_view> cells, const std::vector<std::size_t>& slots,
+                     std::vector<double>* state) {
+  std::vector<bool> own(cells.size(), false);
+  for (std::size_t s : slots) own[s] = true;
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    if (!own[c] && !cells[c].empty()) return false;
+  }
+  if (slots.empty() || cells[slots[0]].empty()) {
+    for (std::size_t s : slots) {
+      if (!cells[s].empty()) return false;
+    }
+    return true;
+  }
+  state->resize(slots.size());
+  for (std::size_t i = 0; i < slots.size(); ++i) {
+    if (!ParseDouble(cells[slots[i]], &(*state)[i])) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 RecordsLayout MakeRecordsLayout(const Study& study, std::vector<PerturbationTarget> columns) {
   RecordsLayout layout;
   for (const ControllerSpec& c : study.controllers) layout.controller_names.push_back(c.name);
   layout.columns = std::move(columns);
+  std::vector<std::vector<std::size_t>> variant_states;
+  for (const ControllerSpec& c : study.controllers) {
+    std::vector<std::size_t>& slots = variant_states.emplace_back();
+    for (const std::string& name : StateNames(c.controller->States())) {
+      const auto found = std::find(layout.state_names.begin(), layout.state_names.end(), name);
+      slots.push_back(static_cast<std::size_t>(found - layout.state_names.begin()));
+      if (found == layout.state_names.end()) layout.state_names.push_back(name);
+    }
+  }
+  // A study without memory has no state columns and keeps the rows it always had.
+  if (!layout.state_names.empty()) layout.variant_states = std::move(variant_states);
   return layout;
 }
 
-TableSchema RecordsSchema(const std::vector<PerturbationTarget>& columns) {
+RecordsLayout SelectVariants(const RecordsLayout& layout, const std::vector<std::size_t>& variants) {
+  RecordsLayout selected = layout;
+  selected.controller_names.clear();
+  selected.variant_states.clear();
+  for (std::size_t k : variants) {
+    selected.controller_names.push_back(layout.controller_names.at(k));
+    if (!layout.variant_states.empty()) selected.variant_states.push_back(layout.variant_states.at(k));
+  }
+  return selected;
+}
+
+TableSchema RecordsSchema(const RecordsLayout& layout) {
+  const std::vector<PerturbationTarget>& columns = layout.columns;
   TableSchema schema;
   schema.name = "perch records";
   schema.version = kRecordsSchemaVersion;
@@ -51,16 +111,17 @@ TableSchema RecordsSchema(const std::vector<PerturbationTarget>& columns) {
     schema.fields.push_back(NumberField("d_" + ToString(t), "perturbation of " + ToString(t) + " (additive)"));
   }
   for (TableField& f : RunResultFields()) schema.fields.push_back(std::move(f));
+  for (TableField& f : ControllerStateFields(layout.state_names,
+                                             "state of the controller's memory at the end of the run; empty for a "
+                                             "controller without it")) {
+    schema.fields.push_back(std::move(f));
+  }
   return schema;
 }
 
-std::string RecordsCsvHeader(const std::vector<PerturbationTarget>& columns) {
-  return CsvHeader(RecordsSchema(columns));
-}
+std::string RecordsCsvHeader(const RecordsLayout& layout) { return CsvHeader(RecordsSchema(layout)); }
 
-std::string RecordsCsvPreamble(const std::vector<PerturbationTarget>& columns) {
-  return RecordsCsvHeader(columns) + "\n";
-}
+std::string RecordsCsvPreamble(const RecordsLayout& layout) { return RecordsCsvHeader(layout) + "\n"; }
 
 void FormatRecordRows(const RecordsLayout& layout, std::uint64_t first_index,
                       std::span<const Perturbation> perturbations, std::span<const RunResult> results,
@@ -98,6 +159,7 @@ void FormatRecordRows(const RecordsLayout& layout, std::uint64_t first_index,
       buffer += std::to_string(r.outcome.rhs_evaluations);
       buffer += ',';
       for (char ch : r.outcome.message) buffer += (ch == ',' || ch == '\n' || ch == '"') ? ';' : ch;
+      if (!layout.state_names.empty()) AppendStateCells(layout.state_names.size(), layout.variant_states[k], r, &buffer);
       buffer += '\n';
     }
   }
@@ -125,6 +187,7 @@ Status ParseRecordRows(const RecordsLayout& layout, std::string_view text, std::
                        std::vector<Perturbation>* perturbations) {
   const std::size_t variants = layout.controller_names.size();
   const std::size_t fixed_fields = 2 + layout.columns.size() + 3 + kStateColumns + kCriterionCount + 2;
+  const std::size_t all_fields = fixed_fields + 1 + layout.state_names.size();
   std::vector<std::string_view> fields;
   std::size_t row = 0;
   std::size_t pos = 0;
@@ -136,16 +199,21 @@ Status ParseRecordRows(const RecordsLayout& layout, std::string_view text, std::
     if (newline == std::string_view::npos) return fail("no newline at the end of the row (torn write)");
     const std::string_view line = text.substr(pos, newline - pos);
     pos = newline + 1;
-    // The message (last field) never contains a comma: split the fixed fields off the front.
+    // The message never contains a comma: split the fixed fields off the front, then the message
+    // and the state columns after it.
     fields.clear();
     std::size_t start = 0;
-    while (fields.size() < fixed_fields) {
+    while (fields.size() + 1 < all_fields) {
       const std::size_t comma = line.find(',', start);
-      if (comma == std::string_view::npos) return fail("expected " + std::to_string(fixed_fields + 1) + " fields");
+      if (comma == std::string_view::npos) return fail("expected " + std::to_string(all_fields) + " fields");
       fields.push_back(line.substr(start, comma - start));
       start = comma + 1;
     }
-    const std::string_view message = line.substr(start);
+    fields.push_back(line.substr(start));
+    if (fields.back().find(',') != std::string_view::npos) {
+      return fail("expected " + std::to_string(all_fields) + " fields");
+    }
+    const std::string_view message = fields[fixed_fields];
     const std::uint64_t expected_sample = first_index + row / variants;
     const std::size_t variant = row % variants;
     std::uint64_t sample = 0;
@@ -193,6 +261,12 @@ Status ParseRecordRows(const RecordsLayout& layout, std::string_view text, std::
       return fail("steps or rhs_evaluations is not an integer");
     }
     r.outcome.message = std::string(message);
+    if (!layout.state_names.empty() &&
+        !ParseStateCells(std::span(fields).subspan(fixed_fields + 1), layout.variant_states[variant],
+                         &r.outcome.controller_state)) {
+      return fail("the controller.* columns must hold this controller's states (all numbers or all empty) and "
+                  "nothing for another controller's");
+    }
     results->push_back(std::move(r));
     ++row;
   }
@@ -209,7 +283,8 @@ bool IsPreInvalidSampleRecord(const RunResult& result) {
           result.outcome.message.starts_with("sampled wind is invalid: "));
 }
 
-Status ParseRecordsHeader(std::string_view line, std::vector<PerturbationTarget>* columns) {
+Status ParseRecordsHeader(std::string_view line, std::vector<PerturbationTarget>* columns,
+                          std::vector<std::string>* state_names) {
   columns->clear();
   constexpr std::string_view kStart = "sample,controller";
   std::size_t pos = kStart.size();
@@ -226,9 +301,21 @@ Status ParseRecordsHeader(std::string_view line, std::vector<PerturbationTarget>
     columns->push_back(target);
     pos = end;
   }
-  if (line != RecordsCsvHeader(*columns)) {
+  RecordsLayout layout;
+  layout.columns = *columns;
+  const std::string fixed = RecordsCsvHeader(layout);
+  // The state columns ",controller.<name>" end the header (a study with memory).
+  const std::string_view prefix = ",controller.";
+  pos = fixed.size();
+  while (line.starts_with(fixed) && line.substr(pos, prefix.size()) == prefix) {
+    const std::size_t end = std::min(line.find(',', pos + 1), line.size());
+    layout.state_names.emplace_back(line.substr(pos + prefix.size(), end - pos - prefix.size()));
+    pos = end;
+  }
+  if (line != RecordsCsvHeader(layout)) {
     return Status::BadInput("not a records header of schema " + std::to_string(kRecordsSchemaVersion));
   }
+  if (state_names != nullptr) *state_names = std::move(layout.state_names);
   return Status::Ok();
 }
 

@@ -5,6 +5,8 @@
 // records.schema.json (reports/forms/table_schema.h, RecordsSchema). Rows are written with shortest
 // round-trip numbers, so parsing a row gives back every value the summary uses bit for bit: that
 // is how a resumed run, a merge of shards and MPI rank 0 rebuild the statistics from records.
+// When a controller of the study has memory, optional columns "controller.<state>" end each row:
+// its states at the end of the run (Outcome::controller_state), empty for a controller without them.
 #pragma once
 
 #include <cstdint>
@@ -26,21 +28,33 @@ namespace perch {
 inline constexpr int kRecordsSchemaVersion = 2;
 
 // What the text of a records file depends on besides the results: the variant names (in study
-// order) and the perturbation columns.
+// order), the perturbation columns and the controllers' state columns.
 struct RecordsLayout {
   std::vector<std::string> controller_names;
   std::vector<PerturbationTarget> columns;
+  // The state columns at the end of the header ("controller.<name>"): the union of the study's
+  // controllers' States() in study order (first appearance; two controllers with a state of the same
+  // name share its column). None when no controller has memory, so such a study's files stay as before.
+  std::vector<std::string> state_names;
+  // Per variant (parallel to controller_names, or empty when state_names is): the index in
+  // state_names of each of its states, in Outcome::controller_state's order.
+  std::vector<std::vector<std::size_t>> variant_states;
 };
 RecordsLayout MakeRecordsLayout(const Study& study, std::vector<PerturbationTarget> columns);
+// The layout of the rows of the study's variants `variants` only (in that order; the header stays
+// the whole study's): perch replay --records.
+RecordsLayout SelectVariants(const RecordsLayout& layout, const std::vector<std::size_t>& variants);
 
 // The columns of records.csv with their types, units and descriptions: the header and the sidecar.
-TableSchema RecordsSchema(const std::vector<PerturbationTarget>& columns);
+TableSchema RecordsSchema(const RecordsLayout& layout);
 // The CSV header line (without newline), for tests and readers.
-std::string RecordsCsvHeader(const std::vector<PerturbationTarget>& columns);
+std::string RecordsCsvHeader(const RecordsLayout& layout);
 // The header line ending in a newline: the first bytes of records.csv.
-std::string RecordsCsvPreamble(const std::vector<PerturbationTarget>& columns);
+std::string RecordsCsvPreamble(const RecordsLayout& layout);
 
-// The rows of one block (as handed over by the batch runner), appended to *out.
+// The rows of one block (as handed over by the batch runner), appended to *out. A row fills the
+// state columns of its variant when its controller_state holds all of them (any run of a law with
+// memory but an invalid_sample, which was never simulated) and leaves every other one empty.
 void FormatRecordRows(const RecordsLayout& layout, std::uint64_t first_index,
                       std::span<const Perturbation> perturbations, std::span<const RunResult> results,
                       std::string* out);
@@ -50,7 +64,8 @@ void FormatRecordRows(const RecordsLayout& layout, std::uint64_t first_index,
 void FailingRecordRows(const RecordsLayout& layout, std::string_view rows, std::string* out);
 
 // Parses rows written by FormatRecordRows back into the fields the summary uses (outcome kind,
-// time, contact state, steps, rhs evaluations, message; verdict success, contact and margins).
+// time, contact state, steps, rhs evaluations, message, controller state; verdict success, contact
+// and margins).
 // The rows must be whole lines for samples first_index, first_index + 1, ... with every variant in
 // layout order. On success appends one RunResult per row to *results and sets *samples; with
 // `perturbations`, also appends each sample's perturbation (the layout's columns; zero elsewhere).
@@ -64,9 +79,11 @@ Status ParseRecordRows(const RecordsLayout& layout, std::string_view text, std::
 // that the run ends as a fresh one would).
 bool IsPreInvalidSampleRecord(const RunResult& result);
 
-// The perturbation columns of a header line written by RecordsCsvHeader (without newline); bad
-// input when the line is not such a header.
-Status ParseRecordsHeader(std::string_view line, std::vector<PerturbationTarget>* columns);
+// The perturbation columns of a header line written by RecordsCsvHeader (without newline) and, with
+// `state_names`, its state columns' names (without "controller."); bad input when the line is not
+// such a header.
+Status ParseRecordsHeader(std::string_view line, std::vector<PerturbationTarget>* columns,
+                          std::vector<std::string>* state_names = nullptr);
 
 // The sample index at the start of a record row; false when the row does not start with one.
 bool ParseRecordSample(std::string_view row, std::uint64_t* sample);

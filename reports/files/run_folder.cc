@@ -193,7 +193,7 @@ Status RunFolder::Resume(const std::string& identity, std::uint64_t first, McSum
     summary->Add(parsed);
     return true;
   };
-  if (Status s = records_.Resume(dir_, RecordsCsvPreamble(columns_), identity, first, visit, &start_, &dropped_bytes_);
+  if (Status s = records_.Resume(dir_, RecordsCsvPreamble(layout_), identity, first, visit, &start_, &dropped_bytes_);
       !s.ok()) {
     return s.code == StatusCode::kBadInput ? s.Prefixed("--resume refused") : s;
   }
@@ -214,11 +214,11 @@ Status RunFolder::Start(const std::string& identity, std::uint64_t first) {
   if (Status s = contacts_.Create(dir_ + "/" + kContactsFileName, first, study_.controllers.size()); !s.ok()) return s;
   if (format_ == RecordsFormat::kNone) return Status::Ok();
   const std::string file = RecordsFileName(format_);
-  TableSchema schema = RecordsSchema(columns_);
+  TableSchema schema = RecordsSchema(layout_);
   if (format_ == RecordsFormat::kFailures) schema.description += " --records failures: the rows with success = 0 only.";
   if (Status s = output_->WriteFile(SchemaSidecarPath(file), TableSchemaJson(schema)); !s.ok()) return s;
   if (Status s = output_->ClaimAll({file, kChunksFileName}); !s.ok()) return s;
-  return records_.Create(dir_, RecordsCsvPreamble(columns_), identity, first);
+  return records_.Create(dir_, RecordsCsvPreamble(layout_), identity, first);
 }
 
 void RunFolder::Encode(std::uint64_t first, std::span<const Perturbation> perturbations,

@@ -3,10 +3,11 @@
 #include <sstream>
 
 #include "engine/core/format.h"
+#include "reports/forms/controller_state_fields.h"
 
 namespace perch {
 
-TableSchema TraceSchema() {
+TableSchema TraceSchema(const std::vector<std::string>& state_names) {
   TableSchema schema;
   schema.name = "perch trace";
   schema.version = kTraceSchemaVersion;
@@ -29,12 +30,15 @@ TableSchema TraceSchema() {
   for (int i = 1; i <= 4; ++i) {
     add("rotor" + std::to_string(i) + "_command_radps", "commanded speed of rotor " + std::to_string(i) + " (mixer output)");
   }
+  for (TableField& f : ControllerStateFields(state_names, "state of the controller's memory at that time")) {
+    schema.fields.push_back(std::move(f));
+  }
   return schema;
 }
 
-std::string TraceCsv(const std::vector<TraceRow>& rows) {
+std::string TraceCsv(const std::vector<TraceRow>& rows, const std::vector<std::string>& state_names) {
   std::ostringstream out;
-  out << CsvHeader(TraceSchema()) << '\n';
+  out << CsvHeader(TraceSchema(state_names)) << '\n';
   for (const TraceRow& row : rows) {
     out << FormatDouble(row.time_s);
     for (double v : row.state) out << ',' << FormatDouble(v);
@@ -44,6 +48,11 @@ std::string TraceCsv(const std::vector<TraceRow>& rows) {
       out << ',' << FormatDouble(v);
     }
     for (double v : row.rotor_command_radps) out << ',' << FormatDouble(v);
+    // Every row of a law with memory holds all its states; a cell stays empty only if one did not.
+    for (std::size_t i = 0; i < state_names.size(); ++i) {
+      out << ',';
+      if (row.controller_state.size() == state_names.size()) out << FormatDouble(row.controller_state[i]);
+    }
     out << '\n';
   }
   return out.str();

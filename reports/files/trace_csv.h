@@ -1,5 +1,7 @@
 // A single run's time series (state, reference, commands) as CSV for plotting: the header on the
 // first line, the units and descriptions in the Table Schema sidecar (TraceSchema, reports/forms/table_schema.h).
+// A law with memory adds its states over time at the end (columns "controller.<state>",
+// reports/forms/controller_state_fields.h); a law without memory has none.
 #pragma once
 
 #include <string>
@@ -13,7 +15,8 @@ namespace perch {
 // 2: the header on the first line (1 had a "#" comment line above it).
 inline constexpr int kTraceSchemaVersion = 2;
 
-TableSchema TraceSchema();
-std::string TraceCsv(const std::vector<TraceRow>& rows);
+// `state_names`: the run's controller's (StateNames of its States()), empty for a law without memory.
+TableSchema TraceSchema(const std::vector<std::string>& state_names);
+std::string TraceCsv(const std::vector<TraceRow>& rows, const std::vector<std::string>& state_names);
 
 }  // namespace perch

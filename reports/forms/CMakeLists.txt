@@ -7,5 +7,6 @@ add_library(perch_report_forms STATIC
   sensitivity_report.cc
   table_schema.cc
   run_result_fields.cc
+  controller_state_fields.cc
 )
 target_link_libraries(perch_report_forms PUBLIC perch_engine nlohmann_json::nlohmann_json Boost::boost)

@@ -22,6 +22,7 @@
 #include "engine/study/study_format.h"
 #include "engine/study/study_reader.h"
 #include "engine/core/text_file.h"
+#include "reports/forms/controller_state_fields.h"
 #include "reports/pages/child_process.h"
 #include "reports/pages/html_report.h"
 #include "reports/files/records_csv.h"
@@ -65,8 +66,10 @@ void ForEachRecordedSample(const std::string& records_path, const Study& study, 
   std::string line;
   if (!in.Open(records_path) || !in.ReadLine(&line)) return;
   std::vector<PerturbationTarget> columns;
-  if (!ParseRecordsHeader(line, &columns).ok()) return;
+  std::vector<std::string> state_names;
+  if (!ParseRecordsHeader(line, &columns, &state_names).ok()) return;
   const RecordsLayout layout = MakeRecordsLayout(study, columns);
+  if (layout.state_names != state_names) return;
   *names = layout.controller_names;
   const std::size_t variants = layout.controller_names.size();
   std::string rows;
@@ -204,7 +207,8 @@ Status WriteRepresentativeTraces(OutputFolder& folder, const Study& study) {
     std::vector<TraceRow> trace;
     const RunResult r = RunOne(study, static_cast<std::size_t>(k), pick.perturbation, pick.sample, &simulator, &trace);
     const std::string file = "traces/" + pick.controller + "_" + pick.kind + ".csv";
-    if (Status s = folder.WriteTable(file, TraceCsv(trace), TraceSchema()); !s.ok()) return s;
+    const std::vector<std::string> states = StateNames(study.controllers[static_cast<std::size_t>(k)].controller->States());
+    if (Status s = folder.WriteTable(file, TraceCsv(trace, states), TraceSchema(states)); !s.ok()) return s;
     nlohmann::json perturbation = nlohmann::json::object();
     for (std::size_t t = 0; t < kPerturbationCount; ++t) {
       if (pick.perturbation[t] != 0.0) perturbation[ToString(PerturbationTarget(t))] = pick.perturbation[t];
@@ -274,7 +278,8 @@ Status WritePaperRuns(OutputFolder& folder, const Study& study) {
       std::vector<TraceRow> trace;
       const RunResult r = RunOne(paper, k, c.perturbation, i, &simulator, &trace);
       const std::string file = "paper/" + c.name + "_" + paper.controllers[k].name + ".csv";
-      if (Status s = folder.WriteTable(file, TraceCsv(trace), TraceSchema()); !s.ok()) return s;
+      const std::vector<std::string> states = StateNames(paper.controllers[k].controller->States());
+      if (Status s = folder.WriteTable(file, TraceCsv(trace, states), TraceSchema(states)); !s.ok()) return s;
       index.push_back({{"case", c.name}, {"controller", paper.controllers[k].name}, {"file", file},
                        {"result", OutcomeJson(r)}});
     }

@@ -8,6 +8,9 @@
 - bad input raises perch.StudyError carrying perch's message; an unknown override is a TypeError;
 - the GIL is released while running (a Python thread runs meanwhile), the progress callable sees
   every block, the columns are numpy arrays that own no copy, to_pandas gives the same values;
+- a study whose controllers have memory (tests/configs/stateful/stateful_mc.yaml): run_mc's, simulate's
+  and replay's columns end in the optional controller.<state> columns, equal to the CLI's files and
+  their sidecars, empty (NaN) for the controller without memory;
 - SIGINT during run_mc raises perch.Interrupted (a KeyboardInterrupt) whose .partial holds the
   finished samples, marked incomplete, each equal to the full run's rows.
 
@@ -34,6 +37,8 @@ import perch  # noqa: E402
 STUDY = os.path.join(SOURCE, "configs", "paper_mc.yaml")
 CASES = os.path.join(SOURCE, "configs", "paper_cases.yaml")
 SAMPLES, SEED = 300, 11
+STATEFUL = os.path.join(SOURCE, "tests", "configs", "stateful", "stateful_mc.yaml")
+STATE_COLUMNS = ["controller.observer_x_N", "controller.observer_z_N"]
 
 
 def cli(*args):
@@ -167,6 +172,61 @@ class CasesAndSimulate(unittest.TestCase, ColumnsEqual):
         self.assertTrue(trace.outcome["verdict"] == "pass" or trace.outcome["verdict"].startswith("FAIL"))
         nominal = perch.simulate(study)
         self.assertEqual((nominal.case, nominal.controller), ("nominal", study.controllers[0]))
+
+
+class StatefulParity(unittest.TestCase, ColumnsEqual):
+    """Issue 27: the states of a law with memory at the end of each run, and over a trace."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="perch_python_stateful.")
+        cls.out = os.path.join(cls.tmp, "mc")
+        cli("mc", STATEFUL, "--samples", "40", "--out", cls.out, "--quiet", "--no-report", "--threads", "2")
+        cls.study = perch.load_study(STATEFUL, samples=40)
+        cls.result = perch.run_mc(cls.study, threads=2, progress=False)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def test_records_end_in_the_state_columns_of_the_cli(self):
+        import json
+        import pandas
+        self.assertEqual(list(self.result.keys())[-2:], STATE_COLUMNS)
+        rows = read_csv(os.path.join(self.out, "records.csv"))
+        self.assert_columns_equal_csv(self.result, rows, "run_mc vs records.csv (stateful)")
+        frame = self.result.to_pandas()
+        read = pandas.read_csv(os.path.join(self.out, "records.csv"), float_precision="round_trip")
+        self.assertTrue(frame.equals(read), "to_pandas() differs from pandas.read_csv(records.csv)")
+        stateless = frame[frame["controller"] == "GTC"][STATE_COLUMNS]
+        stateful = frame[frame["controller"] != "GTC"][STATE_COLUMNS]
+        self.assertTrue(stateless.isna().all().all(), "GTC has no memory: its state cells are empty")
+        self.assertFalse(stateful.isna().any().any(), "every run of an observer law has its states")
+        self.assertGreater(float(abs(stateful).to_numpy().max()), 0.0)
+        with open(os.path.join(self.out, "records.schema.json")) as f:
+            fields = {field["name"]: field for field in json.load(f)["fields"]}
+        for name in STATE_COLUMNS:
+            self.assertEqual((fields[name]["type"], fields[name]["unit"]), ("number", "N"))
+
+    def test_simulate_and_replay_traces_carry_the_states(self):
+        with tempfile.TemporaryDirectory(prefix="perch_python_stateful_sim.") as folder:
+            for controller in ("GTC-DOB", "Mod-DOB-500Hz", "GTC"):
+                trace = perch.simulate(self.study, "gust", controller)
+                out = os.path.join(folder, controller + ".csv")
+                cli("simulate", STATEFUL, "--case", "gust", "--controller", controller, "--out", out)
+                self.assert_columns_equal_csv(trace, read_csv(out), f"simulate {controller} vs perch simulate")
+                states = [name for name in trace.keys() if name.startswith("controller.")]
+                self.assertEqual(states, [] if controller == "GTC" else STATE_COLUMNS, controller)
+            rows = read_csv(os.path.join(self.out, "records.csv"))
+            row = next(r for r in rows if r["controller"] == "Mod-DOB-500Hz" and r["sample"] == "7")
+            replayed = perch.replay(self.out, 7, "Mod-DOB-500Hz")
+            self.assert_columns_equal_csv(replayed.record, [row], "replay record vs records.csv (stateful)")
+            out = os.path.join(folder, "replay.csv")
+            cli("replay", self.out, "--sample", "7", "--controller", "Mod-DOB-500Hz", "--out", out)
+            self.assert_columns_equal_csv(replayed, read_csv(out), "replay trace vs perch replay (stateful)")
+            final = read_csv(out)[-1]
+            for name in STATE_COLUMNS:
+                self.assertEqual(bits(final[name]), bits(row[name]), f"the trace ends in the record's {name}")
 
 
 class BadInput(unittest.TestCase):

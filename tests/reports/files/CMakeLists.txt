@@ -5,6 +5,7 @@ perch_test(folder_identity_test SOURCES folder_identity_test.cc LIBS perch_repor
 perch_test(streamed_file_test SOURCES streamed_file_test.cc LIBS perch_reports)
 perch_test(contact_spill_test SOURCES contact_spill_test.cc LIBS perch_reports GTest::gmock)
 perch_test(records_checkpoint_test SOURCES records_checkpoint_test.cc LIBS perch_reports GTest::gmock)
+perch_test(records_csv_test SOURCES records_csv_test.cc LIBS perch_reports)
 # perch mc through the CLI: kill -9 and --resume, a changed study, a non-empty folder, a full disk
 # (tests/reports/files/mc_interrupt_test.sh); mpirun -np 2 and --shard + merge against the threaded run.
 add_test(NAME mc_interrupt_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mc_interrupt_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
@@ -12,9 +13,19 @@ set_tests_properties(mc_interrupt_test PROPERTIES TIMEOUT 120)
 # The same with --records csv.zst: a kill leaves a torn zstd frame, cut off like a torn CSV line.
 add_test(NAME mc_interrupt_zst_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mc_interrupt_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR} csv.zst)
 set_tests_properties(mc_interrupt_zst_test PROPERTIES TIMEOUT 120)
+# The same for a study whose controllers have memory (issue 27): records.csv with the optional
+# controller.<state> columns, continuous and discrete, identical after kill -9 and --resume.
+set(PERCH_STATEFUL_STUDY ${CMAKE_SOURCE_DIR}/tests/configs/stateful/stateful_mc.yaml)
+add_test(NAME mc_interrupt_stateful_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mc_interrupt_test.sh $<TARGET_FILE:perch>
+         ${CMAKE_SOURCE_DIR} csv ${PERCH_STATEFUL_STUDY} 8000)
+set_tests_properties(mc_interrupt_stateful_test PROPERTIES TIMEOUT 120)
 if(PERCH_HAVE_MPI)
   add_test(NAME mpi_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
   set_tests_properties(mpi_test PROPERTIES TIMEOUT 120)
+  # And with memory: --threads 1 = 2 = mpirun -np 2 = 3 shards merged, the 2 state columns in the header.
+  add_test(NAME mpi_stateful_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR}
+           ${PERCH_STATEFUL_STUDY} 3000 2)
+  set_tests_properties(mpi_stateful_test PROPERTIES TIMEOUT 120)
 endif()
 # perch merge on every shipped Monte Carlo study against the single run, byte for byte
 # (tests/reports/files/mc_merge_test.sh).

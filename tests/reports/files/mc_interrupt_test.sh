@@ -4,17 +4,19 @@
 # (a 64 KiB tmpfs, when this machine lets us mount one) gives a clear error and an intact checkpoint.
 # FORMAT (default csv) is the --records format: csv.zst checks the same with one zstd frame per chunk,
 # where a kill leaves a torn frame.
-# Usage: mc_interrupt_test.sh PERCH_BINARY SOURCE_DIR [FORMAT]
+# CONFIG and SAMPLES replace the default study and its 8000 samples (a study whose controllers have
+# memory: tests/configs/stateful/stateful_mc.yaml, whose records end in controller.<state> columns).
+# Usage: mc_interrupt_test.sh PERCH_BINARY SOURCE_DIR [FORMAT [CONFIG SAMPLES]]
 set -uo pipefail
 perch=$1
-config=$2/configs/paper_mc.yaml
+config=${4:-$2/configs/paper_mc.yaml}
 format=${3:-csv}
 records=records.csv
 [ "$format" = csv.zst ] && records=records.csv.zst
 work=$(mktemp -d /tmp/perch_interrupt.XXXXXX)
 trap 'mountpoint -q "$work/full" 2>/dev/null && umount "$work/full"; rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
-samples=8000
+samples=${5:-8000}
 
 "$perch" mc "$config" --samples $samples --out "$work/reference" --quiet --no-report --threads 2 --records "$format" ||
   fail "reference run"

@@ -1,16 +1,29 @@
 #!/usr/bin/env bash
 # mpirun -np 2 perch mc must write records.csv and summary.json identical byte for byte to the
-# threaded single-process run, and --shard K/N + perch merge must too.
-# Usage: mpi_test.sh PERCH_BINARY SOURCE_DIR
+# threaded single-process run, and --shard K/N + perch merge must too. With CONFIG and SAMPLES (a
+# study whose controllers have memory: tests/configs/stateful/stateful_mc.yaml), --threads 1 must
+# equal --threads 2 as well, and with STATE_COLUMNS the records' header must end in that many
+# controller.<state> columns (so the test checks the rows that carry them).
+# Usage: mpi_test.sh PERCH_BINARY SOURCE_DIR [CONFIG SAMPLES [STATE_COLUMNS]]
 set -uo pipefail
 perch=$1
-config=$2/configs/paper_mc.yaml
+config=${3:-$2/configs/paper_mc.yaml}
 work=$(mktemp -d /tmp/perch_mpi.XXXXXX)
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
-samples=3000  # 3 blocks of 1024: rank 0 runs blocks 0 and 2 (partial), rank 1 block 1
+samples=${4:-3000}  # 3 blocks of 1024: rank 0 runs blocks 0 and 2 (partial), rank 1 block 1
 
 "$perch" mc "$config" --samples $samples --out "$work/threads" --quiet --no-report --threads 2 || fail "threaded run"
+state_columns=$(head -n 1 "$work/threads/records.csv" | tr ',' '\n' | grep -c '^controller\.')
+echo "records.csv: $state_columns controller state columns"
+[ -z "${5:-}" ] || [ "$state_columns" -eq "$5" ] || fail "$state_columns controller state columns, expected $5"
+if [ $# -ge 4 ]; then
+  "$perch" mc "$config" --samples $samples --out "$work/thread1" --quiet --no-report --threads 1 || fail "1-thread run"
+  for f in records.csv contacts.bin summary.json failures.csv records.chunks; do
+    cmp "$work/threads/$f" "$work/thread1/$f" || fail "$f differs between --threads 1 and --threads 2"
+  done
+  echo "--threads 1 and 2: identical"
+fi
 
 # What mpirun needs in a root container: --allow-run-as-root; --oversubscribe for more ranks than
 # cores; the shared-memory transport only (no network probing).

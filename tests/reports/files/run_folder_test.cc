@@ -449,11 +449,11 @@ TEST(McRecordsTest, RowsParseBackToTheValuesTheSummaryUses) {
   ASSERT_TRUE(IsOk(ParseRecordRows(layout, rows, 40, &parsed, &samples, &parsed_perturbations)));
   EXPECT_EQ(parsed_perturbations, perturbations);
   std::vector<PerturbationTarget> header_columns;
-  const Status header = ParseRecordsHeader(RecordsCsvHeader(columns), &header_columns);
+  const Status header = ParseRecordsHeader(RecordsCsvHeader(layout), &header_columns);
   ASSERT_TRUE(header.ok()) << header.message;
   EXPECT_EQ(header_columns, columns);
   EXPECT_EQ(ParseRecordsHeader("sample,controller,d_nonsense,outcome", &header_columns).code, StatusCode::kBadInput);
-  EXPECT_EQ(ParseRecordsHeader(RecordsCsvHeader(columns) + ",extra", &header_columns).code, StatusCode::kBadInput);
+  EXPECT_EQ(ParseRecordsHeader(RecordsCsvHeader(layout) + ",extra", &header_columns).code, StatusCode::kBadInput);
   std::uint64_t first_sample = 0;
   ASSERT_TRUE(ParseRecordSample(rows, &first_sample));
   EXPECT_EQ(first_sample, 40u);

@@ -45,14 +45,17 @@ TEST(TableSchemaTest, SidecarNamesAndUnitsFromColumnNames) {
 // Every writer starts with its schema's header, not with a comment line.
 TEST(TableSchemaTest, WritersStartWithTheHeaderOfTheirSchema) {
   const std::vector<PerturbationTarget> columns = {PerturbationTarget::kU0, PerturbationTarget::kMass};
-  EXPECT_EQ(RecordsCsvPreamble(columns), CsvHeader(RecordsSchema(columns)) + "\n");
-  EXPECT_TRUE(RecordsCsvPreamble(columns).starts_with("sample,controller,d_u0_mps,d_mass_kg,outcome,success,"));
-  EXPECT_EQ(TraceCsv({}), CsvHeader(TraceSchema()) + "\n");
-  EXPECT_EQ(RecordsSchema(columns).version, 2);
-  EXPECT_EQ(TraceSchema().version, 2);
+  RecordsLayout layout;
+  layout.columns = columns;
+  EXPECT_EQ(RecordsCsvPreamble(layout), CsvHeader(RecordsSchema(layout)) + "\n");
+  EXPECT_TRUE(RecordsCsvPreamble(layout).starts_with("sample,controller,d_u0_mps,d_mass_kg,outcome,success,"));
+  EXPECT_EQ(TraceCsv({}, {}), CsvHeader(TraceSchema({})) + "\n");
+  EXPECT_EQ(TraceCsv({}, {"observer_x_N"}), CsvHeader(TraceSchema({"observer_x_N"})) + "\n");
+  EXPECT_EQ(RecordsSchema(layout).version, 2);
+  EXPECT_EQ(TraceSchema({}).version, 2);
   EXPECT_EQ(CasesSchema().version, 2);
   std::vector<PerturbationTarget> parsed;
-  const Status header = ParseRecordsHeader(RecordsCsvHeader(columns), &parsed);
+  const Status header = ParseRecordsHeader(RecordsCsvHeader(layout), &parsed);
   EXPECT_TRUE(header.ok()) << header.message;
   EXPECT_EQ(parsed, columns);
 }
