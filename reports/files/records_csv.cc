@@ -264,7 +264,7 @@ Status ParseRecordRows(const RecordsLayout& layout, std::string_view text, std::
     if (!layout.state_names.empty() &&
         !ParseStateCells(std::span(fields).subspan(fixed_fields + 1), layout.variant_states[variant],
                          &r.outcome.controller_state)) {
-      return fail("the controller.* columns must hold this controller's states (all numbers or all empty) and "
+      return fail("the controller_* columns must hold this controller's states (all numbers or all empty) and "
                   "nothing for another controller's");
     }
     results->push_back(std::move(r));
@@ -304,8 +304,8 @@ Status ParseRecordsHeader(std::string_view line, std::vector<PerturbationTarget>
   RecordsLayout layout;
   layout.columns = *columns;
   const std::string fixed = RecordsCsvHeader(layout);
-  // The state columns ",controller.<name>" end the header (a study with memory).
-  const std::string_view prefix = ",controller.";
+  // The state columns ",controller_<name>" end the header (a study with memory).
+  const std::string_view prefix = ",controller_";
   pos = fixed.size();
   while (line.starts_with(fixed) && line.substr(pos, prefix.size()) == prefix) {
     const std::size_t end = std::min(line.find(',', pos + 1), line.size());

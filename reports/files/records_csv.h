@@ -5,7 +5,7 @@
 // records.schema.json (reports/forms/table_schema.h, RecordsSchema). Rows are written with shortest
 // round-trip numbers, so parsing a row gives back every value the summary uses bit for bit: that
 // is how a resumed run, a merge of shards and MPI rank 0 rebuild the statistics from records.
-// When a controller of the study has memory, optional columns "controller.<state>" end each row:
+// When a controller of the study has memory, optional columns "controller_<state>" end each row:
 // its states at the end of the run (Outcome::controller_state), empty for a controller without them.
 #pragma once
 
@@ -32,7 +32,7 @@ inline constexpr int kRecordsSchemaVersion = 2;
 struct RecordsLayout {
   std::vector<std::string> controller_names;
   std::vector<PerturbationTarget> columns;
-  // The state columns at the end of the header ("controller.<name>"): the union of the study's
+  // The state columns at the end of the header ("controller_<name>"): the union of the study's
   // controllers' States() in study order (first appearance; two controllers with a state of the same
   // name share its column). None when no controller has memory, so such a study's files stay as before.
   std::vector<std::string> state_names;
@@ -80,7 +80,7 @@ Status ParseRecordRows(const RecordsLayout& layout, std::string_view text, std::
 bool IsPreInvalidSampleRecord(const RunResult& result);
 
 // The perturbation columns of a header line written by RecordsCsvHeader (without newline) and, with
-// `state_names`, its state columns' names (without "controller."); bad input when the line is not
+// `state_names`, its state columns' names (without "controller_"); bad input when the line is not
 // such a header.
 Status ParseRecordsHeader(std::string_view line, std::vector<PerturbationTarget>* columns,
                           std::vector<std::string>* state_names = nullptr);

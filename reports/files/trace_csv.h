@@ -1,6 +1,6 @@
 // A single run's time series (state, reference, commands) as CSV for plotting: the header on the
 // first line, the units and descriptions in the Table Schema sidecar (TraceSchema, reports/forms/table_schema.h).
-// A law with memory adds its states over time at the end (columns "controller.<state>",
+// A law with memory adds its states over time at the end (columns "controller_<state>",
 // reports/forms/controller_state_fields.h); a law without memory has none.
 #pragma once
 

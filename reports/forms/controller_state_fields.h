@@ -1,4 +1,4 @@
-// The optional columns of a law with memory (controllers/controller.h): one "controller.<state>"
+// The optional columns of a law with memory (controllers/controller.h): one "controller_<state>"
 // column per state the law declares, its unit from the name's suffix ("observer_x_N" -> "N"). The
 // tail of records.csv (the states at the end of the run, reports/files/records_csv.h) and of a
 // trace CSV (the states over time, reports/files/trace_csv.h), described once.
@@ -15,7 +15,8 @@ namespace perch {
 // The law's state names in Outcome::controller_state's order: continuous, then discrete.
 std::vector<std::string> StateNames(const ControllerStates& states);
 
-// "controller.<name>"
+// "controller_<name>". An underscore, not a dot: numpy.genfromtxt(names=True) deletes dots from
+// names, and every perch CSV must read there with its sidecar's names (tests/reports/files/csv_readers_test.py).
 std::string ControllerStateColumn(const std::string& state_name);
 
 // One number column per name, in order; `what` says what a row's value is.

@@ -9,7 +9,7 @@
 - the GIL is released while running (a Python thread runs meanwhile), the progress callable sees
   every block, the columns are numpy arrays that own no copy, to_pandas gives the same values;
 - a study whose controllers have memory (tests/configs/stateful/stateful_mc.yaml): run_mc's, simulate's
-  and replay's columns end in the optional controller.<state> columns, equal to the CLI's files and
+  and replay's columns end in the optional controller_<state> columns, equal to the CLI's files and
   their sidecars, empty (NaN) for the controller without memory;
 - SIGINT during run_mc raises perch.Interrupted (a KeyboardInterrupt) whose .partial holds the
   finished samples, marked incomplete, each equal to the full run's rows.
@@ -38,7 +38,7 @@ STUDY = os.path.join(SOURCE, "configs", "paper_mc.yaml")
 CASES = os.path.join(SOURCE, "configs", "paper_cases.yaml")
 SAMPLES, SEED = 300, 11
 STATEFUL = os.path.join(SOURCE, "tests", "configs", "stateful", "stateful_mc.yaml")
-STATE_COLUMNS = ["controller.observer_x_N", "controller.observer_z_N"]
+STATE_COLUMNS = ["controller_observer_x_N", "controller_observer_z_N"]
 
 
 def cli(*args):
@@ -215,7 +215,7 @@ class StatefulParity(unittest.TestCase, ColumnsEqual):
                 out = os.path.join(folder, controller + ".csv")
                 cli("simulate", STATEFUL, "--case", "gust", "--controller", controller, "--out", out)
                 self.assert_columns_equal_csv(trace, read_csv(out), f"simulate {controller} vs perch simulate")
-                states = [name for name in trace.keys() if name.startswith("controller.")]
+                states = [name for name in trace.keys() if name.startswith("controller_")]
                 self.assertEqual(states, [] if controller == "GTC" else STATE_COLUMNS, controller)
             rows = read_csv(os.path.join(self.out, "records.csv"))
             row = next(r for r in rows if r["controller"] == "Mod-DOB-500Hz" and r["sample"] == "7")

@@ -1,8 +1,8 @@
 # A study with controllers that have memory (issue 27), for the determinism tests of their records:
 # GTC without memory, GTC with a disturbance observer (2 continuous states) and Mod with one on a
 # noisy 500 Hz flight computer (the same 2 as discrete states), in wind and a gust so the observers
-# have something to estimate. records.csv ends in the columns controller.observer_x_N and
-# controller.observer_z_N, empty on GTC's rows. Small: 8000 samples run in about 4 s on 2 threads.
+# have something to estimate. records.csv ends in the columns controller_observer_x_N and
+# controller_observer_z_N, empty on GTC's rows. Small: 8000 samples run in about 4 s on 2 threads.
 name: stateful_mc
 
 simulation:

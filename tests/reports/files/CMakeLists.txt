@@ -14,7 +14,7 @@ set_tests_properties(mc_interrupt_test PROPERTIES TIMEOUT 120)
 add_test(NAME mc_interrupt_zst_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mc_interrupt_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR} csv.zst)
 set_tests_properties(mc_interrupt_zst_test PROPERTIES TIMEOUT 120)
 # The same for a study whose controllers have memory (issue 27): records.csv with the optional
-# controller.<state> columns, continuous and discrete, identical after kill -9 and --resume.
+# controller_<state> columns, continuous and discrete, identical after kill -9 and --resume.
 set(PERCH_STATEFUL_STUDY ${CMAKE_SOURCE_DIR}/tests/configs/stateful/stateful_mc.yaml)
 add_test(NAME mc_interrupt_stateful_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mc_interrupt_test.sh $<TARGET_FILE:perch>
          ${CMAKE_SOURCE_DIR} csv ${PERCH_STATEFUL_STUDY} 8000)

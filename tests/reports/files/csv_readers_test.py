@@ -10,7 +10,9 @@ summary.json files are identical (the statistics do not depend on what the recor
 --resume and --shard refuse the formats that do not keep every row, saying what to do.
 
 Covers: mc (csv with its report: traces/, paper/; csv.zst; failures; none), a shard merge of
-csv.zst shards, cases, a uniform sweep, simulate --out, replay --out and --records, rare --out.
+csv.zst shards, cases, a uniform sweep, simulate --out, replay --out and --records, rare --out; and
+mc (with its report), simulate and replay of a study whose controllers have memory, whose files end
+in the controller_<state> columns (none for GTC, which has no memory).
 Uses Debian's python3-pandas, python3-numpy and python3-zstandard.
 
 Usage: csv_readers_test.py PERCH_BINARY SOURCE_DIR
@@ -189,6 +191,26 @@ def run_all(work):
         f.write(re.sub(r"inner_samples: [0-9]+", "inner_samples: 2", text))
     perch("sweep", small, "--threads", "2", "--no-report", "--quiet", "--out", out("sweep"))
 
+    # Controllers with memory (issue 27): records, report traces, simulate and replay end in controller_<state>.
+    stateful = os.path.join(SOURCE, "tests", "configs", "stateful", "stateful_mc.yaml")
+    perch("mc", stateful, "--samples", "100", "--threads", "2", "--quiet", "--out", out("stateful"))
+    perch("simulate", stateful, "--case", "gust", "--controller", "Mod-DOB-500Hz",
+          "--out", out("stateful_simulate/trace.csv"))
+    perch("replay", out("stateful"), "--sample", "3", "--out", out("stateful_replay/trace.csv"), "--records",
+          out("stateful_replay/records.csv"))
+    for root, _, files in os.walk(work):
+        for name in sorted(files):
+            path = os.path.join(root, name)
+            if not name.endswith(".csv") or not os.path.relpath(path, work).startswith("stateful"):
+                continue
+            names = schema_names(path) or []
+            # The records, and the traces of the observer laws (GTC, the paper's open loop, plan.csv
+            # and failures.csv, the failure modes, have no controller state).
+            stateless = "DOB" not in name and name != "records.csv" and "stateful_simulate" not in path
+            if [n for n in names if n.startswith("controller_")] != ([] if stateless else
+                                                                    ["controller_observer_x_N", "controller_observer_z_N"]):
+                fail(f"{path}: the controller state columns of its sidecar are {names[-3:]}")
+
     checked = []
     for root, _, files in os.walk(work):
         for name in sorted(files):
@@ -200,7 +222,8 @@ def run_all(work):
         check_manifest(out(folder))
     expected = ["csv/records.csv", "csv/traces", "csv/paper/plan.csv", "cases/cases.csv", "sweep/sweep_cells.csv",
                 "sweep/records.csv", "simulate/trace.csv", "replay/trace", "replay/records.csv",
-                "rare/records.csv", "failures/failing_records.csv"]
+                "rare/records.csv", "failures/failing_records.csv", "stateful/records.csv", "stateful/traces",
+                "stateful_simulate/trace.csv", "stateful_replay/trace", "stateful_replay/records.csv"]
     for prefix in expected:
         if not any(c.startswith(prefix) for c in checked):
             fail(f"no CSV {prefix}* was written, so it was not checked")

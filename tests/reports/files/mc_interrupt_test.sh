@@ -5,7 +5,7 @@
 # FORMAT (default csv) is the --records format: csv.zst checks the same with one zstd frame per chunk,
 # where a kill leaves a torn frame.
 # CONFIG and SAMPLES replace the default study and its 8000 samples (a study whose controllers have
-# memory: tests/configs/stateful/stateful_mc.yaml, whose records end in controller.<state> columns).
+# memory: tests/configs/stateful/stateful_mc.yaml, whose records end in controller_<state> columns).
 # Usage: mc_interrupt_test.sh PERCH_BINARY SOURCE_DIR [FORMAT [CONFIG SAMPLES]]
 set -uo pipefail
 perch=$1

@@ -3,7 +3,7 @@
 # threaded single-process run, and --shard K/N + perch merge must too. With CONFIG and SAMPLES (a
 # study whose controllers have memory: tests/configs/stateful/stateful_mc.yaml), --threads 1 must
 # equal --threads 2 as well, and with STATE_COLUMNS the records' header must end in that many
-# controller.<state> columns (so the test checks the rows that carry them).
+# controller_<state> columns (so the test checks the rows that carry them).
 # Usage: mpi_test.sh PERCH_BINARY SOURCE_DIR [CONFIG SAMPLES [STATE_COLUMNS]]
 set -uo pipefail
 perch=$1
@@ -14,7 +14,7 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 samples=${4:-3000}  # 3 blocks of 1024: rank 0 runs blocks 0 and 2 (partial), rank 1 block 1
 
 "$perch" mc "$config" --samples $samples --out "$work/threads" --quiet --no-report --threads 2 || fail "threaded run"
-state_columns=$(head -n 1 "$work/threads/records.csv" | tr ',' '\n' | grep -c '^controller\.')
+state_columns=$(head -n 1 "$work/threads/records.csv" | tr ',' '\n' | grep -c '^controller_')
 echo "records.csv: $state_columns controller state columns"
 [ -z "${5:-}" ] || [ "$state_columns" -eq "$5" ] || fail "$state_columns controller state columns, expected $5"
 if [ $# -ge 4 ]; then

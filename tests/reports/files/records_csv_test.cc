@@ -1,5 +1,5 @@
 // records.csv and the trace CSV of a study whose controllers have memory (controllers/controller.h):
-// the optional "controller.<state>" columns, their union over the study's controllers, their round
+// the optional "controller_<state>" columns, their union over the study's controllers, their round
 // trip bit for bit through ParseRecordRows (what resume, merge and MPI rank 0 rebuild from), and
 // the empty cells of a controller without memory and of an invalid_sample.
 #include "reports/files/records_csv.h"
@@ -79,11 +79,11 @@ TEST(RecordsStateColumnsTest, LayoutIsTheUnionOfTheControllersStatesInStudyOrder
   EXPECT_EQ(layout.variant_states[1], (std::vector<std::size_t>{0, 1}));
   EXPECT_EQ(layout.variant_states[2], (std::vector<std::size_t>{0, 1}));
   const std::string header = RecordsCsvHeader(layout);
-  EXPECT_TRUE(header.ends_with(",message,controller.observer_x_N,controller.observer_z_N")) << header;
+  EXPECT_TRUE(header.ends_with(",message,controller_observer_x_N,controller_observer_z_N")) << header;
   const TableSchema schema = RecordsSchema(layout);
   ASSERT_GE(schema.fields.size(), 2u);
   const TableField& last = schema.fields.back();
-  EXPECT_EQ(last.name, "controller.observer_z_N");
+  EXPECT_EQ(last.name, "controller_observer_z_N");
   EXPECT_EQ(last.unit, "N");
   EXPECT_EQ(last.type, "number");
   EXPECT_EQ(last.description, "state of the controller's memory at the end of the run; empty for a controller without it");
@@ -160,7 +160,7 @@ TEST(RecordsStateColumnsTest, RowsGiveBackTheControllerStateBitForBit) {
   std::vector<RunResult> ignored;
   const Status refused = ParseRecordRows(SelectVariants(layout, {0}), bad, 20, &ignored, &samples);
   EXPECT_EQ(refused.code, StatusCode::kBadInput);
-  EXPECT_NE(refused.message.find("record row 1: the controller.* columns"), std::string::npos) << refused.message;
+  EXPECT_NE(refused.message.find("record row 1: the controller_* columns"), std::string::npos) << refused.message;
   // The failing rows keep their state cells.
   std::string failing;
   FailingRecordRows(layout, rows, &failing);
@@ -178,7 +178,7 @@ TEST(TraceStateColumnsTest, TraceCarriesTheStatesOverTime) {
     const std::string csv = TraceCsv(trace, states);
     const std::string header = csv.substr(0, csv.find('\n'));
     EXPECT_EQ(header, CsvHeader(TraceSchema(states)));
-    EXPECT_TRUE(header.ends_with(",rotor4_command_radps,controller.observer_x_N,controller.observer_z_N")) << header;
+    EXPECT_TRUE(header.ends_with(",rotor4_command_radps,controller_observer_x_N,controller_observer_z_N")) << header;
     EXPECT_EQ(TraceSchema(states).fields.back().unit, "N");
     // The last row's last two cells are the run's final states, shortest round trip.
     const std::string last = csv.substr(csv.rfind('\n', csv.size() - 2) + 1);
@@ -188,7 +188,7 @@ TEST(TraceStateColumnsTest, TraceCarriesTheStatesOverTime) {
         << last;
   }
   // A law without memory: the trace of before.
-  EXPECT_EQ(CsvHeader(TraceSchema({})).find("controller."), std::string::npos);
+  EXPECT_EQ(CsvHeader(TraceSchema({})).find("controller_"), std::string::npos);
 }
 
 }  // namespace
