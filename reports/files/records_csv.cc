@@ -210,7 +210,8 @@ Status ParseRecordRows(const RecordsLayout& layout, std::string_view text, std::
       start = comma + 1;
     }
     fields.push_back(line.substr(start));
-    if (fields.back().find(',') != std::string_view::npos) {
+    // Without state columns the message is the rest of the line, as it always was.
+    if (!layout.state_names.empty() && fields.back().find(',') != std::string_view::npos) {
       return fail("expected " + std::to_string(all_fields) + " fields");
     }
     const std::string_view message = fields[fixed_fields];

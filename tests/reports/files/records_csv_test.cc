@@ -161,6 +161,12 @@ TEST(RecordsStateColumnsTest, RowsGiveBackTheControllerStateBitForBit) {
   const Status refused = ParseRecordRows(SelectVariants(layout, {0}), bad, 20, &ignored, &samples);
   EXPECT_EQ(refused.code, StatusCode::kBadInput);
   EXPECT_NE(refused.message.find("record row 1: the controller_* columns"), std::string::npos) << refused.message;
+  // A row with a field past the state columns, or without them, is refused.
+  EXPECT_EQ(ParseRecordRows(SelectVariants(layout, {1}), lines[1] + ",9\n", 20, &ignored, &samples).code,
+            StatusCode::kBadInput);
+  EXPECT_EQ(ParseRecordRows(SelectVariants(layout, {1}), lines[1].substr(0, lines[1].rfind(',')) + "\n", 20, &ignored,
+                            &samples).code,
+            StatusCode::kBadInput);
   // The failing rows keep their state cells.
   std::string failing;
   FailingRecordRows(layout, rows, &failing);
