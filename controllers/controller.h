@@ -43,7 +43,7 @@ struct ControlOutput {
 };
 
 // The names of a law's states, each ending in its unit (`disturbance_x_N`): the optional columns of
-// records.csv and of trace CSVs (`controller.<name>`).
+// records.csv and of trace CSVs (`controller_<name>`).
 struct ControllerStates {
   std::vector<std::string> continuous;
   std::vector<std::string> discrete;
@@ -79,6 +79,11 @@ class Controller {
   // The discrete states after tick t_s, written to `next` (never aliasing memory.discrete).
   virtual void AdvanceDiscrete(double t_s, const State& measured, const Plan& plan, const ControllerMemory& memory,
                                std::span<double> next) const;
+
+  // The largest relative tolerance at which this law's runs meet perch's accuracy target (1e-4 m/s
+  // in the contact speed, docs/performance.md): the simulator integrates them at the smaller of
+  // this and the study's. 0 (the default): the study's.
+  virtual double RelativeToleranceCap() const { return 0.0; }
 };
 
 }  // namespace perch

@@ -200,6 +200,9 @@ const std::vector<OptionRow<TvlqrOptions>>& TvlqrOptionTable() {
       {"gain_intervals", "", "intervals of the gain table K(t) over [0, T_est]", Within(&O::gain_intervals, 10, 100000)},
       {"lag_compensation", "", "adds I thetadddot_d / k_m to the moment: a lead through the motor lag",
        AsIs(&O::lag_compensation)},
+      {"max_relative_tolerance", "",
+       "the solver's relative tolerance for this law's runs at most (0: the study's simulation.solver.relative_tolerance)",
+       AtLeastZero(&O::max_relative_tolerance)},
   };
   return table;
 }

@@ -58,6 +58,9 @@ struct TvlqrOptions {
   double terminal_weight_scale = 10.0;  // Q_f = scale * Q, with terminal_cost: scaled_state_weight
   int gain_intervals = 400;             // tabulation of K(t) over [0, T_est]
   bool lag_compensation = true;
+  // Its runs' solver tolerance at most (0: the study's): the saturating terminal gains need more
+  // than the default 1e-6 to meet the 1e-4 m/s target (docs/performance.md has the measurement).
+  double max_relative_tolerance = 2.5e-7;
 };
 
 class TvlqrController : public Controller {
@@ -65,6 +68,7 @@ class TvlqrController : public Controller {
   // Solves the Riccati equation; throws std::runtime_error when CVODES fails.
   TvlqrController(const TvlqrOptions& options, const VehicleParams& nominal, const Plan& plan);
   ControlOutput Compute(double t_s, const State& state, const Plan& plan) const override;
+  double RelativeToleranceCap() const override { return options_.max_relative_tolerance; }
 
   using Gain = std::array<double, 12>;  // row-major 2 x 6: thrust row, moment row
   Gain GainAt(double t_s) const;        // clamped to [0, T_est]

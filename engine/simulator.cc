@@ -46,9 +46,22 @@ struct RunData {
   RotorSpeeds held_command{};
   ControlOutput held_control;
   // A law with memory: its discrete states (advanced at ticks), the measurement of the last tick
-  // (what its continuous states' derivative reads between ticks) and scratch for the wide vector.
+  // (what its continuous states' derivative reads between ticks) and scratch for the wide vector,
+  // kept across runs (Reset) so that a run allocates nothing after the first.
   std::vector<double> discrete, next_discrete, initial_continuous, scratch, jacobian;
   State held_measured{};
+
+  // A new run's data for `l`, with the buffers' capacity kept.
+  void Reset(const ClosedLoop* l) {
+    RunData fresh;
+    fresh.discrete.swap(discrete);
+    fresh.next_discrete.swap(next_discrete);
+    fresh.initial_continuous.swap(initial_continuous);
+    fresh.scratch.swap(scratch);
+    fresh.jacobian.swap(jacobian);
+    fresh.loop = l;
+    *this = std::move(fresh);
+  }
   // SolverOptions::exact_rotor_lag on a discrete loop: the rotors follow the closed form from the
   // last tick, and CVODE's four rotor entries are constants it carries but nobody reads.
   bool exact_lag = false;
@@ -137,46 +150,25 @@ int ClosedLoopRhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user_data) {
 
 // CVODE's Jacobian callback: ClosedLoopJacobian into the dense or the CSC sparse matrix (CVODE
 // zeroes the matrix, structure included, before each call, so the pattern is written every time).
-// The closed loop's Jacobian at (t, y) into data->jacobian, row-major n x n.
-void FillJacobian(sunrealtype t, const double* yv, RunData* data) {
-  const std::size_t n = data->size;
-  std::vector<double>& J = data->jacobian;
-  J.resize(n * n);
-  if (n == kStateSize) {
-    State state;
-    for (std::size_t i = 0; i < kStateSize; ++i) state[i] = yv[i];
-    FillRotors(*data, t, state.data());
-    StateMatrix plant;
-    ClosedLoopJacobian(*data->loop, t, state, &plant);
-    for (std::size_t r = 0; r < n; ++r) std::copy(plant[r].begin(), plant[r].end(), J.begin() + r * n);
-  } else {
-    std::vector<double>& y = data->scratch;
-    y.assign(yv, yv + n);
-    FillRotors(*data, t, y.data());
-    ClosedLoopJacobian(*data->loop, t, y, HoldOf(*data), J);
-  }
-  if (data->exact_lag) {
-    // CVODE's rotor entries are constants nothing reads: their rows and columns are zero.
-    for (std::size_t r = 0; r < n; ++r) {
-      for (std::size_t c = kRotor1; c < kStateSize; ++c) J[r * n + c] = J[c * n + r] = 0.0;
-    }
+// CVODE's rotor entries under the exact lag are constants nothing reads: their rows and columns
+// of the row-major n x n Jacobian J are zero.
+template <class Entry>
+void ZeroExactLagRotors(std::size_t n, Entry J) {
+  for (std::size_t r = 0; r < n; ++r) {
+    for (std::size_t c = kRotor1; c < kStateSize; ++c) J(r, c) = J(c, r) = 0.0;
   }
 }
 
-// CVODE's Jacobian callback: ClosedLoopJacobian into the dense or the CSC sparse matrix (CVODE
-// zeroes the matrix, structure included, before each call, so the pattern is written every time).
-int ClosedLoopJacobianFn(sunrealtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix matrix, void* user_data,
-                         N_Vector /*tmp1*/, N_Vector /*tmp2*/, N_Vector /*tmp3*/) {
-  auto* data = static_cast<RunData*>(user_data);
-  FillJacobian(t, N_VGetArrayPointer(y), data);
-  const std::size_t n = data->size;
-  const std::vector<double>& J = data->jacobian;
+// Writes the Jacobian J(row, column) into CVODE's dense or CSC sparse matrix (CVODE zeroes the
+// matrix, structure included, before each call, so the pattern is written every time).
+template <class Entry>
+void WriteJacobian(std::size_t n, Entry J, SUNMatrix matrix) {
   if (SUNMatGetID(matrix) == SUNMATRIX_DENSE) {
     for (std::size_t col = 0; col < n; ++col) {
       double* column = SUNDenseMatrix_Column(matrix, static_cast<sunindextype>(col));
-      for (std::size_t row = 0; row < n; ++row) column[row] = J[row * n + col];
+      for (std::size_t row = 0; row < n; ++row) column[row] = J(row, col);
     }
-    return 0;
+    return;
   }
   const ClosedLoopStateLayout layout{kStateSize, n - kStateSize};
   sunindextype* column_starts = SUNSparseMatrix_IndexPointers(matrix);
@@ -188,11 +180,39 @@ int ClosedLoopJacobianFn(sunrealtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix m
     for (std::size_t row = 0; row < n; ++row) {
       if (!ClosedLoopJacobianPattern(layout, row, col)) continue;
       rows[k] = static_cast<sunindextype>(row);
-      values[k] = J[row * n + col];
+      values[k] = J(row, col);
       ++k;
     }
   }
   column_starts[n] = k;
+}
+
+// CVODE's Jacobian callback: ClosedLoopJacobian, the plant's alone or the wide vector's.
+int ClosedLoopJacobianFn(sunrealtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix matrix, void* user_data,
+                         N_Vector /*tmp1*/, N_Vector /*tmp2*/, N_Vector /*tmp3*/) {
+  auto* data = static_cast<RunData*>(user_data);
+  const double* yv = N_VGetArrayPointer(y);
+  const std::size_t n = data->size;
+  if (n == kStateSize) {
+    State state;
+    for (std::size_t i = 0; i < kStateSize; ++i) state[i] = yv[i];
+    FillRotors(*data, t, state.data());
+    StateMatrix J;
+    ClosedLoopJacobian(*data->loop, t, state, &J);
+    auto entry = [&J](std::size_t r, std::size_t c) -> double& { return J[r][c]; };
+    if (data->exact_lag) ZeroExactLagRotors(n, entry);
+    WriteJacobian(n, entry, matrix);
+    return 0;
+  }
+  std::vector<double>& wide = data->scratch;
+  wide.assign(yv, yv + n);
+  FillRotors(*data, t, wide.data());
+  std::vector<double>& J = data->jacobian;
+  J.resize(n * n);
+  ClosedLoopJacobian(*data->loop, t, wide, HoldOf(*data), J);
+  auto entry = [&J, n](std::size_t r, std::size_t c) -> double& { return J[r * n + c]; };
+  if (data->exact_lag) ZeroExactLagRotors(n, entry);
+  WriteJacobian(n, entry, matrix);
   return 0;
 }
 
@@ -416,6 +436,7 @@ struct Simulator::Impl {
     if (cvode_mem == nullptr) throw std::runtime_error("CVODES CVodeCreate failed");
     Check(CVodeInit(cvode_mem, ClosedLoopRhs, 0.0, y), "CVodeInit");
     Check(CVodeSStolerances(cvode_mem, options.relative_tolerance, options.absolute_tolerance), "CVodeSStolerances");
+    cvode_rtol = options.relative_tolerance;
     Check(CVodeSetUserData(cvode_mem, &data), "CVodeSetUserData");
     Check(CVodeSetErrHandlerFn(cvode_mem, CaptureError, &data), "CVodeSetErrHandlerFn");
     // The step limit is counted per run in Run(); CVODE's own per-call limit stays out of the way.
@@ -461,6 +482,7 @@ struct Simulator::Impl {
     erk_mem = ERKStepCreate(ClosedLoopRhs, 0.0, y, context);
     if (erk_mem == nullptr) throw std::runtime_error("ARKODE ERKStepCreate failed");
     Check(ERKStepSStolerances(erk_mem, options.relative_tolerance, options.absolute_tolerance), "ERKStepSStolerances");
+    erk_rtol = options.relative_tolerance;
     Check(ERKStepSetUserData(erk_mem, &data), "ERKStepSetUserData");
     Check(ERKStepSetErrHandlerFn(erk_mem, CaptureError, &data), "ERKStepSetErrHandlerFn");
     Check(ERKStepSetMaxNumSteps(erk_mem, -1), "ERKStepSetMaxNumSteps");
@@ -472,6 +494,19 @@ struct Simulator::Impl {
     int directions[2] = {+1, -1};
     Check(ERKStepSetRootDirection(erk_mem, directions), "ERKStepSetRootDirection");
     Check(ERKStepSetNoInactiveRootWarn(erk_mem), "ERKStepSetNoInactiveRootWarn");
+  }
+
+  // The study's relative tolerance, or the controller's cap when smaller
+  // (Controller::RelativeToleranceCap), set only when it changes (CVodeReInit keeps it).
+  void ApplyTolerance(const ClosedLoop& loop) {
+    double rtol = options.relative_tolerance;
+    const double cap = loop.controller != nullptr ? loop.controller->RelativeToleranceCap() : 0.0;
+    if (cap > 0.0) rtol = std::min(rtol, cap);
+    double& applied = erk ? erk_rtol : cvode_rtol;
+    if (rtol == applied) return;
+    if (erk) Check(ERKStepSStolerances(erk_mem, rtol, options.absolute_tolerance), "ERKStepSStolerances");
+    else Check(CVodeSStolerances(cvode_mem, rtol, options.absolute_tolerance), "CVodeSStolerances");
+    applied = rtol;
   }
 
   // The integrator's calls that both paths make, on the one this run uses.
@@ -514,9 +549,14 @@ struct Simulator::Impl {
   // The runs decided before integrating: a non-finite initial state, a start below the floor, or
   // the pad already at the wall. CVODE reports neither root at t0, and the floor's only fires on a
   // downward crossing: a start below the floor would otherwise fly on under it.
-  bool EndsAtStart(const RunState& run, const State& initial, Outcome* outcome) const {
-    std::vector<double> wide(initial.begin(), initial.end());  // with the controller's memory at t = 0
-    wide.insert(wide.end(), data.initial_continuous.begin(), data.initial_continuous.end());
+  bool EndsAtStart(const RunState& run, const State& initial, Outcome* outcome) {
+    // What a trace row at t = 0 reads: the initial state with the controller's memory there.
+    const double* start = initial.data();
+    if (size > kStateSize) {
+      data.scratch.assign(initial.begin(), initial.end());
+      data.scratch.insert(data.scratch.end(), data.initial_continuous.begin(), data.initial_continuous.end());
+      start = data.scratch.data();
+    }
     if (run.loop.HasMemory()) outcome->controller_state = MemoryValues(data.initial_continuous);
     if (!AllFinite(initial.data(), kStateSize)) {
       outcome->kind = OutcomeKind::kNonFinite;
@@ -529,14 +569,14 @@ struct Simulator::Impl {
       outcome->state = initial;
       outcome->message = "z = " + FormatDouble(initial[kZ]) + " m at t = 0 is below the floor at " +
                          FormatDouble(run.loop.floor_z_m) + " m";
-      if (run.trace != nullptr) Record(run, 0.0, wide.data());
+      if (run.trace != nullptr) Record(run, 0.0, start);
       return true;
     }
     if (initial[kX] + run.loop.mechanism_offset_m >= run.loop.wall_x_m) {
       // Already touching: CVODE does not report a root at t0. A contact at t = 0.
       outcome->kind = OutcomeKind::kContact;
       outcome->state = initial;
-      if (run.trace != nullptr) Record(run, 0.0, wide.data());
+      if (run.trace != nullptr) Record(run, 0.0, start);
       return true;
     }
     return false;
@@ -574,6 +614,7 @@ struct Simulator::Impl {
       BeginRotorSegment(0.0, initial.data(), &data);
     }
     Prepare(initial);
+    ApplyTolerance(run->loop);
     const int max_order = MaxOrder(run->ticks.has_value());
     if (!erk && max_order != applied_max_order) {  // CVodeReInit keeps the cap: set only on a change
       Check(CVodeSetMaxOrd(cvode_mem, max_order), "CVodeSetMaxOrd");
@@ -757,6 +798,7 @@ struct Simulator::Impl {
   RunData data;
   bool initial_step_set = false;  // CVodeSetInitStep is in force (TickCrossing::kReinitLastStep)
   int applied_max_order = 0;      // the order cap CVODE has now (MaxOrder)
+  double cvode_rtol = 0.0, erk_rtol = 0.0;  // the relative tolerance each integrator has now (ApplyTolerance)
   std::vector<std::array<double, 3>> pose_samples;  // TickSchedule's ring, kept across runs
 };
 
@@ -766,8 +808,7 @@ Simulator::~Simulator() = default;
 Outcome Simulator::Run(const ClosedLoop& loop, const State& initial, double max_time_s,
                        std::vector<TraceRow>* trace, double trace_interval_s) {
   Impl& s = *impl_;
-  s.data = RunData{};
-  s.data.loop = &loop;
+  s.data.Reset(&loop);
   if (trace != nullptr) trace->clear();
   RunState run(loop, max_time_s, trace, trace_interval_s);
   s.Resize(loop.StateLayout().size());
