@@ -3,6 +3,8 @@
 #include "engine/rare_event.h"
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <utility>
 
@@ -16,11 +18,29 @@
 namespace perch {
 namespace {
 
-TEST(RareEventTest, ImportanceEstimateAgreesWithPlainMonteCarlo) {
+// rare_mod.yaml as it ships, or with Mod carrying the disturbance observer (a law with memory).
+Study LoadRareMod(bool observer) {
+  const std::string path = std::string(PERCH_SOURCE_DIR) + "/configs/rare_mod.yaml";
   Study study;
-  std::string error;
+  if (!observer) {
+    EXPECT_TRUE(IsOk(LoadStudyFromFile(path, &study)));
+    return study;
+  }
+  std::ifstream file(path);
+  std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  const std::string entry = "    type: mod\n";
+  EXPECT_NE(text.find(entry), std::string::npos);
+  text.replace(text.find(entry), entry.size(), entry + "    disturbance_observer_radps: 20\n");
+  EXPECT_TRUE(IsOk(LoadStudyFromText(text, path, &study)));
+  EXPECT_FALSE(study.controllers[static_cast<std::size_t>(study.FindController("Mod"))].controller->States().empty());
+  return study;
+}
+
+class RareEventTest : public ::testing::TestWithParam<bool> {};
+
+TEST_P(RareEventTest, ImportanceEstimateAgreesWithPlainMonteCarlo) {
+  const Study study = LoadRareMod(GetParam());
   Status status;
-  ASSERT_TRUE(IsOk(LoadStudyFromFile(std::string(PERCH_SOURCE_DIR) + "/configs/rare_mod.yaml", &study)));
   RareOptions options;
   options.samples = 1500;
   options.check_samples = 8000;
@@ -38,11 +58,13 @@ TEST(RareEventTest, ImportanceEstimateAgreesWithPlainMonteCarlo) {
   EXPECT_GT(r.importance.hits, static_cast<std::int64_t>(4 * plain * options.samples));
 }
 
+INSTANTIATE_TEST_SUITE_P(ModWithAndWithoutMemory, RareEventTest, ::testing::Bool());
+
 // Regression: with no failing draw the estimate printed the interval [0, 0] (a zero standard error).
 // With rare_mod's errors narrowed to sigma 0.03 m/s and 4 mm, LQR never fails the height criterion
 // and no design point exists, so every draw is nominal: the bound is Clopper-Pearson's for 0
 // failures in all of them.
-TEST(RareEventTest, NoFailingDrawGivesTheZeroFailureBoundOfTheNominalDraws) {
+TEST(RareEventStandaloneTest, NoFailingDrawGivesTheZeroFailureBoundOfTheNominalDraws) {
   std::string text;
   ASSERT_TRUE(ReadWholeFile(std::string(PERCH_SOURCE_DIR) + "/configs/rare_mod.yaml", kStudyFileLimitBytes, &text));
   for (const auto& [wide, narrow] : {std::pair<std::string, std::string>{"stddev: 0.08}", "stddev: 0.03}"},
@@ -74,7 +96,7 @@ TEST(RareEventTest, NoFailingDrawGivesTheZeroFailureBoundOfTheNominalDraws) {
 }
 
 // With design points, only the nominal component's draws (about a0 of them) are plain samples.
-TEST(RareEventTest, CountsTheNominalComponentsDraws) {
+TEST(RareEventStandaloneTest, CountsTheNominalComponentsDraws) {
   Study study;
   std::string error;
   Status status;
@@ -93,7 +115,7 @@ TEST(RareEventTest, CountsTheNominalComponentsDraws) {
   }
 }
 
-TEST(RareEventTest, RejectsAStudyWithoutPerturbationsAndAnUnknownCriterion) {
+TEST(RareEventStandaloneTest, RejectsAStudyWithoutPerturbationsAndAnUnknownCriterion) {
   Study study;
   std::string error;
   Status status;
@@ -111,7 +133,7 @@ TEST(RareEventTest, RejectsAStudyWithoutPerturbationsAndAnUnknownCriterion) {
 
 // Only fixed perturbations: nothing is random, so there is no probability to estimate. Refused
 // before CVODES is asked for sensitivities to no parameter ("CVodeSensInit: NS <= 0 illegal").
-TEST(RareEventTest, RejectsAStudyWhosePerturbationsAreAllFixed) {
+TEST(RareEventStandaloneTest, RejectsAStudyWhosePerturbationsAreAllFixed) {
   Study study;
   std::string error;
   Status status;

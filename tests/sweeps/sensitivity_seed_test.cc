@@ -114,8 +114,9 @@ TEST(SensitivitySeedTest, AgreesWithADenseScanOfJudge) {
   EXPECT_LT(changes, cases);
 }
 
-TEST(SensitivitySeedTest, BuiltFromSensitivitiesPredictsSmallSteps) {
-  const Study study = LoadSweepTestStudy("  axes: [{target: u0_mps, min: -0.3, max: 0.3, points: 5}]\n");
+// The seed's linear model of each controller against full runs with a small error: contact speed
+// within a few percent of the step.
+void ExpectThePredictionOfSmallSteps(const Study& study) {
   const Grid grid(study, study.sweep);
   const SensitivitySeed seed = BuildSensitivitySeed(study, grid);
   ASSERT_EQ(seed.models.size(), 2u);
@@ -134,6 +135,23 @@ TEST(SensitivitySeedTest, BuiltFromSensitivitiesPredictsSmallSteps) {
     EXPECT_NEAR(predicted, r.outcome.state[kU], 0.05 * std::fabs(r.outcome.state[kU] - nominal_u))
         << study.controllers[k].name;
   }
+}
+
+TEST(SensitivitySeedTest, BuiltFromSensitivitiesPredictsSmallSteps) {
+  ExpectThePredictionOfSmallSteps(LoadSweepTestStudy("  axes: [{target: u0_mps, min: -0.3, max: 0.3, points: 5}]\n"));
+}
+
+// The same with both laws carrying the disturbance observer: its states ride in the sensitivities.
+TEST(SensitivitySeedTest, BuiltFromSensitivitiesOfALawWithMemoryPredictsSmallSteps) {
+  std::string yaml = SweepTestYaml("  axes: [{target: u0_mps, min: -0.3, max: 0.3, points: 5}]\n");
+  for (const char* type : {"type: gtc, ", "type: mod, "}) {
+    ASSERT_NE(yaml.find(type), std::string::npos);
+    yaml.replace(yaml.find(type), std::string(type).size(), std::string(type) + "disturbance_observer_radps: 20, ");
+  }
+  Study study;
+  ASSERT_TRUE(IsOk(LoadStudyFromText(yaml, "sweep_test.yaml", &study)));
+  ASSERT_EQ(study.controllers[1].controller->States().continuous.size(), 2u);
+  ExpectThePredictionOfSmallSteps(study);
 }
 
 TEST(SensitivitySeedTest, NoContactAtTheNominalPointIsANoteNotACrash) {
