@@ -12,6 +12,7 @@ add_library(perch_engine STATIC
   success.cc
   simulation_options.cc
   closed_loop.cc
+  run_memory.cc
   simulator.cc
   fixed_vector.cc
   study_overrides.cc

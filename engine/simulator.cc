@@ -25,6 +25,7 @@
 #include "controllers/mixer.h"
 #include "engine/closed_loop.h"
 #include "engine/fixed_vector.h"
+#include "engine/run_memory.h"
 #include "engine/core/format.h"
 #include "engine/core/philox_streams.h"
 
@@ -45,18 +46,15 @@ struct RunData {
   bool held = false;
   RotorSpeeds held_command{};
   ControlOutput held_control;
-  // A law with memory: its discrete states (advanced at ticks), the measurement of the last tick
-  // (what its continuous states' derivative reads between ticks) and scratch for the wide vector,
-  // kept across runs (Reset) so that a run allocates nothing after the first.
-  std::vector<double> discrete, next_discrete, initial_continuous, scratch, jacobian;
-  State held_measured{};
+  // A law with memory: the run's memory and scratch for the wide vector, kept across runs (Reset)
+  // so that a run allocates nothing after the first.
+  RunMemory memory;
+  std::vector<double> scratch, jacobian;
 
   // A new run's data for `l`, with the buffers' capacity kept.
   void Reset(const ClosedLoop* l) {
     RunData fresh;
-    fresh.discrete.swap(discrete);
-    fresh.next_discrete.swap(next_discrete);
-    fresh.initial_continuous.swap(initial_continuous);
+    std::swap(fresh.memory, memory);
     fresh.scratch.swap(scratch);
     fresh.jacobian.swap(jacobian);
     fresh.loop = l;
@@ -97,7 +95,7 @@ bool AllFinite(const double* v, std::size_t n) {
 }
 
 HeldTick HoldOf(const RunData& data) {
-  return data.held ? HeldTick{&data.held_measured, data.discrete} : HeldTick{nullptr, data.discrete};
+  return data.memory.Held(data.held);
 }
 
 // The right-hand side of a loop whose controller carries continuous states (the wide vector).
@@ -309,18 +307,7 @@ class TickSchedule {
     const State measured = MeasuredState(computer_, now, pose, normals);
     const double t_k = computer_.TickTime(k);
     if (loop_.HasMemory()) {
-      // controllers/controller.h: the memory starts from tick 0's measurement; at tick k the
-      // command reads x_k, then the discrete states advance to x_{k+1}.
-      const Controller& law = *loop_.controller;
-      if (k == 0) law.InitialMemory(measured, *loop_.plan, data->initial_continuous, data->discrete);
-      const ControllerMemory memory{k == 0 ? std::span<const double>(data->initial_continuous) : continuous,
-                                    data->discrete};
-      data->held_control = law.ComputeWithMemory(t_k, measured, *loop_.plan, memory);
-      if (!data->discrete.empty()) {
-        law.AdvanceDiscrete(t_k, measured, *loop_.plan, memory, data->next_discrete);
-        data->discrete.swap(data->next_discrete);
-      }
-      data->held_measured = measured;
+      data->held_control = data->memory.Tick(loop_, k, t_k, measured, continuous);
     } else {
       data->held_control = loop_.controller->Compute(t_k, measured, *loop_.plan);
     }
@@ -419,7 +406,8 @@ struct Simulator::Impl {
   void Prepare(const State& initial) {
     double* yv = N_VGetArrayPointer(y);
     for (std::size_t i = 0; i < kStateSize; ++i) yv[i] = initial[i];
-    std::copy(data.initial_continuous.begin(), data.initial_continuous.end(), yv + kStateSize);
+    const std::span<const double> start = data.memory.initial_continuous();
+    std::copy(start.begin(), start.end(), yv + kStateSize);
     if (erk) {
       PrepareErk();
       return;
@@ -540,9 +528,9 @@ struct Simulator::Impl {
       row.rotor_command_radps = data.held_command;
     } else {
       row.rotor_command_radps =
-          ClosedLoopCommand(run.loop, t, row.state, &row.control, ControllerMemory{continuous, data.discrete});
+          ClosedLoopCommand(run.loop, t, row.state, &row.control, ControllerMemory{continuous, data.memory.discrete()});
     }
-    row.controller_state = MemoryValues(continuous);
+    if (run.loop.HasMemory()) row.controller_state = data.memory.Values(continuous);
     run.trace->push_back(row);
   }
 
@@ -554,10 +542,11 @@ struct Simulator::Impl {
     const double* start = initial.data();
     if (size > kStateSize) {
       data.scratch.assign(initial.begin(), initial.end());
-      data.scratch.insert(data.scratch.end(), data.initial_continuous.begin(), data.initial_continuous.end());
+      const std::span<const double> memory = data.memory.initial_continuous();
+      data.scratch.insert(data.scratch.end(), memory.begin(), memory.end());
       start = data.scratch.data();
     }
-    if (run.loop.HasMemory()) outcome->controller_state = MemoryValues(data.initial_continuous);
+    if (run.loop.HasMemory()) outcome->controller_state = data.memory.Values(data.memory.initial_continuous());
     if (!AllFinite(initial.data(), kStateSize)) {
       outcome->kind = OutcomeKind::kNonFinite;
       outcome->state = initial;
@@ -582,26 +571,6 @@ struct Simulator::Impl {
     return false;
   }
 
-  // A law with memory: its continuous states, then its discrete ones (what records and traces show).
-  std::vector<double> MemoryValues(std::span<const double> continuous) const {
-    std::vector<double> values(continuous.begin(), continuous.end());
-    values.insert(values.end(), data.discrete.begin(), data.discrete.end());
-    return values;
-  }
-
-  // The controller's memory at t = 0 on a continuous loop (a discrete one starts it at tick 0).
-  void StartMemory(const RunState& run, const State& initial) {
-    const ControllerStates& states = run.loop.controller->States();
-    data.initial_continuous.assign(states.continuous.size(), 0.0);
-    data.discrete.assign(states.discrete.size(), 0.0);
-    data.next_discrete.assign(states.discrete.size(), 0.0);
-    if (run.loop.IsDiscrete()) return;
-    if (!states.discrete.empty()) {
-      throw std::logic_error("a controller with discrete states on the continuous flight computer");  // refused at load
-    }
-    run.loop.controller->InitialMemory(initial, *run.loop.plan, data.initial_continuous, data.discrete);
-  }
-
   // Tick 0 of a discrete loop, the integrator (re)initialised at the initial state, the first stop time.
   void Start(RunState* run, const State& initial) {
     // A study that asks for BDF (a stiff plant) keeps it on every loop: ERK is the non-stiff choice.
@@ -609,7 +578,7 @@ struct Simulator::Impl {
           (run->loop.IsDiscrete() ? options.discrete_integrator : options.continuous_integrator) == Integrator::kErk;
     if (run->loop.IsDiscrete()) {
       run->ticks.emplace(run->loop, initial, &pose_samples);
-      run->ticks->Process(0.0, initial.data(), data.initial_continuous, &data);  // tick 0: the command held from t = 0
+      run->ticks->Process(0.0, initial.data(), {}, &data);  // tick 0 (which starts the memory): the command held from t = 0
       data.exact_lag = options.exact_rotor_lag;
       BeginRotorSegment(0.0, initial.data(), &data);
     }
@@ -748,7 +717,7 @@ struct Simulator::Impl {
     outcome.time_s = run->t;
     for (std::size_t i = 0; i < kStateSize; ++i) outcome.state[i] = yv[i];
     FillRotors(data, run->t, outcome.state.data());
-    if (run->loop.HasMemory()) outcome.controller_state = MemoryValues({yv + kStateSize, size - kStateSize});
+    if (run->loop.HasMemory()) outcome.controller_state = data.memory.Values({yv + kStateSize, size - kStateSize});
     Classify(*run, &outcome);
     return outcome;
   }
@@ -813,7 +782,7 @@ Outcome Simulator::Run(const ClosedLoop& loop, const State& initial, double max_
   RunState run(loop, max_time_s, trace, trace_interval_s);
   s.Resize(loop.StateLayout().size());
   s.data.size = s.size;
-  if (loop.HasMemory()) s.StartMemory(run, initial);
+  if (loop.HasMemory()) s.data.memory.Start(loop, initial);
   Outcome outcome;
   if (s.EndsAtStart(run, initial, &outcome)) return outcome;
   s.Start(&run, initial);

@@ -62,7 +62,8 @@ LAYERS = [  # (folder, rank); a file belongs to the longest folder that contains
 SIMULATION_ROOM = ("engine (simulation)", 2, {
     "engine/simulator.h", "engine/simulator.cc", "engine/fixed_vector.h", "engine/fixed_vector.cc",
     "engine/success.h", "engine/success.cc", "engine/contact_quantities.h", "engine/contact_quantities.cc",
-    "engine/closed_loop.h", "engine/closed_loop.cc", "engine/simulation_options.h",
+    "engine/closed_loop.h", "engine/closed_loop.cc", "engine/run_memory.h", "engine/run_memory.cc",
+    "engine/simulation_options.h",
     "engine/simulation_options.cc", "engine/outcome.h"})
 SOURCE_ENDINGS = (".h", ".cc", ".cc.in")
 

@@ -15,7 +15,7 @@ add_dependencies(perch_benchmark perch_naive_cvode)
 # system libraries are linked by path.
 set(PERCH_SYSTEM_LIBDIR "/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}")
 set(PERCH_NAIVE_SOURCES naive_cvode.cc
-  ${CMAKE_SOURCE_DIR}/engine/simulator.cc ${CMAKE_SOURCE_DIR}/engine/fixed_vector.cc
+  ${CMAKE_SOURCE_DIR}/engine/simulator.cc ${CMAKE_SOURCE_DIR}/engine/fixed_vector.cc ${CMAKE_SOURCE_DIR}/engine/run_memory.cc
   ${CMAKE_SOURCE_DIR}/engine/closed_loop.cc ${CMAKE_SOURCE_DIR}/engine/simulation_options.cc
   ${CMAKE_SOURCE_DIR}/engine/run.cc ${CMAKE_SOURCE_DIR}/engine/success.cc)
 # The study's sources (engine/study/, an object library's list) are compiled in with the rest.
