@@ -12,9 +12,19 @@
 #include "engine/core/format.h"
 #include "engine/monte_carlo.h"
 #include "engine/study/derived_study.h"
+#include "engine/study/study_format.h"
 
 namespace perch {
 namespace {
+
+// Whether controller type `type` reads option `key` (the registered factories' options).
+bool TypeHasOption(const std::string& type, const std::string& key) {
+  for (const ControllerTypeSpec& t : StudyFormat().controller_types) {
+    if (t.type != type) continue;
+    return std::any_of(t.options.begin(), t.options.end(), [&](const FieldSpec& f) { return f.key == key; });
+  }
+  return false;
+}
 
 struct Pipeline {
   bool has_global = true;
@@ -271,6 +281,13 @@ Status ResolveTuneParameters(const Study& study, std::size_t controller_index,
   parameters->clear();
   for (const TuneParameter& w : wanted) {
     const auto found = std::find_if(options.begin(), options.end(), [&](const auto& o) { return o.first == w.key; });
+    if (found == options.end() && TypeHasOption(spec.type, w.key)) {
+      // An option that switches a feature off at 0 (controllers/option_table.h, OffAtZero) is not
+      // among the entry's resolved options then, and a log scale cannot start from 0 anyway.
+      return Status::BadInput(where + ParameterPath(w.key) + ": controller " + spec.name + " (type " + spec.type +
+                              ") has " + w.key + " off (0), which cannot be tuned from. Expected a starting value > 0 in "
+                              "the entry (" + w.key + ": 10, for instance)");
+    }
     if (found == options.end()) {
       std::string known;
       for (const auto& o : options) known += (known.empty() ? "" : ", ") + o.first;

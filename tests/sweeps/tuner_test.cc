@@ -164,6 +164,17 @@ TEST(TunerTest, RefusesAnOptionTheControllerDoesNotHave) {
                                         "x_error_m. Expected one of: position_gain_Npm"));
 }
 
+// Regression: the observer's bandwidth off (0) is not among the entry's resolved options, and the
+// refusal said gtc had no such option.
+TEST(TunerTest, AnOptionOffAtZeroIsRefusedWithTheStartingValueItNeeds) {
+  const Study study = Load("  parameters: {disturbance_observer_radps: {min: 2, max: 60}}\n");
+  std::vector<TunedParameter> parameters;
+  const Status status = ResolveTuneParameters(study, 0, &parameters);
+  EXPECT_EQ(status.code, StatusCode::kBadInput);
+  EXPECT_THAT(status.message, HasSubstr("controller GTC (type gtc) has disturbance_observer_radps off (0), which "
+                                        "cannot be tuned from. Expected a starting value > 0"));
+}
+
 TEST(TunerTest, RefusesAnIntegerOptionItCannotSetToAFraction) {
   const Study study = Load("  parameters: {gain_intervals: {min: 50.5, max: 400.5}}\n");
   std::vector<TunedParameter> parameters;
