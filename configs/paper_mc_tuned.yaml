@@ -113,17 +113,18 @@ controllers:
     mixer: per_rotor_clip
     indexing: time
     terminal_cost: infinite_horizon
-    x_error_m: 0.012910530556280232
-    z_error_m: 0.05679405185139621
-    pitch_error_rad: 0.24293087480855036
-    u_error_mps: 0.23758474913999683
-    w_error_mps: 0.33351041775725315
-    q_error_radps: 0.30201458493722
-    thrust_deviation_N: 0.42742816870409645
+    x_error_m: 0.014046698519890098
+    z_error_m: 0.0657325622540913
+    pitch_error_rad: 0.2484708823441558
+    u_error_mps: 0.22906989642912495
+    w_error_mps: 0.2650487425794455
+    q_error_radps: 0.2966467569339112
+    thrust_deviation_N: 0.5039718154024939
     moment_deviation_Nm: 0.05
     terminal_weight_scale: 10
     gain_intervals: 400
     lag_compensation: true
+    max_relative_tolerance: 2.5e-07
   - name: LQR-x
     type: tvlqr
     flight_computer:
@@ -140,16 +141,17 @@ controllers:
     indexing: position
     terminal_cost: infinite_horizon
     x_error_m: 0.24999999999999994
-    z_error_m: 0.04548715363618209
+    z_error_m: 0.058644194495230985
     pitch_error_rad: 0.24999999999999994
-    u_error_mps: 0.07785824018157574
-    w_error_mps: 0.18532647807122593
-    q_error_radps: 0.60264523604675
-    thrust_deviation_N: 0.4338273298712545
+    u_error_mps: 0.08467295496862626
+    w_error_mps: 0.18037663120736758
+    q_error_radps: 0.6559561855715187
+    thrust_deviation_N: 0.46012896284655935
     moment_deviation_Nm: 0.05
     terminal_weight_scale: 10
     gain_intervals: 400
     lag_compensation: true
+    max_relative_tolerance: 2.5e-07
 monte_carlo:
   samples: 10000
   seed: 20261212
