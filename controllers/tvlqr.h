@@ -19,11 +19,12 @@
 // solution at the plan's end (as LQR-trees take S at the goal from the time-invariant LQR there),
 // or with terminal_cost: scaled_state_weight Q_f = terminal_weight_scale * Q. The gain at T_est is
 // held after it, and Q_f = 10 Q makes it a spike (K_thrust,U = -1064 N per m/s): rotor commands
-// rail to rail, 1.7x the integrator steps of S_inf and contact speeds 2.0e-3 (LQR) and 1.6e-3
-// m/s (LQR-x) off at the default tolerance. At the defaults the worst contact-speed error on the
-// benchmark's 256 samples is 1.05e-4 m/s (LQR) and 9.6e-5 (LQR-x), at the target's edge: the
-// saturating loop, not the gains' table, sets it (docs/performance.md, "TVLQR and the accuracy
-// target", which also gives the success rates: S_inf halves the untuned rate on paper_mc).
+// rail to rail and contact speeds 1.6e-3 (LQR) and 2.7e-4 m/s (LQR-x) off even at the capped
+// tolerance. With S_inf the saturating loop, not the gains' table, sets the error: 1.05e-4 m/s
+// (LQR) and 9.6e-5 (LQR-x) at the study's default rtol 1e-6, so the law caps its runs' tolerance
+// (max_relative_tolerance 2.5e-7, Controller::RelativeToleranceCap): 2.42e-5 and 3.19e-5 m/s on
+// the benchmark's 256 samples (docs/performance.md, "TVLQR and the accuracy target", which also
+// gives the success rates: S_inf halves the untuned rate on paper_mc).
 #pragma once
 
 #include <array>
