@@ -12,6 +12,7 @@
 
 #include "tests/status_testing.h"
 
+#include "controllers/registry.h"
 #include "controllers/tracking.h"
 #include "engine/closed_loop.h"
 #include "engine/simulator.h"
@@ -113,15 +114,54 @@ TEST(ControllerMemoryTest, DiscreteStatesAdvanceOncePerTickToTheirClosedForms) {
   }
 }
 
+// A type registered by this test whose law always keeps one discrete state (a sampled integrator of
+// nothing), whatever computer it runs on.
+class TickCounter : public Controller {
+ public:
+  TickCounter() { states_.discrete = {"ticks_1"}; }
+  ControlOutput Compute(double, const State&, const Plan&) const override { return {}; }
+  const ControllerStates& States() const override { return states_; }
+  void AdvanceDiscrete(double, const State&, const Plan&, const ControllerMemory& memory,
+                       std::span<double> next) const override {
+    next[0] = memory.discrete[0] + 1.0;
+  }
+
+ private:
+  ControllerStates states_;
+};
+
+std::unique_ptr<Controller> MakeTickCounter(const ControllerContext&, ConfigMap&) {
+  return std::make_unique<TickCounter>();
+}
+PERCH_REGISTER_CONTROLLER("memory_test_tick_counter", MakeTickCounter);
+
 TEST(ControllerMemoryTest, ALawWithDiscreteStatesOnTheContinuousComputerIsRefused) {
   Study study;
-  const Status status = LoadStudyFromText(
+  const Status refused = LoadStudyFromText("controllers: [{name: T, type: memory_test_tick_counter}]\n", "memory.yaml",
+                                           &study);
+  EXPECT_EQ(refused.code, StatusCode::kBadInput);
+  EXPECT_NE(refused.message.find("memory.yaml:1"), std::string::npos) << refused.message;
+  EXPECT_NE(refused.message.find("keeps 1 discrete state(s) (ticks_1), which advance at a flight computer's ticks. "
+                                 "Violated constraint: flight_computer.rate_hz > 0 for this entry"),
+            std::string::npos)
+      << refused.message;
+  EXPECT_TRUE(IsOk(LoadStudyFromText(
+      "controllers: [{name: T, type: memory_test_tick_counter, flight_computer: {rate_hz: 500}}]\n", "memory.yaml",
+      &study)));
+}
+
+// The observer takes the form of its own entry's computer: continuous states on the continuous one,
+// their discretisation on a discrete one.
+TEST(ControllerMemoryTest, TheObserverTakesTheFormOfItsEntrysFlightComputer) {
+  Study study;
+  ASSERT_TRUE(IsOk(LoadStudyFromText(
       "controllers: [{name: G, type: gtc, disturbance_observer_radps: 10, flight_computer: {rate_hz: 500}},\n"
       "              {name: H, type: gtc, disturbance_observer_radps: 10}]\n",
-      "memory.yaml", &study);
-  ASSERT_TRUE(IsOk(status));  // both kinds of computer: each entry gets the observer's form for its own
+      "memory.yaml", &study)));
   EXPECT_EQ(study.controllers[0].controller->States().discrete.size(), 2u);
+  EXPECT_TRUE(study.controllers[0].controller->States().continuous.empty());
   EXPECT_EQ(study.controllers[1].controller->States().continuous.size(), 2u);
+  EXPECT_TRUE(study.controllers[1].controller->States().discrete.empty());
 }
 
 // The observer's fixed point at a constant measured state: xi* = -(L m v + F b3 - m g e_z), where
