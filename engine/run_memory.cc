@@ -5,11 +5,12 @@
 namespace perch {
 
 void RunMemory::Start(const ClosedLoop& loop, const State& initial) {
-  const ControllerStates& states = loop.controller->States();
+  static const ControllerStates none;
+  const ControllerStates& states = loop.controller != nullptr ? loop.controller->States() : none;
   initial_continuous_.assign(states.continuous.size(), 0.0);
   discrete_.assign(states.discrete.size(), 0.0);
   next_discrete_.assign(states.discrete.size(), 0.0);
-  if (loop.IsDiscrete()) return;
+  if (loop.IsDiscrete() || states.empty()) return;
   if (!states.discrete.empty()) throw std::logic_error("a controller with discrete states on the continuous flight computer");
   loop.controller->InitialMemory(initial, *loop.plan, initial_continuous_, discrete_);
 }

@@ -16,7 +16,8 @@ namespace perch {
 
 class RunMemory {
  public:
-  // Sized for the loop's controller (zeros); on a continuous loop also the memory at t = 0 from the
+  // Sized for the loop's controller (zeros; empty for a law without memory, so nothing of the run
+  // before is left); on a continuous loop also the memory at t = 0 from the
   // initial state (a discrete loop starts it at tick 0). A law with discrete states on the
   // continuous computer is a programmer error here: the study refuses it at load.
   void Start(const ClosedLoop& loop, const State& initial);

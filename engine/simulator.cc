@@ -407,6 +407,7 @@ struct Simulator::Impl {
     double* yv = N_VGetArrayPointer(y);
     for (std::size_t i = 0; i < kStateSize; ++i) yv[i] = initial[i];
     const std::span<const double> start = data.memory.initial_continuous();
+    if (start.size() != size - kStateSize) throw std::logic_error("the controller's memory does not fit the vector");
     std::copy(start.begin(), start.end(), yv + kStateSize);
     if (erk) {
       PrepareErk();
@@ -782,7 +783,7 @@ Outcome Simulator::Run(const ClosedLoop& loop, const State& initial, double max_
   RunState run(loop, max_time_s, trace, trace_interval_s);
   s.Resize(loop.StateLayout().size());
   s.data.size = s.size;
-  if (loop.HasMemory()) s.data.memory.Start(loop, initial);
+  s.data.memory.Start(loop, initial);  // a law without memory: none, whatever the run before kept
   Outcome outcome;
   if (s.EndsAtStart(run, initial, &outcome)) return outcome;
   s.Start(&run, initial);

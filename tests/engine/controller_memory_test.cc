@@ -213,6 +213,29 @@ TEST(ControllerMemoryTest, TheDisturbanceObserverRestsOnTheUnexplainedForce) {
   EXPECT_EQ(with.command.moment_Nm, without.command.moment_Nm);
 }
 
+// Regression: a law without memory run after one with continuous states on the same simulator got
+// the earlier run's initial memory copied past the end of its ten-entry vector (a heap overflow,
+// which the sanitizer build reports). Each run must equal the same run on a fresh simulator.
+TEST(ControllerMemoryTest, ASimulatorAlternatesLawsWithAndWithoutMemory) {
+  const Study study = LoadOrDie("controllers: [{name: D, type: gtc, disturbance_observer_radps: 20},\n"
+                                "              {name: G, type: gtc}, {name: M, type: mod, disturbance_observer_radps: 5}]\n");
+  Simulator shared(study.simulation.solver);
+  for (int round = 0; round < 3; ++round) {
+    for (std::size_t k = 0; k < study.controllers.size(); ++k) {
+      Perturbation p{};
+      p[static_cast<std::size_t>(PerturbationTarget::kU0)] = 0.05 * round;
+      const ClosedLoop loop = MakeClosedLoop(study, k, p);
+      const State initial = MakeInitialState(study, k, p);
+      const Outcome reused = shared.Run(loop, initial, study.simulation.max_time_s);
+      const Outcome fresh = Simulator(study.simulation.solver).Run(loop, initial, study.simulation.max_time_s);
+      EXPECT_EQ(reused.time_s, fresh.time_s) << study.controllers[k].name << " round " << round;
+      EXPECT_EQ(reused.state, fresh.state) << study.controllers[k].name;
+      EXPECT_EQ(reused.controller_state, fresh.controller_state) << study.controllers[k].name;
+      EXPECT_EQ(reused.controller_state.size(), k == 1 ? 0u : 2u);
+    }
+  }
+}
+
 // The Jacobian of the wide vector (plant, then the observer's states) against central differences
 // of the wide right-hand side, on states of a simulated run with drag in a wind.
 TEST(ControllerMemoryTest, TheWideJacobianAgreesWithDifferencesOfTheRightHandSide) {
