@@ -117,36 +117,33 @@ void PlantRows(const VehicleParams& p, const State& state, Entry J) {
 // 6 + i is continuous state i, written to J(rotor, kStateSize + i).
 template <class Entry>
 void CommandRows(const ClosedLoop& loop, double t_s, const State& state, const ControllerMemory& memory, Entry J) {
-  const std::size_t inputs = 6 + memory.continuous.size();
-  std::vector<double> continuous(memory.continuous.begin(), memory.continuous.end());
-  double dthrust_ds[6], dmoment_ds[6];
-  std::vector<double> dthrust_dm(memory.continuous.size()), dmoment_dm(memory.continuous.size());
-  for (std::size_t j = 0; j < inputs; ++j) {
-    State plus = state, minus = state;
-    std::vector<double> memory_plus = continuous, memory_minus = continuous;
-    double* up_value = j < 6 ? &plus[j] : &memory_plus[j - 6];
-    double* down_value = j < 6 ? &minus[j] : &memory_minus[j - 6];
-    const double h = DifferenceStep(*up_value);
-    *up_value += h;
-    *down_value -= h;
-    const ThrustMoment up = ControlAt(loop, t_s, plus, {memory_plus, memory.discrete}).command;
-    const ThrustMoment down = ControlAt(loop, t_s, minus, {memory_minus, memory.discrete}).command;
-    const double width = *up_value - *down_value;
-    (j < 6 ? dthrust_ds[j] : dthrust_dm[j - 6]) = (up.thrust_N - down.thrust_N) / width;
-    (j < 6 ? dmoment_ds[j] : dmoment_dm[j - 6]) = (up.moment_Nm - down.moment_Nm) / width;
-  }
   const VehicleParams& p = loop.plant;
   const MixerDerivative mixer = DifferentiateMix(loop.mixer, loop.nominal, ControlAt(loop, t_s, state, memory).command);
-  const double omega_lo = p.MinRotorSpeed(), omega_hi = p.MaxRotorSpeed();
+  double domega_dF[4];
   for (std::size_t rotor = 0; rotor < 4; ++rotor) {
     const double omega_cmd = mixer.speeds[rotor];
-    const bool passes_clip = omega_cmd >= omega_lo && omega_cmd <= omega_hi;
-    const double domega_dF = passes_clip ? mixer.dspeed_dforce_radps_per_N[rotor] : 0.0;
-    for (std::size_t j = 0; j < inputs; ++j) {
-      const double dthrust = j < 6 ? dthrust_ds[j] : dthrust_dm[j - 6];
-      const double dmoment = j < 6 ? dmoment_ds[j] : dmoment_dm[j - 6];
+    const bool passes_clip = omega_cmd >= p.MinRotorSpeed() && omega_cmd <= p.MaxRotorSpeed();
+    domega_dF[rotor] = passes_clip ? mixer.dspeed_dforce_radps_per_N[rotor] : 0.0;
+  }
+  // Each entry the command reads is varied in place and restored.
+  State varied_state = state;
+  std::vector<double> varied_memory(memory.continuous.begin(), memory.continuous.end());
+  for (std::size_t j = 0; j < 6 + varied_memory.size(); ++j) {
+    double& value = j < 6 ? varied_state[j] : varied_memory[j - 6];
+    const double base = value, h = DifferenceStep(base);
+    value = base + h;
+    const double upper = value;
+    const ThrustMoment up = ControlAt(loop, t_s, varied_state, {varied_memory, memory.discrete}).command;
+    value = base - h;
+    const double width = upper - value;
+    const ThrustMoment down = ControlAt(loop, t_s, varied_state, {varied_memory, memory.discrete}).command;
+    value = base;
+    const double dthrust = (up.thrust_N - down.thrust_N) / width;
+    const double dmoment = (up.moment_Nm - down.moment_Nm) / width;
+    const std::size_t column = j < 6 ? j : std::size_t{kStateSize} + (j - 6);
+    for (std::size_t rotor = 0; rotor < 4; ++rotor) {
       const double dforce = mixer.dforce_dthrust_per_N[rotor] * dthrust + mixer.dforce_dmoment_per_m[rotor] * dmoment;
-      J(kRotor1 + rotor, j < 6 ? j : std::size_t{kStateSize} + (j - 6)) = p.motor_gain_per_s * domega_dF * dforce;
+      J(kRotor1 + rotor, column) = p.motor_gain_per_s * domega_dF[rotor] * dforce;
     }
   }
 }
@@ -175,15 +172,15 @@ void ClosedLoopJacobian(const ClosedLoop& loop, double t_s, std::span<const doub
   // The controller's rows: its states' derivative against every entry it reads (a discrete loop's
   // controller reads the held measurement, not y's plant part).
   std::vector<double> varied(y.begin(), y.end()), up(n - kStateSize), down(n - kStateSize);
+  auto derivative = [&](std::span<double> out) {
+    const std::span<const double> v(varied);
+    const State measured = hold.measured != nullptr ? *hold.measured : PlantPart(v);
+    loop.controller->MemoryDerivative(t_s, measured, *loop.plan, {v.subspan(kStateSize), hold.discrete}, out);
+  };
   for (std::size_t column = hold.measured == nullptr ? std::size_t{0} : std::size_t{kStateSize}; column < n; ++column) {
     const double h = DifferenceStep(y[column]);
     varied[column] = y[column] + h;
     const double upper = varied[column];
-    auto derivative = [&](std::span<double> out) {
-      const std::span<const double> v(varied);
-      const State measured = hold.measured != nullptr ? *hold.measured : PlantPart(v);
-      loop.controller->MemoryDerivative(t_s, measured, *loop.plan, {v.subspan(kStateSize), hold.discrete}, out);
-    };
     derivative(up);
     varied[column] = y[column] - h;
     const double width = upper - varied[column];

@@ -10,6 +10,7 @@ void RunMemory::Start(const ClosedLoop& loop, const State& initial) {
   initial_continuous_.assign(states.continuous.size(), 0.0);
   discrete_.assign(states.discrete.size(), 0.0);
   next_discrete_.assign(states.discrete.size(), 0.0);
+  active_ = !states.empty();
   if (loop.IsDiscrete() || states.empty()) return;
   if (!states.discrete.empty()) throw std::logic_error("a controller with discrete states on the continuous flight computer");
   loop.controller->InitialMemory(initial, *loop.plan, initial_continuous_, discrete_);

@@ -27,6 +27,8 @@ class RunMemory {
   ControlOutput Tick(const ClosedLoop& loop, long long k, double t_k, const State& measured,
                      std::span<const double> continuous);
 
+  // The law keeps states (as Start found): the run has memory to carry and report.
+  bool active() const { return active_; }
   std::span<const double> initial_continuous() const { return initial_continuous_; }
   std::span<const double> discrete() const { return discrete_; }
   // What the controller reads besides y: on a discrete loop whose first tick ran, the held tick.
@@ -37,6 +39,7 @@ class RunMemory {
  private:
   std::vector<double> initial_continuous_, discrete_, next_discrete_;
   State measured_{};
+  bool active_ = false;
 };
 
 }  // namespace perch

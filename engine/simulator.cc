@@ -94,10 +94,6 @@ bool AllFinite(const double* v, std::size_t n) {
   return true;
 }
 
-HeldTick HoldOf(const RunData& data) {
-  return data.memory.Held(data.held);
-}
-
 // The right-hand side of a loop whose controller carries continuous states (the wide vector).
 int WideRhs(sunrealtype t, const double* yv, double* dv, RunData* data) {
   std::vector<double>& y = data->scratch;
@@ -108,7 +104,7 @@ int WideRhs(sunrealtype t, const double* yv, double* dv, RunData* data) {
     return -1;
   }
   const std::span<double> dy(dv, data->size);
-  ClosedLoopDerivative(*data->loop, t, y, dy, data->held ? &data->held_command : nullptr, HoldOf(*data));
+  ClosedLoopDerivative(*data->loop, t, y, dy, data->held ? &data->held_command : nullptr, data->memory.Held(data->held));
   if (data->exact_lag) {
     for (std::size_t i = kRotor1; i < kStateSize; ++i) dy[i] = 0.0;  // solved in closed form
   }
@@ -207,7 +203,7 @@ int ClosedLoopJacobianFn(sunrealtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix m
   FillRotors(*data, t, wide.data());
   std::vector<double>& J = data->jacobian;
   J.resize(n * n);
-  ClosedLoopJacobian(*data->loop, t, wide, HoldOf(*data), J);
+  ClosedLoopJacobian(*data->loop, t, wide, data->memory.Held(data->held), J);
   auto entry = [&J, n](std::size_t r, std::size_t c) -> double& { return J[r * n + c]; };
   if (data->exact_lag) ZeroExactLagRotors(n, entry);
   WriteJacobian(n, entry, matrix);
@@ -306,7 +302,7 @@ class TickSchedule {
     }
     const State measured = MeasuredState(computer_, now, pose, normals);
     const double t_k = computer_.TickTime(k);
-    if (loop_.HasMemory()) {
+    if (data->memory.active()) {
       data->held_control = data->memory.Tick(loop_, k, t_k, measured, continuous);
     } else {
       data->held_control = loop_.controller->Compute(t_k, measured, *loop_.plan);
@@ -531,7 +527,7 @@ struct Simulator::Impl {
       row.rotor_command_radps =
           ClosedLoopCommand(run.loop, t, row.state, &row.control, ControllerMemory{continuous, data.memory.discrete()});
     }
-    if (run.loop.HasMemory()) row.controller_state = data.memory.Values(continuous);
+    if (data.memory.active()) row.controller_state = data.memory.Values(continuous);
     run.trace->push_back(row);
   }
 
@@ -539,37 +535,29 @@ struct Simulator::Impl {
   // the pad already at the wall. CVODE reports neither root at t0, and the floor's only fires on a
   // downward crossing: a start below the floor would otherwise fly on under it.
   bool EndsAtStart(const RunState& run, const State& initial, Outcome* outcome) {
-    // What a trace row at t = 0 reads: the initial state with the controller's memory there.
-    const double* start = initial.data();
-    if (size > kStateSize) {
-      data.scratch.assign(initial.begin(), initial.end());
-      const std::span<const double> memory = data.memory.initial_continuous();
-      data.scratch.insert(data.scratch.end(), memory.begin(), memory.end());
-      start = data.scratch.data();
-    }
-    if (run.loop.HasMemory()) outcome->controller_state = data.memory.Values(data.memory.initial_continuous());
     if (!AllFinite(initial.data(), kStateSize)) {
       outcome->kind = OutcomeKind::kNonFinite;
-      outcome->state = initial;
       outcome->message = "initial state is not finite";
-      return true;
-    }
-    if (initial[kZ] < run.loop.floor_z_m) {
+    } else if (initial[kZ] < run.loop.floor_z_m) {
       outcome->kind = OutcomeKind::kGroundStrike;
-      outcome->state = initial;
       outcome->message = "z = " + FormatDouble(initial[kZ]) + " m at t = 0 is below the floor at " +
                          FormatDouble(run.loop.floor_z_m) + " m";
-      if (run.trace != nullptr) Record(run, 0.0, start);
-      return true;
-    }
-    if (initial[kX] + run.loop.mechanism_offset_m >= run.loop.wall_x_m) {
+    } else if (initial[kX] + run.loop.mechanism_offset_m >= run.loop.wall_x_m) {
       // Already touching: CVODE does not report a root at t0. A contact at t = 0.
       outcome->kind = OutcomeKind::kContact;
-      outcome->state = initial;
-      if (run.trace != nullptr) Record(run, 0.0, start);
-      return true;
+    } else {
+      return false;
     }
-    return false;
+    outcome->state = initial;
+    const std::span<const double> memory = data.memory.initial_continuous();
+    if (data.memory.active()) outcome->controller_state = data.memory.Values(memory);
+    if (run.trace != nullptr && outcome->kind != OutcomeKind::kNonFinite) {
+      // A trace row at t = 0 reads the initial state with the controller's memory there.
+      data.scratch.assign(initial.begin(), initial.end());
+      data.scratch.insert(data.scratch.end(), memory.begin(), memory.end());
+      Record(run, 0.0, data.scratch.data());
+    }
+    return true;
   }
 
   // Tick 0 of a discrete loop, the integrator (re)initialised at the initial state, the first stop time.
@@ -718,7 +706,7 @@ struct Simulator::Impl {
     outcome.time_s = run->t;
     for (std::size_t i = 0; i < kStateSize; ++i) outcome.state[i] = yv[i];
     FillRotors(data, run->t, outcome.state.data());
-    if (run->loop.HasMemory()) outcome.controller_state = data.memory.Values({yv + kStateSize, size - kStateSize});
+    if (data.memory.active()) outcome.controller_state = data.memory.Values({yv + kStateSize, size - kStateSize});
     Classify(*run, &outcome);
     return outcome;
   }

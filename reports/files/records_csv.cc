@@ -32,13 +32,11 @@ bool ParseInt(std::string_view text, Int* value) {
 // of them, every other cell empty.
 void AppendStateCells(std::size_t count, const std::vector<std::size_t>& slots, const RunResult& r,
                       std::string* buffer) {
-  std::vector<std::string> cells(count);
-  if (!slots.empty() && r.outcome.controller_state.size() == slots.size()) {
-    for (std::size_t i = 0; i < slots.size(); ++i) cells[slots[i]] = FormatDouble(r.outcome.controller_state[i]);
-  }
-  for (const std::string& cell : cells) {
+  const bool filled = !slots.empty() && r.outcome.controller_state.size() == slots.size();
+  for (std::size_t column = 0; column < count; ++column) {
     *buffer += ',';
-    *buffer += cell;
+    const auto own = std::find(slots.begin(), slots.end(), column);
+    if (filled && own != slots.end()) *buffer += FormatDouble(r.outcome.controller_state[own - slots.begin()]);
   }
 }
 
@@ -46,10 +44,8 @@ void AppendStateCells(std::size_t count, const std::vector<std::size_t>& slots, 
 // empty (then none), every other cell empty.
 bool ParseStateCells(std::span<const std::string_view> cells, const std::vector<std::size_t>& slots,
                      std::vector<double>* state) {
-  std::vector<bool> own(cells.size(), false);
-  for (std::size_t s : slots) own[s] = true;
   for (std::size_t c = 0; c < cells.size(); ++c) {
-    if (!own[c] && !cells[c].empty()) return false;
+    if (!cells[c].empty() && std::find(slots.begin(), slots.end(), c) == slots.end()) return false;
   }
   if (slots.empty() || cells[slots[0]].empty()) {
     for (std::size_t s : slots) {

@@ -155,10 +155,14 @@ TEST(TunerTest, TunesTvlqrsBrysonTolerancesByDefault) {
   EXPECT_DOUBLE_EQ(parameters[0].max, 5.0 * parameters[0].initial);
 }
 
-TEST(TunerTest, RefusesAnOptionTheControllerDoesNotHave) {
-  const Study study = Load("  parameters: {x_error_m: {}}\n");
+// What ResolveTuneParameters says for controller `controller` of the study with `tune`.
+Status Resolve(const std::string& tune, std::size_t controller) {
   std::vector<TunedParameter> parameters;
-  const Status status = ResolveTuneParameters(study, 0, &parameters);
+  return ResolveTuneParameters(Load(tune), controller, &parameters);
+}
+
+TEST(TunerTest, RefusesAnOptionTheControllerDoesNotHave) {
+  const Status status = Resolve("  parameters: {x_error_m: {}}\n", 0);
   EXPECT_EQ(status.code, StatusCode::kBadInput);
   EXPECT_THAT(status.message, HasSubstr("tune.parameters.x_error_m: controller GTC (type gtc) has no numeric option "
                                         "x_error_m. Expected one of: position_gain_Npm"));
@@ -167,18 +171,14 @@ TEST(TunerTest, RefusesAnOptionTheControllerDoesNotHave) {
 // Regression: the observer's bandwidth off (0) is not among the entry's resolved options, and the
 // refusal said gtc had no such option.
 TEST(TunerTest, AnOptionOffAtZeroIsRefusedWithTheStartingValueItNeeds) {
-  const Study study = Load("  parameters: {disturbance_observer_radps: {min: 2, max: 60}}\n");
-  std::vector<TunedParameter> parameters;
-  const Status status = ResolveTuneParameters(study, 0, &parameters);
+  const Status status = Resolve("  parameters: {disturbance_observer_radps: {min: 2, max: 60}}\n", 0);
   EXPECT_EQ(status.code, StatusCode::kBadInput);
   EXPECT_THAT(status.message, HasSubstr("controller GTC (type gtc) has disturbance_observer_radps off (0), which "
                                         "cannot be tuned from. Expected a starting value > 0"));
 }
 
 TEST(TunerTest, RefusesAnIntegerOptionItCannotSetToAFraction) {
-  const Study study = Load("  parameters: {gain_intervals: {min: 50.5, max: 400.5}}\n");
-  std::vector<TunedParameter> parameters;
-  const Status status = ResolveTuneParameters(study, 1, &parameters);
+  const Status status = Resolve("  parameters: {gain_intervals: {min: 50.5, max: 400.5}}\n", 1);
   EXPECT_EQ(status.code, StatusCode::kBadInput);
   EXPECT_THAT(status.message, HasSubstr("controller LQR cannot be built at the lower bounds"));
 }
