@@ -4,6 +4,7 @@
 add_library(perch_controllers STATIC
   controller.cc
   registry.cc
+  plugin.cc
   mixer.cc
   tracking.cc
   tvlqr.cc
