@@ -5,8 +5,9 @@ add_library(perch_controllers STATIC
   controller.cc
   registry.cc
   plugin.cc
+  plugin_loader.cc
   mixer.cc
   tracking.cc
   tvlqr.cc
 )
-target_link_libraries(perch_controllers PUBLIC perch_core PRIVATE perch_ode)
+target_link_libraries(perch_controllers PUBLIC perch_core PRIVATE perch_ode ${CMAKE_DL_LIBS})

@@ -229,6 +229,23 @@ Json QuantileTolerancesSchema() {
           {"additionalProperties", false}};
 }
 
+Json ShippedTypes(const StudyFormatSpec& format) {
+  Json names = Json::array();
+  for (const ControllerTypeSpec& type : format.controller_types) names.push_back(type.type);
+  return names;
+}
+
+std::string ShippedTypesText(const StudyFormatSpec& format) {
+  std::string text;
+  for (const ControllerTypeSpec& type : format.controller_types) text += (text.empty() ? "" : ", ") + type.type;
+  return "one of " + text;
+}
+
+// Without `plugins:`, a controller's type is one of perch's own.
+Json RootSchemaRules() {
+  return {{"not", {{"required", {"plugins"}}}}};
+}
+
 Json ControllerSchema(const StudyFormatSpec& format) {
   Json properties = Json::object();
   for (const FieldSpec& field : format.controller_entry) {
@@ -241,6 +258,11 @@ Json ControllerSchema(const StudyFormatSpec& format) {
       if (field.default_value.empty()) properties[field.key].erase("default");
     }
   }
+  // The type names a shipped law, or a plugin's (checked by perch, which loads the plugin): the
+  // shipped names alone without `plugins:` (RootSchemaRules), a plugin type's options left to perch.
+  properties["type"].erase("enum");
+  properties["type"]["description"] = "the controller type: " + ShippedTypesText(format) +
+                                      ", or a type of a plugin the study loads (plugins:); its options follow from it";
   Json by_type = Json::array();
   for (const ControllerTypeSpec& type : format.controller_types) {
     Json options = Json::object();
@@ -253,6 +275,8 @@ Json ControllerSchema(const StudyFormatSpec& format) {
           {"properties", properties},
           {"required", Json::array({"name", "type"})},
           {"allOf", by_type},
+          {"if", {{"properties", {{"type", {{"not", {{"enum", ShippedTypes(format)}}}}}}}, {"required", {"type"}}}},
+          {"then", {{"additionalProperties", true}}},
           {"unevaluatedProperties", false}};
 }
 
@@ -271,6 +295,8 @@ Json RootProperties(const StudyFormatSpec& format) {
   auto add_root = [&](const FieldSpec& field) {
     if (field.key == "controllers") {
       properties[field.key] = {{"type", "array"}, {"minItems", 1}, {"items", Ref("controller")}};
+    } else if (field.key == "plugins") {
+      properties[field.key] = {{"type", "array"}, {"minItems", 1}, {"items", {{"type", "string"}, {"minLength", 1}}}};
     } else if (field.key == "cases") {
       properties[field.key] = {{"type", "array"}, {"items", Ref("case")}};
     } else {
@@ -312,6 +338,8 @@ Json StudySchema() {
           {"type", "object"},
           {"properties", RootProperties(format)},
           {"additionalProperties", false},
+          {"if", RootSchemaRules()},
+          {"then", {{"properties", {{"controllers", {{"items", {{"properties", {{"type", {{"enum", ShippedTypes(format)}}}}}}}}}}}}},
           {"$defs", defs},
           {"x-perch-loader-only-rules", LoaderOnlyRules(format)}};
 }

@@ -74,6 +74,7 @@ Status ReplaySource::OpenFolder(const std::string& dir) {
   if (const Status loaded = LoadStudyFromFile(resolved, &study_); !loaded.ok()) {
     return loaded.Prefixed(resolved + ": the run's study does not load");
   }
+  if (Status s = CheckInputsAsRecorded(dir, study_.input_files); !s.ok()) return s.Prefixed("replay refused");
   controllers_ = AllControllers(study_);
   switch (kind_) {
     case ReplayKind::kSweep: {

@@ -346,7 +346,7 @@ const std::vector<Field<ControllerSpec>>& ControllerEntryFields() {
   static const std::vector<Field<C>> fields = [] {
     Field<C> type = Bind<C>(&C::type, Spec("type").About("the controller type (its options follow from it)"));
     type.spec.type = FieldType::kEnum;  // read as text: MakeController names the registered types
-    type.spec.allowed = RegisteredControllerTypes();
+    type.spec.allowed = ShippedControllerTypes();  // documented; a plugin's type is read too
     // Read only when given, so an entry without it resolves as before (the study's value is
     // recorded under simulation:); no default of its own.
     FieldSpec rotors = Spec("initial_rotors")

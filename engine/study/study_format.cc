@@ -98,7 +98,7 @@ std::vector<ControllerTypeSpec> ControllerTypeSpecs() {
     throw std::logic_error("default plan: " + built.message);
   }
   std::vector<ControllerTypeSpec> types;
-  for (const std::string& type : RegisteredControllerTypes()) {
+  for (const std::string& type : ShippedControllerTypes()) {  // a plugin's types are documented by the plugin
     std::vector<ReadRecord> log;
     ConfigMap options(YAML::Node(YAML::NodeType::Map), "controllers[]",
                       std::make_shared<const std::string>("<controller " + type + ">"), YAML::Node(YAML::NodeType::Map));
@@ -133,7 +133,12 @@ std::vector<FieldSpec> RootFields() {
   cases_file.key = "cases_file";
   cases_file.type = FieldType::kText;
   cases_file.description = "a CSV of more cases (header name,<target>,...), relative to the study file";
-  return {name, controllers, cases, cases_file};
+  FieldSpec plugins;
+  plugins.key = "plugins";
+  plugins.type = FieldType::kSection;
+  plugins.description = "controller plugins to load (shared libraries built with perch_add_controller_plugin, "
+                        "docs/controllers.md), relative to the study file; their types join the shipped ones";
+  return {name, plugins, controllers, cases, cases_file};
 }
 
 std::vector<LoaderOnlyRule> LoaderOnlyRules() {
@@ -182,6 +187,10 @@ std::vector<LoaderOnlyRule> LoaderOnlyRules() {
       {"samples", "With sampler latin_hypercube: samples < 2^32 and at most 4 GiB of permutations."},
       {"files", "cases_file names a readable CSV whose header and rows follow the case rules, and whose bytes "
                 "+ 2048 bytes per line fit the machine's available memory."},
+      {"plugins", "Each plugins entry is a shared library that this perch can open, of its plugin-API version, that "
+                  "adds at least one controller type in its entry point (none from a static initialiser), none of "
+                  "them a shipped type's or another plugin's name; listed once. A plugin type's options are checked "
+                  "by its own factory, with the same strict reading (a mistyped key is refused with its line)."},
   };
 }
 

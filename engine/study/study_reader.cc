@@ -10,6 +10,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "controllers/plugin_loader.h"
 #include "engine/core/config_reader.h"
 #include "engine/core/format.h"
 #include "engine/core/text_file.h"
@@ -32,6 +33,45 @@ void ReadStudyName(ConfigMap& root, Study* study) {
     root.Fail("name", "name = " + ShowName(study->name) + ". Violated constraint: letters, digits, '_', '.', '-' only "
                                                         "(it names the output folder), not . or ..");
   }
+}
+
+// `plugins:`: controller plugins (controllers/plugin.h), each relative to the study file, opened
+// before the controllers are read so that their types exist. The resolved study names each by its
+// absolute path (a run's folder replays from anywhere); the file's hash joins the run's identity as
+// `plugins[i]`, like a cases file's.
+void ReadPlugins(ConfigMap& root, Study* study) {
+  if (!root.Has("plugins")) return;
+  const YAML::Node list = root.Raw("plugins");
+  if (!list.IsSequence() || list.size() == 0) {
+    root.Fail("plugins", "plugins: expected a non-empty list of plugin files (shared libraries built with "
+                         "perch_add_controller_plugin), relative to the study file");
+  }
+  YAML::Node resolved(YAML::NodeType::Sequence);
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string key = "plugins[" + std::to_string(i) + "]";
+    // Refusals name the entry's own line (a list over several lines).
+    const auto fail = [&](const std::string& message) {
+      throw ConfigError(root.file() + ":" + std::to_string(list[i].Mark().line + 1) + ": " + message);
+    };
+    if (!list[i].IsScalar() || list[i].Scalar().empty()) fail(key + ": expected the path of a plugin file");
+    const std::string written = list[i].Scalar();
+    std::filesystem::path path(written);
+    if (path.is_relative()) path = std::filesystem::path(study->source).parent_path() / path;
+    std::error_code ec;
+    const std::filesystem::path absolute = std::filesystem::absolute(path, ec).lexically_normal();
+    LoadedPlugin plugin;
+    if (Status loaded = LoadControllerPlugin(absolute.string(), &plugin); !loaded.ok()) {
+      fail(key + " = " + written + ": " + loaded.message +
+           (std::filesystem::path(written).is_relative() ? " (a relative path is relative to the study file's folder)"
+                                                         : ""));
+    }
+    for (const InputFile& earlier : study->input_files) {
+      if (earlier.opened == plugin.path) fail(key + " = " + written + ": names a plugin listed before it");
+    }
+    study->input_files.push_back({key, written, plugin.path, plugin.hash});
+    resolved.push_back(plugin.path);
+  }
+  root.RecordResolved("plugins", resolved);
 }
 
 // The placeholder a cases file's rows take in the resolved form until it is emitted: a row as a
@@ -153,6 +193,7 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
   Study study;
   study.source = source;
   ReadStudyName(root, &study);
+  ReadPlugins(root, &study);
   ReadVehicle(root.Child("vehicle"), &study.vehicle);
   ReadPlan(root.Child("plan"), &study.plan_options);
   ReadSimulation(root.Child("simulation"), &study.simulation);

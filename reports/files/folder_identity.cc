@@ -1,5 +1,6 @@
 #include "reports/files/folder_identity.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 
@@ -166,6 +167,37 @@ Status ReadIdentityInputs(const std::string& dir, std::vector<InputFile>* inputs
   if (Status s = ReadIdentity(file, &identity); !s.ok()) return s;
   *inputs = identity.inputs;
   return Status::Ok();
+}
+
+Status CheckInputsAsRecorded(const std::string& dir, const std::vector<InputFile>& loaded) {
+  std::error_code ec;
+  if (loaded.empty() || !fs::exists(fs::symlink_status(dir + "/" + kIdentityFileName, ec))) return Status::Ok();
+  std::vector<InputFile> recorded;
+  if (Status s = ReadIdentityInputs(dir, &recorded); !s.ok()) return s;
+  for (const InputFile& now : loaded) {
+    const auto then = std::find_if(recorded.begin(), recorded.end(),
+                                   [&](const InputFile& r) { return r.key == now.key; });
+    if (then != recorded.end() && then->hash == now.hash) continue;
+    return Status::BadInput(
+        now.key + " " + now.opened + " " +
+        (then == recorded.end() ? "was not part of the run in " + dir + " (its identity.json does not record it)"
+                                : "has changed since the run in " + dir + " (content hash " + then->hash +
+                                      " then, " + now.hash + " now)") +
+        ": its results would not be the run's. Restore the file the run used, or run the study again");
+  }
+  return Status::Ok();
+}
+
+std::string InputsDifference(const std::vector<InputFile>& ours, const std::string& our_dir,
+                             const std::vector<InputFile>& theirs, const std::string& their_dir) {
+  for (const InputFile& their : theirs) {
+    const auto our = std::find_if(ours.begin(), ours.end(), [&](const InputFile& o) { return o.key == their.key; });
+    const std::string our_hash = our != ours.end() ? our->hash : "none";
+    if (our_hash == their.hash) continue;
+    return their.key + " " + their.path + ": content hash " + our_hash + " (" + our_dir + ") vs " + their.hash +
+           " (" + their_dir + ")";
+  }
+  return ours.size() == theirs.size() ? "" : "their identity.json record different input files";
 }
 
 Status CheckFolderIdentity(const std::string& dir, std::string* note) {

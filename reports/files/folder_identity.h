@@ -46,6 +46,16 @@ Status WriteFolderIdentity(OutputFolder& folder, const Study& study, const std::
 // Bad input when the file is there but not a perch identity.json.
 Status ReadIdentityInputs(const std::string& dir, std::vector<InputFile>* inputs);
 
+// A study loaded from a run folder's study.resolved.yaml against what its identity.json records: bad
+// input naming the first of the study's input files (its plugins, whose code the resolved study
+// names by path only) whose content hash differs from the run's, or that the run did not record.
+// A folder without identity.json passes (CheckFolderIdentity notes it).
+Status CheckInputsAsRecorded(const std::string& dir, const std::vector<InputFile>& loaded);
+// The same between two recorded lists (perch merge's shards): the first input of `theirs` whose
+// hash differs from `ours`' same key, as "KEY PATH: content hash A (DIR) vs B (DIR)"; empty when none.
+std::string InputsDifference(const std::vector<InputFile>& ours, const std::string& our_dir,
+                             const std::vector<InputFile>& theirs, const std::string& their_dir);
+
 // Before a run folder is read back: bad input when study.resolved.yaml or identity.json is a
 // symlink, or a defining file differs from its recorded hash (the message names the fields of the
 // study that differ). A folder without identity.json (written by a perch before it existed) passes

@@ -83,6 +83,7 @@ Status CheckShardSet(const std::vector<Shard>& shards) {
       if (!difference.empty()) difference = "their study.resolved.yaml differ: " + difference;
     }
     if (difference.empty()) difference = FieldDifference(s, head, false);
+    if (difference.empty()) difference = InputsDifference(head.inputs, head.dir, s.inputs, s.dir);
     if (!difference.empty()) {
       return Status::BadInput(s.dir + " and " + head.dir + " are shards of different runs: " + difference);
     }
@@ -126,6 +127,8 @@ Status LoadShardStudy(const Shard& head, Study* study) {
            study->controllers[k].type == head.info.controllers[k].type;
   }
   if (!same) return Status::BadInput(file + ": its study name or controllers differ from " + head.dir + "/shard.json");
+  // Its plugins are loaded again from their paths: the code must be the code the shards ran.
+  if (Status s = CheckInputsAsRecorded(head.dir, study->input_files); !s.ok()) return s.Prefixed("merge refused");
   return Status::Ok();
 }
 

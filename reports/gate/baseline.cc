@@ -58,6 +58,10 @@ VariantRecord ParseVariant(const Fields& f, const nlohmann::json& v, const std::
   r.name = f.String(v, "name", path);
   r.type = f.String(v, "type", path);
   r.options_hash = f.String(v, "options_hash", path);
+  if (v.contains("plugin_hash")) {
+    r.plugin_hash = f.String(v, "plugin_hash", path);
+    r.plugin = f.String(v, "plugin", path);
+  }
   r.samples = f.Count(v, "samples", path);
   r.successes = f.Count(v, "successes", path);
   r.contacts = f.Count(v, "contacts", path);
@@ -208,6 +212,10 @@ std::string BaselineToJson(const GateRecord& record, bool per_sample_outcomes) {
                         {"outcomes", v.outcomes},
                         {"envelope", nlohmann::json::object()}};
     for (const auto& [quantity, quantiles] : v.envelope) j["envelope"][quantity] = quantiles;
+    if (!v.plugin_hash.empty()) {  // only for a plugin's law: a baseline of shipped laws is as before
+      j["plugin_hash"] = v.plugin_hash;
+      j["plugin"] = v.plugin;
+    }
     if (per_sample_outcomes && v.has_per_sample_outcomes()) j["success_bits"] = PackOutcomes(v.success);
     variants.push_back(j);
   }

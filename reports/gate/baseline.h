@@ -22,6 +22,10 @@ struct VariantRecord {
   std::string name;          // as the study names it ("GTC")
   std::string type;          // registry name ("gtc")
   std::string options_hash;  // of the variant's resolved controller entry; informational
+  // A plugin's law: the plugin file's content hash (the law's code, which options_hash cannot see)
+  // and its path; both empty for a shipped type.
+  std::string plugin_hash;
+  std::string plugin;
   std::int64_t samples = 0;
   std::int64_t successes = 0;
   std::int64_t contacts = 0;

@@ -222,6 +222,12 @@ void PrintCheckTable(const std::vector<GateCheck>& checks, bool ab, std::ostring
 std::string GateReport::ToText() const {
   std::ostringstream out;
   if (!title.empty()) out << title << "\n";
+  for (const GatePluginPair& p : plugins) {
+    out << "  plugin law " << p.variant << " (" << p.type << "): baseline "
+        << (p.baseline_hash.empty() ? std::string("a shipped type") : p.baseline_plugin + " hash " + p.baseline_hash)
+        << ", now " << (p.current_hash.empty() ? std::string("a shipped type") : p.current_plugin + " hash " + p.current_hash)
+        << (p.baseline_hash == p.current_hash ? " (the same build)" : " (another build)") << "\n";
+  }
   PrintCheckTable(checks, false, out);
   PrintCheckTable(checks, true, out);
   std::size_t regressions = 0;
@@ -271,6 +277,15 @@ nlohmann::json GateReport::ToJson() const {
     list.push_back(j);
   }
   doc["checks"] = list;
+  if (!plugins.empty()) {
+    nlohmann::json pairs = nlohmann::json::array();
+    for (const GatePluginPair& p : plugins) {
+      pairs.push_back({{"variant", p.variant}, {"type", p.type},
+                       {"baseline", {{"plugin", p.baseline_plugin}, {"hash", p.baseline_hash}}},
+                       {"current", {{"plugin", p.current_plugin}, {"hash", p.current_hash}}}});
+    }
+    doc["plugins"] = pairs;
+  }
   return doc;
 }
 
@@ -308,7 +323,12 @@ void CompareWithBaseline(const GateSpec& spec, const GateRecord& baseline, const
     const VariantRecord& base = *baseline.Find(cur.name);
     const bool paired = base.has_per_sample_outcomes() && cur.has_per_sample_outcomes() &&
                         base.success.size() == cur.success.size();
-    CompareVariant(spec, cur.name, base, cur, paired, base.options_hash != cur.options_hash, report);
+    // A plugin's law changes with its code as well as with its options.
+    const bool changed = base.options_hash != cur.options_hash || base.plugin_hash != cur.plugin_hash;
+    CompareVariant(spec, cur.name, base, cur, paired, changed, report);
+    if (!base.plugin_hash.empty() || !cur.plugin_hash.empty()) {
+      report->plugins.push_back({cur.name, cur.type, base.plugin, base.plugin_hash, cur.plugin, cur.plugin_hash});
+    }
   }
 }
 

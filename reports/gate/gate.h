@@ -45,9 +45,19 @@ struct GateCheck {
   std::vector<std::uint64_t> newly_failing;  // paired success rate: the first samples that now fail
 };
 
+// A variant whose law comes from a plugin, in the baseline and now: the gate judges a changed
+// plugin (that is its job) and says which builds it compared.
+struct GatePluginPair {
+  std::string variant;
+  std::string type;
+  std::string baseline_plugin, baseline_hash;  // empty: a shipped type in the baseline
+  std::string current_plugin, current_hash;
+};
+
 struct GateReport {
   std::string title;  // what was compared with what
   std::vector<GateCheck> checks;
+  std::vector<GatePluginPair> plugins;  // against a baseline, every variant of a plugin's type
 
   bool passed() const;
   std::string ToText() const;  // the table, then one line per regression and a verdict line

@@ -7,6 +7,7 @@
 #include <span>
 #include <vector>
 
+#include "controllers/registry.h"
 #include "engine/batch.h"
 #include "engine/contact_quantities.h"
 #include "engine/core/statistics.h"
@@ -100,6 +101,10 @@ Status GateRecordSkeleton(const Study& study, const std::string& engine_version,
     v.name = study.controllers[k].name;
     v.type = study.controllers[k].type;
     v.options_hash = VariantOptionsHash(study, k);
+    v.plugin = PluginOfControllerType(v.type);
+    for (const InputFile& input : study.input_files) {
+      if (!v.plugin.empty() && input.opened == v.plugin) v.plugin_hash = input.hash;
+    }
     r.variants.push_back(v);
   }
   *record = std::move(r);

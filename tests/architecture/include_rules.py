@@ -19,7 +19,8 @@ on every #include and CMakeLists.txt of the production tree:
    reader's .cc files (engine/study/: the section readers, ReadStudy, the format description and
    the derived studies);
    zstd only in reports/files/zstd_frames.cc; pybind11 and Python's C API only in python/perch_module.cc;
-   NLopt only in the tuner (sweeps/tuner.cc).
+   NLopt only in the tuner (sweeps/tuner.cc); the dynamic loader (dlfcn.h) only in the plugin
+   loader (controllers/plugin_loader.cc) and the ODE helpers (which SUNDIALS is loaded).
    No other header reaches one of them through its includes.
 5. The closed loop (engine/closed_loop.h), the simulation options and the outcome are the
    integrator-free pieces that the study, the sensitivities and the success criteria use: none of
@@ -77,6 +78,8 @@ RESTRICTED = {
     "zstd": (re.compile(r"^zstd\.h$"), {"reports/files/zstd_frames.cc"}),
     "pybind11": (re.compile(r"^(pybind11/|Python\.h$)"), {"python/perch_module.cc"}),
     "NLopt": (re.compile(r"^nlopt\.h(pp)?$"), {"sweeps/tuner.cc"}),
+    # The dynamic loader: plugins are opened in one place; the ODE helpers ask which SUNDIALS loaded.
+    "dlfcn": (re.compile(r"^dlfcn\.h$"), {"controllers/plugin_loader.cc", "engine/core/ode_integration.cc"}),
     "yaml-cpp": (re.compile(r"^yaml-cpp/"),
                  {"engine/core/config_reader.cc", "engine/study/section_readers.cc", "engine/study/study_reader.cc",
                   "engine/study/study_format.cc", "engine/study/derived_study.cc"}),

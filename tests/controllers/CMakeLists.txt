@@ -13,3 +13,23 @@ perch_test(example_controller_test SOURCES example_controller.cc example_control
            LIBS ${PERCH_CONTROLLER_TEST_LIBS})
 perch_test(tvlqr_test SOURCES tvlqr_test.cc LIBS ${PERCH_CONTROLLER_TEST_LIBS})
 perch_test(option_table_test SOURCES option_table_test.cc LIBS ${PERCH_CONTROLLER_TEST_LIBS})
+
+# The plugin loader's test, on plugins built here as MODULE libraries (tests/controllers/plugins/):
+# one well-formed, and one per refusal (refused_plugins.cc, once per PERCH_TEST_PLUGIN_KIND). The
+# test binary exports its symbols, so the plugins (linked to no perch library) resolve perch's code
+# in the one copy that runs them.
+set(PERCH_TEST_PLUGIN_DIR "${CMAKE_CURRENT_BINARY_DIR}/plugins")
+add_library(test_hold MODULE plugins/test_hold.cc)
+set(PERCH_TEST_PLUGINS test_hold)
+foreach(kind api_version not_a_plugin no_entry registers_nothing clash_shipped clash_plugin static_registration
+             entry_throws twice)
+  add_library(plugin_${kind} MODULE plugins/refused_plugins.cc)
+  target_compile_definitions(plugin_${kind} PRIVATE PERCH_TEST_PLUGIN_KIND=${kind})
+  list(APPEND PERCH_TEST_PLUGINS plugin_${kind})
+endforeach()
+set_target_properties(${PERCH_TEST_PLUGINS} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY "${PERCH_TEST_PLUGIN_DIR}")
+perch_test(plugin_loader_test SOURCES plugin_loader_test.cc LIBS ${PERCH_CONTROLLER_TEST_LIBS})
+set_target_properties(plugin_loader_test PROPERTIES ENABLE_EXPORTS ON)
+target_compile_definitions(plugin_loader_test PRIVATE PERCH_TEST_PLUGIN_DIR="${PERCH_TEST_PLUGIN_DIR}")
+add_dependencies(plugin_loader_test ${PERCH_TEST_PLUGINS})
+perch_test(fuzz_plugin_opener_test SOURCES fuzz_plugin_opener_test.cc LIBS ${PERCH_CONTROLLER_TEST_LIBS})

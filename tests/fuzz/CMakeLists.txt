@@ -1,4 +1,8 @@
-# The config-loader fuzz target (PERCH_FUZZ=ON, clang only; see .ci/fuzz.sh).
-add_executable(config_fuzz config_fuzz.cc)
-target_link_libraries(config_fuzz PRIVATE perch_engine)
-target_link_options(config_fuzz PRIVATE -fsanitize=fuzzer)
+# The config-loader fuzz targets (PERCH_FUZZ=ON, clang only; see .ci/fuzz.sh): config_fuzz from the
+# shipped and hostile studies, plugins_fuzz from studies with `plugins:` (the same loader; its
+# corpus differs). Neither calls dlopen (fuzz_plugin_opener.h).
+foreach(target config_fuzz plugins_fuzz)
+  add_executable(${target} config_fuzz.cc)
+  target_link_libraries(${target} PRIVATE perch_engine)
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+endforeach()

@@ -13,4 +13,5 @@ perch_test(plausibility_test SOURCES plausibility_test.cc LIBS ${PERCH_ENGINE_TE
 add_test(NAME study_schema_py_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/study_schema_test.py $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
 # Every key, one study each: the keys the schema describes are the loader's at every map, and a study
 # giving one key is accepted by perch validate and by the schema (issue 26, item 6).
-add_test(NAME study_schema_keys_py_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/study_schema_keys_test.py $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
+# The third argument: a plugin for the top-level `plugins:` key (tests/controllers/plugins/test_hold.cc).
+add_test(NAME study_schema_keys_py_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/study_schema_keys_test.py $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR} $<TARGET_FILE:test_hold>)

@@ -150,7 +150,8 @@ def loader_keys(perch, work, base, path):
 
 
 def main():
-    perch, source = sys.argv[1], sys.argv[2]
+    perch, source, plugin = sys.argv[1], sys.argv[2], sys.argv[3]
+    EXAMPLES["plugins"] = [plugin]  # a built plugin (absolute), which perch validate opens
     schema = json.loads(subprocess.run([perch, "schema"], check=True, capture_output=True, text=True).stdout)
     validator = jsonschema.Draft202012Validator(schema)
     work = tempfile.mkdtemp()
