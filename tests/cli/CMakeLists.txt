@@ -55,3 +55,8 @@ add_test(NAME sweep_memory_test
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sweep_memory_test.py $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
 # Alone: the SIGTERM latency it measures is wall time.
 set_tests_properties(sweep_memory_test PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+# A plugin is one of a run's inputs: resume, replay and merge refuse a changed one, the gate names
+# both builds, a refused plugin writes nothing (tests/cli/plugin_identity_test.py, issue 28).
+add_test(NAME plugin_identity_test
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plugin_identity_test.py $<TARGET_FILE:perch> $<TARGET_FILE:test_hold>)
+set_tests_properties(plugin_identity_test PROPERTIES TIMEOUT 180)

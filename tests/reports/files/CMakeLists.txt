@@ -49,3 +49,12 @@ perch_test(run_folder_test SOURCES run_folder_test.cc LIBS perch_reports)
 # --records changed on --resume (tests/reports/files/run_messages_test.sh).
 add_test(NAME run_messages_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_messages_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
 set_tests_properties(run_messages_test PROPERTIES TIMEOUT 120)
+# A study with a plugin law (tests/controllers/plugins/test_hold.cc, its absolute path written into
+# the generated study): --threads 1 = 2 = mpirun -np 2 = 3 shards merged (issue 28).
+file(GENERATE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/plugin_mc.yaml"
+     CONTENT "name: plugin_mc\nplugins: [$<TARGET_FILE:test_hold>]\ncontrollers:\n  - name: Hold\n    type: test_hold\n  - name: Mod\n    type: mod\nmonte_carlo:\n  seed: 11\n  perturbations:\n    u0_mps: !Uniform {min: -0.3, max: 0.3}\n    z0_m: !Uniform {min: -0.03, max: 0.03}\n")
+if(PERCH_HAVE_MPI)
+  add_test(NAME mpi_plugin_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR}
+           ${CMAKE_CURRENT_BINARY_DIR}/plugin_mc.yaml 3000)
+  set_tests_properties(mpi_plugin_test PROPERTIES TIMEOUT 120)
+endif()
