@@ -15,6 +15,7 @@ namespace {
 struct CasesArguments {
   std::string config;
   std::string out;
+  StudyOverrides overrides;  // --set
   bool quiet = false;
   bool force = false;
 };
@@ -48,7 +49,7 @@ Status WriteCaseFiles(OutputFolder& folder, const Study& study, const std::vecto
 
 int RunCasesCommand(const CasesArguments& args) {
   Study study;
-  if (!LoadStudyOrComplain(args.config, &study)) return kExitBadInput;
+  if (!LoadStudyOrComplain(args.config, &study, args.overrides)) return kExitBadInput;
   if (study.cases.empty()) {
     std::cerr << "perch: invalid study: " << study.source << ": the study has no cases. Expected a `cases:` list\n";
     return kExitBadInput;
@@ -95,6 +96,7 @@ void AddCasesCommand(CLI::App& app, const CliContext& /*context*/, CommandList* 
                "resolved study to the output folder.");
   SetExample(cases, "perch cases configs/paper_cases.yaml --out runs/paper_cases");
   cases->add_option("config", args->config, "Study YAML file (e.g. configs/paper_cases.yaml)")->required();
+  AddSetOption(cases, &args->overrides);
   cases->add_option("--out", args->out, "Output folder (default perch-out/<study name>/cases)")->check(NonEmptyPath());
   cases->add_flag("--force", args->force,
                   "Replace perch's files in a non-empty output folder (those its .perch-files lists; nothing else)");

@@ -138,6 +138,16 @@ CLI::Option* AddSeedOption(CLI::App* app, std::optional<std::uint64_t>* seed) {
 void AddOverrideOptions(CLI::App* app, StudyOverrides* overrides) {
   AddSamplesOption(app, &overrides->samples, std::int64_t{1} << 40, "Number of samples (replaces monte_carlo.samples)");
   AddSeedOption(app, &overrides->seed);
+  AddSetOption(app, overrides);
+}
+
+CLI::Option* AddSetOption(CLI::App* app, StudyOverrides* overrides) {
+  return app->add_option("--set", overrides->set,
+                  "KEY=VALUE: replace one value of the study, checked as the file is and recorded in "
+                  "study.resolved.yaml; repeatable. KEY is the resolved study's dotted path, a list entry by its name: "
+                  "--set controllers.Mod.position_gain_Npm=9.1 --set monte_carlo.samples=500")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
 }
 
 void SetRunControl(RunControl* control, int threads, ProgressReporter* progress) {

@@ -133,6 +133,8 @@ CLI::Option* AddSamplesOption(CLI::App* app, std::int64_t* samples, std::int64_t
 CLI::Option* AddSeedOption(CLI::App* app, std::optional<std::uint64_t>* seed);
 // --samples (up to 2^40) and --seed as the overrides of the study (engine/study_overrides.h).
 void AddOverrideOptions(CLI::App* app, StudyOverrides* overrides);
+// --set KEY=VALUE, repeatable (engine/study/set_overrides.h): into overrides->set.
+CLI::Option* AddSetOption(CLI::App* app, StudyOverrides* overrides);
 
 // A run's control from its command line: --threads, the signal flag of StopOnSignals and the
 // progress bar (the block size stays the runner's own).

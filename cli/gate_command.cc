@@ -72,7 +72,7 @@ int RunGate(const GateArguments& args, const std::string& engine_version, const 
     return kExitBadInput;
   }
   Study study;
-  if (!LoadStudyOrComplain(args.config, &study, {}, "perch gate", err)) return kExitBadInput;
+  if (!LoadStudyOrComplain(args.config, &study, args.overrides, "perch gate", err)) return kExitBadInput;
   const bool updating = !args.update_baseline.empty();
   if (!updating && args.baseline.empty() && !study.gate.has_ab()) {
     err << "perch gate: nothing to compare: give --baseline FILE, or name gate.reference and gate.candidate in "
@@ -135,6 +135,7 @@ void AddGateCommand(CLI::App& app, const CliContext& context, CommandList* comma
               "docs/gate.md explains the tests.");
   SetExample(gate, "perch gate configs/gate.yaml --baseline configs/baselines/gate.json");
   gate->add_option("config", args->config, "Gate study YAML file (e.g. configs/gate.yaml)")->required();
+  AddSetOption(gate, &args->overrides);
   CLI::Option* baseline =
       gate->add_option("--baseline", args->baseline, "Baseline JSON to compare against")->check(NonEmptyPath());
   CLI::Option* update = gate->add_option("--update-baseline", args->update_baseline,

@@ -11,11 +11,13 @@
 
 #include "cli/cli_command.h"
 #include "engine/study/study.h"
+#include "engine/study/study_reader.h"
 
 namespace perch {
 
 struct GateArguments {
   std::string config;           // study YAML
+  StudyOverrides overrides;     // --set
   std::string baseline;         // compare against this baseline file
   std::string update_baseline;  // write a baseline here instead of comparing
   bool counts_only = false;     // with update_baseline: keep counts, not per-sample outcomes

@@ -60,6 +60,7 @@ int Main(int argc, char** argv) {
                                     "With no subcommand: the output folder (default perch-out/<study name>/mc, "
                                     "replaced on every run; a folder given here must be empty)")
                          ->check(NonEmptyPath());
+  CLI::Option* set = AddSetOption(&app, &defaults.overrides);
 
   const CliContext context{PERCH_VERSION};
   CommandList commands;
@@ -90,8 +91,10 @@ int Main(int argc, char** argv) {
     return code == 0 ? kExitSuccess : kExitBadInput;
   }
   if (const CommandRunner* run = commands.Chosen()) {
-    if (out->count() > 0) {
-      std::cerr << "perch: --out before the subcommand applies to bare `perch` only; give it after the subcommand\n";
+    for (const CLI::Option* option : {out, set}) {
+      if (option->count() == 0) continue;
+      std::cerr << "perch: " << option->get_name() << " before the subcommand applies to bare `perch` only; give it "
+                << "after the subcommand\n";
       return kExitBadInput;
     }
     return (*run)();

@@ -22,6 +22,7 @@ namespace {
 
 struct RareArguments {
   std::string config, controller, out;
+  StudyOverrides overrides;  // --set
   bool force = false;
   RareOptions options;
   std::int64_t samples = 2000, check_samples = 0;
@@ -41,7 +42,7 @@ void PrintEstimate(const RareResult& r) {
 
 int RunRare(RareArguments args) {
   Study study;
-  if (!LoadStudyOrComplain(args.config, &study)) return kExitBadInput;
+  if (!LoadStudyOrComplain(args.config, &study, args.overrides)) return kExitBadInput;
   const int k = FindControllerOrComplain(study, args.controller);
   if (k < 0) return kExitBadInput;
   OutputFolder folder;  // checked and locked before the estimate runs
@@ -111,6 +112,7 @@ void AddRareCommand(CLI::App& app, const CliContext& /*context*/, CommandList* c
               "unbiased under the study's own distributions, with its standard error and interval.");
   SetExample(command, "perch rare configs/rare_mod.yaml --controller Mod --out runs/rare_mod");
   command->add_option("config", args->config, "Study YAML file with monte_carlo.perturbations")->required();
+  AddSetOption(command, &args->overrides);
   command->add_option("--controller", args->controller, "Controller name")->required();
   command->add_option("--criterion", args->options.criterion, "A criterion name, or `any` (default)");
   AddSamplesOption(command, &args->samples, std::int64_t{1} << 34, "Importance samples (default 2000)");

@@ -22,6 +22,7 @@ namespace perch {
 namespace {
 
 struct ReplayArguments {
+  StudyOverrides overrides;  // --set, for the STUDY form
   std::string path;
   std::int64_t sample = -1;
   std::string controller;
@@ -87,7 +88,7 @@ std::vector<std::size_t> ReplayedControllers(const ReplaySource& source, const s
 
 int RunReplayCommand(const ReplayArguments& args) {
   ReplaySource source;
-  if (Status s = source.Open(args.path); !s.ok()) return ReportStatus(s);
+  if (Status s = source.Open(args.path, args.overrides); !s.ok()) return ReportStatus(s);
   if (!source.note().empty()) std::cerr << "perch: note: " << source.note() << "\n";
   ReplaySample sample;
   if (args.sample < 0) return ReportStatus(Status::BadInput("--sample " + std::to_string(args.sample) +
@@ -152,6 +153,7 @@ void AddReplayCommand(CLI::App& app, const CliContext& /*context*/, CommandList*
                 "Carlo design or cases (refused for a study with a sweep: section).");
   SetExample(replay, "perch replay runs/paper_mc --sample 17 --controller Mod   (writes the time series of sample 17)");
   replay->add_option("path", args->path, "Run folder (RUN_DIR) or study YAML file")->required();
+  AddSetOption(replay, &args->overrides);
   AddIntegerOption(replay, "--sample", &args->sample, std::int64_t{0}, std::numeric_limits<std::int64_t>::max(),
                    "Sample index, as in the `sample` column of records.csv")
       ->required();

@@ -17,6 +17,7 @@ namespace {
 
 struct SensitivityArguments {
   std::string config;
+  StudyOverrides overrides;  // --set
   std::string controller;
   std::string out;
   std::int64_t mc_samples = 2000;
@@ -26,7 +27,7 @@ struct SensitivityArguments {
 
 int RunSensitivity(const SensitivityArguments& args) {
   Study study;
-  if (!LoadStudyOrComplain(args.config, &study)) return kExitBadInput;
+  if (!LoadStudyOrComplain(args.config, &study, args.overrides)) return kExitBadInput;
   const std::vector<std::size_t> controllers = ChosenControllersOrComplain(study, args.controller);
   if (controllers.empty()) return kExitBadInput;
   const std::string dir = args.out.empty() ? DefaultOutputDir(study, "sensitivity") : args.out;
@@ -66,6 +67,7 @@ void AddSensitivityCommand(CLI::App& app, const CliContext& /*context*/, Command
       "sensitivity.json.");
   SetExample(command, "perch sensitivity configs/paper_mc.yaml --controller GTC --out runs/sensitivity_gtc");
   command->add_option("config", args->config, "Study YAML file")->required();
+  AddSetOption(command, &args->overrides);
   command->add_option("--controller", args->controller, "Only this controller (default: all)");
   AddIntegerOption(command, "--mc-samples", &args->mc_samples, std::int64_t{0}, std::int64_t{1} << 30,
                    "Monte Carlo samples for the comparison (default 2000, capped at the study's; 0: none)");

@@ -15,6 +15,7 @@ namespace {
 
 struct SimulateArguments {
   std::string config;
+  StudyOverrides overrides;  // --set
   std::string case_name;
   std::string controller;
   std::string out;
@@ -23,7 +24,7 @@ struct SimulateArguments {
 
 int RunSimulateCommand(const SimulateArguments& args) {
   Study study;
-  if (!LoadStudyOrComplain(args.config, &study)) return kExitBadInput;
+  if (!LoadStudyOrComplain(args.config, &study, args.overrides)) return kExitBadInput;
   Case chosen{"nominal", {}};
   std::uint64_t case_index = 0;  // selects the sensor noise of a discrete flight computer
   if (!args.case_name.empty()) {
@@ -70,6 +71,7 @@ void AddSimulateCommand(CLI::App& app, const CliContext& /*context*/, CommandLis
                   "as CSV for plotting.");
   SetExample(simulate, "perch simulate configs/paper_cases.yaml --case Case1 --controller Mod --out runs/case1_mod.csv");
   simulate->add_option("config", args->config, "Study YAML file")->required();
+  AddSetOption(simulate, &args->overrides);
   simulate->add_option("--case", args->case_name, "Case name from the study's cases (default: the nominal plan)");
   simulate->add_option("--controller", args->controller, "Controller name (default: the study's first)");
   simulate->add_option("--out", args->out, "Output CSV (default perch-out/<study>/simulate/trace_<case>_<controller>.csv)")

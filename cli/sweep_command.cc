@@ -25,6 +25,7 @@ namespace {
 
 struct SweepArguments {
   std::string config;
+  StudyOverrides overrides;  // --set
   std::string out;
   bool adaptive = false;
   bool no_report = false;
@@ -70,7 +71,7 @@ int WriteSweepFiles(OutputFolder& folder, const Study& study, const Grid& grid, 
 
 int RunSweepCommand(const SweepArguments& args) {
   Study study;
-  if (!LoadStudyOrComplain(args.config, &study)) return kExitBadInput;
+  if (!LoadStudyOrComplain(args.config, &study, args.overrides)) return kExitBadInput;
   if (const int code = ReportStatus(RequireSweep(study)); code != kExitSuccess) return code;
   // Before the folder is touched: a grid that cannot fit is refused with its estimate.
   if (const int code = ReportStatus(CheckSweepMemory(study, 0)); code != kExitSuccess) return code;
@@ -126,6 +127,7 @@ void AddSweepCommand(CLI::App& app, const CliContext& /*context*/, CommandList* 
   SetExample(sweep, "perch sweep configs/sweep_u0_w0.yaml --adaptive --out runs/sweep_u0_w0");
   sweep->add_option("config", args->config, "Study YAML file with a sweep: section (e.g. configs/sweep_u0_z0.yaml)")
       ->required();
+  AddSetOption(sweep, &args->overrides);
   sweep->add_flag("--adaptive", args->adaptive,
                   "Start from the coarse grid and refine only cells that are not settled (see sweep.refinement_levels); "
                   "unless sweep.seed_with_sensitivities is false, also cells that the success boundary linearised "

@@ -21,6 +21,7 @@ namespace {
 
 struct TuneArguments {
   std::string config;
+  StudyOverrides overrides;  // --set
   std::vector<std::string> controllers;
   std::string out;
   bool no_report = false;
@@ -105,7 +106,7 @@ int WriteTuneOutputs(const Study& study, const std::vector<TuneResult>& results,
 
 int RunTuneCommand(const TuneArguments& args) {
   Study study;
-  if (!LoadStudyOrComplain(args.config, &study)) return kExitBadInput;
+  if (!LoadStudyOrComplain(args.config, &study, args.overrides)) return kExitBadInput;
   const std::vector<std::size_t> indices = TunedControllersOrComplain(study, args.controllers);
   if (indices.empty()) return kExitBadInput;
   for (const std::size_t index : indices) {  // bad parameters are bad input, before any folder is touched
@@ -152,6 +153,7 @@ void AddTuneCommand(CLI::App& app, const CliContext& /*context*/, CommandList* c
       "values, runnable as `perch mc tuned.yaml`), tune.json (every evaluation) and the report (index.html).");
   SetExample(tune, "perch tune configs/paper_mc.yaml --controller Mod --out runs/tune_mod");
   tune->add_option("config", args->config, "Study YAML file (e.g. configs/paper_mc.yaml)")->required();
+  AddSetOption(tune, &args->overrides);
   tune->add_option("--controller", args->controllers,
                    "Controller entry to tune, by name (repeat for several: each is tuned in turn, all written "
                    "into one tuned.yaml)")

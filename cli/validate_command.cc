@@ -16,14 +16,16 @@ namespace perch {
 
 void AddValidateCommand(CLI::App& app, const CliContext& /*context*/, CommandList* commands) {
   auto config = std::make_shared<std::string>();
+  auto overrides = std::make_shared<StudyOverrides>();
   CLI::App* validate = app.add_subcommand(
       "validate", "Check a study file and print the resolved study (every value used, defaults included) "
                   "without running it.");
   SetExample(validate, "perch validate configs/paper_mc.yaml");
   validate->add_option("config", *config, "Study YAML file")->required();
-  commands->Add(validate, [config] {
+  AddSetOption(validate, overrides.get());
+  commands->Add(validate, [config, overrides] {
     Study study;
-    if (!LoadStudyOrComplain(*config, &study)) return static_cast<int>(kExitBadInput);
+    if (!LoadStudyOrComplain(*config, &study, *overrides)) return static_cast<int>(kExitBadInput);
     // A dispersion that may leave no physical plant (or one that cannot hover) loads, with a warning.
     std::vector<std::string> warnings = DispersionWarnings(study.vehicle, study.monte_carlo.perturbations);
     // A unit slip (grams as kg) leaves every value valid and the study meaningless: say which quantity.

@@ -22,6 +22,7 @@
 #include "engine/contact_quantities.h"
 #include "engine/monte_carlo.h"
 #include "engine/run.h"
+#include "engine/study/study_json.h"
 #include "engine/study/study_reader.h"
 #include "engine/study_overrides.h"
 #include "reports/forms/controller_state_fields.h"
@@ -197,14 +198,18 @@ void RequireSamplesApply(const Study& study, const StudyOverrides& overrides) {
   }
 }
 
+// `text` non-empty: the study is that text (Study.from_dict's JSON) named `path` in messages.
 std::shared_ptr<PyStudy> LoadStudy(const std::string& path, std::optional<std::int64_t> samples,
-                                   std::optional<std::uint64_t> seed) {
-  const StudyOverrides overrides = MakeOverrides(samples, seed);
+                                   std::optional<std::uint64_t> seed, std::vector<std::string> set,
+                                   const std::string& text) {
+  StudyOverrides overrides = MakeOverrides(samples, seed);
+  overrides.set = std::move(set);
   auto loaded = std::make_shared<PyStudy>();
   Status status;
   {
     py::gil_scoped_release release;
-    status = LoadStudyFromFile(path, &loaded->study, overrides);
+    status = text.empty() ? LoadStudyFromFile(path, &loaded->study, overrides)
+                          : LoadStudyFromText(text, path, &loaded->study, overrides);
   }
   if (!status.ok()) Raise(g_study_error, "invalid study: " + status.message);
   RequireSamplesApply(loaded->study, overrides);
@@ -508,6 +513,7 @@ PYBIND11_MODULE(_perch, m) {
       .def_property_readonly("seed", [](const PyStudy& s) { return s.study.monte_carlo.seed; })
       .def_property_readonly("has_monte_carlo", [](const PyStudy& s) { return s.study.has_monte_carlo_perturbations(); })
       .def_property_readonly("resolved_yaml", [](const PyStudy& s) { return s.study.resolved_yaml; })
+      .def("_resolved_json", [](const PyStudy& s) { return ResolvedStudyJson(s.study); })
       .def("__repr__", [](const PyStudy& s) {
         return "<perch.Study " + s.study.name + " from " + s.study.source + ": " +
                std::to_string(s.study.controllers.size()) + " controllers, " + std::to_string(s.study.cases.size()) +
@@ -521,7 +527,8 @@ PYBIND11_MODULE(_perch, m) {
     g_study_error = study_error.inc_ref().ptr();
     g_run_error = run_error.inc_ref().ptr();
   });
-  m.def("load_study", &LoadStudy, py::arg("path"), py::arg("samples") = py::none(), py::arg("seed") = py::none());
+  m.def("load_study", &LoadStudy, py::arg("path"), py::arg("samples") = py::none(), py::arg("seed") = py::none(),
+        py::arg("set") = std::vector<std::string>{}, py::arg("text") = std::string());
   m.def("run_mc", &RunMc, py::arg("study"), py::arg("samples"), py::arg("seed"), py::arg("threads"),
         py::arg("progress"), py::arg("block_size"));
   m.def("run_cases", &RunCasesColumns, py::arg("study"));

@@ -149,7 +149,7 @@ struct ConfigMap::Yaml {
   YAML::Node resolved;
   struct Entry {
     std::string key;
-    YAML::Mark key_mark;
+    YAML::Node key_node;  // for its line (Mark), or, built in code, its --set origin
     YAML::Node value;
   };
   std::vector<Entry> entries;  // in file order
@@ -162,37 +162,41 @@ ConfigMap::ConfigMap(const ConfigMap& other)
     : yaml_(std::make_unique<Yaml>(*other.yaml_)),
       path_(other.path_),
       file_(other.file_),
+      origins_(other.origins_),
       used_(other.used_),
       limited_(other.limited_),
       limit_(other.limit_) {}
 ConfigMap::ConfigMap(ConfigMap&& other) noexcept = default;
 
 ConfigMap::ConfigMap(const YAML::Node& node, std::string path, std::shared_ptr<const std::string> file,
-                     YAML::Node resolved)
-    : yaml_(std::make_unique<Yaml>(Yaml{node, resolved, {}})), path_(std::move(path)), file_(std::move(file)) {
+                     YAML::Node resolved, std::shared_ptr<const ValueOrigins> origins)
+    : yaml_(std::make_unique<Yaml>(Yaml{node, resolved, {}})),
+      path_(std::move(path)),
+      file_(std::move(file)),
+      origins_(std::move(origins)) {
   if (!yaml_->node || yaml_->node.IsNull()) return;
   if (!yaml_->node.IsMap()) {
-    throw ConfigError(*file_ + ":" + LineOf(yaml_->node.Mark()) + ": " + (path_.empty() ? "the document" : path_) +
-                      " is " + Describe(yaml_->node) + ". Expected a map of keys to values");
+    throw ConfigError(LocationOf(yaml_->node, path_) + ": " + (path_.empty() ? "the document" : path_) + " is " +
+                      Describe(yaml_->node) + ". Expected a map of keys to values");
   }
   // yaml-cpp keeps repeated keys as separate entries and returns the first on lookup: catch them.
   for (const auto& entry : yaml_->node) {
     if (!entry.first.IsScalar()) {
-      throw ConfigError(*file_ + ":" + LineOf(entry.first.Mark()) + ": a key in " +
+      throw ConfigError(LocationOf(entry.first, path_) + ": a key in " +
                         (path_.empty() ? "the document" : path_) + " is not a plain name");
     }
     const std::string key = entry.first.Scalar();
     if (!Untagged(entry.first)) {
-      throw ConfigError(*file_ + ":" + LineOf(entry.first.Mark()) + ": the key " + KeyPath(key) + " has the YAML tag " +
+      throw ConfigError(LocationOf(entry.first, KeyPath(key)) + ": the key " + KeyPath(key) + " has the YAML tag " +
                         ShownTag(entry.first.Tag()) + ". Expected a plain name");
     }
     for (const Yaml::Entry& seen : yaml_->entries) {
       if (seen.key == key) {
-        throw ConfigError(*file_ + ":" + LineOf(entry.first.Mark()) + ": duplicate key " + KeyPath(key) +
-                          " (first given at line " + LineOf(seen.key_mark) + ")");
+        throw ConfigError(LocationOf(entry.first, KeyPath(key)) + ": duplicate key " + KeyPath(key) +
+                          " (first given at line " + LineOf(seen.key_node.Mark()) + ")");
       }
     }
-    yaml_->entries.push_back({key, entry.first.Mark(), entry.second});
+    yaml_->entries.push_back({key, entry.first, entry.second});
   }
 }
 
@@ -230,10 +234,24 @@ std::string ConfigMap::KeyPath(const std::string& key) const { return path_.empt
 
 std::string ConfigMap::Location(const std::string& key) const {
   for (const Yaml::Entry& entry : yaml_->entries) {
-    if (entry.key == key) return *file_ + ":" + LineOf(entry.key_mark);
+    if (entry.key == key) return LocationOf(entry.key_node, KeyPath(key));
   }
-  if (yaml_->node && yaml_->node.IsMap()) return *file_ + ":" + LineOf(yaml_->node.Mark());
+  if (yaml_->node && yaml_->node.IsMap()) return LocationOf(yaml_->node, path_);
   return *file_;
+}
+
+std::string ConfigMap::LocationOf(const YAML::Node& node, const std::string& key_path) const {
+  if (node.Mark().line < 0 && origins_ != nullptr) {
+    // The argument that gave this path or one above it; the latest of several wins, as it applied last.
+    for (auto it = origins_->rbegin(); it != origins_->rend(); ++it) {
+      const std::string& set = it->key_path;
+      if (key_path.compare(0, set.size(), set) == 0 &&
+          (key_path.size() == set.size() || key_path[set.size()] == '.' || key_path[set.size()] == '[')) {
+        return it->argument;
+      }
+    }
+  }
+  return *file_ + ":" + LineOf(node.Mark());
 }
 
 void ConfigMap::Fail(const std::string& key, const std::string& message) const {
@@ -386,7 +404,7 @@ ConfigMap ConfigMap::Child(const std::string& key) {
     Fail(key, KeyPath(key) + " is " + Describe(*node) + ". Expected a map of keys to values");
   }
   if (node != nullptr) RequireUntagged(*this, key, *node);
-  return ConfigMap(node != nullptr ? *node : YAML::Node(), KeyPath(key), file_, yaml_->resolved[key]);
+  return ConfigMap(node != nullptr ? *node : YAML::Node(), KeyPath(key), file_, yaml_->resolved[key], origins_);
 }
 
 std::vector<ConfigMap> ConfigMap::ChildList(const std::string& key) {
@@ -403,14 +421,14 @@ std::vector<ConfigMap> ConfigMap::ChildList(const std::string& key) {
     YAML::Node item_resolved(YAML::NodeType::Map);
     list.push_back(item_resolved);
     if (!item.IsMap()) {
-      throw ConfigError(*file_ + ":" + LineOf(item.Mark()) + ": " + KeyPath(key) + "[" + std::to_string(i) +
-                        "] is " + Describe(item) + ". Expected a map of keys to values");
+      throw ConfigError(LocationOf(item, KeyPath(key) + "[" + std::to_string(i) + "]") + ": " + KeyPath(key) + "[" +
+                        std::to_string(i) + "] is " + Describe(item) + ". Expected a map of keys to values");
     }
     if (!Untagged(item)) {
-      throw ConfigError(*file_ + ":" + LineOf(item.Mark()) + ": " + KeyPath(key) + "[" + std::to_string(i) +
-                        "] has the YAML tag " + ShownTag(item.Tag()) + ". Expected an untagged map");
+      throw ConfigError(LocationOf(item, KeyPath(key) + "[" + std::to_string(i) + "]") + ": " + KeyPath(key) + "[" +
+                        std::to_string(i) + "] has the YAML tag " + ShownTag(item.Tag()) + ". Expected an untagged map");
     }
-    children.emplace_back(item, KeyPath(key) + "[" + std::to_string(i) + "]", file_, list[i]);
+    children.emplace_back(item, KeyPath(key) + "[" + std::to_string(i) + "]", file_, list[i], origins_);
   }
   return children;
 }
@@ -431,7 +449,7 @@ void ConfigMap::RejectUnknownKeys() const {
       for (const std::string& k : asked_) {
         if (std::find(used_.begin(), used_.end(), k) == used_.end()) known += (known.empty() ? "" : ", ") + k;
       }
-      throw ConfigError(*file_ + ":" + LineOf(entry.key_mark) + ": unknown key " + KeyPath(entry.key) +
+      throw ConfigError(LocationOf(entry.key_node, KeyPath(entry.key)) + ": unknown key " + KeyPath(entry.key) +
                         (known.empty() ? " (no key is known here)" : " (known keys here: " + known + ")"));
     }
   }

@@ -29,6 +29,16 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Values that came from the command line (`--set KEY=VALUE`, engine/study/set_overrides.h) rather
+// than from the file: the key path of each (as ConfigMap names it: controllers[1].position_gain_Npm)
+// with the argument that gave it. A message about such a value, or about anything under it, names
+// the argument instead of a line of the file.
+struct ValueOrigin {
+  std::string key_path;
+  std::string argument;  // "--set controllers.Mod.position_gain_Npm=-1"
+};
+using ValueOrigins = std::vector<ValueOrigin>;
+
 // One key a reader asked for, as a ConfigMap logs it (ConfigMap::LogReadsTo): how tools describe
 // a format that is read in code, such as a controller type's options (from its factory itself).
 struct ReadRecord {
@@ -45,8 +55,10 @@ class ConfigMap {
  public:
   // `node` must be a map (or null, read as an empty map). `path` is the dotted key path of this
   // map ("" for the document root), `file` the source file name for messages. `resolved` receives
-  // every value used, in reading order.
-  ConfigMap(const YAML::Node& node, std::string path, std::shared_ptr<const std::string> file, YAML::Node resolved);
+  // every value used, in reading order. `origins`: the values of the tree that came from the command
+  // line (built in code, so without a line), which messages locate by their argument instead.
+  ConfigMap(const YAML::Node& node, std::string path, std::shared_ptr<const std::string> file, YAML::Node resolved,
+            std::shared_ptr<const ValueOrigins> origins = nullptr);
   ~ConfigMap();
   ConfigMap(const ConfigMap& other);
   ConfigMap(ConfigMap&& other) noexcept;
@@ -103,6 +115,9 @@ class ConfigMap {
 
   [[noreturn]] void Fail(const std::string& key, const std::string& message) const;
   std::string Location(const std::string& key) const;  // "FILE:LINE" of the key (or of the map)
+  // "FILE:LINE" of `node` (a key or value of this map's tree at `key_path`), or the `--set`
+  // argument that gave it.
+  std::string LocationOf(const YAML::Node& node, const std::string& key_path) const;
   std::string KeyPath(const std::string& key) const;   // "plan.time_scale"
   const std::string& path() const { return path_; }     // "plan" ("" for the document root)
   const std::string& file() const { return *file_; }
@@ -119,6 +134,7 @@ class ConfigMap {
   std::unique_ptr<Yaml> yaml_;
   std::string path_;
   std::shared_ptr<const std::string> file_;
+  std::shared_ptr<const ValueOrigins> origins_;  // TraceOrigins; null: every value is the file's
   std::vector<std::string> used_;
   mutable std::vector<std::string> asked_;  // keys Has() was asked about: known, not read
   bool limited_ = false;                     // LimitKeysTo: only limit_ may be asked for

@@ -17,6 +17,8 @@ add_library(perch_study OBJECT
   section_readers.cc
   plausibility.cc
   cases_file.cc
+  set_overrides.cc
+  study_json.cc
   study_reader.cc
   study_format.cc
   derived_study.cc

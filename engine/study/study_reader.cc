@@ -19,6 +19,7 @@
 #include "engine/study/cases_file.h"
 #include "engine/study/plausibility.h"
 #include "engine/study/section_readers.h"
+#include "engine/study/set_overrides.h"
 #include "engine/study/study_names.h"
 
 namespace perch {
@@ -181,15 +182,23 @@ void ReadRunSections(ConfigMap& root, Study* study) {
                         study->plan_options.target_z_m};
 }
 
-Study ReadStudy(const YAML::Node& document, const std::string& source, const StudyOverrides& overrides) {
+// `label` names the text in messages: the source, or its resolved form when --set applies to that.
+Study ReadStudy(const YAML::Node& document, const std::string& source, const StudyOverrides& overrides,
+                const std::string& label) {
   // An empty file, one of comments only, or `~`: nothing that says it is a study.
   if (!document || document.IsNull()) {
     throw ConfigError(source + ":1: the study is empty (no YAML map, or a null document). Expected a map of keys "
                                "such as name, vehicle, plan, monte_carlo");
   }
-  auto file = std::make_shared<const std::string>(source);
+  auto file = std::make_shared<const std::string>(label);
+  YAML::Node read = document;
+  auto origins = std::make_shared<ValueOrigins>();
+  if (!overrides.set.empty()) {
+    read = YAML::Clone(document);
+    ApplySetArguments(overrides.set, read, origins.get());
+  }
   YAML::Node resolved(YAML::NodeType::Map);
-  ConfigMap root(document, "", file, resolved);
+  ConfigMap root(read, "", file, resolved, origins);
   Study study;
   study.source = source;
   ReadStudyName(root, &study);
@@ -224,7 +233,17 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
 Status LoadStudyFromText(const std::string& yaml_text, const std::string& source_name, Study* study,
                          const StudyOverrides& overrides) {
   try {
-    *study = ReadStudy(ParseYaml(yaml_text, source_name), source_name, overrides);
+    if (overrides.set.empty()) {
+      *study = ReadStudy(ParseYaml(yaml_text, source_name), source_name, overrides, source_name);
+      return Status::Ok();
+    }
+    // --set addresses the resolved form, where every key is written out and every list entry
+    // (the default controllers included) has its name; the files the study read stay its inputs.
+    const Study as_written = ReadStudy(ParseYaml(yaml_text, source_name), source_name, {}, source_name);
+    const std::string label = source_name + " (resolved, with --set)";
+    Study applied = ReadStudy(ParseYaml(as_written.resolved_yaml, label), source_name, overrides, label);
+    applied.input_files = as_written.input_files;
+    *study = std::move(applied);
     return Status::Ok();
   } catch (const ConfigError& e) {
     return Status::BadInput(e.what());

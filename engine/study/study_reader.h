@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "engine/core/status.h"
 #include "engine/study/study.h"
@@ -17,6 +18,10 @@ namespace perch {
 struct StudyOverrides {
   std::int64_t samples = -1;  // monte_carlo.samples; -1: keep
   std::optional<std::uint64_t> seed;  // monte_carlo.seed, 0 ... 2^64 - 1; none: keep
+  // "KEY=VALUE" each (`--set`, engine/study/set_overrides.h), applied in order to the study's
+  // resolved form, which is then read again: a refusal names the argument; a rule that the new
+  // value breaks elsewhere names the line of the resolved form (`perch validate` prints it).
+  std::vector<std::string> set;
 };
 
 // Load and validate. On failure the message reads "FILE:LINE: message" and *study is untouched:

@@ -13,6 +13,7 @@ Errors: perch.StudyError (a ValueError) for bad input, with perch's message (fil
 the violated constraint); perch.RunError (a RuntimeError) for a failure while running. Ctrl-C during
 run_mc raises perch.Interrupted (a KeyboardInterrupt) whose .partial holds the finished samples.
 """
+import json as _json
 import sys as _sys
 import time as _time
 
@@ -139,17 +140,55 @@ def _is_terminal(stream):
         return False
 
 
-def load_study(path, **overrides):
+def _set_arguments(values):
+    """set= as the CLI's --set KEY=VALUE arguments: a str value is YAML as written ("hover",
+    "!Uniform {min: 0, max: 0.1}"), any other value its JSON form (9.1, True, [..], {..})."""
+    if values is None:
+        return []
+    if not isinstance(values, dict):
+        raise TypeError(f"set= takes a dict of study keys to values, not {type(values).__name__}")
+    arguments = []
+    for key, value in values.items():
+        if not isinstance(key, str):
+            raise TypeError(f"set=: the key {key!r} is not a str (a dotted path: 'controllers.Mod.position_gain_Npm')")
+        arguments.append(f"{key}={value if isinstance(value, str) else _json.dumps(value)}")
+    return arguments
+
+
+def load_study(path, set=None, **overrides):  # noqa: A002 (set= is the CLI's --set)
     """Load and validate a study YAML file, as every perch command does.
 
-    Overrides, by keyword, as the CLI's options: samples= (monte_carlo.samples, 1 ... 2^40) and
-    seed= (monte_carlo.seed, 0 ... 2^64 - 1). They go through the reader's validation and appear in
-    the study's resolved_yaml. Raises StudyError with perch's message when the study is invalid."""
-    unknown = set(overrides) - {"samples", "seed"}
+    set= replaces values of the study, as the CLI's --set KEY=VALUE: a dict of dotted paths of the
+    resolved study (a list's entry by its name) to values, e.g. {"controllers.Mod.position_gain_Npm":
+    9.1, "monte_carlo.samples": 500}. Overrides, by keyword, as the CLI's options: samples=
+    (monte_carlo.samples, 1 ... 2^40) and seed= (monte_carlo.seed, 0 ... 2^64 - 1). Both go through
+    the reader's validation and appear in the study's resolved_yaml. Raises StudyError with perch's
+    message when the study or an override is invalid."""
+    unknown = [key for key in overrides if key not in ("samples", "seed")]
     if unknown:
         raise TypeError(f"load_study: unknown override(s) {', '.join(sorted(unknown))}; "
-                        "expected samples= or seed= (monte_carlo.samples, monte_carlo.seed)")
-    return _perch.load_study(str(path), overrides.get("samples"), overrides.get("seed"))
+                        "expected set=, samples= or seed= (monte_carlo.samples, monte_carlo.seed)")
+    return _perch.load_study(str(path), overrides.get("samples"), overrides.get("seed"), _set_arguments(set))
+
+
+
+def _study_from_dict(document, set=None):  # noqa: A002
+    """A study from a dict of the study file's form (what Study.to_dict returns; a distribution as
+    {"distribution": "uniform", "min": ..., "max": ...}), validated as a file is. Relative paths in it
+    (cases_file, plugins) are relative to the working directory. set= as load_study's."""
+    if not isinstance(document, dict):
+        raise TypeError(f"Study.from_dict takes a dict, not {type(document).__name__}")
+    return _perch.load_study("<dict>", None, None, _set_arguments(set), _json.dumps(document))
+
+
+def _study_to_dict(study):
+    """The study's resolved form (every value it uses, defaults included) as a dict: the tree of
+    study.resolved.yaml, which Study.from_dict reads back to the same study."""
+    return _json.loads(study._resolved_json())
+
+
+Study.from_dict = staticmethod(_study_from_dict)
+Study.to_dict = _study_to_dict
 
 
 def run_mc(study, samples=None, seed=None, threads=None, progress=None, block_size=256):

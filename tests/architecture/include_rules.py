@@ -82,7 +82,8 @@ RESTRICTED = {
     "dlfcn": (re.compile(r"^dlfcn\.h$"), {"controllers/plugin_loader.cc", "engine/core/ode_integration.cc"}),
     "yaml-cpp": (re.compile(r"^yaml-cpp/"),
                  {"engine/core/config_reader.cc", "engine/study/section_readers.cc", "engine/study/study_reader.cc",
-                  "engine/study/study_format.cc", "engine/study/derived_study.cc"}),
+                  "engine/study/study_format.cc", "engine/study/derived_study.cc", "engine/study/set_overrides.cc",
+                  "engine/study/study_json.cc"}),
 }
 
 # Rule 5: headers that must never reach engine/simulator.h.

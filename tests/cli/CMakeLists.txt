@@ -60,3 +60,6 @@ set_tests_properties(sweep_memory_test PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 add_test(NAME plugin_identity_test
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plugin_identity_test.py $<TARGET_FILE:perch> $<TARGET_FILE:test_hold>)
 set_tests_properties(plugin_identity_test PROPERTIES TIMEOUT 180)
+# --set KEY=VALUE on every subcommand that takes a study (tests/cli/set_option_test.sh, issue 29).
+add_test(NAME set_option_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/set_option_test.sh $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
+set_tests_properties(set_option_test PROPERTIES TIMEOUT 180)

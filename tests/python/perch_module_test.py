@@ -267,6 +267,44 @@ class BadInput(unittest.TestCase):
             perch.load_study(os.path.join(SOURCE, "no_such_study.yaml"))
 
 
+class StudiesFromCode(unittest.TestCase):
+    """set= is the CLI's --set, to the byte of the resolved study; from_dict(to_dict()) is the same study."""
+
+    def test_set_equals_the_cli_set(self):
+        study = perch.load_study(STUDY, set={"controllers.Mod.position_gain_Npm": 9.1, "monte_carlo.samples": 500,
+                                             "monte_carlo.perturbations.u0_mps": "!Uniform {min: -0.2, max: 0.2}"})
+        validated = subprocess.run([PERCH, "validate", STUDY, "--set", "controllers.Mod.position_gain_Npm=9.1",
+                                    "--set", "monte_carlo.samples=500",
+                                    "--set", "monte_carlo.perturbations.u0_mps=!Uniform {min: -0.2, max: 0.2}"],
+                                   capture_output=True, text=True, check=True).stdout
+        self.assertTrue(validated.split("\n", 1)[1].startswith(study.resolved_yaml), "validate prints the resolved study")
+        self.assertEqual(study.samples, 500)
+
+    def test_a_refused_override_names_it_as_the_cli_does(self):
+        with self.assertRaises(perch.StudyError) as raised:
+            perch.load_study(STUDY, set={"controllers.Mod.position_gain": 9.1})
+        self.assertIn("--set controllers.Mod.position_gain=9.1: unknown key controllers[1].position_gain (known keys",
+                      str(raised.exception))
+        with self.assertRaises(perch.StudyError) as raised:
+            perch.load_study(STUDY, set={"controllers.Nope.position_gain_Npm": 1})
+        self.assertIn("no entry named Nope (its entries: GTC, Mod", str(raised.exception))
+        with self.assertRaises(TypeError):
+            perch.load_study(STUDY, set=[("monte_carlo.samples", 3)])
+
+    def test_from_dict_of_to_dict_is_the_same_study(self):
+        study = perch.load_study(STATEFUL)
+        tree = study.to_dict()
+        self.assertIsInstance(tree["vehicle"]["mass_kg"], float)
+        self.assertEqual(perch.Study.from_dict(tree).resolved_yaml, study.resolved_yaml)
+        tree["monte_carlo"]["samples"] = 64
+        changed = perch.Study.from_dict(tree, set={"monte_carlo.seed": 9})
+        self.assertEqual((changed.samples, changed.seed), (64, 9))
+        with self.assertRaises(perch.StudyError) as raised:
+            perch.Study.from_dict({"name": "x", "vehicle": {"mass_kg": -1}})
+        self.assertIn("<dict>", str(raised.exception))
+        self.assertIn("vehicle.mass_kg = -1", str(raised.exception))
+
+
 class Running(unittest.TestCase):
     def test_the_gil_is_released_and_progress_sees_every_block(self):
         study = perch.load_study(STUDY, samples=400, seed=3)

@@ -2,6 +2,7 @@
 perch_test(study_test SOURCES study_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
 # The section tables against the loader: keys, defaults, ranges and enum names.
 perch_test(study_reader_test SOURCES study_reader_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
+perch_test(set_overrides_test SOURCES set_overrides_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS} GTest::gmock)
 perch_test(cases_file_test SOURCES cases_file_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS} GTest::gmock)
 perch_test(gate_spec_test SOURCES gate_spec_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
 perch_test(tune_spec_test SOURCES tune_spec_test.cc LIBS ${PERCH_ENGINE_TEST_LIBS})
