@@ -35,14 +35,20 @@ std::vector<std::size_t> AllControllers(const Study& study) {
 
 }  // namespace
 
-Status ReplaySource::Open(const std::string& path) {
+Status ReplaySource::Open(const std::string& path, const StudyOverrides& overrides) {
   std::error_code ec;
-  if (fs::is_directory(path, ec)) return OpenFolder(path);
+  if (fs::is_directory(path, ec)) {
+    if (!overrides.set.empty()) {
+      return Status::BadInput("--set applies to a study file; " + path + " is a run folder, which replays the study it "
+                              "ran (its study.resolved.yaml). Replay the study file with --set, or run it again");
+    }
+    return OpenFolder(path);
+  }
   if (!fs::exists(fs::symlink_status(path, ec))) {
     return Status::BadInput(path + ": no such file or folder. Expected a run folder perch wrote (mc, a shard, "
                                    "merge, cases, sweep, rare --out) or a study YAML file");
   }
-  if (const Status loaded = LoadStudyFromFile(path, &study_); !loaded.ok()) return loaded.Prefixed("invalid study");
+  if (const Status loaded = LoadStudyFromFile(path, &study_, overrides); !loaded.ok()) return loaded.Prefixed("invalid study");
   if (study_.sweep.enabled()) {
     return Status::BadInput(path + " has a sweep: section, and a sweep numbers its records by grid point and inner "
                                    "sample, not by this study's Monte Carlo design. Replay the sweep's run folder "

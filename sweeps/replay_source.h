@@ -15,6 +15,7 @@
 #include "engine/monte_carlo.h"
 #include "engine/sampling/importance_sampling.h"
 #include "engine/study/study.h"
+#include "engine/study/study_reader.h"
 #include "sweeps/grid.h"
 
 namespace perch {
@@ -46,7 +47,8 @@ class ReplaySource {
   // their place, is refused with what differs), or a study file. Bad input: neither, a
   // study file with a sweep: section (its runs are numbered by grid point: replay the sweep's
   // folder), or a folder whose files do not load.
-  Status Open(const std::string& path);
+  // `overrides` (--set) apply to a study file only: a run folder replays what it ran.
+  Status Open(const std::string& path, const StudyOverrides& overrides = {});
 
   ReplayKind kind() const { return kind_; }
   const Study& study() const { return study_; }
