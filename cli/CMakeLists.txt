@@ -27,10 +27,19 @@ add_library(perch_cli STATIC
   tune_command.cc
   "${CMAKE_CURRENT_BINARY_DIR}/embedded_config.cc"
 )
-target_link_libraries(perch_cli PUBLIC perch_sweeps perch_reports CLI11::CLI11)
+# The libraries come as libperch.so (perch_library, the top CMakeLists.txt), which a plugin the
+# study loads links too: one copy of perch's code and of its controller registry per process.
+target_link_libraries(perch_cli PUBLIC perch_library CLI11::CLI11)
 
 add_executable(perch main.cc)
+# PERCH_PRIVATE_LIBDIR: where the install puts the optimised SUNDIALS, relative to the prefix, which
+# the installed libperch.so finds through its $ORIGIN-relative RUNPATH and --version recognises
+# (main.cc, OptimisedSundialsFolder). The installed perch finds libperch.so beside it the same way.
 target_compile_definitions(perch PRIVATE PERCH_VERSION="${PROJECT_VERSION}"
-                                         PERCH_SUNDIALS_PREFIX="${PERCH_SUNDIALS_PREFIX}")
+                                         PERCH_SUNDIALS_PREFIX="${PERCH_SUNDIALS_PREFIX}"
+                                         PERCH_PRIVATE_LIBDIR="${PERCH_PRIVATE_LIBDIR}"
+                                         PERCH_SUNDIALS_INSTALLED=$<BOOL:${PERCH_SUNDIALS_OPTIMISED}>)
 target_link_libraries(perch PRIVATE perch_cli)
-set_target_properties(perch PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
+set_target_properties(perch PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}"
+                                       EXPORT_NAME perch_executable
+                                       INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

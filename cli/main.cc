@@ -29,17 +29,31 @@ std::string FiguresLine() {
   return "figures: " + script.path + " (" + script.origin + ")";
 }
 
+// The folders an optimised SUNDIALS is loaded from: where setup.sh built it and, for an installed
+// perch, the private copy `cmake --install` puts beside libperch (<prefix>/PERCH_PRIVATE_LIBDIR,
+// found from this executable's own path). The install copies it there only from a build that linked
+// the optimised one (PERCH_SUNDIALS_INSTALLED), so a folder of that name says nothing otherwise.
+bool OptimisedSundialsFolder(const std::filesystem::path& loaded) {
+  std::error_code error;
+  const auto built = std::filesystem::weakly_canonical(PERCH_SUNDIALS_PREFIX "/lib", error);
+  if (!error && loaded == built) return true;
+  if (!PERCH_SUNDIALS_INSTALLED) return false;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (error) return false;
+  const auto installed = std::filesystem::weakly_canonical(exe.parent_path().parent_path() / PERCH_PRIVATE_LIBDIR, error);
+  return !error && loaded == installed;
+}
+
 // Which SUNDIALS runs is read from the loaded library, not from the build's intent: a binary linked
 // against Debian's copy (or given it by LD_LIBRARY_PATH) says so.
 std::string VersionText() {
   const std::string cvodes = LoadedCvodesLibrary();
   std::error_code error;
-  const auto prefix = std::filesystem::weakly_canonical(PERCH_SUNDIALS_PREFIX "/lib", error);
   const auto loaded = std::filesystem::weakly_canonical(cvodes, error).parent_path();
-  const bool optimised = !cvodes.empty() && !prefix.empty() && loaded == prefix;
+  const bool optimised = !cvodes.empty() && !error && OptimisedSundialsFolder(loaded);
   return std::string("perch ") + PERCH_VERSION + " (SUNDIALS: " +
          (optimised ? "optimised build" : "Debian binary, unoptimised") + ", " +
-         (cvodes.empty() ? "library not found" : cvodes) + "; MPI: " +
+         (cvodes.empty() ? "library not found" : std::filesystem::path(cvodes).lexically_normal().string()) + "; MPI: " +
          (McRanks::Available() ? "yes)" : "no, build with OpenMPI for mpirun)") + "\n" + FiguresLine();
 }
 

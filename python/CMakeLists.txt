@@ -4,7 +4,8 @@
 # the libraries and nothing links it.
 # NO_EXTRAS: no link-time optimisation of the module (the libraries it links are built without it).
 pybind11_add_module(perch_python MODULE NO_EXTRAS perch_module.cc)
-target_link_libraries(perch_python PRIVATE perch_sweeps perch_reports)
+# libperch.so, as the perch executable and a loaded plugin: one controller registry per process.
+target_link_libraries(perch_python PRIVATE perch_library)
 target_compile_definitions(perch_python PRIVATE PERCH_VERSION="${PROJECT_VERSION}")
 set_target_properties(perch_python PROPERTIES OUTPUT_NAME _perch
                                               LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/python/perch")

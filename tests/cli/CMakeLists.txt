@@ -55,3 +55,10 @@ add_test(NAME sweep_memory_test
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sweep_memory_test.py $<TARGET_FILE:perch> ${CMAKE_SOURCE_DIR})
 # Alone: the SIGTERM latency it measures is wall time.
 set_tests_properties(sweep_memory_test PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+# The installed perch and its CMake package: cmake --install into a temporary prefix, the installed
+# perch runs its own SUNDIALS and figures, and a project outside the tree builds and loads a plugin
+# against it (tests/cli/package_install_test.sh, issue 28; docs/install.md). Skipped (77) under ASan.
+add_test(NAME package_install_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package_install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_COMMAND} $<IF:$<BOOL:${PERCH_SUNDIALS_OPTIMISED}>,ON,OFF> $<IF:$<BOOL:${PERCH_SANITIZE}>,ON,OFF>)
+set_tests_properties(package_install_test PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
