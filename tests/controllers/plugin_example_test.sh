@@ -46,7 +46,7 @@ command -v ccache >/dev/null && configure+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache
 build_example() {  # build_example ON|OFF: the worse build or the normal one, into the same folder
   expect_exit 0 "$cmake" "${configure[@]}" -DPERCH_EXAMPLE_WORSE="$1"
   expect_exit 0 "$cmake" --build "$example/build" -j2
-  [ -f "$example/build/libexample_pid.so" ] || fail "the build wrote no build/libexample_pid.so (study.yaml names it)"
+  [ -f "$example/build/example_pid.so" ] || fail "the build wrote no build/example_pid.so (study.yaml names it)"
 }
 build_example OFF
 cd "$example" || fail "no $example"
@@ -66,9 +66,9 @@ grep -qF "mistyped.yaml:$line: unknown key controllers[1].integral_gain" "$work/
 expect_exit 2 "$perch" mc "$example/mistyped.yaml" --samples 4 --out "$work/never" --no-report --quiet
 [ ! -e "$work/never" ] || fail "a refused study wrote $work/never"
 # A plugin that is not there: refused, naming the file.
-sed 's|build/libexample_pid.so|build/libmissing.so|' "$study" >"$example/missing.yaml"
+sed 's|build/example_pid.so|build/missing.so|' "$study" >"$example/missing.yaml"
 expect_exit 2 "$perch" validate "$example/missing.yaml"
-grep -q "libmissing.so" "$work/err" || fail "a missing plugin's refusal does not name it: $(cat "$work/err")"
+grep -q "missing.so" "$work/err" || fail "a missing plugin's refusal does not name it: $(cat "$work/err")"
 # The plugin's types exist only where a study loads it.
 grep -v "^plugins:" "$study" >"$example/no_plugins.yaml"
 expect_exit 2 "$perch" validate "$example/no_plugins.yaml"
@@ -115,7 +115,7 @@ grep -q "REGRESSED: PID" "$work/out" || fail "the worse build's gate does not na
 if grep -q "REGRESSED: \(PD\|Mod\)" "$work/out"; then fail "the worse build regressed a law it did not change"; fi
 # A run folder remembers its plugin: replaying mc1 with the changed library is refused.
 expect_exit 2 "$perch" replay mc1 --sample "$sample" --controller PID --out replay_changed.csv
-grep -q "libexample_pid.so" "$work/err" || fail "the changed plugin's refusal does not name it: $(cat "$work/err")"
+grep -q "example_pid.so" "$work/err" || fail "the changed plugin's refusal does not name it: $(cat "$work/err")"
 build_example OFF
 expect_exit 0 "$perch" gate "$study" --baseline baseline.json
 grep -q "PASSED" "$work/out" || fail "the unchanged build's gate: $(tail -3 "$work/out")"

@@ -1,11 +1,11 @@
 # yaml-language-server: $schema=../../../docs/study.schema.json
 # The example plugin's study (README.md beside it): the two laws of example_controllers.cc, loaded
 # from the library the example's own build writes, against the shipped Mod on the same samples.
-# `cmake -S . -B build && cmake --build build` writes build/libexample_pid.so; the path below is
+# `cmake -S . -B build && cmake --build build` writes build/example_pid.so; the path below is
 # relative to this file.
 name: example_pid
 
-plugins: [build/libexample_pid.so]
+plugins: [build/example_pid.so]
 
 vehicle:                       # Table 1, with section 3.3's rotor limit (as configs/paper_mc.yaml)
   mass_kg: 0.235
