@@ -62,3 +62,8 @@ add_test(NAME package_install_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package_install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
                  ${CMAKE_COMMAND} $<IF:$<BOOL:${PERCH_SUNDIALS_OPTIMISED}>,ON,OFF> $<IF:$<BOOL:${PERCH_SANITIZE}>,ON,OFF>)
 set_tests_properties(package_install_test PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
+# A plugin is one of a run's inputs: resume, replay and merge refuse a changed one, the gate names
+# both builds, a refused plugin writes nothing (tests/cli/plugin_identity_test.py, issue 28).
+add_test(NAME plugin_identity_test
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plugin_identity_test.py $<TARGET_FILE:perch> $<TARGET_FILE:test_hold>)
+set_tests_properties(plugin_identity_test PROPERTIES TIMEOUT 180)

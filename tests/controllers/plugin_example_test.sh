@@ -7,12 +7,17 @@
 # (bit for bit its row), a sweep over the plugin law's integral gain, tune, and the gate: a baseline
 # of the normal build, the deliberately worse build (-DPERCH_EXAMPLE_WORSE=ON) failing it (exit 1),
 # the unchanged build passing (exit 0). Nothing is written into the source tree.
-# Usage: plugin_example_test.sh BUILD_DIR SOURCE_DIR [CMAKE [CXX_COMPILER]]
+# Usage: plugin_example_test.sh BUILD_DIR SOURCE_DIR [CMAKE [CXX_COMPILER [SANITIZE]]]
+# Exit 77 (skipped) when SANITIZE is ON: a sanitizer build is not installed for use outside the tree.
 set -uo pipefail
 build=$(realpath "$1")
 source_dir=$(realpath "$2")
 cmake=${3:-cmake}
 cxx=${4:-}
+if [ "${5:-OFF}" = ON ]; then
+  echo "SKIP: a sanitizer build (PERCH_SANITIZE=ON) is not installed for use outside the tree"
+  exit 77
+fi
 work=$(mktemp -d "${TMPDIR:-/tmp}/perch_plugin_example.XXXXXX")
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
