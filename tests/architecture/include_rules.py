@@ -13,7 +13,9 @@ on every #include and CMakeLists.txt of the production tree:
    (one run, the batch, Monte Carlo, sensitivities, rare events), which run a Study, above it.
 2. Only cli/ includes CLI11, writes to stdout or stderr, or knows exit codes (cli/exit_codes.h).
 3. Each folder's CMake targets compile only that folder's files (no target_sources, no source
-   path outside it) and link only perch targets below them.
+   path outside it) and link only perch targets below them. libperch.so (perch_library, defined in
+   the top CMakeLists.txt from every library's objects) sits above sweeps/ and below {cli, python},
+   which link it; the top CMakeLists.txt is not one of the folders checked here.
 4. SUNDIALS headers only in the simulator, the fixed vector and the ODE helpers; TBB only in the
    batch runner; MPI only in the rank code; yaml-cpp only in the config reader and the study
    reader's .cc files (engine/study/: the section readers, ReadStudy, the format description and
