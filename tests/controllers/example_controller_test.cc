@@ -28,13 +28,15 @@ using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::IsEmpty;
 
-// What the loader does after its checks: the entry point fills a registrar, and its types join the
-// registry. Once per process (every test of this file may be run alone).
+// What the loader does after its checks (controllers/plugin_loader.cc): the entry point fills a
+// registrar, and its types join the registry, all or none. Once per process (every test of this
+// file may be run alone).
 const PluginRegistrar& ExamplePlugin() {
   static const PluginRegistrar registrar = [] {
     PluginRegistrar r;
     perch_plugin_register(r);
-    for (const auto& [type, factory] : r.added()) RegisterController(type, factory);
+    const Status status = RegisterPluginControllers("example_controllers.cc", r.added());
+    EXPECT_TRUE(IsOk(status));
     return r;
   }();
   return registrar;
@@ -83,6 +85,7 @@ TEST(ExampleControllerTest, ThePluginAddsBothTypes) {
   std::vector<std::string> types;
   for (const auto& added : ExamplePlugin().added()) types.push_back(added.first);
   EXPECT_THAT(types, ElementsAre("example_pd", "example_pid"));
+  EXPECT_EQ(PluginOfControllerType("example_pid"), "example_controllers.cc");
 }
 
 TEST(ExampleControllerTest, RunsFromAStudy) {

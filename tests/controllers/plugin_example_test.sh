@@ -118,6 +118,14 @@ build_example ON
 expect_exit 1 "$perch" gate "$study" --baseline baseline.json --report gate_worse.json
 grep -q "REGRESSED: PID" "$work/out" || fail "the worse build's gate does not name PID: $(tail -5 "$work/out")"
 if grep -q "REGRESSED: \(PD\|Mod\)" "$work/out"; then fail "the worse build regressed a law it did not change"; fi
+# The report names both builds of PID's plugin: the baseline's hash and the current, different one.
+/usr/bin/python3 -c '
+import json, sys
+laws = {p["variant"]: p for p in json.load(open(sys.argv[1]))["plugins"]}
+pid = laws["PID"]
+assert pid["type"] == "example_pid" and pid["current"]["plugin"].endswith("/build/example_pid.so"), pid
+assert pid["baseline"]["hash"] != pid["current"]["hash"], pid
+' gate_worse.json || fail "gate_worse.json does not record the two builds of the plugin"
 # A run folder remembers its plugin: replaying mc1 with the changed library is refused.
 expect_exit 2 "$perch" replay mc1 --sample "$sample" --controller PID --out replay_changed.csv
 grep -q "example_pid.so" "$work/err" || fail "the changed plugin's refusal does not name it: $(cat "$work/err")"
