@@ -3,10 +3,11 @@
 # installed from the build tree into a temporary prefix, the example configured and built out of
 # tree against that prefix, then every command of the README run with the installed perch on the
 # example's study.yaml: validate (and refusals of a mistyped option and a missing plugin, exit 2
-# with the file named), mc on 1 and 2 threads (byte-identical outputs), replay of a failing sample
-# (bit for bit its row), a sweep over the plugin law's integral gain, tune, and the gate: a baseline
-# of the normal build, the deliberately worse build (-DPERCH_EXAMPLE_WORSE=ON) failing it (exit 1),
-# the unchanged build passing (exit 0). Nothing is written into the source tree.
+# with the file named), mc on 1 and 2 threads and as two merged shards (byte-identical records),
+# replay of a failing sample (bit for bit its row), a sweep over the plugin law's integral gain,
+# tune, and the gate: a baseline of the normal build, the deliberately worse build
+# (-DPERCH_EXAMPLE_WORSE=ON) failing it (exit 1, its report naming both builds; replay of the old
+# run folder refused), the unchanged build passing (exit 0). Nothing is written into the source tree.
 # Usage: plugin_example_test.sh BUILD_DIR SOURCE_DIR [CMAKE [CXX_COMPILER [SANITIZE]]]
 # Exit 77 (skipped) when SANITIZE is ON: a sanitizer build is not installed for use outside the tree.
 set -uo pipefail
@@ -87,6 +88,11 @@ for file in records.csv summary.json failures.csv contacts.bin; do
 done
 head -1 mc1/records.csv | grep -q ",controller_pitch_error_integral_rads$" \
   || fail "records.csv has no column for example_pid's state: $(head -1 mc1/records.csv)"
+# Two shards merged give the single run's records.
+expect_exit 0 "$perch" mc "$study" --shard 1/2 --out shard1 --no-report --quiet
+expect_exit 0 "$perch" mc "$study" --shard 2/2 --out shard2 --no-report --quiet
+expect_exit 0 "$perch" merge shard1 shard2 --out merged --quiet
+cmp -s mc1/records.csv merged/records.csv || fail "the merged shards' records.csv differs from the single run's"
 
 step "replay a failing sample"
 sample=$(awk -F, '$2 == "PID" { print $1; exit }' mc1/failures.csv)
