@@ -1,8 +1,8 @@
 # yaml-language-server: $schema=../../../docs/study.schema.json
 # The example plugin's study (README.md beside it): the two laws of example_controllers.cc, loaded
 # from the library the example's own build writes, against the shipped Mod on the same samples.
-# `cmake -S . -B build && cmake --build build` writes build/example_pid.so; the path below is
-# relative to this file.
+# `cmake -S . -B build -DCMAKE_PREFIX_PATH=PREFIX && cmake --build build` writes build/example_pid.so;
+# the path below is relative to this file.
 name: example_pid
 
 plugins: [build/example_pid.so]
