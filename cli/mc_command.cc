@@ -89,7 +89,7 @@ int LoadMcStudy(const McArguments& args, Study* study) {
   // --until-halfwidth draws from a design of --max-samples samples (engine/monte_carlo.h): the
   // resolved study says so, so that `perch replay` of the folder reaches every sample it ran.
   if (args.until_halfwidth > 0.0 && study->has_monte_carlo_perturbations()) {
-    if (const int code = ReportStatus(ApplyOverrides({args.max_samples, std::nullopt}, study)); code != kExitSuccess) {
+    if (const int code = ReportStatus(ApplyOverrides({args.max_samples, std::nullopt, {}}, study)); code != kExitSuccess) {
       return code;
     }
   }

@@ -23,22 +23,22 @@ add_test(NAME plugin_example_test
                  ${CMAKE_COMMAND} ${CMAKE_CXX_COMPILER} $<IF:$<BOOL:${PERCH_SANITIZE}>,ON,OFF>)
 set_tests_properties(plugin_example_test PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 
-# The plugin loader's test, on plugins built here as MODULE libraries (tests/controllers/plugins/):
-# one well-formed, and one per refusal (refused_plugins.cc, once per PERCH_TEST_PLUGIN_KIND). The
-# test binary exports its symbols, so the plugins (linked to no perch library) resolve perch's code
-# in the one copy that runs them.
+# The plugin loader's test, on plugins built here as a user builds one (perch_add_controller_plugin,
+# controllers/perchPlugin.cmake, against the in-tree libperch): one well-formed
+# (tests/controllers/plugins/test_hold.cc) and one per refusal (refused_plugins.cc, once per
+# PERCH_TEST_PLUGIN_KIND). The test links libperch (perch::perch), never the static libraries: a
+# process with both would hold two controller registries.
 set(PERCH_TEST_PLUGIN_DIR "${CMAKE_CURRENT_BINARY_DIR}/plugins")
-add_library(test_hold MODULE plugins/test_hold.cc)
+perch_add_controller_plugin(test_hold SOURCES plugins/test_hold.cc)
 set(PERCH_TEST_PLUGINS test_hold)
 foreach(kind api_version not_a_plugin no_entry registers_nothing clash_shipped clash_plugin static_registration
              entry_throws twice)
-  add_library(plugin_${kind} MODULE plugins/refused_plugins.cc)
+  perch_add_controller_plugin(plugin_${kind} SOURCES plugins/refused_plugins.cc)
   target_compile_definitions(plugin_${kind} PRIVATE PERCH_TEST_PLUGIN_KIND=${kind})
   list(APPEND PERCH_TEST_PLUGINS plugin_${kind})
 endforeach()
-set_target_properties(${PERCH_TEST_PLUGINS} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY "${PERCH_TEST_PLUGIN_DIR}")
-perch_test(plugin_loader_test SOURCES plugin_loader_test.cc LIBS ${PERCH_CONTROLLER_TEST_LIBS})
-set_target_properties(plugin_loader_test PROPERTIES ENABLE_EXPORTS ON)
+set_target_properties(${PERCH_TEST_PLUGINS} PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${PERCH_TEST_PLUGIN_DIR}")
+perch_test(plugin_loader_test SOURCES plugin_loader_test.cc LIBS perch::perch GTest::gmock)
 target_compile_definitions(plugin_loader_test PRIVATE PERCH_TEST_PLUGIN_DIR="${PERCH_TEST_PLUGIN_DIR}")
 add_dependencies(plugin_loader_test ${PERCH_TEST_PLUGINS})
 perch_test(fuzz_plugin_opener_test SOURCES fuzz_plugin_opener_test.cc LIBS ${PERCH_CONTROLLER_TEST_LIBS})
