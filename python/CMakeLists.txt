@@ -3,7 +3,7 @@
 # `PYTHONPATH=build/python /usr/bin/python3 -c "import perch"` works. A layer beside cli/: it links
 # the libraries and nothing links it.
 # NO_EXTRAS: no link-time optimisation of the module (the libraries it links are built without it).
-pybind11_add_module(perch_python MODULE NO_EXTRAS perch_module.cc)
+pybind11_add_module(perch_python MODULE NO_EXTRAS perch_module.cc python_law.cc)
 # libperch.so, as the perch executable and a loaded plugin: one controller registry per process.
 target_link_libraries(perch_python PRIVATE perch_library)
 target_compile_definitions(perch_python PRIVATE PERCH_VERSION="${PROJECT_VERSION}")

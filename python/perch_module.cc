@@ -23,6 +23,7 @@
 #include "engine/monte_carlo.h"
 #include "engine/run.h"
 #include "engine/study/study_json.h"
+#include "python/python_law.h"
 #include "engine/study/study_reader.h"
 #include "engine/study_overrides.h"
 #include "reports/forms/controller_state_fields.h"
@@ -199,6 +200,30 @@ void RequireSamplesApply(const Study& study, const StudyOverrides& overrides) {
 }
 
 // `text` non-empty: the study is that text (Study.from_dict's JSON) named `path` in messages.
+// The study a call runs: the loaded one, with `laws` (Python controllers) appended; their errors,
+// and a Ctrl-C inside one, come back through Check once the call has run.
+struct WithLaws {
+  Study study;
+  std::vector<const PythonLaw*> laws;
+
+  WithLaws(const Study& loaded, const py::list& python_laws) {
+    try {
+      study = python_laws.empty() ? loaded : StudyWithPythonLaws(loaded, python_laws, &laws);
+    } catch (const std::invalid_argument& e) {
+      Raise(g_study_error, e.what());
+    }
+  }
+  // perch.RunError for a law that failed (nothing of the call is returned); KeyboardInterrupt for
+  // a Ctrl-C inside a law when the call cannot stop part-way (`stoppable`: run_mc reports it).
+  void Check(bool stoppable) const {
+    if (const std::string error = FirstLawError(laws); !error.empty()) Raise(g_run_error, error);
+    if (!stoppable && AnyLawInterrupted(laws)) {
+      PyErr_SetNone(PyExc_KeyboardInterrupt);
+      throw py::error_already_set();
+    }
+  }
+};
+
 std::shared_ptr<PyStudy> LoadStudy(const std::string& path, std::optional<std::int64_t> samples,
                                    std::optional<std::uint64_t> seed, std::vector<std::string> set,
                                    const std::string& text) {
@@ -323,13 +348,15 @@ class PythonProgress : public ProgressReporter {
 
 // perch mc without its folder: (records dict, summary dict, samples done, interrupted, run info).
 py::tuple RunMc(const PyStudy& given, std::optional<std::int64_t> samples, std::optional<std::uint64_t> seed,
-                int threads, const py::object& progress, std::uint64_t block_size) {
-  Study study = given.study;
+                int threads, const py::object& progress, std::uint64_t block_size, const py::list& laws) {
+  WithLaws with(given.study, laws);
+  Study& study = with.study;
   const StudyOverrides overrides = MakeOverrides(samples, seed);
   RequireSamplesApply(study, overrides);
   if (Status s = ApplyOverrides(overrides, &study); !s.ok()) RaiseStatus(s);
   std::atomic<bool> stop{false};
   PythonProgress reporter(progress, &stop);
+  for (const PythonLaw* law : with.laws) law->StopOn(&stop);
   McOptions options;
   options.control = {.threads = threads, .block_size = block_size, .stop = &stop, .progress = &reporter};
   MemoryStore store(study);
@@ -341,6 +368,7 @@ py::tuple RunMc(const PyStudy& given, std::optional<std::int64_t> samples, std::
     status = RunMonteCarloStudy(study, options, &store, &summary, &run);
   }
   if (reporter.python_error()) throw py::error_already_set();
+  with.Check(true);
   if (!status.ok()) RaiseStatus(status);
   const McRange& range = run.range;
   RunInfo info;
@@ -354,13 +382,15 @@ py::tuple RunMc(const PyStudy& given, std::optional<std::int64_t> samples, std::
   info.max_rss_bytes = MaxResidentBytes();
   const SummaryProvenance provenance = McProvenance(study, range, !run.report.interrupted, PERCH_VERSION);
   return py::make_tuple(store.table().ToDict(), JsonToPython(SummaryJson(summary, provenance)), info.samples,
-                        run.report.interrupted || reporter.signalled(), JsonToPython(info.ToJson()));
+                        run.report.interrupted || reporter.signalled() || AnyLawInterrupted(with.laws),
+                        JsonToPython(info.ToJson()));
 }
 
 // ---- Cases, one simulation, a replay ----
 
-py::dict RunCasesColumns(const PyStudy& given) {
-  const Study& study = given.study;
+py::dict RunCasesColumns(const PyStudy& given, const py::list& laws) {
+  const WithLaws with(given.study, laws);
+  const Study& study = with.study;
   if (study.cases.empty()) {
     Raise(g_study_error, "invalid study: " + study.source + ": the study has no cases. Expected a `cases:` list");
   }
@@ -369,6 +399,7 @@ py::dict RunCasesColumns(const PyStudy& given) {
     py::gil_scoped_release release;
     results = RunCases(study);
   }
+  with.Check(false);
   return CsvColumns(CasesSchema(), CaseCsv(study, results));
 }
 
@@ -418,8 +449,9 @@ std::size_t ControllerIndex(const Study& study, const std::optional<std::string>
 
 // perch simulate: (trace, outcome, case name, controller name).
 py::tuple Simulate(const PyStudy& given, const std::optional<std::string>& case_name,
-                   const std::optional<std::string>& controller) {
-  const Study& study = given.study;
+                   const std::optional<std::string>& controller, const py::list& laws) {
+  const WithLaws with(given.study, laws);
+  const Study& study = with.study;
   Case chosen{"nominal", {}};
   std::uint64_t case_index = 0;  // selects the sensor noise of a discrete flight computer
   if (case_name) {
@@ -435,12 +467,14 @@ py::tuple Simulate(const PyStudy& given, const std::optional<std::string>& case_
   }
   const std::size_t k = ControllerIndex(study, controller);
   const TracedRun run = RunTraced(study, k, chosen.perturbation, case_index);
+  with.Check(false);
   return py::make_tuple(run.trace, run.outcome, chosen.name, study.controllers[k].name);
 }
 
 // perch replay: per controller recorded (or the one named), (controller, trace, outcome, record),
 // the record being that run's records.csv row as a dict of one-element arrays.
-py::list Replay(const std::string& path, std::int64_t sample, const std::optional<std::string>& controller) {
+py::list Replay(const std::string& path, std::int64_t sample, const std::optional<std::string>& controller,
+                const py::list& laws) {
   ReplaySource source;
   if (Status s = source.Open(path); !s.ok()) RaiseStatus(s);
   // An older perch's folder, not checked: a warning (an exception under -W error).
@@ -450,8 +484,15 @@ py::list Replay(const std::string& path, std::int64_t sample, const std::optiona
   if (sample < 0) Raise(g_study_error, "sample = " + std::to_string(sample) + ". Violated constraint: sample >= 0");
   ReplaySample chosen;
   if (Status s = source.Sample(static_cast<std::uint64_t>(sample), &chosen); !s.ok()) RaiseStatus(s);
-  const Study& study = source.study();
+  // Python laws join a study file's controllers (a run folder replays what it ran).
+  if (!laws.empty() && source.kind() != ReplayKind::kStudy) {
+    Raise(g_study_error, "controllers=: " + path + " is a run folder, which replays the controllers it ran; give "
+                         "the study file to replay a sample with Python laws");
+  }
+  const WithLaws with(source.study(), laws);
+  const Study& study = with.study;
   std::vector<std::size_t> controllers = source.controllers();
+  for (std::size_t k = source.study().controllers.size(); k < study.controllers.size(); ++k) controllers.push_back(k);
   if (controller) {
     const std::size_t k = ControllerIndex(study, controller);
     bool recorded = false;
@@ -472,6 +513,7 @@ py::list Replay(const std::string& path, std::int64_t sample, const std::optiona
     out.append(py::make_tuple(study.controllers[k].name, run.trace, run.outcome,
                               CsvColumns(RecordsSchema(study_layout), rows)));
   }
+  with.Check(false);
   return out;
 }
 
@@ -529,10 +571,11 @@ PYBIND11_MODULE(_perch, m) {
   });
   m.def("load_study", &LoadStudy, py::arg("path"), py::arg("samples") = py::none(), py::arg("seed") = py::none(),
         py::arg("set") = std::vector<std::string>{}, py::arg("text") = std::string());
+  BindPlanView(m);
   m.def("run_mc", &RunMc, py::arg("study"), py::arg("samples"), py::arg("seed"), py::arg("threads"),
-        py::arg("progress"), py::arg("block_size"));
-  m.def("run_cases", &RunCasesColumns, py::arg("study"));
-  m.def("simulate", &Simulate, py::arg("study"), py::arg("case"), py::arg("controller"));
-  m.def("replay", &Replay, py::arg("run_dir"), py::arg("sample"), py::arg("controller"));
+        py::arg("progress"), py::arg("block_size"), py::arg("laws"));
+  m.def("run_cases", &RunCasesColumns, py::arg("study"), py::arg("laws"));
+  m.def("simulate", &Simulate, py::arg("study"), py::arg("case"), py::arg("controller"), py::arg("laws"));
+  m.def("replay", &Replay, py::arg("run_dir"), py::arg("sample"), py::arg("controller"), py::arg("laws"));
   m.attr("version") = PERCH_VERSION;
 }

@@ -21,8 +21,8 @@ import numpy as _numpy
 
 from . import _perch
 
-__all__ = ["load_study", "run_mc", "run_cases", "simulate", "replay", "Study", "Records", "Trace",
-           "StudyError", "RunError", "Interrupted", "__version__"]
+__all__ = ["load_study", "run_mc", "run_cases", "simulate", "replay", "Study", "Controller", "Records", "Trace",
+           "StudyError", "RunError", "Interrupted", "STATE_NAMES", "__version__"]
 
 __version__ = _perch.version
 Study = _perch.Study
@@ -190,13 +190,62 @@ def _study_to_dict(study):
 Study.from_dict = staticmethod(_study_from_dict)
 Study.to_dict = _study_to_dict
 
+# The plant state a law is handed, in this order (engine/core/model.h's StateIndex).
+STATE_NAMES = ("x_m", "z_m", "pitch_rad", "u_mps", "w_mps", "q_radps",
+               "rotor1_radps", "rotor2_radps", "rotor3_radps", "rotor4_radps")
 
-def run_mc(study, samples=None, seed=None, threads=None, progress=None, block_size=256):
+
+class Controller:
+    """A controller law written in Python: subclass it, give it gains in __init__, and pass an
+    instance to run_mc, run_cases, simulate or replay as controllers={"Name": law}.
+
+    compute(t, state, plan) -> (thrust_N, moment_Nm): the command at time t (s) for the measured
+    state (a read-only numpy array in STATE_NAMES order), with plan.at_time(t), plan.at_position(x)
+    and plan.time_at_position(x) giving the nominal plan's ReferencePoint (x_m, z_m, u_mps, w_mps,
+    ax_mps2, az_mps2, pitch_rad, pitch_rate_radps, pitch_accel_radps2, pitch_jerk_radps3, thrust_N).
+
+    A law with memory (an integrator, a filter) names its states, each ending in its unit, in
+    state_names, and defines either derivative(t, state, plan, memory) -> d(memory)/dt (continuous
+    states, integrated with the plant) or update(t, state, plan, memory) -> next memory (at the
+    flight computer's ticks; the study's flight_computer.rate_hz must be > 0); then compute takes
+    the memory as a fourth argument, and initial_state(state, plan) gives it at t = 0 (default:
+    zeros). perch keeps the memory, never the law: a law must not change itself in its calls (one
+    instance serves every run and thread), so that every record depends only on its sample.
+    docs/python.md has the contract, an example and the cost per call."""
+
+    state_names = ()
+    derivative = None
+    update = None
+
+    def compute(self, t, state, plan, memory=None):
+        raise NotImplementedError("a perch.Controller defines compute(t, state, plan) -> (thrust_N, moment_Nm)")
+
+
+def _laws(controllers):
+    """controllers= as (name, law) pairs, in the dict's order, after the study's own."""
+    if controllers is None:
+        return []
+    if not isinstance(controllers, dict):
+        raise TypeError(f"controllers= takes a dict of names to perch.Controller, not {type(controllers).__name__}")
+    laws = []
+    for name, law in controllers.items():
+        if not isinstance(name, str) or not name:
+            raise StudyError(f"controllers=: the name {name!r} is not a non-empty str")
+        if not isinstance(law, Controller):
+            raise StudyError(f"controllers={{{name!r}: ...}}: {type(law).__name__} is not a perch.Controller "
+                             "(subclass perch.Controller and define compute)")
+        laws.append((name, law))
+    return laws
+
+
+def run_mc(study, samples=None, seed=None, threads=None, progress=None, block_size=256, controllers=None):
     """perch mc without its folder: every sample of the study's Monte Carlo design (or its cases)
-    through every controller. samples= and seed= replace the study's (as perch mc --samples
-    --seed); threads= (default: all cores) does not change any result. progress: None draws a bar
-    when stderr is a terminal, False draws nothing, a callable is called as progress(done, total)
-    after each block of block_size samples. Ctrl-C raises Interrupted after the current block."""
+    through every controller, the study's and then controllers= ({name: perch.Controller}, Python
+    laws). samples= and seed= replace the study's (as perch mc --samples --seed); threads=
+    (default: all cores) does not change any result. progress: None draws a bar when stderr is a
+    terminal, False draws nothing, a callable is called as progress(done, total) after each block of
+    block_size samples. Ctrl-C raises Interrupted after the current block. A Python law that raises
+    or returns a non-finite number or the wrong shape raises RunError naming it (no records)."""
     if threads is None:
         threads = 0
     elif threads < 1:
@@ -209,7 +258,8 @@ def run_mc(study, samples=None, seed=None, threads=None, progress=None, block_si
     elif progress is None or progress is False:
         progress = None
     try:
-        columns, summary, done, interrupted, info = _perch.run_mc(study, samples, seed, threads, progress, block_size)
+        columns, summary, done, interrupted, info = _perch.run_mc(study, samples, seed, threads, progress, block_size,
+                                                                  _laws(controllers))
     finally:
         if bar is not None:
             bar.close()
@@ -223,10 +273,10 @@ def run_mc(study, samples=None, seed=None, threads=None, progress=None, block_si
     return result
 
 
-def run_cases(study):
-    """perch cases without its folder: every explicit case through every controller, the columns
-    of cases.csv (case-major). StudyError when the study has no cases."""
-    return Records(_perch.run_cases(study))
+def run_cases(study, controllers=None):
+    """perch cases without its folder: every explicit case through every controller (and the Python
+    laws of controllers=), the columns of cases.csv (case-major). StudyError when the study has no cases."""
+    return Records(_perch.run_cases(study, _laws(controllers)))
 
 
 def _trace(columns, outcome, controller, **attributes):
@@ -238,19 +288,20 @@ def _trace(columns, outcome, controller, **attributes):
     return trace
 
 
-def simulate(study, case=None, controller=None):
+def simulate(study, case=None, controller=None, controllers=None):
     """perch simulate: one case (default: the nominal plan) with one controller (default: the
-    study's first), as a Trace (time series columns and .outcome)."""
-    columns, outcome, case_name, controller_name = _perch.simulate(study, case, controller)
+    study's first; controller= may name a Python law of controllers=), as a Trace (time series
+    columns and .outcome)."""
+    columns, outcome, case_name, controller_name = _perch.simulate(study, case, controller, _laws(controllers))
     return _trace(columns, outcome, controller_name, case=case_name)
 
 
-def replay(run_dir, sample, controller=None):
+def replay(run_dir, sample, controller=None, controllers=None):
     """perch replay: sample `sample` of a folder perch wrote (mc, shard, merge, cases, sweep, rare)
     or of a study file's own design, rerun exactly. With controller= a Trace; without, a dict
     {controller name: Trace} of every recorded controller. Each Trace's .record is its records.csv
     row (a dict of one-element arrays), equal to the folder's row."""
-    runs = _perch.replay(str(run_dir), sample, controller)
+    runs = _perch.replay(str(run_dir), sample, controller, _laws(controllers))
     traces = {}
     for name, columns, outcome, record in runs:
         traces[name] = _trace(columns, outcome, name, sample=sample, record=Records(record))

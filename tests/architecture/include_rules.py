@@ -20,7 +20,8 @@ on every #include and CMakeLists.txt of the production tree:
    batch runner; MPI only in the rank code; yaml-cpp only in the config reader and the study
    reader's .cc files (engine/study/: the section readers, ReadStudy, the format description and
    the derived studies);
-   zstd only in reports/files/zstd_frames.cc; pybind11 and Python's C API only in python/perch_module.cc;
+   zstd only in reports/files/zstd_frames.cc; pybind11 and Python's C API only in python/perch_module.cc and
+   the Python law adapter (python/python_law.{h,cc});
    NLopt only in the tuner (sweeps/tuner.cc); the dynamic loader (dlfcn.h) only in the plugin
    loader (controllers/plugin_loader.cc) and the ODE helpers (which SUNDIALS is loaded).
    No other header reaches one of them through its includes.
@@ -78,7 +79,8 @@ RESTRICTED = {
     "TBB": (re.compile(r"^(tbb|oneapi)/"), {"engine/batch.cc"}),
     "MPI": (re.compile(r"^mpi\.h$"), {"engine/mpi_ranks.cc"}),
     "zstd": (re.compile(r"^zstd\.h$"), {"reports/files/zstd_frames.cc"}),
-    "pybind11": (re.compile(r"^(pybind11/|Python\.h$)"), {"python/perch_module.cc"}),
+    "pybind11": (re.compile(r"^(pybind11/|Python\.h$)"), {"python/perch_module.cc", "python/python_law.h",
+                                                           "python/python_law.cc"}),
     "NLopt": (re.compile(r"^nlopt\.h(pp)?$"), {"sweeps/tuner.cc"}),
     # The dynamic loader: plugins are opened in one place; the ODE helpers ask which SUNDIALS loaded.
     "dlfcn": (re.compile(r"^dlfcn\.h$"), {"controllers/plugin_loader.cc", "engine/core/ode_integration.cc"}),

@@ -1,0 +1,73 @@
+// A controller written in Python (a subclass of perch.Controller, python/perch/__init__.py) as
+// perch's Controller: each call takes the GIL, hands the law numpy copies of the state and memory
+// and a view of the plan, and checks what comes back. A law that raises, returns a non-finite
+// number or the wrong shape makes that run's command NaN (it ends non_finite) and keeps the first
+// such error, which the caller raises once the run is over (nothing of it is returned).
+#pragma once
+
+#include <atomic>
+#include <mutex>
+#include <string>
+
+#include <pybind11/pybind11.h>
+
+#include "controllers/controller.h"
+#include "engine/study/study.h"
+
+namespace perch {
+
+class PythonLaw : public Controller {
+ public:
+  // Reads the law's state_names and whether they advance continuously (derivative) or at ticks
+  // (update); a law that cannot be one throws std::invalid_argument naming it.
+  PythonLaw(pybind11::object law, std::string name);
+  ~PythonLaw() override;
+
+  ControlOutput Compute(double t_s, const State& state, const Plan& plan) const override;
+  const ControllerStates& States() const override { return states_; }
+  ControlOutput ComputeWithMemory(double t_s, const State& state, const Plan& plan,
+                                  const ControllerMemory& memory) const override;
+  void InitialMemory(const State& measured, const Plan& plan, std::span<double> continuous,
+                     std::span<double> discrete) const override;
+  void MemoryDerivative(double t_s, const State& measured, const Plan& plan, const ControllerMemory& memory,
+                        std::span<double> derivative) const override;
+  void AdvanceDiscrete(double t_s, const State& measured, const Plan& plan, const ControllerMemory& memory,
+                       std::span<double> next) const override;
+
+  // "controller NAME (Python): compute raised ...", the first error of any call; empty if none.
+  std::string error() const;
+  // Where a Ctrl-C inside the law stops the run (run_mc's flag); and whether one was met.
+  void StopOn(std::atomic<bool>* stop) const { stop_ = stop; }
+  bool interrupted() const { return interrupted_; }
+
+ private:
+  // Calls `method` (with the GIL held); on any error records it and returns a null object.
+  pybind11::object Call(const char* method, pybind11::tuple arguments) const;
+  // `values` as exactly `count` finite doubles into `out`, or the error recorded (and NaN written).
+  bool Numbers(const char* method, const pybind11::object& values, std::span<double> out) const;
+  void Fail(const std::string& message) const;
+
+  pybind11::object law_;
+  std::string name_;
+  ControllerStates states_;
+  mutable std::mutex error_mutex_;
+  mutable std::string error_;
+  mutable std::atomic<bool>* stop_ = nullptr;
+  mutable std::atomic<bool> interrupted_{false};
+};
+
+// The study with `laws` ((name, perch.Controller) pairs) appended to its controllers, each on the
+// study's flight computer with the default mixer. std::invalid_argument for a name a controller
+// already has, or a law that is none (discrete states on the continuous flight computer).
+// *made receives each law, to ask for its error() after the run.
+Study StudyWithPythonLaws(const Study& study, const pybind11::list& laws, std::vector<const PythonLaw*>* made);
+
+// The first error of any of `laws`, empty if none; whether a Ctrl-C was met inside any.
+std::string FirstLawError(const std::vector<const PythonLaw*>& laws);
+bool AnyLawInterrupted(const std::vector<const PythonLaw*>& laws);
+
+// The module's classes the laws see: perch._perch.Plan (at_time, at_position, time_at_position)
+// and perch._perch.ReferencePoint.
+void BindPlanView(pybind11::module_& m);
+
+}  // namespace perch
