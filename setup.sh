@@ -24,11 +24,12 @@ as_root() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }
 # (build/python/); python3-yaml, python3-jsonschema: the study-schema test.
 # libzstd-dev: records.csv.zst (perch mc --records csv.zst); python3-zstandard: the report's figures
 # of a records.csv.zst; python3-pandas: tests/reports/files/csv_readers_test.py only; zstd: the resume test.
+# python3-numba: Python laws compiled to C function pointers (perch.CompiledController), their tests and benchmark.
 run_packages=(build-essential cmake pkg-config ca-certificates dpkg-dev xz-utils
   libeigen3-dev libsuitesparse-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libtbb-dev
   libboost-dev librandom123-dev libzstd-dev libnlopt-cxx-dev python3 python3-numpy python3-matplotlib python3-zstandard)
 test_packages=(libgtest-dev libgmock-dev libbenchmark-dev libsundials-dev libopenmpi-dev openmpi-bin
-  python3-pandas zstd pybind11-dev python3-dev python3-yaml python3-jsonschema)
+  python3-pandas zstd pybind11-dev python3-dev python3-yaml python3-jsonschema python3-numba)
 case "$mode" in
   run) packages=("${run_packages[@]}") ;;
   test | build) packages=("${run_packages[@]}" "${test_packages[@]}") ;;

@@ -204,7 +204,7 @@ void RequireSamplesApply(const Study& study, const StudyOverrides& overrides) {
 // and a Ctrl-C inside one, come back through Check once the call has run.
 struct WithLaws {
   Study study;
-  std::vector<const PythonLaw*> laws;
+  MadeLaws laws;
 
   WithLaws(const Study& loaded, const py::list& python_laws) {
     try {
@@ -356,7 +356,7 @@ py::tuple RunMc(const PyStudy& given, std::optional<std::int64_t> samples, std::
   if (Status s = ApplyOverrides(overrides, &study); !s.ok()) RaiseStatus(s);
   std::atomic<bool> stop{false};
   PythonProgress reporter(progress, &stop);
-  for (const PythonLaw* law : with.laws) law->StopOn(&stop);
+  for (const PythonLaw* law : with.laws.python) law->StopOn(&stop);
   McOptions options;
   options.control = {.threads = threads, .block_size = block_size, .stop = &stop, .progress = &reporter};
   MemoryStore store(study);

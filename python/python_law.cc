@@ -1,6 +1,8 @@
 #include "python/python_law.h"
 
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <utility>
 
@@ -167,7 +169,94 @@ void PythonLaw::AdvanceDiscrete(double t_s, const State& measured, const Plan& p
           next);
 }
 
-Study StudyWithPythonLaws(const Study& study, const py::list& laws, std::vector<const PythonLaw*>* made) {
+CompiledLaw::CompiledLaw(Functions functions, std::vector<std::string> state_names, std::string name)
+    : functions_(functions), name_(std::move(name)) {
+  (functions_.derivative != nullptr ? states_.continuous : states_.discrete) = std::move(state_names);
+}
+
+std::string CompiledLaw::error() const {
+  std::lock_guard lock(error_mutex_);
+  return error_;
+}
+
+void CompiledLaw::Call(const char* method, CompiledFunction function, double t_s, const State& state,
+                       const Plan& plan, const ControllerMemory& memory, std::span<double> out) const {
+  const ReferencePoint by_time = plan.AtTime(t_s);
+  const ReferencePoint by_position = plan.AtPosition(state[kX]);
+  const std::array<double, 12> time_row{by_time.time_s, by_time.x_m, by_time.z_m, by_time.u_mps, by_time.w_mps,
+                                        by_time.ax_mps2, by_time.az_mps2, by_time.pitch_rad, by_time.pitch_rate_radps,
+                                        by_time.pitch_accel_radps2, by_time.pitch_jerk_radps3, by_time.thrust_N};
+  const std::array<double, 12> position_row{
+      by_position.time_s,         by_position.x_m,          by_position.z_m,          by_position.u_mps,
+      by_position.w_mps,          by_position.ax_mps2,      by_position.az_mps2,      by_position.pitch_rad,
+      by_position.pitch_rate_radps, by_position.pitch_accel_radps2, by_position.pitch_jerk_radps3, by_position.thrust_N};
+  const std::span<const double> kept = memory.continuous.empty() ? memory.discrete : memory.continuous;
+  const double none = 0.0;
+  function(t_s, state.data(), time_row.data(), position_row.data(), kept.empty() ? &none : kept.data(), out.data());
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (std::isfinite(out[i])) continue;
+    std::lock_guard lock(error_mutex_);
+    if (error_.empty()) {
+      error_ = "controller " + name_ + " (compiled): " + method + " wrote a non-finite value at index " +
+               std::to_string(i);
+    }
+    for (double& v : out) v = std::nan("");
+    return;
+  }
+}
+
+ControlOutput CompiledLaw::Compute(double t_s, const State& state, const Plan& plan) const {
+  return ComputeWithMemory(t_s, state, plan, {});
+}
+
+ControlOutput CompiledLaw::ComputeWithMemory(double t_s, const State& state, const Plan& plan,
+                                             const ControllerMemory& memory) const {
+  ControlOutput out;
+  out.reference = plan.AtTime(t_s);
+  out.pitch_command_rad = out.reference.pitch_rad;
+  double command[2];
+  Call("compute", functions_.compute, t_s, state, plan, memory, command);
+  out.command.thrust_N = command[0];
+  out.command.moment_Nm = command[1];
+  return out;
+}
+
+void CompiledLaw::InitialMemory(const State& measured, const Plan& plan, std::span<double> continuous,
+                                std::span<double> discrete) const {
+  std::span<double> memory = continuous.empty() ? discrete : continuous;
+  for (double& v : memory) v = 0.0;
+  if (functions_.initial_state == nullptr || memory.empty()) return;
+  const std::vector<double> zeros(memory.size(), 0.0);
+  Call("initial_state", functions_.initial_state, 0.0, measured, plan,
+       continuous.empty() ? ControllerMemory{{}, zeros} : ControllerMemory{zeros, {}}, memory);
+}
+
+void CompiledLaw::MemoryDerivative(double t_s, const State& measured, const Plan& plan, const ControllerMemory& memory,
+                                   std::span<double> derivative) const {
+  Call("derivative", functions_.derivative, t_s, measured, plan, memory, derivative);
+}
+
+void CompiledLaw::AdvanceDiscrete(double t_s, const State& measured, const Plan& plan, const ControllerMemory& memory,
+                                  std::span<double> next) const {
+  Call("update", functions_.update, t_s, measured, plan, memory, next);
+}
+
+namespace {
+
+// A perch.CompiledController's addresses (0: the method is absent) as the law.
+std::shared_ptr<CompiledLaw> MakeCompiledLaw(const py::object& law, const std::string& name) {
+  const auto addresses = law.attr("_addresses").cast<std::vector<std::uintptr_t>>();  // compute, derivative, update, initial
+  CompiledLaw::Functions f;
+  f.compute = reinterpret_cast<CompiledFunction>(addresses.at(0));
+  f.derivative = reinterpret_cast<CompiledFunction>(addresses.at(1));
+  f.update = reinterpret_cast<CompiledFunction>(addresses.at(2));
+  f.initial_state = reinterpret_cast<CompiledFunction>(addresses.at(3));
+  return std::make_shared<CompiledLaw>(f, law.attr("state_names").cast<std::vector<std::string>>(), name);
+}
+
+}  // namespace
+
+Study StudyWithPythonLaws(const Study& study, const py::list& laws, MadeLaws* made) {
   Study with = study;
   for (const py::handle& item : laws) {
     const auto pair = item.cast<py::tuple>();
@@ -176,12 +265,21 @@ Study StudyWithPythonLaws(const Study& study, const py::list& laws, std::vector<
       throw std::invalid_argument("controllers: " + name + " is already a controller of the study " + study.name +
                                   " (a Python law needs a name of its own)");
     }
-    auto law = std::make_shared<PythonLaw>(py::reinterpret_borrow<py::object>(pair[1]), name);
+    const auto object = py::reinterpret_borrow<py::object>(pair[1]);
+    std::shared_ptr<const Controller> law;
+    if (py::hasattr(object, "_addresses")) {
+      auto compiled = MakeCompiledLaw(object, name);
+      made->compiled.push_back(compiled.get());
+      law = std::move(compiled);
+    } else {
+      auto python = std::make_shared<PythonLaw>(object, name);
+      made->python.push_back(python.get());
+      law = std::move(python);
+    }
     if (!law->States().discrete.empty() && !study.flight_computer.IsDiscrete()) {
       throw std::invalid_argument("controller " + name + " (Python): update() advances at the flight computer's "
                                   "ticks, and the study's flight computer is continuous (flight_computer.rate_hz = 0)");
     }
-    made->push_back(law.get());
     ControllerSpec spec;
     spec.name = name;
     spec.type = "python";
@@ -193,15 +291,18 @@ Study StudyWithPythonLaws(const Study& study, const py::list& laws, std::vector<
   return with;
 }
 
-std::string FirstLawError(const std::vector<const PythonLaw*>& laws) {
-  for (const PythonLaw* law : laws) {
+std::string FirstLawError(const MadeLaws& laws) {
+  for (const PythonLaw* law : laws.python) {
+    if (std::string error = law->error(); !error.empty()) return error;
+  }
+  for (const CompiledLaw* law : laws.compiled) {
     if (std::string error = law->error(); !error.empty()) return error;
   }
   return "";
 }
 
-bool AnyLawInterrupted(const std::vector<const PythonLaw*>& laws) {
-  for (const PythonLaw* law : laws) {
+bool AnyLawInterrupted(const MadeLaws& laws) {
+  for (const PythonLaw* law : laws.python) {
     if (law->interrupted()) return true;
   }
   return false;

@@ -6,7 +6,9 @@
 #pragma once
 
 #include <atomic>
+#include <memory>
 #include <mutex>
+#include <vector>
 #include <string>
 
 #include <pybind11/pybind11.h>
@@ -56,15 +58,60 @@ class PythonLaw : public Controller {
   mutable std::atomic<bool> interrupted_{false};
 };
 
+// A law compiled with numba (perch.CompiledController, a @numba.cfunc of perch.LAW_SIGNATURE per
+// method): called through its C function pointers, without the interpreter or the GIL, on any
+// thread. Each function is f(t, state[10], reference by time[12], reference at the measured x[12],
+// memory, out): compute writes (thrust_N, moment_Nm), derivative d(memory)/dt, update the memory
+// after the tick, initial_state the memory at t = 0 (t = 0, memory zeros). A non-finite output is
+// the law's error, kept as a Python law's is.
+using CompiledFunction = void (*)(double t_s, const double* state, const double* reference_by_time,
+                                  const double* reference_by_position, const double* memory, double* out);
+
+class CompiledLaw : public Controller {
+ public:
+  struct Functions {
+    CompiledFunction compute = nullptr, derivative = nullptr, update = nullptr, initial_state = nullptr;
+  };
+  CompiledLaw(Functions functions, std::vector<std::string> state_names, std::string name);
+
+  ControlOutput Compute(double t_s, const State& state, const Plan& plan) const override;
+  const ControllerStates& States() const override { return states_; }
+  ControlOutput ComputeWithMemory(double t_s, const State& state, const Plan& plan,
+                                  const ControllerMemory& memory) const override;
+  void InitialMemory(const State& measured, const Plan& plan, std::span<double> continuous,
+                     std::span<double> discrete) const override;
+  void MemoryDerivative(double t_s, const State& measured, const Plan& plan, const ControllerMemory& memory,
+                        std::span<double> derivative) const override;
+  void AdvanceDiscrete(double t_s, const State& measured, const Plan& plan, const ControllerMemory& memory,
+                       std::span<double> next) const override;
+  std::string error() const;
+
+ private:
+  // Calls `function` and checks that its `out` is finite (else NaN, and the error kept).
+  void Call(const char* method, CompiledFunction function, double t_s, const State& state, const Plan& plan,
+            const ControllerMemory& memory, std::span<double> out) const;
+
+  Functions functions_;
+  std::string name_;
+  ControllerStates states_;
+  mutable std::mutex error_mutex_;
+  mutable std::string error_;
+};
+
 // The study with `laws` ((name, perch.Controller) pairs) appended to its controllers, each on the
 // study's flight computer with the default mixer. std::invalid_argument for a name a controller
 // already has, or a law that is none (discrete states on the continuous flight computer).
 // *made receives each law, to ask for its error() after the run.
-Study StudyWithPythonLaws(const Study& study, const pybind11::list& laws, std::vector<const PythonLaw*>* made);
+// A perch.CompiledController joins them as a CompiledLaw (its errors come back the same way).
+struct MadeLaws {
+  std::vector<const PythonLaw*> python;
+  std::vector<const CompiledLaw*> compiled;
+};
+Study StudyWithPythonLaws(const Study& study, const pybind11::list& laws, MadeLaws* made);
 
 // The first error of any of `laws`, empty if none; whether a Ctrl-C was met inside any.
-std::string FirstLawError(const std::vector<const PythonLaw*>& laws);
-bool AnyLawInterrupted(const std::vector<const PythonLaw*>& laws);
+std::string FirstLawError(const MadeLaws& laws);
+bool AnyLawInterrupted(const MadeLaws& laws);
 
 // The module's classes the laws see: perch._perch.Plan (at_time, at_position, time_at_position)
 // and perch._perch.ReferencePoint.

@@ -21,8 +21,9 @@ import numpy as _numpy
 
 from . import _perch
 
-__all__ = ["load_study", "run_mc", "run_cases", "simulate", "replay", "Study", "Controller", "Records", "Trace",
-           "StudyError", "RunError", "Interrupted", "STATE_NAMES", "__version__"]
+__all__ = ["load_study", "run_mc", "run_cases", "simulate", "replay", "Study", "Controller", "CompiledController",
+           "Records", "Trace", "StudyError", "RunError", "Interrupted", "STATE_NAMES", "REFERENCE_NAMES",
+           "LAW_SIGNATURE", "__version__"]
 
 __version__ = _perch.version
 Study = _perch.Study
@@ -219,6 +220,49 @@ class Controller:
 
     def compute(self, t, state, plan, memory=None):
         raise NotImplementedError("a perch.Controller defines compute(t, state, plan) -> (thrust_N, moment_Nm)")
+
+
+# A compiled law's functions, each a @numba.cfunc(LAW_SIGNATURE):
+#   f(t, state, reference_by_time, reference_by_position, memory, out)
+# state: STATE_NAMES; each reference: REFERENCE_NAMES, the plan at time t and at the measured x;
+# memory: the law's states (a pointer to one 0.0 without any); out: what the function gives.
+LAW_SIGNATURE = ("void(float64, CPointer(float64), CPointer(float64), CPointer(float64), CPointer(float64), "
+                 "CPointer(float64))")
+REFERENCE_NAMES = ("time_s", "x_m", "z_m", "u_mps", "w_mps", "ax_mps2", "az_mps2", "pitch_rad", "pitch_rate_radps",
+                   "pitch_accel_radps2", "pitch_jerk_radps3", "thrust_N")
+_COMPILED_SIGNATURE = "(float64, float64*, float64*, float64*, float64*, float64*) -> none"
+
+
+class CompiledController(Controller):
+    """A law compiled with numba: perch calls its functions through their C pointers, without the
+    interpreter and without the GIL, on every thread. Each function is a
+    @numba.cfunc(perch.LAW_SIGNATURE) f(t, state, reference_by_time, reference_by_position, memory,
+    out) that writes its result into out (numba.carray(out, n) gives the array): compute writes
+    (thrust_N, moment_Nm); with state_names, derivative (continuous states) or update (at the
+    flight computer's ticks) writes the memory's derivative or next value, and initial_state the
+    memory at t = 0 (default zeros). A non-finite value written is a RunError naming the law.
+    docs/python.md has an example and its speed against the same law as a plugin and in Python."""
+
+    def __init__(self, compute, state_names=(), derivative=None, update=None, initial_state=None):
+        functions = {"compute": compute, "derivative": derivative, "update": update, "initial_state": initial_state}
+        for method, function in functions.items():
+            if function is None:
+                continue
+            signature = str(getattr(function, "_sig", ""))
+            if not hasattr(function, "address") or signature != _COMPILED_SIGNATURE:
+                raise StudyError(f"CompiledController: {method} is not a @numba.cfunc(perch.LAW_SIGNATURE) "
+                                 f"(its signature: {signature or 'none'})")
+        self.state_names = tuple(state_names)
+        if self.state_names and (derivative is None) == (update is None):
+            raise StudyError("CompiledController: a law with state_names gives exactly one of derivative= and update=")
+        if not self.state_names and (derivative is not None or update is not None or initial_state is not None):
+            raise StudyError("CompiledController: derivative=, update= and initial_state= need state_names")
+        self._functions = functions  # kept alive while perch holds their addresses
+        self._addresses = [0 if functions[m] is None else functions[m].address
+                           for m in ("compute", "derivative", "update", "initial_state")]
+
+    def compute(self, t, state, plan, memory=None):
+        raise RuntimeError("a CompiledController runs through its compiled functions, in perch")
 
 
 def _laws(controllers):

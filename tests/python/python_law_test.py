@@ -73,6 +73,43 @@ CONTACT = ["time_s", "x_m", "z_m", "pitch_rad", "u_mps", "w_mps", "q_radps", "ma
            "margin_height_m", "margin_contact_time_s"]
 
 
+def compiled_laws():
+    """The same two laws compiled with numba (perch.CompiledController)."""
+    import numba
+    from numba import carray
+    pitch, pitch_rate, pitch_accel, thrust = (perch.REFERENCE_NAMES.index(n) for n in (
+        "pitch_rad", "pitch_rate_radps", "pitch_accel_radps2", "thrust_N"))
+
+    @numba.cfunc(perch.LAW_SIGNATURE)
+    def pd(t, state, by_time, by_position, memory, out):
+        s, r, o = carray(state, 10), carray(by_time, 12), carray(out, 2)
+        o[0] = r[thrust]
+        o[1] = INERTIA_KGM2 * r[pitch_accel] - 0.8 * (s[THETA] - r[pitch]) - 0.064 * (s[Q] - r[pitch_rate])
+
+    @numba.cfunc(perch.LAW_SIGNATURE)
+    def pid(t, state, by_time, by_position, memory, out):
+        s, r, m, o = carray(state, 10), carray(by_time, 12), carray(memory, 1), carray(out, 2)
+        o[0] = r[thrust]
+        o[1] = (INERTIA_KGM2 * r[pitch_accel] - 0.8 * (s[THETA] - r[pitch]) - 0.064 * (s[Q] - r[pitch_rate])
+                - 2.0 * m[0])
+
+    @numba.cfunc(perch.LAW_SIGNATURE)
+    def integral(t, state, by_time, by_position, memory, out):
+        s, r, o = carray(state, 10), carray(by_time, 12), carray(out, 1)
+        o[0] = s[THETA] - r[pitch]
+
+    return {"NbPD": perch.CompiledController(pd),
+            "NbPID": perch.CompiledController(pid, state_names=("pitch_error_integral_rads",), derivative=integral)}
+
+
+def have_numba():
+    try:
+        import numba  # noqa: F401
+        return True
+    except ImportError:
+        return False
+
+
 class Raising(perch.Controller):
     def __init__(self, result):
         self.result = result
@@ -107,6 +144,32 @@ class PythonLaws(unittest.TestCase):
                     worst = np.nanmax(np.abs(ours[column] - theirs[column]))
                     self.assertLessEqual(worst, 1e-9, f"{python_name} {column}, {threads} thread(s)")
             self.assertIn("controller_pitch_error_integral_rads", result)
+
+    @unittest.skipUnless(have_numba(), "needs python3-numba (bash setup.sh test installs it)")
+    def test_the_numba_copies_give_the_plugins_records_on_every_thread(self):
+        for threads in (1, 2):
+            result = perch.run_mc(self.study, threads=threads, progress=False, controllers=compiled_laws())
+            for plugin_name, compiled_name in (("PD", "NbPD"), ("PID", "NbPID")):
+                ours, theirs = self.rows(result, compiled_name), self.rows(result, plugin_name)
+                self.assertTrue(np.array_equal(ours["success"], theirs["success"]), f"{compiled_name} success")
+                for column in CONTACT:
+                    worst = np.nanmax(np.abs(ours[column] - theirs[column]))
+                    self.assertLessEqual(worst, 1e-9, f"{compiled_name} {column}, {threads} thread(s)")
+
+    @unittest.skipUnless(have_numba(), "needs python3-numba (bash setup.sh test installs it)")
+    def test_a_compiled_law_that_writes_nan_is_a_run_error(self):
+        import numba
+
+        @numba.cfunc(perch.LAW_SIGNATURE)
+        def bad(t, state, by_time, by_position, memory, out):
+            out[0] = 1.0
+            out[1] = np.nan
+        with self.assertRaises(perch.RunError) as raised:
+            perch.run_mc(self.study, progress=False, controllers={"NbBad": perch.CompiledController(bad)})
+        self.assertIn("controller NbBad (compiled): compute wrote a non-finite value at index 1", str(raised.exception))
+        with self.assertRaises(perch.StudyError) as raised:
+            perch.CompiledController(lambda t: t)
+        self.assertIn("is not a @numba.cfunc(perch.LAW_SIGNATURE)", str(raised.exception))
 
     def test_two_threads_give_the_records_of_one(self):
         one = perch.run_mc(self.study, threads=1, progress=False, controllers={"PyPID": PythonPid()})
