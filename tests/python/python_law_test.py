@@ -217,5 +217,31 @@ class PythonLaws(unittest.TestCase):
         self.assertIn("the study's flight computer is continuous", str(raised.exception))
 
 
+class DocsExample(unittest.TestCase):
+    """docs/python.md's "Python laws" code runs as written (from the source tree's root)."""
+
+    @unittest.skipUnless(have_numba(), "needs python3-numba (bash setup.sh test installs it)")
+    def test_the_examples_of_docs_python_md_run(self):
+        source = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
+        with open(os.path.join(source, "docs", "python.md")) as f:
+            page = f.read()
+        section = page[page.index("## Python laws"):page.index("## One analysis")]
+        blocks = [block.split("```", 1)[0] for block in section.split("```python\n")[1:]]
+        self.assertEqual(len(blocks), 2)
+        here = os.getcwd()
+        os.chdir(source)
+        try:
+            names = {}
+            for block in blocks:
+                exec(compile(block, "docs/python.md", "exec"), names)
+        finally:
+            os.chdir(here)
+        for name in ("PID", "PID-numba"):
+            chosen = names["result"]["controller"] == name
+            if chosen.any():
+                self.assertEqual(int(chosen.sum()), 500, name)
+        self.assertIn("PID-numba", set(names["result"]["controller"]))
+
+
 if __name__ == "__main__":
     unittest.main(verbosity=2)
