@@ -203,15 +203,18 @@ void RequireSamplesApply(const Study& study, const StudyOverrides& overrides) {
 // The study a call runs: the loaded one, with `laws` (Python controllers) appended; their errors,
 // and a Ctrl-C inside one, come back through Check once the call has run.
 struct WithLaws {
-  Study study;
+  std::optional<Study> extended;  // only with laws: the loaded study is not copied otherwise
+  const Study* study = nullptr;
   MadeLaws laws;
 
-  WithLaws(const Study& loaded, const py::list& python_laws) {
+  WithLaws(const Study& loaded, const py::list& python_laws) : study(&loaded) {
+    if (python_laws.empty()) return;
     try {
-      study = python_laws.empty() ? loaded : StudyWithPythonLaws(loaded, python_laws, &laws);
+      extended = StudyWithPythonLaws(loaded, python_laws, &laws);
     } catch (const std::invalid_argument& e) {
       Raise(g_study_error, e.what());
     }
+    study = &*extended;
   }
   // perch.RunError for a law that failed (nothing of the call is returned); KeyboardInterrupt for
   // a Ctrl-C inside a law when the call cannot stop part-way (`stoppable`: run_mc reports it).
@@ -349,8 +352,8 @@ class PythonProgress : public ProgressReporter {
 // perch mc without its folder: (records dict, summary dict, samples done, interrupted, run info).
 py::tuple RunMc(const PyStudy& given, std::optional<std::int64_t> samples, std::optional<std::uint64_t> seed,
                 int threads, const py::object& progress, std::uint64_t block_size, const py::list& laws) {
-  WithLaws with(given.study, laws);
-  Study& study = with.study;
+  const WithLaws with(given.study, laws);
+  Study study = *with.study;  // the overrides apply to a copy
   const StudyOverrides overrides = MakeOverrides(samples, seed);
   RequireSamplesApply(study, overrides);
   if (Status s = ApplyOverrides(overrides, &study); !s.ok()) RaiseStatus(s);
@@ -390,7 +393,7 @@ py::tuple RunMc(const PyStudy& given, std::optional<std::int64_t> samples, std::
 
 py::dict RunCasesColumns(const PyStudy& given, const py::list& laws) {
   const WithLaws with(given.study, laws);
-  const Study& study = with.study;
+  const Study& study = *with.study;
   if (study.cases.empty()) {
     Raise(g_study_error, "invalid study: " + study.source + ": the study has no cases. Expected a `cases:` list");
   }
@@ -451,7 +454,7 @@ std::size_t ControllerIndex(const Study& study, const std::optional<std::string>
 py::tuple Simulate(const PyStudy& given, const std::optional<std::string>& case_name,
                    const std::optional<std::string>& controller, const py::list& laws) {
   const WithLaws with(given.study, laws);
-  const Study& study = with.study;
+  const Study& study = *with.study;
   Case chosen{"nominal", {}};
   std::uint64_t case_index = 0;  // selects the sensor noise of a discrete flight computer
   if (case_name) {
@@ -490,7 +493,7 @@ py::list Replay(const std::string& path, std::int64_t sample, const std::optiona
                          "the study file to replay a sample with Python laws");
   }
   const WithLaws with(source.study(), laws);
-  const Study& study = with.study;
+  const Study& study = *with.study;
   std::vector<std::size_t> controllers = source.controllers();
   for (std::size_t k = source.study().controllers.size(); k < study.controllers.size(); ++k) controllers.push_back(k);
   if (controller) {
