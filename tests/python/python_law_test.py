@@ -11,6 +11,7 @@ import math
 import os
 import sys
 import tempfile
+import time
 import unittest
 
 PYTHON_DIR, PLUGIN = (os.path.realpath(p) for p in sys.argv[1:3])
@@ -215,6 +216,53 @@ class PythonLaws(unittest.TestCase):
         with self.assertRaises(perch.StudyError) as raised:
             perch.run_mc(self.study, progress=False, controllers={"Tick": Ticking()})
         self.assertIn("the study's flight computer is continuous", str(raised.exception))
+
+
+class Interrupting(unittest.TestCase):
+    """Ctrl-C while a Python law runs: run_mc stops after the block (threads 1: the law's own call
+    meets the KeyboardInterrupt, which is not its error) with whole blocks of correct records."""
+
+    def test_sigint_inside_a_python_law_raises_interrupted(self):
+        import json
+        import signal
+        import subprocess
+        folder = tempfile.mkdtemp(prefix="perch_python_law_sigint_")
+        path = os.path.join(folder, "study.yaml")
+        with open(path, "w") as f:
+            f.write(STUDY.format(plugin=PLUGIN).replace("samples: 40", "samples: 100000"))
+        child = r'''
+import json, os, sys
+study_file = sys.argv[3]
+sys.path.insert(0, sys.argv[1])
+sys.path.insert(0, sys.argv[4])
+import perch
+import python_law_test as laws
+study = perch.load_study(study_file)
+def started(done, total):
+    print("started", flush=True)
+try:
+    perch.run_mc(study, threads=1, progress=started, block_size=32, controllers={"PyPID": laws.PythonPid()})
+    print(json.dumps({"interrupted": False}))
+except perch.Interrupted as e:
+    p = e.partial
+    py = p["controller"] == "PyPID"
+    print(json.dumps({"interrupted": True, "done": p.samples_done, "rows": p.rows,
+                      "finite": bool((p["u_mps"][py] == p["u_mps"][py]).all())}))
+'''
+        here = os.path.dirname(os.path.abspath(__file__))
+        process = subprocess.Popen([sys.executable, "-c", child, PYTHON_DIR, PLUGIN, path, here],
+                                   stdout=subprocess.PIPE, text=True)
+        self.assertEqual(process.stdout.readline().strip(), "started")
+        time.sleep(0.3)
+        process.send_signal(signal.SIGINT)
+        output, _ = process.communicate(timeout=120)
+        report = json.loads(output.strip().splitlines()[-1])
+        self.assertTrue(report["interrupted"], report)
+        self.assertGreater(report["done"], 0)
+        self.assertLess(report["done"], 100000)
+        self.assertEqual(report["done"] % 32, 0, "whole blocks only")
+        self.assertEqual(report["rows"], report["done"] * 3)
+        self.assertTrue(report["finite"], "no record of the interrupted law is a NaN's")
 
 
 class DocsExample(unittest.TestCase):
