@@ -1,7 +1,8 @@
 // `--set KEY=VALUE` (the CLI, repeatable) and `set=` (Python's load_study): a value of the study
 // replaced by one from the command line. KEY is the dotted path of the resolved study
 // (monte_carlo.samples, plan.time_scale); a list's entry is named by its `name`, not its index
-// (controllers.Mod.position_gain_Npm, sweep.axes.u0.points, cases.nominal.u0_mps). VALUE is YAML
+// (controllers.Mod.position_gain_Npm, cases.nominal.u0_mps; a list without names, such as
+// sweep.axes, is replaced whole: sweep.axes=[...]). VALUE is YAML
 // (9.1, true, fixed, "!Uniform {min: -0.2, max: 0.2}"). The study reader applies the arguments to
 // the study's resolved form and reads that again (engine/study/study_reader.cc), so an override is
 // checked exactly as the file is, is recorded in study.resolved.yaml, and a refusal names the

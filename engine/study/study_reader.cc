@@ -191,12 +191,11 @@ Study ReadStudy(const YAML::Node& document, const std::string& source, const Stu
                                "such as name, vehicle, plan, monte_carlo");
   }
   auto file = std::make_shared<const std::string>(label);
+  // --set edits the document in place: LoadStudyFromText parsed it for this read alone (a clone
+  // would lose every node's line).
   YAML::Node read = document;
   auto origins = std::make_shared<ValueOrigins>();
-  if (!overrides.set.empty()) {
-    read = YAML::Clone(document);
-    ApplySetArguments(overrides.set, read, origins.get());
-  }
+  if (!overrides.set.empty()) ApplySetArguments(overrides.set, read, origins.get());
   YAML::Node resolved(YAML::NodeType::Map);
   ConfigMap root(read, "", file, resolved, origins);
   Study study;

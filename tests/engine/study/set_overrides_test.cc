@@ -2,6 +2,7 @@
 // file's in the study and in its resolved form, a list's entry is named, the defaults are
 // addressable, and every refusal names the argument (or, for a rule the new value breaks elsewhere,
 // the resolved form it was read from).
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -108,8 +109,16 @@ TEST(SetOverridesTest, EveryRefusalNamesTheArgument) {
 
 // A rule the new value breaks at another key is found where that key is: in the resolved form.
 TEST(SetOverridesTest, ARuleBrokenElsewhereNamesTheResolvedForm) {
-  EXPECT_THAT(Refusal(kStudy, {"monte_carlo.sampler=latin_hypercube", "monte_carlo.samples=5000000000"}),
-              HasSubstr("study.yaml (resolved, with --set):"));
+  // A sweep's refinement rule, checked at sweep.refinement_levels when --set replaces the axes.
+  const std::string study = std::string(kStudy) + "sweep:\n  refinement_levels: 1\n  axes:\n"
+                                                  "    - {target: u0_mps, min: -0.2, max: 0.2, points: 5}\n";
+  Study plain;
+  ASSERT_TRUE(IsOk(Load(study, {}, &plain)));
+  const std::size_t at = plain.resolved_yaml.find("  refinement_levels: 1\n");
+  ASSERT_NE(at, std::string::npos);
+  const long line = 1 + std::count(plain.resolved_yaml.begin(), plain.resolved_yaml.begin() + at, '\n');
+  EXPECT_THAT(Refusal(study, {"sweep.axes=[{target: u0_mps, min: -0.2, max: 0.2, points: 4}]"}),
+              StartsWith("study.yaml (resolved, with --set):" + std::to_string(line) + ": sweep.refinement_levels = 1"));
 }
 
 TEST(SetOverridesTest, TheFilesTheStudyReadStayItsInputs) {
