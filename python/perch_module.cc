@@ -199,7 +199,6 @@ void RequireSamplesApply(const Study& study, const StudyOverrides& overrides) {
   }
 }
 
-// `text` non-empty: the study is that text (Study.from_dict's JSON) named `path` in messages.
 // The study a call runs: the loaded one, with `laws` (Python controllers) appended; their errors,
 // and a Ctrl-C inside one, come back through Check once the call has run.
 struct WithLaws {
@@ -227,6 +226,7 @@ struct WithLaws {
   }
 };
 
+// `text` non-empty: the study is that text (Study.from_dict's JSON) named `path` in messages.
 std::shared_ptr<PyStudy> LoadStudy(const std::string& path, std::optional<std::int64_t> samples,
                                    std::optional<std::uint64_t> seed, std::vector<std::string> set,
                                    const std::string& text) {

@@ -36,9 +36,26 @@ py::array_t<double> MemoryArray(const ControllerMemory& memory) {
   return Copy(both);
 }
 
+// The 12 numbers of a ReferencePoint in perch.REFERENCE_NAMES' order, as a compiled law reads them.
+std::array<double, 12> ReferenceRow(const ReferencePoint& r) {
+  return {r.time_s,    r.x_m,           r.z_m,           r.u_mps,
+          r.w_mps,     r.ax_mps2,       r.az_mps2,       r.pitch_rad,
+          r.pitch_rate_radps, r.pitch_accel_radps2, r.pitch_jerk_radps3, r.thrust_N};
+}
+
 }  // namespace
 
-PythonLaw::PythonLaw(py::object law, std::string name) : law_(std::move(law)), name_(std::move(name)) {
+std::string ForeignLaw::error() const {
+  std::lock_guard lock(error_mutex_);
+  return error_;
+}
+
+void ForeignLaw::Fail(const std::string& message) const {
+  std::lock_guard lock(error_mutex_);
+  if (error_.empty()) error_ = "controller " + name_ + " (" + kind_ + "): " + message;
+}
+
+PythonLaw::PythonLaw(py::object law, std::string name) : ForeignLaw(std::move(name), "Python"), law_(std::move(law)) {
   const py::object names = py::getattr(law_, "state_names", py::tuple());
   std::vector<std::string> state_names;
   try {
@@ -62,16 +79,6 @@ PythonLaw::PythonLaw(py::object law, std::string name) : law_(std::move(law)), n
 PythonLaw::~PythonLaw() {
   py::gil_scoped_acquire gil;  // the last reference may go on a worker thread
   law_ = py::object();
-}
-
-void PythonLaw::Fail(const std::string& message) const {
-  std::lock_guard lock(error_mutex_);
-  if (error_.empty()) error_ = "controller " + name_ + " (Python): " + message;
-}
-
-std::string PythonLaw::error() const {
-  std::lock_guard lock(error_mutex_);
-  return error_;
 }
 
 py::object PythonLaw::Call(const char* method, py::tuple arguments) const {
@@ -121,10 +128,6 @@ bool PythonLaw::Numbers(const char* method, const py::object& values, std::span<
   return true;
 }
 
-ControlOutput PythonLaw::Compute(double t_s, const State& state, const Plan& plan) const {
-  return ComputeWithMemory(t_s, state, plan, {});
-}
-
 ControlOutput PythonLaw::ComputeWithMemory(double t_s, const State& state, const Plan& plan,
                                            const ControllerMemory& memory) const {
   ControlOutput out;
@@ -170,43 +173,24 @@ void PythonLaw::AdvanceDiscrete(double t_s, const State& measured, const Plan& p
 }
 
 CompiledLaw::CompiledLaw(Functions functions, std::vector<std::string> state_names, std::string name)
-    : functions_(functions), name_(std::move(name)) {
+    : ForeignLaw(std::move(name), "compiled"), functions_(functions) {
   (functions_.derivative != nullptr ? states_.continuous : states_.discrete) = std::move(state_names);
 }
 
-std::string CompiledLaw::error() const {
-  std::lock_guard lock(error_mutex_);
-  return error_;
-}
-
 void CompiledLaw::Call(const char* method, CompiledFunction function, double t_s, const State& state,
-                       const Plan& plan, const ControllerMemory& memory, std::span<double> out) const {
-  const ReferencePoint by_time = plan.AtTime(t_s);
-  const ReferencePoint by_position = plan.AtPosition(state[kX]);
-  const std::array<double, 12> time_row{by_time.time_s, by_time.x_m, by_time.z_m, by_time.u_mps, by_time.w_mps,
-                                        by_time.ax_mps2, by_time.az_mps2, by_time.pitch_rad, by_time.pitch_rate_radps,
-                                        by_time.pitch_accel_radps2, by_time.pitch_jerk_radps3, by_time.thrust_N};
-  const std::array<double, 12> position_row{
-      by_position.time_s,         by_position.x_m,          by_position.z_m,          by_position.u_mps,
-      by_position.w_mps,          by_position.ax_mps2,      by_position.az_mps2,      by_position.pitch_rad,
-      by_position.pitch_rate_radps, by_position.pitch_accel_radps2, by_position.pitch_jerk_radps3, by_position.thrust_N};
+                       const Plan& plan, const ReferencePoint& by_time, const ControllerMemory& memory,
+                       std::span<double> out) const {
+  const std::array<double, 12> time_row = ReferenceRow(by_time);
+  const std::array<double, 12> position_row = ReferenceRow(plan.AtPosition(state[kX]));
   const std::span<const double> kept = memory.continuous.empty() ? memory.discrete : memory.continuous;
   const double none = 0.0;
   function(t_s, state.data(), time_row.data(), position_row.data(), kept.empty() ? &none : kept.data(), out.data());
   for (std::size_t i = 0; i < out.size(); ++i) {
     if (std::isfinite(out[i])) continue;
-    std::lock_guard lock(error_mutex_);
-    if (error_.empty()) {
-      error_ = "controller " + name_ + " (compiled): " + method + " wrote a non-finite value at index " +
-               std::to_string(i);
-    }
+    Fail(std::string(method) + " wrote a non-finite value at index " + std::to_string(i));
     for (double& v : out) v = std::nan("");
     return;
   }
-}
-
-ControlOutput CompiledLaw::Compute(double t_s, const State& state, const Plan& plan) const {
-  return ComputeWithMemory(t_s, state, plan, {});
 }
 
 ControlOutput CompiledLaw::ComputeWithMemory(double t_s, const State& state, const Plan& plan,
@@ -215,7 +199,7 @@ ControlOutput CompiledLaw::ComputeWithMemory(double t_s, const State& state, con
   out.reference = plan.AtTime(t_s);
   out.pitch_command_rad = out.reference.pitch_rad;
   double command[2];
-  Call("compute", functions_.compute, t_s, state, plan, memory, command);
+  Call("compute", functions_.compute, t_s, state, plan, out.reference, memory, command);
   out.command.thrust_N = command[0];
   out.command.moment_Nm = command[1];
   return out;
@@ -227,18 +211,18 @@ void CompiledLaw::InitialMemory(const State& measured, const Plan& plan, std::sp
   for (double& v : memory) v = 0.0;
   if (functions_.initial_state == nullptr || memory.empty()) return;
   const std::vector<double> zeros(memory.size(), 0.0);
-  Call("initial_state", functions_.initial_state, 0.0, measured, plan,
+  Call("initial_state", functions_.initial_state, 0.0, measured, plan, plan.AtTime(0.0),
        continuous.empty() ? ControllerMemory{{}, zeros} : ControllerMemory{zeros, {}}, memory);
 }
 
 void CompiledLaw::MemoryDerivative(double t_s, const State& measured, const Plan& plan, const ControllerMemory& memory,
                                    std::span<double> derivative) const {
-  Call("derivative", functions_.derivative, t_s, measured, plan, memory, derivative);
+  Call("derivative", functions_.derivative, t_s, measured, plan, plan.AtTime(t_s), memory, derivative);
 }
 
 void CompiledLaw::AdvanceDiscrete(double t_s, const State& measured, const Plan& plan, const ControllerMemory& memory,
                                   std::span<double> next) const {
-  Call("update", functions_.update, t_s, measured, plan, memory, next);
+  Call("update", functions_.update, t_s, measured, plan, plan.AtTime(t_s), memory, next);
 }
 
 namespace {
@@ -266,16 +250,15 @@ Study StudyWithPythonLaws(const Study& study, const py::list& laws, MadeLaws* ma
                                   " (a Python law needs a name of its own)");
     }
     const auto object = py::reinterpret_borrow<py::object>(pair[1]);
-    std::shared_ptr<const Controller> law;
+    std::shared_ptr<const ForeignLaw> law;
     if (py::hasattr(object, "_addresses")) {
-      auto compiled = MakeCompiledLaw(object, name);
-      made->compiled.push_back(compiled.get());
-      law = std::move(compiled);
+      law = MakeCompiledLaw(object, name);
     } else {
       auto python = std::make_shared<PythonLaw>(object, name);
       made->python.push_back(python.get());
       law = std::move(python);
     }
+    made->all.push_back(law.get());
     if (!law->States().discrete.empty() && !study.flight_computer.IsDiscrete()) {
       throw std::invalid_argument("controller " + name + " (Python): update() advances at the flight computer's "
                                   "ticks, and the study's flight computer is continuous (flight_computer.rate_hz = 0)");
@@ -292,10 +275,7 @@ Study StudyWithPythonLaws(const Study& study, const py::list& laws, MadeLaws* ma
 }
 
 std::string FirstLawError(const MadeLaws& laws) {
-  for (const PythonLaw* law : laws.python) {
-    if (std::string error = law->error(); !error.empty()) return error;
-  }
-  for (const CompiledLaw* law : laws.compiled) {
+  for (const ForeignLaw* law : laws.all) {
     if (std::string error = law->error(); !error.empty()) return error;
   }
   return "";

@@ -18,15 +18,38 @@
 
 namespace perch {
 
-class PythonLaw : public Controller {
+// What both kinds of law from Python share: a name, the states, and the first error any call met
+// ("controller NAME (KIND): ..."), which the caller raises once the run is over.
+class ForeignLaw : public Controller {
+ public:
+  // The command with every state at zero (the interface's contract for a law with memory).
+  ControlOutput Compute(double t_s, const State& state, const Plan& plan) const override {
+    return ComputeWithMemory(t_s, state, plan, {});
+  }
+  const ControllerStates& States() const override { return states_; }
+  std::string error() const;
+
+ protected:
+  ForeignLaw(std::string name, const char* kind) : name_(std::move(name)), kind_(kind) {}
+  // Keeps `message` when it is the first error.
+  void Fail(const std::string& message) const;
+
+  std::string name_;
+  ControllerStates states_;
+
+ private:
+  const char* kind_;  // "Python" or "compiled"
+  mutable std::mutex error_mutex_;
+  mutable std::string error_;
+};
+
+class PythonLaw : public ForeignLaw {
  public:
   // Reads the law's state_names and whether they advance continuously (derivative) or at ticks
   // (update); a law that cannot be one throws std::invalid_argument naming it.
   PythonLaw(pybind11::object law, std::string name);
   ~PythonLaw() override;
 
-  ControlOutput Compute(double t_s, const State& state, const Plan& plan) const override;
-  const ControllerStates& States() const override { return states_; }
   ControlOutput ComputeWithMemory(double t_s, const State& state, const Plan& plan,
                                   const ControllerMemory& memory) const override;
   void InitialMemory(const State& measured, const Plan& plan, std::span<double> continuous,
@@ -36,8 +59,6 @@ class PythonLaw : public Controller {
   void AdvanceDiscrete(double t_s, const State& measured, const Plan& plan, const ControllerMemory& memory,
                        std::span<double> next) const override;
 
-  // "controller NAME (Python): compute raised ...", the first error of any call; empty if none.
-  std::string error() const;
   // Where a Ctrl-C inside the law stops the run (run_mc's flag); and whether one was met.
   void StopOn(std::atomic<bool>* stop) const { stop_ = stop; }
   bool interrupted() const { return interrupted_; }
@@ -45,15 +66,10 @@ class PythonLaw : public Controller {
  private:
   // Calls `method` (with the GIL held); on any error records it and returns a null object.
   pybind11::object Call(const char* method, pybind11::tuple arguments) const;
-  // `values` as exactly `count` finite doubles into `out`, or the error recorded (and NaN written).
+  // `values` as exactly out.size() finite doubles into `out`, or the error recorded (and NaN written).
   bool Numbers(const char* method, const pybind11::object& values, std::span<double> out) const;
-  void Fail(const std::string& message) const;
 
   pybind11::object law_;
-  std::string name_;
-  ControllerStates states_;
-  mutable std::mutex error_mutex_;
-  mutable std::string error_;
   mutable std::atomic<bool>* stop_ = nullptr;
   mutable std::atomic<bool> interrupted_{false};
 };
@@ -67,15 +83,13 @@ class PythonLaw : public Controller {
 using CompiledFunction = void (*)(double t_s, const double* state, const double* reference_by_time,
                                   const double* reference_by_position, const double* memory, double* out);
 
-class CompiledLaw : public Controller {
+class CompiledLaw : public ForeignLaw {
  public:
   struct Functions {
     CompiledFunction compute = nullptr, derivative = nullptr, update = nullptr, initial_state = nullptr;
   };
   CompiledLaw(Functions functions, std::vector<std::string> state_names, std::string name);
 
-  ControlOutput Compute(double t_s, const State& state, const Plan& plan) const override;
-  const ControllerStates& States() const override { return states_; }
   ControlOutput ComputeWithMemory(double t_s, const State& state, const Plan& plan,
                                   const ControllerMemory& memory) const override;
   void InitialMemory(const State& measured, const Plan& plan, std::span<double> continuous,
@@ -84,28 +98,24 @@ class CompiledLaw : public Controller {
                         std::span<double> derivative) const override;
   void AdvanceDiscrete(double t_s, const State& measured, const Plan& plan, const ControllerMemory& memory,
                        std::span<double> next) const override;
-  std::string error() const;
 
  private:
-  // Calls `function` and checks that its `out` is finite (else NaN, and the error kept).
+  // Calls `function` with the plan at t (`by_time`, which the caller may have looked up already)
+  // and at the measured x, and checks that its `out` is finite (else NaN, and the error kept).
   void Call(const char* method, CompiledFunction function, double t_s, const State& state, const Plan& plan,
-            const ControllerMemory& memory, std::span<double> out) const;
+            const ReferencePoint& by_time, const ControllerMemory& memory, std::span<double> out) const;
 
   Functions functions_;
-  std::string name_;
-  ControllerStates states_;
-  mutable std::mutex error_mutex_;
-  mutable std::string error_;
 };
 
 // The study with `laws` ((name, perch.Controller) pairs) appended to its controllers, each on the
 // study's flight computer with the default mixer. std::invalid_argument for a name a controller
 // already has, or a law that is none (discrete states on the continuous flight computer).
-// *made receives each law, to ask for its error() after the run.
-// A perch.CompiledController joins them as a CompiledLaw (its errors come back the same way).
+// *made receives each law, to ask for its error() after the run (a perch.CompiledController joins
+// as a CompiledLaw), and the Python ones apart, for the stop flag and Ctrl-C.
 struct MadeLaws {
+  std::vector<const ForeignLaw*> all;
   std::vector<const PythonLaw*> python;
-  std::vector<const CompiledLaw*> compiled;
 };
 Study StudyWithPythonLaws(const Study& study, const pybind11::list& laws, MadeLaws* made);
 

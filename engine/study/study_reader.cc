@@ -50,9 +50,9 @@ void ReadPlugins(ConfigMap& root, Study* study) {
   YAML::Node resolved(YAML::NodeType::Sequence);
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string key = "plugins[" + std::to_string(i) + "]";
-    // Refusals name the entry's own line (a list over several lines).
+    // Refusals name the entry's own line (a list over several lines), or the --set that gave it.
     const auto fail = [&](const std::string& message) {
-      throw ConfigError(root.file() + ":" + std::to_string(list[i].Mark().line + 1) + ": " + message);
+      throw ConfigError(root.LocationOf(list[i], key) + ": " + message);
     };
     if (!list[i].IsScalar() || list[i].Scalar().empty()) fail(key + ": expected the path of a plugin file");
     const std::string written = list[i].Scalar();

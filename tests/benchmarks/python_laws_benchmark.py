@@ -3,7 +3,8 @@
 example_pid (C++, controllers/examples/pid/), its copy in plain Python (perch.Controller) and its
 copy compiled with numba (perch.CompiledController). Each runs the study's samples alone after the
 plugin's own PD, whose time is measured on its own and subtracted; the best of --repeat runs.
-Prints runs per second per law and thread count, and each against the plugin's.
+Prints runs per second per law and thread count, each against the plugin's, and the Python law's
+calls per run and cost per call.
 
 Usage: python_laws_benchmark.py BUILD_PYTHON_DIR PLUGIN [--samples N] [--repeat R]
   e.g. /usr/bin/python3 tests/benchmarks/python_laws_benchmark.py build/python \\
@@ -74,6 +75,20 @@ def main():
         plugin_rate = rates["C++ plugin (example_pid)"]
         for name, rate in rates.items():
             print(f"| {name} | {threads} | {rate:.0f} | {rate / plugin_rate:.3f} |")
+    # The Python law's cost per call: its calls per run counted, on one thread.
+    counting = CountingPid()
+    perch.run_mc(base, threads=1, progress=False, controllers={"PyPID": counting})
+    calls = counting.calls / args.samples
+    python_rate = args.samples / max(best_seconds(base, 1, {"PyPID": laws.PythonPid()}) - best_seconds(base, 1), 1e-9)
+    print(f"Python law: {calls:.0f} calls per run, {1e6 / python_rate / calls:.2f} us per call (1 thread)")
+
+
+class CountingPid(laws.PythonPid):
+    calls = 0
+
+    def compute(self, t, state, plan, memory):
+        self.calls += 1
+        return super().compute(t, state, plan, memory)
 
 
 if __name__ == "__main__":

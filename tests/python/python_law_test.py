@@ -187,6 +187,13 @@ class PythonLaws(unittest.TestCase):
         recorded = perch.run_mc(self.study, threads=1, progress=False, controllers={"PyPID": PythonPid()})
         row = self.rows(recorded, "PyPID")
         self.assertEqual(float(replayed.record["u_mps"][0]), float(row["u_mps"][5]))
+        tree = self.study.to_dict()
+        tree["cases"] = [{"name": "nominal"}, {"name": "fast", "u0_mps": 0.2}]
+        cases = perch.run_cases(perch.Study.from_dict(tree), controllers={"PyPID": PythonPid()})
+        python = cases["controller"] == "PyPID"
+        self.assertEqual(list(cases["case"][python]), ["nominal", "fast"])
+        for column in ("u_mps", "pitch_rad"):  # the plugin's law on the same cases
+            self.assertTrue(np.array_equal(cases[column][python], cases[column][cases["controller"] == "PID"]), column)
 
     def test_a_failing_law_is_a_run_error_naming_it(self):
         cases = [(ZeroDivisionError("no gains"), "compute raised ZeroDivisionError: no gains"),

@@ -104,6 +104,9 @@ TEST(SetOverridesTest, EveryRefusalNamesTheArgument) {
   EXPECT_THAT(Refusal(kStudy, {"monte_carlo.perturbations.u0_mps=!Uniform {min: 0.3, max: 0.1}"}),
               StartsWith("--set monte_carlo.perturbations.u0_mps=!Uniform {min: 0.3, max: 0.1}: "
                          "monte_carlo.perturbations.u0_mps: min = 0.3, max = 0.1"));
+  // A list the reader walks itself (plugins:) names the argument too, not line 0 of the resolved form.
+  EXPECT_THAT(Refusal(kStudy, {"plugins=[nothere.so]"}),
+              StartsWith("--set plugins=[nothere.so]: plugins[0] = nothere.so: plugin "));
   EXPECT_THAT(Refusal(kStudy, {"vehicle.mass_kg=\"0.3\""}), StartsWith("--set vehicle.mass_kg=\"0.3\": vehicle.mass_kg = \"0.3\" (quoted"));
 }
 
